@@ -1,0 +1,227 @@
+"""The multi-input controllable companion form (thesis §2.4.3–2.4.7).
+
+The pieces THESIS1's COM, TMAT, ATRA, SEIG, DEIG and GAIN are built from, for any n and m:
+
+* :func:`crate_search` — the controllability indices p_i by searching the crate of vectors
+  A^j b_i by rows (Scheme III, Luenberger, the default) or by columns (Scheme II), §2.4.4;
+* :func:`selected_controllability_matrix` — P = [b_1 … A^{p_1−1} b_1, b_2 …], eq. 2.55;
+* :func:`transformation` — the rows e_i = row k_i of P⁻¹ (eq. 2.61–2.62) and
+  T = [e_1; e_1 A; …; e_m A^{p_m−1}] (eq. 2.63), completed for partially controllable systems
+  by the orthogonal complement of the controllable subspace (§2.4.6, eq. 2.66–2.67);
+* :func:`companion_matrix` and :func:`companion_rows` — the desired companion matrix of
+  eq. 2.71 and the rows k_i = p_1 + … + p_i it is matched on (eq. 2.56–2.57, 2.73).
+
+All functions are pure and take numpy arrays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Crate", "crate_search", "controllability_indices", "controllability_matrix",
+           "selected_controllability_matrix", "Transformation", "transformation",
+           "companion_rows", "companion_matrix", "characteristic_coefficients",
+           "DEFAULT_RANK_TOL"]
+
+#: Relative size of the part of A^j b_i outside the span of the vectors already selected below
+#: which the vector counts as dependent.
+DEFAULT_RANK_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class Crate:
+    """The crate diagram of §2.4.4: ``cells[j][i]`` is 'x' (A^j b_i selected), '0' (the first
+    dependent vector of column i) or '' (not examined)."""
+
+    indices: tuple[int, ...]
+    cells: tuple[tuple[str, ...], ...]
+    selection: str
+
+    @property
+    def rank(self) -> int:
+        """n̄, the dimension of the controllable subspace."""
+        return sum(self.indices)
+
+
+def _residual(basis: np.ndarray, v: np.ndarray) -> float:
+    """‖v − projection of v on span(basis)‖ / ‖v‖, by twice-applied Gram–Schmidt."""
+    norm = np.linalg.norm(v)
+    if norm == 0.0:
+        return 0.0
+    w = v / norm
+    for _ in range(2):
+        if basis.shape[1]:
+            w = w - basis @ (basis.T @ w)
+    return float(np.linalg.norm(w))
+
+
+def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
+                 tol: float = DEFAULT_RANK_TOL) -> Crate:
+    """Select n̄ independent vectors A^j b_i, keeping every lower power of a selected chain.
+
+    Parameters
+    ----------
+    A, B : arrays of shape (n, n) and (n, m)
+    selection : {"rows", "columns"}
+        ``"rows"`` searches the crate row by row — b_1, b_2, …, A b_1, A b_2, … (Scheme III;
+        the indices do not depend on the order of the inputs).  ``"columns"`` follows each input
+        as far as it goes before the next (Scheme II).
+    tol : float
+        A vector is dependent when its part outside the span of those selected is below
+        ``tol`` times its length.
+
+    Returns
+    -------
+    Crate
+        The controllability indices p_i and the diagram; ``sum(p) = n̄ < n`` means the system is
+        only partially controllable.
+    """
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    n, m = B.shape
+    if selection not in ("rows", "columns"):
+        raise ValueError(f"selection must be 'rows' or 'columns', got {selection!r}")
+    basis = np.zeros((n, 0))
+    cells = [["" for _ in range(m)] for _ in range(n + 1)]
+    p = [0] * m
+
+    def try_add(i: int, j: int, v: np.ndarray) -> bool:
+        nonlocal basis
+        if basis.shape[1] >= n:
+            return False
+        r = _residual(basis, v)
+        if r > tol:
+            w = v / np.linalg.norm(v)
+            w = w - basis @ (basis.T @ w)
+            w = w - basis @ (basis.T @ w)
+            basis = np.column_stack([basis, w / np.linalg.norm(w)])
+            cells[j][i] = "x"
+            p[i] += 1
+            return True
+        cells[j][i] = "0"
+        return False
+
+    if selection == "rows":
+        chains = [B[:, i].copy() for i in range(m)]
+        alive = [True] * m
+        for j in range(n):
+            for i in range(m):
+                if alive[i] and basis.shape[1] < n:
+                    alive[i] = try_add(i, j, chains[i])
+                    chains[i] = A @ chains[i]
+            if not any(alive) or basis.shape[1] >= n:
+                break
+    else:
+        for i in range(m):
+            v = B[:, i].copy()
+            for j in range(n):
+                if basis.shape[1] >= n or not try_add(i, j, v):
+                    break
+                v = A @ v
+    depth = max((j for j in range(n + 1) if any(cells[j])), default=0) + 1
+    return Crate(indices=tuple(p), cells=tuple(tuple(r) for r in cells[:depth]),
+                 selection=selection)
+
+
+def controllability_indices(A: np.ndarray, B: np.ndarray, selection: str = "rows",
+                            tol: float = DEFAULT_RANK_TOL) -> tuple[int, ...]:
+    """The controllability indices (p_1, …, p_m) of :func:`crate_search`."""
+    return crate_search(A, B, selection, tol).indices
+
+
+def controllability_matrix(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Q grouped by input, as COM prints it: [b_1, A b_1, …, A^{n−1} b_1, b_2, …] (n × nm)."""
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    n, m = B.shape
+    cols = []
+    for i in range(m):
+        v = B[:, i]
+        for _ in range(n):
+            cols.append(v)
+            v = A @ v
+    return np.column_stack(cols)
+
+
+def selected_controllability_matrix(A: np.ndarray, B: np.ndarray,
+                                    indices: tuple[int, ...]) -> np.ndarray:
+    """P = [b_1, A b_1, …, A^{p_1−1} b_1, b_2, …, A^{p_m−1} b_m] of eq. 2.55 (n × n̄)."""
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    cols = []
+    for i, p in enumerate(indices):
+        v = B[:, i]
+        for _ in range(p):
+            cols.append(v)
+            v = A @ v
+    return np.column_stack(cols) if cols else np.zeros((B.shape[0], 0))
+
+
+def companion_rows(indices: tuple[int, ...]) -> tuple[int, ...]:
+    """The rows k_i = p_1 + … + p_i (1-based) of eq. 2.56, for the inputs with p_i > 0."""
+    rows, k = [], 0
+    for p in indices:
+        if p:
+            k += p
+            rows.append(k)
+    return tuple(rows)
+
+
+@dataclass(frozen=True)
+class Transformation:
+    """What TMAT builds: P⁻¹ (completed to n × n), the rows e_i, the chains e_i A^j, and T."""
+
+    P_inverse: np.ndarray
+    e: np.ndarray
+    chains: np.ndarray
+    T: np.ndarray
+    complement: np.ndarray
+
+
+def transformation(A: np.ndarray, P: np.ndarray, indices: tuple[int, ...]) -> Transformation:
+    """T of eq. 2.63 from P of eq. 2.55.
+
+    e_i is row k_i of P⁻¹; T stacks e_i A^j for j < p_i, input by input.  When P has only
+    n̄ < n columns (§2.4.6), P is completed by an orthonormal basis W₁ of the orthogonal
+    complement of its span before inverting, and the last n − n̄ rows of T are W₁ᵀ: the
+    uncontrollable coordinates then see neither B nor the controllable states (eq. 2.67).
+    """
+    A = np.asarray(A, dtype=float)
+    n, n_bar = P.shape
+    if n_bar < n:
+        q, _ = np.linalg.qr(P, mode="complete") if n_bar else (np.eye(n), None)
+        W1 = q[:, n_bar:]
+        P_ext = np.column_stack([P, W1])
+    else:
+        W1 = np.zeros((n, 0))
+        P_ext = P
+    P_inv = np.linalg.inv(P_ext)
+    k = companion_rows(indices)
+    e = P_inv[[ki - 1 for ki in k], :] if k else np.zeros((0, n))
+    chains = []
+    used = [p for p in indices if p]
+    for ei, p in zip(e, used):
+        row = ei
+        for _ in range(p):
+            chains.append(row)
+            row = row @ A
+    chains_arr = np.array(chains) if chains else np.zeros((0, n))
+    T = np.vstack([chains_arr, W1.T]) if n_bar < n else chains_arr
+    return Transformation(P_inverse=P_inv, e=e, chains=chains_arr, T=T, complement=W1)
+
+
+def characteristic_coefficients(poles) -> np.ndarray:
+    """[1, a_1, …, a_n] of Δ(λ) = Π (λ − λ_i) (eq. 2.51); real for a conjugate-closed list."""
+    c = np.poly(np.asarray(poles, dtype=complex))
+    return np.real_if_close(c, tol=1e6).real if np.iscomplexobj(c) else c
+
+
+def companion_matrix(poles) -> np.ndarray:
+    """The desired companion matrix of eq. 2.71: ones above the diagonal, last row −a_n … −a_1."""
+    a = characteristic_coefficients(poles)
+    n = len(a) - 1
+    AD = np.diag(np.ones(n - 1), 1) if n > 1 else np.zeros((n, n))
+    AD[-1, :] = -a[1:][::-1]
+    return AD
