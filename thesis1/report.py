@@ -264,7 +264,82 @@ def json_document(runs: Sequence[Run], source: str | None = None) -> dict[str, A
     return {"thesis1": __version__, "file": source, "runs": [run_to_json(r) for r in runs]}
 
 
+class _Unusual(Exception):
+    """Something :func:`_encode` does not handle; :func:`dumps` falls back to ``json``."""
+
+
+_ATOMS = {True: "true", False: "false", None: "null"}
+_NON_FINITE = ("inf", "-inf", "nan")
+
+
+def _encode(o: Any, level: int, out: list[str]) -> None:
+    """Append the JSON of ``o`` to ``out`` exactly as ``json.dumps(clean(o), indent=1)`` would
+    write it at nesting ``level``, with a fast path for the long lists of floats (traces)."""
+    t = type(o)
+    if t is float:
+        s = float.__repr__(o)
+        out.append("null" if s in _NON_FINITE else s)
+    elif t is str:
+        out.append(json.encoder.encode_basestring_ascii(o))
+    elif o is None or t is bool:
+        out.append(_ATOMS[o])
+    elif t is int:
+        out.append(int.__repr__(o))
+    elif t is list:
+        if not o:
+            out.append("[]")
+            return
+        inner = "\n" + " " * (level + 1)
+        if all(type(v) is float for v in o):
+            items = [float.__repr__(v) for v in o]
+            if any(s in _NON_FINITE for s in items):
+                items = ["null" if s in _NON_FINITE else s for s in items]
+            out.append("[" + inner + ("," + inner).join(items) + "\n" + " " * level + "]")
+            return
+        out.append("[" + inner)
+        first = True
+        for v in o:
+            if not first:
+                out.append("," + inner)
+            first = False
+            _encode(v, level + 1, out)
+        out.append("\n" + " " * level + "]")
+    elif t is dict:
+        if not o:
+            out.append("{}")
+            return
+        inner = "\n" + " " * (level + 1)
+        out.append("{" + inner)
+        first = True
+        for k, v in o.items():
+            if type(k) is not str:
+                raise _Unusual
+            if not first:
+                out.append("," + inner)
+            first = False
+            out.append(json.encoder.encode_basestring_ascii(k) + ": ")
+            _encode(v, level + 1, out)
+        out.append("\n" + " " * level + "}")
+    elif isinstance(o, float):          # numpy.float64 and other float subclasses
+        _encode(float(o), level, out)
+    elif isinstance(o, int) and not isinstance(o, bool):
+        out.append(int.__repr__(o))
+    else:
+        raise _Unusual
+
+
 def dumps(doc: dict[str, Any]) -> str:
+    """The JSON document as text (indent 1; NaN and infinities written as null)."""
+    out: list[str] = []
+    try:
+        _encode(doc, 0, out)
+    except _Unusual:
+        return _dumps_json(doc)
+    return "".join(out) + "\n"
+
+
+def _dumps_json(doc: dict[str, Any]) -> str:
+    """:func:`dumps` by the standard library, for documents with unusual types."""
     def clean(o):
         if isinstance(o, float) and not math.isfinite(o):
             return None
