@@ -270,6 +270,33 @@ class _Unusual(Exception):
 
 _ATOMS = {True: "true", False: "false", None: "null"}
 _NON_FINITE = ("inf", "-inf", "nan")
+_NUMERIC = (float, int, list)
+_COMPACT = json.JSONEncoder(separators=(",", ":"), allow_nan=True, check_circular=False)
+
+
+def _numeric_array(o: list, level: int) -> str | None:
+    """A list of numbers, or of non-empty lists of numbers, laid out as ``indent=1`` would,
+    by re-indenting the standard library's compact C encoding; None for anything else."""
+    try:
+        c = _COMPACT.encode(o)
+    except (TypeError, ValueError):
+        return None
+    if '"' in c or "{" in c or "[]" in c or "true" in c or "false" in c:
+        return None
+    if "N" in c or "I" in c:                   # NaN, Infinity, -Infinity are written as null
+        c = c.replace("-Infinity", "null").replace("Infinity", "null").replace("NaN", "null")
+    i1 = "\n" + " " * (level + 1)
+    close = "\n" + " " * level + "]"
+    if not c.startswith("[["):
+        if "[" in c[1:]:
+            return None
+        return "[" + i1 + c[1:-1].replace(",", "," + i1) + close
+    rows = c[2:-2].split("],[")
+    if any("[" in r or "]" in r for r in rows):
+        return None
+    i2 = "\n" + " " * (level + 2)
+    body = ("," + i1).join("[" + i2 + r.replace(",", "," + i2) + i1 + "]" for r in rows)
+    return "[" + i1 + body + close
 
 
 def _encode(o: Any, level: int, out: list[str]) -> None:
@@ -290,12 +317,11 @@ def _encode(o: Any, level: int, out: list[str]) -> None:
             out.append("[]")
             return
         inner = "\n" + " " * (level + 1)
-        if all(type(v) is float for v in o):
-            items = [float.__repr__(v) for v in o]
-            if any(s in _NON_FINITE for s in items):
-                items = ["null" if s in _NON_FINITE else s for s in items]
-            out.append("[" + inner + ("," + inner).join(items) + "\n" + " " * level + "]")
-            return
+        if type(o[0]) in _NUMERIC:
+            text = _numeric_array(o, level)
+            if text is not None:
+                out.append(text)
+                return
         out.append("[" + inner)
         first = True
         for v in o:
