@@ -291,12 +291,12 @@ def _numeric_array(o: list, level: int) -> str | None:
         if "[" in c[1:]:
             return None
         return "[" + i1 + c[1:-1].replace(",", "," + i1) + close
-    rows = c[2:-2].split("],[")
-    if any("[" in r or "]" in r for r in rows):
+    body = c[2:-2].replace("],[", "\0")
+    if "[" in body or "]" in body:
         return None
     i2 = "\n" + " " * (level + 2)
-    body = ("," + i1).join("[" + i2 + r.replace(",", "," + i2) + i1 + "]" for r in rows)
-    return "[" + i1 + body + close
+    body = body.replace(",", "," + i2).replace("\0", i1 + "]," + i1 + "[" + i2)
+    return "[" + i1 + "[" + i2 + body + i1 + "]" + close
 
 
 def _encode(o: Any, level: int, out: list[str]) -> None:

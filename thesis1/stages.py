@@ -641,7 +641,25 @@ def deig(ctx: Context) -> Deig:
 
 def gain(ctx: Context) -> Gain:
     """GAIN: K̂_c = B̂_m⁻¹ (A*_m − Â_m) on the first n̄ columns (eq. 2.74), K̂ = [K̂_c, 0],
-    K = K̂ T (eq. 2.76).  Inputs the crate search did not use get zero gain."""
+    K = K̂ T (eq. 2.76).  Inputs the crate search did not use get zero gain.
+
+    A model whose ``method`` is not "luenberger" gets its K from :func:`thesis1.methods.place`
+    (ackermann, direct, modal, robust) instead; K̂ and the difference are then empty and the
+    notes say what the method reports (the q chosen, poles it misses)."""
+    method = getattr(ctx.model, "method", "luenberger")
+    if method != "luenberger":
+        from .methods import PlacementError, place
+
+        ab = ctx["ABMAT"]
+        try:
+            placement = place(method, ab.A, ab.B, ctx["DEIG"].poles,
+                              q=ctx.model.direct_q if method == "direct" else None,
+                              objective=ctx.model.direct_objective)
+        except PlacementError as e:
+            raise StageError(str(e)) from None
+        empty = np.zeros((0, 0))
+        return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
+                    notes=(f"K by {method}, not THESIS1's companion form",) + placement.notes)
     n_bar = ctx["COM"].rank
     s, d = ctx["SEIG"], ctx["DEIG"]
     m = s.B_rows.shape[1]
@@ -669,14 +687,23 @@ def match_poles(actual: np.ndarray, desired: Sequence[complex]) -> tuple[np.ndar
 
     Returns the matched eigenvalues and the relative errors |λ − d| / |d| (absolute when d = 0).
     """
-    from scipy.optimize import linear_sum_assignment
-
     actual = np.asarray(actual, dtype=complex)
     desired = np.asarray(desired, dtype=complex)
     if not len(desired):
         return np.zeros(0, dtype=complex), np.zeros(0)
     cost = np.abs(desired[:, None] - actual[None, :])
-    rows, cols = linear_sum_assignment(cost)
+    # When every desired pole has one strictly nearest eigenvalue and these are all distinct,
+    # that pairing is the unique least-distance assignment (each row is at its minimum), so
+    # scipy.optimize (a fifth of a second to import) is needed only for ambiguous cases.
+    cols = np.argmin(cost, axis=1)
+    nearest = cost[np.arange(len(desired)), cols]
+    strict = np.sum(cost > nearest[:, None], axis=1) == cost.shape[1] - 1
+    if strict.all() and len(set(cols.tolist())) == len(cols):
+        rows = np.arange(len(desired))
+    else:
+        from scipy.optimize import linear_sum_assignment
+
+        rows, cols = linear_sum_assignment(cost)
     matched = np.empty(len(desired), dtype=complex)
     matched[rows] = actual[cols]
     scale = np.where(np.abs(desired) > 0, np.abs(desired), 1.0)
