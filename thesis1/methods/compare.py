@@ -1,0 +1,308 @@
+"""The methods side by side on one model: ``thesis1 compare`` and the app's comparison view.
+
+For each method that applies, the model is run through the engine's stages with that method
+(:func:`thesis1.stages.run` on ``model.with_values(method=…)``), so every row is what
+``thesis1 run --method …`` would print: K from GAIN, the pole error from COE, and the
+closed-loop response from RUN2 (THESIS1's RUN2 settings: for a rotor dt = 0.1 s, 5000 steps,
+x0 = (c cos φ, 0, c sin φ, 0)).  The columns:
+
+=================  ===========================================================================
+K                  the gain of u = K x + v
+‖K‖                its Frobenius norm
+max pole error     the largest relative error |λ − λ_d| / |λ_d| of the placed poles (COE)
+κ(V)               condition number of the unit-column eigenvector matrix of A + B K: how far
+                   a relative perturbation ε of A + B K can move the poles (≈ κ(V)·ε·‖A+BK‖)
+peak |u|           max over inputs and samples of |u_i(t_k)| in RUN2
+settling (s)       :func:`settling_time` of the RUN2 response
+=================  ===========================================================================
+
+The best (smallest) value of each numeric column is marked with ``*``, among the methods that
+place the poles (a method missing them by more than COE's 10 % is listed but never best).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from . import DESCRIPTIONS, METHODS, eigenvector_condition, gain_norm
+
+__all__ = ["Row", "Comparison", "compare", "compare_command", "settling_time", "COLUMNS",
+           "SETTLING_BAND"]
+
+#: The 2 % band of the settling time.
+SETTLING_BAND = 0.02
+
+#: The numeric columns: attribute → heading.
+COLUMNS: Mapping[str, str] = {
+    "norm_K": "‖K‖",
+    "max_pole_error": "max pole error",
+    "kappa_V": "κ(V)",
+    "u_peak": "peak |u|",
+    "settling_time": "settling (s)",
+}
+
+
+def settling_time(t: np.ndarray, x: np.ndarray, final: np.ndarray | None = None,
+                  band: float = SETTLING_BAND) -> float:
+    """The time from which the response stays inside the band for good.
+
+    With e_k = x(t_k) − x_∞ (x_∞ = ``final``, zero when not given), the settling time is
+    t_{j+1} for the last sample j at which ‖e_j‖ > band · max_k ‖e_k‖ — the sample after the
+    last time the state norm leaves 2 % of its peak; 0 when it never does.  inf when the
+    response is still outside the band at its last sample (or is empty).
+    """
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if not len(t):
+        return math.inf
+    e = x if final is None else x - np.asarray(final, dtype=float)
+    norms = np.linalg.norm(e, axis=1)
+    peak = float(norms.max())
+    if peak == 0 or not math.isfinite(peak):
+        return 0.0 if peak == 0 else math.inf
+    outside = np.flatnonzero(norms > band * peak)
+    if not len(outside):
+        return 0.0
+    j = int(outside[-1])
+    return math.inf if j + 1 >= len(t) else float(t[j + 1])
+
+
+def _final_state(run) -> np.ndarray | None:
+    """x_∞ of RUN2: zero without a reference, −(A + B K)⁻¹ B k_r r with one."""
+    resp = run["RUN2"]
+    if resp.reference is None:
+        return None
+    ab, c = run["ABMAT"], run["COE"]
+    try:
+        return -np.linalg.solve(c.A_closed, ab.B @ (c.k_r @ resp.reference))
+    except np.linalg.LinAlgError:
+        return None
+
+
+@dataclass(frozen=True)
+class Row:
+    """One method on one model."""
+
+    method: str
+    K: np.ndarray
+    norm_K: float
+    max_pole_error: float
+    kappa_V: float
+    u_peak: float
+    settling_time: float
+    notes: tuple[str, ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        def num(v: float) -> float | None:
+            return v if math.isfinite(v) else None
+
+        return {"method": self.method, "K": np.asarray(self.K).tolist(),
+                "norm_K": num(self.norm_K), "max_pole_error": num(self.max_pole_error),
+                "kappa_V": num(self.kappa_V), "u_peak": num(self.u_peak),
+                "settling_time": num(self.settling_time), "notes": list(self.notes)}
+
+
+def _fmt(v: float, spec: str = ".4g") -> str:
+    if math.isinf(v):
+        return "inf"
+    if math.isnan(v):
+        return "-"
+    return format(v, spec)
+
+
+def _pole_text(poles: Sequence[complex]) -> str:
+    out = []
+    for p in poles:
+        p = complex(p)
+        out.append(f"{p.real:g}" if p.imag == 0 else f"{p.real:g}{p.imag:+g}j")
+    return ", ".join(out)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The rows of :func:`compare`, the best method of each column, and the methods skipped."""
+
+    model: str
+    pole_set: int
+    poles: tuple[complex, ...]
+    rows: tuple[Row, ...]
+    skipped: Mapping[str, str] = field(default_factory=dict)
+
+    @property
+    def best(self) -> dict[str, str]:
+        """Column → the method with the smallest finite value (the first of equals).
+
+        Only methods that place the poles compete: a row whose pole error passes COE's failure
+        limit (10 %) is shown but never best — its small gain buys the wrong poles."""
+        from ..stages import POLE_FAILURE
+
+        out = {}
+        for col in COLUMNS:
+            values = [(getattr(r, col), r.method) for r in self.rows
+                      if math.isfinite(getattr(r, col)) and r.max_pole_error <= POLE_FAILURE]
+            if values:
+                out[col] = min(values, key=lambda v: v[0])[1]
+        return out
+
+    def _is_best(self, row: Row, col: str) -> bool:
+        best = self.best.get(col)
+        if best is None:
+            return False
+        from ..stages import POLE_FAILURE
+
+        ref = getattr(next(r for r in self.rows if r.method == best), col)
+        v = getattr(row, col)
+        return (math.isfinite(v) and row.max_pole_error <= POLE_FAILURE
+                and v <= ref * (1 + 1e-9) + 1e-300)
+
+    def to_text(self) -> str:
+        """An aligned table, the best value of each column marked ``*``, then K and the notes."""
+        head = [f"Model {self.model}, pole set {self.pole_set}: desired poles "
+                f"{_pole_text(self.poles)}"]
+        if not self.rows:
+            head.append("  no method applies")
+        else:
+            header = ["method"] + list(COLUMNS.values())
+            table = [header]
+            for r in self.rows:
+                cells = [r.method]
+                for col in COLUMNS:
+                    spec = ".2e" if col in ("max_pole_error", "kappa_V") else ".6g"
+                    cells.append(_fmt(getattr(r, col), spec)
+                                 + (" *" if self._is_best(r, col) else "  "))
+                table.append(cells)
+            widths = [max(len(row[i]) for row in table) for i in range(len(header))]
+            for k, row in enumerate(table):
+                line = "  " + row[0].ljust(widths[0]) + "".join(
+                    "  " + c.rjust(w) for c, w in zip(row[1:], widths[1:]))
+                head.append(line.rstrip())
+                if k == 0:
+                    head.append("  " + "-" * (sum(widths) + 2 * (len(widths) - 1)))
+            head.append("  * best of the column (among methods within 10 % of the poles).  "
+                        "settling: ‖x(t) − x∞‖ stays within 2 % of its peak (RUN2)")
+            head.append("")
+            head.append("  K (u = K x + v):")
+            name_w = max(len(r.method) for r in self.rows)
+            for r in self.rows:
+                for i, krow in enumerate(np.atleast_2d(r.K)):
+                    label = r.method if i == 0 else ""
+                    head.append(f"    {label:<{name_w}}  [" + "  ".join(
+                        f"{v:>12.6g}" for v in krow) + "]")
+            notes = [(r.method, n) for r in self.rows for n in r.notes]
+            if notes:
+                head.append("")
+                head.append("  notes:")
+                head += [f"    {m}: {n}" for m, n in notes]
+        if self.skipped:
+            head.append("")
+            head.append("  not applicable:")
+            head += [f"    {m}: {why}" for m, why in self.skipped.items()]
+        return "\n".join(head) + "\n"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"model": self.model, "pole_set": self.pole_set,
+                "poles": [[p.real, p.imag] for p in map(complex, self.poles)],
+                "columns": dict(COLUMNS), "rows": [r.to_json() for r in self.rows],
+                "best": self.best, "skipped": dict(self.skipped)}
+
+
+def _row(method: str, run) -> Row:
+    g, c, resp = run["GAIN"], run["COE"], run["RUN2"]
+    K = np.asarray(g.K, dtype=float)
+    notes = [n for n in g.notes if not n.startswith("K by ")]
+    if c.status != "ok":
+        notes.append("COE: " + c.verdict)
+    notes += list(resp.warnings)
+    u_peak = float(np.max(resp.u_peak)) if resp.u_peak is not None and len(resp.u_peak) \
+        else math.nan
+    if resp.trajectory.overflow_at is not None:
+        u_peak, settle = math.inf, math.inf
+    else:
+        settle = settling_time(resp.t, resp.x, _final_state(run))
+    return Row(method=method, K=K, norm_K=gain_norm(K), max_pole_error=c.max_pole_error,
+               kappa_V=eigenvector_condition(c.A_closed), u_peak=u_peak,
+               settling_time=settle, notes=tuple(notes))
+
+
+def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS) -> Comparison:
+    """Every method that applies, run through the engine's stages on ``model``.
+
+    Parameters
+    ----------
+    model : thesis1.models.Model
+    pole_set : int, 1-based
+    methods : the methods to try (default all, in :data:`METHODS` order)
+
+    Returns
+    -------
+    Comparison
+        ``rows`` for the methods that placed the poles; ``skipped`` method → why not
+        (ackermann for m > 1, modal for a defective A, a stage error).
+
+    Raises
+    ------
+    ValueError
+        ``pole_set`` out of range (the message names the model).
+    """
+    from ..models import ModelError
+    from ..stages import run
+
+    if not 1 <= pole_set <= len(model.pole_sets):
+        raise ValueError(f"model {model.name!r} has {len(model.pole_sets)} pole set(s), not "
+                         f"{pole_set}")
+    rows: list[Row] = []
+    skipped: dict[str, str] = {}
+    for method in methods:
+        if method == "ackermann" and model.m > 1:
+            skipped[method] = (f"single input only (m = {model.m}); direct is its multi-input "
+                               f"form")
+            continue
+        try:
+            variant = model.with_values(method=method)
+        except ModelError as e:
+            skipped[method] = e.message
+            continue
+        result = run(variant, pole_set)
+        if result.error is not None:
+            skipped[method] = result.error
+            continue
+        rows.append(_row(method, result))
+    return Comparison(model=model.name, pole_set=pole_set,
+                      poles=tuple(model.pole_sets[pole_set - 1]), rows=tuple(rows),
+                      skipped=skipped)
+
+
+def compare_command(models, args) -> int:
+    """``thesis1 compare``: one comparison per model (args.pole_set, args.format).
+
+    Exit 0; a pole set a model does not have → one line on stderr naming file and model,
+    exit 2.
+    """
+    from ..report import dumps
+
+    pole_set = getattr(args, "pole_set", 1)
+    source = getattr(args, "file", None)
+    fmt = getattr(args, "format", "text")
+    for model in models:
+        if not isinstance(pole_set, int) or not 1 <= pole_set <= len(model.pole_sets):
+            where = f"{source}: " if source else ""
+            print(f"thesis1: {where}model {model.name!r}: --pole-set: expected 1 to "
+                  f"{len(model.pole_sets)}, got {pole_set}", file=sys.stderr)
+            return 2
+    comparisons = [compare(m, pole_set) for m in models]
+    if fmt == "json":
+        text = dumps({"source": source, "methods": dict(DESCRIPTIONS),
+                      "comparisons": [c.to_json() for c in comparisons]})
+    else:
+        text = "\n".join(c.to_text() for c in comparisons)
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        pass
+    return 0
