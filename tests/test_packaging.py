@@ -1,0 +1,23 @@
+"""The installed package is the source tree: every subpackage listed, data/models.toml bundled."""
+
+from __future__ import annotations
+
+import tomllib
+
+from conftest import ROOT
+
+
+def test_every_subpackage_is_listed_in_pyproject():
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = set(config["packages"])
+    found = {".".join(p.parent.relative_to(ROOT).parts)
+             for p in (ROOT / "thesis1").rglob("__init__.py")}
+    assert found | {"thesis1.data"} == listed
+    assert config["package-dir"] == {"thesis1.data": "data"}
+    assert "*.toml" in config["package-data"]["thesis1.data"]
+
+
+def test_plotext_is_pinned_below_6():
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    assert any(d.replace(" ", "").startswith("plotext") and "<6" in d for d in deps)
+    assert any(d.startswith("textual==") for d in deps)
