@@ -18,7 +18,7 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from .models import INTER_PARAMETERS, Model, format_pole
+from .models import INTER_PARAMETERS, Model
 from .stages import STAGE_NAMES, Run, Section
 
 __all__ = ["fortran_e", "format_matrix", "format_section", "stage_summary", "text_report",
@@ -52,11 +52,6 @@ def format_matrix(a: np.ndarray, indent: str = " ") -> str:
     if a.size == 0:
         return indent + "(empty)"
     return "\n".join(indent + "".join(" " + fortran_e(v) for v in row) for row in a)
-
-
-def _fmt_complex(z: complex) -> str:
-    z = complex(z)
-    return format_pole(z) if isinstance(format_pole(z), str) else f"{z.real:g}"
 
 
 def _pole_text(poles: Iterable[complex]) -> str:

@@ -125,7 +125,7 @@ class Mode:
                 "settling_time": num(self.settling_time), "direction": self.direction}
 
 
-def modes(A: np.ndarray, state_labels: Sequence[str], directions: Sequence[str]) -> list[Mode]:
+def modes(A: np.ndarray, directions: Sequence[str]) -> list[Mode]:
     """The modes of A, slowest first.
 
     ``directions[i]`` names the direction state i belongs to (for the rotor "x", "x", "y",
@@ -515,8 +515,8 @@ def eigen(ctx: Context) -> Eigen:
     """EIGEN: eigenvalues of A, and per mode ωn, ζ, time constant, 2 % settling time (4/|σ|)
     and the direction it belongs to, as §4.1.1 reads them by hand."""
     A = ctx["ABMAT"].A
-    labels, _, directions = _rotor_labels(ctx.model)
-    ms = modes(A, labels, directions)
+    _, _, directions = _rotor_labels(ctx.model)
+    ms = modes(A, directions)
     return Eigen(eigenvalues=np.array([m.eigenvalue for m in ms]), modes=tuple(ms))
 
 
