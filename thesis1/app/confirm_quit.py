@@ -1,0 +1,42 @@
+"""`q` with unsaved edits: quit anyway, save first, or stay."""
+
+from __future__ import annotations
+
+from textual import on
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical
+from textual.screen import ModalScreen
+from textual.widgets import Button, Static
+
+
+class ConfirmQuit(ModalScreen[str]):
+    """Dismisses with "quit", "save" or "stay"."""
+
+    BINDINGS = [
+        Binding("y", "choose('quit')", "quit without saving"),
+        Binding("s", "choose('save')", "save, then quit"),
+        Binding("n,escape", "choose('stay')", "stay"),
+    ]
+
+    def __init__(self, edited: list[str]) -> None:
+        super().__init__()
+        self.edited = edited
+
+    def compose(self) -> ComposeResult:
+        names = ", ".join(self.edited)
+        with Vertical(id="confirm-box"):
+            yield Static("Unsaved edits", classes="modal-title")
+            yield Static(f"Model(s) {names} have edits that are not saved.\n"
+                         f"Quit without saving?", markup=False, id="confirm-text")
+            with Horizontal(id="confirm-buttons"):
+                yield Button("y: quit", id="quit", variant="error", compact=True)
+                yield Button("s: save & quit", id="save", variant="primary", compact=True)
+                yield Button("n: stay", id="stay", compact=True)
+
+    @on(Button.Pressed)
+    def _pressed(self, event: Button.Pressed) -> None:
+        self.dismiss(event.button.id)
+
+    def action_choose(self, choice: str) -> None:
+        self.dismiss(choice)
