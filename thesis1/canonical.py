@@ -58,7 +58,7 @@ def _residual(basis: np.ndarray, v: np.ndarray) -> float:
 
 
 def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
-                 tol: float = DEFAULT_RANK_TOL) -> Crate:
+                 tol: float = DEFAULT_RANK_TOL, *, rank_test: str = "staircase") -> Crate:
     """Select n̄ independent vectors A^j b_i, keeping every lower power of a selected chain.
 
     Parameters
@@ -71,6 +71,15 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
     tol : float
         A vector is dependent when its part outside the span of those selected is below
         ``tol`` times its length.
+    rank_test : {"staircase", "powers"}
+        ``"staircase"`` (the default) tests, in place of A^j b_i, the vector A q where q is the
+        orthonormal new direction A^{j−1} b_i contributed (the orthogonal staircase, or block
+        Arnoldi, form of the controllability matrix): it differs from A^j b_i only by vectors
+        already selected, so the decisions are those of the crate of §2.4.4 in exact
+        arithmetic, but they are not swamped by the dominant eigenvector as the powers A^j b_i
+        are — on stiff systems (eigenvalues spread over decades) the tests on the powers
+        declare controllable systems partially controllable from n ≈ 10 on.
+        ``"powers"`` tests the powers A^j b_i themselves (the plain rank tests of §2.4.4).
 
     Returns
     -------
@@ -83,6 +92,9 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
     n, m = B.shape
     if selection not in ("rows", "columns"):
         raise ValueError(f"selection must be 'rows' or 'columns', got {selection!r}")
+    if rank_test not in ("staircase", "powers"):
+        raise ValueError(f"rank_test must be 'staircase' or 'powers', got {rank_test!r}")
+    staircase = rank_test == "staircase"
     basis = np.zeros((n, 0))
     cells = [["" for _ in range(m)] for _ in range(n + 1)]
     p = [0] * m
@@ -103,6 +115,10 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
         cells[j][i] = "0"
         return False
 
+    def next_vector(v: np.ndarray) -> np.ndarray:
+        # A times the new direction just selected (staircase), or the next power A^{j+1} b_i.
+        return A @ basis[:, -1] if staircase else A @ v
+
     if selection == "rows":
         chains = [B[:, i].copy() for i in range(m)]
         alive = [True] * m
@@ -110,7 +126,8 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
             for i in range(m):
                 if alive[i] and basis.shape[1] < n:
                     alive[i] = try_add(i, j, chains[i])
-                    chains[i] = A @ chains[i]
+                    if alive[i]:
+                        chains[i] = next_vector(chains[i])
             if not any(alive) or basis.shape[1] >= n:
                 break
     else:
@@ -119,16 +136,17 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
             for j in range(n):
                 if basis.shape[1] >= n or not try_add(i, j, v):
                     break
-                v = A @ v
+                v = next_vector(v)
     depth = max((j for j in range(n + 1) if any(cells[j])), default=0) + 1
     return Crate(indices=tuple(p), cells=tuple(tuple(r) for r in cells[:depth]),
                  selection=selection)
 
 
 def controllability_indices(A: np.ndarray, B: np.ndarray, selection: str = "rows",
-                            tol: float = DEFAULT_RANK_TOL) -> tuple[int, ...]:
+                            tol: float = DEFAULT_RANK_TOL, *,
+                            rank_test: str = "staircase") -> tuple[int, ...]:
     """The controllability indices (p_1, …, p_m) of :func:`crate_search`."""
-    return crate_search(A, B, selection, tol).indices
+    return crate_search(A, B, selection, tol, rank_test=rank_test).indices
 
 
 def controllability_matrix(A: np.ndarray, B: np.ndarray) -> np.ndarray:
