@@ -35,6 +35,10 @@ __all__ = ["Context", "Section", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
 #: :data:`POLE_FAILURE`.
 POLE_WARNING = 1e-6
 POLE_FAILURE = 0.1
+#: COM and TMAT warn when cond(P) or cond(T) passes this: the companion form may then lose
+#: up to log10(cond) of the 16 digits (measured in benchmarks/bench_numerics.py).
+CONDITION_WARNING = 1e10
+ROBUST_HINT = 'try method = "robust"'
 
 
 class StageError(RuntimeError):
@@ -251,6 +255,7 @@ class Com:
     P: np.ndarray
     uncontrollable_eigenvalues: np.ndarray
     condition_P: float
+    warnings: tuple[str, ...] = ()
 
     @property
     def indices(self) -> tuple[int, ...]:
@@ -275,6 +280,7 @@ class Com:
                                f"these eigenvalues cannot be moved:", "text"))
             out.append(Section("UNCONTROLLABLE EIGENVALUES", self.uncontrollable_eigenvalues,
                                "eigenvalues"))
+        out += [Section("WARNING", w, "text") for w in self.warnings]
         return out
 
     def to_json(self) -> dict[str, Any]:
@@ -297,11 +303,13 @@ class Tmat:
     e: np.ndarray
     T: np.ndarray
     condition_T: float
+    warnings: tuple[str, ...] = ()
 
     def sections(self) -> list[Section]:
         return [Section("INVERSE MATRIX", self.P_inverse),
                 Section("TRANSPOSE MATRIX", self.e),
-                Section("T-MATRIX", self.T)]
+                Section("T-MATRIX", self.T)] + [Section("WARNING", w, "text")
+                                                for w in self.warnings]
 
     def to_json(self) -> dict[str, Any]:
         return {"P_inverse": _m(self.P_inverse), "e": _m(self.e), "T": _m(self.T),
@@ -406,6 +414,7 @@ class Coe:
     status: str
     uncontrollable: np.ndarray
     k_r: np.ndarray | None = None
+    warnings: tuple[str, ...] = ()
 
     @property
     def ok(self) -> bool:
@@ -439,6 +448,7 @@ class Coe:
                                "eigenvalues"))
         if self.k_r is not None:
             out.append(Section("REFERENCE GAIN k_r", self.k_r))
+        out += [Section("WARNING", w, "text") for w in self.warnings]
         return out
 
     def to_json(self) -> dict[str, Any]:
@@ -588,15 +598,34 @@ def com(ctx: Context) -> Com:
     else:
         unc = np.zeros(0, dtype=complex)
     cond = float(np.linalg.cond(P)) if P.shape[1] else math.inf
+    warnings = ()
+    if P.shape[1] and _companion_method(ctx) and not cond <= CONDITION_WARNING:
+        warnings = (f"COM: cond(P) = {cond:.1e}: the selected controllability vectors are "
+                    f"nearly dependent and the companion form may lose up to "
+                    f"{_digits_at_risk(cond)} digits; {ROBUST_HINT}",)
     return Com(Q=canonical.controllability_matrix(A, B), crate=crate, P=P,
-               uncontrollable_eigenvalues=unc, condition_P=cond)
+               uncontrollable_eigenvalues=unc, condition_P=cond, warnings=warnings)
+
+
+def _companion_method(ctx: Context) -> bool:
+    """True when K comes from the companion form (T matters), i.e. method "luenberger"."""
+    return getattr(ctx.model, "method", "luenberger") == "luenberger"
+
+
+def _digits_at_risk(cond: float) -> int:
+    return 16 if not math.isfinite(cond) else int(min(16, max(0, math.floor(math.log10(cond)))))
 
 
 def tmat(ctx: Context) -> Tmat:
     """INV, TTRA, TMAT: P⁻¹, the rows e_i = row k_i of P⁻¹, and T (eq. 2.61–2.63)."""
     c = ctx["COM"]
     tr = canonical.transformation(ctx["ABMAT"].A, c.P, c.indices)
-    return Tmat(P_inverse=tr.P_inverse, e=tr.e, T=tr.T, condition_T=float(np.linalg.cond(tr.T)))
+    cond = float(np.linalg.cond(tr.T))
+    warnings = ()
+    if _companion_method(ctx) and not cond <= CONDITION_WARNING:
+        warnings = (f"TMAT: cond(T) = {cond:.1e}: the companion form is ill-conditioned and "
+                    f"may lose up to {_digits_at_risk(cond)} digits; {ROBUST_HINT}",)
+    return Tmat(P_inverse=tr.P_inverse, e=tr.e, T=tr.T, condition_T=cond, warnings=warnings)
 
 
 def atra(ctx: Context) -> Atra:
@@ -733,9 +762,13 @@ def coe(ctx: Context) -> Coe:
             k_r = -np.linalg.pinv(G) if G.shape[0] != G.shape[1] else -np.linalg.inv(G)
         except np.linalg.LinAlgError:
             k_r = None
+    warnings = ()
+    if not worst <= POLE_WARNING and ctx["GAIN"].method != "robust":
+        warnings = (f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g}; "
+                    f"{ROBUST_HINT}",)
     return Coe(A_closed=Acl, eigenvalues=eig, desired=tuple(desired), matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
-               k_r=k_r)
+               k_r=k_r, warnings=warnings)
 
 
 def run2(ctx: Context) -> Response:
