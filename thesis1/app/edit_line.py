@@ -41,7 +41,7 @@ class EditLine(Vertical):
 
     def compose(self) -> ComposeResult:
         yield Static(id="edit-prompt", markup=False)
-        yield Input(id="edit-input", compact=True, select_on_focus=False)
+        yield Input(id="edit-input", compact=True)
         yield Static(id="edit-error", markup=False)
 
     def start(self, row: MenuRow, unit: str = "") -> None:
@@ -50,8 +50,7 @@ class EditLine(Vertical):
         self.query_one("#edit-prompt", Static).update(prompt)
         self.refuse(None)
         inp = self.query_one(Input)
-        inp.value = row.edit_text
-        inp.cursor_position = len(inp.value)
+        inp.value = row.edit_text       # selected on focus: typing replaces it, as INTER asked
         self.add_class("-active")
         inp.focus()
 
