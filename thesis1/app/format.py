@@ -177,3 +177,40 @@ def trace_lines(response, max_rows: int = 12, max_width: int | None = None) -> l
     if stride > 1:
         lines.append(f" (every {stride}th of {count} samples; `w` writes them all as CSV)")
     return lines
+
+
+class _Thinned:
+    """A response seen through fewer samples: what a plot of a given width can show."""
+
+    def __init__(self, response, idx: np.ndarray) -> None:
+        self._response = response
+        self.t = response.t[idx]
+        self.x = response.x[idx]
+        self.u = None if response.u is None else response.u[idx]
+        self.y = None if response.y is None else response.y[idx]
+
+    def __getattr__(self, name: str):
+        return getattr(self._response, name)
+
+
+def thin_for_plot(response, buckets: int = 120):
+    """The response with at most ~2 samples per series per bucket (the smallest and the
+    largest), so that a plot of 5001 samples draws as fast as one of a few hundred and still
+    shows every peak.  Display only: the samples kept are the response's own."""
+    t = response.t
+    count = len(t)
+    if count <= 4 * buckets:
+        return response
+    series = [response.x]
+    if response.u is not None:
+        series.append(response.u)
+    if response.y is not None:
+        series.append(response.y)
+    data = np.hstack([np.asarray(s, dtype=float).reshape(count, -1) for s in series])
+    size = count // buckets
+    body = data[: size * buckets].reshape(buckets, size, -1)
+    offsets = (np.arange(buckets) * size)[:, None]
+    keep = np.concatenate([(offsets + body.argmin(axis=1)).ravel(),
+                           (offsets + body.argmax(axis=1)).ravel(),
+                           np.arange(size * buckets, count), [0, count - 1]])
+    return _Thinned(response, np.unique(keep))

@@ -137,11 +137,11 @@ class InterScreen(Screen):
         m = self.model
         t = Text(no_wrap=True, overflow="ellipsis")
         t.append(" INTER ", style="bold reverse")
-        t.append(f" model {m.name}", style="bold")
-        if len(m.pole_sets) > 1:
-            t.append(f" · poles {self.pole_set}/{len(m.pole_sets)}")
+        t.append(f" {m.name}", style="bold")
         if self.app.is_edited(m.name):
-            t.append(" · edited", style="bold yellow")
+            t.append(" ● edited", style="bold yellow")
+        if len(m.pole_sets) > 1:
+            t.append(f" · set {self.pole_set}/{len(m.pole_sets)}")
         self.query_one("#menu-title", Static).update(t)
 
     def _show_detail(self) -> None:

@@ -21,6 +21,12 @@ class MatrixView(Widget):
         super().__init__(**kwargs)
         self.matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
 
+    def show(self, matrix: np.ndarray) -> None:
+        new = np.atleast_2d(np.asarray(matrix, dtype=float))
+        shape_changed = new.shape != self.matrix.shape
+        self.matrix = new
+        self.refresh(layout=shape_changed)
+
     def lines(self, width: int) -> list[str]:
         return matrix_lines(self.matrix, max(10, width))
 

@@ -43,7 +43,7 @@ class StageBar(Widget):
                 style = "bold reverse"
                 if name == self.failed:
                     style += " red"
-                out.append(f"[{name}]" if width >= 90 else name, style=style)
+                out.append(f"[{name}]" if width >= 76 else name, style=style)
             elif name == self.failed:
                 out.append(name, style="bold red")
             elif name in self.reached:

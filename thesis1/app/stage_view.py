@@ -115,15 +115,39 @@ class StageView(VerticalScroll):
 
     def show(self, run: Run | None, stage: str, numerical: bool = True,
              graphical: bool = True) -> None:
-        """Rebuild the panel for ``stage`` of ``run`` (None: nothing computed yet)."""
-        same_stage = stage == self.stage and run is not None and self.run is not None
+        """Show ``stage`` of ``run`` (None: nothing computed yet).
+
+        When the panel already shows the same kinds of widgets (the same stage after an edit),
+        they are updated in place, which keeps the scroll position and is much faster than
+        mounting new ones."""
         self.run, self.stage = run, stage
         self.numerical, self.graphical = numerical, graphical
-        keep = self.scroll_y if same_stage else 0
+        if run is None:
+            new: list[Widget] = [Static("computing…", classes="summary")]
+        else:
+            new = self.widgets_for(run, stage)
+        old = list(self.children)
+        if [_shape(w) for w in old] == [_shape(w) for w in new]:
+            for o, n in zip(old, new):
+                _update(o, n)
+            return
         with self.app.batch_update():
             self.remove_children()
-            if run is None:
-                self.mount(Static("computing…", classes="summary"))
-            else:
-                self.mount_all(self.widgets_for(run, stage))
-        self.call_after_refresh(self.scroll_to, y=keep, animate=False)
+            self.mount_all(new)
+        self.scroll_home(animate=False)
+
+
+def _shape(w: Widget) -> tuple:
+    return type(w), tuple(sorted(w.classes)), getattr(w, "panel", None)
+
+
+def _update(old: Widget, new: Widget) -> None:
+    """Give ``old`` the content of ``new`` (same type and classes)."""
+    if isinstance(old, TracePlot):
+        old.show(new.response, new.panel, new.title)
+        old.styles.height = new.styles.height
+    elif isinstance(old, MatrixView):
+        old.show(new.matrix)
+    elif isinstance(old, Static):
+        if old.content != new.content:
+            old.update(new.content)

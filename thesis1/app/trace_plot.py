@@ -5,6 +5,7 @@ from __future__ import annotations
 from textual_plotext import PlotextPlot
 
 from ..plots import draw_panel
+from .format import thin_for_plot
 
 
 class TracePlot(PlotextPlot):
@@ -22,6 +23,15 @@ class TracePlot(PlotextPlot):
         self.title = title
 
     def on_mount(self) -> None:
+        self.draw()
+
+    def draw(self) -> None:
+        """(Re)draw the panel; the samples are thinned to what the plot's width can show."""
         self.plt.clear_figure()
-        draw_panel(self.plt, self.response, self.panel, self.title)
+        buckets = max(60, self.size.width or 120)      # min and max per column of the plot
+        draw_panel(self.plt, thin_for_plot(self.response, buckets), self.panel, self.title)
         self.refresh()
+
+    def show(self, response, panel: str, title: str | None) -> None:
+        self.response, self.panel, self.title = response, panel, title
+        self.draw()

@@ -1,0 +1,110 @@
+"""Benchmark (not a test): in the app, edit a parameter of the rotor → all eleven stages
+recomputed (worker thread) → the screen redrawn.
+
+    python benchmarks/bench_app.py [--repeat 9]
+
+Model III in a 120×40 terminal, parameter 3 (clearance) switched between 0.0004 and 0.0009 as
+enter on the edit line does it, with the view on EIGEN, on GAIN (matrix stages) and on RUN2
+(three plotext panels of 5001 samples).  One edit is timed from the edit to the end of the
+first full frame showing the new results: the worker's result handed back, every pending
+message processed (the new widgets mounted), the layout refreshed and the whole screen
+rendered by Textual's compositor.  Reports the median of the repetitions and, for scale, the
+engine alone (``thesis1.stages.run``) on the same model, and a bare redraw of the stage without
+recomputing (what the app adds to the engine).
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import statistics
+import time
+
+from thesis1.models import bundled_models_path, load_models
+from thesis1.stages import STAGE_NAMES, run
+
+SIZE = (120, 40)
+
+
+async def _frame(app, pilot) -> None:
+    """Process what is pending, then lay out and render one full frame now."""
+    await pilot._wait_for_screen()
+    app.screen._refresh_layout()
+    app.screen._compositor.render_update(full=True)
+
+
+async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:
+    from thesis1.app.inter_menu import InterMenu
+    from thesis1.app.main import Thesis1App
+
+    path = bundled_models_path()
+    app = Thesis1App(str(path), load_models(path), model_name="III")
+    times = []
+    async with app.run_test(size=SIZE) as pilot:
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        screen = app.screen
+        for _ in range(STAGE_NAMES.index(stage)):
+            await pilot.press("n")
+        await pilot.pause()
+        row = screen.query_one(InterMenu).rows[2]          # 3: clearance
+        done = asyncio.Event()
+        computed = screen._computed
+
+        def hooked(result, generation):
+            computed(result, generation)
+            done.set()
+
+        screen._computed = hooked
+        for i in range(repeat + 1):
+            value = "0.0004" if i % 2 == 0 else "0.0009"
+            await pilot.pause()                             # start from a quiet app
+            done.clear()
+            t0 = time.perf_counter()
+            if edit:
+                screen._accept(row, value)                  # what enter on the edit line does
+                await done.wait()
+            else:
+                screen.redraw()
+            await _frame(app, pilot)
+            t1 = time.perf_counter()
+            assert screen.stage == stage
+            if edit:
+                assert screen.run_result.model.rotor.clearance == float(value)
+            if i:                                           # the first one warms up
+                times.append(t1 - t0)
+    return times
+
+
+def bench_engine(repeat: int) -> list[float]:
+    m = load_models(bundled_models_path())[2]
+    run(m)
+    out = []
+    for i in range(repeat):
+        mi = m.with_values(clearance=0.0004 if i % 2 == 0 else 0.0009)
+        t0 = time.perf_counter()
+        run(mi)
+        out.append(time.perf_counter() - t0)
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=9)
+    args = ap.parse_args()
+    repeat = max(5, args.repeat)
+    engine = statistics.median(bench_engine(repeat))
+    print(f"engine alone, thesis1.stages.run(Model III):    median {engine * 1e3:7.1f} ms "
+          f"({repeat} runs)")
+    for stage in ("EIGEN", "GAIN", "RUN2"):
+        t = asyncio.run(bench_app(stage, repeat))
+        r = asyncio.run(bench_app(stage, repeat, edit=False))
+        med = statistics.median(t)
+        print(f"app {SIZE[0]}×{SIZE[1]}, edit → 11 stages → {stage:5} redrawn: median "
+              f"{med * 1e3:7.1f} ms (min {min(t) * 1e3:.1f}, max {max(t) * 1e3:.1f}; "
+              f"{len(t)} edits; {med / engine:.1f}× the engine; redraw alone "
+              f"{statistics.median(r) * 1e3:.1f} ms)")
+
+
+if __name__ == "__main__":
+    main()
