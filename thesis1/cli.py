@@ -141,8 +141,19 @@ def cmd_run(args) -> int:
             from .models import METHODS
 
             if args.method not in METHODS:
-                raise ModelError(f"expected one of {', '.join(METHODS)}, got {args.method!r}",
-                                 field="--method")
+                import difflib
+
+                close = difflib.get_close_matches(args.method, METHODS, n=1, cutoff=0.6)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise ModelError(f"expected one of {', '.join(METHODS)}, got "
+                                 f"{args.method!r}{hint}", field="--method")
+            if args.method == "ackermann":
+                wide = next((m for m in models if m.m > 1), None)
+                if wide is not None:
+                    raise ModelError(f"ackermann is single-input only and this model has "
+                                     f"m = {wide.m} inputs; use --method direct (K = q p) "
+                                     f"or select single-input models with --model",
+                                     path=args.file, model=wide.name, field="--method")
             models = [m.with_values(method=args.method) for m in models]
         if args.out:
             _check_out_dir(args.out)
