@@ -1,0 +1,200 @@
+"""The comparison of the methods: every number recomputed independently.
+
+‖K‖ from the entries, κ(V) from numpy's eigenvectors and singular values, the control effort and
+the settling time from a trajectory computed here sample by sample as expm(A_cl t_k) x0 from
+THESIS1's RUN2 start (x0 = (c cos φ, 0, c sin φ, 0), dt = 0.1 s, 5000 steps — Appendix III).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from itertools import permutations
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from conftest import MODELS_TOML, SECOND_SET, SPRING
+from thesis1.bearing import state_matrices
+from thesis1.cli import main
+from thesis1.methods import place
+from thesis1.methods.compare import compare, settling_time
+
+
+@pytest.fixture(scope="module")
+def comparison_III(models):
+    return compare(models["III"], pole_set=2)
+
+
+def rotor_run2_start(model):
+    c, phi = model.rotor.clearance, model.rotor.attitude_angle   # radians, as THESIS1
+    return np.array([c * math.cos(phi), 0.0, c * math.sin(phi), 0.0])
+
+
+def independent_response(A_closed, x0, dt=0.1, steps=5000, horizon=600):
+    """x(t_k) = expm(A_cl t_k) x0 for the first ``horizon`` samples (each from t = 0, no
+    stepping), and the rest by stepping from the last one (tiny by then)."""
+    t = np.arange(steps + 1) * dt
+    x = np.empty((steps + 1, len(x0)))
+    for k in range(horizon):
+        x[k] = expm(A_closed * t[k]) @ x0
+    Phi = expm(A_closed * dt)
+    for k in range(horizon, steps + 1):
+        x[k] = Phi @ x[k - 1]
+    return t, x
+
+
+def test_one_row_per_method_that_applies(comparison_III):
+    assert [r.method for r in comparison_III.rows] == ["luenberger", "direct", "modal",
+                                                       "robust"]
+    assert comparison_III.skipped == {
+        "ackermann": "single input only (m = 2); direct is its multi-input form"}
+
+
+def test_norm_and_condition_number_recomputed(comparison_III, models):
+    A, B = state_matrices(models["III"].rotor)
+    for row in comparison_III.rows:
+        assert row.norm_K == pytest.approx(math.sqrt(sum(v * v for v in row.K.ravel())),
+                                           rel=1e-12)
+        _, V = np.linalg.eig(A + B @ row.K)
+        V = V / np.sqrt((np.abs(V) ** 2).sum(axis=0))
+        s = np.linalg.svd(V, compute_uv=False)
+        assert row.kappa_V == pytest.approx(s[0] / s[-1], rel=1e-2 if row.kappa_V > 1e6
+                                            else 1e-8)
+        # each desired pole to a distinct eigenvalue, least total distance (ties: any)
+        eig = np.linalg.eigvals(A + B @ row.K)
+        d = np.array(SECOND_SET, dtype=complex)
+        perms = [list(p) for p in permutations(range(4))]
+        total = [np.abs(eig[p] - d).sum() for p in perms]
+        optimal = [p for p, tot in zip(perms, total) if tot <= min(total) * (1 + 1e-9)]
+        worst = [float(np.max(np.abs(eig[p] - d) / np.abs(d))) for p in optimal]
+        assert any(row.max_pole_error == pytest.approx(w, rel=1e-3, abs=1e-12) for w in worst)
+
+
+def test_effort_and_settling_recomputed_from_the_run2_start(comparison_III, models):
+    model = models["III"]
+    A, B = state_matrices(model.rotor)
+    x0 = rotor_run2_start(model)
+    for row in comparison_III.rows:
+        if row.method == "direct":
+            continue         # κ(V) ≈ 4e9: expm(A_cl t) itself is inaccurate; checked below
+        t, x = independent_response(A + B @ row.K, x0)
+        u = x @ row.K.T
+        assert row.u_peak == pytest.approx(np.abs(u).max(), rel=1e-6)
+        norms = np.linalg.norm(x, axis=1)
+        last_out = max(k for k in range(len(t)) if norms[k] > 0.02 * norms.max())
+        assert row.settling_time == pytest.approx(t[last_out + 1], abs=1e-9)
+
+
+def test_direct_effort_is_of_the_order_its_gain_implies(comparison_III, models):
+    """‖u‖ ≤ ‖K‖ ‖x‖: the rank-one K = q p pays for its size in effort."""
+    row = {r.method: r for r in comparison_III.rows}
+    x0 = rotor_run2_start(models["III"])
+    assert row["direct"].u_peak > 100 * row["luenberger"].u_peak
+    for r in row.values():                  # the peak is at least the effort at t = 0
+        assert r.u_peak >= np.abs(r.K @ x0).max() * (1 - 1e-12)
+
+
+def test_the_thesis_gain_cancels_the_retainer_spring(comparison_III):
+    row = {r.method: r for r in comparison_III.rows}
+    K = row["luenberger"].K
+    assert K[0, 0] == pytest.approx(SPRING, rel=1e-12)
+    assert np.allclose(K, [[500000, 5.8675, 25, 3.1297], [-3000, -3846.87, 498225, -320.513]],
+                       rtol=2e-5)
+    # every method that places slow poles must cancel most of k_s in both directions
+    for name in ("luenberger", "robust"):
+        assert row[name].K[0, 0] == pytest.approx(SPRING, rel=1e-3)
+        assert row[name].K[1, 2] == pytest.approx(SPRING, rel=1e-2)
+        assert row[name].norm_K == pytest.approx(math.sqrt(2) * SPRING, rel=1e-2)
+
+
+def test_best_is_the_smallest_among_methods_that_place_the_poles(comparison_III):
+    placing = [r for r in comparison_III.rows if r.max_pole_error <= 0.1]
+    assert {r.method for r in placing} == {"luenberger", "direct", "robust"}
+    for col in ("norm_K", "max_pole_error", "kappa_V", "u_peak", "settling_time"):
+        assert comparison_III.best[col] == min(placing, key=lambda r: getattr(r, col)).method
+    assert comparison_III.best["max_pole_error"] == "luenberger"
+    assert comparison_III.best["kappa_V"] == "robust"
+
+
+def test_text_marks_the_best_of_each_column(comparison_III):
+    text = comparison_III.to_text()
+    lines = text.splitlines()
+    assert lines[0] == "Model III, pole set 2: desired poles -2, -3, -4, -5"
+    header = lines[1].split()
+    assert header[0] == "method" and "‖K‖" in lines[1] and "κ(V)" in lines[1]
+    rows = {ln.split()[0]: ln for ln in lines[3:7]}
+    assert set(rows) == {"luenberger", "direct", "modal", "robust"}
+    marks = {m: ln.count("*") for m, ln in rows.items()}
+    best = comparison_III.best
+    for method in rows:
+        assert marks[method] == sum(1 for v in best.values() if v == method)
+    assert "modal" not in best.values()            # misses by 97 %: never best
+    assert "ackermann: single input only (m = 2)" in text
+
+
+def test_json_is_plain_data(comparison_III):
+    doc = json.loads(json.dumps(comparison_III.to_json()))
+    assert doc["model"] == "III" and doc["pole_set"] == 2
+    assert [r["method"] for r in doc["rows"]] == ["luenberger", "direct", "modal", "robust"]
+    assert doc["rows"][0]["K"][0][0] == pytest.approx(500000.0)
+    assert doc["best"] == comparison_III.best
+
+
+def test_single_input_rows_agree(models):
+    c = compare(models["double-integrator"])
+    rows = {r.method: r for r in c.rows}
+    assert set(rows) == {"luenberger", "ackermann", "direct", "robust"}
+    for r in rows.values():                       # the lecture: K = [2, 3] in u = −K z
+        assert np.allclose(r.K, [[-2, -3]], atol=1e-12)
+    assert c.skipped["modal"].startswith("GAIN: modal: A is not diagonalizable")
+    # reference step y_r = 1: x∞ = (1, 0); settling of ‖x − x∞‖, recomputed
+    A = np.array([[0.0, 1.0], [-2.0, -3.0]])
+    t = np.arange(141) * 0.05
+    x_inf = np.array([1.0, 0.0])
+    x = np.array([x_inf - expm(A * tk) @ x_inf for tk in t])   # x(0) = 0
+    e = np.linalg.norm(x - x_inf, axis=1)
+    last_out = max(k for k in range(len(t)) if e[k] > 0.02 * e.max())
+    assert rows["luenberger"].settling_time == pytest.approx(t[last_out + 1])
+    assert rows["luenberger"].u_peak == pytest.approx(2.0)       # u(0) = k_r r = 2
+
+
+def test_settling_time_definition():
+    t = np.arange(6.0)
+    x = np.array([[1.0], [0.5], [0.03], [0.01], [0.019], [0.0]])
+    assert settling_time(t, x) == 3.0                    # last outside 2 %: t = 2
+    assert settling_time(t, np.array([[1.0], [0.5], [0.3], [0.2], [0.1], [0.05]])) == math.inf
+    assert settling_time(t, np.zeros((6, 1))) == 0.0
+
+
+def test_direct_row_uses_the_models_q(models):
+    m = models["III"].with_values(direct={"q": [1.0, 0.0]})
+    row = {r.method: r for r in compare(m, 2).rows}["direct"]
+    A, B = state_matrices(m.rotor)
+    assert np.allclose(row.K[1], 0) and np.allclose(row.K, place("direct", A, B, SECOND_SET,
+                                                                 q=[1, 0]).K)
+
+
+def test_compare_command_text_and_json(capsys):
+    assert main(["compare", str(MODELS_TOML), "--model", "III", "--pole-set", "2"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("Model III, pole set 2: desired poles -2, -3, -4, -5\n")
+    assert main(["compare", str(MODELS_TOML), "--model", "IV", "--format", "json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [c["model"] for c in doc["comparisons"]] == ["IV"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--model", "two-disk", "--pole-set", "2"],
+     "thesis1: {f}: model 'two-disk': --pole-set: expected 1 to 1, got 2\n"),
+    (["--model", "III", "--pole-set", "0"],
+     "thesis1: {f}: model 'III': --pole-set: expected 1 to 2, got 0\n"),
+    (["--model", "V"],
+     "thesis1: {f}: --model: no model named 'V' (models: I, II, III, IV, double-integrator, "
+     "two-disk) (did you mean 'IV'?)\n"),
+])
+def test_compare_command_bad_input(capsys, argv, message):
+    assert main(["compare", str(MODELS_TOML)] + argv) == 2
+    captured = capsys.readouterr()
+    assert captured.err == message.format(f=MODELS_TOML) and captured.out == ""
