@@ -57,19 +57,17 @@ def krylov_rank_ok(A, b, tol=1e-10):
 
 @st.composite
 def conjugate_poles(draw, n):
-    """n distinct stable poles, closed under conjugation."""
+    """n distinct stable poles, closed under conjugation (real parts 0.8 apart per group)."""
     poles = []
+    group = 0
     while len(poles) < n:
-        re = -draw(st.floats(0.5, 5.0))
+        re = -(0.5 + 0.8 * group + draw(st.floats(0.0, 0.5)))
+        group += 1
         if n - len(poles) >= 2 and draw(st.booleans()):
             im = draw(st.floats(0.2, 3.0))
             poles += [complex(re, im), complex(re, -im)]
         else:
             poles.append(complex(re, 0))
-    for i in range(n):
-        for j in range(i):
-            if abs(poles[i] - poles[j]) < 0.05:
-                poles[i] = poles[i] - 0.1 * (i + 1)
     return poles
 
 
