@@ -8,10 +8,14 @@ plotext must stay below 6: its 6.x releases dropped ``build`` and ``plot_size``.
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import tempfile
 
-__all__ = ["panels", "draw_panel", "response_figure", "response_html", "COLORS"]
+import numpy as np
+
+__all__ = ["panels", "draw_panel", "thin_for_plot", "response_figure", "response_html", "COLORS"]
 
 COLORS = ("red", "blue", "green", "orange", "magenta", "cyan", "yellow", "white")
 
@@ -25,6 +29,43 @@ def panels(response) -> list[str]:
     if response.y is not None:
         out.append("output")
     return out
+
+
+class _Thinned:
+    """A response seen through fewer samples: what a plot of a given width can show."""
+
+    def __init__(self, response, idx: np.ndarray) -> None:
+        self._response = response
+        self.t = response.t[idx]
+        self.x = response.x[idx]
+        self.u = None if response.u is None else response.u[idx]
+        self.y = None if response.y is None else response.y[idx]
+
+    def __getattr__(self, name: str):
+        return getattr(self._response, name)
+
+
+def thin_for_plot(response, buckets: int = 120):
+    """The response with at most ~2 samples per series per bucket (the smallest and the
+    largest), so that a plot of 5001 samples draws as fast as one of a few hundred and still
+    shows every peak.  Display only: the samples kept are the response's own."""
+    t = response.t
+    count = len(t)
+    if count <= 4 * buckets:
+        return response
+    series = [response.x]
+    if response.u is not None:
+        series.append(response.u)
+    if response.y is not None:
+        series.append(response.y)
+    data = np.hstack([np.asarray(s, dtype=float).reshape(count, -1) for s in series])
+    size = count // buckets
+    body = data[: size * buckets].reshape(buckets, size, -1)
+    offsets = (np.arange(buckets) * size)[:, None]
+    keep = np.concatenate([(offsets + body.argmin(axis=1)).ravel(),
+                           (offsets + body.argmax(axis=1)).ravel(),
+                           np.arange(size * buckets, count), [0, count - 1]])
+    return _Thinned(response, np.unique(keep))
 
 
 def _series(response, panel: str):
@@ -45,8 +86,15 @@ def _series(response, panel: str):
     return rows, ylabel, t
 
 
-def draw_panel(plt, response, panel: str, title: str | None = None) -> None:
-    """Draw one panel of a response on a plotext-like object (the module or a widget's plt)."""
+def draw_panel(plt, response, panel: str, title: str | None = None,
+               width: int | None = None) -> None:
+    """Draw one panel of a response on a plotext-like object (the module or a widget's plt).
+
+    With ``width`` (the plot's columns) the samples are first thinned to the smallest and
+    largest per column (:func:`thin_for_plot`): same picture, a fraction of the drawing time.
+    """
+    if width:
+        response = thin_for_plot(response, max(60, width))
     rows, ylabel, t = _series(response, panel)
     tt = [float(v) for v in t]
     for k, (label, values, _unit) in enumerate(rows):
@@ -61,14 +109,18 @@ def draw_panel(plt, response, panel: str, title: str | None = None) -> None:
 
 def _compose(plt, response, width: int, height: int, title: str | None) -> None:
     names = panels(response)
+    if hasattr(plt, "main"):
+        plt.main()          # back to the master figure: clf() clears only the active subplot
     plt.clf()
     plt.theme("clear")
+    if hasattr(plt, "limitsize"):
+        plt.limitsize(False)          # the size asked for, not the terminal's
     plt.plotsize(width, height)
     plt.subplots(len(names), 1)
     for i, name in enumerate(names, 1):
         plt.subplot(i, 1)
         plt.theme("clear")
-        draw_panel(plt, response, name, title if i == 1 else None)
+        draw_panel(plt, response, name, title if i == 1 else None, width=width)
 
 
 def response_figure(response, width: int = 100, height: int = 30,
@@ -91,7 +143,8 @@ def response_html(response, width: int = 100, height: int = 30, title: str | Non
     fd, path = tempfile.mkstemp(suffix=".html")
     os.close(fd)
     try:
-        plt.save_fig(path, keep_colors=True)
+        with contextlib.redirect_stdout(io.StringIO()):      # plotext says "saved in …"
+            plt.save_fig(path, keep_colors=True)
         with open(path, encoding="utf-8") as f:
             return f.read()
     finally:

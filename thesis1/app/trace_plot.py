@@ -5,7 +5,6 @@ from __future__ import annotations
 from textual_plotext import PlotextPlot
 
 from ..plots import draw_panel
-from .format import thin_for_plot
 
 
 class TracePlot(PlotextPlot):
@@ -28,8 +27,8 @@ class TracePlot(PlotextPlot):
     def draw(self) -> None:
         """(Re)draw the panel; the samples are thinned to what the plot's width can show."""
         self.plt.clear_figure()
-        buckets = max(60, self.size.width or 120)      # min and max per column of the plot
-        draw_panel(self.plt, thin_for_plot(self.response, buckets), self.panel, self.title)
+        draw_panel(self.plt, self.response, self.panel, self.title,
+                   width=self.size.width or 120)       # min and max per column of the plot
         self.refresh()
 
     def show(self, response, panel: str, title: str | None) -> None:
