@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import io
-import contextlib
-import io
 import os
 import tempfile
 
@@ -146,7 +144,6 @@ def response_html(response, width: int = 100, height: int = 30, title: str | Non
     os.close(fd)
     try:
         with contextlib.redirect_stdout(io.StringIO()):      # plotext says "saved in …"
-            with contextlib.redirect_stdout(io.StringIO()):   # save_fig prints "text saved in …"
             plt.save_fig(path, keep_colors=True)
         with open(path, encoding="utf-8") as f:
             return f.read()
