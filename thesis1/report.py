@@ -36,7 +36,9 @@ def fortran_e(x: float, width: int = 15, digits: int = 8) -> str:
         body = f"0.{'0' * digits}E+00"
     else:
         exp = int(math.floor(math.log10(abs(x)))) + 1
-        mant = abs(x) / 10.0 ** exp
+        # 10.0 ** exp overflows past 1e308 and loses digits below 1e-300: scale in two steps
+        mant = abs(x) / 10.0 ** exp if -300 < exp < 300 else \
+            abs(x) / 10.0 ** (exp // 2) / 10.0 ** (exp - exp // 2)
         s = f"{mant:.{digits}f}"
         if s.startswith("1."):       # rounding reached 1.0
             exp += 1
