@@ -115,14 +115,6 @@ def _fmt(v: float, spec: str = ".4g") -> str:
     return format(v, spec)
 
 
-def _pole_text(poles: Sequence[complex]) -> str:
-    out = []
-    for p in poles:
-        p = complex(p)
-        out.append(f"{p.real:g}" if p.imag == 0 else f"{p.real:g}{p.imag:+g}j")
-    return ", ".join(out)
-
-
 @dataclass(frozen=True)
 class Comparison:
     """The rows of :func:`compare`, the best method of each column, and the methods skipped."""
@@ -162,6 +154,8 @@ class Comparison:
 
     def to_text(self) -> str:
         """An aligned table, the best value of each column marked ``*``, then K and the notes."""
+        from ..report import _pole_text
+
         head = [f"Model {self.model}, pole set {self.pole_set}: desired poles "
                 f"{_pole_text(self.poles)}"]
         if not self.rows:
