@@ -274,12 +274,21 @@ class _Where:
         return ModelError(message, model=self.model, field=field)
 
 
+#: The largest magnitude a number may have: beyond it, squares (norms) overflow a double.
+MAGNITUDE_LIMIT = 1e150
+
+
 def _number(where: _Where, key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise where.error(key, f"expected a number, got {_describe(value)}")
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:
+        v = math.inf
     if not math.isfinite(v):
         raise where.error(key, f"must be finite, got {value!r}")
+    if abs(v) > MAGNITUDE_LIMIT:
+        raise where.error(key, f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, got {value!r}")
     return v
 
 
@@ -359,8 +368,11 @@ def _pole_list(where: _Where, key: str, value: Any) -> tuple[complex, ...]:
     for i, v in enumerate(value):
         try:
             poles.append(parse_pole(v))
-        except ValueError as e:
+        except (ValueError, OverflowError) as e:
             raise where.error(f"{key}[{i}]", str(e)) from None
+        if abs(poles[-1]) > MAGNITUDE_LIMIT:
+            raise where.error(f"{key}[{i}]", f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, "
+                                             f"got {v!r}")
     missing = _conjugate_closed(poles)
     if missing is not None:
         raise where.error(key, f"not closed under conjugation: {format_pole(missing)} has no "
@@ -511,20 +523,21 @@ def _check_system(where: _Where, model: Model) -> None:
     """Checks that need the numbers: B of full column rank, pole counts against n and n̄."""
     import numpy as np
 
-    from .bearing import state_matrices
     from .canonical import controllability_indices
 
     if model.rotor is not None:
-        A, B = state_matrices(model.rotor)
+        A, B = _rotor_matrices(where, model.rotor)
     else:
         A, B = np.array(model.A), np.array(model.B)
     n, m = B.shape
     if m > n:
         raise where.error("B", f"has more inputs ({m}) than states ({n})")
-    if np.linalg.matrix_rank(B) < m:
-        raise where.error("B", f"must have full column rank {m}, has rank "
-                               f"{np.linalg.matrix_rank(B)} (drop the dependent inputs)")
-    indices = controllability_indices(A, B, model.selection)
+    with np.errstate(all="ignore"):
+        rank = np.linalg.matrix_rank(B)
+        if rank < m:
+            raise where.error("B", f"must have full column rank {m}, has rank {rank} (drop the "
+                                   f"dependent inputs)")
+        indices = controllability_indices(A, B, model.selection)
     n_bar = sum(indices)
     for i, poles in enumerate(model.pole_sets):
         key = "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
@@ -536,6 +549,40 @@ def _check_system(where: _Where, model: Model) -> None:
             raise where.error(key, f"expected {n_bar} poles (the controllable part: "
                                    f"{n_bar} of {n} states) or {n}, got {len(poles)}")
         raise where.error(key, f"expected {n} poles (one per state), got {len(poles)}")
+
+
+# Model III of Table 4.1.1: how far a rotor parameter is from it tells which one is off.
+_TYPICAL_ROTOR = {"land_length": 0.024, "radius": 0.0016, "clearance": 0.0009,
+                  "spring_stiffness": 5.0e5, "mass": 25.0, "viscosity": 0.103}
+
+
+def _rotor_matrices(where: _Where, rotor: Rotor):
+    """A and B of eq. 4.2, or an error naming the parameter that makes them overflow."""
+    import numpy as np
+
+    from .bearing import state_matrices
+
+    try:
+        with np.errstate(all="ignore"):
+            A, B = state_matrices(rotor)
+        ok = bool(np.all(np.isfinite(A)) and np.all(np.isfinite(B))
+                  and np.abs(A).max() <= MAGNITUDE_LIMIT and np.abs(B).max() <= MAGNITUDE_LIMIT)
+    except (ZeroDivisionError, OverflowError):
+        ok = False
+    if ok:
+        return A, B
+
+    def off(key: str) -> float:
+        if key == "eccentricity":        # the films grow like 1/(1 − ε²)^{5/2}
+            return 2.5 * abs(math.log10(1 - rotor.eccentricity ** 2) - math.log10(0.64))
+        v = getattr(rotor, key)
+        return abs(math.log10(v) - math.log10(_TYPICAL_ROTOR[key])) if v > 0 else 0.0
+
+    key = max((*_TYPICAL_ROTOR, "eccentricity"), key=off)
+    unit = {p[1]: p[3] for p in INTER_PARAMETERS}[key]
+    raise where.error(key, f"{getattr(rotor, key)!r}{'' if unit == '-' else ' ' + unit} makes "
+                           f"the state matrix A overflow (entries beyond "
+                           f"{MAGNITUDE_LIMIT:g}); check the value and its unit")
 
 
 def parse_models(text: str, path: str | None = None) -> list[Model]:
@@ -551,6 +598,8 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
         if m:
             line = int(m.group(1))
             msg = msg[: m.start()].strip() + f" (column {m.group(2)})"
+        elif "(at end of document)" in msg:
+            line = max(1, len(text.splitlines()))
         raise ModelError(f"TOML syntax error: {msg}", path=path, line=line) from None
     unknown = [k for k in doc if k != "model"]
     if unknown:

@@ -128,18 +128,34 @@ def response_figure(response, width: int = 100, height: int = 30,
     """The response's panels stacked, as plain text."""
     import plotext as plt
 
-    _compose(plt, response, width, height, title)
-    text = plt.build()
-    plt.clf()
+    try:
+        _compose(plt, response, width, height, title)
+        text = plt.build()
+    except _PLOTEXT_FAILURES as e:       # values plotext cannot scale (e.g. 1e-300 or 1e99)
+        return _not_drawn(e)
+    finally:
+        plt.clf()
     return plt.uncolorize(text) if hasattr(plt, "uncolorize") else text
+
+
+#: What plotext raises on extreme values (its tick rounding computes 10 ** digits).
+_PLOTEXT_FAILURES = (OverflowError, ValueError, ZeroDivisionError, IndexError)
+
+
+def _not_drawn(e: Exception) -> str:
+    return f" (figure not drawn: plotext cannot scale these values: {type(e).__name__}: {e})"
 
 
 def response_html(response, width: int = 100, height: int = 30, title: str | None = None) -> str:
     """The response's panels as an HTML page (plotext's save_fig, with colours)."""
     import plotext as plt
 
-    _compose(plt, response, width, height, title)
-    plt.build()
+    try:
+        _compose(plt, response, width, height, title)
+        plt.build()
+    except _PLOTEXT_FAILURES as e:
+        plt.clf()
+        return f"<!DOCTYPE html>\n<html><body><pre>{_not_drawn(e)}</pre></body></html>\n"
     fd, path = tempfile.mkstemp(suffix=".html")
     os.close(fd)
     try:
