@@ -211,38 +211,50 @@ def sweep_table(result: Sweep) -> str:
 
 
 def sweep_figure(result: Sweep, width: int = 100, height: int = 36, log: bool = False) -> str:
-    """Two plotext panels as text: Re λ against the parameter, and the s-plane track."""
+    """Two plotext panels as text: Re λ against the parameter, and the s-plane track.
+
+    Long sweeps are drawn from at most 4 × ``width`` evenly spaced values (the table and the
+    JSON keep them all)."""
     import plotext as plt
 
-    from .plots import COLORS
+    from .plots import _PLOTEXT_FAILURES, COLORS, _not_drawn
 
-    plt.clf()
-    plt.theme("clear")
-    plt.plotsize(width, height)
-    plt.subplots(2, 1)
-    x = [float(v) for v in result.values]
-    n = result.eigenvalues.shape[1] if result.completed else 0
-    plt.subplot(1, 1)
-    plt.theme("clear")
-    for i in range(n):
-        plt.plot(x, [float(z.real) for z in result.eigenvalues[:, i]], label=f"λ{i + 1}",
-                 color=COLORS[i % len(COLORS)], marker="braille")
-    if log:
-        plt.xscale("log")
-    plt.title(f"Model {result.model}: Re λ against {result.param}")
-    plt.xlabel(f"{result.param} ({result.unit})")
-    plt.ylabel("Re λ (1/s)")
-    plt.subplot(2, 1)
-    plt.theme("clear")
-    for i in range(n):
-        plt.plot([float(z.real) for z in result.eigenvalues[:, i]],
-                 [float(z.imag) for z in result.eigenvalues[:, i]], label=f"λ{i + 1}",
-                 color=COLORS[i % len(COLORS)], marker="braille")
-    plt.title("s-plane track")
-    plt.xlabel("Re λ (1/s)")
-    plt.ylabel("Im λ (rad/s)")
-    text = plt.build()
-    plt.clf()
+    stride = max(1, -(-result.completed // (4 * width)))
+    values = result.values[::stride]
+    lam = result.eigenvalues[::stride]
+    x = [float(v) for v in values]
+    n = lam.shape[1] if len(values) else 0
+    try:
+        plt.main()                    # the master figure: clf() clears only the active subplot
+        plt.clf()
+        plt.theme("clear")
+        plt.limitsize(False)
+        plt.plotsize(width, height)
+        plt.subplots(2, 1)
+        plt.subplot(1, 1)
+        plt.theme("clear")
+        for i in range(n):
+            plt.plot(x, [float(z.real) for z in lam[:, i]], label=f"λ{i + 1}",
+                     color=COLORS[i % len(COLORS)], marker="braille")
+        if log:
+            plt.xscale("log")
+        plt.title(f"Model {result.model}: Re λ against {result.param}")
+        plt.xlabel(f"{result.param} ({result.unit})")
+        plt.ylabel("Re λ (1/s)")
+        plt.subplot(2, 1)
+        plt.theme("clear")
+        for i in range(n):
+            plt.plot([float(z.real) for z in lam[:, i]], [float(z.imag) for z in lam[:, i]],
+                     label=f"λ{i + 1}", color=COLORS[i % len(COLORS)], marker="braille")
+        plt.title("s-plane track")
+        plt.xlabel("Re λ (1/s)")
+        plt.ylabel("Im λ (rad/s)")
+        text = plt.build()
+    except _PLOTEXT_FAILURES as e:
+        return _not_drawn(e)
+    finally:
+        plt.main()
+        plt.clf()
     return plt.uncolorize(text) if hasattr(plt, "uncolorize") else text
 
 
