@@ -285,10 +285,11 @@ def _number(where: _Where, key: str, value: Any) -> float:
         v = float(value)
     except OverflowError:
         v = math.inf
-    if not math.isfinite(v):
+    if not math.isfinite(v) and not isinstance(value, int):
         raise where.error(key, f"must be finite, got {value!r}")
-    if abs(v) > MAGNITUDE_LIMIT:
-        raise where.error(key, f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, got {value!r}")
+    if not abs(v) <= MAGNITUDE_LIMIT:
+        raise where.error(key, f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, got "
+                               f"{_describe(value)}")
     return v
 
 
@@ -298,9 +299,11 @@ def _describe(value: Any) -> str:
     if isinstance(value, bool):
         return f"{str(value).lower()} (a boolean)"
     if isinstance(value, (list, tuple)):
-        return "a list"
+        return "a list" if value else "an empty list"
     if isinstance(value, dict):
         return "a table"
+    if isinstance(value, int) and abs(value) > 10 ** 20:
+        return f"an integer of {len(str(abs(value)))} digits"
     return repr(value)
 
 
