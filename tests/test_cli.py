@@ -167,3 +167,13 @@ def test_console_script_runs_from_another_directory(tmp_path):
     res = subprocess.run(["thesis1", "models", str(MODELS_TOML)], capture_output=True,
                          text=True, cwd=tmp_path)
     assert res.returncode == 0 and "double-integrator" in res.stdout
+
+
+def test_negative_sweep_limits_need_no_equals_sign(capsys):
+    code, out, err = run_cli(capsys, "sweep", str(MODELS_TOML), "--model", "III", "--param",
+                             "attitude_angle", "--from", "-1", "--to", "1", "--steps", "3")
+    assert code == 0 and err == ""
+    rows = [line.split() for line in out.splitlines()[2:5]]
+    assert [r[0] for r in rows] == ["-1", "0", "1"]
+    # The rotation is orthogonal: the eigenvalues do not move with the attitude angle.
+    assert rows[0][1:] == rows[2][1:]

@@ -243,10 +243,30 @@ def cmd_app(args) -> int:
     return EXIT_OK
 
 
+def _glue_negative_values(args: list[str]) -> list[str]:
+    """``--from -1e-3`` → ``--from=-1e-3``: argparse takes "-1e-3" for an option."""
+    out: list[str] = []
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a in ("--from", "--to") and i + 1 < len(args) and args[i + 1].startswith("-"):
+            try:
+                float(args[i + 1])
+            except ValueError:
+                pass
+            else:
+                out.append(f"{a}={args[i + 1]}")
+                i += 2
+                continue
+        out.append(a)
+        i += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in COMMANDS:
-        command, rest = argv[0], argv[1:]
+        command, rest = argv[0], _glue_negative_values(argv[1:])
         parser = {"run": _run_parser, "models": _models_parser, "compare": _compare_parser,
                   "sweep": _sweep_parser}[command]()
         args = parser.parse_args(rest)

@@ -561,10 +561,12 @@ def _overflow_warning(stage: str, traj: Trajectory, eigenvalues: np.ndarray) -> 
     if traj.overflow_at is None:
         return ()
     unstable = [z for z in eigenvalues if z.real >= 0 and z.imag >= 0]
-    poles = ", ".join(f"{z.real:.6g}±{z.imag:.6g}j" if z.imag else _fmt(z)
-                      for z in unstable) or "none found"
-    return (f"{stage}: the response overflows at t = {traj.overflow_at:.6g} s and stops there; "
-            f"unstable poles: {poles}",)
+    head = f"{stage}: the response overflows at t = {traj.overflow_at:.6g} s and stops there; "
+    if not unstable:
+        return (head + "no pole is unstable: the growth is rounding error amplified by an "
+                       "ill-conditioned matrix (see κ(V) in `thesis1 compare`)",)
+    poles = ", ".join(f"{z.real:.6g}±{z.imag:.6g}j" if z.imag else _fmt(z) for z in unstable)
+    return (head + f"unstable poles: {poles}",)
 
 
 def run1(ctx: Context) -> Response:
