@@ -21,7 +21,7 @@ import numpy as np
 from .models import INTER_PARAMETERS, Model
 from .stages import STAGE_NAMES, Run, Section
 
-__all__ = ["fortran_e", "format_matrix", "format_section", "stage_summary", "text_report",
+__all__ = ["fortran_e", "format_number", "format_matrix", "format_section", "stage_summary", "text_report",
            "json_document", "write_outputs", "atomic_write", "slug", "run_to_json"]
 
 RULE = "-" * 52
@@ -71,8 +71,12 @@ def _eigen_table(values: Sequence[complex]) -> str:
     return "\n".join(lines)
 
 
-def _num(v: float, spec: str = ".4g") -> str:
+def format_number(v: float, spec: str = ".4g") -> str:
+    """A float for a table: "inf" and "-" (NaN) spelled out, else ``format(v, spec)``."""
     return "inf" if math.isinf(v) else ("-" if math.isnan(v) else format(v, spec))
+
+
+_num = format_number
 
 
 def _mode_table(modes) -> str:

@@ -17,6 +17,8 @@ from typing import Sequence
 
 import numpy as np
 
+from ..report import format_number as _num
+
 __all__ = ["eng", "matrix_lines", "fit_decimals", "eigenvalue_lines", "mode_lines",
            "crate_lines", "coefficient_lines", "trace_lines", "complex_text", "MAX_DECIMALS",
            "MIN_DECIMALS"]
@@ -111,14 +113,6 @@ def eigenvalue_lines(values: Sequence[complex]) -> list[str]:
     for i, (r, m) in enumerate(zip(re, im), 1):
         lines.append(f" {i:>3}  {r:>{wr}}  {m:>{wi}}")
     return lines
-
-
-def _num(v: float, spec: str = ".4g") -> str:
-    if math.isinf(v):
-        return "inf"
-    if math.isnan(v):
-        return "-"
-    return format(v, spec)
 
 
 def mode_lines(modes) -> list[str]:

@@ -29,6 +29,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from ..report import format_number as _fmt
 from . import DESCRIPTIONS, METHODS, eigenvector_condition, gain_norm
 
 __all__ = ["Row", "Comparison", "compare", "compare_command", "settling_time", "COLUMNS",
@@ -105,14 +106,6 @@ class Row:
                 "norm_K": num(self.norm_K), "max_pole_error": num(self.max_pole_error),
                 "kappa_V": num(self.kappa_V), "u_peak": num(self.u_peak),
                 "settling_time": num(self.settling_time), "notes": list(self.notes)}
-
-
-def _fmt(v: float, spec: str = ".4g") -> str:
-    if math.isinf(v):
-        return "inf"
-    if math.isnan(v):
-        return "-"
-    return format(v, spec)
 
 
 @dataclass(frozen=True)
