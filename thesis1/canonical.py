@@ -45,12 +45,21 @@ class Crate:
         return sum(self.indices)
 
 
+def _unit(v: np.ndarray) -> np.ndarray | None:
+    """v / ‖v‖, scaled by max |v_i| first so that ‖v‖ neither underflows nor overflows; None
+    when v is zero or not finite."""
+    scale = float(np.max(np.abs(v))) if v.size else 0.0
+    if not (scale > 0.0 and np.isfinite(scale)):
+        return None
+    w = v / scale
+    return w / np.linalg.norm(w)
+
+
 def _residual(basis: np.ndarray, v: np.ndarray) -> float:
     """‖v − projection of v on span(basis)‖ / ‖v‖, by twice-applied Gram–Schmidt."""
-    norm = np.linalg.norm(v)
-    if norm == 0.0:
+    w = _unit(v)
+    if w is None:
         return 0.0
-    w = v / norm
     for _ in range(2):
         if basis.shape[1]:
             w = w - basis @ (basis.T @ w)
@@ -105,7 +114,7 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
             return False
         r = _residual(basis, v)
         if r > tol:
-            w = v / np.linalg.norm(v)
+            w = _unit(v)
             w = w - basis @ (basis.T @ w)
             w = w - basis @ (basis.T @ w)
             basis = np.column_stack([basis, w / np.linalg.norm(w)])
@@ -232,7 +241,7 @@ def transformation(A: np.ndarray, P: np.ndarray, indices: tuple[int, ...]) -> Tr
 
 def characteristic_coefficients(poles) -> np.ndarray:
     """[1, a_1, …, a_n] of Δ(λ) = Π (λ − λ_i) (eq. 2.51); real for a conjugate-closed list."""
-    c = np.poly(np.asarray(poles, dtype=complex))
+    c = np.atleast_1d(np.poly(np.asarray(poles, dtype=complex)))
     return np.real_if_close(c, tol=1e6).real if np.iscomplexobj(c) else c
 
 

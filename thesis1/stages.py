@@ -425,6 +425,8 @@ class Coe:
         """Correct significant digits of the worst placed pole (16 at most)."""
         if self.max_pole_error <= 0:
             return 16
+        if not math.isfinite(self.max_pole_error):
+            return 0
         return int(max(0, min(16, math.floor(-math.log10(self.max_pole_error)))))
 
     @property
