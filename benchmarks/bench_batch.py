@@ -1,0 +1,84 @@
+"""Benchmark 1 (batch): ``thesis1 run`` on the eight thesis cases against python-control.
+
+Whole-process wall time of
+
+    thesis1 run data/models.toml --format json --model I --model II --model III --model IV
+
+(Models I–IV of Table 4.1.1 × both pole sets of §4.1.1: ABMAT … RUN2, 5001 RUN2 samples each,
+one JSON document) against ``benchmarks/reference_control.py``, the python-control script
+doing the same work (A, B; open-loop eigenvalues and RUN1; ``control.place``;
+``control.initial_response`` for RUN2; one JSON document).  Also ``thesis1 --help``, and what
+the interpreter and the imports alone cost, to show where the time goes.
+
+    python benchmarks/bench_batch.py [--repeat 7]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _common import (MIN_REPEAT, MODELS, ROOT, THESIS_CASES, fmt_s, machine, median,  # noqa: E402
+                     thesis1_command, wall)
+
+AIM_RATIO = 0.35
+AIM_HELP = 0.1
+
+
+def measure(repeat: int = 7) -> dict:
+    thesis1 = thesis1_command()
+    models = [a for name in THESIS_CASES for a in ("--model", name)]
+    commands = {
+        "thesis1": thesis1 + ["run", str(MODELS), "--format", "json", *models],
+        "control": [sys.executable, str(ROOT / "benchmarks" / "reference_control.py"),
+                    str(MODELS)],
+        "help": thesis1 + ["--help"],
+        "python": [sys.executable, "-c", "pass"],
+        "numpy+scipy.linalg": [sys.executable, "-c", "import numpy, scipy.linalg"],
+        "import control": [sys.executable, "-c", "import control"],
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        times = wall(commands, repeat, Path(tmp))
+        doc = json.loads((Path(tmp) / "thesis1.out").read_text())
+        ref = json.loads((Path(tmp) / "control.out").read_text())
+    assert len(doc["runs"]) == 8 and all(r["ok"] for r in doc["runs"]), "thesis1 runs failed"
+    assert len(ref["runs"]) == 8
+    med = {k: median(v) for k, v in times.items()}
+    return {"median": med, "times": times, "ratio": med["thesis1"] / med["control"],
+            "repeat": len(times["thesis1"])}
+
+
+def table(result: dict) -> str:
+    m = result["median"]
+    ratio = result["ratio"]
+    rows = [
+        "| batch, 8 thesis cases (whole process) | median | ratio | aim |",
+        "|---|---:|---:|---|",
+        f"| `thesis1 run … --format json` (Models I–IV × 2 pole sets) | {fmt_s(m['thesis1'])} | "
+        f"**{ratio:.2f}×** | ≤ {AIM_RATIO}× {'✓' if ratio <= AIM_RATIO else '✗'} |",
+        f"| python-control script (place + initial_response) | {fmt_s(m['control'])} | 1 | |",
+        f"| `thesis1 --help` | {fmt_s(m['help'])} | | < {AIM_HELP} s "
+        f"{'✓' if m['help'] < AIM_HELP else '✗'} |",
+        f"| for scale: `python -c pass` | {fmt_s(m['python'])} | | |",
+        f"| for scale: `import numpy, scipy.linalg` | {fmt_s(m['numpy+scipy.linalg'])} | | |",
+        f"| for scale: `import control` | {fmt_s(m['import control'])} | | |",
+    ]
+    return "\n".join(rows) + f"\n\n(medians of {result['repeat']} runs each, interleaved)\n"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7)
+    args = ap.parse_args()
+    result = measure(max(MIN_REPEAT, args.repeat))
+    print(f"machine: {machine()}\n")
+    print(table(result))
+
+
+if __name__ == "__main__":
+    main()
