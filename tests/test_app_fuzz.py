@@ -1,0 +1,145 @@
+"""Random key sequences never crash the terminal app.
+
+A seeded stream of a few thousand key presses — stage stepping, parameter numbers, edits with
+random (often bad) values, pole sets, model picking, save and write dialogs, compare, help,
+escape, quit requests — goes to ``Thesis1App`` under Textual's Pilot.  Whatever the keys do,
+no exception may escape the app, the screen must still be the INTER screen (or the app must
+have quit cleanly), and every model it holds must still be a valid model: a bad edit is
+refused, never stored.  The app works in a temporary folder, so what "save" and "write" do
+lands there.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import random
+import shutil
+
+import pytest
+
+from thesis1.models import load_models
+
+from conftest import MODELS_TOML
+
+pytest.importorskip("textual")
+
+from textual import events  # noqa: E402
+from textual.keys import REPLACED_KEYS, _character_to_key, _get_unicode_name_from_key  # noqa
+
+from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+
+# Keys a user might press, with weights: navigation and menu keys, then what one types on the
+# edit line (numbers, signs, exponents, complex parts, junk) and the keys that end an edit.
+COMMANDS = ["n", "p", "right", "left", "up", "down", "e", "enter", "escape", "tab",
+            "left_square_bracket", "right_square_bracket", "r", "m", "c", "w", "s",
+            "question_mark", "q", "home", "end", "pageup", "pagedown"]
+DIGITS = [str(d) for d in range(10)]
+TYPING = DIGITS + [".", "-", "+", "e", "j", "x", "backspace", "delete", "space", "comma",
+                   "i", "n", "f", "a"]
+SESSIONS = 4               # app sessions (a "q" without edits ends one early)
+PRESSES = 2000             # in all
+
+
+def key_stream(rng: random.Random, count: int) -> list[str]:
+    keys = []
+    while len(keys) < count:
+        roll = rng.random()
+        if roll < 0.45:
+            keys.append(rng.choice(COMMANDS))
+        elif roll < 0.65:
+            keys.append(rng.choice(DIGITS))
+        else:                                   # an edit: e, some typing, then enter or escape
+            keys.append("e")
+            keys += [rng.choice(TYPING) for _ in range(rng.randint(0, 8))]
+            keys.append("enter" if rng.random() < 0.8 else "escape")
+    return keys[:count]
+
+
+def key_event(key: str) -> events.Key:
+    """The event Textual's Pilot would send for ``key``."""
+    import unicodedata
+
+    if len(key) == 1 and not key.isalnum():
+        key = _character_to_key(key)
+    try:
+        char = unicodedata.lookup(_get_unicode_name_from_key(REPLACED_KEYS.get(key, key)))
+    except KeyError:
+        char = key if len(key) == 1 else None
+    return events.Key(key, char)
+
+
+async def type_keys(app, pilot, keys: list[str], paced: bool = True) -> None:
+    """Press ``keys``: one at a time, each handled before the next (``paced``), or queued all
+    at once as when a key is held down or text is pasted.  (Pilot.press also waits until the
+    process looks idle after every key, ~50 ms each: too slow for thousands of keys.)"""
+    for key in keys:
+        event = key_event(key)
+        event.set_sender(app)
+        app._driver.send_message(event)
+        if paced:
+            await pilot._wait_for_screen()
+    await pilot._wait_for_screen()
+    await asyncio.sleep(0)
+
+
+async def session(path, keys: list[str]) -> int:
+    """One app session on ``path`` fed ``keys`` 16 at a time; returns how many it took before
+    it quit (a "q" without unsaved edits, or "y" in the quit dialog, ends it)."""
+    app = Thesis1App(str(path), load_models(path), model_name="III",
+                     outdir=path.parent / "thesis1-out")
+    pressed = 0
+    async with app.run_test(size=(100, 32)) as pilot:
+        await pilot.pause()
+        for i in range(0, len(keys), 16):
+            if not app.is_running:
+                break
+            await type_keys(app, pilot, keys[i:i + 16])
+            pressed += len(keys[i:i + 16])
+        if app.is_running:
+            await app.workers.wait_for_complete()
+            await pilot.pause()
+            assert isinstance(app.screen_stack[0], InterScreen)
+    assert app._exception is None, app._exception
+    assert app.return_code in (None, 0)
+    for model in app.models.values():       # what the app holds still validates
+        assert model.with_values() == model
+    return pressed
+
+
+@pytest.mark.parametrize("seed", range(SESSIONS))
+def test_random_keys_never_crash_the_app(tmp_path, monkeypatch, seed):
+    shutil.copy(MODELS_TOML, tmp_path / "models.toml")
+    monkeypatch.chdir(tmp_path)
+    keys = key_stream(random.Random(1988 + seed), PRESSES // SESSIONS)
+    sessions = 0
+    while keys:                             # the app quit: start it again on the rest
+        pressed = asyncio.run(session(tmp_path / "models.toml", keys))
+        keys = keys[pressed:]
+        sessions += 1
+        # the models file is the original or a valid save of the edits
+        load_models(tmp_path / "models.toml")
+    assert sessions >= 1
+
+
+@pytest.mark.xfail(strict=True, reason="app: a dialog dismissed twice when a second enter "
+                   "arrives before the first dismiss pops it (ScreenStackError) — "
+                   "ModelPicker._picked, SaveDialog._submitted")
+@pytest.mark.parametrize("opener", ["m", "s"])
+def test_enter_held_down_in_a_dialog(tmp_path, monkeypatch, opener):
+    """Enter pressed twice before the screen catches up (key repeat, paste)."""
+    shutil.copy(MODELS_TOML, tmp_path / "models.toml")
+    monkeypatch.chdir(tmp_path)
+
+    async def go():
+        path = tmp_path / "models.toml"
+        app = Thesis1App(str(path), load_models(path), model_name="III",
+                         outdir=tmp_path / "thesis1-out")
+        async with app.run_test(size=(100, 32)) as pilot:
+            await pilot.pause()
+            await type_keys(app, pilot, [opener])
+            await type_keys(app, pilot, ["enter", "enter"], paced=False)
+            await pilot.pause()
+            assert isinstance(app.screen, InterScreen)
+        assert app._exception is None
+
+    asyncio.run(go())
