@@ -121,9 +121,6 @@ def test_random_keys_never_crash_the_app(tmp_path, monkeypatch, seed):
     assert sessions >= 1
 
 
-@pytest.mark.xfail(strict=True, reason="app: a dialog dismissed twice when a second enter "
-                   "arrives before the first dismiss pops it (ScreenStackError) — "
-                   "ModelPicker._picked, SaveDialog._submitted")
 @pytest.mark.parametrize("opener", ["m", "s"])
 def test_enter_held_down_in_a_dialog(tmp_path, monkeypatch, opener):
     """Enter pressed twice before the screen catches up (key repeat, paste)."""

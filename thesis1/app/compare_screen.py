@@ -6,11 +6,12 @@ from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import VerticalScroll
-from textual.screen import ModalScreen
 from textual.widgets import Static
 
+from .dialog import Dialog
 
-class CompareScreen(ModalScreen[None]):
+
+class CompareScreen(Dialog[None]):
     """Shows ``Comparison.to_text()``; escape or `q` closes."""
 
     BINDINGS = [Binding("escape,q,c", "close", "close")]

@@ -6,11 +6,12 @@ from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
-from textual.screen import ModalScreen
 from textual.widgets import Button, Static
 
+from .dialog import Dialog
 
-class ConfirmQuit(ModalScreen[str]):
+
+class ConfirmQuit(Dialog[str]):
     """Dismisses with "quit", "save" or "stay"."""
 
     BINDINGS = [

@@ -8,11 +8,12 @@ from rich.table import Table
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import VerticalScroll
-from textual.screen import ModalScreen
 from textual.widgets import Static
 
+from .dialog import Dialog
 
-class HelpScreen(ModalScreen[None]):
+
+class HelpScreen(Dialog[None]):
     """Lists the keys; escape, `q` or `?` closes it."""
 
     BINDINGS = [Binding("escape,q,question_mark", "close", "close", show=True)]

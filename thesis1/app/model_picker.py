@@ -9,14 +9,14 @@ from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
-from textual.screen import ModalScreen
 from textual.widgets import OptionList, Static
 from textual.widgets.option_list import Option
 
 from ..models import Model
+from .dialog import Dialog
 
 
-class ModelPicker(ModalScreen[str | None]):
+class ModelPicker(Dialog[str | None]):
     """The models of the file (edited ones marked •); enter picks, escape keeps the current."""
 
     BINDINGS = [Binding("escape", "dismiss_none", "cancel")]

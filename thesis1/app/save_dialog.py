@@ -8,11 +8,12 @@ from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
-from textual.screen import ModalScreen
 from textual.widgets import Input, Static
 
+from .dialog import Dialog
 
-class SaveDialog(ModalScreen[str | None]):
+
+class SaveDialog(Dialog[str | None]):
     """Asks for the file (default: the one the models came from).  Another file that exists
     is only overwritten after a second enter."""
 
