@@ -12,6 +12,7 @@ import contextlib
 import io
 import os
 import tempfile
+import threading
 
 import numpy as np
 
@@ -128,14 +129,20 @@ def response_figure(response, width: int = 100, height: int = 30,
     """The response's panels stacked, as plain text."""
     import plotext as plt
 
-    try:
-        _compose(plt, response, width, height, title)
-        text = plt.build()
-    except _PLOTEXT_FAILURES as e:       # values plotext cannot scale (e.g. 1e-300 or 1e99)
-        return _not_drawn(e)
-    finally:
-        plt.clf()
+    with _PLOTEXT_LOCK:
+        try:
+            _compose(plt, response, width, height, title)
+            text = plt.build()
+        except _PLOTEXT_FAILURES as e:   # values plotext cannot scale (e.g. 1e-300 or 1e99)
+            return _not_drawn(e)
+        finally:
+            plt.clf()
     return plt.uncolorize(text) if hasattr(plt, "uncolorize") else text
+
+
+#: plotext's module functions share one global figure: one thread at a time (the app writes
+#: its outputs from worker threads).
+_PLOTEXT_LOCK = threading.RLock()
 
 
 #: What plotext raises on extreme values (its tick rounding computes 10 ** digits).
@@ -150,19 +157,20 @@ def response_html(response, width: int = 100, height: int = 30, title: str | Non
     """The response's panels as an HTML page (plotext's save_fig, with colours)."""
     import plotext as plt
 
-    try:
-        _compose(plt, response, width, height, title)
-        plt.build()
-    except _PLOTEXT_FAILURES as e:
-        plt.clf()
-        return f"<!DOCTYPE html>\n<html><body><pre>{_not_drawn(e)}</pre></body></html>\n"
-    fd, path = tempfile.mkstemp(suffix=".html")
-    os.close(fd)
-    try:
-        with contextlib.redirect_stdout(io.StringIO()):      # plotext says "saved in …"
-            plt.save_fig(path, keep_colors=True)
-        with open(path, encoding="utf-8") as f:
-            return f.read()
-    finally:
-        plt.clf()
-        os.unlink(path)
+    with _PLOTEXT_LOCK:
+        try:
+            _compose(plt, response, width, height, title)
+            plt.build()
+        except _PLOTEXT_FAILURES as e:
+            plt.clf()
+            return f"<!DOCTYPE html>\n<html><body><pre>{_not_drawn(e)}</pre></body></html>\n"
+        fd, path = tempfile.mkstemp(suffix=".html")
+        os.close(fd)
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):  # plotext says "saved in …"
+                plt.save_fig(path, keep_colors=True)
+            with open(path, encoding="utf-8") as f:
+                return f.read()
+        finally:
+            plt.clf()
+            os.unlink(path)
