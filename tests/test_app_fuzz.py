@@ -2,7 +2,8 @@
 
 A seeded stream of a few thousand key presses — stage stepping, parameter numbers, edits with
 random (often bad) values, pole sets, model picking, save and write dialogs, compare, help,
-escape, quit requests — goes to ``Thesis1App`` under Textual's Pilot.  Whatever the keys do,
+escape, quit requests — goes to ``Thesis1App`` under Textual's Pilot, one key at a time and,
+every fourth group of sixteen, all at once (a key held down, a paste).  Whatever the keys do,
 no exception may escape the app, the screen must still be the INTER screen (or the app must
 have quit cleanly), and every model it holds must still be a valid model: a bad edit is
 refused, never stored.  The app works in a temporary folder, so what "save" and "write" do
@@ -31,8 +32,11 @@ from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
 # Keys a user might press, with weights: navigation and menu keys, then what one types on the
 # edit line (numbers, signs, exponents, complex parts, junk) and the keys that end an edit.
 COMMANDS = ["n", "p", "right", "left", "up", "down", "e", "enter", "escape", "tab",
-            "left_square_bracket", "right_square_bracket", "r", "m", "c", "w", "s",
-            "question_mark", "q", "home", "end", "pageup", "pagedown"]
+            "left_square_bracket", "right_square_bracket", "r", "home", "end", "pageup",
+            "pagedown"]
+# Keys that open a dialog or start background work (compare, write the outputs), pressed more
+# rarely: each compare or write costs up to a second of CPU in a worker thread.
+RARE = ["m", "c", "w", "s", "question_mark", "q"]
 DIGITS = [str(d) for d in range(10)]
 TYPING = DIGITS + [".", "-", "+", "e", "j", "x", "backspace", "delete", "space", "comma",
                    "i", "n", "f", "a"]
@@ -44,7 +48,9 @@ def key_stream(rng: random.Random, count: int) -> list[str]:
     keys = []
     while len(keys) < count:
         roll = rng.random()
-        if roll < 0.45:
+        if roll < 0.02:
+            keys.append(rng.choice(RARE))
+        elif roll < 0.45:
             keys.append(rng.choice(COMMANDS))
         elif roll < 0.65:
             keys.append(rng.choice(DIGITS))
@@ -93,7 +99,7 @@ async def session(path, keys: list[str]) -> int:
         for i in range(0, len(keys), 16):
             if not app.is_running:
                 break
-            await type_keys(app, pilot, keys[i:i + 16])
+            await type_keys(app, pilot, keys[i:i + 16], paced=i % 64 != 48)  # some bursts
             pressed += len(keys[i:i + 16])
         if app.is_running:
             await app.workers.wait_for_complete()
