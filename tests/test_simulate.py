@@ -95,3 +95,35 @@ def test_an_overflowing_response_stops_and_names_the_unstable_poles(models):
     assert "unstable poles: 1.885±3.945j" in w[0]
     assert any("RUN2: the response overflows" in x for x in bad.warnings)
     assert bad.ok          # the poles were placed as asked: the check passes, RUN2 warns
+
+
+def test_expm_agrees_with_scipy():
+    """thesis1's numpy-only expm (Higham 2005; Al-Mohy & Higham 2009 scaling) against scipy's."""
+    import math
+
+    from scipy.linalg import expm as scipy_expm
+
+    from thesis1.simulate import _C27, expm
+
+    assert _C27 == pytest.approx(math.factorial(13) ** 2 /
+                                 (math.factorial(26) * math.factorial(27)), rel=1e-15)
+    rng = np.random.default_rng(11)
+    for n in (1, 2, 4, 7):
+        for scale in (1e-3, 1.0, 30.0):
+            A = rng.normal(size=(n, n)) * scale
+            np.testing.assert_allclose(expm(A), scipy_expm(A), rtol=1e-12,
+                                       atol=1e-13 * np.abs(scipy_expm(A)).max())
+    np.testing.assert_array_equal(expm(np.zeros((3, 3))), np.eye(3))
+
+
+def test_expm_of_the_rotor_is_not_overscaled(models):
+    """The rotor's A·dt has ‖A‖₁ ≈ 200 but spectral radius 1.4: scaling by ‖A‖ alone would
+    square six times and lose two digits; the ‖A^k‖^{1/k} scaling keeps e^{A dt} to 1e-14."""
+    from scipy.linalg import expm as scipy_expm
+
+    from thesis1.simulate import expm
+
+    for name in ("I", "II", "III", "IV"):
+        A = run(models[name], until="ABMAT")["ABMAT"].A * 0.01
+        E = scipy_expm(A)
+        assert np.abs(expm(A) - E).max() <= 1e-14 * np.abs(E).max(), name

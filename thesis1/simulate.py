@@ -1,10 +1,11 @@
 """Exact propagation of a linear time-invariant system (RUN1, RUN2).
 
 THESIS1 integrated ẋ = A x with IMSL's Runge–Kutta DVERK.  The system is linear and time-
-invariant, so its solution at the sample times is exactly x_{k+1} = Φ x_k + Γ with
-Φ = e^{A·dt}; thesis1 computes Φ once (scipy's expm) and applies it in blocks of precomputed
-powers Φ⁰ … Φ^{b−1}, which keeps the loop in numpy.  A constant input (a reference step) is
-folded in by augmenting the state with a constant 1.
+invariant, so its solution at the sample times is exactly x_k = Φ^k x_0 with Φ = e^{A·dt}.
+thesis1 computes Φ once (:func:`expm`) and fills the samples by doubling: with the first k
+samples known, the next k are Φ^k times them, and Φ^{2k} = (Φ^k)², so 5001 samples take 13
+matrix products.  A constant input (a reference step) is folded in by augmenting the state
+with a constant 1.
 """
 
 from __future__ import annotations
@@ -12,13 +13,93 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import expm
 
-__all__ = ["Trajectory", "propagate", "OVERFLOW_LIMIT"]
+__all__ = ["Trajectory", "propagate", "expm", "OVERFLOW_LIMIT"]
 
 #: A state larger than this is taken as an overflowing (diverging) response.
 OVERFLOW_LIMIT = 1e100
-_BLOCK = 64
+
+# Higham (2005), "The scaling and squaring method for the matrix exponential revisited":
+# the [13/13] Padé coefficients and the 1-norm up to which they are accurate to unit roundoff.
+_PADE13 = (64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
+           129060195264000.0, 10559470521600.0, 670442572800.0, 33522128640.0, 1323241920.0,
+           40840800.0, 960960.0, 16380.0, 182.0, 1.0)
+_THETA13 = 5.371920351148152
+
+
+def _norm1(A: np.ndarray) -> float:
+    return float(np.abs(A).sum(axis=0).max()) if A.size else 0.0
+
+
+def expm(A: np.ndarray) -> np.ndarray:
+    """e^A by scaling and squaring with the [13/13] Padé approximant.
+
+    Higham (2005), with the scaling of Al-Mohy & Higham (2009, Alg. 5.1): the number of
+    squarings s comes from ‖A^k‖^{1/k} rather than ‖A‖ — so a non-normal A such as the rotor's
+    (entries 2·10⁴ beside 1) is not over-scaled — plus the ℓ correction that keeps the Padé
+    error at unit roundoff.  ``scipy.linalg.expm`` uses the same algorithm; this numpy-only
+    version spares the batch mode importing scipy.linalg (a quarter of a second).  Tests
+    compare the two.
+    """
+    A = np.asarray(A, dtype=float)
+    n = A.shape[0]
+    if n == 0:
+        return np.zeros((0, 0))
+    if not np.all(np.isfinite(A)):
+        return np.full((n, n), np.nan)
+    eye = np.eye(n)
+    if not A.any():
+        return eye
+    A2 = A @ A
+    A4 = A2 @ A2
+    A6 = A4 @ A2
+    d6 = _norm1(A6) ** (1 / 6)
+    d8 = _norm1(A4 @ A4) ** (1 / 8)
+    d10 = _norm1(A4 @ A6) ** (1 / 10)
+    eta = min(max(d6, d8), max(d8, d10))
+    if not np.isfinite(eta):         # the powers overflow: scale by the norm itself
+        eta = _norm1(A)
+    s = max(0, int(np.ceil(np.log2(eta / _THETA13)))) if eta > 0 else 0
+    s += _ell(np.ldexp(A, -s))
+    if s:
+        A = np.ldexp(A, -s)
+        A2 = A @ A
+        A4 = A2 @ A2
+        A6 = A4 @ A2
+    b = _PADE13
+    U = A @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2)
+             + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * eye)
+    V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 \
+        + b[0] * eye
+    R = np.linalg.solve(V - U, V + U)
+    for _ in range(s):
+        R = R @ R
+    return R
+
+
+# |c_27| of the [13/13] Padé error e^x − r(x) = c_27 x^27 + …: (13!)² / (26! 27!).
+_C27 = 8.829961602018678e-36
+
+
+def _ell(A: np.ndarray) -> int:
+    """Extra squarings needed so that |c_27| ‖|A|^27‖ / ‖A‖ stays below unit roundoff."""
+    norm = _norm1(A)
+    if norm == 0.0:
+        return 0
+    P = np.abs(A)
+    Q = P.copy()                     # |A|^27 = |A| · (|A|^2)^13, by squaring
+    P2 = P @ P
+    e = 13
+    while e:
+        if e & 1:
+            Q = Q @ P2
+        e >>= 1
+        if e:
+            P2 = P2 @ P2
+    alpha = _C27 * _norm1(Q) / norm
+    if not np.isfinite(alpha) or alpha <= 0:
+        return 0
+    return max(0, int(np.ceil(np.log2(alpha / 2.0 ** -53) / 26)))
 
 
 @dataclass(frozen=True)
@@ -55,30 +136,21 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
         z0 = np.append(x0, 1.0)
     else:
         M, z0 = A, x0
-    Phi = expm(M * dt)
-    size = M.shape[0]
-    b = min(_BLOCK, steps + 1)
-    powers = np.empty((b, size, size))
-    powers[0] = np.eye(size)
-    for i in range(1, b):
-        powers[i] = Phi @ powers[i - 1]
-    out = np.empty((steps + 1, size))
-    z = z0
-    k = 0
+    out = np.empty((steps + 1, M.shape[0]))
+    out[0] = z0
+    power = expm(M * dt)                      # Φ^k for the current k
+    known = 1                                 # samples 0 … known−1 are filled
     overflow_at = None
     with np.errstate(over="ignore", invalid="ignore"):
-        while k <= steps:
-            count = min(b, steps + 1 - k)
-            block = powers[:count] @ z
+        while known <= steps:
+            count = min(known, steps + 1 - known)
+            block = out[known:known + count]
+            np.matmul(out[:count], power.T, out=block)
             bad = ~np.all(np.isfinite(block) & (np.abs(block) <= OVERFLOW_LIMIT), axis=1)
             if bad.any():
-                first = int(np.argmax(bad))
-                out[k:k + first] = block[:first]
-                overflow_at = (k + first) * dt
-                k += first
+                known += int(np.argmax(bad))
+                overflow_at = known * dt
                 break
-            out[k:k + count] = block
-            z = Phi @ block[-1]
-            k += count
-    t = np.arange(k if overflow_at is not None else steps + 1) * dt
-    return Trajectory(t=t, x=out[: len(t), :n], overflow_at=overflow_at)
+            known += count
+            power = power @ power
+    return Trajectory(t=np.arange(known) * dt, x=out[:known, :n], overflow_at=overflow_at)
