@@ -91,6 +91,7 @@ class InterScreen(Screen):
         self.busy = False
         self._generation = 0
         self._digits = ("", 0.0)
+        self._comparing = False
         self.runs_shown = 0           # how many runs have been drawn (tests, benchmark)
 
     # -- layout ----------------------------------------------------------------------------
@@ -341,11 +342,22 @@ class InterScreen(Screen):
         self.app.write_outputs(self.run_result, "report")
 
     def action_compare(self) -> None:
+        # A thread worker cannot be cancelled: while one comparison runs, another `c` waits.
+        if self._comparing:
+            self.notify("still comparing the methods…", timeout=2)
+            return
+        self._comparing = True
         self.notify("comparing the methods…", timeout=2)
         self._compare_worker(self.model, self.pole_set)
 
     @work(thread=True, exclusive=True, group="compare")
     def _compare_worker(self, model: Model, pole_set: int) -> None:
+        try:
+            self._compare(model, pole_set)
+        finally:
+            self._comparing = False
+
+    def _compare(self, model: Model, pole_set: int) -> None:
         try:
             from ..methods.compare import compare
         except ImportError:
