@@ -63,7 +63,6 @@ def test_ill_conditioned_P_and_T_are_reported_with_their_condition_numbers():
     cond_T = np.linalg.cond(independent_T(A, B))
     assert cond_P > CONDITION_WARNING and cond_T > CONDITION_WARNING
     digits_P = min(16, math.floor(math.log10(cond_P)))
-    digits_T = min(16, math.floor(math.log10(cond_T)))
     assert r["COM"].warnings == (
         f"COM: cond(P) = {cond_P:.1e}: the selected controllability vectors are nearly "
         f"dependent and the companion form may lose up to {digits_P} digits; {HINT}",)
