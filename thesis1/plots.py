@@ -16,7 +16,7 @@ import threading
 
 import numpy as np
 
-__all__ = ["panels", "draw_panel", "thin_for_plot", "response_figure", "response_html", "COLORS"]
+__all__ = ["panels", "draw_panel", "thin_indices", "response_figure", "response_html", "COLORS"]
 
 COLORS = ("red", "blue", "green", "orange", "magenta", "cyan", "yellow", "white")
 
@@ -32,41 +32,21 @@ def panels(response) -> list[str]:
     return out
 
 
-class _Thinned:
-    """A response seen through fewer samples: what a plot of a given width can show."""
-
-    def __init__(self, response, idx: np.ndarray) -> None:
-        self._response = response
-        self.t = response.t[idx]
-        self.x = response.x[idx]
-        self.u = None if response.u is None else response.u[idx]
-        self.y = None if response.y is None else response.y[idx]
-
-    def __getattr__(self, name: str):
-        return getattr(self._response, name)
-
-
-def thin_for_plot(response, buckets: int = 120):
-    """The response with at most ~2 samples per series per bucket (the smallest and the
-    largest), so that a plot of 5001 samples draws as fast as one of a few hundred and still
-    shows every peak.  Display only: the samples kept are the response's own."""
-    t = response.t
-    count = len(t)
+def thin_indices(values: np.ndarray, buckets: int) -> np.ndarray:
+    """Which samples a plot ``buckets`` columns wide needs: in each column the smallest and the
+    largest of every series (``values`` is samples × series), and the two ends.  A plot of
+    5001 samples then draws as fast as one of a few hundred and still shows every peak."""
+    values = np.asarray(values, dtype=float).reshape(len(values), -1)
+    count = len(values)
     if count <= 4 * buckets:
-        return response
-    series = [response.x]
-    if response.u is not None:
-        series.append(response.u)
-    if response.y is not None:
-        series.append(response.y)
-    data = np.hstack([np.asarray(s, dtype=float).reshape(count, -1) for s in series])
+        return np.arange(count)
     size = count // buckets
-    body = data[: size * buckets].reshape(buckets, size, -1)
+    body = values[: size * buckets].reshape(buckets, size, -1)
     offsets = (np.arange(buckets) * size)[:, None]
     keep = np.concatenate([(offsets + body.argmin(axis=1)).ravel(),
                            (offsets + body.argmax(axis=1)).ravel(),
                            np.arange(size * buckets, count), [0, count - 1]])
-    return _Thinned(response, np.unique(keep))
+    return np.unique(keep)
 
 
 def _series(response, panel: str):
@@ -91,17 +71,20 @@ def draw_panel(plt, response, panel: str, title: str | None = None,
                width: int | None = None) -> None:
     """Draw one panel of a response on a plotext-like object (the module or a widget's plt).
 
-    With ``width`` (the plot's columns) the samples are first thinned to the smallest and
-    largest per column (:func:`thin_for_plot`): same picture, a fraction of the drawing time.
+    With ``width`` (the plot's columns) the panel's samples are first thinned to the smallest
+    and largest of its own traces per column (:func:`thin_indices`): the same picture in a
+    fraction of the drawing time.
     """
-    if width:
-        response = thin_for_plot(response, max(60, width))
     rows, ylabel, t = _series(response, panel)
-    tt = [float(v) for v in t]
+    idx = slice(None)
+    if width and rows:
+        idx = thin_indices(np.column_stack([values for _, values, _ in rows]), max(60, width))
+    tt = np.asarray(t, dtype=float)[idx].tolist()
     for k, (label, values, _unit) in enumerate(rows):
         color = COLORS[(response.state_labels.index(label) if label in response.state_labels
                         else k) % len(COLORS)]
-        plt.plot(tt, [float(v) for v in values], label=label, color=color, marker="braille")
+        plt.plot(tt, np.asarray(values, dtype=float)[idx].tolist(), label=label, color=color,
+                 marker="braille")
     plt.xlabel("time (s)")
     plt.ylabel(ylabel)
     if title:
