@@ -138,15 +138,12 @@ def cmd_run(args) -> int:
     try:
         models = _load(args.file, args.model)
         if args.method is not None:
-            from .models import METHODS
+            from .models import METHODS, did_you_mean
 
             if args.method not in METHODS:
-                import difflib
-
-                close = difflib.get_close_matches(args.method, METHODS, n=1, cutoff=0.6)
-                hint = f" (did you mean {close[0]!r}?)" if close else ""
                 raise ModelError(f"expected one of {', '.join(METHODS)}, got "
-                                 f"{args.method!r}{hint}", field="--method")
+                                 f"{args.method!r}{did_you_mean(args.method, METHODS)}",
+                                 field="--method")
             if args.method == "ackermann":
                 wide = next((m for m in models if m.m > 1), None)
                 if wide is not None:

@@ -346,14 +346,15 @@ def _bool(where: _Where, key: str, value: Any) -> bool:
 
 def _choice(where: _Where, key: str, value: Any, choices: Sequence[str]) -> str:
     if not isinstance(value, str) or value not in choices:
-        hint = _near(str(value), choices)
+        hint = did_you_mean(str(value), choices)
         raise where.error(key, f"expected one of {', '.join(repr(c) for c in choices)}, got "
                                f"{value!r}{hint}")
     return value
 
 
-def _near(name: str, choices: Sequence[str]) -> str:
-    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
+def did_you_mean(name: str, choices: Sequence[str], cutoff: float = 0.6) -> str:
+    """" (did you mean 'x'?)" for the nearest of ``choices``, or "" when none is near."""
+    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=cutoff)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
@@ -361,7 +362,7 @@ def _check_keys(where: _Where, table: Mapping[str, Any], allowed: Sequence[str],
                 prefix: str = "") -> None:
     for key in table:
         if key not in allowed:
-            raise where.error(f"{prefix}{key}", f"unknown key{_near(key, allowed)}")
+            raise where.error(f"{prefix}{key}", f"unknown key{did_you_mean(key, allowed)}")
 
 
 def _pole_list(where: _Where, key: str, value: Any) -> tuple[complex, ...]:
@@ -606,7 +607,7 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
         raise ModelError(f"TOML syntax error: {msg}", path=path, line=line) from None
     unknown = [k for k in doc if k != "model"]
     if unknown:
-        raise ModelError(f"unknown top-level key{_near(unknown[0], ['model'])} (models go in "
+        raise ModelError(f"unknown top-level key{did_you_mean(unknown[0], ['model'])} (models go in "
                          f"[[model]] tables)", path=path, field=unknown[0])
     raw_models = doc.get("model")
     if raw_models is None or (isinstance(raw_models, list) and not raw_models):
@@ -653,7 +654,7 @@ def select_models(models: Sequence[Model], names: Sequence[str] | None,
     for name in names:
         if name not in by_name:
             raise ModelError(f"no model named {name!r} (models: "
-                             f"{', '.join(by_name)}){_near(name, list(by_name))}",
+                             f"{', '.join(by_name)}){did_you_mean(name, list(by_name))}",
                              path=path, field="--model")
         out.append(by_name[name])
     return out

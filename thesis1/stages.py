@@ -613,7 +613,7 @@ def com(ctx: Context) -> Com:
 
 def _companion_method(ctx: Context) -> bool:
     """True when K comes from the companion form (T matters), i.e. method "luenberger"."""
-    return getattr(ctx.model, "method", "luenberger") == "luenberger"
+    return ctx.model.method == "luenberger"
 
 
 def _digits_at_risk(cond: float) -> int:
@@ -679,7 +679,7 @@ def gain(ctx: Context) -> Gain:
     A model whose ``method`` is not "luenberger" gets its K from :func:`thesis1.methods.place`
     (ackermann, direct, modal, robust) instead; K̂ and the difference are then empty and the
     notes say what the method reports (the q chosen, poles it misses)."""
-    method = getattr(ctx.model, "method", "luenberger")
+    method = ctx.model.method
     if method != "luenberger":
         from .methods import PlacementError, place
 
@@ -846,8 +846,9 @@ class Run:
         out = []
         for result in self.context.results.values():
             out += list(getattr(result, "warnings", ()))
-        if "COE" in self.context and self.context["COE"].status != "ok":
-            out.append("COE: " + self.context["COE"].verdict)
+        coe = self.context.results.get("COE")
+        if coe is not None and coe.status != "ok" and not coe.warnings:
+            out.append("COE: " + coe.verdict)        # once: COE's own warning has the figure
         return out
 
     @property

@@ -16,7 +16,6 @@ JSON; Ctrl-C stops the sweep and keeps what was computed.
 
 from __future__ import annotations
 
-import difflib
 import math
 import sys
 from dataclasses import dataclass
@@ -24,7 +23,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from .models import INTER_PARAMETERS, Model, ModelError
+from .models import INTER_PARAMETERS, Model, ModelError, did_you_mean
 
 __all__ = ["Sweep", "sweep", "sweep_values", "resolve_parameter", "sweep_table",
            "sweep_figure", "sweep_command", "PARAMETERS", "PROGRESS_THRESHOLD"]
@@ -94,9 +93,7 @@ def resolve_parameter(param: str | int) -> str:
     if text in PARAMETERS:
         return text
     names = list(PARAMETERS)
-    close = difflib.get_close_matches(text.lower().replace("-", "_").replace(" ", "_"), names,
-                                      n=1, cutoff=0.5)
-    hint = f" (did you mean {close[0]!r}?)" if close else ""
+    hint = did_you_mean(text.lower().replace("-", "_").replace(" ", "_"), names, cutoff=0.5)
     raise ValueError(f"unknown parameter {text!r}{hint}; INTER parameters 1–8: "
                      f"{', '.join(names)}")
 

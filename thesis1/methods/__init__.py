@@ -27,7 +27,6 @@ array([[-2., -3.]])
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
@@ -232,9 +231,10 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
         Unknown method, bad arguments, or a method that does not apply (one line).
     """
     if method not in METHODS:
-        close = difflib.get_close_matches(str(method), METHODS, n=1, cutoff=0.6)
-        hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise PlacementError(f"unknown method {method!r}{hint}; methods: {', '.join(METHODS)}")
+        from ..models import did_you_mean
+
+        raise PlacementError(f"unknown method {method!r}{did_you_mean(str(method), METHODS)}; "
+                             f"methods: {', '.join(METHODS)}")
     if objective not in ("norm", "condition"):
         raise PlacementError(f"objective must be 'norm' or 'condition', got {objective!r}")
     if q is not None and method != "direct":
