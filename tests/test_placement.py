@@ -94,8 +94,8 @@ def test_random_controllable_systems(n, m, seed, selection):
     # By rows every input is used at power 0; the indices add up to n.
     assert sum(r["COM"].indices) == n
     if selection == "rows":
-        assert min(r["COM"].indices) >= 1 and max(r["COM"].indices) - min(
-            r["COM"].indices) <= n
+        # B has full column rank, so the row search selects every b_i at power 0.
+        assert min(r["COM"].indices) >= 1
 
 
 def test_crate_by_rows_is_independent_of_input_order():

@@ -92,8 +92,11 @@ def test_section_4_1_1_model_I_directions_and_settling_times(models):
     sigma_read = math.trunc(-max(m.eigenvalue.real for m in eig.modes if m.direction == "x"))
     assert sigma_read == 39
     assert math.floor(4 / sigma_read * 1000) / 1000 == 0.102
-    # "the multiplication of these poles is 19746 and the addition is 78" (with −39 ± i135).
-    assert 39 ** 2 + 135 ** 2 == 19746
+    # "the multiplication of these poles is 19746 and the addition is 78": the thesis's
+    # −39 ± i135 is our x pair with both parts truncated to whole numbers.
+    pair = next(m.eigenvalue for m in eig.modes if m.direction == "x" and m.eigenvalue.imag > 0)
+    re_read, im_read = math.trunc(-pair.real), math.trunc(pair.imag)
+    assert (re_read ** 2 + im_read ** 2, 2 * re_read) == (19746, 78)
 
 
 def test_section_4_1_1_uncoupled_coefficients(models):
