@@ -1,0 +1,110 @@
+"""The ``thesis1`` command: one table of commands, argument parsing, exit codes.
+
+    thesis1 [FILE] [--model NAME]          the terminal app (THESIS1's INTER menu and stages)
+    thesis1 run FILE [--model NAME ...] [--format text|json] [--out DIR]
+    thesis1 models FILE
+    thesis1 compare FILE [--model NAME ...] [--format text|json]
+    thesis1 sweep FILE --model NAME --param P --from X --to Y [--steps N] [--log]
+
+Each command is a module of this package with ``add_arguments(parser)`` and ``handle(args) ->
+int``; :data:`COMMANDS` lists them and :func:`main` builds the parser of the one asked for.
+Exit codes and failures are :mod:`thesis1.cli.errors`'s (0 ok, 1 a check failed, 2 bad input,
+3 an I/O or resource failure, 130 interrupted).  Nothing numeric is imported until a command
+needs it, so ``thesis1 --help`` is instant; batch commands never import textual.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Sequence
+
+from .errors import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_IO, EXIT_OK, run_guarded
+
+__all__ = ["main", "COMMANDS", "EXIT_OK", "EXIT_FAILED", "EXIT_BAD_INPUT", "EXIT_IO"]
+
+#: (name, module of this package, one-line help); the app is the command line without a name.
+COMMANDS: tuple[tuple[str, str, str], ...] = (
+    ("run", "run", "run every stage (ABMAT … RUN2) in batch, text or JSON"),
+    ("models", "models", "list the models of a file"),
+    ("compare", "compare", "compare the pole-placement methods on each model"),
+    ("sweep", "sweep", "open-loop eigenvalues against a bearing parameter"),
+)
+APP = ("app", "open the terminal app (default FILE: the bundled models)")
+
+_USAGE = {"run": "FILE", "models": "FILE", "compare": "FILE", "sweep": "FILE ..."}
+
+
+def _description() -> str:
+    rows = [("thesis1 [FILE] [--model NAME]", APP[1])]
+    rows += [(f"thesis1 {name} {_USAGE.get(name, 'FILE')}", help_) for name, _, help_ in COMMANDS]
+    width = max(len(r[0]) for r in rows)
+    lines = "\n".join(f"  {u:<{width}}  {h}" for u, h in rows)
+    return ("thesis1 — THESIS1 (1988): state-feedback pole placement for a rigid rotor on "
+            "squeeze-film\nbearings by the multi-input controllable companion form, for any "
+            f"(A, B).\n\ncommands:\n{lines}\n\n`thesis1 COMMAND --help` describes a command.")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with exit status 2 and a one-line message for bad arguments."""
+
+    def error(self, message: str):  # noqa: D401
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: {message}\n")
+
+    def _print_message(self, message, file=None):
+        # --help into a full or closed stdout: no traceback (the exit status stays argparse's).
+        try:
+            super()._print_message(message, file)
+        except OSError:
+            pass
+
+
+def _glue_negative_values(args: list[str]) -> list[str]:
+    """``--from -1e-3`` → ``--from=-1e-3``: argparse takes "-1e-3" for an option."""
+    out: list[str] = []
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a in ("--from", "--to") and i + 1 < len(args) and args[i + 1].startswith("-"):
+            try:
+                float(args[i + 1])
+            except ValueError:
+                pass
+            else:
+                out.append(f"{a}={args[i + 1]}")
+                i += 2
+                continue
+        out.append(a)
+        i += 1
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Parse ``argv`` (default: ``sys.argv[1:]``), run the command, return its exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    by_name = {name: module for name, module, _ in COMMANDS}
+    if argv and argv[0] in by_name:
+        name, rest = argv[0], _glue_negative_values(argv[1:])
+        module = importlib.import_module(f".{by_name[name]}", __name__)
+        parser = _Parser(prog=f"thesis1 {name}")
+    else:
+        name, rest = None, argv
+        module = importlib.import_module(f".{APP[0]}", __name__)
+        parser = _Parser(prog="thesis1", description=_description(),
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    module.add_arguments(parser)
+    try:
+        args = parser.parse_args(rest)
+    except KeyboardInterrupt:
+        return 130
+    if name is not None and sys.stdout is None:
+        from .errors import say
+
+        say("standard output is closed")
+        return EXIT_IO
+    return run_guarded(module.handle, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,40 @@
+"""What several commands share: loading the models, checking --out before anything runs."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+
+def load(path: str, names: Sequence[str] = ()):
+    """The models of ``path`` named in ``names`` (all when empty), each once, in the order
+    first named (``--model III --model III`` runs III once); `ModelError` otherwise."""
+    from ..models import load_models, select_models
+
+    models = load_models(path)
+    return select_models(models, list(dict.fromkeys(names)), path)
+
+
+def check_out_dir(out: str) -> None:
+    """Refuse an --out folder that cannot be written, before anything runs (`ModelError`)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from ..models import ModelError
+
+    if out == "":
+        raise ModelError("expected a folder name, got ''", field="--out")
+    p = Path(out)
+    for q in (p, *p.parents):           # mkdir would only say "File exists"
+        if q.is_symlink() and not q.exists():
+            what = "" if q == p else f"{q} "
+            raise ModelError(f"{what}is a dangling symbolic link to {os.readlink(q)}",
+                             field=f"--out {out}")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=p, prefix=".thesis1-probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        raise ModelError(f"cannot write there: {e.strerror or e}", field=f"--out {out}") \
+            from None

@@ -1,0 +1,66 @@
+"""``thesis1 run FILE``: every stage (ABMAT … RUN2) on every model and pole set, in batch."""
+
+from __future__ import annotations
+
+
+def add_arguments(p) -> None:
+    """The options of ``thesis1 run``."""
+    p.description = ("Run THESIS1's stages on every model and pole set of FILE and print the "
+                     "results stage by stage (text) or as one JSON document.")
+    p.add_argument("file", help="models file (TOML)")
+    p.add_argument("--model", action="append", default=[], metavar="NAME",
+                   help="only this model (repeatable)")
+    p.add_argument("--format", choices=("text", "json"), default="text")
+    p.add_argument("--out", metavar="DIR", help="also write the report (text, JSON), the traces "
+                   "(CSV) and, for models with plotter output on, the plots into DIR")
+    p.add_argument("--method", help="pole-placement method for every model (see `thesis1 "
+                   "compare`); default: each model's own, else luenberger")
+    p.add_argument("--no-plots", action="store_true",
+                   help="leave the plots out of the text output")
+
+
+def _with_method(models, method: str, path: str):
+    """Every model with ``method``, or a `ModelError` naming --method."""
+    from ..models import METHODS, ModelError, did_you_mean
+
+    if method not in METHODS:
+        raise ModelError(f"expected one of {', '.join(METHODS)}, got "
+                         f"{method!r}{did_you_mean(method, METHODS)}", field="--method")
+    if method == "ackermann":
+        wide = next((m for m in models if m.m > 1), None)
+        if wide is not None:
+            raise ModelError(f"ackermann is single-input only and this model has "
+                             f"m = {wide.m} inputs; use --method direct (K = q p) "
+                             f"or select single-input models with --model",
+                             path=path, model=wide.name, field="--method")
+    return [m.with_values(method=method) for m in models]
+
+
+def handle(args) -> int:
+    """Check everything, run, write --out, print; exit 0 when every run passed COE, else 1."""
+    from .common import check_out_dir, load
+    from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note
+
+    models = load(args.file, args.model)
+    if args.method is not None:
+        models = _with_method(models, args.method, args.file)
+    if args.out is not None:
+        check_out_dir(args.out)
+
+    from .. import report
+    from ..stages import run_all
+
+    runs = run_all(models)
+    if args.format == "json":
+        text = report.dumps(report.json_document(runs, args.file))
+    else:
+        text = report.text_report(runs, plots=False if args.no_plots else None)
+    if args.out is not None:
+        try:
+            written = report.write_outputs(runs, args.out, args.file)
+        except OSError as e:
+            raise ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}") from None
+        for p in written:
+            note(f"wrote {p}")
+    emit(text)
+    return EXIT_OK if all(r.ok for r in runs) else EXIT_FAILED
