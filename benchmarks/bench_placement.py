@@ -7,9 +7,9 @@ method: the median time of one gain, and the largest relative pole error
 max |λ_i(A + B K) − p_i| / |p_i| (eigenvalues paired with the poles by least total distance,
 recomputed here with numpy and scipy, not by thesis1), median and worst over the ten systems.
 
-* ``luenberger`` — :func:`thesis1.methods.luenberger.luenberger_gain`, THESIS1's companion form
+* ``luenberger`` — :func:`thesis1.placement.luenberger.luenberger_gain`, THESIS1's companion form
   (the engine's stages COM … GAIN, exactly what ``thesis1 run`` does);
-* ``robust`` — :func:`thesis1.methods.robust.robust_gain` (Tits–Yang through scipy);
+* ``robust`` — :func:`thesis1.placement.robust.robust_gain` (Tits–Yang through scipy);
 * ``scipy`` — ``scipy.signal.place_poles`` called directly (K = −gain_matrix).
 
     python benchmarks/bench_placement.py [--systems 10]
@@ -66,8 +66,8 @@ def pole_error(A, B, K, poles) -> float:
 def gain(method: str, A, B, poles):
     """K of u = K x by one method, or None when it gives up."""
     if method == "luenberger":
-        from thesis1.methods import PlacementError
-        from thesis1.methods.luenberger import luenberger_gain
+        from thesis1.placement import PlacementError
+        from thesis1.placement.luenberger import luenberger_gain
 
         try:
             K, placed, _ = luenberger_gain(A, B, poles)
@@ -75,8 +75,8 @@ def gain(method: str, A, B, poles):
             return None
         return K if len(placed) == len(poles) else None     # "partially controllable"
     if method == "robust":
-        from thesis1.methods import PlacementError
-        from thesis1.methods.robust import robust_gain
+        from thesis1.placement import PlacementError
+        from thesis1.placement.robust import robust_gain
 
         try:
             return robust_gain(A, B, poles)[0]

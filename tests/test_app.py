@@ -521,7 +521,7 @@ async def test_an_overflowing_response_is_a_warning_not_a_crash(tmp_path):
 
 @aio
 async def test_compare_key_without_the_methods_module(monkeypatch):
-    monkeypatch.setitem(sys.modules, "thesis1.methods.compare", None)   # not importable
+    monkeypatch.setitem(sys.modules, "thesis1.analysis.compare", None)   # not importable
     app = _app()
     async with app.run_test(size=(80, 24)) as pilot:
         await _settle(app, pilot)
@@ -541,10 +541,10 @@ async def test_compare_key_shows_the_comparison_text(monkeypatch):
         def to_text(self):
             return "method      ‖K‖\nluenberger  1.0"
 
-    fake = types.ModuleType("thesis1.methods.compare")
+    fake = types.ModuleType("thesis1.analysis.compare")
     fake.compare = lambda model, pole_set: calls.append((model.name, pole_set)) or Comparison()
-    monkeypatch.setitem(sys.modules, "thesis1.methods", types.ModuleType("thesis1.methods"))
-    monkeypatch.setitem(sys.modules, "thesis1.methods.compare", fake)
+    monkeypatch.setitem(sys.modules, "thesis1.placement", types.ModuleType("thesis1.placement"))
+    monkeypatch.setitem(sys.modules, "thesis1.analysis.compare", fake)
     app = _app()
     async with app.run_test(size=(80, 24)) as pilot:
         await _settle(app, pilot)

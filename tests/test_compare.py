@@ -18,8 +18,8 @@ from scipy.linalg import expm
 from conftest import MODELS_TOML, SECOND_SET, SPRING
 from thesis1.bearing import state_matrices
 from thesis1.cli import main
-from thesis1.methods import place
-from thesis1.methods.compare import compare, settling_time
+from thesis1.placement import place
+from thesis1.analysis.compare import compare, settling_time
 
 
 @pytest.fixture(scope="module")

@@ -16,11 +16,11 @@ from hypothesis import strategies as st
 
 from conftest import MASS, SECOND_SET, SPRING, hand_damping
 from thesis1.bearing import state_matrices
-from thesis1.methods import METHODS, PlacementError, place
-from thesis1.methods.ackermann import ackermann_gain
-from thesis1.methods.direct import (choose_q, default_q, direct_gain, numerator_coefficients,
+from thesis1.placement import METHODS, PlacementError, place
+from thesis1.placement.ackermann import ackermann_gain
+from thesis1.placement.direct import (choose_q, default_q, direct_gain, numerator_coefficients,
                                     objective_value, single_input_gain)
-from thesis1.methods.modal import modal_gain
+from thesis1.placement.modal import modal_gain
 
 FAST = settings(max_examples=25, deadline=None)
 
@@ -30,8 +30,9 @@ def rotor(models, name):
 
 
 def relative_errors(A, B, K, poles):
-    """Each desired pole's relative distance to the nearest closed-loop eigenvalue, by brute
-    force over permutations (n ≤ 5 here)."""
+    """Each desired pole's relative distance to its closed-loop eigenvalue under the pairing
+    that minimises the largest relative miss (ties: the least total), by brute force over
+    permutations (n ≤ 5 here) — the oracle of thesis1.poles.match_poles."""
     from itertools import permutations
 
     eig = np.linalg.eigvals(np.asarray(A) + np.asarray(B) @ np.asarray(K))
@@ -40,7 +41,7 @@ def relative_errors(A, B, K, poles):
     for perm in permutations(range(len(eig))):
         scale = np.where(np.abs(poles) > 0, np.abs(poles), 1.0)
         err = np.abs(eig[list(perm)][:len(poles)] - poles) / scale
-        if best is None or err.sum() < best.sum():
+        if best is None or (err.max(), err.sum()) < (best.max(), best.sum()):
             best = err
     return best
 

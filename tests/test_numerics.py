@@ -17,7 +17,8 @@ import pytest
 
 from thesis1 import canonical
 from thesis1.models import Model, load_models
-from thesis1.stages import CONDITION_WARNING, POLE_WARNING, run
+from thesis1.poles import CONDITION_WARNING, POLE_WARNING
+from thesis1.stages import run
 
 HINT = 'try method = "robust"'
 MODELS_TOML = Path(__file__).resolve().parent.parent / "data" / "models.toml"

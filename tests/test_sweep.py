@@ -13,7 +13,7 @@ import pytest
 
 from conftest import MODELS_TOML, TABLE_4_1_1, TABLE_4_1_3
 from thesis1.cli import main
-from thesis1.sweep import resolve_parameter, sweep, sweep_command, sweep_values
+from thesis1.analysis.sweep import resolve_parameter, sweep, sweep_command, sweep_values
 
 CLEARANCES = [TABLE_4_1_1[name][2] for name in ("I", "II", "III", "IV")]
 

@@ -18,7 +18,7 @@ _EXPORTS = {
     "load_models": "models", "parse_models": "models", "Model": "models", "Rotor": "models",
     "ModelError": "models", "bundled_models_path": "models",
     "run": "stages", "run_all": "stages", "Run": "stages", "Context": "stages",
-    "PIPELINE": "stages", "STAGE_NAMES": "stages",
+    "PIPELINE": "stages", "STAGE_NAMES": "stages", "System": "system",
 }
 
 __all__ = sorted(_EXPORTS) + ["__version__"]

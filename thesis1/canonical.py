@@ -23,7 +23,8 @@ import numpy as np
 __all__ = ["Crate", "crate_search", "controllability_indices", "controllability_matrix",
            "selected_controllability_matrix", "Transformation", "transformation",
            "companion_rows", "companion_matrix", "characteristic_coefficients",
-           "DEFAULT_RANK_TOL"]
+           "transformed_system", "uncontrollable_part", "companion_gain", "CompanionDesign",
+           "companion_design", "DEFAULT_RANK_TOL"]
 
 #: Relative size of the part of A^j b_i outside the span of the vectors already selected below
 #: which the vector counts as dependent.
@@ -252,3 +253,96 @@ def companion_matrix(poles) -> np.ndarray:
     AD = np.diag(np.ones(n - 1), 1) if n > 1 else np.zeros((n, n))
     AD[-1, :] = -a[1:][::-1]
     return AD
+
+
+def uncontrollable_part(A: np.ndarray, complement: np.ndarray) -> np.ndarray:
+    """W₁ᵀ A W₁: the dynamics of the uncontrollable coordinates (§2.4.6, eq. 2.67), whose
+    eigenvalues no feedback moves (empty when the system is completely controllable)."""
+    A = np.asarray(A, dtype=float)
+    return complement.T @ A @ complement
+
+
+def transformed_system(A: np.ndarray, B: np.ndarray, T: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """Â = T A T⁻¹ and B̂ = T B (eq. 2.58, 2.64–2.65), T⁻¹ applied by a solve."""
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    TA = T @ A
+    A_hat = np.linalg.solve(T.T, TA.T).T
+    return A_hat, T @ B
+
+
+def companion_gain(A_rows: np.ndarray, B_rows: np.ndarray, desired_rows: np.ndarray,
+                   indices: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """The difference A*ₘ − Âₘ and K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) of eq. 2.74.
+
+    Parameters
+    ----------
+    A_rows, B_rows : the rows k_i of Â (n̄ × n) and B̂ (n̄ × m) (eq. 2.73)
+    desired_rows : the rows k_i of the desired companion matrix (n̄ × n̄)
+    indices : the controllability indices; inputs with p_i = 0 get zero gain
+
+    Returns
+    -------
+    difference : (rows × n̄) array
+    K_hat : (m × n) array, zero outside the used inputs and the first n̄ columns
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When B̂ₘ (the used columns of the rows k_i of B̂) is singular.
+    """
+    n_bar = int(sum(indices))
+    m = B_rows.shape[1]
+    n = A_rows.shape[1]
+    used = [i for i, p in enumerate(indices) if p]
+    difference = desired_rows - A_rows[:, :n_bar]
+    K_used = np.linalg.solve(B_rows[:, used], difference)
+    K_hat = np.zeros((m, n))
+    K_hat[used, :n_bar] = K_used
+    return difference, K_hat
+
+
+@dataclass(frozen=True)
+class CompanionDesign:
+    """Every intermediate of THESIS1's construction COM … GAIN, and K = K̂ T (eq. 2.76)."""
+
+    crate: Crate
+    P: np.ndarray
+    transformation: Transformation
+    A_hat: np.ndarray
+    B_hat: np.ndarray
+    rows: tuple[int, ...]
+    desired: np.ndarray
+    difference: np.ndarray
+    K_hat: np.ndarray
+    K: np.ndarray
+
+
+def companion_design(A: np.ndarray, B: np.ndarray, poles, selection: str = "rows",
+                     tol: float = DEFAULT_RANK_TOL) -> CompanionDesign:
+    """K of u = K x + v by the multi-input controllable companion form, from the same functions
+    the stages COM … GAIN call: :func:`crate_search` (§2.4.4),
+    :func:`selected_controllability_matrix` (eq. 2.55), :func:`transformation` (eq. 2.63),
+    :func:`transformed_system` (eq. 2.58), :func:`companion_rows` (eq. 2.73),
+    :func:`companion_matrix` (eq. 2.71) and :func:`companion_gain` (eq. 2.74).
+
+    ``poles`` are the n̄ poles to place (n̄ = the controllable dimension).
+    """
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    crate = crate_search(A, B, selection, tol)
+    P = selected_controllability_matrix(A, B, crate.indices)
+    tr = transformation(A, P, crate.indices)
+    A_hat, B_hat = transformed_system(A, B, tr.T)
+    rows = companion_rows(crate.indices)
+    idx = [k - 1 for k in rows]
+    poles = list(poles)
+    if len(poles) != crate.rank:
+        raise ValueError(f"expected {crate.rank} poles for the controllable part, got "
+                         f"{len(poles)}")
+    AD = companion_matrix(poles) if poles else np.zeros((0, 0))
+    difference, K_hat = companion_gain(A_hat[idx, :], B_hat[idx, :], AD[idx, :], crate.indices)
+    return CompanionDesign(crate=crate, P=P, transformation=tr, A_hat=A_hat, B_hat=B_hat,
+                           rows=rows, desired=AD, difference=difference, K_hat=K_hat,
+                           K=K_hat @ tr.T)

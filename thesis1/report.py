@@ -229,7 +229,7 @@ def run_text(run: Run, plots: bool | None = None) -> str:
         else:
             out.append(" " + stage_summary(run, stage))
         if draw and stage in ("RUN1", "RUN2"):
-            from .plots import response_figure
+            from .present.plots import response_figure
 
             out.append(response_figure(run[stage], width=100, height=28,
                                        title=f"{stage} — model {run.label}"))
@@ -254,8 +254,19 @@ def run_to_json(run: Run) -> dict[str, Any]:
         "ok": run.ok,
         "error": run.error,
         "warnings": run.warnings,
-        "stages": {name: run[name].to_json() for name in STAGE_NAMES if name in run},
+        "stages": {name: _plain(run[name].to_json()) for name in STAGE_NAMES if name in run},
     }
+
+
+def _plain(o: Any) -> Any:
+    """Arrays as lists (until the orjson writer takes them as they are)."""
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, dict):
+        return {k: _plain(v) for k, v in o.items()}
+    if isinstance(o, list):
+        return [_plain(v) for v in o]
+    return o
 
 
 def json_document(runs: Sequence[Run], source: str | None = None) -> dict[str, Any]:
@@ -442,7 +453,7 @@ def write_outputs(runs: Sequence[Run], outdir: str | Path, source: str | None = 
             if stage in r:
                 put(f"{stem}-{stage.lower()}.csv", _trace_csv(r[stage]))
         if (r.model.plotter_output if plots is None else plots):
-            from .plots import response_figure, response_html
+            from .present.plots import response_figure, response_html
 
             for stage in ("RUN1", "RUN2"):
                 if stage in r:

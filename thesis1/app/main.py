@@ -359,7 +359,7 @@ class InterScreen(Screen):
 
     def _compare(self, model: Model, pole_set: int) -> None:
         try:
-            from ..methods.compare import compare
+            from ..analysis.compare import compare
         except ImportError:
             compare = None
         if compare is None or not callable(compare):

@@ -14,7 +14,7 @@ from textual.containers import VerticalScroll
 from textual.widget import Widget
 from textual.widgets import Static
 
-from ..plots import panels
+from ..present.plots import panels
 from ..report import stage_summary
 from ..stages import Run
 from .format import (coefficient_lines, crate_lines, eigenvalue_lines, mode_lines,

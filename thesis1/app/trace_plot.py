@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from textual_plotext import PlotextPlot
 
-from ..plots import draw_panel
+from ..present.plots import draw_panel
 
 
 class TracePlot(PlotextPlot):
     """The states of one panel (displacements, velocities, control effort) against time,
-    one colour per state, axes labelled with units — :func:`thesis1.plots.draw_panel`."""
+    one colour per state, axes labelled with units — :func:`thesis1.present.plots.draw_panel`."""
 
     DEFAULT_CSS = """
     TracePlot { height: 12; width: 1fr; }

@@ -32,7 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import PlacementError, assess, eigenvector_condition, is_controllable
+from .errors import PlacementError
+from .result import assess, eigenvector_condition, is_controllable
 
 __all__ = ["numerator_coefficients", "single_input_gain", "direct_gain", "QChoice", "choose_q",
            "default_q", "direct_placement", "objective_value"]
@@ -256,7 +257,7 @@ def _vector_text(q: np.ndarray) -> str:
 
 
 def direct_placement(A, B, poles, q=None, objective: str = "norm"):
-    """The :class:`~thesis1.methods.Placement` of K = q p, with q given or chosen.
+    """The :class:`~thesis1.placement.Placement` of K = q p, with q given or chosen.
 
     The notes say which q was used and, when it was chosen, how much it gains over
     q = (1, …, 1)/√m in the objective.

@@ -23,7 +23,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from .models import INTER_PARAMETERS, Model, ModelError, did_you_mean
+from ..models import INTER_PARAMETERS, Model, ModelError, did_you_mean
 
 __all__ = ["Sweep", "sweep", "sweep_values", "resolve_parameter", "sweep_table",
            "sweep_figure", "sweep_command", "PARAMETERS", "PROGRESS_THRESHOLD"]
@@ -153,7 +153,7 @@ def sweep(model: Model, param: str, values: Sequence[float],
         A value the parameter cannot take (e.g. eccentricity ≥ 1, clearance ≤ 0), naming the
         model and the field.
     """
-    from .stages import Context, abmat, eigen
+    from ..stages import Context, eigen, system_of
 
     if not model.is_rotor:
         raise ValueError(f"model {model.name!r} is a general (A, B) system: a sweep changes "
@@ -166,8 +166,7 @@ def sweep(model: Model, param: str, values: Sequence[float],
     try:
         for k, v in enumerate(values):
             variant = model.with_values(**{name: float(v)})
-            ctx = Context(model=variant, poles=())
-            ctx = ctx.with_result(abmat(ctx))
+            ctx = Context(model=variant, system=system_of(variant), poles=())
             lam = eigen(ctx).eigenvalues
             if rows:
                 lam = _track(rows[-1], lam)
@@ -214,7 +213,7 @@ def sweep_figure(result: Sweep, width: int = 100, height: int = 36, log: bool = 
     JSON keep them all)."""
     import plotext as plt
 
-    from .plots import _PLOTEXT_FAILURES, COLORS, _not_drawn
+    from ..present.plots import _PLOTEXT_FAILURES, COLORS, _not_drawn
 
     stride = max(1, -(-result.completed // (4 * width)))
     values = result.values[::stride]
@@ -281,7 +280,7 @@ def sweep_command(model: Model, args) -> int:
     Exit 0; bad input → one line on stderr (file, model, the option and what is wrong), exit 2;
     Ctrl-C → what was computed is printed, exit 130.
     """
-    from .report import dumps
+    from ..report import dumps
 
     source = getattr(args, "file", None)
 

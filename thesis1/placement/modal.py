@@ -22,7 +22,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import PlacementError, assess
+from .errors import PlacementError
+from .result import assess
 
 __all__ = ["modal_gain", "pair_poles", "modal_placement", "DIAGONALIZABLE_LIMIT"]
 
@@ -101,9 +102,9 @@ def _fmt(z: complex) -> str:
 
 
 def modal_placement(A, B, poles):
-    """The :class:`~thesis1.methods.Placement` of eq. 2.31, with a note for each pole that
+    """The :class:`~thesis1.placement.Placement` of eq. 2.31, with a note for each pole that
     lands more than 1e-6 (relative) away from where it was asked."""
-    from ..stages import POLE_WARNING
+    from ..poles import POLE_WARNING
 
     K, _, realified = modal_gain(A, B, poles)
     placement = assess("modal", A, B, K, poles)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import PlacementError
+from .errors import PlacementError
 
 __all__ = ["ackermann_gain", "last_row_of_inverse"]
 

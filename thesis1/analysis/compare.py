@@ -30,7 +30,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from ..report import format_number as _fmt
-from . import DESCRIPTIONS, METHODS, eigenvector_condition, gain_norm
+from ..placement import DESCRIPTIONS, METHODS, eigenvector_condition, gain_norm
 
 __all__ = ["Row", "Comparison", "compare", "compare_command", "settling_time", "COLUMNS",
            "SETTLING_BAND"]
@@ -124,7 +124,7 @@ class Comparison:
 
         Only methods that place the poles compete: a row whose pole error passes COE's failure
         limit (10 %) is shown but never best — its small gain buys the wrong poles."""
-        from ..stages import POLE_FAILURE
+        from ..poles import POLE_FAILURE
 
         out = {}
         for col in COLUMNS:
@@ -138,7 +138,7 @@ class Comparison:
         best = self.best.get(col)
         if best is None:
             return False
-        from ..stages import POLE_FAILURE
+        from ..poles import POLE_FAILURE
 
         ref = getattr(next(r for r in self.rows if r.method == best), col)
         v = getattr(row, col)
@@ -147,7 +147,7 @@ class Comparison:
 
     def to_text(self) -> str:
         """An aligned table, the best value of each column marked ``*``, then K and the notes."""
-        from ..report import _pole_text
+        from ..poles import pole_text as _pole_text
 
         head = [f"Model {self.model}, pole set {self.pole_set}: desired poles "
                 f"{_pole_text(self.poles)}"]

@@ -12,7 +12,7 @@ import warnings
 
 import numpy as np
 
-from . import PlacementError
+from .errors import PlacementError
 
 __all__ = ["robust_gain"]
 

@@ -1,0 +1,141 @@
+"""THESIS1's stages, in its order: ABMAT, EIGEN, RUN1, COM, TMAT, ATRA, SEIG, DEIG, GAIN, COE, RUN2.
+
+Each stage is a pure function named after its Fortran subroutine, in a module of the same name
+(``thesis1/stages/gain.py`` holds GAIN's result class and function).  It takes the immutable
+:class:`Context` (the model, its :class:`~thesis1.system.System`, the desired poles and the
+results of the stages before it) and returns a frozen result holding its named matrices;
+``sections()`` lists them under the Fortran's own headings for the presenters (text report,
+app), ``summary()`` says in one line what the stage found, ``to_json()`` gives plain data.
+
+>>> from thesis1 import load_models, run
+>>> model = load_models("data/models.toml")[2]          # Model III
+>>> result = run(model)                                  # the first pole set
+>>> result["GAIN"].K                                     # u = K x + v (eq. 2.69)
+
+Sign convention (the thesis's): u = K x + v, closed loop A + B K.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from ..system import System
+from .abmat import Abmat, abmat
+from .atra import Atra, atra
+from .base import Context, Kind, Role, Section, StageError
+from .coe import Coe, coe
+from .com import Com, com
+from .deig import Deig, deig
+from .eigen import Eigen, Mode, eigen, modes
+from .gain import Gain, gain
+from .run1 import Response, run1
+from .run2 import run2
+from .seig import Seig, seig
+from .tmat import Tmat, tmat
+
+__all__ = ["Context", "Section", "Kind", "Role", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
+           "run", "run_all", "abmat", "eigen", "run1", "com", "tmat", "atra", "seig", "deig",
+           "gain", "coe", "run2", "modes", "Abmat", "Eigen", "Mode", "Response", "Com", "Tmat",
+           "Atra", "Seig", "Deig", "Gain", "Coe"]
+
+StageFunction = Callable[[Context], Any]
+
+#: THESIS1's stages in its order (the main program of Appendix III).
+PIPELINE: tuple[tuple[str, StageFunction], ...] = (
+    ("ABMAT", abmat), ("EIGEN", eigen), ("RUN1", run1), ("COM", com), ("TMAT", tmat),
+    ("ATRA", atra), ("SEIG", seig), ("DEIG", deig), ("GAIN", gain), ("COE", coe),
+    ("RUN2", run2),
+)
+STAGE_NAMES: tuple[str, ...] = tuple(name for name, _ in PIPELINE)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One model and one pole set through the pipeline."""
+
+    model: Any
+    pole_set: int
+    poles: tuple[complex, ...]
+    context: Context
+    error: str | None = None
+
+    def __getitem__(self, stage: str) -> Any:
+        return self.context[stage]
+
+    def __contains__(self, stage: str) -> bool:
+        return stage in self.context
+
+    @property
+    def system(self) -> System:
+        return self.context.system
+
+    @property
+    def stages(self) -> Mapping[str, Any]:
+        return self.context.results
+
+    @property
+    def ok(self) -> bool:
+        """True when every stage ran and COE's check passed."""
+        return self.error is None and "COE" in self.context and self.context["COE"].ok
+
+    @property
+    def warnings(self) -> list[str]:
+        out = []
+        for result in self.context.results.values():
+            out += list(getattr(result, "warnings", ()))
+        coe_result = self.context.results.get("COE")
+        if coe_result is not None and coe_result.status != "ok" and not coe_result.warnings:
+            out.append("COE: " + coe_result.verdict)   # once: COE's own warning has the figure
+        return out
+
+    @property
+    def label(self) -> str:
+        return self.model.name if len(self.model.pole_sets) == 1 else \
+            f"{self.model.name} (pole set {self.pole_set})"
+
+    def summary(self, stage: str) -> str:
+        """One line saying what a stage found (or why it was not reached)."""
+        if stage not in self:
+            return f"{stage}: not reached" + (f" ({self.error})" if self.error else "")
+        return self[stage].summary()
+
+
+def system_of(model) -> System:
+    """The model's System: the one validation built, or (for a hand-made Model) a new one."""
+    system = getattr(model, "system", None)
+    return system if system is not None else System.from_model(model)
+
+
+def run(model, pole_set: int = 1, poles: Sequence[complex] | None = None,
+        until: str | None = None) -> Run:
+    """Run THESIS1's stages on one model and one of its pole sets (1-based).
+
+    ``poles`` overrides the model's pole set; ``until`` stops after the named stage.  A stage
+    that cannot go on stops the run with :attr:`Run.error` set; nothing is raised.
+    """
+    if poles is None:
+        if not 1 <= pole_set <= len(model.pole_sets):
+            raise ValueError(f"model {model.name!r} has {len(model.pole_sets)} pole set(s), "
+                             f"not {pole_set}")
+        poles = model.pole_sets[pole_set - 1]
+    ctx = Context(model=model, system=system_of(model),
+                  poles=tuple(complex(p) for p in poles), pole_set=pole_set)
+    error = None
+    for name, stage in PIPELINE:
+        try:
+            with np.errstate(all="ignore"):
+                ctx = ctx.with_result(stage(ctx))
+        except (StageError, np.linalg.LinAlgError) as e:
+            error = f"{name}: {e}"
+            break
+        if name == until:
+            break
+    return Run(model=model, pole_set=pole_set, poles=ctx.poles, context=ctx, error=error)
+
+
+def run_all(models: Sequence[Any]) -> list[Run]:
+    """Every model with every one of its pole sets, in file order."""
+    return [run(m, i + 1) for m in models for i in range(len(m.pole_sets))]

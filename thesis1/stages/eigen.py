@@ -1,0 +1,106 @@
+"""EIGEN: the open-loop eigenvalues (IMSL's EIGRF in THESIS1) and the modes as §4.1.1 reads them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar, Sequence
+
+import numpy as np
+
+from ..poles import complex_pair, pole_text
+from .base import Context, Kind, Section
+
+__all__ = ["Mode", "Eigen", "eigen", "modes"]
+
+
+def _finite(v: float) -> float | None:
+    return None if math.isinf(v) or math.isnan(v) else v
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One eigenvalue read as a mode (§4.1.1): ωn, ζ, time constant, 2 % settling time."""
+
+    eigenvalue: complex
+    natural_frequency: float
+    damping_ratio: float
+    time_constant: float
+    settling_time: float
+    direction: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {"eigenvalue": complex_pair(self.eigenvalue), "wn": self.natural_frequency,
+                "zeta": _finite(self.damping_ratio), "time_constant": _finite(self.time_constant),
+                "settling_time": _finite(self.settling_time), "direction": self.direction}
+
+
+def modes(A: np.ndarray, directions: Sequence[str]) -> list[Mode]:
+    """The modes of A, slowest first.
+
+    ``directions[i]`` names the direction state i belongs to (for the rotor "x", "x", "y",
+    "y"); a mode is given the direction whose states carry the largest part of its eigenvector.
+    """
+    values, vectors = np.linalg.eig(np.asarray(A, dtype=float))
+    order = np.lexsort((-values.imag, np.round(-values.real, 12)))
+    names = list(dict.fromkeys(directions))
+    member = np.array([[d == name for d in directions] for name in names], dtype=float)
+    out = []
+    for i in order:
+        lam = complex(values[i])
+        weight = member @ (np.abs(vectors[:, i]) ** 2)
+        wn = abs(lam)
+        sigma = -lam.real
+        zeta = sigma / wn if wn > 0 else float("nan")
+        tc = 1.0 / sigma if sigma != 0 else math.inf
+        out.append(Mode(eigenvalue=lam, natural_frequency=wn, damping_ratio=zeta,
+                        time_constant=tc if tc > 0 else math.inf,
+                        settling_time=4.0 * tc if tc > 0 else math.inf,
+                        direction=names[int(np.argmax(weight))]))
+    return out
+
+
+@dataclass(frozen=True)
+class Eigen:
+    """EIGEN: the eigenvalues of A and their modes."""
+
+    name: ClassVar[str] = "EIGEN"
+    title: ClassVar[str] = "open-loop eigenvalues and modes"
+    eigenvalues: np.ndarray
+    modes: tuple[Mode, ...]
+
+    @property
+    def settling_times(self) -> dict[str, float]:
+        """2 % settling time of each direction: that of its slowest mode (4/|σ|)."""
+        out: dict[str, float] = {}
+        for mode in self.modes:
+            out[mode.direction] = max(out.get(mode.direction, 0.0), mode.settling_time)
+        return out
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(self.eigenvalues.real < 0))
+
+    def summary(self) -> str:
+        st = ", ".join(f"{k}: {'inf' if math.isinf(v) else format(v, '.4g')} s"
+                       for k, v in self.settling_times.items())
+        return (f"EIGEN: {pole_text(self.eigenvalues)} — "
+                f"{'stable' if self.stable else 'NOT stable'}; 2 % settling {st}")
+
+    def sections(self) -> list[Section]:
+        return [Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
+                Section("MODES", list(self.modes), Kind.MODES)]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"eigenvalues": [complex_pair(z) for z in self.eigenvalues],
+                "modes": [m.to_json() for m in self.modes],
+                "settling_times": {k: _finite(v) for k, v in self.settling_times.items()},
+                "stable": self.stable}
+
+
+def eigen(ctx: Context) -> Eigen:
+    """EIGEN: eigenvalues of A, and per mode ωn, ζ, time constant, 2 % settling time (4/|σ|)
+    and the direction it belongs to, as §4.1.1 reads them by hand."""
+    ms = modes(ctx.system.A, ctx.system.directions)
+    return Eigen(eigenvalues=np.array([m.eigenvalue for m in ms], dtype=complex),
+                 modes=tuple(ms))

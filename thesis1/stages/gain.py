@@ -1,0 +1,84 @@
+"""GAIN: A*ₘ − Âₘ, K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) (eq. 2.74) and K = K̂ T (eq. 2.76); or K by another
+method of chapter 2 (:mod:`thesis1.placement`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from .. import canonical
+from ..placement import PlacementError, place
+from .base import Context, Section, StageError, as_lists
+from .com import Com
+from .deig import Deig
+from .seig import Seig
+from .tmat import Tmat
+
+__all__ = ["Gain", "gain"]
+
+
+@dataclass(frozen=True)
+class Gain:
+    """GAIN: the difference, K̂ and K of u = K x + v (eq. 2.69)."""
+
+    name: ClassVar[str] = "GAIN"
+    title: ClassVar[str] = "the feedback gain K = K̂ T"
+    difference: np.ndarray
+    K_hat: np.ndarray
+    K: np.ndarray
+    method: str = "luenberger"
+    notes: tuple[str, ...] = ()
+
+    def summary(self) -> str:
+        return "GAIN: K = " + "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]"
+                                        for row in self.K)
+
+    def sections(self) -> list[Section]:
+        out = [Section("DIFFERENCE OF EIGEN VALUES", self.difference),
+               Section("GAIN MATRIX", self.K_hat),
+               Section("TRANSFORMED GAIN MATRIX", self.K)]
+        return out + [Section.note(n) for n in self.notes]
+
+    def to_json(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"difference": as_lists(self.difference),
+                             "K_hat": as_lists(self.K_hat), "K": as_lists(self.K),
+                             "method": self.method}
+        if self.notes:
+            d["notes"] = list(self.notes)
+        return d
+
+
+def gain(ctx: Context) -> Gain:
+    """GAIN: K̂_c = B̂ₘ⁻¹ (A*ₘ − Âₘ) on the first n̄ columns (eq. 2.74), K̂ = [K̂_c, 0],
+    K = K̂ T (eq. 2.76).  Inputs the crate search did not use get zero gain.
+
+    A model whose ``method`` is not "luenberger" gets its K from :func:`thesis1.placement.place`
+    (ackermann, direct, modal, robust) instead; K̂ and the difference are then empty and the
+    notes say what the method reports (the q chosen, poles it misses)."""
+    method = ctx.model.method
+    if method != "luenberger":
+        try:
+            placement = place(method, ctx.system.A, ctx.system.B, ctx.get(Deig).poles,
+                              q=ctx.model.direct_q if method == "direct" else None,
+                              objective=ctx.model.direct_objective)
+        except PlacementError as e:
+            raise StageError(str(e)) from None
+        empty = np.zeros((0, 0))
+        return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
+                    notes=(f"K by {method}, not THESIS1's companion form",) + placement.notes)
+    c, s, d = ctx.get(Com), ctx.get(Seig), ctx.get(Deig)
+    try:
+        difference, K_hat = canonical.companion_gain(s.A_rows, s.B_rows, d.desired_rows,
+                                                     c.indices)
+    except np.linalg.LinAlgError:
+        raise StageError("B̂_m, the rows k_i of B̂, is singular: cannot solve eq. 2.74") from None
+    m = s.B_rows.shape[1]
+    notes = []
+    unused = [i + 1 for i in range(m) if not c.indices[i]]
+    if unused:
+        notes.append(f"input(s) {', '.join(map(str, unused))} not selected by the crate search: "
+                     f"zero gain")
+    return Gain(difference=difference, K_hat=K_hat, K=K_hat @ ctx.get(Tmat).T,
+                notes=tuple(notes))

@@ -1,0 +1,53 @@
+"""INV, TTRA and TMAT: P⁻¹, the rows e_i (eq. 2.61–2.62) and the transformation T (eq. 2.63)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from .. import canonical
+from ..poles import CONDITION_WARNING, digits_at_risk
+from .base import Context, Section, as_lists
+from .com import ROBUST_HINT, Com, companion_method
+
+__all__ = ["Tmat", "tmat"]
+
+
+@dataclass(frozen=True)
+class Tmat:
+    """INV, TTRA and TMAT: P⁻¹, the rows e_i and T."""
+
+    name: ClassVar[str] = "TMAT"
+    title: ClassVar[str] = "P⁻¹, the rows e_i and the transformation T"
+    P_inverse: np.ndarray
+    e: np.ndarray
+    T: np.ndarray
+    condition_T: float
+    warnings: tuple[str, ...] = ()
+
+    def summary(self) -> str:
+        return f"TMAT: T is {self.T.shape[0]}×{self.T.shape[1]}, cond(T) = {self.condition_T:.3g}"
+
+    def sections(self) -> list[Section]:
+        return [Section("INVERSE MATRIX", self.P_inverse),
+                Section("TRANSPOSE MATRIX", self.e),
+                Section("T-MATRIX", self.T)] + [Section.warning(w) for w in self.warnings]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"P_inverse": as_lists(self.P_inverse), "e": as_lists(self.e),
+                "T": as_lists(self.T), "condition_T": self.condition_T}
+
+
+def tmat(ctx: Context) -> Tmat:
+    """INV, TTRA, TMAT: P⁻¹, the rows e_i = row k_i of P⁻¹ (eq. 2.62), and T (eq. 2.63),
+    completed by W₁ᵀ for a partially controllable system (eq. 2.66–2.67)."""
+    c = ctx.get(Com)
+    tr = canonical.transformation(ctx.system.A, c.P, c.indices)
+    cond = float(np.linalg.cond(tr.T))
+    warnings: tuple[str, ...] = ()
+    if companion_method(ctx) and not cond <= CONDITION_WARNING:
+        warnings = (f"TMAT: cond(T) = {cond:.1e}: the companion form is ill-conditioned and "
+                    f"may lose up to {digits_at_risk(cond)} digits; {ROBUST_HINT}",)
+    return Tmat(P_inverse=tr.P_inverse, e=tr.e, T=tr.T, condition_T=cond, warnings=warnings)
