@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
+import resource
+import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
 
@@ -153,7 +158,7 @@ def test_help_imports_nothing_numeric():
                           "with contextlib.redirect_stdout(io.StringIO()):\n"
                           "    try:\n        cli.main(['--help'])\n"
                           "    except SystemExit:\n        pass")
-    assert not {"numpy", "scipy", "textual", "plotext"} & mods
+    assert not {"numpy", "scipy", "textual", "plotext", "rich"} & mods
 
 
 def test_batch_mode_never_imports_textual():
@@ -163,8 +168,13 @@ def test_batch_mode_never_imports_textual():
     assert "numpy" in mods and "textual" not in mods
 
 
+# The console script pip installed beside this interpreter: found without PATH, so the tests
+# pass with the README's two quickstart commands exactly as written.
+THESIS1 = Path(sys.executable).parent / "thesis1"
+
+
 def test_console_script_runs_from_another_directory(tmp_path):
-    res = subprocess.run(["thesis1", "models", str(MODELS_TOML)], capture_output=True,
+    res = subprocess.run([str(THESIS1), "models", str(MODELS_TOML)], capture_output=True,
                          text=True, cwd=tmp_path)
     assert res.returncode == 0 and "double-integrator" in res.stdout
 
@@ -177,3 +187,195 @@ def test_negative_sweep_limits_need_no_equals_sign(capsys):
     assert [r[0] for r in rows] == ["-1", "0", "1"]
     # The rotation is orthogonal: the eigenvalues do not move with the attitude angle.
     assert rows[0][1:] == rows[2][1:]
+
+
+def test_negative_values_stay_values_for_other_options_too(capsys):
+    """Only --from and --to glue: a negative --steps is still refused by the sweep."""
+    code, out, err = run_cli(capsys, "sweep", str(MODELS_TOML), "--model", "III", "--param",
+                             "mass", "--from", "-5", "--to", "-1")
+    assert code == 2 and out == ""
+    assert err.startswith(f"thesis1: {MODELS_TOML}: model 'III': --from -5: mass ")
+
+
+def test_help_lists_every_command_of_the_table(capsys):
+    from thesis1.cli import COMMANDS
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--help"])
+    out = capsys.readouterr().out
+    assert exc.value.code == 0
+    for name, _, help_ in COMMANDS:
+        line = next(line for line in out.splitlines() if line.startswith(f"  thesis1 {name} "))
+        assert line.endswith(help_)
+    assert [n for n, _, _ in COMMANDS] == ["run", "models", "compare", "sweep"]
+
+
+def test_every_command_module_has_the_two_functions():
+    import importlib
+
+    from thesis1.cli import COMMANDS
+
+    for name, module, _ in COMMANDS + (("app", "app", ""),):
+        mod = importlib.import_module(f"thesis1.cli.{module}")
+        assert callable(mod.add_arguments) and callable(mod.handle), name
+
+
+def test_argument_error_is_one_line_and_exit_2(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", str(MODELS_TOML), "--format", "xml"])
+    out, err = capsys.readouterr()
+    assert exc.value.code == 2 and out == ""
+    assert err == ("thesis1 run: argument --format: invalid choice: 'xml' "
+                   "(choose from 'text', 'json')\n")
+
+
+# --- issue 12.8: small things -----------------------------------------------------------------
+
+def test_empty_out_is_refused(capsys, tmp_path):
+    code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "III", "--out", "")
+    assert (code, out) == (2, "")
+    assert err == "thesis1: --out: expected a folder name, got ''\n"
+
+
+def test_a_model_named_twice_runs_once(capsys, tmp_path):
+    code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "III", "--model", "I",
+                             "--model", "III", "--format", "json", "--out", str(tmp_path / "o"))
+    assert code == 0
+    runs = json.loads(out)["runs"]
+    assert [(r["model"], r["pole_set"]) for r in runs] == [("III", 1), ("III", 2), ("I", 1),
+                                                         ("I", 2)]
+    wrote = err.splitlines()
+    assert len(wrote) == len(set(wrote)) == 10    # 8 CSVs, the report and the JSON, once each
+
+
+def test_dangling_symlink_as_out_says_what_is_there(capsys, tmp_path):
+    link = tmp_path / "out"
+    link.symlink_to(tmp_path / "gone")
+    code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "III", "--out",
+                             str(link))
+    assert (code, out) == (2, "")
+    assert err == f"thesis1: --out {link}: is a dangling symbolic link to {tmp_path / 'gone'}\n"
+    assert not (tmp_path / "gone").exists()
+    code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "III", "--out",
+                             str(link / "sub"))
+    assert code == 2
+    assert err == (f"thesis1: --out {link / 'sub'}: {link} is a dangling symbolic link to "
+                   f"{tmp_path / 'gone'}\n")
+
+
+# --- exit 3: I/O and resource failures, with real processes ------------------------------------
+
+def _thesis1(*args, **kw) -> subprocess.CompletedProcess:
+    kw.setdefault("stdout", subprocess.PIPE)
+    return subprocess.run([str(THESIS1), *args], stderr=subprocess.PIPE, text=True,
+                          timeout=120, **kw)
+
+
+@pytest.mark.parametrize("command", [
+    ["models"], ["run"], ["run", "--format", "json"], ["compare", "--model", "III"],
+    ["sweep", "--model", "III", "--param", "mass", "--from", "20", "--to", "30", "--steps", "3"]])
+def test_full_stdout_is_one_line_and_exit_3(command):
+    with open("/dev/full", "w") as full:
+        res = _thesis1(command[0], str(MODELS_TOML), *command[1:], stdout=full)
+    assert res.returncode == 3
+    assert res.stderr == "thesis1: cannot write to standard output: No space left on device\n"
+
+
+@pytest.mark.parametrize("command", ["models", "run", "compare"])
+def test_closed_stdout_is_one_line_and_exit_3(command):
+    res = subprocess.run(["bash", "-c", f'"$0" {command} "$1" >&-', str(THESIS1),
+                          str(MODELS_TOML)], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 3
+    assert res.stderr == "thesis1: standard output is closed\n"
+
+
+def test_reader_that_goes_away_is_not_a_failure():
+    """``thesis1 run FILE | head -1``: the rest is dropped, the run's own exit code, no noise."""
+    proc = subprocess.Popen([str(THESIS1), "run", str(MODELS_TOML)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE)
+    first = proc.stdout.readline()
+    proc.stdout.close()
+    err = proc.stderr.read()
+    assert proc.wait(timeout=120) == 0
+    assert first.startswith(b"=") or first.strip()
+    assert err == b""
+
+
+def _big_run2(tmp_path, steps: int = 10_000_000) -> Path:
+    f = tmp_path / "big.toml"
+    f.write_text('[[model]]\nname = "big"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\n'
+                 f'poles = [-1, -2]\nrun2 = {{ steps = {steps} }}\n')
+    return f
+
+
+def test_out_of_memory_is_one_line_and_exit_3(tmp_path):
+    """RLIMIT_AS at 300 MB: enough for the interpreter and numpy, not for 10⁷ RUN2 samples."""
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (300 * 2**20, 300 * 2**20))
+
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    res = _thesis1("run", str(_big_run2(tmp_path)), "--format", "json", preexec_fn=limit,
+                   env=env)
+    assert res.returncode == 3 and res.stdout == ""
+    assert res.stderr == "thesis1: out of memory\n"
+
+
+def test_out_dir_that_fails_at_write_time_is_exit_3(tmp_path):
+    """A file-size limit (the disk-full case without filling a disk): the folder passes the
+    check before the run, the first CSV cannot be written."""
+    def limit():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (10_000, 10_000))
+
+    out = tmp_path / "out"
+    res = _thesis1("run", str(MODELS_TOML), "--model", "III", "--out", str(out),
+                   preexec_fn=limit)
+    assert res.returncode == 3 and res.stdout == ""
+    assert res.stderr == f"thesis1: --out {out}: cannot write: File too large\n"
+
+
+def test_ctrl_c_exits_130_with_one_line(tmp_path):
+    """SIGINT in the middle of a 2·10⁶-step RUN2 (about 6 s of work)."""
+    proc = subprocess.Popen([str(THESIS1), "run", str(_big_run2(tmp_path, 2_000_000)),
+                             "--format", "json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and out == ""
+    assert err == "thesis1: interrupted\n"
+
+
+# --- the progress bar: rich on a terminal, nothing otherwise -----------------------------------
+
+_PROGRESS = ("import sys\nfrom thesis1.cli.progress import progress\n"
+             "with progress(3, 'sweep') as bar:\n    bar.advance(1)\n    bar.advance(2)\n"
+             "print(bar.completed, 'rich' in sys.modules)")
+
+
+def test_progress_draws_nothing_into_a_pipe():
+    res = subprocess.run([sys.executable, "-c", _PROGRESS], capture_output=True, text=True)
+    assert (res.returncode, res.stdout, res.stderr) == (0, "3 False\n", "")
+
+
+def test_progress_draws_a_bar_on_a_terminal():
+    import pty
+
+    master, slave = pty.openpty()
+    res = subprocess.run([sys.executable, "-c", _PROGRESS], stderr=slave,
+                         stdout=subprocess.PIPE, text=True, timeout=60)
+    os.close(slave)
+    drawn = b""
+    while True:
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:             # EIO: the other side is closed
+            break
+        if not chunk:
+            break
+        drawn += chunk
+    os.close(master)
+    assert (res.returncode, res.stdout) == (0, "3 True\n")
+    text = drawn.decode()
+    assert "sweep" in text and "0/3" in text and "3/3" in text
+    assert text.endswith("\x1b[2K")     # transient: the bar is erased at the end

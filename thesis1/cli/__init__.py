@@ -98,12 +98,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(rest)
     except KeyboardInterrupt:
         return 130
-    if name is not None and sys.stdout is None:
-        from .errors import say
-
-        say("standard output is closed")
-        return EXIT_IO
-    return run_guarded(module.handle, args)
+    return run_guarded(module.handle, args, batch=name is not None)
 
 
 if __name__ == "__main__":

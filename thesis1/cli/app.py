@@ -17,12 +17,12 @@ def handle(args) -> int:
 
     from ..models import ModelError, bundled_models_path
     from .common import load
-    from .errors import EXIT_OK, emit
+    from .errors import EXIT_OK
 
     if args.version:
         from .. import __version__
 
-        emit(f"thesis1 {__version__}\n")
+        print(f"thesis1 {__version__}")
         return EXIT_OK
     path = args.file or str(bundled_models_path())
     models = load(path)

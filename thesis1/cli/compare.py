@@ -15,7 +15,7 @@ def add_arguments(p) -> None:
 
 def handle(args) -> int:
     """Load the models and compare (a `ModelError` is turned into exit 2 by the caller)."""
-    from ..methods.compare import compare_command
+    from ..analysis.compare import compare_command
     from .common import load
 
     models = load(args.file, args.model)

@@ -48,20 +48,61 @@ def note(message: str) -> None:
         pass
 
 
-def _silence_stdout() -> None:
-    """Point file descriptor 1 at /dev/null, so the interpreter's last flush of what is left
-    in sys.stdout's buffer cannot fail again (and print "Exception ignored ...")."""
+def _silence_stdout(stream) -> None:
+    """Point ``stream``'s file descriptor at /dev/null, so the interpreter's last flush of what
+    is left in its buffer cannot fail again (and print "Exception ignored ...")."""
+    try:
+        fd = stream.fileno()
+    except (OSError, ValueError, AttributeError):     # not a file (a test's capture): no flush
+        return                                       # at exit to worry about
     try:
         devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        os.dup2(devnull, fd)
         os.close(devnull)
-    except (OSError, ValueError, AttributeError):
+    except OSError:
         pass
 
 
-def _stdout_failed(e: OSError) -> ResourceError:
-    _silence_stdout()
-    return ResourceError(f"cannot write to standard output: {e.strerror or e}")
+class _GuardedStdout:
+    """sys.stdout while a batch command runs: the one place where writing to standard output
+    fails.  A reader that went away (broken pipe) drops the rest silently, so the command still
+    returns its own exit code; anything else (disk full, EIO) is a `ResourceError` (exit 3).
+    Everything else is the real stream's (isatty, fileno, encoding, buffer ...)."""
+
+    def __init__(self, stream):
+        self._stream = stream
+        self._gone = False
+
+    def _guard(self, call, *args):
+        if self._gone:
+            return None
+        try:
+            return call(*args)
+        except BrokenPipeError:
+            self._gone = True
+            _silence_stdout(self._stream)
+        except OSError as e:
+            self._gone = True
+            _silence_stdout(self._stream)
+            raise ResourceError(f"cannot write to standard output: {e.strerror or e}") \
+                from None
+        return None
+
+    def write(self, text: str):
+        """Write ``text`` (see the class)."""
+        return self._guard(self._stream.write, text)
+
+    def writelines(self, lines) -> None:
+        """Write each of ``lines``."""
+        for line in lines:
+            self.write(line)
+
+    def flush(self) -> None:
+        """Flush (see the class)."""
+        self._guard(self._stream.flush)
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
 
 
 def stdout_open() -> None:
@@ -71,38 +112,27 @@ def stdout_open() -> None:
 
 
 def emit(text: str) -> None:
-    """Write ``text`` to stdout and flush.  A reader that went away (broken pipe) drops the
-    rest silently; anything else (disk full, closed) is a `ResourceError` (exit 3)."""
+    """Write ``text`` to standard output and flush; failures as `_GuardedStdout` says."""
     stdout_open()
-    try:
-        sys.stdout.write(text)
-        sys.stdout.flush()
-    except BrokenPipeError:
-        _silence_stdout()
-    except OSError as e:
-        raise _stdout_failed(e) from None
+    sys.stdout.write(text)
+    sys.stdout.flush()
 
 
-def _final_flush() -> None:
-    if sys.stdout is None:
-        return
-    try:
-        sys.stdout.flush()
-    except BrokenPipeError:
-        _silence_stdout()
-    except OSError as e:
-        raise _stdout_failed(e) from None
-    except ValueError:                # closed by the handler
-        pass
+def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -> int:
+    """Run one command's ``handle(args)`` and map every failure to its exit code and line.
 
-
-def run_guarded(handler: Callable[[object], int], args) -> int:
-    """Run one command's ``handle(args)`` and map every failure to its exit code and line."""
+    A batch command runs with sys.stdout guarded (`_GuardedStdout`) and refused when closed;
+    the app keeps the real streams (Textual drives the terminal itself)."""
     from ..models import ModelError     # models imports nothing numeric
 
+    real = sys.stdout
     try:
+        if batch:
+            stdout_open()
+            sys.stdout = _GuardedStdout(real)
         code = handler(args)
-        _final_flush()
+        if sys.stdout is not None:
+            sys.stdout.flush()
         return code
     except ModelError as e:
         say(str(e))
@@ -116,10 +146,10 @@ def run_guarded(handler: Callable[[object], int], args) -> int:
     except MemoryError:
         say("out of memory")
         return EXIT_IO
-    except BrokenPipeError:
-        _silence_stdout()
-        return EXIT_OK
     except OSError as e:
         where = f"{e.filename}: " if e.filename else ""
         say(f"{where}{e.strerror or e}")
         return EXIT_IO
+    finally:
+        if batch:
+            sys.stdout = real

@@ -21,7 +21,7 @@ def add_arguments(p) -> None:
 
 def handle(args) -> int:
     """Load the model and sweep (a `ModelError` is turned into exit 2 by the caller)."""
-    from ..sweep import sweep_command
+    from ..analysis.sweep import sweep_command
     from .common import load
 
     models = load(args.file, [args.model])
