@@ -1,0 +1,335 @@
+"""Models back to TOML: the edited ``[[model]]`` tables updated in place, comments kept.
+
+The app edits a model through :meth:`thesis1.models.Model.with_values`; saving writes the new
+values into the file the models came from (or into a new file), changing only the values that
+differ.  Everything else in the file stays as it was: comments, blank lines, key order, the
+other models, and the way each unchanged value was written (``1e-3`` stays ``1e-3``, ``6`` for
+numerical output stays ``6``, a pole list keeps its order).  A value is unchanged when the
+table as the file holds it validates to the same thing.  New numbers are written in their
+shortest form (``-1.1``, never ``-1.1000000000000001``).  This is tomlkit's job: it parses
+TOML into a document that remembers its layout.
+
+The text is checked before it is written: it must load back through
+:func:`thesis1.models.parse_models` to exactly the models being saved, or nothing is written.
+The file is replaced atomically, keeping its permissions (a new file gets what ``open()``
+would give under the umask), its UTF-8 BOM and its line endings if it had them; a symbolic
+link stays a link and its target is updated.
+
+Plain module: no Textual import.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+import stat
+from pathlib import Path
+from typing import Any, Sequence
+
+import tomlkit
+from tomlkit.items import AoT, Array, InlineTable, Item, Table
+
+from .errors import ModelError
+from .load import Model, build_model, decode_models, parse_models, read_models_bytes
+from .schema import DEFAULTS, EXCLUSIVE, FIELD, Field, parse_pole
+
+__all__ = ["updated_text", "save_models", "new_document", "write_keeping_mode"]
+
+
+def _same(old: Any, new: Any) -> bool:
+    """Whether a value in the file already means ``new`` (so it must not be rewritten)."""
+    if isinstance(new, (list, tuple)) and len(new) == 1 and isinstance(old, (int, float)):
+        return _same(old, new[0])  # `reference = 1.0` is read as [1.0]
+    if isinstance(old, bool) or isinstance(new, bool):
+        return type(old) is type(new) and old == new
+    if isinstance(old, (int, float)) and isinstance(new, (int, float)):
+        return float(old) == float(new)
+    if isinstance(old, (str, int, float)) and isinstance(new, (str, int, float)):
+        # Poles: "-1+0.5j" and -1.25 are written either way; compare what they mean.
+        if isinstance(old, str) and isinstance(new, str) and old == new:
+            return True
+        try:
+            return parse_pole(old) == parse_pole(new)
+        except ValueError:
+            return False
+    if isinstance(old, (list, tuple)) and isinstance(new, (list, tuple)):
+        return len(old) == len(new) and all(_same(a, b) for a, b in zip(old, new))
+    if isinstance(old, dict) and isinstance(new, dict):
+        return old.keys() == new.keys() and all(_same(old[k], new[k]) for k in old)
+    return old == new
+
+
+def _plain(value: Any) -> Any:
+    """A tomlkit item as plain Python data."""
+    return value.unwrap() if isinstance(value, Item) else value
+
+
+def _keep_comment_column(container: Any, key: Any, old_item: Any) -> None:
+    """After replacing ``container[key]``, keep its end-of-line comment where it was."""
+    if not isinstance(container, (Table, InlineTable)):
+        return
+    new_item = container.item(key)
+    if not isinstance(old_item, Item) or not isinstance(new_item, Item):
+        return
+    if not old_item.trivia.comment:
+        return
+    grow = len(new_item.as_string()) - len(old_item.as_string())
+    ws = old_item.trivia.comment_ws
+    if grow > 0:
+        ws = " " * max(1, len(ws) - grow)
+    elif grow < 0:
+        ws = ws + " " * (-grow)
+    new_item.trivia.comment = old_item.trivia.comment
+    new_item.trivia.comment_ws = ws
+
+
+def _is_default_text(spec: Field | None, value: Any) -> bool:
+    """Whether ``value`` (as the file holds it) is what leaving the key out means."""
+    return spec is not None and spec.default is not None and _same(_plain(value), spec.default)
+
+
+def _update(container: Any, key: Any, new: Any, spec: Field | None = None) -> None:
+    """Set ``container[key]`` to ``new``, touching only the parts that differ.
+
+    Arrays are updated element by element (grown or shortened at the end), tables key by key
+    (a key the new value leaves out goes, unless it spells the default); whatever already
+    means the new value keeps its text.
+    """
+    old = container.item(key) if isinstance(container, (Table, InlineTable)) else container[key]
+    if _same(_plain(old), new):
+        return
+    if isinstance(old, Array) and isinstance(new, list):
+        for i, value in enumerate(new[: len(old)]):
+            _update(old, i, value)
+        while len(old) > len(new):
+            del old[len(old) - 1]
+        for value in new[len(old):]:
+            old.append(_toml_value(value))
+        return
+    if isinstance(old, (InlineTable, Table)) and isinstance(new, dict):
+        for k in [k for k in old.keys() if k not in new]:
+            sub = spec.sub(k) if spec is not None and k in {f.key for f in spec.keys} else None
+            if not _is_default_text(sub, old[k]):
+                del old[k]
+        for k, value in new.items():
+            if k in old:
+                sub = spec.sub(k) if spec is not None and k in {f.key for f in spec.keys} \
+                    else None
+                _update(old, k, value, sub)
+            else:
+                old[k] = _toml_value(value)
+        return
+    container[key] = _toml_value(new)
+    _keep_comment_column(container, key, old)
+
+
+def _toml_value(value: Any) -> Any:
+    """Plain data as tomlkit wants it: nested lists of rows stay on one line, as in the file."""
+    if isinstance(value, dict):
+        t = tomlkit.inline_table()
+        for k, v in value.items():
+            t[k] = _toml_value(v)
+        return t
+    if isinstance(value, (list, tuple)):
+        a = tomlkit.array()
+        for v in value:
+            a.append(_toml_value(v))
+        return a
+    return value
+
+
+#: What leaving a key out means (the schema's defaults): such values are not added to a table.
+_DEFAULTS = dict(DEFAULTS)
+
+
+def _is_default(key: str, value: Any) -> bool:
+    """Whether leaving ``key`` out of a table means ``value`` (the schema's defaults)."""
+    return key in _DEFAULTS and value == _DEFAULTS[key]
+
+
+def _as_pole_sets(data: dict[str, Any]) -> dict[str, Any]:
+    """``poles = [...]`` written as ``pole_sets = [[...]]`` (the file's way), order kept."""
+    if "poles" not in data:
+        return data
+    return {("pole_sets" if k == "poles" else k): ([v] if k == "poles" else v)
+            for k, v in data.items()}
+
+
+def _as_read(table: Any, index: int) -> dict[str, Any] | None:
+    """What the table says as it stands (``to_dict`` of its model), or None if it is not valid
+    on its own."""
+    try:
+        return build_model(_plain(table), index).to_dict()
+    except (ModelError, TypeError, ValueError, ArithmeticError):
+        return None
+
+
+def _update_table(table: Any, model: Model, index: int = 0) -> None:
+    """Write ``model`` into its ``[[model]]`` table in place."""
+    data = model.to_dict()
+    before = _as_read(table, index)
+    if "pole_sets" in table:
+        # One pole set written as a list of sets, as the file did.
+        data = _as_pole_sets(data)
+        before = None if before is None else _as_pole_sets(before)
+    # A model holds one key of each exclusive group (poles, pole_sets, specs; the observer's):
+    # drop the one it no longer uses.
+    for group in EXCLUSIVE:
+        if any(k in data for k in group):
+            for key in group:
+                if key in table and key not in data:
+                    del table[key]
+    for key, value in data.items():
+        if key in table:
+            if before is not None and before.get(key) == value:
+                continue                       # unchanged: keep it as the file spells it
+            _update(table, key, value, FIELD.get(key))
+        elif not _is_default(key, value):
+            table[key] = _toml_value(value)
+    # Keys the model now leaves out hold their default.  One the file set to something else
+    # was changed back: a choice or a switch is written as its default (its comment stays),
+    # anything else (a table, C, a description) is removed.
+    if before is None:
+        return
+    for key in [k for k in table.keys() if k in FIELD and k not in data and k in before]:
+        spec = FIELD[key]
+        if spec.kind in ("choice", "bool") and spec.default is not None:
+            _update(table, key, spec.default, spec)
+        else:
+            del table[key]
+
+
+def new_document(models: Sequence[Model]) -> str:
+    """A fresh models file holding ``models`` (for models that come from nowhere)."""
+    doc = tomlkit.document()
+    aot = tomlkit.aot()
+    for m in models:
+        t = tomlkit.table()
+        for key, value in m.to_dict().items():
+            t[key] = _toml_value(value)
+        aot.append(t)
+    doc["model"] = aot
+    return tomlkit.dumps(doc)
+
+
+def updated_text(text: str, models: Sequence[Model], path: str | None = None) -> str:
+    """The TOML ``text`` with the ``[[model]]`` tables of ``models`` (found by name) updated.
+
+    Models not in the text are appended as new tables.  Raises :class:`ModelError` when the
+    text is not a models file, or when the result would not load back to ``models``.
+    """
+    try:
+        doc = tomlkit.parse(text)
+    except Exception as e:  # tomlkit's ParseError and friends (RecursionError too)
+        raise ModelError(f"TOML syntax error: {e}", path=path) from None
+    tables = doc.get("model")
+    if tables is None:
+        tables = tomlkit.aot()
+        doc["model"] = tables
+    if not isinstance(tables, AoT):
+        raise ModelError("expected [[model]] tables (an array of tables)", path=path,
+                         field="model")
+    by_name = {str(t.get("name")): (i, t) for i, t in enumerate(tables)}
+    for m in models:
+        if m.name in by_name:
+            index, table = by_name[m.name]
+            _update_table(table, m, index)
+        else:
+            t = tomlkit.table()
+            for key, value in m.to_dict().items():
+                t[key] = _toml_value(value)
+            tables.append(t)
+    out = tomlkit.dumps(doc)
+    _check_round_trip(out, models, path)
+    return out
+
+
+def _check_round_trip(text: str, models: Sequence[Model], path: str | None) -> None:
+    loaded = {m.name: m for m in parse_models(text, path)}
+    for m in models:
+        back = loaded.get(m.name)
+        if back != m:
+            raise ModelError("the written file would not load back to the same parameters "
+                             "(nothing was written)", path=path, model=m.name)
+
+
+def write_keeping_mode(path: str | Path, text: str) -> Path:
+    """Replace the file ``path`` by ``text`` atomically, keeping what it was.
+
+    A temporary file beside it, then a rename: the file is either the old one or the new one,
+    whole.  An existing file keeps its permission bits (and its group, where allowed); a new
+    one is created as ``open()`` creates files (0666 less the umask: 0644 under umask 022).
+    A symbolic link is followed: its target is replaced and the link kept.  Returns the path
+    of the file written.  Raises OSError.
+    """
+    real = Path(os.path.realpath(path))
+    try:
+        old = os.stat(real)
+    except FileNotFoundError:
+        old = None
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
+    while True:
+        tmp = real.parent / f".{real.name}.{secrets.token_hex(6)}.tmp"
+        try:
+            fd = os.open(tmp, flags, 0o666)          # the kernel applies the umask
+            break
+        except FileExistsError:                      # pragma: no cover - 48 random bits
+            continue
+    try:
+        if old is not None:
+            mode = stat.S_IMODE(old.st_mode)
+            if hasattr(os, "fchmod"):
+                os.fchmod(fd, mode)
+            else:                                    # pragma: no cover - Windows
+                os.chmod(tmp, mode)
+            if hasattr(os, "fchown") and old.st_gid != os.fstat(fd).st_gid:
+                try:
+                    os.fchown(fd, -1, old.st_gid)
+                except OSError:
+                    pass
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, real)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return real
+
+
+def save_models(source: str | Path | None, models: Sequence[Model],
+                target: str | Path | None = None) -> Path:
+    """Write ``models`` into the file ``source`` (or into ``target``, a copy of ``source`` with
+    the models updated) atomically; returns the path written.
+
+    ``source`` may be None (no file yet): then ``target`` gets a fresh document.  Raises
+    :class:`ModelError` naming the file when it cannot be read, parsed or written.
+    """
+    dest = Path(target if target is not None else source)
+    bom, crlf = False, False
+    if source is not None and Path(source).exists():
+        data = read_models_bytes(source)
+        bom = data.startswith(b"\xef\xbb\xbf")
+        crlf = b"\r\n" in data
+        text = decode_models(data, str(source))
+        out = updated_text(text, models, str(dest))
+    else:
+        out = new_document(models)
+        _check_round_trip(out, models, str(dest))
+    if dest.is_dir():
+        raise ModelError("is a directory, not a models file", path=str(dest))
+    if dest.exists() and not dest.is_file():
+        raise ModelError("is not a regular file; nothing was written", path=str(dest))
+    if crlf:
+        out = out.replace("\r\n", "\n").replace("\n", "\r\n")
+    if bom:
+        out = "\ufeff" + out
+    try:
+        write_keeping_mode(dest, out)
+    except OSError as e:
+        raise ModelError(f"cannot write: {e.strerror or e}", path=str(dest)) from None
+    return dest
