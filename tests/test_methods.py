@@ -271,11 +271,17 @@ def test_robust_is_scipy_place_poles_with_the_thesis_sign(models, name):
         assert np.allclose(place("robust", A, B, poles).K, expected, rtol=1e-12)
 
 
-def test_robust_reports_scipys_refusal():
+def test_robust_refuses_a_pole_repeated_more_than_rank_B_times_before_scipy_does():
+    from scipy.signal import place_poles
+
     A = np.diag([-1.0, -2.0, -3.0])
     B = np.array([[1.0], [1.0], [1.0]])
-    with pytest.raises(PlacementError, match=r"^robust: scipy\.signal\.place_poles: "):
+    with pytest.raises(ValueError):              # scipy's own refusal, the oracle
+        place_poles(A, B, [-4, -4, -4])
+    with pytest.raises(PlacementError) as e:
         place("robust", A, B, [-4, -4, -4])
+    assert str(e.value) == ("robust: a pole repeated more times than rank B = 1 cannot be "
+                            "placed (-4 is asked 3 times); use method 'luenberger'")
 
 
 # --------------------------------------------------------------------------------- modal
@@ -373,10 +379,11 @@ def test_methods_registry_matches_the_models_file_choices():
      "unknown method 'akermann' (did you mean 'ackermann'?); methods: luenberger, ackermann, "
      "direct, modal, robust"),
     (lambda: place("robust", np.eye(2), [[1.0], [0.0]], [-1, -2, -3]),
+     "robust: expected 1 poles (the controllable part: 1 of 2 states) or 2, got 3"),
+    (lambda: place("robust", np.diag([1.0, 2.0]), [[1.0], [1.0]], [-1, -2, -3]),
      "robust: expected 2 poles (one per state), got 3"),
-    (lambda: place("modal", np.eye(2), [[1.0], [1.0]], [-1, -2]),
-     "modal: (A, B) is not completely controllable (1 of 2 states); only luenberger places "
-     "the poles of a partially controllable system"),
+    (lambda: place("modal", np.eye(2), [[1.0], [1.0]], [-1, -2, -3, -4]),
+     "modal: expected 1 poles (the controllable part: 1 of 2 states) or 2, got 4"),
     (lambda: place("direct", np.eye(2), np.eye(2), [complex(-1, 1), -1]),
      "the poles are not closed under conjugation: (-1+1j) has no partner (-1-1j)"),
     (lambda: place("robust", np.eye(2), np.eye(2), [-1, -2], q=[1, 0]),

@@ -20,7 +20,7 @@ from thesis1.models import Model, load_models
 from thesis1.poles import CONDITION_WARNING, POLE_WARNING
 from thesis1.stages import run
 
-HINT = 'try method = "robust"'
+HINT = 'try desired_form = "blocks", then method = "robust"'
 MODELS_TOML = Path(__file__).resolve().parent.parent / "data" / "models.toml"
 
 
@@ -77,7 +77,7 @@ def test_ill_conditioned_P_and_T_are_reported_with_their_condition_numbers():
     assert any(x.startswith("TMAT: cond(T) = ") for x in r.warnings)
 
 
-def test_pole_error_above_1e6_is_reported_with_the_figure():
+def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
     A, B, poles = vandermonde_case(8)
     r = run(system_model(A, B, poles))
     K = r["GAIN"].K
@@ -85,7 +85,9 @@ def test_pole_error_above_1e6_is_reported_with_the_figure():
     worst = errors.max()
     assert POLE_WARNING < worst < 0.1          # lost digits, but not a failed run
     (w,) = r["COE"].warnings
-    assert w == f"COE: largest relative pole error {r['COE'].max_pole_error:.1e} > 1e-06; {HINT}"
+    digits = math.floor(-math.log10(r["COE"].max_pole_error))
+    assert w == (f"COE: largest relative pole error {r['COE'].max_pole_error:.1e} > 1e-09 "
+                 f"({digits} correct digits); {HINT}")
     assert float(w.split("error ")[1].split(" ")[0]) == pytest.approx(worst, rel=0.06)
     assert r["COE"].status == "warning"
     assert w in r.warnings
@@ -103,10 +105,20 @@ def test_text_and_json_outputs_carry_the_warning(tmp_path):
 
 
 def test_well_conditioned_case_has_no_warning():
-    A, B, poles = vandermonde_case(5)             # cond(P) ≈ 2.6e4: 12 digits left
+    A, B, poles = vandermonde_case(4)             # 11 digits left: no warning
     r = run(system_model(A, B, poles))
     assert r.warnings == []
-    assert r["COE"].max_pole_error < 1e-7
+    assert r["COE"].max_pole_error < POLE_WARNING == 1e-9
+
+
+def test_seven_lost_digits_are_no_longer_silent():
+    """vandermonde_case(5) keeps 8 digits: below the old 1e-6 threshold, above 1e-9."""
+    A, B, poles = vandermonde_case(5)
+    r = run(system_model(A, B, poles))
+    errors = relative_errors_by_sorting(np.linalg.eigvals(A + B @ r["GAIN"].K), poles)
+    assert 1e-9 < errors.max() < 1e-6
+    assert r["COE"].status == "warning"
+    assert [w for w in r.warnings if w.startswith("COE: largest relative pole error")]
 
 
 def test_robust_method_is_not_told_to_use_robust():

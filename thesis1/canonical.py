@@ -24,7 +24,12 @@ __all__ = ["Crate", "crate_search", "controllability_indices", "controllability_
            "selected_controllability_matrix", "Transformation", "transformation",
            "companion_rows", "companion_matrix", "characteristic_coefficients",
            "transformed_system", "uncontrollable_part", "companion_gain", "CompanionDesign",
-           "companion_design", "DEFAULT_RANK_TOL"]
+           "companion_design", "DesiredForm", "desired_form", "partition_poles",
+           "DESIRED_FORMS", "DEFAULT_RANK_TOL"]
+
+#: The forms of the desired matrix A*: THESIS1's one companion matrix of degree n̄ (eq. 2.71),
+#: or one companion block per controllability index.
+DESIRED_FORMS = ("companion", "blocks")
 
 #: Relative size of the part of A^j b_i outside the span of the vectors already selected below
 #: which the vector counts as dependent.
@@ -319,15 +324,123 @@ class CompanionDesign:
     K: np.ndarray
 
 
+def _units(poles) -> list[tuple[complex, ...]]:
+    """The poles as real ones and conjugate pairs (+Im first)."""
+    rest = [complex(p) for p in poles]
+    out: list[tuple[complex, ...]] = []
+    while rest:
+        p = rest.pop(0)
+        if abs(p.imag) <= 1e-9 * max(1.0, abs(p)):
+            out.append((complex(p.real, 0.0),))
+            continue
+        j = min(range(len(rest)), key=lambda k: abs(rest[k] - p.conjugate()), default=None)
+        if j is None:
+            raise ValueError(f"the poles are not closed under conjugation: {p} has no partner")
+        q = rest.pop(j)
+        out.append((p, q) if p.imag > 0 else (q, p))
+    return out
+
+
+def partition_poles(poles, sizes: tuple[int, ...]) -> tuple[tuple[complex, ...], ...] | None:
+    """Deal the poles out to blocks of the given sizes: conjugate pairs stay together, and
+    poles are dealt by modulus, round robin, so that no block gets repeated or clustered roots
+    when that can be avoided (each block's companion matrix is then well conditioned).
+
+    Returns None when no partition keeps every pair together (more odd blocks than real poles).
+    """
+    units = sorted(_units(poles), key=lambda u: (abs(u[0]), -u[0].real, abs(u[0].imag)))
+    reals = sum(1 for u in units if len(u) == 1)
+    if sum(s % 2 for s in sizes) > reals:
+        return None
+    free = list(sizes)
+    blocks: list[list[complex]] = [[] for _ in sizes]
+    turn = 0
+    for k, u in enumerate(units):
+        rest = units[k + 1:]
+        rest_reals = sum(1 for v in rest if len(v) == 1)
+
+        def feasible(j: int) -> bool:
+            if free[j] < len(u):
+                return False
+            after = list(free)
+            after[j] -= len(u)
+            return sum(c % 2 for c in after) <= rest_reals
+
+        def spread(j: int) -> float:
+            # distance to the closest root already in block j (larger is better)
+            return min((abs(u[0] - z) / max(1.0, abs(u[0])) for z in blocks[j]), default=np.inf)
+
+        candidates = [j for j in range(len(sizes)) if feasible(j)]
+        if not candidates:
+            return None
+        order = candidates[turn % len(candidates):] + candidates[:turn % len(candidates)]
+        j = max(order, key=lambda j: (min(spread(j), 1e300), -order.index(j)))
+        blocks[j] += list(u)
+        free[j] -= len(u)
+        turn += 1
+    return tuple(tuple(b) for b in blocks)
+
+
+@dataclass(frozen=True)
+class DesiredForm:
+    """The desired matrix A* and how the poles were given to its blocks."""
+
+    form: str
+    matrix: np.ndarray
+    sizes: tuple[int, ...]
+    partition: tuple[tuple[complex, ...], ...]
+    note: str = ""
+
+
+def desired_form(poles, indices: tuple[int, ...], form: str = "companion") -> DesiredForm:
+    """A* for the poles: THESIS1's single companion matrix of degree n̄ (eq. 2.71,
+    ``form="companion"``), or (``form="blocks"``) block-diagonal with one companion block per
+    nonzero controllability index p_i, the poles dealt out by :func:`partition_poles`.
+
+    Both have the structure of Â outside the rows k_i (ones on the superdiagonal inside each
+    chain of the crate), so K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) of eq. 2.74 places them; the block form's
+    characteristic polynomials have degree p_i instead of n̄, so their roots are far less
+    sensitive to rounding.  When the pairs cannot be kept together with the blocks p_i, two
+    neighbouring odd blocks are merged into one companion block (the note says so).
+    """
+    if form not in DESIRED_FORMS:
+        raise ValueError(f"desired form must be one of {', '.join(DESIRED_FORMS)}, got {form!r}")
+    poles = [complex(p) for p in poles]
+    n_bar = len(poles)
+    if form == "companion" or n_bar == 0:
+        AD = companion_matrix(poles) if poles else np.zeros((0, 0))
+        return DesiredForm("companion", AD, (n_bar,) if n_bar else (), (tuple(poles),))
+    sizes = [p for p in indices if p]
+    note = ""
+    partition = partition_poles(poles, tuple(sizes))
+    while partition is None and len(sizes) > 1:
+        # merge the first two neighbouring odd blocks (or the last two) and try again
+        odd = [i for i in range(len(sizes) - 1) if sizes[i] % 2 and sizes[i + 1] % 2]
+        i = odd[0] if odd else len(sizes) - 2
+        sizes[i:i + 2] = [sizes[i] + sizes[i + 1]]
+        note = (f"blocks merged to {tuple(sizes)} so that every complex pair stays in one "
+                f"block")
+        partition = partition_poles(poles, tuple(sizes))
+    if partition is None:                                   # pragma: no cover (one block)
+        partition = (tuple(poles),)
+    AD = np.zeros((n_bar, n_bar))
+    k = 0
+    for size, block in zip(sizes, partition):
+        AD[k:k + size, k:k + size] = companion_matrix(block)
+        k += size
+    return DesiredForm("blocks", AD, tuple(sizes), partition, note)
+
+
 def companion_design(A: np.ndarray, B: np.ndarray, poles, selection: str = "rows",
-                     tol: float = DEFAULT_RANK_TOL) -> CompanionDesign:
+                     tol: float = DEFAULT_RANK_TOL, form: str = "companion") -> CompanionDesign:
     """K of u = K x + v by the multi-input controllable companion form, from the same functions
     the stages COM … GAIN call: :func:`crate_search` (§2.4.4),
     :func:`selected_controllability_matrix` (eq. 2.55), :func:`transformation` (eq. 2.63),
     :func:`transformed_system` (eq. 2.58), :func:`companion_rows` (eq. 2.73),
     :func:`companion_matrix` (eq. 2.71) and :func:`companion_gain` (eq. 2.74).
 
-    ``poles`` are the n̄ poles to place (n̄ = the controllable dimension).
+    ``poles`` are the n̄ poles to place (n̄ = the controllable dimension); ``form`` is the
+    desired form (:func:`desired_form`).
     """
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
@@ -341,7 +454,7 @@ def companion_design(A: np.ndarray, B: np.ndarray, poles, selection: str = "rows
     if len(poles) != crate.rank:
         raise ValueError(f"expected {crate.rank} poles for the controllable part, got "
                          f"{len(poles)}")
-    AD = companion_matrix(poles) if poles else np.zeros((0, 0))
+    AD = desired_form(poles, crate.indices, form).matrix
     difference, K_hat = companion_gain(A_hat[idx, :], B_hat[idx, :], AD[idx, :], crate.indices)
     return CompanionDesign(crate=crate, P=P, transformation=tr, A_hat=A_hat, B_hat=B_hat,
                            rows=rows, desired=AD, difference=difference, K_hat=K_hat,

@@ -15,21 +15,24 @@ numpy arrays:
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Iterable, Sequence
 
 import numpy as np
 
 __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_eigenvalues", "match_poles", "relative_errors",
-           "correct_digits", "digits_at_risk", "complex_text", "pole_text", "complex_pair"]
+           "correct_digits", "digits_at_risk", "complex_text", "pole_text", "complex_pair",
+           "Requested", "split_requested", "Stability", "stability", "stabilisable",
+           "UNCONTROLLABLE_MATCH"]
 
-#: COE warns when the largest relative pole error passes this ...
-POLE_WARNING = 1e-6
+#: COE warns when the largest relative pole error passes this (seven of sixteen digits lost) ...
+POLE_WARNING = 1e-9
 #: ... and fails the run past this.
 POLE_FAILURE = 0.1
 #: COM and TMAT warn when cond(P) or cond(T) passes this: the companion form may then lose
 #: up to log10(cond) of the 16 digits (measured in benchmarks/bench_numerics.py).
-CONDITION_WARNING = 1e10
+CONDITION_WARNING = 1e8
 #: Relative distance within which two poles count as a conjugate pair (and Im as zero).
 CONJUGATE_TOL = 1e-9
 
@@ -181,3 +184,141 @@ def complex_text(z: complex, digits: int = 6) -> str:
 def pole_text(poles: Iterable[complex], digits: int = 6) -> str:
     """A pole list in text, comma separated."""
     return ", ".join(complex_text(p, digits) for p in poles)
+
+
+#: A requested pole within this relative distance of an uncontrollable eigenvalue is "met" by it.
+UNCONTROLLABLE_MATCH = 1e-6
+
+
+@dataclass(frozen=True)
+class Requested:
+    """The requested poles of a partially controllable system, sorted out (§2.4.6).
+
+    ``placed`` are the n̄ poles the controllable part is given; ``met`` the requested poles an
+    uncontrollable eigenvalue already has; ``unreachable`` the requested poles no feedback can
+    reach (a pole was asked for where an uncontrollable eigenvalue is not).
+    """
+
+    placed: tuple[complex, ...]
+    met: tuple[complex, ...]
+    unreachable: tuple[complex, ...]
+
+
+def split_requested(poles: Sequence[complex], n_bar: int,
+                    uncontrollable: Sequence[complex]) -> Requested:
+    """Which of the requested poles the controllable part is to be given.
+
+    Given n̄ poles, all are placed.  Given n = n̄ + (n − n̄) poles, each uncontrollable
+    eigenvalue takes the requested pole it equals (relative distance ≤
+    :data:`UNCONTROLLABLE_MATCH`, pairing by :func:`match_poles`); those are met.  Of the rest,
+    n̄ are placed; when some uncontrollable eigenvalue was matched by none, the poles nearest to
+    such eigenvalues are left out and reported as unreachable — never dropped silently.
+
+    Raises ValueError when the count is neither n̄ nor n.
+    """
+    poles = [complex(p) for p in poles]
+    unc = np.asarray(list(uncontrollable), dtype=complex)
+    n = n_bar + len(unc)
+    if len(poles) == n_bar:
+        return Requested(tuple(poles), (), ())
+    if len(poles) != n:
+        raise ValueError(f"expected {n_bar} poles (the controllable part: {n_bar} of {n} "
+                         f"states) or {n}, got {len(poles)}")
+    remaining = list(range(len(poles)))
+    met: list[int] = []
+    if len(unc):
+        # each uncontrollable eigenvalue's best partner among the requested poles
+        matched, errors = match_poles(np.asarray(poles), unc)
+        free = set(range(len(poles)))
+        for z, err in sorted(zip(matched, errors), key=lambda t: t[1]):
+            if err <= UNCONTROLLABLE_MATCH:
+                j = min(free, key=lambda k: abs(poles[k] - z))
+                free.discard(j)
+                met.append(j)
+        remaining = [k for k in range(len(poles)) if k not in met]
+    unreachable: list[int] = []
+    while len(remaining) > n_bar:
+        # a requested pole for which no uncontrollable eigenvalue is there: the one nearest
+        # to an unmatched uncontrollable eigenvalue cannot be reached
+        free_unc = [z for z in unc if min((abs(poles[j] - z) for j in met),
+                                          default=np.inf) > 0] or list(unc)
+        j = min(remaining, key=lambda k: min(abs(poles[k] - z) for z in free_unc))
+        remaining.remove(j)
+        unreachable.append(j)
+    return Requested(tuple(poles[k] for k in remaining), tuple(poles[k] for k in met),
+                     tuple(poles[k] for k in unreachable))
+
+
+@dataclass(frozen=True)
+class Stability:
+    """How the eigenvalues of a matrix lie: ``"asymptotically stable"`` (all Re < −tol),
+    ``"marginally stable"`` (some on the imaginary axis, each semisimple) or ``"unstable"``
+    (Re > tol, or an eigenvalue on the axis that is repeated with fewer eigenvectors than its
+    multiplicity, e.g. the double zero of a rigid-body mode), with the tolerance used."""
+
+    verdict: str
+    tolerance: float
+    on_axis: tuple[complex, ...] = ()
+    unstable: tuple[complex, ...] = ()
+    reasons: tuple[str, ...] = ()
+
+    @property
+    def asymptotic(self) -> bool:
+        return self.verdict == "asymptotically stable"
+
+    def text(self) -> str:
+        if self.asymptotic:
+            return self.verdict
+        if self.verdict == "marginally stable":
+            return f"marginally stable (on the imaginary axis: {pole_text(self.on_axis)})"
+        return "NOT stable: " + "; ".join(self.reasons)
+
+
+def stability(A: np.ndarray, eigenvalues: Sequence[complex] | None = None) -> Stability:
+    """Classify the eigenvalues of A with a tolerance relative to ‖A‖: tol = √ε · max(1, ‖A‖_F).
+
+    An eigenvalue with |Re| ≤ tol is on the axis; axis eigenvalues closer than tol together
+    form a cluster, which is semisimple when dim ker(A − λI) (by the SVD, same tolerance)
+    equals its size — a defective cluster (a Jordan block, such as the double integrator's
+    double zero) grows like t^(k−1) and is unstable.
+    """
+    A = np.asarray(A, dtype=float)
+    lam = np.linalg.eigvals(A) if eigenvalues is None else np.asarray(eigenvalues, dtype=complex)
+    norm = float(np.linalg.norm(A)) if A.size else 0.0
+    tol = math.sqrt(np.finfo(float).eps) * max(1.0, norm if math.isfinite(norm) else 1.0)
+    unstable = [complex(z) for z in lam if z.real > tol]
+    reasons = [f"{complex_text(z, 4)} has Re > 0" for z in unstable if z.imag >= 0]
+    axis = [complex(z) for z in lam if abs(z.real) <= tol]
+    clusters: list[list[complex]] = []
+    for z in sorted(axis, key=lambda z: z.imag):
+        if clusters and abs(z - clusters[-1][-1]) <= tol:
+            clusters[-1].append(z)
+        else:
+            clusters.append([z])
+    for c in clusters:
+        if len(c) > 1:
+            centre = complex(np.mean(c))
+            centre = complex(0.0, centre.imag)
+            sv = np.linalg.svd(A - centre * np.eye(A.shape[0]), compute_uv=False)
+            kernel = int(np.sum(sv <= tol * 10))
+            if kernel < len(c):
+                centre = complex(0.0, 0.0 if abs(centre.imag) <= tol else centre.imag)
+                unstable += [centre] * len(c)
+                if centre.imag >= 0:
+                    times = {2: "double", 3: "triple"}.get(len(c), f"{len(c)}-fold")
+                    reasons.append(f"{complex_text(centre, 4)} is a {times} eigenvalue on the "
+                                   f"imaginary axis with {kernel} eigenvector"
+                                   f"{'s' if kernel != 1 else ''} (it grows like "
+                                   f"t{'' if len(c) - kernel == 1 else '^' + str(len(c) - kernel)})")
+    if unstable:
+        return Stability("unstable", tol, tuple(axis), tuple(unstable), tuple(reasons))
+    if axis:
+        return Stability("marginally stable", tol, tuple(axis))
+    return Stability("asymptotically stable", tol)
+
+
+def stabilisable(uncontrollable: Sequence[complex], A_norm: float) -> tuple[complex, ...]:
+    """The uncontrollable eigenvalues with Re ≥ −tol (tol = √ε · max(1, ‖A‖)): feedback cannot
+    move them, so a system that has any cannot be stabilised."""
+    tol = math.sqrt(np.finfo(float).eps) * max(1.0, A_norm)
+    return tuple(complex(z) for z in uncontrollable if z.real >= -tol)

@@ -32,15 +32,17 @@ from typing import Mapping
 import numpy as np
 
 from ..models import did_you_mean
+from ..canonical import crate_search, selected_controllability_matrix
+from ..poles import complex_text, pole_text, sort_eigenvalues, split_requested
 from .errors import PlacementError
 from .result import (Placement, assess, check_system, eigenvector_condition, gain_norm,
                      is_controllable, require_controllable)
 
 __all__ = ["METHODS", "Placement", "PlacementError", "place", "assess", "check_system",
-           "eigenvector_condition", "gain_norm", "is_controllable"]
+           "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable"]
 
 #: The methods, in the order the comparison lists them.
-METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust")
+from ..model.schema import METHODS  # noqa: E402  (declared once, in the model schema)
 
 #: What each method is, in one line (for tables and help texts).
 DESCRIPTIONS: Mapping[str, str] = {
@@ -53,7 +55,7 @@ DESCRIPTIONS: Mapping[str, str] = {
 
 
 def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
-          selection: str = "rows") -> Placement:
+          selection: str = "rows", form: str = "companion") -> Placement:
     """K of u = K x + v placing the eigenvalues of A + B K at ``poles``, by ``method``.
 
     Parameters
@@ -61,8 +63,8 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
     method : {"luenberger", "ackermann", "direct", "modal", "robust"}
     A : (n, n) array_like
     B : (n, m) array_like
-    poles : n desired poles, closed under conjugation (luenberger also takes the n̄ poles of
-        the controllable part)
+    poles : n desired poles, closed under conjugation, or — for a partially controllable
+        system — the n̄ poles of its controllable part
     q : (m,) array_like, optional
         ``direct`` only: the vector of K = q p (normalised); None chooses it
         (:func:`thesis1.placement.direct.choose_q`).
@@ -70,15 +72,27 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
         ``direct`` only, when q is chosen: minimise ‖K‖ or κ(V).
     selection : {"rows", "columns"}
         ``luenberger`` only: the crate search scheme (§2.4.4).
+    form : {"companion", "blocks"}
+        ``luenberger`` only: the desired form (:func:`thesis1.canonical.desired_form`).
 
     Returns
     -------
     Placement
+        Judged against every requested pole: on a partially controllable system given n poles,
+        a pole no feedback can reach shows with its true error (and a note), never dropped.
+
+    Notes
+    -----
+    A partially controllable system (§2.4.6) is split by the orthogonal staircase of the crate
+    search: with V = [V₁ W₁] orthonormal, V₁ spanning the controllable subspace,
+    Vᵀ A V = [[A₁₁, A₁₂], [0, A₂₂]] and Vᵀ B = [B₁; 0].  Every method places the n̄ poles on
+    (A₁₁, B₁); K = [K₁, 0] Vᵀ; the eigenvalues of A₂₂ stay.
 
     Raises
     ------
     PlacementError
-        Unknown method, bad arguments, or a method that does not apply (one line).
+        Unknown method, bad arguments, a wrong pole count, or a method that does not apply
+        (one line).
     """
     if method not in METHODS:
         raise PlacementError(f"unknown method {method!r}{did_you_mean(str(method), METHODS)}; "
@@ -88,15 +102,65 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
     if q is not None and method != "direct":
         raise PlacementError(f"q is for method 'direct', not {method!r}")
     A, B, poles = check_system(A, B, poles)
-    n = A.shape[0]
+    n, m = B.shape
+    reason = not_applicable(method, m, poles)
+    if reason:
+        raise PlacementError(f"{method}: {reason}")
+    crate = crate_search(A, B, selection)
+    n_bar = crate.rank
+    if n_bar == n and len(poles) != n:
+        raise PlacementError(f"{method}: expected {n} poles (one per state), got {len(poles)}")
     if method == "luenberger":
         from .luenberger import luenberger_gain
 
-        K, placed, notes = luenberger_gain(A, B, poles, selection=selection)
-        return assess(method, A, B, K, placed, notes=notes)
-    if len(poles) != n:
-        raise PlacementError(f"{method}: expected {n} poles (one per state), got {len(poles)}")
-    require_controllable(method, A, B)
+        K, _, notes = luenberger_gain(A, B, poles, selection=selection, form=form)
+        return assess(method, A, B, K, poles, notes=notes)
+    if n_bar == n:
+        return _place_controllable(method, A, B, poles, q, objective)
+    # partially controllable: place on the controllable part (A11, B1) of the staircase
+    P = selected_controllability_matrix(A, B, crate.indices)
+    V = np.linalg.qr(P, mode="complete")[0] if n_bar else np.eye(n)
+    A_bar, B_bar = V.T @ A @ V, V.T @ B
+    A11, B1, A22 = A_bar[:n_bar, :n_bar], B_bar[:n_bar], A_bar[n_bar:, n_bar:]
+    unc = sort_eigenvalues(np.linalg.eigvals(A22))
+    try:
+        requested = split_requested(poles, n_bar, unc)
+    except ValueError as e:
+        raise PlacementError(f"{method}: {e}") from None
+    if n_bar:
+        reduced = _place_controllable(method, A11, B1, requested.placed, q, objective)
+        K1, reduced_notes, q_used, details = reduced.K, reduced.notes, reduced.q, reduced.details
+    else:
+        K1, reduced_notes, q_used, details = np.zeros((m, 0)), (), None, {}
+    K = np.hstack([K1, np.zeros((m, n - n_bar))]) @ V.T
+    notes = (f"partially controllable ({n_bar} of {n} states): placed on the controllable "
+             f"part; the uncontrollable eigenvalues {pole_text(unc)} stay",)
+    if requested.unreachable:
+        notes += (f"cannot be reached by any feedback: {pole_text(requested.unreachable)}",)
+    return assess(method, A, B, K, poles, q=q_used, notes=notes + tuple(reduced_notes),
+                  details=details)
+
+
+def not_applicable(method: str, m: int, poles) -> str | None:
+    """Why ``method`` does not apply to a system with m inputs and these poles, or None:
+    ackermann needs one input; robust (Tits–Yang) cannot place a pole more times than
+    rank B = m (scipy.signal.place_poles)."""
+    if method == "ackermann" and m > 1:
+        return (f"single input only (B has m = {m} columns); use method 'direct' "
+                f"(K = q p, §2.3.4) for m > 1")
+    if method == "robust":
+        poles = [complex(p) for p in poles]
+        worst = max((sum(1 for q in poles if abs(q - p) <= 1e-9 * max(1.0, abs(p)))
+                     for p in poles), default=0)
+        if worst > m:
+            p = next(p for p in poles
+                     if sum(1 for q in poles if abs(q - p) <= 1e-9 * max(1.0, abs(p))) == worst)
+            return (f"a pole repeated more times than rank B = {m} cannot be placed "
+                    f"({complex_text(p)} is asked {worst} times); use method 'luenberger'")
+    return None
+
+
+def _place_controllable(method: str, A, B, poles, q, objective) -> Placement:
     with np.errstate(all="ignore"):
         if method == "ackermann":
             from .ackermann import ackermann_gain

@@ -12,25 +12,13 @@ from __future__ import annotations
 import numpy as np
 
 from .. import canonical
+from ..poles import pole_text, split_requested
 from .errors import PlacementError
 
 __all__ = ["luenberger_gain"]
 
 
-def _placeable(poles: list[complex], n: int, n_bar: int, uncontrollable: np.ndarray
-               ) -> tuple[complex, ...]:
-    if len(poles) == n_bar:
-        return tuple(poles)
-    if len(poles) != n:
-        raise PlacementError(f"luenberger: expected {n_bar} poles for the controllable part, "
-                             f"got {len(poles)}")
-    for z in uncontrollable:
-        j = min(range(len(poles)), key=lambda k: abs(poles[k] - z))
-        poles.pop(j)
-    return tuple(poles)
-
-
-def luenberger_gain(A, B, poles, selection: str = "rows"
+def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion"
                     ) -> tuple[np.ndarray, tuple[complex, ...], tuple[str, ...]]:
     """K of u = K x by the companion form.
 
@@ -41,13 +29,15 @@ def luenberger_gain(A, B, poles, selection: str = "rows"
     poles : n poles, or the n̄ poles of the controllable part of a partially controllable
         system (§2.4.6)
     selection : {"rows", "columns"}: the crate search scheme
+    form : {"companion", "blocks"}: the desired form (:func:`thesis1.canonical.desired_form`)
 
     Returns
     -------
     K : (m, n) array
-    placed : the poles actually placed (for a partially controllable system given n poles,
-        those left after removing the closest match of each uncontrollable eigenvalue)
-    notes : what the user should know (inputs given zero gain)
+    placed : the poles given to the controllable part (:func:`thesis1.poles.split_requested`:
+        for a partially controllable system given n poles, those an uncontrollable eigenvalue
+        does not already meet)
+    notes : what the user should know (inputs given zero gain, poles that cannot be reached)
     """
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
@@ -58,13 +48,18 @@ def luenberger_gain(A, B, poles, selection: str = "rows"
         P = canonical.selected_controllability_matrix(A, B, crate.indices)
         W1 = canonical.transformation(A, P, crate.indices).complement
         unc = np.linalg.eigvals(canonical.uncontrollable_part(A, W1))
-    placed = _placeable([complex(p) for p in poles], n, crate.rank, unc)
+    try:
+        requested = split_requested(poles, crate.rank, unc)
+    except ValueError as e:
+        raise PlacementError(f"luenberger: {e}") from None
     with np.errstate(all="ignore"):
         try:
-            design = canonical.companion_design(A, B, placed, selection)
+            design = canonical.companion_design(A, B, requested.placed, selection, form=form)
         except np.linalg.LinAlgError as e:
             raise PlacementError(f"luenberger: {e}") from None
     unused = [i + 1 for i, p in enumerate(design.crate.indices) if not p]
-    notes = ((f"input(s) {', '.join(map(str, unused))} not selected by the crate search: "
-              f"zero gain",) if unused else ())
-    return design.K, placed, notes
+    notes: tuple[str, ...] = ((f"input(s) {', '.join(map(str, unused))} not selected by the "
+                               f"crate search: zero gain",) if unused else ())
+    if requested.unreachable:
+        notes += (f"cannot be reached by any feedback: {pole_text(requested.unreachable)}",)
+    return design.K, requested.placed, notes

@@ -8,10 +8,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..poles import (POLE_FAILURE, POLE_WARNING, complex_pair, complex_text, correct_digits,
-                     match_poles, sort_eigenvalues)
+from ..poles import (POLE_FAILURE, POLE_WARNING, Stability, complex_pair, complex_text,
+                     correct_digits, match_poles, pole_text, sort_eigenvalues, stabilisable,
+                     stability)
 from .base import Context, Kind, Role, Section, as_lists
-from .com import ROBUST_HINT, Com
+from .com import Com, accuracy_hint
 from .deig import Deig
 from .gain import Gain
 
@@ -20,7 +21,7 @@ __all__ = ["Coe", "coe", "reference_gain"]
 
 @dataclass(frozen=True)
 class Coe:
-    """COE: A + B K, its eigenvalues matched to the desired poles, the verdict, k_r."""
+    """COE: A + B K, its eigenvalues matched to every requested pole, the verdict, k_r."""
 
     name: ClassVar[str] = "COE"
     title: ClassVar[str] = "the closed loop A + B K, checked"
@@ -34,6 +35,9 @@ class Coe:
     uncontrollable: np.ndarray
     k_r: np.ndarray | None = None
     warnings: tuple[str, ...] = ()
+    unreachable: tuple[complex, ...] = ()
+    unstabilisable: tuple[complex, ...] = ()
+    closed_loop_stability: Stability | None = None
 
     @property
     def ok(self) -> bool:
@@ -45,16 +49,33 @@ class Coe:
         return correct_digits(self.max_pole_error)
 
     @property
+    def stability(self) -> str:
+        s = self.closed_loop_stability
+        return s.verdict if s is not None else ""
+
+    @property
     def verdict(self) -> str:
+        if self.unstabilisable:
+            return (f"the system cannot be stabilised: the uncontrollable eigenvalue"
+                    f"{'s' if len(self.unstabilisable) > 1 else ''} "
+                    f"{pole_text(self.unstabilisable)} (Re ≥ 0) cannot be moved by any feedback")
+        stay = (f"; the uncontrollable eigenvalues {pole_text(self.uncontrollable)} stay"
+                if len(self.uncontrollable) else "")
         if self.status == "ok":
-            return f"closed-loop eigenvalues match the desired ones ({self.digits} digits)"
-        bad = [f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e})"
-               for d, z, e in zip(self.desired, self.matched, self.pole_errors)
-               if e > POLE_WARNING]
+            return (f"closed-loop eigenvalues match the desired ones ({self.digits} digits)"
+                    + stay)
+        bad = []
+        for d, z, e in zip(self.desired, self.matched, self.pole_errors):
+            if e <= POLE_WARNING:
+                continue
+            why = (" — cannot be reached: (A, B) is not controllable there"
+                   if any(abs(d - u) <= 1e-12 * max(1.0, abs(d)) for u in self.unreachable)
+                   else "")
+            bad.append(f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e}){why}")
         head = ("closed-loop eigenvalues do NOT match the desired ones"
                 if self.status == "failed" else
                 f"closed-loop eigenvalues match the desired ones to only {self.digits} digits")
-        return head + ": " + "; ".join(bad)
+        return head + ": " + "; ".join(bad) + stay
 
     def summary(self) -> str:
         return f"COE: {self.verdict}"
@@ -64,6 +85,9 @@ class Coe:
                Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
                Section("WHICH ARE SAME AS DESIRED ONES ?", self.verdict, Kind.TEXT,
                        Role.VERDICT, ok=self.status == "ok")]
+        if self.closed_loop_stability is not None:
+            out.append(Section("STABILITY", "closed loop: " + self.closed_loop_stability.text(),
+                               Kind.TEXT))
         if len(self.uncontrollable):
             out.append(Section("UNCONTROLLABLE EIGENVALUES (UNMOVED)", self.uncontrollable,
                                Kind.EIGENVALUES))
@@ -78,9 +102,14 @@ class Coe:
                              "matched": [complex_pair(z) for z in self.matched],
                              "pole_errors": self.pole_errors.tolist(),
                              "max_pole_error": self.max_pole_error, "digits": self.digits,
-                             "status": self.status, "verdict": self.verdict}
+                             "status": self.status, "verdict": self.verdict,
+                             "stability": self.stability}
         if len(self.uncontrollable):
             d["uncontrollable_eigenvalues"] = [complex_pair(z) for z in self.uncontrollable]
+        if self.unreachable:
+            d["unreachable"] = [complex_pair(z) for z in self.unreachable]
+        if self.unstabilisable:
+            d["unstabilisable"] = [complex_pair(z) for z in self.unstabilisable]
         if self.k_r is not None:
             d["k_r"] = as_lists(self.k_r)
         return d
@@ -98,25 +127,42 @@ def reference_gain(A_closed: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.nda
 
 
 def coe(ctx: Context) -> Coe:
-    """COE: A + B K and its eigenvalues, compared with the desired poles.
+    """COE: A + B K and its eigenvalues, compared with every requested pole.
 
     THESIS1 printed the eigenvalues and asked "WHICH ARE SAME AS DESIRED ONES?"; thesis1
-    answers: the largest relative error, a warning above 1e-6, a failed run above 10 %.
-    With an output matrix C, also the reference gain k_r (:func:`reference_gain`).
+    answers: each requested pole is paired with a closed-loop eigenvalue (the pairing that
+    minimises the largest relative miss) and the correct digits are always given; a warning
+    above a relative error of 1e-9, a failed run above 10 % — a pole that cannot be reached on a
+    partially controllable system among them — or when an uncontrollable eigenvalue has
+    Re ≥ 0 (the system cannot be stabilised).  With an output matrix C, also the reference
+    gain k_r (:func:`reference_gain`).
     """
-    system, g = ctx.system, ctx.get(Gain)
+    system, g, c, d = ctx.system, ctx.get(Gain), ctx.get(Com), ctx.get(Deig)
     Acl = system.A + system.B @ g.K
     eig = sort_eigenvalues(np.linalg.eigvals(Acl))
-    desired = ctx.get(Deig).poles
+    desired = tuple(ctx.poles)
     matched, errors = match_poles(eig, desired)
     worst = float(errors.max()) if len(errors) else 0.0
+    unc = c.uncontrollable_eigenvalues
+    unstab = stabilisable(unc, float(np.linalg.norm(system.A)))
     status = "ok" if worst <= POLE_WARNING else ("warning" if worst <= POLE_FAILURE else "failed")
+    if unstab:
+        status = "failed"
     k_r = reference_gain(Acl, system.B, system.C) if system.C is not None else None
-    warnings: tuple[str, ...] = ()
-    if not worst <= POLE_WARNING and g.method != "robust":
-        warnings = (f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g}; "
-                    f"{ROBUST_HINT}",)
-    return Coe(A_closed=Acl, eigenvalues=eig, desired=tuple(desired), matched=matched,
-               pole_errors=errors, max_pole_error=worst, status=status,
-               uncontrollable=ctx.get(Com).uncontrollable_eigenvalues, k_r=k_r,
-               warnings=warnings)
+    warnings: list[str] = []
+    if unstab:
+        warnings.append(f"COE: not stabilisable: the uncontrollable eigenvalue"
+                        f"{'s' if len(unstab) > 1 else ''} {pole_text(unstab)} (Re ≥ 0) "
+                        f"cannot be moved by any feedback")
+    if d.unreachable:
+        warnings.append(f"COE: {pole_text(d.unreachable)} cannot be reached: (A, B) is only "
+                        f"partially controllable ({c.rank} of {system.n} states); give the "
+                        f"{c.rank} poles of the controllable part, or the uncontrollable "
+                        f"eigenvalues {pole_text(unc)} among the {system.n}")
+    elif not worst <= POLE_WARNING and g.method != "robust":
+        warnings.append(f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g} "
+                        f"({correct_digits(worst)} correct digits); {accuracy_hint(ctx)}")
+    return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
+               pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
+               k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
+               unstabilisable=unstab, closed_loop_stability=stability(Acl, eig))

@@ -14,9 +14,10 @@ from ..poles import (CONDITION_WARNING, complex_pair, digits_at_risk, pole_text,
                      sort_eigenvalues)
 from .base import Context, Kind, Section, as_lists
 
-__all__ = ["Com", "com", "ROBUST_HINT", "companion_method"]
+__all__ = ["Com", "com", "ROBUST_HINT", "BLOCKS_HINT", "companion_method", "accuracy_hint"]
 
 ROBUST_HINT = 'try method = "robust"'
+BLOCKS_HINT = 'try desired_form = "blocks", then method = "robust"'
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,14 @@ def companion_method(ctx: Context) -> bool:
     return ctx.model.method == "luenberger"
 
 
+def accuracy_hint(ctx: Context) -> str:
+    """What to try when digits are lost: the block desired form first (if not in use), then
+    the robust method."""
+    if companion_method(ctx) and getattr(ctx.model, "desired_form", "companion") != "blocks":
+        return BLOCKS_HINT
+    return ROBUST_HINT
+
+
 def com(ctx: Context) -> Com:
     """COM: Q = [B, AB, …], the crate search for the indices p_i (§2.4.4), and P (eq. 2.55).
 
@@ -102,7 +111,7 @@ def com(ctx: Context) -> Com:
     if P.shape[1] and companion_method(ctx) and not cond <= CONDITION_WARNING:
         warnings = (f"COM: cond(P) = {cond:.1e}: the selected controllability vectors are "
                     f"nearly dependent and the companion form may lose up to "
-                    f"{digits_at_risk(cond)} digits; {ROBUST_HINT}",)
+                    f"{digits_at_risk(cond)} digits; {accuracy_hint(ctx)}",)
     return Com(Q=canonical.controllability_matrix(A, B), crate=crate, P=P,
                uncontrollable_eigenvalues=unc, condition_P=cond, complement=W1,
                warnings=warnings)

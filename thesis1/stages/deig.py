@@ -1,4 +1,5 @@
-"""DEIG: the desired companion matrix (eq. 2.71) and its rows k_i."""
+"""DEIG: the desired matrix A* — THESIS1's one companion matrix (eq. 2.71) or one companion block
+per controllability index — and its rows k_i."""
 
 from __future__ import annotations
 
@@ -8,17 +9,17 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
-from ..poles import complex_pair, pole_text
-from .base import Context, Section, StageError, as_lists
+from ..poles import Requested, complex_pair, pole_text, split_requested
+from .base import Context, Kind, Section, StageError, as_lists
 from .com import Com
 from .seig import Seig
 
-__all__ = ["Deig", "deig", "placeable_poles"]
+__all__ = ["Deig", "deig", "desired_form_of"]
 
 
 @dataclass(frozen=True)
 class Deig:
-    """DEIG: the poles to place, their characteristic coefficients, A* and its rows k_i."""
+    """DEIG: the poles to place, A* and its rows k_i, the form and the partition."""
 
     name: ClassVar[str] = "DEIG"
     title: ClassVar[str] = "the desired companion matrix"
@@ -26,39 +27,80 @@ class Deig:
     coefficients: np.ndarray
     desired: np.ndarray
     desired_rows: np.ndarray
+    form: str = "companion"
+    sizes: tuple[int, ...] = ()
+    partition: tuple[tuple[complex, ...], ...] = ()
+    requested: Requested | None = None
+    note: str = ""
+
+    @property
+    def unreachable(self) -> tuple[complex, ...]:
+        """Requested poles no feedback can reach (partially controllable system)."""
+        return self.requested.unreachable if self.requested else ()
+
+    def form_text(self) -> str:
+        if self.form == "companion":
+            return (f"desired form: companion — one companion matrix of degree "
+                    f"{len(self.poles)} (eq. 2.71)")
+        blocks = " | ".join(pole_text(b) for b in self.partition)
+        return (f"desired form: blocks {self.sizes} — one companion block per controllability "
+                f"index, poles dealt out by modulus: {blocks}"
+                + (f" ({self.note})" if self.note else ""))
 
     def summary(self) -> str:
-        return f"DEIG: desired poles {pole_text(self.poles)}"
+        tail = "" if self.form == "companion" else f" in blocks {self.sizes}"
+        return f"DEIG: desired poles {pole_text(self.poles)}{tail}"
 
     def sections(self) -> list[Section]:
-        return [Section("DESIRED MATRIX", self.desired),
-                Section("COEFFICIENT OF DESIRED MATRIX", self.desired_rows)]
+        out = [Section("DESIRED MATRIX", self.desired),
+               Section("COEFFICIENT OF DESIRED MATRIX", self.desired_rows),
+               Section("DESIRED FORM", self.form_text(), Kind.TEXT)]
+        r = self.requested
+        if r is not None and (r.met or r.unreachable):
+            if r.met:
+                out.append(Section.note(f"met by the uncontrollable eigenvalues: "
+                                        f"{pole_text(r.met)}"))
+            if r.unreachable:
+                out.append(Section.warning(f"DEIG: cannot be reached by any feedback (no "
+                                           f"uncontrollable eigenvalue is there): "
+                                           f"{pole_text(r.unreachable)}"))
+        return out
 
     def to_json(self) -> dict[str, Any]:
-        return {"poles": [complex_pair(p) for p in self.poles],
-                "coefficients": np.asarray(self.coefficients, dtype=float).tolist(),
-                "desired": as_lists(self.desired), "desired_rows": as_lists(self.desired_rows)}
+        d: dict[str, Any] = {"poles": [complex_pair(p) for p in self.poles],
+                             "coefficients": np.asarray(self.coefficients, dtype=float).tolist(),
+                             "desired": as_lists(self.desired),
+                             "desired_rows": as_lists(self.desired_rows), "form": self.form,
+                             "sizes": list(self.sizes),
+                             "partition": [[complex_pair(p) for p in b] for b in self.partition]}
+        if self.unreachable:
+            d["unreachable"] = [complex_pair(p) for p in self.unreachable]
+        return d
 
 
-def placeable_poles(ctx: Context) -> tuple[complex, ...]:
-    """The n̄ poles to place: all of them, or — for a partially controllable system given n
-    poles — those left after removing the closest match of each uncontrollable eigenvalue."""
-    c = ctx.get(Com)
-    poles = list(ctx.poles)
-    if len(poles) == c.rank:
-        return tuple(poles)
-    if len(poles) != c.Q.shape[0]:
-        raise StageError(f"expected {c.rank} poles for the controllable part, got {len(poles)}")
-    for z in c.uncontrollable_eigenvalues:
-        j = min(range(len(poles)), key=lambda k: abs(poles[k] - z))
-        poles.pop(j)
-    return tuple(poles)
+def desired_form_of(model: Any) -> str:
+    """The model's ``desired_form`` ("companion", THESIS1's, by default)."""
+    return getattr(model, "desired_form", None) or "companion"
 
 
 def deig(ctx: Context) -> Deig:
-    """DEIG: the desired companion matrix of eq. 2.71 (degree n̄) and its rows k_i."""
-    poles = placeable_poles(ctx)
-    AD = canonical.companion_matrix(poles) if poles else np.zeros((0, 0))
+    """DEIG: A* for the n̄ poles to place (degree n̄ for THESIS1's companion form, eq. 2.71;
+    degree p_i per block for ``desired_form = "blocks"``) and its rows k_i (eq. 2.73).
+
+    For a partially controllable system given n poles, the poles that equal an uncontrollable
+    eigenvalue are met by it and the rest are placed (:func:`thesis1.poles.split_requested`);
+    one that no feedback can reach is named here and judged in COE.
+    """
+    c = ctx.get(Com)
+    try:
+        requested = split_requested(ctx.poles, c.rank, c.uncontrollable_eigenvalues)
+    except ValueError as e:
+        raise StageError(str(e)) from None
+    poles = requested.placed
+    form = canonical.desired_form(poles, c.indices, desired_form_of(ctx.model))
     rows = ctx.get(Seig).rows
+    AD = form.matrix
     return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
-                desired=AD, desired_rows=AD[[k - 1 for k in rows], :])
+                desired=AD, desired_rows=AD[[k - 1 for k in rows], :], form=form.form,
+                sizes=form.sizes, partition=form.partition, requested=requested,
+                note=form.note)

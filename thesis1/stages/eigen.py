@@ -8,7 +8,7 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ..poles import complex_pair, pole_text
+from ..poles import Stability, complex_pair, pole_text, stability
 from .base import Context, Kind, Section
 
 __all__ = ["Mode", "Eigen", "eigen", "modes"]
@@ -68,6 +68,7 @@ class Eigen:
     title: ClassVar[str] = "open-loop eigenvalues and modes"
     eigenvalues: np.ndarray
     modes: tuple[Mode, ...]
+    open_loop_stability: Stability | None = None
 
     @property
     def settling_times(self) -> dict[str, float]:
@@ -78,29 +79,44 @@ class Eigen:
         return out
 
     @property
+    def stability(self) -> str:
+        """"asymptotically stable", "marginally stable" or "unstable" (:func:`thesis1.poles.stability`)."""
+        s = self.open_loop_stability
+        if s is None:
+            return "asymptotically stable" if np.all(self.eigenvalues.real < 0) else "unstable"
+        return s.verdict
+
+    @property
     def stable(self) -> bool:
-        return bool(np.all(self.eigenvalues.real < 0))
+        """Asymptotically stable (a rigid-body double zero is not)."""
+        return self.stability == "asymptotically stable"
+
+    def stability_text(self) -> str:
+        s = self.open_loop_stability
+        return s.text() if s is not None else self.stability
 
     def summary(self) -> str:
         st = ", ".join(f"{k}: {'inf' if math.isinf(v) else format(v, '.4g')} s"
                        for k, v in self.settling_times.items())
-        return (f"EIGEN: {pole_text(self.eigenvalues)} — "
-                f"{'stable' if self.stable else 'NOT stable'}; 2 % settling {st}")
+        tail = f"; 2 % settling {st}" if self.stable else ""
+        return f"EIGEN: {pole_text(self.eigenvalues)} — {self.stability_text()}{tail}"
 
     def sections(self) -> list[Section]:
         return [Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
+                Section("STABILITY", "open loop: " + self.stability_text(), Kind.TEXT),
                 Section("MODES", list(self.modes), Kind.MODES)]
 
     def to_json(self) -> dict[str, Any]:
         return {"eigenvalues": [complex_pair(z) for z in self.eigenvalues],
                 "modes": [m.to_json() for m in self.modes],
                 "settling_times": {k: _finite(v) for k, v in self.settling_times.items()},
-                "stable": self.stable}
+                "stable": self.stable, "stability": self.stability}
 
 
 def eigen(ctx: Context) -> Eigen:
     """EIGEN: eigenvalues of A, and per mode ωn, ζ, time constant, 2 % settling time (4/|σ|)
     and the direction it belongs to, as §4.1.1 reads them by hand."""
     ms = modes(ctx.system.A, ctx.system.directions)
-    return Eigen(eigenvalues=np.array([m.eigenvalue for m in ms], dtype=complex),
-                 modes=tuple(ms))
+    values = np.array([m.eigenvalue for m in ms], dtype=complex)
+    return Eigen(eigenvalues=values, modes=tuple(ms),
+                 open_loop_stability=stability(ctx.system.A, values))

@@ -62,7 +62,7 @@ def gain(ctx: Context) -> Gain:
         try:
             placement = place(method, ctx.system.A, ctx.system.B, ctx.get(Deig).poles,
                               q=ctx.model.direct_q if method == "direct" else None,
-                              objective=ctx.model.direct_objective)
+                              objective=ctx.model.direct_objective, selection=ctx.model.selection)
         except PlacementError as e:
             raise StageError(str(e)) from None
         empty = np.zeros((0, 0))

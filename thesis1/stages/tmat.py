@@ -10,7 +10,7 @@ import numpy as np
 from .. import canonical
 from ..poles import CONDITION_WARNING, digits_at_risk
 from .base import Context, Section, as_lists
-from .com import ROBUST_HINT, Com, companion_method
+from .com import Com, accuracy_hint, companion_method
 
 __all__ = ["Tmat", "tmat"]
 
@@ -49,5 +49,5 @@ def tmat(ctx: Context) -> Tmat:
     warnings: tuple[str, ...] = ()
     if companion_method(ctx) and not cond <= CONDITION_WARNING:
         warnings = (f"TMAT: cond(T) = {cond:.1e}: the companion form is ill-conditioned and "
-                    f"may lose up to {digits_at_risk(cond)} digits; {ROBUST_HINT}",)
+                    f"may lose up to {digits_at_risk(cond)} digits; {accuracy_hint(ctx)}",)
     return Tmat(P_inverse=tr.P_inverse, e=tr.e, T=tr.T, condition_T=cond, warnings=warnings)
