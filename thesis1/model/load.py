@@ -580,8 +580,8 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
                          "read (hundreds of levels)", path=path) from None
     unknown = [k for k in doc if k != "model"]
     if unknown:
-        raise ModelError(f"unknown top-level key{did_you_mean(unknown[0], ['model'])} (models go in "
-                         f"[[model]] tables)", path=path, field=unknown[0])
+        raise ModelError(f"unknown top-level key{did_you_mean(unknown[0], ['model'])} (models go "
+                         f"in [[model]] tables)", path=path, field=unknown[0])
     raw_models = doc.get("model")
     if raw_models is None or (isinstance(raw_models, list) and not raw_models):
         raise ModelError("no models (add a [[model]] table)", path=path)
@@ -629,8 +629,9 @@ def read_models_bytes(path: str | Path) -> bytes:
         if stat.S_ISDIR(st.st_mode):
             raise ModelError("is a directory, not a models file", path=where)
         if not stat.S_ISREG(st.st_mode):
-            kind = next((k for test, k in _KINDS if test(st.st_mode)), "not a file")
-            raise ModelError(f"is not a regular file ({kind}); nothing was read", path=where)
+            kind = next((k for test, k in _KINDS if test(st.st_mode)), "something else")
+            raise ModelError(f"is not a regular file: it is {kind}; nothing was read",
+                             path=where)
         if st.st_size > MAX_FILE_BYTES:
             raise ModelError(_too_large(st.st_size), path=where)
         size = 0

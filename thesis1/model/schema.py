@@ -279,7 +279,10 @@ class Specs:
     def dominant_pair(self) -> tuple[complex, complex]:
         """−ζωn ± jωn√(1 − ζ²), the roots of λ² + 2ζωn λ + ωn², +Im first."""
         zeta, wn = self.damping, self.natural_frequency
-        p = complex(-zeta * wn, wn * math.sqrt(1.0 - zeta * zeta))
+        # With a settling time, Re = −ζωn = −4/t_s exactly (no rounding through ζ and ωn).
+        sigma = 4.0 / self.settling_time if self.wn is None and self.settling_time is not None \
+            else zeta * wn
+        p = complex(-sigma, wn * math.sqrt(1.0 - zeta * zeta))
         return p, p.conjugate()
 
     def as_dict(self) -> dict[str, float]:

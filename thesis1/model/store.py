@@ -107,29 +107,49 @@ def _update(container: Any, key: Any, new: Any, spec: Field | None = None) -> No
             old.append(_toml_value(value))
         return
     if isinstance(old, (InlineTable, Table)) and isinstance(new, dict):
-        for k in [k for k in old.keys() if k not in new]:
-            sub = spec.sub(k) if spec is not None and k in {f.key for f in spec.keys} else None
-            if not _is_default_text(sub, old[k]):
-                del old[k]
+        subs = {f.key: f for f in spec.keys} if spec is not None else {}
+        gone = [k for k in old.keys() if k not in new and not _is_default_text(subs.get(k),
+                                                                                old[k])]
+        added = [k for k in new if k not in old]
         for k, value in new.items():
             if k in old:
-                sub = spec.sub(k) if spec is not None and k in {f.key for f in spec.keys} \
-                    else None
-                _update(old, k, value, sub)
-            else:
-                old[k] = _toml_value(value)
+                _update(old, k, value, subs.get(k))
+        if isinstance(old, InlineTable) and (gone or added):
+            # Rebuilt from the items' own text (unchanged ones keep their spelling): adding to
+            # or deleting from an inline table in place leaves stray spaces and commas.
+            pairs = [(k, old.item(k).as_string().strip()) for k in old.keys() if k not in gone]
+            pairs += [(k, _text(new[k])) for k in added]
+            container[key] = _inline(pairs, padded=old.as_string().startswith("{ "))
+            _keep_comment_column(container, key, old)
+            return
+        for k in gone:
+            del old[k]
+        for k in added:
+            old[k] = _toml_value(new[k])
         return
     container[key] = _toml_value(new)
     _keep_comment_column(container, key, old)
 
 
+def _inline(pairs: Sequence[tuple[str, str]], padded: bool = True) -> InlineTable:
+    """An inline table from (key, TOML text) pairs: ``{ a = 1, b = 2 }`` (padded) or
+    ``{a = 1, b = 2}``."""
+    pad = " " if padded and pairs else ""
+    body = ", ".join(f"{k} = {v}" for k, v in pairs)
+    return tomlkit.parse(f"x = {{{pad}{body}{pad}}}\n")["x"]
+
+
+def _text(value: Any) -> str:
+    """Plain data as TOML text (numbers in their shortest form)."""
+    item = _toml_value(value)
+    return (item if isinstance(item, Item) else tomlkit.item(item)).as_string().strip()
+
+
 def _toml_value(value: Any) -> Any:
-    """Plain data as tomlkit wants it: nested lists of rows stay on one line, as in the file."""
+    """Plain data as tomlkit wants it: nested lists of rows stay on one line, as in the file;
+    tables inline, ``{ a = 1, b = 2 }``."""
     if isinstance(value, dict):
-        t = tomlkit.inline_table()
-        for k, v in value.items():
-            t[k] = _toml_value(v)
-        return t
+        return _inline([(k, _text(v)) for k, v in value.items()])
     if isinstance(value, (list, tuple)):
         a = tomlkit.array()
         for v in value:
@@ -164,6 +184,20 @@ def _as_read(table: Any, index: int) -> dict[str, Any] | None:
         return None
 
 
+def _put_in_place_of(table: Any, old_key: str, new_key: str, value: Any) -> None:
+    """Replace ``old_key`` by ``new_key`` = ``value`` at the same line, its comment kept."""
+    old_item = table.item(old_key)
+    body = getattr(getattr(table, "value", None), "body", None)
+    at = next((i for i, (k, _) in enumerate(body or ()) if k is not None and k.key == old_key),
+              None)
+    del table[old_key]
+    try:
+        table.value._insert_at(at, new_key, value)     # tomlkit's Container (no public insert)
+    except (AttributeError, TypeError, ValueError, IndexError):
+        table[new_key] = value
+    _keep_comment_column(table, new_key, old_item)
+
+
 def _update_table(table: Any, model: Model, index: int = 0) -> None:
     """Write ``model`` into its ``[[model]]`` table in place."""
     data = model.to_dict()
@@ -173,12 +207,16 @@ def _update_table(table: Any, model: Model, index: int = 0) -> None:
         data = _as_pole_sets(data)
         before = None if before is None else _as_pole_sets(before)
     # A model holds one key of each exclusive group (poles, pole_sets, specs; the observer's):
-    # drop the one it no longer uses.
+    # the one it now uses takes the place (and the comment) of the one it no longer uses.
     for group in EXCLUSIVE:
-        if any(k in data for k in group):
-            for key in group:
-                if key in table and key not in data:
-                    del table[key]
+        now = next((k for k in group if k in data), None)
+        if now is None:
+            continue
+        for key in [k for k in group if k in table and k != now]:
+            if now not in table:
+                _put_in_place_of(table, key, now, _toml_value(data[now]))
+            else:
+                del table[key]
     for key, value in data.items():
         if key in table:
             if before is not None and before.get(key) == value:
