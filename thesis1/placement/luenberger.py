@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import canonical
-from ..poles import pole_text, split_requested
+from ..poles import pole_text, sort_eigenvalues, split_requested
 from .errors import PlacementError
 
 __all__ = ["luenberger_gain"]
@@ -47,7 +47,7 @@ def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion
     if crate.rank < n:
         P = canonical.selected_controllability_matrix(A, B, crate.indices)
         W1 = canonical.transformation(A, P, crate.indices).complement
-        unc = np.linalg.eigvals(canonical.uncontrollable_part(A, W1))
+        unc = sort_eigenvalues(np.linalg.eigvals(canonical.uncontrollable_part(A, W1)))
     try:
         requested = split_requested(poles, crate.rank, unc)
     except ValueError as e:
@@ -60,6 +60,9 @@ def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion
     unused = [i + 1 for i, p in enumerate(design.crate.indices) if not p]
     notes: tuple[str, ...] = ((f"input(s) {', '.join(map(str, unused))} not selected by the "
                                f"crate search: zero gain",) if unused else ())
+    if crate.rank < n:
+        notes += (f"partially controllable ({crate.rank} of {n} states): placed on the "
+                  f"controllable part; the uncontrollable eigenvalues {pole_text(unc)} stay",)
     if requested.unreachable:
         notes += (f"cannot be reached by any feedback: {pole_text(requested.unreachable)}",)
     return design.K, requested.placed, notes
