@@ -48,7 +48,9 @@ ROTOR = {"land_length": 0.024, "radius": 0.0016, "clearance": 0.0009, "attitude_
 KEYS = sorted(set(ROTOR) | {"name", "description", "poles", "pole_sets", "A", "B", "C",
                             "selection", "method", "numerical_output", "graphical_output",
                             "plotter_output", "run1", "run2", "direct", "angle_unit", "film",
-                            "dt", "steps", "x0", "reference", "q", "objective", "viscosty"})
+                            "dt", "steps", "x0", "reference", "q", "objective", "viscosty",
+                            "desired_form", "specs", "observer", "observer_poles", "overshoot",
+                            "settling_time", "zeta", "wn", "rise_time", "far", "speed"})
 
 
 def exercise(text: str) -> None:
@@ -107,7 +109,8 @@ scalars = st.one_of(
     st.integers(min_value=-10 ** 30, max_value=10 ** 30),
     st.booleans(),
     st.text(max_size=8),
-    st.sampled_from(["-1+0.5j", "-1-0.5j", "rad", "deg", "rows", "columns", "robust", "pi"]),
+    st.sampled_from(["-1+0.5j", "-1-0.5j", "rad", "deg", "rows", "columns", "robust", "pi",
+                     "blocks", "companion"]),
 )
 values = st.recursive(scalars, lambda inner: st.one_of(
     st.lists(inner, max_size=5), st.dictionaries(st.sampled_from(KEYS), inner, max_size=4)),
@@ -159,6 +162,16 @@ def systems(draw):
     if draw(st.booleans()):
         table["C"] = [[1.0] + [0.0] * (n - 1)]
         table["run2"] = {"reference": 1.0, "steps": 50}
+        if draw(st.booleans()):
+            table["observer"] = {"speed": draw(st.sampled_from([0.5, 2.0, 5.0, 1e6]))}
+        elif draw(st.booleans()):
+            table["observer_poles"] = [-float(k + 3) for k in range(n)]
+    if n >= 2 and draw(st.booleans()):
+        del table["poles"]
+        table["specs"] = draw(st.sampled_from([
+            {"overshoot": 0.1, "settling_time": 4.0}, {"zeta": 0.7, "wn": 2.0, "far": 1.5},
+            {"overshoot": 1e-12, "rise_time": 1e-6}, {"zeta": 0.999999, "settling_time": 1e9}]))
+    table["desired_form"] = draw(st.sampled_from(["companion", "blocks"]))
     return table
 
 
@@ -234,3 +247,23 @@ def test_dumps_of_a_real_run_equals_the_standard_library():
                                   "[[model]]\nname = 'x'\nA = [[1e400]]"])
 def test_small_documents(text):
     exercise(text)
+
+
+# --- random bytes: encodings and byte-order marks -------------------------------------------
+
+@SETTINGS
+@given(st.sampled_from([b"", b"\xef\xbb\xbf", b"\xff\xfe", b"\xfe\xff"]),
+       st.one_of(st.binary(max_size=64), st.sampled_from([MODEL_III.encode("utf-8"),
+                                                          MODEL_III.encode("utf-16-le"),
+                                                          MODEL_III.encode("utf-16-be")])),
+       st.sampled_from(["\n", "\r\n", "\r"]))
+def test_random_bytes_and_byte_order_marks(tmp_path_factory, bom, body, newline):
+    from thesis1.models import load_models
+
+    path = tmp_path_factory.mktemp("bytes") / "m.toml"
+    path.write_bytes(bom + body.replace(b"\n", newline.encode()))
+    try:
+        load_models(path)
+    except ModelError as e:
+        message = str(e)
+        assert message.startswith(str(path)) and "\n" not in message

@@ -64,6 +64,15 @@ def _plain(value: Any) -> Any:
     return value.unwrap() if isinstance(value, Item) else value
 
 
+def _shift_comment(item: Any, grow: int) -> None:
+    """After ``item`` grew by ``grow`` characters in place, keep its end-of-line comment where
+    it was (at least one space before it)."""
+    if not isinstance(item, Item) or not item.trivia.comment or not grow:
+        return
+    ws = item.trivia.comment_ws
+    item.trivia.comment_ws = " " * max(1, len(ws) - grow) if grow > 0 else ws + " " * -grow
+
+
 def _keep_comment_column(container: Any, key: Any, old_item: Any) -> None:
     """After replacing ``container[key]``, keep its end-of-line comment where it was."""
     if not isinstance(container, (Table, InlineTable)):
@@ -99,12 +108,14 @@ def _update(container: Any, key: Any, new: Any, spec: Field | None = None) -> No
     if _same(_plain(old), new):
         return
     if isinstance(old, Array) and isinstance(new, list):
+        width = len(old.as_string())
         for i, value in enumerate(new[: len(old)]):
             _update(old, i, value)
         while len(old) > len(new):
             del old[len(old) - 1]
         for value in new[len(old):]:
             old.append(_toml_value(value))
+        _shift_comment(old, len(old.as_string()) - width)
         return
     if isinstance(old, (InlineTable, Table)) and isinstance(new, dict):
         subs = {f.key: f for f in spec.keys} if spec is not None else {}
@@ -122,10 +133,12 @@ def _update(container: Any, key: Any, new: Any, spec: Field | None = None) -> No
             container[key] = _inline(pairs, padded=old.as_string().startswith("{ "))
             _keep_comment_column(container, key, old)
             return
+        width = len(old.as_string())
         for k in gone:
             del old[k]
         for k in added:
             old[k] = _toml_value(new[k])
+        _shift_comment(old, len(old.as_string()) - width)
         return
     container[key] = _toml_value(new)
     _keep_comment_column(container, key, old)
