@@ -412,6 +412,10 @@ def test_gain_stage_dispatches_the_models_method(models):
     given = III.with_values(method="direct", direct={"q": [0.0, 1.0]})
     g = run(given, 2)["GAIN"]
     assert np.allclose(g.K[0], 0) and "q = (0, 1) given" in g.notes
-    r = run(III.with_values(method="ackermann"), 2)
-    assert r.error == ("GAIN: ackermann: single input only (B has m = 2 columns); use method "
-                       "'direct' (K = q p, §2.3.4) for m > 1")
+    # a method that does not apply is bad input (exit 2), refused before anything runs
+    from thesis1.models import ModelError
+
+    with pytest.raises(ModelError) as e:
+        III.with_values(method="ackermann")
+    assert str(e.value) == ("model 'III': method: ackermann: single input only (B has m = 2 "
+                            "columns); use method 'direct' (K = q p, §2.3.4) for m > 1")

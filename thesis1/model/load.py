@@ -29,6 +29,7 @@ from ..poles import missing_conjugate
 from .errors import ModelError, did_you_mean
 from .schema import (ANGLE_UNITS, CHECKS, COMMON_KEYS, DEFAULTS, DESIRED_FORMS, DIRECT_KEYS,
                      EXCLUSIVE, FIELD, FIELDS, FILMS, INTER_PARAMETERS, MAGNITUDE_LIMIT, METHODS,
+                     method_not_applicable,
                      OBSERVER_KEYS, ROTOR_FIELDS, ROTOR_KEYS, RUN_KEYS, SELECTIONS, SPECS_KEYS,
                      SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole, parse_pole,
                      poles_from_specs)
@@ -517,6 +518,12 @@ def _check_system(where: _Where, model: Model):
             raise where.error(key, f"expected {n_bar} poles (the controllable part: "
                                    f"{n_bar} of {n} states) or {n}, got {len(poles)}")
         raise where.error(key, f"expected {n} poles (one per state), got {len(poles)}")
+    for i, poles in enumerate(model.pole_sets):
+        reason = method_not_applicable(model.method, m, poles)
+        if reason:
+            key = "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
+            raise where.error("method" if model.method == "ackermann" else key,
+                              f"{model.method}: {reason}")
     return system
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
+           "method_not_applicable",
            "DESIRED_FORMS", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
            "Specs", "poles_from_specs", "rise_time_factor", "parse_pole", "format_pole",
            "number_text"]
@@ -87,6 +88,31 @@ CHECKS: Mapping[str, tuple[Callable[[float], bool], str]] = {
 }
 
 METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust")
+
+
+def method_not_applicable(method: str, m: int, poles) -> str | None:
+    """Why a placement method cannot be run on a system with m inputs and these poles, or None.
+
+    ackermann (eq. 2.22) needs a single input; robust (Tits–Yang, scipy.signal.place_poles)
+    cannot place a pole more times than rank B = m.  Checked when a model is loaded (bad input,
+    exit 2) and again by :func:`thesis1.placement.place`.
+    """
+    if method == "ackermann" and m > 1:
+        return (f"single input only (B has m = {m} columns); use method 'direct' "
+                f"(K = q p, §2.3.4) for m > 1")
+    if method == "robust":
+        poles = [complex(p) for p in poles]
+
+        def times(p: complex) -> int:
+            return sum(1 for q in poles if abs(q - p) <= 1e-9 * max(1.0, abs(p)))
+
+        worst = max((times(p) for p in poles), default=0)
+        if worst > m:
+            p = next(p for p in poles if times(p) == worst)
+            text = f"{p.real:g}" if p.imag == 0 else f"{p.real:g}{p.imag:+g}j"
+            return (f"a pole repeated more times than rank B = {m} cannot be placed "
+                    f"({text} is asked {worst} times); use method 'luenberger'")
+    return None
 DESIRED_FORMS: tuple[str, ...] = ("companion", "blocks")
 
 _RUN = (

@@ -31,6 +31,7 @@ from typing import Mapping
 
 import numpy as np
 
+from ..model.schema import method_not_applicable
 from ..models import did_you_mean
 from ..canonical import crate_search, selected_controllability_matrix
 from ..poles import complex_text, pole_text, sort_eigenvalues, split_requested
@@ -142,22 +143,10 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
 
 
 def not_applicable(method: str, m: int, poles) -> str | None:
-    """Why ``method`` does not apply to a system with m inputs and these poles, or None:
-    ackermann needs one input; robust (Tits–Yang) cannot place a pole more times than
-    rank B = m (scipy.signal.place_poles)."""
-    if method == "ackermann" and m > 1:
-        return (f"single input only (B has m = {m} columns); use method 'direct' "
-                f"(K = q p, §2.3.4) for m > 1")
-    if method == "robust":
-        poles = [complex(p) for p in poles]
-        worst = max((sum(1 for q in poles if abs(q - p) <= 1e-9 * max(1.0, abs(p)))
-                     for p in poles), default=0)
-        if worst > m:
-            p = next(p for p in poles
-                     if sum(1 for q in poles if abs(q - p) <= 1e-9 * max(1.0, abs(p))) == worst)
-            return (f"a pole repeated more times than rank B = {m} cannot be placed "
-                    f"({complex_text(p)} is asked {worst} times); use method 'luenberger'")
-    return None
+    """Why ``method`` does not apply to a system with m inputs and these poles, or None
+    (:func:`thesis1.model.schema.method_not_applicable`: ackermann needs one input; robust
+    cannot place a pole more times than rank B = m)."""
+    return method_not_applicable(method, m, poles)
 
 
 def _place_controllable(method: str, A, B, poles, q, objective) -> Placement:
