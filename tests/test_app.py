@@ -545,6 +545,9 @@ async def test_compare_key_shows_the_comparison_text(monkeypatch):
     fake.compare = lambda model, pole_set: calls.append((model.name, pole_set)) or Comparison()
     monkeypatch.setitem(sys.modules, "thesis1.placement", types.ModuleType("thesis1.placement"))
     monkeypatch.setitem(sys.modules, "thesis1.analysis.compare", fake)
+    present = types.ModuleType("thesis1.present.compare")      # the app's presenter of it
+    present.comparison_text = lambda comparison: comparison.to_text()
+    monkeypatch.setitem(sys.modules, "thesis1.present.compare", present)
     app = _app()
     async with app.run_test(size=(80, 24)) as pilot:
         await _settle(app, pilot)

@@ -20,6 +20,7 @@ from thesis1.bearing import state_matrices
 from thesis1.cli import main
 from thesis1.placement import place
 from thesis1.analysis.compare import compare, settling_time
+from thesis1.present.compare import compare_document, comparison_json, comparison_text
 
 
 @pytest.fixture(scope="module")
@@ -119,7 +120,7 @@ def test_best_is_the_smallest_among_methods_that_place_the_poles(comparison_III)
 
 
 def test_text_marks_the_best_of_each_column(comparison_III):
-    text = comparison_III.to_text()
+    text = comparison_text(comparison_III)
     lines = text.splitlines()
     assert lines[0] == "Model III, pole set 2: desired poles -2, -3, -4, -5"
     header = lines[1].split()
@@ -135,11 +136,32 @@ def test_text_marks_the_best_of_each_column(comparison_III):
 
 
 def test_json_is_plain_data(comparison_III):
-    doc = json.loads(json.dumps(comparison_III.to_json()))
+    doc = json.loads(json.dumps(comparison_json(comparison_III)))
     assert doc["model"] == "III" and doc["pole_set"] == 2
+    assert doc["poles"] == [[-2, 0], [-3, 0], [-4, 0], [-5, 0]]
     assert [r["method"] for r in doc["rows"]] == ["luenberger", "direct", "modal", "robust"]
+    for r, row in zip(doc["rows"], comparison_III.rows):
+        assert r["K"] == row.K.tolist() and r["norm_K"] == row.norm_K
+        assert r["max_pole_error"] == row.max_pole_error and r["kappa_V"] == row.kappa_V
     assert doc["rows"][0]["K"][0][0] == pytest.approx(500000.0)
     assert doc["best"] == comparison_III.best
+    assert doc["skipped"] == {"ackermann": "single input only (m = 2); direct is its "
+                                           "multi-input form"}
+
+
+def test_json_writes_non_finite_numbers_as_null(comparison_III):
+    import dataclasses
+
+    row = dataclasses.replace(comparison_III.rows[0], u_peak=math.inf,
+                              settling_time=math.nan)
+    c = dataclasses.replace(comparison_III, rows=(row,))
+    doc = comparison_json(c)
+    assert doc["rows"][0]["u_peak"] is None and doc["rows"][0]["settling_time"] is None
+    lines = comparison_text(c).splitlines()
+    cells = lines[3].split()
+    assert cells[0] == "luenberger" and "inf" in cells and "-" in cells
+    full = compare_document([c], "f.toml")
+    assert full["source"] == "f.toml" and set(full["methods"]) >= {"luenberger", "robust"}
 
 
 def test_single_input_rows_agree(models):

@@ -1,19 +1,27 @@
 """Bearing sweeps: Table 4.1.3 reproduced by a sweep through the clearances of Table 4.1.1,
-the eigenvalue branches, the command's output, interruption and its errors."""
+the stacked A against Table 4.1.2 and eq. 3.4 by hand, the branches against scipy's assignment
+solver, the validation of every value (the models file's own messages), the chunks (progress,
+Ctrl-C), the command's output and its errors."""
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import math
-from types import SimpleNamespace
+import subprocess
+import sys
 
 import numpy as np
 import pytest
+from scipy.optimize import linear_sum_assignment
 
-from conftest import MODELS_TOML, TABLE_4_1_1, TABLE_4_1_3
+from conftest import MODELS_TOML, TABLE_4_1_1, TABLE_4_1_2, TABLE_4_1_3, hand_damping
+from thesis1.analysis.sweep import resolve_parameter, sweep, sweep_values
+from thesis1.bearing import ROTOR_ARRAY_FIELDS, stacked_state_matrices, state_matrices
 from thesis1.cli import main
-from thesis1.analysis.sweep import resolve_parameter, sweep, sweep_command, sweep_values
+from thesis1.models import ModelError
+from thesis1.present.sweep import sweep_json, sweep_table
 
 CLEARANCES = [TABLE_4_1_1[name][2] for name in ("I", "II", "III", "IV")]
 
@@ -28,6 +36,55 @@ def assert_matches_table(eigenvalues, printed, tol=0.002):
         z = remaining.pop(j)
         assert abs(z.real - p.real) <= tol and abs(z.imag - p.imag) <= tol, (p, z)
 
+
+def run_cli(capsys, *args):
+    code = main(["sweep", str(MODELS_TOML), *args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+# --- the stacked A (eq. 3.2/3.5, 3.12, 4.2) --------------------------------------------------
+
+def test_stacked_A_is_table_4_1_2_and_the_hand_computation(models):
+    """One stacked A through the four clearances: Table 4.1.2 as printed (to one unit of its
+    third decimal; Model I's A[4,4] is misprinted −423.840 for −429.840) and c_xx, c_xy, c_yy
+    of eq. 3.4 and 3.12 recomputed by hand."""
+    A, B = stacked_state_matrices(models["III"].rotor, clearance=CLEARANCES)
+    assert A.shape == (4, 4, 4) and B.shape == (4, 4, 2)
+    for k, name in enumerate(("I", "II", "III", "IV")):
+        if name == "II":          # Model II has its own land length, radius and viscosity
+            continue
+        printed = np.array(TABLE_4_1_2[name])
+        if name == "I":
+            printed[3, 3] = -429.840
+        assert np.allclose(A[k], printed, rtol=0, atol=1e-3)
+        cxx, cxy, cyy = hand_damping(name)
+        assert A[k, 1, 1] == pytest.approx(-cxx / 25.0, rel=1e-12)
+        assert A[k, 1, 3] == A[k, 3, 1] == pytest.approx(-cxy / 25.0, rel=1e-12)
+        assert A[k, 3, 3] == pytest.approx(-cyy / 25.0, rel=1e-12)
+    assert np.all(B == [[0, 0], [1 / 25.0, 0], [0, 0], [0, 1 / 25.0]])
+
+
+@pytest.mark.parametrize("film, angle_unit", [("pi", "rad"), ("2pi", "rad"), ("pi", "deg"),
+                                              ("2pi", "deg")])
+@pytest.mark.parametrize("field", ROTOR_ARRAY_FIELDS)
+def test_stacked_A_is_the_scalar_A_at_every_value(models, field, film, angle_unit):
+    rotor = dataclasses.replace(models["III"].rotor, film=film, angle_unit=angle_unit)
+    base = getattr(rotor, field)
+    values = np.linspace(0.05, 0.9, 7) if field == "eccentricity" else \
+        np.linspace(0.3, 3.0, 7) * (base or 1.0)
+    A, B = stacked_state_matrices(rotor, **{field: values})
+    for k, v in enumerate(values):
+        A1, B1 = state_matrices(dataclasses.replace(rotor, **{field: float(v)}))
+        assert np.allclose(A[k], A1, rtol=1e-14, atol=0) and np.array_equal(B[k], B1)
+
+
+def test_stacked_A_refuses_an_unknown_field(models):
+    with pytest.raises(TypeError, match="not a rotor array field: film"):
+        stacked_state_matrices(models["III"].rotor, film=["pi"])
+
+
+# --- the sweep ---------------------------------------------------------------------------------
 
 def test_clearance_sweep_reproduces_table_4_1_3(models):
     """Models I, III and IV differ only in clearance: one sweep of Model III through the four
@@ -54,6 +111,32 @@ def test_model_II_is_model_III_at_an_equivalent_clearance(models):
     assert_matches_table(result.eigenvalues[0], TABLE_4_1_3["II"])
 
 
+def test_each_row_is_the_eigenvalues_of_the_models_own_A(models):
+    """Every row against numpy's eigenvalues of the A that the edited model itself builds
+    (Model.with_values → its System), value by value."""
+    values = sweep_values(5e-5, 1e-3, 37, log=True)
+    result = sweep(models["III"], "clearance", values)
+    for v, row in zip(values, result.eigenvalues):
+        A = models["III"].with_values(clearance=float(v)).system.A
+        expected = np.linalg.eigvals(A)
+        cost = np.abs(row[:, None] - expected[None, :])
+        i, j = linear_sum_assignment(cost)
+        assert np.all(cost[i, j] <= 1e-9 * np.abs(expected).max())
+
+
+def test_branches_are_the_least_distance_assignment(models):
+    """From each value to the next, the branch order is an optimal one-to-one assignment:
+    its total distance equals the optimum of scipy's linear_sum_assignment."""
+    for param, values in (("clearance", sweep_values(5e-5, 1e-3, 300, log=True)),
+                          ("viscosity", sweep_values(0.01, 1.0, 300, log=True)),
+                          ("spring_stiffness", sweep_values(0.0, 1e6, 300))):
+        lam = sweep(models["IV"], param, values).eigenvalues
+        for k in range(len(lam) - 1):
+            cost = np.abs(lam[k][:, None] - lam[k + 1][None, :])
+            i, j = linear_sum_assignment(cost)
+            assert np.trace(cost) <= cost[i, j].sum() * (1 + 1e-12) + 1e-12, (param, k)
+
+
 def test_zeta_and_branches(models):
     values = sweep_values(5e-5, 1e-3, 120, log=True)
     result = sweep(models["III"], "clearance", values)
@@ -67,6 +150,13 @@ def test_zeta_and_branches(models):
     assert np.all(np.abs(lam[0].imag) < 1e-9) and np.all(result.zeta[0] > 0.999)
     assert np.all(np.abs(lam[-1].imag) > 140) and np.all(result.zeta[-1] < 0.01)
     assert np.allclose(values, np.geomspace(5e-5, 1e-3, 120))
+
+
+def test_the_first_row_is_in_thesis1s_order(models):
+    """Slowest first, each pair with +Im first — as EIGEN lists them."""
+    row = sweep(models["III"], "clearance", [9e-4, 8e-4]).eigenvalues[0]
+    assert np.all(np.diff(-row.real) >= -1e-12)
+    assert row[0].imag > 0 and row[1] == row[0].conjugate()
 
 
 def test_every_inter_parameter_can_be_swept(models):
@@ -84,6 +174,61 @@ def test_every_inter_parameter_can_be_swept(models):
     assert_matches_table(result.eigenvalues[0], TABLE_4_1_3["III"])
 
 
+# --- every value validated as the models file would --------------------------------------------
+
+@pytest.mark.parametrize("param, values, bad", [
+    ("eccentricity", [0.2, 0.5, 1.0, 0.3, 1.5], 1.0),
+    ("clearance", [1e-4, 2e-4, -1e-4, 0.0], -1e-4),
+    ("spring_stiffness", [1e5, -1.0], -1.0),
+    ("viscosity", [0.1, math.nan], math.nan),
+    ("mass", [25.0, math.inf], math.inf),
+    ("radius", [0.0016, 1e151], 1e151),
+    ("clearance", [9e-4, 1e-60], 1e-60),             # A overflows (η l³ R / c³ ≈ 1e174)
+    ("mass", [25.0, 1e-200], 1e-200),                # B = 1/M overflows
+])
+def test_a_bad_value_is_the_models_own_error_and_nothing_runs(models, param, values, bad):
+    with pytest.raises(ModelError) as expected:
+        models["III"].with_values(**{param: bad})
+    calls = []
+    with pytest.raises(ModelError) as got:
+        sweep(models["III"], param, values, progress=lambda done, total: calls.append(done))
+    assert str(got.value) == str(expected.value) and got.value.field == expected.value.field
+    assert calls == []
+
+
+def test_the_error_messages_word_for_word(models):
+    cases = [("eccentricity", [0.2, 1.0], "model 'III': eccentricity: must be in [0, 1), got 1.0"),
+             ("clearance", [1e-4, 0.0], "model 'III': clearance: must be positive, got 0.0"),
+             ("viscosity", [math.nan], "model 'III': viscosity: must be finite, got nan"),
+             ("clearance", [1e-60], "model 'III': clearance: 1e-60 m makes the state matrix A "
+                                    "overflow (entries beyond 1e+150); check the value and its "
+                                    "unit")]
+    for param, values, message in cases:
+        with pytest.raises(ModelError) as e:
+            sweep(models["III"], param, values)
+        assert str(e.value) == message
+
+
+def test_sweep_refuses_a_general_system(models):
+    with pytest.raises(ValueError, match="is a general") as e:
+        sweep(models["two-disk"], "clearance", [1e-4])
+    assert str(e.value) == ("model 'two-disk': is a general (A, B) system: a sweep changes a "
+                            "rotor's INTER parameters 1–8")
+
+
+# --- chunks: progress and Ctrl-C -------------------------------------------------------------
+
+def test_progress_fires_after_each_chunk(models):
+    calls = []
+    sweep(models["III"], "viscosity", np.linspace(0.05, 0.2, 10),
+          progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(k, 10) for k in range(1, 11)]          # up to 100 values: one by one
+    calls.clear()
+    sweep(models["III"], "viscosity", np.linspace(0.05, 0.2, 1000),
+          progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(k, 1000) for k in range(10, 1001, 10)]  # then about 100 chunks
+
+
 def test_interrupted_sweep_keeps_what_was_computed(models):
     def stop_at_three(done, total):
         if done == 3:
@@ -95,17 +240,56 @@ def test_interrupted_sweep_keeps_what_was_computed(models):
     assert result.eigenvalues.shape == (3, 4)
 
 
-def args(**kw):
-    base = dict(file=str(MODELS_TOML), param="clearance", start=1e-4, stop=1e-3, steps=5,
-                log=False, format="text")
-    base.update(kw)
-    return SimpleNamespace(**base)
+def test_interrupt_inside_a_chunk_keeps_the_finished_chunks(models, monkeypatch):
+    """Ctrl-C while numpy computes the 6th chunk of 1000 values (10 each): 50 kept, and they
+    are the uninterrupted sweep's first 50 rows."""
+    values = np.linspace(0.05, 0.2, 1000)
+    whole = sweep(models["III"], "viscosity", values)
+    real = np.linalg.eigvals
+    calls = {"n": 0}
+
+    def eigvals(a):
+        calls["n"] += 1
+        if calls["n"] == 6:
+            raise KeyboardInterrupt
+        return real(a)
+
+    monkeypatch.setattr(np.linalg, "eigvals", eigvals)
+    result = sweep(models["III"], "viscosity", values)
+    assert result.interrupted and result.completed == 50
+    assert np.array_equal(result.values, values[:50])
+    assert np.array_equal(result.eigenvalues, whole.eigenvalues[:50])
 
 
-def test_command_text_table_and_plot(models, capsys):
-    assert sweep_command(models["III"], args(steps=4, start=3e-4, stop=9e-4)) == 0
-    out = capsys.readouterr()
-    lines = out.out.splitlines()
+# --- presenters and the command ------------------------------------------------------------
+
+def test_table_rows_are_the_sweeps_numbers(models):
+    result = sweep(models["III"], "clearance", [3e-4, 9e-4])
+    lines = sweep_table(result).splitlines()
+    assert lines[0] == "Model III: open-loop eigenvalues against clearance (m)"
+    for line, v, lam, z in zip(lines[2:], result.values, result.eigenvalues, result.zeta):
+        cells = [float(c) for c in line.split()]
+        assert cells[0] == pytest.approx(v, rel=1e-5)
+        assert cells[1::3] == pytest.approx(lam.real, abs=1e-6)
+        assert cells[2::3] == pytest.approx(lam.imag, abs=1e-6)
+        assert cells[3::3] == pytest.approx(z, abs=1e-5)
+    assert len(lines) == 4
+
+
+def test_json_data_are_the_sweeps_arrays(models):
+    result = sweep(models["IV"], "clearance", [6.3e-5, 9e-4])
+    doc = sweep_json(result)
+    assert doc["eigenvalues"].shape == (2, 4, 2) and doc["eigenvalues"].flags.c_contiguous
+    assert np.array_equal(doc["eigenvalues"][..., 0] + 1j * doc["eigenvalues"][..., 1],
+                          result.eigenvalues)
+    assert np.array_equal(doc["zeta"], result.zeta) and doc["completed"] == 2
+
+
+def test_command_text_table_and_plot(capsys):
+    code, out, err = run_cli(capsys, "--model", "III", "--param", "clearance", "--from", "3e-4",
+                             "--to", "9e-4", "--steps", "4")
+    assert code == 0
+    lines = out.splitlines()
     assert lines[0] == "Model III: open-loop eigenvalues against clearance (m)"
     assert lines[1].split()[:4] == ["clearance", "Re", "λ1", "Im"]
     assert [float(ln.split()[0]) for ln in lines[2:6]] == pytest.approx([3e-4, 5e-4, 7e-4,
@@ -113,51 +297,78 @@ def test_command_text_table_and_plot(models, capsys):
     last = [float(v) for v in lines[5].split()[1:]]
     assert_matches_table([complex(last[i], last[i + 1]) for i in range(0, 12, 3)],
                          TABLE_4_1_3["III"])
-    assert "Model III: Re λ against clearance" in out.out and "s-plane track" in out.out
-    assert out.err == ""                         # no progress bar when stderr is no terminal
+    assert "Model III: Re λ against clearance" in out and "s-plane track" in out
+    assert err == ""                             # no progress bar when stderr is no terminal
 
 
-def test_command_json(models, capsys):
-    assert sweep_command(models["IV"], args(format="json", steps=3, start=6.3e-5,
-                                            stop=6.3e-4, log=True)) == 0
-    doc = json.loads(capsys.readouterr().out)["sweep"]
-    assert doc["param"] == "clearance" and doc["completed"] == 3
+def test_command_json(capsys):
+    code, out, err = run_cli(capsys, "--model", "IV", "--param", "clearance", "--from",
+                             "6.3e-5", "--to", "6.3e-4", "--steps", "3", "--log", "--format",
+                             "json")
+    assert code == 0 and err == ""
+    doc = json.loads(out)
+    assert doc["source"] == str(MODELS_TOML)
+    doc = doc["sweep"]
+    assert doc["param"] == "clearance" and doc["completed"] == 3 and not doc["interrupted"]
     assert doc["values"] == pytest.approx([6.3e-5, math.sqrt(6.3e-5 * 6.3e-4), 6.3e-4])
     first = [complex(*z) for z in doc["eigenvalues"][0]]
     assert_matches_table(first, TABLE_4_1_3["IV"])
+    assert np.array(doc["zeta"]) == pytest.approx(
+        -np.array(doc["eigenvalues"])[..., 0] / np.abs(np.array(doc["eigenvalues"]) @ [1, 1j]))
 
 
-def test_command_progress_bar_on_a_terminal(models, capsys, monkeypatch):
+def test_command_progress_bar_on_a_terminal(capsys, monkeypatch):
     class Terminal(io.StringIO):
         def isatty(self):
             return True
 
     err = Terminal()
     monkeypatch.setattr("sys.stderr", err)
-    assert sweep_command(models["III"], args(steps=60)) == 0
-    assert "sweep [" in err.getvalue() and "60/60" in err.getvalue()
+    code, out, _ = run_cli(capsys, "--model", "III", "--param", "clearance", "--from", "1e-4",
+                           "--to", "1e-3", "--steps", "60")
+    assert code == 0
+    assert "sweep" in err.getvalue() and "60/60" in err.getvalue()
+    assert err.getvalue().endswith("\x1b[2K")         # the bar erased at the end
 
 
-def test_command_ctrl_c_prints_what_was_computed(models, capsys, monkeypatch):
-    import thesis1.stages as stages
-
-    real_eigen = stages.eigen
+def test_command_ctrl_c_prints_what_was_computed(capsys, monkeypatch):
+    real = np.linalg.eigvals
     calls = {"n": 0}
 
-    def eigen(ctx):
+    def eigvals(a):
         calls["n"] += 1
         if calls["n"] == 4:
             raise KeyboardInterrupt
-        return real_eigen(ctx)
+        return real(a)
 
-    monkeypatch.setattr(stages, "eigen", eigen)
-    assert sweep_command(models["III"], args(steps=10)) == 130
-    out = capsys.readouterr()
-    assert out.err == "thesis1: sweep interrupted: 3 of 10 values computed\n"
-    assert "(interrupted: 3 of 10 values computed)" in out.out
-    lines = out.out.splitlines()
+    monkeypatch.setattr(np.linalg, "eigvals", eigvals)
+    code, out, err = run_cli(capsys, "--model", "III", "--param", "clearance", "--from", "1e-4",
+                             "--to", "1e-3", "--steps", "10")
+    assert code == 130
+    assert err == "thesis1: sweep interrupted: 3 of 10 values computed\n"
+    assert "(interrupted: 3 of 10 values computed)" in out
+    lines = out.splitlines()
     table = lines[2:lines.index("(interrupted: 3 of 10 values computed)")]
     assert [float(ln.split()[0]) for ln in table] == pytest.approx([1e-4, 2e-4, 3e-4])
+
+
+def test_command_ctrl_c_json_says_interrupted(capsys, monkeypatch):
+    real = np.linalg.eigvals
+    calls = {"n": 0}
+
+    def eigvals(a):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise KeyboardInterrupt
+        return real(a)
+
+    monkeypatch.setattr(np.linalg, "eigvals", eigvals)
+    code, out, err = run_cli(capsys, "--model", "III", "--param", "mass", "--from", "10",
+                             "--to", "40", "--steps", "5", "--format", "json")
+    doc = json.loads(out)["sweep"]
+    assert code == 130 and err == "thesis1: sweep interrupted: 2 of 5 values computed\n"
+    assert doc["interrupted"] and doc["completed"] == 2 and doc["requested"] == 5
+    assert doc["values"] == [10.0, 17.5] and len(doc["eigenvalues"]) == 2
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -176,6 +387,8 @@ def test_command_ctrl_c_prints_what_was_computed(models, capsys, monkeypatch):
     (["--model", "two-disk", "--param", "clearance", "--from", "1", "--to", "2"],
      "model 'two-disk': --model: is a general (A, B) system: a sweep changes a rotor's INTER "
      "parameters 1–8"),
+    (["--model", "III", "--param", "clearance", "--from", "1e-4", "--to", "1e-3", "--steps",
+      "100001"], "model 'III': --steps: at most 100000, got 100001"),
 ])
 def test_command_bad_input_is_one_line_exit_2(capsys, argv, message):
     assert main(["sweep", str(MODELS_TOML)] + argv) == 2
@@ -184,6 +397,13 @@ def test_command_bad_input_is_one_line_exit_2(capsys, argv, message):
     assert captured.out == ""
 
 
-def test_sweep_refuses_a_general_system(models):
-    with pytest.raises(ValueError, match="is a general"):
-        sweep(models["two-disk"], "clearance", [1e-4])
+def test_batch_sweep_imports_neither_scipy_nor_textual():
+    code = ("import sys; from thesis1.cli import main; "
+            f"rc = main(['sweep', {str(MODELS_TOML)!r}, '--model', 'III', '--param', "
+            "'clearance', '--from', '1e-4', '--to', '1e-3', '--steps', '200', '--format', "
+            "'json']); "
+            "print(rc, sorted(m for m in ('scipy', 'textual', 'rich') if m in sys.modules), "
+            "file=sys.stderr)")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert res.stderr.strip().splitlines()[-1] == "0 []"
+    assert json.loads(res.stdout)["sweep"]["completed"] == 200

@@ -16,24 +16,24 @@ peak |u|           max over inputs and samples of |u_i(t_k)| in RUN2
 settling (s)       :func:`settling_time` of the RUN2 response
 =================  ===========================================================================
 
-The best (smallest) value of each numeric column is marked with ``*``, among the methods that
-place the poles (a method missing them by more than COE's 10 % is listed but never best).
+The best (smallest) value of each numeric column (:attr:`Comparison.best`) is found among the
+methods that place the poles (a method missing them by more than COE's 10 % is listed but never
+best).  This module only computes: the table and the JSON are :mod:`thesis1.present.compare`'s,
+the command ``thesis1 compare`` is :mod:`thesis1.cli.compare`'s.
 """
 
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Mapping, Sequence
 
 import numpy as np
 
-from ..report import format_number as _fmt
-from ..placement import DESCRIPTIONS, METHODS, eigenvector_condition, gain_norm
+from ..placement import METHODS, eigenvector_condition, gain_norm
+from ..poles import POLE_FAILURE
 
-__all__ = ["Row", "Comparison", "compare", "compare_command", "settling_time", "COLUMNS",
-           "SETTLING_BAND"]
+__all__ = ["Row", "Comparison", "compare", "settling_time", "COLUMNS", "SETTLING_BAND"]
 
 #: The 2 % band of the settling time.
 SETTLING_BAND = 0.02
@@ -98,15 +98,6 @@ class Row:
     settling_time: float
     notes: tuple[str, ...] = ()
 
-    def to_json(self) -> dict[str, Any]:
-        def num(v: float) -> float | None:
-            return v if math.isfinite(v) else None
-
-        return {"method": self.method, "K": np.asarray(self.K).tolist(),
-                "norm_K": num(self.norm_K), "max_pole_error": num(self.max_pole_error),
-                "kappa_V": num(self.kappa_V), "u_peak": num(self.u_peak),
-                "settling_time": num(self.settling_time), "notes": list(self.notes)}
-
 
 @dataclass(frozen=True)
 class Comparison:
@@ -124,8 +115,6 @@ class Comparison:
 
         Only methods that place the poles compete: a row whose pole error passes COE's failure
         limit (10 %) is shown but never best — its small gain buys the wrong poles."""
-        from ..poles import POLE_FAILURE
-
         out = {}
         for col in COLUMNS:
             values = [(getattr(r, col), r.method) for r in self.rows
@@ -134,68 +123,16 @@ class Comparison:
                 out[col] = min(values, key=lambda v: v[0])[1]
         return out
 
-    def _is_best(self, row: Row, col: str) -> bool:
+    def is_best(self, row: Row, col: str) -> bool:
+        """Whether ``row``'s value of column ``col`` equals the best (to 1e-9 relative): every
+        row that ties the best, not only the method :attr:`best` names."""
         best = self.best.get(col)
         if best is None:
             return False
-        from ..poles import POLE_FAILURE
-
         ref = getattr(next(r for r in self.rows if r.method == best), col)
         v = getattr(row, col)
         return (math.isfinite(v) and row.max_pole_error <= POLE_FAILURE
                 and v <= ref * (1 + 1e-9) + 1e-300)
-
-    def to_text(self) -> str:
-        """An aligned table, the best value of each column marked ``*``, then K and the notes."""
-        from ..poles import pole_text as _pole_text
-
-        head = [f"Model {self.model}, pole set {self.pole_set}: desired poles "
-                f"{_pole_text(self.poles)}"]
-        if not self.rows:
-            head.append("  no method applies")
-        else:
-            header = ["method"] + list(COLUMNS.values())
-            table = [header]
-            for r in self.rows:
-                cells = [r.method]
-                for col in COLUMNS:
-                    spec = ".2e" if col in ("max_pole_error", "kappa_V") else ".6g"
-                    cells.append(_fmt(getattr(r, col), spec)
-                                 + (" *" if self._is_best(r, col) else "  "))
-                table.append(cells)
-            widths = [max(len(row[i]) for row in table) for i in range(len(header))]
-            for k, row in enumerate(table):
-                line = "  " + row[0].ljust(widths[0]) + "".join(
-                    "  " + c.rjust(w) for c, w in zip(row[1:], widths[1:]))
-                head.append(line.rstrip())
-                if k == 0:
-                    head.append("  " + "-" * (sum(widths) + 2 * (len(widths) - 1)))
-            head.append("  * best of the column (among methods within 10 % of the poles).  "
-                        "settling: ‖x(t) − x∞‖ stays within 2 % of its peak (RUN2)")
-            head.append("")
-            head.append("  K (u = K x + v):")
-            name_w = max(len(r.method) for r in self.rows)
-            for r in self.rows:
-                for i, krow in enumerate(np.atleast_2d(r.K)):
-                    label = r.method if i == 0 else ""
-                    head.append(f"    {label:<{name_w}}  [" + "  ".join(
-                        f"{v:>12.6g}" for v in krow) + "]")
-            notes = [(r.method, n) for r in self.rows for n in r.notes]
-            if notes:
-                head.append("")
-                head.append("  notes:")
-                head += [f"    {m}: {n}" for m, n in notes]
-        if self.skipped:
-            head.append("")
-            head.append("  not applicable:")
-            head += [f"    {m}: {why}" for m, why in self.skipped.items()]
-        return "\n".join(head) + "\n"
-
-    def to_json(self) -> dict[str, Any]:
-        return {"model": self.model, "pole_set": self.pole_set,
-                "poles": [[p.real, p.imag] for p in map(complex, self.poles)],
-                "columns": dict(COLUMNS), "rows": [r.to_json() for r in self.rows],
-                "best": self.best, "skipped": dict(self.skipped)}
 
 
 def _row(method: str, run) -> Row:
@@ -262,34 +199,3 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS) -> Compa
     return Comparison(model=model.name, pole_set=pole_set,
                       poles=tuple(model.pole_sets[pole_set - 1]), rows=tuple(rows),
                       skipped=skipped)
-
-
-def compare_command(models, args) -> int:
-    """``thesis1 compare``: one comparison per model (args.pole_set, args.format).
-
-    Exit 0; a pole set a model does not have → one line on stderr naming file and model,
-    exit 2.
-    """
-    from ..report import dumps
-
-    pole_set = getattr(args, "pole_set", 1)
-    source = getattr(args, "file", None)
-    fmt = getattr(args, "format", "text")
-    for model in models:
-        if not isinstance(pole_set, int) or not 1 <= pole_set <= len(model.pole_sets):
-            where = f"{source}: " if source else ""
-            print(f"thesis1: {where}model {model.name!r}: --pole-set: expected 1 to "
-                  f"{len(model.pole_sets)}, got {pole_set}", file=sys.stderr)
-            return 2
-    comparisons = [compare(m, pole_set) for m in models]
-    if fmt == "json":
-        text = dumps({"source": source, "methods": dict(DESCRIPTIONS),
-                      "comparisons": [c.to_json() for c in comparisons]})
-    else:
-        text = "\n".join(c.to_text() for c in comparisons)
-    try:
-        sys.stdout.write(text)
-        sys.stdout.flush()
-    except BrokenPipeError:
-        pass
-    return 0

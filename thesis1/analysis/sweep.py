@@ -2,40 +2,53 @@
 
 The thesis's Models I–IV differ only in geometry (Table 4.1.1); the design question behind
 them is how the modes move with clearance, eccentricity or viscosity.  :func:`sweep` changes
-one parameter of a rotor model through a list of values — each edit validated as a models
-file would be (:meth:`thesis1.models.Model.with_values`) — and runs the engine's ABMAT and
-EIGEN on each: the eigenvalues of A (eq. 4.2) and their damping ratios ζ = −Re λ / |λ|.
+one parameter of a rotor model through a list of values and returns the eigenvalues of A
+(eq. 4.2) at each, with their damping ratios ζ = −Re λ / |λ|.  It only computes: the text
+table, the figure and the JSON are :mod:`thesis1.present.sweep`'s, the command
+``thesis1 sweep`` is :mod:`thesis1.cli.sweep`'s.
 
-Eigenvalues are tracked from one value to the next (each matched to the nearest of the
-previous step), so column i of :attr:`Sweep.eigenvalues` is one branch of the root locus.
+All the values are computed at once: the damping coefficients of eq. 3.2 (or 3.5) rotated by
+eq. 3.12 and the state matrices of eq. 4.2 for every value in one stacked (N, 4, 4) array
+(:func:`thesis1.bearing.stacked_state_matrices`), validated as a models file would be (the
+same :class:`~thesis1.models.ModelError` as :meth:`~thesis1.models.Model.with_values` for
+the first bad value), then their eigenvalues with ``numpy.linalg.eigvals`` chunk by chunk, so
+that Ctrl-C keeps the finished chunks and the progress callback fires after each.
 
-``thesis1 sweep FILE --model NAME --param clearance --from 5e-5 --to 1e-3 --steps 200 --log``
-prints a table, a plotext figure (Re λ against the parameter, and the s-plane track) or the
-JSON; Ctrl-C stops the sweep and keeps what was computed.
+Eigenvalues are tracked from one value to the next (each matched to the previous value's as
+the one-to-one assignment of least total distance, over all n! pairings), so column i of
+:attr:`Sweep.eigenvalues` is one branch of the root locus; the first value's are in THESIS1's
+order (slowest first, +Im first).
 """
 
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from itertools import permutations
+from typing import Callable, Sequence
 
 import numpy as np
 
-from ..models import INTER_PARAMETERS, Model, ModelError, did_you_mean
+from ..bearing import stacked_state_matrices
+from ..model import Model, ModelError, did_you_mean
+from ..model.schema import CHECKS, FIELD, INTER_PARAMETERS, MAGNITUDE_LIMIT
+from ..system import System
 
-__all__ = ["Sweep", "sweep", "sweep_values", "resolve_parameter", "sweep_table",
-           "sweep_figure", "sweep_command", "PARAMETERS", "PROGRESS_THRESHOLD"]
+__all__ = ["Sweep", "sweep", "sweep_values", "resolve_parameter", "require_rotor",
+           "PARAMETERS", "MAX_STEPS", "NOT_A_ROTOR"]
 
 #: The parameters a sweep can change: INTER 1–8 (name → (number, Fortran label, unit)).
 PARAMETERS = {name: (number, label, unit) for number, name, label, unit in INTER_PARAMETERS}
 
-#: Sweeps of at least this many values show a progress bar (when stderr is a terminal).
-PROGRESS_THRESHOLD = 50
-
 #: The largest --steps accepted.
 MAX_STEPS = 100_000
+
+#: Why a general (A, B) model cannot be swept.
+NOT_A_ROTOR = "is a general (A, B) system: a sweep changes a rotor's INTER parameters 1–8"
+
+#: At most this many values per chunk of eigenvalues (and at least 100 chunks when there are
+#: that many values, so that a progress bar moves).
+CHUNK = 2048
 
 
 @dataclass(frozen=True)
@@ -71,18 +84,8 @@ class Sweep:
 
     @property
     def completed(self) -> int:
+        """How many values were computed."""
         return len(self.values)
-
-    def to_json(self) -> dict[str, Any]:
-        def num(v: float) -> float | None:
-            return float(v) if math.isfinite(v) else None
-
-        return {"model": self.model, "param": self.param, "unit": self.unit,
-                "requested": self.requested, "completed": self.completed,
-                "interrupted": self.interrupted, "values": self.values.tolist(),
-                "eigenvalues": [[[float(z.real), float(z.imag)] for z in row]
-                                for row in self.eigenvalues],
-                "zeta": [[num(v) for v in row] for row in self.zeta]}
 
 
 def resolve_parameter(param: str | int) -> str:
@@ -99,7 +102,13 @@ def resolve_parameter(param: str | int) -> str:
 
 
 def sweep_values(start: float, stop: float, steps: int, log: bool = False) -> np.ndarray:
-    """``steps`` values from ``start`` to ``stop``, evenly or (``log``) geometrically spaced."""
+    """``steps`` values from ``start`` to ``stop``, evenly or (``log``) geometrically spaced.
+
+    Raises
+    ------
+    ValueError
+        The message starts with the option at fault (``"--steps: …"``) when there is one.
+    """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 2:
         raise ValueError(f"--steps: expected a whole number of at least 2, got {steps!r}")
     if steps > MAX_STEPS:
@@ -116,216 +125,159 @@ def sweep_values(start: float, stop: float, steps: int, log: bool = False) -> np
     return np.linspace(start, stop, steps)
 
 
-def _track(previous: np.ndarray, current: np.ndarray) -> np.ndarray:
-    """``current`` reordered so that entry i is the eigenvalue nearest branch i of
-    ``previous`` (a one-to-one assignment)."""
-    from scipy.optimize import linear_sum_assignment
-
-    cost = np.abs(previous[:, None] - current[None, :])
-    rows, cols = linear_sum_assignment(cost)
-    out = np.empty_like(current)
-    out[rows] = current[cols]
-    return out
+def require_rotor(model: Model) -> None:
+    """Raise :class:`ModelError` (:data:`NOT_A_ROTOR`, naming the model) unless ``model`` is a
+    rotor: a sweep needs one."""
+    if not model.is_rotor:
+        raise ModelError(NOT_A_ROTOR, model=model.name)
 
 
-def sweep(model: Model, param: str, values: Sequence[float],
+def _suspects(name: str, values: np.ndarray, A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """(N,) bool: the values that may break a rule of the models file — every value that does
+    is among them.  The rules are those :func:`thesis1.model.load.build_model` applies to a
+    rotor field: a finite number at most MAGNITUDE_LIMIT in magnitude, in the field's range of
+    the schema (:data:`thesis1.model.schema.CHECKS`: land length, radius, clearance, mass and
+    viscosity positive, the spring stiffness not negative, ε in [0, 1)), and A and B of
+    eq. 4.2 finite and within MAGNITUDE_LIMIT."""
+    with np.errstate(invalid="ignore"):
+        bad = ~(np.abs(values) <= MAGNITUDE_LIMIT)               # also inf and nan
+        check = FIELD[name].check
+        if check is not None:
+            test = np.frompyfunc(CHECKS[check][0], 1, 1)        # the schema's own test
+            bad |= ~test(values).astype(bool)
+        for M in (A, B):
+            flat = M.reshape(len(M), -1)
+            bad |= ~(np.max(np.abs(flat), axis=1) <= MAGNITUDE_LIMIT)   # also inf and nan
+    return bad
+
+
+def _validate(model: Model, name: str, values: np.ndarray, A: np.ndarray,
+              B: np.ndarray) -> None:
+    """Raise the :class:`ModelError` of ``model.with_values(name=v)`` for the first value v
+    that a models file would refuse.  The suspects (:func:`_suspects`) and both ends of the
+    range are validated one by one, so the error is the file's own, word for word."""
+    suspects = np.flatnonzero(_suspects(name, values, A, B))
+    for i in sorted({0, len(values) - 1, *suspects.tolist()}):
+        model.with_values(**{name: float(values[i])})
+
+
+def _chunk_size(total: int) -> int:
+    """Values per chunk: at most :data:`CHUNK`, about 100 chunks (one value each up to 100)."""
+    return max(1, min(CHUNK, -(-total // 100)))
+
+
+def _sorted_rows(lam: np.ndarray) -> np.ndarray:
+    """Each row of ``lam`` (k, n) in THESIS1's order (:func:`thesis1.poles.sort_eigenvalues`:
+    slowest first, each pair +Im first), all rows at once."""
+    order = np.lexsort((-lam.imag, np.round(-lam.real, 12)), axis=-1)
+    return np.take_along_axis(lam, order, axis=-1)
+
+
+class _Tracker:
+    """The branch order of the eigenvalues from one value to the next.
+
+    Each value's eigenvalues are first put in THESIS1's order (so the same matrix always gives
+    the same row, whatever LAPACK returned).  Between consecutive values, the pairing with the
+    least total distance Σ_i |λ_i(k) − λ_σ(i)(k+1)| is chosen among all n! permutations σ (for
+    the rotor's n = 4, 24) — the one-to-one assignment of least total cost, as a linear-
+    assignment solver finds it; the orders are then composed along the sweep by a prefix scan
+    over the permutations' composition table, all in numpy.
+
+    On an exact tie — two real eigenvalues that meet and leave as a conjugate pair are equally
+    far from both of its members — the first permutation in lexicographic order is taken: the
+    branch of the slower real eigenvalue goes on with +Im (and, where a pair becomes two real
+    eigenvalues, the +Im branch becomes the slower one), however fine the steps.
+    """
+
+    def __init__(self, n: int):
+        self.perms = np.array(list(permutations(range(n))), dtype=np.intp)      # (P, n)
+        index = {tuple(p): j for j, p in enumerate(self.perms.tolist())}
+        # compose[a, b] = the permutation i ↦ perms[a][perms[b][i]] ("b, then a")
+        self.compose = np.array([[index[tuple(pa[pb])] for pb in self.perms]
+                                 for pa in self.perms], dtype=np.intp)
+        self.last: np.ndarray | None = None          # the last row, in branch order
+
+    def __call__(self, lam: np.ndarray) -> np.ndarray:
+        """``lam`` (k, n), each row as LAPACK returned it → in branch order."""
+        lam = _sorted_rows(np.asarray(lam, dtype=complex))
+        if not len(lam):
+            return lam
+        if self.last is None:
+            self.last = lam[0]
+            return np.concatenate([lam[:1], self(lam[1:])])
+        seq = np.concatenate([self.last[None, :], lam])                     # (k+1, n)
+        n = lam.shape[1]
+        # cost[j, p] = Σ_a |seq[j, a] − seq[j+1, perms[p, a]]|
+        dist = np.abs(seq[:-1, :, None] - seq[1:, None, :])                 # (k, n, n)
+        cost = dist[:, np.arange(n), self.perms].sum(axis=2)                # (k, P)
+        step = np.argmin(cost, axis=1)                                      # (k,)
+        # order[j] = step[j] ∘ step[j−1] ∘ … ∘ step[0]  (Hillis–Steele prefix scan)
+        order = step
+        d = 1
+        while d < len(order):
+            order = order.copy()
+            order[d:] = self.compose[order[d:], order[:-d]]
+            d *= 2
+        out = np.take_along_axis(lam, self.perms[order], axis=1)
+        self.last = out[-1]
+        return out
+
+
+def sweep(model: Model, param: str | int, values: Sequence[float],
           progress: Callable[[int, int], None] | None = None) -> Sweep:
     """The open-loop eigenvalues of ``model`` with INTER parameter ``param`` set to each value.
 
     Parameters
     ----------
-    model : a rotor model (INTER parameters 1–8)
-    param : the parameter name, or its INTER number 1–8
-    values : the values, in the order to compute them
-    progress : called as ``progress(done, total)`` after each value
+    model : thesis1.models.Model
+        A rotor model (INTER parameters 1–8).
+    param : str or int
+        The parameter name, or its INTER number 1–8.
+    values : sequence of float
+        The values, in the order to compute them.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each chunk of values (one value per chunk
+        up to 100 values, then about 100 chunks).
 
     Returns
     -------
     Sweep
         A KeyboardInterrupt (Ctrl-C) during the sweep stops it: the Sweep returned holds the
-        values computed so far, with ``interrupted=True``.
+        chunks finished so far, with ``interrupted=True``.
 
     Raises
     ------
-    ValueError
-        A general (A, B) model, an unknown parameter.
     thesis1.models.ModelError
-        A value the parameter cannot take (e.g. eccentricity ≥ 1, clearance ≤ 0), naming the
-        model and the field.
+        A general (A, B) model (:data:`NOT_A_ROTOR`); a value the parameter cannot take
+        (e.g. eccentricity ≥ 1, clearance ≤ 0) — the error of
+        :meth:`~thesis1.models.Model.with_values` for the first such value, naming the model
+        and the field.  Nothing is computed then.
+    ValueError
+        An unknown parameter.
     """
-    from ..stages import Context, eigen, system_of
-
-    if not model.is_rotor:
-        raise ValueError(f"model {model.name!r} is a general (A, B) system: a sweep changes "
-                         f"a rotor's INTER parameters 1–8")
+    require_rotor(model)
     name = resolve_parameter(param)
     values = np.asarray(values, dtype=float).reshape(-1)
-    done_values: list[float] = []
+    system = model.system if model.system is not None else System.from_model(model)
+    n = system.n
+    with np.errstate(all="ignore"):
+        A, _B = stacked_state_matrices(model.rotor, **{name: values})
+    if len(values):
+        _validate(model, name, values, A, _B)
+    track = _Tracker(n)
     rows: list[np.ndarray] = []
     interrupted = False
     try:
-        for k, v in enumerate(values):
-            variant = model.with_values(**{name: float(v)})
-            ctx = Context(model=variant, system=system_of(variant), poles=())
-            lam = eigen(ctx).eigenvalues
-            if rows:
-                lam = _track(rows[-1], lam)
-            rows.append(np.asarray(lam, dtype=complex))
-            done_values.append(float(v))
+        size = _chunk_size(len(values))
+        for start in range(0, len(values), size):
+            lam = track(np.linalg.eigvals(A[start:start + size]))
+            rows.append(lam)
             if progress is not None:
-                progress(k + 1, len(values))
+                progress(start + len(lam), len(values))
     except KeyboardInterrupt:
         interrupted = True
-    n = model.n
+    eigenvalues = np.concatenate(rows) if rows else np.empty((0, n), dtype=complex)
     unit = model.rotor.angle_unit if name == "attitude_angle" else PARAMETERS[name][2]
     return Sweep(model=model.name, param=name, unit=unit,
-                 values=np.array(done_values),
-                 eigenvalues=np.array(rows, dtype=complex).reshape(len(rows), n),
+                 values=values[:len(eigenvalues)].copy(), eigenvalues=eigenvalues,
                  requested=len(values), interrupted=interrupted)
-
-
-# ---------------------------------------------------------------------------------------------
-# Presenters
-# ---------------------------------------------------------------------------------------------
-
-def sweep_table(result: Sweep) -> str:
-    """One line per value: the parameter, then Re, Im and ζ of each branch."""
-    n = result.eigenvalues.shape[1] if result.eigenvalues.ndim == 2 else 0
-    unit = f" ({result.unit})" if result.unit not in ("-", "") else ""
-    head = [f"Model {result.model}: open-loop eigenvalues against {result.param}{unit}"]
-    cols = [f"{result.param:>14}"] + [f"{'Re λ' + str(i + 1):>13}{'Im λ' + str(i + 1):>13}"
-                                      f"{'ζ' + str(i + 1):>9}" for i in range(n)]
-    head.append(" ".join(cols))
-    zeta = result.zeta
-    for v, lam, z in zip(result.values, result.eigenvalues, zeta):
-        cells = [f"{v:>14.6g}"] + [f"{x.real:>13.6f}{x.imag:>13.6f}{zz:>9.5f}"
-                                   for x, zz in zip(lam, z)]
-        head.append(" ".join(cells))
-    if result.interrupted:
-        head.append(f"(interrupted: {result.completed} of {result.requested} values computed)")
-    return "\n".join(head) + "\n"
-
-
-def sweep_figure(result: Sweep, width: int = 100, height: int = 36, log: bool = False) -> str:
-    """Two plotext panels as text: Re λ against the parameter, and the s-plane track.
-
-    Long sweeps are drawn from at most 4 × ``width`` evenly spaced values (the table and the
-    JSON keep them all)."""
-    import plotext as plt
-
-    from ..present.plots import _PLOTEXT_FAILURES, COLORS, _not_drawn
-
-    stride = max(1, -(-result.completed // (4 * width)))
-    values = result.values[::stride]
-    lam = result.eigenvalues[::stride]
-    x = [float(v) for v in values]
-    n = lam.shape[1] if len(values) else 0
-    try:
-        plt.main()                    # the master figure: clf() clears only the active subplot
-        plt.clf()
-        plt.theme("clear")
-        plt.limitsize(False)
-        plt.plotsize(width, height)
-        plt.subplots(2, 1)
-        plt.subplot(1, 1)
-        plt.theme("clear")
-        for i in range(n):
-            plt.plot(x, [float(z.real) for z in lam[:, i]], label=f"λ{i + 1}",
-                     color=COLORS[i % len(COLORS)], marker="braille")
-        if log:
-            plt.xscale("log")
-        plt.title(f"Model {result.model}: Re λ against {result.param}")
-        plt.xlabel(f"{result.param} ({result.unit})")
-        plt.ylabel("Re λ (1/s)")
-        plt.subplot(2, 1)
-        plt.theme("clear")
-        for i in range(n):
-            plt.plot([float(z.real) for z in lam[:, i]], [float(z.imag) for z in lam[:, i]],
-                     label=f"λ{i + 1}", color=COLORS[i % len(COLORS)], marker="braille")
-        plt.title("s-plane track")
-        plt.xlabel("Re λ (1/s)")
-        plt.ylabel("Im λ (rad/s)")
-        text = plt.build()
-    except _PLOTEXT_FAILURES as e:
-        return _not_drawn(e)
-    finally:
-        plt.main()
-        plt.clf()
-    return plt.uncolorize(text) if hasattr(plt, "uncolorize") else text
-
-
-class _ProgressBar:
-    """A one-line progress bar on stderr, redrawn in place."""
-
-    def __init__(self, stream, width: int = 40):
-        self.stream = stream
-        self.width = width
-
-    def __call__(self, done: int, total: int) -> None:
-        filled = int(self.width * done / total)
-        self.stream.write(f"\rsweep [{'#' * filled}{'.' * (self.width - filled)}] "
-                          f"{done}/{total}")
-        if done == total:
-            self.stream.write("\n")
-        self.stream.flush()
-
-    def close(self) -> None:
-        self.stream.write("\n")
-        self.stream.flush()
-
-
-def sweep_command(model: Model, args) -> int:
-    """``thesis1 sweep``: args.param, args.start, args.stop, args.steps, args.log, args.format.
-
-    Exit 0; bad input → one line on stderr (file, model, the option and what is wrong), exit 2;
-    Ctrl-C → what was computed is printed, exit 130.
-    """
-    from ..report import dumps
-
-    source = getattr(args, "file", None)
-
-    def fail(field: str | None, message: str) -> int:
-        print(f"thesis1: {ModelError(message, path=source, model=model.name, field=field)}",
-              file=sys.stderr)
-        return 2
-
-    if not model.is_rotor:
-        return fail("--model", "is a general (A, B) system: a sweep changes a rotor's INTER "
-                               "parameters 1–8")
-    try:
-        name = resolve_parameter(args.param)
-    except ValueError as e:
-        return fail("--param", str(e))
-    try:
-        values = sweep_values(args.start, args.stop, args.steps, bool(args.log))
-    except ValueError as e:
-        option, _, rest = str(e).partition(": ")
-        return fail(option if rest else None, rest or str(e))
-    for option, value in (("--from", args.start), ("--to", args.stop)):
-        try:
-            model.with_values(**{name: float(value)})
-        except ModelError as e:
-            return fail(f"{option} {value:g}", f"{name} {e.message}")
-    show_progress = len(values) >= PROGRESS_THRESHOLD and sys.stderr.isatty()
-    bar = _ProgressBar(sys.stderr) if show_progress else None
-    try:
-        result = sweep(model, name, values, progress=bar)
-    except ModelError as e:           # a value inside the range the model refuses
-        return fail(e.field, e.message)
-    if result.interrupted:
-        if bar is not None:
-            bar.close()
-        print(f"thesis1: sweep interrupted: {result.completed} of {result.requested} values "
-              f"computed", file=sys.stderr)
-    if getattr(args, "format", "text") == "json":
-        text = dumps({"source": source, "sweep": result.to_json()})
-    else:
-        text = sweep_table(result)
-        if result.completed >= 2:
-            text += "\n" + sweep_figure(result, log=bool(args.log)) + "\n"
-    try:
-        sys.stdout.write(text)
-        sys.stdout.flush()
-    except BrokenPipeError:
-        pass
-    return 130 if result.interrupted else 0

@@ -360,6 +360,7 @@ class InterScreen(Screen):
     def _compare(self, model: Model, pole_set: int) -> None:
         try:
             from ..analysis.compare import compare
+            from ..present.compare import comparison_text
         except ImportError:
             compare = None
         if compare is None or not callable(compare):
@@ -367,7 +368,7 @@ class InterScreen(Screen):
                                       severity="warning")
             return
         try:
-            text = compare(model, pole_set).to_text()
+            text = comparison_text(compare(model, pole_set))
         except Exception as e:
             self.app.call_from_thread(self.notify, f"{type(e).__name__}: {e}",
                                       title="comparison failed", severity="error")

@@ -14,9 +14,27 @@ def add_arguments(p) -> None:
 
 
 def handle(args) -> int:
-    """Load the models and compare (a `ModelError` is turned into exit 2 by the caller)."""
-    from ..analysis.compare import compare_command
+    """Load the models, check --pole-set against each, compare, print (exit 0).
+
+    A pole set a model does not have is a `ModelError` naming the file, the model and
+    --pole-set (exit 2 by the caller), before anything runs."""
+    from ..analysis.compare import compare
+    from ..models import ModelError
+    from ..present.compare import compare_document, comparison_text
+    from ..present.json import dumps
     from .common import load
+    from .errors import EXIT_OK, emit
 
     models = load(args.file, args.model)
-    return compare_command(models, args)
+    pole_set = args.pole_set
+    for model in models:
+        if not 1 <= pole_set <= len(model.pole_sets):
+            raise ModelError(f"expected 1 to {len(model.pole_sets)}, got {pole_set}",
+                             path=args.file, model=model.name, field="--pole-set")
+    comparisons = [compare(m, pole_set) for m in models]
+    if args.format == "json":
+        text = dumps(compare_document(comparisons, args.file))
+    else:
+        text = "\n".join(comparison_text(c) for c in comparisons)
+    emit(text)
+    return EXIT_OK

@@ -19,10 +19,67 @@ def add_arguments(p) -> None:
     p.add_argument("--format", choices=("text", "json"), default="text")
 
 
-def handle(args) -> int:
-    """Load the model and sweep (a `ModelError` is turned into exit 2 by the caller)."""
-    from ..analysis.sweep import sweep_command
-    from .common import load
+#: Sweeps of at least this many values show a progress bar (when stderr is a terminal).
+PROGRESS_THRESHOLD = 50
 
-    models = load(args.file, [args.model])
-    return sweep_command(models[0], args)
+
+def handle(args) -> int:
+    """Check the options, sweep, print the table and figure (or the JSON).
+
+    Exit 0; bad input → a `ModelError` naming the file, the model and the option (exit 2 by
+    the caller), nothing computed; Ctrl-C → what was computed is printed, then
+    "sweep interrupted: k of N values computed" on stderr, exit 130.
+    """
+    from contextlib import nullcontext
+
+    from ..analysis.sweep import require_rotor, resolve_parameter, sweep, sweep_values
+    from ..models import ModelError
+    from ..present.json import dumps
+    from ..present.sweep import interrupted_line, sweep_figure, sweep_json, sweep_table
+    from .common import load
+    from .errors import EXIT_INTERRUPTED, EXIT_OK, emit, say
+    from .progress import progress
+
+    model = load(args.file, [args.model])[0]
+
+    def bad(field: str | None, message: str) -> ModelError:
+        return ModelError(message, path=args.file, model=model.name, field=field)
+
+    try:
+        require_rotor(model)
+    except ModelError as e:
+        raise bad("--model", e.message) from None
+    try:
+        name = resolve_parameter(args.param)
+    except ValueError as e:
+        raise bad("--param", str(e)) from None
+    try:
+        values = sweep_values(args.start, args.stop, args.steps, bool(args.log))
+    except ValueError as e:
+        option, _, rest = str(e).partition(": ")
+        raise bad(option if rest else None, rest or str(e)) from None
+    for option, value in (("--from", args.start), ("--to", args.stop)):
+        try:
+            model.with_values(**{name: float(value)})
+        except ModelError as e:
+            raise bad(f"{option} {value:g}", f"{name} {e.message}") from None
+
+    long_sweep = len(values) >= PROGRESS_THRESHOLD
+    with progress(len(values), "sweep") if long_sweep else nullcontext() as bar:
+        def advance(done: int, total: int) -> None:
+            bar.advance(done - bar.completed)
+
+        try:
+            result = sweep(model, name, values, progress=advance if bar is not None else None)
+        except ModelError as e:        # a value inside the range the model refuses
+            raise e.located(args.file) from None
+    if result.interrupted:
+        say(interrupted_line(result))
+    if args.format == "json":
+        text = dumps({"source": args.file, "sweep": sweep_json(result)})
+    else:
+        text = sweep_table(result)
+        if result.completed >= 2:
+            text += "\n" + sweep_figure(result, log=bool(args.log)) + "\n"
+    emit(text)
+    return EXIT_INTERRUPTED if result.interrupted else EXIT_OK

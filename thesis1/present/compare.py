@@ -1,0 +1,88 @@
+"""A comparison of the methods (:class:`thesis1.analysis.compare.Comparison`) as text and JSON.
+
+* :func:`comparison_text` — the aligned table, the best value of each column marked ``*``, then
+  each method's K, the notes and the methods that do not apply (``thesis1 compare`` and the
+  app's comparison view);
+* :func:`comparison_json` — one comparison as JSON data; :func:`compare_document` the document
+  of ``thesis1 compare --format json`` (NaN and infinities as null).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..analysis.compare import COLUMNS
+from ..poles import pole_text
+from .format import format_number
+
+__all__ = ["comparison_text", "comparison_json", "compare_document"]
+
+
+def comparison_text(c) -> str:
+    """An aligned table, the best value of each column marked ``*``, then K and the notes."""
+    head = [f"Model {c.model}, pole set {c.pole_set}: desired poles {pole_text(c.poles)}"]
+    if not c.rows:
+        head.append("  no method applies")
+    else:
+        header = ["method"] + list(COLUMNS.values())
+        table = [header]
+        for r in c.rows:
+            cells = [r.method]
+            for col in COLUMNS:
+                spec = ".2e" if col in ("max_pole_error", "kappa_V") else ".6g"
+                cells.append(format_number(getattr(r, col), spec)
+                             + (" *" if c.is_best(r, col) else "  "))
+            table.append(cells)
+        widths = [max(len(row[i]) for row in table) for i in range(len(header))]
+        for k, row in enumerate(table):
+            line = "  " + row[0].ljust(widths[0]) + "".join(
+                "  " + cell.rjust(w) for cell, w in zip(row[1:], widths[1:]))
+            head.append(line.rstrip())
+            if k == 0:
+                head.append("  " + "-" * (sum(widths) + 2 * (len(widths) - 1)))
+        head.append("  * best of the column (among methods within 10 % of the poles).  "
+                    "settling: ‖x(t) − x∞‖ stays within 2 % of its peak (RUN2)")
+        head.append("")
+        head.append("  K (u = K x + v):")
+        name_w = max(len(r.method) for r in c.rows)
+        for r in c.rows:
+            for i, krow in enumerate(np.atleast_2d(r.K)):
+                label = r.method if i == 0 else ""
+                head.append(f"    {label:<{name_w}}  [" + "  ".join(
+                    f"{v:>12.6g}" for v in krow) + "]")
+        notes = [(r.method, n) for r in c.rows for n in r.notes]
+        if notes:
+            head.append("")
+            head.append("  notes:")
+            head += [f"    {m}: {n}" for m, n in notes]
+    if c.skipped:
+        head.append("")
+        head.append("  not applicable:")
+        head += [f"    {m}: {why}" for m, why in c.skipped.items()]
+    return "\n".join(head) + "\n"
+
+
+def _finite(v: float) -> float | None:
+    return float(v) if math.isfinite(v) else None
+
+
+def comparison_json(c) -> dict[str, Any]:
+    """One comparison as plain JSON data (non-finite numbers as None)."""
+    rows = [{"method": r.method, "K": np.asarray(r.K, dtype=float).tolist(),
+             **{col: _finite(getattr(r, col)) for col in COLUMNS}, "notes": list(r.notes)}
+            for r in c.rows]
+    return {"model": c.model, "pole_set": c.pole_set,
+            "poles": [[p.real, p.imag] for p in map(complex, c.poles)],
+            "columns": dict(COLUMNS), "rows": rows, "best": c.best, "skipped": dict(c.skipped)}
+
+
+def compare_document(comparisons: Sequence, source: str | None = None) -> dict[str, Any]:
+    """The document of ``thesis1 compare --format json``: the file, the methods (name → what
+    it is), one entry per comparison."""
+    from ..placement import DESCRIPTIONS
+
+    return {"source": source, "methods": dict(DESCRIPTIONS),
+            "comparisons": [comparison_json(c) for c in comparisons]}

@@ -1,0 +1,101 @@
+"""A bearing sweep (:class:`thesis1.analysis.sweep.Sweep`) as text, as a figure, as JSON data.
+
+* :func:`sweep_table` — one line per value: the parameter, then Re λ, Im λ and ζ of each branch;
+* :func:`sweep_figure` — two plotext panels: Re λ against the parameter, and the s-plane track;
+* :func:`sweep_json` — the plain data of the JSON document (numpy arrays, which the JSON writer
+  takes as they are; NaN, as ζ of λ = 0, is written as null).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+__all__ = ["sweep_table", "sweep_figure", "sweep_json", "interrupted_line"]
+
+
+def interrupted_line(result) -> str:
+    """What an interrupted sweep says it holds: "sweep interrupted: k of N values computed"."""
+    return f"sweep interrupted: {result.completed} of {result.requested} values computed"
+
+
+def sweep_table(result) -> str:
+    """One line per value: the parameter, then Re, Im and ζ of each branch."""
+    n = result.eigenvalues.shape[1] if result.eigenvalues.ndim == 2 else 0
+    unit = f" ({result.unit})" if result.unit not in ("-", "") else ""
+    head = [f"Model {result.model}: open-loop eigenvalues against {result.param}{unit}"]
+    cols = [f"{result.param:>14}"] + [f"{'Re λ' + str(i + 1):>13}{'Im λ' + str(i + 1):>13}"
+                                      f"{'ζ' + str(i + 1):>9}" for i in range(n)]
+    head.append(" ".join(cols))
+    row = "{:>14.6g} " + " ".join(["{:>13.6f}{:>13.6f}{:>9.5f}"] * n)
+    lam, zeta = result.eigenvalues, result.zeta
+    cells = np.empty((len(result.values), 1 + 3 * n))
+    cells[:, 0] = result.values
+    cells[:, 1::3], cells[:, 2::3], cells[:, 3::3] = lam.real, lam.imag, zeta
+    head += [row.format(*r) for r in cells.tolist()]
+    if result.interrupted:
+        head.append(f"(interrupted: {result.completed} of {result.requested} values computed)")
+    return "\n".join(head) + "\n"
+
+
+def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) -> str:
+    """Two plotext panels as text: Re λ against the parameter, and the s-plane track.
+
+    Long sweeps are drawn from at most 4 × ``width`` evenly spaced values (the table and the
+    JSON keep them all)."""
+    import plotext as plt
+
+    from .plots import _PLOTEXT_FAILURES, _PLOTEXT_LOCK, COLORS, _not_drawn
+
+    stride = max(1, -(-result.completed // (4 * width)))
+    lam = result.eigenvalues[::stride]
+    x = result.values[::stride].tolist()
+    n = lam.shape[1] if len(x) else 0
+    with _PLOTEXT_LOCK:
+        try:
+            plt.main()                # the master figure: clf() clears only the active subplot
+            plt.clf()
+            plt.theme("clear")
+            plt.limitsize(False)
+            plt.plotsize(width, height)
+            plt.subplots(2, 1)
+            plt.subplot(1, 1)
+            plt.theme("clear")
+            for i in range(n):
+                plt.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
+                         color=COLORS[i % len(COLORS)], marker="braille")
+            if log:
+                plt.xscale("log")
+            plt.title(f"Model {result.model}: Re λ against {result.param}")
+            plt.xlabel(f"{result.param} ({result.unit})")
+            plt.ylabel("Re λ (1/s)")
+            plt.subplot(2, 1)
+            plt.theme("clear")
+            for i in range(n):
+                plt.plot(lam[:, i].real.tolist(), lam[:, i].imag.tolist(), label=f"λ{i + 1}",
+                         color=COLORS[i % len(COLORS)], marker="braille")
+            plt.title("s-plane track")
+            plt.xlabel("Re λ (1/s)")
+            plt.ylabel("Im λ (rad/s)")
+            text = plt.build()
+        except _PLOTEXT_FAILURES as e:
+            return _not_drawn(e)
+        finally:
+            plt.main()
+            plt.clf()
+    return plt.uncolorize(text) if hasattr(plt, "uncolorize") else text
+
+
+def sweep_json(result) -> dict[str, Any]:
+    """The sweep as JSON data: values (k,), eigenvalues (k, n, 2) as [re, im], ζ (k, n).
+
+    The arrays are C-contiguous float64 numpy arrays; ζ is NaN (null) for λ = 0."""
+    lam = result.eigenvalues
+    return {"model": result.model, "param": result.param, "unit": result.unit,
+            "requested": result.requested, "completed": result.completed,
+            "interrupted": result.interrupted,
+            "values": np.ascontiguousarray(result.values, dtype=float),
+            "eigenvalues": np.ascontiguousarray(np.stack([lam.real, lam.imag], axis=-1),
+                                                dtype=float),
+            "zeta": np.ascontiguousarray(result.zeta, dtype=float)}
