@@ -22,7 +22,7 @@ import pytest
 from thesis1.models import load_models
 from thesis1.stages import STAGE_NAMES, run
 
-from conftest import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
+from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
 
 pytest.importorskip("textual")
 

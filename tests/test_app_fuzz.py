@@ -20,7 +20,7 @@ import pytest
 
 from thesis1.models import load_models
 
-from conftest import MODELS_TOML
+from thesis_data import MODELS_TOML
 
 pytest.importorskip("textual")
 

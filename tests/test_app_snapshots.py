@@ -8,7 +8,7 @@ import pytest
 
 from thesis1.models import load_models
 
-from conftest import MODELS_TOML
+from thesis_data import MODELS_TOML
 
 pytest.importorskip("pytest_textual_snapshot")
 

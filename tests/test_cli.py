@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import MODELS_TOML, ROOT
+from thesis_data import MODELS_TOML, ROOT
 from thesis1.cli import main
 
 ROTOR_DAMPING = ("crr", "crs", "csr", "css", "cxx", "cxy", "cyx", "cyy")
@@ -279,6 +279,23 @@ def test_full_stdout_is_one_line_and_exit_3(command):
         res = _thesis1(command[0], str(MODELS_TOML), *command[1:], stdout=full)
     assert res.returncode == 3
     assert res.stderr == "thesis1: cannot write to standard output: No space left on device\n"
+
+
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["--version"]])
+def test_help_into_a_full_stdout_is_not_exit_0(args):
+    """argparse drops the write error of --help; thesis1 says so (exit 3)."""
+    with open("/dev/full", "w") as full:
+        res = _thesis1(*args, stdout=full)
+    assert res.returncode == 3
+    assert res.stderr == "thesis1: cannot write to standard output: No space left on device\n"
+
+
+def test_the_app_without_a_terminal_says_so():
+    """``thesis1 FILE`` (no command) is the app; without a terminal it is refused (exit 2)."""
+    res = _thesis1(str(MODELS_TOML), stdin=subprocess.DEVNULL)
+    assert (res.returncode, res.stdout) == (2, "")
+    assert res.stderr == ("thesis1: the app needs a terminal; for batch output use "
+                          "`thesis1 run FILE`\n")
 
 
 @pytest.mark.parametrize("command", ["models", "run", "compare"])

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping
+from thesis_data import FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping
 from thesis1.stages import run
 
 

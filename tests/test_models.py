@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from conftest import MODELS_TOML, TABLE_4_1_1
+from thesis_data import MODELS_TOML, TABLE_4_1_1
 from thesis1.models import ModelError, load_models, parse_models, parse_pole
 
 ROTOR = """
@@ -205,7 +205,7 @@ def test_to_dict_writes_each_key_the_model_sets_and_leaves_defaults_out():
 def test_validation_builds_the_system_once_and_the_model_carries_it(monkeypatch, models):
     import numpy as np
 
-    from conftest import TABLE_4_1_2
+    from thesis_data import TABLE_4_1_2
     from thesis1 import system as system_module
 
     m = models["III"]

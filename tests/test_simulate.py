@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from conftest import K1_PRINTED
+from thesis_data import K1_PRINTED
 from thesis1.simulate import propagate
 from thesis1.stages import run
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import MASS, SPRING, TABLE_4_1_2, TABLE_4_1_3, hand_damping
+from thesis_data import MASS, SPRING, TABLE_4_1_2, TABLE_4_1_3, hand_damping
 from thesis1.stages import run
 
 
