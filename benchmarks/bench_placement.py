@@ -9,6 +9,8 @@ recomputed here with numpy and scipy, not by thesis1), median and worst over the
 
 * ``luenberger`` — :func:`thesis1.placement.luenberger.luenberger_gain`, THESIS1's companion form
   (the engine's stages COM … GAIN, exactly what ``thesis1 run`` does);
+* ``blocks`` — the same with ``desired_form = "blocks"`` (one companion block per
+  controllability index);
 * ``robust`` — :func:`thesis1.placement.robust.robust_gain` (Tits–Yang through scipy);
 * ``scipy`` — ``scipy.signal.place_poles`` called directly (K = −gain_matrix).
 
@@ -31,7 +33,7 @@ from _common import fmt_s, machine  # noqa: E402
 
 SIZES = tuple(range(4, 21, 2))
 INPUTS = (1, 2, 3, 4)
-METHODS = ("luenberger", "robust", "scipy")
+METHODS = ("luenberger", "blocks", "robust", "scipy")
 
 
 def random_poles(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -65,12 +67,13 @@ def pole_error(A, B, K, poles) -> float:
 
 def gain(method: str, A, B, poles):
     """K of u = K x by one method, or None when it gives up."""
-    if method == "luenberger":
+    if method in ("luenberger", "blocks"):
         from thesis1.placement import PlacementError
         from thesis1.placement.luenberger import luenberger_gain
 
         try:
-            K, placed, _ = luenberger_gain(A, B, poles)
+            K, placed, _ = luenberger_gain(A, B, poles,
+                                           form="blocks" if method == "blocks" else "companion")
         except PlacementError:
             return None
         return K if len(placed) == len(poles) else None     # "partially controllable"
@@ -119,9 +122,9 @@ def _e(x: float) -> str:
 
 
 def table(rows: list[dict], sizes=SIZES) -> str:
-    head = ("| n | m | luenberger time | robust time | scipy time | luenberger error median / "
-            "worst | robust error median / worst | scipy error median / worst |")
-    out = [head, "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    head = ("| n | m | " + " | ".join(f"{k} time" for k in METHODS) + " | "
+            + " | ".join(f"{k} error median / worst" for k in METHODS) + " |")
+    out = [head, "|" + "---:|" * (2 + 2 * len(METHODS))]
     for r in rows:
         if r["n"] not in sizes:
             continue
