@@ -127,3 +127,19 @@ def test_expm_of_the_rotor_is_not_overscaled(models):
         A = run(models[name], until="ABMAT")["ABMAT"].A * 0.01
         E = scipy_expm(A)
         assert np.abs(expm(A) - E).max() <= 1e-14 * np.abs(E).max(), name
+
+
+def test_overflow_is_judged_relative_to_the_start():
+    """x0 = (1e101, 0) on a stable system is a large start, not an overflow (issue 12.6): the
+    response decays like e^{−t/2} and is propagated to the end; an unstable one still stops."""
+    from thesis1.simulate import propagate
+
+    A = np.array([[0.0, 1.0], [-1.0, -1.0]])
+    traj = propagate(A, [1e101, 0.0], 0.1, 100)
+    assert traj.overflow_at is None and len(traj.t) == 101
+    from scipy.linalg import expm as scipy_expm
+
+    assert np.allclose(traj.x[-1], scipy_expm(A * 10.0) @ [1e101, 0.0], rtol=1e-10)
+    grow = propagate(np.array([[0.0, 1.0], [1.0, 0.0]]), [1e101, 0.0], 1.0, 1000)
+    # e^t passes 1e100 × 1e101 (the scale of x0 times OVERFLOW_LIMIT) at t = ln(1e100) ≈ 230.3
+    assert grow.overflow_at == 231.0

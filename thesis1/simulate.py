@@ -16,8 +16,11 @@ import numpy as np
 
 __all__ = ["Trajectory", "propagate", "expm", "OVERFLOW_LIMIT"]
 
-#: A state larger than this is taken as an overflowing (diverging) response.
+#: A response that grows past this many times its own scale (the larger of ‖x0‖ and the
+#: steady state of a reference step) is taken as overflowing (diverging) ...
 OVERFLOW_LIMIT = 1e100
+#: ... and, whatever the scale, past this absolute size (the doubling products stay finite).
+ABSOLUTE_LIMIT = 1e300
 
 # Higham (2005), "The scaling and squaring method for the matrix exponential revisited":
 # the [13/13] Padé coefficients and the 1-norm up to which they are accurate to unit roundoff.
@@ -106,13 +109,30 @@ def _ell(A: np.ndarray) -> int:
 class Trajectory:
     """Samples t_k = k·dt and states x(t_k), one row per sample.
 
-    ``overflow_at`` is the first sample time at which the response passed
-    :data:`OVERFLOW_LIMIT` (the trajectory stops before it), or None.
+    ``overflow_at`` is the first sample time at which the response grew past
+    :data:`OVERFLOW_LIMIT` times its scale (the trajectory stops before it), or None.
     """
 
     t: np.ndarray
     x: np.ndarray
     overflow_at: float | None = None
+
+
+def _growth_limit(A: np.ndarray, x0: np.ndarray, forcing) -> float:
+    """:data:`OVERFLOW_LIMIT` times the response's own scale — max(‖x0‖∞, ‖x∞‖∞) with x∞ = −A⁻¹ f
+    the steady state of a constant forcing — capped at :data:`ABSOLUTE_LIMIT`; overflow is
+    judged relative to where the response starts and settles, not on a fixed size."""
+    scale = float(np.max(np.abs(x0))) if x0.size else 0.0
+    if forcing is not None and np.any(forcing):
+        with np.errstate(all="ignore"):
+            try:
+                steady = np.linalg.solve(A, -np.asarray(forcing, dtype=float))
+                scale = max(scale, float(np.max(np.abs(steady))))
+            except np.linalg.LinAlgError:
+                scale = max(scale, float(np.max(np.abs(forcing))))
+    if not (np.isfinite(scale) and scale > 0):
+        scale = 1.0
+    return min(ABSOLUTE_LIMIT, OVERFLOW_LIMIT * max(scale, 1.0))
 
 
 def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Trajectory:
@@ -136,6 +156,7 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
         z0 = np.append(x0, 1.0)
     else:
         M, z0 = A, x0
+    limit = _growth_limit(A, x0, forcing)
     out = np.empty((steps + 1, M.shape[0]))
     out[0] = z0
     power = expm(M * dt)                      # Φ^k for the current k
@@ -146,7 +167,7 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
             count = min(known, steps + 1 - known)
             block = out[known:known + count]
             np.matmul(out[:count], power.T, out=block)
-            bad = ~np.all(np.isfinite(block) & (np.abs(block) <= OVERFLOW_LIMIT), axis=1)
+            bad = ~np.all(np.isfinite(block) & (np.abs(block) <= limit), axis=1)
             if bad.any():
                 known += int(np.argmax(bad))
                 overflow_at = known * dt
