@@ -45,13 +45,13 @@ def test_a_longer_value_pushes_the_comment_but_keeps_it(models):
     assert new == "clearance = 0.000123456789012 # 3, m"
 
 
-def test_switches_and_poles_are_updated_in_place_comments_in_their_column(models):
+def test_switches_and_poles_are_updated_in_place(models):
     sets = [["-2+1j", "-2-1j", -1.25, -1.5], [-2, -3, -4, -5]]
     m = models["I"].with_values(pole_sets=sets, numerical_output=False)
     out = updated_text(TEXT, [m])
     assert _diff(TEXT, out) == [
         ('pole_sets = [["-1+0.5j", "-1-0.5j", -1.25, -1.5], [-2, -3, -4, -5]]   # 9–12, §4.1.1',
-         'pole_sets = [["-2+1j", "-2-1j", -1.25, -1.5], [-2, -3, -4, -5]]       # 9–12, §4.1.1'),
+         'pole_sets = [["-2+1j", "-2-1j", -1.25, -1.5], [-2, -3, -4, -5]]   # 9–12, §4.1.1'),
         ("numerical_output = true      # 13", "numerical_output = false     # 13"),
     ]
     assert _by_name(parse_models(out))["I"].pole_sets[0] == (complex(-2, 1), complex(-2, -1),
@@ -232,7 +232,7 @@ def test_unchanged_values_keep_their_spelling_order_and_comments():
     edited = m.with_values(poles=[-3, "-1-2j", "-1+2j", -2.5])
     out = updated_text(USER_FILE, [edited])
     assert _diff(USER_FILE, out) == [('poles = [-3, "-1 - 2i", "-1+2i", -2]   # my order',
-                                      'poles = [-3, "-1 - 2i", "-1+2i", -2.5] # my order')]
+                                      'poles = [-3, "-1 - 2i", "-1+2i", -2.5]   # my order')]
     assert parse_models(out)[0].pole_sets == ((-3, complex(-1, -2), complex(-1, 2), -2.5),)
 
 

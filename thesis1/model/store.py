@@ -108,14 +108,12 @@ def _update(container: Any, key: Any, new: Any, spec: Field | None = None) -> No
     if _same(_plain(old), new):
         return
     if isinstance(old, Array) and isinstance(new, list):
-        width = len(old.as_string())
         for i, value in enumerate(new[: len(old)]):
             _update(old, i, value)
         while len(old) > len(new):
             del old[len(old) - 1]
         for value in new[len(old):]:
             old.append(_toml_value(value))
-        _shift_comment(old, len(old.as_string()) - width)
         return
     if isinstance(old, (InlineTable, Table)) and isinstance(new, dict):
         subs = {f.key: f for f in spec.keys} if spec is not None else {}
