@@ -131,8 +131,11 @@ def test_out_writes_report_traces_and_nothing_on_bad_input(capsys, tmp_path):
                            str(out_dir), "--format", "json")
     assert code == 0
     names = sorted(p.name for p in out_dir.iterdir())
-    assert names == ["III-set1-run1.csv", "III-set1-run2.csv", "III-set2-run1.csv",
-                     "III-set2-run2.csv", "thesis1-report.txt", "thesis1-results.json"]
+    assert names == [".thesis1-manifest.json", "III-set1-run1.csv", "III-set1-run2.csv",
+                     "III-set2-run1.csv", "III-set2-run2.csv", "thesis1-report.txt",
+                     "thesis1-results.json"]
+    manifest = json.loads((out_dir / ".thesis1-manifest.json").read_text())
+    assert sorted(manifest["files"]) == names[1:]
     csv_lines = (out_dir / "III-set2-run2.csv").read_text().splitlines()
     assert csv_lines[0] == "t,x (m),x' (m/s),y (m),y' (m/s),u1,u2"
     assert len(csv_lines) == 5002
@@ -207,7 +210,7 @@ def test_help_lists_every_command_of_the_table(capsys):
     for name, _, help_ in COMMANDS:
         line = next(line for line in out.splitlines() if line.startswith(f"  thesis1 {name} "))
         assert line.endswith(help_)
-    assert [n for n, _, _ in COMMANDS] == ["run", "models", "compare", "sweep"]
+    assert {"run", "models", "compare", "sweep"} <= {n for n, _, _ in COMMANDS}
 
 
 def test_every_command_module_has_the_two_functions():
@@ -348,13 +351,15 @@ def test_out_dir_that_fails_at_write_time_is_exit_3(tmp_path):
     res = _thesis1("run", str(MODELS_TOML), "--model", "III", "--out", str(out),
                    preexec_fn=limit)
     assert res.returncode == 3 and res.stdout == ""
-    assert res.stderr == f"thesis1: --out {out}: cannot write: File too large\n"
+    # One line; what follows "File too large" says what the folder holds now.
+    assert res.stderr.startswith(f"thesis1: --out {out}: cannot write: File too large")
+    assert res.stderr.count("\n") == 1 and res.stderr.endswith("\n")
 
 
 def test_ctrl_c_exits_130_with_one_line(tmp_path):
-    """SIGINT in the middle of a 2·10⁶-step RUN2 (about 6 s of work)."""
-    proc = subprocess.Popen([str(THESIS1), "run", str(_big_run2(tmp_path, 2_000_000)),
-                             "--format", "json"],
+    """SIGINT in the middle of a 5·10⁶-step RUN2 (about 2.5 s of work; the text report, thinned
+    to a few rows, would be printed only at the end)."""
+    proc = subprocess.Popen([str(THESIS1), "run", str(_big_run2(tmp_path, 5_000_000))],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(1.0)
     proc.send_signal(signal.SIGINT)

@@ -53,11 +53,18 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: {message}\n")
 
     def _print_message(self, message, file=None):
-        # --help into a full or closed stdout: no traceback (the exit status stays argparse's).
+        # argparse drops write errors: --help into a full stdout would exit 0 having said nothing.
+        file = file or sys.stderr
+        if not message or file is None:
+            return
         try:
-            super()._print_message(message, file)
-        except OSError:
-            pass
+            file.write(message)
+            file.flush()
+        except OSError as e:
+            if file is sys.stdout:
+                from .errors import EXIT_IO, emit_failure
+
+                self.exit(EXIT_IO, emit_failure(e))
 
 
 def _glue_negative_values(args: list[str]) -> list[str]:

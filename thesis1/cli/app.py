@@ -17,12 +17,12 @@ def handle(args) -> int:
 
     from ..models import ModelError, bundled_models_path
     from .common import load
-    from .errors import EXIT_OK
+    from .errors import EXIT_OK, emit
 
     if args.version:
         from .. import __version__
 
-        print(f"thesis1 {__version__}")
+        emit(f"thesis1 {__version__}\n")
         return EXIT_OK
     path = args.file or str(bundled_models_path())
     models = load(path)

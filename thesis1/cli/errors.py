@@ -114,8 +114,15 @@ def stdout_open() -> None:
 def emit(text: str) -> None:
     """Write ``text`` to standard output and flush; failures as `_GuardedStdout` says."""
     stdout_open()
-    sys.stdout.write(text)
-    sys.stdout.flush()
+    out = sys.stdout if isinstance(sys.stdout, _GuardedStdout) else _GuardedStdout(sys.stdout)
+    out.write(text)
+    out.flush()
+
+
+def emit_failure(e: OSError) -> str:
+    """The line for standard output that cannot be written, with stdout silenced."""
+    _silence_stdout(sys.stdout)
+    return f"thesis1: cannot write to standard output: {e.strerror or e}\n"
 
 
 def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -> int:
