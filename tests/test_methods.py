@@ -419,3 +419,18 @@ def test_gain_stage_dispatches_the_models_method(models):
         III.with_values(method="ackermann")
     assert str(e.value) == ("model 'III': method: ackermann: single input only (B has m = 2 "
                             "columns); use method 'direct' (K = q p, §2.3.4) for m > 1")
+
+
+def test_robust_is_bounded_in_time():
+    """Tits–Yang's iterations only improve det V (each one places the poles), so beyond 24
+    states it is given about 10 s of them, and beyond 96 it is refused up front."""
+    from thesis1.model.schema import ROBUST_MAX_STATES, method_not_applicable
+    from thesis1.placement.robust import iteration_budget
+
+    assert iteration_budget(24) == 30 and iteration_budget(32) == 4
+    assert iteration_budget(64) == 1 and iteration_budget(128) == 1
+    assert method_not_applicable("robust", 4, [-1.0] * 0 + list(-np.arange(1.0, 97))) is None
+    assert method_not_applicable("robust", 4, list(-np.arange(1.0, 98))) == (
+        "97 poles: one Tits–Yang iteration takes minutes beyond 96 states; use method "
+        "'luenberger' with desired_form = \"blocks\"")
+    assert ROBUST_MAX_STATES == 96

@@ -90,11 +90,17 @@ CHECKS: Mapping[str, tuple[Callable[[float], bool], str]] = {
 METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust")
 
 
+#: robust (scipy's Tits–Yang) is refused beyond this many poles: one iteration alone takes
+#: 15 s at n = 64 and about two minutes at n = 128 (it cannot be interrupted mid-iteration).
+ROBUST_MAX_STATES = 96
+
+
 def method_not_applicable(method: str, m: int, poles) -> str | None:
     """Why a placement method cannot be run on a system with m inputs and these poles, or None.
 
     ackermann (eq. 2.22) needs a single input; robust (Tits–Yang, scipy.signal.place_poles)
-    cannot place a pole more times than rank B = m.  Checked when a model is loaded (bad input,
+    cannot place a pole more times than rank B = m, and is refused beyond
+    :data:`ROBUST_MAX_STATES` poles.  Checked when a model is loaded (bad input,
     exit 2) and again by :func:`thesis1.placement.place`.
     """
     if method == "ackermann" and m > 1:
@@ -102,6 +108,10 @@ def method_not_applicable(method: str, m: int, poles) -> str | None:
                 f"(K = q p, §2.3.4) for m > 1")
     if method == "robust":
         poles = [complex(p) for p in poles]
+        if len(poles) > ROBUST_MAX_STATES:
+            return (f"{len(poles)} poles: one Tits–Yang iteration takes minutes beyond "
+                    f"{ROBUST_MAX_STATES} states; use method 'luenberger' with "
+                    f"desired_form = \"blocks\"")
 
         def times(p: complex) -> int:
             return sum(1 for q in poles if abs(q - p) <= 1e-9 * max(1.0, abs(p)))

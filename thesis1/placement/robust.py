@@ -14,7 +14,25 @@ import numpy as np
 
 from .errors import PlacementError
 
-__all__ = ["robust_gain"]
+__all__ = ["robust_gain", "iteration_budget"]
+
+#: Up to this many states Tits–Yang gets scipy's 30 iterations; beyond, about 10 s worth
+#: (:func:`iteration_budget`; one iteration measured at 2.2 s for n = 32 and 15 s for n = 64 on
+#: 2 cores, benchmarks/RESULTS.md).
+FULL_BUDGET_STATES = 24
+SECONDS_PER_ITERATION_AT_32 = 2.2
+TIME_BUDGET = 10.0
+
+
+def iteration_budget(n: int, maxiter: int = 30) -> int:
+    """The iterations Tits–Yang is given for n states: ``maxiter`` up to
+    :data:`FULL_BUDGET_STATES`, then as many as fit in about :data:`TIME_BUDGET` seconds (at
+    least 1).  Every iteration places the poles exactly; the iterations only improve the
+    conditioning of the eigenvectors (det V), so the bound costs robustness, not accuracy."""
+    if n <= FULL_BUDGET_STATES:
+        return maxiter
+    per_iteration = SECONDS_PER_ITERATION_AT_32 * (n / 32) ** 2.8
+    return max(1, min(maxiter, int(TIME_BUDGET / per_iteration)))
 
 
 def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30,
@@ -44,6 +62,12 @@ def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30,
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     notes = []
+    budget = iteration_budget(A.shape[0], maxiter)
+    if budget < maxiter and B.shape[1] > 1:
+        notes.append(f"Tits–Yang given {budget} of {maxiter} iterations for n = {A.shape[0]} "
+                     f"states (time bound); the poles are placed, the eigenvector conditioning "
+                     f"is less optimised")
+    maxiter = budget
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
