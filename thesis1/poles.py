@@ -24,7 +24,7 @@ __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_eigenvalues", "match_poles", "relative_errors",
            "correct_digits", "digits_at_risk", "complex_text", "pole_text", "complex_pair",
            "Requested", "split_requested", "Stability", "stability", "stabilisable",
-           "UNCONTROLLABLE_MATCH"]
+           "UNCONTROLLABLE_MATCH", "SPlane"]
 
 #: COE warns when the largest relative pole error passes this (seven of sixteen digits lost) ...
 POLE_WARNING = 1e-9
@@ -322,3 +322,28 @@ def stabilisable(uncontrollable: Sequence[complex], A_norm: float) -> tuple[comp
     move them, so a system that has any cannot be stabilised."""
     tol = math.sqrt(np.finfo(float).eps) * max(1.0, A_norm)
     return tuple(complex(z) for z in uncontrollable if z.real >= -tol)
+
+
+@dataclass(frozen=True)
+class SPlane:
+    """The poles of one run on the s-plane (the thesis's Fig. 4.1.1): the open-loop
+    eigenvalues (EIGEN), the desired poles (DEIG) and the achieved closed-loop eigenvalues
+    (COE), each possibly empty.  A section of kind ``splane`` holds one; the presenters draw
+    it (:func:`thesis1.present.plots.splane_figure`)."""
+
+    open_loop: tuple[complex, ...] = ()
+    desired: tuple[complex, ...] = ()
+    achieved: tuple[complex, ...] = ()
+
+    @classmethod
+    def of(cls, open_loop: Iterable[complex] = (), desired: Iterable[complex] = (),
+           achieved: Iterable[complex] = ()) -> "SPlane":
+        """An SPlane from any iterables of numbers (arrays included)."""
+        return cls(tuple(complex(z) for z in open_loop), tuple(complex(z) for z in desired),
+                   tuple(complex(z) for z in achieved))
+
+    def groups(self) -> list[tuple[str, tuple[complex, ...]]]:
+        """(name, poles) of each group that has poles: open loop, desired, achieved."""
+        return [(name, poles) for name, poles in (("open loop", self.open_loop),
+                                                  ("desired", self.desired),
+                                                  ("achieved", self.achieved)) if poles]

@@ -1,36 +1,190 @@
-"""One panel of a RUN1/RUN2 response drawn by plotext (textual-plotext)."""
+"""One panel of a RUN1/RUN2 response drawn by plotext (textual-plotext), and the keys that zoom
+and pan its time axis.
+
+The panel opens on :func:`thesis1.present.plots.default_window` (a few settling times of the
+propagated system, capped at the record); the time keys act on every panel of the stage at
+once, so displacement, velocity and effort keep one time axis:
+
+=====================  ==========================================
+``+`` (or ``=``)       zoom in: half the window, same start
+``-``                  zoom out: twice the window (capped at the record)
+``<`` / ``>``          pan by a quarter of the window
+``*``                  the whole record; again: back to the default window
+=====================  ==========================================
+
+A screen gets them by inheriting :class:`TimeAxisKeys` and adding :data:`TIME_BINDINGS` to its
+``BINDINGS``.  The legend and the window ("0–12 s of 500 s") are the panel's border title, a
+row of its own, so they never cover data; the panel redraws itself when resized.
+"""
 
 from __future__ import annotations
 
+from rich.text import Text
+from textual.binding import Binding
 from textual_plotext import PlotextPlot
 
-from ..present.plots import draw_panel
+from ..present.plots import (_clamp_window, default_window, draw_panel, legend_entries,
+                             window_text)
+
+__all__ = ["TracePlot", "TimeAxisKeys", "TIME_BINDINGS", "zoom_time", "pan_time",
+           "toggle_whole_record", "panel_height"]
+
+#: The time-axis keys (see the module's docstring).
+TIME_BINDINGS = [
+    Binding("plus,equals_sign", "time_zoom(0.5)", "zoom in", key_display="+", show=False),
+    Binding("minus", "time_zoom(2.0)", "zoom out", key_display="-", show=False),
+    Binding("less_than_sign", "time_pan(-0.25)", "earlier", key_display="<", show=False),
+    Binding("greater_than_sign", "time_pan(0.25)", "later", key_display=">", show=False),
+    Binding("asterisk", "time_whole", "whole record", key_display="*", show=False),
+]
+
+#: What the ``rich`` legend colours are called (plotext's names, as the traces use them).
+_RICH = {"orange": "dark_orange", "gray": "grey50"}
+
+
+def panel_height(count: int) -> str:
+    """The CSS height of one of ``count`` stacked panels: a share of the screen's height (in
+    ``vh``, so a resize re-sizes the panels), never below :attr:`TracePlot.MIN_ROWS`."""
+    return f"{max(10, 84 // max(1, count))}vh"
 
 
 class TracePlot(PlotextPlot):
     """The states of one panel (displacements, velocities, control effort) against time,
-    one colour per state, axes labelled with units — :func:`thesis1.present.plots.draw_panel`."""
+    one colour per state, axes labelled with units — :func:`thesis1.present.plots.draw_panel`.
 
-    DEFAULT_CSS = """
-    TracePlot { height: 12; width: 1fr; }
+    ``window`` is the time window the user chose with the time keys (None: the default one);
+    it survives :meth:`show` (an edit re-runs the stages: the same window is kept, clipped to
+    the new record).  ``share`` is how many panels the stage stacks (the height of each).
     """
 
-    def __init__(self, response, panel: str, title: str | None = None, **kwargs) -> None:
+    MIN_ROWS = 8
+
+    DEFAULT_CSS = """
+    TracePlot { height: 12; min-height: 8; width: 1fr; border-top: blank;
+                border-title-align: left; }
+    """
+
+    def __init__(self, response, panel: str, title: str | None = None, share: int | None = None,
+                 **kwargs) -> None:
         super().__init__(**kwargs)
         self.response = response
         self.panel = panel
         self.title = title
+        self.window: tuple[float, float] | None = None
+        if share is not None:
+            self.styles.height = panel_height(share)
+        self.draws = 0                    # how many times the panel was drawn (tests)
 
-    def on_mount(self) -> None:
+    def on_mount(self) -> None:       # Textual also runs PlotextPlot.on_mount (the theme)
         self.draw()
 
+    def on_resize(self) -> None:
+        self.draw()
+
+    @property
+    def shown_window(self) -> tuple[float, float]:
+        """The time window drawn: the user's (clipped to the record) or the default."""
+        return _clamp_window(self.response, self.window) if self.window is not None \
+            else default_window(self.response)
+
     def draw(self) -> None:
-        """(Re)draw the panel; the samples are thinned to what the plot's width can show."""
+        """(Re)draw the panel for the widget's size; the samples are thinned to what its width
+        can show."""
+        window = self.shown_window
         self.plt.clear_figure()
-        draw_panel(self.plt, self.response, self.panel, self.title,
-                   width=self.size.width or 120)       # min and max per column of the plot
+        width = self.size.width or 120
+        label = draw_panel(self.plt, self.response, self.panel, width=width,
+                           height=self.size.height or 12, window=window)
+        self.border_title = self._legend(label, window)
+        self.draws += 1
         self.refresh()
+
+    def _legend(self, label: str, window: tuple[float, float]) -> Text:
+        t = Text(no_wrap=True, overflow="ellipsis")
+        if self.title:
+            t.append(f"{self.title}, {window_text(self.response, window)}  ", style="bold")
+        t.append(f"{label}:")
+        for name, color, sample in legend_entries(self.response, self.panel):
+            t.append("  ")
+            t.append(sample, style=_RICH.get(color, color))
+            t.append(f" {name}")
+        return t
 
     def show(self, response, panel: str, title: str | None) -> None:
         self.response, self.panel, self.title = response, panel, title
         self.draw()
+
+    def set_window(self, window: tuple[float, float] | None) -> None:
+        self.window = window
+        self.draw()
+
+
+# -- the time keys --------------------------------------------------------------------------
+
+def _plots(root) -> list[TracePlot]:
+    return list(root.query(TracePlot))
+
+
+def _record(plot: TracePlot) -> tuple[float, float]:
+    t = plot.response.t
+    return (float(t[0]), float(t[-1])) if len(t) else (0.0, 0.0)
+
+
+def zoom_time(root, factor: float) -> tuple[float, float] | None:
+    """Scale the time window of every panel under ``root`` by ``factor`` (0.5 zooms in),
+    keeping its start (capped at the record; never below 4 samples).  Returns the window."""
+    plots = _plots(root)
+    if not plots:
+        return None
+    lo, hi = plots[0].shown_window
+    start, end = _record(plots[0])
+    width = max((hi - lo) * factor, 4 * float(plots[0].response.dt or 0.0), 1e-12)
+    new_lo, new_hi = lo, min(end, lo + width)
+    if new_hi - new_lo < width:                       # at the end of the record: keep its end
+        new_lo = max(start, new_hi - width)
+    for p in plots:
+        p.set_window((new_lo, new_hi))
+    return new_lo, new_hi
+
+
+def pan_time(root, fraction: float) -> tuple[float, float] | None:
+    """Move the time window of every panel under ``root`` by ``fraction`` of its width,
+    within the record.  Returns the window."""
+    plots = _plots(root)
+    if not plots:
+        return None
+    lo, hi = plots[0].shown_window
+    start, end = _record(plots[0])
+    width = hi - lo
+    shift = fraction * width
+    new_lo = min(max(start, lo + shift), max(start, end - width))
+    for p in plots:
+        p.set_window((new_lo, new_lo + width))
+    return new_lo, new_lo + width
+
+
+def toggle_whole_record(root) -> tuple[float, float] | None:
+    """The whole record on every panel under ``root``; when it is already shown, back to the
+    default window.  Returns the window."""
+    plots = _plots(root)
+    if not plots:
+        return None
+    whole = _record(plots[0])
+    showing = plots[0].shown_window
+    new = None if showing == whole and plots[0].window is not None else whole
+    for p in plots:
+        p.set_window(new)
+    return plots[0].shown_window
+
+
+class TimeAxisKeys:
+    """Actions for :data:`TIME_BINDINGS`, for a Screen (or any widget) holding TracePlots."""
+
+    def action_time_zoom(self, factor: float) -> None:
+        zoom_time(self, factor)
+
+    def action_time_pan(self, fraction: float) -> None:
+        pan_time(self, fraction)
+
+    def action_time_whole(self) -> None:
+        toggle_whole_record(self)

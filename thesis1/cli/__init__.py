@@ -30,10 +30,12 @@ COMMANDS: tuple[tuple[str, str, str], ...] = (
     ("models", "models", "list the models of a file"),
     ("compare", "compare", "compare the pole-placement methods on each model"),
     ("sweep", "sweep", "open-loop eigenvalues against a bearing parameter"),
+    ("figures", "figures", "every figure of chapter 4 (text, HTML; SVG, PNG with matplotlib)"),
 )
 APP = ("app", "open the terminal app (default FILE: the bundled models)")
 
-_USAGE = {"run": "FILE", "models": "FILE", "compare": "FILE", "sweep": "FILE ..."}
+_USAGE = {"run": "FILE", "models": "FILE", "compare": "FILE", "sweep": "FILE ...",
+          "figures": "[FILE] [--out DIR]"}
 
 
 def _description() -> str:

@@ -8,9 +8,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..poles import (POLE_FAILURE, POLE_WARNING, Stability, complex_pair, complex_text,
-                     correct_digits, match_poles, pole_text, sort_eigenvalues, stabilisable,
-                     stability)
+from ..poles import (POLE_FAILURE, POLE_WARNING, SPlane, Stability, complex_pair,
+                     complex_text, correct_digits, match_poles, pole_text, sort_eigenvalues,
+                     stabilisable, stability)
 from .base import Context, Kind, Role, Section, as_lists
 from .com import Com, accuracy_hint
 from .deig import Deig
@@ -38,6 +38,8 @@ class Coe:
     unreachable: tuple[complex, ...] = ()
     unstabilisable: tuple[complex, ...] = ()
     closed_loop_stability: Stability | None = None
+    #: EIGEN's open-loop eigenvalues, for the s-plane section (None when EIGEN did not run).
+    open_loop: np.ndarray | None = None
 
     @property
     def ok(self) -> bool:
@@ -93,6 +95,9 @@ class Coe:
                                Kind.EIGENVALUES))
         if self.k_r is not None:
             out.append(Section("REFERENCE GAIN k_r", self.k_r))
+        if self.open_loop is not None:
+            out.append(Section("S-PLANE", SPlane.of(self.open_loop, self.desired,
+                                                    self.eigenvalues), Kind.SPLANE))
         return out + [Section.warning(w) for w in self.warnings]
 
     def to_json(self) -> dict[str, Any]:
@@ -165,4 +170,5 @@ def coe(ctx: Context) -> Coe:
     return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
-               unstabilisable=unstab, closed_loop_stability=stability(Acl, eig))
+               unstabilisable=unstab, closed_loop_stability=stability(Acl, eig),
+               open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None)

@@ -8,7 +8,7 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ..poles import Stability, complex_pair, pole_text, stability
+from ..poles import SPlane, Stability, complex_pair, pole_text, stability
 from .base import Context, Kind, Section
 
 __all__ = ["Mode", "Eigen", "eigen", "modes"]
@@ -104,7 +104,8 @@ class Eigen:
     def sections(self) -> list[Section]:
         return [Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
                 Section("STABILITY", "open loop: " + self.stability_text(), Kind.TEXT),
-                Section("MODES", list(self.modes), Kind.MODES)]
+                Section("MODES", list(self.modes), Kind.MODES),
+                Section("S-PLANE", SPlane.of(open_loop=self.eigenvalues), Kind.SPLANE)]
 
     def to_json(self) -> dict[str, Any]:
         return {"eigenvalues": [complex_pair(z) for z in self.eigenvalues],

@@ -3,6 +3,7 @@ RUN2 shares."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -13,7 +14,8 @@ from ..simulate import Trajectory, propagate
 from ..system import RunPlan
 from .base import Context, Kind, Section
 
-__all__ = ["Response", "run1", "run_plan", "overflow_warning"]
+__all__ = ["Response", "run1", "run_plan", "overflow_warning", "sampling_warning",
+           "slowest_settling", "SAMPLING_LIMIT"]
 
 
 @dataclass(frozen=True)
@@ -33,6 +35,9 @@ class Response:
     y: np.ndarray | None = None
     warnings: tuple[str, ...] = ()
     input_units: tuple[str, ...] = ()
+    #: 2 % settling time of the propagated system's slowest pole (:func:`slowest_settling`):
+    #: the plots' default window is a few of these.  None when not known.
+    settling_time: float | None = None
 
     @property
     def title(self) -> str:
@@ -105,6 +110,60 @@ def overflow_warning(stage: str, traj: Trajectory, eigenvalues: np.ndarray) -> t
     return (head + f"unstable poles: {poles}",)
 
 
+#: dt · |Im λ| above this (π/4: fewer than 8 samples per period) is too coarse to draw the mode.
+SAMPLING_LIMIT = math.pi / 4
+
+
+def slowest_settling(eigenvalues: np.ndarray) -> float:
+    """2 % settling time of the slowest pole, 4/|σ| with σ the largest real part (§4.1.1: "the
+    settling time is approximately four times the time constant"); inf when a pole is on or
+    right of the imaginary axis (nothing settles), 0 without poles."""
+    re = np.real(np.asarray(eigenvalues, dtype=complex))
+    if not len(re):
+        return 0.0
+    sigma = float(np.max(re))
+    return math.inf if not sigma < 0 else 4.0 / -sigma
+
+
+def _round_down_125(x: float) -> float:
+    """The largest 1, 2 or 5 × 10^k not above ``x`` (> 0)."""
+    k = math.floor(math.log10(x))
+    for m in (5.0, 2.0, 1.0):
+        v = m * 10.0 ** k
+        if v <= x * (1 + 1e-12):
+            return float(f"{v:.12g}")
+    return float(f"{10.0 ** (k - 1) * 5:.12g}")          # pragma: no cover
+
+
+def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[str, ...]:
+    """The warning of a response sampled too coarsely for its fastest oscillation.
+
+    A mode e^{σt} cos(ωt) sampled every dt turns by ω·dt per sample; above
+    :data:`SAMPLING_LIMIT` = π/4 (fewer than 8 samples per period) the plot no longer shows the
+    oscillation, and above π (the Nyquist limit ω = π/dt) the samples alias to a slower one.
+    The warning names the mode and a dt that resolves it: π/(8 ω), rounded down to 1-2-5.
+    """
+    values = np.asarray(eigenvalues, dtype=complex)
+    values = values[np.isfinite(values)]
+    if not len(values) or not (dt > 0):
+        return ()
+    k = int(np.argmax(np.abs(values.imag)))
+    omega = abs(float(values[k].imag))
+    turn = dt * omega
+    if not turn > SAMPLING_LIMIT:
+        return ()
+    lam = complex(values[k])
+    mode = f"{lam.real:.6g}±{omega:.6g}j"
+    nyquist = math.pi / dt
+    how = (f"beyond the Nyquist limit π/dt = {nyquist:.3g} rad/s: the samples alias to a "
+           f"slower oscillation" if turn > math.pi else
+           f"{2 * math.pi / turn:.2g} samples per period, fewer than 8: the plot cannot "
+           f"show the oscillation")
+    fine = _round_down_125(math.pi / (8 * omega))
+    return (f"{stage}: dt = {dt:g} s is too coarse for the mode {mode} "
+            f"(dt·|Im λ| = {turn:.3g} > π/4; {how}); dt ≤ {fine:g} s resolves it",)
+
+
 def run1(ctx: Context) -> Response:
     """RUN1: the free (open-loop) response ẋ = A x, propagated exactly (x(t+dt) = e^{A dt} x(t)
     in place of THESIS1's Runge–Kutta DVERK).
@@ -117,5 +176,7 @@ def run1(ctx: Context) -> Response:
     return Response(name="RUN1", heading="OPEN LOOP STATES OF SYSTEM", trajectory=traj,
                     x0=plan.x0, dt=plan.dt, steps=plan.steps,
                     state_labels=system.state_labels, state_units=system.state_units,
-                    warnings=overflow_warning("RUN1", traj, ctx["EIGEN"].eigenvalues),
+                    warnings=overflow_warning("RUN1", traj, ctx["EIGEN"].eigenvalues)
+                    + sampling_warning("RUN1", plan.dt, ctx["EIGEN"].eigenvalues),
+                    settling_time=slowest_settling(ctx["EIGEN"].eigenvalues),
                     input_units=system.input_units)
