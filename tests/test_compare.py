@@ -213,10 +213,10 @@ def test_compare_command_text_and_json(capsys):
     (["--model", "III", "--pole-set", "0"],
      "thesis1: {f}: model 'III': --pole-set: expected 1 to 2, got 0\n"),
     (["--model", "V"],
-     "thesis1: {f}: --model: no model named 'V' (models: I, II, III, IV, double-integrator, "
-     "two-disk) (did you mean 'IV'?)\n"),
+     "thesis1: {f}: --model: no model named 'V' (models: {names}) (did you mean 'IV'?)\n"),
 ])
-def test_compare_command_bad_input(capsys, argv, message):
+def test_compare_command_bad_input(capsys, models, argv, message):
     assert main(["compare", str(MODELS_TOML)] + argv) == 2
     captured = capsys.readouterr()
-    assert captured.err == message.format(f=MODELS_TOML) and captured.out == ""
+    names = ", ".join(models)                   # every model of the bundled file, in its order
+    assert captured.err == message.format(f=MODELS_TOML, names=names) and captured.out == ""
