@@ -30,7 +30,8 @@ poles = [-2, -3, -4, -5]
 
 
 def test_bundled_models_hold_table_4_1_1_and_the_lecture(models):
-    assert list(models) == ["I", "II", "III", "IV", "double-integrator", "two-disk"]
+    assert list(models) == ["I", "II", "III", "IV", "double-integrator", "two-disk",
+                            "III-sensors", "double-integrator-specs"]
     for name, (l, R, c, eta) in TABLE_4_1_1.items():
         r = models[name].rotor
         assert (r.land_length, r.radius, r.clearance, r.viscosity) == (l, R, c, eta)
@@ -333,10 +334,10 @@ def test_a_rise_time_gives_the_natural_frequency_of_that_10_to_90_percent_rise()
     for zeta, tr in ((0.3, 0.5), (0.5917, 2.0), (0.8, 1.0)):
         s = Specs(zeta=zeta, rise_time=tr)
         wn = s.natural_frequency
-        t = np.linspace(0, 20 / (zeta * wn), 400_001)
+        t = np.linspace(0, np.pi / (wn * np.sqrt(1 - zeta ** 2)), 20_001)   # up to the peak
         _, y = signal.step(([wn * wn], [1, 2 * zeta * wn, wn * wn]), T=t)
-        rise = t[np.argmax(y >= 0.9)] - t[np.argmax(y >= 0.1)]
-        assert rise == pytest.approx(tr, rel=1e-4)
+        rise = np.interp(0.9, y, t) - np.interp(0.1, y, t)                  # y rises there
+        assert rise == pytest.approx(tr, rel=1e-6)
         # Nise's fit of ωn t_r agrees to a few per cent
         assert wn * tr == pytest.approx(1 + 1.039 * zeta - 0.417 * zeta ** 2 + 1.76 * zeta ** 3,
                                         rel=0.02)
@@ -442,6 +443,15 @@ def test_utf16_is_named(tmp_path, encoding):
     assert str(e.value) == f"{path}: is UTF-16; save it as UTF-8"
 
 
+@pytest.mark.parametrize("encoding", ["utf-16-le", "utf-16-be"])
+def test_utf16_without_a_bom_is_named_too(tmp_path, encoding):
+    path = tmp_path / "u16.toml"
+    path.write_bytes(GOOD.encode(encoding))
+    with pytest.raises(ModelError) as e:
+        load_models(path)
+    assert str(e.value) == f"{path}: is UTF-16; save it as UTF-8"
+
+
 def test_a_bom_before_utf8_text_is_not_taken_for_utf16(tmp_path):
     path = tmp_path / "binary.toml"
     path.write_bytes(b"\xff\xfe[[model]]\n")      # the catalog's "not text" case
@@ -501,11 +511,21 @@ def test_a_file_beyond_the_cap_is_refused_with_the_figure(tmp_path):
         load_models(path)
     assert str(e.value) == (f"{path}: is 69.0 MB, larger than the 64 MB a models file may "
                             f"have; nothing was read")
-    with open(path, "r+b") as f:                # at the cap exactly: read (and found not TOML)
-        f.truncate(MAX_FILE_BYTES)
+
+
+
+def test_the_cap_is_the_largest_file_read(tmp_path, monkeypatch):
+    from thesis1.model import load
+
+    text = GOOD + "# " + "x" * 200 + "\n"
+    monkeypatch.setattr(load, "MAX_FILE_BYTES", len(text))
+    path = tmp_path / "m.toml"
+    path.write_text(text)
+    assert load_models(path) == parse_models(GOOD)              # at the cap: read
+    path.write_text(text + "\n")
     with pytest.raises(ModelError) as e:
         load_models(path)
-    assert "TOML syntax error" in str(e.value) or "no models" in str(e.value)
+    assert str(e.value).startswith(f"{path}: is 0.0 MB, larger than the 0 MB")
 
 
 def test_an_unreadable_file_says_so(tmp_path):

@@ -676,22 +676,25 @@ def _too_large(size: int) -> str:
 def _decode(data: bytes, where: str | None) -> str:
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
-    elif data[:2] in (b"\xff\xfe", b"\xfe\xff") and _is_utf16(data):
+    elif data[:2] in (b"\xff\xfe", b"\xfe\xff") and _is_utf16(data, "utf-16"):
         raise ModelError("is UTF-16; save it as UTF-8", path=where)
+    elif b"\x00" in data[:4096] and len(data) % 2 == 0 and any(
+            _is_utf16(data, e) for e in ("utf-16-le", "utf-16-be")):
+        raise ModelError("is UTF-16; save it as UTF-8", path=where)     # without a BOM
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
         raise ModelError(f"cannot read: {e}", path=where) from None
 
 
-def _is_utf16(data: bytes) -> bool:
-    """Whether ``data`` (starting with a UTF-16 byte-order mark) is text in UTF-16: it decodes,
-    and most of it is ASCII (a models file is keys, numbers and brackets)."""
+def _is_utf16(data: bytes, encoding: str) -> bool:
+    """Whether ``data`` is text in UTF-16 (``encoding``): it decodes, and most of it is ASCII
+    (a models file is keys, numbers and brackets)."""
     try:
-        text = data.decode("utf-16")
+        text = data.decode(encoding)
     except UnicodeDecodeError:
         return False
-    return bool(text) and sum(c < "\x80" for c in text) >= len(text) / 2
+    return bool(text) and sum("\t" <= c < "\x80" for c in text) >= len(text) / 2
 
 
 def load_models(path: str | Path) -> list[Model]:
