@@ -110,7 +110,8 @@ def _model(models: Sequence[Any], name: str, source: str) -> Any:
         if m.name == name:
             return m
     have = ", ".join(m.name for m in models) or "none"
-    raise FigureError(f"chapter 4's figures need models {', '.join(CHAPTER4_MODELS)}; "
+    raise FigureError(f"chapter 4's figures need models {', '.join(CHAPTER4_MODELS[:-1])} "
+                      f"and {CHAPTER4_MODELS[-1]}; "
                       f"there is no model {name} (the file has {have})", path=source)
 
 
