@@ -1,4 +1,5 @@
-"""THESIS1's stages, in its order: ABMAT, EIGEN, RUN1, COM, TMAT, ATRA, SEIG, DEIG, GAIN, COE, RUN2.
+"""THESIS1's stages, in its order: ABMAT, EIGEN, RUN1, COM, TMAT, ATRA, SEIG, DEIG, GAIN, COE, RUN2;
+and OBS (the estimator of §2.1, after GAIN) when the model asks for an observer.
 
 Each stage is a pure function named after its Fortran subroutine, in a module of the same name
 (``thesis1/stages/gain.py`` holds GAIN's result class and function).  It takes the immutable
@@ -13,6 +14,10 @@ app), ``summary()`` says in one line what the stage found, ``to_json()`` gives p
 >>> result["GAIN"].K                                     # u = K x + v (eq. 2.69)
 
 Sign convention (the thesis's): u = K x + v, closed loop A + B K.
+
+A stage that does not apply to a model (OBS without ``observer_poles`` / ``observer``) is not
+run: :func:`stage_names` lists the stages that apply, :attr:`Run.skipped` those left out, and the
+presenters (text report, JSON, app) show only the former.
 """
 
 from __future__ import annotations
@@ -31,25 +36,35 @@ from .com import Com, com
 from .deig import Deig, deig
 from .eigen import Eigen, Mode, eigen, modes
 from .gain import Gain, gain
+from .obs import Obs, obs, observer_requested
 from .run1 import Response, run1
-from .run2 import run2
+from .run2 import ClosedLoopResponse, Measures, SignalMeasures, SpecRow, run2
 from .seig import Seig, seig
 from .tmat import Tmat, tmat
 
 __all__ = ["Context", "Section", "Kind", "Role", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
            "run", "run_all", "abmat", "eigen", "run1", "com", "tmat", "atra", "seig", "deig",
            "gain", "coe", "run2", "modes", "Abmat", "Eigen", "Mode", "Response", "Com", "Tmat",
-           "Atra", "Seig", "Deig", "Gain", "Coe"]
+           "Atra", "Seig", "Deig", "Gain", "Coe", "obs", "Obs", "stage_names", "APPLIES",
+           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow"]
 
 StageFunction = Callable[[Context], Any]
 
 #: THESIS1's stages in its order (the main program of Appendix III).
 PIPELINE: tuple[tuple[str, StageFunction], ...] = (
     ("ABMAT", abmat), ("EIGEN", eigen), ("RUN1", run1), ("COM", com), ("TMAT", tmat),
-    ("ATRA", atra), ("SEIG", seig), ("DEIG", deig), ("GAIN", gain), ("COE", coe),
-    ("RUN2", run2),
+    ("ATRA", atra), ("SEIG", seig), ("DEIG", deig), ("GAIN", gain), ("OBS", obs),
+    ("COE", coe), ("RUN2", run2),
 )
 STAGE_NAMES: tuple[str, ...] = tuple(name for name, _ in PIPELINE)
+
+#: The stages that run only for some models: name → the test on the model.
+APPLIES: Mapping[str, Callable[[Any], bool]] = {"OBS": observer_requested}
+
+
+def stage_names(model: Any) -> tuple[str, ...]:
+    """The stages that apply to ``model``, in order (OBS only when it asks for an observer)."""
+    return tuple(name for name in STAGE_NAMES if name not in APPLIES or APPLIES[name](model))
 
 
 @dataclass(frozen=True)
@@ -61,6 +76,7 @@ class Run:
     poles: tuple[complex, ...]
     context: Context
     error: str | None = None
+    skipped: tuple[str, ...] = ()
 
     def __getitem__(self, stage: str) -> Any:
         return self.context[stage]
@@ -77,9 +93,15 @@ class Run:
         return self.context.results
 
     @property
+    def stage_names(self) -> tuple[str, ...]:
+        """The stages that apply to this run's model, in order (the skipped left out)."""
+        return tuple(name for name in STAGE_NAMES if name not in self.skipped)
+
+    @property
     def ok(self) -> bool:
-        """True when every stage ran and COE's check passed."""
-        return self.error is None and "COE" in self.context and self.context["COE"].ok
+        """True when every stage ran and COE's check (and OBS's, with an observer) passed."""
+        return (self.error is None and "COE" in self.context and self.context["COE"].ok
+                and ("OBS" not in self.context or self.context["OBS"].ok))
 
     @property
     def warnings(self) -> list[str]:
@@ -98,6 +120,9 @@ class Run:
 
     def summary(self, stage: str) -> str:
         """One line saying what a stage found (or why it was not reached)."""
+        if stage in self.skipped:
+            return f"{stage}: not run (the model asks for no observer)" if stage == "OBS" \
+                else f"{stage}: not run"
         if stage not in self:
             return f"{stage}: not reached" + (f" ({self.error})" if self.error else "")
         return self[stage].summary()
@@ -124,7 +149,13 @@ def run(model, pole_set: int = 1, poles: Sequence[complex] | None = None,
     ctx = Context(model=model, system=system_of(model),
                   poles=tuple(complex(p) for p in poles), pole_set=pole_set)
     error = None
+    skipped = []
     for name, stage in PIPELINE:
+        if name in APPLIES and not APPLIES[name](model):
+            skipped.append(name)
+            if name == until:
+                break
+            continue
         try:
             with np.errstate(all="ignore"):
                 ctx = ctx.with_result(stage(ctx))
@@ -133,7 +164,9 @@ def run(model, pole_set: int = 1, poles: Sequence[complex] | None = None,
             break
         if name == until:
             break
-    return Run(model=model, pole_set=pole_set, poles=ctx.poles, context=ctx, error=error)
+    skipped += [name for name in APPLIES if name not in skipped and not APPLIES[name](model)]
+    return Run(model=model, pole_set=pole_set, poles=ctx.poles, context=ctx, error=error,
+               skipped=tuple(skipped))
 
 
 def run_all(models: Sequence[Any]) -> list[Run]:

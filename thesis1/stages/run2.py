@@ -1,42 +1,486 @@
-"""RUN2 (and FCN2): the closed-loop response ẋ = (A + B K) x + B k_r r and the control effort."""
+"""RUN2 (and FCN2): the closed-loop response and its step measures.
+
+Without an observer, ẋ = (A + B K) x + B k_r r with u = K x + k_r r (eq. 2.69).  With one (OBS,
+§2.1), the loop has 2n states and is propagated as such, exactly:
+
+    [x ]'   [ A      B K         ] [x ]   [B k_r r]
+    [x̂ ]  = [ L C    A + B K − L C] [x̂ ] + [B k_r r],     u = K x̂ + k_r r,   x̂(0) = 0,
+
+in the coordinates (x, e), e = x − x̂, where OBS's S M S is block triangular (ė = (A − L C) e):
+the error, which starts at x(0) and decays, is then propagated itself rather than found as the
+difference of two nearly equal numbers, and x̂ = x − e.
+
+The step measures (:class:`Measures`) are those of y = C x when the model gives a reference step,
+else of each state from x0: overshoot, 10–90 % rise time, 2 % settling time, the peak |u| of each
+input, and the steady-state error; with ``specs`` the specification and what was achieved side by
+side (:class:`SpecRow`).  :func:`signal_measures` measures one sampled signal.
+"""
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+from typing import Any, Sequence
+
 import numpy as np
 
-from ..simulate import propagate
-from .base import Context, StageError
+from ..simulate import Trajectory, propagate
+from .base import Context, Kind, Section, StageError
 from .coe import Coe
 from .gain import Gain
-from .run1 import Response, overflow_warning, run_plan
+from .run1 import Response, overflow_warning, run_plan, sampling_warning, slowest_settling
 
-__all__ = ["run2"]
+__all__ = ["run2", "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow",
+           "signal_measures", "settling_of_norm", "spec_rows", "SETTLING_BAND", "RISE_LOW",
+           "RISE_HIGH", "OVERSHOOT_TOLERANCE", "TIME_TOLERANCE"]
+
+#: The band of the settling time: 2 % of the change.
+SETTLING_BAND = 0.02
+#: The rise time runs from 10 % to 90 % of the change.
+RISE_LOW, RISE_HIGH = 0.1, 0.9
+#: A specified overshoot counts as met up to this much more (absolute: 0.005 is half a per cent)…
+OVERSHOOT_TOLERANCE = 0.005
+#: … a specified settling or rise time up to this fraction longer.
+TIME_TOLERANCE = 0.05
 
 
-def run2(ctx: Context) -> Response:
-    """RUN2: the closed-loop response ẋ = (A + B K) x + B k_r r, propagated exactly.
+# -- measuring one signal ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SignalMeasures:
+    """The step measures of one sampled signal s(t).
+
+    Attributes
+    ----------
+    label, unit : the signal (``y1``, or a state's label and unit)
+    initial : s(0)
+    final : the steady state s(∞) of the propagated system (exact equilibrium), NaN when the
+        loop has none (not asymptotically stable)
+    target : what s should settle at: the reference r_i for an output, 0 for a state
+    overshoot : (peak − s(∞)) / |s(∞) − s(0)| beyond the final value (0 when it never passes
+        it), None when s does not change (s(0) = s(∞))
+    peak_time : when the overshoot peaks (None without overshoot)
+    rise_time : from 10 % to 90 % of the change (None when the change is zero or not reached
+        within the run)
+    settling_time : from when |s − s(∞)| stays within 2 % of |s(∞) − s(0)| (of the peak
+        |s − s(∞)| when s(0) = s(∞)); inf when still outside at the end of the run
+    steady_state_error : target − s(∞)
+    """
+
+    label: str
+    unit: str
+    initial: float
+    final: float
+    target: float
+    overshoot: float | None
+    peak_time: float | None
+    rise_time: float | None
+    settling_time: float | None
+    steady_state_error: float | None
+
+    @property
+    def step(self) -> bool:
+        """Whether the signal makes a change (overshoot and rise time are defined)."""
+        return self.overshoot is not None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"label": self.label, "unit": self.unit, "initial": self.initial,
+                "final": self.final, "target": self.target, "overshoot": self.overshoot,
+                "peak_time": self.peak_time, "rise_time": self.rise_time,
+                "settling_time": self.settling_time,
+                "steady_state_error": self.steady_state_error}
+
+
+def _crossing(t: np.ndarray, p: np.ndarray, level: float) -> float | None:
+    """The first time p(t) reaches ``level`` (p rising from below), linearly interpolated."""
+    above = np.flatnonzero(p >= level)
+    if not len(above):
+        return None
+    k = int(above[0])
+    if k == 0:
+        return float(t[0])
+    p0, p1 = p[k - 1], p[k]
+    return float(t[k - 1] + (level - p0) / (p1 - p0) * (t[k] - t[k - 1]))
+
+
+def _settling(t: np.ndarray, d: np.ndarray, band: float) -> float:
+    """The time after which d(t) ≥ 0 stays ≤ band: the last exit, linearly interpolated; 0 when
+    d never leaves the band, inf when it is outside at the last sample."""
+    outside = np.flatnonzero(d > band)
+    if not len(outside):
+        return 0.0
+    j = int(outside[-1])
+    if j + 1 >= len(t):
+        return math.inf
+    d0, d1 = d[j], d[j + 1]
+    return float(t[j] + (d0 - band) / (d0 - d1) * (t[j + 1] - t[j]))
+
+
+def _peak(t: np.ndarray, v: np.ndarray) -> tuple[float, float]:
+    """The largest value of v and when, refined by the parabola through the three samples
+    around the largest sample (exact for a smooth peak to O(dt³))."""
+    k = int(np.argmax(v))
+    if 0 < k < len(v) - 1:
+        a, b, c = v[k - 1], v[k], v[k + 1]
+        den = a - 2 * b + c
+        if den < 0:
+            delta = 0.5 * (a - c) / den
+            return float(b - 0.25 * (a - c) * delta), float(t[k] + delta * (t[k + 1] - t[k]))
+    return float(v[k]), float(t[k])
+
+
+def signal_measures(t: Sequence[float], s: Sequence[float], final: float, target: float,
+                    label: str = "", unit: str = "", band: float = SETTLING_BAND
+                    ) -> SignalMeasures:
+    """Overshoot, 10–90 % rise time, settling time and steady-state error of one signal.
+
+    Parameters
+    ----------
+    t, s : the sample times and values
+    final : s(∞), the steady state (NaN: none; then only the initial value is reported)
+    target : the value s should settle at (the reference, or 0)
+    band : the settling band, a fraction of the change (2 %)
+    """
+    t = np.asarray(t, dtype=float)
+    s = np.asarray(s, dtype=float)
+    s0 = float(s[0]) if len(s) else math.nan
+    if not (len(s) and math.isfinite(final)):
+        return SignalMeasures(label, unit, s0, final, target, None, None, None, None, None)
+    change = final - s0
+    deviation = np.abs(s - final)
+    scale = float(deviation.max())
+    sse = target - final
+    if scale == 0.0:                                  # s ≡ s(∞)
+        return SignalMeasures(label, unit, s0, final, target, None, None, None, 0.0, sse)
+    if abs(change) <= 1e-12 * scale:                  # no change: a free transient around s(∞)
+        return SignalMeasures(label, unit, s0, final, target, None, None, None,
+                              _settling(t, deviation, band * scale), sse)
+    sign = 1.0 if change > 0 else -1.0
+    beyond, when = _peak(t, (s - final) * sign)
+    overshoot = max(0.0, beyond) / abs(change)
+    progress = (s - s0) / change
+    t_low, t_high = _crossing(t, progress, RISE_LOW), _crossing(t, progress, RISE_HIGH)
+    rise = None if t_low is None or t_high is None else t_high - t_low
+    return SignalMeasures(label, unit, s0, final, target, overshoot,
+                          when if overshoot > 0 else None, rise,
+                          _settling(t, deviation, band * abs(change)), sse)
+
+
+def settling_of_norm(t: Sequence[float], e: np.ndarray, band: float = SETTLING_BAND
+                     ) -> float | None:
+    """When ‖e(t)‖ stays within ``band`` of its peak (None when e ≡ 0)."""
+    norms = np.linalg.norm(np.asarray(e, dtype=float), axis=1)
+    peak = float(norms.max()) if len(norms) else 0.0
+    if peak == 0.0 or not math.isfinite(peak):
+        return None
+    return _settling(np.asarray(t, dtype=float), norms, band * peak)
+
+
+# -- specifications against what was achieved ------------------------------------------------
+
+@dataclass(frozen=True)
+class SpecRow:
+    """One specification beside what the step response achieved.
+
+    ``given`` is False for a figure the specs imply but did not state (the second-order
+    prediction from ζ and ωn); ``achieved`` is the worst over the measured signals (named in
+    ``signal``); ``met`` compares them within :data:`OVERSHOOT_TOLERANCE` /
+    :data:`TIME_TOLERANCE`.
+    """
+
+    quantity: str
+    unit: str
+    spec: float
+    given: bool
+    achieved: float | None
+    signal: str
+    met: bool | None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"quantity": self.quantity, "unit": self.unit, "spec": self.spec,
+                "given": self.given, "achieved": self.achieved, "signal": self.signal,
+                "met": self.met}
+
+
+def spec_rows(specs: Any, signals: Sequence[SignalMeasures]) -> tuple[SpecRow, ...]:
+    """Overshoot, settling time and rise time: specified (or implied by ζ, ωn) and achieved.
+
+    The implied figures are the second-order ones: OS = exp(−πζ/√(1 − ζ²)), t_s = 4/(ζωn)
+    (2 %), t_r = τ_r(ζ)/ωn (10–90 %, :func:`thesis1.model.schema.rise_time_factor`).
+    """
+    from ..model.schema import rise_time_factor
+
+    zeta, wn = specs.damping, specs.natural_frequency
+    implied = {"overshoot": math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta)),
+               "settling_time": 4.0 / (zeta * wn),
+               "rise_time": rise_time_factor(zeta) / wn}
+    steps = [s for s in signals if s.step]
+    rows = []
+    for key, unit, attr in (("overshoot", "", "overshoot"), ("settling_time", "s",
+                                                              "settling_time"),
+                            ("rise_time", "s", "rise_time")):
+        given = getattr(specs, key, None)
+        spec = float(given) if given is not None else implied[key]
+        values = [(getattr(s, attr), s.label) for s in steps]
+        if any(v is None for v, _ in values):
+            achieved, who = None, next(lab for v, lab in values if v is None)
+        elif values:
+            achieved, who = max(values, key=lambda p: p[0])
+        else:
+            achieved, who = None, ""
+        if achieved is None:
+            met = None if not values else False
+        elif key == "overshoot":
+            met = achieved <= spec + OVERSHOOT_TOLERANCE
+        else:
+            met = achieved <= spec * (1.0 + TIME_TOLERANCE)
+        rows.append(SpecRow(key.replace("_", " "), unit, spec, given is not None, achieved, who,
+                            met))
+    return tuple(rows)
+
+
+# -- the measures of RUN2 ----------------------------------------------------------------------
+
+def _fmt(v: float | None, unit: str = "", percent: bool = False) -> str:
+    if v is None:
+        return "-"
+    if math.isnan(v):
+        return "-"
+    if math.isinf(v):
+        return "not settled"
+    if percent:
+        return f"{100 * v:.3g} %"
+    return f"{v:.4g}" + (f" {unit}" if unit else "")
+
+
+@dataclass(frozen=True)
+class Measures:
+    """RUN2's step measures: one :class:`SignalMeasures` per output (reference step) or state
+    (from x0), the peak |u| per input, the estimate's settling (with an observer), and the specs
+    against what was achieved.  ``notes`` say why a figure is missing."""
+
+    of: str
+    signals: tuple[SignalMeasures, ...]
+    u_peak: tuple[float, ...]
+    input_units: tuple[str, ...]
+    t_end: float
+    estimate_settling: float | None = None
+    specs: tuple[SpecRow, ...] = ()
+    notes: tuple[str, ...] = ()
+
+    def table(self) -> str:
+        """The measures as lines of text (the RUN2 section)."""
+        head = (f" {'signal':<10} {'initial':>11} {'final':>11} {'overshoot':>10} "
+                f"{'rise 10-90%':>12} {'settling 2%':>12} {'ss error':>11}")
+        lines = [f" of the {self.of}:", head]
+        for s in self.signals:
+            name = f"{s.label} {s.unit}".strip()
+            lines.append(f" {name:<10} {s.initial:>11.4g} {_fmt(s.final):>11} "
+                         f"{_fmt(s.overshoot, percent=True):>10} "
+                         f"{_fmt(s.rise_time, 's'):>12} {_fmt(s.settling_time, 's'):>12} "
+                         f"{_fmt(s.steady_state_error):>11}")
+        if self.u_peak:
+            lines.append(" peak |u|: " + ", ".join(
+                f"u{i + 1} = {v:.6g}" + (f" {u}" if u else "")
+                for i, (v, u) in enumerate(zip(self.u_peak, self.input_units))))
+        if self.estimate_settling is not None:
+            lines.append(f" estimation error ‖x − x̂‖ within 2 % of its peak from t = "
+                         f"{_fmt(self.estimate_settling, 's')}")
+        lines += [f" ({n})" for n in self.notes]
+        return "\n".join(lines)
+
+    def spec_table(self) -> str:
+        """Specification against achieved, one row per quantity."""
+        lines = [f" {'':<14} {'specified':>14} {'achieved':>14}  signal   met"]
+        for r in self.specs:
+            pct = r.quantity == "overshoot"
+            spec = _fmt(r.spec, r.unit, pct) + ("" if r.given else " *")
+            met = "-" if r.met is None else ("yes" if r.met else "NO")
+            lines.append(f" {r.quantity:<14} {spec:>14} {_fmt(r.achieved, r.unit, pct):>14}  "
+                         f"{r.signal:<8} {met}")
+        if any(not r.given for r in self.specs):
+            lines.append(" * implied by ζ and ωn (second-order formulas), not specified")
+        return "\n".join(lines)
+
+    def to_json(self) -> dict[str, Any]:
+        d: dict[str, Any] = {"of": self.of, "signals": [s.to_json() for s in self.signals],
+                             "u_peak": list(self.u_peak), "input_units": list(self.input_units),
+                             "t_end": self.t_end}
+        if self.estimate_settling is not None:
+            d["estimate_settling"] = self.estimate_settling
+        if self.specs:
+            d["specs"] = [r.to_json() for r in self.specs]
+        if self.notes:
+            d["notes"] = list(self.notes)
+        return d
+
+
+@dataclass(frozen=True)
+class ClosedLoopResponse(Response):
+    """RUN2's :class:`Response`, with the observer's estimation error e = x − x̂ (propagated
+    itself, when there is an observer) and the step measures."""
+
+    estimation_error: np.ndarray | None = None
+    measures: Measures | None = None
+
+    @property
+    def x_hat(self) -> np.ndarray | None:
+        """The estimate x̂ = x − e at each sample (None without an observer)."""
+        return None if self.estimation_error is None else self.x - self.estimation_error
+
+    def error_response(self) -> Response | None:
+        """The estimation error as a trace of its own (for the text report and the app)."""
+        e = self.estimation_error
+        if e is None:
+            return None
+        return Response(name="RUN2", heading="ESTIMATION ERROR X-XHAT",
+                        trajectory=Trajectory(t=self.t, x=e), x0=e[0] if len(e) else self.x0,
+                        dt=self.dt, steps=self.steps,
+                        state_labels=tuple(f"e({lab})" for lab in self.state_labels),
+                        state_units=self.state_units, settling_time=self.settling_time)
+
+    def error_text(self) -> str:
+        e = self.estimation_error
+        norms = np.linalg.norm(e, axis=1) if e is not None and len(e) else np.zeros(0)
+        if not len(norms):
+            return "no samples"
+        if float(norms.max()) == 0.0:
+            return "‖x − x̂‖ = 0 throughout: x(0) = x̂(0) and the estimate never departs"
+        k = int(np.argmax(norms))
+        return (f"‖x − x̂‖ (over all states, each in its unit) = {norms[0]:.4g} at t = 0 "
+                f"(x̂(0) = 0), peak {norms[k]:.4g} at "
+                f"t = {self.t[k]:.4g} s, {norms[-1]:.4g} at t = {self.t[-1]:.4g} s "
+                f"({norms[-1] / norms[k]:.2e} of the peak)")
+
+    def summary(self) -> str:
+        s = super().summary()
+        if self.estimation_error is not None:
+            s += "; estimate: " + self.error_text()
+        return s
+
+    def sections(self) -> list[Section]:
+        out = [Section(self.heading, self, Kind.TRACE)]
+        er = self.error_response()
+        if er is not None:
+            out.append(Section("ESTIMATION ERROR X-XHAT (XHAT(0) = 0)", er, Kind.TRACE))
+            out.append(Section("ESTIMATION ERROR", self.error_text(), Kind.TEXT))
+        if self.measures is not None:
+            out.append(Section("STEP MEASURES", self.measures.table(), Kind.TEXT))
+            if self.measures.specs:
+                out.append(Section("SPECIFICATIONS AGAINST ACHIEVED",
+                                   self.measures.spec_table(), Kind.TEXT))
+        return out + [Section.warning(w) for w in self.warnings]
+
+    def to_json(self) -> dict[str, Any]:
+        d = super().to_json()
+        if self.estimation_error is not None:
+            d["x_hat"] = self.x_hat
+            d["estimation_error"] = self.estimation_error
+            d["estimation_error_norm"] = np.linalg.norm(self.estimation_error, axis=1)
+        if self.measures is not None:
+            d["measures"] = self.measures.to_json()
+        return d
+
+
+def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
+              u: np.ndarray, final_state: np.ndarray | None, error: np.ndarray | None,
+              stable: bool) -> Measures:
+    system = ctx.system
+    ref = ctx.model.run2.reference
+    notes = []
+    if not stable:
+        notes.append("the closed loop is not asymptotically stable: no steady state, so no "
+                     "overshoot, rise or settling time")
+    signals = []
+    if ref is not None and y is not None:
+        of = "outputs y = C x (reference step)"
+        y_final = system.C @ final_state if final_state is not None else \
+            np.full(system.outputs, math.nan)
+        for i in range(y.shape[1]):
+            signals.append(signal_measures(t, y[:, i], float(y_final[i]), float(ref[i]),
+                                           f"y{i + 1}"))
+    else:
+        of = "states from x0"
+        x_final = final_state if final_state is not None else np.full(system.n, math.nan)
+        for i in range(x.shape[1]):
+            signals.append(signal_measures(t, x[:, i], float(x_final[i]), 0.0,
+                                           system.state_labels[i], system.state_units[i]))
+    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    fast = [s for s in signals if s.rise_time is not None and s.rise_time < dt]
+    if fast:
+        notes.append(f"a rise within one sample interval ({fast[0].label}: "
+                     f"{fast[0].rise_time:.3g} s < dt = {dt:g} s) is not resolved: lower "
+                     f"run2.dt")
+    if stable and any(s.settling_time == math.inf for s in signals):
+        notes.append(f"not settled within the run (t = {t[-1]:.4g} s): lengthen run2.steps "
+                     f"or run2.dt")
+    u_peak = tuple(float(v) for v in (np.max(np.abs(u), axis=0) if len(u)
+                                      else np.zeros(u.shape[1])))
+    est = settling_of_norm(t, error) if error is not None else None
+    specs = getattr(ctx.model, "specs", None)
+    rows = spec_rows(specs, signals) if specs is not None and stable else ()
+    return Measures(of=of, signals=tuple(signals), u_peak=u_peak,
+                    input_units=system.input_units, t_end=float(t[-1]) if len(t) else 0.0,
+                    estimate_settling=est, specs=rows, notes=tuple(notes))
+
+
+def _spec_warnings(measures: Measures) -> tuple[str, ...]:
+    out = []
+    for r in measures.specs:
+        if r.given and r.met is False:
+            pct = r.quantity == "overshoot"
+            what = "is not reached within the run" if r.achieved is None else \
+                f"{_fmt(r.achieved, r.unit, pct)} ({r.signal})"
+            out.append(f"RUN2: {r.quantity} {what} misses the specified "
+                       f"{_fmt(r.spec, r.unit, pct)}")
+    return tuple(out)
+
+
+def run2(ctx: Context) -> ClosedLoopResponse:
+    """RUN2: the closed-loop response, propagated exactly (with OBS: the 2n system of x and x̂,
+    x̂(0) = 0), the control effort u (eq. 2.69) and the step measures.
 
     THESIS1's defaults for a rotor: dt = 0.1 s, 5000 steps, x0 = (c cos φ, 0, c sin φ, 0).
-    The control effort u = K x + k_r r (eq. 2.69) is returned with its peak per input.
     """
     system, K, c = ctx.system, ctx.get(Gain).K, ctx.get(Coe)
     plan = run_plan(ctx, closed=True)
     ref = ctx.model.run2.reference
-    forcing = u_ref = None
+    u_ref = None
     if ref is not None:
         if c.k_r is None:
             raise StageError("the reference gain k_r could not be computed ((A + B K) or "
                              "C (A + B K)⁻¹ B is singular)")
         u_ref = c.k_r @ np.asarray(ref, dtype=float)
-        forcing = system.B @ u_ref
-    traj = propagate(c.A_closed, plan.x0, plan.dt, plan.steps, forcing)
-    u = traj.x @ K.T
+    n = system.n
+    observer = ctx["OBS"] if "OBS" in ctx else None
+    if observer is None:
+        M, z0, eigenvalues = c.A_closed, plan.x0, c.eigenvalues
+        forcing = None if u_ref is None else system.B @ u_ref
+    else:                       # (x, e) with x̂(0) = 0: e(0) = x(0); B u reaches x only
+        M, z0 = observer.combined_xe, np.concatenate([plan.x0, plan.x0])
+        eigenvalues = observer.combined_eigenvalues
+        forcing = None if u_ref is None else np.concatenate([system.B @ u_ref, np.zeros(n)])
+    traj = propagate(M, z0, plan.dt, plan.steps, forcing)
+    x = traj.x[:, :n]
+    error = traj.x[:, n:] if observer is not None else None
+    x_hat = x - error if error is not None else None
+    u = (x if x_hat is None else x_hat) @ K.T
     if u_ref is not None:
         u = u + u_ref
-    y = traj.x @ system.C.T if (ref is not None and system.C is not None) else None
-    return Response(name="RUN2", heading="CLOSED LOOP STATES AFTER STATE FEEDBACK",
-                    trajectory=traj, x0=plan.x0, dt=plan.dt, steps=plan.steps,
-                    state_labels=system.state_labels, state_units=system.state_units, u=u,
-                    reference=None if ref is None else np.asarray(ref, dtype=float), y=y,
-                    warnings=overflow_warning("RUN2", traj, c.eigenvalues),
-                    input_units=system.input_units)
+    y = x @ system.C.T if (ref is not None and system.C is not None) else None
+    stable = bool(len(eigenvalues) and np.all(np.real(eigenvalues) < 0))
+    final_state = None
+    if stable:
+        z_final = np.zeros(len(z0)) if forcing is None else -np.linalg.solve(M, forcing)
+        final_state = z_final[:n]
+    measures = _measures(ctx, traj.t, x, y, u, final_state, error, stable)
+    return ClosedLoopResponse(
+        name="RUN2", heading="CLOSED LOOP STATES AFTER STATE FEEDBACK",
+        trajectory=Trajectory(t=traj.t, x=x, overflow_at=traj.overflow_at), x0=plan.x0,
+        dt=plan.dt, steps=plan.steps, state_labels=system.state_labels,
+        state_units=system.state_units, u=u,
+        reference=None if ref is None else np.asarray(ref, dtype=float), y=y,
+        warnings=overflow_warning("RUN2", traj, eigenvalues) + _spec_warnings(measures)
+        + sampling_warning("RUN2", plan.dt, eigenvalues),
+        settling_time=slowest_settling(eigenvalues),
+        input_units=system.input_units, estimation_error=error, measures=measures)

@@ -1,0 +1,148 @@
+"""Poles from specifications (the lecture's second-order formulas): DEIG shows them, RUN2 measures
+what they give, and an independent simulation (scipy.signal.lsim, and the closed form of the
+second-order step) agrees."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import scipy.optimize
+import scipy.signal
+
+from thesis1.models import parse_models
+from thesis1.stages import run
+
+
+def model(specs: str, A="[[0, 1], [0, 0]]", B="[[0], [1]]", C="[[1, 0]]",
+          run2="{ dt = 0.01, steps = 800, reference = 1.0 }"):
+    return parse_models(f'[[model]]\nname = "m"\nA = {A}\nB = {B}\nC = {C}\n'
+                        f'specs = {specs}\nrun2 = {run2}\n')[0]
+
+
+def step_of(r):
+    """The reference step of the closed loop, simulated by scipy: (A + B K, B k_r, C, 0)."""
+    s = r.system
+    Acl = s.A + s.B @ r["GAIN"].K
+    sys = scipy.signal.StateSpace(Acl, s.B @ r["COE"].k_r, s.C, np.zeros((1, 1)))
+    t = np.linspace(0.0, r["RUN2"].t[-1], 80001)
+    _, y, _ = scipy.signal.lsim(sys, np.ones_like(t), t)
+    return t, y
+
+
+def settling_of(t, y, final=1.0, band=0.02):
+    """The last time |y − final| > band·|final|, on a fine grid (the test's own measure)."""
+    outside = np.flatnonzero(np.abs(y - final) > band * abs(final))
+    return float(t[outside[-1] + 1])
+
+
+def test_double_integrator_overshoot_10_settling_4(models):
+    m = models["double-integrator-specs"]
+    zeta = -math.log(0.1) / math.sqrt(math.pi ** 2 + math.log(0.1) ** 2)
+    wn = 4 / (zeta * 4.0)
+    sigma, wd = zeta * wn, wn * math.sqrt(1 - zeta ** 2)
+    assert sigma == pytest.approx(1.0, rel=1e-15) and wd == pytest.approx(1.36438, abs=5e-6)
+    r = run(m)
+    assert r.ok
+    np.testing.assert_allclose(sorted(r["DEIG"].poles, key=lambda p: p.imag),
+                               [complex(-sigma, -wd), complex(-sigma, wd)], rtol=1e-14)
+    np.testing.assert_allclose(sorted(r["COE"].eigenvalues, key=lambda p: p.imag),
+                               [-1 - 1.364j, -1 + 1.364j], atol=5e-4)
+    # the step as RUN2 measures it …
+    y1 = r["RUN2"].measures.signals[0]
+    assert y1.label == "y1" and y1.final == pytest.approx(1.0, rel=1e-14)
+    assert y1.overshoot == pytest.approx(0.10, abs=0.005)
+    assert y1.settling_time == pytest.approx(3.5, abs=0.05)
+    assert y1.steady_state_error == pytest.approx(0.0, abs=1e-14)
+    # … against scipy's simulation measured here, on a grid 100 times finer …
+    t, y = step_of(r)
+    assert y1.overshoot == pytest.approx(y.max() - 1.0, abs=2e-5)
+    assert y1.settling_time == pytest.approx(settling_of(t, y), abs=2e-3)
+    # … and against the closed form y = 1 − e^{−σt}(cos ωd t + σ/ωd sin ωd t)
+    assert y1.overshoot == pytest.approx(math.exp(-math.pi * sigma / wd), abs=1e-5)
+    err = lambda s: math.exp(-sigma * s) * math.hypot(1.0, sigma / wd)  # the envelope
+    dev = lambda s: -math.exp(-sigma * s) * (math.cos(wd * s) + sigma / wd * math.sin(wd * s))
+    # the last crossing of |y − 1| = 0.02: on the downswing after the second extremum
+    last = scipy.optimize.brentq(lambda s: abs(dev(s)) - 0.02, 3.2, 3.8)
+    assert err(last) > 0.02 and y1.settling_time == pytest.approx(last, abs=1e-3)
+
+
+def test_deig_shows_the_formulas_and_the_poles(models):
+    r = run(models["double-integrator-specs"])
+    section = next(s for s in r["DEIG"].sections() if s.heading == "POLES FROM SPECIFICATIONS")
+    assert section.kind == "text"
+    assert section.value.splitlines() == [
+        "ζ = −ln OS / √(π² + ln² OS) = −ln 0.1 / √(π² + ln² 0.1) = 0.591155   (overshoot OS)",
+        "ωn = 4 / (ζ t_s) = 4 / (0.591155 × 4 s) = 1.6916 rad/s   (2 % settling time t_s)",
+        "dominant pair −ζωn ± jωn√(1 − ζ²) = -1 ± 1.36438j   (roots of λ² + 2ζωn λ + ωn²)"]
+    assert r["DEIG"].to_json()["specs_formulas"] == section.value
+    # a model given poles has no such section
+    assert not any(s.heading == "POLES FROM SPECIFICATIONS"
+                   for s in run(models["double-integrator"])["DEIG"].sections())
+
+
+def test_spec_against_achieved_side_by_side(models):
+    r = run(models["double-integrator-specs"])
+    rows = {row.quantity: row for row in r["RUN2"].measures.specs}
+    assert list(rows) == ["overshoot", "settling time", "rise time"]
+    os_, ts, tr = rows["overshoot"], rows["settling time"], rows["rise time"]
+    assert (os_.spec, os_.given, os_.met) == (0.1, True, True)
+    assert os_.achieved == pytest.approx(0.1, abs=0.005)
+    assert (ts.spec, ts.given, ts.met) == (4.0, True, True)
+    assert ts.achieved == pytest.approx(3.5, abs=0.05)
+    # the rise time was not specified: the second-order figure τ_r(ζ)/ωn, found here by brentq
+    zeta = -math.log(0.1) / math.sqrt(math.pi ** 2 + math.log(0.1) ** 2)
+    wn = 1 / zeta
+    beta = math.sqrt(1 - zeta ** 2)
+    y = lambda s: 1 - math.exp(-zeta * s) * (math.cos(beta * s) + zeta / beta * math.sin(beta * s))
+    tau = (scipy.optimize.brentq(lambda s: y(s) - 0.9, 0, math.pi / beta)
+           - scipy.optimize.brentq(lambda s: y(s) - 0.1, 0, math.pi / beta))
+    assert tr.given is False and tr.spec == pytest.approx(tau / wn, rel=1e-9)
+    assert tr.achieved == pytest.approx(tau / wn, rel=2e-3)
+    text = next(s.value for s in r["RUN2"].sections()
+                if s.heading == "SPECIFICATIONS AGAINST ACHIEVED")
+    assert "overshoot                10 %" in text and "* implied by ζ and ωn" in text
+    assert r.warnings == []
+    assert r["RUN2"].to_json()["measures"]["specs"][0] == {
+        "quantity": "overshoot", "unit": "", "spec": 0.1, "given": True,
+        "achieved": os_.achieved, "signal": "y1", "met": True}
+
+
+def test_a_zero_the_formulas_ignore_misses_the_specs_and_says_so():
+    """y = x1 + x2 puts a zero at −1 beside the poles −1 ± 1.364j: the step overshoots 43 %
+    and settles in 4.3 s, not the 10 % and 4 s asked for; RUN2 warns with both figures."""
+    r = run(model("{ overshoot = 0.1, settling_time = 4.0 }", C="[[1, 1]]",
+                  run2="{ dt = 0.01, steps = 1500, reference = 1.0 }"))
+    t, y = step_of(r)
+    overshoot, settling = y.max() - 1.0, settling_of(t, y)
+    assert overshoot > 0.1 + 0.005 and settling > 4.0 * 1.05      # the oracle: real misses
+    rows = {row.quantity: row for row in r["RUN2"].measures.specs}
+    assert rows["overshoot"].met is False and rows["settling time"].met is False
+    assert rows["overshoot"].achieved == pytest.approx(overshoot, abs=2e-5)
+    assert rows["settling time"].achieved == pytest.approx(settling, abs=2e-3)
+    assert r.warnings == [
+        f"RUN2: overshoot {100 * rows['overshoot'].achieved:.3g} % (y1) misses the specified "
+        f"10 %",
+        f"RUN2: settling time {rows['settling time'].achieved:.4g} s (y1) misses the "
+        f"specified 4 s"]
+    assert r.ok                                  # the poles are placed: COE's check passes
+
+
+def test_zeta_and_wn_and_the_rise_time():
+    r = run(model("{ zeta = 0.5, wn = 2.0 }"))
+    np.testing.assert_allclose(sorted(r["DEIG"].poles, key=lambda p: p.imag),
+                               [complex(-1, -math.sqrt(3)), complex(-1, math.sqrt(3))],
+                               rtol=1e-14)
+    rows = r["RUN2"].measures.specs
+    assert all(not row.given for row in rows) and r.warnings == []
+    os_ = rows[0]
+    assert os_.spec == pytest.approx(math.exp(-math.pi * 0.5 / math.sqrt(0.75)), rel=1e-14)
+    assert os_.achieved == pytest.approx(os_.spec, abs=1e-4)
+    # a rise time asked for: ωn = τ_r(ζ)/t_r, and the step rises in t_r (measured by scipy)
+    r = run(model("{ overshoot = 0.05, rise_time = 1.0 }"))
+    t, y = step_of(r)
+    t10, t90 = t[np.argmax(y >= 0.1)], t[np.argmax(y >= 0.9)]
+    assert t90 - t10 == pytest.approx(1.0, abs=1e-3)
+    tr = next(row for row in r["RUN2"].measures.specs if row.quantity == "rise time")
+    assert tr.given and tr.met and tr.achieved == pytest.approx(1.0, abs=2e-3)

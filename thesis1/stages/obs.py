@@ -1,0 +1,409 @@
+"""OBS: the estimator of §2.1 (Fig. 2.1.4) — a full-order Luenberger observer
+
+    x̂' = A x̂ + B u + L (y − C x̂),      y = C x,
+
+designed by duality with the same companion-form functions as COM … GAIN
+(:func:`thesis1.canonical.companion_design`) applied to the pair (Aᵀ, Cᵀ): a gain K_d with
+Aᵀ + Cᵀ K_d having the observer's poles gives, transposed, A + K_dᵀ C, so L = −K_dᵀ and
+A − L C has them (eigenvalues are unchanged by transposition).
+
+Observability of (A, C) is controllability of (Aᵀ, Cᵀ), so the crate search on (Aᵀ, Cᵀ) also
+gives the observability indices; a partially observable pair (rank n_o < n) keeps the
+eigenvalues of its unobservable part W₁ᵀ Aᵀ W₁, which no L moves — reported exactly as COM
+reports a partially controllable pair (§2.4.6).
+
+With the control law u = K x̂ + v (eq. 2.69 with x̂ in place of x, Theorem 2.2), the loop has 2n
+states; in the coordinates (x, x̂)
+
+    [x ]'   [ A      B K         ] [x ]   [B]
+    [x̂ ]  = [ L C    A + B K − L C] [x̂ ] + [B] v,
+
+which is similar, by S = [[I, 0], [I, −I]] (e = x − x̂, S⁻¹ = S), to
+
+    S M S = [[A + B K, −B K], [0, A − L C]]:
+
+its eigenvalues are those of A + B K and of A − L C (the separation principle).  OBS checks
+both — A − L C against the observer's poles, and the 2n eigenvalues against the union — as COE
+checks A + B K.  The 2n eigenvalues are computed in the (x, e) coordinates: S M S is formed
+from M numerically and its lower-left block, L C − L C up to rounding, is measured (relative to
+‖M‖: the check fails if it is not at rounding level) and then set to zero, so that ė = (A − L C) e
+holds exactly for RUN2.  There the eigenvalues keep their accuracy, while those of M itself can
+be ill-conditioned (the rotor with displacement sensors and THESIS1's companion form:
+condition numbers ~10⁷, agreement to only ~10⁻⁶) — OBS warns with that figure.
+
+Sign convention (the thesis's): u = K x + v, closed loop A + B K; the observer's gain enters
+as A − L C.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from .. import canonical
+from ..poles import (CONDITION_WARNING, POLE_FAILURE, POLE_WARNING, complex_pair, complex_text,
+                     correct_digits, digits_at_risk, match_poles, pole_text, sort_eigenvalues,
+                     split_requested, stabilisable)
+from .base import Context, Kind, Role, Section, StageError, as_lists
+from .com import Com
+from .deig import Deig
+from .gain import Gain
+
+__all__ = ["Obs", "obs", "observer_requested", "observer_poles_of", "combined_matrix",
+           "error_coordinates", "observer_gain"]
+
+
+def observer_requested(model: Any) -> bool:
+    """Whether the model asks for an observer (``observer_poles`` or ``observer.speed``)."""
+    return (getattr(model, "observer_poles", None) is not None
+            or getattr(model, "observer_speed", None) is not None)
+
+
+def combined_matrix(A: np.ndarray, B: np.ndarray, C: np.ndarray, K: np.ndarray,
+                    L: np.ndarray) -> np.ndarray:
+    """The 2n closed loop in (x, x̂): [[A, B K], [L C, A + B K − L C]] (u = K x̂ + v)."""
+    BK, LC = B @ K, L @ C
+    return np.block([[A, BK], [LC, A + BK - LC]])
+
+
+def error_coordinates(M: np.ndarray) -> tuple[np.ndarray, float]:
+    """S M S with S = [[I, 0], [I, −I]] (= S⁻¹): the 2n loop in (x, e), e = x − x̂, with its
+    lower-left block (zero in exact arithmetic) set to zero; and that block's norm relative to
+    ‖M‖ as formed (rounding level when M is the loop of an observer)."""
+    n = M.shape[0] // 2
+    S = np.block([[np.eye(n), np.zeros((n, n))], [np.eye(n), -np.eye(n)]])
+    Mxe = S @ M @ S
+    norm = float(np.linalg.norm(M))
+    residual = float(np.linalg.norm(Mxe[n:, :n])) / norm if norm > 0 else 0.0
+    Mxe[n:, :n] = 0.0
+    return Mxe, residual
+
+
+def observer_gain(A: np.ndarray, C: np.ndarray, poles, selection: str = "rows",
+                  form: str = "companion") -> tuple[np.ndarray, canonical.CompanionDesign]:
+    """L of x̂' = A x̂ + B u + L (y − C x̂) with eig(A − L C) = ``poles`` (n_o of them), by
+    duality: the companion-form design K_d of (Aᵀ, Cᵀ), L = −K_dᵀ.  Returns L and the design
+    (every intermediate: crate, P, T, Â, B̂, rows, desired, difference, K̂, K_d)."""
+    A = np.asarray(A, dtype=float)
+    C = np.asarray(C, dtype=float)
+    design = canonical.companion_design(A.T, C.T, poles, selection, form=form)
+    return -design.K.T, design
+
+
+def _judge(worst: float) -> str:
+    return "ok" if worst <= POLE_WARNING else ("warning" if worst <= POLE_FAILURE else "failed")
+
+
+@dataclass(frozen=True)
+class Obs:
+    """OBS: the observer gain L by duality, A − L C checked, and the 2n closed loop checked."""
+
+    name: ClassVar[str] = "OBS"
+    title: ClassVar[str] = "the estimator x̂' = A x̂ + B u + L (y − C x̂), checked"
+    Q: np.ndarray                       # [c_1ᵀ, Aᵀ c_1ᵀ, …]: the observability matrix, transposed
+    design: canonical.CompanionDesign   # on (Aᵀ, Cᵀ)
+    L: np.ndarray
+    A_observer: np.ndarray
+    eigenvalues: np.ndarray
+    requested: tuple[complex, ...]
+    source: str
+    desired: tuple[complex, ...]        # the n poles asked for (or placed + unobservable)
+    matched: np.ndarray
+    pole_errors: np.ndarray
+    max_pole_error: float
+    unobservable: np.ndarray
+    unreachable: tuple[complex, ...]
+    undetectable: tuple[complex, ...]   # unobservable eigenvalues with Re ≥ 0
+    combined: np.ndarray                # (x, x̂)
+    combined_xe: np.ndarray             # (x, e): S M S
+    block_residual: float               # ‖lower-left block of S M S‖ / ‖M‖ (0 in exact arithmetic)
+    direct_error: float                 # eig(M) itself against the union (conditioning)
+    combined_eigenvalues: np.ndarray
+    combined_expected: np.ndarray       # eig(A + B K) ∪ eig(A − L C), computed apart
+    combined_errors: np.ndarray
+    combined_max_error: float
+    condition_T: float
+    notes: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def crate(self) -> canonical.Crate:
+        return self.design.crate
+
+    @property
+    def indices(self) -> tuple[int, ...]:
+        """The observability indices (the controllability indices of (Aᵀ, Cᵀ))."""
+        return self.design.crate.indices
+
+    @property
+    def rank(self) -> int:
+        return self.design.crate.rank
+
+    @property
+    def observable(self) -> bool:
+        return self.rank == self.L.shape[0]
+
+    @property
+    def status(self) -> str:
+        """ok / warning / failed: the worse of the observer's placement and the separation."""
+        if self.undetectable:
+            return "failed"
+        order = ("ok", "warning", "failed")
+        return max(_judge(self.max_pole_error), _judge(self.combined_max_error),
+                   key=order.index)
+
+    @property
+    def ok(self) -> bool:
+        return self.status != "failed"
+
+    @property
+    def digits(self) -> int:
+        return correct_digits(self.max_pole_error)
+
+    @property
+    def verdict(self) -> str:
+        """The answer for A − L C."""
+        if self.undetectable:
+            return (f"the estimation error cannot decay: the unobservable eigenvalue"
+                    f"{'s' if len(self.undetectable) > 1 else ''} "
+                    f"{pole_text(self.undetectable)} (Re ≥ 0) cannot be moved by any L "
+                    f"((A, C) is not detectable)")
+        stay = (f"; the unobservable eigenvalues {pole_text(self.unobservable)} stay"
+                if len(self.unobservable) else "")
+        st = _judge(self.max_pole_error)
+        if st == "ok":
+            return f"observer eigenvalues match the desired ones ({self.digits} digits)" + stay
+        bad = []
+        for d, z, e in zip(self.desired, self.matched, self.pole_errors):
+            if e <= POLE_WARNING:
+                continue
+            why = (" — cannot be reached: (A, C) is not observable there"
+                   if any(abs(d - u) <= 1e-12 * max(1.0, abs(d)) for u in self.unreachable)
+                   else "")
+            bad.append(f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e}){why}")
+        head = ("observer eigenvalues do NOT match the desired ones" if st == "failed" else
+                f"observer eigenvalues match the desired ones to only {self.digits} digits")
+        return head + ": " + "; ".join(bad) + stay
+
+    @property
+    def separation_verdict(self) -> str:
+        """The answer for the 2n closed loop."""
+        st = _judge(self.combined_max_error)
+        e = self.combined_max_error
+        n2 = len(self.combined_eigenvalues)
+        if st == "ok":
+            return (f"the {n2} eigenvalues of the loop with the observer are those of A + B K "
+                    f"and A − L C ({correct_digits(e)} digits; largest relative error {e:.1e})")
+        head = ("the loop with the observer does NOT have the poles of A + B K and A − L C"
+                if st == "failed" else
+                f"the loop with the observer has the poles of A + B K and A − L C to only "
+                f"{correct_digits(e)} digits")
+        return f"{head}: largest relative error {e:.1e}"
+
+    def summary(self) -> str:
+        L = "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]" for row in self.L)
+        s = (f"OBS: observability indices ({', '.join(map(str, self.indices))}), rank "
+             f"{self.rank}; L = {L}; {self.verdict}")
+        if not self.observable:
+            s += f"; unobservable: {pole_text(self.unobservable)}"
+        return s
+
+    def sections(self) -> list[Section]:
+        d = self.design
+        n = self.L.shape[0]
+        out = [Section("OBSERVER POLES", f"{self.source}: {pole_text(self.requested)}",
+                       Kind.TEXT),
+               Section("OBSERVABILITY MATRIX (C',A'C',..(C1',C2')", self.Q),
+               Section(f"CRATE SEARCH BY {self.crate.selection.upper()} ON (A',C') "
+                       f"(b_i = c_i')", self.crate, Kind.CRATE),
+               Section("SELECTED OBSERVABILITY MATRIX", d.P)]
+        if not self.observable:
+            out.append(Section("PARTIALLY OBSERVABLE",
+                               f"only {self.rank} of {n} states are observable from y = C x; "
+                               f"these eigenvalues cannot be moved by any L (the estimation "
+                               f"error keeps them):", Kind.TEXT))
+            out.append(Section("UNOBSERVABLE EIGENVALUES", self.unobservable, Kind.EIGENVALUES))
+        out += [Section("T-MATRIX OF (A',C')", d.transformation.T),
+                Section("A'-TFORMED MATRIX (T*A'*TINV)", d.A_hat),
+                Section("B'-TFORMED MATRIX (T*C')", d.B_hat),
+                Section("DESIRED OBSERVER MATRIX", d.desired),
+                Section("DIFFERENCE OF EIGEN VALUES", d.difference),
+                Section("GAIN MATRIX OF (A',C')", d.K_hat),
+                Section("OBSERVER GAIN MATRIX L = -(KHAT*T)'", self.L),
+                Section("OBSERVER MATRIX (A-LC)", self.A_observer),
+                Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
+                Section("WHICH ARE SAME AS DESIRED OBSERVER POLES ?", self.verdict, Kind.TEXT,
+                        Role.VERDICT,
+                        ok=_judge(self.max_pole_error) == "ok" and not self.undetectable),
+                Section("CLOSED LOOP WITH OBSERVER (X,XHAT): [A BK; LC A+BK-LC]", self.combined),
+                Section("IN (X,E), E = X-XHAT: [A+BK -BK; 0 A-LC]", self.combined_xe),
+                Section("EIGEN SOLUTION (2N)", self.combined_eigenvalues, Kind.EIGENVALUES),
+                Section("WHICH ARE THOSE OF A+BK AND A-LC ?", self.separation_verdict,
+                        Kind.TEXT, Role.VERDICT, ok=_judge(self.combined_max_error) == "ok")]
+        return out + [Section.note(t) for t in self.notes] + \
+            [Section.warning(w) for w in self.warnings]
+
+    def to_json(self) -> dict[str, Any]:
+        d = self.design
+        out: dict[str, Any] = {
+            "L": as_lists(self.L), "A_observer": as_lists(self.A_observer),
+            "eigenvalues": [complex_pair(z) for z in self.eigenvalues],
+            "requested": [complex_pair(z) for z in self.requested], "source": self.source,
+            "desired": [complex_pair(z) for z in self.desired],
+            "matched": [complex_pair(z) for z in self.matched],
+            "pole_errors": self.pole_errors.tolist(), "max_pole_error": self.max_pole_error,
+            "digits": self.digits, "status": self.status, "verdict": self.verdict,
+            "indices": list(self.indices), "rank": self.rank, "observable": self.observable,
+            "selection": self.crate.selection, "crate": [list(r) for r in self.crate.cells],
+            "Q": as_lists(self.Q), "P": as_lists(d.P), "T": as_lists(d.transformation.T),
+            "condition_T": self.condition_T, "A_hat": as_lists(d.A_hat),
+            "B_hat": as_lists(d.B_hat), "desired_matrix": as_lists(d.desired),
+            "difference": as_lists(d.difference), "K_hat": as_lists(d.K_hat),
+            "combined": as_lists(self.combined), "combined_xe": as_lists(self.combined_xe),
+            "block_residual": self.block_residual, "direct_error": self.direct_error,
+            "combined_eigenvalues": [complex_pair(z) for z in self.combined_eigenvalues],
+            "combined_expected": [complex_pair(z) for z in self.combined_expected],
+            "combined_max_error": self.combined_max_error,
+            "separation_verdict": self.separation_verdict}
+        if not self.observable:
+            out["unobservable_eigenvalues"] = [complex_pair(z) for z in self.unobservable]
+        if self.unreachable:
+            out["unreachable"] = [complex_pair(z) for z in self.unreachable]
+        if self.undetectable:
+            out["undetectable"] = [complex_pair(z) for z in self.undetectable]
+        if self.notes:
+            out["notes"] = list(self.notes)
+        if self.warnings:
+            out["warnings"] = list(self.warnings)
+        return out
+
+
+def observer_poles_of(ctx: Context) -> tuple[tuple[complex, ...], str]:
+    """The observer's poles for this run and where they come from.
+
+    ``observer_poles`` as written; or, with ``observer = { speed = s }``, each controller pole
+    times s — the pole set's n poles, or (a partially controllable system given n̄ poles) the
+    closed loop's: DEIG's placed poles and COM's uncontrollable eigenvalues.
+    """
+    model = ctx.model
+    given = getattr(model, "observer_poles", None)
+    if given is not None:
+        return tuple(complex(p) for p in given), "observer_poles"
+    speed = float(model.observer_speed)
+    n = ctx.system.n
+    controller = list(ctx.poles)
+    if len(controller) != n:
+        controller = list(ctx.get(Deig).poles) + list(ctx.get(Com).uncontrollable_eigenvalues)
+    return (tuple(speed * complex(p) for p in controller),
+            f"speed {speed:g} × the controller's poles")
+
+
+def obs(ctx: Context) -> Obs | None:
+    """OBS: the observer gain L by the companion form of (Aᵀ, Cᵀ) (§2.1, Fig. 2.1.4, Theorem 2.2).
+
+    Returns None when the model asks for no observer (the pipeline then skips OBS).  For a
+    partially observable (A, C) given n poles, the poles equal to an unobservable eigenvalue are
+    met by it and the rest placed (:func:`thesis1.poles.split_requested`, as DEIG does for a
+    partially controllable pair); a pole that no L can reach is named.
+    """
+    if not observer_requested(ctx.model):
+        return None
+    system = ctx.system
+    A, B, C = system.A, system.B, system.C
+    if C is None:
+        raise StageError("an observer needs an output matrix C (it estimates x from y = C x)")
+    n = system.n
+    requested, source = observer_poles_of(ctx)
+    selection = ctx.model.selection
+    form = getattr(ctx.model, "desired_form", None) or "companion"
+    crate = canonical.crate_search(A.T, C.T, selection)
+    if crate.rank < n:
+        P = canonical.selected_controllability_matrix(A.T, C.T, crate.indices)
+        W1 = canonical.transformation(A.T, P, crate.indices).complement
+        unobservable = sort_eigenvalues(np.linalg.eigvals(canonical.uncontrollable_part(A.T,
+                                                                                        W1)))
+    else:
+        unobservable = np.zeros(0, dtype=complex)
+    try:
+        split = split_requested(requested, crate.rank, unobservable)
+    except ValueError as e:
+        raise StageError(f"observer poles: {e}") from None
+    try:
+        L, design = observer_gain(A, C, split.placed, selection, form)
+    except np.linalg.LinAlgError:
+        raise StageError("the rows k_i of the transformed C' are singular: cannot solve eq. "
+                         "2.74 for the observer") from None
+    except ValueError as e:
+        raise StageError(f"observer: {e}") from None
+    A_obs = A - L @ C
+    eig = sort_eigenvalues(np.linalg.eigvals(A_obs))
+    desired = tuple(requested) if len(requested) == n else \
+        tuple(split.placed) + tuple(complex(z) for z in unobservable)
+    matched, errors = match_poles(eig, desired)
+    worst = float(errors.max()) if len(errors) else 0.0
+
+    K = ctx.get(Gain).K
+    M = combined_matrix(A, B, C, K, L)
+    Mxe, residual = error_coordinates(M)
+    combined = sort_eigenvalues(np.linalg.eigvals(Mxe))
+    expected = sort_eigenvalues(np.concatenate([np.linalg.eigvals(A + B @ K), eig]))
+    _, c_errors = match_poles(combined, expected)
+    c_worst = max(float(c_errors.max()) if len(c_errors) else 0.0, residual)
+    _, d_errors = match_poles(np.linalg.eigvals(M), expected)
+    direct = float(d_errors.max()) if len(d_errors) else 0.0
+
+    T = design.transformation.T
+    cond = float(np.linalg.cond(T)) if T.size else math.inf
+    notes: list[str] = []
+    warnings: list[str] = []
+    if split.met:
+        notes.append(f"met by the unobservable eigenvalues: {pole_text(split.met)}")
+    undetectable = stabilisable(unobservable, float(np.linalg.norm(A)))
+    if undetectable:
+        warnings.append(f"OBS: not detectable: the unobservable eigenvalue"
+                        f"{'s' if len(undetectable) > 1 else ''} {pole_text(undetectable)} "
+                        f"(Re ≥ 0) cannot be moved by any L: the estimation error does not decay")
+    if split.unreachable:
+        warnings.append(f"OBS: {pole_text(split.unreachable)} cannot be reached: (A, C) is only "
+                        f"partially observable ({crate.rank} of {n} states); give the "
+                        f"unobservable eigenvalues {pole_text(unobservable)} among the "
+                        f"observer's {n} poles")
+    unstable = [z for z in split.placed if complex(z).real >= 0]
+    if unstable:
+        warnings.append(f"OBS: observer pole(s) {pole_text(unstable)} not in the left "
+                        f"half-plane: the estimation error does not decay")
+    if not worst <= POLE_WARNING and not split.unreachable:
+        warnings.append(f"OBS: largest relative observer pole error {worst:.1e} > "
+                        f"{POLE_WARNING:g}")
+    if not c_worst <= POLE_WARNING:
+        warnings.append(f"OBS: the 2n eigenvalues of the loop with the observer miss those of "
+                        f"A + B K and A − L C by up to {c_worst:.1e} (relative)")
+    if not direct <= POLE_WARNING:
+        warnings.append(f"OBS: the eigenvalues of the loop in (x, x̂) are ill-conditioned: "
+                        f"computed from that matrix they agree with those of A + B K and "
+                        f"A − L C to only {direct:.1e} (relative) — a rounding-level change of "
+                        f"its entries moves them that far; in (x, e) the matrix is block "
+                        f"triangular (zero block {residual:.1e} ‖M‖) and they keep "
+                        f"{correct_digits(c_worst)} digits")
+    if not cond <= CONDITION_WARNING:
+        warnings.append(f"OBS: cond(T) = {cond:.1e} on (A', C'): the companion form may lose up "
+                        f"to {digits_at_risk(cond)} digits")
+    slowest_obs = max((complex(z).real for z in eig), default=-math.inf)
+    controller = np.linalg.eigvals(A + B @ K)
+    slowest_ctl = max((complex(z).real for z in controller), default=-math.inf)
+    if slowest_obs > slowest_ctl:
+        notes.append(f"the observer's slowest pole (Re {slowest_obs:.4g}) is slower than the "
+                     f"controller's (Re {slowest_ctl:.4g}): the estimate lags the response "
+                     f"(§2.1: the estimator should converge fast compared with the system)")
+    return Obs(Q=canonical.controllability_matrix(A.T, C.T), design=design, L=L, A_observer=A_obs,
+               eigenvalues=eig, requested=requested, source=source, desired=desired,
+               matched=matched, pole_errors=errors, max_pole_error=worst,
+               unobservable=unobservable, unreachable=tuple(split.unreachable),
+               undetectable=tuple(undetectable), combined=M,
+               combined_xe=Mxe, block_residual=residual, direct_error=direct,
+               combined_eigenvalues=combined, combined_expected=expected,
+               combined_errors=c_errors, combined_max_error=c_worst, condition_T=cond,
+               notes=tuple(notes), warnings=tuple(warnings))
