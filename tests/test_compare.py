@@ -46,9 +46,13 @@ def independent_response(A_closed, x0, dt=0.1, steps=5000, horizon=600):
     return t, x
 
 
+LABELS = ["luenberger", "luenberger (blocks)", "direct", "modal", "robust"]
+
+
 def test_one_row_per_method_that_applies(comparison_III):
-    assert [r.method for r in comparison_III.rows] == ["luenberger", "direct", "modal",
-                                                       "robust"]
+    """THESIS1's method in both desired forms, then every other method that applies."""
+    assert [r.label for r in comparison_III.rows] == LABELS
+    assert [r.desired_form for r in comparison_III.rows][:2] == ["companion", "blocks"]
     assert comparison_III.skipped == {
         "ackermann": "single input only (m = 2); direct is its multi-input form"}
 
@@ -98,7 +102,7 @@ def test_direct_effort_is_of_the_order_its_gain_implies(comparison_III, models):
 
 
 def test_the_thesis_gain_cancels_the_retainer_spring(comparison_III):
-    row = {r.method: r for r in comparison_III.rows}
+    row = {r.label: r for r in comparison_III.rows}
     K = row["luenberger"].K
     assert K[0, 0] == pytest.approx(SPRING, rel=1e-12)
     assert np.allclose(K, [[500000, 5.8675, 25, 3.1297], [-3000, -3846.87, 498225, -320.513]],
@@ -112,11 +116,15 @@ def test_the_thesis_gain_cancels_the_retainer_spring(comparison_III):
 
 def test_best_is_the_smallest_among_methods_that_place_the_poles(comparison_III):
     placing = [r for r in comparison_III.rows if r.max_pole_error <= 0.1]
-    assert {r.method for r in placing} == {"luenberger", "direct", "robust"}
+    assert {r.label for r in placing} == {"luenberger", "luenberger (blocks)", "direct",
+                                          "robust"}
     for col in ("norm_K", "max_pole_error", "kappa_V", "u_peak", "settling_time"):
-        assert comparison_III.best[col] == min(placing, key=lambda r: getattr(r, col)).method
-    assert comparison_III.best["max_pole_error"] == "luenberger"
-    assert comparison_III.best["kappa_V"] == "robust"
+        assert comparison_III.best[col] == min(placing, key=lambda r: getattr(r, col)).label
+    row = {r.label: r for r in comparison_III.rows}
+    # the block form decouples x and y: exact poles and Tits–Yang's conditioning
+    assert row["luenberger (blocks)"].max_pole_error < 1e-14
+    assert row["luenberger (blocks)"].kappa_V == pytest.approx(row["robust"].kappa_V, rel=1e-2)
+    assert row["luenberger"].kappa_V > 100 * row["robust"].kappa_V
 
 
 def test_text_marks_the_best_of_each_column(comparison_III):
@@ -125,12 +133,16 @@ def test_text_marks_the_best_of_each_column(comparison_III):
     assert lines[0] == "Model III, pole set 2: desired poles -2, -3, -4, -5"
     header = lines[1].split()
     assert header[0] == "method" and "‖K‖" in lines[1] and "κ(V)" in lines[1]
-    rows = {ln.split()[0]: ln for ln in lines[3:7]}
-    assert set(rows) == {"luenberger", "direct", "modal", "robust"}
+    rows = {label: next(ln for ln in lines[3:8] if ln.startswith("  " + label + "  "))
+            for label in LABELS}
     marks = {m: ln.count("*") for m, ln in rows.items()}
     best = comparison_III.best
+    by_label = {r.label: r for r in comparison_III.rows}
     for method in rows:
-        assert marks[method] == sum(1 for v in best.values() if v == method)
+        # a row that ties the best of a column (to 1e-9) is marked too
+        assert marks[method] == sum(comparison_III.is_best(by_label[method], col)
+                                    for col in best)
+        assert marks[method] >= sum(1 for v in best.values() if v == method)
     assert "modal" not in best.values()            # misses by 97 %: never best
     assert "ackermann: single input only (m = 2)" in text
 
@@ -139,7 +151,9 @@ def test_json_is_plain_data(comparison_III):
     doc = json.loads(json.dumps(comparison_json(comparison_III)))
     assert doc["model"] == "III" and doc["pole_set"] == 2
     assert doc["poles"] == [[-2, 0], [-3, 0], [-4, 0], [-5, 0]]
-    assert [r["method"] for r in doc["rows"]] == ["luenberger", "direct", "modal", "robust"]
+    assert [r["method"] for r in doc["rows"]] == ["luenberger", "luenberger", "direct", "modal",
+                                                  "robust"]
+    assert [r["desired_form"] for r in doc["rows"]][:2] == ["companion", "blocks"]
     for r, row in zip(doc["rows"], comparison_III.rows):
         assert r["K"] == row.K.tolist() and r["norm_K"] == row.norm_K
         assert r["max_pole_error"] == row.max_pole_error and r["kappa_V"] == row.kappa_V

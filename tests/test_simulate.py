@@ -143,3 +143,23 @@ def test_overflow_is_judged_relative_to_the_start():
     grow = propagate(np.array([[0.0, 1.0], [1.0, 0.0]]), [1e101, 0.0], 1.0, 1000)
     # e^t passes 1e100 × 1e101 (the scale of x0 times OVERFLOW_LIMIT) at t = ln(1e100) ≈ 230.3
     assert grow.overflow_at == 231.0
+
+
+def test_an_ill_conditioned_stable_loop_does_not_make_up_an_overflow():
+    """direct on Model III, set 2: κ(V) ≈ 4.5e9 but every pole is stable. Filling the samples
+    by squaring (Φ^{2k} = (Φ^k)²) amplified rounding past 1e100 at t = 53 s; successive
+    products follow the solution, checked against solve_ivp (DOP853, rtol 1e-10)."""
+    from scipy.integrate import solve_ivp
+
+    from thesis1.models import bundled_models_path, load_models
+    from thesis1.stages import run
+
+    III = next(m for m in load_models(bundled_models_path()) if m.name == "III")
+    r = run(III.with_values(method="direct"), 2)
+    resp, A = r["RUN2"], r["COE"].A_closed
+    assert resp.trajectory.overflow_at is None and len(resp.t) == 5001
+    ref = solve_ivp(lambda t, y: A @ y, (0, 20), resp.x0, method="DOP853", rtol=1e-10,
+                    atol=1e-14, t_eval=resp.t[:201])
+    scale = np.abs(ref.y).max()
+    assert np.abs(resp.x[:201] - ref.y.T).max() < 1e-6 * scale
+    assert np.abs(resp.x[-1]).max() < 1e-12 * scale

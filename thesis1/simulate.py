@@ -2,9 +2,10 @@
 
 THESIS1 integrated ẋ = A x with IMSL's Runge–Kutta DVERK.  The system is linear and time-
 invariant, so its solution at the sample times is exactly x_k = Φ^k x_0 with Φ = e^{A·dt}.
-thesis1 computes Φ once (:func:`expm`) and fills the samples by doubling: with the first k
-samples known, the next k are Φ^k times them, and Φ^{2k} = (Φ^k)², so 5001 samples take 13
-matrix products.  A constant input (a reference step) is folded in by augmenting the state
+thesis1 computes Φ once (:func:`expm`) and the powers Φ, Φ², …, Φ^b by successive products, then
+fills the samples b at a time from the last one (b ≈ √steps, at least 64): 5001 samples take about
+140 small products.  (Filling them by doubling, Φ^{2k} = (Φ^k)², takes 13 but amplifies rounding
+with the conditioning of Φ: on an ill-conditioned but stable closed loop it made up overflows.)  A constant input (a reference step) is folded in by augmenting the state
 with a constant 1.
 """
 
@@ -159,19 +160,32 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
     limit = _growth_limit(A, x0, forcing)
     out = np.empty((steps + 1, M.shape[0]))
     out[0] = z0
-    power = expm(M * dt)                      # Φ^k for the current k
+    Phi = expm(M * dt)
+    # Blocks of b samples from one stack [Φ; Φ²; …; Φ^b] built by successive products (as
+    # stable as stepping x_{k+1} = Φ x_k: the error grows linearly, where repeated squaring
+    # Φ^{2k} = (Φ^k)² amplifies it with the conditioning of Φ and can fabricate an overflow
+    # on a stable but ill-conditioned closed loop); about √steps Python-level products.
+    b = max(1, min(steps, max(64, int(np.sqrt(steps)))))
+    size = M.shape[0]
+    stack = np.empty((b, size, size))
+    P = Phi
+    for j in range(b):
+        stack[j] = P
+        P = P @ Phi
+    stack = stack.reshape(b * size, size)
     known = 1                                 # samples 0 … known−1 are filled
     overflow_at = None
     with np.errstate(over="ignore", invalid="ignore"):
         while known <= steps:
-            count = min(known, steps + 1 - known)
-            block = out[known:known + count]
-            np.matmul(out[:count], power.T, out=block)
+            count = min(b, steps + 1 - known)
+            block = (stack[:count * size] @ out[known - 1]).reshape(count, size)
             bad = ~np.all(np.isfinite(block) & (np.abs(block) <= limit), axis=1)
             if bad.any():
-                known += int(np.argmax(bad))
+                first = int(np.argmax(bad))
+                out[known:known + first] = block[:first]
+                known += first
                 overflow_at = known * dt
                 break
+            out[known:known + count] = block
             known += count
-            power = power @ power
     return Trajectory(t=np.arange(known) * dt, x=out[:known, :n], overflow_at=overflow_at)

@@ -30,6 +30,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..canonical import DESIRED_FORMS
 from ..placement import METHODS, eigenvector_condition, gain_norm
 from ..poles import POLE_FAILURE
 
@@ -97,6 +98,13 @@ class Row:
     u_peak: float
     settling_time: float
     notes: tuple[str, ...] = ()
+    desired_form: str = "companion"
+
+    @property
+    def label(self) -> str:
+        """The method, and for THESIS1's method the desired form when it is not the default."""
+        return self.method if self.desired_form == "companion" else \
+            f"{self.method} ({self.desired_form})"
 
 
 @dataclass(frozen=True)
@@ -111,13 +119,14 @@ class Comparison:
 
     @property
     def best(self) -> dict[str, str]:
-        """Column → the method with the smallest finite value (the first of equals).
+        """Column → the row (its label: the method, and its desired form for luenberger) with
+        the smallest finite value (the first of equals).
 
         Only methods that place the poles compete: a row whose pole error passes COE's failure
         limit (10 %) is shown but never best — its small gain buys the wrong poles."""
         out = {}
         for col in COLUMNS:
-            values = [(getattr(r, col), r.method) for r in self.rows
+            values = [(getattr(r, col), r.label) for r in self.rows
                       if math.isfinite(getattr(r, col)) and r.max_pole_error <= POLE_FAILURE]
             if values:
                 out[col] = min(values, key=lambda v: v[0])[1]
@@ -129,13 +138,13 @@ class Comparison:
         best = self.best.get(col)
         if best is None:
             return False
-        ref = getattr(next(r for r in self.rows if r.method == best), col)
+        ref = getattr(next(r for r in self.rows if r.label == best), col)
         v = getattr(row, col)
         return (math.isfinite(v) and row.max_pole_error <= POLE_FAILURE
                 and v <= ref * (1 + 1e-9) + 1e-300)
 
 
-def _row(method: str, run) -> Row:
+def _row(method: str, run, desired_form: str = "companion") -> Row:
     g, c, resp = run["GAIN"], run["COE"], run["RUN2"]
     K = np.asarray(g.K, dtype=float)
     notes = [n for n in g.notes if not n.startswith("K by ")]
@@ -150,10 +159,11 @@ def _row(method: str, run) -> Row:
         settle = settling_time(resp.t, resp.x, _final_state(run))
     return Row(method=method, K=K, norm_K=gain_norm(K), max_pole_error=c.max_pole_error,
                kappa_V=eigenvector_condition(c.A_closed), u_peak=u_peak,
-               settling_time=settle, notes=tuple(notes))
+               settling_time=settle, notes=tuple(notes), desired_form=desired_form)
 
 
-def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS) -> Comparison:
+def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
+            desired_forms: Sequence[str] = DESIRED_FORMS) -> Comparison:
     """Every method that applies, run through the engine's stages on ``model``.
 
     Parameters
@@ -161,6 +171,8 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS) -> Compa
     model : thesis1.models.Model
     pole_set : int, 1-based
     methods : the methods to try (default all, in :data:`METHODS` order)
+    desired_forms : the desired forms THESIS1's method (luenberger) is run with — both by
+        default: the single companion matrix of eq. 2.71 and one block per index
 
     Returns
     -------
@@ -186,16 +198,19 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS) -> Compa
             skipped[method] = (f"single input only (m = {model.m}); direct is its multi-input "
                                f"form")
             continue
-        try:
-            variant = model.with_values(method=method)
-        except ModelError as e:
-            skipped[method] = e.message
-            continue
-        result = run(variant, pole_set)
-        if result.error is not None:
-            skipped[method] = result.error
-            continue
-        rows.append(_row(method, result))
+        forms = desired_forms if method == "luenberger" else ("companion",)
+        for form in forms:
+            label = method if form == "companion" else f"{method} ({form})"
+            try:
+                variant = model.with_values(method=method, desired_form=form)
+            except ModelError as e:
+                skipped[label] = e.message
+                continue
+            result = run(variant, pole_set)
+            if result.error is not None:
+                skipped[label] = result.error
+                continue
+            rows.append(_row(method, result, form))
     return Comparison(model=model.name, pole_set=pole_set,
                       poles=tuple(model.pole_sets[pole_set - 1]), rows=tuple(rows),
                       skipped=skipped)

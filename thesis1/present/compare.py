@@ -30,7 +30,7 @@ def comparison_text(c) -> str:
         header = ["method"] + list(COLUMNS.values())
         table = [header]
         for r in c.rows:
-            cells = [r.method]
+            cells = [r.label]
             for col in COLUMNS:
                 spec = ".2e" if col in ("max_pole_error", "kappa_V") else ".6g"
                 cells.append(format_number(getattr(r, col), spec)
@@ -47,13 +47,13 @@ def comparison_text(c) -> str:
                     "settling: ‖x(t) − x∞‖ stays within 2 % of its peak (RUN2)")
         head.append("")
         head.append("  K (u = K x + v):")
-        name_w = max(len(r.method) for r in c.rows)
+        name_w = max(len(r.label) for r in c.rows)
         for r in c.rows:
             for i, krow in enumerate(np.atleast_2d(r.K)):
-                label = r.method if i == 0 else ""
+                label = r.label if i == 0 else ""
                 head.append(f"    {label:<{name_w}}  [" + "  ".join(
                     f"{v:>12.6g}" for v in krow) + "]")
-        notes = [(r.method, n) for r in c.rows for n in r.notes]
+        notes = [(r.label, n) for r in c.rows for n in r.notes]
         if notes:
             head.append("")
             head.append("  notes:")
@@ -71,7 +71,7 @@ def _finite(v: float) -> float | None:
 
 def comparison_json(c) -> dict[str, Any]:
     """One comparison as plain JSON data (non-finite numbers as None)."""
-    rows = [{"method": r.method, "K": np.asarray(r.K, dtype=float).tolist(),
+    rows = [{"method": r.method, "desired_form": r.desired_form, "K": np.asarray(r.K, dtype=float).tolist(),
              **{col: _finite(getattr(r, col)) for col in COLUMNS}, "notes": list(r.notes)}
             for r in c.rows]
     return {"model": c.model, "pole_set": c.pole_set,
