@@ -41,6 +41,16 @@ def test_bundled_models_hold_table_4_1_1_and_the_lecture(models):
                                           (-2, -3, -4, -5))
 
 
+def test_bundled_models_use_the_observer_and_specs_keys(models):
+    sensors, specs = models["III-sensors"], models["double-integrator-specs"]
+    assert sensors.rotor == models["III"].rotor
+    assert sensors.C == ((1, 0, 0, 0), (0, 0, 1, 0)) and sensors.observer_speed is None
+    assert sensors.observer_poles == (complex(-20, 141), complex(-20, -141), complex(-25, 141),
+                                      complex(-25, -141))
+    assert specs.specs.overshoot == 0.1 and specs.specs.settling_time == 4.0
+    assert specs.pole_sets[0][0] == pytest.approx(complex(-1, 1.364), abs=1e-3)
+
+
 def test_angle_unit_defaults_to_degrees():
     m = parse_models(ROTOR)[0]
     assert m.rotor.angle_unit == "deg"
