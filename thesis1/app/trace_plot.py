@@ -24,7 +24,7 @@ from textual.binding import Binding
 from textual_plotext import PlotextPlot
 
 from ..present.plots import (_clamp_window, default_window, draw_panel, legend_entries,
-                             window_text)
+                             panels, window_text)
 
 __all__ = ["TracePlot", "TimeAxisKeys", "TIME_BINDINGS", "zoom_time", "pan_time",
            "toggle_whole_record", "panel_height"]
@@ -57,10 +57,10 @@ class TracePlot(PlotextPlot):
     the new record).  ``share`` is how many panels the stage stacks (the height of each).
     """
 
-    MIN_ROWS = 8
+    MIN_ROWS = 10
 
     DEFAULT_CSS = """
-    TracePlot { height: 12; min-height: 8; width: 1fr; border-top: blank;
+    TracePlot { height: 12; min-height: 10; width: 1fr; border-top: blank;
                 border-title-align: left; }
     """
 
@@ -93,8 +93,9 @@ class TracePlot(PlotextPlot):
         window = self.shown_window
         self.plt.clear_figure()
         width = self.size.width or 120
+        last = self.panel == panels(self.response)[-1]     # "time (s)" under the last only
         label = draw_panel(self.plt, self.response, self.panel, width=width,
-                           height=self.size.height or 12, window=window)
+                           height=self.size.height or 12, window=window, xlabel=last)
         self.border_title = self._legend(label, window)
         self.draws += 1
         self.refresh()

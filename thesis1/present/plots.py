@@ -303,7 +303,7 @@ def draw_panel(plt, response, panel: str, title: str | None = None,
     if lo < 0 < hi:
         plt.hline(0.0, "gray")
     rows_avail = (height or 16) - 4
-    yt, yl = nice_ticks(lo, hi, max(2, int(rows_avail / 2.5)))
+    yt, yl = nice_ticks(lo, hi, max(3, int(rows_avail / 2.5)))
     plt.ylim(lo, hi)
     if yt:
         plt.yticks(yt, yl)
