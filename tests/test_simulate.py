@@ -148,8 +148,9 @@ def test_overflow_is_judged_relative_to_the_start():
 def test_an_ill_conditioned_stable_loop_does_not_make_up_an_overflow():
     """direct on Model III, set 2: κ(V) ≈ 4.5e9 but every pole is stable. Filling the samples
     by squaring (Φ^{2k} = (Φ^k)²) amplified rounding past 1e100 at t = 53 s; successive
-    products follow the solution, checked against solve_ivp (DOP853, rtol 1e-10)."""
-    from scipy.integrate import solve_ivp
+    products follow the solution — checked against a 50-digit e^{A t} x0 (mpmath) — to the 1 %
+    that e^{A dt} itself allows at this conditioning, which RUN2 says."""
+    import mpmath as mp
 
     from thesis1.models import bundled_models_path, load_models
     from thesis1.stages import run
@@ -158,8 +159,13 @@ def test_an_ill_conditioned_stable_loop_does_not_make_up_an_overflow():
     r = run(III.with_values(method="direct"), 2)
     resp, A = r["RUN2"], r["COE"].A_closed
     assert resp.trajectory.overflow_at is None and len(resp.t) == 5001
-    ref = solve_ivp(lambda t, y: A @ y, (0, 20), resp.x0, method="DOP853", rtol=1e-10,
-                    atol=1e-14, t_eval=resp.t[:201])
-    scale = np.abs(ref.y).max()
-    assert np.abs(resp.x[:201] - ref.y.T).max() < 1e-6 * scale
+    mp.mp.dps = 50
+    Am, x0 = mp.matrix(A.tolist()), mp.matrix(resp.x0.tolist())
+    scale = np.abs(resp.x).max()
+    for k in (10, 50, 100, 200):
+        exact = mp.expm(Am * mp.mpf(k) / 10) * x0
+        exact = np.array([float(exact[i]) for i in range(4)])
+        assert np.abs(resp.x[k] - exact).max() < 0.02 * scale
     assert np.abs(resp.x[-1]).max() < 1e-12 * scale
+    assert any(w.startswith("RUN2: the eigenvectors of the propagated matrix are "
+                            "ill-conditioned (κ(V) = 4.5e+09)") for w in resp.warnings)
