@@ -164,6 +164,25 @@ def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[st
             f"(dt·|Im λ| = {turn:.3g} > π/4; {how}); dt ≤ {fine:g} s resolves it",)
 
 
+#: Above this κ(V) of the propagated matrix, e^{A dt} itself is computed with a relative error
+#: of about κ(V)·ε·‖A dt‖ (scaling and squaring of a non-normal matrix): the trace is approximate.
+TRAJECTORY_CONDITION_WARNING = 1e8
+
+
+def conditioning_warning(stage: str, A: np.ndarray) -> tuple[str, ...]:
+    """A warning when A's eigenvectors are so ill-conditioned that the sampled response is only
+    approximate (measured: direct on Model III, set 2, κ(V) = 4.5e9, 1 % off a 50-digit
+    reference in the first seconds)."""
+    from ..placement.result import eigenvector_condition
+
+    kappa = eigenvector_condition(A)
+    if kappa <= TRAJECTORY_CONDITION_WARNING:
+        return ()
+    return (f"{stage}: the eigenvectors of the propagated matrix are ill-conditioned "
+            f"(κ(V) = {kappa:.1e}): e^(A dt) and the response are approximate (measured up to "
+            f"1 % off a high-precision solution); a better-conditioned K helps (thesis1 compare)",)
+
+
 def run1(ctx: Context) -> Response:
     """RUN1: the free (open-loop) response ẋ = A x, propagated exactly (x(t+dt) = e^{A dt} x(t)
     in place of THESIS1's Runge–Kutta DVERK).
@@ -177,6 +196,7 @@ def run1(ctx: Context) -> Response:
                     x0=plan.x0, dt=plan.dt, steps=plan.steps,
                     state_labels=system.state_labels, state_units=system.state_units,
                     warnings=overflow_warning("RUN1", traj, ctx["EIGEN"].eigenvalues)
-                    + sampling_warning("RUN1", plan.dt, ctx["EIGEN"].eigenvalues),
+                    + sampling_warning("RUN1", plan.dt, ctx["EIGEN"].eigenvalues)
+                    + conditioning_warning("RUN1", system.A),
                     settling_time=slowest_settling(ctx["EIGEN"].eigenvalues),
                     input_units=system.input_units)

@@ -28,7 +28,8 @@ from ..simulate import Trajectory, propagate
 from .base import Context, Kind, Section, StageError
 from .coe import Coe
 from .gain import Gain
-from .run1 import Response, overflow_warning, run_plan, sampling_warning, slowest_settling
+from .run1 import (Response, conditioning_warning, overflow_warning, run_plan, sampling_warning,
+                   slowest_settling)
 
 __all__ = ["run2", "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow",
            "signal_measures", "settling_of_norm", "spec_rows", "SETTLING_BAND", "RISE_LOW",
@@ -481,6 +482,7 @@ def run2(ctx: Context) -> ClosedLoopResponse:
         state_units=system.state_units, u=u,
         reference=None if ref is None else np.asarray(ref, dtype=float), y=y,
         warnings=overflow_warning("RUN2", traj, eigenvalues) + _spec_warnings(measures)
-        + sampling_warning("RUN2", plan.dt, eigenvalues),
+        + sampling_warning("RUN2", plan.dt, eigenvalues)
+        + conditioning_warning("RUN2", c.A_closed),
         settling_time=slowest_settling(eigenvalues),
         input_units=system.input_units, estimation_error=error, measures=measures)
