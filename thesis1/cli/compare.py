@@ -11,6 +11,24 @@ def add_arguments(p) -> None:
     p.add_argument("--model", action="append", default=[], metavar="NAME")
     p.add_argument("--pole-set", type=int, default=1, metavar="N")
     p.add_argument("--format", choices=("text", "json"), default="text")
+    p.add_argument("--desired-form", choices=("companion", "blocks"), default=None,
+                   help="THESIS1's method (luenberger) in this desired form only; default: "
+                        "both, side by side")
+    p.add_argument("--observer-speeds", type=_speeds, default=None, metavar="S1,S2,...",
+                   help="compare observer speeds instead (observer poles = controller poles "
+                        "× S; models with an output matrix C): ‖L‖, noise gains, settling")
+
+
+def _speeds(text: str):
+    """``--observer-speeds 2,5,10`` → (2.0, 5.0, 10.0); argparse reports a ValueError."""
+    import argparse
+
+    from ..analysis.measures import parse_speeds
+
+    try:
+        return parse_speeds(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def handle(args) -> int:
@@ -31,7 +49,16 @@ def handle(args) -> int:
         if not 1 <= pole_set <= len(model.pole_sets):
             raise ModelError(f"expected 1 to {len(model.pole_sets)}, got {pole_set}",
                              path=args.file, model=model.name, field="--pole-set")
-    comparisons = [compare(m, pole_set) for m in models]
+    if args.observer_speeds is not None:
+        from ..analysis.measures import observer_speeds_all, speeds_document
+
+        speeds = observer_speeds_all(models, args.observer_speeds, pole_set, args.file,
+                                     named=bool(args.model))
+        emit(dumps(speeds_document(speeds, args.file)) if args.format == "json"
+             else "\n".join(c.text() for c in speeds))
+        return EXIT_OK
+    forms = ("companion", "blocks") if args.desired_form is None else (args.desired_form,)
+    comparisons = [compare(m, pole_set, desired_forms=forms) for m in models]
     if args.format == "json":
         text = dumps(compare_document(comparisons, args.file))
     else:

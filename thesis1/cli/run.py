@@ -15,6 +15,10 @@ def add_arguments(p) -> None:
                    "(CSV) and, for models with plotter output on, the plots into DIR")
     p.add_argument("--method", help="pole-placement method for every model (see `thesis1 "
                    "compare`); default: each model's own, else luenberger")
+    p.add_argument("--desired-form", choices=("companion", "blocks"), default=None,
+                   help="DEIG's desired matrix for every model: THESIS1's one companion matrix "
+                        "(eq. 2.71) or one companion block per controllability index "
+                        "(far fewer digits lost); default: each model's own")
     p.add_argument("--no-plots", action="store_true",
                    help="leave the plots out of the text output")
 
@@ -38,29 +42,38 @@ def _with_method(models, method: str, path: str):
 
 def handle(args) -> int:
     """Check everything, run, write --out, print; exit 0 when every run passed COE, else 1."""
+    import sys
+
     from .common import check_out_dir, load
-    from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note
+    from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note, stdout_open
 
     models = load(args.file, args.model)
     if args.method is not None:
         models = _with_method(models, args.method, args.file)
+    if args.desired_form is not None:
+        models = [m.with_values(desired_form=args.desired_form) for m in models]
     if args.out is not None:
         check_out_dir(args.out)
 
-    from .. import report
+    from ..present.files import write_outputs
+    from ..present.json import json_document, write_json
+    from ..present.text import text_report
     from ..stages import run_all
 
     runs = run_all(models)
-    if args.format == "json":
-        text = report.dumps(report.json_document(runs, args.file))
-    else:
-        text = report.text_report(runs, plots=False if args.no_plots else None)
+    text = None if args.format == "json" else \
+        text_report(runs, plots=False if args.no_plots else None)
     if args.out is not None:
         try:
-            written = report.write_outputs(runs, args.out, args.file)
+            written = write_outputs(runs, args.out, args.file)
         except OSError as e:
             raise ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}") from None
         for p in written:
             note(f"wrote {p}")
-    emit(text)
+    if text is None:                   # the JSON is written a block at a time
+        stdout_open()
+        write_json(json_document(runs, args.file), sys.stdout)
+        sys.stdout.flush()
+    else:
+        emit(text)
     return EXIT_OK if all(r.ok for r in runs) else EXIT_FAILED
