@@ -9,6 +9,7 @@
 3. placement — luenberger and robust vs scipy's place_poles, n = 4 … 20 (bench_placement.py)
 4. the terminal app — edit → recomputed → redrawn (bench_app.py, run as it is)
 5. numerical honesty — the companion form's pole error against n (bench_numerics.py)
+6. memory — peak RSS of long runs against their traces; the JSON encoder (bench_memory.py)
 
 Every time is a median of at least five repetitions, measured in the same run; the machine and
 the library versions head the file.
@@ -27,6 +28,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 import bench_batch  # noqa: E402
+import bench_memory  # noqa: E402
 import bench_numerics  # noqa: E402
 import bench_placement  # noqa: E402
 import bench_propagation  # noqa: E402
@@ -74,6 +76,12 @@ def main() -> int:
     parts.append("## 5. Numerical honesty: the companion form against n\n\n"
                  + "\n".join(bench_numerics.table(honesty, f)
                              for f in bench_numerics.FAMILIES))
+    print("6/6 memory …", file=sys.stderr)
+    encode, size = bench_memory.encode_time(reps)
+    parts.append("## 6. Memory: peak RSS against the traces held\n\n"
+                 + bench_memory.table(bench_memory.measure())
+                 + f"\nThe JSON document of data/models.toml ({size / 1e6:.1f} MB) is encoded "
+                   f"by orjson in {encode * 1e3:.1f} ms (median of {reps}).\n")
     parts.append(f"\n(all of it in {time.perf_counter() - t0:.0f} s)\n")
     text = "\n".join(parts)
     Path(args.out).write_text(text, encoding="utf-8")

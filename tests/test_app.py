@@ -29,7 +29,7 @@ pytest.importorskip("textual")
 from textual.widgets import Input, Static  # noqa: E402
 
 from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
-from thesis1.app.format import eng  # noqa: E402
+from thesis1.present.format import eng  # noqa: E402
 from thesis1.app.inter_menu import InterMenu  # noqa: E402
 from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
@@ -294,9 +294,14 @@ async def test_editing_the_clearance_recomputes_eigen_and_gain():
         assert np.array_equal(r["EIGEN"].eigenvalues, engine["EIGEN"].eigenvalues)
         text = _text(app)
         view = app.screen.query_one(StageView)
-        from thesis1.app.format import fit_decimals
+        from thesis1.app.matrix_view import MatrixView
+        from thesis1.present.format import fit_decimals
 
-        d = fit_decimals(K, view.scrollable_content_region.width - 1)
+        # one precision for the panel: the most decimals with which all three matrices fit
+        width = view.query(MatrixView).first().content_size.width
+        matrices = [s.value for s in r["GAIN"].sections() if s.kind == "matrix"]
+        d = fit_decimals(matrices, width)
+        assert d == min(fit_decimals(m, width) for m in matrices)
         for v in K.ravel():
             assert eng(v, d) in text
         await pilot.press("p", "p", "p", "p", "p", "p", "p")
@@ -368,7 +373,8 @@ async def test_switch_15_writes_plots_traces_and_report(tmp_path):
         await _settle(app, pilot)
         assert _value_shown(app, "15") == "yes"
     names = sorted(p.name for p in (tmp_path / "out").iterdir())
-    assert names == ["III-set1-run1.csv", "III-set1-run1.html", "III-set1-run1.txt",
+    assert names == [".thesis1-manifest.json",
+                     "III-set1-run1.csv", "III-set1-run1.html", "III-set1-run1.txt",
                      "III-set1-run2.csv", "III-set1-run2.html", "III-set1-run2.txt",
                      "thesis1-report.txt", "thesis1-results.json"]
     rows = (tmp_path / "out" / "III-set1-run1.csv").read_text().splitlines()

@@ -338,7 +338,7 @@ def test_catalog_as_a_process(tmp_path, out, case):
 # --- atomic output: an interrupted run never leaves half a file ---------------------------
 
 def test_interrupted_write_leaves_the_old_file_and_no_debris(tmp_path, monkeypatch):
-    from thesis1 import report
+    from thesis1.present import files
 
     target = tmp_path / "thesis1-results.json"
     target.write_text("the complete old results\n")
@@ -361,14 +361,16 @@ def test_interrupted_write_leaves_the_old_file_and_no_debris(tmp_path, monkeypat
 
     monkeypatch.setattr(os, "fdopen", fdopen)
     with pytest.raises(Interrupted):
-        report.atomic_write(target, '{"runs": ["new", "and", "long"]}\n')
+        files.atomic_write(target, '{"runs": ["new", "and", "long"]}\n')
     monkeypatch.undo()
     assert target.read_text() == "the complete old results\n"
     assert [p.name for p in tmp_path.iterdir()] == ["thesis1-results.json"]
 
 
 def test_interrupted_run_keeps_every_earlier_output(tmp_path, monkeypatch, capsys):
-    from thesis1 import report
+    """^C while the second trace is being written: the folder keeps the earlier set, every
+    file of it as it was, and no temporary file or folder is left behind."""
+    from thesis1.present import files
 
     good = tmp_path / "good.toml"
     good.write_text(model())
@@ -377,22 +379,16 @@ def test_interrupted_run_keeps_every_earlier_output(tmp_path, monkeypatch, capsy
     capsys.readouterr()
     before = snapshot(out)
     calls = {"n": 0}
-    real = report.atomic_write
+    real = files.write_trace_csv
 
-    def flaky(path, text):
+    def flaky(resp, f):
         calls["n"] += 1
-        if calls["n"] == 2:                 # the second file: the JSON document
+        if calls["n"] == 2:                 # the second CSV: the report and JSON are staged
             raise KeyboardInterrupt
-        real(path, text)
+        real(resp, f)
 
-    monkeypatch.setattr(report, "atomic_write", flaky)
-    changed = model(poles='[-2, -3, -4, -5]')
-    good.write_text(changed)
+    monkeypatch.setattr(files, "write_trace_csv", flaky)
+    good.write_text(model(poles='[-2, -3, -4, -5]'))
     assert main(["run", str(good), "--out", str(out), "--format", "json"]) == 130
-    after = snapshot(out)
-    assert set(after) == set(before)            # no temporary files left behind
-    for name, data in after.items():            # each file is whole: old, or new and complete
-        if name.endswith(".json"):
-            assert data == before[name]
-    assert after["thesis1-report.txt"] != before["thesis1-report.txt"]
-    assert after["thesis1-report.txt"].endswith(b"\n")
+    assert calls["n"] == 2
+    assert snapshot(out) == before          # the whole earlier set, nothing new, no debris

@@ -9,16 +9,16 @@ Nothing else may escape: no other exception, no traceback, no multi-line error.
 from __future__ import annotations
 
 import json
-import math
 
 import pytest
 import tomlkit
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from thesis1 import report
 from thesis1.cli import main
 from thesis1.models import ModelError, parse_models
+from thesis1.present.json import dumps, json_document
+from thesis1.present.text import text_report
 from thesis1.stages import run_all
 
 SETTINGS = settings(max_examples=60, deadline=None,
@@ -65,8 +65,8 @@ def exercise(text: str) -> None:
     runs = run_all(models)
     for r in runs:
         assert r.error is None or ("\n" not in r.error and r.error)
-    report.text_report(runs, plots=False)
-    json.loads(report.dumps(report.json_document(runs, "fuzz.toml")))
+    text_report(runs, plots=False)
+    json.loads(dumps(json_document(runs, "fuzz.toml")))
 
 
 # --- random documents ----------------------------------------------------------------------
@@ -203,44 +203,7 @@ def test_command_line_on_mutated_files(tmp_path_factory, capsys, text):
         assert (out / "thesis1-results.json").is_file()
 
 
-# --- the fast JSON writer is the standard one, byte for byte ---------------------------------
-
-json_values = st.recursive(
-    st.one_of(st.none(), st.booleans(), st.integers(-10 ** 20, 10 ** 20),
-              st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=5)),
-    lambda inner: st.one_of(st.lists(inner, max_size=6),
-                            st.lists(st.lists(st.floats(allow_nan=True), max_size=4),
-                                     max_size=4),
-                            st.dictionaries(st.text(max_size=5), inner, max_size=5)),
-    max_leaves=40)
-
-
-@settings(max_examples=200, deadline=None)
-@given(st.dictionaries(st.text(max_size=5), json_values, max_size=6))
-def test_dumps_equals_the_standard_library(doc):
-    assert report.dumps(doc) == report._dumps_json(doc)
-    text = report.dumps(doc)
-    parsed = json.loads(text)           # NaN and infinities became null: strict JSON
-
-    def finite(o):
-        if isinstance(o, float):
-            return math.isfinite(o)
-        if isinstance(o, list):
-            return all(finite(v) for v in o)
-        if isinstance(o, dict):
-            return all(finite(v) for v in o.values())
-        return True
-
-    assert finite(parsed)
-
-
-def test_dumps_of_a_real_run_equals_the_standard_library():
-    from thesis1.models import load_models
-    from thesis1.models import bundled_models_path
-
-    runs = run_all(load_models(bundled_models_path())[2:3])
-    doc = report.json_document(runs, "models.toml")
-    assert report.dumps(doc) == report._dumps_json(doc)
+# (the JSON writer's own properties: tests/present/test_json_writer.py)
 
 
 @pytest.mark.parametrize("text", ["", "[[model]]", "model = 1", "[model]\nname = 'x'",

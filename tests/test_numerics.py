@@ -94,13 +94,14 @@ def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
 
 
 def test_text_and_json_outputs_carry_the_warning(tmp_path):
-    from thesis1 import report
+    from thesis1.present.json import json_document
+    from thesis1.present.text import text_report
 
     A, B, poles = vandermonde_case(8)
     r = run(system_model(A, B, poles))
-    text = report.text_report([r], plots=False)
+    text = text_report([r], plots=False)
     assert "COE: largest relative pole error" in text and HINT in text
-    doc = report.json_document([r])
+    doc = json_document([r])
     assert any("largest relative pole error" in w for w in doc["runs"][0]["warnings"])
 
 

@@ -478,7 +478,7 @@ class Thesis1App(App):
 
     @work(thread=True, exclusive=False, group="outputs")
     def _write_worker(self, run: Run, why: str) -> None:
-        from ..report import write_outputs
+        from ..present.files import write_outputs
 
         try:
             written = write_outputs([run], self.outdir, source=self.path,

@@ -1,4 +1,5 @@
-"""A matrix in engineering notation, aligned, with as many digits as the width allows."""
+"""A matrix in engineering notation, aligned, with as many digits as the width allows — the same
+number of decimals for every matrix of the panel (:mod:`thesis1.present.tables`)."""
 
 from __future__ import annotations
 
@@ -7,28 +8,41 @@ from rich.text import Text
 from textual.geometry import Size
 from textual.widget import Widget
 
-from .format import matrix_lines
+from ..present.format import fit_decimals
+from ..present.tables import matrix_lines, screen
 
 
 class MatrixView(Widget):
-    """Re-lays the matrix out when its width changes (more decimals, or column blocks)."""
+    """Re-lays the matrix out when its width changes (more decimals, or column blocks).
+
+    ``peers`` is the list of the MatrixViews of one panel (this one included): they share one
+    precision, the most decimals with which every one of them fits the width.
+    """
 
     DEFAULT_CSS = """
     MatrixView { width: 1fr; height: auto; }
     """
 
-    def __init__(self, matrix: np.ndarray, **kwargs) -> None:
+    def __init__(self, matrix: np.ndarray, peers: list["MatrixView"] | None = None,
+                 **kwargs) -> None:
         super().__init__(**kwargs)
         self.matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
+        self.peers = peers if peers is not None else [self]
+        if self not in self.peers:
+            self.peers.append(self)
 
     def show(self, matrix: np.ndarray) -> None:
-        new = np.atleast_2d(np.asarray(matrix, dtype=float))
-        shape_changed = new.shape != self.matrix.shape
-        self.matrix = new
-        self.refresh(layout=shape_changed)
+        """Show ``matrix`` in place of the current one."""
+        self.matrix = np.atleast_2d(np.asarray(matrix, dtype=float))
+        self.refresh(layout=True)
+
+    def decimals(self, width: int) -> int:
+        """The panel's precision at ``width``."""
+        return fit_decimals([p.matrix for p in self.peers], max(10, width))
 
     def lines(self, width: int) -> list[str]:
-        return matrix_lines(self.matrix, max(10, width))
+        width = max(10, width)
+        return matrix_lines(self.matrix, screen(width, self.decimals(width)))
 
     def get_content_height(self, container: Size, viewport: Size, width: int) -> int:
         return len(self.lines(width))

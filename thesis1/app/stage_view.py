@@ -1,10 +1,14 @@
 """The stage panel: one stage's results under THESIS1's headings.
 
-Matrices aligned in engineering notation (:class:`MatrixView`), the eigenvalue and mode tables
-on EIGEN, the crate on COM, COE's answer to "WHICH ARE SAME AS DESIRED ONES ?" set apart (loud
-when the check fails), and on RUN1/RUN2 one plot per panel (:class:`TracePlot`).  Switch 13
-(numerical output) hides the numbers, leaving one summary line; switch 14 (graphical output)
-hides the plots.  Nothing here computes: it shows a :class:`~thesis1.stages.Run`.
+Each :class:`~thesis1.stages.Section` is drawn by its kind — a matrix as a :class:`MatrixView`
+(engineering notation, one precision for the panel), the tables (eigenvalues, modes, crate,
+damping coefficients, the sampled trace) by :mod:`thesis1.present.tables`, the s-plane as a
+:class:`SPlanePlot` — and coloured by its role: a verdict (COE's answer to "WHICH ARE SAME AS
+DESIRED ONES ?") is set apart first, framed green when it passed and loudly when it did not; a
+warning in the warning colour; a note plain.  On RUN1/RUN2 one plot per panel
+(:class:`TracePlot`).  Switch 13 (numerical output) hides the numbers, leaving the summary
+line, the verdicts, warnings and notes; switch 14 (graphical output) hides the plots.  Nothing
+here computes: it shows a :class:`~thesis1.stages.Run`.
 """
 
 from __future__ import annotations
@@ -14,19 +18,28 @@ from textual.containers import VerticalScroll
 from textual.widget import Widget
 from textual.widgets import Static
 
+from ..present.format import printable
 from ..present.plots import panels
-from ..report import stage_summary
-from ..stages import Run
-from .format import (coefficient_lines, crate_lines, eigenvalue_lines, mode_lines,
-                     trace_lines)
+from ..present.tables import section_lines, screen
+from ..stages import Kind, Role, Run, Section
 from .matrix_view import MatrixView
+from .splane_plot import SPlanePlot
 from .trace_plot import TracePlot
 
-VERDICT_HEADING = "WHICH ARE SAME AS DESIRED ONES ?"
+#: The CSS class of a text section, by its role.
+_TEXT_CLASS = {Role.WARNING: "warning", Role.NOTE: "note", Role.CONTENT: "note"}
 
 
 def _lines(lines: list[str], classes: str = "table") -> Static:
     return Static(Text("\n".join(lines), no_wrap=True), classes=classes)
+
+
+def verdict_class(section: Section, result) -> str:
+    """``verdict -ok`` when the check passed; ``-warn`` when it did not but the stage still
+    counts as passed (digits lost); ``-bad`` when it failed."""
+    if section.ok:
+        return "verdict -ok"
+    return "verdict -warn" if getattr(result, "ok", False) else "verdict -bad"
 
 
 class StageView(VerticalScroll):
@@ -45,28 +58,21 @@ class StageView(VerticalScroll):
 
     # What is shown --------------------------------------------------------------------------
 
-    def _section_widgets(self, section, stage: str) -> list[Widget]:
-        kind, v = section.kind, section.value
-        if kind == "text" and section.heading == VERDICT_HEADING:
-            return []                      # COE's verdict is shown on its own, first
-        out: list[Widget] = [Static(f"*** {section.heading} ***", classes="heading",
-                                    markup=False)]
-        if kind == "matrix":
-            out.append(MatrixView(v, classes="matrix"))
-        elif kind == "eigenvalues":
-            out.append(_lines(eigenvalue_lines(v)))
-        elif kind == "modes":
-            out.append(_lines(mode_lines(v)))
-        elif kind == "coefficients":
-            out.append(_lines(coefficient_lines(v)))
-        elif kind == "crate":
-            out.append(_lines(crate_lines(v)))
-        elif kind == "trace":
-            out.append(_lines(trace_lines(v, max_rows=12, max_width=self._width())))
+    def _section_widgets(self, section: Section, matrices: list[MatrixView]) -> list[Widget]:
+        kind = section.kind
+        if kind == Kind.SPLANE and not self.graphical:
+            return []
+        out: list[Widget] = [Static(f"*** {printable(section.heading)} ***",
+                                    classes="heading", markup=False)]
+        if kind == Kind.MATRIX:
+            out.append(MatrixView(section.value, peers=matrices, classes="matrix"))
+        elif kind == Kind.SPLANE:
+            out.append(SPlanePlot(section.value, classes="plot"))
+        elif kind == Kind.TEXT:
+            out.append(Static(printable(str(section.value)),
+                              classes=_TEXT_CLASS.get(section.role, "note"), markup=False))
         else:
-            cls = "warning" if section.heading in ("WARNING", "PARTIALLY CONTROLLABLE") \
-                else "note"
-            out.append(Static(str(v), classes=cls, markup=False))
+            out.append(_lines(section_lines(section, screen(self._width()))))
         return out
 
     def _width(self) -> int:
@@ -74,43 +80,34 @@ class StageView(VerticalScroll):
 
     def _plots(self, response, stage: str) -> list[Widget]:
         names = panels(response)
-        height = max(8, (self.size.height - 2) // max(1, len(names))) if self.size.height \
-            else 10
-        out = []
-        for i, name in enumerate(names):
-            plot = TracePlot(response, name, f"{stage} {response.title}" if i == 0 else None,
-                             classes="plot")
-            plot.styles.height = height
-            out.append(plot)
-        return out
+        return [TracePlot(response, name, f"{stage} {response.title}" if i == 0 else None,
+                          share=len(names), classes="plot")
+                for i, name in enumerate(names)]
 
     def widgets_for(self, run: Run, stage: str) -> list[Widget]:
         """The widgets showing ``stage`` of ``run``."""
-        out: list[Widget] = []
         if stage not in run:
             reason = run.error or "the run stopped before this stage"
-            out.append(Static(f"{stage} was not reached.\n{reason}", classes="error",
-                              markup=False))
-            return out
+            return [Static(f"{stage} was not reached.\n{printable(reason)}", classes="error",
+                           markup=False)]
         result = run[stage]
-        if stage == "COE":
-            cls = "verdict -ok" if result.status == "ok" else (
-                "verdict -warn" if result.status == "warning" else "verdict -bad")
-            text = result.verdict if result.status == "ok" else result.verdict.upper() \
-                if result.status == "failed" else result.verdict
-            out.append(Static(text, classes=cls, markup=False))
-        else:
-            out.append(Static(stage_summary(run, stage), classes="summary", markup=False))
         sections = result.sections()
+        verdicts = [s for s in sections if s.role == Role.VERDICT]
+        out: list[Widget] = [Static(printable(str(s.value)), classes=verdict_class(s, result),
+                                    markup=False) for s in verdicts]
+        if not verdicts:
+            out.append(Static(printable(run.summary(stage)), classes="summary", markup=False))
         if stage in ("RUN1", "RUN2") and self.graphical:
             out += self._plots(result, stage)
+        matrices: list[MatrixView] = []
         for section in sections:
-            if not self.numerical and section.heading not in ("WARNING", "NOTE",
-                                                              "PARTIALLY CONTROLLABLE"):
+            if section.role == Role.VERDICT:
+                continue                   # shown on its own, first
+            if not self.numerical and section.role == Role.CONTENT:
                 continue
-            out += self._section_widgets(section, stage)
+            out += self._section_widgets(section, matrices)
         if run.error and run.error.startswith(f"{stage}:"):
-            out.append(Static(run.error, classes="error", markup=False))
+            out.append(Static(printable(run.error), classes="error", markup=False))
         return out
 
     def show(self, run: Run | None, stage: str, numerical: bool = True,
@@ -145,9 +142,10 @@ def _update(old: Widget, new: Widget) -> None:
     """Give ``old`` the content of ``new`` (same type and classes)."""
     if isinstance(old, TracePlot):
         old.show(new.response, new.panel, new.title)
-        old.styles.height = new.styles.height
     elif isinstance(old, MatrixView):
         old.show(new.matrix)
+    elif isinstance(old, SPlanePlot):
+        old.show(new.value)
     elif isinstance(old, Static):
         if old.content != new.content:
             old.update(new.content)

@@ -408,7 +408,7 @@ def write_figures(figures: Sequence[Figure], outdir: str | Path,
                   kinds: Sequence[str] | None = None) -> list[Path]:
     """Write every figure (and ``index.html``) into ``outdir``, each file atomically.
     Returns the paths written."""
-    from .files import atomic_write
+    from ..io import atomic_write
 
     kinds = figure_kinds() if kinds is None else tuple(kinds)
     out = Path(outdir)

@@ -1,0 +1,52 @@
+"""Files written whole: the bottom of thesis1's import graph (no numpy, nothing of thesis1).
+
+:func:`atomic_write` writes one file so that it is either complete or not there (a temporary
+file beside it, then a rename); :func:`create_new` opens a new file with the mode ``open()``
+would give it.  The output folder's sets (:mod:`thesis1.present.files`) and the figures build
+on them.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import stat
+from pathlib import Path
+
+__all__ = ["atomic_write", "create_new"]
+
+
+def create_new(path: str | Path) -> int:
+    """A new file, opened for writing (a file descriptor), with the mode ``open()`` would give
+    it: the kernel applies the umask to 0666 (0644 under umask 022).  FileExistsError if
+    ``path`` exists."""
+    return os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0),
+                   0o666)
+
+
+def atomic_write(path: str | Path, data: str | bytes) -> None:
+    """Write one file so that it is either complete or not there: a temporary file beside it,
+    then a rename.  A new file gets what ``open()`` gives (0644 under umask 022); an existing
+    one keeps its mode.  Text is written as UTF-8."""
+    path = Path(path)
+    while True:
+        tmp = path.parent / f".{path.name}.{os.urandom(6).hex()}.tmp"
+        try:
+            fd = create_new(tmp)
+            break
+        except FileExistsError:                    # pragma: no cover - 48 random bits
+            continue
+    try:
+        with contextlib.suppress(FileNotFoundError):
+            os.chmod(tmp, stat.S_IMODE(os.stat(path).st_mode))
+        if isinstance(data, bytes):
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+        else:
+            with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+                f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
