@@ -32,7 +32,8 @@ def test_run_json_holds_the_promised_keys(capsys):
     runs = doc["runs"]
     assert [(r["model"], r["pole_set"]) for r in runs] == [
         ("I", 1), ("I", 2), ("II", 1), ("II", 2), ("III", 1), ("III", 2), ("IV", 1), ("IV", 2),
-        ("double-integrator", 1), ("two-disk", 1)]
+        ("double-integrator", 1), ("two-disk", 1), ("III-sensors", 1),
+        ("double-integrator-specs", 1)]
     for r in runs:
         assert r["ok"] is True
         s = r["stages"]
@@ -122,7 +123,8 @@ def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path):
     code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "V")
     assert code == 2 and out == ""
     assert err == (f"thesis1: {MODELS_TOML}: --model: no model named 'V' (models: I, II, III, "
-                   f"IV, double-integrator, two-disk) (did you mean 'IV'?)\n")
+                   f"IV, double-integrator, two-disk, III-sensors, double-integrator-specs) "
+                   f"(did you mean 'IV'?)\n")
 
 
 def test_out_writes_report_traces_and_nothing_on_bad_input(capsys, tmp_path):
@@ -401,3 +403,33 @@ def test_progress_draws_a_bar_on_a_terminal():
     text = drawn.decode()
     assert "sweep" in text and "0/3" in text and "3/3" in text
     assert text.endswith("\x1b[2K")     # transient: the bar is erased at the end
+
+
+def test_run_shows_its_progress_on_a_terminal_and_nothing_in_a_pipe():
+    """Long runs (robust on a large system, a file of many rotors) show a bar over the runs on
+    a terminal (issue 12.7); into a pipe, stderr stays empty."""
+    import pty
+
+    script = Path(sys.executable).parent / "thesis1"
+    models = ROOT / "data" / "models.toml"
+    quiet = subprocess.run([str(script), "run", str(models), "--format", "json"],
+                           capture_output=True, text=True)
+    assert quiet.stderr == ""
+    master, slave = pty.openpty()
+    res = subprocess.run([str(script), "run", str(models), "--format", "json"], stderr=slave,
+                         stdout=subprocess.DEVNULL, timeout=120)
+    os.close(slave)
+    drawn = b""
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:
+            break
+        if not chunk:
+            break
+        drawn += chunk
+    os.close(master)
+    assert res.returncode == 0
+    text = drawn.decode()
+    total = sum(len(m.pole_sets) for m in __import__("thesis1").load_models(models))
+    assert "run" in text and f"{total}/{total}" in text

@@ -58,9 +58,16 @@ def handle(args) -> int:
     from ..present.files import write_outputs
     from ..present.json import json_document, write_json
     from ..present.text import text_report
-    from ..stages import run_all
+    from ..stages import run
+    from .progress import progress
 
-    runs = run_all(models)
+    plan = [(m, i + 1) for m in models for i in range(len(m.pole_sets))]
+    runs = []
+    # a bar on a terminal (robust on a large system, or thousands of models, take a while)
+    with progress(len(plan), "run") as bar:
+        for model, pole_set in plan:
+            runs.append(run(model, pole_set))
+            bar.advance(1)
     text = None if args.format == "json" else \
         text_report(runs, plots=False if args.no_plots else None)
     if args.out is not None:
