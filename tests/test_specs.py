@@ -103,7 +103,7 @@ def test_spec_against_achieved_side_by_side(models):
     text = next(s.value for s in r["RUN2"].sections()
                 if s.heading == "SPECIFICATIONS AGAINST ACHIEVED")
     assert "overshoot                10 %" in text and "* implied by ζ and ωn" in text
-    assert r.warnings == []
+    assert r["RUN2"].warnings == ()
     assert r["RUN2"].to_json()["measures"]["specs"][0] == {
         "quantity": "overshoot", "unit": "", "spec": 0.1, "given": True,
         "achieved": os_.achieved, "signal": "y1", "met": True}
@@ -121,11 +121,12 @@ def test_a_zero_the_formulas_ignore_misses_the_specs_and_says_so():
     assert rows["overshoot"].met is False and rows["settling time"].met is False
     assert rows["overshoot"].achieved == pytest.approx(overshoot, abs=2e-5)
     assert rows["settling time"].achieved == pytest.approx(settling, abs=2e-3)
-    assert r.warnings == [
+    assert list(r["RUN2"].warnings) == [
         f"RUN2: overshoot {100 * rows['overshoot'].achieved:.3g} % (y1) misses the specified "
         f"10 %",
         f"RUN2: settling time {rows['settling time'].achieved:.4g} s (y1) misses the "
         f"specified 4 s"]
+    assert all(w in r.warnings for w in r["RUN2"].warnings)
     assert r.ok                                  # the poles are placed: COE's check passes
 
 
@@ -135,7 +136,7 @@ def test_zeta_and_wn_and_the_rise_time():
                                [complex(-1, -math.sqrt(3)), complex(-1, math.sqrt(3))],
                                rtol=1e-14)
     rows = r["RUN2"].measures.specs
-    assert all(not row.given for row in rows) and r.warnings == []
+    assert all(not row.given for row in rows) and r["RUN2"].warnings == ()
     os_ = rows[0]
     assert os_.spec == pytest.approx(math.exp(-math.pi * 0.5 / math.sqrt(0.75)), rel=1e-14)
     assert os_.achieved == pytest.approx(os_.spec, abs=1e-4)
