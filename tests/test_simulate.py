@@ -167,5 +167,22 @@ def test_an_ill_conditioned_stable_loop_does_not_make_up_an_overflow():
         exact = np.array([float(exact[i]) for i in range(4)])
         assert np.abs(resp.x[k] - exact).max() < 0.02 * scale
     assert np.abs(resp.x[-1]).max() < 1e-12 * scale
-    assert any(w.startswith("RUN2: the eigenvectors of the propagated matrix are "
-                            "ill-conditioned (κ(V) = 4.5e+09)") for w in resp.warnings)
+    assert any(w.startswith("RUN2: e^(A dt) is ill-conditioned (condition number ")
+               for w in resp.warnings)
+    # the thesis's own gain: no such warning
+    assert not any("ill-conditioned" in w for w in run(III, 2)["RUN2"].warnings)
+
+
+def test_expm_condition_against_the_frechet_derivative_of_scipy():
+    """κ_exp(X) = ‖L(X)‖ ‖X‖ / ‖e^X‖: the estimate (a few random directions) is a lower bound
+    within a small factor of scipy's expm_cond (the exact Kronecker form)."""
+    from scipy.linalg import expm_cond
+
+    from thesis1.simulate import expm_condition
+
+    rng = np.random.default_rng(5)
+    for X in (rng.standard_normal((4, 4)), np.array([[0.0, 1.0], [0.0, 0.0]]) * 0.05,
+              np.array([[-1.0, 1e4], [0.0, -2.0]])):
+        exact = expm_cond(X)
+        estimate = expm_condition(X)
+        assert exact / 10 <= estimate <= exact * 1.0001

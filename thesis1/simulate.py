@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Trajectory", "propagate", "expm", "OVERFLOW_LIMIT"]
+__all__ = ["Trajectory", "propagate", "expm", "expm_condition", "OVERFLOW_LIMIT"]
 
 #: A response that grows past this many times its own scale (the larger of ‖x0‖ and the
 #: steady state of a reference step) is taken as overflowing (diverging) ...
@@ -83,6 +83,35 @@ def expm(A: np.ndarray) -> np.ndarray:
 
 # |c_27| of the [13/13] Padé error e^x − r(x) = c_27 x^27 + …: (13!)² / (26! 27!).
 _C27 = 8.829961602018678e-36
+
+
+def expm_condition(X: np.ndarray, samples: int = 3, seed: int = 0) -> float:
+    """An estimate of the relative condition number of the exponential at X,
+    κ_exp(X) = ‖L(X)‖ ‖X‖ / ‖e^X‖ with L the Fréchet derivative (Higham, *Functions of
+    Matrices*, 2008, §3.1, §10.6), from L(X, E) = the upper-right block of
+    exp([[X, E], [0, X]]) for a few random unit directions E (a lower bound, usually within a
+    small factor).  e^X is then computed with a relative error of about κ_exp·ε."""
+    X = np.asarray(X, dtype=float)
+    n = X.shape[0]
+    if n == 0:
+        return 0.0
+    rng = np.random.default_rng(seed)
+    norm_X = float(np.linalg.norm(X))
+    best = 0.0
+    with np.errstate(all="ignore"):
+        for _ in range(samples):
+            E = rng.standard_normal((n, n))
+            E /= np.linalg.norm(E)
+            M = np.zeros((2 * n, 2 * n))
+            M[:n, :n] = X
+            M[n:, n:] = X
+            M[:n, n:] = E
+            F = expm(M)
+            scale = float(np.linalg.norm(F[:n, :n]))
+            if not (np.isfinite(scale) and scale > 0):
+                return float("inf")
+            best = max(best, float(np.linalg.norm(F[:n, n:])) * norm_X / scale)
+    return best
 
 
 def _ell(A: np.ndarray) -> int:

@@ -164,23 +164,25 @@ def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[st
             f"(dt·|Im λ| = {turn:.3g} > π/4; {how}); dt ≤ {fine:g} s resolves it",)
 
 
-#: Above this κ(V) of the propagated matrix, e^{A dt} itself is computed with a relative error
-#: of about κ(V)·ε·‖A dt‖ (scaling and squaring of a non-normal matrix): the trace is approximate.
-TRAJECTORY_CONDITION_WARNING = 1e8
+#: Above this condition number of e^(A dt) (:func:`thesis1.simulate.expm_condition`), Φ itself
+#: carries a relative error of κ_exp·ε ≳ 1e-9, amplified along the trace: the response is
+#: approximate (measured: direct on Model III, set 2, κ_exp = 1.7e9, 1 % off a 50-digit
+#: reference in the first second).
+TRAJECTORY_CONDITION_WARNING = 1e7
 
 
-def conditioning_warning(stage: str, A: np.ndarray) -> tuple[str, ...]:
-    """A warning when A's eigenvectors are so ill-conditioned that the sampled response is only
-    approximate (measured: direct on Model III, set 2, κ(V) = 4.5e9, 1 % off a 50-digit
-    reference in the first seconds)."""
-    from ..placement.result import eigenvector_condition
+def conditioning_warning(stage: str, A: np.ndarray, dt: float) -> tuple[str, ...]:
+    """A warning when e^(A dt) is so ill-conditioned that the sampled response is only
+    approximate (a non-normal A with large entries: the ill-conditioned eigenvectors of a big
+    gain)."""
+    from ..simulate import expm_condition
 
-    kappa = eigenvector_condition(A)
+    kappa = expm_condition(np.asarray(A, dtype=float) * dt)
     if kappa <= TRAJECTORY_CONDITION_WARNING:
         return ()
-    return (f"{stage}: the eigenvectors of the propagated matrix are ill-conditioned "
-            f"(κ(V) = {kappa:.1e}): e^(A dt) and the response are approximate (measured up to "
-            f"1 % off a high-precision solution); a better-conditioned K helps (thesis1 compare)",)
+    return (f"{stage}: e^(A dt) is ill-conditioned (condition number {kappa:.1e}): the "
+            f"response is approximate (measured up to 1 % off a high-precision solution); a "
+            f"better-conditioned K helps (κ(V) in thesis1 compare)",)
 
 
 def run1(ctx: Context) -> Response:
@@ -197,6 +199,6 @@ def run1(ctx: Context) -> Response:
                     state_labels=system.state_labels, state_units=system.state_units,
                     warnings=overflow_warning("RUN1", traj, ctx["EIGEN"].eigenvalues)
                     + sampling_warning("RUN1", plan.dt, ctx["EIGEN"].eigenvalues)
-                    + conditioning_warning("RUN1", system.A),
+                    + conditioning_warning("RUN1", system.A, plan.dt),
                     settling_time=slowest_settling(ctx["EIGEN"].eigenvalues),
                     input_units=system.input_units)
