@@ -74,3 +74,15 @@ def test_a_name_with_a_newline_cannot_forge_a_result_line(tmp_path):
         assert "\x1b" not in text
     figure = next((tmp_path / "out").glob("*-run1.txt")).read_text()
     assert "\n RESULT" not in figure and "model x\\n RESULT: ok" in figure
+
+
+def test_names_are_escaped_in_the_model_list_and_the_comparison(tmp_path, capsys):
+    f = tmp_path / "m.toml"
+    f.write_text('[[model]]\nname = "x\\nRESULT: ok"\ndescription = "a\\rb"\n'
+                 'A = [[0, 1], [0, 0]]\nB = [[0], [1]]\npoles = [-1, -2]\n', encoding="utf-8")
+    assert main(["models", str(f)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 2 and lines[1].startswith("x\\nRESULT: ok ") and lines[1].endswith("a\\rb")
+    assert main(["compare", str(f)]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[0].startswith("Model x\\nRESULT: ok, pole set 1: ")

@@ -16,14 +16,15 @@ import numpy as np
 
 from ..analysis.compare import COLUMNS
 from ..poles import pole_text
-from .format import format_number
+from .format import format_number, printable
 
 __all__ = ["comparison_text", "comparison_json", "compare_document"]
 
 
 def comparison_text(c) -> str:
     """An aligned table, the best value of each column marked ``*``, then K and the notes."""
-    head = [f"Model {c.model}, pole set {c.pole_set}: desired poles {pole_text(c.poles)}"]
+    head = [f"Model {printable(c.model)}, pole set {c.pole_set}: desired poles "
+            f"{pole_text(c.poles)}"]
     if not c.rows:
         head.append("  no method applies")
     else:

@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from .format import printable
+
 __all__ = ["sweep_table", "sweep_figure", "sweep_json", "interrupted_line"]
 
 
@@ -24,7 +26,8 @@ def sweep_table(result) -> str:
     """One line per value: the parameter, then Re, Im and ζ of each branch."""
     n = result.eigenvalues.shape[1] if result.eigenvalues.ndim == 2 else 0
     unit = f" ({result.unit})" if result.unit not in ("-", "") else ""
-    head = [f"Model {result.model}: open-loop eigenvalues against {result.param}{unit}"]
+    head = [f"Model {printable(result.model)}: open-loop eigenvalues against "
+            f"{result.param}{unit}"]
     cols = [f"{result.param:>14}"] + [f"{'Re λ' + str(i + 1):>13}{'Im λ' + str(i + 1):>13}"
                                       f"{'ζ' + str(i + 1):>9}" for i in range(n)]
     head.append(" ".join(cols))
@@ -67,7 +70,7 @@ def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) 
                          color=COLORS[i % len(COLORS)], marker="braille")
             if log:
                 plt.xscale("log")
-            plt.title(f"Model {result.model}: Re λ against {result.param}")
+            plt.title(f"Model {printable(result.model)}: Re λ against {result.param}")
             plt.xlabel(f"{result.param} ({result.unit})")
             plt.ylabel("Re λ (1/s)")
             plt.subplot(2, 1)
