@@ -30,6 +30,11 @@ def thesis1(*args, cwd=None):
     ('A = [[0, 1, 0], [-2, -0.5, 0], [0, 0, -0.7]]\nB = [[0], [1], [0]]\n'
      'poles = [-1, -2, -3, -4]\n',
      "model 'x': poles: expected 2 poles (the controllable part: 2 of 3 states) or 3, got 4"),
+    ('A = [[0, 0], [0, 0]]\nB = [[0], [1]]\npoles = ["-1+1j", "-1-1j"]\n'
+     'desired_form = "blocks"\n',
+     "model 'x': poles: 1 of the 2 poles go to the controllable part (1 of 2 states) and the "
+     "rest cannot be reached, but that splits the pair -1+1j, -1-1j; give the 1 poles of the "
+     "controllable part, or the uncontrollable eigenvalues 0 among the 2"),
 ])
 def test_what_cannot_be_run_is_exit_2_one_line_nothing_written(tmp_path, body, line):
     f = tmp_path / "m.toml"

@@ -204,6 +204,25 @@ class Requested:
     unreachable: tuple[complex, ...]
 
 
+def _conjugate_units(poles: list[complex], indices: list[int]) -> list[list[int]]:
+    """The indices grouped as real poles and conjugate pairs."""
+    rest = list(indices)
+    units = []
+    while rest:
+        i = rest.pop(0)
+        p = poles[i]
+        if abs(p.imag) <= CONJUGATE_TOL * max(1.0, abs(p)):
+            units.append([i])
+            continue
+        j = min(rest, key=lambda k: abs(poles[k] - p.conjugate()), default=None)
+        if j is None:
+            units.append([i])
+            continue
+        rest.remove(j)
+        units.append([i, j])
+    return units
+
+
 def split_requested(poles: Sequence[complex], n_bar: int,
                     uncontrollable: Sequence[complex]) -> Requested:
     """Which of the requested poles the controllable part is to be given.
@@ -211,10 +230,12 @@ def split_requested(poles: Sequence[complex], n_bar: int,
     Given n̄ poles, all are placed.  Given n = n̄ + (n − n̄) poles, each uncontrollable
     eigenvalue takes the requested pole it equals (relative distance ≤
     :data:`UNCONTROLLABLE_MATCH`, pairing by :func:`match_poles`); those are met.  Of the rest,
-    n̄ are placed; when some uncontrollable eigenvalue was matched by none, the poles nearest to
-    such eigenvalues are left out and reported as unreachable — never dropped silently.
+    n̄ are placed, conjugate pairs kept whole; when some uncontrollable eigenvalue was matched by
+    none, the poles nearest to such eigenvalues are left out and reported as unreachable —
+    never dropped silently.
 
-    Raises ValueError when the count is neither n̄ nor n.
+    Raises ValueError when the count is neither n̄ nor n, or when n̄ poles closed under
+    conjugation cannot be chosen (a pair would have to be split).
     """
     poles = [complex(p) for p in poles]
     unc = np.asarray(list(uncontrollable), dtype=complex)
@@ -224,29 +245,42 @@ def split_requested(poles: Sequence[complex], n_bar: int,
     if len(poles) != n:
         raise ValueError(f"expected {n_bar} poles (the controllable part: {n_bar} of {n} "
                          f"states) or {n}, got {len(poles)}")
-    remaining = list(range(len(poles)))
     met: list[int] = []
+    unmatched = list(unc)
     if len(unc):
-        # each uncontrollable eigenvalue's best partner among the requested poles
         matched, errors = match_poles(np.asarray(poles), unc)
         free = set(range(len(poles)))
-        for z, err in sorted(zip(matched, errors), key=lambda t: t[1]):
+        unmatched = []
+        for z, err, u in sorted(zip(matched, errors, unc), key=lambda t: t[1]):
             if err <= UNCONTROLLABLE_MATCH:
                 j = min(free, key=lambda k: abs(poles[k] - z))
                 free.discard(j)
                 met.append(j)
-        remaining = [k for k in range(len(poles)) if k not in met]
+            else:
+                unmatched.append(u)
+    remaining = [k for k in range(len(poles)) if k not in met]
+    excess = len(remaining) - n_bar
+    units = _conjugate_units(poles, remaining)
+    targets = unmatched or list(unc)
+    units.sort(key=lambda u: min((abs(poles[u[0]] - z) for z in targets), default=0.0))
     unreachable: list[int] = []
-    while len(remaining) > n_bar:
-        # a requested pole for which no uncontrollable eigenvalue is there: the one nearest
-        # to an unmatched uncontrollable eigenvalue cannot be reached
-        free_unc = [z for z in unc if min((abs(poles[j] - z) for j in met),
-                                          default=np.inf) > 0] or list(unc)
-        j = min(remaining, key=lambda k: min(abs(poles[k] - z) for z in free_unc))
-        remaining.remove(j)
-        unreachable.append(j)
-    return Requested(tuple(poles[k] for k in remaining), tuple(poles[k] for k in met),
-                     tuple(poles[k] for k in unreachable))
+    for u in units:
+        if excess <= 0:
+            break
+        if len(u) <= excess:
+            unreachable += u
+            excess -= len(u)
+    if excess:
+        pair = next(u for u in units if len(u) == 2 and u[0] not in unreachable)
+        raise ValueError(f"{n_bar} of the {len(poles)} poles go to the controllable part "
+                         f"({n_bar} of {n} states) and the rest cannot be reached, but that "
+                         f"splits the pair {complex_text(poles[pair[0]])}, "
+                         f"{complex_text(poles[pair[1]])}; give the {n_bar} poles of the "
+                         f"controllable part, or the uncontrollable eigenvalues "
+                         f"{pole_text(unc)} among the {n}")
+    placed = [k for k in remaining if k not in unreachable]
+    return Requested(tuple(poles[k] for k in placed), tuple(poles[k] for k in met),
+                     tuple(poles[k] for k in sorted(unreachable)))
 
 
 @dataclass(frozen=True)

@@ -518,6 +518,29 @@ def _check_system(where: _Where, model: Model):
             raise where.error(key, f"expected {n_bar} poles (the controllable part: "
                                    f"{n_bar} of {n} states) or {n}, got {len(poles)}")
         raise where.error(key, f"expected {n} poles (one per state), got {len(poles)}")
+    if n_bar < n and any(len(p) == n for p in model.pole_sets):
+        from ..canonical import (crate_search, selected_controllability_matrix, transformation,
+                                 uncontrollable_part)
+        from ..poles import split_requested
+
+        unc = None
+        with np.errstate(all="ignore"):
+            try:
+                crate = crate_search(A, B, model.selection)
+                P = selected_controllability_matrix(A, B, crate.indices)
+                W1 = transformation(A, P, crate.indices).complement
+                A22 = uncontrollable_part(A, W1)
+                if np.all(np.isfinite(A22)):
+                    unc = np.linalg.eigvals(A22)
+            except np.linalg.LinAlgError:     # beyond double precision: the stages say so
+                unc = None
+        for i, poles in enumerate(model.pole_sets):
+            if unc is not None and len(poles) == n:
+                try:
+                    split_requested(poles, n_bar, unc)
+                except ValueError as e:
+                    key = "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
+                    raise where.error(key, str(e)) from None
     for i, poles in enumerate(model.pole_sets):
         reason = method_not_applicable(model.method, m, poles)
         if reason:

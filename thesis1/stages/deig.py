@@ -14,7 +14,7 @@ from .base import Context, Kind, Section, StageError, as_lists
 from .com import Com
 from .seig import Seig
 
-__all__ = ["Deig", "deig", "desired_form_of"]
+__all__ = ["Deig", "deig", "desired_form_of", "specs_formulas"]
 
 
 @dataclass(frozen=True)
@@ -32,6 +32,7 @@ class Deig:
     partition: tuple[tuple[complex, ...], ...] = ()
     requested: Requested | None = None
     note: str = ""
+    specs_text: str = ""
 
     @property
     def unreachable(self) -> tuple[complex, ...]:
@@ -55,6 +56,8 @@ class Deig:
         out = [Section("DESIRED MATRIX", self.desired),
                Section("COEFFICIENT OF DESIRED MATRIX", self.desired_rows),
                Section("DESIRED FORM", self.form_text(), Kind.TEXT)]
+        if self.specs_text:
+            out.append(Section("POLES FROM SPECIFICATIONS", self.specs_text, Kind.TEXT))
         r = self.requested
         if r is not None and (r.met or r.unreachable):
             if r.met:
@@ -75,7 +78,41 @@ class Deig:
                              "partition": [[complex_pair(p) for p in b] for b in self.partition]}
         if self.unreachable:
             d["unreachable"] = [complex_pair(p) for p in self.unreachable]
+        if self.specs_text:
+            d["specs_formulas"] = self.specs_text
         return d
+
+
+def specs_formulas(specs: Any, poles) -> str:
+    """How ``specs`` (a :class:`thesis1.model.schema.Specs`) gave ``poles``: the lecture's
+    second-order formulas with the numbers (ζ from the overshoot, ωn from the 2 % settling or
+    the rise time, the dominant pair, the other poles ``far`` times farther left)."""
+    from ..model.schema import rise_time_factor
+
+    zeta, wn = specs.damping, specs.natural_frequency
+    lines = []
+    if specs.zeta is not None:
+        lines.append(f"ζ = {zeta:.6g} (given)")
+    else:
+        lines.append(f"ζ = −ln OS / √(π² + ln² OS) = −ln {specs.overshoot:g} / "
+                     f"√(π² + ln² {specs.overshoot:g}) = {zeta:.6g}   (overshoot OS)")
+    if specs.wn is not None:
+        lines.append(f"ωn = {wn:.6g} rad/s (given)")
+    elif specs.settling_time is not None:
+        lines.append(f"ωn = 4 / (ζ t_s) = 4 / ({zeta:.6g} × {specs.settling_time:g} s) = "
+                     f"{wn:.6g} rad/s   (2 % settling time t_s)")
+    else:
+        lines.append(f"ωn = τ_r(ζ) / t_r = {rise_time_factor(zeta):.6g} / "
+                     f"{specs.rise_time:g} s = {wn:.6g} rad/s   (10–90 % rise time t_r; "
+                     f"τ_r = ωn t_r of ωn²/(s² + 2ζωn s + ωn²), solved exactly)")
+    sigma, wd = zeta * wn, wn * (1.0 - zeta * zeta) ** 0.5
+    lines.append(f"dominant pair −ζωn ± jωn√(1 − ζ²) = {-sigma:.6g} ± {wd:.6g}j   "
+                 f"(roots of λ² + 2ζωn λ + ωn²)")
+    rest = list(poles)[2:]
+    if rest:
+        lines.append(f"the other {len(rest)}: far · (−ζωn) · (1, 1.1, …) with far = "
+                     f"{specs.far:g}: {pole_text(rest)}")
+    return "\n".join(lines)
 
 
 def desired_form_of(model: Any) -> str:
@@ -100,7 +137,9 @@ def deig(ctx: Context) -> Deig:
     form = canonical.desired_form(poles, c.indices, desired_form_of(ctx.model))
     rows = ctx.get(Seig).rows
     AD = form.matrix
+    specs = getattr(ctx.model, "specs", None)
+    text = specs_formulas(specs, ctx.poles) if specs is not None else ""
     return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
                 desired=AD, desired_rows=AD[[k - 1 for k in rows], :], form=form.form,
                 sizes=form.sizes, partition=form.partition, requested=requested,
-                note=form.note)
+                note=form.note, specs_text=text)
