@@ -11,25 +11,7 @@ from scipy.signal import place_poles
 from thesis1.canonical import crate_search
 from thesis1.models import parse_models
 from thesis1.stages import run
-
-
-def system_model(A, B, poles, **extra):
-    """A general model built through the TOML path, as a user would write it."""
-    def row(r):
-        return "[" + ", ".join(repr(float(v)) for v in r) + "]"
-
-    def mat(M):
-        return "[" + ", ".join(row(r) for r in np.atleast_2d(M)) + "]"
-
-    def pole(p):
-        p = complex(p)
-        return repr(p.real) if p.imag == 0 else f'"{p.real!r}{p.imag:+.17g}j"'
-
-    text = (f'[[model]]\nname = "s"\nA = {mat(A)}\nB = {mat(B)}\n'
-            f'poles = [{", ".join(pole(p) for p in poles)}]\n')
-    for k, v in extra.items():
-        text += f"{k} = {v}\n"
-    return parse_models(text, "test.toml")[0]
+from thesis_data import system_model
 
 
 def ackermann_by_hand(A, b, poles):
@@ -74,7 +56,7 @@ def test_random_controllable_systems(n, m, seed, selection):
     A = rng.normal(size=(n, n))
     B = rng.normal(size=(n, m))
     poles = random_poles(rng, n)
-    model = system_model(A, B, poles, selection=f'"{selection}"')
+    model = system_model(A, B, poles, selection=selection)
     r = run(model)
     assert r.error is None
     assert r["COM"].rank == n
@@ -181,7 +163,7 @@ def test_unused_input_gets_zero_gain():
     """By columns b1 alone may span the space: b2 plays no part and gets zero gain (§2.4.4)."""
     A = np.array([[0.0, 1, 0], [0, 0, 1], [-1, -2, -3]])
     B = np.array([[0.0, 1], [0, 0], [1, 0]])
-    r = run(system_model(A, B, [-1, -2, -3], selection='"columns"'))
+    r = run(system_model(A, B, [-1, -2, -3], selection="columns"))
     assert r["COM"].indices == (3, 0)
     np.testing.assert_array_equal(r["GAIN"].K[1], 0)
     assert r["COE"].max_pole_error < 1e-12

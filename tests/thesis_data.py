@@ -65,3 +65,32 @@ def hand_damping(model: str, phi: float = 45.0):
     return cxx, cxy, cyy
 
 
+
+
+def toml_matrix(M) -> str:
+    """A matrix as a TOML array of rows, every float in its shortest round-trip form."""
+    import numpy as np
+
+    return "[" + ", ".join("[" + ", ".join(repr(float(v)) for v in row) + "]"
+                           for row in np.atleast_2d(M)) + "]"
+
+
+def system_toml(A, B, poles, name: str = "s", **keys) -> str:
+    """One ``[[model]]`` table of a general system, as a user would write it; ``keys`` are
+    more TOML keys (strings are quoted, numbers written as they are)."""
+    def pole(p):
+        p = complex(p)
+        return repr(p.real) if p.imag == 0 else f'"{p.real!r}{p.imag:+.17g}j"'
+
+    text = (f'[[model]]\nname = "{name}"\nA = {toml_matrix(A)}\nB = {toml_matrix(B)}\n'
+            f'poles = [{", ".join(pole(p) for p in poles)}]\n')
+    for k, v in keys.items():
+        text += f'{k} = "{v}"\n' if isinstance(v, str) else f"{k} = {v!r}\n"
+    return text
+
+
+def system_model(A, B, poles, name: str = "s", **keys):
+    """The validated model of :func:`system_toml` (through the same loader as a file)."""
+    from thesis1.models import parse_models
+
+    return parse_models(system_toml(A, B, poles, name, **keys), "test.toml")[0]

@@ -7,16 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from thesis1.models import parse_models
 from thesis1.stages import run
-
-
-def system_model(A, B, poles, **extra):
-    rows = lambda M: "[" + ", ".join("[" + ", ".join(repr(float(v)) for v in r) + "]"
-                                     for r in np.atleast_2d(M)) + "]"
-    more = "".join(f'{k} = "{v}"\n' for k, v in extra.items())
-    return parse_models(f'[[model]]\nname = "s"\nA = {rows(A)}\nB = {rows(B)}\n'
-                        f'poles = [{", ".join(repr(float(p)) for p in poles)}]\n{more}')[0]
+from thesis_data import system_model
 
 
 @pytest.fixture(scope="module", params=[(5, 2, 3), (6, 3, 4), (4, 1, 5)])

@@ -13,6 +13,7 @@ import pytest
 from thesis1.models import parse_models
 from thesis1.placement import place
 from thesis1.stages import run
+from thesis_data import system_toml
 
 METHODS_M1 = ("luenberger", "ackermann", "direct", "robust")
 METHODS_M2 = ("luenberger", "direct", "modal", "robust")
@@ -41,10 +42,7 @@ def sorted_c(values):
 
 
 def toml_model(name, A, B, poles, method="luenberger"):
-    rows = lambda M: "[" + ", ".join("[" + ", ".join(repr(float(v)) for v in r) + "]"
-                                     for r in np.atleast_2d(M)) + "]"
-    return (f'[[model]]\nname = "{name}"\nA = {rows(A)}\nB = {rows(B)}\n'
-            f'poles = [{", ".join(repr(float(p)) for p in poles)}]\nmethod = "{method}"\n')
+    return system_toml(A, B, poles, name, method=method)
 
 
 @pytest.mark.parametrize("method", METHODS_M1)
