@@ -34,13 +34,14 @@ import numpy as np
 from ..model.schema import method_not_applicable
 from ..models import did_you_mean
 from ..canonical import crate_search, selected_controllability_matrix
-from ..poles import complex_text, pole_text, sort_eigenvalues, split_requested
+from ..poles import pole_text, sort_eigenvalues, split_requested
 from .errors import PlacementError
 from .result import (Placement, assess, check_system, eigenvector_condition, gain_norm,
                      is_controllable, require_controllable)
 
 __all__ = ["METHODS", "Placement", "PlacementError", "place", "assess", "check_system",
-           "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable"]
+           "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable",
+           "require_controllable"]
 
 #: The methods, in the order the comparison lists them.
 from ..model.schema import METHODS  # noqa: E402  (declared once, in the model schema)
