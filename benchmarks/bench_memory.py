@@ -18,7 +18,6 @@ encode the document of data/models.toml.
 from __future__ import annotations
 
 import argparse
-import os
 import subprocess
 import sys
 import tempfile

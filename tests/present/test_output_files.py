@@ -175,6 +175,21 @@ def test_a_failure_while_moving_in_puts_every_file_back(tmp_path, monkeypatch):
     assert listing(out) == before
 
 
+def test_a_full_disk_on_a_new_folder_writes_nothing(tmp_path, monkeypatch):
+    from thesis1.present import json as pjson
+
+    def full(doc, f):
+        f.write(b'{"thesis1": ')
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(pjson, "write_json", full)
+    out = tmp_path / "new"
+    with pytest.raises(OutputError) as e:
+        write_outputs(runs_of(system("s")), out)
+    assert e.value.strerror == f"No space left on device; nothing was written to {out}"
+    assert os.listdir(out) == []                        # not even the temporary folder
+
+
 def test_leftovers_of_killed_writes_are_removed(tmp_path):
     out = tmp_path / "out"
     out.mkdir()

@@ -232,13 +232,14 @@ def _read_manifest(out: Path) -> dict[str, Any] | None:
 
 
 def what_dir_holds(out: str | Path) -> str:
-    """One phrase: the set DIR holds (from its manifest), or that it holds none."""
+    """What a failed write left: ``nothing was changed: DIR still holds the earlier set (N
+    files, written T)`` (from its manifest), or ``nothing was written to DIR``."""
     out = Path(out)
     doc = _read_manifest(out)
     if doc is None:
-        return f"{out} holds no thesis1 output set"
+        return f"nothing was written to {out}"
     when = doc.get("written")
-    return (f"{out} still holds the earlier set ({len(doc['files'])} files"
+    return (f"nothing was changed: {out} still holds the earlier set ({len(doc['files'])} files"
             + (f", written {when}" if isinstance(when, str) else "") + ")")
 
 
@@ -303,8 +304,11 @@ class _Staging:
     def __init__(self, out: Path):
         self.path = Path(tempfile.mkdtemp(prefix=_STAGING_PREFIX, suffix=_STAGING_SUFFIX,
                                           dir=out))
-        self.fd = os.open(self.path, os.O_RDONLY)
-        self._lock = _locked(self.fd)
+        try:
+            self.fd: int | None = os.open(self.path, os.O_RDONLY)
+        except OSError:                               # a folder cannot be opened here: unlocked
+            self.fd = None
+        self._lock = _locked(self.fd) if self.fd is not None else contextlib.nullcontext()
         self._lock.__enter__()
 
     def open(self, name: str) -> IO[bytes]:
@@ -313,7 +317,8 @@ class _Staging:
     def remove(self) -> None:
         shutil.rmtree(self.path, ignore_errors=True)
         self._lock.__exit__(None, None, None)
-        os.close(self.fd)
+        if self.fd is not None:
+            os.close(self.fd)
 
 
 def _clean_leftovers(out: Path) -> None:
@@ -448,10 +453,14 @@ def write_outputs(runs: Sequence[Any], outdir: str | Path, source: str | None = 
     leaves ``outdir`` as it was.
     """
     out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
-    with _dir_lock(out):
-        _clean_leftovers(out)
-        staging = _Staging(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with _dir_lock(out):
+            _clean_leftovers(out)
+            staging = _Staging(out)
+    except OSError as e:
+        raise OutputError(e.errno, f"{e.strerror or e}; {what_dir_holds(out)}",
+                          e.filename) from None
     try:
         names: list[str] = []
         try:
@@ -465,8 +474,7 @@ def write_outputs(runs: Sequence[Any], outdir: str | Path, source: str | None = 
                 _commit(out, staging.path, names)
         except OSError as e:
             reason = e.strerror or str(e)
-            raise OutputError(e.errno, f"{reason}; nothing was changed: "
-                                       f"{what_dir_holds(out)}", e.filename) from None
+            raise OutputError(e.errno, f"{reason}; {what_dir_holds(out)}", e.filename) from None
     finally:
         staging.remove()
     return [out / name for name in names]
