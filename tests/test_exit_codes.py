@@ -80,3 +80,22 @@ def test_desired_form_option_on_run_and_compare():
     assert "luenberger (blocks)" in both.stdout and "luenberger (blocks)" not in one.stdout
     bad = thesis1("run", ROOT / "data" / "models.toml", "--desired-form", "block")
     assert bad.returncode == 2 and "invalid choice: 'block'" in bad.stderr
+
+
+def test_traces_beyond_the_cap_are_refused_up_front_with_the_figure(tmp_path):
+    """What cannot be bounded is refused before anything runs (issue 12.5): 9e6 RUN2 steps of an
+    8-state, 1-input system are 81,001,600 trace values, above the documented 5e7."""
+    import numpy as np
+
+    from thesis_data import system_toml
+
+    rng = np.random.default_rng(0)
+    A, B = rng.standard_normal((8, 8)), rng.standard_normal((8, 1))
+    f = tmp_path / "m.toml"
+    f.write_text(system_toml(A, B, -np.arange(1.0, 9), "long") + "run2 = { steps = 9000000 }\n")
+    r = thesis1("run", f, "--format", "json", "--out", tmp_path / "out")
+    assert r.returncode == 2 and r.stdout == "" and not (tmp_path / "out").exists()
+    assert r.stderr == (f"thesis1: {f}: model 'long': run2.steps: 200 RUN1 steps × n = 8 + "
+                        f"9000000 RUN2 steps × (n + m) = 9: 81,001,600 trace values, more than "
+                        f"the 50,000,000 one run may hold; lower steps (raise dt) or run fewer "
+                        f"models (--model)\n")
