@@ -359,11 +359,19 @@ def test_out_dir_that_fails_at_write_time_is_exit_3(tmp_path):
 
 
 def test_ctrl_c_exits_130_with_one_line(tmp_path):
-    """SIGINT in the middle of a 5·10⁶-step RUN2 (about 2.5 s of work; the text report, thinned
-    to a few rows, would be printed only at the end)."""
-    proc = subprocess.Popen([str(THESIS1), "run", str(_big_run2(tmp_path, 5_000_000))],
+    """SIGINT in the middle of a long run: Tits–Yang on 28 states, 3 inputs (several seconds of
+    iterations however fast the machine; the report would be printed only at the end)."""
+    import numpy as np
+
+    from thesis_data import system_toml
+
+    rng = np.random.default_rng(1)
+    f = tmp_path / "slow.toml"
+    f.write_text(system_toml(rng.standard_normal((28, 28)), rng.standard_normal((28, 3)),
+                             -np.arange(1.0, 29) / 4, "slow", method="robust"))
+    proc = subprocess.Popen([str(THESIS1), "run", str(f)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.0)
+    time.sleep(1.5)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130 and out == ""
