@@ -9,7 +9,6 @@ from hypothesis import strategies as st
 from scipy.signal import place_poles
 
 from thesis1.canonical import crate_search
-from thesis1.models import parse_models
 from thesis1.stages import run
 from thesis_data import system_model
 
