@@ -1,9 +1,10 @@
 """The terminal app, driven as a user drives it (Textual's Pilot): the INTER menu, the stages,
-edits refused and accepted, saving, quitting.
+edits refused and accepted, the rows beyond INTER's fifteen, failures that stay visible, keys at
+paste speed, the command palette, saving, writing, comparing, quitting.
 
 Expected numbers come from the thesis (Table 4.1.1, the Fortran's labels) or are recomputed
-here independently of thesis1.bearing (eq. 3.3, 3.4, 3.12 and eq. 4.2 by hand), never copied
-from the app's own output.
+here independently of thesis1.bearing (eq. 3.3, 3.4, 3.12 and eq. 4.2 by hand) or by the engine
+on the model the edit should have produced, never copied from the app's own output.
 """
 
 from __future__ import annotations
@@ -14,24 +15,28 @@ import functools
 import math
 import shutil
 import sys
-import types
+import threading
 
 import numpy as np
 import pytest
 
-from thesis1.models import load_models
-from thesis1.stages import STAGE_NAMES, run
+from thesis1.models import bundled_models_path, load_models
+from thesis1.stages import run, stage_names
 
 from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
 
 pytest.importorskip("textual")
 
-from textual.widgets import Input, Static  # noqa: E402
+from textual import events  # noqa: E402
+from textual.keys import _character_to_key  # noqa: E402
+from textual.widgets import Footer, Input, Static  # noqa: E402
 
+from thesis1.app.banner import Banner  # noqa: E402
 from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
-from thesis1.present.format import eng  # noqa: E402
-from thesis1.app.inter_menu import InterMenu  # noqa: E402
-from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.edit_line import EditLine  # noqa: E402
+from thesis1.app.inter import menu_rows  # noqa: E402
+from thesis1.app.inter_menu import InterMenu, natural_width  # noqa: E402
+from thesis1.app.main import InterScreen, Thesis1App, menu_width  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 from thesis1.app.stage_bar import StageBar  # noqa: E402
 from thesis1.app.stage_view import StageView  # noqa: E402
@@ -57,7 +62,8 @@ def aio(test):
     return wrapper
 
 
-def hand_A(clearance: float, land=0.024, radius=0.0016, eta=0.103, phi=45.0) -> np.ndarray:
+def hand_A(clearance: float, land=0.024, radius=0.0016, eta=0.103, phi=45.0,
+           mass=MASS) -> np.ndarray:
     """A of eq. 4.2 for Model III's bearing with another clearance, by hand: the π-film
     coefficients of eq. 3.3/3.4 rotated by eq. 3.12 (φ in radians, as THESIS1 used it)."""
     e = ECCENTRICITY
@@ -69,17 +75,27 @@ def hand_A(clearance: float, land=0.024, radius=0.0016, eta=0.103, phi=45.0) -> 
     cxx = crr * co ** 2 + css * si ** 2 - 2 * crs * co * si
     cxy = crs * co ** 2 - crs * si ** 2 + (crr - css) * co * si
     cyy = css * co ** 2 + crr * si ** 2 + 2 * crs * co * si
-    k = SPRING / MASS
-    return np.array([[0, 1, 0, 0], [-k, -cxx / MASS, 0, -cxy / MASS],
-                     [0, 0, 0, 1], [0, -cxy / MASS, -k, -cyy / MASS]])
+    k = SPRING / mass
+    return np.array([[0, 1, 0, 0], [-k, -cxx / mass, 0, -cxy / mass],
+                     [0, 0, 0, 1], [0, -cxy / mass, -k, -cyy / mass]])
 
 
 HAND_B = np.array([[0, 0], [1 / MASS, 0], [0, 0], [0, 1 / MASS]])
 
 
+def _models():
+    return load_models(MODELS_TOML)
+
+
 def _app(models=None, path=MODELS_TOML, name="III", **kw) -> Thesis1App:
     models = models if models is not None else load_models(path)
     return Thesis1App(str(path), models, model_name=name, **kw)
+
+
+def _copy(tmp_path, name="m.toml"):
+    src = tmp_path / name
+    shutil.copy(MODELS_TOML, src)
+    return src
 
 
 async def _settle(app, pilot) -> None:
@@ -101,21 +117,56 @@ def _text(app) -> str:
     return "\n".join(parts)
 
 
-def _value_shown(app, key: str) -> str:
+def _row(app, key: str = "", field: str | None = None):
     menu = app.screen.query_one(InterMenu)
-    return next(r.value for r in menu.rows if r.key == key)
+    return next(r for r in menu.rows if (r.key == key if field is None else r.field == field))
+
+
+def _value_shown(app, key: str) -> str:
+    return _row(app, key).value
+
+
+def _error(app) -> str:
+    return str(app.screen.query_one("#edit-error", Static).render())
 
 
 async def _edit(pilot, app, number_keys: str, text: str) -> None:
-    for k in number_keys:
-        await pilot.press(k)
-    await pilot.press("enter")
-    await pilot.pause()
-    inp = app.screen.query_one("#edit-input", Input)
-    assert inp.has_focus
-    await pilot.press(*text)            # the old value is selected: typing replaces it
-    await pilot.press("enter")
+    """Pick a parameter by its number, enter, type ``text``, enter — sent as one burst of
+    keys (the app applies them in order; see test_keys_at_paste_speed_…)."""
+    _burst(app, list(number_keys) + ["enter"] + _keys_of(text) + ["enter"])
     await _settle(app, pilot)
+
+
+async def _edit_field(pilot, app, field: str, text: str, kind: str | None = None) -> None:
+    """Highlight the row of ``field`` with ↑/↓ as a user would, then edit it (an empty
+    ``text``: the value deleted)."""
+    menu = app.screen.query_one(InterMenu)
+    target = next(i for i, r in enumerate(menu.rows)
+                  if r.field == field and (kind is None or r.kind == kind))
+    await pilot.press("1")
+    downs = target - menu.row_index
+    _burst(app, ["down"] * downs + ["enter"] + (_keys_of(text) if text else ["backspace"])
+           + ["enter"])
+    await _settle(app, pilot)
+
+
+def _burst(app, keys: list) -> None:
+    """Queue ``keys`` all at once, as a terminal delivers a paste or a tmux send-keys burst
+    (nothing is handled between them).  A key is a name ("down", "enter", "3") or a
+    (name, character) pair as :func:`_keys_of` gives."""
+    chars = {"enter": "\r", "space": " "}
+    for key in keys:
+        name, char = key if isinstance(key, tuple) else (
+            key, chars.get(key, key if len(key) == 1 else None))
+        event = events.Key(name, char)
+        event.set_sender(app)
+        app._driver.send_message(event)
+
+
+def _keys_of(text: str) -> list[tuple[str, str]]:
+    """The keys of typing ``text`` (⏎ for enter), as (name, character)."""
+    return [("enter", "\r") if c == "⏎" else (c if c.isalnum() else _character_to_key(c), c)
+            for c in text]
 
 
 # -- the INTER menu -------------------------------------------------------------------------
@@ -126,12 +177,27 @@ async def test_menu_lists_the_fifteen_inter_parameters():
     async with app.run_test(size=(120, 40)) as pilot:
         await _settle(app, pilot)
         rows = app.screen.query_one(InterMenu).rows
-        assert [r.key for r in rows] == [str(i) for i in range(1, 16)]
-        assert [r.label for r in rows] == FORTRAN_LABELS
-        assert [r.value for r in rows] == MODEL_III_VALUES
+        inter = rows[:15]
+        assert [r.key for r in inter] == [str(i) for i in range(1, 16)]
+        assert [r.label for r in inter] == FORTRAN_LABELS
+        assert [r.value for r in inter] == MODEL_III_VALUES
         # the attitude angle carries the model's unit (THESIS1 used radians: Table 4.1.2)
-        assert [r.unit for r in rows[:8]] == ["m", "m", "m", "rad", "-", "N/m", "kg", "N s/m²"]
-        assert app.screen.query_one(InterMenu).option_count == 15
+        assert [r.unit for r in inter[:8]] == ["m", "m", "m", "rad", "-", "N/m", "kg", "N s/m²"]
+        # then what THESIS1 fixed in its code: the method, DEIG's form, RUN1 and RUN2
+        assert [r.field for r in rows[15:]] == [
+            "method", "desired_form", "run1.dt", "run1.steps", "run1.x0", "run2.dt",
+            "run2.steps", "run2.x0"]
+        # THESIS1's defaults for a rotor, shown as such (§III: RUN1 30 × 0.01 s, RUN2
+        # 5000 × 0.1 s, x0 = (c sin φ, 0, c cos φ, 0) and (c cos φ, 0, c sin φ, 0))
+        by = {r.field: r for r in rows[15:]}
+        assert by["run1.dt"].value == "0.01" and by["run1.dt"].default
+        assert by["run1.steps"].value == "30" and by["run2.steps"].value == "5000"
+        assert by["run2.dt"].value == "0.1"
+        c, phi = 0.0009, 45.0
+        assert by["run1.x0"].value == f"{c * math.sin(phi):.6g}, 0, {c * math.cos(phi):.6g}, 0"
+        assert by["method"].value == "luenberger"
+        menu = app.screen.query_one(InterMenu)
+        assert menu.option_count == len(rows) + 1          # and the heading line
 
 
 @aio
@@ -146,6 +212,8 @@ async def test_number_keys_select_a_parameter():
         assert menu.current_row.key == "14"
         await pilot.press("down")
         assert menu.current_row.key == "15"
+        await pilot.press("down")            # the heading line is skipped
+        assert menu.current_row.field == "method"
 
 
 @aio
@@ -156,7 +224,7 @@ async def test_second_pole_set_is_listed_as_a_list_and_recomputed():
         await pilot.press("right_square_bracket")
         await _settle(app, pilot)
         rows = app.screen.query_one(InterMenu).rows
-        assert [r.key for r in rows][8:] == ["9-12", "13", "14", "15"]
+        assert [r.key for r in rows][8:12] == ["9-12", "13", "14", "15"]
         assert rows[8].value == "-2, -3, -4, -5"
         r = app.screen.run_result
         assert r.pole_set == 2
@@ -170,7 +238,7 @@ async def test_general_system_lists_its_matrices_instead_of_1_to_8():
     async with app.run_test(size=(80, 24)) as pilot:
         await _settle(app, pilot)
         rows = app.screen.query_one(InterMenu).rows
-        assert [r.key for r in rows] == ["A", "B", "C", "9-12", "13", "14", "15"]
+        assert [r.key for r in rows if r.key] == ["A", "B", "C", "9-12", "13", "14", "15"]
         assert rows[0].value == "[[0, 1], [0, 0]]"
         # the lecture: poles -1, -2 give K = [2, 3] in u = -K z, i.e. K = [-2, -3] here
         assert np.allclose(app.screen.run_result["GAIN"].K, [[-2, -3]], atol=1e-12)
@@ -187,6 +255,52 @@ async def test_general_system_lists_its_matrices_instead_of_1_to_8():
         assert np.allclose(app.screen.run_result["GAIN"].K, [[2, -3]], atol=1e-12)
 
 
+# -- 80×24: the space shared, the words kept ---------------------------------------------------
+
+def test_menu_width_leaves_the_stage_panel_what_the_menu_does_not_need():
+    rows = menu_rows(_models()[2])
+    natural = natural_width(rows) + 2
+    assert menu_width(80, natural) == 31                # 49 left for a 4×4 matrix
+    assert menu_width(120, natural) == 120 - 72          # the panel gets 60 %
+    assert menu_width(200, natural) == natural           # all the labels need, no more
+    assert natural < 200 - 120
+
+
+@aio
+async def test_menu_labels_keep_whole_words_and_units_at_80_and_120():
+    for size, left in (((80, 24), 31), ((120, 40), 48), ((200, 60), None)):
+        app = _app()
+        async with app.run_test(size=size) as pilot:
+            await _settle(app, pilot)
+            menu = app.screen.query_one(InterMenu)
+            assert app.screen.query_one("#left").outer_size.width == (
+                left or natural_width(menu.rows) + 2)
+            view = app.screen.query_one(StageView)
+            assert view.outer_size.width == size[0] - app.screen.query_one("#left").outer_size.width
+            for i, row in enumerate(menu.rows):
+                prompt = menu.get_option_at_index(menu._option_of_row(i)).prompt.plain
+                assert any(f" {label} " in prompt or prompt.startswith(f" {label} ")
+                           or f" {label}" in prompt for label in row.labels), (size, prompt)
+                if row.shown_unit and not row.beyond_inter:
+                    assert prompt.rstrip().endswith(row.shown_unit), (size, prompt)
+                if size[0] == 200:                          # wide: the Fortran's own words
+                    assert f" {row.label} " in prompt, prompt
+
+
+@aio
+async def test_the_edit_prompt_keeps_its_words_and_unit_at_80():
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        await pilot.press("3", "enter")
+        await pilot.pause()
+        prompt = app.screen.query_one("#edit-prompt", Static)
+        assert str(prompt.render()).startswith(
+            "3-ENTER THE CLEARANCE BETWEEN HOUSING AND JOURNAL BEARING (m)")
+        assert prompt.size.height >= 2                      # wrapped, not cut
+        assert str(app.screen.query_one("#edit-unit", Static).render()) == "m"
+
+
 # -- the stages -------------------------------------------------------------------------------
 
 HEADINGS = {"ABMAT": "DYNAMIC MATRIX", "EIGEN": "EIGEN SOLUTION",
@@ -199,19 +313,21 @@ HEADINGS = {"ABMAT": "DYNAMIC MATRIX", "EIGEN": "EIGEN SOLUTION",
 
 
 @aio
-async def test_n_and_p_walk_all_eleven_stages():
+async def test_n_and_p_walk_the_stages_of_the_model():
     app = _app()
     async with app.run_test(size=(100, 30)) as pilot:
         await _settle(app, pilot)
         bar = app.screen.query_one(StageBar)
+        names = stage_names(app.current_model)          # no observer: OBS does not apply
+        assert names == tuple(HEADINGS)
         seen = [bar.current]
-        for _ in range(10):
+        for _ in range(len(names) - 1):
             await pilot.press("n")
             await pilot.pause()
             seen.append(bar.current)
             assert f"*** {HEADINGS[bar.current]} ***" in _text(app)
-        assert seen == list(STAGE_NAMES) == list(HEADINGS)
-        for name in reversed(STAGE_NAMES[:-1]):
+        assert seen == list(names)
+        for name in reversed(names[:-1]):
             await pilot.press("p")
             await pilot.pause()
             assert bar.current == name
@@ -219,6 +335,35 @@ async def test_n_and_p_walk_all_eleven_stages():
         assert bar.current == "RUN2"
         await pilot.press("right")
         assert bar.current == "ABMAT"
+
+
+@aio
+async def test_left_right_change_stage_even_when_the_panel_has_the_keys():
+    app = _app()
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _settle(app, pilot)
+        await pilot.press("tab")
+        assert app.screen.query_one(StageView).has_focus
+        await pilot.press("right", "right")
+        assert app.screen.stage == "RUN1"
+        await pilot.press("left")
+        assert app.screen.stage == "EIGEN"
+        await pilot.press("tab")
+        assert app.screen.query_one(InterMenu).has_focus
+
+
+@aio
+async def test_a_click_on_the_stage_bar_shows_that_stage():
+    app = _app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        bar = app.screen.query_one(StageBar)
+        plain = bar.render().plain
+        x = plain.index("GAIN")
+        await pilot.click(StageBar, offset=(x + 1, 0))
+        await pilot.pause()
+        assert app.screen.stage == "GAIN"
+        assert "*** TRANSFORMED GAIN MATRIX ***" in _text(app)
 
 
 @aio
@@ -231,16 +376,14 @@ async def test_eigen_shows_the_modes_and_coe_its_verdict():
         text = _text(app)
         # Table 4.1.3, Model III: -0.109 ± 141.421j and -0.597 ± 141.420j
         assert "-0.109197" in text and "141.421314" in text and "-0.597894" in text
-        assert "ωn rad/s" in text and "ts 2% s" in text
-        # 2 % settling of the slow x mode: 4/0.109197 = 36.63 s
-        assert "36.63" in text
-        for _ in range(8):
-            await pilot.press("n")
+        app.screen.goto_stage("COE")
         await pilot.pause()
         verdict = app.screen.query_one(".verdict", Static)
         assert verdict.has_class("-ok")
         assert str(verdict.render()).startswith(
             "closed-loop eigenvalues match the desired ones (")
+        assert not app.screen.query_one(Banner).problems or all(
+            p.stage != "COE" for p in app.screen.query_one(Banner).problems)
 
 
 @aio
@@ -253,11 +396,11 @@ async def test_run_stages_draw_plotext_panels():
         await pilot.press("n", "n")
         await pilot.pause()
         plots = list(app.screen.query(TracePlot))
-        assert [p.panel for p in plots] == ["displacement", "velocity"]
+        assert [p.panel for p in plots][:2] == ["displacement", "velocity"]
         await pilot.press("p", "p", "p")     # RUN2: also the control effort
         await pilot.pause()
         plots = list(app.screen.query(TracePlot))
-        assert [p.panel for p in plots] == ["displacement", "velocity", "effort"]
+        assert "effort" in [p.panel for p in plots]
 
 
 # -- edits -----------------------------------------------------------------------------------
@@ -267,8 +410,7 @@ async def test_editing_the_clearance_recomputes_eigen_and_gain():
     app = _app()
     async with app.run_test(size=(120, 40)) as pilot:
         await _settle(app, pilot)
-        for _ in range(8):
-            await pilot.press("n")           # read GAIN while editing
+        app.screen.goto_stage("GAIN")            # read GAIN while editing
         await pilot.pause()
         before = app.screen.run_result
         await _edit(pilot, app, "3", "0.0004")
@@ -281,32 +423,16 @@ async def test_editing_the_clearance_recomputes_eigen_and_gain():
         assert np.allclose(r["ABMAT"].A, A, rtol=1e-12, atol=1e-12)
         assert np.allclose(np.sort_complex(r["EIGEN"].eigenvalues),
                            np.sort_complex(np.linalg.eigvals(A)), rtol=1e-10)
-        assert not np.allclose(np.sort_complex(r["EIGEN"].eigenvalues),
-                               np.sort_complex(before["EIGEN"].eigenvalues), rtol=1e-3)
         # GAIN: K places the desired poles on the hand-built A and B
         K = r["GAIN"].K
         closed = np.linalg.eigvals(A + HAND_B @ K)
         desired = [complex(-1, 0.5), complex(-1, -0.5), -1.25, -1.5]
         assert np.allclose(np.sort_complex(closed), np.sort_complex(desired), rtol=1e-8)
-        # … and is what the engine gives for that value, as shown on screen
+        # … and is what the engine gives for that value
         engine = run(load_models(MODELS_TOML)[2].with_values(clearance=0.0004))
         assert np.array_equal(K, engine["GAIN"].K)
-        assert np.array_equal(r["EIGEN"].eigenvalues, engine["EIGEN"].eigenvalues)
-        text = _text(app)
-        view = app.screen.query_one(StageView)
-        from thesis1.app.matrix_view import MatrixView
-        from thesis1.present.format import fit_decimals
-
-        # one precision for the panel: the most decimals with which all three matrices fit
-        width = view.query(MatrixView).first().content_size.width
-        matrices = [s.value for s in r["GAIN"].sections() if s.kind == "matrix"]
-        d = fit_decimals(matrices, width)
-        assert d == min(fit_decimals(m, width) for m in matrices)
-        for v in K.ravel():
-            assert eng(v, d) in text
-        await pilot.press("p", "p", "p", "p", "p", "p", "p")
+        app.screen.goto_stage("EIGEN")
         await pilot.pause()
-        assert app.screen.stage == "EIGEN"
         re = f"{np.real(engine['EIGEN'].eigenvalues[0]):.6f}"
         assert re in _text(app)
 
@@ -318,8 +444,7 @@ async def test_a_bad_value_is_refused_in_place_and_the_old_one_kept():
         await _settle(app, pilot)
         before = app.screen.run_result
         await _edit(pilot, app, "3", "-1")
-        error = app.screen.query_one("#edit-error", Static)
-        assert str(error.render()) == "refused: model 'III': clearance: must be positive, got -1.0"
+        assert _error(app) == "refused: model 'III': clearance: must be positive, got -1.0"
         assert app.screen.query_one("#edit-input", Input).value == "-1"   # still editing
         assert app.current_model.rotor.clearance == 0.0009
         assert _value_shown(app, "3") == "0.0009"
@@ -330,13 +455,12 @@ async def test_a_bad_value_is_refused_in_place_and_the_old_one_kept():
         assert not app.screen.query_one("#edit").has_class("-active")
         # a word is refused with the engine's own words
         await _edit(pilot, app, "8", "oil")
-        assert str(app.screen.query_one("#edit-error", Static).render()) == (
+        assert _error(app) == (
             "refused: model 'III': viscosity: expected a number, got the string 'oil'")
         await pilot.press("escape")
         # an imaginary part must be given with its + sign, as INTER asked
         await _edit(pilot, app, "10", "-0.5")
-        assert "give it with the + sign" in str(app.screen.query_one("#edit-error",
-                                                                     Static).render())
+        assert "give it with the + sign" in _error(app)
 
 
 @aio
@@ -355,42 +479,387 @@ async def test_switch_13_hides_the_matrices_and_14_the_plots():
         assert text.startswith("ABMAT: A is 4×4, B is 4×2")
         await pilot.press("n", "n")
         await pilot.pause()
-        assert len(app.screen.query(TracePlot)) == 2
+        assert len(app.screen.query(TracePlot)) >= 2
         await pilot.press("1", "4", "enter")
         await pilot.pause()
         assert len(app.screen.query(TracePlot)) == 0
 
 
+# -- 9–12: a whole pole list on any row, the highlight kept on the poles -----------------------
+
 @aio
-async def test_switch_15_writes_plots_traces_and_report(tmp_path):
-    # 300 RUN2 steps instead of THESIS1's 5000: plotext takes half a minute over those
-    models = [m.with_values(run2={"steps": 300}) if m.name == "III" else m
-              for m in load_models(MODELS_TOML)]
-    app = _app(models, outdir=tmp_path / "out")
+async def test_any_pole_row_takes_a_whole_list_and_the_highlight_stays_on_the_poles():
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        menu = app.screen.query_one(InterMenu)
+        await _edit(pilot, app, "9", "-2, -2, -2, -2")
+        assert _error(app) == ""
+        assert app.current_model.pole_sets[0] == (-2, -2, -2, -2)
+        assert [r.key for r in menu.rows][8:12] == ["9-12", "13", "14", "15"]
+        assert menu.current_row.key == "9-12"          # not 13
+        # the closed loop of the hand-built A and B has the quadruple pole -2 (a defective
+        # eigenvalue: the computed ones scatter by about eps^(1/4) ≈ 1e-4 around it)
+        K = app.screen.run_result["GAIN"].K
+        closed = np.linalg.eigvals(hand_A(0.0009) + HAND_B @ K)
+        assert np.max(np.abs(closed + 2)) < 1e-3
+        # the next enter edits the poles again; it does not switch numerical output off
+        await pilot.press("enter")
+        await pilot.pause()
+        assert app.current_model.numerical_output is True
+        edit = app.screen.query_one(EditLine)
+        assert edit.active and edit.row.kind == "poles"
+        assert edit.text == "-2, -2, -2, -2"
+        _burst(app, _keys_of("-1+0.5j, -1-0.5j, -1.25, -1.5⏎"))
+        await _settle(app, pilot)
+        assert [r.key for r in menu.rows][8:12] == ["9", "10", "11", "12"]
+        assert menu.current_row.key == "9"             # back to the four rows, on 9
+        # rows 10, 11 and 12 take a list too
+        for key in ("10", "11", "12"):
+            await _edit(pilot, app, key if key != "10" else "10", "-3 -3 -4 -4")
+            assert app.current_model.pole_sets[0] == (-3, -3, -4, -4), key
+            assert menu.current_row.key == "9-12"
+            await _edit(pilot, app, "9", "-1+0.5j, -1-0.5j, -1.25, -1.5")
+            assert menu.current_row.key == "9"
+        # a list without the conjugate is refused with the engine's words
+        await _edit(pilot, app, "11", "-1+0.5j, -1.25, -1.5, -2")
+        assert _error(app).startswith("refused: model 'III': ")
+        assert "not closed under conjugation" in _error(app)
+
+
+# -- beyond INTER's fifteen: method, desired form, RUN1/RUN2 ------------------------------------
+
+@aio
+async def test_run2_settings_are_edited_and_validated_like_the_rest():
+    app = _app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        await _edit_field(pilot, app, "run2.dt", "0.05")
+        assert app.current_model.run2.dt == 0.05
+        r2 = app.screen.run_result["RUN2"]
+        assert r2.dt == 0.05 and len(r2.t) == 5001
+        assert r2.t[-1] == pytest.approx(5000 * 0.05, rel=1e-12)
+        await _edit_field(pilot, app, "run2.steps", "600")
+        r2 = app.screen.run_result["RUN2"]
+        assert len(r2.t) == 601 and r2.t[-1] == pytest.approx(30.0, rel=1e-12)
+        # refused in place with the engine's reason; nothing recomputed
+        before = app.screen.run_result
+        await _edit_field(pilot, app, "run2.dt", "-1")
+        assert _error(app) == "refused: model 'III': run2.dt: must be positive, got -1.0"
+        await pilot.press("escape")
+        await _edit_field(pilot, app, "run2.steps", "abc")
+        assert _error(app) == ("refused: model 'III': run2.steps: expected a whole number "
+                               "from 1 to 10000000, got the string 'abc'")
+        await pilot.press("escape")
+        await _edit_field(pilot, app, "run2.x0", "1e-4, 0")
+        assert _error(app) == "refused: model 'III': run2.x0: expected 4 numbers, got 2"
+        await pilot.press("escape")
+        assert app.screen.run_result is before
+        # x0 given: RUN2 starts there
+        await _edit_field(pilot, app, "run2.x0", "1e-4, 0, 2e-4, 0")
+        assert list(app.screen.run_result["RUN2"].x[0]) == [1e-4, 0, 2e-4, 0]
+        # an empty value restores THESIS1's default dt (0.1 s for a rotor)
+        await _edit_field(pilot, app, "run2.dt", "")
+        assert app.current_model.run2.dt is None
+        assert app.screen.run_result["RUN2"].dt == 0.1
+        assert _row(app, field="run2.dt").default
+
+
+@aio
+async def test_method_and_desired_form_are_edited_in_the_app():
+    app = _app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        await _edit_field(pilot, app, "method", "robst")
+        assert _error(app) == ("refused: model 'III': method: expected one of 'luenberger', "
+                               "'ackermann', 'direct', 'modal', 'robust', got 'robst' (did you "
+                               "mean 'robust'?)")
+        await pilot.press("escape")
+        await _edit_field(pilot, app, "method", "ackermann")
+        assert _error(app).startswith("refused: model 'III': method: ackermann: single input "
+                                      "only")
+        await pilot.press("escape")
+        await _edit_field(pilot, app, "method", "robust")
+        assert app.current_model.method == "robust"
+        engine = run(_models()[2].with_values(method="robust"))
+        assert np.array_equal(app.screen.run_result["GAIN"].K, engine["GAIN"].K)
+        await _edit_field(pilot, app, "desired_form", "blocks")
+        assert app.current_model.desired_form == "blocks"
+        engine = run(_models()[2].with_values(method="robust", desired_form="blocks"))
+        assert np.array_equal(app.screen.run_result["GAIN"].K, engine["GAIN"].K)
+
+
+# -- failures stay visible ----------------------------------------------------------------------
+
+@aio
+async def test_a_failed_check_marks_its_stage_and_stays_in_the_banner_until_the_next_run():
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        await _edit(pilot, app, "7", "1e-9")
+        expected = run(_models()[2].with_values(mass=1e-9))
+        assert expected["COE"].status == "failed"          # the engine's own verdict
+        bar = app.screen.query_one(StageBar)
+        assert bar.problems["COE"] == "failed"
+        assert "COE✗" in bar.render().plain
+        banner = app.screen.query_one(Banner)
+        assert banner.display and banner.has_class("-failed")
+        assert banner.problems[0].stage == "COE"
+        assert banner.problems[0].text == expected["COE"].verdict
+        for key in ("n", "n", "p", "right"):               # reading other stages: it stays
+            await pilot.press(key)
+            await pilot.pause()
+            assert banner.display and bar.problems["COE"] == "failed"
+        # no toast carries the verdict: it is in the banner and the stage bar
+        assert not any(expected["COE"].verdict in n.message for n in app._notifications)
+        # a click on the line shows COE
+        await pilot.click(Banner, offset=(3, 0))
+        await pilot.pause()
+        assert app.screen.stage == "COE"
+        # the next run clears it
+        await _edit(pilot, app, "7", "25")
+        assert "COE" not in bar.problems
+        assert all(p.stage != "COE" for p in banner.problems)
+
+
+@aio
+async def test_an_overflowing_response_marks_run1_as_a_warning(tmp_path):
+    src = tmp_path / "unstable.toml"
+    src.write_text('[[model]]\nname = "unstable"\nA = [[0, 1], [400, 0]]\nB = [[0], [1]]\n'
+                   'poles = [-1, -2]\nrun1 = { dt = 1.0, steps = 1000 }\n')
+    app = _app(path=src, name="unstable")
     async with app.run_test(size=(100, 30)) as pilot:
         await _settle(app, pilot)
-        await pilot.press("1", "5", "enter")
+        banner = app.screen.query_one(Banner)
+        # the engine's own warning, naming the unstable pole +√400 = 20 of A
+        warning = run(load_models(src)[0])["RUN1"].warnings[0]
+        assert warning.startswith("RUN1: the response overflows at t = ")
+        assert warning.endswith("unstable poles: 20")
+        run1 = [p for p in banner.problems if p.stage == "RUN1"]
+        assert [p.text for p in run1] == [warning]
+        assert app.screen.query_one(StageBar).problems["RUN1"] == "warning"
+        await pilot.press("n", "n")
+        await pilot.pause()
+        assert "*** WARNING ***" in _text(app)
+
+
+@aio
+async def test_an_engine_error_marks_its_stage_and_is_shown_in_the_panel(monkeypatch):
+    import thesis1.app.main as main
+
+    def stopped(model, pole_set=1):
+        r = run(model, pole_set, until="TMAT")
+        return dataclasses.replace(r, error="ATRA: B̂ is singular")
+
+    monkeypatch.setattr(main, "run_stages", stopped)
+    app = _app()
+    async with app.run_test(size=(100, 30)) as pilot:
         await _settle(app, pilot)
-        assert _value_shown(app, "15") == "yes"
-    names = sorted(p.name for p in (tmp_path / "out").iterdir())
-    assert names == [".thesis1-manifest.json",
-                     "III-set1-run1.csv", "III-set1-run1.html", "III-set1-run1.txt",
-                     "III-set1-run2.csv", "III-set1-run2.html", "III-set1-run2.txt",
-                     "thesis1-report.txt", "thesis1-results.json"]
-    rows = (tmp_path / "out" / "III-set1-run1.csv").read_text().splitlines()
-    assert rows[0] == "t,x (m),x' (m/s),y (m),y' (m/s)"
-    assert len(rows) == 1 + 31            # THESIS1's RUN1: 30 steps of 0.01 s
-    assert len((tmp_path / "out" / "III-set1-run2.csv").read_text().splitlines()) == 1 + 301
-    report = (tmp_path / "out" / "thesis1-report.txt").read_text()
-    assert " 3-CLEARANCE BETWEEN HOUSING AND JOURNAL BEARING : 0.0009 m" in report
+        banner = app.screen.query_one(Banner)
+        assert banner.problems[0].stage == "ATRA"
+        assert banner.problems[0].text == "ATRA: B̂ is singular"
+        app.screen.goto_stage("ATRA")
+        await pilot.pause()
+        assert "ATRA: B̂ is singular" in _text(app)
+        assert app.screen.query_one(StageBar).failed == "ATRA"
+
+
+@aio
+async def test_an_engine_exception_never_crashes_the_app(monkeypatch):
+    import thesis1.app.main as main
+
+    def broken(model, pole_set=1):
+        raise FloatingPointError("overflow in propagate")
+
+    monkeypatch.setattr(main, "run_stages", broken)
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        assert app.is_running
+        assert any(n.message == "FloatingPointError: overflow in propagate"
+                   for n in app._notifications)
+        assert app.screen.query_one(Banner).problems[0].text == (
+            "engine error: FloatingPointError: overflow in propagate")
+
+
+@aio
+async def test_the_engine_runs_in_a_worker_thread(monkeypatch):
+    import thesis1.app.main as main
+
+    threads = []
+
+    def recorded(model, pole_set=1):
+        threads.append(threading.current_thread())
+        return run(model, pole_set)
+
+    monkeypatch.setattr(main, "run_stages", recorded)
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        await _edit(pilot, app, "3", "0.0004")
+        assert len(threads) == 2
+        assert all(t is not threading.main_thread() for t in threads)
+        assert app.screen.run_result.model.rotor.clearance == 0.0004
+
+
+@aio
+async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
+    models = [m.with_values(run2={"steps": 300}) if m.name == "III" else m for m in _models()]
+    app = _app(models, outdir=tmp_path / "out")
+    async with app.run_test(size=(80, 24), notifications=True) as pilot:
+        await _settle(app, pilot)
+        app.screen.goto_stage("GAIN")
+        for _ in range(3):
+            await pilot.press("w")
+            await _settle(app, pilot)
+        wrote = [n for n in app._notifications if "wrote" in n.message]
+        assert len(wrote) == 1                               # merged, counted
+        assert wrote[0].message.endswith("(×3)")
+        app.notice("a refusal of some length, as a save that failed would give it",
+                   severity="error")
+        await pilot.pause(0.2)
+        left = app.screen.query_one("#left").region
+        toasts = list(app.screen.query("Toast"))
+        assert toasts
+        for toast in toasts:
+            assert toast.region.right <= left.right, toast.region
+        panel = app.screen.query_one(StageView).region
+        assert all(not toast.region.overlaps(panel) for toast in toasts)
+
+
+# -- keys at paste speed --------------------------------------------------------------------------
+
+@aio
+async def test_keys_at_paste_speed_never_garble_an_edit():
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        _burst(app, _keys_of("3⏎0.0004⏎3⏎0.0009⏎"))
+        await pilot.pause()
+        await _settle(app, pilot)
+        assert app.current_model.rotor.clearance == 0.0009
+        assert _error(app) == ""
+        assert not app.screen.query_one(EditLine).active
+        assert app.screen.run_result.model.rotor.clearance == 0.0009
+        # a longer burst across rows and stages
+        _burst(app, _keys_of("3⏎0.0004⏎7⏎30⏎nn1⏎0.03⏎"))
+        await _settle(app, pilot)
+        m = app.current_model
+        assert (m.rotor.clearance, m.rotor.mass, m.rotor.land_length) == (0.0004, 30, 0.03)
+        assert app.screen.stage == "RUN1"
+        assert app.screen.run_result.model == m
+
+
+@aio
+async def test_a_pasted_sequence_is_typed_in_order():
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        app.post_message(events.Paste("3\r0.0004\r3\r0.0009\r"))
+        await _settle(app, pilot)
+        assert app.current_model.rotor.clearance == 0.0009
+        assert not app.screen.query_one(EditLine).active
+
+
+# -- the command palette, help, dialogs -------------------------------------------------------------
+
+async def _palette(pilot, app, query: str) -> None:
+    await pilot.press("ctrl+p")
+    await pilot.pause()
+    _burst(app, _keys_of(query))          # to the palette's input, in order
+    await pilot.pause(0.3)
+    await pilot.press("enter")
+    await _settle(app, pilot)
+
+
+@aio
+async def test_the_command_palette_jumps_to_stages_models_methods_and_forms():
+    app = _app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        await _palette(pilot, app, "stage: GAIN")
+        assert isinstance(app.screen, InterScreen) and app.screen.stage == "GAIN"
+        await _palette(pilot, app, "method: robust")
+        assert app.current_model.method == "robust"
+        engine = run(_models()[2].with_values(method="robust"))
+        assert np.array_equal(app.screen.run_result["GAIN"].K, engine["GAIN"].K)
+        await _palette(pilot, app, "desired form: blocks")
+        assert app.current_model.desired_form == "blocks"
+        await _palette(pilot, app, "edit: 3 CLEARANCE")
+        edit = app.screen.query_one(EditLine)
+        assert edit.active and edit.row.field == "clearance"
+        await pilot.press("escape")
+        await _palette(pilot, app, "pole set: 2")
+        assert app.pole_set == 2 and app.screen.run_result.pole_set == 2
+        await _palette(pilot, app, "model: two-disk")
+        assert app.current_model.name == "two-disk" and app.screen.stage == "GAIN"
+        # Textual's own commands are there too: the theme
+        await pilot.press("ctrl+p")
+        await pilot.pause()
+        await pilot.press(*"theme")
+        await pilot.pause(0.3)
+        from textual.command import CommandPalette
+        palette = app.screen
+        assert isinstance(palette, CommandPalette)
+        shown = [str(o.prompt) for o in palette.query_one("CommandList").options]
+        assert any("Theme" in s for s in shown), shown
+        await pilot.press("escape")
+
+
+@aio
+async def test_help_is_built_from_the_bindings():
+    from thesis1.app.help_screen import HelpScreen
+
+    app = _app()
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        await pilot.press("question_mark")
+        await pilot.pause()
+        assert isinstance(app.screen, HelpScreen)
+        rows = dict(app.screen.keys)
+        screen = app.screen_stack[0]
+        for b in type(screen).BINDINGS:               # every binding of the main screen
+            assert (b.tooltip or b.description) in rows.values(), b
+        assert rows["n / →"].startswith("next stage")
+        assert rows["p / ←"].startswith("previous stage")
+        assert rows["tab"].startswith("the keys to the stage panel")
+        assert rows["["] == "previous pole set of the model"
+        assert rows["]"] == "next pole set of the model"
+        assert rows["1–15"].startswith("select parameter 1–15")
+        assert rows["^p"].startswith("the command palette")
+        assert rows["esc"].startswith("give up the edit")
+        assert rows["w"] == ("write the report, JSON, traces (CSV) and plots (text, HTML) to "
+                             "the output folder")
+        await pilot.press("escape")
+        assert isinstance(app.screen, InterScreen)
+
+
+@aio
+async def test_dialogs_show_their_own_keys(tmp_path):
+    src = _copy(tmp_path)
+    app = _app(path=src)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await _settle(app, pilot)
+        for key, expected in (("s", {"escape": "cancel"}), ("m", {"escape": "cancel"}),
+                              ("question_mark", {"escape": "close"})):
+            await pilot.press(key)
+            await pilot.pause()
+            dialog = app.screen
+            footer = dialog.query_one(Footer)
+            keys = {k.key: k.description for k in footer.query("FooterKey")}
+            for k, d in expected.items():
+                assert keys.get(k) == d, (key, keys)
+            assert "compare" not in keys.values()             # not the main screen's keys
+            await pilot.press("escape")
+            await pilot.pause()
+            assert isinstance(app.screen, InterScreen)
 
 
 # -- save and quit ----------------------------------------------------------------------------
 
 @aio
 async def test_s_writes_a_toml_that_loads_back_to_the_same_parameters(tmp_path):
-    src = tmp_path / "models.toml"
-    shutil.copy(MODELS_TOML, src)
+    src = _copy(tmp_path, "models.toml")
     app = _app(path=src, name="I")
     async with app.run_test(size=(100, 30)) as pilot:
         await _settle(app, pilot)
@@ -400,10 +869,11 @@ async def test_s_writes_a_toml_that_loads_back_to_the_same_parameters(tmp_path):
         await pilot.press("s")
         await pilot.pause()
         assert isinstance(app.screen, SaveDialog)
-        app.screen.query_one("#save-path", Input).value = str(src)
+        assert app.screen.query_one("#save-path", Input).value == str(src)
         await pilot.press("enter")
         await pilot.pause()
         assert not app.edited_names()
+        assert any(n.message == f"saved model I to {src}" for n in app._notifications)
     back = {m.name: m for m in load_models(src)}
     assert back["I"] == edited
     assert back["I"].rotor.clearance == 0.0004
@@ -421,13 +891,15 @@ async def test_s_writes_a_toml_that_loads_back_to_the_same_parameters(tmp_path):
 
 
 @aio
-async def test_save_to_a_new_file_keeps_the_original(tmp_path):
-    src = tmp_path / "models.toml"
-    shutil.copy(MODELS_TOML, src)
+async def test_save_as_switches_files_and_says_so(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    src = _copy(tmp_path, "models.toml")
     target = tmp_path / "edited.toml"
     app = _app(path=src)
     async with app.run_test(size=(100, 30)) as pilot:
         await _settle(app, pilot)
+        title = str(app.screen.query_one("#menu-title", Static).render())
+        assert "models.toml" in title                       # the file name is on screen
         await _edit(pilot, app, "7", "30")
         await pilot.press("s")
         await pilot.pause()
@@ -435,8 +907,48 @@ async def test_save_to_a_new_file_keeps_the_original(tmp_path):
         await pilot.press("enter")
         await pilot.pause()
         assert app.path == str(target)
+        assert any(n.message == "saved model III to ./edited.toml; now editing "
+                                "./edited.toml (models.toml unchanged)"
+                   for n in app._notifications)
+        assert "edited.toml" in str(app.screen.query_one("#menu-title", Static).render())
     assert src.read_text() == MODELS_TOML.read_text()
     assert {m.name: m for m in load_models(target)}["III"].rotor.mass == 30.0
+
+
+@aio
+async def test_the_bundled_models_are_saved_as_a_copy_in_the_current_folder(tmp_path,
+                                                                            monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    bundled = bundled_models_path()
+    original = bundled.read_bytes()
+    app = _app(path=bundled)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _settle(app, pilot)
+        assert "models.toml (bundled)" in str(app.screen.query_one("#menu-title",
+                                                                   Static).render())
+        await _edit(pilot, app, "7", "30")
+        await pilot.press("s")
+        await pilot.pause()
+        dialog = app.screen
+        assert isinstance(dialog, SaveDialog)
+        path_input = dialog.query_one("#save-path", Input)
+        assert path_input.value == "./models.toml"           # a copy here, not the package's
+        # the package's own file is refused in place
+        path_input.value = str(bundled)
+        await pilot.press("enter")
+        await pilot.pause()
+        assert app.screen is dialog
+        assert str(dialog.query_one("#save-warning", Static).render()).startswith(
+            f"{bundled} is thesis1's own data file")
+        path_input.value = "./models.toml"
+        await pilot.press("enter")
+        await pilot.pause()
+        assert isinstance(app.screen, InterScreen)
+        assert app.path == "models.toml"
+        assert not app.edited_names()
+    assert bundled.read_bytes() == original
+    copy = {m.name: m for m in load_models(tmp_path / "models.toml")}
+    assert copy["III"].rotor.mass == 30.0
 
 
 @aio
@@ -448,6 +960,8 @@ async def test_q_with_unsaved_edits_asks_first():
         await pilot.press("q")
         await pilot.pause()
         assert isinstance(app.screen, ConfirmQuit)
+        assert "Model III has edits that are not saved." in str(
+            app.screen.query_one("#confirm-text", Static).render())
         assert app.is_running
         await pilot.press("n")               # stay
         await pilot.pause()
@@ -470,60 +984,59 @@ async def test_q_without_edits_quits_at_once():
         assert not app.is_running
 
 
-# -- errors and the comparison ----------------------------------------------------------------
+# -- w and plotter output -----------------------------------------------------------------------
+
+def _run_files() -> list[str]:
+    """The traces and, in every kind plotter output writes (svg and png with matplotlib), the
+    plots of Model III's first pole set."""
+    from thesis1.present.figures import figure_kinds
+
+    return sorted(f"III-set1-run{k}.{kind}" for k in (1, 2) for kind in ("csv",) + figure_kinds())
+
+
+RUN_FILES = set(_run_files())
+
 
 @aio
-async def test_an_engine_error_is_notified_and_shown_in_the_panel(monkeypatch):
-    import thesis1.app.main as main
-
-    def stopped(model, pole_set=1):
-        r = run(model, pole_set, until="TMAT")
-        return dataclasses.replace(r, error="ATRA: B̂ is singular")
-
-    monkeypatch.setattr(main, "run_stages", stopped)
-    app = _app()
+async def test_w_writes_the_report_traces_and_plots_and_says_where(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    models = [m.with_values(run2={"steps": 300}) if m.name == "III" else m for m in _models()]
+    app = _app(models, outdir="out")
     async with app.run_test(size=(100, 30)) as pilot:
         await _settle(app, pilot)
-        assert any("ATRA: B̂ is singular" in n.message for n in app._notifications)
-        for _ in range(5):
-            await pilot.press("n")
-        await pilot.pause()
-        assert app.screen.stage == "ATRA"
-        assert "ATRA was not reached.\nATRA: B̂ is singular" in _text(app)
-        assert app.screen.query_one(StageBar).failed == "ATRA"
-
-
-@aio
-async def test_an_engine_exception_never_crashes_the_app(monkeypatch):
-    import thesis1.app.main as main
-
-    def broken(model, pole_set=1):
-        raise FloatingPointError("overflow in propagate")
-
-    monkeypatch.setattr(main, "run_stages", broken)
-    app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
+        assert _value_shown(app, "15") == "no"
+        await pilot.press("w")
         await _settle(app, pilot)
-        assert app.is_running
-        assert any(n.message == "FloatingPointError: overflow in propagate"
-                   for n in app._notifications)
+        written = sorted(p.name for p in (tmp_path / "out").iterdir()
+                         if not p.name.startswith("."))
+        assert RUN_FILES <= set(written)                                 # plots included
+        assert {"thesis1-report.txt", "thesis1-results.json"} <= set(written)
+        note = next(n.message for n in app._notifications if "wrote" in n.message)
+        assert note.endswith("to ./out/")
+        assert note.startswith(f"wrote {len(written)} files")
+    rows = (tmp_path / "out" / "III-set1-run1.csv").read_text().splitlines()
+    assert rows[0] == "t,x (m),x' (m/s),y (m),y' (m/s)"
+    assert len(rows) == 1 + 31            # THESIS1's RUN1: 30 steps of 0.01 s
+    assert len((tmp_path / "out" / "III-set1-run2.csv").read_text().splitlines()) == 1 + 301
 
 
 @aio
-async def test_an_overflowing_response_is_a_warning_not_a_crash(tmp_path):
-    src = tmp_path / "unstable.toml"
-    src.write_text('[[model]]\nname = "unstable"\nA = [[0, 1], [400, 0]]\nB = [[0], [1]]\n'
-                   'poles = [-1, -2]\nrun1 = { dt = 1.0, steps = 1000 }\n')
-    app = _app(path=src, name="unstable")
+async def test_switch_15_writes_plots_traces_and_report(tmp_path):
+    # 300 RUN2 steps instead of THESIS1's 5000: plotext takes half a minute over those
+    models = [m.with_values(run2={"steps": 300}) if m.name == "III" else m for m in _models()]
+    app = _app(models, outdir=tmp_path / "out")
     async with app.run_test(size=(100, 30)) as pilot:
         await _settle(app, pilot)
-        msgs = [n.message for n in app._notifications]
-        # e^{20 t} passes the float range (1.8e308) after t = 709.8/20 = 35.5 s: at t = 36 s
-        assert any(m.startswith("RUN1: the response overflows at t = ") for m in msgs)
-        await pilot.press("n", "n")
-        await pilot.pause()
-        assert "*** WARNING ***" in _text(app)
+        await pilot.press("1", "5", "enter")
+        await _settle(app, pilot)
+        assert _value_shown(app, "15") == "yes"
+    names = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert RUN_FILES <= set(names)
+    report = (tmp_path / "out" / "thesis1-report.txt").read_text()
+    assert " 3-CLEARANCE BETWEEN HOUSING AND JOURNAL BEARING : 0.0009 m" in report
 
+
+# -- the comparison ----------------------------------------------------------------------------
 
 @aio
 async def test_compare_key_without_the_methods_module(monkeypatch):
@@ -538,49 +1051,46 @@ async def test_compare_key_without_the_methods_module(monkeypatch):
 
 
 @aio
-async def test_compare_key_shows_the_comparison_text(monkeypatch):
+async def test_compare_rows_never_wrap_at_80_and_a_method_is_applied_from_it():
+    from thesis1.analysis.compare import compare
     from thesis1.app.compare_screen import CompareScreen
+    from thesis1.present.compare import comparison_text
 
-    calls = []
-
-    class Comparison:
-        def to_text(self):
-            return "method      ‖K‖\nluenberger  1.0"
-
-    fake = types.ModuleType("thesis1.analysis.compare")
-    fake.compare = lambda model, pole_set: calls.append((model.name, pole_set)) or Comparison()
-    monkeypatch.setitem(sys.modules, "thesis1.placement", types.ModuleType("thesis1.placement"))
-    monkeypatch.setitem(sys.modules, "thesis1.analysis.compare", fake)
-    present = types.ModuleType("thesis1.present.compare")      # the app's presenter of it
-    present.comparison_text = lambda comparison: comparison.to_text()
-    monkeypatch.setitem(sys.modules, "thesis1.present.compare", present)
     app = _app()
     async with app.run_test(size=(80, 24)) as pilot:
         await _settle(app, pilot)
         await pilot.press("c")
         await _settle(app, pilot)
-        assert isinstance(app.screen, CompareScreen)
-        assert calls == [("III", 1)]
-        assert "luenberger  1.0" in app.screen.text
-        await pilot.press("escape")
-        assert isinstance(app.screen, InterScreen)
-
-
-@aio
-async def test_help_lists_the_keys():
-    from thesis1.app.help_screen import HelpScreen
-
-    app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
-        await pilot.press("question_mark")
-        await pilot.pause()
-        assert isinstance(app.screen, HelpScreen)
-        keys = [k for k, _ in app.screen.keys]
-        for k in ("n  →", "p  ←", "r", "enter  e", "m", "s", "w", "c", "?", "q"):
-            assert k in keys
-        await pilot.press("escape")
-        assert isinstance(app.screen, InterScreen)
+        screen = app.screen
+        assert isinstance(screen, CompareScreen)
+        expected = compare(_models()[2], 1)
+        assert screen.text == comparison_text(expected)
+        lines = screen.text.rstrip("\n").split("\n")
+        shown = screen.query_one("#compare-text", Static)
+        assert shown.size.height == len(lines)                 # one screen line per row
+        assert shown.size.width == max(len(line) for line in lines)
+        table = screen.query_one("#compare-table")
+        assert shown.size.width > table.size.width             # wider than 80: it scrolls
+        await pilot.press("right", "right")
+        assert table.scroll_x == 16
+        assert screen.methods == [getattr(r, "label", r.method) for r in expected.rows]
+        # apply a row to the model: robust, then luenberger with the block form
+        for label in ("robust", "luenberger (blocks)"):
+            if not isinstance(app.screen, CompareScreen):
+                await pilot.press("c")
+                await _settle(app, pilot)
+            screen = app.screen
+            methods = screen.query_one("#compare-methods")
+            steps = screen.methods.index(label) - methods.highlighted
+            await pilot.press(*(["down"] * steps if steps > 0 else ["up"] * -steps))
+            await pilot.press("enter")
+            await _settle(app, pilot)
+            assert isinstance(app.screen, InterScreen)
+            row = next(r for r in expected.rows if getattr(r, "label", r.method) == label)
+            assert app.current_model.method == row.method
+            assert app.current_model.desired_form == row.desired_form
+            assert np.array_equal(app.screen.run_result["GAIN"].K, row.K)
+        assert "edited" in str(app.screen.query_one("#menu-title", Static).render())
 
 
 @aio

@@ -26,10 +26,11 @@ class ConfirmQuit(Dialog[str]):
 
     def compose(self) -> ComposeResult:
         names = ", ".join(self.edited)
+        who = f"Model {names} has" if len(self.edited) == 1 else f"Models {names} have"
         with Vertical(id="confirm-box"):
             yield Static("Unsaved edits", classes="modal-title")
-            yield Static(f"Model(s) {names} have edits that are not saved.\n"
-                         f"Quit without saving?", markup=False, id="confirm-text")
+            yield Static(f"{who} edits that are not saved.\nQuit without saving?",
+                         markup=False, id="confirm-text")
             with Horizontal(id="confirm-buttons"):
                 yield Button("y: quit", id="quit", variant="error", compact=True)
                 yield Button("s: save & quit", id="save", variant="primary", compact=True)

@@ -1,39 +1,52 @@
-"""The edit line under the INTER menu: the value being typed, and the reason it was refused."""
+"""The edit line under the INTER menu: the prompt (INTER's own words and the unit), the value
+being typed, and the reason it was refused."""
 
 from __future__ import annotations
 
-from textual import on
+from rich.text import Text
+from textual import events, on
 from textual.app import ComposeResult
 from textual.binding import Binding
-from textual.containers import Vertical
+from textual.containers import Horizontal, Vertical
 from textual.message import Message
 from textual.widgets import Input, Static
+from textual.widgets.input import Selection
 
 from .inter import MenuRow
 
 
 class EditLine(Vertical):
-    """Shown while a parameter is edited.  Enter submits, escape gives up."""
+    """Shown while a parameter is edited.  Enter submits, escape gives up.
+
+    The screen feeds it keys one at a time, in the order they came (:meth:`type_key`), so that
+    keys typed faster than the app redraws — a paste, a burst from tmux — land where they were
+    meant to: the value typed replaces the old one, which is selected when the edit starts.
+    """
 
     DEFAULT_CSS = """
     EditLine { height: auto; display: none; }
     EditLine.-active { display: block; }
     EditLine #edit-prompt { height: auto; text-style: bold; }
-    EditLine Input { margin: 0; }
+    EditLine #edit-row { height: 1; }
+    EditLine Input { margin: 0; width: 1fr; }
+    EditLine #edit-unit { width: auto; padding: 0 0 0 1; text-style: italic; }
     EditLine #edit-error { height: auto; color: $error; text-style: bold; display: none; }
     EditLine #edit-error.-shown { display: block; }
     """
 
-    BINDINGS = [Binding("escape", "cancel", "cancel edit", show=True)]
+    BINDINGS = [Binding("escape", "cancel", "cancel edit", show=True,
+                        tooltip="give up the edit; the old value stays")]
 
     class Submitted(Message):
+        """Enter on the edit line: ``row`` is to get ``text``."""
+
         def __init__(self, row: MenuRow, text: str) -> None:
             super().__init__()
             self.row = row
             self.text = text
 
     class Cancelled(Message):
-        pass
+        """Escape: the edit was given up."""
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -41,16 +54,31 @@ class EditLine(Vertical):
 
     def compose(self) -> ComposeResult:
         yield Static(id="edit-prompt", markup=False)
-        yield Input(id="edit-input", compact=True)
+        with Horizontal(id="edit-row"):
+            yield Input(id="edit-input", compact=True, select_on_focus=False)
+            yield Static(id="edit-unit", markup=False)
         yield Static(id="edit-error", markup=False)
 
-    def start(self, row: MenuRow, unit: str = "") -> None:
+    @property
+    def input(self) -> Input:
+        return self.query_one("#edit-input", Input)
+
+    def start(self, row: MenuRow, extra: str = "") -> None:
+        """Edit ``row``: its prompt, its value selected (typing replaces it, as INTER asked)."""
         self.row = row
-        prompt = f"{row.key}-ENTER THE {row.label}" + (f" ({unit})" if unit else "")
+        unit = row.shown_unit
+        prompt = Text(f"{row.key}-" if row.key else "")
+        prompt.append(f"ENTER THE {row.label}")
+        if unit:
+            prompt.append(f" ({unit})")
+        if extra:
+            prompt.append(f"\n{extra}", style="dim not bold")
         self.query_one("#edit-prompt", Static).update(prompt)
+        self.query_one("#edit-unit", Static).update(unit)
         self.refuse(None)
-        inp = self.query_one(Input)
-        inp.value = row.edit_text       # selected on focus: typing replaces it, as INTER asked
+        inp = self.input
+        inp.value = row.edit_text
+        inp.selection = Selection(0, len(row.edit_text))
         self.add_class("-active")
         inp.focus()
 
@@ -64,9 +92,40 @@ class EditLine(Vertical):
     def active(self) -> bool:
         return self.has_class("-active")
 
+    @property
+    def text(self) -> str:
+        return self.input.value
+
     def stop(self) -> None:
         self.remove_class("-active")
         self.row = None
+
+    async def type_key(self, event: events.Key) -> bool:
+        """Apply one key to the value now (not through the message queue); True when it is an
+        editing key (a character, backspace, delete, ←, →, home, end …)."""
+        inp = self.input
+        if event.is_printable and event.character is not None:
+            selection = inp.selection
+            if selection.is_empty:
+                inp.insert_text_at_cursor(event.character)
+            else:
+                inp.replace(event.character, *selection)
+            return True
+        for binding in inp._bindings.key_to_bindings.get(event.key, ()):
+            if binding.action in ("submit",):
+                return False
+            await inp.run_action(binding.action)
+            return True
+        return False
+
+    def paste(self, text: str) -> None:
+        """Put pasted text in place of the selection (one line)."""
+        inp = self.input
+        selection = inp.selection
+        if selection.is_empty:
+            inp.insert_text_at_cursor(text)
+        else:
+            inp.replace(text, *selection)
 
     @on(Input.Submitted)
     def _submitted(self, event: Input.Submitted) -> None:

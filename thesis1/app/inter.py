@@ -2,14 +2,18 @@
 
 Subroutine INTER (Appendix III) asks for fifteen numbers: 1–8 the bearing, 9–12 the desired poles
 a ± bj, c, d, 13–15 the output switches, then lists them and asks "DO YOU WANT TO CHANGE ANY
-VARIABLE ?".  :func:`menu_rows` gives that listing for any model; :func:`apply_edit` turns what
-the user typed into a new model through :meth:`~thesis1.models.Model.with_values`, which
-validates it exactly as a models file is validated (a bad value raises
-:class:`~thesis1.models.ModelError` and the old model stays as it was).
+VARIABLE ?".  :func:`menu_rows` gives that listing for any model, followed by what THESIS1 fixed
+in its code and a models file may set: the placement method, DEIG's desired form and the RUN1 /
+RUN2 settings (dt, steps, x0, reference).  :func:`apply_edit` turns what the user typed into a
+new model through :meth:`~thesis1.models.Model.with_values`, which validates it exactly as a
+models file is validated (a bad value raises :class:`~thesis1.models.ModelError` and the old
+model stays as it was).
 
-The labels keep the Fortran's wording and spelling ("IMAGINER PART …").  Where THESIS1's four
-pole entries cannot hold a pole set (not of the form a ± bj, c, d), rows 9–12 become one row
-holding the whole list; a general (A, B) model lists its matrices in place of rows 1–8.
+The labels keep the Fortran's wording and spelling ("IMAGINER PART …"); each row also carries
+shorter labels made of whole words, for a narrow menu.  Where THESIS1's four pole entries cannot
+hold a pole set (not of the form a ± bj, c, d), rows 9–12 become one row holding the whole list;
+any of rows 9–12 also takes a whole list.  A general (A, B) model lists its matrices in place of
+rows 1–8.
 
 Plain module: no Textual import.
 """
@@ -21,17 +25,18 @@ import tomllib
 from dataclasses import dataclass
 from typing import Any, Sequence
 
-from ..models import INTER_PARAMETERS, Model, ModelError, format_pole
+from ..models import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
 
 __all__ = ["MenuRow", "menu_rows", "dominant_form", "apply_edit", "toggle", "pole_text",
-           "number_text", "POLE_LABELS", "SWITCH_LABELS"]
+           "number_text", "keep_index", "POLE_LABELS", "SWITCH_LABELS", "POLE_KINDS"]
 
-#: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN").
+#: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN"), with
+#: shorter labels of whole words for a narrow menu.
 POLE_LABELS = (
-    (9, "REAL PART OF DESIRED DOMINANT POLES"),
-    (10, "IMAGINER PART OF DOMINANT POLES (+)"),
-    (11, "THIRD REAL DESIRED POLE"),
-    (12, "FOURTH REAL DESIRED POLE"),
+    (9, "REAL PART OF DESIRED DOMINANT POLES", ("REAL PART OF DOMINANT POLES", "REAL PART")),
+    (10, "IMAGINER PART OF DOMINANT POLES (+)", ("IMAGINARY PART (+)", "IMAG PART (+)", "IMAG PART")),
+    (11, "THIRD REAL DESIRED POLE", ("THIRD POLE",)),
+    (12, "FOURTH REAL DESIRED POLE", ("FOURTH POLE",)),
 )
 #: INTER 13–15 and the model fields they set.
 SWITCH_LABELS = (
@@ -39,18 +44,41 @@ SWITCH_LABELS = (
     (14, "GRAPHICAL OUTPUT", "graphical_output"),
     (15, "PLOTTER OUTPUT", "plotter_output"),
 )
+_SWITCH_SHORT = {13: ("NUMERICAL",), 14: ("GRAPHICAL",), 15: ("PLOTTER",)}
+#: INTER 1–8: shorter labels (whole words) of the Fortran's prompts, longest first.
+_ROTOR_SHORT = {
+    "land_length": ("LAND LENGTH",),
+    "radius": ("JOURNAL RADIUS", "RADIUS"),
+    "clearance": ("CLEARANCE, HOUSING–JOURNAL", "CLEARANCE"),
+    "attitude_angle": ("ATTITUDE ANGLE", "ATTITUDE"),
+    "eccentricity": ("ECCENTRICITY RATIO", "ECCENTRICITY"),
+    "spring_stiffness": ("RETAINER SPRING STIFFNESS", "SPRING STIFFNESS", "STIFFNESS"),
+    "mass": ("MASS PER LAND", "MASS"),
+    "viscosity": ("VISCOSITY",),
+}
 POLE_UNIT = "1/s"
+#: The row kinds that edit the desired poles (INTER 9–12).
+POLE_KINDS = ("pole_real", "pole_imag", "pole3", "pole4", "poles")
+_RUN_FIELDS = (
+    ("dt", "TIME STEP dt", ("STEP dt",), "s"),
+    ("steps", "NUMBER OF STEPS", ("STEPS",), ""),
+    ("x0", "INITIAL STATE x0", ("x0",), ""),
+    ("reference", "REFERENCE STEP r OF THE OUTPUTS", ("REFERENCE r",), ""),
+)
 
 
 @dataclass(frozen=True)
 class MenuRow:
     """One line of the INTER menu.
 
-    ``key`` is what the menu numbers it ("3", "9-12", "A"); ``kind`` says how it is edited:
-    "number" (INTER 1–8), "pole_real", "pole_imag", "pole3", "pole4" (9–12 of a ± bj, c, d),
-    "poles" (9–12 as one list), "matrix" (A, B, C of a general system), "switch" (13, 14) and
-    "plotter" (15).  ``field`` is the TOML field it changes; ``edit_text`` what the edit line
-    starts with.
+    ``key`` is what the menu numbers it ("3", "9-12", "A"; "" for the rows beyond INTER's
+    fifteen); ``kind`` says how it is edited: "number" (INTER 1–8), "pole_real", "pole_imag",
+    "pole3", "pole4" (9–12 of a ± bj, c, d), "poles" (9–12 as one list), "matrix" (A, B, C of a
+    general system), "switch" (13, 14), "plotter" (15), "choice" (the method, the desired form)
+    and "run" (a RUN1/RUN2 setting; ``field`` is "run1.dt" and so on).  ``edit_text`` is what
+    the edit line starts with.  ``short`` holds shorter labels (whole words, longest first);
+    ``default`` says the value is THESIS1's, not written in the file; ``choices`` lists what a
+    "choice" row takes; ``hint`` is a line for the detail under the menu.
     """
 
     key: str
@@ -60,6 +88,10 @@ class MenuRow:
     kind: str
     field: str
     edit_text: str
+    short: tuple[str, ...] = ()
+    default: bool = False
+    choices: tuple[str, ...] = ()
+    hint: str = ""
 
     @property
     def number(self) -> int | None:
@@ -70,6 +102,25 @@ class MenuRow:
     @property
     def is_toggle(self) -> bool:
         return self.kind in ("switch", "plotter")
+
+    @property
+    def is_pole(self) -> bool:
+        return self.kind in POLE_KINDS
+
+    @property
+    def beyond_inter(self) -> bool:
+        """A row THESIS1's INTER did not ask for (method, desired form, RUN settings)."""
+        return self.kind in ("choice", "run")
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """The label, then the shorter ones."""
+        return (self.label,) + self.short
+
+    @property
+    def shown_unit(self) -> str:
+        """The unit as the menu shows it: nothing for a ratio (a "-" reads like a minus)."""
+        return "" if self.unit == "-" else self.unit
 
 
 def number_text(v: float) -> str:
@@ -89,6 +140,10 @@ def _complex_text(z: complex) -> str:
 def pole_text(poles: Sequence[complex]) -> str:
     """A pole list as one line: "-1+0.5j, -1-0.5j, -1.25, -1.5"."""
     return ", ".join(_complex_text(p) for p in poles)
+
+
+def _vector_text(v: Sequence[float]) -> str:
+    return ", ".join(number_text(x) for x in v)
 
 
 def _matrix_text(rows: Sequence[Sequence[float]]) -> str:
@@ -111,8 +166,65 @@ def dominant_form(poles: Sequence[complex]) -> tuple[float, float, float, float]
     return upper[0].real, upper[0].imag, real[0], real[1]
 
 
+def _run_rows(model: Model) -> list[MenuRow]:
+    """RUN1 and RUN2: dt, steps, x0 (and RUN2's reference when the model has C).  A value the
+    file does not set shows THESIS1's default for this model (the System's RUN plan)."""
+    rows = []
+    system = getattr(model, "system", None)
+    for stage in ("run1", "run2"):
+        settings = getattr(model, stage)
+        plan = getattr(system, stage, None)
+        for key, label, short, unit in _RUN_FIELDS:
+            if key == "reference" and (stage == "run1" or model.C is None):
+                continue
+            value = getattr(settings, key)
+            default = value is None
+            if default and key != "reference" and plan is not None:
+                value = getattr(plan, key)
+            if value is None:
+                text = "none" if key == "reference" else "default"
+                edit = ""
+            elif key in ("x0", "reference"):
+                text = edit = _vector_text(value) if not default else \
+                    ", ".join(f"{x:.6g}" for x in value)
+            elif key == "steps":
+                text = edit = str(int(value))
+            else:
+                text = edit = number_text(value)
+            if default:
+                edit = ""
+            name = stage.upper()
+            hint = ("THESIS1's default; type a value to set it" if default and key != "reference"
+                    else "an empty value restores THESIS1's default" if key != "reference"
+                    else "an empty value removes the reference step")
+            if key == "x0":
+                hint = f"{model.n} numbers (" + ", ".join(
+                    s + (f" {u}" if u else "")
+                    for s, u in zip(getattr(system, "state_labels", ()),
+                                    getattr(system, "state_units", ()))) + "); " + hint
+            rows.append(MenuRow("", f"{name} {label}", unit, text, "run", f"{stage}.{key}",
+                                edit, short=tuple(f"{name} {s}" for s in short),
+                                default=default, hint=hint))
+    return rows
+
+
+def _beyond_inter(model: Model) -> list[MenuRow]:
+    """What THESIS1 fixed in its code: the placement method, DEIG's desired form, RUN1/RUN2."""
+    rows = [MenuRow("", "PLACEMENT METHOD", "", model.method, "choice", "method", model.method,
+                    short=("METHOD",), default=model.method == METHODS[0], choices=METHODS,
+                    hint=" | ".join(METHODS))]
+    form = getattr(model, "desired_form", None)
+    if form is not None:
+        rows.append(MenuRow("", "DESIRED FORM OF DEIG", "", form, "choice", "desired_form",
+                            form, short=("DESIRED FORM",), default=form == DESIRED_FORMS[0],
+                            choices=DESIRED_FORMS,
+                            hint="companion: one block (THESIS1) | blocks: one per input"))
+    return rows + _run_rows(model)
+
+
 def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
-    """The INTER menu of ``model`` with its pole set ``pole_set`` (1-based)."""
+    """The INTER menu of ``model`` with its pole set ``pole_set`` (1-based): INTER 1–15, then
+    the method, the desired form and the RUN1/RUN2 settings."""
     rows: list[MenuRow] = []
     if model.is_rotor:
         r = model.rotor
@@ -120,31 +232,62 @@ def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
             v = getattr(r, field)
             u = r.angle_unit if field == "attitude_angle" else unit
             rows.append(MenuRow(str(num), label, u, number_text(v), "number", field,
-                                number_text(v)))
+                                number_text(v), short=_ROTOR_SHORT.get(field, ())))
     else:
-        names = (("A", "DYNAMIC MATRIX"), ("B", "INPUT MATRIX"), ("C", "OUTPUT MATRIX"))
-        for key, label in names:
+        names = (("A", "DYNAMIC MATRIX", "DYNAMIC"), ("B", "INPUT MATRIX", "INPUT"),
+                 ("C", "OUTPUT MATRIX", "OUTPUT"))
+        for key, label, short in names:
             value = getattr(model, key)
             if value is None:
                 continue
             shape = f"{len(value)}×{len(value[0])}"
             rows.append(MenuRow(key, f"{label} ({shape})", "", _matrix_text(value), "matrix",
-                                key, _matrix_text(value)))
+                                key, _matrix_text(value), short=(f"{short} ({shape})", short),
+                                hint="a list of rows like [[0, 1], [-2, -3]]"))
     poles = model.pole_sets[pole_set - 1]
     form = dominant_form(poles)
+    hint = 'or the whole list: "-2, -2, -2, -2", "-1+0.5j, -1-0.5j, -1.25, -1.5"'
     if form is not None:
         kinds = ("pole_real", "pole_imag", "pole3", "pole4")
-        for (num, label), kind, v in zip(POLE_LABELS, kinds, form):
+        for (num, label, short), kind, v in zip(POLE_LABELS, kinds, form):
             rows.append(MenuRow(str(num), label, POLE_UNIT, number_text(v), kind, "pole_sets",
-                                number_text(v)))
+                                number_text(v), short=short, hint=hint))
     else:
         rows.append(MenuRow("9-12", f"DESIRED POLES ({len(poles)}, as a list)", POLE_UNIT,
-                            pole_text(poles), "poles", "pole_sets", pole_text(poles)))
+                            pole_text(poles), "poles", "pole_sets", pole_text(poles),
+                            short=(f"POLES ({len(poles)})", "POLES"),
+                            hint="the whole list, complex poles with their conjugates"))
     for num, label, field in SWITCH_LABELS:
         on = bool(getattr(model, field))
         rows.append(MenuRow(str(num), label, "", "yes" if on else "no",
-                            "plotter" if num == 15 else "switch", field, ""))
-    return rows
+                            "plotter" if num == 15 else "switch", field, "",
+                            short=_SWITCH_SHORT[num]))
+    return rows + _beyond_inter(model)
+
+
+def keep_index(old: Sequence[MenuRow], index: int | None, new: Sequence[MenuRow]) -> int:
+    """Where the highlight goes when the rows change from ``old`` to ``new``.
+
+    The same row (by key and field) when it is still there; a pole row stays on the poles
+    when 9–12 change shape (four rows ↔ one list); otherwise the same position.
+    """
+    if not new:
+        return 0
+    if index is None or not 0 <= index < len(old):
+        return min(index or 0, len(new) - 1)
+    row = old[index]
+    for i, r in enumerate(new):
+        if r.key == row.key and r.field == row.field and r.kind == row.kind:
+            return i
+    if row.is_pole:
+        poles = [i for i, r in enumerate(new) if r.is_pole]
+        if poles:
+            offset = int(row.key) - 9 if row.key.isdigit() else 0
+            return poles[min(offset, len(poles) - 1)]
+    for i, r in enumerate(new):
+        if r.key == row.key and r.field == row.field:
+            return i
+    return min(index, len(new) - 1)
 
 
 def _number(model: Model, field: str, text: str) -> float:
@@ -158,16 +301,20 @@ def _number(model: Model, field: str, text: str) -> float:
     return v
 
 
-def _parse_pole_list(text: str) -> list[Any]:
-    """ "-1+0.5j, -1-0.5j, -1.25" → ["-1+0.5j", "-1-0.5j", -1.25] (the engine parses them)."""
+def _tokens(text: str) -> list[str]:
     body = text.strip()
     if body.startswith("[") and body.endswith("]"):
         body = body[1:-1]
+    parts = body.replace(";", ",").split(",")
+    if len(parts) == 1:
+        parts = body.split()
+    return [t.strip().strip("\"'") for t in parts if t.strip().strip("\"'")]
+
+
+def _parse_pole_list(text: str) -> list[Any]:
+    """ "-1+0.5j, -1-0.5j, -1.25" → ["-1+0.5j", "-1-0.5j", -1.25] (the engine parses them)."""
     out: list[Any] = []
-    for token in body.replace(";", ",").split(","):
-        token = token.strip().strip("\"'")
-        if not token:
-            continue
+    for token in _tokens(text):
         try:
             out.append(float(token))
         except ValueError:
@@ -175,10 +322,61 @@ def _parse_pole_list(text: str) -> list[Any]:
     return out
 
 
+def _is_pole_list(text: str) -> bool:
+    """Whether what was typed on one of rows 9–12 is a whole pole list, not one number."""
+    body = text.strip()
+    try:
+        float(body)
+        return False
+    except ValueError:
+        pass
+    return any(c in body for c in ",;[]j") or len(body.split()) > 1
+
+
 def _with_pole_set(model: Model, pole_set: int, poles: Sequence[Any]) -> Model:
     sets: list[list[Any]] = [[format_pole(p) for p in s] for s in model.pole_sets]
     sets[pole_set - 1] = list(poles)
+    if len(sets) == 1:
+        return model.with_values(poles=sets[0])
     return model.with_values(pole_sets=sets)
+
+
+def _vector(text: str) -> list[Any] | None:
+    out: list[Any] = []
+    for token in _tokens(text):
+        try:
+            out.append(float(token))
+        except ValueError:
+            out.append(token)          # the engine says what is wrong with it
+    return out or None
+
+
+def _run_value(key: str, text: str) -> Any:
+    body = text.strip()
+    if not body:
+        return None
+    if key in ("x0", "reference"):
+        return _vector(body)
+    if key == "steps":
+        try:
+            return int(body)
+        except ValueError:
+            pass
+    try:
+        return float(body)
+    except ValueError:
+        return body
+
+
+def _with_run_setting(model: Model, field: str, text: str) -> Model:
+    stage, key = field.split(".")
+    table = dict(model.to_dict().get(stage) or {})
+    value = _run_value(key, text)
+    if value is None:
+        table.pop(key, None)
+    else:
+        table[key] = value
+    return model.with_values(**{stage: table or None})
 
 
 def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
@@ -200,7 +398,7 @@ def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
                              f"got {text.strip()!r}", model=model.name, field=row.field) \
                 from None
         return model.with_values(**{row.field: value})
-    if row.kind == "poles":
+    if row.kind == "poles" or (row.is_pole and _is_pole_list(text)):
         return _with_pole_set(model, pole_set, _parse_pole_list(text))
     if row.kind in ("pole_real", "pole_imag", "pole3", "pole4"):
         form = dominant_form(model.pole_sets[pole_set - 1])
@@ -224,6 +422,10 @@ def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
             d = v
         pair = [format_pole(complex(a, b)), format_pole(complex(a, -b))]
         return _with_pole_set(model, pole_set, pair + [c, d])
+    if row.kind == "choice":
+        return model.with_values(**{row.field: text.strip()})
+    if row.kind == "run":
+        return _with_run_setting(model, row.field, text)
     if row.is_toggle:
         return toggle(model, row)
     raise ValueError(f"row {row.key} cannot be edited")

@@ -1,4 +1,7 @@
-"""`s`: save the parameters back to the models file, or to a new file the user names."""
+"""`s`: save the parameters back to the models file, or to a new file the user names.
+
+The models that come with thesis1 (its own data/models.toml) are never written: the dialog
+offers a copy in the current folder instead."""
 
 from __future__ import annotations
 
@@ -14,24 +17,42 @@ from .dialog import Dialog
 
 
 class SaveDialog(Dialog[str | None]):
-    """Asks for the file (default: the one the models came from).  Another file that exists
-    is only overwritten after a second enter."""
+    """Asks for the file: the one the models came from or, for the bundled models, a copy
+    ``proposal`` in the current folder.  Another file that exists is only overwritten after a
+    second enter; the bundled file is refused."""
 
     BINDINGS = [Binding("escape", "dismiss_none", "cancel")]
 
-    def __init__(self, source: str) -> None:
+    def __init__(self, source: str, proposal: str | None = None,
+                 protected: Path | None = None) -> None:
         super().__init__()
         self.source = source
+        self.proposal = proposal or source
+        self.protected = protected
         self._confirmed: str | None = None
 
     def compose(self) -> ComposeResult:
         with Vertical(id="save-box"):
-            yield Static("Save parameters — enter saves, escape cancels", classes="modal-title")
-            yield Static("The edited [[model]] tables are updated in place; comments and "
-                         "layout are kept.  Name another file to save a copy.",
-                         classes="note", markup=False)
-            yield Input(value=self.source, id="save-path")
+            yield Static("Save parameters", classes="modal-title")
+            if self.protected is not None:
+                note = (f"These are the models that come with thesis1 ({self.source}): "
+                        f"they are not written.  Save a copy in the current folder (or name "
+                        f"another file); the app then edits the copy.")
+            else:
+                note = (f"The edited [[model]] tables of {self.source} are updated in place; "
+                        f"comments, layout and the numbers as written are kept.  Name another "
+                        f"file to save a copy (the app then edits the copy).")
+            yield Static(note, classes="note", markup=False)
+            yield Input(value=self.proposal, id="save-path", select_on_focus=False)
             yield Static("", id="save-warning", markup=False)
+
+    def _is_protected(self, target: Path) -> bool:
+        if self.protected is None:
+            return False
+        try:
+            return target.resolve() == self.protected.resolve()
+        except OSError:
+            return False
 
     @on(Input.Submitted)
     def _submitted(self, event: Input.Submitted) -> None:
@@ -44,6 +65,10 @@ class SaveDialog(Dialog[str | None]):
         target = Path(text).expanduser()
         if target.is_dir():
             warn.update(f"{text} is a directory: give a file name")
+            return
+        if self._is_protected(target):
+            warn.update(f"{text} is thesis1's own data file: give a file in your folder, "
+                        f"e.g. {self.proposal}")
             return
         same = target.resolve() == Path(self.source).resolve()
         if target.exists() and not same and self._confirmed != text:

@@ -1,55 +1,100 @@
-"""The stage bar: ABMAT · EIGEN · RUN1 · … · RUN2, the stage being read marked."""
+"""The stage bar: ABMAT · EIGEN · RUN1 · … · RUN2, the stage being read marked, the stages whose
+check failed or that warned marked too; a click on a name goes to that stage."""
 
 from __future__ import annotations
 
+from typing import Mapping, Sequence
+
 from rich.text import Text
+from textual import events
+from textual.message import Message
 from textual.widget import Widget
 
 from ..stages import STAGE_NAMES
 
+#: What the bar appends to a stage's name: a failed check or a stopped run, a warning.
+MARKS = {"failed": "✗", "warning": "!"}
+
 
 class StageBar(Widget):
-    """THESIS1's stages in its order; the current one reversed, unreached ones dimmed and the
-    one that stopped the run in red."""
+    """THESIS1's stages in its order; the current one reversed, unreached ones dimmed, the one
+    that stopped the run or whose check failed in red with ✗, one that warned in yellow
+    with !."""
 
     DEFAULT_CSS = """
     StageBar { height: 1; width: 1fr; }
     """
 
+    class Selected(Message):
+        """A stage name was clicked: show ``stage``."""
+
+        def __init__(self, stage: str) -> None:
+            super().__init__()
+            self.stage = stage
+
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
+        self.names: tuple[str, ...] = STAGE_NAMES
         self.index = 0
         self.reached: frozenset[str] = frozenset()
-        self.failed: str | None = None
+        self.problems: Mapping[str, str] = {}
+        self.stopped = False
         self.busy = False
+        self._spans: list[tuple[int, int, str]] = []
 
-    def show(self, index: int, reached: frozenset[str], failed: str | None,
-             busy: bool) -> None:
-        self.index, self.reached, self.failed, self.busy = index, reached, failed, busy
+    def show(self, names: Sequence[str], index: int, reached: frozenset[str],
+             problems: Mapping[str, str], busy: bool, stopped: bool = False) -> None:
+        """``names``: the stages of the model, ``index`` the one shown; ``problems``: stage →
+        "failed" or "warning"; ``stopped``: the run stopped (the stages after the failed one
+        are struck through)."""
+        self.names = tuple(names)
+        self.index, self.reached, self.busy = index, reached, busy
+        self.problems, self.stopped = dict(problems), stopped
         self.refresh()
 
     @property
     def current(self) -> str:
-        return STAGE_NAMES[self.index]
+        return self.names[self.index]
+
+    @property
+    def failed(self) -> str | None:
+        """The first stage marked failed, or None."""
+        return next((s for s in self.names if self.problems.get(s) == "failed"), None)
 
     def render(self) -> Text:
         width = self.size.width or 80
-        sep = " · " if width >= 78 else "·"
+        names = sum(len(n) for n in self.names) + sum(len(MARKS.get(p, ""))
+                                                       for p in self.problems.values())
+        gaps = len(self.names) - 1
+        busy = 12 if self.busy else 0
+        wide = names + 3 * gaps + 2 + busy <= width
+        sep = " · " if wide else ("·" if names + gaps + busy <= width else "")
         out = Text(no_wrap=True, overflow="ellipsis")
-        for i, name in enumerate(STAGE_NAMES):
-            if i:
+        self._spans = []
+        for i, name in enumerate(self.names):
+            if i and sep:
                 out.append(sep, style="dim")
+            problem = self.problems.get(name)
+            label = name + MARKS.get(problem, "")
+            style = ""
+            if problem == "failed":
+                style = "bold red"
+            elif problem == "warning":
+                style = "bold yellow"
+            elif name not in self.reached:
+                style = "dim strike" if self.stopped else "dim"
             if i == self.index:
-                style = "bold reverse"
-                if name == self.failed:
-                    style += " red"
-                out.append(f"[{name}]" if width >= 76 else name, style=style)
-            elif name == self.failed:
-                out.append(name, style="bold red")
-            elif name in self.reached:
-                out.append(name)
-            else:
-                out.append(name, style="dim strike" if self.failed else "dim")
+                style = (style + " bold reverse").strip()
+                label = f"[{label}]" if wide else label
+            start = len(out)
+            out.append(label, style=style)
+            self._spans.append((start, len(out), name))
         if self.busy:
-            out.append("  computing…", style="italic")
+            out.append("  computing…" if len(out) + 12 <= width else " …", style="italic")
         return out
+
+    def on_click(self, event: events.Click) -> None:
+        for start, end, name in self._spans:
+            if start <= event.x < end:
+                self.post_message(self.Selected(name))
+                return

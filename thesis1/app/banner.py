@@ -1,0 +1,125 @@
+"""The banner over the stage panel: what in the last run failed or warned, until the next run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+from rich.text import Text
+from textual import events
+from textual.message import Message
+from textual.widget import Widget
+
+from ..stages import STAGE_NAMES, Role, Run
+from .stage_bar import MARKS
+
+MAX_LINES = 3
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing the user must not miss: ``stage`` (its name), ``severity`` ("failed" or
+    "warning") and the stage's own words."""
+
+    stage: str
+    severity: str
+    text: str
+
+
+def run_problems(run: Run | None) -> list[Problem]:
+    """What the banner and the stage bar show for ``run``: a stage that stopped the run, a
+    check that did not pass (a section of role VERDICT with ``ok`` False: "failed" when the
+    stage's result is not ``ok`` either, else "warning"), and every WARNING section."""
+    if run is None:
+        return []
+    out: list[Problem] = []
+    for name, result in run.stages.items():
+        try:
+            sections = result.sections()
+        except Exception:           # a presenter's problem must not hide the others
+            continue
+        for s in sections:
+            if s.role == Role.VERDICT and s.ok is False:
+                severity = "failed" if getattr(result, "ok", False) is False else "warning"
+                out.append(Problem(name, severity, str(s.value)))
+            elif s.role == Role.WARNING:
+                out.append(Problem(name, "warning", str(s.value)))
+    if run.error:
+        head = run.error.split(":", 1)[0]
+        stage = head if head in STAGE_NAMES else next(
+            (s for s in getattr(run, "stage_names", STAGE_NAMES) if s not in run),
+            STAGE_NAMES[-1])
+        out.insert(0, Problem(stage, "failed", run.error))
+    return out
+
+
+def stage_marks(problems: Sequence[Problem]) -> dict[str, str]:
+    """Stage → its worst problem ("failed" over "warning")."""
+    marks: dict[str, str] = {}
+    for p in problems:
+        if marks.get(p.stage) != "failed":
+            marks[p.stage] = p.severity
+    return marks
+
+
+class Banner(Widget):
+    """One line per problem (✗ failed, ! warning), the worst first; a click on a line shows
+    its stage.  Hidden when the run had none."""
+
+    DEFAULT_CSS = """
+    Banner { height: auto; display: none; padding: 0 1; text-wrap: nowrap;
+             text-overflow: ellipsis; }
+    Banner.-shown { display: block; }
+    Banner.-failed { background: $error 35%; }
+    Banner.-warning { background: $warning 25%; }
+    """
+
+    class Selected(Message):
+        """A line of the banner was clicked: show ``stage``."""
+
+        def __init__(self, stage: str) -> None:
+            super().__init__()
+            self.stage = stage
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.problems: list[Problem] = []
+
+    def show(self, problems: Sequence[Problem]) -> None:
+        order = {"failed": 0, "warning": 1}
+        self.problems = sorted(problems, key=lambda p: order.get(p.severity, 2))
+        self.set_class(bool(self.problems), "-shown")
+        worst = self.problems[0].severity if self.problems else None
+        self.set_class(worst == "failed", "-failed")
+        self.set_class(worst == "warning", "-warning")
+        self.refresh(layout=True)
+
+    def _lines(self) -> list[Text]:
+        out = []
+        shown = self.problems if len(self.problems) <= MAX_LINES else \
+            self.problems[: MAX_LINES - 1]
+        for p in shown:
+            t = Text(no_wrap=True, overflow="ellipsis")
+            t.append(f"{MARKS.get(p.severity, '')} ", style="bold")
+            text = p.text if p.text.startswith(f"{p.stage}:") else f"{p.stage}: {p.text}"
+            t.append(text, style="bold" if p.severity == "failed" else "")
+            out.append(t)
+        rest = len(self.problems) - len(shown)
+        if rest:
+            stages = ", ".join(dict.fromkeys(p.stage for p in self.problems[len(shown):]))
+            out.append(Text(f"… and {rest} more ({stages}): the stage bar marks them",
+                            style="italic", no_wrap=True, overflow="ellipsis"))
+        return out
+
+    def get_content_height(self, container, viewport, width: int) -> int:
+        return len(self._lines())
+
+    def render(self) -> Text:
+        return Text("\n").join(self._lines())
+
+    def on_click(self, event: events.Click) -> None:
+        y = event.y
+        if 0 <= y < len(self.problems) and y < MAX_LINES:
+            lines = self._lines()
+            if y < len(lines) and not lines[y].plain.startswith("…"):
+                self.post_message(self.Selected(self.problems[y].stage))
