@@ -10,6 +10,7 @@
 4. the terminal app — edit → recomputed → redrawn (bench_app.py, run as it is)
 5. numerical honesty — the companion form's pole error against n (bench_numerics.py)
 6. memory — peak RSS of long runs against their traces; the JSON encoder (bench_memory.py)
+7. sweep — a 100,000-point bearing sweep vs a bare numpy script (bench_sweep.py)
 
 Every time is a median of at least five repetitions, measured in the same run; the machine and
 the library versions head the file.
@@ -32,6 +33,7 @@ import bench_memory  # noqa: E402
 import bench_numerics  # noqa: E402
 import bench_placement  # noqa: E402
 import bench_propagation  # noqa: E402
+import bench_sweep  # noqa: E402
 from _common import machine  # noqa: E402
 
 
@@ -57,31 +59,34 @@ def main() -> int:
     parts = [f"# thesis1 benchmarks\n\n{datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC — "
              f"{machine()}\n"]
 
-    print("1/5 batch …", file=sys.stderr)
+    print("1/7 batch …", file=sys.stderr)
     parts.append("## 1. Batch: the eight thesis cases, whole process\n\n"
                  + bench_batch.table(bench_batch.measure(reps)))
-    print("2/5 propagation …", file=sys.stderr)
+    print("2/7 propagation …", file=sys.stderr)
     parts.append("## 2. Propagation: RUN2\n\n"
                  + bench_propagation.table(bench_propagation.measure(max(reps, 25))))
-    print("3/5 placement …", file=sys.stderr)
+    print("3/7 placement …", file=sys.stderr)
     parts.append("## 3. Placement: random controllable systems\n\n"
                  f"{systems} seeded systems per (n, m); time = median per gain; error = largest "
                  "relative pole error, median / worst.\n\n"
                  + bench_placement.table(bench_placement.measure(systems)))
-    print("4/5 app …", file=sys.stderr)
+    print("4/7 app …", file=sys.stderr)
     parts.append("## 4. The terminal app: edit → recomputed → redrawn (Model III)\n\n"
                  + app_section(max(reps, 5)))
-    print("5/5 numerical honesty …", file=sys.stderr)
+    print("5/7 numerical honesty …", file=sys.stderr)
     honesty = bench_numerics.measure(systems)
     parts.append("## 5. Numerical honesty: the companion form against n\n\n"
                  + "\n".join(bench_numerics.table(honesty, f)
                              for f in bench_numerics.FAMILIES))
-    print("6/6 memory …", file=sys.stderr)
+    print("6/7 memory …", file=sys.stderr)
     encode, size = bench_memory.encode_time(reps)
     parts.append("## 6. Memory: peak RSS against the traces held\n\n"
                  + bench_memory.table(bench_memory.measure())
                  + f"\nThe JSON document of data/models.toml ({size / 1e6:.1f} MB) is encoded "
                    f"by orjson in {encode * 1e3:.1f} ms (median of {reps}).\n")
+    print("7/7 sweep …", file=sys.stderr)
+    parts.append("## 7. Sweep: 100,000 clearances, whole process\n\n"
+                 + bench_sweep.table(bench_sweep.measure(reps)))
     parts.append(f"\n(all of it in {time.perf_counter() - t0:.0f} s)\n")
     text = "\n".join(parts)
     Path(args.out).write_text(text, encoding="utf-8")
