@@ -137,3 +137,30 @@ def test_stage_matrices_fit_together(models):
     # Closing the loop in z: Â + B̂ K̂ is the desired companion matrix (eq. 2.71).
     np.testing.assert_allclose(A_hat + r["ATRA"].B_hat @ r["GAIN"].K_hat, r["DEIG"].desired,
                                atol=1e-6)
+
+
+def test_gain_says_its_sign_and_the_lectures_K(models):
+    """The double integrator states the lecture's convention: GAIN shows K = [2, 3] of
+    u = −K z beside the thesis's [−2, −3] of u = K x + v; the rotor says why DIFFERENCE and
+    GAIN MATRIX coincide (B̂ₘ = I: T = M·I and B = [0, 1/M]ᵀ per input)."""
+    r = run(models["double-integrator"])
+    g = r["GAIN"]
+    assert np.allclose(g.K, [[-2.0, -3.0]]) and np.allclose(g.K_lecture, [[2.0, 3.0]])
+    headings = [s.heading for s in g.sections()]
+    assert "GAIN IN THE LECTURE'S SIGN (u = -K x)" in headings
+    assert g.to_json()["K_lecture"] == [[2.0, 3.0]]
+    notes = [s.value for s in g.sections() if s.heading == "NOTE"]
+    assert notes[0].startswith("sign convention: u = K x + v (eq. 2.69)")
+    rotor = run(models["III"], 2)["GAIN"]
+    assert np.array_equal(rotor.difference, rotor.K_hat[:, :4]) and rotor.B_m_identity
+    assert "K_lecture" not in rotor.to_json()
+    assert any("DIFFERENCE and the GAIN MATRIX are the same" in s.value
+               for s in rotor.sections() if s.heading == "NOTE")
+    # two inputs with a coupled crate: B̂ₘ is unit upper triangular, not I (Luenberger's form)
+    from thesis_data import system_model
+
+    rng = np.random.default_rng(3)
+    g = run(system_model(rng.standard_normal((5, 5)), rng.standard_normal((5, 2)),
+                         [-1, -2, -3, -4, -5]))["GAIN"]
+    assert not g.B_m_identity
+    assert not any("are the same" in s.value for s in g.sections() if s.heading == "NOTE")

@@ -173,12 +173,13 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
     assert METHODS == ("luenberger", "ackermann", "direct", "modal", "robust")
     # the Model's defaults are the schema's
     fields = {f.name: f.default for f in dataclasses.fields(Model)}
-    for key in ("description", "selection", "method", "desired_form", "numerical_output",
-                "graphical_output", "plotter_output"):
+    for key in ("description", "selection", "method", "desired_form", "convention",
+                "numerical_output", "graphical_output", "plotter_output"):
         assert fields[key] == DEFAULTS[key]
     assert DEFAULTS == {"description": "", "angle_unit": "deg", "film": "pi",
                         "selection": "rows", "method": "luenberger",
-                        "desired_form": "companion", "numerical_output": True,
+                        "desired_form": "companion", "convention": "thesis",
+                        "numerical_output": True,
                         "graphical_output": True, "plotter_output": False}
     assert store._DEFAULTS == DEFAULTS
     # every key is allowed exactly where its group says

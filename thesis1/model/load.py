@@ -69,6 +69,7 @@ class Model:
     direct_q: tuple[float, ...] | None = None
     direct_objective: str = FIELD["direct"].sub("objective").default
     desired_form: str = DEFAULTS["desired_form"]
+    convention: str = DEFAULTS["convention"]
     specs: Specs | None = None
     observer_poles: tuple[complex, ...] | None = None
     observer_speed: float | None = None
@@ -465,6 +466,9 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
     if "desired_form" in raw:
         kwargs["desired_form"] = _choice(where, "desired_form", raw["desired_form"],
                                          DESIRED_FORMS)
+    if "convention" in raw:
+        kwargs["convention"] = _choice(where, "convention", raw["convention"],
+                                       FIELD["convention"].choices)
     for key in ("numerical_output", "graphical_output", "plotter_output"):
         if key in raw:
             kwargs[key] = _bool(where, key, raw[key])

@@ -181,6 +181,9 @@ FIELDS: tuple[Field, ...] = (
           label="the pole-placement method"),
     Field("desired_form", "choice", default="companion", choices=DESIRED_FORMS,
           label="the desired closed loop of DEIG: one companion block, or blocks"),
+    Field("convention", "choice", default="thesis", choices=("thesis", "lecture"),
+          label="the sign GAIN also shows K in: the thesis's u = K x + v, or the lecture's "
+                "u = −K x"),
     # INTER parameters 13–15: the output switches.
     Field("numerical_output", "bool", default=True, inter=13, label="NUMERICAL OUTPUT",
           written=True),

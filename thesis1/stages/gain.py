@@ -30,6 +30,13 @@ class Gain:
     K: np.ndarray
     method: str = "luenberger"
     notes: tuple[str, ...] = ()
+    B_m_identity: bool = False
+    convention: str = "thesis"
+
+    @property
+    def K_lecture(self) -> np.ndarray:
+        """K in the lecture's sign, u = −K x (the negative of the thesis's K)."""
+        return -self.K
 
     def summary(self) -> str:
         return "GAIN: K = " + "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]"
@@ -39,12 +46,24 @@ class Gain:
         out = [Section("DIFFERENCE OF EIGEN VALUES", self.difference),
                Section("GAIN MATRIX", self.K_hat),
                Section("TRANSFORMED GAIN MATRIX", self.K)]
+        if self.convention == "lecture":
+            out.append(Section("GAIN IN THE LECTURE'S SIGN (u = -K x)", self.K_lecture))
+        sign = ("sign convention: u = K x + v (eq. 2.69), closed loop A + B K"
+                + ("; the lecture writes u = −K x, with −K" if self.convention == "lecture"
+                   else ""))
+        out.append(Section.note(sign))
+        if self.B_m_identity:
+            out.append(Section.note("B̂ₘ, the rows k_i of B̂, is the identity here, so "
+                                    "K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) is A*ₘ − Âₘ itself: the DIFFERENCE "
+                                    "and the GAIN MATRIX are the same (eq. 2.74)"))
         return out + [Section.note(n) for n in self.notes]
 
     def to_json(self) -> dict[str, Any]:
         d: dict[str, Any] = {"difference": as_lists(self.difference),
                              "K_hat": as_lists(self.K_hat), "K": as_lists(self.K),
                              "method": self.method}
+        if self.convention == "lecture":
+            d["K_lecture"] = as_lists(self.K_lecture)
         if self.notes:
             d["notes"] = list(self.notes)
         return d
@@ -67,7 +86,8 @@ def gain(ctx: Context) -> Gain:
             raise StageError(str(e)) from None
         empty = np.zeros((0, 0))
         return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
-                    notes=(f"K by {method}, not THESIS1's companion form",) + placement.notes)
+                    notes=(f"K by {method}, not THESIS1's companion form",) + placement.notes,
+                    convention=getattr(ctx.model, "convention", "thesis"))
     c, s, d = ctx.get(Com), ctx.get(Seig), ctx.get(Deig)
     try:
         difference, K_hat = canonical.companion_gain(s.A_rows, s.B_rows, d.desired_rows,
@@ -80,5 +100,9 @@ def gain(ctx: Context) -> Gain:
     if unused:
         notes.append(f"input(s) {', '.join(map(str, unused))} not selected by the crate search: "
                      f"zero gain")
+    used = [i for i in range(m) if c.indices[i]]
+    Bm = s.B_rows[:, used]
+    identity = bool(Bm.size and np.allclose(Bm, np.eye(len(used)), rtol=0, atol=1e-12))
     return Gain(difference=difference, K_hat=K_hat, K=K_hat @ ctx.get(Tmat).T,
-                notes=tuple(notes))
+                notes=tuple(notes), B_m_identity=identity,
+                convention=getattr(ctx.model, "convention", "thesis"))
