@@ -21,9 +21,12 @@ import statistics
 import time
 
 from thesis1.models import bundled_models_path, load_models
-from thesis1.stages import STAGE_NAMES, run
+from thesis1.stages import run
 
 SIZE = (120, 40)
+#: Every stage of Model III (OBS does not apply: no observer).
+STAGES = ("ABMAT", "EIGEN", "RUN1", "COM", "TMAT", "ATRA", "SEIG", "DEIG", "GAIN", "COE",
+          "RUN2")
 
 
 async def _frame(app, pilot) -> None:
@@ -44,8 +47,7 @@ async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:
         await app.workers.wait_for_complete()
         await pilot.pause()
         screen = app.screen
-        for _ in range(STAGE_NAMES.index(stage)):
-            await pilot.press("n")
+        screen.goto_stage(stage)
         await pilot.pause()
         row = screen.query_one(InterMenu).rows[2]          # 3: clearance
         done = asyncio.Event()
@@ -96,7 +98,7 @@ def main() -> None:
     engine = statistics.median(bench_engine(repeat))
     print(f"engine alone, thesis1.stages.run(Model III):    median {engine * 1e3:7.1f} ms "
           f"({repeat} runs)")
-    for stage in ("EIGEN", "GAIN", "RUN2"):
+    for stage in STAGES:
         t = asyncio.run(bench_app(stage, repeat))
         r = asyncio.run(bench_app(stage, repeat, edit=False))
         med = statistics.median(t)

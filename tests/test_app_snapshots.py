@@ -1,6 +1,13 @@
-"""Snapshots (pytest-textual-snapshot) of the app on Model III: the INTER menu, a matrix stage
-and a plot stage.  Regenerate with ``pytest tests/test_app_snapshots.py --snapshot-update``
-after checking the new pictures by eye."""
+"""Snapshots (pytest-textual-snapshot) of every screen of the app, at 80×24 and 120×40, on
+Model III of the bundled models: the INTER menu next to ABMAT, a matrix stage (GAIN), a plot
+stage (RUN1), an edit (the prompt with its words and unit), a refused edit, a failed check
+(the stage bar's ✗ and the banner), the poles as one list, the rows beyond INTER's fifteen,
+the comparison, the help, the save dialog (a copy of the bundled models), the model picker,
+the quit dialog and the command palette.
+
+Regenerate with ``pytest tests/test_app_snapshots.py --snapshot-update`` after checking the new
+pictures by eye (the stage panel is drawn by thesis1.present and the plots by plotext: a change
+there changes these pictures too)."""
 
 from __future__ import annotations
 
@@ -12,7 +19,11 @@ from thesis_data import MODELS_TOML
 
 pytest.importorskip("pytest_textual_snapshot")
 
+from textual.widgets import Input  # noqa: E402
+
 from thesis1.app.main import Thesis1App  # noqa: E402
+
+SIZES = {"80x24": (80, 24), "120x40": (120, 40)}
 
 
 def _app() -> Thesis1App:
@@ -22,35 +33,117 @@ def _app() -> Thesis1App:
 async def _computed(pilot) -> None:
     await pilot.app.workers.wait_for_complete()
     await pilot.pause()
+    await pilot.app.workers.wait_for_complete()
+    await pilot.pause()
 
 
-def _stage(name: str):
+def _still(app) -> None:
+    """No blinking cursor in a picture."""
+    for inp in app.screen.query(Input):
+        inp.cursor_blink = False
+
+
+async def _type(pilot, text: str) -> None:
+    from textual.keys import _character_to_key
+
+    await pilot.press(*[c if c.isalnum() else _character_to_key(c) for c in text])
+
+
+async def menu(pilot):
+    await pilot.press("3")
+
+
+async def gain(pilot):
+    pilot.app.screen.goto_stage("GAIN")
+
+
+async def run1(pilot):
+    pilot.app.screen.goto_stage("RUN1")
+
+
+async def edit(pilot):
+    await pilot.press("3", "enter")
+    await _type(pilot, "0.0004")
+
+
+async def refused(pilot):
+    await pilot.press("3", "enter")
+    await _type(pilot, "-1")
+    await pilot.press("enter")
+
+
+async def failed(pilot):
+    await pilot.press("7", "enter")
+    await _type(pilot, "1e-9")
+    await pilot.press("enter")
+    await _computed(pilot)
+    pilot.app.screen.goto_stage("COE")
+
+
+async def pole_list(pilot):
+    await pilot.press("9", "enter")
+    await _type(pilot, "-2, -2, -2, -2")
+    await pilot.press("enter")
+
+
+async def beyond(pilot):
+    pilot.app.screen.query_one("#menu").select_field("run2.dt")
+    pilot.app.screen.goto_stage("RUN2")
+
+
+async def compare(pilot):
+    await pilot.press("c")
+    await _computed(pilot)
+
+
+async def help_(pilot):
+    await pilot.press("question_mark")
+
+
+async def save(pilot):
+    await pilot.press("5", "enter")
+    await _type(pilot, "0.5")
+    await pilot.press("enter")
+    await _computed(pilot)
+    await pilot.press("s")
+
+
+async def picker(pilot):
+    await pilot.press("m")
+
+
+async def quit_(pilot):
+    await pilot.press("5", "enter")
+    await _type(pilot, "0.5")
+    await pilot.press("enter")
+    await _computed(pilot)
+    await pilot.press("q")
+
+
+async def palette(pilot):
+    await pilot.press("ctrl+p")
+    await pilot.pause()
+    await _type(pilot, "stage")
+
+
+SCREENS = {"menu": menu, "gain": gain, "run1": run1, "edit": edit, "refused": refused,
+           "failed": failed, "pole_list": pole_list, "beyond": beyond, "compare": compare,
+           "help": help_, "save": save, "picker": picker, "quit": quit_, "palette": palette}
+
+
+@pytest.mark.parametrize("size", SIZES)
+@pytest.mark.parametrize("screen", SCREENS)
+def test_screen(snap_compare, monkeypatch, tmp_path, screen, size):
+    """Each screen, in an 80×24 and a 120×40 terminal (the save dialog proposes a copy in
+    the current folder: an empty one here)."""
+    monkeypatch.chdir(tmp_path)
+
     async def run_before(pilot) -> None:
         await _computed(pilot)
-        from thesis1.stages import STAGE_NAMES
-
-        for _ in range(STAGE_NAMES.index(name)):
-            await pilot.press("n")
-        await pilot.pause()
-        await pilot.app.workers.wait_for_complete()
-        await pilot.pause()
-    return run_before
-
-
-def test_menu_80x24(snap_compare):
-    """The INTER menu (parameter 3 highlighted) next to ABMAT, in an 80×24 terminal."""
-    async def run_before(pilot) -> None:
+        await SCREENS[screen](pilot)
         await _computed(pilot)
-        await pilot.press("3")
+        await pilot.pause(0.2)
+        _still(pilot.app)
         await pilot.pause()
-    assert snap_compare(_app(), terminal_size=(80, 24), run_before=run_before)
 
-
-def test_gain_matrix_stage_120x40(snap_compare):
-    """GAIN: the difference, K̂ and K = K̂ T under THESIS1's headings, engineering notation."""
-    assert snap_compare(_app(), terminal_size=(120, 40), run_before=_stage("GAIN"))
-
-
-def test_run1_plot_stage_80x24(snap_compare):
-    """RUN1: the open-loop displacements and velocities, plotext, one colour per state."""
-    assert snap_compare(_app(), terminal_size=(80, 24), run_before=_stage("RUN1"))
+    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=run_before)

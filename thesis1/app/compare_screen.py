@@ -21,10 +21,10 @@ class CompareScreen(Dialog[dict | None]):
 
     BINDINGS = [
         Binding("escape,q,c", "close", "close"),
-        Binding("left", "scroll_table(-8)", "scroll", key_display="←",
-                tooltip="scroll the table left"),
-        Binding("right", "scroll_table(8)", "scroll", key_display="→",
-                tooltip="scroll the table right"),
+        Binding("left", "scroll_table(-8)", "scroll", key_display="←", priority=True,
+                group=Binding.Group("scroll"), tooltip="scroll the table left"),
+        Binding("right", "scroll_table(8)", "scroll", key_display="→", priority=True,
+                group=Binding.Group("scroll"), tooltip="scroll the table right"),
         Binding("pageup", "page_table(-1)", "page", show=False),
         Binding("pagedown", "page_table(1)", "page", show=False),
     ]
@@ -48,8 +48,8 @@ class CompareScreen(Dialog[dict | None]):
                 yield Static(Text(self.text.rstrip("\n"), no_wrap=True, overflow="ignore"),
                              id="compare-text")
             if self.methods:
-                yield Static("apply a method to the model (enter), or close (escape):",
-                             classes="note", markup=False)
+                yield Static("enter: apply to the model · escape: close", classes="note",
+                             markup=False)
                 options = []
                 for i, m in enumerate(self.methods):
                     t = Text(f"  {m}", style="bold" if m == self.current else "")

@@ -216,7 +216,7 @@ def _beyond_inter(model: Model) -> list[MenuRow]:
     form = getattr(model, "desired_form", None)
     if form is not None:
         rows.append(MenuRow("", "DESIRED FORM OF DEIG", "", form, "choice", "desired_form",
-                            form, short=("DESIRED FORM",), default=form == DESIRED_FORMS[0],
+                            form, short=("DESIRED FORM", "FORM"), default=form == DESIRED_FORMS[0],
                             choices=DESIRED_FORMS,
                             hint="companion: one block (THESIS1) | blocks: one per input"))
     return rows + _run_rows(model)

@@ -39,11 +39,25 @@ def fit_label(row: MenuRow, width: int) -> str:
     return (out + "…") if out else _fit(short, width)
 
 
+def _key_width(rows: Sequence[MenuRow]) -> int:
+    """The key column: as wide as INTER's numbers ("15"); the one-list row's "9-12" spills
+    into its own label, which is short."""
+    return max([len(r.key) for r in rows if r.kind != "poles"] + [1])
+
+
+def _value_lengths(rows: Sequence[MenuRow]) -> list[int]:
+    """The lengths of the values that set the value column: INTER's numbers and switches
+    (a pole list, a matrix, a RUN setting is long by nature and is cut, or gets the room its
+    short label leaves)."""
+    return [len(r.value) for r in rows
+            if not r.beyond_inter and r.kind not in ("poles", "matrix")] or [3]
+
+
 def columns(rows: Sequence[MenuRow], width: int) -> tuple[int, int, int, int]:
     """(key, label, value, unit) widths of a menu ``width`` cells wide."""
-    key_w = max([len(r.key) for r in rows] + [1])
+    key_w = _key_width(rows)
     unit_w = max([len(r.shown_unit) for r in rows] + [0])
-    inter = [len(r.value) for r in rows if not r.beyond_inter] or [3]
+    inter = _value_lengths(rows)
     value_w = max(MIN_VALUE_WIDTH, min(VALUE_WIDTH, max(inter), max(MIN_VALUE_WIDTH,
                                                                     width // 4)))
     label_w = max(4, width - key_w - value_w - unit_w - 3)
@@ -54,10 +68,9 @@ def natural_width(rows: Sequence[MenuRow]) -> int:
     """The width at which every row shows its whole label."""
     if not rows:
         return 0
-    key_w = max(len(r.key) for r in rows)
+    key_w = _key_width(rows)
     unit_w = max(len(r.shown_unit) for r in rows)
-    inter = [len(r.value) for r in rows if not r.beyond_inter] or [3]
-    value_w = max(MIN_VALUE_WIDTH, min(VALUE_WIDTH, max(inter)))
+    value_w = max(MIN_VALUE_WIDTH, min(VALUE_WIDTH, max(_value_lengths(rows))))
     return key_w + max(len(r.label) for r in rows) + value_w + unit_w + 3
 
 
@@ -71,9 +84,14 @@ def row_prompt(row: MenuRow, width: int, key_width: int, label_width: int, value
         value_style = "italic"
     t = Text(no_wrap=True, overflow="ellipsis")
     t.append(row.key.rjust(key_width), style="bold")
-    if row.beyond_inter:       # short labels, long values (a method, x0): the value gets room
-        label = fit_label(row, label_width)
-        value_width += label_width - len(label)
+    label_width -= max(0, len(row.key) - key_width)
+    if row.beyond_inter or row.kind in ("poles", "matrix"):
+        # long values (a pole list, a matrix, x0): the value gets what a short label leaves
+        room = label_width + value_width
+        shortest = row.labels[-1]
+        label = next((lab for lab in row.labels if len(lab) + 1 + len(row.value) <= room),
+                     shortest if len(shortest) <= label_width else fit_label(row, label_width))
+        value_width = room - len(label)
         label_width = len(label)
     else:
         label = fit_label(row, label_width)

@@ -64,6 +64,10 @@ INTRO = ("INTER 1–8 are the bearing (a general system lists A, B instead), 9�
          "THESIS1's default).  ✗ in the stage bar: a check failed; !: a warning.")
 
 DIGIT_WINDOW = 1.0      # seconds in which "1" then "3" means 13
+#: An edit and the results it leads to are drawn as one frame when the engine answers within
+#: this many seconds (the screen is not redrawn while the worker computes, so the two do not
+#: compete for the interpreter); a slower run shows the edit and "computing…" after it.
+HOLD = 0.2
 MIN_MENU = 31           # the menu's width in 80 columns: 49 left for a 4×4 matrix
 #: Keys the app itself handles first (quit, the command palette): never taken by the screen.
 APP_KEYS = frozenset({"ctrl+q", "ctrl+c", "ctrl+p"})
@@ -159,6 +163,7 @@ class InterScreen(TimeAxisKeys, Screen):
         self._generation = 0
         self._digits = ("", 0.0)
         self._comparing = False
+        self._hold: Any = None
         self.runs_shown = 0           # how many runs have been drawn (tests, benchmark)
 
     # -- layout ----------------------------------------------------------------------------
@@ -304,6 +309,18 @@ class InterScreen(TimeAxisKeys, Screen):
 
     # -- the engine, in a worker -----------------------------------------------------------
 
+    def _hold_screen(self) -> None:
+        """Draw nothing until the results of this edit are in (at most :data:`HOLD` s)."""
+        if self._hold is None:
+            self.app._begin_batch()
+            self._hold = self.set_timer(HOLD, self._release_screen)
+
+    def _release_screen(self) -> None:
+        if self._hold is not None:
+            self._hold.stop()
+            self._hold = None
+            self.app._end_batch()
+
     def compute(self) -> None:
         """Run all stages on the current model and pole set (never blocks the screen)."""
         self._generation += 1
@@ -333,17 +350,20 @@ class InterScreen(TimeAxisKeys, Screen):
         self.query_one(Banner).show(self.problems)
         self.app.notice(message.error, title="engine error", severity="error", timeout=8)
         self.redraw()
+        self._release_screen()
 
     def _computed(self, result: Run, generation: int) -> None:
         if generation != self._generation:
             return                  # a newer edit is being computed
         self.busy = False
         self.run_result = result
-        self.problems = run_problems(result)
-        self.query_one(Banner).show(self.problems)
+        problems = run_problems(result)
+        if problems != self.problems:
+            self.problems = problems
+            self.query_one(Banner).show(problems)
         self.runs_shown += 1
-        self._show_detail()
         self.redraw()
+        self._release_screen()
         if self.model.plotter_output:
             self.app.write_outputs(result, "plotter output")
 
@@ -521,6 +541,8 @@ class InterScreen(TimeAxisKeys, Screen):
             else:
                 self._show_detail(refusal=str(e))
             return
+        if new != model and not row.is_toggle:
+            self._hold_screen()             # the edit and its results in one frame
         if self.query_one(EditLine).active:
             self._end_edit()
         if new == model:
@@ -624,6 +646,7 @@ class InterScreen(TimeAxisKeys, Screen):
 
     @on(Compared)
     def _on_compared(self, message: Compared) -> None:
+        self.app.clear_notice()             # "comparing the methods…" is done
         c = message.comparison
         choices = []
         for r in c.rows:
@@ -660,6 +683,7 @@ class InterScreen(TimeAxisKeys, Screen):
             return False
         if new == model:
             return True
+        self._hold_screen()
         self.app.replace_model(new)
         self.refresh_menu()
         self.query_one(InterMenu).select_field("method")
@@ -775,6 +799,14 @@ class Thesis1App(App):
         if routine:
             self._last_notice = (notification, message, count)
         self.post_message(Notify(notification))
+
+    def clear_notice(self) -> None:
+        """Take back the last routine notice (it is answered: the comparison is shown)."""
+        if self._last_notice is not None:
+            previous = self._last_notice[0]
+            if previous in self._notifications:
+                self._unnotify(previous)
+            self._last_notice = None
 
     # -- the models ------------------------------------------------------------------------
 

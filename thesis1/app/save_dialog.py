@@ -35,9 +35,9 @@ class SaveDialog(Dialog[str | None]):
         with Vertical(id="save-box"):
             yield Static("Save parameters", classes="modal-title")
             if self.protected is not None:
-                note = (f"These are the models that come with thesis1 ({self.source}): "
-                        f"they are not written.  Save a copy in the current folder (or name "
-                        f"another file); the app then edits the copy.")
+                note = ("These are the models that come with thesis1 (its own "
+                        "data/models.toml): they are not written.  Save a copy in the current "
+                        "folder (or name another file); the app then edits the copy.")
             else:
                 note = (f"The edited [[model]] tables of {self.source} are updated in place; "
                         f"comments, layout and the numbers as written are kept.  Name another "
