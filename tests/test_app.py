@@ -35,7 +35,7 @@ from thesis1.app.banner import Banner  # noqa: E402
 from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
 from thesis1.app.edit_line import EditLine  # noqa: E402
 from thesis1.app.inter import menu_rows  # noqa: E402
-from thesis1.app.inter_menu import InterMenu, natural_width  # noqa: E402
+from thesis1.app.inter_menu import InterMenu, minimal_width, natural_width  # noqa: E402
 from thesis1.app.main import InterScreen, Thesis1App, menu_width  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 from thesis1.app.stage_bar import StageBar  # noqa: E402
@@ -258,12 +258,20 @@ async def test_general_system_lists_its_matrices_instead_of_1_to_8():
 # -- 80×24: the space shared, the words kept ---------------------------------------------------
 
 def test_menu_width_leaves_the_stage_panel_what_the_menu_does_not_need():
-    rows = menu_rows(_models()[2])
-    natural = natural_width(rows) + 2
-    assert menu_width(80, natural) == 31                # 49 left for a 4×4 matrix
-    assert menu_width(120, natural) == 120 - 72          # the panel gets 60 %
-    assert menu_width(200, natural) == natural           # all the labels need, no more
-    assert natural < 200 - 120
+    for model in _models()[:4]:                          # Table 4.1.1's four rotors
+        rows = menu_rows(model)
+        natural, minimal = natural_width(rows) + 2, minimal_width(rows) + 2
+        assert minimal <= 31 < natural
+        assert menu_width(80, natural, minimal) == 31        # 49 left for a 4×4 matrix
+        assert menu_width(120, natural, minimal) == 120 - 72  # the panel gets 60 %
+        assert menu_width(200, natural, minimal) == natural   # all the labels need, no more
+        assert natural < 200 - 120
+    # Model I's clearance 0.000126 m whole in 31 columns, with its label
+    from thesis1.app.inter_menu import columns, row_prompt
+
+    rows = menu_rows(_models()[0])
+    kw, room, uw = columns(rows, 29)
+    assert row_prompt(rows[2], kw, room, uw).plain == " 3 CLEARANCE  0.000126 m     "
 
 
 @aio
@@ -283,6 +291,8 @@ async def test_menu_labels_keep_whole_words_and_units_at_80_and_120():
                            or f" {label}" in prompt for label in row.labels), (size, prompt)
                 if row.shown_unit and not row.beyond_inter:
                     assert prompt.rstrip().endswith(row.shown_unit), (size, prompt)
+                if not row.beyond_inter:                    # nothing cut: words and numbers
+                    assert "…" not in prompt and f" {row.value} " in prompt, (size, prompt)
                 if size[0] == 200:                          # wide: the Fortran's own words
                     assert f" {row.label} " in prompt, prompt
 
@@ -1034,6 +1044,28 @@ async def test_switch_15_writes_plots_traces_and_report(tmp_path):
     assert RUN_FILES <= set(names)
     report = (tmp_path / "out" / "thesis1-report.txt").read_text()
     assert " 3-CLEARANCE BETWEEN HOUSING AND JOURNAL BEARING : 0.0009 m" in report
+    assert " 15-PLOTTER OUTPUT : yes" in report             # the run written is the edited one
+
+
+@aio
+async def test_each_w_writes_one_consistent_set(tmp_path):
+    models = [m.with_values(run2={"steps": 300}) for m in _models()]
+    app = _app(models, outdir=tmp_path / "out", name="I")
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _settle(app, pilot)
+        await pilot.press("w")
+        await _settle(app, pilot)
+        assert (tmp_path / "out" / "I-set1-run1.csv").exists()
+        app.screen.open_model("III")
+        await _settle(app, pilot)
+        await pilot.press("w")
+        await _settle(app, pilot)
+    names = {p.name for p in (tmp_path / "out").iterdir() if not p.name.startswith(".")}
+    assert not any(n.startswith("I-") for n in names)       # model I's files went with its set
+    assert RUN_FILES <= names
+    report = (tmp_path / "out" / "thesis1-report.txt").read_text()
+    assert " 3-CLEARANCE BETWEEN HOUSING AND JOURNAL BEARING : 0.0009 m" in report   # III
+    assert "0.000126" not in report                                                  # not I
 
 
 # -- the comparison ----------------------------------------------------------------------------

@@ -2,11 +2,11 @@
 
 A seeded stream of a few thousand key presses — stage stepping, parameter numbers, edits with
 random (often bad) values, pole sets, model picking, save and write dialogs, compare, help,
-escape, quit requests — goes to ``Thesis1App`` under Textual's Pilot, one key at a time and,
-every fourth group of sixteen, all at once (a key held down, a paste).  Whatever the keys do,
-no exception may escape the app, the screen must still be the INTER screen (or the app must
-have quit cleanly), and every model it holds must still be a valid model: a bad edit is
-refused, never stored.  The app works in a temporary folder, so what "save" and "write" do
+escape, quit requests, the command palette — goes to ``Thesis1App`` under Textual's Pilot, one
+key at a time and, every fourth group of sixteen, all at once (a key held down); now and then a
+group arrives as one bracketed paste.  Whatever the keys do, no exception may escape the app,
+the screen must still be the INTER screen (or the app must have quit cleanly), and every model
+it holds must still be a valid model: a bad edit is refused, never stored.  The app works in a temporary folder, so what "save" and "write" do
 lands there.
 """
 
@@ -36,7 +36,7 @@ COMMANDS = ["n", "p", "right", "left", "up", "down", "e", "enter", "escape", "ta
             "pagedown"]
 # Keys that open a dialog or start background work (compare, write the outputs), pressed more
 # rarely: each compare or write costs up to a second of CPU in a worker thread.
-RARE = ["m", "c", "w", "s", "question_mark", "q"]
+RARE = ["m", "c", "w", "s", "question_mark", "q", "ctrl+p"]
 DIGITS = [str(d) for d in range(10)]
 TYPING = DIGITS + [".", "-", "+", "e", "j", "x", "backspace", "delete", "space", "comma",
                    "i", "n", "f", "a"]
@@ -99,8 +99,17 @@ async def session(path, keys: list[str]) -> int:
         for i in range(0, len(keys), 16):
             if not app.is_running:
                 break
-            await type_keys(app, pilot, keys[i:i + 16], paced=i % 64 != 48)  # some bursts
-            pressed += len(keys[i:i + 16])
+            group = keys[i:i + 16]
+            if i % 128 == 80:             # now and then the group comes as a paste
+                text = "".join("\r" if k == "enter" else k for k in group
+                               if len(k) == 1 or k == "enter")
+                paste = events.Paste(text)
+                paste.set_sender(app)
+                app._driver.send_message(paste)
+                await pilot._wait_for_screen()
+            else:
+                await type_keys(app, pilot, group, paced=i % 64 != 48)  # some bursts
+            pressed += len(group)
         if app.is_running:
             await app.workers.wait_for_complete()
             await pilot.pause()

@@ -12,8 +12,7 @@ from textual.widgets.option_list import Option
 
 from .inter import MenuRow, keep_index
 
-VALUE_WIDTH = 12        # the widest a value column gets (longer values end in …)
-MIN_VALUE_WIDTH = 6
+VALUE_WIDTH = 12        # how much of a long value (a pole list, x0) a wide menu shows
 BEYOND_HEADING = "beyond INTER: method, RUN1, RUN2"
 
 
@@ -45,58 +44,70 @@ def _key_width(rows: Sequence[MenuRow]) -> int:
     return max([len(r.key) for r in rows if r.kind != "poles"] + [1])
 
 
-def _value_lengths(rows: Sequence[MenuRow]) -> list[int]:
-    """The lengths of the values that set the value column: INTER's numbers and switches
-    (a pole list, a matrix, a RUN setting is long by nature and is cut, or gets the room its
-    short label leaves)."""
-    return [len(r.value) for r in rows
-            if not r.beyond_inter and r.kind not in ("poles", "matrix")] or [3]
+def _flexible(row: MenuRow) -> bool:
+    """A row whose value is long by nature (a pole list, a matrix, a RUN setting, a method):
+    it is cut when it must be; INTER's numbers are not."""
+    return row.beyond_inter or row.kind in ("poles", "matrix")
 
 
-def columns(rows: Sequence[MenuRow], width: int) -> tuple[int, int, int, int]:
-    """(key, label, value, unit) widths of a menu ``width`` cells wide."""
+def columns(rows: Sequence[MenuRow], width: int) -> tuple[int, int, int]:
+    """(key, room, unit) widths of a menu ``width`` cells wide: ``room`` is what a row's label
+    and value share (the label left, the value right-aligned against the unit)."""
     key_w = _key_width(rows)
     unit_w = max([len(r.shown_unit) for r in rows] + [0])
-    inter = _value_lengths(rows)
-    value_w = max(MIN_VALUE_WIDTH, min(VALUE_WIDTH, max(inter), max(MIN_VALUE_WIDTH,
-                                                                    width // 4)))
-    label_w = max(4, width - key_w - value_w - unit_w - 3)
-    return key_w, label_w, value_w, unit_w
+    room = width - key_w - 1 - (unit_w + 1 if unit_w else 0)
+    return key_w, max(8, room), unit_w
+
+
+def _outer(rows: Sequence[MenuRow], room: int) -> int:
+    key_w = _key_width(rows)
+    unit_w = max(len(r.shown_unit) for r in rows)
+    return key_w + 1 + room + (unit_w + 1 if unit_w else 0)
+
+
+def minimal_width(rows: Sequence[MenuRow]) -> int:
+    """The narrowest width at which INTER's numbers show whole, each with at least the
+    shortest label of its row (whole words)."""
+    if not rows:
+        return 0
+    fixed = [r for r in rows if not _flexible(r)] or list(rows)
+    return _outer(rows, max(len(r.labels[-1]) + 1 + len(r.value) for r in fixed))
 
 
 def natural_width(rows: Sequence[MenuRow]) -> int:
-    """The width at which every row shows its whole label."""
+    """The width at which every row shows its whole label (and a long value its first
+    :data:`VALUE_WIDTH` characters)."""
     if not rows:
         return 0
-    key_w = _key_width(rows)
-    unit_w = max(len(r.shown_unit) for r in rows)
-    value_w = max(MIN_VALUE_WIDTH, min(VALUE_WIDTH, max(_value_lengths(rows))))
-    return key_w + max(len(r.label) for r in rows) + value_w + unit_w + 3
+    return _outer(rows, max(len(r.label) + 1 + min(len(r.value), VALUE_WIDTH) for r in rows))
 
 
-def row_prompt(row: MenuRow, width: int, key_width: int, label_width: int, value_width: int,
-               unit_width: int) -> Text:
-    """One menu line: number, label (whole words), value, unit."""
+def row_prompt(row: MenuRow, key_width: int, room: int, unit_width: int) -> Text:
+    """One menu line: number, label (whole words), value, unit.
+
+    The label is the longest of the row's labels that leaves its value whole; a number of
+    INTER 1–15 is never cut (the label gives way, after a whole word), a long value (a pole
+    list, x0) is cut with … when even the shortest label leaves too little."""
     value_style = "bold"
     if row.is_toggle:
         value_style = "bold green" if row.value == "yes" else "dim"
     elif row.default:
         value_style = "italic"
+    room -= max(0, len(row.key) - key_width)
+    value = row.value
+    need = max(len(value), 3) if row.is_toggle else len(value)    # "yes" and "no" alike
+    label = next((lab for lab in row.labels if len(lab) + 1 + need <= room), None)
+    if label is None:
+        shortest = row.labels[-1]
+        if _flexible(row) and len(shortest) + 2 <= room:
+            label = shortest
+        else:
+            label = fit_label(row, max(4, room - len(value) - 1))
+        value = _fit(value, room - len(label) - 1)
     t = Text(no_wrap=True, overflow="ellipsis")
     t.append(row.key.rjust(key_width), style="bold")
-    label_width -= max(0, len(row.key) - key_width)
-    if row.beyond_inter or row.kind in ("poles", "matrix"):
-        # long values (a pole list, a matrix, x0): the value gets what a short label leaves
-        room = label_width + value_width
-        shortest = row.labels[-1]
-        label = next((lab for lab in row.labels if len(lab) + 1 + len(row.value) <= room),
-                     shortest if len(shortest) <= label_width else fit_label(row, label_width))
-        value_width = room - len(label)
-        label_width = len(label)
-    else:
-        label = fit_label(row, label_width)
-    t.append(" " + label.ljust(label_width) + " ")
-    t.append(_fit(row.value, value_width).rjust(value_width), style=value_style)
+    t.append(" " + label + " ")
+    t.append(value.rjust(room - len(label) - 1), style=value_style)
     if unit_width:
         t.append(" " + _fit(row.shown_unit, unit_width).ljust(unit_width), style="italic")
     return t
@@ -124,7 +135,7 @@ class InterMenu(OptionList):
         return self.scrollable_content_region.width or 30
 
     def _menu_options(self, rows: Sequence[MenuRow], width: int) -> list[Option]:
-        kw, lw, vw, uw = columns(rows, width)
+        kw, room, uw = columns(rows, width)
         out: list[Option] = []
         self._row_of_option = []
         heading_done = False
@@ -135,7 +146,7 @@ class InterMenu(OptionList):
                 out.append(Option(Text(heading, style="dim italic", no_wrap=True),
                                   disabled=True))
                 self._row_of_option.append(None)
-            out.append(Option(row_prompt(r, width, kw, lw, vw, uw)))
+            out.append(Option(row_prompt(r, kw, room, uw)))
             self._row_of_option.append(i)
         return out
 
@@ -154,11 +165,11 @@ class InterMenu(OptionList):
         self.rows = list(rows)
         if same_shape and self.option_count == len(self._row_of_option) and \
                 columns(rows, width) == columns(old_rows, width):
-            kw, lw, vw, uw = columns(rows, width)
+            kw, room, uw = columns(rows, width)
             for i, (a, b) in enumerate(zip(rows, old_rows)):
                 if a != b:
                     self.replace_option_prompt_at_index(self._option_of_row(i),
-                                                        row_prompt(a, width, kw, lw, vw, uw))
+                                                        row_prompt(a, kw, room, uw))
         else:
             self.set_options(self._menu_options(rows, width))
         if self.rows:

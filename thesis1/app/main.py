@@ -46,7 +46,7 @@ from .confirm_quit import ConfirmQuit
 from .edit_line import EditLine
 from .help_screen import HelpScreen, binding_rows
 from .inter import MenuRow, apply_edit, menu_rows
-from .inter_menu import InterMenu, natural_width
+from .inter_menu import InterMenu, minimal_width, natural_width
 from .messages import CompareFailed, Compared, Computed, EngineFailed, WriteFailed, Written
 from .model_picker import ModelPicker
 from .save_dialog import SaveDialog
@@ -75,12 +75,13 @@ APP_KEYS = frozenset({"ctrl+q", "ctrl+c", "ctrl+p"})
 MENU_KEYS = frozenset({"up", "down", "home", "end", "pageup", "pagedown", "enter"})
 
 
-def menu_width(total: int, natural: int) -> int:
-    """The INTER menu's width in a ``total``-column terminal: what its labels need
+def menu_width(total: int, natural: int, minimal: int = MIN_MENU) -> int:
+    """The INTER menu's width in a ``total``-column terminal: what its labels need in full
     (``natural``), but never more than leaves the stage panel 60 % of the width (49 columns at
-    least), and never less than :data:`MIN_MENU`."""
+    least); never less than :data:`MIN_MENU` nor than ``minimal`` (every number whole, every
+    label at least its shortest whole words)."""
     panel = max(49, -(-total * 3 // 5))
-    return max(MIN_MENU, min(natural, total - panel))
+    return max(MIN_MENU, minimal, min(natural, total - panel))
 
 
 def is_bundled(path: str | Path) -> bool:
@@ -195,7 +196,7 @@ class InterScreen(TimeAxisKeys, Screen):
         """Share the width: the menu what its labels need, the stage panel the rest."""
         width = self.size.width or 80
         menu = self.query_one(InterMenu)
-        left = menu_width(width, natural_width(menu.rows) + 2)
+        left = menu_width(width, natural_width(menu.rows) + 2, minimal_width(menu.rows) + 2)
         self.query_one("#left").styles.width = left
         try:
             self.query_one(ToastRack).styles.width = left
@@ -541,7 +542,7 @@ class InterScreen(TimeAxisKeys, Screen):
             else:
                 self._show_detail(refusal=str(e))
             return
-        if new != model and not row.is_toggle:
+        if new != model and row.kind != "switch":
             self._hold_screen()             # the edit and its results in one frame
         if self.query_one(EditLine).active:
             self._end_edit()
@@ -551,11 +552,7 @@ class InterScreen(TimeAxisKeys, Screen):
         self.refresh_menu()
         if row.kind == "switch":
             self.redraw()           # 13/14 only change what is shown
-        elif row.kind == "plotter":
-            self.redraw()
-            if new.plotter_output and self.run_result is not None:
-                self.app.write_outputs(self.run_result, "plotter output")
-        else:
+        else:                       # 15 too: the report written says 15 is on
             self.compute()
 
     def action_pole_set(self, delta: int) -> None:
@@ -872,8 +869,9 @@ class Thesis1App(App):
             else "no edits"
         where = shown_path(written)
         if switched:
-            self.notice(f"saved {what} to {where}; now editing {where} "
-                        f"({Path(before).name} unchanged)", timeout=6)
+            kept = "the bundled models" if is_bundled(before) else Path(before).name
+            self.notice(f"saved {what} to {where}; now editing {where} ({kept} unchanged)",
+                        timeout=6)
         else:
             self.notice(f"saved {what} to {where}")
         try:
