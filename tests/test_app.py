@@ -576,6 +576,29 @@ async def test_run2_settings_are_edited_and_validated_like_the_rest():
 
 
 @aio
+async def test_a_reference_step_is_a_run2_setting_of_a_model_with_outputs():
+    app = _app(name="III-sensors")                 # C = the two displacements
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        fields = [r.field for r in app.screen.query_one(InterMenu).rows]
+        assert "run2.reference" in fields and "run1.reference" not in fields
+        assert _row(app, field="run2.reference").value == "none"
+        await _edit_field(pilot, app, "run2.reference", "1e-4")
+        assert _error(app) == ("refused: model 'III-sensors': run2.reference: expected 2 "
+                               "numbers, got 1")
+        await pilot.press("escape")
+        await _edit_field(pilot, app, "run2.reference", "1e-4, 0")
+        assert app.current_model.run2.reference == (1e-4, 0.0)
+        r2 = app.screen.run_result["RUN2"]
+        assert list(r2.reference) == [1e-4, 0.0]
+        # k_r makes the DC gain one: y = C x has reached r by the last sample (10 s)
+        C = np.array(app.current_model.C)
+        assert np.allclose(r2.x[-1] @ C.T, [1e-4, 0.0], atol=1e-7)
+        await _edit_field(pilot, app, "run2.reference", "")
+        assert app.current_model.run2.reference is None
+
+
+@aio
 async def test_method_and_desired_form_are_edited_in_the_app():
     app = _app()
     async with app.run_test(size=(120, 40)) as pilot:

@@ -49,6 +49,7 @@ from .inter import MenuRow, apply_edit, menu_rows
 from .inter_menu import InterMenu, minimal_width, natural_width
 from .messages import CompareFailed, Compared, Computed, EngineFailed, WriteFailed, Written
 from .model_picker import ModelPicker
+from .palette import Palette
 from .save_dialog import SaveDialog
 from .stage_bar import StageBar
 from .stage_view import StageView
@@ -749,6 +750,11 @@ class Thesis1App(App):
 
     def get_default_screen(self) -> Screen:
         return InterScreen()
+
+    def action_command_palette(self) -> None:
+        """The command palette (Textual's, safe for keys at paste speed)."""
+        if self.use_command_palette and not Palette.is_open(self):
+            self.push_screen(Palette(id="--command-palette"))
 
     def get_system_commands(self, screen: Screen):
         for command in super().get_system_commands(screen):
