@@ -44,8 +44,10 @@ _RICH = {"orange": "dark_orange", "gray": "grey50"}
 
 def panel_height(count: int) -> str:
     """The CSS height of one of ``count`` stacked panels: a share of the screen's height (in
-    ``vh``, so a resize re-sizes the panels), never below :attr:`TracePlot.MIN_ROWS`."""
-    return f"{max(10, 84 // max(1, count))}vh"
+    ``vh``, so a resize re-sizes the panels), at most 30 % of it (a taller canvas costs plotext
+    more to build than it shows: RUN1's two panels at 42 % took 54 ms to redraw, at 30 % they
+    take what RUN2's three do), never below :attr:`TracePlot.MIN_ROWS`."""
+    return f"{max(10, min(30, 84 // max(1, count)))}vh"
 
 
 class TracePlot(PlotextPlot):
@@ -74,12 +76,21 @@ class TracePlot(PlotextPlot):
         if share is not None:
             self.styles.height = panel_height(share)
         self.draws = 0                    # how many times the panel was drawn (tests)
+        self._built: tuple[tuple, object] | None = None   # (key, text) of the last render
 
     def on_mount(self) -> None:       # Textual also runs PlotextPlot.on_mount (the theme)
         self.draw()
 
     def on_resize(self) -> None:
         self.draw()
+
+    def render(self):
+        """The plot as text, built by plotext once per drawing and size (a refresh for any
+        other reason — a border title, a neighbour's layout — reuses it)."""
+        key = (self.draws, self.size.width, self.size.height, self.app.theme)
+        if self._built is None or self._built[0] != key:
+            self._built = (key, super().render())
+        return self._built[1]
 
     @property
     def shown_window(self) -> tuple[float, float]:
