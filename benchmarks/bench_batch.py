@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import (MIN_REPEAT, MODELS, ROOT, THESIS_CASES, fmt_s, machine, median,  # noqa: E402
                      thesis1_command, wall)
 
-AIM_RATIO = 0.35
+AIM_RATIO = 0.25          # issue 8: ≤ 0.25× a python-control script
 AIM_HELP = 0.1
 
 
