@@ -69,7 +69,8 @@ class StageView(VerticalScroll):
         elif kind == Kind.SPLANE:
             out.append(SPlanePlot(section.value, classes="plot"))
         elif kind == Kind.TEXT:
-            out.append(Static(printable(str(section.value)),
+            lines = str(section.value).split("\n")      # a table (STEP MEASURES): its lines
+            out.append(Static("\n".join(printable(line) for line in lines),
                               classes=_TEXT_CLASS.get(section.role, "note"), markup=False))
         else:
             out.append(_lines(section_lines(section, screen(self._width()))))
