@@ -537,6 +537,33 @@ async def test_any_pole_row_takes_a_whole_list_and_the_highlight_stays_on_the_po
         assert "not closed under conjugation" in _error(app)
 
 
+@aio
+async def test_a_pole_row_takes_specifications_and_deig_shows_the_formulas():
+    """Issue 11: on rows 9–12, "overshoot = 0.1, settling_time = 4" gives the dominant pair of
+    the second-order formulas (ζ = −ln OS/√(π² + ln² OS), ωn = 4/(ζ t_s): −1 ± 1.364j) and the
+    other two poles five times farther left; a bad key is refused with the engine's words."""
+    import math
+
+    app = _app()
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        await _edit(pilot, app, "9", "overshoot = 0.1, settling_time = 4")
+        assert _error(app) == ""
+        model = app.current_model
+        zeta = -math.log(0.1) / math.sqrt(math.pi ** 2 + math.log(0.1) ** 2)
+        wn = 4 / (zeta * 4)
+        pair = complex(-zeta * wn, wn * math.sqrt(1 - zeta ** 2))
+        assert model.specs.overshoot == 0.1 and model.specs.settling_time == 4.0
+        poles = model.pole_sets[0]
+        assert abs(poles[0] - pair) < 1e-12 and abs(poles[1] - pair.conjugate()) < 1e-12
+        assert abs(pair - complex(-1, 1.364)) < 1e-3
+        assert all(p.real <= 5 * pair.real + 1e-12 for p in poles[2:])
+        assert app.screen.run_result.ok
+        await _edit(pilot, app, "9", "overshot = 0.1")
+        assert "specs.overshot: unknown key (did you mean 'overshoot'?)" in _error(app)
+        assert app.current_model.specs.overshoot == 0.1          # the old value stays
+
+
 # -- beyond INTER's fifteen: method, desired form, RUN1/RUN2 ------------------------------------
 
 @aio

@@ -322,6 +322,30 @@ def _parse_pole_list(text: str) -> list[Any]:
     return out
 
 
+#: The keys a pole row takes as specifications (``overshoot=0.1, settling_time=4``).
+SPEC_KEYS = ("overshoot", "settling_time", "zeta", "wn", "rise_time", "far")
+
+
+def _is_specs(text: str) -> bool:
+    """Whether what was typed on a pole row is a set of specifications, not poles."""
+    body = text.strip().lstrip("{").strip()
+    return "=" in body and body[:1].isalpha()       # key = value: the engine names a bad key
+
+
+def _parse_specs(model: Model, text: str) -> dict[str, Any]:
+    """ "overshoot = 0.1, settling_time = 4" (or TOML's inline-table form) → a specs table; the
+    engine validates the keys and values as it does a file's."""
+    body = text.strip()
+    if not body.startswith("{"):
+        body = "{" + body + "}"
+    try:
+        table = tomllib.loads("specs = " + body.replace(";", ","))["specs"]
+    except tomllib.TOMLDecodeError:
+        raise ModelError(f"expected specifications like overshoot = 0.1, settling_time = 4, got "
+                         f"{text.strip()!r}", model=model.name, field="specs") from None
+    return dict(table)
+
+
 def _is_pole_list(text: str) -> bool:
     """Whether what was typed on one of rows 9–12 is a whole pole list, not one number."""
     body = text.strip()
@@ -398,6 +422,8 @@ def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
                              f"got {text.strip()!r}", model=model.name, field=row.field) \
                 from None
         return model.with_values(**{row.field: value})
+    if (row.kind == "poles" or row.is_pole) and _is_specs(text):
+        return model.with_values(specs=_parse_specs(model, text), poles=None, pole_sets=None)
     if row.kind == "poles" or (row.is_pole and _is_pole_list(text)):
         return _with_pole_set(model, pole_set, _parse_pole_list(text))
     if row.kind in ("pole_real", "pole_imag", "pole3", "pole4"):
