@@ -30,6 +30,11 @@ def thesis1(*args, cwd=None):
     ('A = [[0, 1, 0], [-2, -0.5, 0], [0, 0, -0.7]]\nB = [[0], [1], [0]]\n'
      'poles = [-1, -2, -3, -4]\n',
      "model 'x': poles: expected 2 poles (the controllable part: 2 of 3 states) or 3, got 4"),
+    ('A = [[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [0, 0, 0, 0]]\n'
+     'B = [[0], [0], [0], [1]]\npoles = [-1e100, -2e100, -3e100, -4e100]\n',
+     "model 'x': poles: the characteristic polynomial of these poles overflows: its "
+     "coefficients reach about 1e401, beyond 1e300 (scale time, e.g. ms for s, or give "
+     "smaller poles)"),
     ('A = [[0, 0], [0, 0]]\nB = [[0], [1]]\npoles = ["-1+1j", "-1-1j"]\n'
      'desired_form = "blocks"\n',
      "model 'x': poles: 1 of the 2 poles go to the controllable part (1 of 2 states) and the "

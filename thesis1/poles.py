@@ -23,7 +23,7 @@ import numpy as np
 __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_eigenvalues", "match_poles", "relative_errors",
            "correct_digits", "digits_at_risk", "complex_text", "pole_text", "complex_pair",
-           "Requested", "split_requested", "Stability", "stability", "stabilisable",
+           "Requested", "split_requested", "polynomial_exponent", "POLYNOMIAL_LIMIT_EXPONENT", "Stability", "stability", "stabilisable",
            "UNCONTROLLABLE_MATCH", "SPlane"]
 
 #: COE warns when the largest relative pole error passes this (seven of sixteen digits lost) ...
@@ -151,6 +151,16 @@ def match_poles(actual: Iterable[complex], desired: Sequence[complex]
         cols = _bottleneck_assignment(finite)[: len(desired)]
     matched = actual[cols]
     return matched, relative_errors(matched, desired)
+
+
+#: The characteristic coefficients of a pole list (eq. 2.51) must stay below 10**this.
+POLYNOMIAL_LIMIT_EXPONENT = 300
+
+
+def polynomial_exponent(poles: Iterable[complex]) -> float:
+    """An upper bound on log10 of the largest coefficient of Π (λ − p_i): every coefficient is
+    an elementary symmetric function of the poles, at most Π (1 + |p_i|)."""
+    return float(sum(math.log10(1.0 + abs(complex(p))) for p in poles))
 
 
 def correct_digits(error: float) -> int:

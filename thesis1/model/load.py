@@ -512,8 +512,16 @@ def _check_system(where: _Where, model: Model):
                                    f"dependent inputs)")
         indices = controllability_indices(A, B, model.selection)
     n_bar = sum(indices)
+    from ..poles import POLYNOMIAL_LIMIT_EXPONENT, polynomial_exponent
+
     for i, poles in enumerate(model.pole_sets):
         key = "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
+        exponent = polynomial_exponent(poles)
+        if exponent > POLYNOMIAL_LIMIT_EXPONENT:
+            raise where.error(key, f"the characteristic polynomial of these poles overflows: "
+                                   f"its coefficients reach about 1e{exponent:.0f}, beyond "
+                                   f"1e{POLYNOMIAL_LIMIT_EXPONENT} (scale time, e.g. ms for s, "
+                                   f"or give smaller poles)")
         if len(poles) == n:
             continue
         if len(poles) == n_bar:
