@@ -58,7 +58,13 @@ def handle(args) -> int:
              else "\n".join(c.text() for c in speeds))
         return EXIT_OK
     forms = ("companion", "blocks") if args.desired_form is None else (args.desired_form,)
-    comparisons = [compare(m, pole_set, desired_forms=forms) for m in models]
+    from .progress import progress
+
+    comparisons = []
+    with progress(len(models), "compare") as bar:       # on a terminal: robust takes a while
+        for m in models:
+            comparisons.append(compare(m, pole_set, desired_forms=forms))
+            bar.advance(1)
     if args.format == "json":
         text = dumps(compare_document(comparisons, args.file))
     else:
