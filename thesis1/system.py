@@ -16,11 +16,12 @@ same object, so A, B and the crate search are not computed twice.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .bearing import DampingCoefficients, damping_coefficients, state_matrices
+from .canonical import Crate, crate_search
 
 __all__ = ["System", "RunPlan"]
 
@@ -60,6 +61,15 @@ class System:
     damping: DampingCoefficients | None
     run1: RunPlan
     run2: RunPlan
+    _crates: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def crate(self, selection: str = "rows") -> Crate:
+        """The crate search of (A, B) (§2.4.4), computed once per selection: validation (the
+        pole count against n̄) and COM use the same one."""
+        if selection not in self._crates:
+            with np.errstate(all="ignore"):
+                self._crates[selection] = crate_search(self.A, self.B, selection)
+        return self._crates[selection]
 
     @property
     def n(self) -> int:

@@ -90,3 +90,15 @@ def test_coe_reports_what_the_eigenvalues_say_and_blocks_do_better(case):
     assert (r["COE"].status == "ok") == (r["COE"].max_pole_error <= 1e-9)
     blocks = run(system_model(A, B, poles, desired_form="blocks"))
     assert blocks["COE"].max_pole_error <= max(r["COE"].max_pole_error, 1e-12)
+
+
+def test_validation_and_com_share_one_system_and_one_crate():
+    """The System is built once, when the model is validated, and the pipeline uses that same
+    object and the crate search validation made (issue 8.2)."""
+    from thesis1.models import bundled_models_path, load_models
+
+    model = next(m for m in load_models(bundled_models_path()) if m.name == "III")
+    r = run(model, 2)
+    assert r.system is model.system
+    assert r["COM"].crate is model.system.crate(model.selection)
+    assert r["ABMAT"].A is model.system.A

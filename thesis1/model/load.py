@@ -498,8 +498,6 @@ def _check_system(where: _Where, model: Model):
     eq. 4.2 may overflow), B of full column rank, pole counts against n and n̄."""
     import numpy as np
 
-    from ..canonical import controllability_indices
-
     system = _system(where, model)
     A, B = system.A, system.B
     n, m = B.shape
@@ -510,7 +508,7 @@ def _check_system(where: _Where, model: Model):
         if rank < m:
             raise where.error("B", f"must have full column rank {m}, has rank {rank} (drop the "
                                    f"dependent inputs)")
-        indices = controllability_indices(A, B, model.selection)
+        indices = system.crate(model.selection).indices
     n_bar = sum(indices)
     from ..poles import POLYNOMIAL_LIMIT_EXPONENT, polynomial_exponent
 
@@ -531,14 +529,13 @@ def _check_system(where: _Where, model: Model):
                                    f"{n_bar} of {n} states) or {n}, got {len(poles)}")
         raise where.error(key, f"expected {n} poles (one per state), got {len(poles)}")
     if n_bar < n and any(len(p) == n for p in model.pole_sets):
-        from ..canonical import (crate_search, selected_controllability_matrix, transformation,
-                                 uncontrollable_part)
+        from ..canonical import selected_controllability_matrix, transformation, uncontrollable_part
         from ..poles import split_requested
 
         unc = None
         with np.errstate(all="ignore"):
             try:
-                crate = crate_search(A, B, model.selection)
+                crate = system.crate(model.selection)
                 P = selected_controllability_matrix(A, B, crate.indices)
                 W1 = transformation(A, P, crate.indices).complement
                 A22 = uncontrollable_part(A, W1)

@@ -97,7 +97,7 @@ def com(ctx: Context) -> Com:
     the uncontrollable part W₁ᵀ A W₁ are listed.
     """
     A, B = ctx.system.A, ctx.system.B
-    crate = canonical.crate_search(A, B, ctx.model.selection)
+    crate = ctx.system.crate(ctx.model.selection)          # the one validation used
     P = canonical.selected_controllability_matrix(A, B, crate.indices)
     n = A.shape[0]
     if crate.rank < n:
