@@ -429,7 +429,7 @@ def test_robust_is_bounded_in_time():
 
     assert iteration_budget(24) == 30 and iteration_budget(32) == 4
     assert iteration_budget(64) == 1 and iteration_budget(128) == 1
-    assert method_not_applicable("robust", 4, [-1.0] * 0 + list(-np.arange(1.0, 97))) is None
+    assert method_not_applicable("robust", 4, list(-np.arange(1.0, 97))) is None
     assert method_not_applicable("robust", 4, list(-np.arange(1.0, 98))) == (
         "97 poles: one Tits–Yang iteration takes minutes beyond 96 states; use method "
         "'luenberger' with desired_form = \"blocks\"")

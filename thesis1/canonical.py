@@ -20,10 +20,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .poles import sort_eigenvalues
+
 __all__ = ["Crate", "crate_search", "controllability_indices", "controllability_matrix",
            "selected_controllability_matrix", "Transformation", "transformation",
            "companion_rows", "companion_matrix", "characteristic_coefficients",
-           "transformed_system", "uncontrollable_part", "companion_gain", "CompanionDesign",
+           "transformed_system", "uncontrollable_part", "uncontrollable_subspace",
+           "companion_gain", "CompanionDesign",
            "companion_design", "DesiredForm", "desired_form", "partition_poles",
            "DESIRED_FORMS", "DEFAULT_RANK_TOL"]
 
@@ -267,6 +270,20 @@ def uncontrollable_part(A: np.ndarray, complement: np.ndarray) -> np.ndarray:
     return complement.T @ A @ complement
 
 
+def uncontrollable_subspace(A: np.ndarray, B: np.ndarray, indices: tuple[int, ...]
+                            ) -> tuple[np.ndarray, np.ndarray]:
+    """W₁, an orthonormal basis of the complement of the controllable subspace (§2.4.6), and
+    the eigenvalues of W₁ᵀ A W₁ (slowest first) — the ones no feedback moves.  Both are empty
+    when the system is completely controllable."""
+    A = np.asarray(A, dtype=float)
+    n = A.shape[0]
+    if sum(indices) >= n:
+        return np.zeros((n, 0)), np.zeros(0, dtype=complex)
+    P = selected_controllability_matrix(A, B, indices)
+    W1 = transformation(A, P, indices).complement
+    return W1, sort_eigenvalues(np.linalg.eigvals(uncontrollable_part(A, W1)))
+
+
 def transformed_system(A: np.ndarray, B: np.ndarray, T: np.ndarray
                        ) -> tuple[np.ndarray, np.ndarray]:
     """Â = T A T⁻¹ and B̂ = T B (eq. 2.58, 2.64–2.65), T⁻¹ applied by a solve."""
@@ -432,7 +449,8 @@ def desired_form(poles, indices: tuple[int, ...], form: str = "companion") -> De
 
 
 def companion_design(A: np.ndarray, B: np.ndarray, poles, selection: str = "rows",
-                     tol: float = DEFAULT_RANK_TOL, form: str = "companion") -> CompanionDesign:
+                     tol: float = DEFAULT_RANK_TOL, form: str = "companion",
+                     crate: Crate | None = None) -> CompanionDesign:
     """K of u = K x + v by the multi-input controllable companion form, from the same functions
     the stages COM … GAIN call: :func:`crate_search` (§2.4.4),
     :func:`selected_controllability_matrix` (eq. 2.55), :func:`transformation` (eq. 2.63),
@@ -440,11 +458,13 @@ def companion_design(A: np.ndarray, B: np.ndarray, poles, selection: str = "rows
     :func:`companion_matrix` (eq. 2.71) and :func:`companion_gain` (eq. 2.74).
 
     ``poles`` are the n̄ poles to place (n̄ = the controllable dimension); ``form`` is the
-    desired form (:func:`desired_form`).
+    desired form (:func:`desired_form`); ``crate``, when the caller has made the crate search
+    already, is used instead of searching again.
     """
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
-    crate = crate_search(A, B, selection, tol)
+    if crate is None:
+        crate = crate_search(A, B, selection, tol)
     P = selected_controllability_matrix(A, B, crate.indices)
     tr = transformation(A, P, crate.indices)
     A_hat, B_hat = transformed_system(A, B, tr.T)

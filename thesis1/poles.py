@@ -22,7 +22,8 @@ import numpy as np
 
 __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_eigenvalues", "match_poles", "relative_errors",
-           "correct_digits", "digits_at_risk", "complex_text", "pole_text", "complex_pair",
+           "correct_digits", "digits_at_risk", "placement_status", "placement_verdict",
+           "complex_text", "pole_text", "complex_pair",
            "Requested", "split_requested", "polynomial_exponent", "POLYNOMIAL_LIMIT_EXPONENT", "Stability", "stability", "stabilisable",
            "UNCONTROLLABLE_MATCH", "SPlane"]
 
@@ -81,7 +82,7 @@ def _bottleneck_assignment(cost: np.ndarray) -> np.ndarray:
     k = cost.shape[0]
     levels = np.unique(cost)
 
-    def matching(allowed: np.ndarray) -> list[int] | None:
+    def perfect_matching(allowed: np.ndarray) -> bool:
         match_col = [-1] * k
 
         def augment(i: int, seen: list[bool]) -> bool:
@@ -93,18 +94,12 @@ def _bottleneck_assignment(cost: np.ndarray) -> np.ndarray:
                         return True
             return False
 
-        for i in range(k):
-            if not augment(i, [False] * k):
-                return None
-        cols = [0] * k
-        for j, i in enumerate(match_col):
-            cols[i] = j
-        return cols
+        return all(augment(i, [False] * k) for i in range(k))
 
     lo, hi = 0, len(levels) - 1
     while lo < hi:
         mid = (lo + hi) // 2
-        if matching(cost <= levels[mid]) is not None:
+        if perfect_matching(cost <= levels[mid]):
             hi = mid
         else:
             lo = mid + 1
@@ -112,13 +107,11 @@ def _bottleneck_assignment(cost: np.ndarray) -> np.ndarray:
     # Least total cost among the assignments within the bottleneck (cells above it forbidden).
     big = float(np.sum(cost[np.isfinite(cost)])) * 4.0 + 1.0
     restricted = np.where(cost <= bound, cost, big)
-    try:
-        from scipy.optimize import linear_sum_assignment
+    # scipy is imported only here, when nearest poles tie: a plain batch run does not load it
+    from scipy.optimize import linear_sum_assignment
 
-        _, cols = linear_sum_assignment(restricted)
-        return np.asarray(cols)
-    except ImportError:                                      # pragma: no cover
-        return np.asarray(matching(cost <= bound))
+    _, cols = linear_sum_assignment(restricted)
+    return np.asarray(cols)
 
 
 def match_poles(actual: Iterable[complex], desired: Sequence[complex]
@@ -175,6 +168,36 @@ def correct_digits(error: float) -> int:
 def digits_at_risk(cond: float) -> int:
     """log10 of a condition number, as the digits it may cost (0 … 16)."""
     return 16 if not math.isfinite(cond) else int(min(16, max(0, math.floor(math.log10(cond)))))
+
+
+def placement_status(worst: float) -> str:
+    """``ok`` / ``warning`` / ``failed`` for a largest relative pole error: up to
+    :data:`POLE_WARNING`, up to :data:`POLE_FAILURE`, beyond (or NaN)."""
+    return "ok" if worst <= POLE_WARNING else ("warning" if worst <= POLE_FAILURE else "failed")
+
+
+def placement_verdict(subject: str, worst: float, desired: Sequence[complex],
+                      matched: Sequence[complex], errors: Sequence[float],
+                      unreachable: Sequence[complex], reason: str) -> str:
+    """The answer to "WHICH ARE SAME AS DESIRED ONES ?" for the eigenvalues named ``subject``
+    (``closed-loop``, ``observer``): their digits when ``worst`` is ok, otherwise the
+    :func:`placement_status` head and each desired pole missed by more than
+    :data:`POLE_WARNING` with where it landed — `` — cannot be reached: {reason}`` after one
+    of ``unreachable``."""
+    digits = correct_digits(worst)
+    status = placement_status(worst)
+    if status == "ok":
+        return f"{subject} eigenvalues match the desired ones ({digits} digits)"
+    bad = []
+    for d, z, e in zip(desired, matched, errors):
+        if e <= POLE_WARNING:
+            continue
+        why = (f" — cannot be reached: {reason}"
+               if any(abs(d - u) <= 1e-12 * max(1.0, abs(d)) for u in unreachable) else "")
+        bad.append(f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e}){why}")
+    head = (f"{subject} eigenvalues do NOT match the desired ones" if status == "failed" else
+            f"{subject} eigenvalues match the desired ones to only {digits} digits")
+    return head + ": " + "; ".join(bad)
 
 
 def complex_pair(z: complex) -> list[float]:

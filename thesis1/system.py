@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .bearing import DampingCoefficients, damping_coefficients, state_matrices
-from .canonical import Crate, crate_search
+from .canonical import Crate, crate_search, uncontrollable_subspace
 
 __all__ = ["System", "RunPlan"]
 
@@ -61,15 +61,26 @@ class System:
     damping: DampingCoefficients | None
     run1: RunPlan
     run2: RunPlan
-    _crates: dict = field(default_factory=dict, compare=False, repr=False)
+    _cache: dict = field(default_factory=dict, compare=False, repr=False)
 
     def crate(self, selection: str = "rows") -> Crate:
         """The crate search of (A, B) (§2.4.4), computed once per selection: validation (the
         pole count against n̄) and COM use the same one."""
-        if selection not in self._crates:
+        if selection not in self._cache:
             with np.errstate(all="ignore"):
-                self._crates[selection] = crate_search(self.A, self.B, selection)
-        return self._crates[selection]
+                self._cache[selection] = crate_search(self.A, self.B, selection)
+        return self._cache[selection]
+
+    def uncontrollable(self, selection: str = "rows") -> tuple[np.ndarray, np.ndarray]:
+        """W₁ and the uncontrollable eigenvalues (:func:`thesis1.canonical.uncontrollable_subspace`)
+        of :meth:`crate`'s search, computed once: validation (the partial-controllability split)
+        and COM use the same ones."""
+        key = ("uncontrollable", selection)
+        if key not in self._cache:
+            with np.errstate(all="ignore"):
+                self._cache[key] = uncontrollable_subspace(self.A, self.B,
+                                                            self.crate(selection).indices)
+        return self._cache[key]
 
     @property
     def n(self) -> int:

@@ -139,9 +139,8 @@ def test_odd_blocks_without_real_poles_are_merged_so_pairs_stay_whole():
     assert np.isrealobj(f.matrix)
 
 
-def test_the_default_stays_thesis1s_K_bit_for_bit(models_toml=None):
-    from thesis1.models import load_models
-    from thesis1.models import bundled_models_path
+def test_the_default_stays_thesis1s_K_bit_for_bit():
+    from thesis1.models import bundled_models_path, load_models
 
     model = next(m for m in load_models(bundled_models_path()) if m.name == "III")
     r = run(model, 2)

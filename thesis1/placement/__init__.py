@@ -31,21 +31,24 @@ from typing import Mapping
 
 import numpy as np
 
-from ..model.schema import method_not_applicable
-from ..models import did_you_mean
 from ..canonical import crate_search, selected_controllability_matrix
+from ..model.schema import METHODS, method_not_applicable
+from ..models import did_you_mean
 from ..poles import pole_text, sort_eigenvalues, split_requested
+from .ackermann import ackermann_gain
+from .direct import direct_placement
 from .errors import PlacementError
+from .luenberger import luenberger_gain
+from .modal import modal_placement
 from .result import (Placement, assess, check_system, eigenvector_condition, gain_norm,
                      is_controllable, require_controllable)
+from .robust import robust_gain
 
 __all__ = ["METHODS", "Placement", "PlacementError", "place", "assess", "check_system",
            "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable",
            "require_controllable"]
 
-#: The methods, in the order the comparison lists them.
-from ..model.schema import METHODS  # noqa: E402  (declared once, in the model schema)
-
+#: METHODS (imported from the schema, where it is declared once) is the comparison's order.
 #: What each method is, in one line (for tables and help texts).
 DESCRIPTIONS: Mapping[str, str] = {
     "luenberger": "multi-input controllable companion form, THESIS1 (§2.4)",
@@ -113,9 +116,7 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
     if n_bar == n and len(poles) != n:
         raise PlacementError(f"{method}: expected {n} poles (one per state), got {len(poles)}")
     if method == "luenberger":
-        from .luenberger import luenberger_gain
-
-        K, _, notes = luenberger_gain(A, B, poles, selection=selection, form=form)
+        K, _, notes = luenberger_gain(A, B, poles, selection=selection, form=form, crate=crate)
         return assess(method, A, B, K, poles, notes=notes)
     if n_bar == n:
         return _place_controllable(method, A, B, poles, q, objective)
@@ -143,28 +144,18 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
                   details=details)
 
 
-def not_applicable(method: str, m: int, poles) -> str | None:
-    """Why ``method`` does not apply to a system with m inputs and these poles, or None
-    (:func:`thesis1.model.schema.method_not_applicable`: ackermann needs one input; robust
-    cannot place a pole more times than rank B = m)."""
-    return method_not_applicable(method, m, poles)
+#: Why a method does not apply (ackermann with m > 1, robust with a pole repeated more than
+#: rank B times or beyond 96 states), or None: the model layer's own check, also used at load.
+not_applicable = method_not_applicable
 
 
 def _place_controllable(method: str, A, B, poles, q, objective) -> Placement:
     with np.errstate(all="ignore"):
         if method == "ackermann":
-            from .ackermann import ackermann_gain
-
             return assess(method, A, B, ackermann_gain(A, B, poles), poles)
         if method == "direct":
-            from .direct import direct_placement
-
             return direct_placement(A, B, poles, q=q, objective=objective)
         if method == "modal":
-            from .modal import modal_placement
-
             return modal_placement(A, B, poles)
-        from .robust import robust_gain
-
         K, notes = robust_gain(A, B, poles)
         return assess(method, A, B, K, poles, notes=notes)

@@ -12,14 +12,14 @@ from __future__ import annotations
 import numpy as np
 
 from .. import canonical
-from ..poles import pole_text, sort_eigenvalues, split_requested
+from ..poles import pole_text, split_requested
 from .errors import PlacementError
 
 __all__ = ["luenberger_gain"]
 
 
-def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion"
-                    ) -> tuple[np.ndarray, tuple[complex, ...], tuple[str, ...]]:
+def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion",
+                    crate: canonical.Crate | None = None) -> tuple[np.ndarray, tuple[complex, ...], tuple[str, ...]]:
     """K of u = K x by the companion form.
 
     Parameters
@@ -30,6 +30,7 @@ def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion
         system (§2.4.6)
     selection : {"rows", "columns"}: the crate search scheme
     form : {"companion", "blocks"}: the desired form (:func:`thesis1.canonical.desired_form`)
+    crate : the crate search of (A, B), when the caller has made it already
 
     Returns
     -------
@@ -42,19 +43,17 @@ def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     n = A.shape[0]
-    crate = canonical.crate_search(A, B, selection)
-    unc = np.zeros(0, dtype=complex)
-    if crate.rank < n:
-        P = canonical.selected_controllability_matrix(A, B, crate.indices)
-        W1 = canonical.transformation(A, P, crate.indices).complement
-        unc = sort_eigenvalues(np.linalg.eigvals(canonical.uncontrollable_part(A, W1)))
+    if crate is None:
+        crate = canonical.crate_search(A, B, selection)
+    _, unc = canonical.uncontrollable_subspace(A, B, crate.indices)
     try:
         requested = split_requested(poles, crate.rank, unc)
     except ValueError as e:
         raise PlacementError(f"luenberger: {e}") from None
     with np.errstate(all="ignore"):
         try:
-            design = canonical.companion_design(A, B, requested.placed, selection, form=form)
+            design = canonical.companion_design(A, B, requested.placed, selection, form=form,
+                                                crate=crate)
         except np.linalg.LinAlgError as e:
             raise PlacementError(f"luenberger: {e}") from None
     unused = [i + 1 for i, p in enumerate(design.crate.indices) if not p]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..poles import POLE_WARNING
 from .errors import PlacementError
 from .result import assess
 
@@ -104,8 +105,6 @@ def _fmt(z: complex) -> str:
 def modal_placement(A, B, poles):
     """The :class:`~thesis1.placement.Placement` of eq. 2.31, with a note for each pole that
     lands more than 1e-6 (relative) away from where it was asked."""
-    from ..poles import POLE_WARNING
-
     K, _, realified = modal_gain(A, B, poles)
     placement = assess("modal", A, B, K, poles)
     notes = []

@@ -10,8 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
-from ..poles import (CONDITION_WARNING, complex_pair, digits_at_risk, pole_text,
-                     sort_eigenvalues)
+from ..poles import (CONDITION_WARNING, complex_pair, digits_at_risk, pole_text)
 from .base import Context, Kind, Section, as_lists
 
 __all__ = ["Com", "com", "ROBUST_HINT", "BLOCKS_HINT", "companion_method", "accuracy_hint"]
@@ -85,7 +84,7 @@ def companion_method(ctx: Context) -> bool:
 def accuracy_hint(ctx: Context) -> str:
     """What to try when digits are lost: the block desired form first (if not in use), then
     the robust method."""
-    if companion_method(ctx) and getattr(ctx.model, "desired_form", "companion") != "blocks":
+    if companion_method(ctx) and ctx.model.desired_form != "blocks":
         return BLOCKS_HINT
     return ROBUST_HINT
 
@@ -99,13 +98,7 @@ def com(ctx: Context) -> Com:
     A, B = ctx.system.A, ctx.system.B
     crate = ctx.system.crate(ctx.model.selection)          # the one validation used
     P = canonical.selected_controllability_matrix(A, B, crate.indices)
-    n = A.shape[0]
-    if crate.rank < n:
-        W1 = canonical.transformation(A, P, crate.indices).complement
-        unc = sort_eigenvalues(np.linalg.eigvals(canonical.uncontrollable_part(A, W1)))
-    else:
-        W1 = np.zeros((n, 0))
-        unc = np.zeros(0, dtype=complex)
+    W1, unc = ctx.system.uncontrollable(ctx.model.selection)
     cond = float(np.linalg.cond(P)) if P.shape[1] else math.inf
     warnings: tuple[str, ...] = ()
     if P.shape[1] and companion_method(ctx) and not cond <= CONDITION_WARNING:

@@ -9,12 +9,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
+from ..model.schema import rise_time_factor
 from ..poles import Requested, complex_pair, pole_text, split_requested
 from .base import Context, Kind, Section, StageError, as_lists
 from .com import Com
 from .seig import Seig
 
-__all__ = ["Deig", "deig", "desired_form_of", "specs_formulas"]
+__all__ = ["Deig", "deig", "specs_formulas"]
 
 
 @dataclass(frozen=True)
@@ -87,8 +88,6 @@ def specs_formulas(specs: Any, poles) -> str:
     """How ``specs`` (a :class:`thesis1.model.schema.Specs`) gave ``poles``: the lecture's
     second-order formulas with the numbers (ζ from the overshoot, ωn from the 2 % settling or
     the rise time, the dominant pair, the other poles ``far`` times farther left)."""
-    from ..model.schema import rise_time_factor
-
     zeta, wn = specs.damping, specs.natural_frequency
     lines = []
     if specs.zeta is not None:
@@ -115,11 +114,6 @@ def specs_formulas(specs: Any, poles) -> str:
     return "\n".join(lines)
 
 
-def desired_form_of(model: Any) -> str:
-    """The model's ``desired_form`` ("companion", THESIS1's, by default)."""
-    return getattr(model, "desired_form", None) or "companion"
-
-
 def deig(ctx: Context) -> Deig:
     """DEIG: A* for the n̄ poles to place (degree n̄ for THESIS1's companion form, eq. 2.71;
     degree p_i per block for ``desired_form = "blocks"``) and its rows k_i (eq. 2.73).
@@ -134,10 +128,10 @@ def deig(ctx: Context) -> Deig:
     except ValueError as e:
         raise StageError(str(e)) from None
     poles = requested.placed
-    form = canonical.desired_form(poles, c.indices, desired_form_of(ctx.model))
+    form = canonical.desired_form(poles, c.indices, ctx.model.desired_form)
     rows = ctx.get(Seig).rows
     AD = form.matrix
-    specs = getattr(ctx.model, "specs", None)
+    specs = ctx.model.specs
     text = specs_formulas(specs, ctx.poles) if specs is not None else ""
     return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
                 desired=AD, desired_rows=AD[[k - 1 for k in rows], :], form=form.form,

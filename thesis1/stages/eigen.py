@@ -68,7 +68,7 @@ class Eigen:
     title: ClassVar[str] = "open-loop eigenvalues and modes"
     eigenvalues: np.ndarray
     modes: tuple[Mode, ...]
-    open_loop_stability: Stability | None = None
+    open_loop_stability: Stability
 
     @property
     def settling_times(self) -> dict[str, float]:
@@ -81,10 +81,7 @@ class Eigen:
     @property
     def stability(self) -> str:
         """"asymptotically stable", "marginally stable" or "unstable" (:func:`thesis1.poles.stability`)."""
-        s = self.open_loop_stability
-        if s is None:
-            return "asymptotically stable" if np.all(self.eigenvalues.real < 0) else "unstable"
-        return s.verdict
+        return self.open_loop_stability.verdict
 
     @property
     def stable(self) -> bool:
@@ -92,8 +89,7 @@ class Eigen:
         return self.stability == "asymptotically stable"
 
     def stability_text(self) -> str:
-        s = self.open_loop_stability
-        return s.text() if s is not None else self.stability
+        return self.open_loop_stability.text()
 
     def summary(self) -> str:
         st = ", ".join(f"{k}: {'inf' if math.isinf(v) else format(v, '.4g')} s"

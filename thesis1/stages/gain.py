@@ -87,7 +87,7 @@ def gain(ctx: Context) -> Gain:
         empty = np.zeros((0, 0))
         return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
                     notes=(f"K by {method}, not THESIS1's companion form",) + placement.notes,
-                    convention=getattr(ctx.model, "convention", "thesis"))
+                    convention=ctx.model.convention)
     c, s, d = ctx.get(Com), ctx.get(Seig), ctx.get(Deig)
     try:
         difference, K_hat = canonical.companion_gain(s.A_rows, s.B_rows, d.desired_rows,
@@ -105,4 +105,4 @@ def gain(ctx: Context) -> Gain:
     identity = bool(Bm.size and np.allclose(Bm, np.eye(len(used)), rtol=0, atol=1e-12))
     return Gain(difference=difference, K_hat=K_hat, K=K_hat @ ctx.get(Tmat).T,
                 notes=tuple(notes), B_m_identity=identity,
-                convention=getattr(ctx.model, "convention", "thesis"))
+                convention=ctx.model.convention)

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from ..poles import complex_text
-from ..simulate import Trajectory, propagate
+from ..simulate import Trajectory, expm_condition, propagate
 from ..system import RunPlan
 from .base import Context, Kind, Section
 
@@ -175,8 +175,6 @@ def conditioning_warning(stage: str, A: np.ndarray, dt: float) -> tuple[str, ...
     """A warning when e^(A dt) is so ill-conditioned that the sampled response is only
     approximate (a non-normal A with large entries: the ill-conditioned eigenvectors of a big
     gain)."""
-    from ..simulate import expm_condition
-
     kappa = expm_condition(np.asarray(A, dtype=float) * dt)
     if kappa <= TRAJECTORY_CONDITION_WARNING:
         return ()

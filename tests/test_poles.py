@@ -1,0 +1,26 @@
+"""thesis1.poles, the bottom module: the pole pairing against brute force."""
+
+from __future__ import annotations
+
+from itertools import permutations
+
+import numpy as np
+import pytest
+
+from thesis1.poles import match_poles
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_pairing_minimises_the_largest_relative_miss(seed):
+    """Against every permutation (n ≤ 6): the worst relative error match_poles reports is the
+    smallest any pairing gives, including ties forced by repeated desired poles."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 7))
+    desired = -rng.uniform(0.5, 3.0, n)
+    if seed % 3 == 0:
+        desired[1] = desired[0]                                 # a repeated pole: ties
+    actual = desired + rng.normal(scale=0.3, size=n) + 1j * rng.normal(scale=0.1, size=n)
+    _, errors = match_poles(actual, desired)
+    best = min(max(abs(actual[list(p)] - desired) / abs(desired))
+               for p in permutations(range(n)))
+    assert errors.max() == pytest.approx(best, rel=1e-12)
