@@ -240,21 +240,27 @@ def test_interrupted_sweep_keeps_what_was_computed(models):
     assert result.eigenvalues.shape == (3, 4)
 
 
-def test_interrupt_inside_a_chunk_keeps_the_finished_chunks(models, monkeypatch):
-    """Ctrl-C while numpy computes the 6th chunk of 1000 values (10 each): 50 kept, and they
-    are the uninterrupted sweep's first 50 rows."""
-    values = np.linspace(0.05, 0.2, 1000)
-    whole = sweep(models["III"], "viscosity", values)
+def interrupt_at_eigvals_call(monkeypatch, call: int) -> None:
+    """Ctrl-C (KeyboardInterrupt) at the ``call``-th np.linalg.eigvals (a sweep calls it once per
+    value, or once per chunk of values)."""
     real = np.linalg.eigvals
     calls = {"n": 0}
 
     def eigvals(a):
         calls["n"] += 1
-        if calls["n"] == 6:
+        if calls["n"] == call:
             raise KeyboardInterrupt
         return real(a)
 
     monkeypatch.setattr(np.linalg, "eigvals", eigvals)
+
+
+def test_interrupt_inside_a_chunk_keeps_the_finished_chunks(models, monkeypatch):
+    """Ctrl-C while numpy computes the 6th chunk of 1000 values (10 each): 50 kept, and they
+    are the uninterrupted sweep's first 50 rows."""
+    values = np.linspace(0.05, 0.2, 1000)
+    whole = sweep(models["III"], "viscosity", values)
+    interrupt_at_eigvals_call(monkeypatch, 6)
     result = sweep(models["III"], "viscosity", values)
     assert result.interrupted and result.completed == 50
     assert np.array_equal(result.values, values[:50])
@@ -332,16 +338,7 @@ def test_command_progress_bar_on_a_terminal(capsys, monkeypatch):
 
 
 def test_command_ctrl_c_prints_what_was_computed(capsys, monkeypatch):
-    real = np.linalg.eigvals
-    calls = {"n": 0}
-
-    def eigvals(a):
-        calls["n"] += 1
-        if calls["n"] == 4:
-            raise KeyboardInterrupt
-        return real(a)
-
-    monkeypatch.setattr(np.linalg, "eigvals", eigvals)
+    interrupt_at_eigvals_call(monkeypatch, 4)
     code, out, err = run_cli(capsys, "--model", "III", "--param", "clearance", "--from", "1e-4",
                              "--to", "1e-3", "--steps", "10")
     assert code == 130
@@ -353,16 +350,7 @@ def test_command_ctrl_c_prints_what_was_computed(capsys, monkeypatch):
 
 
 def test_command_ctrl_c_json_says_interrupted(capsys, monkeypatch):
-    real = np.linalg.eigvals
-    calls = {"n": 0}
-
-    def eigvals(a):
-        calls["n"] += 1
-        if calls["n"] == 3:
-            raise KeyboardInterrupt
-        return real(a)
-
-    monkeypatch.setattr(np.linalg, "eigvals", eigvals)
+    interrupt_at_eigvals_call(monkeypatch, 3)
     code, out, err = run_cli(capsys, "--model", "III", "--param", "mass", "--from", "10",
                              "--to", "40", "--steps", "5", "--format", "json")
     doc = json.loads(out)["sweep"]

@@ -236,7 +236,9 @@ def test_an_unobservable_mode_is_named_and_met():
     assert "met by the unobservable eigenvalues: -3" in o.notes
     assert worst_relative(np.linalg.eigvals(A - o.L @ C), [-5, -6, -3]) < 1e-9
     assert o.status == "ok" and r.ok
-    assert o.verdict.endswith("; the unobservable eigenvalues -3 stay")
+    digits = int(np.floor(-np.log10(o.max_pole_error))) if o.max_pole_error > 0 else 16
+    assert o.verdict == (f"observer eigenvalues match the desired ones ({min(digits, 16)} "
+                         f"digits); the unobservable eigenvalues -3 stay")
     assert r["OBS"].to_json()["unobservable_eigenvalues"] == [[pytest.approx(-3.0), 0.0]]
 
 
@@ -247,6 +249,7 @@ def test_an_observer_pole_no_L_can_reach_fails_the_run():
     assert o.status == "failed" and not r.ok
     assert o.unreachable == (-5 + 0j,)            # the pole nearest the hidden -3 is lost
     assert worst_relative(np.linalg.eigvals(A - o.L @ C), [-6, -7, -3]) < 1e-9
+    assert o.verdict.startswith("observer eigenvalues do NOT match the desired ones: ")
     assert "-5 landed at -3 (error 4.0e-01) — cannot be reached: (A, C) is not observable " \
            "there" in o.verdict
     assert ("OBS: -5 cannot be reached: (A, C) is only partially observable (2 of 3 states); "

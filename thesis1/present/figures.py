@@ -186,31 +186,11 @@ def _response_figure(number: str, run, stage: str, direction: str) -> Figure:
 
 def _panel_text(panel, width: int, mono: bool) -> str:
     if isinstance(panel, SPlanePanel):
-        draw = plots.splane_figure if mono else _splane_ansi
+        draw = plots.splane_figure if mono else plots.splane_ansi
         return draw(panel.value, width=width, height=18, title=panel.title)
-    draw = plots.response_figure if mono else _response_ansi
+    draw = plots.response_figure if mono else plots.response_ansi
     return draw(panel.response, width=width, title=panel.title, states=panel.states,
                 names=panel.names)
-
-
-def _response_ansi(response, **kw) -> str:
-    with plots._PLOTEXT_LOCK:
-        try:
-            w = plots._clamp_window(response, None)
-            return "\n".join(plots._figure_parts(response, kw["width"], plots.PANEL_HEIGHT,
-                                                 kw["title"], w, False, kw["states"],
-                                                 kw["names"]))
-        except plots._PLOTEXT_FAILURES as e:
-            return plots._not_drawn(e)
-
-
-def _splane_ansi(value, width: int, height: int, title: str) -> str:
-    with plots._PLOTEXT_LOCK:
-        try:
-            return "\n".join(plots._splane_parts(plots.pole_groups(value), width, height,
-                                                 title, False))
-        except plots._PLOTEXT_FAILURES as e:
-            return plots._not_drawn(e)
 
 
 def _notes_text(fig: Figure) -> str:

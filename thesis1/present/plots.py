@@ -28,11 +28,12 @@ import math
 import re
 import threading
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-__all__ = ["panels", "draw_panel", "thin_indices", "response_figure", "response_html",
+__all__ = ["panels", "draw_panel", "thin_indices", "response_figure", "response_ansi",
+           "response_html", "splane_ansi", "drawn_text",
            "default_window", "window_text", "legend_entries", "scaled_unit", "nice_ticks",
            "splane_figure", "splane_html", "draw_splane", "splane_boxes", "pole_groups",
            "PoleGroup", "ansi_to_html", "COLORS", "MONO_MARKERS", "WINDOW_SETTLING_TIMES",
@@ -360,6 +361,15 @@ def _legend_line(label: str, entries: Iterable[tuple[str, str, str]], mono: bool
     return f" {label}:   " + "   ".join(parts)
 
 
+def _panel_height(response, height: int | None, panel_height: int,
+                  names: Sequence[str] | None) -> int:
+    """Rows of each panel: ``height`` (the whole figure) shared by the panels, never fewer
+    than 12; ``panel_height`` when it is None."""
+    if height is None:
+        return panel_height
+    return max(12, (height - 1) // max(1, len(names or panels(response))) - 1)
+
+
 def response_figure(response, width: int = 100, height: int | None = None,
                     title: str | None = None, window: tuple[float, float] | None = None,
                     panel_height: int = PANEL_HEIGHT, states: Sequence[int] | None = None,
@@ -371,16 +381,19 @@ def response_figure(response, width: int = 100, height: int | None = None,
     (start, end) in seconds (default :func:`default_window`); ``states`` and ``names`` pick
     the states and panels drawn.
     """
-    count = len(names or panels(response))
-    if height is not None:
-        panel_height = max(12, (height - 1) // max(1, count) - 1)
-    with _PLOTEXT_LOCK:
-        try:
-            parts = _figure_parts(response, width, panel_height, title, window, True,
-                                  states, names)
-        except _PLOTEXT_FAILURES as e:   # values plotext cannot scale (e.g. 1e-300 or 1e99)
-            return _not_drawn(e)
-    return _uncolorize("\n".join(parts))
+    rows = _panel_height(response, height, panel_height, names)
+    return drawn_text(lambda: _figure_parts(response, width, rows, title, window, True,
+                                            states, names), mono=True)
+
+
+def response_ansi(response, width: int = 100, height: int | None = None,
+                  title: str | None = None, window: tuple[float, float] | None = None,
+                  panel_height: int = PANEL_HEIGHT, states: Sequence[int] | None = None,
+                  names: Sequence[str] | None = None) -> str:
+    """:func:`response_figure` in colour (ANSI codes, one colour per trace)."""
+    rows = _panel_height(response, height, panel_height, names)
+    return drawn_text(lambda: _figure_parts(response, width, rows, title, window, False,
+                                            states, names), mono=False)
 
 
 #: plotext's module functions share one global figure: one thread at a time (the app writes
@@ -396,22 +409,26 @@ def _not_drawn(e: Exception) -> str:
     return f" (figure not drawn: plotext cannot scale these values: {type(e).__name__}: {e})"
 
 
+def drawn_text(build: Callable[[], Sequence[str]], mono: bool) -> str:
+    """The lines ``build`` draws with plotext's module functions, joined, drawn under
+    :data:`_PLOTEXT_LOCK` — without colour codes when ``mono`` — or one line saying the figure
+    was not drawn when plotext cannot scale the values (e.g. 1e-300 or 1e99)."""
+    with _PLOTEXT_LOCK:
+        try:
+            text = "\n".join(build())
+        except _PLOTEXT_FAILURES as e:
+            return _not_drawn(e)
+    return _uncolorize(text) if mono else text
+
+
 def response_html(response, width: int = 100, height: int | None = None,
                   title: str | None = None, window: tuple[float, float] | None = None,
                   panel_height: int = PANEL_HEIGHT, states: Sequence[int] | None = None,
                   names: Sequence[str] | None = None, caption: str | None = None) -> str:
     """The response's panels as an HTML page, in colour (arguments as
     :func:`response_figure`; ``caption`` is printed under the figure)."""
-    count = len(names or panels(response))
-    if height is not None:
-        panel_height = max(12, (height - 1) // max(1, count) - 1)
-    with _PLOTEXT_LOCK:
-        try:
-            parts = _figure_parts(response, width, panel_height, title, window, False,
-                                  states, names)
-        except _PLOTEXT_FAILURES as e:
-            parts = [_not_drawn(e)]
-    return html_page(title or "thesis1", "\n".join(parts), caption)
+    return html_page(title or "thesis1", response_ansi(response, width, height, title, window,
+                                                       panel_height, states, names), caption)
 
 
 # -- ANSI text to HTML ----------------------------------------------------------------------
@@ -638,21 +655,18 @@ def splane_figure(value, width: int = 100, height: int = 20, title: str | None =
     desired one), a legend line above each plane, and a zoomed plane near the desired poles
     when they would crowd the whole one."""
     groups = list(groups) if groups is not None else pole_groups(value)
-    with _PLOTEXT_LOCK:
-        try:
-            parts = _splane_parts(groups, width, height, title, True)
-        except _PLOTEXT_FAILURES as e:
-            return _not_drawn(e)
-    return _uncolorize("\n".join(parts))
+    return drawn_text(lambda: _splane_parts(groups, width, height, title, True), mono=True)
+
+
+def splane_ansi(value, width: int = 100, height: int = 20, title: str | None = None,
+                groups: Sequence[PoleGroup] | None = None) -> str:
+    """:func:`splane_figure` in colour (ANSI codes)."""
+    groups = list(groups) if groups is not None else pole_groups(value)
+    return drawn_text(lambda: _splane_parts(groups, width, height, title, False), mono=False)
 
 
 def splane_html(value, width: int = 100, height: int = 20, title: str | None = None,
                 groups: Sequence[PoleGroup] | None = None, caption: str | None = None) -> str:
     """:func:`splane_figure` as an HTML page, in colour."""
-    groups = list(groups) if groups is not None else pole_groups(value)
-    with _PLOTEXT_LOCK:
-        try:
-            parts = _splane_parts(groups, width, height, title, False)
-        except _PLOTEXT_FAILURES as e:
-            parts = [_not_drawn(e)]
-    return html_page(title or "s-plane", "\n".join(parts), caption)
+    return html_page(title or "s-plane", splane_ansi(value, width, height, title, groups),
+                     caption)

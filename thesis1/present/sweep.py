@@ -49,13 +49,14 @@ def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) 
     JSON keep them all)."""
     import plotext as plt
 
-    from .plots import _PLOTEXT_FAILURES, _PLOTEXT_LOCK, COLORS, _not_drawn
+    from .plots import COLORS, drawn_text
 
     stride = max(1, -(-result.completed // (4 * width)))
     lam = result.eigenvalues[::stride]
     x = result.values[::stride].tolist()
     n = lam.shape[1] if len(x) else 0
-    with _PLOTEXT_LOCK:
+
+    def build() -> list[str]:
         try:
             plt.main()                # the master figure: clf() clears only the active subplot
             plt.clf()
@@ -81,13 +82,12 @@ def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) 
             plt.title("s-plane track")
             plt.xlabel("Re λ (1/s)")
             plt.ylabel("Im λ (rad/s)")
-            text = plt.build()
-        except _PLOTEXT_FAILURES as e:
-            return _not_drawn(e)
+            return [plt.build()]
         finally:
             plt.main()
             plt.clf()
-    return plt.uncolorize(text) if hasattr(plt, "uncolorize") else text
+
+    return drawn_text(build, mono=True)
 
 
 def sweep_json(result) -> dict[str, Any]:

@@ -44,9 +44,9 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
-from ..poles import (CONDITION_WARNING, POLE_FAILURE, POLE_WARNING, complex_pair, complex_text,
-                     correct_digits, digits_at_risk, match_poles, pole_text, sort_eigenvalues,
-                     split_requested, stabilisable)
+from ..poles import (CONDITION_WARNING, POLE_WARNING, complex_pair, correct_digits,
+                     digits_at_risk, match_poles, placement_status, placement_verdict, pole_text,
+                     sort_eigenvalues, split_requested, stabilisable)
 from .base import Context, Kind, Role, Section, StageError, as_lists
 from .com import Com
 from .deig import Deig
@@ -91,10 +91,6 @@ def observer_gain(A: np.ndarray, C: np.ndarray, poles, selection: str = "rows",
     C = np.asarray(C, dtype=float)
     design = canonical.companion_design(A.T, C.T, poles, selection, form=form)
     return -design.K.T, design
-
-
-def _judge(worst: float) -> str:
-    return "ok" if worst <= POLE_WARNING else ("warning" if worst <= POLE_FAILURE else "failed")
 
 
 @dataclass(frozen=True)
@@ -152,8 +148,8 @@ class Obs:
         if self.undetectable:
             return "failed"
         order = ("ok", "warning", "failed")
-        return max(_judge(self.max_pole_error), _judge(self.combined_max_error),
-                   key=order.index)
+        return max(placement_status(self.max_pole_error),
+                   placement_status(self.combined_max_error), key=order.index)
 
     @property
     def ok(self) -> bool:
@@ -173,25 +169,14 @@ class Obs:
                     f"((A, C) is not detectable)")
         stay = (f"; the unobservable eigenvalues {pole_text(self.unobservable)} stay"
                 if len(self.unobservable) else "")
-        st = _judge(self.max_pole_error)
-        if st == "ok":
-            return f"observer eigenvalues match the desired ones ({self.digits} digits)" + stay
-        bad = []
-        for d, z, e in zip(self.desired, self.matched, self.pole_errors):
-            if e <= POLE_WARNING:
-                continue
-            why = (" — cannot be reached: (A, C) is not observable there"
-                   if any(abs(d - u) <= 1e-12 * max(1.0, abs(d)) for u in self.unreachable)
-                   else "")
-            bad.append(f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e}){why}")
-        head = ("observer eigenvalues do NOT match the desired ones" if st == "failed" else
-                f"observer eigenvalues match the desired ones to only {self.digits} digits")
-        return head + ": " + "; ".join(bad) + stay
+        return placement_verdict("observer", self.max_pole_error, self.desired, self.matched,
+                                 self.pole_errors, self.unreachable,
+                                 "(A, C) is not observable there") + stay
 
     @property
     def separation_verdict(self) -> str:
         """The answer for the 2n closed loop."""
-        st = _judge(self.combined_max_error)
+        st = placement_status(self.combined_max_error)
         e = self.combined_max_error
         n2 = len(self.combined_eigenvalues)
         if st == "ok":
@@ -237,12 +222,14 @@ class Obs:
                 Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
                 Section("WHICH ARE SAME AS DESIRED OBSERVER POLES ?", self.verdict, Kind.TEXT,
                         Role.VERDICT,
-                        ok=_judge(self.max_pole_error) == "ok" and not self.undetectable),
+                        ok=(placement_status(self.max_pole_error) == "ok"
+                            and not self.undetectable)),
                 Section("CLOSED LOOP WITH OBSERVER (X,XHAT): [A BK; LC A+BK-LC]", self.combined),
                 Section("IN (X,E), E = X-XHAT: [A+BK -BK; 0 A-LC]", self.combined_xe),
                 Section("EIGEN SOLUTION (2N)", self.combined_eigenvalues, Kind.EIGENVALUES),
                 Section("WHICH ARE THOSE OF A+BK AND A-LC ?", self.separation_verdict,
-                        Kind.TEXT, Role.VERDICT, ok=_judge(self.combined_max_error) == "ok")]
+                        Kind.TEXT, Role.VERDICT,
+                        ok=placement_status(self.combined_max_error) == "ok")]
         return out + [Section.note(t) for t in self.notes] + \
             [Section.warning(w) for w in self.warnings]
 
