@@ -24,8 +24,8 @@ __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_eigenvalues", "match_poles", "relative_errors",
            "correct_digits", "digits_at_risk", "placement_status", "placement_verdict",
            "complex_text", "pole_text", "complex_pair",
-           "Requested", "split_requested", "polynomial_exponent", "POLYNOMIAL_LIMIT_EXPONENT", "Stability", "stability", "stabilisable",
-           "UNCONTROLLABLE_MATCH", "SPlane"]
+           "Requested", "split_requested", "polynomial_exponent", "POLYNOMIAL_LIMIT_EXPONENT",
+           "Stability", "stability", "unstabilisable", "UNCONTROLLABLE_MATCH", "SPlane"]
 
 #: COE warns when the largest relative pole error passes this (seven of sixteen digits lost) ...
 POLE_WARNING = 1e-9
@@ -373,10 +373,11 @@ def stability(A: np.ndarray, eigenvalues: Sequence[complex] | None = None) -> St
                 unstable += [centre] * len(c)
                 if centre.imag >= 0:
                     times = {2: "double", 3: "triple"}.get(len(c), f"{len(c)}-fold")
+                    growth = len(c) - kernel
                     reasons.append(f"{complex_text(centre, 4)} is a {times} eigenvalue on the "
                                    f"imaginary axis with {kernel} eigenvector"
                                    f"{'s' if kernel != 1 else ''} (it grows like "
-                                   f"t{'' if len(c) - kernel == 1 else '^' + str(len(c) - kernel)})")
+                                   f"t{'' if growth == 1 else '^' + str(growth)})")
     if unstable:
         return Stability("unstable", tol, tuple(axis), tuple(unstable), tuple(reasons))
     if axis:
@@ -384,7 +385,7 @@ def stability(A: np.ndarray, eigenvalues: Sequence[complex] | None = None) -> St
     return Stability("asymptotically stable", tol)
 
 
-def stabilisable(uncontrollable: Sequence[complex], A_norm: float) -> tuple[complex, ...]:
+def unstabilisable(uncontrollable: Sequence[complex], A_norm: float) -> tuple[complex, ...]:
     """The uncontrollable eigenvalues with Re ≥ −tol (tol = √ε · max(1, ‖A‖)): feedback cannot
     move them, so a system that has any cannot be stabilised."""
     tol = math.sqrt(np.finfo(float).eps) * max(1.0, A_norm)

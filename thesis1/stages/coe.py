@@ -8,9 +8,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..poles import (POLE_FAILURE, POLE_WARNING, SPlane, Stability, complex_pair,
-                     complex_text, correct_digits, match_poles, pole_text, sort_eigenvalues,
-                     stabilisable, stability)
+from ..poles import (POLE_WARNING, SPlane, Stability, complex_pair, correct_digits, match_poles,
+                     placement_status, placement_verdict, pole_text, sort_eigenvalues,
+                     stability, unstabilisable)
 from .base import Context, Kind, Role, Section, as_lists
 from .com import Com, accuracy_hint
 from .deig import Deig
@@ -63,21 +63,9 @@ class Coe:
                     f"{pole_text(self.unstabilisable)} (Re ≥ 0) cannot be moved by any feedback")
         stay = (f"; the uncontrollable eigenvalues {pole_text(self.uncontrollable)} stay"
                 if len(self.uncontrollable) else "")
-        if self.status == "ok":
-            return (f"closed-loop eigenvalues match the desired ones ({self.digits} digits)"
-                    + stay)
-        bad = []
-        for d, z, e in zip(self.desired, self.matched, self.pole_errors):
-            if e <= POLE_WARNING:
-                continue
-            why = (" — cannot be reached: (A, B) is not controllable there"
-                   if any(abs(d - u) <= 1e-12 * max(1.0, abs(d)) for u in self.unreachable)
-                   else "")
-            bad.append(f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e}){why}")
-        head = ("closed-loop eigenvalues do NOT match the desired ones"
-                if self.status == "failed" else
-                f"closed-loop eigenvalues match the desired ones to only {self.digits} digits")
-        return head + ": " + "; ".join(bad) + stay
+        return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
+                                 self.pole_errors, self.unreachable,
+                                 "(A, B) is not controllable there") + stay
 
     def summary(self) -> str:
         return f"COE: {self.verdict}"
@@ -149,8 +137,8 @@ def coe(ctx: Context) -> Coe:
     matched, errors = match_poles(eig, desired)
     worst = float(errors.max()) if len(errors) else 0.0
     unc = c.uncontrollable_eigenvalues
-    unstab = stabilisable(unc, float(np.linalg.norm(system.A)))
-    status = "ok" if worst <= POLE_WARNING else ("warning" if worst <= POLE_FAILURE else "failed")
+    unstab = unstabilisable(unc, float(np.linalg.norm(system.A)))
+    status = placement_status(worst)
     if unstab:
         status = "failed"
     k_r = reference_gain(Acl, system.B, system.C) if system.C is not None else None

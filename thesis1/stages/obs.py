@@ -46,7 +46,7 @@ import numpy as np
 from .. import canonical
 from ..poles import (CONDITION_WARNING, POLE_WARNING, complex_pair, correct_digits,
                      digits_at_risk, match_poles, placement_status, placement_verdict, pole_text,
-                     sort_eigenvalues, split_requested, stabilisable)
+                     sort_eigenvalues, split_requested, unstabilisable)
 from .base import Context, Kind, Role, Section, StageError, as_lists
 from .com import Com
 from .deig import Deig
@@ -348,7 +348,7 @@ def obs(ctx: Context) -> Obs | None:
     warnings: list[str] = []
     if split.met:
         notes.append(f"met by the unobservable eigenvalues: {pole_text(split.met)}")
-    undetectable = stabilisable(unobservable, float(np.linalg.norm(A)))
+    undetectable = unstabilisable(unobservable, float(np.linalg.norm(A)))
     if undetectable:
         warnings.append(f"OBS: not detectable: the unobservable eigenvalue"
                         f"{'s' if len(undetectable) > 1 else ''} {pole_text(undetectable)} "
