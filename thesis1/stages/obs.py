@@ -83,13 +83,15 @@ def error_coordinates(M: np.ndarray) -> tuple[np.ndarray, float]:
 
 
 def observer_gain(A: np.ndarray, C: np.ndarray, poles, selection: str = "rows",
-                  form: str = "companion") -> tuple[np.ndarray, canonical.CompanionDesign]:
+                  form: str = "companion", crate: canonical.Crate | None = None
+                  ) -> tuple[np.ndarray, canonical.CompanionDesign]:
     """L of x̂' = A x̂ + B u + L (y − C x̂) with eig(A − L C) = ``poles`` (n_o of them), by
     duality: the companion-form design K_d of (Aᵀ, Cᵀ), L = −K_dᵀ.  Returns L and the design
-    (every intermediate: crate, P, T, Â, B̂, rows, desired, difference, K̂, K_d)."""
+    (every intermediate: crate, P, T, Â, B̂, rows, desired, difference, K̂, K_d); ``crate`` is
+    the crate search of (Aᵀ, Cᵀ) when the caller has made it."""
     A = np.asarray(A, dtype=float)
     C = np.asarray(C, dtype=float)
-    design = canonical.companion_design(A.T, C.T, poles, selection, form=form)
+    design = canonical.companion_design(A.T, C.T, poles, selection, form=form, crate=crate)
     return -design.K.T, design
 
 
@@ -305,21 +307,15 @@ def obs(ctx: Context) -> Obs | None:
     n = system.n
     requested, source = observer_poles_of(ctx)
     selection = ctx.model.selection
-    form = getattr(ctx.model, "desired_form", None) or "companion"
+    form = ctx.model.desired_form
     crate = canonical.crate_search(A.T, C.T, selection)
-    if crate.rank < n:
-        P = canonical.selected_controllability_matrix(A.T, C.T, crate.indices)
-        W1 = canonical.transformation(A.T, P, crate.indices).complement
-        unobservable = sort_eigenvalues(np.linalg.eigvals(canonical.uncontrollable_part(A.T,
-                                                                                        W1)))
-    else:
-        unobservable = np.zeros(0, dtype=complex)
+    _, unobservable = canonical.uncontrollable_subspace(A.T, C.T, crate.indices)   # by duality
     try:
         split = split_requested(requested, crate.rank, unobservable)
     except ValueError as e:
         raise StageError(f"observer poles: {e}") from None
     try:
-        L, design = observer_gain(A, C, split.placed, selection, form)
+        L, design = observer_gain(A, C, split.placed, selection, form, crate)
     except np.linalg.LinAlgError:
         raise StageError("the rows k_i of the transformed C' are singular: cannot solve eq. "
                          "2.74 for the observer") from None
