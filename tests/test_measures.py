@@ -145,7 +145,9 @@ def test_observer_speeds_on_model_iii_with_sensors(models):
     # the given observer poles keep the rotor's 141 rad/s: a far smaller gain than any speed
     assert by["given"].norm_L < by["10"].norm_L / 10
     assert by["none"].L is None and math.isnan(by["none"].norm_L)
-    text = comp.text()
+    from thesis1.present.compare import speeds_text
+
+    text = speeds_text(comp)
     assert text.splitlines()[1].split() == ["speed", "‖L‖", "noise", "DC", "noise", "H2",
                                             "estimate", "ts", "response", "ts", "peak", "|u|",
                                             "status"]

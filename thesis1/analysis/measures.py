@@ -34,14 +34,14 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..poles import complex_pair, pole_text
+from ..poles import complex_pair
 from ..simulate import propagate
 from ..stages.run2 import (Measures, SignalMeasures, SpecRow, settling_of_norm,
                            signal_measures, spec_rows)
 
 __all__ = ["Measures", "SignalMeasures", "SpecRow", "signal_measures", "settling_of_norm",
            "spec_rows", "noise_dc_gain", "noise_h2", "SpeedRow", "SpeedComparison",
-           "observer_speeds", "parse_speeds", "observer_speeds_all", "speeds_document"]
+           "observer_speeds", "parse_speeds", "observer_speeds_all"]
 
 
 def noise_dc_gain(A_observer: np.ndarray, L: np.ndarray) -> float:
@@ -97,12 +97,6 @@ class SpeedRow:
                 "status": self.status, "notes": list(self.notes)}
 
 
-def _num(v: float | None, spec: str = ".4g") -> str:
-    if v is None:
-        return "-"
-    return "inf" if math.isinf(v) else ("-" if math.isnan(v) else format(v, spec))
-
-
 @dataclass(frozen=True)
 class SpeedComparison:
     """The rows of :func:`observer_speeds` for one model and pole set."""
@@ -112,26 +106,6 @@ class SpeedComparison:
     poles: tuple[complex, ...]
     rows: tuple[SpeedRow, ...]
     skipped: dict[float, str] = field(default_factory=dict)
-
-    def text(self) -> str:
-        """The comparison as a table."""
-        lines = [f" MODEL {self.model} (pole set {self.pole_set}): controller poles "
-                 f"{pole_text(self.poles)}",
-                 f" {'speed':>8} {'‖L‖':>11} {'noise DC':>11} {'noise H2':>11} "
-                 f"{'estimate ts':>12} {'response ts':>12} {'peak |u|':>11}  status"]
-        for r in self.rows:
-            speed = r.label
-            lines.append(f" {speed:>8} {_num(r.norm_L):>11} {_num(r.noise_dc):>11} "
-                         f"{_num(r.noise_h2):>11} {_num(r.estimate_settling):>12} "
-                         f"{_num(r.response_settling):>12} {_num(r.u_peak):>11}  {r.status}")
-        lines.append(" speed none: state feedback with x measured; ts in s (2 %), estimate "
-                     "from x̂(0) = 0")
-        for r in self.rows:
-            for note in r.notes:
-                lines.append(f"   {r.label}: {note}")
-        for s, why in self.skipped.items():
-            lines.append(f"   speed {s:g}: not run — {why}")
-        return "\n".join(lines) + "\n"
 
     def to_json(self) -> dict[str, Any]:
         return {"model": self.model, "pole_set": self.pole_set,
@@ -250,12 +224,3 @@ def observer_speeds_all(models, speeds: Sequence[float], pole_set: int = 1,
         raise ModelError("no model has an output matrix C: no observer to compare", path=path,
                          field="--observer-speeds")
     return [observer_speeds(m, speeds, pole_set) for m in chosen]
-
-
-def speeds_document(comparisons: Sequence[SpeedComparison], source: str | None = None
-                    ) -> dict[str, Any]:
-    """The JSON document of :func:`observer_speeds_all`."""
-    from .. import __version__
-
-    return {"thesis1": __version__, "file": source,
-            "observer_speeds": [c.to_json() for c in comparisons]}

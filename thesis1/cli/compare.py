@@ -50,12 +50,13 @@ def handle(args) -> int:
             raise ModelError(f"expected 1 to {len(model.pole_sets)}, got {pole_set}",
                              path=args.file, model=model.name, field="--pole-set")
     if args.observer_speeds is not None:
-        from ..analysis.measures import observer_speeds_all, speeds_document
+        from ..analysis.measures import observer_speeds_all
+        from ..present.compare import speeds_document, speeds_text
 
         speeds = observer_speeds_all(models, args.observer_speeds, pole_set, args.file,
                                      named=bool(args.model))
         emit(dumps(speeds_document(speeds, args.file)) if args.format == "json"
-             else "\n".join(c.text() for c in speeds))
+             else "\n".join(speeds_text(c) for c in speeds))
         return EXIT_OK
     forms = ("companion", "blocks") if args.desired_form is None else (args.desired_form,)
     from .progress import progress

@@ -4,7 +4,9 @@
   each method's K, the notes and the methods that do not apply (``thesis1 compare`` and the
   app's comparison view);
 * :func:`comparison_json` — one comparison as JSON data; :func:`compare_document` the document
-  of ``thesis1 compare --format json`` (NaN and infinities as null).
+  of ``thesis1 compare --format json`` (NaN and infinities as null);
+* :func:`speeds_text` and :func:`speeds_document` — the observer speeds of
+  ``thesis1 compare --observer-speeds`` (:func:`thesis1.analysis.measures.observer_speeds`).
 """
 
 from __future__ import annotations
@@ -87,3 +89,33 @@ def compare_document(comparisons: Sequence, source: str | None = None) -> dict[s
 
     return {"source": source, "methods": dict(DESCRIPTIONS),
             "comparisons": [comparison_json(c) for c in comparisons]}
+
+
+def speeds_text(c) -> str:
+    """An observer-speed comparison (:class:`thesis1.analysis.measures.SpeedComparison`) as a
+    table, then each row's notes and the speeds not run."""
+    num = format_number
+    lines = [f" MODEL {printable(c.model)} (pole set {c.pole_set}): controller poles "
+             f"{pole_text(c.poles)}",
+             f" {'speed':>8} {'‖L‖':>11} {'noise DC':>11} {'noise H2':>11} "
+             f"{'estimate ts':>12} {'response ts':>12} {'peak |u|':>11}  status"]
+    for r in c.rows:
+        lines.append(f" {r.label:>8} {num(r.norm_L):>11} {num(r.noise_dc):>11} "
+                     f"{num(r.noise_h2):>11} {num(r.estimate_settling):>12} "
+                     f"{num(r.response_settling):>12} {num(r.u_peak):>11}  {r.status}")
+    lines.append(" speed none: state feedback with x measured; ts in s (2 %), estimate "
+                 "from x̂(0) = 0")
+    for r in c.rows:
+        for note in r.notes:
+            lines.append(f"   {r.label}: {note}")
+    for s, why in c.skipped.items():
+        lines.append(f"   speed {s:g}: not run — {why}")
+    return "\n".join(lines) + "\n"
+
+
+def speeds_document(comparisons: Sequence[Any], source: str | None = None) -> dict[str, Any]:
+    """The JSON document of ``thesis1 compare --observer-speeds … --format json``."""
+    from .. import __version__
+
+    return {"thesis1": __version__, "file": source,
+            "observer_speeds": [c.to_json() for c in comparisons]}
