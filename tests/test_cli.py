@@ -151,6 +151,21 @@ def test_out_writes_report_traces_and_nothing_on_bad_input(capsys, tmp_path):
     assert {p.name: p.read_bytes() for p in out_dir.iterdir()} == before
 
 
+def test_method_ackermann_on_a_two_input_model_is_bad_input_naming_it(capsys):
+    # the rotor models have m = 2 inputs (B of eq. 4.2 is 4 × 2); ackermann needs one
+    code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--method", "ackermann")
+    assert (code, out) == (2, "")
+    assert err == (f"thesis1: {MODELS_TOML}: model 'I': --method: ackermann is single-input "
+                   f"only and this model has m = 2 inputs; use --method direct (K = q p) or "
+                   f"select single-input models with --model\n")
+    code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "double-integrator",
+                             "--method", "ackermann", "--format", "json")
+    assert code == 0 and err == ""
+    # z'' = u with poles -1, -2: s² − k₂ s − k₁ = s² + 3 s + 2 in u = K x, so K = [−2, −3]
+    (gain,) = [r["stages"]["GAIN"] for r in json.loads(out)["runs"]]
+    assert gain["method"] == "ackermann" and gain["K"] == [[-2.0, -3.0]]
+
+
 def _modules_after(code: str) -> set[str]:
     res = subprocess.run([sys.executable, "-c", code + "\nimport sys\nprint(' '.join("
                           "sorted(sys.modules)))"], capture_output=True, text=True, cwd=ROOT)
@@ -170,7 +185,7 @@ def test_batch_mode_never_imports_textual():
     mods = _modules_after("from thesis1 import cli\nimport contextlib, io\n"
                           "with contextlib.redirect_stdout(io.StringIO()):\n"
                           f"    cli.main(['run', {str(MODELS_TOML)!r}, '--format', 'json'])")
-    assert "numpy" in mods and "textual" not in mods
+    assert "numpy" in mods and not {"textual", "scipy", "rich"} & mods
 
 
 # The console script pip installed beside this interpreter: found without PATH, so the tests

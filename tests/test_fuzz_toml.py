@@ -9,11 +9,13 @@ Nothing else may escape: no other exception, no traceback, no multi-line error.
 from __future__ import annotations
 
 import json
+import tomllib
 
 import pytest
 import tomlkit
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from thesis_data import MODEL_III_ROTOR_TOML
 
 from thesis1.cli import main
 from thesis1.models import ModelError, parse_models
@@ -25,25 +27,12 @@ SETTINGS = settings(max_examples=60, deadline=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
                                            HealthCheck.too_slow])
 
-MODEL_III = """\
-[[model]]
-name = "III"
-land_length = 0.024
-radius = 0.0016
-clearance = 0.0009
-attitude_angle = 45.0
-angle_unit = "rad"
-eccentricity = 0.6
-spring_stiffness = 5.0e5
-mass = 25.0
-viscosity = 0.103
-pole_sets = [["-1+0.5j", "-1-0.5j", -1.25, -1.5], [-2, -3, -4, -5]]
-graphical_output = false
-run2 = { steps = 200 }
-"""
+MODEL_III = ('[[model]]\nname = "III"\n' + MODEL_III_ROTOR_TOML
+             + 'pole_sets = [["-1+0.5j", "-1-0.5j", -1.25, -1.5], [-2, -3, -4, -5]]\n'
+               'graphical_output = false\nrun2 = { steps = 200 }\n')
 
-ROTOR = {"land_length": 0.024, "radius": 0.0016, "clearance": 0.0009, "attitude_angle": 45.0,
-         "eccentricity": 0.6, "spring_stiffness": 5.0e5, "mass": 25.0, "viscosity": 0.103}
+#: INTER parameters 1–8 of Model III (the angle unit is drawn separately).
+ROTOR = {k: v for k, v in tomllib.loads(MODEL_III_ROTOR_TOML).items() if k != "angle_unit"}
 
 KEYS = sorted(set(ROTOR) | {"name", "description", "poles", "pole_sets", "A", "B", "C",
                             "selection", "method", "numerical_output", "graphical_output",

@@ -164,8 +164,8 @@ def test_the_schema_declares_inter_1_to_8_with_the_fortrans_labels_and_units():
 def test_defaults_methods_and_key_lists_come_from_the_schema():
     import dataclasses
 
-    from thesis1 import placement, store
-    from thesis1.model import schema
+    from thesis1 import placement
+    from thesis1.model import schema, store
     from thesis1.models import DEFAULTS, FIELDS, METHODS, Model
 
     # the method list is one object, used by the loader and by the placement methods
@@ -181,7 +181,10 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
                         "desired_form": "companion", "convention": "thesis",
                         "numerical_output": True,
                         "graphical_output": True, "plotter_output": False}
-    assert store._DEFAULTS == DEFAULTS
+    # the store leaves out of a table exactly what the schema's defaults say
+    assert all(store._is_default(k, v) for k, v in DEFAULTS.items())
+    assert not any(store._is_default(k, v) for k, v in (
+        ("method", "robust"), ("plotter_output", True), ("film", "2pi"), ("name", "")))
     # every key is allowed exactly where its group says
     keys = {f.key for f in FIELDS}
     assert set(schema.COMMON_KEYS + schema.ROTOR_KEYS + schema.SYSTEM_KEYS) == keys

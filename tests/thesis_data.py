@@ -19,6 +19,20 @@ TABLE_4_1_1 = {
 }
 ATTITUDE, ECCENTRICITY, SPRING, MASS = 45.0, 0.6, 5.0e5, 25.0
 
+# Model III's INTER parameters 1–8 as a models file writes them (the attitude angle in radians,
+# as THESIS1's COS/SIN took it): the rotor lines of a [[model]] table.
+MODEL_III_ROTOR_TOML = """\
+land_length = 0.024
+radius = 0.0016
+clearance = 0.0009
+attitude_angle = 45.0
+angle_unit = "rad"
+eccentricity = 0.6
+spring_stiffness = 5.0e5
+mass = 25.0
+viscosity = 0.103
+"""
+
 # Table 4.1.2 — the dynamic matrices as printed (rows of A).
 TABLE_4_1_2 = {
     "I": [[0.00, 1.00, 0.00, 0.00], [-20000.00, -85.532, 0.00, -45.622],

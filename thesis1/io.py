@@ -24,11 +24,19 @@ def create_new(path: str | Path) -> int:
                    0o666)
 
 
-def atomic_write(path: str | Path, data: str | bytes) -> None:
+def atomic_write(path: str | Path, data: str | bytes, *, durable: bool = False) -> None:
     """Write one file so that it is either complete or not there: a temporary file beside it,
     then a rename.  A new file gets what ``open()`` gives (0644 under umask 022); an existing
-    one keeps its mode.  Text is written as UTF-8."""
+    one keeps its mode.  Text is written as UTF-8.
+
+    ``durable`` (a file the user wrote: a models file): an existing file also keeps its group,
+    where allowed, and the data reaches the disk (fsync) before the rename.
+    """
     path = Path(path)
+    try:
+        old = os.stat(path)
+    except FileNotFoundError:
+        old = None
     while True:
         tmp = path.parent / f".{path.name}.{os.urandom(6).hex()}.tmp"
         try:
@@ -37,14 +45,17 @@ def atomic_write(path: str | Path, data: str | bytes) -> None:
         except FileExistsError:                    # pragma: no cover - 48 random bits
             continue
     try:
-        with contextlib.suppress(FileNotFoundError):
-            os.chmod(tmp, stat.S_IMODE(os.stat(path).st_mode))
-        if isinstance(data, bytes):
-            with os.fdopen(fd, "wb") as f:
-                f.write(data)
-        else:
-            with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-                f.write(data)
+        if old is not None:
+            os.chmod(tmp, stat.S_IMODE(old.st_mode))
+            if durable and hasattr(os, "fchown") and old.st_gid != os.fstat(fd).st_gid:
+                with contextlib.suppress(OSError):
+                    os.fchown(fd, -1, old.st_gid)
+        with (os.fdopen(fd, "wb") if isinstance(data, bytes)
+              else os.fdopen(fd, "w", encoding="utf-8", newline="")) as f:
+            f.write(data)
+            if durable:
+                f.flush()
+                os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):

@@ -25,13 +25,15 @@ def add_arguments(p) -> None:
 
 def _with_method(models, method: str, path: str):
     """Every model with ``method``, or a `ModelError` naming --method."""
+    from ..model.schema import method_not_applicable
     from ..models import METHODS, ModelError, did_you_mean
 
     if method not in METHODS:
         raise ModelError(f"expected one of {', '.join(METHODS)}, got "
                          f"{method!r}{did_you_mean(method, METHODS)}", field="--method")
-    if method == "ackermann":
-        wide = next((m for m in models if m.m > 1), None)
+    if method == "ackermann":            # said in --method's terms (with_values would name the
+        wide = next((m for m in models  # model's method key)
+                     if method_not_applicable(method, m.m, ())), None)
         if wide is not None:
             raise ModelError(f"ackermann is single-input only and this model has "
                              f"m = {wide.m} inputs; use --method direct (K = q p) "

@@ -29,10 +29,9 @@ from ..poles import missing_conjugate
 from .errors import ModelError, did_you_mean
 from .schema import (ANGLE_UNITS, CHECKS, COMMON_KEYS, DEFAULTS, DESIRED_FORMS, DIRECT_KEYS,
                      EXCLUSIVE, FIELD, FIELDS, FILMS, INTER_PARAMETERS, MAGNITUDE_LIMIT, METHODS,
-                     method_not_applicable,
                      OBSERVER_KEYS, ROTOR_FIELDS, ROTOR_KEYS, RUN_KEYS, SELECTIONS, SPECS_KEYS,
-                     SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole, parse_pole,
-                     poles_from_specs)
+                     SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole, method_not_applicable,
+                     parse_pole, poles_from_specs)
 
 __all__ = ["Model", "build_model", "parse_models", "load_models", "select_models",
            "bundled_models_path", "read_models_bytes", "decode_models", "read_models_text",
@@ -495,66 +494,58 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
 
 def _check_system(where: _Where, model: Model):
     """Build the model's System once and check what needs the numbers: A finite (a rotor's
-    eq. 4.2 may overflow), B of full column rank, pole counts against n and n̄."""
+    eq. 4.2 may overflow), B of full column rank, each pole set's characteristic polynomial
+    within double precision, its count against n and n̄ (n poles of a partially controllable
+    system must split between the two parts), and the method applicable."""
     import numpy as np
 
     system = _system(where, model)
-    A, B = system.A, system.B
-    n, m = B.shape
+    n, m = system.B.shape
     if m > n:
         raise where.error("B", f"has more inputs ({m}) than states ({n})")
     with np.errstate(all="ignore"):
-        rank = np.linalg.matrix_rank(B)
+        rank = np.linalg.matrix_rank(system.B)
         if rank < m:
             raise where.error("B", f"must have full column rank {m}, has rank {rank} (drop the "
                                    f"dependent inputs)")
-        indices = system.crate(model.selection).indices
-    n_bar = sum(indices)
+        crate = system.crate(model.selection)
+    n_bar = sum(crate.indices)
     from ..poles import POLYNOMIAL_LIMIT_EXPONENT, polynomial_exponent
 
+    def key_of(i: int) -> str:
+        return "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
+
     for i, poles in enumerate(model.pole_sets):
-        key = "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
+        key = key_of(i)
         exponent = polynomial_exponent(poles)
         if exponent > POLYNOMIAL_LIMIT_EXPONENT:
             raise where.error(key, f"the characteristic polynomial of these poles overflows: "
                                    f"its coefficients reach about 1e{exponent:.0f}, beyond "
                                    f"1e{POLYNOMIAL_LIMIT_EXPONENT} (scale time, e.g. ms for s, "
                                    f"or give smaller poles)")
-        if len(poles) == n:
-            continue
-        if len(poles) == n_bar:
+        if len(poles) in (n, n_bar):
             continue
         if n_bar < n:
             raise where.error(key, f"expected {n_bar} poles (the controllable part: "
                                    f"{n_bar} of {n} states) or {n}, got {len(poles)}")
         raise where.error(key, f"expected {n} poles (one per state), got {len(poles)}")
     if n_bar < n and any(len(p) == n for p in model.pole_sets):
-        from ..canonical import selected_controllability_matrix, transformation, uncontrollable_part
         from ..poles import split_requested
 
-        unc = None
-        with np.errstate(all="ignore"):
-            try:
-                crate = system.crate(model.selection)
-                P = selected_controllability_matrix(A, B, crate.indices)
-                W1 = transformation(A, P, crate.indices).complement
-                A22 = uncontrollable_part(A, W1)
-                if np.all(np.isfinite(A22)):
-                    unc = np.linalg.eigvals(A22)
-            except np.linalg.LinAlgError:     # beyond double precision: the stages say so
-                unc = None
+        try:                    # the eigenvalues COM reports (System computes them once)
+            unc = system.uncontrollable(model.selection)[1]
+        except np.linalg.LinAlgError:         # beyond double precision: the stages say so
+            unc = None
         for i, poles in enumerate(model.pole_sets):
             if unc is not None and len(poles) == n:
                 try:
                     split_requested(poles, n_bar, unc)
                 except ValueError as e:
-                    key = "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
-                    raise where.error(key, str(e)) from None
+                    raise where.error(key_of(i), str(e)) from None
     for i, poles in enumerate(model.pole_sets):
         reason = method_not_applicable(model.method, m, poles)
         if reason:
-            key = "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
-            raise where.error("method" if model.method == "ackermann" else key,
+            raise where.error("method" if model.method == "ackermann" else key_of(i),
                               f"{model.method}: {reason}")
     return system
 

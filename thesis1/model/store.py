@@ -21,14 +21,13 @@ Plain module: no Textual import.
 from __future__ import annotations
 
 import os
-import secrets
-import stat
 from pathlib import Path
 from typing import Any, Sequence
 
 import tomlkit
 from tomlkit.items import AoT, Array, InlineTable, Item, Table
 
+from ..io import atomic_write
 from .errors import ModelError
 from .load import Model, build_model, decode_models, parse_models, read_models_bytes
 from .schema import DEFAULTS, EXCLUSIVE, FIELD, Field, parse_pole
@@ -169,13 +168,10 @@ def _toml_value(value: Any) -> Any:
     return value
 
 
-#: What leaving a key out means (the schema's defaults): such values are not added to a table.
-_DEFAULTS = dict(DEFAULTS)
-
-
 def _is_default(key: str, value: Any) -> bool:
-    """Whether leaving ``key`` out of a table means ``value`` (the schema's defaults)."""
-    return key in _DEFAULTS and value == _DEFAULTS[key]
+    """Whether leaving ``key`` out of a table means ``value`` (the schema's defaults): such
+    values are not added to a table."""
+    return key in DEFAULTS and value == DEFAULTS[key]
 
 
 def _as_pole_sets(data: dict[str, Any]) -> dict[str, Any]:
@@ -312,41 +308,7 @@ def write_keeping_mode(path: str | Path, text: str) -> Path:
     of the file written.  Raises OSError.
     """
     real = Path(os.path.realpath(path))
-    try:
-        old = os.stat(real)
-    except FileNotFoundError:
-        old = None
-    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0)
-    while True:
-        tmp = real.parent / f".{real.name}.{secrets.token_hex(6)}.tmp"
-        try:
-            fd = os.open(tmp, flags, 0o666)          # the kernel applies the umask
-            break
-        except FileExistsError:                      # pragma: no cover - 48 random bits
-            continue
-    try:
-        if old is not None:
-            mode = stat.S_IMODE(old.st_mode)
-            if hasattr(os, "fchmod"):
-                os.fchmod(fd, mode)
-            else:                                    # pragma: no cover - Windows
-                os.chmod(tmp, mode)
-            if hasattr(os, "fchown") and old.st_gid != os.fstat(fd).st_gid:
-                try:
-                    os.fchown(fd, -1, old.st_gid)
-                except OSError:
-                    pass
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, real)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    atomic_write(real, text, durable=True)
     return real
 
 
