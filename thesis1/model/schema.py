@@ -123,6 +123,8 @@ def method_not_applicable(method: str, m: int, poles) -> str | None:
             return (f"a pole repeated more times than rank B = {m} cannot be placed "
                     f"({text} is asked {worst} times); use method 'luenberger'")
     return None
+
+
 DESIRED_FORMS: tuple[str, ...] = ("companion", "blocks")
 
 _RUN = (
