@@ -21,12 +21,14 @@ import statistics
 import time
 
 from thesis1.models import bundled_models_path, load_models
-from thesis1.stages import run
+from thesis1.stages import run, stage_names
 
 SIZE = (120, 40)
-#: Every stage of Model III (OBS does not apply: no observer).
-STAGES = ("ABMAT", "EIGEN", "RUN1", "COM", "TMAT", "ATRA", "SEIG", "DEIG", "GAIN", "COE",
-          "RUN2")
+
+
+def model_iii():
+    """Model III of the bundled models."""
+    return next(m for m in load_models(bundled_models_path()) if m.name == "III")
 
 
 async def _frame(app, pilot) -> None:
@@ -79,7 +81,7 @@ async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:
 
 
 def bench_engine(repeat: int) -> list[float]:
-    m = load_models(bundled_models_path())[2]
+    m = model_iii()
     run(m)
     out = []
     for i in range(repeat):
@@ -98,11 +100,12 @@ def main() -> None:
     engine = statistics.median(bench_engine(repeat))
     print(f"engine alone, thesis1.stages.run(Model III):    median {engine * 1e3:7.1f} ms "
           f"({repeat} runs)")
-    for stage in STAGES:
+    stages = stage_names(model_iii())          # every stage of Model III (no OBS)
+    for stage in stages:
         t = asyncio.run(bench_app(stage, repeat))
         r = asyncio.run(bench_app(stage, repeat, edit=False))
         med = statistics.median(t)
-        print(f"app {SIZE[0]}×{SIZE[1]}, edit → 11 stages → {stage:5} redrawn: median "
+        print(f"app {SIZE[0]}×{SIZE[1]}, edit → {len(stages)} stages → {stage:5} redrawn: median "
               f"{med * 1e3:7.1f} ms (min {min(t) * 1e3:.1f}, max {max(t) * 1e3:.1f}; "
               f"{len(t)} edits; {med / engine:.1f}× the engine; redraw alone "
               f"{statistics.median(r) * 1e3:.1f} ms)")

@@ -10,6 +10,7 @@ on the model the edit should have produced, never copied from the app's own outp
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import dataclasses
 import functools
 import math
@@ -105,6 +106,14 @@ async def _settle(app, pilot) -> None:
     await pilot.pause()
 
 
+@contextlib.asynccontextmanager
+async def _running(app, size=(80, 24), **kw):
+    """``app`` under Textual's pilot in a ``size`` terminal, its first computation shown."""
+    async with app.run_test(size=size, **kw) as pilot:
+        await _settle(app, pilot)
+        yield pilot
+
+
 def _text(app) -> str:
     """Everything the stage panel shows, as plain text."""
     view = app.screen.query_one(StageView)
@@ -174,8 +183,7 @@ def _keys_of(text: str) -> list[tuple[str, str]]:
 @aio
 async def test_menu_lists_the_fifteen_inter_parameters():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)):
         rows = app.screen.query_one(InterMenu).rows
         inter = rows[:15]
         assert [r.key for r in inter] == [str(i) for i in range(1, 16)]
@@ -203,8 +211,7 @@ async def test_menu_lists_the_fifteen_inter_parameters():
 @aio
 async def test_number_keys_select_a_parameter():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         menu = app.screen.query_one(InterMenu)
         await pilot.press("3")
         assert menu.current_row.label.startswith("CLEARANCE")
@@ -219,8 +226,7 @@ async def test_number_keys_select_a_parameter():
 @aio
 async def test_second_pole_set_is_listed_as_a_list_and_recomputed():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         await pilot.press("right_square_bracket")
         await _settle(app, pilot)
         rows = app.screen.query_one(InterMenu).rows
@@ -235,8 +241,7 @@ async def test_second_pole_set_is_listed_as_a_list_and_recomputed():
 @aio
 async def test_general_system_lists_its_matrices_instead_of_1_to_8():
     app = _app(name="double-integrator")
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         rows = app.screen.query_one(InterMenu).rows
         assert [r.key for r in rows if r.key] == ["A", "B", "C", "9-12", "13", "14", "15"]
         assert rows[0].value == "[[0, 1], [0, 0]]"
@@ -278,8 +283,7 @@ def test_menu_width_leaves_the_stage_panel_what_the_menu_does_not_need():
 async def test_menu_labels_keep_whole_words_and_units_at_80_and_120():
     for size, left in (((80, 24), 31), ((120, 40), 48), ((200, 60), None)):
         app = _app()
-        async with app.run_test(size=size) as pilot:
-            await _settle(app, pilot)
+        async with _running(app, size):
             menu = app.screen.query_one(InterMenu)
             assert app.screen.query_one("#left").outer_size.width == (
                 left or natural_width(menu.rows) + 2)
@@ -300,8 +304,7 @@ async def test_menu_labels_keep_whole_words_and_units_at_80_and_120():
 @aio
 async def test_the_edit_prompt_keeps_its_words_and_unit_at_80():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await pilot.press("3", "enter")
         await pilot.pause()
         prompt = app.screen.query_one("#edit-prompt", Static)
@@ -325,8 +328,7 @@ HEADINGS = {"ABMAT": "DYNAMIC MATRIX", "EIGEN": "EIGEN SOLUTION",
 @aio
 async def test_n_and_p_walk_the_stages_of_the_model():
     app = _app()
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         bar = app.screen.query_one(StageBar)
         names = stage_names(app.current_model)          # no observer: OBS does not apply
         assert names == tuple(HEADINGS)
@@ -350,8 +352,7 @@ async def test_n_and_p_walk_the_stages_of_the_model():
 @aio
 async def test_left_right_change_stage_even_when_the_panel_has_the_keys():
     app = _app()
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         await pilot.press("tab")
         assert app.screen.query_one(StageView).has_focus
         await pilot.press("right", "right")
@@ -365,8 +366,7 @@ async def test_left_right_change_stage_even_when_the_panel_has_the_keys():
 @aio
 async def test_a_click_on_the_stage_bar_shows_that_stage():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         bar = app.screen.query_one(StageBar)
         plain = bar.render().plain
         x = plain.index("GAIN")
@@ -379,8 +379,7 @@ async def test_a_click_on_the_stage_bar_shows_that_stage():
 @aio
 async def test_eigen_shows_the_modes_and_coe_its_verdict():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         await pilot.press("n")
         await pilot.pause()
         text = _text(app)
@@ -401,8 +400,7 @@ async def test_run_stages_draw_plotext_panels():
     from thesis1.app.trace_plot import TracePlot
 
     app = _app()
-    async with app.run_test(size=(100, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 40)) as pilot:
         await pilot.press("n", "n")
         await pilot.pause()
         plots = list(app.screen.query(TracePlot))
@@ -418,8 +416,7 @@ async def test_run_stages_draw_plotext_panels():
 @aio
 async def test_editing_the_clearance_recomputes_eigen_and_gain():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         app.screen.goto_stage("GAIN")            # read GAIN while editing
         await pilot.pause()
         before = app.screen.run_result
@@ -450,8 +447,7 @@ async def test_editing_the_clearance_recomputes_eigen_and_gain():
 @aio
 async def test_a_bad_value_is_refused_in_place_and_the_old_one_kept():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         before = app.screen.run_result
         await _edit(pilot, app, "3", "-1")
         assert _error(app) == "refused: model 'III': clearance: must be positive, got -1.0"
@@ -478,8 +474,7 @@ async def test_switch_13_hides_the_matrices_and_14_the_plots():
     from thesis1.app.trace_plot import TracePlot
 
     app = _app()
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         assert "*** DYNAMIC MATRIX ***" in _text(app)
         await pilot.press("1", "3", "enter")
         await pilot.pause()
@@ -500,8 +495,7 @@ async def test_switch_13_hides_the_matrices_and_14_the_plots():
 @aio
 async def test_any_pole_row_takes_a_whole_list_and_the_highlight_stays_on_the_poles():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         menu = app.screen.query_one(InterMenu)
         await _edit(pilot, app, "9", "-2, -2, -2, -2")
         assert _error(app) == ""
@@ -545,8 +539,7 @@ async def test_a_pole_row_takes_specifications_and_deig_shows_the_formulas():
     import math
 
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         await _edit(pilot, app, "9", "overshoot = 0.1, settling_time = 4")
         assert _error(app) == ""
         model = app.current_model
@@ -569,8 +562,7 @@ async def test_a_pole_row_takes_specifications_and_deig_shows_the_formulas():
 @aio
 async def test_run2_settings_are_edited_and_validated_like_the_rest():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         await _edit_field(pilot, app, "run2.dt", "0.05")
         assert app.current_model.run2.dt == 0.05
         r2 = app.screen.run_result["RUN2"]
@@ -605,8 +597,7 @@ async def test_run2_settings_are_edited_and_validated_like_the_rest():
 @aio
 async def test_a_reference_step_is_a_run2_setting_of_a_model_with_outputs():
     app = _app(name="III-sensors")                 # C = the two displacements
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         fields = [r.field for r in app.screen.query_one(InterMenu).rows]
         assert "run2.reference" in fields and "run1.reference" not in fields
         assert _row(app, field="run2.reference").value == "none"
@@ -628,8 +619,7 @@ async def test_a_reference_step_is_a_run2_setting_of_a_model_with_outputs():
 @aio
 async def test_method_and_desired_form_are_edited_in_the_app():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         await _edit_field(pilot, app, "method", "robst")
         assert _error(app) == ("refused: model 'III': method: expected one of 'luenberger', "
                                "'ackermann', 'direct', 'modal', 'robust', got 'robst' (did you "
@@ -654,8 +644,7 @@ async def test_method_and_desired_form_are_edited_in_the_app():
 @aio
 async def test_a_failed_check_marks_its_stage_and_stays_in_the_banner_until_the_next_run():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await _edit(pilot, app, "7", "1e-9")
         expected = run(_models()[2].with_values(mass=1e-9))
         assert expected["COE"].status == "failed"          # the engine's own verdict
@@ -688,8 +677,7 @@ async def test_an_overflowing_response_marks_run1_as_a_warning(tmp_path):
     src.write_text('[[model]]\nname = "unstable"\nA = [[0, 1], [400, 0]]\nB = [[0], [1]]\n'
                    'poles = [-1, -2]\nrun1 = { dt = 1.0, steps = 1000 }\n')
     app = _app(path=src, name="unstable")
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         banner = app.screen.query_one(Banner)
         # the engine's own warning, naming the unstable pole +√400 = 20 of A
         warning = run(load_models(src)[0])["RUN1"].warnings[0]
@@ -713,8 +701,7 @@ async def test_an_engine_error_marks_its_stage_and_is_shown_in_the_panel(monkeyp
 
     monkeypatch.setattr(main, "run_stages", stopped)
     app = _app()
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         banner = app.screen.query_one(Banner)
         assert banner.problems[0].stage == "ATRA"
         assert banner.problems[0].text == "ATRA: B̂ is singular"
@@ -733,8 +720,7 @@ async def test_an_engine_exception_never_crashes_the_app(monkeypatch):
 
     monkeypatch.setattr(main, "run_stages", broken)
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app):
         assert app.is_running
         assert any(n.message == "FloatingPointError: overflow in propagate"
                    for n in app._notifications)
@@ -754,8 +740,7 @@ async def test_the_engine_runs_in_a_worker_thread(monkeypatch):
 
     monkeypatch.setattr(main, "run_stages", recorded)
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await _edit(pilot, app, "3", "0.0004")
         assert len(threads) == 2
         assert all(t is not threading.main_thread() for t in threads)
@@ -766,8 +751,7 @@ async def test_the_engine_runs_in_a_worker_thread(monkeypatch):
 async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
     models = [m.with_values(run2={"steps": 300}) if m.name == "III" else m for m in _models()]
     app = _app(models, outdir=tmp_path / "out")
-    async with app.run_test(size=(80, 24), notifications=True) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, notifications=True) as pilot:
         app.screen.goto_stage("GAIN")
         for _ in range(3):
             await pilot.press("w")
@@ -792,8 +776,7 @@ async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
 @aio
 async def test_keys_at_paste_speed_never_garble_an_edit():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         _burst(app, _keys_of("3⏎0.0004⏎3⏎0.0009⏎"))
         await pilot.pause()
         await _settle(app, pilot)
@@ -813,8 +796,7 @@ async def test_keys_at_paste_speed_never_garble_an_edit():
 @aio
 async def test_a_pasted_sequence_is_typed_in_order():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         app.post_message(events.Paste("3\r0.0004\r3\r0.0009\r"))
         await _settle(app, pilot)
         assert app.current_model.rotor.clearance == 0.0009
@@ -835,8 +817,7 @@ async def _palette(pilot, app, query: str) -> None:
 @aio
 async def test_the_command_palette_jumps_to_stages_models_methods_and_forms():
     app = _app()
-    async with app.run_test(size=(120, 40)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (120, 40)) as pilot:
         await _palette(pilot, app, "stage: GAIN")
         assert isinstance(app.screen, InterScreen) and app.screen.stage == "GAIN"
         await _palette(pilot, app, "method: robust")
@@ -871,8 +852,7 @@ async def test_help_is_built_from_the_bindings():
     from thesis1.app.help_screen import HelpScreen
 
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await pilot.press("question_mark")
         await pilot.pause()
         assert isinstance(app.screen, HelpScreen)
@@ -898,8 +878,7 @@ async def test_help_is_built_from_the_bindings():
 async def test_dialogs_show_their_own_keys(tmp_path):
     src = _copy(tmp_path)
     app = _app(path=src)
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         for key, expected in (("s", {"escape": "cancel"}), ("m", {"escape": "cancel"}),
                               ("question_mark", {"escape": "close"})):
             await pilot.press(key)
@@ -921,8 +900,7 @@ async def test_dialogs_show_their_own_keys(tmp_path):
 async def test_s_writes_a_toml_that_loads_back_to_the_same_parameters(tmp_path):
     src = _copy(tmp_path, "models.toml")
     app = _app(path=src, name="I")
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         await _edit(pilot, app, "3", "0.0004")
         await _edit(pilot, app, "11", "-2.5")
         edited = app.current_model
@@ -956,8 +934,7 @@ async def test_save_as_switches_files_and_says_so(tmp_path, monkeypatch):
     src = _copy(tmp_path, "models.toml")
     target = tmp_path / "edited.toml"
     app = _app(path=src)
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         title = str(app.screen.query_one("#menu-title", Static).render())
         assert "models.toml" in title                       # the file name is on screen
         await _edit(pilot, app, "7", "30")
@@ -982,8 +959,7 @@ async def test_the_bundled_models_are_saved_as_a_copy_in_the_current_folder(tmp_
     bundled = bundled_models_path()
     original = bundled.read_bytes()
     app = _app(path=bundled)
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         assert "models.toml (bundled)" in str(app.screen.query_one("#menu-title",
                                                                    Static).render())
         await _edit(pilot, app, "7", "30")
@@ -1014,8 +990,7 @@ async def test_the_bundled_models_are_saved_as_a_copy_in_the_current_folder(tmp_
 @aio
 async def test_q_with_unsaved_edits_asks_first():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await _edit(pilot, app, "5", "0.5")
         await pilot.press("q")
         await pilot.pause()
@@ -1037,8 +1012,7 @@ async def test_q_with_unsaved_edits_asks_first():
 @aio
 async def test_q_without_edits_quits_at_once():
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await pilot.press("q")
         await pilot.pause()
         assert not app.is_running
@@ -1062,8 +1036,7 @@ async def test_w_writes_the_report_traces_and_plots_and_says_where(tmp_path, mon
     monkeypatch.chdir(tmp_path)
     models = [m.with_values(run2={"steps": 300}) if m.name == "III" else m for m in _models()]
     app = _app(models, outdir="out")
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         assert _value_shown(app, "15") == "no"
         await pilot.press("w")
         await _settle(app, pilot)
@@ -1085,8 +1058,7 @@ async def test_switch_15_writes_plots_traces_and_report(tmp_path):
     # 300 RUN2 steps instead of THESIS1's 5000: plotext takes half a minute over those
     models = [m.with_values(run2={"steps": 300}) if m.name == "III" else m for m in _models()]
     app = _app(models, outdir=tmp_path / "out")
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         await pilot.press("1", "5", "enter")
         await _settle(app, pilot)
         assert _value_shown(app, "15") == "yes"
@@ -1101,8 +1073,7 @@ async def test_switch_15_writes_plots_traces_and_report(tmp_path):
 async def test_each_w_writes_one_consistent_set(tmp_path):
     models = [m.with_values(run2={"steps": 300}) for m in _models()]
     app = _app(models, outdir=tmp_path / "out", name="I")
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         await pilot.press("w")
         await _settle(app, pilot)
         assert (tmp_path / "out" / "I-set1-run1.csv").exists()
@@ -1124,8 +1095,7 @@ async def test_each_w_writes_one_consistent_set(tmp_path):
 async def test_compare_key_without_the_methods_module(monkeypatch):
     monkeypatch.setitem(sys.modules, "thesis1.analysis.compare", None)   # not importable
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await pilot.press("c")
         await _settle(app, pilot)
         assert any(n.message == "method comparison is not available"
@@ -1139,8 +1109,7 @@ async def test_compare_rows_never_wrap_at_80_and_a_method_is_applied_from_it():
     from thesis1.present.compare import comparison_text
 
     app = _app()
-    async with app.run_test(size=(80, 24)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app) as pilot:
         await pilot.press("c")
         await _settle(app, pilot)
         screen = app.screen
@@ -1178,8 +1147,7 @@ async def test_compare_rows_never_wrap_at_80_and_a_method_is_applied_from_it():
 @aio
 async def test_m_picks_another_model_and_keeps_the_stage():
     app = _app()
-    async with app.run_test(size=(100, 30)) as pilot:
-        await _settle(app, pilot)
+    async with _running(app, (100, 30)) as pilot:
         await pilot.press("n")                # EIGEN
         await pilot.press("m")
         await pilot.pause()

@@ -49,6 +49,13 @@ async def _type(pilot, text: str) -> None:
     await pilot.press(*[c if c.isalnum() else _character_to_key(c) for c in text])
 
 
+async def _edit(pilot, key: str, text: str) -> None:
+    """Row ``key`` of the menu given ``text`` (Enter, the text, Enter)."""
+    await pilot.press(key, "enter")
+    await _type(pilot, text)
+    await pilot.press("enter")
+
+
 async def menu(pilot):
     await pilot.press("3")
 
@@ -67,23 +74,17 @@ async def edit(pilot):
 
 
 async def refused(pilot):
-    await pilot.press("3", "enter")
-    await _type(pilot, "-1")
-    await pilot.press("enter")
+    await _edit(pilot, "3", "-1")
 
 
 async def failed(pilot):
-    await pilot.press("7", "enter")
-    await _type(pilot, "1e-9")
-    await pilot.press("enter")
+    await _edit(pilot, "7", "1e-9")
     await _computed(pilot)
     pilot.app.screen.goto_stage("COE")
 
 
 async def pole_list(pilot):
-    await pilot.press("9", "enter")
-    await _type(pilot, "-2, -2, -2, -2")
-    await pilot.press("enter")
+    await _edit(pilot, "9", "-2, -2, -2, -2")
 
 
 async def beyond(pilot):
@@ -101,9 +102,7 @@ async def help_(pilot):
 
 
 async def save(pilot):
-    await pilot.press("5", "enter")
-    await _type(pilot, "0.5")
-    await pilot.press("enter")
+    await _edit(pilot, "5", "0.5")
     await _computed(pilot)
     await pilot.press("s")
 
@@ -113,9 +112,7 @@ async def picker(pilot):
 
 
 async def quit_(pilot):
-    await pilot.press("5", "enter")
-    await _type(pilot, "0.5")
-    await pilot.press("enter")
+    await _edit(pilot, "5", "0.5")
     await _computed(pilot)
     await pilot.press("q")
 

@@ -7,10 +7,10 @@ from typing import Sequence
 
 from rich.text import Text
 from textual import events
-from textual.message import Message
 from textual.widget import Widget
 
 from ..stages import STAGE_NAMES, Role, Run
+from .messages import StageSelected
 from .stage_bar import MARKS
 
 MAX_LINES = 3
@@ -74,13 +74,6 @@ class Banner(Widget):
     Banner.-warning { background: $warning 25%; }
     """
 
-    class Selected(Message):
-        """A line of the banner was clicked: show ``stage``."""
-
-        def __init__(self, stage: str) -> None:
-            super().__init__()
-            self.stage = stage
-
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         self.problems: list[Problem] = []
@@ -122,4 +115,4 @@ class Banner(Widget):
         if 0 <= y < len(self.problems) and y < MAX_LINES:
             lines = self._lines()
             if y < len(lines) and not lines[y].plain.startswith("…"):
-                self.post_message(self.Selected(self.problems[y].stage))
+                self.post_message(StageSelected(self.problems[y].stage))

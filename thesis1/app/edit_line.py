@@ -118,15 +118,6 @@ class EditLine(Vertical):
             return True
         return False
 
-    def paste(self, text: str) -> None:
-        """Put pasted text in place of the selection (one line)."""
-        inp = self.input
-        selection = inp.selection
-        if selection.is_empty:
-            inp.insert_text_at_cursor(text)
-        else:
-            inp.replace(text, *selection)
-
     @on(Input.Submitted)
     def _submitted(self, event: Input.Submitted) -> None:
         event.stop()

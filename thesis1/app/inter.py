@@ -312,7 +312,8 @@ def _tokens(text: str) -> list[str]:
 
 
 def _parse_pole_list(text: str) -> list[Any]:
-    """ "-1+0.5j, -1-0.5j, -1.25" → ["-1+0.5j", "-1-0.5j", -1.25] (the engine parses them)."""
+    """ "-1+0.5j, -1-0.5j, -1.25" → ["-1+0.5j", "-1-0.5j", -1.25]: a number where a token is
+    one, else the token as typed (the engine parses it or says what is wrong with it)."""
     out: list[Any] = []
     for token in _tokens(text):
         try:
@@ -320,10 +321,6 @@ def _parse_pole_list(text: str) -> list[Any]:
         except ValueError:
             out.append(token)
     return out
-
-
-#: The keys a pole row takes as specifications (``overshoot=0.1, settling_time=4``).
-SPEC_KEYS = ("overshoot", "settling_time", "zeta", "wn", "rise_time", "far")
 
 
 def _is_specs(text: str) -> bool:
@@ -366,13 +363,7 @@ def _with_pole_set(model: Model, pole_set: int, poles: Sequence[Any]) -> Model:
 
 
 def _vector(text: str) -> list[Any] | None:
-    out: list[Any] = []
-    for token in _tokens(text):
-        try:
-            out.append(float(token))
-        except ValueError:
-            out.append(token)          # the engine says what is wrong with it
-    return out or None
+    return _parse_pole_list(text) or None
 
 
 def _run_value(key: str, text: str) -> Any:

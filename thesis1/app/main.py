@@ -47,7 +47,8 @@ from .edit_line import EditLine
 from .help_screen import HelpScreen, binding_rows
 from .inter import MenuRow, apply_edit, menu_rows
 from .inter_menu import InterMenu, minimal_width, natural_width
-from .messages import CompareFailed, Compared, Computed, EngineFailed, WriteFailed, Written
+from .messages import (CompareFailed, Compared, Computed, EngineFailed, StageSelected,
+                       WriteFailed, Written)
 from .model_picker import ModelPicker
 from .palette import Palette
 from .save_dialog import SaveDialog
@@ -166,7 +167,6 @@ class InterScreen(TimeAxisKeys, Screen):
         self._digits = ("", 0.0)
         self._comparing = False
         self._hold: Any = None
-        self.runs_shown = 0           # how many runs have been drawn (tests, benchmark)
 
     # -- layout ----------------------------------------------------------------------------
 
@@ -363,7 +363,6 @@ class InterScreen(TimeAxisKeys, Screen):
         if problems != self.problems:
             self.problems = problems
             self.query_one(Banner).show(problems)
-        self.runs_shown += 1
         self.redraw()
         self._release_screen()
         if self.model.plotter_output:
@@ -429,12 +428,8 @@ class InterScreen(TimeAxisKeys, Screen):
         if stage in names:
             self.stage = stage
 
-    @on(StageBar.Selected)
-    def _bar_clicked(self, message: StageBar.Selected) -> None:
-        self.goto_stage(message.stage)
-
-    @on(Banner.Selected)
-    def _banner_clicked(self, message: Banner.Selected) -> None:
+    @on(StageSelected)
+    def _stage_clicked(self, message: StageSelected) -> None:
         self.goto_stage(message.stage)
 
     def action_run(self) -> None:
@@ -589,18 +584,21 @@ class InterScreen(TimeAxisKeys, Screen):
         self.app.push_screen(ModelPicker(self.app.model_list(), self.model.name,
                                          self.app.edited_names()), picked)
 
+    def _save_dialog(self) -> SaveDialog:
+        """Where to save: the models file itself, or a new copy of the bundled models."""
+        path = self.app.path
+        if is_bundled(path):
+            return SaveDialog(path, shown_path(copy_name(Path.cwd())),
+                              protected=bundled_models_path())
+        return SaveDialog(path)
+
     def action_save(self) -> None:
         def chosen(target: str | None) -> None:
             if target:
                 self.app.save(target)
                 self._title_menu()
 
-        app = self.app
-        if is_bundled(app.path):
-            self.app.push_screen(SaveDialog(app.path, shown_path(copy_name(Path.cwd())),
-                                            protected=bundled_models_path()), chosen)
-        else:
-            self.app.push_screen(SaveDialog(app.path), chosen)
+        self.app.push_screen(self._save_dialog(), chosen)
 
     def action_write(self) -> None:
         if self.run_result is None:
@@ -715,8 +713,7 @@ class InterScreen(TimeAxisKeys, Screen):
                 if target and self.app.save(target):
                     self.app.exit()
 
-            self.app.push_screen(SaveDialog(self.app.path, shown_path(copy_name(Path.cwd())),
-                                            protected=bundled_models_path()), chosen)
+            self.app.push_screen(self._save_dialog(), chosen)
         elif self.app.save(self.app.path):
             self.app.exit()
 

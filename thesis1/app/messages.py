@@ -1,5 +1,5 @@
 """What the app's workers post back to the screen (typed messages; the workers never touch a
-widget)."""
+widget), and what its widgets post up to it."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ from typing import Any
 
 from textual.message import Message
 
-__all__ = ["Computed", "EngineFailed", "Compared", "CompareFailed", "Written", "WriteFailed"]
+__all__ = ["Computed", "EngineFailed", "Compared", "CompareFailed", "Written", "WriteFailed",
+           "StageSelected"]
 
 
 class Computed(Message):
@@ -67,3 +68,11 @@ class WriteFailed(Message):
         super().__init__()
         self.error = error
         self.why = why
+
+
+class StageSelected(Message):
+    """A stage was clicked (a name on the stage bar, a line of the banner): show ``stage``."""
+
+    def __init__(self, stage: str) -> None:
+        super().__init__()
+        self.stage = stage

@@ -7,10 +7,10 @@ from typing import Mapping, Sequence
 
 from rich.text import Text
 from textual import events
-from textual.message import Message
 from textual.widget import Widget
 
 from ..stages import STAGE_NAMES
+from .messages import StageSelected
 
 #: What the bar appends to a stage's name: a failed check or a stopped run, a warning.
 MARKS = {"failed": "✗", "warning": "!"}
@@ -24,13 +24,6 @@ class StageBar(Widget):
     DEFAULT_CSS = """
     StageBar { height: 1; width: 1fr; }
     """
-
-    class Selected(Message):
-        """A stage name was clicked: show ``stage``."""
-
-        def __init__(self, stage: str) -> None:
-            super().__init__()
-            self.stage = stage
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -96,5 +89,5 @@ class StageBar(Widget):
     def on_click(self, event: events.Click) -> None:
         for start, end, name in self._spans:
             if start <= event.x < end:
-                self.post_message(self.Selected(name))
+                self.post_message(StageSelected(name))
                 return
