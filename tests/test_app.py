@@ -414,6 +414,27 @@ async def test_run_stages_draw_plotext_panels():
 # -- edits -----------------------------------------------------------------------------------
 
 @aio
+async def test_an_edit_repaints_only_its_menu_line():
+    """The menu as drawn after an edit: the edited row shows the new value, and the other rows
+    keep the strips they were drawn with (an edit used to re-render all 26)."""
+    app = _app()
+    async with _running(app, (120, 40)) as pilot:
+        menu = app.screen.query_one(InterMenu)
+
+        def line(key: str):
+            index = next(i for i, r in enumerate(menu.rows) if r.key == key)
+            return menu.render_line(menu._index_to_line[menu._option_of_row(index)]
+                                    - menu.scroll_offset.y)
+
+        radius_before, clearance_before = line("2"), line("3")
+        assert "0.0009" in clearance_before.text
+        await _edit(pilot, app, "3", "0.0004")
+        assert "0.0004" in line("3").text and "0.0009" not in line("3").text
+        assert line("3") is not clearance_before
+        assert line("2") is radius_before
+
+
+@aio
 async def test_editing_the_clearance_recomputes_eigen_and_gain():
     app = _app()
     async with _running(app, (120, 40)) as pilot:

@@ -168,12 +168,27 @@ class InterMenu(OptionList):
             kw, room, uw = columns(rows, width)
             for i, (a, b) in enumerate(zip(rows, old_rows)):
                 if a != b:
-                    self.replace_option_prompt_at_index(self._option_of_row(i),
-                                                        row_prompt(a, kw, room, uw))
+                    self._replace_prompt(self._option_of_row(i), row_prompt(a, kw, room, uw))
         else:
             self.set_options(self._menu_options(rows, width))
         if self.rows:
             self.highlighted = self._option_of_row(keep_index(old_rows, old, self.rows))
+
+    def _replace_prompt(self, index: int, prompt: Text) -> None:
+        """Give option ``index`` a new prompt and redraw its line only.
+
+        ``OptionList.replace_option_prompt_at_index`` forgets the rendering of every option
+        and repaints the whole list, which made every edit re-render all 26 rows (about half
+        of an edit's frame on a matrix stage); a prompt here is always one line, so the
+        heights are unchanged and only this option's cached strips are stale."""
+        option = self.get_option_at_index(index)
+        option._set_prompt(prompt)
+        cache = self._option_render_cache
+        for key in [k for k in cache.keys() if k[0] is option]:
+            cache.discard(key)
+        line = self._index_to_line.get(index)
+        if line is not None:
+            self.refresh_line(line)              # (a virtual line: it scrolls)
 
     def on_resize(self, event: events.Resize) -> None:
         width = self._width()

@@ -32,7 +32,7 @@ from textual.app import App, ComposeResult, SystemCommand
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.keys import _character_to_key
-from textual.reactive import reactive
+from textual.reactive import var
 from textual.screen import Screen
 from textual.widgets import Footer, OptionList, Static
 from textual.widgets._toast import ToastRack
@@ -154,10 +154,11 @@ class InterScreen(TimeAxisKeys, Screen):
                  tooltip="select parameter 1–15 by its INTER number (1 then 3: 13)")
          for d in range(10)] + TIME_BINDINGS        # RUN1/RUN2: zoom and pan the time axis
 
-    #: The stage shown (its name).
-    stage: reactive[str] = reactive("ABMAT", init=False)
-    #: The engine is computing a run for the latest edit.
-    busy: reactive[bool] = reactive(False, init=False)
+    #: The stage shown (its name).  A ``var``, not a ``reactive``: its watcher redraws what
+    #: shows it; a reactive would also repaint the whole screen on every change.
+    stage: var[str] = var("ABMAT", init=False)
+    #: The engine is computing a run for the latest edit (the stage bar shows it).
+    busy: var[bool] = var(False, init=False)
 
     def __init__(self) -> None:
         super().__init__()

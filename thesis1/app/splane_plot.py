@@ -1,4 +1,5 @@
-"""The s-plane of EIGEN and COE (the thesis's Fig. 4.1.1) drawn by plotext (textual-plotext).
+"""The s-plane of EIGEN and COE (the thesis's Fig. 4.1.1), drawn by the batch's
+:func:`~thesis1.present.plots.draw_splane` on a :class:`~thesis1.app.canvas_plot.CanvasPlot`.
 
 Open-loop eigenvalues ``x``, desired poles ``o``, achieved closed-loop poles ``+`` (``⊕`` where
 an achieved pole sits on its desired one) — :func:`thesis1.present.plots.draw_splane`.  When
@@ -11,16 +12,13 @@ from __future__ import annotations
 
 from rich.text import Text
 from textual.containers import Vertical
-from textual_plotext import PlotextPlot
 
 from ..present.plots import Box, draw_splane, pole_groups, splane_boxes
+from .canvas_plot import RICH_COLOURS, CanvasPlot
 
 __all__ = ["SPlanePlot", "PlanePlot"]
 
-_RICH = {"gray": "grey50"}
-
-
-class PlanePlot(PlotextPlot):
+class PlanePlot(CanvasPlot):
     """One box of the s-plane."""
 
     DEFAULT_CSS = """
@@ -32,25 +30,19 @@ class PlanePlot(PlotextPlot):
         super().__init__(**kwargs)
         self.value, self.box, self.subtitle = value, box, subtitle
 
-    def on_mount(self) -> None:       # Textual also runs PlotextPlot.on_mount (the theme)
-        self.draw()
-
-    def on_resize(self) -> None:
-        self.draw()
-
     def draw(self) -> None:
-        self.plt.clear_figure()
-        drawn = draw_splane(self.plt, pole_groups(self.value), self.box,
+        self.canvas.clear_figure()
+        drawn = draw_splane(self.canvas, pole_groups(self.value), self.box,
                             self.size.width or 80, self.size.height or 16)
         t = Text(no_wrap=True, overflow="ellipsis")
         t.append("s-plane" + (f", {self.subtitle}" if self.subtitle else "") +
                  ", Im s (rad/s):")
         for label, color, marker in drawn:
             t.append("  ")
-            t.append(marker, style=_RICH.get(color, color))
+            t.append(marker, style=RICH_COLOURS.get(color, color))
             t.append(f" {label}")
         self.border_title = t
-        self.refresh()
+        self.drawn()
 
     def show(self, value, box: Box, subtitle: str) -> None:
         self.value, self.box, self.subtitle = value, box, subtitle

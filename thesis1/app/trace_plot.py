@@ -1,5 +1,6 @@
-"""One panel of a RUN1/RUN2 response drawn by plotext (textual-plotext), and the keys that zoom
-and pan its time axis.
+"""One panel of a RUN1/RUN2 response (braille traces on :class:`~thesis1.app.canvas_plot.
+CanvasPlot`, drawn by the batch's :func:`~thesis1.present.plots.draw_panel`), and the keys
+that zoom and pan its time axis.
 
 The panel opens on :func:`thesis1.present.plots.default_window` (a few settling times of the
 propagated system, capped at the record); the time keys act on every panel of the stage at
@@ -21,10 +22,10 @@ from __future__ import annotations
 
 from rich.text import Text
 from textual.binding import Binding
-from textual_plotext import PlotextPlot
 
 from ..present.plots import (_clamp_window, default_window, draw_panel, legend_entries,
                              panels, window_text)
+from .canvas_plot import RICH_COLOURS, CanvasPlot
 
 __all__ = ["TracePlot", "TimeAxisKeys", "TIME_BINDINGS", "zoom_time", "pan_time",
            "toggle_whole_record", "panel_height"]
@@ -38,19 +39,15 @@ TIME_BINDINGS = [
     Binding("asterisk", "time_whole", "whole record", key_display="*", show=False),
 ]
 
-#: What the ``rich`` legend colours are called (plotext's names, as the traces use them).
-_RICH = {"orange": "dark_orange", "gray": "grey50"}
-
-
 def panel_height(count: int) -> str:
     """The CSS height of one of ``count`` stacked panels: a share of the screen's height (in
-    ``vh``, so a resize re-sizes the panels), at most 30 % of it (a taller canvas costs plotext
-    more to build than it shows: RUN1's two panels at 42 % took 54 ms to redraw, at 30 % they
-    take what RUN2's three do), never below :attr:`TracePlot.MIN_ROWS`."""
+    ``vh``, so a resize re-sizes the panels), at most 30 % of it (RUN1's two panels would
+    otherwise fill the screen and push the numbers out of sight), never below
+    :attr:`TracePlot.MIN_ROWS`."""
     return f"{max(10, min(30, 84 // max(1, count)))}vh"
 
 
-class TracePlot(PlotextPlot):
+class TracePlot(CanvasPlot):
     """The states of one panel (displacements, velocities, control effort) against time,
     one colour per state, axes labelled with units — :func:`thesis1.present.plots.draw_panel`.
 
@@ -61,11 +58,6 @@ class TracePlot(PlotextPlot):
 
     MIN_ROWS = 10
 
-    DEFAULT_CSS = """
-    TracePlot { height: 12; min-height: 10; width: 1fr; border-top: blank;
-                border-title-align: left; }
-    """
-
     def __init__(self, response, panel: str, title: str | None = None, share: int | None = None,
                  **kwargs) -> None:
         super().__init__(**kwargs)
@@ -75,22 +67,6 @@ class TracePlot(PlotextPlot):
         self.window: tuple[float, float] | None = None
         if share is not None:
             self.styles.height = panel_height(share)
-        self.draws = 0                    # how many times the panel was drawn (tests)
-        self._built: tuple[tuple, object] | None = None   # (key, text) of the last render
-
-    def on_mount(self) -> None:       # Textual also runs PlotextPlot.on_mount (the theme)
-        self.draw()
-
-    def on_resize(self) -> None:
-        self.draw()
-
-    def render(self):
-        """The plot as text, built by plotext once per drawing and size (a refresh for any
-        other reason — a border title, a neighbour's layout — reuses it)."""
-        key = (self.draws, self.size.width, self.size.height, self.app.theme)
-        if self._built is None or self._built[0] != key:
-            self._built = (key, super().render())
-        return self._built[1]
 
     @property
     def shown_window(self) -> tuple[float, float]:
@@ -102,14 +78,13 @@ class TracePlot(PlotextPlot):
         """(Re)draw the panel for the widget's size; the samples are thinned to what its width
         can show."""
         window = self.shown_window
-        self.plt.clear_figure()
+        self.canvas.clear_figure()
         width = self.size.width or 120
         last = self.panel == panels(self.response)[-1]     # "time (s)" under the last only
-        label = draw_panel(self.plt, self.response, self.panel, width=width,
+        label = draw_panel(self.canvas, self.response, self.panel, width=width,
                            height=self.size.height or 12, window=window, xlabel=last)
         self.border_title = self._legend(label, window)
-        self.draws += 1
-        self.refresh()
+        self.drawn()
 
     def _legend(self, label: str, window: tuple[float, float]) -> Text:
         t = Text(no_wrap=True, overflow="ellipsis")
@@ -118,7 +93,7 @@ class TracePlot(PlotextPlot):
         t.append(f"{label}:")
         for name, color, sample in legend_entries(self.response, self.panel):
             t.append("  ")
-            t.append(sample, style=_RICH.get(color, color))
+            t.append(sample, style=RICH_COLOURS.get(color, color))
             t.append(f" {name}")
         return t
 

@@ -1,6 +1,8 @@
-"""plotext figures: RUN1/RUN2 responses and the s-plane, shared by the batch text report, the
-files of plotter output and ``thesis1 figures`` (text, HTML) and the app (textual-plotext
-widgets, one per panel).
+"""The figures: RUN1/RUN2 responses and the s-plane, drawn by one set of functions
+(:func:`draw_panel`, :func:`draw_splane`) on plotext for what is written — the batch text
+report, the files of plotter output and ``thesis1 figures`` (text, HTML) — and on
+:class:`thesis1.present.canvas.Canvas` (the same calls, rasterised with numpy) for the app's
+live panels, one widget per panel.
 
 THESIS1's GRAPH drew each state on its own axes; thesis1 draws one panel per kind of state —
 displacements (m), velocities (m/s) and, for RUN2, the control effort (N) — one colour (and,
