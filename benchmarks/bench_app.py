@@ -10,7 +10,9 @@ first full frame showing the new results: the worker's result handed back, every
 message processed (the new widgets mounted), the layout refreshed and the whole screen
 rendered by Textual's compositor.  Reports the median of the repetitions and, for scale, the
 engine alone (``thesis1.stages.run``) on the same model, and a bare redraw of the stage without
-recomputing (what the app adds to the engine).
+recomputing (what the app adds to the engine).  Last, one RUN2 panel as the app draws it
+(70 × 10 cells): thesis1's braille canvas against plotext (what textual-plotext would draw),
+from ``draw_panel`` to styled rows.
 """
 
 from __future__ import annotations
@@ -92,6 +94,43 @@ def bench_engine(repeat: int) -> list[float]:
     return out
 
 
+def bench_panel(repeat: int) -> tuple[float, float]:
+    """Median seconds to draw RUN2's displacement panel at 70 × 10 cells on the canvas (to
+    rows) and on plotext (to its ANSI text and rich's Text, as textual-plotext renders)."""
+    import plotext
+    from rich.text import Text
+
+    from thesis1.present import plots
+    from thesis1.present.canvas import Canvas
+
+    resp = run(model_iii())["RUN2"]
+    w, h = 70, 10
+    canvas = Canvas()
+
+    def on_canvas():
+        canvas.clear_figure()
+        canvas.plotsize(w, h)
+        plots.draw_panel(canvas, resp, "displacement", width=w, height=h)
+        return canvas.rows()
+
+    def on_plotext():
+        with plots._PLOTEXT_LOCK:
+            plots._reset(plotext, w, h)
+            plots.draw_panel(plotext, resp, "displacement", width=w, height=h)
+            return Text.from_ansi(plotext.build())
+
+    out = []
+    for f in (on_canvas, on_plotext):
+        f()
+        ts = []
+        for _ in range(max(repeat, 20)):
+            t0 = time.perf_counter()
+            f()
+            ts.append(time.perf_counter() - t0)
+        out.append(statistics.median(ts))
+    return out[0], out[1]
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=9)
@@ -109,6 +148,9 @@ def main() -> None:
               f"{med * 1e3:7.1f} ms (min {min(t) * 1e3:.1f}, max {max(t) * 1e3:.1f}; "
               f"{len(t)} edits; {med / engine:.1f}× the engine; redraw alone "
               f"{statistics.median(r) * 1e3:.1f} ms)")
+    mine, plotext_ = bench_panel(repeat)
+    print(f"one RUN2 panel, 70×10: braille canvas {mine * 1e3:.2f} ms, plotext "
+          f"{plotext_ * 1e3:.2f} ms ({mine / plotext_:.2f}× plotext)")
 
 
 if __name__ == "__main__":
