@@ -1,13 +1,13 @@
 """Snapshots (pytest-textual-snapshot) of every screen of the app, at 80×24 and 120×40, on
 Model III of the bundled models: the INTER menu next to ABMAT, a matrix stage (GAIN), a plot
-stage (RUN1), an edit (the prompt with its words and unit), a refused edit, a failed check
+stage (RUN1), the s-plane (EIGEN, scrolled to its end), an edit (the prompt with its words and unit), a refused edit, a failed check
 (the stage bar's ✗ and the banner), the poles as one list, the rows beyond INTER's fifteen,
 the comparison, the help, the save dialog (a copy of the bundled models), the model picker,
 the quit dialog and the command palette.
 
 Regenerate with ``pytest tests/test_app_snapshots.py --snapshot-update`` after checking the new
-pictures by eye (the stage panel is drawn by thesis1.present and the plots by plotext: a change
-there changes these pictures too)."""
+pictures by eye (the stage panel is drawn by thesis1.present: a change
+there changes these pictures too; the app's plots are thesis1.present.canvas)."""
 
 from __future__ import annotations
 
@@ -68,6 +68,14 @@ async def run1(pilot):
     pilot.app.screen.goto_stage("RUN1")
 
 
+async def splane(pilot):
+    from thesis1.app.stage_view import StageView
+
+    pilot.app.screen.goto_stage("EIGEN")
+    await pilot.pause()
+    pilot.app.screen.query_one(StageView).scroll_end(animate=False)
+
+
 async def edit(pilot):
     await pilot.press("3", "enter")
     await _type(pilot, "0.0004")
@@ -123,7 +131,7 @@ async def palette(pilot):
     await _type(pilot, "stage")
 
 
-SCREENS = {"menu": menu, "gain": gain, "run1": run1, "edit": edit, "refused": refused,
+SCREENS = {"menu": menu, "gain": gain, "run1": run1, "splane": splane, "edit": edit, "refused": refused,
            "failed": failed, "pole_list": pole_list, "beyond": beyond, "compare": compare,
            "help": help_, "save": save, "picker": picker, "quit": quit_, "palette": palette}
 

@@ -125,6 +125,15 @@ def test_ticks_sit_on_a_1_2_5_grid_with_just_the_decimals_needed():
     assert plots.nice_ticks(-640.0, 880.0, 4)[1] == ["-500", "0", "500"]
 
 
+def test_an_axis_with_room_gets_at_least_two_ticks():
+    # Model III's s-plane, Im s in ±158 rad/s on 11 rows: 3 asked for gives a step of 200, so
+    # only 0 (the open-loop poles at ±141 rad/s could not be read off); the axis asks again
+    assert plots.nice_ticks(-158.4, 158.4, 3)[0] == [0.0]
+    assert plots.axis_ticks(-158.4, 158.4, 3, 5) == ([-100.0, 0.0, 100.0], ["-100", "0", "100"])
+    assert plots.axis_ticks(-0.3, 1.2, 5, 8) == plots.nice_ticks(-0.3, 1.2, 5)   # enough: as is
+    assert plots.axis_ticks(-158.4, 158.4, 1, 1) == ([0.0], ["0"])               # no room
+
+
 def test_panels_carry_units_have_a_legend_outside_the_canvas_and_are_tall(models):
     resp = run(models["III"])["RUN2"]
     text = plots.response_figure(resp, title="RUN2")

@@ -36,7 +36,7 @@ import numpy as np
 
 __all__ = ["panels", "draw_panel", "thin_indices", "response_figure", "response_ansi",
            "response_html", "splane_ansi", "drawn_text",
-           "default_window", "window_text", "legend_entries", "scaled_unit", "nice_ticks",
+           "default_window", "window_text", "legend_entries", "scaled_unit", "nice_ticks", "axis_ticks",
            "splane_figure", "splane_html", "draw_splane", "splane_boxes", "pole_groups",
            "PoleGroup", "ansi_to_html", "COLORS", "MONO_MARKERS", "WINDOW_SETTLING_TIMES",
            "PANEL_HEIGHT"]
@@ -93,6 +93,17 @@ def nice_ticks(lo: float, hi: float, count: int) -> tuple[list[float], list[str]
         ticks.append(v)
         text = f"{v:.{decimals}f}"
         labels.append("0" if float(text) == 0 else text)
+    return ticks, labels
+
+
+def axis_ticks(lo: float, hi: float, count: int, room: int) -> tuple[list[float], list[str]]:
+    """:func:`nice_ticks` for an axis ``room`` characters long: about ``count`` of them, but at
+    least two when the axis has room for them (a 1-2-5 step can leave only 0 on a symmetric
+    axis: the s-plane's ±158 rad/s with 3 asked for gets a step of 200)."""
+    ticks, labels = nice_ticks(lo, hi, count)
+    while len(ticks) < 2 and count < room:
+        count = min(room, 2 * count)
+        ticks, labels = nice_ticks(lo, hi, count)
     return ticks, labels
 
 
@@ -306,7 +317,7 @@ def draw_panel(plt, response, panel: str, title: str | None = None,
     if lo < 0 < hi:
         plt.hline(0.0, "gray")
     rows_avail = (height or 16) - 4
-    yt, yl = nice_ticks(lo, hi, max(3, int(rows_avail / 2.5)))
+    yt, yl = axis_ticks(lo, hi, max(3, int(rows_avail / 2.5)), max(3, rows_avail // 2))
     plt.ylim(lo, hi)
     if yt:
         plt.yticks(yt, yl)
@@ -623,8 +634,8 @@ def draw_splane(plt, groups: Sequence[PoleGroup], box: Box, width: int, height: 
         drawn.append(("achieved on desired", "blue", ON_DESIRED_MARKER))
     plt.xlim(box[0], box[1])
     plt.ylim(box[2], box[3])
-    xt, xl = nice_ticks(box[0], box[1], max(2, width // 12))
-    yt, yl = nice_ticks(box[2], box[3], max(2, rows // 3))
+    xt, xl = axis_ticks(box[0], box[1], max(2, width // 12), max(2, width // 6))
+    yt, yl = axis_ticks(box[2], box[3], max(2, rows // 3), max(2, rows // 2))
     if xt:
         plt.xticks(xt, xl)
     if yt:
