@@ -23,7 +23,7 @@ from __future__ import annotations
 from rich.text import Text
 from textual.binding import Binding
 
-from ..present.plots import (_clamp_window, default_window, draw_panel, legend_entries,
+from ..present.plots import (clamp_window, default_window, draw_panel, legend_entries,
                              panels, window_text)
 from .canvas_plot import RICH_COLOURS, CanvasPlot
 
@@ -71,7 +71,7 @@ class TracePlot(CanvasPlot):
     @property
     def shown_window(self) -> tuple[float, float]:
         """The time window drawn: the user's (clipped to the record) or the default."""
-        return _clamp_window(self.response, self.window) if self.window is not None \
+        return clamp_window(self.response, self.window) if self.window is not None \
             else default_window(self.response)
 
     def draw(self) -> None:

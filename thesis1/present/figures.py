@@ -294,9 +294,9 @@ def _mpl_response(ax, panel: ResponsePanel, name: str, first: bool, last: bool) 
 
     resp = panel.response
     window = plots.default_window(resp)
-    rows, quantity, unit = plots._series(resp, name, panel.states)
-    factor, label = plots._scale(resp, rows, window, unit)
-    idx = plots._visible(resp, window)
+    rows, quantity, unit = plots.panel_traces(resp, name, panel.states)
+    factor, label = plots.panel_scale(resp, rows, window, unit)
+    idx = plots.visible_samples(resp, window)
     t = np.asarray(resp.t, dtype=float)[idx]
     for tr in rows:
         ax.plot(t, np.asarray(tr.values, dtype=float)[idx] * factor, lw=1.2,

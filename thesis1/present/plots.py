@@ -37,6 +37,7 @@ import numpy as np
 __all__ = ["panels", "draw_panel", "thin_indices", "response_figure", "response_ansi",
            "response_html", "splane_ansi", "drawn_text",
            "default_window", "window_text", "legend_entries", "scaled_unit", "nice_ticks", "axis_ticks",
+           "clamp_window", "panel_traces", "panel_scale", "visible_samples",
            "splane_figure", "splane_html", "draw_splane", "splane_boxes", "pole_groups",
            "PoleGroup", "ansi_to_html", "COLORS", "MONO_MARKERS", "WINDOW_SETTLING_TIMES",
            "PANEL_HEIGHT"]
@@ -162,7 +163,9 @@ def window_text(response, window: tuple[float, float]) -> str:
     return f"{_g(lo)}–{_g(hi)} s of {_g(end - start)} s"
 
 
-def _clamp_window(response, window: tuple[float, float] | None) -> tuple[float, float]:
+def clamp_window(response, window: tuple[float, float] | None) -> tuple[float, float]:
+    """``window`` cut to the record (None: :func:`default_window`; a window outside the
+    record: the whole record)."""
     t = np.asarray(response.t, dtype=float)
     if window is None or not len(t):
         return default_window(response)
@@ -210,8 +213,8 @@ class _Trace:
     color: str
 
 
-def _series(response, panel: str, states: Sequence[int] | None = None
-            ) -> tuple[list[_Trace], str, str]:
+def panel_traces(response, panel: str, states: Sequence[int] | None = None
+                 ) -> tuple[list[_Trace], str, str]:
     """The traces of a panel, the quantity and the (unscaled) unit of its axis."""
     if panel == "effort":
         units = set(response.input_units or ("",))
@@ -240,7 +243,7 @@ def _series(response, panel: str, states: Sequence[int] | None = None
 def legend_entries(response, panel: str, mono: bool = False,
                    states: Sequence[int] | None = None) -> list[tuple[str, str, str]]:
     """(label, colour, sample) of each trace of a panel, as the legend line shows it."""
-    rows, _, _ = _series(response, panel, states)
+    rows, _, _ = panel_traces(response, panel, states)
     out = [(tr.label, tr.color, _LEGEND_SAMPLE[MONO_MARKERS[k % len(MONO_MARKERS)]]
             if mono else "━━") for k, tr in enumerate(rows)]
     if panel == "output" and response.reference is not None:
@@ -251,20 +254,23 @@ def legend_entries(response, panel: str, mono: bool = False,
 def axis_label(response, panel: str, window: tuple[float, float] | None = None,
                states: Sequence[int] | None = None) -> str:
     """The panel's quantity and its unit as drawn (``displacement (µm)``)."""
-    rows, quantity, unit = _series(response, panel, states)
-    _, label = _scale(response, rows, _clamp_window(response, window), unit)
+    rows, quantity, unit = panel_traces(response, panel, states)
+    _, label = panel_scale(response, rows, clamp_window(response, window), unit)
     return f"{quantity} ({label})" if label else quantity
 
 
-def _visible(response, window: tuple[float, float]) -> np.ndarray:
+def visible_samples(response, window: tuple[float, float]) -> np.ndarray:
+    """The indices of the samples inside ``window`` (its ends included)."""
     t = np.asarray(response.t, dtype=float)
     lo, hi = window
     tol = 1e-9 * max(1.0, abs(hi))
     return np.flatnonzero((t >= lo - tol) & (t <= hi + tol))
 
 
-def _scale(response, rows: list[_Trace], window, unit: str) -> tuple[float, str]:
-    idx = _visible(response, window)
+def panel_scale(response, rows: list[_Trace], window, unit: str) -> tuple[float, str]:
+    """(factor, unit label) of a panel's axis: :func:`scaled_unit` of the largest value of
+    ``rows`` inside ``window``."""
+    idx = visible_samples(response, window)
     peak = 0.0
     for tr in rows:
         v = np.asarray(tr.values, dtype=float)[idx]
@@ -287,10 +293,10 @@ def draw_panel(plt, response, panel: str, title: str | None = None,
     draws trace k with marker k (:data:`MONO_MARKERS`) for text without colour; ``states``
     keeps only those state indices (one direction of the rotor).
     """
-    window = _clamp_window(response, window)
-    rows, quantity, unit = _series(response, panel, states)
-    factor, label = _scale(response, rows, window, unit)
-    idx = _visible(response, window)
+    window = clamp_window(response, window)
+    rows, quantity, unit = panel_traces(response, panel, states)
+    factor, label = panel_scale(response, rows, window, unit)
+    idx = visible_samples(response, window)
     if width and rows and len(idx):
         idx = idx[thin_indices(np.column_stack([np.asarray(tr.values)[idx] for tr in rows]),
                                max(60, width))]
@@ -352,7 +358,7 @@ def _figure_parts(response, width: int, panel_height: int, title: str | None,
     canvas (ANSI colours unless ``mono``).  Runs under :data:`_PLOTEXT_LOCK`."""
     import plotext as plt
 
-    window = _clamp_window(response, window)
+    window = clamp_window(response, window)
     names = list(names or panels(response))
     head = window_text(response, window)
     out = [f" {title}, {head}" if title else f" {head}"]
