@@ -1,5 +1,6 @@
 """The command palette's thesis1 commands (ctrl+p): jump to a stage, open a model, choose the
-placement method or DEIG's desired form, another pole set, edit any parameter."""
+placement method or DEIG's desired form, another pole set, undo, redo, revert, copy K, edit
+any parameter."""
 
 from __future__ import annotations
 
@@ -47,6 +48,15 @@ class InterCommands(Provider):
             if k != screen.pole_set:
                 yield (f"pole set: {k}", partial(screen.goto_pole_set, k),
                        f"the model's pole set {k}")
+        yield "undo", screen.action_undo, "the last edit of this model, undone (u)"
+        yield "redo", screen.action_redo, "the edit last undone, again (U)"
+        if app.is_edited(model.name):
+            yield (f"revert: model {model.name}", screen.action_revert,
+                   f"back to {app.file_label}, as read or last saved (u undoes it)")
+        yield ("copy K as NumPy", partial(screen.action_copy_gain, "numpy"),
+               "GAIN's K to the clipboard as np.array([...]), every digit (y)")
+        yield ("copy K as MATLAB", partial(screen.action_copy_gain, "matlab"),
+               "GAIN's K to the clipboard as [a b; c d], every digit")
         for row in screen.menu_rows():
             if row.is_toggle:
                 continue

@@ -45,7 +45,7 @@ from .compare_screen import CompareScreen
 from .confirm_quit import ConfirmQuit
 from .edit_line import EditLine
 from .help_screen import HelpScreen, binding_rows
-from .inter import MenuRow, apply_edit, menu_rows
+from .inter import MenuRow, apply_edit, change_text, menu_rows
 from .inter_menu import InterMenu, minimal_width, natural_width
 from .messages import (CompareFailed, Compared, Computed, EngineFailed, StageSelected,
                        WriteFailed, Written)
@@ -70,6 +70,8 @@ DIGIT_WINDOW = 1.0      # seconds in which "1" then "3" means 13
 #: this many seconds (the screen is not redrawn while the worker computes, so the two do not
 #: compete for the interpreter); a slower run shows the edit and "computing…" after it.
 HOLD = 0.2
+#: How many earlier versions of each model `u` can go back to.
+HISTORY = 200
 MIN_MENU = 31           # the menu's width in 80 columns: 49 left for a 4×4 matrix
 #: Keys the app itself handles first (quit, the command palette): never taken by the screen.
 APP_KEYS = frozenset({"ctrl+q", "ctrl+c", "ctrl+p"})
@@ -147,6 +149,12 @@ class InterScreen(TimeAxisKeys, Screen):
         Binding("q", "request_quit", "quit",
                 tooltip="quit (asks first when there are unsaved edits)"),
         Binding("r", "run", "run", show=False, tooltip="run all stages again"),
+        Binding("u,ctrl+z", "undo", "undo", show=False, key_display="u",
+                tooltip="undo the last edit of this model (again: the one before)"),
+        Binding("U,ctrl+y", "redo", "redo", show=False, key_display="U",
+                tooltip="redo the edit last undone"),
+        Binding("y", "copy_gain('numpy')", "copy K", show=False,
+                tooltip="copy GAIN's K as a NumPy literal (every digit; MATLAB: the palette)"),
         Binding("tab", "toggle_focus", "panel", show=False,
                 tooltip="the keys to the stage panel (↑ ↓ PgUp PgDn scroll it) and back to "
                         "the menu"),
@@ -687,6 +695,70 @@ class InterScreen(TimeAxisKeys, Screen):
         self.compute()
         return True
 
+    # -- history -----------------------------------------------------------------------------
+
+    def action_undo(self) -> None:
+        self._history_step(self.app.undo, "undone", "nothing to undo")
+
+    def action_redo(self) -> None:
+        self._history_step(self.app.redo, "redone", "nothing to redo")
+
+    def _history_step(self, step, verb: str, nothing: str) -> None:
+        name = self.model.name
+        changed = step(name)
+        if changed is None:
+            self.app.notice(f"{nothing} on model {name}")
+            return
+        before, after = changed
+        if self.pole_set > len(after.pole_sets):
+            self.app.pole_set = len(after.pole_sets)
+        if self.query_one(EditLine).active:
+            self._end_edit()
+        self._hold_screen()
+        self.refresh_menu()
+        self.compute()
+        self.app.notice(f"{verb}: {change_text(before, after, self.pole_set)}")
+
+    def action_revert(self) -> None:
+        """The current model as the file has it (an edit like any other: `u` undoes it)."""
+        name = self.model.name
+        saved = self.app.saved[name]
+        if saved == self.model:
+            self.app.notice(f"model {name} is as {Path(self.app.path).name} has it")
+            return
+        before = self.model
+        if self.pole_set > len(saved.pole_sets):
+            self.app.pole_set = len(saved.pole_sets)
+        self._hold_screen()
+        self.app.replace_model(saved)
+        self.refresh_menu()
+        self.compute()
+        self.app.notice(f"reverted to {Path(self.app.path).name}: "
+                        f"{change_text(before, saved, self.pole_set)} (u undoes it)")
+
+    # -- copying K -----------------------------------------------------------------------------
+
+    def action_copy_gain(self, style: str = "numpy") -> None:
+        """GAIN's K to the clipboard as source text that reads back exactly; in the lecture's
+        sign (u = −K x) for a model that states it."""
+        from ..present.format import matrix_literal
+
+        r = self.run_result
+        gain = r["GAIN"] if r is not None and "GAIN" in r else None
+        if gain is None:
+            why = "the stages are still being computed" if r is None else \
+                (r.error or "the run stopped before GAIN")
+            self.app.notice(f"no gain to copy: {why}", severity="warning")
+            return
+        lecture = self.model.convention == "lecture"
+        K = gain.K_lecture if lecture else gain.K
+        text = matrix_literal(K, style, "K")
+        self.app.copy_to_clipboard(text)
+        sign = "u = −K x" if lecture else "u = K x + v"
+        lang = {"numpy": "NumPy", "matlab": "MATLAB"}[style]
+        self.app.notice(f"copied K ({K.shape[0]}×{K.shape[1]}, {sign}) as {lang}: {text}",
+                        timeout=8)
+
     def help_rows(self) -> list[tuple[str, str]]:
         """The keys of the main screen, the edit line and the app, from their bindings."""
         return binding_rows(self.app, [self, self.query_one(EditLine), self.app])
@@ -740,6 +812,9 @@ class Thesis1App(App):
         self.path = str(path)
         self.models: dict[str, Model] = {m.name: m for m in models}
         self.saved: dict[str, Model] = dict(self.models)
+        #: Earlier and undone versions of each model, newest last (`u` and `U`).
+        self.undo_stack: dict[str, list[Model]] = {}
+        self.redo_stack: dict[str, list[Model]] = {}
         self.model_name = model_name if model_name in self.models else models[0].name
         self.pole_sets: dict[str, int] = {}
         self.outdir = Path(outdir)
@@ -830,7 +905,32 @@ class Thesis1App(App):
         self.model_name = name
 
     def replace_model(self, model: Model) -> None:
+        """An edit: ``model`` replaces its namesake, which can be had back with :meth:`undo`."""
+        old = self.models[model.name]
+        if model != old:
+            stack = self.undo_stack.setdefault(model.name, [])
+            stack.append(old)
+            del stack[:-HISTORY]
+            self.redo_stack.pop(model.name, None)
         self.models[model.name] = model
+
+    def undo(self, name: str) -> tuple[Model, Model] | None:
+        """Model ``name`` as it was before its last edit; (before, after), or None."""
+        return self._step(name, self.undo_stack, self.redo_stack)
+
+    def redo(self, name: str) -> tuple[Model, Model] | None:
+        """The edit of model ``name`` last undone, again; (before, after), or None."""
+        return self._step(name, self.redo_stack, self.undo_stack)
+
+    def _step(self, name: str, source: dict[str, list[Model]],
+              target: dict[str, list[Model]]) -> tuple[Model, Model] | None:
+        stack = source.get(name)
+        if not stack:
+            return None
+        current = self.models[name]
+        target.setdefault(name, []).append(current)
+        self.models[name] = stack.pop()
+        return current, self.models[name]
 
     def is_edited(self, name: str) -> bool:
         return self.models[name] != self.saved[name]

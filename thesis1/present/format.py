@@ -30,7 +30,7 @@ from ..poles import complex_text, pole_text
 
 __all__ = ["fortran_e", "eng", "format_number", "complex_text", "pole_text", "printable",
            "ROUNDOFF", "without_roundoff", "matrix_cells", "fit_decimals", "cell_width",
-           "MAX_DECIMALS", "MIN_DECIMALS", "GAP"]
+           "MAX_DECIMALS", "MIN_DECIMALS", "GAP", "matrix_literal", "LITERAL_STYLES"]
 
 #: An entry smaller than this times the largest entry of its matrix is round-off: shown as 0
 #: (the JSON and the CSV keep every value as computed).
@@ -175,3 +175,31 @@ def fit_decimals(a: np.ndarray | Sequence[np.ndarray], max_width: int | None) ->
                for m in mats):
             return d
     return MIN_DECIMALS
+
+
+#: The languages :func:`matrix_literal` writes.
+LITERAL_STYLES = ("numpy", "matlab")
+
+
+def _literal_number(v: float) -> str:
+    if not np.isfinite(v):
+        return "nan" if np.isnan(v) else ("inf" if v > 0 else "-inf")
+    return repr(float(v))          # the shortest text that reads back as the same double
+
+
+def matrix_literal(a: np.ndarray, style: str = "numpy", name: str | None = None) -> str:
+    """``a`` as source text that reads back exactly (every entry in its shortest round-trip
+    form, nothing rounded): ``np.array([[…], […]])`` for NumPy, ``[… ; …]`` for MATLAB/Octave;
+    ``name = `` before it when given (and ``;`` after it for MATLAB)."""
+    if style not in LITERAL_STYLES:
+        raise ValueError(f"style must be one of {', '.join(LITERAL_STYLES)}, got {style!r}")
+    m = np.atleast_2d(np.asarray(a, dtype=float))
+    if style == "numpy":
+        rows = ", ".join("[" + ", ".join(_literal_number(v) for v in row) + "]" for row in m)
+        text = f"np.array([{rows}])"
+        text = text.replace("nan", "np.nan").replace("inf", "np.inf")
+        return f"{name} = {text}" if name else text
+    words = {"nan": "NaN", "inf": "Inf", "-inf": "-Inf"}
+    rows = "; ".join(" ".join(words.get(t, t) for t in (_literal_number(v) for v in row))
+                     for row in m)
+    return f"{name} = [{rows}];" if name else f"[{rows}]"
