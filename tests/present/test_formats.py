@@ -155,3 +155,31 @@ def test_one_precision_for_several_matrices():
 def test_printable_escapes_what_would_move_the_cursor(raw, shown):
     assert printable(raw) == shown
     assert "\n" not in printable(raw) and "\r" not in printable(raw)
+
+
+# -- matrix literals (the app's `y`) ----------------------------------------------------------
+
+def test_matrix_literal_reads_back_bit_for_bit_in_numpy_and_matlab():
+    from thesis1.present.format import matrix_literal
+
+    rng = np.random.default_rng(7)
+    K = rng.normal(size=(3, 5)) * 10.0 ** rng.integers(-12, 12, size=(3, 5))
+    K[0, 0], K[1, 1], K[2, 2] = 1e-300, -0.0, 0.1 + 0.2          # tiny, signed zero, 0.30…04
+    ns = {"np": np}
+    exec(matrix_literal(K, "numpy", "K"), ns)
+    assert np.array_equal(ns["K"], K) and np.signbit(ns["K"][1, 1])
+    text = matrix_literal(K, "matlab", "K")
+    assert text.startswith("K = [") and text.endswith("];") and text.count(";") == 3
+    rows = [[float(v) for v in row.split()] for row in text[len("K = ["):-2].split(";")]
+    assert np.array_equal(np.array(rows), K)
+    assert "0.30000000000000004" in text                          # nothing rounded
+
+
+def test_matrix_literal_writes_non_finite_values_and_refuses_an_unknown_style():
+    from thesis1.present.format import matrix_literal
+
+    v = np.array([[np.nan, np.inf, -np.inf]])
+    assert matrix_literal(v) == "np.array([[np.nan, np.inf, -np.inf]])"
+    assert matrix_literal(v, "matlab") == "[NaN Inf -Inf]"
+    with pytest.raises(ValueError, match="style must be one of numpy, matlab, got 'julia'"):
+        matrix_literal(v, "julia")
