@@ -427,3 +427,36 @@ async def test_splane_widget_draws_one_plane_or_two(models):
         await pilot.pause()
         planes = list(app.query(PlanePlot))
         assert len(planes) == 1 and title(planes[0]) == "s-plane, Im s (rad/s):  x open loop"
+
+
+@aio
+async def test_a_panel_is_rasterised_once_per_drawing_and_size(models, monkeypatch):
+    """The app's panel (the canvas through the line API): every line as wide as the widget,
+    the figure turned into strips once per drawing and size, a repaint for another reason (a
+    neighbour, the border title) reusing them."""
+    from thesis1.app.trace_plot import TracePlot
+    from thesis1.present.canvas import Canvas
+
+    resp = run(models["III"])["RUN2"]
+    calls = []
+    rows = Canvas.rows
+    monkeypatch.setattr(Canvas, "rows", lambda self: calls.append(self.size) or rows(self))
+    app = _demo_app(resp)
+    async with app.run_test(size=(100, 40)) as pilot:
+        await pilot.pause()
+        first = app.query(TracePlot).first()
+        w, h = first.size
+        lines = [first.render_line(y) for y in range(h)]
+        assert [s.cell_length for s in lines] == [w] * h
+        text = "\n".join(s.text for s in lines)
+        assert "┌" in text and "└" in text and any(0x2800 < ord(c) < 0x2900 for c in text)
+        before = len(calls)
+        first.border_title = "another title"
+        first.refresh()
+        await pilot.pause()
+        first.render_line(0)
+        assert len(calls) == before                    # the strips were reused
+        first.set_window((0.0, 3.0))
+        await pilot.pause()
+        first.render_line(0)
+        assert len(calls) == before + 1 and calls[-1] == (w, h)

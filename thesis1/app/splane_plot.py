@@ -18,6 +18,7 @@ from .canvas_plot import RICH_COLOURS, CanvasPlot
 
 __all__ = ["SPlanePlot", "PlanePlot"]
 
+
 class PlanePlot(CanvasPlot):
     """One box of the s-plane."""
 

@@ -39,6 +39,7 @@ TIME_BINDINGS = [
     Binding("asterisk", "time_whole", "whole record", key_display="*", show=False),
 ]
 
+
 def panel_height(count: int) -> str:
     """The CSS height of one of ``count`` stacked panels: a share of the screen's height (in
     ``vh``, so a resize re-sizes the panels), at most 30 % of it (RUN1's two panels would

@@ -36,8 +36,8 @@ import numpy as np
 
 __all__ = ["panels", "draw_panel", "thin_indices", "response_figure", "response_ansi",
            "response_html", "splane_ansi", "drawn_text",
-           "default_window", "window_text", "legend_entries", "scaled_unit", "nice_ticks", "axis_ticks",
-           "clamp_window", "panel_traces", "panel_scale", "visible_samples",
+           "default_window", "window_text", "legend_entries", "scaled_unit", "nice_ticks",
+           "axis_ticks", "clamp_window", "panel_traces", "panel_scale", "visible_samples",
            "splane_figure", "splane_html", "draw_splane", "splane_boxes", "pole_groups",
            "PoleGroup", "ansi_to_html", "COLORS", "MONO_MARKERS", "WINDOW_SETTLING_TIMES",
            "PANEL_HEIGHT"]
