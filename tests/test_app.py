@@ -396,7 +396,7 @@ async def test_eigen_shows_the_modes_and_coe_its_verdict():
 
 
 @aio
-async def test_run_stages_draw_plotext_panels():
+async def test_run_stages_draw_their_panels():
     from thesis1.app.trace_plot import TracePlot
 
     app = _app()
