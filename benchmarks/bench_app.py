@@ -5,14 +5,14 @@ recomputed (worker thread) → the screen redrawn.
 
 Model III in a 120×40 terminal, parameter 3 (clearance) switched between 0.0004 and 0.0009 as
 enter on the edit line does it, with the view on each of the eleven stages in turn (RUN1 and
-RUN2 draw braille panels, EIGEN and COE the s-plane; RUN2's hold 5001 samples).  One edit is
+RUN2 draw braille panels, EIGEN and COE the s-plane; RUN2's hold 5001 samples). One edit is
 timed from the edit to the end of the first full frame showing the new results: the worker's
 result handed back, every pending message processed (the new widgets mounted), the layout
-refreshed and the whole screen rendered by Textual's compositor.  Reports the median of the repetitions and, for scale, the
-engine alone (``thesis1.stages.run``) on the same model, and a bare redraw of the stage without
-recomputing (what the app adds to the engine).  Last, one RUN2 panel as the app draws it
-(70 × 10 cells): thesis1's braille canvas against plotext (what textual-plotext would draw),
-from ``draw_panel`` to styled rows.
+refreshed and the whole screen rendered by Textual's compositor. Reports the median of the
+repetitions and, for scale, the engine alone (``thesis1.stages.run``) on the same model, and a
+bare redraw of the stage without recomputing (what the app adds to the engine). Last, one RUN2
+panel as the app draws it (70 × 10 cells): thesis1's braille canvas against plotext (what
+textual-plotext would draw), from ``draw_panel`` to styled rows.
 """
 
 from __future__ import annotations
