@@ -186,3 +186,19 @@ def test_expm_condition_against_the_frechet_derivative_of_scipy():
         exact = expm_cond(X)
         estimate = expm_condition(X)
         assert exact / 10 <= estimate <= exact * 1.0001
+
+
+def test_overflow_is_found_at_its_sample_between_two_growth_checks():
+    """x' = x from x0 = 1 passes OVERFLOW_LIMIT (1e100) at t = ln(1e100) = 230.2585…: with
+    dt = 0.01 the first sample past it is k = 23026, which the block propagation (blocks of 316
+    samples, growth checked every 8 blocks) must find exactly, keeping every sample before it."""
+    import math
+
+    from thesis1.simulate import OVERFLOW_LIMIT, propagate
+
+    traj = propagate(np.array([[1.0]]), [1.0], 0.01, 100_000)
+    first = math.floor(math.log(OVERFLOW_LIMIT) / 0.01) + 1
+    assert first == 23026 and first % 316 and first % (8 * 316)   # inside a block and a check
+    assert traj.overflow_at == pytest.approx(first * 0.01) and len(traj.t) == first
+    assert traj.x[-1, 0] <= OVERFLOW_LIMIT < math.exp(first * 0.01)
+    assert np.allclose(traj.x[:, 0], np.exp(traj.t), rtol=1e-9)

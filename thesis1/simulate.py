@@ -165,6 +165,10 @@ def _growth_limit(A: np.ndarray, x0: np.ndarray, forcing) -> float:
     return min(ABSOLUTE_LIMIT, OVERFLOW_LIMIT * max(scale, 1.0))
 
 
+#: How many blocks of samples are propagated between two growth checks.
+_CHECK_BLOCKS = 8
+
+
 def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Trajectory:
     """x(k·dt) for k = 0 … steps of ẋ = A x + f, exactly, with f a constant vector (or None).
 
@@ -202,19 +206,25 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
         stack[j] = P
         P = P @ Phi
     stack = stack.reshape(b * size, size)
+    flat = out.reshape(-1)                    # a view: block k is written in place
     known = 1                                 # samples 0 … known−1 are filled
+    checked = 1                               # … and 0 … checked−1 are within the limit
+    every = _CHECK_BLOCKS * b
     overflow_at = None
     with np.errstate(over="ignore", invalid="ignore"):
         while known <= steps:
             count = min(b, steps + 1 - known)
-            block = (stack[:count * size] @ out[known - 1]).reshape(count, size)
-            bad = ~np.all(np.isfinite(block) & (np.abs(block) <= limit), axis=1)
-            if bad.any():
-                first = int(np.argmax(bad))
-                out[known:known + first] = block[:first]
-                known += first
-                overflow_at = known * dt
-                break
-            out[known:known + count] = block
+            np.matmul(stack[:count * size], out[known - 1],
+                      out=flat[known * size:(known + count) * size])
             known += count
+            # The growth check runs on every few blocks at once: a sample past the limit
+            # seeds only samples after it, which are dropped with it.
+            if known - checked >= every or known > steps:
+                seg = out[checked:known]
+                bad = ~np.all(np.isfinite(seg) & (np.abs(seg) <= limit), axis=1)
+                if bad.any():
+                    known = checked + int(np.argmax(bad))
+                    overflow_at = known * dt
+                    break
+                checked = known
     return Trajectory(t=np.arange(known) * dt, x=out[:known, :n], overflow_at=overflow_at)
