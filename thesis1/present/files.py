@@ -67,7 +67,7 @@ MAX_SAMPLE_VALUES = 50_000_000
 #: Longest stem, in UTF-8 bytes (a file name may have 255; the suffixes need ~20).
 _MAX_STEM_BYTES = 120
 #: Rows of a CSV are written in blocks of about this many numbers.
-_CSV_CHUNK = 1 << 17
+_CSV_CHUNK = 1 << 14
 
 
 class OutputError(OSError):

@@ -28,8 +28,10 @@ __all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_b
 
 #: orjson's options for every document thesis1 writes.
 OPTIONS = orjson.OPT_SERIALIZE_NUMPY
-#: An array of more numbers than this is written in blocks of rows of about this many numbers.
-CHUNK = 1 << 17
+#: An array of more numbers than this is written in blocks of rows of about this many numbers
+#: (a block is ~20 bytes a number of JSON while it is written: 1 << 17 made the writer's
+#: transient buffers 4× the traces of a 10⁵-step run; this keeps them near 1 MB).
+CHUNK = 1 << 14
 
 
 def _default(o: Any) -> Any:
@@ -81,7 +83,7 @@ def _dump(o: Any) -> bytes:
     return orjson.dumps(o, option=OPTIONS, default=_default)
 
 
-def iter_json(doc: Any) -> Iterator[bytes]:
+def iter_json(doc: Any) -> Iterator[bytes | memoryview]:
     """The compact JSON of ``doc`` in pieces: ``b"".join(iter_json(doc))`` is
     ``orjson.dumps(doc, option=OPTIONS, default=...)`` and a large array is written a block
     of rows at a time (no trailing newline)."""
@@ -94,7 +96,7 @@ def iter_json(doc: Any) -> Iterator[bytes]:
         for start in range(0, a.shape[0], rows):
             if start:
                 yield b","
-            yield _dump(np.ascontiguousarray(a[start:start + rows]))[1:-1]
+            yield memoryview(_dump(np.ascontiguousarray(a[start:start + rows])))[1:-1]
         yield b"]"
     elif isinstance(doc, dict):
         yield b"{"
@@ -126,5 +128,5 @@ def write_json(doc: Any, stream: IO) -> None:
     to a binary stream, text to a text one (one with an ``encoding``, such as sys.stdout)."""
     text = hasattr(stream, "encoding")
     for piece in iter_json(doc):
-        stream.write(piece.decode("utf-8") if text else piece)
+        stream.write(str(piece, "utf-8") if text else piece)
     stream.write("\n" if text else b"\n")
