@@ -24,3 +24,16 @@ def test_pairing_minimises_the_largest_relative_miss(seed):
     best = min(max(abs(actual[list(p)] - desired) / abs(desired))
                for p in permutations(range(n)))
     assert errors.max() == pytest.approx(best, rel=1e-12)
+
+
+def test_a_miss_beyond_the_floats_is_an_infinite_error_not_a_warning():
+    import warnings
+
+    from thesis1.poles import match_poles, relative_errors
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                  # a RuntimeWarning would fail here
+        err = relative_errors(np.array([1e300 + 0j]), np.array([1e-300 + 0j]))
+        matched, errors = match_poles([1e300, -1.0], [1e-300, -1.0])
+    assert np.isinf(err[0])
+    assert np.isinf(errors.max()) and sorted(matched.real.tolist()) == [-1.0, 1e300]

@@ -68,7 +68,8 @@ def relative_errors(actual: np.ndarray, desired: np.ndarray) -> np.ndarray:
     actual = np.asarray(actual, dtype=complex)
     desired = np.asarray(desired, dtype=complex)
     scale = np.where(np.abs(desired) > 0, np.abs(desired), 1.0)
-    return np.abs(actual - desired) / scale
+    with np.errstate(over="ignore"):            # a miss beyond the floats is inf, not a warning
+        return np.abs(actual - desired) / scale
 
 
 def _bottleneck_assignment(cost: np.ndarray) -> np.ndarray:
@@ -132,7 +133,8 @@ def match_poles(actual: Iterable[complex], desired: Sequence[complex]
     if not len(desired):
         return np.zeros(0, dtype=complex), np.zeros(0)
     scale = np.where(np.abs(desired) > 0, np.abs(desired), 1.0)
-    cost = np.abs(desired[:, None] - actual[None, :]) / scale[:, None]
+    with np.errstate(over="ignore"):
+        cost = np.abs(desired[:, None] - actual[None, :]) / scale[:, None]
     cost = np.where(np.isfinite(cost), cost, np.inf)
     cols = np.argmin(cost, axis=1)
     nearest = cost[np.arange(len(desired)), cols]
