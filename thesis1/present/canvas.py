@@ -215,7 +215,7 @@ class Canvas:
         tick_rows: dict[int, str] = {}
         for t, lab in zip(yticks, ylabels):
             r = int(np.rint(py(t))) // 4 if np.isfinite(t) else -1
-            if 0 <= r < ch and t >= min(y0, y1) - 1e-12 * abs(y1 - y0):
+            if 0 <= r < ch:
                 tick_rows.setdefault(r, lab)
         tick_cols: dict[int, str] = {}
         if f.xticks:
