@@ -386,7 +386,17 @@ def test_ctrl_c_exits_130_with_one_line(tmp_path):
                              -np.arange(1.0, 29) / 4, "slow", method="robust"))
     proc = subprocess.Popen([str(THESIS1), "run", str(f)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)
+    # Interrupt it once it has spent 1.5 s of CPU: past the imports (well under 1 s of CPU)
+    # and inside the iterations, however loaded the machine (a fixed sleep could land in the
+    # imports of a slow start).
+    clock = os.sysconf("SC_CLK_TCK")
+    deadline = time.monotonic() + 60
+    while proc.poll() is None and time.monotonic() < deadline:
+        fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        if (int(fields[11]) + int(fields[12])) / clock >= 1.5:      # utime + stime
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130 and out == ""

@@ -10,9 +10,10 @@ from typing import Any, Mapping, TypeVar
 
 import numpy as np
 
+from ..poles import correct_digits
 from ..system import System
 
-__all__ = ["Context", "Section", "Kind", "Role", "StageError", "as_lists"]
+__all__ = ["Context", "Section", "Kind", "Role", "StageError", "as_lists", "PoleCheck"]
 
 
 class StageError(RuntimeError):
@@ -95,3 +96,21 @@ class Context:
 def as_lists(a: np.ndarray | None) -> list | None:
     """A matrix as JSON's lists of rows (None stays None)."""
     return None if a is None else np.asarray(a, dtype=float).tolist()
+
+
+class PoleCheck:
+    """What a stage that checks placed poles (COE for A + B K, OBS for A − L C) has besides
+    its ``status`` ("ok", "warning" or "failed") and ``max_pole_error``."""
+
+    status: str
+    max_pole_error: float
+
+    @property
+    def ok(self) -> bool:
+        """The check did not fail (a warning still counts as passed)."""
+        return self.status != "failed"
+
+    @property
+    def digits(self) -> int:
+        """Correct significant digits of the worst placed pole (16 at most)."""
+        return correct_digits(self.max_pole_error)

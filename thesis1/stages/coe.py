@@ -11,7 +11,7 @@ import numpy as np
 from ..poles import (POLE_WARNING, SPlane, Stability, complex_pair, correct_digits, match_poles,
                      placement_status, placement_verdict, pole_text, sort_eigenvalues,
                      stability, unstabilisable)
-from .base import Context, Kind, Role, Section, as_lists
+from .base import Context, Kind, PoleCheck, Role, Section, as_lists
 from .com import Com, accuracy_hint
 from .deig import Deig
 from .gain import Gain
@@ -20,7 +20,7 @@ __all__ = ["Coe", "coe", "reference_gain"]
 
 
 @dataclass(frozen=True)
-class Coe:
+class Coe(PoleCheck):
     """COE: A + B K, its eigenvalues matched to every requested pole, the verdict, k_r."""
 
     name: ClassVar[str] = "COE"
@@ -40,15 +40,6 @@ class Coe:
     closed_loop_stability: Stability | None = None
     #: EIGEN's open-loop eigenvalues, for the s-plane section (None when EIGEN did not run).
     open_loop: np.ndarray | None = None
-
-    @property
-    def ok(self) -> bool:
-        return self.status != "failed"
-
-    @property
-    def digits(self) -> int:
-        """Correct significant digits of the worst placed pole (16 at most)."""
-        return correct_digits(self.max_pole_error)
 
     @property
     def stability(self) -> str:

@@ -47,7 +47,7 @@ from .. import canonical
 from ..poles import (CONDITION_WARNING, POLE_WARNING, complex_pair, correct_digits,
                      digits_at_risk, match_poles, placement_status, placement_verdict, pole_text,
                      sort_eigenvalues, split_requested, unstabilisable)
-from .base import Context, Kind, Role, Section, StageError, as_lists
+from .base import Context, Kind, PoleCheck, Role, Section, StageError, as_lists
 from .com import Com
 from .deig import Deig
 from .gain import Gain
@@ -96,7 +96,7 @@ def observer_gain(A: np.ndarray, C: np.ndarray, poles, selection: str = "rows",
 
 
 @dataclass(frozen=True)
-class Obs:
+class Obs(PoleCheck):
     """OBS: the observer gain L by duality, A − L C checked, and the 2n closed loop checked."""
 
     name: ClassVar[str] = "OBS"
@@ -152,14 +152,6 @@ class Obs:
         order = ("ok", "warning", "failed")
         return max(placement_status(self.max_pole_error),
                    placement_status(self.combined_max_error), key=order.index)
-
-    @property
-    def ok(self) -> bool:
-        return self.status != "failed"
-
-    @property
-    def digits(self) -> int:
-        return correct_digits(self.max_pole_error)
 
     @property
     def verdict(self) -> str:
