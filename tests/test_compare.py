@@ -54,7 +54,8 @@ def test_one_row_per_method_that_applies(comparison_III):
     assert [r.label for r in comparison_III.rows] == LABELS
     assert [r.desired_form for r in comparison_III.rows][:2] == ["companion", "blocks"]
     assert comparison_III.skipped == {
-        "ackermann": "single input only (m = 2); direct is its multi-input form"}
+        "ackermann": "single input only (B has m = 2 columns); use method 'direct' "
+                     "(K = q p, §2.3.4) for m > 1"}
 
 
 def test_norm_and_condition_number_recomputed(comparison_III, models):
@@ -144,7 +145,7 @@ def test_text_marks_the_best_of_each_column(comparison_III):
                                     for col in best)
         assert marks[method] >= sum(1 for v in best.values() if v == method)
     assert "modal" not in best.values()            # misses by 97 %: never best
-    assert "ackermann: single input only (m = 2)" in text
+    assert "ackermann: single input only (B has m = 2 columns); use method 'direct'" in text
 
 
 def test_json_is_plain_data(comparison_III):
@@ -159,8 +160,7 @@ def test_json_is_plain_data(comparison_III):
         assert r["max_pole_error"] == row.max_pole_error and r["kappa_V"] == row.kappa_V
     assert doc["rows"][0]["K"][0][0] == pytest.approx(500000.0)
     assert doc["best"] == comparison_III.best
-    assert doc["skipped"] == {"ackermann": "single input only (m = 2); direct is its "
-                                           "multi-input form"}
+    assert doc["skipped"] == comparison_III.skipped
 
 
 def test_json_writes_non_finite_numbers_as_null(comparison_III):

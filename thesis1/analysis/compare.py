@@ -185,6 +185,7 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
     ValueError
         ``pole_set`` out of range (the message names the model).
     """
+    from ..model.schema import method_not_applicable
     from ..models import ModelError
     from ..stages import run
 
@@ -194,9 +195,9 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
     rows: list[Row] = []
     skipped: dict[str, str] = {}
     for method in methods:
-        if method == "ackermann" and model.m > 1:
-            skipped[method] = (f"single input only (m = {model.m}); direct is its multi-input "
-                               f"form")
+        why = method_not_applicable(method, model.m, model.pole_sets[pole_set - 1])
+        if why is not None:              # the words a models file naming it would get
+            skipped[method] = why
             continue
         forms = desired_forms if method == "luenberger" else ("companion",)
         for form in forms:

@@ -19,6 +19,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
+from ..poles import complex_text
+
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
            "method_not_applicable",
            "DESIRED_FORMS", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
@@ -119,9 +121,8 @@ def method_not_applicable(method: str, m: int, poles) -> str | None:
         worst = max((times(p) for p in poles), default=0)
         if worst > m:
             p = next(p for p in poles if times(p) == worst)
-            text = f"{p.real:g}" if p.imag == 0 else f"{p.real:g}{p.imag:+g}j"
             return (f"a pole repeated more times than rank B = {m} cannot be placed "
-                    f"({text} is asked {worst} times); use method 'luenberger'")
+                    f"({complex_text(p)} is asked {worst} times); use method 'luenberger'")
     return None
 
 
