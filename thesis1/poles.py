@@ -21,7 +21,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
-           "missing_conjugate", "sort_eigenvalues", "match_poles", "relative_errors",
+           "missing_conjugate", "sort_order", "sort_eigenvalues", "match_poles", "relative_errors",
            "correct_digits", "digits_at_risk", "placement_status", "placement_verdict",
            "complex_text", "pole_text", "complex_pair",
            "Requested", "split_requested", "polynomial_exponent", "POLYNOMIAL_LIMIT_EXPONENT",
@@ -56,11 +56,18 @@ def missing_conjugate(poles: Sequence[complex], tol: float = CONJUGATE_TOL) -> c
     return None
 
 
+def sort_order(values: np.ndarray, axis: int = -1) -> np.ndarray:
+    """The indices that put ``values`` (along ``axis``) slowest first (largest real part, to 12
+    decimals), each complex pair with +Im first."""
+    values = np.asarray(values, dtype=complex)
+    return np.lexsort((-values.imag, np.round(-values.real, 12)), axis=axis)
+
+
 def sort_eigenvalues(values: Iterable[complex]) -> np.ndarray:
     """Slowest first (largest real part), each complex pair with +Im first."""
     values = np.asarray(list(values) if not isinstance(values, np.ndarray) else values,
                         dtype=complex)
-    return values[np.lexsort((-values.imag, np.round(-values.real, 12)))]
+    return values[sort_order(values)]
 
 
 def relative_errors(actual: np.ndarray, desired: np.ndarray) -> np.ndarray:
@@ -132,10 +139,8 @@ def match_poles(actual: Iterable[complex], desired: Sequence[complex]
     desired = np.asarray(desired, dtype=complex)
     if not len(desired):
         return np.zeros(0, dtype=complex), np.zeros(0)
-    scale = np.where(np.abs(desired) > 0, np.abs(desired), 1.0)
-    with np.errstate(over="ignore"):
-        cost = np.abs(desired[:, None] - actual[None, :]) / scale[:, None]
-    cost = np.where(np.isfinite(cost), cost, np.inf)
+    errors = relative_errors(actual[None, :], desired[:, None])    # desired × actual
+    cost = np.where(np.isfinite(errors), errors, np.inf)
     cols = np.argmin(cost, axis=1)
     nearest = cost[np.arange(len(desired)), cols]
     strict = np.sum(cost > nearest[:, None], axis=1) == cost.shape[1] - 1
@@ -144,8 +149,7 @@ def match_poles(actual: Iterable[complex], desired: Sequence[complex]
             cost = np.vstack([cost, np.zeros((cost.shape[1] - cost.shape[0], cost.shape[1]))])
         finite = np.where(np.isfinite(cost), cost, 1e300)
         cols = _bottleneck_assignment(finite)[: len(desired)]
-    matched = actual[cols]
-    return matched, relative_errors(matched, desired)
+    return actual[cols], errors[np.arange(len(desired)), cols]
 
 
 #: The characteristic coefficients of a pole list (eq. 2.51) must stay below 10**this.

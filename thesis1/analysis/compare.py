@@ -33,11 +33,9 @@ import numpy as np
 from ..canonical import DESIRED_FORMS
 from ..placement import METHODS, eigenvector_condition, gain_norm
 from ..poles import POLE_FAILURE
+from ..stages.run2 import SETTLING_BAND      # the 2 % band of the settling time, RUN2's
 
 __all__ = ["Row", "Comparison", "compare", "settling_time", "COLUMNS", "SETTLING_BAND"]
-
-#: The 2 % band of the settling time.
-SETTLING_BAND = 0.02
 
 #: The numeric columns: attribute → heading.
 COLUMNS: Mapping[str, str] = {

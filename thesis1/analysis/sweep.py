@@ -32,6 +32,7 @@ import numpy as np
 from ..bearing import stacked_state_matrices
 from ..model import Model, ModelError, did_you_mean
 from ..model.schema import CHECKS, FIELD, INTER_PARAMETERS, MAGNITUDE_LIMIT
+from ..poles import sort_order
 from ..system import System
 
 __all__ = ["Sweep", "sweep", "sweep_values", "resolve_parameter", "require_rotor",
@@ -169,7 +170,7 @@ def _chunk_size(total: int) -> int:
 def _sorted_rows(lam: np.ndarray) -> np.ndarray:
     """Each row of ``lam`` (k, n) in THESIS1's order (:func:`thesis1.poles.sort_eigenvalues`:
     slowest first, each pair +Im first), all rows at once."""
-    order = np.lexsort((-lam.imag, np.round(-lam.real, 12)), axis=-1)
+    order = sort_order(lam, axis=-1)
     return np.take_along_axis(lam, order, axis=-1)
 
 

@@ -19,8 +19,6 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
-from ..poles import complex_text
-
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
            "method_not_applicable",
            "DESIRED_FORMS", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
@@ -122,7 +120,8 @@ def method_not_applicable(method: str, m: int, poles) -> str | None:
         if worst > m:
             p = next(p for p in poles if times(p) == worst)
             return (f"a pole repeated more times than rank B = {m} cannot be placed "
-                    f"({complex_text(p)} is asked {worst} times); use method 'luenberger'")
+                    f"({number_text(p.real) if p.imag == 0 else format_pole(p)} is asked "
+                    f"{worst} times); use method 'luenberger'")
     return None
 
 

@@ -41,12 +41,11 @@ from .errors import PlacementError
 from .luenberger import luenberger_gain
 from .modal import modal_placement
 from .result import (Placement, assess, check_system, eigenvector_condition, gain_norm,
-                     is_controllable, require_controllable)
+                     is_controllable)
 from .robust import robust_gain
 
 __all__ = ["METHODS", "Placement", "PlacementError", "place", "assess", "check_system",
-           "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable",
-           "require_controllable"]
+           "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable"]
 
 #: METHODS (imported from the schema, where it is declared once) is the comparison's order.
 #: What each method is, in one line (for tables and help texts).

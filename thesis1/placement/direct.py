@@ -42,12 +42,14 @@ __all__ = ["numerator_coefficients", "single_input_gain", "direct_gain", "QChoic
 ANGLE_GRID = 360
 
 
-def numerator_coefficients(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+def numerator_coefficients(A: np.ndarray, b: np.ndarray, a: np.ndarray | None = None
+                           ) -> np.ndarray:
     """W = [w_0, …, w_{n−1}]: column k holds the coefficient of s^{n−1−k} in g(s) = adj(sI − A) b.
 
-    g_i(s) of eq. 2.32 is row i of W times (s^{n−1}, …, s, 1)ᵀ.
+    g_i(s) of eq. 2.32 is row i of W times (s^{n−1}, …, s, 1)ᵀ.  ``a`` is [1, a_1, …, a_n] of
+    F(s) = |sI − A| when the caller has it (the q search asks for it hundreds of times).
     """
-    a = np.real(np.poly(A))                  # [1, a_1, …, a_n] of F(s) = |sI − A|
+    a = np.real(np.poly(A)) if a is None else a
     n = A.shape[0]
     w = [np.asarray(b, dtype=float)]
     for k in range(1, n):
@@ -55,16 +57,24 @@ def numerator_coefficients(A: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.column_stack(w)
 
 
-def single_input_gain(A, b, poles) -> np.ndarray:
-    """p (length n) of u = p x placing the poles of (A, b), by eq. 2.34.
+def characteristic_pair(A, poles) -> tuple[np.ndarray, np.ndarray]:
+    """(a, α): the coefficients [1, a_1, …, a_n] of |sI − A| and of the desired Π (s − p_i)."""
+    a = np.real(np.poly(np.asarray(A, dtype=float)))
+    alpha = np.real(np.poly(np.sort_complex(np.asarray(poles, dtype=complex))))
+    return a, alpha
+
+
+def single_input_gain(A, b, poles, pair: tuple[np.ndarray, np.ndarray] | None = None
+                      ) -> np.ndarray:
+    """p (length n) of u = p x placing the poles of (A, b), by eq. 2.34.  ``pair`` is
+    :func:`characteristic_pair` of (A, poles) when the caller has it.
 
     Raises :class:`PlacementError` when (A, b) is not controllable.
     """
     A = np.asarray(A, dtype=float)
     b = np.asarray(b, dtype=float).reshape(-1)
-    a = np.real(np.poly(A))
-    alpha = np.real(np.poly(np.sort_complex(np.asarray(poles, dtype=complex))))
-    W = numerator_coefficients(A, b)
+    a, alpha = characteristic_pair(A, poles) if pair is None else pair
+    W = numerator_coefficients(A, b, a)
     try:
         return np.linalg.solve(W.T, a[1:] - alpha[1:])
     except np.linalg.LinAlgError:
@@ -103,9 +113,10 @@ def direct_gain(A, B, poles, q) -> np.ndarray:
     return np.outer(q, single_input_gain(A, b, poles))
 
 
-def objective_value(A, B, poles, q, objective: str = "norm") -> float:
+def objective_value(A, B, poles, q, objective: str = "norm",
+                    pair: tuple[np.ndarray, np.ndarray] | None = None) -> float:
     """‖K‖ (objective "norm") or κ(V) of A + B K ("condition") for K = q p; inf when (A, B q)
-    is not controllable."""
+    is not controllable.  ``pair``: :func:`characteristic_pair` of (A, poles), if known."""
     q = np.asarray(q, dtype=float)
     norm = np.linalg.norm(q)
     if norm == 0 or not math.isfinite(norm):
@@ -116,7 +127,7 @@ def objective_value(A, B, poles, q, objective: str = "norm") -> float:
         return math.inf
     with np.errstate(all="ignore"):
         try:
-            p = single_input_gain(A, b, poles)
+            p = single_input_gain(A, b, poles, pair)
         except PlacementError:
             return math.inf
         if not np.all(np.isfinite(p)):
@@ -188,11 +199,12 @@ def choose_q(A, B, poles, objective: str = "norm") -> QChoice:
         raise PlacementError(f"direct: objective must be 'norm' or 'condition', got "
                              f"{objective!r}")
     count = 0
+    pair = characteristic_pair(A, poles)        # the same for every q
 
     def f(q: np.ndarray) -> float:
         nonlocal count
         count += 1
-        return objective_value(A, B, poles, q, objective)
+        return objective_value(A, B, poles, q, objective, pair)
 
     q0 = default_q(m)
     v0 = f(q0)

@@ -20,6 +20,8 @@ sense (the weight M⁻ᴴ M⁻¹ is real for a conjugate-closed M), and the note
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..poles import POLE_WARNING
@@ -118,4 +120,4 @@ def modal_placement(A, B, poles):
         notes.append("approximate (B_n is not invertible, m < n): " + "; ".join(misses))
     else:
         notes.append("places every pole (B_n (Λ' − Λ) lies in the range of B_n)")
-    return assess("modal", A, B, K, poles, notes=notes)
+    return dataclasses.replace(placement, notes=tuple(notes))

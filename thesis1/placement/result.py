@@ -1,5 +1,5 @@
 """What a placement achieves (:class:`Placement`, :func:`assess`) and the checks every method
-shares (:func:`check_system`, :func:`require_controllable`)."""
+shares (:func:`check_system`)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from ..poles import complex_pair, match_poles, missing_conjugate
 from .errors import PlacementError
 
 __all__ = ["Placement", "assess", "check_system", "eigenvector_condition", "gain_norm",
-           "is_controllable", "require_controllable"]
+           "is_controllable"]
 
 
 @dataclass(frozen=True)
@@ -137,11 +137,3 @@ def assess(method: str, A: np.ndarray, B: np.ndarray, K: np.ndarray,
                      kappa_V=eigenvector_condition(A_closed), q=q, notes=tuple(notes),
                      details=dict(details or {}))
 
-
-def require_controllable(method: str, A: np.ndarray, B: np.ndarray) -> None:
-    """Raise :class:`PlacementError` unless (A, B) is completely controllable."""
-    n_bar = sum(controllability_indices(A, B))
-    if n_bar < A.shape[0]:
-        raise PlacementError(f"{method}: (A, B) is not completely controllable ({n_bar} of "
-                             f"{A.shape[0]} states); only luenberger places the poles of a "
-                             f"partially controllable system")

@@ -8,7 +8,7 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ..poles import SPlane, Stability, complex_pair, pole_text, stability
+from ..poles import SPlane, Stability, complex_pair, pole_text, sort_order, stability
 from .base import Context, Kind, Section
 
 __all__ = ["Mode", "Eigen", "eigen", "modes"]
@@ -42,7 +42,7 @@ def modes(A: np.ndarray, directions: Sequence[str]) -> list[Mode]:
     "y"); a mode is given the direction whose states carry the largest part of its eigenvector.
     """
     values, vectors = np.linalg.eig(np.asarray(A, dtype=float))
-    order = np.lexsort((-values.imag, np.round(-values.real, 12)))
+    order = sort_order(values)
     names = list(dict.fromkeys(directions))
     member = np.array([[d == name for d in directions] for name in names], dtype=float)
     out = []

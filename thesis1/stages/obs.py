@@ -324,7 +324,8 @@ def obs(ctx: Context) -> Obs | None:
     M = combined_matrix(A, B, C, K, L)
     Mxe, residual = error_coordinates(M)
     combined = sort_eigenvalues(np.linalg.eigvals(Mxe))
-    expected = sort_eigenvalues(np.concatenate([np.linalg.eigvals(A + B @ K), eig]))
+    controller = np.linalg.eigvals(A + B @ K)
+    expected = sort_eigenvalues(np.concatenate([controller, eig]))
     _, c_errors = match_poles(combined, expected)
     c_worst = max(float(c_errors.max()) if len(c_errors) else 0.0, residual)
     _, d_errors = match_poles(np.linalg.eigvals(M), expected)
@@ -367,7 +368,6 @@ def obs(ctx: Context) -> Obs | None:
         warnings.append(f"OBS: cond(T) = {cond:.1e} on (A', C'): the companion form may lose up "
                         f"to {digits_at_risk(cond)} digits")
     slowest_obs = max((complex(z).real for z in eig), default=-math.inf)
-    controller = np.linalg.eigvals(A + B @ K)
     slowest_ctl = max((complex(z).real for z in controller), default=-math.inf)
     if slowest_obs > slowest_ctl:
         notes.append(f"the observer's slowest pole (Re {slowest_obs:.4g}) is slower than the "
