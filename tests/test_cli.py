@@ -155,9 +155,9 @@ def test_method_ackermann_on_a_two_input_model_is_bad_input_naming_it(capsys):
     # the rotor models have m = 2 inputs (B of eq. 4.2 is 4 × 2); ackermann needs one
     code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--method", "ackermann")
     assert (code, out) == (2, "")
-    assert err == (f"thesis1: {MODELS_TOML}: model 'I': --method: ackermann is single-input "
-                   f"only and this model has m = 2 inputs; use --method direct (K = q p) or "
-                   f"select single-input models with --model\n")
+    assert err == (f"thesis1: {MODELS_TOML}: model 'I': --method: ackermann: single input "
+                   f"only (B has m = 2 columns); use method 'direct' (K = q p, §2.3.4) for "
+                   f"m > 1; or select other models with --model\n")
     code, out, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "double-integrator",
                              "--method", "ackermann", "--format", "json")
     assert code == 0 and err == ""
@@ -200,19 +200,22 @@ def test_console_script_runs_from_another_directory(tmp_path):
 
 
 def test_negative_sweep_limits_need_no_equals_sign(capsys):
+    # "-1e-3" is not a number to argparse (its test is -digits or -digits.digits): it would be
+    # taken for an option without the glue
     code, out, err = run_cli(capsys, "sweep", str(MODELS_TOML), "--model", "III", "--param",
-                             "attitude_angle", "--from", "-1", "--to", "1", "--steps", "3")
+                             "attitude_angle", "--from", "-1e-3", "--to", "1e-3", "--steps", "3")
     assert code == 0 and err == ""
     rows = [line.split() for line in out.splitlines()[2:5]]
-    assert [r[0] for r in rows] == ["-1", "0", "1"]
+    assert [r[0] for r in rows] == ["-0.001", "0", "0.001"]
     # The rotation is orthogonal: the eigenvalues do not move with the attitude angle.
     assert rows[0][1:] == rows[2][1:]
 
 
-def test_negative_values_stay_values_for_other_options_too(capsys):
-    """Only --from and --to glue: a negative --steps is still refused by the sweep."""
+def test_a_glued_negative_value_is_checked_like_any_other(capsys):
+    """--from -5e0 (glued: argparse alone would take it for an option) reaches the model's
+    check: a negative mass is refused naming the option."""
     code, out, err = run_cli(capsys, "sweep", str(MODELS_TOML), "--model", "III", "--param",
-                             "mass", "--from", "-5", "--to", "-1")
+                             "mass", "--from", "-5e0", "--to", "-1")
     assert code == 2 and out == ""
     assert err.startswith(f"thesis1: {MODELS_TOML}: model 'III': --from -5: mass ")
 

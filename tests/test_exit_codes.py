@@ -57,7 +57,9 @@ def test_robust_refusal_is_exit_2_not_a_failed_run_inside_the_json(tmp_path):
                  'poles = [-1, -1]\n')
     r = thesis1("run", f, "--method", "robust", "--format", "json")
     assert r.returncode == 2 and r.stdout == ""
-    assert "robust: a pole repeated more times than rank B = 1" in r.stderr
+    assert r.stderr == (f"thesis1: {f}: model 'x': --method: robust: a pole repeated more "
+                        f"times than rank B = 1 cannot be placed (-1 is asked 2 times); use "
+                        f"method 'luenberger'; or select other models with --model\n")
 
 
 def test_a_failed_check_is_exit_1_and_the_run_is_reported(tmp_path):

@@ -64,7 +64,7 @@ class _Parser(argparse.ArgumentParser):
             file.flush()
         except OSError as e:
             if file is sys.stdout:
-                from .errors import EXIT_IO, emit_failure
+                from .errors import emit_failure
 
                 self.exit(EXIT_IO, emit_failure(e))
 

@@ -8,7 +8,10 @@ def add_arguments(p) -> None:
     p.add_argument("file", nargs="?", help="models file (TOML); default: the bundled "
                                            "data/models.toml")
     p.add_argument("--model", help="open on this model")
-    p.add_argument("--version", action="store_true", help="print the version and exit")
+    from .. import __version__
+
+    p.add_argument("--version", action="version", version=f"thesis1 {__version__}",
+                   help="print the version and exit")
 
 
 def handle(args) -> int:
@@ -17,13 +20,8 @@ def handle(args) -> int:
 
     from ..models import ModelError, bundled_models_path
     from .common import load
-    from .errors import EXIT_OK, emit
+    from .errors import EXIT_OK
 
-    if args.version:
-        from .. import __version__
-
-        emit(f"thesis1 {__version__}\n")
-        return EXIT_OK
     path = args.file or str(bundled_models_path())
     models = load(path)
     if args.model:

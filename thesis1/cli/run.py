@@ -31,14 +31,12 @@ def _with_method(models, method: str, path: str):
     if method not in METHODS:
         raise ModelError(f"expected one of {', '.join(METHODS)}, got "
                          f"{method!r}{did_you_mean(method, METHODS)}", field="--method")
-    if method == "ackermann":            # said in --method's terms (with_values would name the
-        wide = next((m for m in models  # model's method key)
-                     if method_not_applicable(method, m.m, ())), None)
-        if wide is not None:
-            raise ModelError(f"ackermann is single-input only and this model has "
-                             f"m = {wide.m} inputs; use --method direct (K = q p) "
-                             f"or select single-input models with --model",
-                             path=path, model=wide.name, field="--method")
+    for m in models:                     # the model check's words, said of --method
+        for poles in m.pole_sets:
+            why = method_not_applicable(method, m.m, poles)
+            if why is not None:
+                raise ModelError(f"{method}: {why}; or select other models with --model",
+                                 path=path, model=m.name, field="--method")
     return [m.with_values(method=method) for m in models]
 
 
@@ -47,7 +45,7 @@ def handle(args) -> int:
     import sys
 
     from .common import check_out_dir, load
-    from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note, stdout_open
+    from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note
 
     models = load(args.file, args.model)
     if args.method is not None:
@@ -82,10 +80,8 @@ def handle(args) -> int:
             raise ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}") from None
         for p in written:
             note(f"wrote {p}")
-    if text is None:                   # the JSON is written a block at a time
-        stdout_open()
-        write_json(json_document(runs, args.file), sys.stdout)
-        sys.stdout.flush()
+    if text is None:                   # the JSON is written a block at a time (run_guarded
+        write_json(json_document(runs, args.file), sys.stdout)   # checked stdout and flushes)
     else:
         emit(text)
     return EXIT_OK if all(r.ok for r in runs) else EXIT_FAILED

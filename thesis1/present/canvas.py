@@ -224,8 +224,8 @@ class Canvas:
                 if 0 <= col < cw:
                     tick_cols.setdefault(col, lab)
 
-        hline_rows = set(np.flatnonzero(line_cells[:, 0] & 1)) if cw else set()
-        vline_cols = set(np.flatnonzero(line_cells[0] & 2)) if ch else set()
+        hline_rows = set(np.flatnonzero(line_cells[:, 0] & 1))
+        vline_cols = set(np.flatnonzero(line_cells[0] & 2))
         out: list[list[Run]] = []
         if f.title:
             out.append([(_centre(f.title, width), None)])

@@ -17,7 +17,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..analysis.compare import COLUMNS
-from ..poles import pole_text
+from ..poles import complex_pair, pole_text
+from ..stages.base import as_lists
 from .format import format_number, printable
 
 __all__ = ["comparison_text", "comparison_json", "compare_document"]
@@ -74,11 +75,11 @@ def _finite(v: float) -> float | None:
 
 def comparison_json(c) -> dict[str, Any]:
     """One comparison as plain JSON data (non-finite numbers as None)."""
-    rows = [{"method": r.method, "desired_form": r.desired_form, "K": np.asarray(r.K, dtype=float).tolist(),
+    rows = [{"method": r.method, "desired_form": r.desired_form, "K": as_lists(r.K),
              **{col: _finite(getattr(r, col)) for col in COLUMNS}, "notes": list(r.notes)}
             for r in c.rows]
     return {"model": c.model, "pole_set": c.pole_set,
-            "poles": [[p.real, p.imag] for p in map(complex, c.poles)],
+            "poles": [complex_pair(p) for p in c.poles],
             "columns": dict(COLUMNS), "rows": rows, "best": c.best, "skipped": dict(c.skipped)}
 
 

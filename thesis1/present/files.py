@@ -101,10 +101,10 @@ def run_stems(runs: Sequence[Any]) -> list[str]:
     ``x`` with two pole sets gives ``x-set1`` and ``x-set2``; a model named ``x-set1`` beside
     it then gets ``x-set1-2``.
     """
-    models: list[Any] = []
+    by_model: dict[int, list[Any]] = {}          # each model's runs, models in file order
     for r in runs:
-        if not any(r.model is m for m in models):
-            models.append(r.model)
+        by_model.setdefault(id(r.model), []).append(r)
+    models = [mine[0].model for mine in by_model.values()]
     stem = {id(m): slug(m.name) for m in models}
 
     def run_stem(r: Any) -> str:
@@ -128,7 +128,7 @@ def run_stems(runs: Sequence[Any]) -> list[str]:
             stem[id(m)] = f"{stem[id(m)]}-{_short_hash(m.name)}"
     taken: set[str] = set()
     for m in models:                              # still shared: a counter, in file order
-        mine = [r for r in runs if r.model is m]
+        mine = by_model[id(m)]
         base, k = stem[id(m)], 1
         while any(_key(run_stem(r)) in taken for r in mine):
             k += 1
@@ -181,11 +181,9 @@ def write_trace_csv(resp: Any, f: IO[bytes]) -> None:
 def sample_values(model: Any) -> tuple[int, int, int, int, int]:
     """(values, RUN1 steps, RUN2 steps, n, m) of one model: ``values`` = (RUN1 steps × n +
     RUN2 steps × (n + m)) × its pole sets — the numbers its traces hold."""
-    system = getattr(model, "system", None)
-    if system is None:
-        from ..system import System
+    from ..stages import system_of
 
-        system = System.from_model(model)
+    system = system_of(model)
     n, m = system.A.shape[0], system.B.shape[1]
     s1 = system.run1.steps if model.run1.steps is None else model.run1.steps
     s2 = system.run2.steps if model.run2.steps is None else model.run2.steps

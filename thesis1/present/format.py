@@ -181,10 +181,15 @@ def fit_decimals(a: np.ndarray | Sequence[np.ndarray], max_width: int | None) ->
 LITERAL_STYLES = ("numpy", "matlab")
 
 
-def _literal_number(v: float) -> str:
-    if not np.isfinite(v):
-        return "nan" if np.isnan(v) else ("inf" if v > 0 else "-inf")
-    return repr(float(v))          # the shortest text that reads back as the same double
+#: How each language spells what is not a finite number.
+_NON_FINITE = {"numpy": {"nan": "np.nan", "inf": "np.inf", "-inf": "-np.inf"},
+               "matlab": {"nan": "NaN", "inf": "Inf", "-inf": "-Inf"}}
+
+
+def _literal_number(v: float, style: str) -> str:
+    if np.isfinite(v):
+        return repr(float(v))      # the shortest text that reads back as the same double
+    return _NON_FINITE[style]["nan" if np.isnan(v) else ("inf" if v > 0 else "-inf")]
 
 
 def matrix_literal(a: np.ndarray, style: str = "numpy", name: str | None = None) -> str:
@@ -195,11 +200,9 @@ def matrix_literal(a: np.ndarray, style: str = "numpy", name: str | None = None)
         raise ValueError(f"style must be one of {', '.join(LITERAL_STYLES)}, got {style!r}")
     m = np.atleast_2d(np.asarray(a, dtype=float))
     if style == "numpy":
-        rows = ", ".join("[" + ", ".join(_literal_number(v) for v in row) + "]" for row in m)
+        rows = ", ".join("[" + ", ".join(_literal_number(v, style) for v in row) + "]"
+                         for row in m)
         text = f"np.array([{rows}])"
-        text = text.replace("nan", "np.nan").replace("inf", "np.inf")
         return f"{name} = {text}" if name else text
-    words = {"nan": "NaN", "inf": "Inf", "-inf": "-Inf"}
-    rows = "; ".join(" ".join(words.get(t, t) for t in (_literal_number(v) for v in row))
-                     for row in m)
+    rows = "; ".join(" ".join(_literal_number(v, style) for v in row) for row in m)
     return f"{name} = [{rows}];" if name else f"[{rows}]"

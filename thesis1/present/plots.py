@@ -251,14 +251,6 @@ def legend_entries(response, panel: str, mono: bool = False,
     return out
 
 
-def axis_label(response, panel: str, window: tuple[float, float] | None = None,
-               states: Sequence[int] | None = None) -> str:
-    """The panel's quantity and its unit as drawn (``displacement (µm)``)."""
-    rows, quantity, unit = panel_traces(response, panel, states)
-    _, label = panel_scale(response, rows, clamp_window(response, window), unit)
-    return f"{quantity} ({label})" if label else quantity
-
-
 def visible_samples(response, window: tuple[float, float]) -> np.ndarray:
     """The indices of the samples inside ``window`` (its ends included)."""
     t = np.asarray(response.t, dtype=float)
@@ -341,12 +333,11 @@ def draw_panel(plt, response, panel: str, title: str | None = None,
 
 
 def _reset(plt, width: int, height: int) -> None:
-    if hasattr(plt, "main"):
-        plt.main()          # back to the master figure: clf() clears only the active subplot
+    """plotext's figure cleared, for a plot ``width`` × ``height``."""
+    plt.main()              # back to the master figure: clf() clears only the active subplot
     plt.clf()
     plt.theme("clear")
-    if hasattr(plt, "limitsize"):
-        plt.limitsize(False)          # the size asked for, not the terminal's
+    plt.limitsize(False)    # the size asked for, not the terminal's
     plt.plotsize(width, height)
 
 
@@ -603,7 +594,7 @@ def _inside(p: complex, box: Box) -> bool:
 
 
 def draw_splane(plt, groups: Sequence[PoleGroup], box: Box, width: int, height: int,
-                mono: bool = False, title: str | None = None) -> list[tuple[str, str, str]]:
+                title: str | None = None) -> list[tuple[str, str, str]]:
     """Draw ``groups`` on the s-plane ``box`` (Re s across, Im s up) with the imaginary and
     real axes, and return the legend entries (label, colour, marker) of what was drawn.
 
@@ -659,9 +650,9 @@ def _splane_parts(groups: Sequence[PoleGroup], width: int, height: int, title: s
     out = [f" {title}" if title else ""]
     for sub, box in splane_boxes(groups):
         _reset(plt, width, height)
-        drawn = draw_splane(plt, groups, box, width, height, mono)
+        drawn = draw_splane(plt, groups, box, width, height)
         label = "Im s (rad/s)" + (f", {sub}" if sub else "")
-        out.append(_legend_line(label, [(lab, col, mark) for lab, col, mark in drawn], mono))
+        out.append(_legend_line(label, drawn, mono))
         out.append(plt.build())
         plt.clf()
     return out if title else out[1:]

@@ -49,7 +49,7 @@ def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) 
     JSON keep them all)."""
     import plotext as plt
 
-    from .plots import COLORS, drawn_text
+    from .plots import COLORS, _reset, drawn_text
 
     stride = max(1, -(-result.completed // (4 * width)))
     lam = result.eigenvalues[::stride]
@@ -58,11 +58,7 @@ def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) 
 
     def build() -> list[str]:
         try:
-            plt.main()                # the master figure: clf() clears only the active subplot
-            plt.clf()
-            plt.theme("clear")
-            plt.limitsize(False)
-            plt.plotsize(width, height)
+            _reset(plt, width, height)
             plt.subplots(2, 1)
             plt.subplot(1, 1)
             plt.theme("clear")

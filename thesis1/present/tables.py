@@ -233,9 +233,8 @@ def text_lines(value: Any, style: Style = LISTING) -> list[str]:
 
 def _splane_lines(value: Any, style: Style = LISTING) -> list[str]:
     """The poles of an s-plane section, group by group (its figure is the plots' business)."""
-    groups = value.items() if isinstance(value, dict) else getattr(value, "groups", lambda: ())()
     lines = []
-    for name, poles in groups:
+    for name, poles in value.groups():                  # value: a poles.SPlane
         lines.append(f" {name}: " + ", ".join(complex_text(p) for p in poles))
     return lines or text_lines(value, style)
 
@@ -255,4 +254,4 @@ RENDERERS: dict[Kind, Callable[[Any, Style], list[str]]] = {
 
 def section_lines(section: Section, style: Style = LISTING) -> list[str]:
     """The lines under a section's heading, in ``style``."""
-    return RENDERERS.get(section.kind, text_lines)(section.value, style)
+    return RENDERERS[section.kind](section.value, style)     # every Kind has one (tested)
