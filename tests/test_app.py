@@ -802,6 +802,8 @@ async def test_keys_at_paste_speed_never_garble_an_edit():
         await pilot.pause()
         await _settle(app, pilot)
         assert app.current_model.rotor.clearance == 0.0009
+        # …through both edits (it starts at 0.0009: the history shows the 0.0004 between)
+        assert [m.rotor.clearance for m in app.undo_stack["III"]] == [0.0009, 0.0004]
         assert _error(app) == ""
         assert not app.screen.query_one(EditLine).active
         assert app.screen.run_result.model.rotor.clearance == 0.0009
@@ -821,6 +823,7 @@ async def test_a_pasted_sequence_is_typed_in_order():
         app.post_message(events.Paste("3\r0.0004\r3\r0.0009\r"))
         await _settle(app, pilot)
         assert app.current_model.rotor.clearance == 0.0009
+        assert [m.rotor.clearance for m in app.undo_stack["III"]] == [0.0009, 0.0004]
         assert not app.screen.query_one(EditLine).active
 
 

@@ -36,7 +36,8 @@ class CanvasPlot(Widget):
         self._strips: tuple[tuple, list[Strip]] | None = None
 
     def on_mount(self) -> None:
-        self.draw()
+        if self.size.width:               # else the first Resize draws it, at its real size
+            self.draw()
 
     def on_resize(self) -> None:
         self.draw()

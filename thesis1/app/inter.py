@@ -28,7 +28,7 @@ from typing import Any, Sequence
 from ..models import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
 
 __all__ = ["MenuRow", "menu_rows", "dominant_form", "apply_edit", "toggle", "pole_text",
-           "number_text", "keep_index", "changed_rows", "change_text", "POLE_LABELS",
+           "number_text", "keep_index", "change_text", "POLE_LABELS",
            "SWITCH_LABELS", "POLE_KINDS"]
 
 #: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN"), with
@@ -266,34 +266,26 @@ def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
     return rows + _beyond_inter(model)
 
 
-def changed_rows(before: Model, after: Model, pole_set: int = 1) -> list[tuple[MenuRow, str]]:
-    """The menu rows whose values differ between two versions of a model, each with its old
-    value.  A THESIS1 default that follows from another value (x0 from the clearance) is not
-    a change of its own; rows 9–12 that changed shape (four rows ↔ one list) are left out
-    (:func:`change_text` names the poles as lists)."""
-    old_by = {(r.key, r.field, r.kind): r for r in menu_rows(before, pole_set)}
-    out = []
-    for r in menu_rows(after, pole_set):
-        o = old_by.get((r.key, r.field, r.kind))
-        if o is None or (r.default and o.default):
-            continue
-        if o.value != r.value:
-            out.append((r, o.value))
-    return out
-
-
 def change_text(before: Model, after: Model, pole_set: int = 1) -> str:
-    """What changed, as a notice says it: ``3 CLEARANCE 0.0009 → 0.0004 m``."""
+    """What changed between two versions of a model, as a notice says it: the menu rows whose
+    values differ, ``3 CLEARANCE 0.0009 → 0.0004 m``.  A THESIS1 default that follows from
+    another value (x0 from the clearance) is not a change of its own; rows 9–12 that changed
+    shape (four rows ↔ one list) are named as pole lists."""
+    sets = [min(pole_set, len(m.pole_sets)) for m in (before, after)]
+    old_rows, new_rows = menu_rows(before, sets[0]), menu_rows(after, sets[1])
+    old_by = {(r.key, r.field, r.kind): r for r in old_rows}
     parts = []
-    for row, was in changed_rows(before, after, pole_set):
+    for row in new_rows:
+        was = old_by.get((row.key, row.field, row.kind))
+        if was is None or (row.default and was.default) or was.value == row.value:
+            continue
         label = next((lab for lab in row.labels if len(lab) <= 24), row.labels[-1])
         head = f"{row.key} {label}" if row.key else label
-        parts.append(f"{head} {was} → {row.value} {row.shown_unit}".rstrip())
-    shapes = [[(r.key, r.kind) for r in menu_rows(m, pole_set) if r.is_pole]
-              for m in (before, after) if pole_set <= len(m.pole_sets)]
-    if len(shapes) == 2 and shapes[0] != shapes[1]:
-        parts.insert(0, f"9-12 POLES {pole_text(before.pole_sets[pole_set - 1])} → "
-                        f"{pole_text(after.pole_sets[pole_set - 1])} {POLE_UNIT}")
+        parts.append(f"{head} {was.value} → {row.value} {row.shown_unit}".rstrip())
+    shapes = [[(r.key, r.kind) for r in rows if r.is_pole] for rows in (old_rows, new_rows)]
+    if shapes[0] != shapes[1]:
+        parts.insert(0, f"9-12 POLES {pole_text(before.pole_sets[sets[0] - 1])} → "
+                        f"{pole_text(after.pole_sets[sets[1] - 1])} {POLE_UNIT}")
     if not parts:
         return f"model {after.name} as it was"
     more = f" and {len(parts) - 3} more" if len(parts) > 3 else ""

@@ -122,8 +122,6 @@ class InterScreen(TimeAxisKeys, Screen):
     """The main screen.  Holds which stage is shown and the last run; the model and its pole
     set are the app's."""
 
-    HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (110, "-wide")]
-    VERTICAL_BREAKPOINTS = [(0, "-short"), (36, "-tall")]
     COMMANDS = {InterCommands}
 
     BINDINGS = [
@@ -710,14 +708,19 @@ class InterScreen(TimeAxisKeys, Screen):
             self.app.notice(f"{nothing} on model {name}")
             return
         before, after = changed
-        if self.pole_set > len(after.pole_sets):
-            self.app.pole_set = len(after.pole_sets)
+        self._model_replaced()
+        self.app.notice(f"{verb}: {change_text(before, after, self.pole_set)}")
+
+    def _model_replaced(self) -> None:
+        """The current model was swapped whole (undo, redo, revert): its menu, a new run."""
+        count = len(self.model.pole_sets)
+        if self.pole_set > count:
+            self.app.pole_set = count
         if self.query_one(EditLine).active:
             self._end_edit()
         self._hold_screen()
         self.refresh_menu()
         self.compute()
-        self.app.notice(f"{verb}: {change_text(before, after, self.pole_set)}")
 
     def action_revert(self) -> None:
         """The current model as the file has it (an edit like any other: `u` undoes it)."""
@@ -727,12 +730,8 @@ class InterScreen(TimeAxisKeys, Screen):
             self.app.notice(f"model {name} is as {Path(self.app.path).name} has it")
             return
         before = self.model
-        if self.pole_set > len(saved.pole_sets):
-            self.app.pole_set = len(saved.pole_sets)
-        self._hold_screen()
         self.app.replace_model(saved)
-        self.refresh_menu()
-        self.compute()
+        self._model_replaced()
         self.app.notice(f"reverted to {Path(self.app.path).name}: "
                         f"{change_text(before, saved, self.pole_set)} (u undoes it)")
 
