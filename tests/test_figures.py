@@ -170,7 +170,7 @@ def test_a_failed_placement_is_drawn_noted_and_exits_1(capsys, tmp_path):
     out = tmp_path / "o"
     code, stdout, _ = run_cli(capsys, "figures", str(f), "--out", str(out))
     r = run([m for m in load_models(f) if m.name == "III"][0])
-    assert code == (0 if r["COE"].ok else 1)
+    assert not r["COE"].ok and code == 1     # ε → 1: COE fails, and the exit code says so
     txt = (out / "fig-4.1.10.txt").read_text()
     (w,) = [w for w in r["RUN2"].warnings if "too coarse" in w]
     assert f" note: {w}" in txt and "beyond the Nyquist limit" in w

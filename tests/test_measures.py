@@ -90,7 +90,14 @@ def test_run2_measures_the_states_of_a_regulator(models):
     assert m.of == "states from x0"
     assert [(s.label, s.unit) for s in m.signals] == [("x", "m"), ("x'", "m/s"), ("y", "m"),
                                                       ("y'", "m/s")]
-    np.testing.assert_allclose(m.u_peak, np.abs(resp.u).max(axis=0), rtol=0)
+    # peak |u| = max_k |K x_k|, x_k = e^{(A + B K) k dt} x0 stepped by scipy's expm
+    K = r["GAIN"].K
+    Phi = scipy.linalg.expm(r["COE"].A_closed * resp.dt)
+    x_k, peak = np.array(resp.x0, dtype=float), np.abs(K @ resp.x0)
+    for _ in range(len(resp.t) - 1):
+        x_k = Phi @ x_k
+        peak = np.maximum(peak, np.abs(K @ x_k))
+    np.testing.assert_allclose(m.u_peak, peak, rtol=1e-9)
     assert m.input_units == ("N", "N")
     x = m.signals[0]
     assert x.initial == resp.x0[0] and x.final == 0.0 and x.steady_state_error == 0.0
@@ -98,7 +105,8 @@ def test_run2_measures_the_states_of_a_regulator(models):
     k = np.flatnonzero(dev > 0.02 * abs(resp.x0[0]))[-1]
     assert resp.t[k] <= x.settling_time <= resp.t[k + 1]
     text = next(s.value for s in resp.sections() if s.heading == "STEP MEASURES")
-    assert "peak |u|: u1 = 411.066 N, u2 = 382.714 N" in text
+    assert f"peak |u|: u1 = {peak[0]:.6g} N, u2 = {peak[1]:.6g} N" in text
+    assert f"{peak[0]:.6g}, {peak[1]:.6g}" == "411.066, 382.714"
 
 
 def test_an_unstable_loop_has_no_step_measures():
@@ -138,8 +146,9 @@ def test_observer_speeds_on_model_iii_with_sensors(models):
                                    sorted([s * p for p in comp.poles],
                                           key=lambda p: (p.real, p.imag)), rtol=1e-14)
         assert row.u_peak == pytest.approx(np.abs(again["RUN2"].u).max(), rel=1e-14)
-        assert row.noise_h2 == pytest.approx(noise_h2(again["OBS"].A_observer,
-                                                      again["OBS"].L), rel=1e-14)
+        F, L = again["OBS"].A_observer, again["OBS"].L      # H2 = √tr X, F X + X Fᵀ = −L Lᵀ
+        X = scipy.linalg.solve_continuous_lyapunov(F, -L @ L.T)
+        assert row.noise_h2 == pytest.approx(math.sqrt(np.trace(X)), rel=1e-9)
     # a faster observer settles its estimate sooner
     assert by["2"].estimate_settling > by["5"].estimate_settling > by["10"].estimate_settling
     # the given observer poles keep the rotor's 141 rad/s: a far smaller gain than any speed

@@ -14,16 +14,9 @@ import scipy.signal
 from thesis1.models import parse_models
 from thesis1.stages import STAGE_NAMES, run, stage_names
 
-ROTOR = """
-land_length = 0.024
-radius = 0.0016
-clearance = 0.0009
-attitude_angle = 45.0
-angle_unit = "rad"
-eccentricity = 0.6
-spring_stiffness = 5.0e5
-mass = 25.0
-viscosity = 0.103
+from thesis_data import MODEL_III_ROTOR_TOML
+
+ROTOR = MODEL_III_ROTOR_TOML + """\
 C = [[1, 0, 0, 0], [0, 0, 1, 0]]
 poles = ["-1+0.5j", "-1-0.5j", -1.25, -1.5]
 """
