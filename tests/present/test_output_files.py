@@ -19,8 +19,8 @@ import pytest
 from thesis1 import load_models, run
 from thesis1.cli import main
 from thesis1.models import ModelError, parse_models
-from thesis1.present import files
-from thesis1.present.files import (MANIFEST, MAX_SAMPLE_VALUES, OutputError, check_output_size,
+from thesis1.present import files, trace_csv
+from thesis1.present.files import (CURRENT, MANIFEST, SETS, current_set, MAX_SAMPLE_VALUES, OutputError, check_output_size,
                                    run_stems, slug, write_outputs, write_trace_csv)
 from thesis1.stages import run_all
 from thesis_data import MODELS_TOML
@@ -133,7 +133,10 @@ def test_a_new_set_replaces_the_earlier_one_and_leaves_other_files(tmp_path):
     written = write_outputs(runs_of(system("two")), out)
     names = set(os.listdir(out))
     assert names == {MANIFEST, "notes.txt", "mine-run1.csv", "thesis1-report.txt",
-                     "thesis1-results.json", "two-run1.csv", "two-run2.csv"}
+                     "thesis1-results.json", "two-run1.csv", "two-run2.csv", SETS, CURRENT}
+    assert sorted(os.listdir(current_set(out))) == sorted([MANIFEST, "thesis1-report.txt",
+                                                           "thesis1-results.json",
+                                                           "two-run1.csv", "two-run2.csv"])
     manifest = json.loads((out / MANIFEST).read_text())
     assert manifest["files"] == [p.name for p in written]
     assert (out / "notes.txt").read_text() == "mine\n"
@@ -152,67 +155,110 @@ def test_a_folder_in_the_way_changes_nothing_and_says_what_is_there(tmp_path):
                                 f"{out} still holds the earlier set (4 files, written "
                                 f"{manifest['written']})")
     after = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
-    assert after == before and sorted(os.listdir(out)) == sorted([*before, "s-run2.csv"])
+    assert after == before
+    assert sorted(os.listdir(out)) == sorted([*before, "s-run2.csv", SETS, CURRENT])
 
 
-def test_a_failure_while_moving_in_puts_every_file_back(tmp_path, monkeypatch):
+def test_a_failure_at_the_switch_changes_nothing(tmp_path, monkeypatch):
     out = tmp_path / "out"
     write_outputs(runs_of(system("s")), out)
-    before = listing(out)
-    real, calls = os.replace, {"n": 0}
+    before, cur = listing(out), current_set(out)
+    real = os.replace
 
     def failing(src, dst, *a, **kw):
-        if Path(dst).parent == out:
-            calls["n"] += 1
-            if calls["n"] == 3:                 # the report and JSON are in, the CSV fails
-                raise OSError(28, "No space left on device")
+        if Path(dst) == out / CURRENT:             # the one rename that switches the set
+            raise OSError(28, "No space left on device")
         return real(src, dst, *a, **kw)
 
     monkeypatch.setattr(os, "replace", failing)
     with pytest.raises(OutputError, match="No space left on device; nothing was changed"):
         write_outputs(runs_of(system("s", steps=9)), out)
     monkeypatch.undo()
-    assert listing(out) == before
+    assert listing(out) == before and current_set(out) == cur
+    assert os.listdir(out / SETS) == [cur.name]        # the unfinished set is gone
 
 
 def test_a_full_disk_on_a_new_folder_writes_nothing(tmp_path, monkeypatch):
     from thesis1.present import json as pjson
 
-    def full(doc, f):
-        f.write(b'{"thesis1": ')
+    def full(self, run, stem=None):
+        self._write(b'{"model": ')
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(pjson, "write_json", full)
+    monkeypatch.setattr(pjson.JsonStream, "add", full)
     out = tmp_path / "new"
     with pytest.raises(OutputError) as e:
         write_outputs(runs_of(system("s")), out)
     assert e.value.strerror == f"No space left on device; nothing was written to {out}"
-    assert os.listdir(out) == []                        # not even the temporary folder
+    assert os.listdir(out) == []                        # not even the set's folder
 
 
-def test_leftovers_of_killed_writes_are_removed(tmp_path):
+def test_leftovers_of_killed_writes_are_removed_and_nothing_else(tmp_path):
     out = tmp_path / "out"
-    out.mkdir()
-    stale = out / ".thesis1-dead1234.tmp"                       # a killed run's set
+    (out / SETS).mkdir(parents=True)
+    stale = out / SETS / "20260101-000000-dead1234"             # a killed run's set
     stale.mkdir()
     (stale / "thesis1-results.json").write_bytes(b"x" * 100_000)
-    (out / ".thesis1-results.json.a1b2c3.tmp").write_text("half")  # earlier versions
-    (out / ".III-set1-run1.csv.zz9.tmp").write_text("half")
+    os.symlink(f"{SETS}/elsewhere", out / SETS / ".link-0123456789ab")   # a killed switch
+    mine = out / ".thesis1-mine.tmp"                             # the user's own folder
+    mine.mkdir()
+    (mine / "keep.txt").write_text("mine\n")
+    (out / ".thesis1-results.json.a1b2c3.tmp").write_text("not ours to guess")
     (out / ".models.toml.abc.tmp").write_text("a save, not ours")
     write_outputs(runs_of(system("s")), out)
-    names = set(os.listdir(out))
-    assert not any(n.startswith(".thesis1-") and n.endswith(".tmp") for n in names)
-    assert ".III-set1-run1.csv.zz9.tmp" not in names
-    assert ".models.toml.abc.tmp" in names
+    assert os.listdir(out / SETS) == [current_set(out).name]
+    assert (mine / "keep.txt").read_text() == "mine\n"
+    assert {".thesis1-results.json.a1b2c3.tmp", ".models.toml.abc.tmp"} <= set(os.listdir(out))
+
+
+def test_the_set_a_write_replaces_stays_until_the_next_write(tmp_path):
+    """A reader still in the earlier set keeps it for one more write."""
+    out = tmp_path / "out"
+    write_outputs(runs_of(system("a")), out)
+    first = current_set(out)
+    write_outputs(runs_of(system("b")), out)
+    second = current_set(out)
+    assert sorted(os.listdir(out / SETS)) == sorted([first.name, second.name])
+    assert (first / "a-run1.csv").is_file() and not (out / "a-run1.csv").exists()
+    write_outputs(runs_of(system("c")), out)
+    assert sorted(os.listdir(out / SETS)) == sorted([second.name, current_set(out).name])
+
+
+def test_an_earlier_versions_set_in_dir_is_replaced_by_links(tmp_path):
+    """DIR as thesis1 0.1 left it (the files in DIR itself, named by its manifest)."""
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in ("thesis1-report.txt", "thesis1-results.json", "old-run1.csv", "old-run2.csv"):
+        (out / name).write_text("old\n")
+    os.chmod(out / "thesis1-report.txt", 0o600)
+    (out / MANIFEST).write_text(json.dumps({"files": ["thesis1-report.txt",
+                                                      "thesis1-results.json", "old-run1.csv",
+                                                      "old-run2.csv"]}))
+    (out / "mine-run1.csv").write_text("not named by the manifest\n")
+    write_outputs(runs_of(system("new")), out)
+    assert sorted(os.listdir(out)) == sorted([SETS, CURRENT, MANIFEST, "thesis1-report.txt",
+                                              "thesis1-results.json", "new-run1.csv",
+                                              "new-run2.csv", "mine-run1.csv"])
+    assert os.readlink(out / "thesis1-report.txt") == f"{CURRENT}/thesis1-report.txt"
+    assert stat.S_IMODE((out / "thesis1-report.txt").stat().st_mode) == 0o600
+    assert "MODEL new" in (out / "thesis1-report.txt").read_text()
+
+
+def test_something_else_named_current_is_not_replaced(tmp_path):
+    out = tmp_path / "out"
+    (out / CURRENT).mkdir(parents=True)
+    (out / CURRENT / "mine.txt").write_text("mine\n")
+    with pytest.raises(OutputError, match=r"current is in the way \(not thesis1's link"):
+        write_outputs(runs_of(system("s")), out)
+    assert os.listdir(out / CURRENT) == ["mine.txt"]
 
 
 def test_a_live_writers_folder_is_left_alone(tmp_path):
     import fcntl
 
     out = tmp_path / "out"
-    out.mkdir()
-    live = out / ".thesis1-live5678.tmp"
-    live.mkdir()
+    live = out / SETS / "20260101-000000-live5678"
+    live.mkdir(parents=True)
     fd = os.open(live, os.O_RDONLY)
     fcntl.flock(fd, fcntl.LOCK_EX)                                # another write is using it
     try:
@@ -238,16 +284,16 @@ def test_a_killed_run_leaves_the_earlier_set_and_the_next_one_cleans_up(tmp_path
     deadline = time.monotonic() + 60
     staged = []
     while time.monotonic() < deadline and not staged:
-        staged = [p for p in out.iterdir() if p.name.startswith(".thesis1-")
-                  and p.name.endswith(".tmp") and any(p.iterdir())]
+        staged = [p for p in (out / SETS).iterdir() if p != current_set(out)
+                  and any(p.iterdir())]
         time.sleep(0.02)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=60)
     assert staged, "the big run never started writing"
-    assert {k: v for k, v in listing(out).items() if not k.endswith(".tmp")} == before
+    assert listing(out) == before
     assert subprocess.run([str(THESIS1), "run", str(small), "--out", str(out)],
                           capture_output=True, timeout=120).returncode == 0
-    assert not any(p.name.endswith(".tmp") for p in out.iterdir())
+    assert staged[0].name not in os.listdir(out / SETS)
 
 
 def test_concurrent_runs_leave_one_whole_set(tmp_path):
@@ -264,7 +310,7 @@ def test_concurrent_runs_leave_one_whole_set(tmp_path):
     for p in procs:
         assert p.wait(timeout=120) == 0, p.stderr.read()
     manifest = json.loads((out / MANIFEST).read_text())
-    on_disk = sorted(n for n in os.listdir(out) if n != MANIFEST)
+    on_disk = sorted(n for n in os.listdir(current_set(out)) if n != MANIFEST)
     assert sorted(manifest["files"]) == on_disk
     doc = json.loads((out / "thesis1-results.json").read_text())
     models = [r["model"] for r in doc["runs"]]
@@ -314,7 +360,7 @@ def test_csv_in_small_blocks_is_the_same_file(monkeypatch):
     resp = run(load_models(MODELS_TOML)[2], 2)["RUN2"]
     whole = io.BytesIO()
     write_trace_csv(resp, whole)
-    monkeypatch.setattr(files, "_CSV_CHUNK", 10)
+    monkeypatch.setattr(trace_csv, "CSV_CHUNK", 10)
     blocks = io.BytesIO()
     write_trace_csv(resp, blocks)
     assert blocks.getvalue() == whole.getvalue()
@@ -346,17 +392,11 @@ def test_a_run_too_large_to_hold_is_refused_with_the_figure():
     assert str(e.value) == (
         "big.toml: model 'big': run2.steps: 200 RUN1 steps × n = 4 + 10000000 RUN2 steps"
         " × (n + m) = 5: 50,000,800 trace values, more than the 50,000,000 one run may hold;"
-        " lower steps (raise dt) or run fewer models (--model)")
+        " lower steps (raise dt)")
 
 
-def test_many_models_together_are_refused_at_the_one_that_crosses_the_limit():
+def test_many_models_together_are_not_refused_runs_are_written_as_they_finish():
     each = 4_000_000                                            # 4e6·2 + 4e6·3 = 2e7 values
     models = parse_models("".join(system(f"m{i}", steps=each) for i in range(3)), "m.toml")
-    check_output_size(models[:2])                               # 4e7: accepted
-    with pytest.raises(ModelError) as e:
-        check_output_size(models, "m.toml")
-    assert str(e.value) == (
-        "m.toml: model 'm2': run2.steps: with this model the traces hold 60,000,000 values, "
-        "more than the 50,000,000 one run may hold; lower steps (raise dt) or run fewer models "
-        "(--model)")
+    check_output_size(models, "m.toml")                         # 6e7 in all, 2e7 a run
     assert MAX_SAMPLE_VALUES == 50_000_000

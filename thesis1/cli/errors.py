@@ -32,20 +32,38 @@ class ResourceError(Exception):
     """An I/O or resource failure that is not the input's fault (exit 3); str is the line."""
 
 
-def say(message: str) -> None:
-    """``thesis1: message`` on stderr; a closed or full stderr is not worth a traceback."""
+def _to_stderr(line: str) -> None:
+    """``line`` and a newline on stderr, or nowhere: never on stdout (``print(file=None)``
+    would write to stdout when stderr is closed, ``2>&-``), never a traceback."""
+    from ..printable import printable
+
+    stream = sys.stderr
+    if stream is None:
+        return
     try:
-        print(f"thesis1: {message}", file=sys.stderr, flush=True)
+        stream.write(printable(line) + "\n")
+        stream.flush()
     except (OSError, ValueError, AttributeError):
         pass
+
+
+def say(message: str) -> None:
+    """``thesis1: message`` on stderr (control characters escaped: one line stays one line);
+    a closed or full stderr is not worth a traceback."""
+    _to_stderr(f"thesis1: {message}")
 
 
 def note(message: str) -> None:
     """A line on stderr as it is (``wrote …``), as quietly failing as :func:`say`."""
+    _to_stderr(message)
+
+
+def stdout_is_terminal() -> bool:
+    """Whether standard output is a terminal (then a progress bar would draw over it)."""
     try:
-        print(message, file=sys.stderr, flush=True)
-    except (OSError, ValueError, AttributeError):
-        pass
+        return sys.stdout is not None and sys.stdout.isatty()
+    except (AttributeError, ValueError, OSError):
+        return False
 
 
 def _silence_stdout(stream) -> None:

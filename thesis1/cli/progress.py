@@ -47,7 +47,7 @@ def _is_terminal(stream) -> bool:
 
 
 @contextmanager
-def progress(total: int, description: str) -> Iterator[_Silent]:
+def progress(total: int, description: str, enabled: bool = True) -> Iterator[_Silent]:
     """A progress bar for ``total`` steps, labelled ``description``, on stderr.
 
     Parameters
@@ -56,6 +56,8 @@ def progress(total: int, description: str) -> Iterator[_Silent]:
         The number of steps the computation will take.
     description : str
         The label before the bar (``"sweep"``).
+    enabled : bool
+        False: no bar in any case (the output itself goes to the terminal).
 
     Yields
     ------
@@ -63,7 +65,7 @@ def progress(total: int, description: str) -> Iterator[_Silent]:
         With ``advance(k=1)``, to be called as steps complete, and ``completed``, the count.
         The bar is removed when the block ends, interrupted or not.
     """
-    if not _is_terminal(sys.stderr):
+    if not enabled or not _is_terminal(sys.stderr):
         yield _Silent(total)
         return
     from rich.console import Console
@@ -72,6 +74,7 @@ def progress(total: int, description: str) -> Iterator[_Silent]:
 
     bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                    TimeElapsedColumn(), TimeRemainingColumn(),
-                   console=Console(file=sys.stderr), transient=True)
+                   console=Console(file=sys.stderr), transient=True,
+                   redirect_stdout=False, redirect_stderr=False)
     with bar:
         yield _Bar(total, bar, bar.add_task(description, total=total))

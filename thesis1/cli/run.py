@@ -29,8 +29,10 @@ def _with_method(models, method: str, path: str):
     from ..models import METHODS, ModelError, did_you_mean
 
     if method not in METHODS:
-        raise ModelError(f"expected one of {', '.join(METHODS)}, got "
-                         f"{method!r}{did_you_mean(method, METHODS)}", field="--method")
+        folded = [m for m in METHODS if m.casefold() == method.casefold()]
+        hint = f" (did you mean {folded[0]!r}?)" if folded else did_you_mean(method, METHODS)
+        raise ModelError(f"expected one of {', '.join(METHODS)}, got {method!r}{hint}",
+                         field="--method")
     for m in models:                     # the model check's words, said of --method
         for poles in m.pole_sets:
             why = method_not_applicable(method, m.m, poles)
@@ -40,12 +42,23 @@ def _with_method(models, method: str, path: str):
     return [m.with_values(method=method) for m in models]
 
 
+class _Planned:
+    """One run to come: its model and pole set (what the file stems depend on)."""
+
+    __slots__ = ("model", "pole_set")
+
+    def __init__(self, model, pole_set: int):
+        self.model, self.pole_set = model, pole_set
+
+
 def handle(args) -> int:
-    """Check everything, run, write --out, print; exit 0 when every run passed COE, else 1."""
+    """Check everything, then run model by model: each run is printed (text or JSON) and
+    written into the --out set as it finishes, and let go (memory bounded by one run); the set
+    is switched in at the end.  Exit 0 when every run passed COE, else 1."""
     import sys
 
     from .common import check_out_dir, load
-    from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note
+    from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note, stdout_is_terminal
 
     models = load(args.file, args.model)
     if args.method is not None:
@@ -58,30 +71,62 @@ def handle(args) -> int:
     if args.out is not None:
         check_out_dir(args.out)
 
-    from ..present.files import write_outputs
-    from ..present.json import json_document, write_json
-    from ..present.text import text_report
+    from ..present.files import OutputError, SetWriter, run_stems
+    from ..present.json import JsonStream
+    from ..present.text import run_text
     from ..stages import run
     from .progress import progress
 
-    plan = [(m, i + 1) for m in models for i in range(len(m.pole_sets))]
-    runs = []
-    # a bar on a terminal (robust on a large system, or thousands of models, take a while)
-    with progress(len(plan), "run") as bar:
-        for model, pole_set in plan:
-            runs.append(run(model, pole_set))
-            bar.advance(1)
-    text = None if args.format == "json" else \
-        text_report(runs, plots=False if args.no_plots else None)
-    if args.out is not None:
-        try:
-            written = write_outputs(runs, args.out, args.file)
-        except OSError as e:
-            raise ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}") from None
-        for p in written:
-            note(f"wrote {p}")
-    if text is None:                   # the JSON is written a block at a time (run_guarded
-        write_json(json_document(runs, args.file), sys.stdout)   # checked stdout and flushes)
-    else:
-        emit(text)
-    return EXIT_OK if all(r.ok for r in runs) else EXIT_FAILED
+    plan = [_Planned(m, i + 1) for m in models for i in range(len(m.pole_sets))]
+    del models
+    stems = run_stems(plan) if args.out is not None else None
+    plots = False if args.no_plots else None
+
+    def failed(e: OSError) -> ResourceError:
+        return ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}")
+
+    writer = None
+    try:
+        writer = SetWriter(args.out, args.file) if args.out is not None else None
+        if writer is not None:
+            writer.refuse_in_the_way(stems)
+    except OutputError as e:
+        if writer is not None:
+            writer.abort()
+        raise failed(e) from None
+    ok = True
+    try:
+        stream = JsonStream(sys.stdout, args.file) if args.format == "json" else None
+        # a bar on stderr when it is a terminal and the listing does not go to the same one
+        with progress(len(plan), "run", enabled=not stdout_is_terminal()) as bar:
+            for k in range(len(plan)):
+                item = plan[k]
+                r = run(item.model, item.pole_set)
+                ok = ok and r.ok
+                stem = None if stems is None else stems[k]
+                if stream is not None:
+                    stream.add(r, stem)
+                else:
+                    emit(("\n" if k else "") + run_text(r, plots))
+                if writer is not None:
+                    try:
+                        writer.add(r, stem)
+                    except OutputError as e:
+                        raise failed(e) from None
+                del r, item
+                plan[k] = None                      # the run and its model are let go
+                bar.advance(1)
+        if stream is not None:
+            stream.close()
+            sys.stdout.flush()
+        if writer is not None:
+            try:
+                written = writer.commit()
+            except OutputError as e:
+                raise failed(e) from None
+            for p in written:
+                note(f"wrote {p}")
+    finally:
+        if writer is not None:
+            writer.abort()
+    return EXIT_OK if ok else EXIT_FAILED

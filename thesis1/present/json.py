@@ -8,6 +8,9 @@ numbers as ``[re, im]``.
 * **Non-finite numbers**: NaN, inf and −inf are written ``null`` — in floats, numpy scalars and
   arrays alike — so the document is strict JSON (RFC 8259 has no NaN).  The values that can
   legitimately be infinite (a mode's time constant, its settling time) are also ``null``.
+* **Streamed**: :class:`JsonStream` writes the document run by run, as the runs finish, so a
+  file of many models is never held whole; its bytes are those of :func:`write_json` of
+  :func:`json_document` of the same runs.
 * **Bounded memory**: :func:`iter_json` writes a large array (more than :data:`CHUNK` numbers)
   in blocks of rows, each by orjson, so a long RUN2 never exists as one ``bytes``; the bytes
   are the same as one ``orjson.dumps`` of the whole document.
@@ -24,7 +27,7 @@ from ..poles import complex_pair
 from ..stages import STAGE_NAMES, Run
 
 __all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
-           "iter_json", "write_json"]
+           "iter_json", "write_json", "JsonStream"]
 
 #: orjson's options for every document thesis1 writes.
 OPTIONS = orjson.OPT_SERIALIZE_NUMPY
@@ -48,11 +51,15 @@ def _default(o: Any) -> Any:
     raise TypeError(f"{type(o).__name__} is not JSON serialisable")
 
 
-def run_to_json(run: Run) -> dict[str, Any]:
-    """One run: the model, the pole set, ok, error, warnings and every stage's ``to_json()``."""
+def run_to_json(run: Run, stem: str | None = None) -> dict[str, Any]:
+    """One run: the model, the pole set, ok, error, warnings and every stage's ``to_json()``;
+    with ``stem`` (a set written to a folder), the file stem of its traces and plots after
+    the pole set."""
+    head: dict[str, Any] = {"model": run.model.name, "pole_set": run.pole_set}
+    if stem is not None:
+        head["stem"] = stem
     return {
-        "model": run.model.name,
-        "pole_set": run.pole_set,
+        **head,
         "poles": [complex_pair(p) for p in run.poles],
         "ok": run.ok,
         "error": run.error,
@@ -130,3 +137,36 @@ def write_json(doc: Any, stream: IO) -> None:
     for piece in iter_json(doc):
         stream.write(str(piece, "utf-8") if text else piece)
     stream.write("\n" if text else b"\n")
+
+
+class JsonStream:
+    """The document ``{"thesis1": version, "file": source, "runs": [...]}`` written to
+    ``stream`` run by run: :meth:`add` each run as it finishes, then :meth:`close` (which
+    writes the closing brackets and the trailing newline; it does not close ``stream``).
+
+    The bytes are exactly ``write_json(json_document(runs, source), stream)``'s (with
+    ``stems``, each run carries its file stem, :func:`run_to_json`)."""
+
+    def __init__(self, stream: IO, source: str | None = None):
+        from .. import __version__
+
+        self._stream = stream
+        self._text = hasattr(stream, "encoding")
+        self._count = 0
+        self._write(b"{" + _dump("thesis1") + b":" + _dump(__version__) + b","
+                    + _dump("file") + b":" + _dump(source) + b"," + _dump("runs") + b":[")
+
+    def _write(self, piece: bytes | memoryview) -> None:
+        self._stream.write(str(piece, "utf-8") if self._text else piece)
+
+    def add(self, run: Run, stem: str | None = None) -> None:
+        """Write one run (its ``run_to_json``), a block at a time."""
+        if self._count:
+            self._write(b",")
+        for piece in iter_json(run_to_json(run, stem)):
+            self._write(piece)
+        self._count += 1
+
+    def close(self) -> None:
+        """End the document: ``]}`` and the newline."""
+        self._write(b"]}\n")
