@@ -104,5 +104,4 @@ def test_traces_beyond_the_cap_are_refused_up_front_with_the_figure(tmp_path):
     assert r.returncode == 2 and r.stdout == "" and not (tmp_path / "out").exists()
     assert r.stderr == (f"thesis1: {f}: model 'long': run2.steps: 200 RUN1 steps × n = 8 + "
                         f"9000000 RUN2 steps × (n + m) = 9: 81,001,600 trace values, more than "
-                        f"the 50,000,000 one run may hold; lower steps (raise dt) or run fewer "
-                        f"models (--model)\n")
+                        f"the 50,000,000 one run may hold; lower steps (raise dt)\n")

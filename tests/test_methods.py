@@ -422,13 +422,13 @@ def test_gain_stage_dispatches_the_models_method(models):
 
 
 def test_robust_is_bounded_in_time():
-    """Tits–Yang's iterations only improve det V (each one places the poles), so beyond 24
-    states it is given about 10 s of them, and beyond 96 it is refused up front."""
+    """Tits–Yang is given the iterations that fit in 10 s at the speed measured on the problem
+    (tests/placement/test_robust.py), and beyond 96 states it is refused up front."""
     from thesis1.model.schema import ROBUST_MAX_STATES, method_not_applicable
-    from thesis1.placement.robust import iteration_budget
+    from thesis1.placement.robust import iteration_count
 
-    assert iteration_budget(24) == 30 and iteration_budget(32) == 4
-    assert iteration_budget(64) == 1 and iteration_budget(128) == 1
+    assert iteration_count(0.07) == 30 and iteration_count(2.0) == 5
+    assert iteration_count(15.0) == 1 and iteration_count(0.5, maxiter=10) == 10
     assert method_not_applicable("robust", 4, list(-np.arange(1.0, 97))) is None
     assert method_not_applicable("robust", 4, list(-np.arange(1.0, 98))) == (
         "97 poles: one Tits–Yang iteration takes minutes beyond 96 states; use method "

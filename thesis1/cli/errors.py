@@ -90,6 +90,10 @@ class _GuardedStdout:
     def __init__(self, stream):
         self._stream = stream
         self._gone = False
+        try:
+            self._fd: int | None = stream.fileno()
+        except (OSError, ValueError, AttributeError):     # not a file (a test's capture)
+            self._fd = None
 
     def _guard(self, call, *args):
         if self._gone:
@@ -106,9 +110,24 @@ class _GuardedStdout:
                 from None
         return None
 
+    def _write_all(self, text: str) -> int:
+        """``text`` to the file descriptor, every byte or an OSError: a buffered write that
+        the kernel cut short (a file size limit, a full disk) is otherwise dropped without a
+        word (CPython's BufferedWriter takes a short write of a large block as done)."""
+        s = self._stream
+        data = text.encode(getattr(s, "encoding", None) or "utf-8",
+                           getattr(s, "errors", None) or "strict")
+        s.flush()                                     # anything printed before, in order
+        view = memoryview(data)
+        while view:
+            view = view[os.write(self._fd, view):]
+        return len(text)
+
     def write(self, text: str):
         """Write ``text`` (see the class)."""
-        return self._guard(self._stream.write, text)
+        if self._fd is None:
+            return self._guard(self._stream.write, text)
+        return self._guard(self._write_all, text)
 
     def writelines(self, lines) -> None:
         """Write each of ``lines``."""
