@@ -132,23 +132,25 @@ def test_out_writes_report_traces_and_nothing_on_bad_input(capsys, tmp_path):
     code, _, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "III", "--out",
                            str(out_dir), "--format", "json")
     assert code == 0
-    names = sorted(p.name for p in out_dir.iterdir())
+    names = sorted(p.name for p in (out_dir / "current").iterdir())
     assert names == [".thesis1-manifest.json", "III-set1-run1.csv", "III-set1-run2.csv",
                      "III-set2-run1.csv", "III-set2-run2.csv", "thesis1-report.txt",
                      "thesis1-results.json"]
+    assert sorted(p.name for p in out_dir.iterdir()) == sorted(names + [".thesis1-sets",
+                                                                        "current"])
     manifest = json.loads((out_dir / ".thesis1-manifest.json").read_text())
     assert sorted(manifest["files"]) == names[1:]
     csv_lines = (out_dir / "III-set2-run2.csv").read_text().splitlines()
     assert csv_lines[0] == "t,x (m),x' (m/s),y (m),y' (m/s),u1,u2"
     assert len(csv_lines) == 5002
     assert json.loads((out_dir / "thesis1-results.json").read_text())["runs"][1]["pole_set"] == 2
-    before = {p.name: p.read_bytes() for p in out_dir.iterdir()}
+    before = {p.name: p.read_bytes() for p in out_dir.iterdir() if p.is_file()}
     bad = tmp_path / "bad.toml"
     bad.write_text(MODELS_TOML.read_text().replace("clearance = 0.0009", "clearance = -0.0009"))
     code, _, err = run_cli(capsys, "run", str(bad), "--out", str(out_dir))
     assert code == 2
     assert err == f"thesis1: {bad}: model 'III': clearance: must be positive, got -0.0009\n"
-    assert {p.name: p.read_bytes() for p in out_dir.iterdir()} == before
+    assert {p.name: p.read_bytes() for p in out_dir.iterdir() if p.is_file()} == before
 
 
 def test_method_ackermann_on_a_two_input_model_is_bad_input_naming_it(capsys):

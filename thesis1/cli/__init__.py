@@ -89,9 +89,89 @@ def _glue_negative_values(args: list[str]) -> list[str]:
     return out
 
 
+#: What the interpreter, numpy (OpenBLAS), scipy and orjson need of address space to start,
+#: in bytes, measured (VmPeak after ``import numpy``: 99 MB with one BLAS thread, 140 MB with
+#: two; each further thread ~41 MB, capped at the cores), with a margin for a small run.
+_START_BYTES = 110 * 2**20
+_BYTES_PER_BLAS_THREAD = 42 * 2**20
+
+
+def _blas_threads() -> int:
+    import os
+
+    cores = os.cpu_count() or 1
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
+        try:
+            return max(1, min(cores, int(os.environ[var])))
+        except (KeyError, ValueError):
+            continue
+    return cores
+
+
+def _address_space_refusal() -> str | None:
+    """The line for an address-space limit (``ulimit -v``) too small for numpy to start, or
+    None.  Below it OpenBLAS prints its own error and calls exit(1), or a thread cannot be
+    created: nothing thesis1 could catch."""
+    try:
+        import resource
+    except ImportError:                               # pragma: no cover - Windows
+        return None
+    soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    if soft == resource.RLIM_INFINITY:
+        return None
+    threads = _blas_threads()
+    need = _START_BYTES + _BYTES_PER_BLAS_THREAD * threads
+    if soft >= need:
+        return None
+    return (f"out of memory: the address-space limit (ulimit -v) is {soft // 1024} kB; numpy "
+            f"and OpenBLAS ({threads} thread{'s' if threads > 1 else ''}) need about "
+            f"{need // 1024} kB to start"
+            + ("; OPENBLAS_NUM_THREADS=1 needs less" if threads > 1 else ""))
+
+
+def _hold_closed_descriptors() -> None:
+    """/dev/null on a closed standard descriptor (``2>&-``), so that no file thesis1 opens
+    takes its number (a C library writing to "stderr" would write into it).  sys.stdout and
+    sys.stderr stay None: a closed stdout is still refused, a closed stderr still silent."""
+    import os
+
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            try:
+                nfd = os.open(os.devnull, os.O_RDWR)
+            except OSError:
+                return
+            if nfd != fd:
+                os.dup2(nfd, fd)
+                os.close(nfd)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Parse ``argv`` (default: ``sys.argv[1:]``), run the command, return its exit code."""
+    """Parse ``argv`` (default: ``sys.argv[1:]``), run the command, return its exit code.
+
+    A MemoryError or a failed import (a memory limit, a broken install) anywhere, parsing and
+    importing included, is one line and exit 3; never a traceback."""
+    from .errors import EXIT_IO, say
+
+    try:
+        return _main(argv)
+    except MemoryError:
+        say("out of memory")
+        return EXIT_IO
+    except ImportError as e:
+        what = getattr(e, "name", None) or "a module"
+        reason = " ".join(str(e).split())
+        memory = any(w in reason for w in ("memory", "map segment", "allocate"))
+        say(f"out of memory: cannot import {what}: {reason}" if memory
+            else f"cannot import {what}: {reason}")
+        return EXIT_IO
+
+
+def _main(argv: Sequence[str] | None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    _hold_closed_descriptors()
     by_name = {name: module for name, module, _ in COMMANDS}
     if argv and argv[0] in by_name:
         name, rest = argv[0], _glue_negative_values(argv[1:])
@@ -107,6 +187,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(rest)
     except KeyboardInterrupt:
         return 130
+    if name is not None:
+        refusal = _address_space_refusal()
+        if refusal is not None:
+            from .errors import say
+
+            say(refusal)
+            return EXIT_IO
     return run_guarded(module.handle, args, batch=name is not None)
 
 

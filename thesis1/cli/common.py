@@ -30,6 +30,12 @@ def check_out_dir(out: str) -> None:
             what = "" if q == p else f"{q} "
             raise ModelError(f"{what}is a dangling symbolic link to {os.readlink(q)}",
                              field=f"--out {out}")
+    for q in (p, *p.parents):           # mkdir would say "File exists" / "Not a directory"
+        if q.exists() and not q.is_dir():
+            what = "is" if q == p else f"is inside {q}, which is"
+            raise ModelError(f"{what} a file, not a folder", field=f"--out {out}")
+        if q.exists():
+            break
     try:
         p.mkdir(parents=True, exist_ok=True)
         fd, probe = tempfile.mkstemp(dir=p, prefix=".thesis1-probe-")

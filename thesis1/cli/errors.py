@@ -167,9 +167,17 @@ def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -
 
     A batch command runs with sys.stdout guarded (`_GuardedStdout`) and refused when closed;
     the app keeps the real streams (Textual drives the terminal itself)."""
-    from ..models import ModelError     # numpy: a command runs (--help has exited already)
-
     real = sys.stdout
+    try:
+        from ..models import ModelError   # numpy: a command runs (--help has exited already)
+    except MemoryError:
+        say("out of memory")
+        return EXIT_IO
+    except ImportError as e:
+        say(f"out of memory or a broken install: cannot import {e.name or 'numpy'}: "
+            f"{' '.join(str(e).split())}")
+        return EXIT_IO
+
     try:
         if batch:
             stdout_open()

@@ -104,15 +104,15 @@ def handle(args) -> int:
                 r = run(item.model, item.pole_set)
                 ok = ok and r.ok
                 stem = None if stems is None else stems[k]
+                if writer is not None:              # the files first: a failure there
+                    try:                            # leaves stdout without this run
+                        writer.add(r, stem)
+                    except OutputError as e:
+                        raise failed(e) from None
                 if stream is not None:
                     stream.add(r, stem)
                 else:
                     emit(("\n" if k else "") + run_text(r, plots))
-                if writer is not None:
-                    try:
-                        writer.add(r, stem)
-                    except OutputError as e:
-                        raise failed(e) from None
                 del r, item
                 plan[k] = None                      # the run and its model are let go
                 bar.advance(1)

@@ -153,14 +153,21 @@ class JsonStream:
         self._stream = stream
         self._text = hasattr(stream, "encoding")
         self._count = 0
-        self._write(b"{" + _dump("thesis1") + b":" + _dump(__version__) + b","
-                    + _dump("file") + b":" + _dump(source) + b"," + _dump("runs") + b":[")
+        self._started = False          # the head goes out with the first run (or at close)
+        self._head = (b"{" + _dump("thesis1") + b":" + _dump(__version__) + b","
+                      + _dump("file") + b":" + _dump(source) + b"," + _dump("runs") + b":[")
 
     def _write(self, piece: bytes | memoryview) -> None:
         self._stream.write(str(piece, "utf-8") if self._text else piece)
 
+    def _start(self) -> None:
+        if not self._started:
+            self._started = True
+            self._write(self._head)
+
     def add(self, run: Run, stem: str | None = None) -> None:
         """Write one run (its ``run_to_json``), a block at a time."""
+        self._start()
         if self._count:
             self._write(b",")
         for piece in iter_json(run_to_json(run, stem)):
@@ -169,4 +176,5 @@ class JsonStream:
 
     def close(self) -> None:
         """End the document: ``]}`` and the newline."""
+        self._start()
         self._write(b"]}\n")
