@@ -418,7 +418,9 @@ class SetWriter:
             if f is not None:
                 with contextlib.suppress(OSError, ValueError):
                     f.close()
-        if not self._done and self.folder is not None:
+        cur = current_set(self.out)
+        if not self._done and self.folder is not None and \
+                (cur is None or cur.name != self.folder.name):   # not after the switch
             shutil.rmtree(self.folder, ignore_errors=True)
             self.folder = None
             self._release()
