@@ -49,6 +49,9 @@ def handle(args) -> int:
         if not 1 <= pole_set <= len(model.pole_sets):
             raise ModelError(f"expected 1 to {len(model.pole_sets)}, got {pole_set}",
                              path=args.file, model=model.name, field="--pole-set")
+    from ..present.files import check_output_size
+
+    check_output_size(models, args.file)     # each method's run holds one run's traces
     if args.observer_speeds is not None:
         from ..analysis.measures import observer_speeds_all
         from ..present.compare import speeds_document, speeds_text

@@ -64,6 +64,9 @@ def handle(args) -> int:
         except ModelError as e:
             raise bad(f"{option} {value:g}", f"{name} {e.message}") from None
 
+    from ..present.files import check_sweep_size
+
+    check_sweep_size(model, len(values), args.file)      # the trace cap (issue 17, item 4)
     long_sweep = len(values) >= PROGRESS_THRESHOLD
     with progress(len(values), "sweep") if long_sweep else nullcontext() as bar:
         def advance(done: int, total: int) -> None:
