@@ -10,7 +10,12 @@ doing the same work (A, B; open-loop eigenvalues and RUN1; ``control.place``;
 ``control.initial_response`` for RUN2; one JSON document).  Also ``thesis1 --help``, and what
 the interpreter and the imports alone cost, to show where the time goes.
 
-    python benchmarks/bench_batch.py [--repeat 7]
+Then the 96-state robust case (issue 17, item 3): ``thesis1 run`` with ``method = "robust"``
+on a 96-state, 4-input system (random A/√n, B, poles spread over −0.5 … −3, seed 96): the
+whole process's wall time, the iterations Tits–Yang was given and why (its notes), and COE's
+digits — a minute at most, the digits stated.
+
+    python benchmarks/bench_batch.py [--repeat 7] [--robust-only]
 """
 
 from __future__ import annotations
@@ -71,13 +76,56 @@ def table(result: dict) -> str:
     return "\n".join(rows) + f"\n\n(medians of {result['repeat']} runs each, interleaved)\n"
 
 
+def robust_case(n: int = 96, m: int = 4, seed: int = 96) -> dict:
+    """One ``thesis1 run`` of robust on an n-state, m-input random system: wall time, notes,
+    COE's verdict."""
+    import subprocess
+    import time
+
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    A = rng.normal(size=(n, n)) / np.sqrt(n)
+    B = rng.normal(size=(n, m))
+    poles = -np.linspace(0.5, 3.0, n)
+    rows = lambda M: "[" + ", ".join("[" + ", ".join(repr(float(v)) for v in r) + "]"
+                                     for r in M) + "]"
+    toml = (f'[[model]]\nname = "robust{n}"\nA = {rows(A)}\nB = {rows(B)}\n'
+            f'poles = [{", ".join(repr(float(p)) for p in poles)}]\nmethod = "robust"\n'
+            f'run1 = {{ steps = 10 }}\nrun2 = {{ steps = 10 }}\n')
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "robust.toml"
+        f.write_text(toml)
+        t0 = time.perf_counter()
+        res = subprocess.run(thesis1_command() + ["run", str(f), "--format", "json"],
+                             capture_output=True, timeout=600)
+        seconds = time.perf_counter() - t0
+    run = json.loads(res.stdout)["runs"][0]
+    coe = run["stages"].get("COE", {})
+    return {"n": n, "m": m, "seconds": seconds, "exit": res.returncode,
+            "warnings": run["warnings"], "gain": {k: v for k, v in run["stages"]["GAIN"].items()
+                                                  if k in ("method", "notes")},
+            "max_pole_error": coe.get("max_pole_error"), "digits": coe.get("digits"),
+            "status": coe.get("status")}
+
+
+def robust_table(r: dict) -> str:
+    notes = "; ".join(r["gain"].get("notes", []) or r["warnings"])
+    return ("| case | wall time (whole process) | exit | COE max relative pole error | digits "
+            "| notes |\n|---|---:|---:|---:|---:|---|\n"
+            f"| robust, n = {r['n']}, m = {r['m']} | {r['seconds']:.1f} s | {r['exit']} | "
+            f"{r['max_pole_error']:.2e} | {r['digits']} | {notes} |\n")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--robust-only", action="store_true")
     args = ap.parse_args()
-    result = measure(max(MIN_REPEAT, args.repeat))
     print(f"machine: {machine()}\n")
-    print(table(result))
+    if not args.robust_only:
+        print(table(measure(max(MIN_REPEAT, args.repeat))))
+    print(robust_table(robust_case()))
 
 
 if __name__ == "__main__":

@@ -12,7 +12,14 @@ against them, after subtracting the same process on a 10-step model (the interpr
 orjson and thesis1 loaded): aim (peak − base) / raw ≤ 2.  Also the time orjson takes to
 encode the document of data/models.toml.
 
-    python benchmarks/bench_memory.py [--max-steps 10000000]
+Then many models (issue 17, item 4): peak RSS and wall time of ``thesis1 run`` on files of
+10, 1,000, 10,000 and 40,000 small models (n = 2, one RUN1 and one RUN2 step each), as JSON
+to /dev/null and with ``--out DIR``: runs are written as they finish, so the peak stays at the
+fixed cost whatever the number of models.  ``--old DIR`` also measures another checkout (the
+code before streaming) in the same run, for a ratio.
+
+    python benchmarks/bench_memory.py [--max-steps 10000000] [--models 10,1000,10000,40000]
+                                      [--old /path/to/checkout]
 """
 
 from __future__ import annotations
@@ -83,6 +90,57 @@ def measure(max_steps: int = 10_000_000) -> list[dict]:
     return rows
 
 
+def small_models(count: int) -> str:
+    return "".join(f'[[model]]\nname = "m{i}"\nA = [[0, 1], [-2, -3]]\nB = [[0], [1]]\n'
+                   f'poles = [-1, -2]\nrun1 = {{ steps = 1 }}\nrun2 = {{ steps = 1 }}\n'
+                   for i in range(count))
+
+
+def measure_models(counts: list[int], old: str | None = None, out_up_to: int = 10_000
+                   ) -> list[dict]:
+    """Peak RSS and wall time of ``thesis1 run`` on ``count`` small models, for each count."""
+    import os
+    import time
+
+    commands = {"new": thesis1_command()}
+    if old is not None:
+        commands["old"] = [sys.executable, "-c", "import sys; sys.path.insert(0, sys.argv.pop(1))"
+                           "; from thesis1.cli import main; sys.exit(main())", old]
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        for count in counts:
+            f = tmp / f"m{count}.toml"
+            f.write_text(small_models(count))
+            for who, cmd in commands.items():
+                kinds = [("json", ["--format", "json"])]
+                if count <= out_up_to:
+                    kinds.append(("out", ["--format", "json", "--out", str(tmp / f"o{count}")]))
+                for kind, extra in kinds:
+                    if who == "old" and count > 10_000:
+                        continue                       # minutes and gigabytes (issue 17)
+                    start = time.monotonic()
+                    peak = peak_rss(cmd + ["run", str(f), *extra])
+                    rows.append({"models": count, "who": who, "kind": kind, "peak": peak,
+                                 "seconds": time.monotonic() - start})
+                    if kind == "out":
+                        import shutil
+
+                        shutil.rmtree(tmp / f"o{count}", ignore_errors=True)
+            os.unlink(f)
+    return rows
+
+
+def models_table(rows: list[dict]) -> str:
+    out = ["| models | code | command | peak RSS | wall time |", "|---:|---|---|---:|---:|"]
+    for r in rows:
+        what = "`--format json > /dev/null`" if r["kind"] == "json" else \
+            "`--format json --out DIR`"
+        out.append(f"| {r['models']:,} | {r['who']} | {what} | {_mb(r['peak'])} | "
+                   f"{r['seconds']:.1f} s |")
+    return "\n".join(out) + "\n"
+
+
 def encode_time(repeat: int = 7) -> tuple[float, int]:
     """Median time (s) orjson takes to encode the JSON document of data/models.toml (every
     model and pole set), and its size in bytes — in this process, the runs computed once."""
@@ -115,7 +173,16 @@ def table(rows: list[dict]) -> str:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max-steps", type=int, default=10_000_000)
+    ap.add_argument("--models", default="10,1000,10000,40000")
+    ap.add_argument("--old", default=None, help="another checkout to measure beside this one")
+    ap.add_argument("--only-models", action="store_true")
     args = ap.parse_args()
+    counts = [int(c) for c in args.models.split(",") if c]
+    if args.only_models:
+        print(machine())
+        print()
+        print(models_table(measure_models(counts, args.old)))
+        return 0
     rows = measure(args.max_steps)
     t, size = encode_time()
     print(machine())
@@ -123,6 +190,8 @@ def main() -> int:
     print(table(rows))
     print(f"The JSON document of data/models.toml ({size / 1e6:.1f} MB) is encoded in "
           f"{t * 1e3:.1f} ms (median of 7).")
+    print()
+    print(models_table(measure_models(counts, args.old)))
     return 0
 
 
