@@ -96,13 +96,18 @@ def robust_case(n: int = 96, m: int = 4, seed: int = 96) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "robust.toml"
         f.write_text(toml)
+        import resource
+
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         res = subprocess.run(thesis1_command() + ["run", str(f), "--format", "json"],
-                             capture_output=True, timeout=600)
+                             capture_output=True, timeout=1800)
         seconds = time.perf_counter() - t0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     run = json.loads(res.stdout)["runs"][0]
     coe = run["stages"].get("COE", {})
-    return {"n": n, "m": m, "seconds": seconds, "exit": res.returncode,
+    return {"n": n, "m": m, "seconds": seconds, "cpu": cpu, "exit": res.returncode,
             "warnings": run["warnings"], "gain": {k: v for k, v in run["stages"]["GAIN"].items()
                                                   if k in ("method", "notes")},
             "max_pole_error": coe.get("max_pole_error"), "digits": coe.get("digits"),
@@ -111,9 +116,10 @@ def robust_case(n: int = 96, m: int = 4, seed: int = 96) -> dict:
 
 def robust_table(r: dict) -> str:
     notes = "; ".join(r["gain"].get("notes", []) or r["warnings"])
-    return ("| case | wall time (whole process) | exit | COE max relative pole error | digits "
-            "| notes |\n|---|---:|---:|---:|---:|---|\n"
-            f"| robust, n = {r['n']}, m = {r['m']} | {r['seconds']:.1f} s | {r['exit']} | "
+    return ("| case | wall time (whole process) | CPU time | exit | COE max relative pole error "
+            "| digits | notes |\n|---|---:|---:|---:|---:|---:|---|\n"
+            f"| robust, n = {r['n']}, m = {r['m']} | {r['seconds']:.1f} s | {r['cpu']:.1f} s | "
+            f"{r['exit']} | "
             f"{r['max_pole_error']:.2e} | {r['digits']} | {notes} |\n")
 
 
