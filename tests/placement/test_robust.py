@@ -86,3 +86,33 @@ def test_should_stop_gives_up_between_iterations(monkeypatch):
     assert [c[0] for c in calls] == [1, 1]
     robust_gain(A, B, poles, rtol=1e-14, clock=_Clock(0.07))     # outside: not stopped
     assert robust._should_stop.get() is None
+
+
+def test_blas_runs_on_one_thread_in_a_fresh_process():
+    """scipy's own OpenBLAS, loaded for the first time by robust, is limited too (a library
+    loaded after threadpoolctl set its limit keeps every thread: 4.1 s instead of 0.40 s an
+    iteration at n = 64 on 2 cores)."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import numpy as np\n"
+            "from threadpoolctl import threadpool_info\n"
+            "from thesis1.placement import robust\n"
+            "assert 'scipy.signal' not in __import__('sys').modules\n"
+            "seen = []\n"
+            "real = robust._place\n"
+            "def spy(*a, **kw):\n"
+            "    seen.append(sorted({p['num_threads'] for p in threadpool_info()"
+            " if p['user_api'] == 'blas'}))\n"
+            "    return real(*a, **kw)\n"
+            "robust._place = spy\n"
+            "rng = np.random.default_rng(1)\n"
+            "robust.robust_gain(rng.normal(size=(8, 8)), rng.normal(size=(8, 2)),"
+            " -np.arange(1.0, 9))\n"
+            "print(seen)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "OPENBLAS_NUM_THREADS": "2"}, timeout=120)
+    assert out.returncode == 0, out.stderr
+    seen = eval(out.stdout)
+    assert seen and all(threads == [1] for threads in seen)

@@ -123,6 +123,9 @@ def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30, rtol: float 
     PlacementError
         With scipy's reason (e.g. a pole repeated more than rank B times).
     """
+    import scipy.signal  # noqa: F401  (its BLAS loaded before the limit: threadpoolctl limits
+    #                            only the libraries loaded when the limit is set)
+
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     poles = np.asarray(poles, dtype=complex)
