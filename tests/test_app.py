@@ -1065,7 +1065,7 @@ async def test_w_writes_the_report_traces_and_plots_and_says_where(tmp_path, mon
         await pilot.press("w")
         await _settle(app, pilot)
         written = sorted(p.name for p in (tmp_path / "out").iterdir()
-                         if not p.name.startswith("."))
+                         if not p.name.startswith(".") and p.name != "current")   # the set
         assert RUN_FILES <= set(written)                                 # plots included
         assert {"thesis1-report.txt", "thesis1-results.json"} <= set(written)
         note = next(n.message for n in app._notifications if "wrote" in n.message)
