@@ -114,6 +114,28 @@ def robust_case(n: int = 96, m: int = 4, seed: int = 96) -> dict:
             "status": coe.get("status")}
 
 
+def slug_time(length: int = 600_000) -> tuple[float, float]:
+    """Seconds to cut a ``length``-character model name to its file stem: thesis1's slug, and
+    the earlier one-character-at-a-time cut on a tenth of the name (it is quadratic)."""
+    import re
+    import time
+    import unicodedata
+
+    from thesis1.present.names import slug
+
+    def earlier(text: str) -> str:
+        s = re.sub(r"[^\w.-]+", "-", unicodedata.normalize("NFC", text)).strip("-.")
+        while len(s.encode("utf-8")) > 120:
+            s = s[:-1]
+        return s.rstrip("-.") or "model"
+
+    t0 = time.perf_counter()
+    slug("a" * length)
+    t1 = time.perf_counter()
+    earlier("a" * (length // 10))
+    return t1 - t0, time.perf_counter() - t1
+
+
 def robust_table(r: dict) -> str:
     notes = "; ".join(r["gain"].get("notes", []) or r["warnings"])
     return ("| case | wall time (whole process) | CPU time | exit | COE max relative pole error "
@@ -132,6 +154,9 @@ def main() -> None:
     if not args.robust_only:
         print(table(measure(max(MIN_REPEAT, args.repeat))))
     print(robust_table(robust_case()))
+    new, old = slug_time()
+    print(f"A 600,000-character model name cut to its stem: {new * 1e3:.0f} ms (the earlier "
+          f"cut took {old:.2f} s on 60,000 characters, quadratic).")
 
 
 if __name__ == "__main__":
