@@ -182,8 +182,13 @@ CATALOG: list[tuple[str, str, str]] = [
 ]
 
 
-def snapshot(folder: Path) -> dict[str, bytes]:
-    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+def snapshot(folder: Path) -> dict[str, bytes | str | None]:
+    """Every entry below ``folder``: a file's bytes, a link's target, a folder as None."""
+    import os
+
+    return {str(p.relative_to(folder)): (os.readlink(p) if p.is_symlink() else
+                                         p.read_bytes() if p.is_file() else None)
+            for p in sorted(folder.rglob("*"))}
 
 
 @pytest.fixture
@@ -284,7 +289,8 @@ def test_out_folder_below_a_file(good, tmp_path, capsys):
     target = blocker / "results"
     rc, stdout, stderr = run_cli(capsys, "run", str(good), "--out", str(target))
     assert_refused(rc, stdout, stderr,
-                   f"thesis1: --out {target}: cannot write there: Not a directory")
+                   f"thesis1: --out {target}: is inside {blocker}, which is a file, not a "
+                   f"folder")
     assert blocker.read_text() == "not a folder\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file", "good.toml"]
 
@@ -294,7 +300,7 @@ def test_out_is_an_existing_file(good, tmp_path, capsys):
     target.write_text("keep me\n")
     rc, stdout, stderr = run_cli(capsys, "run", str(good), "--out", str(target))
     assert_refused(rc, stdout, stderr,
-                   f"thesis1: --out {target}: cannot write there: File exists")
+                   f"thesis1: --out {target}: is a file, not a folder")
     assert target.read_text() == "keep me\n"
 
 
@@ -370,7 +376,7 @@ def test_interrupted_write_leaves_the_old_file_and_no_debris(tmp_path, monkeypat
 def test_interrupted_run_keeps_every_earlier_output(tmp_path, monkeypatch, capsys):
     """^C while the second trace is being written: the folder keeps the earlier set, every
     file of it as it was, and no temporary file or folder is left behind."""
-    from thesis1.present import files
+    from thesis1.present import trace_csv as files
 
     good = tmp_path / "good.toml"
     good.write_text(model())
