@@ -27,6 +27,7 @@ from typing import Any, Mapping, Sequence
 
 from ..poles import missing_conjugate
 from .errors import ModelError, did_you_mean
+from .freq import FreqGrid, UnbalanceSettings, freq_settings
 from .schema import (ANGLE_UNITS, CHECKS, COMMON_KEYS, DEFAULTS, DESIRED_FORMS, DIRECT_KEYS,
                      EXCLUSIVE, FIELD, FIELDS, FILMS, INTER_PARAMETERS, MAGNITUDE_LIMIT, METHODS,
                      OBSERVER_KEYS, ROTOR_FIELDS, ROTOR_KEYS, RUN_KEYS, SELECTIONS, SPECS_KEYS,
@@ -72,6 +73,8 @@ class Model:
     specs: Specs | None = None
     observer_poles: tuple[complex, ...] | None = None
     observer_speed: float | None = None
+    freq: FreqGrid | None = None                  # FREQ's grid (thesis1.model.freq)
+    unbalance: UnbalanceSettings | None = None
     system: Any = field(default=None, compare=False, repr=False)
 
     @property
@@ -487,6 +490,7 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
     if "observer_poles" in raw or "observer" in raw:
         kwargs["observer_poles"], kwargs["observer_speed"] = _observer(where, raw, n, outputs)
 
+    kwargs.update(freq_settings(name, raw, rotor is not None))
     model = Model(name=name, pole_sets=pole_sets, rotor=rotor, A=A, B=B, C=C, **kwargs)
     object.__setattr__(model, "system", _check_system(where, model))
     return model

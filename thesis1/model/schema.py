@@ -134,6 +134,13 @@ _RUN = (
     Field("reference", "vector", label="reference step of the outputs (RUN2 only, needs C)"),
 )
 
+#: A log grid of frequencies (FREQ's ``freq``, the unbalance's ``speeds``).
+_GRID = (
+    Field("from", "number", unit="rad/s", check="positive", attr="start", label="lowest ω"),
+    Field("to", "number", unit="rad/s", check="positive", attr="stop", label="highest ω"),
+    Field("points", "whole", label="number of points (log spaced)"),
+)
+
 FIELDS: tuple[Field, ...] = (
     Field("name", "string", label="the model's name (unique in the file)"),
     Field("description", "string", default="", label="one line about the model"),
@@ -205,6 +212,14 @@ FIELDS: tuple[Field, ...] = (
     Field("observer", "table", attr="", label="the observer's poles from the controller's",
           keys=(Field("speed", "number", unit="-", check="positive", attr="observer_speed",
                       label="observer poles = controller poles × speed"),)),
+    # FREQ (§3.2.4) and the rotor's unbalance (§3.2.1): validated by thesis1.model.freq.
+    Field("freq", "table", label="FREQ: the log grid of ω (rad/s)", keys=_GRID),
+    Field("unbalance", "table", label="a rotor's mass unbalance and its speeds", keys=(
+        Field("mass_eccentricity", "number", unit="kg m", check="positive",
+              label="the unbalance m·e"),
+        Field("speeds", "table", attr="speeds_table", keys=_GRID,
+              label="the speeds Ω (default: FREQ's grid)"),
+    )),
 )
 
 #: Every model key by name.

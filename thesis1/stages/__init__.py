@@ -35,6 +35,7 @@ from .coe import Coe, coe
 from .com import Com, com
 from .deig import Deig, deig
 from .eigen import Eigen, Mode, eigen, modes
+from .freq import Freq, freq
 from .gain import Gain, gain
 from .obs import Obs, obs, observer_requested
 from .run1 import Response, run1
@@ -46,7 +47,7 @@ __all__ = ["Context", "Section", "Kind", "Role", "StageError", "Run", "STAGE_NAM
            "run", "run_all", "abmat", "eigen", "run1", "com", "tmat", "atra", "seig", "deig",
            "gain", "coe", "run2", "modes", "Abmat", "Eigen", "Mode", "Response", "Com", "Tmat",
            "Atra", "Seig", "Deig", "Gain", "Coe", "obs", "Obs", "stage_names", "APPLIES",
-           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow"]
+           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "freq", "Freq"]
 
 StageFunction = Callable[[Context], Any]
 
@@ -54,7 +55,7 @@ StageFunction = Callable[[Context], Any]
 PIPELINE: tuple[tuple[str, StageFunction], ...] = (
     ("ABMAT", abmat), ("EIGEN", eigen), ("RUN1", run1), ("COM", com), ("TMAT", tmat),
     ("ATRA", atra), ("SEIG", seig), ("DEIG", deig), ("GAIN", gain), ("OBS", obs),
-    ("COE", coe), ("RUN2", run2),
+    ("COE", coe), ("RUN2", run2), ("FREQ", freq),
 )
 STAGE_NAMES: tuple[str, ...] = tuple(name for name, _ in PIPELINE)
 

@@ -1,0 +1,598 @@
+"""FREQ: the frequency domain of §3.2.4 — G(s) = C (sI − A)⁻¹ B (eq. 3.17) open and closed loop,
+its transfer functions T_ij = N_ij(s)/Δ(s) (eq. 3.18–3.21), the uncoupled forms at φ₀ = 0° and
+90° (eq. 3.22–3.23), the resonances, and the rotor's response to its mass unbalance (§3.2.1).
+
+Not a THESIS1 subroutine: THESIS1 stopped at time responses.  FREQ runs after COE (and OBS)
+and RUN2, on ABMAT's A, B and COE's A + B K (the sign u = K x + v of eq. 2.69: the closed loop
+is from v to y).
+
+The frequency response on the grid is one batched solve: ``numpy.linalg.solve`` on the stacked
+(N, n, n) array jωI − A, with the 2-norm condition number of every point from one batched SVD
+(``compute_uv=False``), so an ill-conditioned point is reported with its figure, never silently.
+
+Nothing here draws or formats: the presenters (:mod:`thesis1.present.freq`) do.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, ClassVar
+
+import numpy as np
+
+from .base import Context, StageError
+from .gain import Gain
+
+__all__ = ["Freq", "Channel", "Peak", "CrossTerms", "Unbalance", "freq", "frequency_response",
+           "default_grid", "channel_name", "transfer_numerators", "magnitude", "phase_deg", "orbit_peak",
+           "unbalance_response", "COND_WARNING", "POINTS_PER_DECADE", "MIN_POINTS"]
+
+#: A solve of condition κ loses about log10(κ) digits; beyond this, FREQ warns (≤ 6 digits
+#: left of G relative to its largest entry at that frequency).
+COND_WARNING = 1e10
+#: The default grid: this many points a decade, at least :data:`MIN_POINTS`.
+POINTS_PER_DECADE = 100
+MIN_POINTS = 200
+#: A channel whose largest magnitude is below this fraction of its output row's is taken as
+#: structurally zero (a cross term that vanishes): it has no resonance.
+ZERO_CHANNEL = 1e-10
+#: A local maximum is a resonance when it stands at least this far (0.1 dB) above the lower of
+#: the two valleys beside it.
+PROMINENCE = 10 ** (0.1 / 20)
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One transfer function T_ij(s) = N_ij(s)/Δ(s) of G(s) (eq. 3.19): output i, input j
+    (1-based in ``name`` as the thesis writes them: T₃₂ is output 3 (y) over input 2 (U_y))."""
+
+    name: str
+    output: int
+    input: int
+    numerator: np.ndarray          # highest power first, n coefficients (degree ≤ n − 1)
+    equation: str | None = None    # the thesis's equation for this channel ("3.21")
+
+
+@dataclass(frozen=True)
+class Peak:
+    """A resonance of one channel of the open loop: where |G_ij(jω)| has a local maximum, how
+    high, and what the closed loop has at the same frequency."""
+
+    channel: str
+    output: int
+    input: int
+    omega: float
+    magnitude_open: float
+    magnitude_closed: float
+
+    @property
+    def reduction_db(self) -> float:
+        """How many dB the feedback removes at the peak: 20 log10(|G_open| / |G_closed|)."""
+        if self.magnitude_closed == 0:
+            return math.inf
+        return 20.0 * math.log10(self.magnitude_open / self.magnitude_closed)
+
+
+@dataclass(frozen=True)
+class CrossTerms:
+    """The check of eq. 3.22–3.23 for a rotor at φ₀ = 0° or 90°: do the cross damping terms
+    c_xy, c_yx vanish, and how far is T₃₂ from the uncoupled 1/(M s² + c s + k_s)?"""
+
+    angle_deg: float               # 0 or 90 (φ₀ modulo 180°)
+    equation: str                  # "3.22" or "3.23"
+    direct: str                    # "ss" (0°) or "rr" (90°): the coefficient of the reduced form
+    cxy: float
+    cyx: float
+    c_direct: float                # c_ss or c_rr, N s/m
+    vanish: bool                   # |c_xy|, |c_yx| ≤ 1e-12 × the direct terms
+    reduced_error: float           # max |T₃₂ − T₃₂,uncoupled| / max |T₃₂| on the grid
+    film: str
+
+
+@dataclass(frozen=True)
+class Unbalance:
+    """The steady-state orbit of a rotor under its mass unbalance, f = m e Ω² (cos Ωt, sin Ωt).
+
+    ``amplitude_open``/``amplitude_closed``: (2, N) — the x then y amplitude (m) at each speed;
+    ``force``: (N,) the largest |K x| along the closed-loop orbit (N).  The peaks are refined
+    between the speeds of the grid (golden section), within its range.
+    """
+
+    mass_eccentricity: float
+    speed: np.ndarray
+    amplitude_open: np.ndarray
+    amplitude_closed: np.ndarray
+    force: np.ndarray
+    peak_open: tuple[float, float]          # x, y (m)
+    peak_open_speed: tuple[float, float]    # rad/s
+    peak_closed: tuple[float, float]
+    peak_closed_speed: tuple[float, float]
+    force_peak: float                       # N
+    force_peak_speed: float                 # rad/s
+    open_loop_stable: bool
+    closed_loop_stable: bool
+
+
+@dataclass(frozen=True)
+class Freq:
+    """FREQ: G(s) of eq. 3.17 open loop (A, B) and closed loop (A + B K), on a log grid."""
+
+    name: ClassVar[str] = "FREQ"
+    title: ClassVar[str] = "frequency response and unbalance, open and closed loop (§3.2.4)"
+    omega: np.ndarray                        # (N,) rad/s, increasing
+    output_labels: tuple[str, ...]
+    input_labels: tuple[str, ...]
+    output_units: tuple[str, ...]
+    input_units: tuple[str, ...]
+    C: np.ndarray                            # the outputs used (C, or I for a model without)
+    open_loop: np.ndarray                    # (p, m, N) complex G(jω)
+    closed_loop: np.ndarray                  # (p, m, N) complex
+    characteristic_polynomial: np.ndarray    # Δ(s) of A, highest power first (eq. 3.18)
+    closed_polynomial: np.ndarray            # of A + B K
+    channels: tuple[Channel, ...]
+    closed_channels: tuple[Channel, ...]
+    peaks: tuple[Peak, ...]
+    closed_peaks: tuple[Peak, ...]           # the closed loop's own resonances (open = closed)
+    condition_open: float                    # the worst cond₂(jωI − A) on the grid
+    condition_closed: float
+    condition_omega: tuple[float, float]     # where each worst is
+    polynomial_error: float                  # max |N/Δ − G| / max |G| of the channels
+    grid: str                                # "default" or "model"
+    cross_terms: CrossTerms | None = None
+    unbalance: Unbalance | None = None
+    warnings: tuple[str, ...] = ()
+
+
+# -- the numerics ----------------------------------------------------------------------------
+
+def magnitude(G: np.ndarray) -> np.ndarray:
+    """|G| (the same shape)."""
+    return np.abs(G)
+
+
+def phase_deg(G: np.ndarray) -> np.ndarray:
+    """The phase of G in degrees, unwrapped along the last axis (ω), starting in (−180, 180]."""
+    return np.degrees(np.unwrap(np.angle(G), axis=-1))
+
+
+def frequency_response(A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
+                       omega: np.ndarray, condition: bool = True
+                       ) -> tuple[np.ndarray, np.ndarray | None]:
+    """G(jω) = C (jωI − A)⁻¹ B at every ω, by one batched solve (eq. 3.17).
+
+    Parameters
+    ----------
+    A, B, C : (n, n), (n, m), (p, n) arrays (C None: the identity, every state an output)
+    omega : (N,) frequencies, rad/s
+    condition : also return cond₂(jωI − A) per point (one batched SVD)
+
+    Returns
+    -------
+    G : (p, m, N) complex
+        ``nan`` where jωI − A is singular (a pole on the imaginary axis at that ω).
+    cond : (N,) float or None
+        ``inf`` where singular.
+    """
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    w = np.asarray(omega, dtype=float)
+    n, m = B.shape
+    M = -np.broadcast_to(A, (len(w), n, n)).astype(complex)
+    M[:, np.arange(n), np.arange(n)] += 1j * w[:, None]
+    cond = None
+    if condition:
+        s = np.linalg.svd(M, compute_uv=False)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cond = np.where(s[:, -1] > 0, s[:, 0] / s[:, -1], np.inf)
+    rhs = np.broadcast_to(B.astype(complex), (len(w), n, m))
+    try:
+        X = np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:            # a singular point: solve the others, nan there
+        if cond is None:
+            s = np.linalg.svd(M, compute_uv=False)
+            cond = np.where(s[:, -1] > 0, s[:, 0] / s[:, -1], np.inf)
+        ok = np.isfinite(cond) & (cond < 1.0 / np.finfo(float).eps)
+        X = np.full((len(w), n, m), np.nan + 0j)
+        if ok.any():
+            X[ok] = np.linalg.solve(M[ok], rhs[ok])
+    Y = X if C is None else np.asarray(C, dtype=float) @ X
+    return np.moveaxis(Y, 0, -1), cond
+
+
+def transfer_numerators(A: np.ndarray, B: np.ndarray, C: np.ndarray,
+                        poly: np.ndarray) -> np.ndarray:
+    """N_ij(s) = C_i adj(sI − A) B_j (eq. 3.17–3.19), (p, m, n) coefficients, highest first.
+
+    Faddeev–LeVerrier with Δ's own coefficients a_k (``poly``, from the eigenvalues):
+    adj(sI − A) = Σ_k N_k s^{n−1−k}, N_0 = I, N_k = A N_{k−1} + a_k I; only C N_k B is formed.
+    Each coefficient is a sum of the products that make it, so a structural zero (the s³ term
+    of T₁₂) comes out zero or at round-off of its own terms, not of Δ's.
+    """
+    n = A.shape[0]
+    C = np.asarray(C, dtype=float)
+    NB = np.asarray(B, dtype=float).copy()          # N_k B, k = 0
+    out = np.empty((C.shape[0], B.shape[1], n))
+    for k in range(n):
+        out[:, :, k] = C @ NB
+        NB = A @ NB + poly[k + 1] * B
+    return out
+
+
+def _horner(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Polynomials (..., k) (highest power first) at the points s (N,): (..., N)."""
+    out = np.zeros(coefficients.shape[:-1] + s.shape, dtype=complex)
+    for k in range(coefficients.shape[-1]):
+        out = out * s + coefficients[..., k, None]
+    return out
+
+
+def default_grid(eigenvalues: np.ndarray) -> tuple[float, float, int]:
+    """A decade below the slowest mode to a decade above the fastest (|λ|, open and closed
+    loop), :data:`POINTS_PER_DECADE` a decade, at least :data:`MIN_POINTS`."""
+    r = np.abs(np.asarray(eigenvalues))
+    r = r[np.isfinite(r) & (r > 0)]
+    lo, hi = (float(r.min()) / 10.0, float(r.max()) * 10.0) if len(r) else (0.01, 100.0)
+    if hi <= lo * 10:
+        lo, hi = lo / 3.0, hi * 3.0
+    points = max(MIN_POINTS, int(math.ceil(POINTS_PER_DECADE * math.log10(hi / lo))) + 1)
+    return lo, hi, points
+
+
+def _dense_candidates(grid: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
+    """The grid with points packed around each lightly damped mode (ω_d ± 6|σ|, within the
+    grid's range): no resonance narrower than the grid's spacing is stepped over."""
+    lo, hi = float(grid[0]), float(grid[-1])
+    extra = []
+    for lam in np.asarray(eigenvalues):
+        if lam.imag > 0 and np.isfinite(lam):
+            width = max(abs(lam.real), 1e-9 * lam.imag)
+            pts = lam.imag + width * np.linspace(-6.0, 6.0, 97)
+            extra.append(pts[(pts > lo) & (pts < hi)])
+    return np.unique(np.concatenate([grid, *extra])) if extra else grid
+
+
+def _golden_max(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
+                iterations: int = 80) -> tuple[np.ndarray, np.ndarray]:
+    """The maxima of ``f`` in the brackets [a_k, b_k], all at once (golden section; ``f`` takes
+    an array of ω and returns one value each).  Returns (ω*, f(ω*))."""
+    a, b = np.array(a, dtype=float), np.array(b, dtype=float)
+    c = b - _GOLDEN * (b - a)
+    d = a + _GOLDEN * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(iterations):
+        left = fc > fd                                 # the maximum is in [a, d]
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        new_c = b - _GOLDEN * (b - a)
+        new_d = a + _GOLDEN * (b - a)
+        c_next = np.where(left, new_c, d)
+        d_next = np.where(left, c, new_d)
+        fc_next = np.where(left, np.nan, fd)
+        fd_next = np.where(left, fc, np.nan)
+        need = np.concatenate([c_next[left], d_next[~left]])
+        vals = f(need) if len(need) else np.empty(0)
+        fc_next[left] = vals[:int(left.sum())]
+        fd_next[~left] = vals[int(left.sum()):]
+        c, d, fc, fd = c_next, d_next, fc_next, fd_next
+        if np.all(b - a <= 1e-13 * b):
+            break
+    x = 0.5 * (a + b)
+    return x, f(x)
+
+
+def _local_maxima(v: np.ndarray) -> list[int]:
+    """Indices of the interior local maxima of ``v`` that stand :data:`PROMINENCE` above the
+    lower of the valleys on either side (up to a higher point or the end)."""
+    out = []
+    N = len(v)
+    for k in np.flatnonzero((v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:])) + 1:
+        left = v[:k][::-1]
+        stop = np.flatnonzero(left > v[k])
+        left_min = left[: stop[0] if len(stop) else N].min()
+        right = v[k + 1:]
+        stop = np.flatnonzero(right > v[k])
+        right_min = right[: stop[0] if len(stop) else N].min()
+        if v[k] >= PROMINENCE * max(left_min, right_min):
+            out.append(int(k))
+    return out
+
+
+def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
+           eigenvalues: np.ndarray) -> list[tuple[int, int, float, float]]:
+    """(i, j, ω, |G_ij|) of every resonance of C (sI − A)⁻¹ B within the grid's range."""
+    dense = _dense_candidates(grid, eigenvalues)
+    G, _ = frequency_response(A, B, C, dense, condition=False)
+    mag = np.abs(G)
+    row_max = np.nanmax(mag, axis=(1, 2)) if mag.size else np.zeros(0)
+    found = []
+    for i in range(mag.shape[0]):
+        for j in range(mag.shape[1]):
+            v = mag[i, j]
+            if not np.all(np.isfinite(v)) or v.max() <= ZERO_CHANNEL * row_max[i]:
+                continue
+            for k in _local_maxima(v):
+                found.append((i, j, dense[k - 1], dense[k + 1]))
+    if not found:
+        return []
+    idx = np.array([(i, j) for i, j, _, _ in found])
+    a = np.array([lo for _, _, lo, _ in found])
+    b = np.array([hi for _, _, _, hi in found])
+    w_star, m_star = _golden_max_channels(A, B, C, idx, a, b)
+    return [(int(i), int(j), float(w), float(mv))
+            for (i, j), w, mv in zip(idx, w_star, m_star)]
+
+
+def _golden_max_channels(A, B, C, idx: np.ndarray, a: np.ndarray, b: np.ndarray
+                         ) -> tuple[np.ndarray, np.ndarray]:
+    """Golden section on |G_ij(jω)| for many (channel, bracket) pairs at once."""
+    a, b = a.astype(float).copy(), b.astype(float).copy()
+
+    def mags(w: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        Gw, _ = frequency_response(A, B, C, w, condition=False)
+        return np.abs(Gw[idx[rows, 0], idx[rows, 1], np.arange(len(w))])
+
+    rows = np.arange(len(a))
+    c = b - _GOLDEN * (b - a)
+    d = a + _GOLDEN * (b - a)
+    fc, fd = mags(c, rows), mags(d, rows)
+    for _ in range(100):
+        left = fc > fd
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        c_new = np.where(left, b - _GOLDEN * (b - a), d)
+        d_new = np.where(left, c, a + _GOLDEN * (b - a))
+        probe = np.where(left, c_new, d_new)
+        fp = mags(probe, rows)
+        fc, fd = np.where(left, fp, fd), np.where(left, fc, fp)
+        c, d = c_new, d_new
+        if np.all(b - a <= 1e-12 * b):
+            break
+    w = 0.5 * (a + b)
+    return w, mags(w, rows)
+
+
+def orbit_peak(U: np.ndarray) -> np.ndarray:
+    """The largest |Re(U e^{jθ})| over θ for complex vectors U (..., k): the semi-major axis of
+    the ellipse they trace, √((|a|² + |b|²)/2 + |UᵀU|/2) with U = a + jb."""
+    U = np.asarray(U)
+    s = np.sum(np.abs(U) ** 2, axis=-1)
+    q = np.abs(np.sum(U * U, axis=-1))
+    return np.sqrt(np.maximum(0.5 * (s + q), 0.0))
+
+
+def unbalance_response(A: np.ndarray, B: np.ndarray, K: np.ndarray, me: float,
+                       speed: np.ndarray, xy: tuple[int, int] = (0, 2)
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The steady state under f = m e Ω² (cos Ωt, sin Ωt) on the two inputs (§3.2.1).
+
+    x(t) = Re(X e^{jΩt}) with X = (jΩI − A_·)⁻¹ B F, F = m e Ω² (1, −j).
+
+    Returns
+    -------
+    amp_open, amp_closed : (2, N) the amplitudes |X_x|, |X_y| (m), open loop A and closed
+        loop A + B K
+    force : (N,) the largest |K x(t)| along the closed-loop orbit (N)
+    X_closed : (n, N) complex, the closed-loop orbit's phasors
+    """
+    speed = np.asarray(speed, dtype=float)
+    F = np.array([1.0, -1.0j])
+    G_open, _ = frequency_response(A, B, None, speed, condition=False)      # (n, m, N)
+    G_closed, _ = frequency_response(A + B @ K, B, None, speed, condition=False)
+    scale = me * speed ** 2
+    X_open = np.einsum("imk,m->ik", G_open, F) * scale
+    X_closed = np.einsum("imk,m->ik", G_closed, F) * scale
+    amp_open = np.abs(X_open[list(xy)])
+    amp_closed = np.abs(X_closed[list(xy)])
+    force = orbit_peak((K @ X_closed).T)
+    return amp_open, amp_closed, force, X_closed
+
+
+def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
+                 eigenvalues: np.ndarray) -> tuple[float, float]:
+    """The largest value of f (an array function of ω) over the grid's range: the best of the
+    grid and the points packed around the modes, refined by golden section between its
+    neighbours."""
+    dense = _dense_candidates(grid, eigenvalues)
+    v = f(dense)
+    k = int(np.nanargmax(v))
+    if 0 < k < len(dense) - 1:
+        w, fw = _golden_max(f, np.array([dense[k - 1]]), np.array([dense[k + 1]]))
+        if fw[0] >= v[k]:
+            return float(w[0]), float(fw[0])
+    return float(dense[k]), float(v[k])
+
+
+# -- the stage -------------------------------------------------------------------------------
+
+def _grid(settings: Any, eigenvalues: np.ndarray) -> tuple[np.ndarray, str]:
+    if settings is not None:
+        return np.geomspace(settings.start, settings.stop, settings.points), "model"
+    lo, hi, points = default_grid(eigenvalues)
+    return np.geomspace(lo, hi, points), "default"
+
+
+def _with_points(grid: np.ndarray, extra: list[float]) -> np.ndarray:
+    pts = np.array([w for w in extra if grid[0] < w < grid[-1]])
+    return np.unique(np.concatenate([grid, pts])) if len(pts) else grid
+
+
+def _cross_terms(ctx: Context, omega: np.ndarray, G: np.ndarray) -> CrossTerms | None:
+    """Eq. 3.22–3.23 checked: φ₀ a multiple of 90°, a rotor, its outputs the states."""
+    rotor = getattr(ctx.model, "rotor", None)
+    d = ctx.system.damping
+    if rotor is None or d is None or ctx.system.C is not None:
+        return None
+    phi = math.degrees(rotor.attitude_angle_rad) % 180.0
+    near = min((0.0, 90.0, 180.0), key=lambda a: abs(phi - a))
+    if abs(phi - near) > 1e-9 * 180.0:
+        return None
+    at90 = near == 90.0
+    c_direct = d.crr if at90 else d.css
+    scale = max(abs(d.cxx), abs(d.cyy), 1e-300)
+    vanish = abs(d.cxy) <= 1e-12 * scale and abs(d.cyx) <= 1e-12 * scale
+    k, M = rotor.spring_stiffness, rotor.mass
+    s = 1j * omega
+    reduced = 1.0 / (M * s * s + c_direct * s + k)                   # eq. 3.22/3.23 (N → m)
+    T32 = G[2, 1]
+    err = float(np.nanmax(np.abs(T32 - reduced)) / np.nanmax(np.abs(T32)))
+    return CrossTerms(angle_deg=0.0 if not at90 else 90.0, equation="3.23" if at90 else "3.22",
+                      direct="rr" if at90 else "ss", cxy=d.cxy, cyx=d.cyx, c_direct=c_direct,
+                      vanish=vanish, reduced_error=err, film=rotor.film)
+
+
+def channel_name(i: int, j: int, p: int, m: int) -> str:
+    """T_ij as the thesis writes it (eq. 3.19), 1-based: ``T32``; ``T12,3`` beyond 9."""
+    return f"T{i + 1}{j + 1}" if p < 10 and m < 10 else f"T{i + 1},{j + 1}"
+
+
+def _channels(C: np.ndarray, numerators: np.ndarray, rotor_states: bool
+              ) -> tuple[Channel, ...]:
+    eq = {(0, 1): "3.20", (2, 1): "3.21"} if rotor_states else {}
+    p, m, _ = numerators.shape
+    return tuple(Channel(name=channel_name(i, j, p, m),
+                         output=i, input=j, numerator=numerators[i, j],
+                         equation=eq.get((i, j)))
+                 for i in range(p) for j in range(m))
+
+
+def _stable(eigenvalues: np.ndarray) -> bool:
+    return bool(np.all(np.asarray(eigenvalues).real < 0))
+
+
+def freq(ctx: Context) -> Freq:
+    """FREQ: G(jω) open and closed loop on a log grid, T_ij, Δ(s), the resonances and, for a
+    rotor with ``unbalance``, the unbalance response (eq. 3.17–3.23, §3.2.1).
+
+    The grid is the model's ``freq = { from, to, points }`` or, by default, a decade below the
+    slowest to a decade above the fastest mode of either loop (:func:`default_grid`), with each
+    resonance's peak frequency added so that the curves pass through their peaks.
+    """
+    system = ctx.system
+    A, B = system.A, system.B
+    K = ctx.get(Gain).K
+    Acl = A + B @ K
+    n, m = B.shape
+    C = system.C if system.C is not None else np.eye(n)
+    warnings: list[str] = []
+    with np.errstate(all="ignore"):
+        eig_open = np.linalg.eigvals(A)
+        eig_closed = np.linalg.eigvals(Acl)
+    if not (np.all(np.isfinite(eig_open)) and np.all(np.isfinite(eig_closed))):
+        raise StageError("A or A + B K is not finite: no frequency response")
+    modes = np.concatenate([eig_open, eig_closed])
+    settings = getattr(ctx.model, "freq", None)
+    grid, kind = _grid(settings, modes)
+    rotor_states = system.C is None and system.damping is not None
+    out_labels = tuple(system.state_labels) if system.C is None else tuple(
+        f"y{i + 1}" for i in range(C.shape[0]))
+    out_units = tuple(system.state_units) if system.C is None else ("",) * C.shape[0]
+    in_labels = ("U_x", "U_y") if system.damping is not None and m == 2 else tuple(
+        f"u{j + 1}" for j in range(m))
+    names = [[channel_name(i, j, C.shape[0], m) for j in range(m)] for i in range(C.shape[0])]
+
+    peaks_open = _peaks(A, B, C, grid, eig_open)
+    peaks_closed = _peaks(Acl, B, C, grid, eig_closed)
+    if kind == "default":          # the curves pass through every peak (and its half-power)
+        extra = [w for _, _, w, _ in peaks_open + peaks_closed]
+        for lam in modes:
+            if lam.imag > 0:
+                extra += [lam.imag - abs(lam.real), lam.imag + abs(lam.real)]
+        grid = _with_points(grid, extra)
+    G_open, cond_open = frequency_response(A, B, C, grid)
+    G_closed, cond_closed = frequency_response(Acl, B, C, grid)
+
+    poly_open = np.real_if_close(np.poly(eig_open), tol=1e6).real
+    poly_closed = np.real_if_close(np.poly(eig_closed), tol=1e6).real
+    num_open = transfer_numerators(A, B, C, poly_open)
+    num_closed = transfer_numerators(Acl, B, C, poly_closed)
+    s = 1j * grid
+    with np.errstate(all="ignore"):
+        rebuilt = _horner(num_open, s) / np.polyval(poly_open, s)
+        G_scale = np.nanmax(np.abs(G_open), axis=(0, 1))
+        poly_err = float(np.nanmax(np.abs(rebuilt - G_open) / G_scale)) if G_open.size else 0.0
+    if not poly_err <= 1e-6:
+        warnings.append(f"FREQ: the coefficients of T_ij = N_ij/Δ reproduce G(jω) only to "
+                        f"{poly_err:.1e} (relative): polynomial forms of {n} states lose "
+                        f"digits; the frequency response is from the state-space solve")
+
+    def closed_at(i: int, j: int, w: float) -> float:
+        Gw, _ = frequency_response(Acl, B, C, np.array([w]), condition=False)
+        return float(np.abs(Gw[i, j, 0]))
+
+    peaks = tuple(Peak(channel=names[i][j], output=i, input=j, omega=w, magnitude_open=mv,
+                       magnitude_closed=closed_at(i, j, w)) for i, j, w, mv in peaks_open)
+    closed_peaks = tuple(Peak(channel=names[i][j], output=i, input=j, omega=w,
+                              magnitude_open=mv, magnitude_closed=mv)
+                         for i, j, w, mv in peaks_closed)
+    for label, cond in (("A", cond_open), ("A + B K", cond_closed)):
+        worst = float(np.max(cond)) if len(cond) else 1.0
+        if not worst <= COND_WARNING:
+            at = float(grid[int(np.argmax(cond))])
+            digits = max(0, int(math.floor(-math.log10(worst * np.finfo(float).eps)))) \
+                if math.isfinite(worst) else 0
+            warnings.append(f"FREQ: jωI − ({label}) is ill-conditioned at ω = {at:.6g} rad/s "
+                            f"(condition {worst:.1e}): G there has about {digits} correct "
+                            f"digits" + (" (singular: a pole on the imaginary axis; "
+                                         "null there)" if not math.isfinite(worst) else ""))
+    if kind == "model":
+        for p in peaks:
+            k = np.searchsorted(grid, p.omega)
+            best = float(np.max(np.abs(G_open[p.output, p.input, max(0, k - 1):k + 1])))
+            if best > 0 and 20 * math.log10(p.magnitude_open / best) > 1.0:
+                warnings.append(f"FREQ: the grid steps over the resonance of {p.channel} at "
+                                f"{p.omega:.6g} rad/s: the curve misses its peak by "
+                                f"{20 * math.log10(p.magnitude_open / best):.1f} dB (the "
+                                f"peak in PEAKS is refined; give more points)")
+                break
+    if not _stable(eig_open):
+        warnings.append("FREQ: the open loop is unstable: its G(jω) is not a steady-state "
+                        "response (no unbalance steady state either)")
+    if not _stable(eig_closed):
+        warnings.append("FREQ: the closed loop is unstable: its G(jω) is not a steady-state "
+                        "response")
+
+    unb = None
+    ub = getattr(ctx.model, "unbalance", None)
+    if ub is not None and system.damping is not None:
+        speeds = grid if ub.speeds is None else np.geomspace(ub.speeds.start, ub.speeds.stop,
+                                                             ub.speeds.points)
+        xy = (system.state_labels.index("x"), system.state_labels.index("y"))
+        me = ub.mass_eccentricity
+        amp_o, amp_c, force, _ = unbalance_response(A, B, K, me, speeds, xy)
+
+        def amp(which: str, d: int) -> Callable[[np.ndarray], np.ndarray]:
+            def f(w: np.ndarray) -> np.ndarray:
+                o, c, _, _ = unbalance_response(A, B, K, me, w, xy)
+                return (o if which == "open" else c)[d]
+            return f
+
+        def force_at(w: np.ndarray) -> np.ndarray:
+            return unbalance_response(A, B, K, me, w, xy)[2]
+
+        po = [_refined_max(amp("open", d), speeds, eig_open) for d in (0, 1)]
+        pc = [_refined_max(amp("closed", d), speeds, eig_closed) for d in (0, 1)]
+        fw, fpk = _refined_max(force_at, speeds, np.concatenate([eig_open, eig_closed]))
+        unb = Unbalance(mass_eccentricity=me, speed=speeds, amplitude_open=amp_o,
+                        amplitude_closed=amp_c, force=force,
+                        peak_open=(po[0][1], po[1][1]), peak_open_speed=(po[0][0], po[1][0]),
+                        peak_closed=(pc[0][1], pc[1][1]),
+                        peak_closed_speed=(pc[0][0], pc[1][0]),
+                        force_peak=fpk, force_peak_speed=fw,
+                        open_loop_stable=_stable(eig_open),
+                        closed_loop_stable=_stable(eig_closed))
+    return Freq(omega=grid, output_labels=out_labels, input_labels=in_labels,
+                output_units=out_units, input_units=tuple(system.input_units),
+                C=C, open_loop=G_open, closed_loop=G_closed,
+                characteristic_polynomial=poly_open, closed_polynomial=poly_closed,
+                channels=_channels(C, num_open, rotor_states),
+                closed_channels=_channels(C, num_closed, rotor_states),
+                peaks=peaks, closed_peaks=closed_peaks,
+                condition_open=float(np.max(cond_open)),
+                condition_closed=float(np.max(cond_closed)),
+                condition_omega=(float(grid[int(np.argmax(cond_open))]),
+                                 float(grid[int(np.argmax(cond_closed))])),
+                polynomial_error=poly_err, grid=kind,
+                cross_terms=_cross_terms(ctx, grid, G_open), unbalance=unb,
+                warnings=tuple(warnings))
