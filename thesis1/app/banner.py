@@ -9,6 +9,7 @@ from rich.text import Text
 from textual import events
 from textual.widget import Widget
 
+from ..present.results import sections as sections_of
 from ..stages import STAGE_NAMES, Role, Run
 from .messages import StageSelected
 from .stage_bar import MARKS
@@ -35,7 +36,7 @@ def run_problems(run: Run | None) -> list[Problem]:
     out: list[Problem] = []
     for name, result in run.stages.items():
         try:
-            sections = result.sections()
+            sections = sections_of(result)
         except Exception:           # a presenter's problem must not hide the others
             continue
         for s in sections:

@@ -20,6 +20,7 @@ from textual.widgets import Static
 
 from ..present.format import printable
 from ..present.plots import panels
+from ..present.results import sections as sections_of, summary
 from ..present.tables import section_lines, screen
 from ..stages import Kind, Role, Run, Section
 from .matrix_view import MatrixView
@@ -92,14 +93,19 @@ class StageView(VerticalScroll):
             return [Static(f"{stage} was not reached.\n{printable(reason)}", classes="error",
                            markup=False)]
         result = run[stage]
-        sections = result.sections()
+        sections = sections_of(result)
         verdicts = [s for s in sections if s.role == Role.VERDICT]
         out: list[Widget] = [Static(printable(str(s.value)), classes=verdict_class(s, result),
                                     markup=False) for s in verdicts]
         if not verdicts:
-            out.append(Static(printable(run.summary(stage)), classes="summary", markup=False))
+            out.append(Static(printable(summary(result)), classes="summary", markup=False))
         if stage in ("RUN1", "RUN2") and self.graphical:
             out += self._plots(result, stage)
+        if stage == "FREQ" and self.graphical:
+            from ..present.bode import bode_text
+
+            out.append(Static(Text.from_ansi(bode_text(result, width=self._width(), mono=False)),
+                              classes="plot"))
         matrices: list[MatrixView] = []
         for section in sections:
             if section.role == Role.VERDICT:

@@ -22,6 +22,7 @@ import orjson
 
 from ..poles import complex_pair
 from ..stages import STAGE_NAMES, Run
+from .results import to_json
 
 __all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
            "iter_json", "write_json"]
@@ -57,7 +58,7 @@ def run_to_json(run: Run) -> dict[str, Any]:
         "ok": run.ok,
         "error": run.error,
         "warnings": run.warnings,
-        "stages": {name: run[name].to_json() for name in STAGE_NAMES if name in run},
+        "stages": {name: to_json(run[name]) for name in STAGE_NAMES if name in run},
     }
 
 

@@ -17,6 +17,7 @@ from typing import Iterable, Iterator, Sequence
 from ..models import INTER_PARAMETERS
 from ..stages import STAGE_NAMES, Kind, Run, Section
 from .format import pole_text, printable
+from .results import sections, summary
 from .tables import LISTING, section_lines
 
 __all__ = ["RULE", "format_section", "run_text", "iter_text", "text_report", "stage_summary"]
@@ -37,7 +38,7 @@ def format_section(section: Section, plots: bool = False) -> str:
 
 def stage_summary(run: Run, stage: str) -> str:
     """One line saying what ``stage`` of ``run`` found (or why it was not reached)."""
-    return printable(run.summary(stage))
+    return printable(summary(run[stage]) if stage in run else run.summary(stage))
 
 
 def _parameters_block(model, poles) -> str:
@@ -76,7 +77,7 @@ def run_text(run: Run, plots: bool | None = None) -> str:
             continue
         out.append(f" [{stage}]")
         if model.numerical_output:
-            for section in run[stage].sections():
+            for section in sections(run[stage]):
                 out.append(format_section(section, draw))
         else:
             out.append(" " + stage_summary(run, stage))
@@ -85,6 +86,11 @@ def run_text(run: Run, plots: bool | None = None) -> str:
 
             out.append(response_figure(run[stage], width=100, height=28,
                                        title=printable(f"{stage} — model {run.label}")))
+        if draw and stage == "FREQ":
+            from .bode import bode_text
+
+            out.append(bode_text(run[stage], width=100,
+                                 title=printable(f"FREQ — model {run.label}")))
         out.append("")
     if run.error:
         out.append(f" STOPPED: {printable(run.error)}")

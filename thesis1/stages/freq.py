@@ -111,6 +111,7 @@ class Unbalance:
     peak_closed_speed: tuple[float, float]
     force_peak: float                       # N
     force_peak_speed: float                 # rad/s
+    closed_at_open_peak: tuple[float, float]    # the closed loop's x, y at peak_open_speed
     open_loop_stable: bool
     closed_loop_stable: bool
 
@@ -574,12 +575,13 @@ def freq(ctx: Context) -> Freq:
         po = [_refined_max(amp("open", d), speeds, eig_open) for d in (0, 1)]
         pc = [_refined_max(amp("closed", d), speeds, eig_closed) for d in (0, 1)]
         fw, fpk = _refined_max(force_at, speeds, np.concatenate([eig_open, eig_closed]))
+        at_peak = tuple(float(amp("closed", d)(np.array([po[d][0]]))[0]) for d in (0, 1))
         unb = Unbalance(mass_eccentricity=me, speed=speeds, amplitude_open=amp_o,
                         amplitude_closed=amp_c, force=force,
                         peak_open=(po[0][1], po[1][1]), peak_open_speed=(po[0][0], po[1][0]),
                         peak_closed=(pc[0][1], pc[1][1]),
                         peak_closed_speed=(pc[0][0], pc[1][0]),
-                        force_peak=fpk, force_peak_speed=fw,
+                        force_peak=fpk, force_peak_speed=fw, closed_at_open_peak=at_peak,
                         open_loop_stable=_stable(eig_open),
                         closed_loop_stable=_stable(eig_closed))
     return Freq(omega=grid, output_labels=out_labels, input_labels=in_labels,

@@ -1,0 +1,228 @@
+"""FREQ's figures: Bode magnitude (dB) and phase, open and closed loop on one panel each, and
+the unbalance amplitude against speed — drawn on a plotext-like figure object (the plotext
+module, a plotext figure, or any object with ``plot``, ``xlim``, ``ylim``, ``xticks``,
+``yticks``, ``xlabel``, ``title``), like :func:`thesis1.present.plots.draw_panel`.
+
+The frequency axis is logarithmic: the curves are drawn against log₁₀ ω and the ticks are
+labelled in rad/s at the decades (1-2-5 between them when fewer than two decades show), so the
+same calls work on plotext and on thesis1's own canvas.
+
+Nothing here computes a result: decibels, scaling and ticks are layout.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from ..stages.freq import Freq
+from .format import printable
+
+__all__ = ["draw_bode_magnitude", "draw_bode_phase", "draw_unbalance", "log_ticks",
+           "bode_panels", "bode_text", "OPEN_COLOR", "CLOSED_COLOR", "PANEL_ROWS"]
+
+OPEN_COLOR = "red"
+CLOSED_COLOR = "blue"
+PANEL_ROWS = 14
+_MONO = {OPEN_COLOR: "•", CLOSED_COLOR: "+", "green": "x", "magenta": "o"}
+
+
+def _tick_label(w: float) -> str:
+    return f"{w:g}" if 1e-3 <= w < 1e5 else f"{w:.0e}".replace("e+0", "e").replace("e-0", "e-")
+
+
+def log_ticks(lo: float, hi: float, room: int = 8) -> tuple[list[float], list[str]]:
+    """Ticks for a log axis from ``lo`` to ``hi`` (> 0): positions in log₁₀ and their labels
+    in the axis's unit — the decades, or 1-2-5 within them when fewer than two show; at most
+    ``room`` ticks."""
+    a, b = math.log10(lo), math.log10(hi)
+    decades = [float(k) for k in range(math.ceil(a - 1e-12), math.floor(b + 1e-12) + 1)]
+    steps = (1.0, 2.0, 5.0) if len(decades) < 2 else (1.0,)
+    ticks = [math.log10(m) + d for d in range(math.floor(a) - 1, math.floor(b) + 2)
+             for m in steps]
+    ticks = [t for t in ticks if a - 1e-12 <= t <= b + 1e-12]
+    while len(ticks) > room:
+        ticks = ticks[::2]
+    return ticks, [_tick_label(10 ** t) for t in ticks]
+
+
+def _nice(lo: float, hi: float, count: int) -> list[float]:
+    """Ticks on a 1-2-5 grid inside [lo, hi]: the coarsest step giving at least two, at most
+    ``count`` + 1."""
+    span = hi - lo
+    if not span > 0:
+        return [lo]
+    mag = 10 ** math.floor(math.log10(span))
+    best: list[float] = []
+    for step in (m * mag for m in (1, 0.5, 0.25, 0.2, 0.1, 0.05, 0.025, 0.02, 0.01)):
+        first = math.ceil(lo / step - 1e-9) * step
+        ticks = [first + k * step for k in range(int((hi - first) / step + 1e-9) + 1)]
+        if len(ticks) > max(2, count) + 1:
+            break
+        best = ticks
+        if len(ticks) >= max(2, count // 2 + 1):
+            break
+    return [0.0 if abs(t) < 1e-12 * span else t for t in best]
+
+
+def _frame(plt, x_lo: float, x_hi: float, y_lo: float, y_hi: float, width: int, height: int,
+           ylabel_ticks: int | None = None, xlabel: str | None = "ω (rad/s)") -> None:
+    if not (math.isfinite(y_lo) and math.isfinite(y_hi)):
+        y_lo, y_hi = -1.0, 1.0
+    if y_hi - y_lo <= 1e-9 * max(1.0, abs(y_hi)):
+        y_lo, y_hi = y_lo - 1.0, y_hi + 1.0
+    pad = 0.05 * (y_hi - y_lo)
+    y_lo, y_hi = y_lo - pad, y_hi + pad
+    plt.xlim(math.log10(x_lo), math.log10(x_hi))
+    xt, xl = log_ticks(x_lo, x_hi, max(2, width // 10))
+    if xt:
+        plt.xticks(xt, xl)
+    plt.ylim(y_lo, y_hi)
+    yt = _nice(y_lo, y_hi, ylabel_ticks or max(2, (height - 4) // 3))
+    if len(yt) >= 2:
+        plt.yticks(yt, [f"{v:g}" for v in yt])
+    if xlabel:
+        plt.xlabel(xlabel)
+
+
+def _curve(plt, x: np.ndarray, y: np.ndarray, color: str, mono: bool) -> None:
+    ok = np.isfinite(x) & np.isfinite(y)
+    plt.plot(np.log10(x[ok]).tolist(), y[ok].tolist(), color=color,
+             marker=_MONO.get(color, "•") if mono else "braille")
+
+
+def _channel_label(freq: Freq, i: int, j: int) -> tuple[str, str]:
+    out_unit = freq.output_units[i] if i < len(freq.output_units) else ""
+    in_unit = freq.input_units[j] if j < len(freq.input_units) else ""
+    unit = f"{out_unit}/{in_unit}" if out_unit and in_unit else (out_unit or in_unit)
+    name = next((c.name for c in freq.channels if c.output == i and c.input == j), "")
+    io = f"{printable(freq.output_labels[i])}/{printable(freq.input_labels[j])}"
+    return f"{name} ({io})", unit
+
+
+def draw_bode_magnitude(plt, freq: Freq, i: int, j: int, width: int = 100,
+                        height: int = PANEL_ROWS, mono: bool = False,
+                        title: str | None = None, xlabel: bool = True) -> str:
+    """|G_ij(jω)| in dB, open loop (red / ``•``) and closed loop (blue / ``+``) on one panel;
+    returns the axis label (``|T32 (y/U_y)| (dB re 1 m/N)``)."""
+    w = np.asarray(freq.omega, dtype=float)
+    with np.errstate(divide="ignore"):
+        o = 20 * np.log10(np.abs(freq.open_loop[i, j]))
+        c = 20 * np.log10(np.abs(freq.closed_loop[i, j]))
+    _curve(plt, w, o, OPEN_COLOR, mono)
+    _curve(plt, w, c, CLOSED_COLOR, mono)
+    both = np.concatenate([o, c])
+    both = both[np.isfinite(both)]
+    lo, hi = (float(both.min()), float(both.max())) if len(both) else (-1.0, 1.0)
+    _frame(plt, float(w[0]), float(w[-1]), lo, hi, width, height,
+           xlabel="ω (rad/s)" if xlabel else None)
+    name, unit = _channel_label(freq, i, j)
+    if title:
+        plt.title(title)
+    return f"|{name}| (dB re 1 {unit})" if unit else f"|{name}| (dB)"
+
+
+def draw_bode_phase(plt, freq: Freq, i: int, j: int, width: int = 100,
+                    height: int = PANEL_ROWS, mono: bool = False,
+                    title: str | None = None, xlabel: bool = True) -> str:
+    """The phase of G_ij(jω) in degrees (unwrapped), open and closed loop on one panel."""
+    from ..stages.freq import phase_deg
+
+    w = np.asarray(freq.omega, dtype=float)
+    o = phase_deg(freq.open_loop[i, j])
+    c = phase_deg(freq.closed_loop[i, j])
+    _curve(plt, w, o, OPEN_COLOR, mono)
+    _curve(plt, w, c, CLOSED_COLOR, mono)
+    both = np.concatenate([o, c])
+    both = both[np.isfinite(both)]
+    lo, hi = (float(both.min()), float(both.max())) if len(both) else (-180.0, 180.0)
+    _frame(plt, float(w[0]), float(w[-1]), lo, hi, width, height,
+           xlabel="ω (rad/s)" if xlabel else None)
+    if title:
+        plt.title(title)
+    name, _ = _channel_label(freq, i, j)
+    return f"phase of {name} (deg)"
+
+
+def _length_scale(peak: float) -> tuple[float, str]:
+    for factor, unit in ((1.0, "m"), (1e3, "mm"), (1e6, "µm"), (1e9, "nm")):
+        if peak * factor >= 1.0:
+            return factor, unit
+    return 1e9, "nm"
+
+
+def draw_unbalance(plt, freq: Freq, width: int = 100, height: int = PANEL_ROWS,
+                   mono: bool = False, title: str | None = None) -> str:
+    """The unbalance amplitudes against speed: x and y, open loop (red, magenta) and closed
+    loop (blue, green), on a log speed axis and a linear amplitude axis (µm or as fits)."""
+    u = freq.unbalance
+    s = np.asarray(u.speed, dtype=float)
+    peak = float(np.nanmax(np.concatenate([u.amplitude_open.ravel(),
+                                           u.amplitude_closed.ravel()])))
+    factor, unit = _length_scale(peak if math.isfinite(peak) else 1.0)
+    for values, color in ((u.amplitude_open[0], OPEN_COLOR), (u.amplitude_open[1], "magenta"),
+                          (u.amplitude_closed[0], CLOSED_COLOR),
+                          (u.amplitude_closed[1], "green")):
+        _curve(plt, s, np.asarray(values) * factor, color, mono)
+    _frame(plt, float(s[0]), float(s[-1]), 0.0, peak * factor, width, height,
+           xlabel="Ω (rad/s)")
+    if title:
+        plt.title(title)
+    return f"unbalance amplitude ({unit})"
+
+
+def _legend(entries: Sequence[tuple[str, str]], mono: bool) -> str:
+    parts = []
+    for name, color in entries:
+        sample = _MONO.get(color, "•") * 2 if mono else "━━"
+        parts.append(f"{sample} {name}" if mono else
+                     f"\x1b[{ {'red': 31, 'blue': 34, 'green': 32, 'magenta': 35}[color] }m"
+                     f"{sample}\x1b[0m {name}")
+    return "   ".join(parts)
+
+
+def _reset(plt, width: int, height: int) -> None:
+    plt.main()
+    plt.clf()
+    plt.theme("clear")
+    plt.limitsize(False)
+    plt.plotsize(width, height)
+
+
+def bode_panels(freq: Freq, width: int, mono: bool, rows: int = PANEL_ROWS) -> list[str]:
+    """The lines of FREQ's figure drawn with the plotext module: per shown channel its
+    magnitude and its phase panel, then the unbalance panel (each with a legend line)."""
+    import plotext as plt
+
+    from .freq import shown_channels
+
+    loops = [("open loop", OPEN_COLOR), ("closed loop", CLOSED_COLOR)]
+    out = []
+    for i, j in shown_channels(freq):
+        for draw in (draw_bode_magnitude, draw_bode_phase):
+            _reset(plt, width, rows)
+            label = draw(plt, freq, i, j, width=width, height=rows, mono=mono)
+            out.append(f" {label}:   {_legend(loops, mono)}")
+            out.append(plt.build())
+            plt.clf()
+    if freq.unbalance is not None:
+        _reset(plt, width, rows + 4)
+        label = draw_unbalance(plt, freq, width=width, height=rows + 4, mono=mono)
+        out.append(f" {label}:   " + _legend([("x open", OPEN_COLOR), ("y open", "magenta"),
+                                             ("x closed", CLOSED_COLOR),
+                                             ("y closed", "green")], mono))
+        out.append(plt.build())
+        plt.clf()
+    return out
+
+
+def bode_text(freq: Freq, width: int = 100, mono: bool = True, title: str | None = None,
+              rows: int = PANEL_ROWS) -> str:
+    """FREQ's figure as text (plain markers when ``mono``, else ANSI colours), drawn under
+    the plotext lock that every thesis1 figure shares."""
+    from .plots import drawn_text
+
+    head = [f" {title}"] if title else []
+    return drawn_text(lambda: head + bode_panels(freq, width, mono, rows), mono=mono)
