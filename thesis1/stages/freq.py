@@ -16,6 +16,7 @@ Nothing here draws or formats: the presenters (:mod:`thesis1.present.freq`) do.
 from __future__ import annotations
 
 import math
+import warnings as _warnings
 from dataclasses import dataclass
 from typing import Any, Callable, ClassVar
 
@@ -509,7 +510,8 @@ def freq(ctx: Context) -> Freq:
     num_open = transfer_numerators(A, B, C, poly_open)
     num_closed = transfer_numerators(Acl, B, C, poly_closed)
     s = 1j * grid
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"), _warnings.catch_warnings():
+        _warnings.simplefilter("ignore", RuntimeWarning)        # all-NaN columns (singular ω)
         rebuilt = _horner(num_open, s) / np.polyval(poly_open, s)
         G_scale = np.nanmax(np.abs(G_open), axis=(0, 1))
         poly_err = float(np.nanmax(np.abs(rebuilt - G_open) / G_scale)) if G_open.size else 0.0
@@ -531,12 +533,13 @@ def freq(ctx: Context) -> Freq:
         worst = float(np.max(cond)) if len(cond) else 1.0
         if not worst <= COND_WARNING:
             at = float(grid[int(np.argmax(cond))])
-            digits = max(0, int(math.floor(-math.log10(worst * np.finfo(float).eps)))) \
-                if math.isfinite(worst) else 0
+            singular = not worst * np.finfo(float).eps < 1.0
+            digits = 0 if singular else int(math.floor(-math.log10(worst * np.finfo(float).eps)))
             warnings.append(f"FREQ: jωI − ({label}) is ill-conditioned at ω = {at:.6g} rad/s "
-                            f"(condition {worst:.1e}): G there has about {digits} correct "
-                            f"digits" + (" (singular: a pole on the imaginary axis; "
-                                         "null there)" if not math.isfinite(worst) else ""))
+                            f"(condition {worst:.1e}): " + (
+                                "singular — a pole on the imaginary axis; G is not finite "
+                                "there (NaN, null in the JSON)" if singular else
+                                f"G there has about {digits} correct digits"))
     if kind == "model":
         for p in peaks:
             k = np.searchsorted(grid, p.omega)
@@ -548,11 +551,11 @@ def freq(ctx: Context) -> Freq:
                                 f"peak in PEAKS is refined; give more points)")
                 break
     if not _stable(eig_open):
-        warnings.append("FREQ: the open loop is unstable: its G(jω) is not a steady-state "
-                        "response (no unbalance steady state either)")
+        warnings.append("FREQ: the open loop is not asymptotically stable: its G(jω) is not "
+                        "a steady-state response (nor is the open-loop unbalance orbit)")
     if not _stable(eig_closed):
-        warnings.append("FREQ: the closed loop is unstable: its G(jω) is not a steady-state "
-                        "response")
+        warnings.append("FREQ: the closed loop is not asymptotically stable: its G(jω) is "
+                        "not a steady-state response")
 
     unb = None
     ub = getattr(ctx.model, "unbalance", None)

@@ -1,0 +1,324 @@
+"""FREQ (§3.2.4): G(jω) against C (jωI − A)⁻¹ B solved point by point and against
+python-control, Δ(s) against numpy.poly and the thesis's eq. 3.18, T₁₂ and T₃₂ against eq. 3.20
+and 3.21, the uncoupled forms of eq. 3.22–3.23, the resonances, and the unbalance orbit against
+a long exact time simulation of the forced system (RUN's propagation, steady state).
+
+Tolerances come from the conditioning FREQ reports: a solve of condition κ is good to about
+κ·ε relative to the largest entry of G at that frequency."""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from thesis1.models import parse_models
+from thesis1.simulate import propagate
+from thesis1.stages import run
+from thesis1.stages.freq import frequency_response, orbit_peak
+
+freq_module = importlib.import_module("thesis1.stages.freq")
+
+from thesis_data import MODEL_III_ROTOR_TOML, system_toml
+
+EPS = np.finfo(float).eps
+
+
+def rotor(extra: str = "", poles: str = 'poles = ["-1+0.5j", "-1-0.5j", -1.25, -1.5]'):
+    return parse_models(f'[[model]]\nname = "III"\n{MODEL_III_ROTOR_TOML}{poles}\n{extra}\n',
+                        "test.toml")[0]
+
+
+def direct(A, B, C, omega):
+    """C (jωI − A)⁻¹ B, one numpy solve per frequency (p, m, N)."""
+    n = A.shape[0]
+    out = np.empty((C.shape[0], B.shape[1], len(omega)), complex)
+    for k, w in enumerate(omega):
+        out[:, :, k] = C @ np.linalg.solve(1j * w * np.eye(n) - A, B)
+    return out
+
+
+@pytest.fixture(scope="module")
+def model_iii_run():
+    return run(rotor("unbalance = { mass_eccentricity = 1e-5 }"))
+
+
+def test_every_magnitude_and_phase_is_the_direct_solve(model_iii_run):
+    r = model_iii_run
+    f = r["FREQ"]
+    A, B = r["ABMAT"].A, r["ABMAT"].B
+    Acl = r["COE"].A_closed
+    tol = 10 * max(f.condition_open, f.condition_closed) * EPS     # Model III: cond ≈ 1.3e7
+    for G, M in ((f.open_loop, A), (f.closed_loop, Acl)):
+        ref = direct(M, B, np.eye(4), f.omega)
+        scale = np.abs(ref).max(axis=(0, 1))
+        assert np.all(np.abs(G - ref) <= tol * scale)
+    assert len(f.omega) >= 200 and np.all(np.diff(f.omega) > 0)
+    # a decade below the slowest mode (|−1 ± 0.5j| = 1.118) to a decade above 141.42 rad/s
+    assert f.omega[0] == pytest.approx(0.1118033988749895, rel=1e-12)
+    assert f.omega[-1] == pytest.approx(141.4213562 * 10, rel=1e-6)
+
+
+def test_against_python_control(model_iii_run):
+    ct = pytest.importorskip("control")
+    r = model_iii_run
+    f = r["FREQ"]
+    A, B = r["ABMAT"].A, r["ABMAT"].B
+    tol = 10 * f.condition_open * EPS
+    resp = ct.frequency_response(ct.ss(A, B, np.eye(4), np.zeros((4, 2))), f.omega)
+    mag = np.asarray(resp.magnitude)
+    ph = np.degrees(np.unwrap(np.asarray(resp.phase), axis=-1))
+    scale = mag.max(axis=(0, 1))
+    assert np.all(np.abs(np.abs(f.open_loop) - mag) <= tol * scale)
+    ours = freq_module.phase_deg(f.open_loop)
+    big = mag >= 1e-3 * scale                   # phase is defined where |G| is not round-off
+    assert np.allclose(np.where(big, ours - ph, 0.0), 0.0, atol=1e-6)
+
+
+def test_characteristic_polynomial_is_eq_3_18(model_iii_run):
+    r = model_iii_run
+    f = r["FREQ"]
+    A = r["ABMAT"].A
+    assert np.allclose(f.characteristic_polynomial, np.poly(A), rtol=1e-12, atol=0)
+    # eq. 3.18 in the dimensional form of eq. 4.1 (det(M s² + C s + k_s I) / M²):
+    d = r["ABMAT"].damping
+    M, k = 25.0, 5.0e5
+    by_hand = [1.0, (d.cxx + d.cyy) / M, (d.cxx * d.cyy - d.cxy * d.cyx) / M ** 2 + 2 * k / M,
+               (d.cxx + d.cyy) * k / M ** 2, (k / M) ** 2]
+    assert np.allclose(f.characteristic_polynomial, by_hand, rtol=1e-12, atol=0)
+    assert np.allclose(f.closed_polynomial, np.poly(r["COE"].A_closed), rtol=1e-12, atol=0)
+    # the closed loop's Δ is the desired poles' polynomial (COE placed them to 13 digits)
+    assert np.allclose(f.closed_polynomial, np.poly([-1 + 0.5j, -1 - 0.5j, -1.25, -1.5]).real,
+                       rtol=1e-9, atol=0)
+
+
+def test_t12_and_t32_are_eq_3_20_and_3_21(model_iii_run):
+    r = model_iii_run
+    f = r["FREQ"]
+    d = r["ABMAT"].damping
+    M, k = 25.0, 5.0e5
+    ch = {c.name: c for c in f.channels}
+    assert ch["T32"].equation == "3.21" and ch["T12"].equation == "3.20"
+    # eq. 3.21, dimensional: T₃₂ = (M s² + c_xx s + k_s) / (M² Δ(s))
+    assert np.allclose(ch["T32"].numerator, [0.0, 1 / M, d.cxx / M ** 2, k / M ** 2],
+                       rtol=1e-12, atol=1e-15 * k / M ** 2)
+    # eq. 3.20: T₁₂ = −c_xy s / (M² Δ(s))
+    assert np.allclose(ch["T12"].numerator, [0.0, 0.0, -d.cxy / M ** 2, 0.0],
+                       rtol=1e-12, atol=1e-12 * abs(d.cxy) / M ** 2)
+    s = 1j * f.omega
+    delta = np.polyval(np.poly(r["ABMAT"].A), s)
+    t32 = (M * s * s + d.cxx * s + k) / (M ** 2 * delta)
+    t12 = -d.cxy * s / (M ** 2 * delta)
+    tol = 10 * f.condition_open * EPS
+    scale = np.abs(f.open_loop).max(axis=(0, 1))
+    assert np.all(np.abs(f.open_loop[2, 1] - t32) <= tol * scale)
+    assert np.all(np.abs(f.open_loop[0, 1] - t12) <= tol * scale)
+    assert f.polynomial_error < 1e-8
+
+
+@pytest.mark.parametrize("phi, film, vanish, direct", [
+    (0.0, "2pi", True, "ss"), (90.0, "2pi", True, "rr"), (0.0, "pi", False, "ss"),
+    (90.0, "pi", False, "rr")])
+def test_uncoupled_forms_eq_3_22_and_3_23(phi, film, vanish, direct):
+    text = MODEL_III_ROTOR_TOML.replace("attitude_angle = 45.0", f"attitude_angle = {phi}") \
+        .replace('angle_unit = "rad"', f'angle_unit = "deg"\nfilm = "{film}"')
+    m = parse_models(f'[[model]]\nname = "r"\n{text}poles = [-2, -3, -4, -5]\n', "t.toml")[0]
+    r = run(m)
+    f = r["FREQ"]
+    ct = f.cross_terms
+    assert ct is not None and ct.vanish is vanish and ct.direct == direct
+    assert ct.equation == ("3.22" if phi == 0 else "3.23")
+    d = r["ABMAT"].damping
+    c = d.css if direct == "ss" else d.crr
+    s = 1j * f.omega
+    reduced = 1.0 / (25.0 * s * s + c * s + 5.0e5)       # eq. 3.22/3.23, dimensional
+    err = np.max(np.abs(f.open_loop[2, 1] - reduced)) / np.max(np.abs(f.open_loop[2, 1]))
+    assert ct.reduced_error == pytest.approx(err, rel=1e-6, abs=1e-15)
+    if vanish:
+        assert err < 1e-10
+    else:          # the 180° film: c_xy = ±c_rs ≠ 0 at φ₀ = 0°, 90°; the reduction is off
+        assert abs(ct.cxy) == pytest.approx(d.crs, rel=1e-12) and err > 1e-3
+
+
+def test_peaks_are_local_maxima_of_the_direct_solve(model_iii_run):
+    r = model_iii_run
+    f = r["FREQ"]
+    A, B, Acl = r["ABMAT"].A, r["ABMAT"].B, r["COE"].A_closed
+    assert f.peaks
+    for p in f.peaks:
+        w = np.array([p.omega * (1 - 1e-6), p.omega, p.omega * (1 + 1e-6)])
+        g = np.abs(direct(A, B, np.eye(4), w)[p.output, p.input])
+        assert g[1] == pytest.approx(p.magnitude_open, rel=1e-9)
+        assert g[1] >= g[0] * (1 - 1e-12) and g[1] >= g[2] * (1 - 1e-12)
+        gc = abs(direct(Acl, B, np.eye(4), np.array([p.omega]))[p.output, p.input, 0])
+        assert p.magnitude_closed == pytest.approx(gc, rel=1e-9)
+        assert p.reduction_db == pytest.approx(20 * math.log10(g[1] / gc), rel=1e-9)
+        assert 141.3 < p.omega < 141.5            # Model III's modes, Table 4.1.3
+
+
+def _steady_amplitude(A, B, me, speed, periods_settle):
+    """x, y amplitudes of the steady orbit by an exact propagation of the forced system
+    [x; cos Ωt; sin Ωt] from rest, fitted over the last two periods."""
+    n = A.shape[0]
+    Z = np.zeros((n + 2, n + 2))
+    Z[:n, :n] = A
+    Z[:n, n:] = B * me * speed ** 2                    # f = m e Ω² (cos Ωt, sin Ωt)
+    Z[n, n + 1], Z[n + 1, n] = -speed, speed          # d/dt cos = −Ω sin, d/dt sin = Ω cos
+    period = 2 * math.pi / speed
+    dt = period / 64
+    steps = int(periods_settle * 64)
+    x0 = np.zeros(n + 2)
+    x0[n] = 1.0
+    tr = propagate(Z, x0, dt, steps)
+    X = np.asarray(tr.x)
+    t = np.arange(len(X)) * dt
+    last = slice(len(X) - 129, len(X))
+    basis = np.column_stack([np.cos(speed * t[last]), np.sin(speed * t[last])])
+    amps = []
+    for i in (0, 2):
+        coef, *_ = np.linalg.lstsq(basis, X[last, i], rcond=None)
+        amps.append(float(np.hypot(*coef)))
+    return amps
+
+
+@pytest.mark.parametrize("speed", [50.0, 141.4213, 400.0])
+def test_unbalance_amplitude_is_the_time_simulation(model_iii_run, speed):
+    r = model_iii_run
+    A, B, Acl, K = r["ABMAT"].A, r["ABMAT"].B, r["COE"].A_closed, r["GAIN"].K
+    me = 1e-5
+    amp_o, amp_c, force, Xc = freq_module.unbalance_response(A, B, K, me, np.array([speed]))
+    # open loop: the slowest mode decays as e^{−0.109 t}; 300 s leave e^{−33} of the start
+    periods = math.ceil(300.0 * speed / (2 * math.pi))
+    sim_o = _steady_amplitude(A, B, me, speed, periods)
+    assert amp_o[:, 0] == pytest.approx(sim_o, rel=1e-6)
+    sim_c = _steady_amplitude(Acl, B, me, speed, math.ceil(40.0 * speed / (2 * math.pi)))
+    assert amp_c[:, 0] == pytest.approx(sim_c, rel=1e-6)
+
+
+def test_unbalance_keys_match_a_direct_computation(model_iii_run):
+    r = model_iii_run
+    u = r["FREQ"].unbalance
+    A, B, Acl, K = r["ABMAT"].A, r["ABMAT"].B, r["COE"].A_closed, r["GAIN"].K
+    F = np.array([1.0, -1.0j])
+    for k in range(0, len(u.speed), 37):
+        w = u.speed[k]
+        Xo = np.linalg.solve(1j * w * np.eye(4) - A, B @ F) * 1e-5 * w * w
+        Xc = np.linalg.solve(1j * w * np.eye(4) - Acl, B @ F) * 1e-5 * w * w
+        assert u.amplitude_open[:, k] == pytest.approx(np.abs(Xo[[0, 2]]), rel=1e-8)
+        assert u.amplitude_closed[:, k] == pytest.approx(np.abs(Xc[[0, 2]]), rel=1e-8)
+        # the control force along the orbit, sampled densely in θ
+        theta = np.linspace(0, 2 * np.pi, 20001)
+        Ut = np.real(np.outer(np.exp(1j * theta), K @ Xc))
+        assert u.force[k] == pytest.approx(np.max(np.hypot(Ut[:, 0], Ut[:, 1])), rel=1e-7)
+    assert u.peak_open[0] >= u.amplitude_open[0].max() * (1 - 1e-12)
+    assert u.force_peak >= u.force.max() * (1 - 1e-12)
+    assert 141.3 < u.peak_open_speed[0] < 141.5
+
+
+def test_orbit_peak_is_the_ellipse_semi_major_axis():
+    rng = np.random.default_rng(1)
+    U = rng.normal(size=(50, 3)) + 1j * rng.normal(size=(50, 3))
+    theta = np.linspace(0, 2 * np.pi, 200001)
+    for u, got in zip(U, orbit_peak(U)):
+        assert got == pytest.approx(np.max(np.linalg.norm(np.real(np.outer(np.exp(
+            1j * theta), u)), axis=1)), rel=1e-9)
+
+
+def test_the_grid_is_one_batched_solve(monkeypatch):
+    calls = []
+    real = np.linalg.solve
+
+    def counting(a, b):
+        calls.append(np.shape(a))
+        return real(a, b)
+
+    monkeypatch.setattr(freq_module.np.linalg, "solve", counting)
+    A = np.array([[0.0, 1.0], [-4.0, -0.1]])
+    B = np.array([[0.0], [1.0]])
+    w = np.geomspace(0.1, 100, 500)
+    G, cond = frequency_response(A, B, None, w)
+    assert calls == [(500, 2, 2)]
+    assert G.shape == (2, 1, 500) and cond.shape == (500,)
+
+
+def test_a_pole_on_the_axis_is_reported_not_silent():
+    # an undamped oscillator with ω = 1 on the grid: jωI − A is singular there
+    text = system_toml([[0, 1], [-1, 0]], [[0], [1]], [-1, -2]) + \
+        "freq = { from = 0.1, to = 10.0, points = 3 }\n"
+    r = run(parse_models(text, "t.toml")[0])
+    f = r["FREQ"]
+    assert np.all(np.isnan(f.open_loop[:, :, 1]))
+    assert np.all(np.isfinite(f.open_loop[:, :, [0, 2]]))
+    assert any("ill-conditioned at ω = 1 rad/s" in w and "singular" in w for w in f.warnings)
+    assert any("open loop is not asymptotically stable" in w for w in f.warnings)
+
+
+def test_a_coarse_model_grid_says_it_steps_over_the_peak():
+    r = run(rotor("freq = { from = 10.0, to = 1000.0, points = 200 }"))
+    f = r["FREQ"]
+    assert f.grid == "model" and len(f.omega) == 200
+    assert np.allclose(f.omega, np.geomspace(10, 1000, 200), rtol=1e-15)
+    assert any("steps over the resonance" in w for w in f.warnings)
+    assert f.peaks and all(141.3 < p.omega < 141.5 for p in f.peaks)   # refined all the same
+
+
+def test_proof_model_iii_json_within_1e_8_of_numpy(tmp_path):
+    """`thesis1 run` on Model III with unbalance = { mass_eccentricity = 1e-5 }: every FREQ key
+    of the JSON within 1e-8 of numpy from ABMAT's A, B and COE's A + B K."""
+    path = tmp_path / "iii.toml"
+    path.write_text(f'[[model]]\nname = "III"\n{MODEL_III_ROTOR_TOML}'
+                    'pole_sets = [["-1+0.5j", "-1-0.5j", -1.25, -1.5], [-2, -3, -4, -5]]\n'
+                    'unbalance = { mass_eccentricity = 1e-5 }\n', encoding="utf-8")
+    out = subprocess.run([sys.executable, "-m", "thesis1.cli", "run", str(path), "--format", "json"],
+                         capture_output=True, text=True, check=True)
+    doc = json.loads(out.stdout)
+    for run_doc in doc["runs"]:
+        st = run_doc["stages"]
+        A, B = np.array(st["ABMAT"]["A"]), np.array(st["ABMAT"]["B"])
+        Acl = np.array(st["COE"]["A_closed"])
+        K = np.array(st["GAIN"]["K"])
+        fr = st["FREQ"]
+        w = np.array(fr["omega"])
+        for key, M in (("open_loop", A), ("closed_loop", Acl)):
+            G = direct(M, B, np.eye(4), w)
+            mag = np.array(fr[key]["magnitude"])
+            assert mag.shape == (4, 2, len(w))
+            assert np.all(np.abs(mag - np.abs(G)) <= 1e-8 * np.abs(G).max(axis=(0, 1)))
+            phase = np.array(fr[key]["phase"])
+            ref = np.degrees(np.unwrap(np.angle(G), axis=-1))
+            assert np.all(np.abs(phase - ref)[np.abs(G) > 1e-6 * np.abs(G).max()] <= 1e-8 * 180)
+        assert np.allclose(fr["characteristic_polynomial"], np.poly(A), rtol=1e-8, atol=0)
+        assert fr["peaks"]
+        for p in fr["peaks"]:
+            g = direct(A, B, np.eye(4), np.array([p["omega"]]))[p["output"], p["input"], 0]
+            gc = direct(Acl, B, np.eye(4), np.array([p["omega"]]))[p["output"], p["input"], 0]
+            assert p["magnitude_open"] == pytest.approx(abs(g), rel=1e-8)
+            assert p["magnitude_closed"] == pytest.approx(abs(gc), rel=1e-8)
+        u = fr["unbalance"]
+        s = np.array(u["speed"])
+        assert np.allclose(s, w, rtol=1e-15)            # the default speeds: the FREQ grid
+        F = np.array([1.0, -1.0j])
+        Xo = np.stack([np.linalg.solve(1j * v * np.eye(4) - A, B @ F) * 1e-5 * v * v
+                       for v in s], axis=1)
+        Xc = np.stack([np.linalg.solve(1j * v * np.eye(4) - Acl, B @ F) * 1e-5 * v * v
+                       for v in s], axis=1)
+        for key, X in (("amplitude_open", Xo), ("amplitude_closed", Xc)):
+            amp = np.array(u[key])
+            assert amp.shape == (2, len(s))
+            assert np.allclose(amp, np.abs(X[[0, 2]]), rtol=1e-8, atol=0)
+        # force_peak: the largest |K x| along the orbit over the speeds (refined between them)
+        Ux = K @ Xc
+        theta = np.linspace(0, 2 * np.pi, 4001)
+        per_speed = [np.max(np.linalg.norm(np.real(np.outer(np.exp(1j * theta), Ux[:, k])),
+                                           axis=1)) for k in range(len(s))]
+        assert u["force_peak"] >= max(per_speed) * (1 - 1e-6)
+        v = u["force_peak_speed"]
+        Xv = np.linalg.solve(1j * v * np.eye(4) - Acl, B @ F) * 1e-5 * v * v
+        th = np.linspace(0, 2 * np.pi, 200001)
+        direct_peak = np.max(np.linalg.norm(np.real(np.outer(np.exp(1j * th), K @ Xv)), axis=1))
+        assert u["force_peak"] == pytest.approx(direct_peak, rel=1e-8)
