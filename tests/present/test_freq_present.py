@@ -1,0 +1,154 @@
+"""FREQ's presenters: the sections of the listing and the app, the summary, the JSON keys of the
+README, and the Bode / unbalance drawing on a plotext-like object (log ω axis, units)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from thesis1.models import parse_models
+from thesis1.present.bode import (bode_text, draw_bode_magnitude, draw_bode_phase,
+                                  draw_unbalance, log_ticks)
+from thesis1.present.json import dumps, json_document
+from thesis1.present.results import sections, summary, to_json
+from thesis1.present.text import run_text
+from thesis1.stages import run
+
+from thesis_data import MODEL_III_ROTOR_TOML
+
+
+@pytest.fixture(scope="module")
+def iii():
+    m = parse_models(f'[[model]]\nname = "III"\n{MODEL_III_ROTOR_TOML}'
+                     'poles = ["-1+0.5j", "-1-0.5j", -1.25, -1.5]\n'
+                     'unbalance = { mass_eccentricity = 1e-5 }\n', "m.toml")[0]
+    return run(m)
+
+
+class Recorder:
+    """A plotext-like figure that records the calls."""
+
+    def __init__(self):
+        self.calls = []
+
+    def __getattr__(self, name):
+        def call(*args, **kwargs):
+            self.calls.append((name, args, kwargs))
+        return call
+
+    def named(self, name):
+        return [c for c in self.calls if c[0] == name]
+
+
+def test_sections_name_the_thesis_equations(iii):
+    f = iii["FREQ"]
+    blocks = {s.heading: s for s in sections(f)}
+    assert "CHARACTERISTIC EQUATION Δ(s) = |sI − A| (EQ. 3.18)" in blocks
+    table = next(s.value for h, s in blocks.items() if h.startswith("TRANSFER FUNCTIONS"))
+    rows = {line.split()[0]: line for line in table.splitlines()[1:]}
+    assert set(rows) == {f"T{i}{j}" for i in range(1, 5) for j in (1, 2)}
+    assert rows["T32"].rstrip().endswith("3.21") and rows["T12"].rstrip().endswith("3.20")
+    assert "y/U_y" in rows["T32"]
+    peaks = blocks["WHAT THE FEEDBACK REMOVES AT EACH RESONANCE (OPEN LOOP)"].value
+    t11 = next(line for line in peaks.splitlines() if line.split()[0] == "T11")
+    p = next(p for p in f.peaks if p.channel == "T11")
+    assert f"{p.reduction_db:.5g}" in t11 and f"{p.omega:.6g}" in t11
+    unb = blocks["UNBALANCE RESPONSE (STEADY-STATE ORBIT)"].value
+    u = f.unbalance
+    assert f"{u.peak_open[0] * 1e6:.4g} µm" in unb
+    assert f"{u.force_peak:.5g} N" in unb
+
+
+def test_summary_names_the_resonance_and_the_unbalance(iii):
+    line = summary(iii["FREQ"])
+    assert line.startswith("FREQ: ")
+    assert "141.42 rad/s" in line and "dB removed by the feedback" in line
+    assert "unbalance peak x 257 µm open" in line
+
+
+def test_json_keys_and_shapes(iii):
+    doc = json_document([iii])
+    fr = doc["runs"][0]["stages"]["FREQ"]
+    N = len(fr["omega"])
+    for loop in ("open_loop", "closed_loop"):
+        assert np.shape(fr[loop]["magnitude"]) == (4, 2, N)
+        assert np.shape(fr[loop]["phase"]) == (4, 2, N)
+    assert len(fr["characteristic_polynomial"]) == 5
+    assert {"channel", "omega", "magnitude_open", "magnitude_closed",
+            "reduction_db"} <= set(fr["peaks"][0])
+    u = fr["unbalance"]
+    assert np.shape(u["amplitude_open"]) == np.shape(u["amplitude_closed"]) == \
+        (2, len(u["speed"]))
+    assert isinstance(u["force_peak"], float)
+    assert '"FREQ":{"omega":[' in dumps(doc)            # orjson writes it (numpy arrays)
+    assert to_json(iii["FREQ"])["grid"] == "default"
+
+
+def test_log_ticks_are_decades_in_rad_per_s():
+    t, labels = log_ticks(0.1118, 1414.2)
+    assert labels == ["1", "10", "100", "1000"]
+    assert t == pytest.approx([0.0, 1.0, 2.0, 3.0])
+    t, labels = log_ticks(2.0, 30.0)          # fewer than two decades: 1-2-5 inside them
+    assert labels == ["2", "5", "10", "20"]
+
+
+def test_bode_magnitude_is_drawn_in_db_against_log_omega(iii):
+    f = iii["FREQ"]
+    plt = Recorder()
+    label = draw_bode_magnitude(plt, f, 2, 1)
+    assert label == "|T32 (y/U_y)| (dB re 1 m/N)"
+    (_, (x_open, y_open), kw_open), (_, (x_closed, y_closed), kw_closed) = plt.named("plot")
+    assert kw_open["color"] != kw_closed["color"]
+    assert np.allclose(x_open, np.log10(f.omega))
+    assert np.allclose(y_open, 20 * np.log10(np.abs(f.open_loop[2, 1])))
+    assert np.allclose(y_closed, 20 * np.log10(np.abs(f.closed_loop[2, 1])))
+    assert plt.named("xlabel")[0][1] == ("ω (rad/s)",)
+    assert plt.named("xticks")[0][1][1] == ["1", "10", "100", "1000"]
+    lo, hi = plt.named("ylim")[0][1]
+    assert lo <= min(y_open + y_closed) and hi >= max(y_open + y_closed)
+    assert len(plt.named("yticks")[0][1][0]) >= 2
+
+
+def test_bode_phase_and_unbalance_panels(iii):
+    f = iii["FREQ"]
+    plt = Recorder()
+    assert draw_bode_phase(plt, f, 0, 0) == "phase of T11 (x/U_x) (deg)"
+    y = plt.named("plot")[0][1][1]
+    assert np.allclose(y, np.degrees(np.unwrap(np.angle(f.open_loop[0, 0]))))
+    plt = Recorder()
+    assert draw_unbalance(plt, f) == "unbalance amplitude (µm)"
+    curves = plt.named("plot")
+    assert len(curves) == 4
+    assert np.allclose(curves[0][1][1], f.unbalance.amplitude_open[0] * 1e6)
+    assert np.allclose(curves[0][1][0], np.log10(f.unbalance.speed))
+    assert plt.named("xlabel")[0][1] == ("Ω (rad/s)",)
+
+
+def test_listing_draws_the_figures_with_plotext(iii):
+    text = run_text(iii, plots=True)
+    part = text[text.index(" [FREQ]"):]
+    assert "|T11 (x/U_x)| (dB re 1 m/N):" in part and "phase of T32 (y/U_y) (deg):" in part
+    assert "unbalance amplitude (µm):" in part and "ω (rad/s)" in part and "Ω (rad/s)" in part
+    assert "\x1b[" not in part                         # plain text: markers, no colour codes
+    drawn = bode_text(iii["FREQ"], width=80)
+    assert max(len(line) for line in drawn.splitlines()) <= 82
+    no_plots = run_text(iii, plots=False)
+    assert "(dB re 1 m/N):" not in no_plots[no_plots.index(" [FREQ]"):]
+
+
+def test_stage_view_shows_freq():
+    pytest.importorskip("textual")
+    from textual.widgets import Static
+
+    from thesis1.app.stage_view import StageView
+
+    m = parse_models(f'[[model]]\nname = "III"\n{MODEL_III_ROTOR_TOML}'
+                     'poles = [-2, -3, -4, -5]\n', "m.toml")[0]
+    r = run(m)
+    view = StageView()
+    view.numerical, view.graphical = True, False
+    texts = [str(w.content) for w in view.widgets_for(r, "FREQ") if isinstance(w, Static)]
+    assert texts[0] == summary(r["FREQ"])
+    assert any("TRANSFER FUNCTIONS" in t for t in texts)
