@@ -45,9 +45,11 @@ def chapter4():
 
 def test_every_figure_of_chapter_4_with_the_thesis_caption(chapter4):
     expected = [line.split("\t") for line in THESIS_LIST.splitlines()]
-    assert [(f"Figure {f.number}", f.caption) for f in chapter4] == \
+    assert [(f"Figure {f.number}", f.caption) for f in chapter4[:13]] == \
         [(a, b) for a, b in expected]
-    assert [f.heading for f in chapter4] == [f"{a}  {b}" for a, b in expected]
+    assert [f.heading for f in chapter4[:13]] == [f"{a}  {b}" for a, b in expected]
+    # then FREQ's figure of Model III for each pole set (§3.2.4; not a figure of the thesis)
+    assert [f.number for f in chapter4[13:]] == ["freq-III-set1", "freq-III-set2"]
 
 
 def test_figure_4_1_1_has_one_s_plane_per_model_with_its_eigenvalues(chapter4, models):
@@ -100,6 +102,7 @@ def test_figures_command_writes_text_html_and_an_index(capsys, tmp_path, monkeyp
     assert code == 0
     names = sorted(p.name for p in out.iterdir())
     expected = sorted([f"fig-4.1.{i}.{k}" for i in range(1, 14) for k in ("txt", "html")]
+                      + [f"fig-freq-III-set{s}.{k}" for s in (1, 2) for k in ("txt", "html")]
                       + ["index.html"])
     assert names == expected
     assert stderr == "thesis1: SVG and PNG need matplotlib: pip install 'thesis1[figures]'\n"
@@ -113,7 +116,7 @@ def test_figures_command_writes_text_html_and_an_index(capsys, tmp_path, monkeyp
     page = (out / "fig-4.1.12.html").read_text()
     assert page.startswith("<!DOCTYPE html>") and "Closed - loop response" in page
     index = (out / "index.html").read_text()
-    assert index.count("<li>") == 13 and 'href="fig-4.1.13.txt"' in index
+    assert index.count("<li>") == 15 and 'href="fig-4.1.13.txt"' in index
 
 
 def test_figures_command_writes_svg_and_png_with_matplotlib(capsys, tmp_path):

@@ -152,3 +152,16 @@ def test_stage_view_shows_freq():
     texts = [str(w.content) for w in view.widgets_for(r, "FREQ") if isinstance(w, Static)]
     assert texts[0] == summary(r["FREQ"])
     assert any("TRANSFER FUNCTIONS" in t for t in texts)
+
+
+def test_thesis1_figures_draw_freq_in_text_and_svg(models):
+    from thesis1.present import figures as F
+
+    figs = F.chapter4_figures(list(models.values()), "models.toml")
+    fig = next(f for f in figs if f.number == "freq-III-set1")
+    text = F.figure_text(fig)
+    assert "|T11 (x/U_x)| (dB re 1 m/N):" in text and "ω (rad/s)" in text
+    assert "Figure freq-III-set1  Frequency response of Model III" in text
+    pytest.importorskip("matplotlib")
+    svg = F.figure_svg(fig)
+    assert "ω (rad/s)" in svg and "dB re 1 m/N" in svg and "closed loop" in svg

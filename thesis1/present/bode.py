@@ -226,3 +226,69 @@ def bode_text(freq: Freq, width: int = 100, mono: bool = True, title: str | None
 
     head = [f" {title}"] if title else []
     return drawn_text(lambda: head + bode_panels(freq, width, mono, rows), mono=mono)
+
+
+# -- thesis1 figures: the FREQ figure (text, HTML, and SVG/PNG with matplotlib) ---------------
+
+from dataclasses import dataclass as _dataclass  # noqa: E402
+
+
+@_dataclass(frozen=True)
+class FreqPanel:
+    """FREQ's figure in ``thesis1 figures``: Bode magnitude and phase of the shown channels,
+    open against closed loop, and the unbalance amplitude when the model has one."""
+
+    title: str
+    freq: Freq
+
+
+def freq_panel_text(panel: FreqPanel, width: int = 100, mono: bool = True) -> str:
+    """The panel drawn with plotext (plain text, or ANSI colours when not ``mono``)."""
+    return bode_text(panel.freq, width=width, mono=mono, title=panel.title)
+
+
+def mpl_freq_figure(panel: FreqPanel, caption: str):
+    """The panel as a matplotlib Figure (no pyplot): per shown channel a magnitude (dB) and a
+    phase axes on a log ω axis, open and closed loop on each, then the unbalance amplitudes
+    (µm) against speed."""
+    from matplotlib.figure import Figure as MplFigure
+
+    from ..stages.freq import phase_deg
+    from .freq import shown_channels
+
+    f = panel.freq
+    pairs = shown_channels(f)
+    rows = 2 * len(pairs) + (f.unbalance is not None)
+    mf = MplFigure(figsize=(9, 2.4 * rows + 0.8), layout="constrained")
+    axes = mf.subplots(rows, 1, squeeze=False).ravel()
+    w = np.asarray(f.omega, dtype=float)
+    k = 0
+    for i, j in pairs:
+        name, unit = _channel_label(f, i, j)
+        with np.errstate(divide="ignore"):
+            for G, label, color in ((f.open_loop, "open loop", "tab:red"),
+                                    (f.closed_loop, "closed loop", "tab:blue")):
+                axes[k].semilogx(w, 20 * np.log10(np.abs(G[i, j])), color=color, label=label)
+                axes[k + 1].semilogx(w, phase_deg(G[i, j]), color=color, label=label)
+        axes[k].set_ylabel(f"|{name}| (dB re 1 {unit})" if unit else f"|{name}| (dB)")
+        axes[k + 1].set_ylabel(f"phase of {name.split(' ')[0]} (deg)")
+        for ax in axes[k:k + 2]:
+            ax.set_xlabel("ω (rad/s)")
+            ax.grid(True, which="both", lw=0.3)
+            ax.legend(fontsize=8, frameon=False)
+        k += 2
+    if f.unbalance is not None:
+        u = f.unbalance
+        ax = axes[k]
+        for values, label, color in ((u.amplitude_open[0], "x open", "tab:red"),
+                                     (u.amplitude_open[1], "y open", "tab:pink"),
+                                     (u.amplitude_closed[0], "x closed", "tab:blue"),
+                                     (u.amplitude_closed[1], "y closed", "tab:green")):
+            ax.semilogx(u.speed, np.asarray(values) * 1e6, color=color, label=label)
+        ax.set_xlabel("Ω (rad/s)")
+        ax.set_ylabel(f"unbalance amplitude (µm), m·e = {u.mass_eccentricity:g} kg·m")
+        ax.grid(True, which="both", lw=0.3)
+        ax.legend(fontsize=8, frameon=False)
+    axes[0].set_title(panel.title, fontsize=10)
+    mf.supxlabel(caption, fontsize=9, wrap=True)
+    return mf

@@ -5,7 +5,10 @@ Every figure of §4.1 with the thesis's own caption (its list of figures):
 * Fig. 4.1.1 — the eigenvalues of Models I–IV, one s-plane per model (EIGEN);
 * Figs. 4.1.2–4.1.9 — the free responses (RUN1) of Models I–IV, x and y directions;
 * Figs. 4.1.10–4.1.13 — Model III's closed loop (RUN2), x and y directions, first and second
-  desired pole sets.
+  desired pole sets;
+* after them, not figures of the thesis: FREQ's Bode plots of Model III, open against closed
+  loop, for each pole set (``fig-freq-III-set1``; with its unbalance response when the model
+  has ``unbalance``), drawn by :mod:`thesis1.present.bode`.
 
 Each is written as plotext text (``.txt``) and HTML (``.html``) always, and as SVG and PNG when
 matplotlib is installed (``pip install 'thesis1[figures]'``).  A direction's figure has two
@@ -161,7 +164,24 @@ def chapter4_figures(models: Sequence[Any], source: str = "the models file") -> 
         for direction in ("x", "y"):
             figures.append(_response_figure(f"4.1.{number}", r, "RUN2", direction))
             number += 1
+    figures += [_freq_figure(r) for r in (first_runs[2], second)]     # FREQ (§3.2.4)
     return figures
+
+
+def _freq_figure(run) -> Figure:
+    """Model III's frequency response (and unbalance response, when the model gives one),
+    open against closed loop: not a figure of the thesis, numbered after its model."""
+    from .bode import FreqPanel
+
+    number = f"freq-{run.model.name}-set{run.pole_set}"
+    caption = (f"Frequency response of Model {run.model.name}, open and closed loop "
+               f"(desired set {run.pole_set}; §3.2.4)")
+    if "FREQ" not in run:
+        return Figure(number, caption, (), (f"not drawn: FREQ was not reached "
+                                            f"({run.error})",), ok=False)
+    title = f"FREQ — model {run.model.name}, pole set {run.pole_set}"
+    return Figure(number, caption, (FreqPanel(title, run["FREQ"]),),
+                  tuple(run["FREQ"].warnings))
 
 
 def _response_figure(number: str, run, stage: str, direction: str) -> Figure:
@@ -185,6 +205,10 @@ def _response_figure(number: str, run, stage: str, direction: str) -> Figure:
 # -- plotext: text and HTML -------------------------------------------------------------------
 
 def _panel_text(panel, width: int, mono: bool) -> str:
+    from .bode import FreqPanel, freq_panel_text
+
+    if isinstance(panel, FreqPanel):
+        return freq_panel_text(panel, width, mono)
     if isinstance(panel, SPlanePanel):
         draw = plots.splane_figure if mono else plots.splane_ansi
         return draw(panel.value, width=width, height=18, title=panel.title)
@@ -241,6 +265,11 @@ def _mpl_figure(fig: Figure):
     """A matplotlib Figure (no pyplot: no global state, no GUI backend)."""
     from matplotlib.figure import Figure as MplFigure
 
+    from .bode import FreqPanel, mpl_freq_figure
+
+    if fig.panels and isinstance(fig.panels[0], FreqPanel):
+        return mpl_freq_figure(fig.panels[0], fig.heading + "".join(f"\nnote: {n}"
+                                                                    for n in fig.notes))
     rows: list[tuple[Any, Any]] = []             # (panel, what) per axes
     for p in fig.panels:
         if isinstance(p, SPlanePanel):
