@@ -229,21 +229,35 @@ def test_orbit_peak_is_the_ellipse_semi_major_axis():
             1j * theta), u)), axis=1)), rel=1e-9)
 
 
-def test_the_grid_is_one_batched_solve(monkeypatch):
+def test_the_grid_is_one_batched_call(monkeypatch):
     calls = []
-    real = np.linalg.solve
+    real_solve, real_inv = np.linalg.solve, np.linalg.inv
 
-    def counting(a, b):
-        calls.append(np.shape(a))
-        return real(a, b)
+    def solve(a, b):
+        calls.append(("solve", np.shape(a)))
+        return real_solve(a, b)
 
-    monkeypatch.setattr(freq_module.np.linalg, "solve", counting)
+    def inv(a):
+        calls.append(("inv", np.shape(a)))
+        return real_inv(a)
+
+    monkeypatch.setattr(freq_module.np.linalg, "solve", solve)
+    monkeypatch.setattr(freq_module.np.linalg, "inv", inv)
     A = np.array([[0.0, 1.0], [-4.0, -0.1]])
     B = np.array([[0.0], [1.0]])
     w = np.geomspace(0.1, 100, 500)
     G, cond = frequency_response(A, B, None, w)
-    assert calls == [(500, 2, 2)]
+    assert calls == [("inv", (500, 2, 2))]
     assert G.shape == (2, 1, 500) and cond.shape == (500,)
+    # κ₁ exactly, as numpy.linalg.cond(·, 1) computes it point by point
+    M = np.stack([1j * x * np.eye(2) - A for x in w])
+    monkeypatch.undo()
+    assert np.allclose(cond, np.linalg.cond(M, 1), rtol=1e-12)
+    calls.clear()
+    monkeypatch.setattr(freq_module.np.linalg, "solve", solve)
+    G2, none = frequency_response(A, B, None, w, condition=False)
+    assert calls == [("solve", (500, 2, 2))] and none is None
+    assert np.allclose(G2, G, rtol=1e-13, atol=0)
 
 
 def test_a_pole_on_the_axis_is_reported_not_silent():

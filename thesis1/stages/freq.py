@@ -6,9 +6,10 @@ Not a THESIS1 subroutine: THESIS1 stopped at time responses.  FREQ runs after CO
 and RUN2, on ABMAT's A, B and COE's A + B K (the sign u = K x + v of eq. 2.69: the closed loop
 is from v to y).
 
-The frequency response on the grid is one batched solve: ``numpy.linalg.solve`` on the stacked
-(N, n, n) array jωI − A, with the 2-norm condition number of every point from one batched SVD
-(``compute_uv=False``), so an ill-conditioned point is reported with its figure, never silently.
+The frequency response on the grid is one batched LAPACK call on the stacked (N, n, n) array
+jωI − A (``numpy.linalg.inv``, which gives every point's exact 1-norm condition number with G;
+``numpy.linalg.solve`` where no condition is wanted), so an ill-conditioned point is reported
+with its figure, never silently.
 
 Nothing here draws or formats: the presenters (:mod:`thesis1.present.freq`) do.
 """
@@ -137,7 +138,7 @@ class Freq:
     closed_channels: tuple[Channel, ...]
     peaks: tuple[Peak, ...]
     closed_peaks: tuple[Peak, ...]           # the closed loop's own resonances (open = closed)
-    condition_open: float                    # the worst cond₂(jωI − A) on the grid
+    condition_open: float                    # the worst κ₁(jωI − A) on the grid
     condition_closed: float
     condition_omega: tuple[float, float]     # where each worst is
     polynomial_error: float                  # max |N/Δ − G| / max |G| of the channels
@@ -159,16 +160,28 @@ def phase_deg(G: np.ndarray) -> np.ndarray:
     return np.degrees(np.unwrap(np.angle(G), axis=-1))
 
 
+def _singular_mask(M: np.ndarray) -> np.ndarray:
+    """The points of the stack M (N, n, n) that are numerically singular (cond₂ ≥ 1/ε)."""
+    sv = np.linalg.svd(M, compute_uv=False)
+    return ~(sv[:, -1] > sv[:, 0] * np.finfo(float).eps)
+
+
 def frequency_response(A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
                        omega: np.ndarray, condition: bool = True
                        ) -> tuple[np.ndarray, np.ndarray | None]:
-    """G(jω) = C (jωI − A)⁻¹ B at every ω, by one batched solve (eq. 3.17).
+    """G(jω) = C (jωI − A)⁻¹ B at every ω, by one batched LAPACK call (eq. 3.17).
+
+    With ``condition`` the stacked (N, n, n) jωI − A is inverted at once
+    (``numpy.linalg.inv``, LU with partial pivoting) and each point's 1-norm condition
+    number κ₁ = ‖jωI − A‖₁ ‖(jωI − A)⁻¹‖₁ comes with it, exactly, for no more work; without,
+    one batched ``numpy.linalg.solve`` against B.  Either way G is good to about κ·ε relative
+    to its largest entry at that ω.
 
     Parameters
     ----------
     A, B, C : (n, n), (n, m), (p, n) arrays (C None: the identity, every state an output)
     omega : (N,) frequencies, rad/s
-    condition : also return cond₂(jωI − A) per point (one batched SVD)
+    condition : also return κ₁(jωI − A) per point
 
     Returns
     -------
@@ -183,22 +196,27 @@ def frequency_response(A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
     n, m = B.shape
     M = -np.broadcast_to(A, (len(w), n, n)).astype(complex)
     M[:, np.arange(n), np.arange(n)] += 1j * w[:, None]
+    Bc = B.astype(complex)
     cond = None
-    if condition:
-        s = np.linalg.svd(M, compute_uv=False)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cond = np.where(s[:, -1] > 0, s[:, 0] / s[:, -1], np.inf)
-    rhs = np.broadcast_to(B.astype(complex), (len(w), n, m))
     try:
-        X = np.linalg.solve(M, rhs)
-    except np.linalg.LinAlgError:            # a singular point: solve the others, nan there
-        if cond is None:
-            s = np.linalg.svd(M, compute_uv=False)
-            cond = np.where(s[:, -1] > 0, s[:, 0] / s[:, -1], np.inf)
-        ok = np.isfinite(cond) & (cond < 1.0 / np.finfo(float).eps)
+        if condition:
+            Minv = np.linalg.inv(M)
+            X = Minv @ Bc
+        else:
+            X = np.linalg.solve(M, np.broadcast_to(Bc, (len(w), n, m)))
+    except np.linalg.LinAlgError:            # a singular point: the others, nan there
+        bad = _singular_mask(M)
         X = np.full((len(w), n, m), np.nan + 0j)
+        Minv = np.full((len(w), n, n), np.nan + 0j)
+        ok = ~bad
         if ok.any():
-            X[ok] = np.linalg.solve(M[ok], rhs[ok])
+            Minv[ok] = np.linalg.inv(M[ok])
+            X[ok] = Minv[ok] @ Bc
+    if condition:
+        norm = np.abs(M).sum(axis=1).max(axis=-1)
+        with np.errstate(invalid="ignore"):
+            cond = norm * np.abs(Minv).sum(axis=1).max(axis=-1)
+        cond = np.where(np.isfinite(cond), cond, np.inf)
     Y = X if C is None else np.asarray(C, dtype=float) @ X
     return np.moveaxis(Y, 0, -1), cond
 
