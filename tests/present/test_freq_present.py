@@ -118,10 +118,11 @@ def test_bode_phase_and_unbalance_panels(iii):
     y = plt.named("plot")[0][1][1]
     assert np.allclose(y, np.degrees(np.unwrap(np.angle(f.open_loop[0, 0]))))
     plt = Recorder()
-    assert draw_unbalance(plt, f) == "unbalance amplitude (µm)"
+    assert draw_unbalance(plt, f, 1) == "unbalance amplitude y (µm, log)"
     curves = plt.named("plot")
-    assert len(curves) == 4
-    assert np.allclose(curves[0][1][1], f.unbalance.amplitude_open[0] * 1e6)
+    assert len(curves) == 2
+    assert np.allclose(curves[0][1][1], np.log10(f.unbalance.amplitude_open[1] * 1e6))
+    assert np.allclose(curves[1][1][1], np.log10(f.unbalance.amplitude_closed[1] * 1e6))
     assert np.allclose(curves[0][1][0], np.log10(f.unbalance.speed))
     assert plt.named("xlabel")[0][1] == ("Ω (rad/s)",)
 
@@ -130,7 +131,7 @@ def test_listing_draws_the_figures_with_plotext(iii):
     text = run_text(iii, plots=True)
     part = text[text.index(" [FREQ]"):]
     assert "|T11 (x/U_x)| (dB re 1 m/N):" in part and "phase of T32 (y/U_y) (deg):" in part
-    assert "unbalance amplitude (µm):" in part and "ω (rad/s)" in part and "Ω (rad/s)" in part
+    assert "unbalance amplitude x (µm, log):" in part and "ω (rad/s)" in part and "Ω (rad/s)" in part
     assert "\x1b[" not in part                         # plain text: markers, no colour codes
     drawn = bode_text(iii["FREQ"], width=80)
     assert max(len(line) for line in drawn.splitlines()) <= 82

@@ -153,24 +153,39 @@ def _length_scale(peak: float) -> tuple[float, str]:
     return 1e9, "nm"
 
 
-def draw_unbalance(plt, freq: Freq, width: int = 100, height: int = PANEL_ROWS,
-                   mono: bool = False, title: str | None = None) -> str:
-    """The unbalance amplitudes against speed: x and y, open loop (red, magenta) and closed
-    loop (blue, green), on a log speed axis and a linear amplitude axis (µm or as fits)."""
+def draw_unbalance(plt, freq: Freq, direction: int = 0, width: int = 100,
+                   height: int = PANEL_ROWS, mono: bool = False, title: str | None = None) -> str:
+    """The unbalance amplitude of one direction (0: x, 1: y) against speed, open loop (red /
+    ``•``) and closed loop (blue / ``+``), both axes logarithmic (the closed loop is orders of
+    magnitude below the open loop's peak), in µm (or the SI prefix that fits both)."""
     u = freq.unbalance
     s = np.asarray(u.speed, dtype=float)
-    peak = float(np.nanmax(np.concatenate([u.amplitude_open.ravel(),
-                                           u.amplitude_closed.ravel()])))
-    factor, unit = _length_scale(peak if math.isfinite(peak) else 1.0)
-    for values, color in ((u.amplitude_open[0], OPEN_COLOR), (u.amplitude_open[1], "magenta"),
-                          (u.amplitude_closed[0], CLOSED_COLOR),
-                          (u.amplitude_closed[1], "green")):
-        _curve(plt, s, np.asarray(values) * factor, color, mono)
-    _frame(plt, float(s[0]), float(s[-1]), 0.0, peak * factor, width, height,
-           xlabel="Ω (rad/s)")
+    both = np.concatenate([u.amplitude_open.ravel(), u.amplitude_closed.ravel()])
+    both = both[np.isfinite(both) & (both > 0)]
+    peak = float(both.max()) if len(both) else 1.0
+    low = float(both.min()) if len(both) else peak / 10
+    factor, unit = _length_scale(peak)
+    for values, color in ((u.amplitude_open[direction], OPEN_COLOR),
+                          (u.amplitude_closed[direction], CLOSED_COLOR)):
+        v = np.asarray(values, dtype=float) * factor
+        with np.errstate(divide="ignore", invalid="ignore"):
+            _curve(plt, s, np.log10(v), color, mono)
+    lo, hi = math.log10(low * factor), math.log10(peak * factor)
+    if hi - lo < 1.0:
+        lo, hi = lo - 0.5, hi + 0.5
+    pad = 0.04 * (hi - lo)
+    plt.xlim(math.log10(s[0]), math.log10(s[-1]))
+    xt, xl = log_ticks(float(s[0]), float(s[-1]), max(2, width // 10))
+    if xt:
+        plt.xticks(xt, xl)
+    plt.ylim(lo - pad, hi + pad)
+    yt, yl = log_ticks(10 ** (lo - pad), 10 ** (hi + pad), max(2, (height - 4) // 2))
+    if len(yt) >= 2:
+        plt.yticks(yt, yl)
+    plt.xlabel("Ω (rad/s)")
     if title:
         plt.title(title)
-    return f"unbalance amplitude ({unit})"
+    return f"unbalance amplitude {'xy'[direction]} ({unit}, log)"
 
 
 def _legend(entries: Sequence[tuple[str, str]], mono: bool) -> str:
@@ -208,13 +223,12 @@ def bode_panels(freq: Freq, width: int, mono: bool, rows: int = PANEL_ROWS) -> l
             out.append(plt.build())
             plt.clf()
     if freq.unbalance is not None:
-        _reset(plt, width, rows + 4)
-        label = draw_unbalance(plt, freq, width=width, height=rows + 4, mono=mono)
-        out.append(f" {label}:   " + _legend([("x open", OPEN_COLOR), ("y open", "magenta"),
-                                             ("x closed", CLOSED_COLOR),
-                                             ("y closed", "green")], mono))
-        out.append(plt.build())
-        plt.clf()
+        for d in (0, 1):
+            _reset(plt, width, rows + 2)
+            label = draw_unbalance(plt, freq, d, width=width, height=rows + 2, mono=mono)
+            out.append(f" {label}:   " + _legend(loops, mono))
+            out.append(plt.build())
+            plt.clf()
     return out
 
 
@@ -281,10 +295,10 @@ def mpl_freq_figure(panel: FreqPanel, caption: str):
         u = f.unbalance
         ax = axes[k]
         for values, label, color in ((u.amplitude_open[0], "x open", "tab:red"),
-                                     (u.amplitude_open[1], "y open", "tab:pink"),
+                                     (u.amplitude_open[1], "y open", "tab:orange"),
                                      (u.amplitude_closed[0], "x closed", "tab:blue"),
-                                     (u.amplitude_closed[1], "y closed", "tab:green")):
-            ax.semilogx(u.speed, np.asarray(values) * 1e6, color=color, label=label)
+                                     (u.amplitude_closed[1], "y closed", "tab:cyan")):
+            ax.loglog(u.speed, np.asarray(values) * 1e6, color=color, label=label)
         ax.set_xlabel("Ω (rad/s)")
         ax.set_ylabel(f"unbalance amplitude (µm), m·e = {u.mass_eccentricity:g} kg·m")
         ax.grid(True, which="both", lw=0.3)
