@@ -42,7 +42,6 @@ ZERO_CHANNEL = 1e-10
 #: A local maximum is a resonance when it stands at least this far (0.1 dB) above the lower of
 #: the two valleys beside it.
 PROMINENCE = 10 ** (0.1 / 20)
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
 @dataclass(frozen=True)
@@ -99,7 +98,7 @@ class Unbalance:
 
     ``amplitude_open``/``amplitude_closed``: (2, N) — the x then y amplitude (m) at each speed;
     ``force``: (N,) the largest |K x| along the closed-loop orbit (N).  The peaks are refined
-    between the speeds of the grid (golden section), within its range.
+    between the speeds of the grid (:func:`_zoom_max`), within its range.
     """
 
     mass_eccentricity: float
@@ -273,33 +272,27 @@ def _dense_candidates(grid: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     return np.unique(np.concatenate([grid, *extra])) if extra else grid
 
 
-def _golden_max(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
-                iterations: int = 80) -> tuple[np.ndarray, np.ndarray]:
-    """The maxima of ``f`` in the brackets [a_k, b_k], all at once (golden section; ``f`` takes
-    an array of ω and returns one value each).  Returns (ω*, f(ω*))."""
+def _zoom_max(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
+              points: int = 65, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
+    """The maxima of ``f`` in the brackets [a_k, b_k], all at once: each round evaluates
+    ``points`` frequencies across every bracket and keeps the two intervals around the best
+    (the bracket shrinks 32× a round; about 6 rounds from a grid's spacing to ``rtol``, where
+    the peak's value is exact to ~1e-14: it is flat there).
+    ``f`` maps a (K, P) array of ω to the (K, P) values, row k for bracket k.  Returns
+    (ω*, f(ω*))."""
     a, b = np.array(a, dtype=float), np.array(b, dtype=float)
-    c = b - _GOLDEN * (b - a)
-    d = a + _GOLDEN * (b - a)
-    fc, fd = f(c), f(d)
-    for _ in range(iterations):
-        left = fc > fd                                 # the maximum is in [a, d]
-        b = np.where(left, d, b)
-        a = np.where(left, a, c)
-        new_c = b - _GOLDEN * (b - a)
-        new_d = a + _GOLDEN * (b - a)
-        c_next = np.where(left, new_c, d)
-        d_next = np.where(left, c, new_d)
-        fc_next = np.where(left, np.nan, fd)
-        fd_next = np.where(left, fc, np.nan)
-        need = np.concatenate([c_next[left], d_next[~left]])
-        vals = f(need) if len(need) else np.empty(0)
-        fc_next[left] = vals[:int(left.sum())]
-        fd_next[~left] = vals[int(left.sum()):]
-        c, d, fc, fd = c_next, d_next, fc_next, fd_next
-        if np.all(b - a <= 1e-13 * b):
+    t = np.linspace(0.0, 1.0, points)
+    rows = np.arange(len(a))
+    for _ in range(40):
+        W = a[:, None] + (b - a)[:, None] * t
+        k = np.nanargmax(f(W), axis=1)
+        lo = np.clip(k - 1, 0, points - 1)
+        hi = np.clip(k + 1, 0, points - 1)
+        a, b = W[rows, lo], W[rows, hi]
+        if np.all(b - a <= rtol * b):
             break
     x = 0.5 * (a + b)
-    return x, f(x)
+    return x, f(x[:, None])[:, 0]
 
 
 def _local_maxima(v: np.ndarray) -> list[int]:
@@ -339,38 +332,16 @@ def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
     idx = np.array([(i, j) for i, j, _, _ in found])
     a = np.array([lo for _, _, lo, _ in found])
     b = np.array([hi for _, _, _, hi in found])
-    w_star, m_star = _golden_max_channels(A, B, C, idx, a, b)
+
+    def mags(W: np.ndarray) -> np.ndarray:
+        K, P = W.shape
+        Gw, _ = frequency_response(A, B, C, W.ravel(), condition=False)
+        cols = np.arange(K * P).reshape(K, P)
+        return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], cols])
+
+    w_star, m_star = _zoom_max(mags, a, b)
     return [(int(i), int(j), float(w), float(mv))
             for (i, j), w, mv in zip(idx, w_star, m_star)]
-
-
-def _golden_max_channels(A, B, C, idx: np.ndarray, a: np.ndarray, b: np.ndarray
-                         ) -> tuple[np.ndarray, np.ndarray]:
-    """Golden section on |G_ij(jω)| for many (channel, bracket) pairs at once."""
-    a, b = a.astype(float).copy(), b.astype(float).copy()
-
-    def mags(w: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        Gw, _ = frequency_response(A, B, C, w, condition=False)
-        return np.abs(Gw[idx[rows, 0], idx[rows, 1], np.arange(len(w))])
-
-    rows = np.arange(len(a))
-    c = b - _GOLDEN * (b - a)
-    d = a + _GOLDEN * (b - a)
-    fc, fd = mags(c, rows), mags(d, rows)
-    for _ in range(100):
-        left = fc > fd
-        b = np.where(left, d, b)
-        a = np.where(left, a, c)
-        c_new = np.where(left, b - _GOLDEN * (b - a), d)
-        d_new = np.where(left, c, a + _GOLDEN * (b - a))
-        probe = np.where(left, c_new, d_new)
-        fp = mags(probe, rows)
-        fc, fd = np.where(left, fp, fd), np.where(left, fc, fp)
-        c, d = c_new, d_new
-        if np.all(b - a <= 1e-12 * b):
-            break
-    w = 0.5 * (a + b)
-    return w, mags(w, rows)
 
 
 def orbit_peak(U: np.ndarray) -> np.ndarray:
@@ -412,13 +383,14 @@ def unbalance_response(A: np.ndarray, B: np.ndarray, K: np.ndarray, me: float,
 def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
                  eigenvalues: np.ndarray) -> tuple[float, float]:
     """The largest value of f (an array function of ω) over the grid's range: the best of the
-    grid and the points packed around the modes, refined by golden section between its
+    grid and the points packed around the modes, refined (:func:`_zoom_max`) between its
     neighbours."""
     dense = _dense_candidates(grid, eigenvalues)
     v = f(dense)
     k = int(np.nanargmax(v))
     if 0 < k < len(dense) - 1:
-        w, fw = _golden_max(f, np.array([dense[k - 1]]), np.array([dense[k + 1]]))
+        w, fw = _zoom_max(lambda W: f(W.ravel()).reshape(W.shape),
+                          np.array([dense[k - 1]]), np.array([dense[k + 1]]))
         if fw[0] >= v[k]:
             return float(w[0]), float(fw[0])
     return float(dense[k]), float(v[k])
@@ -538,12 +510,11 @@ def freq(ctx: Context) -> Freq:
                         f"{poly_err:.1e} (relative): polynomial forms of {n} states lose "
                         f"digits; the frequency response is from the state-space solve")
 
-    def closed_at(i: int, j: int, w: float) -> float:
-        Gw, _ = frequency_response(Acl, B, C, np.array([w]), condition=False)
-        return float(np.abs(Gw[i, j, 0]))
-
+    at = np.array([w for _, _, w, _ in peaks_open])
+    G_at = frequency_response(Acl, B, C, at, condition=False)[0] if len(at) else None
     peaks = tuple(Peak(channel=names[i][j], output=i, input=j, omega=w, magnitude_open=mv,
-                       magnitude_closed=closed_at(i, j, w)) for i, j, w, mv in peaks_open)
+                       magnitude_closed=float(np.abs(G_at[i, j, k])))
+                  for k, (i, j, w, mv) in enumerate(peaks_open))
     closed_peaks = tuple(Peak(channel=names[i][j], output=i, input=j, omega=w,
                               magnitude_open=mv, magnitude_closed=mv)
                          for i, j, w, mv in peaks_closed)
