@@ -35,6 +35,3 @@ def summary(result: Any) -> str:
 def to_json(result: Any) -> dict[str, Any]:
     """``result`` as plain data (numbers, lists, strings) for the JSON document."""
     return result.to_json()                 # transitional
-
-
-from . import freq as _freq  # noqa: E402,F401  (registers FREQ's presenters)

@@ -312,6 +312,39 @@ def _local_maxima(v: np.ndarray) -> list[int]:
     return out
 
 
+#: The modal evaluator (for refining peaks only) is used while cond(V) stays below this.
+MODAL_CONDITION = 1e6
+
+
+def _evaluator(A: np.ndarray, B: np.ndarray, C: np.ndarray | None
+               ) -> Callable[[np.ndarray], np.ndarray]:
+    """ω (any shape) → G(jω) (p, m, *shape), for searching peaks: from the eigenvectors once,
+    G = (C V) diag(1/(jω − λ)) (V⁻¹ B), when V is well conditioned (O(n p m) a point, no
+    solve); otherwise :func:`frequency_response`.  The reported values are always recomputed
+    by :func:`frequency_response` at the frequencies found."""
+    def solved(w: np.ndarray) -> np.ndarray:
+        w = np.asarray(w, dtype=float)
+        G, _ = frequency_response(A, B, C, w.ravel(), condition=False)
+        return G.reshape(G.shape[:2] + w.shape)
+
+    try:
+        lam, V = np.linalg.eig(A)
+        if not np.linalg.cond(V) < MODAL_CONDITION:
+            return solved
+        left = (V if C is None else np.asarray(C, dtype=float) @ V)        # (p, n)
+        right = np.linalg.solve(V, B)                                    # (n, m)
+    except np.linalg.LinAlgError:
+        return solved
+
+    def modal(w: np.ndarray) -> np.ndarray:
+        w = np.asarray(w, dtype=float)
+        d = 1.0 / (1j * w[..., None] - lam)                              # (*shape, n)
+        G = (left * d[..., None, :]) @ right                               # (*shape, p, m)
+        return np.moveaxis(G, (-2, -1), (0, 1))
+
+    return modal
+
+
 def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
            eigenvalues: np.ndarray) -> list[tuple[int, int, float, float]]:
     """(i, j, ω, |G_ij|) of every resonance of C (sI − A)⁻¹ B within the grid's range."""
@@ -333,13 +366,16 @@ def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
     a = np.array([lo for _, _, lo, _ in found])
     b = np.array([hi for _, _, _, hi in found])
 
-    def mags(W: np.ndarray) -> np.ndarray:
-        K, P = W.shape
-        Gw, _ = frequency_response(A, B, C, W.ravel(), condition=False)
-        cols = np.arange(K * P).reshape(K, P)
-        return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], cols])
+    evaluate = _evaluator(A, B, C)
+    rows = np.arange(len(idx))[:, None]
 
-    w_star, m_star = _zoom_max(mags, a, b)
+    def mags(W: np.ndarray) -> np.ndarray:
+        Gw = evaluate(W)                                  # (p, m, K, P)
+        return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], rows, np.arange(W.shape[1])])
+
+    w_star, _ = _zoom_max(mags, a, b)
+    Gs, _ = frequency_response(A, B, C, w_star, condition=False)
+    m_star = np.abs(Gs[idx[:, 0], idx[:, 1], np.arange(len(w_star))])
     return [(int(i), int(j), float(w), float(mv))
             for (i, j), w, mv in zip(idx, w_star, m_star)]
 
@@ -555,19 +591,31 @@ def freq(ctx: Context) -> Freq:
         me = ub.mass_eccentricity
         amp_o, amp_c, force, _ = unbalance_response(A, B, K, me, speeds, xy)
 
+        ev = {"open": _evaluator(A, B, None), "closed": _evaluator(Acl, B, None)}
+        F = np.array([1.0, -1.0j])
+
+        def phasors(which: str, w: np.ndarray) -> np.ndarray:
+            G = ev[which](w)                                             # (n, 2, *shape)
+            return (G[:, 0] + G[:, 1] * F[1]) * (me * w ** 2)
+
         def amp(which: str, d: int) -> Callable[[np.ndarray], np.ndarray]:
-            def f(w: np.ndarray) -> np.ndarray:
-                o, c, _, _ = unbalance_response(A, B, K, me, w, xy)
-                return (o if which == "open" else c)[d]
-            return f
+            return lambda w: np.abs(phasors(which, w)[xy[d]])
 
         def force_at(w: np.ndarray) -> np.ndarray:
-            return unbalance_response(A, B, K, me, w, xy)[2]
+            X = phasors("closed", w)                                     # (n, *shape)
+            return orbit_peak(np.moveaxis(np.tensordot(K, X, axes=(1, 0)), 0, -1))
 
-        po = [_refined_max(amp("open", d), speeds, eig_open) for d in (0, 1)]
-        pc = [_refined_max(amp("closed", d), speeds, eig_closed) for d in (0, 1)]
-        fw, fpk = _refined_max(force_at, speeds, np.concatenate([eig_open, eig_closed]))
-        at_peak = tuple(float(amp("closed", d)(np.array([po[d][0]]))[0]) for d in (0, 1))
+        def exact(w: float) -> tuple[np.ndarray, np.ndarray, float]:
+            o, c, fo, _ = unbalance_response(A, B, K, me, np.array([w]), xy)
+            return o[:, 0], c[:, 0], float(fo[0])
+
+        po = [_refined_max(amp("open", d), speeds, eig_open)[0] for d in (0, 1)]
+        pc = [_refined_max(amp("closed", d), speeds, eig_closed)[0] for d in (0, 1)]
+        fw = _refined_max(force_at, speeds, np.concatenate([eig_open, eig_closed]))[0]
+        po = [(w, float(exact(w)[0][d])) for d, w in enumerate(po)]
+        pc = [(w, float(exact(w)[1][d])) for d, w in enumerate(pc)]
+        fpk = exact(fw)[2]
+        at_peak = tuple(float(exact(po[d][0])[1][d]) for d in (0, 1))
         unb = Unbalance(mass_eccentricity=me, speed=speeds, amplitude_open=amp_o,
                         amplitude_closed=amp_c, force=force,
                         peak_open=(po[0][1], po[1][1]), peak_open_speed=(po[0][0], po[1][0]),
