@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from thesis1.present.results import sections
 from thesis1 import load_models, run
 from thesis1.present.format import eng, fortran_e
 from thesis1.present.tables import (LISTING, RENDERERS, coefficient_lines, crate_lines,
@@ -30,7 +31,7 @@ def test_every_section_of_every_bundled_run_renders_in_both_looks():
     for model in load_models(MODELS_TOML):
         r = run(model)
         for stage in r.stages:
-            for section in r[stage].sections():
+            for section in sections(r[stage]):
                 for style in (LISTING, screen(60)):
                     lines = section_lines(section, style)
                     assert lines and all(isinstance(x, str) and "\n" not in x for x in lines)

@@ -8,6 +8,7 @@ import re
 import subprocess
 import sys
 
+from thesis1.present.results import summary
 from thesis1 import load_models, run
 from thesis1.cli import main
 from thesis1.present.text import run_text, text_report
@@ -45,7 +46,7 @@ def test_numerical_output_off_prints_each_results_own_summary(models):
     text = run_text(r, plots=False)
     for stage in STAGE_NAMES:
         if stage in r:
-            assert f" [{stage}]\n {r[stage].summary()}\n" in text
+            assert f" [{stage}]\n {summary(r[stage])}\n" in text
     assert "DYNAMIC MATRIX" not in text
 
 
