@@ -316,41 +316,50 @@ def _local_maxima(v: np.ndarray) -> list[int]:
 MODAL_CONDITION = 1e6
 
 
-def _evaluator(A: np.ndarray, B: np.ndarray, C: np.ndarray | None
-               ) -> Callable[[np.ndarray], np.ndarray]:
-    """ω (any shape) → G(jω) (p, m, *shape), for searching peaks: from the eigenvectors once,
-    G = (C V) diag(1/(jω − λ)) (V⁻¹ B), when V is well conditioned (O(n p m) a point, no
-    solve); otherwise :func:`frequency_response`.  The reported values are always recomputed
-    by :func:`frequency_response` at the frequencies found."""
-    def solved(w: np.ndarray) -> np.ndarray:
-        w = np.asarray(w, dtype=float)
-        G, _ = frequency_response(A, B, C, w.ravel(), condition=False)
-        return G.reshape(G.shape[:2] + w.shape)
-
+def _modal_form(A: np.ndarray, B: np.ndarray, C: np.ndarray | None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """(λ, C V, V⁻¹ B) of A = V diag(λ) V⁻¹, or None when V is not well conditioned
+    (cond V ≥ :data:`MODAL_CONDITION`: a defective or nearly defective A)."""
     try:
         lam, V = np.linalg.eig(A)
         if not np.linalg.cond(V) < MODAL_CONDITION:
-            return solved
-        left = (V if C is None else np.asarray(C, dtype=float) @ V)        # (p, n)
-        right = np.linalg.solve(V, B)                                    # (n, m)
+            return None
+        left = V if C is None else np.asarray(C, dtype=float) @ V          # (p, n)
+        return lam, left, np.linalg.solve(V, B)                          # (n, m)
     except np.linalg.LinAlgError:
+        return None
+
+
+def _evaluator(A: np.ndarray, B: np.ndarray, C: np.ndarray | None
+               ) -> Callable[[np.ndarray], np.ndarray]:
+    """ω (any shape) → G(jω) (p, m, *shape), for searching maxima: from the eigenvectors once,
+    G = (C V) diag(1/(jω − λ)) (V⁻¹ B), when V is well conditioned (no solve a point);
+    otherwise :func:`frequency_response`.  The values reported are always recomputed by
+    :func:`frequency_response` at the frequencies found."""
+    modal = _modal_form(A, B, C)
+    if modal is None:
+        def solved(w: np.ndarray) -> np.ndarray:
+            w = np.asarray(w, dtype=float)
+            G, _ = frequency_response(A, B, C, w.ravel(), condition=False)
+            return G.reshape(G.shape[:2] + w.shape)
         return solved
+    lam, left, right = modal
+    residues = left[:, None, :] * right.T[None, :, :]                      # (p, m, n)
 
-    def modal(w: np.ndarray) -> np.ndarray:
+    def evaluate(w: np.ndarray) -> np.ndarray:
         w = np.asarray(w, dtype=float)
-        d = 1.0 / (1j * w[..., None] - lam)                              # (*shape, n)
-        G = (left * d[..., None, :]) @ right                               # (*shape, p, m)
-        return np.moveaxis(G, (-2, -1), (0, 1))
+        d = 1.0 / (1j * w.reshape(-1)[:, None] - lam)                       # (N, n)
+        return (residues @ d.T).reshape(residues.shape[:2] + w.shape)
 
-    return modal
+    return evaluate
 
 
 def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
            eigenvalues: np.ndarray) -> list[tuple[int, int, float, float]]:
     """(i, j, ω, |G_ij|) of every resonance of C (sI − A)⁻¹ B within the grid's range."""
     dense = _dense_candidates(grid, eigenvalues)
-    G, _ = frequency_response(A, B, C, dense, condition=False)
-    mag = np.abs(G)
+    evaluate = _evaluator(A, B, C)
+    mag = np.abs(evaluate(dense))
     row_max = np.nanmax(mag, axis=(1, 2)) if mag.size else np.zeros(0)
     found = []
     for i in range(mag.shape[0]):
@@ -366,12 +375,18 @@ def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
     a = np.array([lo for _, _, lo, _ in found])
     b = np.array([hi for _, _, _, hi in found])
 
-    evaluate = _evaluator(A, B, C)
+    modal = _modal_form(A, B, C)
     rows = np.arange(len(idx))[:, None]
+    if modal is not None:                 # one channel a bracket: Σ_k r_k / (jω − λ_k)
+        lam, left, right = modal
+        residues = left[idx[:, 0]] * right[:, idx[:, 1]].T                 # (K, n)
 
-    def mags(W: np.ndarray) -> np.ndarray:
-        Gw = evaluate(W)                                  # (p, m, K, P)
-        return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], rows, np.arange(W.shape[1])])
+        def mags(W: np.ndarray) -> np.ndarray:
+            return np.abs((residues[:, None, :] / (1j * W[..., None] - lam)).sum(axis=-1))
+    else:
+        def mags(W: np.ndarray) -> np.ndarray:
+            Gw = evaluate(W)                                               # (p, m, K, P)
+            return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], rows, np.arange(W.shape[1])])
 
     w_star, _ = _zoom_max(mags, a, b)
     Gs, _ = frequency_response(A, B, C, w_star, condition=False)
