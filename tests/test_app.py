@@ -322,7 +322,8 @@ HEADINGS = {"ABMAT": "DYNAMIC MATRIX", "EIGEN": "EIGEN SOLUTION",
             "ATRA": "A-TFORMED MATRIX (A*T*AINV)",
             "SEIG": "COEFF. OF CHARACTERISTIC MATRIX(SYSTEM)", "DEIG": "DESIRED MATRIX",
             "GAIN": "TRANSFORMED GAIN MATRIX", "COE": "CLOSED LOOP MATRIX AFTER FEEDBACK(A+BK)",
-            "RUN2": "CLOSED LOOP STATES AFTER STATE FEEDBACK"}
+            "RUN2": "CLOSED LOOP STATES AFTER STATE FEEDBACK",
+            "FREQ": "CHARACTERISTIC EQUATION Δ(s) = |sI − A| (EQ. 3.18)"}
 
 
 @aio
@@ -343,8 +344,8 @@ async def test_n_and_p_walk_the_stages_of_the_model():
             await pilot.press("p")
             await pilot.pause()
             assert bar.current == name
-        await pilot.press("left")            # ← before ABMAT goes round to RUN2
-        assert bar.current == "RUN2"
+        await pilot.press("left")            # ← before ABMAT goes round to FREQ
+        assert bar.current == "FREQ"
         await pilot.press("right")
         assert bar.current == "ABMAT"
 
@@ -405,7 +406,7 @@ async def test_run_stages_draw_their_panels():
         await pilot.pause()
         plots = list(app.screen.query(TracePlot))
         assert [p.panel for p in plots][:2] == ["displacement", "velocity"]
-        await pilot.press("p", "p", "p")     # RUN2: also the control effort
+        await pilot.press("p", "p", "p", "p")     # RUN2 (before FREQ): also the control effort
         await pilot.pause()
         plots = list(app.screen.query(TracePlot))
         assert "effort" in [p.panel for p in plots]
