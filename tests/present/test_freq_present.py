@@ -166,3 +166,34 @@ def test_thesis1_figures_draw_freq_in_text_and_svg(models):
     pytest.importorskip("matplotlib")
     svg = F.figure_svg(fig)
     assert "ω (rad/s)" in svg and "dB re 1 m/N" in svg and "closed loop" in svg
+
+
+def test_the_app_shows_freq_with_its_figures():
+    pytest.importorskip("textual")
+    import asyncio
+
+    from textual.widgets import Static
+
+    from thesis1.app.main import Thesis1App
+    from thesis1.app.stage_bar import StageBar
+    from thesis1.app.stage_view import StageView
+    from thesis1.models import load_models
+
+    from thesis_data import MODELS_TOML
+
+    async def main():
+        app = Thesis1App(str(MODELS_TOML), load_models(MODELS_TOML), model_name="III")
+        async with app.run_test(size=(120, 40)) as pilot:
+            for _ in range(100):
+                await pilot.pause(0.05)
+                if app.screen.query(StageView).first().run is not None:
+                    break
+            await pilot.press("left")                   # ← from ABMAT: the last stage
+            await pilot.pause(0.2)
+            assert app.screen.query_one(StageBar).current == "FREQ"
+            view = app.screen.query_one(StageView)
+            texts = "\n".join(str(w.render()) for w in view.query(Static))
+            assert "TRANSFER FUNCTIONS" in texts
+            assert "ω (rad/s)" in texts and "|T11 (x/U_x)| (dB re 1 m/N)" in texts
+
+    asyncio.run(main())
