@@ -269,7 +269,7 @@ def test_a_pole_on_the_axis_is_reported_not_silent():
     assert np.all(np.isnan(f.open_loop[:, :, 1]))
     assert np.all(np.isfinite(f.open_loop[:, :, [0, 2]]))
     assert any("ill-conditioned at ω = 1 rad/s" in w and "singular" in w for w in f.warnings)
-    assert any("open loop is not asymptotically stable" in w for w in f.warnings)
+    assert any("open loop is not asymptotically stable" in n for n in f.notes)
 
 
 def test_a_coarse_model_grid_says_it_steps_over_the_peak():

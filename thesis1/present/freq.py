@@ -186,7 +186,8 @@ def freq_sections(result: Freq) -> list[Section]:
     if result.unbalance is not None:
         out.append(Section("UNBALANCE RESPONSE (STEADY-STATE ORBIT)", _unbalance_text(result),
                            Kind.TEXT))
-    return out + [Section.warning(w) for w in result.warnings]
+    return out + [Section.note(n) for n in result.notes] + \
+        [Section.warning(w) for w in result.warnings]
 
 
 @summary.register
@@ -233,6 +234,7 @@ def freq_json(result: Freq) -> dict[str, Any]:
         "condition": {"open": result.condition_open, "closed": result.condition_closed},
         "polynomial_error": result.polynomial_error,
         "grid": result.grid,
+        "notes": list(result.notes), "warnings": list(result.warnings),
     }
     ct = result.cross_terms
     if ct is not None:

@@ -145,6 +145,7 @@ class Freq:
     cross_terms: CrossTerms | None = None
     unbalance: Unbalance | None = None
     warnings: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()              # what the reader should know, not a failure
 
 
 # -- the numerics ----------------------------------------------------------------------------
@@ -590,9 +591,14 @@ def freq(ctx: Context) -> Freq:
                                 f"{20 * math.log10(p.magnitude_open / best):.1f} dB (the "
                                 f"peak in PEAKS is refined; give more points)")
                 break
+    notes: list[str] = []
     if not _stable(eig_open):
-        warnings.append("FREQ: the open loop is not asymptotically stable: its G(jω) is not "
-                        "a steady-state response (nor is the open-loop unbalance orbit)")
+        notes.append("the open loop is not asymptotically stable: its G(jω) is not a "
+                     "steady-state response (the closed loop's is what the loop delivers)")
+        if getattr(ctx.model, "unbalance", None) is not None:
+            warnings.append("FREQ: the open loop is not asymptotically stable: it has no "
+                            "steady unbalance orbit (amplitude_open is G(jΩ)'s, not a "
+                            "response)")
     if not _stable(eig_closed):
         warnings.append("FREQ: the closed loop is not asymptotically stable: its G(jω) is "
                         "not a steady-state response")
@@ -652,4 +658,4 @@ def freq(ctx: Context) -> Freq:
                                  float(grid[int(np.argmax(cond_closed))])),
                 polynomial_error=poly_err, grid=kind,
                 cross_terms=_cross_terms(ctx, grid, G_open), unbalance=unb,
-                warnings=tuple(warnings))
+                warnings=tuple(warnings), notes=tuple(notes))
