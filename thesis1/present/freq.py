@@ -172,7 +172,7 @@ def freq_sections(result: Freq) -> list[Section]:
             "peak added" if result.grid == "default" else "the model's freq")
     out.append(Section("FREQUENCY RESPONSE", (
         f"{len(result.omega)} frequencies, {_g(result.omega[0], 5)}–{_g(result.omega[-1], 5)} "
-        f"rad/s ({grid}); one batched solve per loop; condition of jωI − A at most "
+        f"rad/s ({grid}); one batched inverse per loop; condition κ₁ of jωI − A at most "
         f"{result.condition_open:.2g} (open), {result.condition_closed:.2g} (closed); "
         f"N_ij/Δ reproduce G to {result.polynomial_error:.1e}"), Kind.TEXT))
     if result.peaks:
