@@ -336,3 +336,18 @@ def test_proof_model_iii_json_within_1e_8_of_numpy(tmp_path):
         th = np.linspace(0, 2 * np.pi, 200001)
         direct_peak = np.max(np.linalg.norm(np.real(np.outer(np.exp(1j * th), K @ Xv)), axis=1))
         assert u["force_peak"] == pytest.approx(direct_peak, rel=1e-8)
+
+
+def test_default_grid_survives_extreme_modes():
+    lo, hi, points = freq_module.default_grid(np.array([1e-300, 0.0, 1.0, 1e200, np.inf]))
+    assert (lo, hi) == (pytest.approx(0.1), pytest.approx(1e201))
+    assert points == freq_module.MAX_DEFAULT_POINTS
+    assert freq_module.default_grid(np.zeros(3)) == (0.01, 100.0, 401)
+
+
+def test_reduction_db_of_zero_and_non_finite_magnitudes():
+    Peak = freq_module.Peak
+    assert Peak("T11", 0, 0, 1.0, 0.0, 1.0).reduction_db == -math.inf
+    assert Peak("T11", 0, 0, 1.0, 1.0, 0.0).reduction_db == math.inf
+    assert math.isnan(Peak("T11", 0, 0, 1.0, math.inf, 1.0).reduction_db)
+    assert Peak("T11", 0, 0, 1.0, 10.0, 1.0).reduction_db == pytest.approx(20.0)

@@ -28,7 +28,8 @@ from .gain import Gain
 
 __all__ = ["Freq", "Channel", "Peak", "CrossTerms", "Unbalance", "freq", "frequency_response",
            "default_grid", "channel_name", "transfer_numerators", "magnitude", "phase_deg", "orbit_peak",
-           "unbalance_response", "COND_WARNING", "POINTS_PER_DECADE", "MIN_POINTS"]
+           "unbalance_response", "COND_WARNING", "POINTS_PER_DECADE", "MIN_POINTS",
+           "MAX_DEFAULT_POINTS"]
 
 #: A solve of condition κ loses about log10(κ) digits; beyond this, FREQ warns (≤ 6 digits
 #: left of G relative to its largest entry at that frequency).
@@ -36,6 +37,8 @@ COND_WARNING = 1e10
 #: The default grid: this many points a decade, at least :data:`MIN_POINTS`.
 POINTS_PER_DECADE = 100
 MIN_POINTS = 200
+#: ... and at most this many (modes 30 decades apart get 133 points a decade).
+MAX_DEFAULT_POINTS = 4000
 #: A channel whose largest magnitude is below this fraction of its output row's is taken as
 #: structurally zero (a cross term that vanishes): it has no resonance.
 ZERO_CHANNEL = 1e-10
@@ -71,9 +74,13 @@ class Peak:
     @property
     def reduction_db(self) -> float:
         """How many dB the feedback removes at the peak: 20 log10(|G_open| / |G_closed|)."""
-        if self.magnitude_closed == 0:
-            return math.inf
-        return 20.0 * math.log10(self.magnitude_open / self.magnitude_closed)
+        o, c = self.magnitude_open, self.magnitude_closed
+        if not (math.isfinite(o) and math.isfinite(c)) or (o == 0 and c == 0):
+            return math.nan
+        if c == 0 or o == 0:
+            return math.inf if c == 0 else -math.inf
+        with np.errstate(all="ignore"):
+            return float(20.0 * (np.log10(o) - np.log10(c)))
 
 
 @dataclass(frozen=True)
@@ -250,13 +257,16 @@ def _horner(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
 
 def default_grid(eigenvalues: np.ndarray) -> tuple[float, float, int]:
     """A decade below the slowest mode to a decade above the fastest (|λ|, open and closed
-    loop), :data:`POINTS_PER_DECADE` a decade, at least :data:`MIN_POINTS`."""
+    loop; zero and beyond 1e±290 left out), :data:`POINTS_PER_DECADE` a decade, at least
+    :data:`MIN_POINTS`, at most :data:`MAX_DEFAULT_POINTS`."""
     r = np.abs(np.asarray(eigenvalues))
-    r = r[np.isfinite(r) & (r > 0)]
+    r = r[np.isfinite(r) & (r > 1e-290) & (r < 1e290)]
     lo, hi = (float(r.min()) / 10.0, float(r.max()) * 10.0) if len(r) else (0.01, 100.0)
     if hi <= lo * 10:
         lo, hi = lo / 3.0, hi * 3.0
-    points = max(MIN_POINTS, int(math.ceil(POINTS_PER_DECADE * math.log10(hi / lo))) + 1)
+    decades = math.log10(hi) - math.log10(lo)
+    points = min(MAX_DEFAULT_POINTS,
+                 max(MIN_POINTS, int(math.ceil(POINTS_PER_DECADE * decades)) + 1))
     return lo, hi, points
 
 
@@ -506,6 +516,16 @@ def _stable(eigenvalues: np.ndarray) -> bool:
 
 
 def freq(ctx: Context) -> Freq:
+    """FREQ (:func:`_freq`); arithmetic that cannot be done in doubles (a system at the edge
+    of the floats) stops the run with a :class:`StageError` naming it, never a traceback."""
+    try:
+        return _freq(ctx)
+    except (ValueError, ZeroDivisionError, OverflowError, FloatingPointError) as e:
+        raise StageError(f"the frequency response cannot be computed in double precision "
+                         f"({type(e).__name__}: {e})") from None
+
+
+def _freq(ctx: Context) -> Freq:
     """FREQ: G(jω) open and closed loop on a log grid, T_ij, Δ(s), the resonances and, for a
     rotor with ``unbalance``, the unbalance response (eq. 3.17–3.23, §3.2.1).
 
