@@ -612,6 +612,10 @@ def _freq(ctx: Context) -> Freq:
                                 f"peak in PEAKS is refined; give more points)")
                 break
     notes: list[str] = []
+    if "OBS" in ctx:
+        notes.append("with the observer the closed loop from v to y is the same "
+                     "C(sI − A − BK)⁻¹B: the estimation error is not excited by v (the "
+                     "separation of §2.1), so its poles do not appear here")
     if not _stable(eig_open):
         notes.append("the open loop is not asymptotically stable: its G(jω) is not a "
                      "steady-state response (the closed loop's is what the loop delivers)")
