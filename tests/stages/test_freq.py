@@ -351,3 +351,17 @@ def test_reduction_db_of_zero_and_non_finite_magnitudes():
     assert Peak("T11", 0, 0, 1.0, 1.0, 0.0).reduction_db == math.inf
     assert math.isnan(Peak("T11", 0, 0, 1.0, math.inf, 1.0).reduction_db)
     assert Peak("T11", 0, 0, 1.0, 10.0, 1.0).reduction_db == pytest.approx(20.0)
+
+
+def test_with_an_observer_v_to_y_is_the_state_feedback_loop(models):
+    """x̂' = A x̂ + B u + L (y − C x̂), u = K x̂ + v: the 2n loop from v to y equals FREQ's
+    C (sI − A − BK)⁻¹ B (the note's claim), solved directly."""
+    r = run(models["III-sensors"])
+    f = r["FREQ"]
+    A, B, C = r.system.A, r.system.B, r.system.C
+    K, L = r["GAIN"].K, r["OBS"].L
+    big = np.block([[A, B @ K], [L @ C, A + B @ K - L @ C]])
+    G = direct(big, np.vstack([B, B]), np.hstack([C, np.zeros_like(C)]), f.omega)
+    scale = np.abs(G).max(axis=(0, 1))
+    assert np.all(np.abs(f.closed_loop - G) <= 1e-9 * scale)
+    assert any("separation" in n for n in f.notes)
