@@ -20,19 +20,26 @@ Plain module: no Textual import.
 
 from __future__ import annotations
 
+import contextlib
+import difflib
 import os
+import re
+import stat
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Mapping, Sequence
 
 import tomlkit
 from tomlkit.items import AoT, Array, InlineTable, Item, Table
 
-from ..io import atomic_write
+from ..io import atomic_write, create_new
 from .errors import ModelError
 from .load import Model, build_model, decode_models, parse_models, read_models_bytes
 from .schema import DEFAULTS, EXCLUSIVE, FIELD, Field, parse_pole
 
-__all__ = ["updated_text", "save_models", "new_document", "write_keeping_mode"]
+__all__ = ["updated_text", "save_models", "new_document", "write_keeping_mode", "Edit",
+           "Conflict", "SaveConflict", "Saved", "save_edits", "edited_keys", "remove_leftovers",
+           "write_keeping_owner"]
 
 
 def _same(old: Any, new: Any) -> bool:
@@ -344,3 +351,420 @@ def save_models(source: str | Path | None, models: Sequence[Model],
     except OSError as e:
         raise ModelError(f"cannot write: {e.strerror or e}", path=str(dest)) from None
     return dest
+
+
+# -- saving an app session: only what was edited, into the file as it is now ----------------
+
+#: How a killed save's temporary file is named (``atomic_write``'s: ``.m.toml.<hex>.tmp``).
+def _leftover_pattern(path: Path) -> "re.Pattern[str]":
+    return re.compile(re.escape(f".{path.name}.") + r"[0-9a-f]{8,32}\.tmp")
+
+
+@dataclass(frozen=True)
+class Edit:
+    """One model of an app session, to be saved.
+
+    ``base`` is the model as the file had it when it was loaded (or last saved); None for a
+    model the file did not hold.  ``mine`` is the model now.  ``typed`` holds, for a key the
+    user typed a value for, the TOML text of that value as typed (``6e5``, ``-1``,
+    ``[-2, -1, "-1+1j", "-1-1j"]``): it is written as it stands when it means the value.
+    """
+
+    base: Model | None
+    mine: Model
+    typed: Mapping[str, str] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return self.mine.name
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """An edited key that another program changed in the file too since it was loaded."""
+
+    model: str
+    key: str
+    base: Any
+    mine: Any
+    theirs: Any
+
+
+class SaveConflict(Exception):
+    """Saving would overwrite changes made to the file since it was loaded: ``conflicts``."""
+
+    def __init__(self, conflicts: Sequence[Conflict]) -> None:
+        super().__init__(f"{len(conflicts)} edited value(s) also changed in the file")
+        self.conflicts = tuple(conflicts)
+
+
+@dataclass(frozen=True)
+class Saved:
+    """What :func:`save_edits` did: the file written, which keys of which models it wrote
+    (``written``: (model, keys)), the models appended, and every model the file now holds
+    (``models``, by name: the session's new saved copies)."""
+
+    path: Path
+    written: tuple[tuple[str, tuple[str, ...]], ...]
+    appended: tuple[str, ...]
+    models: Mapping[str, Model]
+
+    def summary(self) -> str:
+        """One line naming what was written: ``III (viscosity, mass); IV (method)``."""
+        parts = [f"{name} ({', '.join(keys)})" for name, keys in self.written]
+        parts += [f"{name} (new)" for name in self.appended]
+        return "; ".join(parts) if parts else "nothing (the file already had every edit)"
+
+
+def _group_of(key: str) -> tuple[str, ...]:
+    for group in EXCLUSIVE:
+        if key in group:
+            return group
+    return (key,)
+
+
+def _slot(data: Mapping[str, Any], key: str) -> Any:
+    """What ``data`` says for ``key``'s exclusive group: (the key used, its value), or None."""
+    for k in _group_of(key):
+        if k in data:
+            return (k, data[k])
+    return None
+
+
+def _key_name(data: Mapping[str, Any], key: str) -> str:
+    """The key of ``key``'s group that ``data`` uses (``specs`` for the poles group of a
+    model given by specifications), or ``key``."""
+    now = _slot(data, key)
+    return now[0] if now is not None else key
+
+
+def edited_keys(base: Model, mine: Model) -> tuple[str, ...]:
+    """The model keys (one per exclusive group: ``poles`` for poles/pole_sets/specs) whose
+    values differ between ``base`` and ``mine``, in the schema's order."""
+    a, b = base.to_dict(), mine.to_dict()
+    out: list[str] = []
+    for f in FIELD.values():
+        key = _group_of(f.key)[0]
+        if key in out or f.key != key:
+            continue
+        if _slot(a, key) != _slot(b, key):
+            out.append(key)
+    return tuple(out)
+
+
+def _table_view(table: Any, index: int) -> dict[str, Any]:
+    """What a ``[[model]]`` table says, as :meth:`Model.to_dict` would (its plain data when
+    it does not validate on its own)."""
+    read = _as_read(table, index)
+    if read is not None:
+        return read
+    plain = _plain(table)
+    return dict(plain) if isinstance(plain, dict) else {}
+
+
+def _literal(text: str | None, value: Any) -> Any:
+    """The tomlkit item of ``text`` (what the user typed) when it means ``value``, else None."""
+    if not text:
+        return None
+    try:
+        item = tomlkit.parse(f"x = {text}\n")["x"]
+    except Exception:
+        return None
+    return item if _same(_plain(item), value) else None
+
+
+def _update_typed(container: Any, key: Any, new: Any, typed: Any) -> None:
+    """``_update``, but a leaf that changes is written as ``typed`` has it (same shape)."""
+    old = container.item(key) if isinstance(container, (Table, InlineTable)) else container[key]
+    if typed is None:
+        _update(container, key, new, FIELD.get(key) if isinstance(key, str) else None)
+        return
+    if _same(_plain(old), new):
+        return
+    if isinstance(old, Array) and isinstance(new, list) and isinstance(typed, Array) \
+            and len(typed) == len(new):
+        for i, value in enumerate(new[: len(old)]):
+            _update_typed(old, i, value, typed[i])
+        while len(old) > len(new):
+            del old[len(old) - 1]
+        for i in range(len(old), len(new)):
+            old.append(typed[i])
+        return
+    container[key] = typed
+    _keep_comment_column(container, key, old)
+
+
+def _write_key(table: Any, key: str, mine: dict[str, Any], typed: Mapping[str, str]) -> None:
+    """Write ``mine``'s value of ``key`` (its exclusive group) into ``table``."""
+    group = _group_of(key)
+    now = _slot(mine, key)
+    present = [k for k in group if k in table]
+    if now is None:                                    # the model leaves it out now
+        spec = FIELD.get(key)
+        for k in present:
+            if spec is not None and spec.kind in ("choice", "bool") and spec.default is not None:
+                _update(table, k, spec.default, spec)
+            else:
+                del table[k]
+        return
+    k, value = now
+    if k == "poles" and "pole_sets" in table:
+        k, value = "pole_sets", [value]                # one set, written as the file did
+        typed = {**typed, "pole_sets": f"[{typed['poles']}]"} if "poles" in typed else typed
+    item = _literal(typed.get(k), value)
+    if k in table:
+        for other in [o for o in present if o != k]:
+            del table[other]
+        _update_typed(table, k, value, item)
+    elif present:
+        _put_in_place_of(table, present[0], k, item if item is not None else _toml_value(value))
+        for other in present[1:]:
+            del table[other]
+    else:
+        table[k] = item if item is not None else _toml_value(value)
+
+
+def _endings(original: str, out: str) -> str:
+    """``out`` with the line endings of ``original`` kept: a line that was there keeps its
+    own ending (mixed endings stay mixed); a new line gets the ending of the line it
+    replaces, else the file's most common one."""
+    old_lines = original.splitlines(keepends=True)
+    if not any(line.endswith("\r\n") for line in old_lines):
+        return out
+    crlf = sum(line.endswith("\r\n") for line in old_lines)
+    common = "\r\n" if crlf * 2 >= len(old_lines) else "\n"
+    bare = [line.rstrip("\r\n") for line in old_lines]
+    new_lines = out.splitlines(keepends=True)
+    new_bare = [line.rstrip("\r\n") for line in new_lines]
+
+    def ending(line: str, fallback: str) -> str:
+        if line.endswith("\r\n"):
+            return "\r\n"
+        if line.endswith("\n"):
+            return fallback if fallback else "\n"
+        return ""
+
+    result: list[str] = []
+    matcher = difflib.SequenceMatcher(None, bare, new_bare, autojunk=False)
+    for op, i1, i2, j1, j2 in matcher.get_opcodes():
+        for j in range(j1, j2):
+            if op == "equal":
+                src = old_lines[i1 + (j - j1)]
+                end = src[len(bare[i1 + (j - j1)]):] or common
+                if not new_lines[j].endswith(("\n", "\r")):
+                    end = ""
+            else:
+                i = i1 + (j - j1)
+                near = old_lines[i] if i < i2 else None
+                end = ending(near, "") if near is not None and near.endswith("\n") else common
+                if not new_lines[j].endswith(("\n", "\r")):
+                    end = ""
+            result.append(new_bare[j] + end)
+    return "".join(result)
+
+
+def remove_leftovers(path: str | Path) -> list[Path]:
+    """Delete what a killed save left beside ``path`` (``.m.toml.<hex>.tmp``); the paths
+    removed."""
+    path = Path(os.path.realpath(path))
+    pattern = _leftover_pattern(path)
+    removed = []
+    try:
+        entries = list(path.parent.iterdir())
+    except OSError:
+        return removed
+    for entry in entries:
+        if pattern.fullmatch(entry.name) and entry.is_file() and not entry.is_symlink():
+            with contextlib.suppress(OSError):
+                entry.unlink()
+                removed.append(entry)
+    return removed
+
+
+def _refuse_unwritable(path: Path) -> None:
+    """One line when ``path`` (an existing file) must not be written: read-only by its mode
+    (0444 — even for root), or not writable for this user."""
+    st = os.stat(path)
+    mode = stat.S_IMODE(st.st_mode)
+    if not mode & 0o222:
+        raise ModelError(f"is read-only (mode {mode:04o}): not written", path=str(path))
+    if not os.access(path, os.W_OK):
+        raise ModelError("is not writable for this user: not written", path=str(path))
+
+
+def write_keeping_owner(path: str | Path, data: bytes) -> Path:
+    """Replace ``path`` by ``data``, keeping its mode, owner and group.
+
+    Atomic (a temporary file beside it, then a rename) when the folder takes a new file and
+    the owner can be kept; otherwise the file is rewritten in place (its inode, so its owner
+    and mode, stay).  A symbolic link is followed.  Returns the path written.
+    """
+    real = Path(os.path.realpath(path))
+    try:
+        old = os.stat(real)
+    except FileNotFoundError:
+        old = None
+    if old is None:
+        atomic_write(real, data, durable=True)
+        return real
+    can_chown = os.geteuid() == 0 if hasattr(os, "geteuid") else False
+    mine = hasattr(os, "geteuid") and old.st_uid == os.geteuid()
+    if (mine or can_chown) and os.access(real.parent, os.W_OK | os.X_OK):
+        while True:
+            tmp = real.parent / f".{real.name}.{os.urandom(6).hex()}.tmp"
+            try:
+                fd = create_new(tmp)
+                break
+            except FileExistsError:                 # pragma: no cover - 48 random bits
+                continue
+        try:
+            with os.fdopen(fd, "wb") as f:
+                os.fchmod(f.fileno(), stat.S_IMODE(old.st_mode))
+                with contextlib.suppress(OSError):
+                    os.fchown(f.fileno(), old.st_uid if can_chown else -1, old.st_gid)
+                f.write(data)
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, real)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            raise
+        return real
+    with open(real, "r+b") as f:                        # someone else's file: in place
+        f.write(data)
+        f.truncate()
+        f.flush()
+        os.fsync(f.fileno())
+    return real
+
+
+def _parse(text: str, source: Path) -> Any:
+    try:
+        doc = tomlkit.parse(text)
+    except Exception as e:  # tomlkit's ParseError and friends
+        raise ModelError(f"TOML syntax error: {e}", path=str(source)) from None
+    tables = doc.get("model")
+    if tables is not None and not isinstance(tables, AoT):
+        raise ModelError("expected [[model]] tables (an array of tables)", path=str(source),
+                         field="model")
+    return doc
+
+
+def _model_tables(text: str, source: Path) -> list[Any]:
+    return list(_parse(text, source).get("model") or [])
+
+
+def save_edits(path: str | Path, edits: Sequence[Edit], target: str | Path | None = None,
+               resolve: Mapping[tuple[str, str], str] | None = None) -> Saved:
+    """Save an app session into the models file ``path`` as it is *now*.
+
+    The file is read again; of each model only the keys edited in the app (``base`` → ``mine``)
+    are written into that text, the rest of it (other models, keys changed by another editor,
+    comments, spelling, line endings) stays byte for byte.  A key that was edited and that the
+    file also changed since it was loaded is a :class:`Conflict`: unless ``resolve`` maps
+    (model, key) to ``"mine"`` or ``"theirs"``, :class:`SaveConflict` is raised and nothing is
+    written.  ``target`` (another file) gets the same text; ``path`` is left as it is.
+
+    Raises :class:`ModelError` (one line naming the file) when the file cannot be read,
+    parsed or written — a read-only file (mode 0444) is refused, never replaced.
+    """
+    resolve = dict(resolve or {})
+    source = Path(path)
+    dest = Path(target) if target is not None else source
+    if dest.is_dir():
+        raise ModelError("is a directory, not a models file", path=str(dest))
+    if dest.exists() and not dest.is_file():
+        raise ModelError("is not a regular file; nothing was written", path=str(dest))
+    if dest.exists():
+        _refuse_unwritable(dest)
+    if source.exists():
+        data = read_models_bytes(source)
+        bom = data.startswith(b"\xef\xbb\xbf")
+        text = decode_models(data, str(source))
+        raw = (data[3:] if bom else data).decode("utf-8")     # its own line endings
+    else:
+        bom, text, raw = False, "", ""
+    names = {str(t.get("name")) for t in _model_tables(text, source)}
+    if text and not text.endswith("\n") and any(e.name not in names for e in edits
+                                                 if e.base is None or e.base != e.mine):
+        # A model will be appended to a file without a final newline: it starts a line of
+        # its own (the last line gets the file's line ending).
+        text += "\n"
+    doc = _parse(text, source)
+    tables = doc.get("model")
+    if tables is None:
+        tables = tomlkit.aot()
+        doc["model"] = tables
+    by_name = {str(t.get("name")): (i, t) for i, t in enumerate(tables)}
+    conflicts: list[Conflict] = []
+    plan: list[tuple[Any, dict[str, Any], list[str], Edit]] = []
+    appended: list[Edit] = []
+    for edit in edits:
+        if edit.name not in by_name:
+            if edit.base is None or edit.base != edit.mine:
+                appended.append(edit)
+            continue
+        if edit.base is None:
+            continue                  # a model of another file, already in this one: kept
+        keys = list(edited_keys(edit.base, edit.mine))
+        if not keys:
+            continue
+        index, table = by_name[edit.name]
+        theirs = _table_view(table, index)
+        base, mine = edit.base.to_dict(), edit.mine.to_dict()
+        write = []
+        for key in keys:
+            t, b, m = _slot(theirs, key), _slot(base, key), _slot(mine, key)
+            if t == m:
+                continue                                   # the file already says it
+            if t != b:
+                choice = resolve.get((edit.name, key))
+                if choice is None:
+                    conflicts.append(Conflict(edit.name, key, b and b[1], m and m[1],
+                                              t and t[1]))
+                    continue
+                if choice == "theirs":
+                    continue
+            write.append(key)
+        if write:
+            plan.append((table, mine, write, edit))
+    if conflicts:
+        raise SaveConflict(conflicts)
+    for table, mine, keys, edit in plan:
+        for key in keys:
+            _write_key(table, key, mine, edit.typed)
+    for edit in appended:
+        t = tomlkit.table()
+        for key, value in edit.mine.to_dict().items():
+            t[key] = _literal(edit.typed.get(key), value) or _toml_value(value)
+        tables.append(t)
+    out = tomlkit.dumps(doc)
+    out = _endings(raw, out) if raw else out
+    try:
+        loaded = {m.name: m for m in parse_models(out, str(dest))}
+    except ModelError as e:
+        raise ModelError(f"the written file would not load ({e}); nothing was written",
+                         path=str(dest)) from None
+    for table, mine, keys, edit in plan:
+        back = loaded.get(edit.name)
+        want = back is not None and all(_slot(back.to_dict(), k) == _slot(mine, k)
+                                        for k in keys)
+        if not want:
+            raise ModelError("the written file would not load back to the same parameters "
+                             "(nothing was written)", path=str(dest), model=edit.name)
+    for edit in appended:
+        if loaded.get(edit.name) != edit.mine:
+            raise ModelError("the written file would not load back to the same parameters "
+                             "(nothing was written)", path=str(dest), model=edit.name)
+    written = tuple((edit.name, tuple(_key_name(mine, k) for k in keys))
+                    for _, mine, keys, edit in plan)
+    payload = (b"\xef\xbb\xbf" if bom else b"") + out.encode("utf-8")
+    if out != raw or dest != source:
+        try:
+            real = write_keeping_owner(dest, payload)
+        except OSError as e:
+            raise ModelError(f"cannot write: {e.strerror or e}", path=str(dest)) from None
+    else:
+        real = Path(os.path.realpath(dest))
+    return Saved(real, written, tuple(e.name for e in appended), loaded)
