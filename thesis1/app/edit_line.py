@@ -4,7 +4,7 @@ being typed, and the reason it was refused."""
 from __future__ import annotations
 
 from rich.text import Text
-from textual import events, on
+from textual import on
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
@@ -18,9 +18,8 @@ from .inter import MenuRow
 class EditLine(Vertical):
     """Shown while a parameter is edited.  Enter submits, escape gives up.
 
-    The screen feeds it keys one at a time, in the order they came (:meth:`type_key`), so that
-    keys typed faster than the app redraws — a paste, a burst from tmux — land where they were
-    meant to: the value typed replaces the old one, which is selected when the edit starts.
+    The input has the focus while editing: the value typed replaces the old one, which is
+    selected when the edit starts.
     """
 
     DEFAULT_CSS = """
@@ -80,7 +79,6 @@ class EditLine(Vertical):
         inp.value = row.edit_text
         inp.selection = Selection(0, len(row.edit_text))
         self.add_class("-active")
-        inp.focus()
 
     def refuse(self, reason: str | None) -> None:
         """Show why the value was refused (the old value stays), or clear it."""
@@ -99,24 +97,6 @@ class EditLine(Vertical):
     def stop(self) -> None:
         self.remove_class("-active")
         self.row = None
-
-    async def type_key(self, event: events.Key) -> bool:
-        """Apply one key to the value now (not through the message queue); True when it is an
-        editing key (a character, backspace, delete, ←, →, home, end …)."""
-        inp = self.input
-        if event.is_printable and event.character is not None:
-            selection = inp.selection
-            if selection.is_empty:
-                inp.insert_text_at_cursor(event.character)
-            else:
-                inp.replace(event.character, *selection)
-            return True
-        for binding in inp._bindings.key_to_bindings.get(event.key, ()):
-            if binding.action in ("submit",):
-                return False
-            await inp.run_action(binding.action)
-            return True
-        return False
 
     @on(Input.Submitted)
     def _submitted(self, event: Input.Submitted) -> None:

@@ -15,22 +15,31 @@ from textual.widgets import Static
 from .dialog import Dialog
 
 
-def binding_rows(app: App, nodes: Iterable[DOMNode]) -> list[tuple[str, str]]:
-    """(keys, what they do) for every described binding of ``nodes``, in their order.
+def own_bindings(node: DOMNode) -> list[Binding]:
+    """The bindings thesis1 itself gives ``node``: the ``BINDINGS`` of its classes that are
+    thesis1's (never Textual's own, such as "Focus Previous" or "Copy selected text"), the
+    class's own first, in their order."""
+    out: list[Binding] = []
+    for cls in type(node).__mro__:
+        if not cls.__module__.startswith("thesis1."):
+            continue
+        for b in cls.__dict__.get("BINDINGS", []):
+            binding = b if isinstance(b, Binding) else Binding(*b)
+            for key in binding.key.split(","):
+                out.append(dataclasses.replace(binding, key=key.strip()))
+    return out
 
-    A node's own bindings (its class's ``BINDINGS``) come first, in their order, then those
-    it inherits.  Bindings with the same description (or tooltip) are one row: "n / →  next
-    stage"; the longer ``tooltip`` is used when a binding has one.  A family of more than
-    three keys is shown by its ``key_display`` ("1–15" for the ten digit bindings).
+
+def binding_rows(app: App, nodes: Iterable[DOMNode]) -> list[tuple[str, str]]:
+    """(keys, what they do) for every described binding thesis1 gives ``nodes``, in order.
+
+    Bindings with the same description (or tooltip) are one row: "n / →  next stage"; the
+    longer ``tooltip`` is used when a binding has one.  A family of more than three keys is
+    shown by its ``key_display`` ("1–15" for the ten digit bindings).
     """
     rows: dict[str, tuple[list[str], set[str]]] = {}
     for node in nodes:
-        own = [b.key if isinstance(b, Binding) else b[0]
-               for b in type(node).__dict__.get("BINDINGS", [])]
-        order = {k.strip(): i for i, keys in enumerate(own) for k in keys.split(",")}
-        found = [b for bindings in node._bindings.key_to_bindings.values() for b in bindings]
-        found.sort(key=lambda b: order.get(b.key, len(order)))
-        for b in found:
+        for b in own_bindings(node):
             what = b.tooltip or b.description
             if not what:
                 continue

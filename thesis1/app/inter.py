@@ -28,7 +28,7 @@ from typing import Any, Sequence
 from ..models import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
 
 __all__ = ["MenuRow", "menu_rows", "dominant_form", "apply_edit", "toggle", "pole_text",
-           "number_text", "keep_index", "change_text", "POLE_LABELS",
+           "number_text", "keep_index", "change_text", "typed_values", "POLE_LABELS",
            "SWITCH_LABELS", "POLE_KINDS"]
 
 #: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN"), with
@@ -421,6 +421,69 @@ def _with_run_setting(model: Model, field: str, text: str) -> Model:
     return model.with_values(**{stage: table or None})
 
 
+def _in_place(poles: Sequence[complex], form: tuple[float, float, float, float]) -> list[Any]:
+    """The pole set with a ± bj, c, d set to ``form``, each in the place it had (two-disk's
+    ``[-2, -1, "-1+1j", "-1-1j"]`` keeps its order)."""
+    a, b, c, d = form
+    out: list[Any] = []
+    reals = iter((c, d))
+    for p in poles:
+        p = complex(p)
+        if p.imag > 0:
+            out.append(format_pole(complex(a, b)))
+        elif p.imag < 0:
+            out.append(format_pole(complex(a, -b)))
+        else:
+            out.append(next(reals))
+    return out
+
+
+def _token_literal(token: Any) -> str:
+    """A pole as TOML text: a number as typed when TOML reads it as one, else a string."""
+    if isinstance(token, str):
+        try:
+            value = tomllib.loads(f"x = {token}")["x"]
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                return token
+        except tomllib.TOMLDecodeError:
+            pass
+        return '"' + token.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return _token_literal(number_text(token)) if isinstance(token, float) else \
+        _token_literal(str(format_pole(token)))
+
+
+def typed_values(model: Model, pole_set: int, row: MenuRow, text: str,
+                 new: Model) -> dict[str, str]:
+    """The TOML text of what the user typed on ``row``, by model key, for saving it as typed
+    (``6e5`` stays ``6e5``, ``-1`` stays ``-1``).  Empty when there is nothing typed to keep."""
+    body = text.strip()
+    if row.kind in ("number", "matrix") and body:
+        return {row.field: body}
+    if not (row.kind == "poles" or row.is_pole) or new.specs is not None:
+        return {}
+    if row.kind == "poles" or _is_pole_list(text):
+        edited = [_token_literal(t) for t in _tokens(text)]
+    else:
+        form = dominant_form(model.pole_sets[pole_set - 1])
+        index = {"pole3": 0, "pole4": 1}.get(row.kind)
+        edited = []
+        reals = 0
+        for p in new.pole_sets[pole_set - 1]:
+            p = complex(p)
+            if p.imag == 0:
+                edited.append(body if reals == index and form is not None
+                              else _token_literal(format_pole(p)))
+                reals += 1
+            else:
+                edited.append(_token_literal(format_pole(p)))
+    sets = [[_token_literal(format_pole(p)) for p in s] for s in new.pole_sets]
+    sets[pole_set - 1] = edited
+    lists = ["[" + ", ".join(s) + "]" for s in sets]
+    if len(lists) == 1:
+        return {"poles": lists[0]}
+    return {"pole_sets": "[" + ", ".join(lists) + "]"}
+
+
 def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
     """The model with ``row`` set to what the user typed, validated as a file would be.
 
@@ -464,8 +527,8 @@ def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
             c = v
         else:
             d = v
-        pair = [format_pole(complex(a, b)), format_pole(complex(a, -b))]
-        return _with_pole_set(model, pole_set, pair + [c, d])
+        return _with_pole_set(model, pole_set, _in_place(model.pole_sets[pole_set - 1],
+                                                         (a, b, c, d)))
     if row.kind == "choice":
         return model.with_values(**{row.field: text.strip()})
     if row.kind == "run":

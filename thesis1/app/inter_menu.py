@@ -10,6 +10,7 @@ from textual import events
 from textual.widgets import OptionList
 from textual.widgets.option_list import Option
 
+from ..printable import printable
 from .inter import MenuRow, keep_index
 
 VALUE_WIDTH = 12        # how much of a long value (a pole list, x0) a wide menu shows
@@ -94,7 +95,7 @@ def row_prompt(row: MenuRow, key_width: int, room: int, unit_width: int) -> Text
     elif row.default:
         value_style = "italic"
     room -= max(0, len(row.key) - key_width)
-    value = row.value
+    value = printable(row.value)
     need = max(len(value), 3) if row.is_toggle else len(value)    # "yes" and "no" alike
     label = next((lab for lab in row.labels if len(lab) + 1 + need <= room), None)
     if label is None:
@@ -175,20 +176,8 @@ class InterMenu(OptionList):
             self.highlighted = self._option_of_row(keep_index(old_rows, old, self.rows))
 
     def _replace_prompt(self, index: int, prompt: Text) -> None:
-        """Give option ``index`` a new prompt and redraw its line only.
-
-        ``OptionList.replace_option_prompt_at_index`` forgets the rendering of every option
-        and repaints the whole list, which made every edit re-render all 26 rows (about half
-        of an edit's frame on a matrix stage); a prompt here is always one line, so the
-        heights are unchanged and only this option's cached strips are stale."""
-        option = self.get_option_at_index(index)
-        option._set_prompt(prompt)
-        cache = self._option_render_cache
-        for key in [k for k in cache.keys() if k[0] is option]:
-            cache.discard(key)
-        line = self._index_to_line.get(index)
-        if line is not None:
-            self.refresh_line(line)              # (a virtual line: it scrolls)
+        """Give option ``index`` a new prompt (Textual's public way)."""
+        self.replace_option_prompt_at_index(index, prompt)
 
     def on_resize(self, event: events.Resize) -> None:
         width = self._width()

@@ -4,19 +4,24 @@ THESIS1 (Appendix III) asked for the fifteen INTER parameters, listed them, let 
 any by its number, and then went through ABMAT, EIGEN, RUN1, COM, TMAT, ATRA, SEIG, DEIG, GAIN,
 COE and RUN2, printing each stage's matrices.  The app keeps that shape: the menu is always on
 screen, a number picks a parameter, enter edits it, and every accepted edit runs all the stages
-again — in a worker thread, through :func:`thesis1.stages.run` — while the user stays on the
-stage they were reading.  Below INTER's fifteen, the menu lists what THESIS1 fixed in its code
-and a models file may set: the placement method, DEIG's desired form, the RUN1/RUN2 settings.
+again — in a worker, through :mod:`thesis1.app.engine` — while the user stays on the stage they
+were reading.  Below INTER's fifteen, the menu lists what THESIS1 fixed in its code and a models
+file may set: the placement method, DEIG's desired form, the RUN1/RUN2 settings, C, the
+observer, the specifications.
+
+What the session holds (the models, their saved copies, undo and redo, pole sets, paths, the
+highlighted row) is :class:`thesis1.app.session.Session`, a plain object.  The screen shows it
+through reactive attributes: ``subject`` (the model and pole set shown: its watcher starts the
+engine), ``run_result`` (its watcher redraws), ``stage`` and ``busy``.  The widgets each do one
+job: :class:`~thesis1.app.menu_panel.MenuPanel` (the menu, the detail, the edit line),
+:class:`~thesis1.app.stage_panel.StagePanel` (the stage shown), the stage bar.  Keys are
+Textual's bindings, routed by the focus.
 
 The app itself computes nothing: the engine's results come back from the worker as messages
 (:mod:`thesis1.app.messages`) and are shown as they are; what failed or warned marks its stage
-in the stage bar and stays in a banner until the next run.
-
-Keys are handled in the order they arrive, even faster than the screen redraws (a paste, a
-burst from tmux): :meth:`Thesis1App.on_event` hands each key of the main screen to
-:meth:`InterScreen.key_now`, which applies it at once — a character to the edit line, enter to
-the edit, a digit to the menu — instead of routing it to whichever widget has the focus by the
-time the key's message is read.
+in the stage bar and stays in a banner until the next run.  A run that takes long (robust's
+Tits–Yang, a large system) runs in a child process that ``q``, ``ctrl+q`` or a new edit ends
+at once; the stage bar shows how long it has been computing.
 """
 
 from __future__ import annotations
@@ -26,57 +31,55 @@ import time
 from pathlib import Path
 from typing import Any, Sequence
 
-from rich.text import Text
-from textual import events, on, work
+from textual import on, work
 from textual.app import App, ComposeResult, SystemCommand
 from textual.binding import Binding
-from textual.containers import Horizontal, Vertical
-from textual.keys import _character_to_key
+from textual.containers import Horizontal
 from textual.reactive import var
 from textual.screen import Screen
-from textual.widgets import Footer, OptionList, Static
-from textual.widgets._toast import ToastRack
+from textual.widgets import Footer
+from textual.worker import get_current_worker
 
+from ..model.store import SaveConflict
 from ..models import Model, ModelError, bundled_models_path
-from ..stages import STAGE_NAMES, Run, run as run_stages, stage_names
-from .banner import Banner, Problem, run_problems, stage_marks
+from ..printable import printable
+from ..stages import STAGE_NAMES, Run, stage_names
+from .banner import Problem, run_problems, stage_marks
 from .commands import InterCommands
 from .compare_screen import CompareScreen
 from .confirm_quit import ConfirmQuit
+from .conflict_dialog import ConflictDialog
 from .edit_line import EditLine
+from .engine import EngineJob, run_engine
 from .help_screen import HelpScreen, binding_rows
-from .inter import MenuRow, apply_edit, change_text, menu_rows
+from .inter import MenuRow, apply_edit, change_text, menu_rows, typed_values
 from .inter_menu import InterMenu, minimal_width, natural_width
+from .menu_panel import MenuPanel
 from .messages import (CompareFailed, Compared, Computed, EngineFailed, StageSelected,
                        WriteFailed, Written)
 from .model_picker import ModelPicker
-from .palette import Palette
 from .save_dialog import SaveDialog
+from .session import HISTORY, Session, copy_name, is_bundled, row_id, shown_path
 from .stage_bar import StageBar
+from .stage_panel import StagePanel
 from .stage_view import StageView
 from .trace_plot import TIME_BINDINGS, TimeAxisKeys
 
-__all__ = ["Thesis1App", "InterScreen", "menu_width"]
+__all__ = ["Thesis1App", "InterScreen", "menu_width", "HISTORY", "is_bundled", "copy_name",
+           "shown_path"]
 
 INTRO = ("INTER 1–8 are the bearing (a general system lists A, B instead), 9–12 the desired "
-         "poles a ± bj, c, d (any of them also takes the whole list), 13 numerical output (the "
-         "matrices), 14 graphical output (the plots), 15 plotter output (writes the report, "
-         "traces and plots to the output folder after every run).  Below them: the placement "
-         "method, DEIG's desired form and the RUN1/RUN2 settings (an empty value restores "
-         "THESIS1's default).  ✗ in the stage bar: a check failed; !: a warning.")
+         "poles a ± bj, c, d (any of them also takes the whole list, or specifications such "
+         "as overshoot = 0.1, settling_time = 4), 13 numerical output (the matrices), 14 "
+         "graphical output (the plots), 15 plotter output (writes the report, traces and "
+         "plots to the output folder after every run).  Below them: the placement method, "
+         "DEIG's desired form, C, the observer and the RUN1/RUN2 settings (an empty value "
+         "restores THESIS1's default).  ✗ in the stage bar: a check failed; !: a warning.")
 
 DIGIT_WINDOW = 1.0      # seconds in which "1" then "3" means 13
-#: An edit and the results it leads to are drawn as one frame when the engine answers within
-#: this many seconds (the screen is not redrawn while the worker computes, so the two do not
-#: compete for the interpreter); a slower run shows the edit and "computing…" after it.
-HOLD = 0.2
-#: How many earlier versions of each model `u` can go back to.
-HISTORY = 200
 MIN_MENU = 31           # the menu's width in 80 columns: 49 left for a 4×4 matrix
-#: Keys the app itself handles first (quit, the command palette): never taken by the screen.
-APP_KEYS = frozenset({"ctrl+q", "ctrl+c", "ctrl+p"})
-#: Keys the menu takes when it has the focus (← → change the stage, not scroll the menu).
-MENU_KEYS = frozenset({"up", "down", "home", "end", "pageup", "pagedown", "enter"})
+#: After this many seconds of computing, the stage bar counts the seconds.
+PROGRESS_AFTER = 1.0
 
 
 def menu_width(total: int, natural: int, minimal: int = MIN_MENU) -> int:
@@ -88,39 +91,8 @@ def menu_width(total: int, natural: int, minimal: int = MIN_MENU) -> int:
     return max(MIN_MENU, minimal, min(natural, total - panel))
 
 
-def is_bundled(path: str | Path) -> bool:
-    """Whether ``path`` is thesis1's own models file (the package's data/models.toml)."""
-    try:
-        return Path(path).resolve() == bundled_models_path().resolve()
-    except OSError:
-        return False
-
-
-def copy_name(folder: Path, name: str = "models.toml") -> Path:
-    """``folder/name``, or ``models-2.toml`` … when that exists: where a copy of the bundled
-    models goes."""
-    stem, suffix = Path(name).stem, Path(name).suffix
-    candidate = folder / name
-    k = 2
-    while candidate.exists():
-        candidate = folder / f"{stem}-{k}{suffix}"
-        k += 1
-    return candidate
-
-
-def shown_path(path: str | Path) -> str:
-    """A path as the app names it: relative to the current folder when inside it."""
-    p = Path(path)
-    try:
-        rel = p.resolve().relative_to(Path.cwd().resolve())
-        return f"./{rel}" if str(rel) != "." else "."
-    except (ValueError, OSError):
-        return str(p)
-
-
 class InterScreen(TimeAxisKeys, Screen):
-    """The main screen.  Holds which stage is shown and the last run; the model and its pole
-    set are the app's."""
+    """The main screen: shows the app's :class:`Session` (see the module's docstring)."""
 
     COMMANDS = {InterCommands}
 
@@ -160,6 +132,10 @@ class InterScreen(TimeAxisKeys, Screen):
                  tooltip="select parameter 1–15 by its INTER number (1 then 3: 13)")
          for d in range(10)] + TIME_BINDINGS        # RUN1/RUN2: zoom and pan the time axis
 
+    #: The model and pole set shown; its watcher starts the engine on them.
+    subject: var[tuple[Model, int] | None] = var(None, init=False)
+    #: The last run of the engine on ``subject`` (None while computing the first).
+    run_result: var[Run | None] = var(None, init=False)
     #: The stage shown (its name).  A ``var``, not a ``reactive``: its watcher redraws what
     #: shows it; a reactive would also repaint the whole screen on every change.
     stage: var[str] = var("ABMAT", init=False)
@@ -168,66 +144,66 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def __init__(self) -> None:
         super().__init__()
-        self.run_result: Run | None = None
         self.problems: list[Problem] = []
-        self._generation = 0
-        self._digits = ("", 0.0)
-        self._comparing = False
-        self._hold: Any = None
+        self.generation = 0
+        self.digits = ("", 0.0)
+        self.comparing = False
+        self.job: EngineJob | None = None
+        self.busy_since = 0.0
+        self.progress_timer: Any = None
 
     # -- layout ----------------------------------------------------------------------------
 
     def compose(self) -> ComposeResult:
         yield StageBar(id="stage-bar")
         with Horizontal(id="body"):
-            with Vertical(id="left"):
-                yield Static(id="menu-title", markup=False)
-                yield InterMenu(id="menu")
-                yield Static(id="detail", markup=False)
-                yield EditLine(id="edit")
-            with Vertical(id="right"):
-                yield Static(id="stage-title", markup=False)
-                yield Banner(id="banner")
-                yield StageView(id="stage")
+            yield MenuPanel(id="left")
+            yield StagePanel(id="right")
         yield Footer(compact=True, show_command_palette=False)
 
+    @property
+    def session(self) -> Session:
+        return self.app.session
+
+    @property
+    def panel(self) -> MenuPanel:
+        return self.query_one(MenuPanel)
+
     def on_mount(self) -> None:
-        self.refresh_menu()
-        self.query_one(InterMenu).focus()
-        self._lay_out()
-        self.compute()
+        self.panel.outdir_label = self.session.outdir_label
+        self.refresh_menu(carry=None)
+        self.set_focus(self.query_one(InterMenu))
+        self.lay_out()
+        self.subject = (self.model, self.pole_set)
 
-    def on_resize(self, event: events.Resize) -> None:
-        self._lay_out()
+    def on_resize(self) -> None:
+        self.lay_out()
 
-    def _lay_out(self) -> None:
+    def lay_out(self) -> None:
         """Share the width: the menu what its labels need, the stage panel the rest."""
         width = self.size.width or 80
         menu = self.query_one(InterMenu)
         left = menu_width(width, natural_width(menu.rows) + 2, minimal_width(menu.rows) + 2)
-        self.query_one("#left").styles.width = left
-        try:
-            self.query_one(ToastRack).styles.width = left
-        except Exception:       # the rack is Textual's; without it, toasts go where they go
-            pass
-        self._fit_menu_height()
+        self.panel.styles.width = left
+        for rack in self.query("ToastRack"):        # Textual's toasts: over the menu
+            rack.styles.width = left
+        self.fit_menu_height()
 
-    def _fit_menu_height(self) -> None:
+    def fit_menu_height(self) -> None:
         """The menu as tall as its rows, leaving room under it for the detail or the edit."""
         height = (self.size.height or 24) - 2          # stage bar, footer
-        edit = self.query_one(EditLine)
-        reserve = 7 if edit.active else 4
+        reserve = 7 if self.panel.editing else 4
         self.query_one(InterMenu).styles.max_height = max(4, height - 1 - reserve)
 
     # -- state -----------------------------------------------------------------------------
 
     @property
     def model(self) -> Model:
-        return self.app.current_model
+        return self.session.model
 
     @property
     def pole_set(self) -> int:
-        return self.app.pole_set
+        return self.session.pole_set
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -242,64 +218,54 @@ class InterScreen(TimeAxisKeys, Screen):
     def menu_rows(self) -> list[MenuRow]:
         return menu_rows(self.model, self.pole_set)
 
-    def refresh_menu(self) -> None:
-        menu = self.query_one(InterMenu)
-        menu.show_rows(self.menu_rows())
-        menu.scroll_to_highlight()
-        self._title_menu()
-        self._show_detail()
+    def refresh_menu(self, carry: Any = "keep") -> None:
+        """The menu of the session's model.  ``carry``: the row to look for (by identity) in
+        it — "keep" the one highlighted now, None the model's own last one."""
+        rows = self.menu_rows()
+        panel = self.panel
+        if carry == "keep":
+            panel.show(rows)
+        else:
+            panel.show(rows, self.session.highlighted_index(rows, carry))
+        self.session.highlight(panel.current_row)
+        self.title_menu()
 
-    def _title_menu(self) -> None:
-        m = self.model
-        t = Text(no_wrap=True, overflow="ellipsis")
-        if self.size.width >= 100:
-            t.append(" INTER ", style="bold reverse")
-        t.append(f" {m.name}", style="bold")
-        t.append(f" · {self.app.file_label}", style="italic")
-        if self.app.is_edited(m.name):
-            t.append(" ● edited", style="bold yellow")
-        if len(m.pole_sets) > 1:
-            t.append(f" · set {self.pole_set}/{len(m.pole_sets)}")
-        self.query_one("#menu-title", Static).update(t)
-
-    def _show_detail(self, refusal: str | None = None) -> None:
-        row = self.query_one(InterMenu).current_row
-        detail = self.query_one("#detail", Static)
-        if row is None:
-            detail.update("")
-            return
-        t = Text()
-        t.append(f"{row.key}-" if row.key else "", style="bold")
-        t.append(row.label, style="bold")
-        t.append(f" = {row.value}")
-        if row.shown_unit:
-            t.append(f" {row.shown_unit}")
-        if row.kind == "plotter":
-            t.append(f"\nwrites to {self.app.outdir_label}", style="italic")
-        if row.hint:
-            t.append(f"\n{row.hint}", style="dim")
-        hint = "enter: switch" if row.is_toggle else "enter: edit"
-        t.append(f"  ({hint})", style="dim")
-        if refusal:
-            t.append(f"\nrefused: {refusal}", style="bold red")
-        detail.update(t)
+    def title_menu(self) -> None:
+        s = self.session
+        self.panel.title(self.model.name, s.file_label, s.is_edited(), self.pole_set,
+                         len(self.model.pole_sets), self.size.width >= 100)
 
     def redraw(self) -> None:
-        """The stage bar, title and panel for the current stage of the current run."""
+        """The stage bar and the stage panel for the current stage of the current run."""
         r = self.run_result
         reached = frozenset(r.stages) if r is not None else frozenset()
         self.query_one(StageBar).show(self.names, self.stage_index, reached,
                                       stage_marks(self.problems), self.busy,
                                       stopped=bool(r is not None and r.error))
-        title = Text(no_wrap=True, overflow="ellipsis")
-        title.append(f" {self.stage} ", style="bold reverse")
-        if r is not None and self.stage in r:
-            title.append(f" {r[self.stage].title}")
-        if r is not None and len(self.model.pole_sets) > 1:
-            title.append(f"  · {r.label}", style="dim")
-        self.query_one("#stage-title", Static).update(title)
-        self.query_one(StageView).show(r, self.stage, self.model.numerical_output,
-                                       self.model.graphical_output)
+        self.query_one(StagePanel).show(r, self.stage, len(self.model.pole_sets),
+                                        self.model.numerical_output,
+                                        self.model.graphical_output)
+
+    def show_model(self) -> None:
+        """The session's model changed (an edit, undo, a pole set, another model): show it."""
+        self.title_menu()
+        self.subject = (self.model, self.pole_set)
+
+    # -- watchers ------------------------------------------------------------------------------
+
+    def watch_subject(self, old: tuple[Model, int] | None,
+                      new: tuple[Model, int] | None) -> None:
+        if new is None:
+            return
+        if old is not None and old[1] == new[1] and old[0].name == new[0].name and \
+                old[0].with_values(numerical_output=new[0].numerical_output,
+                                   graphical_output=new[0].graphical_output) == new[0]:
+            self.redraw()                   # 13/14 change only what is shown
+            return
+        self.compute()
+
+    def watch_run_result(self) -> None:
+        self.redraw()
 
     def watch_stage(self) -> None:
         self.redraw()
@@ -307,8 +273,23 @@ class InterScreen(TimeAxisKeys, Screen):
     def watch_busy(self, busy: bool) -> None:
         bar = self.query_one(StageBar)
         bar.show(bar.names, bar.index, bar.reached, bar.problems, busy, bar.stopped)
+        if busy:
+            self.busy_since = time.monotonic()
+            if self.progress_timer is None:
+                self.progress_timer = self.set_interval(0.5, self.show_progress)
+        elif self.progress_timer is not None:
+            self.progress_timer.stop()
+            self.progress_timer = None
 
-    def _keep_stage(self) -> None:
+    def show_progress(self) -> None:
+        """Work over a second: the stage bar says how long it has been computing."""
+        took = time.monotonic() - self.busy_since
+        if self.busy and took >= PROGRESS_AFTER:
+            bar = self.query_one(StageBar)
+            bar.progress = f"{took:.0f} s"
+            bar.refresh()
+
+    def keep_stage(self) -> None:
         """After a change of model: the same stage, or the one before it when the new model
         has no such stage (OBS)."""
         names = self.names
@@ -318,110 +299,69 @@ class InterScreen(TimeAxisKeys, Screen):
 
     # -- the engine, in a worker -----------------------------------------------------------
 
-    def _hold_screen(self) -> None:
-        """Draw nothing until the results of this edit are in (at most :data:`HOLD` s)."""
-        if self._hold is None:
-            self.app._begin_batch()
-            self._hold = self.set_timer(HOLD, self._release_screen)
-
-    def _release_screen(self) -> None:
-        if self._hold is not None:
-            self._hold.stop()
-            self._hold = None
-            self.app._end_batch()
-
     def compute(self) -> None:
-        """Run all stages on the current model and pole set (never blocks the screen)."""
-        self._generation += 1
+        """Run all stages on the current model and pole set (never blocks the screen); a run
+        still going is replaced (its process, if it has one, is ended)."""
+        self.generation += 1
         self.busy = True
-        self._run_worker(self.model, self.pole_set, self._generation)
+        self.engine_worker(self.model, self.pole_set, self.generation)
+
+    def stop_engine(self) -> None:
+        """End a run in progress now (quitting)."""
+        self.workers.cancel_group(self, "engine")
+        job = self.job
+        if job is not None:
+            job.cancel()
+
+    def _job_started(self, job: EngineJob) -> None:
+        self.job = job
 
     @work(thread=True, exclusive=True, group="engine")
-    def _run_worker(self, model: Model, pole_set: int, generation: int) -> None:
-        try:
-            result = run_stages(model, pole_set)
-        except Exception as e:  # the engine promises not to raise; never crash if it does
-            self.post_message(EngineFailed(f"{type(e).__name__}: {e}", generation))
-            return
-        self.post_message(Computed(result, generation))
-
-    @on(Computed)
-    def _on_computed(self, message: Computed) -> None:
-        self._computed(message.run, message.generation)
+    def engine_worker(self, model: Model, pole_set: int, generation: int) -> None:
+        worker = get_current_worker()
+        out = run_engine(model, pole_set, lambda: worker.is_cancelled, self._job_started)
+        if out is None:
+            return                                   # cancelled: a newer run, or quitting
+        kind, value = out
+        if kind == "ok":
+            self.post_message(Computed(value, generation))
+        else:
+            self.post_message(EngineFailed(value, generation))
 
     @on(EngineFailed)
     def _on_engine_failed(self, message: EngineFailed) -> None:
-        if message.generation != self._generation:
+        if message.generation != self.generation:
             return
         self.busy = False
-        self.run_result = None
         self.problems = [Problem("", "failed", f"engine error: {message.error}")]
-        self.query_one(Banner).show(self.problems)
+        self.query_one(StagePanel).show_problems(self.problems)
         self.app.notice(message.error, title="engine error", severity="error", timeout=8)
+        self.run_result = None
         self.redraw()
-        self._release_screen()
 
-    def _computed(self, result: Run, generation: int) -> None:
-        if generation != self._generation:
+    @on(Computed)
+    def _on_computed(self, message: Computed) -> None:
+        if message.generation != self.generation:
             return                  # a newer edit is being computed
+        result = message.run
         self.busy = False
-        self.run_result = result
         problems = run_problems(result)
         if problems != self.problems:
             self.problems = problems
-            self.query_one(Banner).show(problems)
-        self.redraw()
-        self._release_screen()
+            self.query_one(StagePanel).show_problems(problems)
+        if self.run_result is result:
+            self.redraw()
+        self.run_result = result
         if self.model.plotter_output:
             self.app.write_outputs(result, "plotter output")
 
-    # -- keys, in the order they came --------------------------------------------------------
-
-    async def key_now(self, event: events.Key) -> bool:
-        """Apply one key at once; True when it was this screen's (else Textual routes it)."""
-        key = event.key
-        if key in APP_KEYS:
-            return False
-        edit = self.query_one(EditLine)
-        if edit.active:
-            if key == "enter":
-                self._submit()
-            elif key == "escape":
-                self._cancel_edit()
-            else:
-                await edit.type_key(event)      # other keys do nothing while editing
-            return True
-        if not (len(key) == 1 and key.isdigit()):
-            self._digits = ("", 0.0)
-        menu = self.query_one(InterMenu)
-        if (self.focused is menu or self.focused is None) and key in MENU_KEYS:
-            if key == "enter":
-                self.action_edit()
-                return True
-            for b in menu._bindings.key_to_bindings.get(key, ()):
-                if b.action == "select":
-                    self.action_edit()
-                else:
-                    await menu.run_action(b.action)
-                return True
-        for b in self._bindings.key_to_bindings.get(key, ()):
-            await self.run_action(b.action)
-            return True
-        return False
-
-    async def paste_now(self, text: str) -> bool:
-        """A paste, as if its characters were typed (a newline is enter)."""
-        for ch in text:
-            if ch in "\r\n":
-                event = events.Key("enter", "\r")
-            elif ch.isprintable():
-                event = events.Key(_character_to_key(ch), ch)
-            else:
-                continue
-            await self.key_now(event)
-        return True
-
     # -- actions ---------------------------------------------------------------------------
+
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """While a value is being edited, the keys are the edit line's (and the app's)."""
+        if self.is_mounted and self.panel.editing and action not in ("help",):
+            return False
+        return True
 
     def action_step(self, delta: int) -> None:
         names = self.names
@@ -444,15 +384,15 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def action_toggle_focus(self) -> None:
         menu, view = self.query_one(InterMenu), self.query_one(StageView)
-        (menu if self.focused is view else view).focus()
+        self.set_focus(menu if self.focused is view else view)
 
     def action_digit(self, d: int) -> None:
-        last, when = self._digits
+        last, when = self.digits
         now = time.monotonic()
         number = d
         if last == "1" and now - when < DIGIT_WINDOW and d <= 5:
             number = 10 + d
-        self._digits = (str(d), now)
+        self.digits = (str(d), now)
         if number == 0:
             return
         menu = self.query_one(InterMenu)
@@ -460,14 +400,25 @@ class InterScreen(TimeAxisKeys, Screen):
             self.app.notice(f"model {self.model.name} has no parameter {number}",
                             severity="warning")
             return
-        menu.focus()
+        self.set_focus(menu)
 
     def action_edit(self) -> None:
-        row = self.query_one(InterMenu).current_row
-        if row is None:
-            return
+        row = self.panel.current_row
+        if row is not None:
+            self.edit_row(row)
+
+    @on(MenuPanel.EditRequested)
+    def _edit_requested(self, message: MenuPanel.EditRequested) -> None:
+        if not self.panel.editing:
+            self.edit_row(message.row)
+
+    @on(MenuPanel.Highlighted)
+    def _highlighted(self, message: MenuPanel.Highlighted) -> None:
+        self.session.highlight(message.row)
+
+    def edit_row(self, row: MenuRow) -> None:
         if row.is_toggle:
-            self._accept(row, "")
+            self.accept(row, "")
             return
         extra = ""
         if row.kind == "choice":
@@ -477,10 +428,8 @@ class InterScreen(TimeAxisKeys, Screen):
         elif row.kind == "run":
             extra = "empty: THESIS1's default" if row.field.split(".")[1] != "reference" \
                 else "empty: no reference step"
-        self.query_one("#detail", Static).display = False
-        self.query_one(EditLine).start(row, extra)
-        self._fit_menu_height()
-        self.query_one(InterMenu).scroll_to_highlight()
+        self.panel.start_edit(row, extra)
+        self.fit_menu_height()
 
     def edit_field(self, field: str, kind: str | None = None) -> None:
         """Highlight the row of ``field`` (and ``kind``) and edit it (the command palette)."""
@@ -488,112 +437,82 @@ class InterScreen(TimeAxisKeys, Screen):
         for i, row in enumerate(menu.rows):
             if row.field == field and (kind is None or row.kind == kind):
                 menu.select_row(i)
-                menu.focus()
-                self.action_edit()
+                self.set_focus(menu)
+                self.edit_row(row)
                 return
 
     def set_value(self, field: str, value: Any) -> None:
         """Set one model key (the method, the desired form) as an edit of its row would."""
         menu = self.query_one(InterMenu)
         if menu.select_field(field):
-            self._accept(menu.current_row, str(value))
+            self.accept(menu.current_row, str(value))
         else:
             self.app.notice(f"model {self.model.name} has no {field}", severity="warning")
 
-    def _submit(self) -> None:
-        edit = self.query_one(EditLine)
-        if edit.row is not None:
-            self._accept(edit.row, edit.text)
-
     @on(EditLine.Submitted)
     def _edit_submitted(self, event: EditLine.Submitted) -> None:
-        if self.query_one(EditLine).active:
-            self._accept(event.row, event.text)
+        if self.panel.editing:
+            self.accept(event.row, event.text)
 
     @on(EditLine.Cancelled)
     def _edit_cancelled(self) -> None:
-        self._end_edit()
+        self.end_edit()
 
-    def _cancel_edit(self) -> None:
-        self.query_one(EditLine).stop()
-        self._end_edit()
+    def end_edit(self) -> None:
+        self.panel.end_edit()
+        self.fit_menu_height()
 
-    def _end_edit(self) -> None:
-        self.query_one(EditLine).stop()
-        self.query_one("#detail", Static).display = True
-        self._fit_menu_height()
-        self.query_one(InterMenu).focus()
-
-    @on(OptionList.OptionSelected, "#menu")
-    def _menu_selected(self, event: OptionList.OptionSelected) -> None:
-        event.stop()                       # a click on a row: edit it
-        self.action_edit()
-
-    @on(OptionList.OptionHighlighted, "#menu")
-    def _menu_highlighted(self, event: OptionList.OptionHighlighted) -> None:
-        self._show_detail()
-
-    def _accept(self, row: MenuRow, text: str) -> None:
+    def accept(self, row: MenuRow, text: str) -> None:
         """Apply an edit through the engine's validation; refuse it in place when bad."""
         model = self.model
         try:
             new = apply_edit(model, self.pole_set, row, text)
         except ModelError as e:
-            edit = self.query_one(EditLine)
-            if edit.active:
-                edit.refuse(str(e))
-            else:
-                self._show_detail(refusal=str(e))
+            self.panel.refuse(str(e))
             return
-        if new != model and row.kind != "switch":
-            self._hold_screen()             # the edit and its results in one frame
-        if self.query_one(EditLine).active:
-            self._end_edit()
+        if self.panel.editing:
+            self.end_edit()
         if new == model:
             return
-        self.app.replace_model(new)
+        self.session.replace_model(new, typed_values(model, self.pole_set, row, text, new))
         self.refresh_menu()
-        if row.kind == "switch":
-            self.redraw()           # 13/14 only change what is shown
-        else:                       # 15 too: the report written says 15 is on
-            self.compute()
+        self.show_model()
 
     def action_pole_set(self, delta: int) -> None:
-        count = len(self.model.pole_sets)
-        if count == 1:
+        if len(self.model.pole_sets) == 1:
             self.app.notice(f"model {self.model.name} has one pole set")
             return
-        self.goto_pole_set((self.pole_set - 1 + delta) % count + 1)
+        self.goto_pole_set((self.pole_set - 1 + delta) % len(self.model.pole_sets) + 1)
 
     def goto_pole_set(self, k: int) -> None:
-        self.app.pole_set = k
+        self.session.pole_set = k
         self.refresh_menu()
-        self.compute()
+        self.show_model()
 
     def open_model(self, name: str) -> None:
-        if name == self.model.name or name not in self.app.models:
+        if name == self.model.name or name not in self.session.models:
             return
-        self.app.select_model(name)
-        self.run_result = None
+        carry = self.panel.current_row
+        self.session.select_model(name)
         self.problems = []
-        self.query_one(Banner).show([])
-        self._keep_stage()
-        self.refresh_menu()
-        self._lay_out()
-        self.compute()
-        self.redraw()
+        self.query_one(StagePanel).show_problems([])
+        self.keep_stage()
+        self.refresh_menu(carry=row_id(carry) if carry is not None else None)
+        self.lay_out()
+        self.run_result = None
+        self.show_model()
 
     def action_pick_model(self) -> None:
         def picked(name: str | None) -> None:
             if name:
                 self.open_model(name)
 
-        self.app.push_screen(ModelPicker(self.app.model_list(), self.model.name,
-                                         self.app.edited_names()), picked)
+        self.app.push_screen(ModelPicker(self.session.model_list(), self.model.name,
+                                         self.session.edited_names()), picked)
 
-    def _save_dialog(self) -> SaveDialog:
+    def save_dialog(self) -> SaveDialog:
         """Where to save: the models file itself, or a new copy of the bundled models."""
-        path = self.app.path
+        path = self.session.path
         if is_bundled(path):
             return SaveDialog(path, shown_path(copy_name(Path.cwd())),
                               protected=bundled_models_path())
@@ -603,9 +522,8 @@ class InterScreen(TimeAxisKeys, Screen):
         def chosen(target: str | None) -> None:
             if target:
                 self.app.save(target)
-                self._title_menu()
 
-        self.app.push_screen(self._save_dialog(), chosen)
+        self.app.push_screen(self.save_dialog(), chosen)
 
     def action_write(self) -> None:
         if self.run_result is None:
@@ -615,16 +533,15 @@ class InterScreen(TimeAxisKeys, Screen):
         self.app.write_outputs(self.run_result, "write")
 
     def action_compare(self) -> None:
-        # A thread worker cannot be cancelled: while one comparison runs, another `c` waits.
-        if self._comparing:
+        if self.comparing:
             self.app.notice("still comparing the methods…")
             return
-        self._comparing = True
+        self.comparing = True
         self.app.notice("comparing the methods…")
-        self._compare_worker(self.model, self.pole_set)
+        self.compare_worker(self.model, self.pole_set)
 
     @work(thread=True, exclusive=True, group="compare")
-    def _compare_worker(self, model: Model, pole_set: int) -> None:
+    def compare_worker(self, model: Model, pole_set: int) -> None:
         try:
             try:
                 from ..analysis.compare import compare
@@ -641,7 +558,7 @@ class InterScreen(TimeAxisKeys, Screen):
                 return
             self.post_message(Compared(comparison, text, model.name, pole_set))
         finally:
-            self._comparing = False
+            self.comparing = False
 
     @on(CompareFailed)
     def _on_compare_failed(self, message: CompareFailed) -> None:
@@ -661,7 +578,8 @@ class InterScreen(TimeAxisKeys, Screen):
         model = self.model
         current = next((label for label, v in choices
                         if all(getattr(model, k, None) == x for k, x in v.items())), None)
-        title = f"Comparison of methods — model {message.model}, pole set {message.pole_set}"
+        title = (f"Comparison of methods — model {printable(message.model)}, pole set "
+                 f"{message.pole_set}")
 
         def chosen(values: dict | None) -> None:
             if not values:
@@ -681,59 +599,54 @@ class InterScreen(TimeAxisKeys, Screen):
         try:
             new = model.with_values(**values)
         except ModelError as e:
-            self._show_detail(refusal=str(e))
+            self.panel.refuse(str(e))
             self.app.notice(str(e), title="refused", severity="error")
             return False
         if new == model:
             return True
-        self._hold_screen()
-        self.app.replace_model(new)
+        self.session.replace_model(new)
         self.refresh_menu()
         self.query_one(InterMenu).select_field("method")
-        self.compute()
+        self.show_model()
         return True
 
     # -- history -----------------------------------------------------------------------------
 
     def action_undo(self) -> None:
-        self._history_step(self.app.undo, "undone", "nothing to undo")
+        self.history_step(self.session.undo, "undone", "nothing to undo")
 
     def action_redo(self) -> None:
-        self._history_step(self.app.redo, "redone", "nothing to redo")
+        self.history_step(self.session.redo, "redone", "nothing to redo")
 
-    def _history_step(self, step, verb: str, nothing: str) -> None:
+    def history_step(self, step, verb: str, nothing: str) -> None:
         name = self.model.name
         changed = step(name)
         if changed is None:
             self.app.notice(f"{nothing} on model {name}")
             return
         before, after = changed
-        self._model_replaced()
+        self.model_replaced()
         self.app.notice(f"{verb}: {change_text(before, after, self.pole_set)}")
 
-    def _model_replaced(self) -> None:
-        """The current model was swapped whole (undo, redo, revert): its menu, a new run."""
-        count = len(self.model.pole_sets)
-        if self.pole_set > count:
-            self.app.pole_set = count
-        if self.query_one(EditLine).active:
-            self._end_edit()
-        self._hold_screen()
+    def model_replaced(self) -> None:
+        """The current model was swapped whole (undo, redo, revert, a save that took theirs):
+        its menu, a new run."""
+        if self.panel.editing:
+            self.end_edit()
         self.refresh_menu()
-        self.compute()
+        self.show_model()
 
     def action_revert(self) -> None:
         """The current model as the file has it (an edit like any other: `u` undoes it)."""
-        name = self.model.name
-        saved = self.app.saved[name]
-        if saved == self.model:
-            self.app.notice(f"model {name} is as {Path(self.app.path).name} has it")
+        name = Path(self.session.path).name
+        changed = self.session.revert()
+        if changed is None:
+            self.app.notice(f"model {self.model.name} is as {name} has it")
             return
-        before = self.model
-        self.app.replace_model(saved)
-        self._model_replaced()
-        self.app.notice(f"reverted to {Path(self.app.path).name}: "
-                        f"{change_text(before, saved, self.pole_set)} (u undoes it)")
+        before, saved = changed
+        self.model_replaced()
+        self.app.notice(f"reverted to {name}: {change_text(before, saved, self.pole_set)} "
+                        f"(u undoes it)")
 
     # -- copying K -----------------------------------------------------------------------------
 
@@ -759,35 +672,39 @@ class InterScreen(TimeAxisKeys, Screen):
                         timeout=8)
 
     def help_rows(self) -> list[tuple[str, str]]:
-        """The keys of the main screen, the edit line and the app, from their bindings."""
+        """thesis1's keys: the main screen's, the edit line's and the app's own bindings."""
         return binding_rows(self.app, [self, self.query_one(EditLine), self.app])
 
     def action_help(self) -> None:
         self.app.push_screen(HelpScreen(self.help_rows(), INTRO))
 
     def action_request_quit(self) -> None:
-        edited = self.app.edited_names()
+        edited = self.session.edited_names()
         if not edited:
-            self.app.exit()
+            self.app.quit_now()
             return
 
         def answered(choice: str | None) -> None:
             if choice == "quit":
-                self.app.exit()
+                self.app.quit_now()
             elif choice == "save":
                 self.action_save_then_quit()
 
         self.app.push_screen(ConfirmQuit(sorted(edited)), answered)
 
     def action_save_then_quit(self) -> None:
-        if is_bundled(self.app.path):
-            def chosen(target: str | None) -> None:
-                if target and self.app.save(target):
-                    self.app.exit()
+        def then_quit(ok: bool) -> None:
+            if ok:
+                self.app.quit_now()
 
-            self.app.push_screen(self._save_dialog(), chosen)
-        elif self.app.save(self.app.path):
-            self.app.exit()
+        if is_bundled(self.session.path):
+            def chosen(target: str | None) -> None:
+                if target:
+                    self.app.save(target, then_quit)
+
+            self.app.push_screen(self.save_dialog(), chosen)
+        else:
+            self.app.save(self.session.path, then_quit)
 
 
 class Thesis1App(App):
@@ -806,192 +723,164 @@ class Thesis1App(App):
     def __init__(self, path: str, models: Sequence[Model], model_name: str | None = None,
                  outdir: str | Path = "thesis1-out") -> None:
         super().__init__()
-        if not models:
-            raise ValueError("no models to show")
-        self.path = str(path)
-        self.models: dict[str, Model] = {m.name: m for m in models}
-        self.saved: dict[str, Model] = dict(self.models)
-        #: Earlier and undone versions of each model, newest last (`u` and `U`).
-        self.undo_stack: dict[str, list[Model]] = {}
-        self.redo_stack: dict[str, list[Model]] = {}
-        self.model_name = model_name if model_name in self.models else models[0].name
-        self.pole_sets: dict[str, int] = {}
-        self.outdir = Path(outdir)
-        self._last_notice: tuple[Any, str, int] | None = None
-        self._write_lock = threading.Lock()
+        self.session = Session(path, models, model_name, outdir)
+        self.last_notice: tuple[str, int, float] | None = None
+        self.lasting_until = 0.0
+        self.write_lock = threading.Lock()
+
+    # The session's state, by the names the app has always had.
+    @property
+    def path(self) -> str:
+        return self.session.path
+
+    @property
+    def models(self) -> dict[str, Model]:
+        return self.session.models
+
+    @property
+    def saved(self) -> dict[str, Model]:
+        return self.session.saved
+
+    @property
+    def undo_stack(self) -> dict[str, list[Model]]:
+        return self.session.undo_stack
+
+    @property
+    def outdir(self) -> Path:
+        return self.session.outdir
+
+    @property
+    def current_model(self) -> Model:
+        return self.session.model
+
+    @property
+    def pole_set(self) -> int:
+        return self.session.pole_set
+
+    @property
+    def file_label(self) -> str:
+        return self.session.file_label
+
+    @property
+    def outdir_label(self) -> str:
+        return self.session.outdir_label
+
+    def model_list(self) -> list[Model]:
+        return self.session.model_list()
+
+    def is_edited(self, name: str) -> bool:
+        return self.session.is_edited(name)
+
+    def edited_names(self) -> set[str]:
+        return self.session.edited_names()
 
     def get_default_screen(self) -> Screen:
         return InterScreen()
 
-    def action_command_palette(self) -> None:
-        """The command palette (Textual's, safe for keys at paste speed)."""
-        if self.use_command_palette and not Palette.is_open(self):
-            self.push_screen(Palette(id="--command-palette"))
+    def on_mount(self) -> None:
+        removed = self.session.leftovers_removed
+        if removed:
+            self.notice(f"removed what an interrupted save left: "
+                        f"{', '.join(printable(p.name) for p in removed)}")
 
     def get_system_commands(self, screen: Screen):
         for command in super().get_system_commands(screen):
-            if command.title != "Keys":          # our help lists every key
+            if command.title not in ("Keys", "Quit"):    # our help lists every key; q asks
                 yield command
         if isinstance(screen, InterScreen):
             yield SystemCommand("Help", "the keys of thesis1", screen.action_help)
-
-    # -- keys in order ---------------------------------------------------------------------
-
-    async def on_event(self, event: events.Event) -> None:
-        """Keys and pastes for the main screen are applied in the order they came (see the
-        module's docstring); everything else as Textual does it."""
-        if isinstance(event, (events.Key, events.Paste)) and not event.is_forwarded:
-            screen = self.screen
-            if isinstance(screen, InterScreen) and screen.is_mounted:
-                if isinstance(event, events.Key):
-                    if await screen.key_now(event):
-                        return
-                elif await screen.paste_now(event.text):
-                    return
-        await super().on_event(event)
+            yield SystemCommand("Quit", "quit (asks first when there are unsaved edits)",
+                                screen.action_request_quit)
 
     # -- notices ---------------------------------------------------------------------------
 
     def notice(self, message: str, *, title: str = "", severity: str = "information",
                timeout: float | None = None) -> None:
-        """A short notice in a toast (over the menu, never over the stage panel).
+        """A short notice in a toast (over the menu, never over the stage panel); text from
+        files in it is escaped.
 
-        Routine notices (severity "information") replace the one before; the same notice
-        again counts up ("… ×3") instead of stacking."""
-        from textual.notifications import Notification, Notify
-
+        Routine notices (severity "information") replace the one before — unless a warning or
+        an error is still shown — and the same notice again counts up ("… ×3")."""
+        message = printable(message, keep_newlines=True)
         routine = severity == "information"
+        now = time.monotonic()
         count = 1
-        if routine and self._last_notice is not None:
-            previous, text, n = self._last_notice
-            if text == message:
+        if routine and self.last_notice is not None:
+            text, n, until = self.last_notice
+            if text == message and now < until:
                 count = n + 1
-            if previous in self._notifications:
-                self._unnotify(previous, refresh=False)
+            if now >= self.lasting_until:
+                self.clear_notifications()
         shown = message if count == 1 else f"{message} (×{count})"
         timeout = timeout if timeout is not None else (3 if routine else 8)
-        notification = Notification(shown, title, severity, timeout, markup=False)
         if routine:
-            self._last_notice = (notification, message, count)
-        self.post_message(Notify(notification))
+            self.last_notice = (message, count, now + timeout)
+        else:
+            self.lasting_until = max(self.lasting_until, now + timeout)
+        self.notify(shown, title=printable(title), severity=severity, timeout=timeout,
+                    markup=False)
 
     def clear_notice(self) -> None:
         """Take back the last routine notice (it is answered: the comparison is shown)."""
-        if self._last_notice is not None:
-            previous = self._last_notice[0]
-            if previous in self._notifications:
-                self._unnotify(previous)
-            self._last_notice = None
-
-    # -- the models ------------------------------------------------------------------------
-
-    @property
-    def current_model(self) -> Model:
-        return self.models[self.model_name]
-
-    @property
-    def pole_set(self) -> int:
-        return self.pole_sets.get(self.model_name, 1)
-
-    @pole_set.setter
-    def pole_set(self, value: int) -> None:
-        self.pole_sets[self.model_name] = value
-
-    def model_list(self) -> list[Model]:
-        return list(self.models.values())
-
-    def select_model(self, name: str) -> None:
-        self.model_name = name
-
-    def replace_model(self, model: Model) -> None:
-        """An edit: ``model`` replaces its namesake, which can be had back with :meth:`undo`."""
-        old = self.models[model.name]
-        if model != old:
-            stack = self.undo_stack.setdefault(model.name, [])
-            stack.append(old)
-            del stack[:-HISTORY]
-            self.redo_stack.pop(model.name, None)
-        self.models[model.name] = model
-
-    def undo(self, name: str) -> tuple[Model, Model] | None:
-        """Model ``name`` as it was before its last edit; (before, after), or None."""
-        return self._step(name, self.undo_stack, self.redo_stack)
-
-    def redo(self, name: str) -> tuple[Model, Model] | None:
-        """The edit of model ``name`` last undone, again; (before, after), or None."""
-        return self._step(name, self.redo_stack, self.undo_stack)
-
-    def _step(self, name: str, source: dict[str, list[Model]],
-              target: dict[str, list[Model]]) -> tuple[Model, Model] | None:
-        stack = source.get(name)
-        if not stack:
-            return None
-        current = self.models[name]
-        target.setdefault(name, []).append(current)
-        self.models[name] = stack.pop()
-        return current, self.models[name]
-
-    def is_edited(self, name: str) -> bool:
-        return self.models[name] != self.saved[name]
-
-    def edited_names(self) -> set[str]:
-        return {n for n in self.models if self.is_edited(n)}
+        if self.last_notice is not None and time.monotonic() >= self.lasting_until:
+            self.clear_notifications()
+        self.last_notice = None
 
     # -- files -----------------------------------------------------------------------------
 
-    @property
-    def file_label(self) -> str:
-        """The models file as the menu's title names it."""
-        name = Path(self.path).name
-        return f"{name} (bundled)" if is_bundled(self.path) else name
-
-    @property
-    def outdir_label(self) -> str:
-        return shown_path(self.outdir).rstrip("/") + "/"
-
-    def save(self, target: str) -> bool:
-        """Save every model (only edited tables change) to ``target``; say what was saved and,
-        when ``target`` is another file, that the app now edits it."""
-        from ..store import save_models
-
-        if is_bundled(target):
-            self.notice(f"{target} is thesis1's own data file: not written", title="not saved",
-                        severity="error")
-            return False
-        edited = sorted(self.edited_names())
+    def save(self, target: str, then=None, resolve=None) -> None:
+        """Save the edits to ``target`` (see :meth:`Session.save`); say what was written.
+        An edited value that the file changed too is asked about first.  ``then(ok)`` is
+        called when the save is done or given up."""
+        s = self.session
+        before = s.path
+        edited_before = {n: s.models[n] for n in s.edited_names()}
         try:
-            written = save_models(self.path, self.model_list(), target)
+            saved = s.save(target, resolve)
+        except SaveConflict as e:
+            def answered(choice: str | None) -> None:
+                if choice in ("mine", "theirs"):
+                    self.save(target, then, {(c.model, c.key): choice for c in e.conflicts})
+                else:
+                    self.notice("not saved: the file is as the other program left it",
+                                title="not saved")
+                    if then is not None:
+                        then(False)
+
+            self.push_screen(ConflictDialog(shown_path(target), e.conflicts), answered)
+            return
         except ModelError as e:
             self.notice(str(e), title="not saved", severity="error", timeout=10)
-            return False
-        before = self.path
-        switched = Path(written).resolve() != Path(before).resolve()
-        self.path = str(written)
-        self.saved = dict(self.models)
-        what = ("model " if len(edited) == 1 else "models ") + ", ".join(edited) if edited \
-            else "no edits"
-        where = shown_path(written)
+            if then is not None:
+                then(False)
+            return
+        where = shown_path(saved.path)
+        took = [n for n, m in edited_before.items() if s.models.get(n) != m]
+        what = f"wrote {saved.summary()}"
+        if took:
+            what += f"; took the file's values for {', '.join(took)}"
+        switched = Path(saved.path).resolve() != Path(before).resolve()
         if switched:
             kept = "the bundled models" if is_bundled(before) else Path(before).name
-            self.notice(f"saved {what} to {where}; now editing {where} ({kept} unchanged)",
+            self.notice(f"saved to {where}: {what}; now editing {where} ({kept} unchanged)",
                         timeout=6)
         else:
-            self.notice(f"saved {what} to {where}")
-        try:
-            self.screen_stack[0]._title_menu()
-        except Exception:
-            pass
-        return True
+            self.notice(f"saved to {where}: {what}", timeout=6)
+        screen = self.screen_stack[0] if self.screen_stack else None
+        if isinstance(screen, InterScreen):
+            screen.model_replaced()
+        if then is not None:
+            then(True)
 
     def write_outputs(self, run: Run, why: str) -> None:
         """Write the report, JSON, CSV traces and plots of ``run`` (in a worker)."""
-        self._write_worker(run, why)
+        self.write_worker(run, why)
 
     @work(thread=True, exclusive=False, group="outputs")
-    def _write_worker(self, run: Run, why: str) -> None:
+    def write_worker(self, run: Run, why: str) -> None:
         from ..present.files import write_outputs
 
-        with self._write_lock:         # one set at a time into the folder
+        with self.write_lock:          # one set at a time into the folder
             try:
                 written = write_outputs([run], self.outdir, source=self.path, plots=True)
             except OSError as e:
@@ -1013,10 +902,17 @@ class Thesis1App(App):
 
     # -- quitting --------------------------------------------------------------------------
 
+    def quit_now(self) -> None:
+        """Quit: a computation still going is ended first (its process too)."""
+        for screen in self.screen_stack:
+            if isinstance(screen, InterScreen):
+                screen.stop_engine()
+        self.exit()
+
     async def action_quit(self) -> None:
         """ctrl+q asks first too, when there are unsaved edits."""
         screen = self.screen_stack[0] if self.screen_stack else None
         if isinstance(screen, InterScreen) and self.screen is screen:
             screen.action_request_quit()
         else:
-            self.exit()
+            self.quit_now()

@@ -33,6 +33,8 @@ class StageBar(Widget):
         self.problems: Mapping[str, str] = {}
         self.stopped = False
         self.busy = False
+        #: How long the engine has been computing, once it is over a second ("3 s").
+        self.progress = ""
         self._spans: list[tuple[int, int, str]] = []
 
     def show(self, names: Sequence[str], index: int, reached: frozenset[str],
@@ -42,6 +44,8 @@ class StageBar(Widget):
         are struck through)."""
         self.names = tuple(names)
         self.index, self.reached, self.busy = index, reached, busy
+        if not busy:
+            self.progress = ""
         self.problems, self.stopped = dict(problems), stopped
         self.refresh()
 
@@ -59,7 +63,8 @@ class StageBar(Widget):
         names = sum(len(n) for n in self.names) + sum(len(MARKS.get(p, ""))
                                                        for p in self.problems.values())
         gaps = len(self.names) - 1
-        busy = 12 if self.busy else 0
+        note = f"computing… {self.progress}".strip() if self.busy else ""
+        busy = len(note) + 2 if self.busy else 0
         wide = names + 3 * gaps + 2 + busy <= width
         sep = " · " if wide else ("·" if names + gaps + busy <= width else "")
         out = Text(no_wrap=True, overflow="ellipsis")
@@ -83,7 +88,9 @@ class StageBar(Widget):
             out.append(label, style=style)
             self._spans.append((start, len(out), name))
         if self.busy:
-            out.append("  computing…" if len(out) + 12 <= width else " …", style="italic")
+            short = f" …{self.progress}" if self.progress else " …"
+            out.append(f"  {note}" if len(out) + len(note) + 2 <= width else short,
+                       style="italic")
         return out
 
     def on_click(self, event: events.Click) -> None:
