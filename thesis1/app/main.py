@@ -807,7 +807,7 @@ class Thesis1App(App):
         count = 1
         if routine and self.last_notice is not None:
             text, n, until = self.last_notice
-            if text == message and now < until:
+            if text == message:
                 count = n + 1
             if now >= self.lasting_until:
                 self.clear_notifications()

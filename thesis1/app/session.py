@@ -245,7 +245,7 @@ class Session:
 
             raise ModelError("is thesis1's own data file: not written", path=str(dest))
         saved = save_edits(self.path, self.edits(), dest, resolve)
-        self.path = str(saved.path)
+        self.path = str(dest)
         for name in self.models:
             now = saved.models.get(name)
             if now is None:
