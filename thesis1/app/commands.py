@@ -9,6 +9,7 @@ from typing import Any, Callable, Iterator
 
 from textual.command import DiscoveryHit, Hit, Hits, Provider
 
+from ..printable import printable
 from ..models import DESIRED_FORMS, METHODS
 
 _FORM_HELP = {"companion": "DEIG's desired closed loop as one companion block (THESIS1)",
@@ -32,8 +33,8 @@ class InterCommands(Provider):
             yield f"stage: {name}", partial(screen.goto_stage, name), f"show {name}"
         for m in app.model_list():
             if m.name != model.name:
-                yield (f"model: {m.name}", partial(screen.open_model, m.name),
-                       m.description or "open this model of the file")
+                yield (f"model: {printable(m.name)}", partial(screen.open_model, m.name),
+                       printable(m.description) or "open this model of the file")
         for method in METHODS:
             if method != model.method:
                 yield (f"method: {method}", partial(screen.set_value, "method", method),
@@ -51,8 +52,8 @@ class InterCommands(Provider):
         yield "undo", screen.action_undo, "the last edit of this model, undone (u)"
         yield "redo", screen.action_redo, "the edit last undone, again (U)"
         if app.is_edited(model.name):
-            yield (f"revert: model {model.name}", screen.action_revert,
-                   f"back to {app.file_label}, as read or last saved (u undoes it)")
+            yield (f"revert: model {printable(model.name)}", screen.action_revert,
+                   f"back to {printable(app.file_label)}, as read or last saved (u undoes it)")
         yield ("copy K as NumPy", partial(screen.action_copy_gain, "numpy"),
                "GAIN's K to the clipboard as np.array([...]), every digit (y)")
         yield ("copy K as MATLAB", partial(screen.action_copy_gain, "matlab"),
@@ -62,7 +63,7 @@ class InterCommands(Provider):
                 continue
             key = f"{row.key} " if row.key else ""
             yield (f"edit: {key}{row.label}", partial(screen.edit_field, row.field, row.kind),
-                   f"now {row.value} {row.shown_unit}".rstrip())
+                   f"now {printable(row.value)} {row.shown_unit}".rstrip())
 
     async def discover(self) -> Hits:
         for text, command, help_text in self._commands():

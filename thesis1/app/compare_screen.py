@@ -11,6 +11,7 @@ from textual.containers import ScrollableContainer, Vertical
 from textual.widgets import OptionList, Static
 from textual.widgets.option_list import Option
 
+from ..printable import printable
 from .dialog import Dialog
 
 
@@ -43,9 +44,10 @@ class CompareScreen(Dialog[dict | None]):
 
     def compose(self) -> ComposeResult:
         with Vertical(id="compare-box"):
-            yield Static(self.title_text, classes="modal-title", markup=False)
+            yield Static(printable(self.title_text), classes="modal-title", markup=False)
             with ScrollableContainer(id="compare-table"):
-                yield Static(Text(self.text.rstrip("\n"), no_wrap=True, overflow="ignore"),
+                text = printable(self.text.rstrip("\n"), keep_newlines=True)
+                yield Static(Text(text, no_wrap=True, overflow="ignore"),
                              id="compare-text")
             if self.methods:
                 yield Static("enter: apply to the model · escape: close", classes="note",

@@ -8,6 +8,7 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Static
 
+from ..printable import printable
 from .dialog import Dialog
 
 
@@ -25,7 +26,7 @@ class ConfirmQuit(Dialog[str]):
         self.edited = edited
 
     def compose(self) -> ComposeResult:
-        names = ", ".join(self.edited)
+        names = ", ".join(printable(n) for n in self.edited)
         who = f"Model {names} has" if len(self.edited) == 1 else f"Models {names} have"
         with Vertical(id="confirm-box"):
             yield Static("Unsaved edits", classes="modal-title")

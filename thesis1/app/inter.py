@@ -23,12 +23,12 @@ from __future__ import annotations
 import math
 import tomllib
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from ..models import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
 
 __all__ = ["MenuRow", "menu_rows", "dominant_form", "apply_edit", "toggle", "pole_text",
-           "number_text", "keep_index", "change_text", "typed_values", "POLE_LABELS",
+           "number_text", "keep_index", "change_text", "typed_values", "KEY_ROWS", "KeyRow", "POLE_LABELS",
            "SWITCH_LABELS", "POLE_KINDS"]
 
 #: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN"), with
@@ -59,7 +59,7 @@ _ROTOR_SHORT = {
 }
 POLE_UNIT = "1/s"
 #: The row kinds that edit the desired poles (INTER 9–12).
-POLE_KINDS = ("pole_real", "pole_imag", "pole3", "pole4", "poles")
+POLE_KINDS = ("pole_real", "pole_imag", "pole3", "pole4", "poles", "specs")
 _RUN_FIELDS = (
     ("dt", "TIME STEP dt", ("STEP dt",), "s"),
     ("steps", "NUMBER OF STEPS", ("STEPS",), ""),
@@ -111,7 +111,7 @@ class MenuRow:
     @property
     def beyond_inter(self) -> bool:
         """A row THESIS1's INTER did not ask for (method, desired form, RUN settings)."""
-        return self.kind in ("choice", "run")
+        return self.kind in ("choice", "run", "key")
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -209,6 +209,83 @@ def _run_rows(model: Model) -> list[MenuRow]:
     return rows
 
 
+def _specs_text(specs: Any) -> str:
+    return ", ".join(f"{k} = {number_text(v)}" for k, v in specs.as_dict().items())
+
+
+def _matrix_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
+    body = text.strip()
+    if not body or body.lower() == "none":
+        return {field: None}
+    try:
+        value = tomllib.loads("value = " + body)["value"]
+    except tomllib.TOMLDecodeError:
+        raise ModelError(f"expected a matrix as a list of rows like [[1, 0, 0, 0]], got "
+                         f"{body!r}", model=model.name, field=field) from None
+    return {field: value}
+
+
+def _poles_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
+    body = text.strip()
+    if not body or body.lower() == "none":
+        return {field: None}
+    return {field: _parse_pole_list(body)}
+
+
+def _speed_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
+    body = text.strip()
+    if not body or body.lower() == "none":
+        return {"observer": None}
+    return {"observer": {"speed": _number(model, "observer.speed", body)}}
+
+
+@dataclass(frozen=True)
+class KeyRow:
+    """A menu row beyond INTER that sets one model key: how it is labelled, when a model has
+    it, its value as text (None: not set), and what typing ``text`` on it means (the keys
+    :meth:`Model.with_values` is given; an empty value removes the key).  A new key is one
+    entry of :data:`KEY_ROWS`."""
+
+    field: str
+    label: str
+    short: tuple[str, ...]
+    unit: str
+    applies: Callable[[Model], bool]
+    text: Callable[[Model], str | None]
+    parse: Callable[[Model, str, str], dict[str, Any]]
+    hint: str
+
+
+#: The keys a models file may set that INTER did not ask for and no other row edits.
+KEY_ROWS: tuple[KeyRow, ...] = (
+    KeyRow("C", "OUTPUT MATRIX C", ("OUTPUT C", "C"), "",
+           lambda m: m.is_rotor or m.C is None,
+           lambda m: None if m.C is None else _matrix_text(m.C), _matrix_or_none,
+           "rows of y = C x, e.g. [[1, 0, 0, 0], [0, 0, 1, 0]]; empty: no C"),
+    KeyRow("observer_poles", "OBSERVER POLES", ("OBSERVER POLES", "OBSERVER"), "1/s",
+           lambda m: m.C is not None and m.observer_speed is None,
+           lambda m: None if m.observer_poles is None else pole_text(m.observer_poles),
+           _poles_or_none, "n poles of the estimator (needs C); empty: no observer"),
+    KeyRow("observer", "OBSERVER SPEED (× CONTROLLER POLES)", ("OBSERVER SPEED", "OBS SPEED"),
+           "", lambda m: m.C is not None and m.observer_poles is None,
+           lambda m: None if m.observer_speed is None else number_text(m.observer_speed),
+           _speed_or_none, "observer poles = controller poles × speed; empty: no observer"),
+)
+KEY_ROW = {r.field: r for r in KEY_ROWS}
+
+
+def _key_rows(model: Model) -> list[MenuRow]:
+    rows = []
+    for k in KEY_ROWS:
+        if not k.applies(model):
+            continue
+        value = k.text(model)
+        rows.append(MenuRow("", k.label, k.unit, "none" if value is None else value, "key",
+                            k.field, value or "", short=k.short, default=value is None,
+                            hint=k.hint))
+    return rows
+
+
 def _beyond_inter(model: Model) -> list[MenuRow]:
     """What THESIS1 fixed in its code: the placement method, DEIG's desired form, RUN1/RUN2."""
     rows = [MenuRow("", "PLACEMENT METHOD", "", model.method, "choice", "method", model.method,
@@ -220,7 +297,7 @@ def _beyond_inter(model: Model) -> list[MenuRow]:
                             form, short=("DESIRED FORM", "FORM"), default=form == DESIRED_FORMS[0],
                             choices=DESIRED_FORMS,
                             hint="companion: one block (THESIS1) | blocks: one per input"))
-    return rows + _run_rows(model)
+    return rows + _key_rows(model) + _run_rows(model)
 
 
 def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
@@ -248,7 +325,14 @@ def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
     poles = model.pole_sets[pole_set - 1]
     form = dominant_form(poles)
     hint = 'or the whole list: "-2, -2, -2, -2", "-1+0.5j, -1-0.5j, -1.25, -1.5"'
-    if form is not None:
+    if model.specs is not None:
+        text = _specs_text(model.specs)
+        rows.append(MenuRow("9-12", "DESIRED POLES FROM SPECIFICATIONS", "", text, "specs",
+                            "specs", text, short=("SPECIFICATIONS", "SPECS"),
+                            hint=f"give the poles {pole_text(poles)}; type specifications "
+                                 f"(overshoot, settling_time, zeta, wn, rise_time, far) or a "
+                                 f"pole list"))
+    elif form is not None:
         kinds = ("pole_real", "pole_imag", "pole3", "pole4")
         for (num, label, short), kind, v in zip(POLE_LABELS, kinds, form):
             rows.append(MenuRow(str(num), label, POLE_UNIT, number_text(v), kind, "pole_sets",
@@ -459,9 +543,16 @@ def typed_values(model: Model, pole_set: int, row: MenuRow, text: str,
     body = text.strip()
     if row.kind in ("number", "matrix") and body:
         return {row.field: body}
+    if row.kind == "key" and body:
+        if row.field == "C":
+            return {"C": body}
+        if row.field == "observer_poles":
+            return {"observer_poles": "[" + ", ".join(_token_literal(t)
+                                                      for t in _tokens(text)) + "]"}
+        return {}
     if not (row.kind == "poles" or row.is_pole) or new.specs is not None:
         return {}
-    if row.kind == "poles" or _is_pole_list(text):
+    if row.kind in ("poles", "specs") or _is_pole_list(text):
         edited = [_token_literal(t) for t in _tokens(text)]
     else:
         form = dominant_form(model.pole_sets[pole_set - 1])
@@ -503,9 +594,13 @@ def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
                              f"got {text.strip()!r}", model=model.name, field=row.field) \
                 from None
         return model.with_values(**{row.field: value})
+    if row.kind == "key":
+        return model.with_values(**KEY_ROW[row.field].parse(model, row.field, text))
     if (row.kind == "poles" or row.is_pole) and _is_specs(text):
         return model.with_values(specs=_parse_specs(model, text), poles=None, pole_sets=None)
-    if row.kind == "poles" or (row.is_pole and _is_pole_list(text)):
+    if row.kind in ("poles", "specs") or (row.is_pole and _is_pole_list(text)):
+        if row.kind == "specs" and model.specs is not None:
+            return model.with_values(poles=_parse_pole_list(text))
         return _with_pole_set(model, pole_set, _parse_pole_list(text))
     if row.kind in ("pole_real", "pole_imag", "pole3", "pole4"):
         form = dominant_form(model.pole_sets[pole_set - 1])

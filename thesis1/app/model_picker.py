@@ -13,6 +13,7 @@ from textual.widgets import OptionList, Static
 from textual.widgets.option_list import Option
 
 from ..models import Model
+from ..printable import printable
 from .dialog import Dialog
 
 
@@ -32,13 +33,13 @@ class ModelPicker(Dialog[str | None]):
         for m in self.models:
             t = Text()
             t.append("• " if m.name in self.edited else "  ", style="bold yellow")
-            t.append(m.name, style="bold")
+            t.append(printable(m.name), style="bold")
             kind = "rotor" if m.is_rotor else f"system n={m.n} m={m.m}"
             t.append(f"  ({kind}, {len(m.pole_sets)} pole set"
                      f"{'s' if len(m.pole_sets) > 1 else ''})", style="dim")
             if m.description:
-                t.append(f"\n    {m.description}", style="italic")
-            options.append(Option(t, id=m.name))
+                t.append(f"\n    {printable(m.description)}", style="italic")
+            options.append(Option(t))
         with Vertical(id="picker-box"):
             yield Static("Models — enter picks, escape cancels", classes="modal-title")
             yield OptionList(*options, id="picker")
@@ -52,7 +53,7 @@ class ModelPicker(Dialog[str | None]):
 
     @on(OptionList.OptionSelected)
     def _picked(self, event: OptionList.OptionSelected) -> None:
-        self.dismiss(event.option.id)
+        self.dismiss(self.models[event.option_index].name)
 
     def action_dismiss_none(self) -> None:
         self.dismiss(None)

@@ -13,6 +13,7 @@ from textual.binding import Binding
 from textual.containers import Vertical
 from textual.widgets import Input, Static
 
+from ..printable import printable
 from .dialog import Dialog
 
 
@@ -39,9 +40,11 @@ class SaveDialog(Dialog[str | None]):
                         "data/models.toml): they are not written.  Save a copy in the current "
                         "folder (or name another file); the app then edits the copy.")
             else:
-                note = (f"The edited [[model]] tables of {self.source} are updated in place; "
-                        f"comments, layout and the numbers as written are kept.  Name another "
-                        f"file to save a copy (the app then edits the copy).")
+                note = (f"The file {printable(self.source)} is read again and only what was "
+                        f"edited here is written into it: other models, another editor's "
+                        f"changes, comments and the numbers as written are kept (a value "
+                        f"both changed is asked about).  Name another file to save a copy "
+                        f"(the app then edits the copy).")
             yield Static(note, classes="note", markup=False)
             yield Input(value=self.proposal, id="save-path", select_on_focus=False)
             yield Static("", id="save-warning", markup=False)
@@ -64,16 +67,16 @@ class SaveDialog(Dialog[str | None]):
             return
         target = Path(text).expanduser()
         if target.is_dir():
-            warn.update(f"{text} is a directory: give a file name")
+            warn.update(f"{printable(text)} is a directory: give a file name")
             return
         if self._is_protected(target):
-            warn.update(f"{text} is thesis1's own data file: give a file in your folder, "
+            warn.update(f"{printable(text)} is thesis1's own data file: give a file in your folder, "
                         f"e.g. {self.proposal}")
             return
         same = target.resolve() == Path(self.source).resolve()
         if target.exists() and not same and self._confirmed != text:
             self._confirmed = text
-            warn.update(f"{text} exists and is not the models file: enter again to overwrite")
+            warn.update(f"{printable(text)} exists and is not the models file: enter again to overwrite")
             return
         self.dismiss(str(target))
 
