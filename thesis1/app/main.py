@@ -135,7 +135,7 @@ class InterScreen(TimeAxisKeys, Screen):
     #: The model and pole set shown; its watcher starts the engine on them.
     subject: var[tuple[Model, int] | None] = var(None, init=False)
     #: The last run of the engine on ``subject`` (None while computing the first).
-    run_result: var[Run | None] = var(None, init=False)
+    run_result: var[Run | None] = var(None, init=False, always_update=True)
     #: The stage shown (its name).  A ``var``, not a ``reactive``: its watcher redraws what
     #: shows it; a reactive would also repaint the whole screen on every change.
     stage: var[str] = var("ABMAT", init=False)
@@ -349,8 +349,6 @@ class InterScreen(TimeAxisKeys, Screen):
         if problems != self.problems:
             self.problems = problems
             self.query_one(StagePanel).show_problems(problems)
-        if self.run_result is result:
-            self.redraw()
         self.run_result = result
         if self.model.plotter_output:
             self.app.write_outputs(result, "plotter output")
@@ -834,20 +832,22 @@ class Thesis1App(App):
         called when the save is done or given up."""
         s = self.session
         before = s.path
-        edited_before = {n: s.models[n] for n in s.edited_names()}
+        models_before = dict(s.models)
         try:
             saved = s.save(target, resolve)
         except SaveConflict as e:
+            conflicts = e.conflicts
+
             def answered(choice: str | None) -> None:
                 if choice in ("mine", "theirs"):
-                    self.save(target, then, {(c.model, c.key): choice for c in e.conflicts})
+                    self.save(target, then, {(c.model, c.key): choice for c in conflicts})
                 else:
                     self.notice("not saved: the file is as the other program left it",
                                 title="not saved")
                     if then is not None:
                         then(False)
 
-            self.push_screen(ConflictDialog(shown_path(target), e.conflicts), answered)
+            self.push_screen(ConflictDialog(shown_path(target), conflicts), answered)
             return
         except ModelError as e:
             self.notice(str(e), title="not saved", severity="error", timeout=10)
@@ -855,10 +855,10 @@ class Thesis1App(App):
                 then(False)
             return
         where = shown_path(saved.path)
-        took = [n for n, m in edited_before.items() if s.models.get(n) != m]
+        came = [n for n, m in models_before.items() if s.models.get(n) != m]
         what = f"wrote {saved.summary()}"
-        if took:
-            what += f"; took the file's values for {', '.join(took)}"
+        if came:
+            what += f"; the file's other changes came in ({', '.join(came)})"
         switched = Path(saved.path).resolve() != Path(before).resolve()
         if switched:
             kept = "the bundled models" if is_bundled(before) else Path(before).name

@@ -1,0 +1,280 @@
+"""The app never loses an edit, never lets a file drive the terminal, never holds the user:
+driven with Textual's Pilot.  Saving while another editor (or another app) changed the file,
+a read-only file, a killed save's leftover; OSC, CSI and C1 bytes in names and descriptions;
+`q` and ctrl+q during robust's Tits–Yang end its process at once."""
+
+from __future__ import annotations
+
+import asyncio
+import functools
+import shutil
+import time
+
+import numpy as np
+import pytest
+
+from thesis1.models import load_models
+
+from thesis_data import MODELS_TOML
+
+pytest.importorskip("textual")
+
+from textual.widgets import Input  # noqa: E402
+
+from thesis1.app.conflict_dialog import ConflictDialog  # noqa: E402
+from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.model_picker import ModelPicker  # noqa: E402
+from thesis1.app.save_dialog import SaveDialog  # noqa: E402
+
+
+def aio(test):
+    @functools.wraps(test)
+    def wrapper(*args, **kwargs):
+        return asyncio.run(test(*args, **kwargs))
+    return wrapper
+
+
+def _copy(tmp_path, name="m.toml"):
+    src = tmp_path / name
+    shutil.copy(MODELS_TOML, src)
+    return src
+
+
+def _app(path, name="III") -> Thesis1App:
+    return Thesis1App(str(path), load_models(path), model_name=name)
+
+
+async def _settle(app, pilot) -> None:
+    await app.workers.wait_for_complete()
+    await pilot.pause()
+    await app.workers.wait_for_complete()
+    await pilot.pause()
+
+
+async def _edit(pilot, app, keys: str, text: str) -> None:
+    await pilot.press(*keys, "enter", *text, "enter")
+    await _settle(app, pilot)
+
+
+async def _save(pilot, app) -> None:
+    await pilot.press("s")
+    await pilot.pause()
+    assert isinstance(app.screen, SaveDialog)
+    await pilot.press("enter")
+    await pilot.pause()
+
+
+def _notices(app) -> list[str]:
+    return [n.message for n in app._notifications]
+
+
+def _table(text: str, name: str) -> str:
+    start = text.index(f'name = "{name}"')
+    end = text.find("[[model]]", start)
+    return text[start: end if end >= 0 else len(text)]
+
+
+# -- saving keeps everyone's work ----------------------------------------------------------
+
+@aio
+async def test_an_external_change_during_the_session_is_kept(tmp_path):
+    """Another editor sets every viscosity to 0.2 while the app is open; the app's clearance
+    of III is written into that text, the other editor's values stay — in III too."""
+    src = _copy(tmp_path)
+    app = _app(src)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _settle(app, pilot)
+        await _edit(pilot, app, "3", "0.0008")
+        text = src.read_text()
+        theirs = text.replace("viscosity = 0.103", "viscosity = 0.2  # changed in my editor")
+        src.write_text(theirs)
+        await _save(pilot, app)
+        await _settle(app, pilot)
+        assert src.read_text() == theirs.replace("clearance = 0.0009\n",
+                                                 "clearance = 0.0008\n", 1)
+        assert (f"saved to {src}: wrote III (clearance); the file's other changes came in "
+                f"(I, III, IV, III-sensors)") in _notices(app)
+        assert app.current_model.rotor.viscosity == 0.2      # theirs is shown now
+        assert not app.edited_names()
+
+
+@aio
+async def test_two_sessions_on_one_file_keep_each_others_edits(tmp_path):
+    src = _copy(tmp_path)
+    one, two = _app(src, "III"), _app(src, "IV")
+    async with one.run_test(size=(100, 30)) as p1:
+        await _settle(one, p1)
+        await _edit(p1, one, "9", "-1.1")                   # III's dominant real part
+        one.screen.set_value("method", "robust")            # (calls need one's context)
+        await _settle(one, p1)
+        async with two.run_test(size=(100, 30)) as p2:      # loads the file as it was
+            await _settle(two, p2)
+            await _edit(p2, two, "7", "30")                 # IV's mass
+            await _save(p1, one)
+            await _save(p2, two)
+            await _settle(two, p2)
+    out = src.read_text()
+    assert 'pole_sets = [["-1.1+0.5j", "-1.1-0.5j", -1.25, -1.5]' in _table(out, "III")
+    assert 'method = "robust"' in _table(out, "III")
+    assert "mass = 30" in _table(out, "IV")
+    back = {m.name: m for m in load_models(src)}
+    assert back["III"].method == "robust" and back["IV"].rotor.mass == 30
+
+
+@aio
+async def test_a_value_both_changed_asks_keep_mine_take_theirs_or_cancel(tmp_path):
+    src = _copy(tmp_path)
+    app = _app(src)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _settle(app, pilot)
+        await _edit(pilot, app, "8", "0.0008")
+        text = src.read_text()
+        theirs = _table(text, "III").replace("viscosity = 0.103", "viscosity = 0.5")
+        changed = text.replace(_table(text, "III"), theirs)
+        src.write_text(changed)
+        await _save(pilot, app)
+        assert isinstance(app.screen, ConflictDialog)
+        assert "III viscosity: mine 0.0008, in the file now 0.5 (was 0.103)" in str(
+            app.screen.query_one("#confirm-text").render())
+        await pilot.press("c")                               # cancel: nothing written
+        await pilot.pause()
+        assert src.read_text() == changed and app.is_edited("III")
+        await _save(pilot, app)
+        await pilot.press("m")                               # keep mine
+        await _settle(app, pilot)
+        assert "viscosity = 0.0008" in _table(src.read_text(), "III")
+        assert not app.edited_names()
+
+
+@aio
+async def test_a_read_only_file_is_refused_in_one_line_and_never_replaced(tmp_path):
+    src = _copy(tmp_path)
+    app = _app(src)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _settle(app, pilot)
+        await _edit(pilot, app, "7", "30")
+        src.chmod(0o444)
+        before = (src.stat().st_ino, src.read_bytes())
+        await _save(pilot, app)
+        await pilot.pause()
+        assert f"{src}: is read-only (mode 0444): not written" in _notices(app)
+        assert (src.stat().st_ino, src.read_bytes()) == before
+        assert app.is_edited("III")                          # the edit is still there
+
+
+@aio
+async def test_a_killed_saves_leftover_is_removed_at_start_and_said(tmp_path):
+    src = _copy(tmp_path)
+    leftover = tmp_path / ".m.toml.5f3a9c01d2e4.tmp"
+    leftover.write_text("[[model]]\nname = ")
+    app = _app(src)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await _settle(app, pilot)
+        assert not leftover.exists()
+        assert ("removed what an interrupted save left: .m.toml.5f3a9c01d2e4.tmp"
+                in _notices(app))
+
+
+# -- text from files never drives the terminal ---------------------------------------------
+
+EVIL = "evil\x1b]0;pwned\x07\x1b[31mred"
+OSC52 = "see \x1b]52;c;SGVsbG8=\x07 and \x9b31m C1"
+
+
+@aio
+async def test_osc_csi_and_c1_bytes_in_names_and_descriptions_are_shown_escaped(tmp_path):
+    text = MODELS_TOML.read_text()
+    text = text.replace('name = "III"', 'name = "evil\\u001b]0;pwned\\u0007\\u001b[31mred"', 1)
+    text = text.replace('name = "IV"\ndescription = "Table 4.1.1, Model IV: overdamped, four '
+                        'real poles"', 'name = "IV"\ndescription = "see \\u001b]52;c;SGVsbG8='
+                        '\\u0007 and \\u009b31m C1"', 1)
+    src = tmp_path / "evil.toml"
+    src.write_text(text)
+    models = load_models(src)
+    assert {m.name for m in models} >= {EVIL} and any(m.description == OSC52 for m in models)
+    app = Thesis1App(str(src), models, model_name=EVIL)
+    async with app.run_test(size=(120, 40), notifications=True) as pilot:
+        await _settle(app, pilot)
+        screens = [app.export_screenshot()]
+        title = str(app.screen.query_one("#menu-title").render())
+        await pilot.press("m")                                # the picker lists both
+        await pilot.pause()
+        assert isinstance(app.screen, ModelPicker)
+        screens.append(app.export_screenshot())
+        picker = app.screen.query_one("#picker")
+        picked = "\n".join(str(picker.get_option_at_index(i).prompt)
+                            for i in range(picker.option_count))
+        await pilot.press("escape")
+        await pilot.pause()
+        await _edit(pilot, app, "7", "30")
+        await pilot.press("q")                                # unsaved edits: the dialog
+        await pilot.pause()
+        screens.append(app.export_screenshot())
+        await pilot.press("n")
+        await pilot.pause()
+        await _save(pilot, app)                              # the notice names the model
+        await pilot.pause()
+        screens.append(app.export_screenshot())
+        notices = _notices(app)
+        for raw in ("\x1b", "\x07", "\x9b"):
+            assert all(raw not in s for s in screens)
+            assert all(raw not in n for n in notices)
+        assert "evil\\x1b]0;pwned\\x07\\x1b[31mred" in title          # the menu's title
+        assert "see \\x1b]52;c;SGVsbG8=\\x07 and \\x9b31m C1" in picked
+        assert any("evil\\x1b]0;pwned\\x07\\x1b[31mred (mass)" in n for n in notices)
+
+
+# -- long work is cancellable --------------------------------------------------------------
+
+def _big_robust(tmp_path, n=60, m=3):
+    rng = np.random.default_rng(1)
+    A, B = rng.standard_normal((n, n)).round(3), rng.standard_normal((n, m)).round(3)
+
+    def rows(M):
+        return "[" + ", ".join("[" + ", ".join(repr(float(x)) for x in r) + "]"
+                               for r in M) + "]"
+
+    poles = [-(1 + 0.5 * k) for k in range(n)]
+    src = tmp_path / "big.toml"
+    src.write_text(f'[[model]]\nname = "big"\nA = {rows(A)}\nB = {rows(B)}\n'
+                   f'poles = {poles}\nmethod = "robust"\n')
+    return src
+
+
+async def _running_job(app, pilot):
+    """Wait (on the app's own events, no fixed sleep) until the engine's process runs."""
+    while app.screen.job is None:
+        await pilot.pause()
+    return app.screen.job
+
+
+@pytest.mark.parametrize("key", ["q", "ctrl+q"])
+@aio
+async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key):
+    src = _big_robust(tmp_path)
+    app = _app(src, "big")
+    async with app.run_test(size=(80, 24)) as pilot:
+        job = await _running_job(app, pilot)
+        assert job.process.is_alive() and app.screen.busy     # still computing
+        await pilot.press(key)
+        t0 = time.monotonic()
+    job.process.join(5)
+    assert not job.process.is_alive()
+    assert time.monotonic() - t0 < 5
+    assert job.process.exitcode is not None and job.process.exitcode < 0   # terminated
+
+
+@aio
+async def test_a_new_edit_replaces_a_running_tits_yang(tmp_path):
+    src = _big_robust(tmp_path)
+    app = _app(src, "big")
+    async with app.run_test(size=(80, 24)) as pilot:
+        first = await _running_job(app, pilot)
+        app.screen.set_value("method", "luenberger")          # a new edit: another run
+        while first.process.is_alive():
+            await pilot.pause()
+        assert first.process.exitcode < 0                     # ended, not finished
+        await app.workers.wait_for_complete()
+        await pilot.pause()
+        assert app.screen.run_result is not None
+        assert app.screen.run_result.model.method == "luenberger"
