@@ -278,3 +278,21 @@ async def test_a_new_edit_replaces_a_running_tits_yang(tmp_path):
         await pilot.pause()
         assert app.screen.run_result is not None
         assert app.screen.run_result.model.method == "luenberger"
+
+
+# -- help -----------------------------------------------------------------------------------
+
+@aio
+async def test_help_lists_thesis1s_keys_not_textuals_internals(tmp_path):
+    app = _app(_copy(tmp_path))
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        rows = dict((what, keys) for keys, what in app.screen.help_rows())
+        text = "\n".join(f"{k} {w}" for w, k in rows.items()).lower()
+        for internal in ("focus previous", "focus next", "copy selected text", "maximize",
+                         "screenshot", "scroll"):
+            assert internal not in " ".join(w.lower() for w in rows), internal
+        assert rows["quit (asks first when there are unsaved edits)"] == "q / ^q"
+        assert rows["select parameter 1–15 by its INTER number (1 then 3: 13)"] == "1–15"
+        assert "give up the edit; the old value stays" in rows
+        assert "undo" in text
