@@ -790,7 +790,7 @@ async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
 # -- keys at paste speed --------------------------------------------------------------------------
 
 @aio
-async def test_keys_at_paste_speed_never_garble_an_edit():
+async def test_keys_typed_one_after_another_never_garble_an_edit():
     app = _app()
     async with _running(app) as pilot:
         await _burst(pilot, _keys_of("3⏎0.0004⏎3⏎0.0009⏎"))
