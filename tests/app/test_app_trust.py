@@ -25,6 +25,7 @@ from thesis1.app.conflict_dialog import ConflictDialog  # noqa: E402
 from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
 from thesis1.app.model_picker import ModelPicker  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
+from thesis1.app.stage_bar import StageBar  # noqa: E402
 
 
 def aio(test):
@@ -255,6 +256,10 @@ async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key)
     app = _app(src, "big")
     async with app.run_test(size=(80, 24)) as pilot:
         job = await _running_job(app, pilot)
+        bar = app.screen.query_one(StageBar)
+        while not bar.progress:                               # over a second: it counts
+            await pilot.pause()
+        assert bar.progress.endswith(" s") and "computing…" in str(bar.render())
         assert job.process.is_alive() and app.screen.busy     # still computing
         await pilot.press(key)
         t0 = time.monotonic()
@@ -262,6 +267,23 @@ async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key)
     assert not job.process.is_alive()
     assert time.monotonic() - t0 < 5
     assert job.process.exitcode is not None and job.process.exitcode < 0   # terminated
+
+
+@aio
+async def test_quitting_during_a_long_comparison_ends_its_process(tmp_path):
+    src = _big_robust(tmp_path)
+    app = _app(src, "big")
+    async with app.run_test(size=(80, 24)) as pilot:
+        engine = await _running_job(app, pilot)
+        await pilot.press("c")
+        while app.screen.job is engine:
+            await pilot.pause()
+        job = app.screen.job
+        assert job.process.is_alive()
+        await pilot.press("q")
+    job.process.join(5)
+    engine.process.join(5)
+    assert not job.process.is_alive() and not engine.process.is_alive()
 
 
 @aio
@@ -290,7 +312,7 @@ async def test_help_lists_thesis1s_keys_not_textuals_internals(tmp_path):
         rows = dict((what, keys) for keys, what in app.screen.help_rows())
         text = "\n".join(f"{k} {w}" for w, k in rows.items()).lower()
         for internal in ("focus previous", "focus next", "copy selected text", "maximize",
-                         "screenshot", "scroll"):
+                         "screenshot", "scroll up", "scroll down", "page up"):
             assert internal not in " ".join(w.lower() for w in rows), internal
         assert rows["quit (asks first when there are unsaved edits)"] == "q / ^q"
         assert rows["select parameter 1–15 by its INTER number (1 then 3: 13)"] == "1–15"

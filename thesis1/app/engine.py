@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import copyreg
 import multiprocessing
-import time
 import types
 from typing import Any, Callable
 
@@ -42,9 +41,9 @@ def in_process(model: Model) -> bool:
     return model.method == "robust" or model.n >= PROCESS_STATES
 
 
-def _child(conn: Any, model: Model, pole_set: int) -> None:
+def _child(conn: Any, func: Callable[..., Any], args: tuple) -> None:
     try:
-        result = ("ok", run_stages(model, pole_set))
+        result = ("ok", func(*args))
     except BaseException as e:  # the engine promises not to raise; say so if it does
         result = ("error", f"{type(e).__name__}: {e}")
     try:
@@ -54,13 +53,14 @@ def _child(conn: Any, model: Model, pole_set: int) -> None:
 
 
 class EngineJob:
-    """One run of the engine in a child process; :meth:`wait` for it, :meth:`cancel` it."""
+    """``func(*args)`` (the engine: :func:`thesis1.stages.run` by default) in a child
+    process; :meth:`wait` for it, :meth:`cancel` it."""
 
-    def __init__(self, model: Model, pole_set: int) -> None:
+    def __init__(self, *args: Any, func: Callable[..., Any] = run_stages) -> None:
         # fork: the child has the engine imported already (a spawned one would take ~1 s).
         ctx = multiprocessing.get_context("fork")
         self._recv, send = ctx.Pipe(duplex=False)
-        self.process = ctx.Process(target=_child, args=(send, model, pole_set), daemon=True,
+        self.process = ctx.Process(target=_child, args=(send, func, args), daemon=True,
                                    name="thesis1-engine")
         self.process.start()
         send.close()
@@ -100,21 +100,21 @@ class EngineJob:
 
 
 def run_engine(model: Model, pole_set: int, should_stop: Callable[[], bool],
-               started: Callable[[EngineJob], None] | None = None) -> tuple[str, Any] | None:
-    """Run the stages on ``model``: ("ok", run), ("error", text), or None when cancelled.
+               started: Callable[[EngineJob], None] | None = None,
+               func: Callable[..., Any] | None = None) -> tuple[str, Any] | None:
+    """``func(model, pole_set)`` (the stages: :func:`thesis1.stages.run`): ("ok", its
+    result), ("error", text), or None when cancelled.
 
     In a child process when :func:`in_process` says so (``started`` is told of it), else
     here.
     """
+    func = func or run_stages
     if not in_process(model):
         try:
-            return ("ok", run_stages(model, pole_set))
+            return ("ok", func(model, pole_set))
         except Exception as e:  # the engine promises not to raise; never crash if it does
             return ("error", f"{type(e).__name__}: {e}")
-    job = EngineJob(model, pole_set)
+    job = EngineJob(model, pole_set, func=func)
     if started is not None:
         started(job)
-    t0 = time.monotonic()
-    out = job.wait(should_stop)
-    del t0
-    return out
+    return job.wait(should_stop)

@@ -82,6 +82,18 @@ MIN_MENU = 31           # the menu's width in 80 columns: 49 left for a 4×4 mat
 PROGRESS_AFTER = 1.0
 
 
+def compared(model: Model, pole_set: int) -> tuple[Any, str] | None:
+    """The comparison of the methods on ``model`` and its text (None: not available); run by
+    :func:`~thesis1.app.engine.run_engine`, in a process for a long one."""
+    try:
+        from ..analysis.compare import compare
+        from ..present.compare import comparison_text
+    except ImportError:
+        return None
+    comparison = compare(model, pole_set)
+    return comparison, comparison_text(comparison)
+
+
 def menu_width(total: int, natural: int, minimal: int = MIN_MENU) -> int:
     """The INTER menu's width in a ``total``-column terminal: what its labels need in full
     (``natural``), but never more than leaves the stage panel 60 % of the width (49 columns at
@@ -148,7 +160,9 @@ class InterScreen(TimeAxisKeys, Screen):
         self.generation = 0
         self.digits = ("", 0.0)
         self.comparing = False
+        #: The engine's child processes (the latest is ``job``): ended when quitting.
         self.job: EngineJob | None = None
+        self.jobs: list[EngineJob] = []
         self.busy_since = 0.0
         self.progress_timer: Any = None
 
@@ -307,13 +321,15 @@ class InterScreen(TimeAxisKeys, Screen):
         self.engine_worker(self.model, self.pole_set, self.generation)
 
     def stop_engine(self) -> None:
-        """End a run in progress now (quitting)."""
+        """End a run (or a comparison) in progress now (quitting)."""
         self.workers.cancel_group(self, "engine")
-        job = self.job
-        if job is not None:
+        self.workers.cancel_group(self, "compare")
+        for job in self.jobs:
             job.cancel()
+        self.jobs.clear()
 
     def _job_started(self, job: EngineJob) -> None:
+        self.jobs = [j for j in self.jobs if j.process.is_alive()] + [job]
         self.job = job
 
     @work(thread=True, exclusive=True, group="engine")
@@ -541,20 +557,19 @@ class InterScreen(TimeAxisKeys, Screen):
     @work(thread=True, exclusive=True, group="compare")
     def compare_worker(self, model: Model, pole_set: int) -> None:
         try:
-            try:
-                from ..analysis.compare import compare
-                from ..present.compare import comparison_text
-            except ImportError:
+            worker = get_current_worker()
+            out = run_engine(model, pole_set, lambda: worker.is_cancelled, self._job_started,
+                             func=compared)
+            if out is None:
+                return
+            kind, value = out
+            if kind == "error":
+                self.post_message(CompareFailed(value))
+            elif value is None:
                 self.post_message(CompareFailed("method comparison is not available",
                                                 "warning"))
-                return
-            try:
-                comparison = compare(model, pole_set)
-                text = comparison_text(comparison)
-            except Exception as e:
-                self.post_message(CompareFailed(f"{type(e).__name__}: {e}"))
-                return
-            self.post_message(Compared(comparison, text, model.name, pole_set))
+            else:
+                self.post_message(Compared(value[0], value[1], model.name, pole_set))
         finally:
             self.comparing = False
 
