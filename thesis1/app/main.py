@@ -38,7 +38,6 @@ from textual.containers import Horizontal
 from textual.reactive import var
 from textual.screen import Screen
 from textual.widgets import Footer
-from textual.worker import get_current_worker
 
 from ..model.store import SaveConflict
 from ..models import Model, ModelError, bundled_models_path
@@ -50,7 +49,8 @@ from .compare_screen import CompareScreen
 from .confirm_quit import ConfirmQuit
 from .conflict_dialog import ConflictDialog
 from .edit_line import EditLine
-from .engine import EngineJob, run_engine
+from .engine import EngineJob
+from .engine_runner import EngineRunner
 from .help_screen import HelpScreen, binding_rows
 from .inter import MenuRow, apply_edit, change_text, menu_rows, typed_values
 from .inter_menu import InterMenu, minimal_width, natural_width
@@ -80,18 +80,6 @@ DIGIT_WINDOW = 1.0      # seconds in which "1" then "3" means 13
 MIN_MENU = 31           # the menu's width in 80 columns: 49 left for a 4×4 matrix
 #: After this many seconds of computing, the stage bar counts the seconds.
 PROGRESS_AFTER = 1.0
-
-
-def compared(model: Model, pole_set: int) -> tuple[Any, str] | None:
-    """The comparison of the methods on ``model`` and its text (None: not available); run by
-    :func:`~thesis1.app.engine.run_engine`, in a process for a long one."""
-    try:
-        from ..analysis.compare import compare
-        from ..present.compare import comparison_text
-    except ImportError:
-        return None
-    comparison = compare(model, pole_set)
-    return comparison, comparison_text(comparison)
 
 
 def menu_width(total: int, natural: int, minimal: int = MIN_MENU) -> int:
@@ -159,10 +147,6 @@ class InterScreen(TimeAxisKeys, Screen):
         self.problems: list[Problem] = []
         self.generation = 0
         self.digits = ("", 0.0)
-        self.comparing = False
-        #: The engine's child processes (the latest is ``job``): ended when quitting.
-        self.job: EngineJob | None = None
-        self.jobs: list[EngineJob] = []
         self.busy_since = 0.0
         self.progress_timer: Any = None
 
@@ -174,6 +158,7 @@ class InterScreen(TimeAxisKeys, Screen):
             yield MenuPanel(id="left")
             yield StagePanel(id="right")
         yield Footer(compact=True, show_command_palette=False)
+        yield EngineRunner()
 
     @property
     def session(self) -> Session:
@@ -318,31 +303,20 @@ class InterScreen(TimeAxisKeys, Screen):
         still going is replaced (its process, if it has one, is ended)."""
         self.generation += 1
         self.busy = True
-        self.engine_worker(self.model, self.pole_set, self.generation)
+        self.runner.run(self.model, self.pole_set, self.generation)
+
+    @property
+    def runner(self) -> EngineRunner:
+        return self.query_one(EngineRunner)
+
+    @property
+    def job(self) -> EngineJob | None:
+        """The engine's latest child process (None before any)."""
+        return self.runner.job
 
     def stop_engine(self) -> None:
         """End a run (or a comparison) in progress now (quitting)."""
-        self.workers.cancel_group(self, "engine")
-        self.workers.cancel_group(self, "compare")
-        for job in self.jobs:
-            job.cancel()
-        self.jobs.clear()
-
-    def _job_started(self, job: EngineJob) -> None:
-        self.jobs = [j for j in self.jobs if j.process.is_alive()] + [job]
-        self.job = job
-
-    @work(thread=True, exclusive=True, group="engine")
-    def engine_worker(self, model: Model, pole_set: int, generation: int) -> None:
-        worker = get_current_worker()
-        out = run_engine(model, pole_set, lambda: worker.is_cancelled, self._job_started)
-        if out is None:
-            return                                   # cancelled: a newer run, or quitting
-        kind, value = out
-        if kind == "ok":
-            self.post_message(Computed(value, generation))
-        else:
-            self.post_message(EngineFailed(value, generation))
+        self.runner.stop()
 
     @on(EngineFailed)
     def _on_engine_failed(self, message: EngineFailed) -> None:
@@ -547,31 +521,10 @@ class InterScreen(TimeAxisKeys, Screen):
         self.app.write_outputs(self.run_result, "write")
 
     def action_compare(self) -> None:
-        if self.comparing:
+        if not self.runner.compare(self.model, self.pole_set):
             self.app.notice("still comparing the methods…")
             return
-        self.comparing = True
         self.app.notice("comparing the methods…")
-        self.compare_worker(self.model, self.pole_set)
-
-    @work(thread=True, exclusive=True, group="compare")
-    def compare_worker(self, model: Model, pole_set: int) -> None:
-        try:
-            worker = get_current_worker()
-            out = run_engine(model, pole_set, lambda: worker.is_cancelled, self._job_started,
-                             func=compared)
-            if out is None:
-                return
-            kind, value = out
-            if kind == "error":
-                self.post_message(CompareFailed(value))
-            elif value is None:
-                self.post_message(CompareFailed("method comparison is not available",
-                                                "warning"))
-            else:
-                self.post_message(Compared(value[0], value[1], model.name, pole_set))
-        finally:
-            self.comparing = False
 
     @on(CompareFailed)
     def _on_compare_failed(self, message: CompareFailed) -> None:
