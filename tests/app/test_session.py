@@ -123,7 +123,8 @@ def test_a_value_both_changed_is_a_conflict_answered_mine_or_theirs(tmp_path):
     assert (c.model, c.key, c.base, c.mine, c.theirs) == ("III", "viscosity", 0.103, 0.0008,
                                                            0.5)
     assert src.read_text() == theirs                       # nothing written
-    s.save(resolve={("III", "viscosity"): "theirs"})
+    saved = s.save(resolve={("III", "viscosity"): "theirs"})
+    assert saved.summary() == "nothing; kept the file's III viscosity"
     assert src.read_text() == theirs and s.model.rotor.viscosity == 0.5
     assert s.undo()[1].rotor.viscosity == 0.0008           # mine is one undo away
     s.save(resolve={("III", "viscosity"): "mine"})

@@ -408,12 +408,17 @@ class Saved:
     written: tuple[tuple[str, tuple[str, ...]], ...]
     appended: tuple[str, ...]
     models: Mapping[str, Model]
+    taken: tuple[tuple[str, str], ...] = ()
 
     def summary(self) -> str:
-        """One line naming what was written: ``III (viscosity, mass); IV (method)``."""
+        """One line naming what was written: ``III (viscosity, mass); IV (method)``, and the
+        values taken from the file instead (``kept the file's I viscosity``)."""
         parts = [f"{name} ({', '.join(keys)})" for name, keys in self.written]
         parts += [f"{name} (new)" for name in self.appended]
-        return "; ".join(parts) if parts else "nothing (the file already had every edit)"
+        text = "; ".join(parts) if parts else "nothing"
+        if self.taken:
+            text += "; kept the file's " + ", ".join(f"{m} {k}" for m, k in self.taken)
+        return text
 
 
 def _group_of(key: str) -> tuple[str, ...]:
@@ -698,6 +703,7 @@ def save_edits(path: str | Path, edits: Sequence[Edit], target: str | Path | Non
         doc["model"] = tables
     by_name = {str(t.get("name")): (i, t) for i, t in enumerate(tables)}
     conflicts: list[Conflict] = []
+    taken: list[tuple[str, str]] = []
     plan: list[tuple[Any, dict[str, Any], list[str], Edit]] = []
     appended: list[Edit] = []
     for edit in edits:
@@ -725,6 +731,7 @@ def save_edits(path: str | Path, edits: Sequence[Edit], target: str | Path | Non
                                               t and t[1]))
                     continue
                 if choice == "theirs":
+                    taken.append((edit.name, _key_name(theirs, key)))
                     continue
             write.append(key)
         if write:
@@ -767,4 +774,4 @@ def save_edits(path: str | Path, edits: Sequence[Edit], target: str | Path | Non
             raise ModelError(f"cannot write: {e.strerror or e}", path=str(dest)) from None
     else:
         real = Path(os.path.realpath(dest))
-    return Saved(real, written, tuple(e.name for e in appended), loaded)
+    return Saved(real, written, tuple(e.name for e in appended), loaded, tuple(taken))
