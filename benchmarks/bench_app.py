@@ -55,20 +55,20 @@ async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:
         await pilot.pause()
         row = screen.query_one(InterMenu).rows[2]          # 3: clearance
         done = asyncio.Event()
-        computed = screen._computed
+        shown = screen.watch_run_result                     # a run came back: it is drawn
 
-        def hooked(result, generation):
-            computed(result, generation)
+        def hooked():
+            shown()
             done.set()
 
-        screen._computed = hooked
+        screen.watch_run_result = hooked
         for i in range(repeat + 1):
             value = "0.0004" if i % 2 == 0 else "0.0009"
             await pilot.pause()                             # start from a quiet app
             done.clear()
             t0 = time.perf_counter()
             if edit:
-                screen._accept(row, value)                  # what enter on the edit line does
+                screen.accept(row, value)                   # what enter on the edit line does
                 await done.wait()
             else:
                 screen.redraw()
