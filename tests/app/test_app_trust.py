@@ -318,3 +318,49 @@ async def test_help_lists_thesis1s_keys_not_textuals_internals(tmp_path):
         assert rows["select parameter 1–15 by its INTER number (1 then 3: 13)"] == "1–15"
         assert "give up the edit; the old value stays" in rows
         assert "undo" in text
+
+
+# -- everything a models file can set is editable -----------------------------------------
+
+async def _edit_row(pilot, app, field: str, text: str) -> None:
+    app.screen.edit_field(field)                # as the palette's "edit: …" does
+    await pilot.pause()
+    inp = app.screen.query_one("#edit-input", Input)
+    assert app.screen.focused is inp
+    await pilot.press(*text, "enter")
+    await _settle(app, pilot)
+
+
+@aio
+async def test_c_and_the_observer_are_edited_and_saved_as_keys(tmp_path):
+    src = _copy(tmp_path)
+    app = _app(src)
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        fields = [r.field for r in app.screen.menu_rows()]
+        assert "C" in fields and "observer" not in fields     # no observer without C
+        await _edit_row(pilot, app, "C", "[[1, 0, 0, 0], [0, 0, 1, 0]]")
+        assert app.current_model.C == ((1, 0, 0, 0), (0, 0, 1, 0))
+        await _edit_row(pilot, app, "observer", "5")
+        assert app.current_model.observer_speed == 5.0
+        assert "OBS" in app.screen.names and "OBS" in app.screen.run_result
+        await _save(pilot, app)
+    table = _table(src.read_text(), "III")
+    assert "C = [[1, 0, 0, 0], [0, 0, 1, 0]]\n" in table
+    assert "observer = { speed = 5 }" in table
+
+
+@aio
+async def test_specifications_are_shown_and_saved_as_specifications(tmp_path):
+    src = _copy(tmp_path)
+    app = _app(src, "double-integrator-specs")
+    async with app.run_test(size=(120, 40)) as pilot:
+        await _settle(app, pilot)
+        row = next(r for r in app.screen.menu_rows() if r.key == "9-12")
+        assert (row.kind, row.value) == ("specs", "overshoot = 0.1, settling_time = 4")
+        await _edit_row(pilot, app, "specs", "overshoot = 0.05, settling_time = 4")
+        assert app.current_model.specs.overshoot == 0.05
+        await _save(pilot, app)
+    table = _table(src.read_text(), "double-integrator-specs")
+    assert "specs = { overshoot = 0.05, settling_time = 4.0 }" in table
+    assert "\npoles" not in table and "pole_sets" not in table

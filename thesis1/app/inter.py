@@ -549,6 +549,8 @@ def typed_values(model: Model, pole_set: int, row: MenuRow, text: str,
         if row.field == "observer_poles":
             return {"observer_poles": "[" + ", ".join(_token_literal(t)
                                                       for t in _tokens(text)) + "]"}
+        if row.field == "observer":
+            return {"observer": f"{{ speed = {_token_literal(body)} }}"}
         return {}
     if not (row.kind == "poles" or row.is_pole) or new.specs is not None:
         return {}
