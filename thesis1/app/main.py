@@ -271,7 +271,7 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def watch_busy(self, busy: bool) -> None:
         bar = self.query_one(StageBar)
-        bar.show(bar.names, bar.index, bar.reached, bar.problems, busy, bar.stopped)
+        bar.show(self.names, self.stage_index, bar.reached, bar.problems, busy, bar.stopped)
         if busy:
             self.busy_since = time.monotonic()
             if self.progress_timer is None:
