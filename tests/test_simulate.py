@@ -145,30 +145,43 @@ def test_overflow_is_judged_relative_to_the_start():
     assert grow.overflow_at == 231.0
 
 
-def test_an_ill_conditioned_stable_loop_does_not_make_up_an_overflow():
-    """direct on Model III, set 2: κ(V) ≈ 4.5e9 but every pole is stable. Filling the samples
-    by squaring (Φ^{2k} = (Φ^k)²) amplified rounding past 1e100 at t = 53 s; successive
-    products follow the solution — checked against a 50-digit e^{A t} x0 (mpmath) — to the 1 %
-    that e^{A dt} itself allows at this conditioning, which RUN2 says."""
+@pytest.mark.parametrize("pole_set", [1, 2])
+def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pole_set):
+    """direct on Model III: κ(V) ≈ 4e9–4e10, κ_exp(A dt) ≈ 4e8–2e9, every pole stable.
+    Stepping a double-precision e^{A dt} amplified its rounding along the trace (5–50 % of the
+    peak, different on every OpenBLAS kernel; by squaring it made up an overflow at t = 53 s).
+    In the Schur basis the samples follow a 50-digit e^{A t} x0 (mpmath) to within the accuracy
+    that RUN2 states — its estimate from rounding-level perturbations of A — and that figure
+    is small (1e-2 would let the plain propagation's 5 % through)."""
     import mpmath as mp
 
     from thesis1.models import bundled_models_path, load_models
     from thesis1.stages import run
 
     III = next(m for m in load_models(bundled_models_path()) if m.name == "III")
-    r = run(III.with_values(method="direct"), 2)
+    r = run(III.with_values(method="direct"), pole_set)
     resp, A = r["RUN2"], r["COE"].A_closed
     assert resp.trajectory.overflow_at is None and len(resp.t) == 5001
+    traj = propagate(A, resp.x0, resp.dt, resp.steps)
+    np.testing.assert_array_equal(traj.x, resp.x)
+    assert traj.condition > 1e8 and traj.accuracy is not None and traj.accuracy < 1e-2
     mp.mp.dps = 50
-    Am, x0 = mp.matrix(A.tolist()), mp.matrix(resp.x0.tolist())
-    scale = np.abs(resp.x).max()
-    for k in (10, 50, 100, 200):
-        exact = mp.expm(Am * mp.mpf(k) / 10) * x0
-        exact = np.array([float(exact[i]) for i in range(4)])
-        assert np.abs(resp.x[k] - exact).max() < 0.02 * scale
-    assert np.abs(resp.x[-1]).max() < 1e-12 * scale
-    assert any(w.startswith("RUN2: e^(A dt) is ill-conditioned (condition number ")
-               for w in resp.warnings)
+    Phi = mp.expm(mp.matrix(A.tolist()) * mp.mpf(resp.dt))
+    cur, exact = mp.matrix(resp.x0.tolist()), [resp.x0]
+    for _ in range(resp.steps):
+        cur = Phi * cur
+        exact.append([float(cur[i]) for i in range(4)])
+    exact = np.array(exact)
+    peak = np.abs(exact).max()
+    error = np.abs(resp.x - exact).max() / peak
+    assert error <= traj.accuracy
+    assert np.abs(resp.x[-1]).max() < 1e-12 * peak
+    # RUN2 says so, with the figure rounded up (one digit)
+    stated = next(w for w in resp.warnings
+                  if w.startswith("RUN2: e^(A dt) is ill-conditioned (condition number "))
+    figure = float(stated.split("accurate to about ")[1].split()[0])
+    assert traj.accuracy <= figure < 2 * traj.accuracy
+    assert error <= figure
     # the thesis's own gain: no such warning
     assert not any("ill-conditioned" in w for w in run(III, 2)["RUN2"].warnings)
 

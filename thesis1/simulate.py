@@ -5,8 +5,19 @@ invariant, so its solution at the sample times is exactly x_k = Φ^k x_0 with Φ
 thesis1 computes Φ once (:func:`expm`) and the powers Φ, Φ², …, Φ^b by successive products, then
 fills the samples b at a time from the last one (b ≈ √steps, at least 64): 5001 samples take about
 140 small products.  (Filling them by doubling, Φ^{2k} = (Φ^k)², takes 13 but amplifies rounding
-with the conditioning of Φ: on an ill-conditioned but stable closed loop it made up overflows.)  A constant input (a reference step) is folded in by augmenting the state
-with a constant 1.
+with the conditioning of Φ: on an ill-conditioned but stable closed loop it made up overflows.)
+A constant input (a reference step) is folded in by augmenting the state with a constant 1.
+
+When e^{A dt} is ill-conditioned (:func:`expm_condition` above :data:`SCHUR_CONDITION`: a
+non-normal A with large entries, the eigenvectors of a big gain), an error of κ_exp·ε in Φ is
+amplified along the trace — 5–50 % of its peak on direct's Model III loop, different on every
+OpenBLAS kernel.  The samples are then computed in the Schur basis, A = Q T Q^H (Q unitary,
+T triangular): y_k = F^k y_0 with F = e^{T dt} (its diagonal e^{t_ii dt} exact), x_k = Q y_k,
+so that the computed propagator has the exact eigenvalues of a nearby A.  Its error is then
+estimated by propagating A + E the same way for two random E of norm 2^-52‖A‖ (the size of the
+Schur form's backward error): twice the larger change is :attr:`Trajectory.accuracy` (on that
+loop 2e-4 – 3e-4 of the peak, against a true 1.4e-5 – 1.9e-5 from a 50-digit reference, on
+every kernel tried).
 """
 
 from __future__ import annotations
@@ -15,13 +26,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Trajectory", "propagate", "expm", "expm_condition", "OVERFLOW_LIMIT"]
+__all__ = ["Trajectory", "propagate", "expm", "expm_condition", "OVERFLOW_LIMIT",
+           "SCHUR_CONDITION"]
 
 #: A response that grows past this many times its own scale (the larger of ‖x0‖ and the
 #: steady state of a reference step) is taken as overflowing (diverging) ...
 OVERFLOW_LIMIT = 1e100
 #: ... and, whatever the scale, past this absolute size (the doubling products stay finite).
 ABSOLUTE_LIMIT = 1e300
+#: Above this condition number of e^(A dt) (:func:`expm_condition`; κ_exp·ε ≈ 1e-11) the samples
+#: are computed in the Schur basis and their accuracy is estimated (:attr:`Trajectory.accuracy`).
+SCHUR_CONDITION = 1e5
 
 # Higham (2005), "The scaling and squaring method for the matrix exponential revisited":
 # the [13/13] Padé coefficients and the 1-norm up to which they are accurate to unit roundoff.
@@ -36,7 +51,7 @@ def _norm1(A: np.ndarray) -> float:
 
 
 def expm(A: np.ndarray) -> np.ndarray:
-    """e^A by scaling and squaring with the [13/13] Padé approximant.
+    """e^A (A real or complex) by scaling and squaring with the [13/13] Padé approximant.
 
     Higham (2005), with the scaling of Al-Mohy & Higham (2009, Alg. 5.1): the number of
     squarings s comes from ‖A^k‖^{1/k} rather than ‖A‖ — so a non-normal A such as the rotor's
@@ -45,12 +60,13 @@ def expm(A: np.ndarray) -> np.ndarray:
     version spares the batch mode importing scipy.linalg (a quarter of a second).  Tests
     compare the two.
     """
-    A = np.asarray(A, dtype=float)
+    A = np.asarray(A)
+    A = A.astype(complex if np.iscomplexobj(A) else float)
     n = A.shape[0]
     if n == 0:
-        return np.zeros((0, 0))
+        return np.zeros((0, 0), dtype=A.dtype)
     if not np.all(np.isfinite(A)):
-        return np.full((n, n), np.nan)
+        return np.full((n, n), np.nan, dtype=A.dtype)
     eye = np.eye(n)
     if not A.any():
         return eye
@@ -64,9 +80,9 @@ def expm(A: np.ndarray) -> np.ndarray:
     if not np.isfinite(eta):         # the powers overflow: scale by the norm itself
         eta = _norm1(A)
     s = max(0, int(np.ceil(np.log2(eta / _THETA13)))) if eta > 0 else 0
-    s += _ell(np.ldexp(A, -s))
+    s += _ell(A * 2.0 ** -s)
     if s:
-        A = np.ldexp(A, -s)
+        A = A * 2.0 ** -s
         A2 = A @ A
         A4 = A2 @ A2
         A6 = A4 @ A2
@@ -141,11 +157,17 @@ class Trajectory:
 
     ``overflow_at`` is the first sample time at which the response grew past
     :data:`OVERFLOW_LIMIT` times its scale (the trajectory stops before it), or None.
+    ``condition`` is the estimated condition number of e^(A dt) (:func:`expm_condition`; 0 when
+    not computed); above :data:`SCHUR_CONDITION` the samples come from the Schur basis and
+    ``accuracy`` is their estimated error, max |Δx| / max |x| over the samples (None otherwise:
+    the error is then about κ_exp·ε per step, below 1e-9 of the peak).
     """
 
     t: np.ndarray
     x: np.ndarray
     overflow_at: float | None = None
+    condition: float = 0.0
+    accuracy: float | None = None
 
 
 def _growth_limit(A: np.ndarray, x0: np.ndarray, forcing) -> float:
@@ -165,8 +187,70 @@ def _growth_limit(A: np.ndarray, x0: np.ndarray, forcing) -> float:
     return min(ABSOLUTE_LIMIT, OVERFLOW_LIMIT * max(scale, 1.0))
 
 
+#: How many perturbed propagations estimate the accuracy in the Schur basis.
+_ACCURACY_SAMPLES = 2
+
 #: How many blocks of samples are propagated between two growth checks.
 _CHECK_BLOCKS = 8
+
+
+def _samples(Phi: np.ndarray, z0: np.ndarray, steps: int, limit: float, to_x=None):
+    """z_k = Φ^k z_0 for k = 0 … steps, stopped before the first sample whose state
+    (``to_x`` of the rows, the rows themselves by default) is not finite or exceeds ``limit``.
+    Returns the samples and the index of that sample (None: none)."""
+    size = Phi.shape[0]
+    out = np.empty((steps + 1, size), dtype=Phi.dtype)
+    out[0] = z0
+    # Blocks of b samples from one stack [Φ; Φ²; …; Φ^b] built by successive products (as
+    # stable as stepping x_{k+1} = Φ x_k: the error grows linearly, where repeated squaring
+    # Φ^{2k} = (Φ^k)² amplifies it with the conditioning of Φ and can fabricate an overflow
+    # on a stable but ill-conditioned closed loop); about √steps Python-level products.
+    b = max(1, min(steps, max(64, int(np.sqrt(steps)))))
+    stack = np.empty((b, size, size), dtype=Phi.dtype)
+    P = Phi
+    for j in range(b):
+        stack[j] = P
+        P = P @ Phi
+    stack = stack.reshape(b * size, size)
+    flat = out.reshape(-1)                    # a view: block k is written in place
+    known = 1                                 # samples 0 … known−1 are filled
+    checked = 1                               # … and 0 … checked−1 are within the limit
+    every = _CHECK_BLOCKS * b
+    stop = None
+    with np.errstate(over="ignore", invalid="ignore"):
+        while known <= steps:
+            count = min(b, steps + 1 - known)
+            np.matmul(stack[:count * size], out[known - 1],
+                      out=flat[known * size:(known + count) * size])
+            known += count
+            # The growth check runs on every few blocks at once: a sample past the limit
+            # seeds only samples after it, which are dropped with it.
+            if known - checked >= every or known > steps:
+                seg = out[checked:known] if to_x is None else to_x(out[checked:known])
+                bad = ~np.all(np.isfinite(seg) & (np.abs(seg) <= limit), axis=1)
+                if bad.any():
+                    known = checked + int(np.argmax(bad))
+                    stop = known
+                    break
+                checked = known
+    return out[:known], stop
+
+
+def _schur_samples(M: np.ndarray, z0: np.ndarray, dt: float, steps: int, limit: float):
+    """:func:`_samples` in the Schur basis M = Q T Q^H: y_k = e^{T dt k} Q^H z_0, x_k = Q y_k
+    (real part), with the diagonal of e^{T dt} set to the exact e^{t_ii dt}."""
+    from scipy.linalg import schur
+
+    T, Q = schur(M, output="complex")
+    F = expm(T * dt)
+    F[np.diag_indices_from(F)] = np.exp(np.diag(T) * dt)
+    re, im = np.ascontiguousarray(Q.real.T), np.ascontiguousarray(Q.imag.T)
+
+    def to_x(y):
+        return y.real @ re - y.imag @ im
+
+    y, stop = _samples(F, Q.conj().T @ z0, steps, limit, to_x)
+    return to_x(y), stop
 
 
 def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Trajectory:
@@ -179,6 +263,12 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
     dt : sample interval, > 0
     steps : number of intervals, ≥ 1
     forcing : (n,) constant term f (e.g. B k_r r for a reference step), optional
+
+    Returns
+    -------
+    Trajectory
+        With the condition number of e^(M dt) (M: A augmented by the forcing) and, above
+        :data:`SCHUR_CONDITION`, the estimated accuracy of the samples.
     """
     A = np.asarray(A, dtype=float)
     x0 = np.asarray(x0, dtype=float)
@@ -191,40 +281,28 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
     else:
         M, z0 = A, x0
     limit = _growth_limit(A, x0, forcing)
-    out = np.empty((steps + 1, M.shape[0]))
-    out[0] = z0
-    Phi = expm(M * dt)
-    # Blocks of b samples from one stack [Φ; Φ²; …; Φ^b] built by successive products (as
-    # stable as stepping x_{k+1} = Φ x_k: the error grows linearly, where repeated squaring
-    # Φ^{2k} = (Φ^k)² amplifies it with the conditioning of Φ and can fabricate an overflow
-    # on a stable but ill-conditioned closed loop); about √steps Python-level products.
-    b = max(1, min(steps, max(64, int(np.sqrt(steps)))))
-    size = M.shape[0]
-    stack = np.empty((b, size, size))
-    P = Phi
-    for j in range(b):
-        stack[j] = P
-        P = P @ Phi
-    stack = stack.reshape(b * size, size)
-    flat = out.reshape(-1)                    # a view: block k is written in place
-    known = 1                                 # samples 0 … known−1 are filled
-    checked = 1                               # … and 0 … checked−1 are within the limit
-    every = _CHECK_BLOCKS * b
-    overflow_at = None
-    with np.errstate(over="ignore", invalid="ignore"):
-        while known <= steps:
-            count = min(b, steps + 1 - known)
-            np.matmul(stack[:count * size], out[known - 1],
-                      out=flat[known * size:(known + count) * size])
-            known += count
-            # The growth check runs on every few blocks at once: a sample past the limit
-            # seeds only samples after it, which are dropped with it.
-            if known - checked >= every or known > steps:
-                seg = out[checked:known]
-                bad = ~np.all(np.isfinite(seg) & (np.abs(seg) <= limit), axis=1)
-                if bad.any():
-                    known = checked + int(np.argmax(bad))
-                    overflow_at = known * dt
-                    break
-                checked = known
-    return Trajectory(t=np.arange(known) * dt, x=out[:known, :n], overflow_at=overflow_at)
+    condition = expm_condition(M * dt) if M.size else 0.0
+    accuracy = None
+    if condition > SCHUR_CONDITION and np.all(np.isfinite(M)):
+        out, stop = _schur_samples(M, z0, dt, steps, limit)
+        # Schur's backward error is of size ε‖M‖ (normwise: it reaches the zeros of M as well):
+        # propagate M + E for two such E the same way; twice the larger change estimates the
+        # error (on direct's Model III loops it bounds the error against a 50-digit
+        # reference by a factor 2–15 on every OpenBLAS kernel tried).
+        rng = np.random.default_rng(0)
+        peak = float(np.abs(out[:, :n]).max()) if len(out) else 0.0
+        change = 0.0
+        for _ in range(_ACCURACY_SAMPLES):
+            E = rng.standard_normal(M.shape)
+            E *= 2.0 ** -52 * np.linalg.norm(M) / np.linalg.norm(E)
+            other, _ = _schur_samples(M + E, z0, dt, steps, limit)
+            k = min(len(out), len(other))
+            if k:
+                change = max(change, float(np.abs(out[:k, :n] - other[:k, :n]).max()))
+        accuracy = 2.0 * change / peak if peak > 0 and np.isfinite(peak) else float("inf")
+    else:
+        out, stop = _samples(expm(M * dt), z0, steps, limit)
+    known = len(out)
+    return Trajectory(t=np.arange(known) * dt, x=out[:, :n],
+                      overflow_at=None if stop is None else stop * dt,
+                      condition=condition, accuracy=accuracy)

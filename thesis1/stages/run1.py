@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from ..poles import complex_text
-from ..simulate import Trajectory, expm_condition, propagate
+from ..simulate import Trajectory, propagate
 from ..system import RunPlan
 from .base import Context, Kind, Section
 
@@ -165,21 +165,40 @@ def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[st
 
 
 #: Above this condition number of e^(A dt) (:func:`thesis1.simulate.expm_condition`), Φ itself
-#: carries a relative error of κ_exp·ε ≳ 1e-9, amplified along the trace: the response is
-#: approximate (measured: direct on Model III, set 2, κ_exp = 1.7e9, 1 % off a 50-digit
-#: reference in the first second).
+#: carries a relative error of κ_exp·ε ≳ 1e-9, which the plain propagation amplifies along the
+#: trace (direct on Model III, set 2, κ_exp = 1.7e9: 5–50 % of the peak depending on the OpenBLAS
+#: kernel); thesis1 then propagates in the Schur basis and states the estimated accuracy.
 TRAJECTORY_CONDITION_WARNING = 1e7
 
 
-def conditioning_warning(stage: str, A: np.ndarray, dt: float) -> tuple[str, ...]:
-    """A warning when e^(A dt) is so ill-conditioned that the sampled response is only
-    approximate (a non-normal A with large entries: the ill-conditioned eigenvectors of a big
-    gain)."""
-    kappa = expm_condition(np.asarray(A, dtype=float) * dt)
-    if kappa <= TRAJECTORY_CONDITION_WARNING:
+def _accuracy_text(accuracy: float) -> str:
+    """The estimate rounded up to one significant digit ("7e-05"), so that it stays a bound."""
+    if not math.isfinite(accuracy):
+        return "no accuracy"
+    if accuracy <= 0:
+        return "full accuracy"
+    exponent = math.floor(math.log10(accuracy))
+    digit = math.ceil(accuracy / 10.0 ** exponent - 1e-9)
+    if digit >= 10:
+        digit, exponent = 1, exponent + 1
+    return f"about {digit}e{exponent:+03d} of its peak"
+
+
+def conditioning_warning(stage: str, traj: Trajectory) -> tuple[str, ...]:
+    """A warning when e^(A dt) is so ill-conditioned (a non-normal A with large entries: the
+    ill-conditioned eigenvectors of a big gain) that the samples were computed in the Schur
+    basis, with their estimated accuracy (:attr:`thesis1.simulate.Trajectory.accuracy`:
+    twice the largest change under rounding-level perturbations of A, rounded up)."""
+    kappa = traj.condition
+    if not kappa > TRAJECTORY_CONDITION_WARNING:
         return ()
-    return (f"{stage}: e^(A dt) is ill-conditioned (condition number {kappa:.1e}): the "
-            f"response is approximate (measured up to 1 % off a high-precision solution); a "
+    if traj.accuracy is None:
+        how = "the response is approximate"
+    else:
+        how = (f"the response is computed in the Schur basis, accurate to "
+               f"{_accuracy_text(traj.accuracy)} (twice its largest change under "
+               f"rounding-level perturbations of A)")
+    return (f"{stage}: e^(A dt) is ill-conditioned (condition number {kappa:.1e}): {how}; a "
             f"better-conditioned K helps (κ(V) in thesis1 compare)",)
 
 
@@ -197,6 +216,6 @@ def run1(ctx: Context) -> Response:
                     state_labels=system.state_labels, state_units=system.state_units,
                     warnings=overflow_warning("RUN1", traj, ctx["EIGEN"].eigenvalues)
                     + sampling_warning("RUN1", plan.dt, ctx["EIGEN"].eigenvalues)
-                    + conditioning_warning("RUN1", system.A, plan.dt),
+                    + conditioning_warning("RUN1", traj),
                     settling_time=slowest_settling(ctx["EIGEN"].eigenvalues),
                     input_units=system.input_units)

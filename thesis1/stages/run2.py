@@ -483,6 +483,6 @@ def run2(ctx: Context) -> ClosedLoopResponse:
         reference=None if ref is None else np.asarray(ref, dtype=float), y=y,
         warnings=overflow_warning("RUN2", traj, eigenvalues) + _spec_warnings(measures)
         + sampling_warning("RUN2", plan.dt, eigenvalues)
-        + conditioning_warning("RUN2", c.A_closed, plan.dt),
+        + conditioning_warning("RUN2", traj),
         settling_time=slowest_settling(eigenvalues),
         input_units=system.input_units, estimation_error=error, measures=measures)
