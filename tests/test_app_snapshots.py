@@ -1,15 +1,24 @@
 """Snapshots (pytest-textual-snapshot) of every screen of the app, at 80×24 and 120×40, on
 Model III of the bundled models: the INTER menu next to ABMAT, a matrix stage (GAIN), a plot
-stage (RUN1), the s-plane (EIGEN, scrolled to its end), an edit (the prompt with its words and unit), a refused edit, a failed check
-(the stage bar's ✗ and the banner), the poles as one list, the rows beyond INTER's fifteen,
-the comparison, the help, the save dialog (a copy of the bundled models), the model picker,
-the quit dialog and the command palette.
+stage (RUN1), the s-plane (EIGEN, scrolled to its end), an edit (the prompt with its words and
+unit), a refused edit, a failed check (the stage bar's ✗ and the banner: the modal method, whose
+poles miss by 674 % on well-conditioned figures), the poles as one list, the rows beyond INTER's
+fifteen, the comparison (on the double integrator, where every method is exact), the help, the
+save dialog (a copy of the bundled models), the model picker, the quit dialog and the command
+palette.
+
+No picture may pin round-off (machines and OpenBLAS kernels differ in the last digits): the
+screens show well-conditioned figures, and :func:`_mask_round_off` blanks what is below the
+program's stated accuracy — a pole error under COE's 1e-9 tolerance, a condition number past
+1/ε — before the picture is taken.
 
 Regenerate with ``pytest tests/test_app_snapshots.py --snapshot-update`` after checking the new
 pictures by eye (the stage panel is drawn by thesis1.present: a change
 there changes these pictures too; the app's plots are thesis1.present.canvas)."""
 
 from __future__ import annotations
+
+import re
 
 import pytest
 
@@ -19,15 +28,59 @@ from thesis_data import MODELS_TOML
 
 pytest.importorskip("pytest_textual_snapshot")
 
-from textual.widgets import Input  # noqa: E402
+from rich.text import Text  # noqa: E402
+from textual.widgets import Input, Static  # noqa: E402
 
 from thesis1.app.main import Thesis1App  # noqa: E402
 
 SIZES = {"80x24": (80, 24), "120x40": (120, 40)}
 
 
-def _app() -> Thesis1App:
-    return Thesis1App(str(MODELS_TOML), load_models(MODELS_TOML), model_name="III")
+def _app(model: str = "III") -> Thesis1App:
+    return Thesis1App(str(MODELS_TOML), load_models(MODELS_TOML), model_name=model)
+
+
+#: A number in e-notation (as the comparison and the notes print pole errors and κ), with the
+#: comparison's star ("best of the column") if it has one.
+_E_NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?e[-+]\d+( \*)?")
+
+
+def _masked(match: re.Match) -> str:
+    """A figure below the stated accuracy as a mask of the same width: relative pole errors
+    under 1e-9 (COE's tolerance: "match"; 0 included) are round-off, and so is a star that
+    one of them earns; a condition number of 1e16 or more (past 1/ε) has no correct digit."""
+    text, star = match.group(0), match.group(1) or ""
+    value = abs(float(text[:len(text) - len(star)]))
+    if value < 1e-9:
+        return "<1e-9".rjust(len(text) - len(star)) + " " * len(star)
+    if value >= 1e16:
+        return ">1e16".rjust(len(text))
+    return text
+
+
+def _mask_round_off(app) -> None:
+    """Every text shown by a Static of the screen, with :func:`_masked` figures."""
+    for widget in app.screen.query(Static):
+        content = widget.content
+        if isinstance(content, Text):
+            masked = _E_NUMBER.sub(_masked, content.plain)
+            if masked != content.plain:
+                copy = content.copy()
+                copy.plain = masked               # same length: the styles stay
+                widget.update(copy)
+        elif isinstance(content, str):
+            masked = _E_NUMBER.sub(_masked, content)
+            if masked != content:
+                widget.update(masked)
+
+
+def test_masking_blanks_only_round_off():
+    assert _E_NUMBER.sub(_masked, "  robust   3.6 *   4.44e-16   6.16e+00 *  2") == \
+        "  robust   3.6 *      <1e-9   6.16e+00 *  2"
+    assert _E_NUMBER.sub(_masked, "  direct   3.6 *   0.00e+00 *  6.16e+00") == \
+        "  direct   3.6 *      <1e-9    6.16e+00"
+    assert _E_NUMBER.sub(_masked, "number 9.98e+291 > 1e+07; error 2.8e-03") == \
+        "number     >1e16 > 1e+07; error 2.8e-03"
 
 
 async def _computed(pilot) -> None:
@@ -86,7 +139,10 @@ async def refused(pilot):
 
 
 async def failed(pilot):
-    await _edit(pilot, "7", "1e-9")
+    pilot.app.screen.query_one("#menu").select_field("method")
+    await pilot.press("enter")
+    await _type(pilot, "modal")
+    await pilot.press("enter")
     await _computed(pilot)
     pilot.app.screen.goto_stage("COE")
 
@@ -147,8 +203,9 @@ def test_screen(snap_compare, monkeypatch, tmp_path, screen, size):
         await _computed(pilot)
         await SCREENS[screen](pilot)
         await _computed(pilot)
-        await pilot.pause(0.2)
         _still(pilot.app)
+        _mask_round_off(pilot.app)
         await pilot.pause()
 
-    assert snap_compare(_app(), terminal_size=SIZES[size], run_before=run_before)
+    assert snap_compare(_app("double-integrator" if screen == "compare" else "III"),
+                        terminal_size=SIZES[size], run_before=run_before)
