@@ -1,4 +1,6 @@
-"""RUN1 and RUN2: exact propagation against scipy's solve_ivp, THESIS1's defaults, overflow."""
+"""thesis1.simulate: exact propagation against scipy's solve_ivp, expm against scipy's, the
+condition estimate against scipy's expm_cond, overflow judged and found at its sample. (RUN1 and
+RUN2 through the stages: tests/stages/test_run1.py, test_run2.py.)"""
 
 from __future__ import annotations
 
@@ -6,36 +8,10 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
-from thesis_data import K1_PRINTED
+from reference import reference_solution
 from thesis1.simulate import propagate
 from thesis1.stages import run
-
-
-def reference_solution(A, x0, t, forcing=None):
-    f = np.zeros(len(x0)) if forcing is None else forcing
-    sol = solve_ivp(lambda _t, x: A @ x + f, (t[0], t[-1]), x0, t_eval=t, method="DOP853",
-                    rtol=1e-13, atol=1e-30)
-    assert sol.success
-    return sol.y.T
-
-
-def test_run1_agrees_with_solve_ivp(models):
-    r = run(models["I"], until="RUN1")
-    resp = r["RUN1"]
-    expected = reference_solution(r["ABMAT"].A, resp.x0, resp.t)
-    scale = np.abs(expected).max(axis=0)
-    assert np.max(np.abs(resp.x - expected) / scale) < 1e-9
-
-
-def test_run2_agrees_with_solve_ivp(models):
-    r = run(models["III"], 2)
-    resp = r["RUN2"]
-    n = 201                                     # the first 20 s, where the states are large
-    expected = reference_solution(r["COE"].A_closed, resp.x0, resp.t[:n])
-    scale = np.abs(expected).max(axis=0)
-    assert np.max(np.abs(resp.x[:n] - expected) / scale) < 1e-9
 
 
 def test_propagate_with_a_constant_input_against_solve_ivp():
@@ -48,53 +24,6 @@ def test_propagate_with_a_constant_input_against_solve_ivp():
     assert np.max(np.abs(traj.x - expected)) < 1e-10 * np.abs(expected).max()
     # The steady state of ẋ = A x + f.
     np.testing.assert_allclose(traj.x[-1], -np.linalg.solve(A, f), atol=1e-5)
-
-
-def test_thesis_defaults_and_the_swapped_start(models):
-    """RUN1: dt 0.01 s, 30 steps, x0 = (c sin φ, 0, c cos φ, 0); RUN2: dt 0.1 s, 5000 steps,
-    x0 = (c cos φ, 0, c sin φ, 0) — THESIS1 swaps sin and cos between the two."""
-    r = run(models["III"])
-    c, phi = 0.0009, 45.0                       # φ as THESIS1 used it: 45 rad
-    r1, r2 = r["RUN1"], r["RUN2"]
-    assert (r1.dt, r1.steps, len(r1.t)) == (0.01, 30, 31)
-    assert (r2.dt, r2.steps, len(r2.t)) == (0.1, 5000, 5001)
-    np.testing.assert_allclose(r1.x0, [c * math.sin(phi), 0, c * math.cos(phi), 0])
-    np.testing.assert_allclose(r2.x0, [c * math.cos(phi), 0, c * math.sin(phi), 0])
-    assert r2.t[-1] == pytest.approx(500.0)
-
-
-def test_run2_control_effort_is_K_x(models):
-    r = run(models["III"], 2)
-    resp = r["RUN2"]
-    u = resp.x @ r["GAIN"].K.T
-    np.testing.assert_allclose(resp.u, u)
-    np.testing.assert_allclose(resp.u_peak, np.abs(u).max(axis=0))
-    # At t = 0 the effort is K x0 exactly.
-    np.testing.assert_allclose(resp.u[0], r["GAIN"].K @ resp.x0)
-
-
-def test_overriding_run_settings(models):
-    m = models["III"].with_values(run1={"dt": 0.002, "steps": 7, "x0": [1e-4, 0, 0, 0]})
-    r1 = run(m, until="RUN1")["RUN1"]
-    assert len(r1.t) == 8 and r1.t[-1] == pytest.approx(0.014)
-    np.testing.assert_array_equal(r1.x0, [1e-4, 0, 0, 0])
-
-
-def test_an_overflowing_response_stops_and_names_the_unstable_poles(models):
-    """The thesis's printed K1 is unstable: over RUN2's 500 s the response overflows."""
-    r = run(models["III"], 1)
-    A_cl = r["ABMAT"].A + r["ABMAT"].B @ np.array(K1_PRINTED)
-    traj = propagate(A_cl, r["RUN2"].x0, 0.1, 5000)
-    assert traj.overflow_at is not None and traj.overflow_at < 500
-    assert np.all(np.isfinite(traj.x)) and np.abs(traj.x).max() <= 1e100
-    assert len(traj.t) == len(traj.x) == round(traj.overflow_at / 0.1)
-    # Through the stages: a model whose poles are unstable overflows the same way.
-    bad = run(models["III"], poles=[complex(1.885, 3.945), complex(1.885, -3.945), -1, -2])
-    w = bad["RUN2"].warnings
-    assert len(w) == 1 and w[0].startswith("RUN2: the response overflows at t = ")
-    assert "unstable poles: 1.885±3.945j" in w[0]
-    assert any("RUN2: the response overflows" in x for x in bad.warnings)
-    assert bad.ok          # the poles were placed as asked: the check passes, RUN2 warns
 
 
 def test_expm_agrees_with_scipy():
@@ -143,47 +72,6 @@ def test_overflow_is_judged_relative_to_the_start():
     grow = propagate(np.array([[0.0, 1.0], [1.0, 0.0]]), [1e101, 0.0], 1.0, 1000)
     # e^t passes 1e100 × 1e101 (the scale of x0 times OVERFLOW_LIMIT) at t = ln(1e100) ≈ 230.3
     assert grow.overflow_at == 231.0
-
-
-@pytest.mark.parametrize("pole_set", [1, 2])
-def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pole_set):
-    """direct on Model III: κ(V) ≈ 4e9–4e10, κ_exp(A dt) ≈ 4e8–2e9, every pole stable.
-    Stepping a double-precision e^{A dt} amplified its rounding along the trace (5–50 % of the
-    peak, different on every OpenBLAS kernel; by squaring it made up an overflow at t = 53 s).
-    In the Schur basis the samples follow a 50-digit e^{A t} x0 (mpmath) to within the accuracy
-    that RUN2 states — its estimate from rounding-level perturbations of A — and that figure
-    is small (1e-2 would let the plain propagation's 5 % through)."""
-    import mpmath as mp
-
-    from thesis1.models import bundled_models_path, load_models
-    from thesis1.stages import run
-
-    III = next(m for m in load_models(bundled_models_path()) if m.name == "III")
-    r = run(III.with_values(method="direct"), pole_set)
-    resp, A = r["RUN2"], r["COE"].A_closed
-    assert resp.trajectory.overflow_at is None and len(resp.t) == 5001
-    traj = propagate(A, resp.x0, resp.dt, resp.steps)
-    np.testing.assert_array_equal(traj.x, resp.x)
-    assert traj.condition > 1e8 and traj.accuracy is not None and traj.accuracy < 1e-2
-    mp.mp.dps = 50
-    Phi = mp.expm(mp.matrix(A.tolist()) * mp.mpf(resp.dt))
-    cur, exact = mp.matrix(resp.x0.tolist()), [resp.x0]
-    for _ in range(resp.steps):
-        cur = Phi * cur
-        exact.append([float(cur[i]) for i in range(4)])
-    exact = np.array(exact)
-    peak = np.abs(exact).max()
-    error = np.abs(resp.x - exact).max() / peak
-    assert error <= traj.accuracy
-    assert np.abs(resp.x[-1]).max() < 1e-12 * peak
-    # RUN2 says so, with the figure rounded up (one digit)
-    stated = next(w for w in resp.warnings
-                  if w.startswith("RUN2: e^(A dt) is ill-conditioned (condition number "))
-    figure = float(stated.split("accurate to about ")[1].split()[0])
-    assert traj.accuracy <= figure < 2 * traj.accuracy
-    assert error <= figure
-    # the thesis's own gain: no such warning
-    assert not any("ill-conditioned" in w for w in run(III, 2)["RUN2"].warnings)
 
 
 def test_expm_condition_against_the_frechet_derivative_of_scipy():

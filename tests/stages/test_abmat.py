@@ -1,4 +1,5 @@
-"""The thesis's own tables and §4.1.1's readings, reproduced by ABMAT and EIGEN."""
+"""ABMAT: the thesis's Table 4.1.2 (A of Models I–IV) and §4.1.1's damping coefficients, against
+the printed digits and the hand formulas (eq. 3.2, 3.12, 4.2)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from thesis_data import MASS, SPRING, TABLE_4_1_2, TABLE_4_1_3, hand_damping
+from thesis_data import MASS, SPRING, TABLE_4_1_2, hand_damping
 from thesis1.stages import run
 
 
@@ -65,51 +66,9 @@ def test_attitude_angle_in_degrees_does_not_reproduce_table_4_1_2(models):
                                                .eigenvalues), rtol=1e-9)
 
 
-@pytest.mark.parametrize("name", ["I", "II", "III", "IV"])
-def test_table_4_1_3_eigenvalues(models, name):
-    ev = run(models[name], until="EIGEN")["EIGEN"].eigenvalues
-    remaining = list(ev)
-    for printed in TABLE_4_1_3[name]:
-        k = min(range(len(remaining)), key=lambda i: abs(remaining[i] - printed))
-        z = remaining.pop(k)
-        assert abs(z.real - complex(printed).real) <= 0.002, (name, printed, z)
-        assert abs(z.imag - complex(printed).imag) <= 0.002, (name, printed, z)
-
-
-def test_section_4_1_1_model_I_directions_and_settling_times(models):
-    """§4.1.1: the complex pair belongs to x, the two real poles to y; 2 % settling times
-    0.102 s (x) and 0.076 s (y)."""
-    eig = run(models["I"], until="EIGEN")["EIGEN"]
-    for mode in eig.modes:
-        assert mode.direction == ("x" if mode.eigenvalue.imag != 0 else "y")
-    ts = eig.settling_times
-    # y: the slowest y pole is −52.13, 4/52.13 = 0.0767 s, which the thesis truncates to 0.076.
-    assert ts["y"] == pytest.approx(4 / 52.1305, rel=1e-4)
-    assert math.floor(ts["y"] * 1000) / 1000 == 0.076
-    # x: exactly 4/39.795 = 0.1005 s; the thesis read σ ≈ −39 off Fig. 4.1.2 ("−39 ± i135"),
-    # and 4/39 = 0.1026 truncates to its 0.102.
-    assert ts["x"] == pytest.approx(4 / 39.7947, rel=1e-4)
-    sigma_read = math.trunc(-max(m.eigenvalue.real for m in eig.modes if m.direction == "x"))
-    assert sigma_read == 39
-    assert math.floor(4 / sigma_read * 1000) / 1000 == 0.102
-    # "the multiplication of these poles is 19746 and the addition is 78": the thesis's
-    # −39 ± i135 is our x pair with both parts truncated to whole numbers.
-    pair = next(m.eigenvalue for m in eig.modes if m.direction == "x" and m.eigenvalue.imag > 0)
-    re_read, im_read = math.trunc(-pair.real), math.trunc(pair.imag)
-    assert (re_read ** 2 + im_read ** 2, 2 * re_read) == (19746, 78)
-
-
 def test_section_4_1_1_uncoupled_coefficients(models):
     """§4.1.1: a_x2 = 85.532 and a_y2 = 429.840 — the x and y damping terms of A."""
     A = run(models["I"], until="ABMAT")["ABMAT"].A
     assert math.trunc(-A[1, 1] * 1000) / 1000 == 85.532
     assert math.trunc(-A[3, 3] * 1000) / 1000 == 429.840
     assert -A[1, 0] == 20000.0 and -A[3, 2] == 20000.0
-
-
-def test_modes_are_consistent_with_their_eigenvalue(models):
-    for mode in run(models["II"], until="EIGEN")["EIGEN"].modes:
-        z = mode.eigenvalue
-        assert mode.natural_frequency == pytest.approx(abs(z))
-        assert mode.damping_ratio == pytest.approx(-z.real / abs(z))
-        assert mode.settling_time == pytest.approx(4 / -z.real)

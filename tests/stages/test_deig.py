@@ -1,5 +1,6 @@
 """DEIG's desired form: THESIS1's single companion matrix (eq. 2.71) against one companion block per
-controllability index, checked against a 60-digit construction and on random MIMO systems."""
+controllability index, checked against a 60-digit construction and on random MIMO systems; the
+companion rows of the desired poles; poles from specifications shown with their formulas."""
 
 from __future__ import annotations
 
@@ -159,3 +160,25 @@ def test_deig_names_the_form_and_the_partition():
     assert text.startswith("desired form: blocks (2, 2) — one companion block per "
                            "controllability index")
     assert r["DEIG"].to_json()["sizes"] == [2, 2]
+
+
+def test_deig_companion_has_the_poles_and_their_coefficients(case):
+    _, _, poles, r = case
+    d = r["DEIG"]
+    assert np.allclose(d.coefficients, np.poly(poles))
+    assert np.allclose(sorted(np.linalg.eigvals(d.desired).real), sorted(poles), rtol=1e-8)
+    assert np.allclose(d.desired[-1], -np.poly(poles)[1:][::-1])
+
+
+def test_deig_shows_the_formulas_and_the_poles(models):
+    r = run(models["double-integrator-specs"])
+    section = next(s for s in r["DEIG"].sections() if s.heading == "POLES FROM SPECIFICATIONS")
+    assert section.kind == "text"
+    assert section.value.splitlines() == [
+        "ζ = −ln OS / √(π² + ln² OS) = −ln 0.1 / √(π² + ln² 0.1) = 0.591155   (overshoot OS)",
+        "ωn = 4 / (ζ t_s) = 4 / (0.591155 × 4 s) = 1.6916 rad/s   (2 % settling time t_s)",
+        "dominant pair −ζωn ± jωn√(1 − ζ²) = -1 ± 1.36438j   (roots of λ² + 2ζωn λ + ωn²)"]
+    assert r["DEIG"].to_json()["specs_formulas"] == section.value
+    # a model given poles has no such section
+    assert not any(s.heading == "POLES FROM SPECIFICATIONS"
+                   for s in run(models["double-integrator"])["DEIG"].sections())

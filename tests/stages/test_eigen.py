@@ -1,4 +1,4 @@
-"""EIGEN and COE say stability precisely: asymptotically stable, marginally stable (simple
+"""EIGEN: the thesis's Table 4.1.3 and §4.1.1's modes; EIGEN and COE say stability precisely: asymptotically stable, marginally stable (simple
 eigenvalues on the imaginary axis) or unstable (Re > 0, or a repeated eigenvalue on the axis
 with too few eigenvectors — the lecture's rigid-body double zero)."""
 
@@ -10,6 +10,8 @@ import pytest
 from thesis1.models import bundled_models_path, load_models, parse_models
 from thesis1.poles import stability
 from thesis1.stages import run
+import math
+from thesis_data import TABLE_4_1_3
 
 
 @pytest.fixture(scope="module")
@@ -57,3 +59,43 @@ def test_simple_axis_eigenvalues_are_marginally_stable():
 ])
 def test_classification_relative_to_the_norm(A, verdict):
     assert stability(A).verdict == verdict
+
+
+@pytest.mark.parametrize("name", ["I", "II", "III", "IV"])
+def test_table_4_1_3_eigenvalues(models, name):
+    ev = run(models[name], until="EIGEN")["EIGEN"].eigenvalues
+    remaining = list(ev)
+    for printed in TABLE_4_1_3[name]:
+        k = min(range(len(remaining)), key=lambda i: abs(remaining[i] - printed))
+        z = remaining.pop(k)
+        assert abs(z.real - complex(printed).real) <= 0.002, (name, printed, z)
+        assert abs(z.imag - complex(printed).imag) <= 0.002, (name, printed, z)
+
+def test_section_4_1_1_model_I_directions_and_settling_times(models):
+    """§4.1.1: the complex pair belongs to x, the two real poles to y; 2 % settling times
+    0.102 s (x) and 0.076 s (y)."""
+    eig = run(models["I"], until="EIGEN")["EIGEN"]
+    for mode in eig.modes:
+        assert mode.direction == ("x" if mode.eigenvalue.imag != 0 else "y")
+    ts = eig.settling_times
+    # y: the slowest y pole is −52.13, 4/52.13 = 0.0767 s, which the thesis truncates to 0.076.
+    assert ts["y"] == pytest.approx(4 / 52.1305, rel=1e-4)
+    assert math.floor(ts["y"] * 1000) / 1000 == 0.076
+    # x: exactly 4/39.795 = 0.1005 s; the thesis read σ ≈ −39 off Fig. 4.1.2 ("−39 ± i135"),
+    # and 4/39 = 0.1026 truncates to its 0.102.
+    assert ts["x"] == pytest.approx(4 / 39.7947, rel=1e-4)
+    sigma_read = math.trunc(-max(m.eigenvalue.real for m in eig.modes if m.direction == "x"))
+    assert sigma_read == 39
+    assert math.floor(4 / sigma_read * 1000) / 1000 == 0.102
+    # "the multiplication of these poles is 19746 and the addition is 78": the thesis's
+    # −39 ± i135 is our x pair with both parts truncated to whole numbers.
+    pair = next(m.eigenvalue for m in eig.modes if m.direction == "x" and m.eigenvalue.imag > 0)
+    re_read, im_read = math.trunc(-pair.real), math.trunc(pair.imag)
+    assert (re_read ** 2 + im_read ** 2, 2 * re_read) == (19746, 78)
+
+def test_modes_are_consistent_with_their_eigenvalue(models):
+    for mode in run(models["II"], until="EIGEN")["EIGEN"].modes:
+        z = mode.eigenvalue
+        assert mode.natural_frequency == pytest.approx(abs(z))
+        assert mode.damping_ratio == pytest.approx(-z.real / abs(z))
+        assert mode.settling_time == pytest.approx(4 / -z.real)

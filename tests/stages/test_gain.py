@@ -1,4 +1,5 @@
-"""GAIN and COE: the thesis's gains for Model III, and every bundled case placed to 1e-9."""
+"""GAIN: the thesis's gains for Model III, the hand derivation for every rotor, the lecture's
+gains, and eq. 2.74 on random multi-input systems."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import pytest
 
 from thesis_data import FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping
 from thesis1.stages import run
+from thesis_data import system_model
 
 
 def rotor_gain_by_hand(model: str, poles) -> np.ndarray:
@@ -63,21 +65,6 @@ def test_model_III_printed_K1_does_not_place_the_first_set(models):
     assert r["COE"].max_pole_error < 1e-12
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(A + B @ K1)),
                                np.sort_complex(np.array(FIRST_SET, dtype=complex)), atol=1e-9)
-
-
-def test_every_bundled_case_places_its_poles(models):
-    for model in models.values():
-        for k in range(len(model.pole_sets)):
-            r = run(model, k + 1)
-            assert r.ok and r.error is None, r.label
-            coe = r["COE"]
-            assert coe.max_pole_error < 1e-9, (r.label, coe.max_pole_error)
-            # Independently of COE: each desired pole is an eigenvalue of A + B K to 1e-9.
-            Acl = r["ABMAT"].A + r["ABMAT"].B @ r["GAIN"].K
-            ev = np.linalg.eigvals(Acl)
-            for p in model.pole_sets[k]:
-                assert np.min(np.abs(ev - p)) / abs(p) < 1e-9, (r.label, p)
-            assert coe.status == "ok" and "match the desired ones" in coe.verdict
 
 
 def test_lecture_double_integrator(models):
@@ -164,3 +151,11 @@ def test_gain_says_its_sign_and_the_lectures_K(models):
                          [-1, -2, -3, -4, -5]))["GAIN"]
     assert not g.B_m_identity
     assert not any("are the same" in s.value for s in g.sections() if s.heading == "NOTE")
+
+
+def test_gain_solves_eq_2_74_and_K_is_K_hat_T(case):
+    _, _, _, r = case
+    s, d, g = r["SEIG"], r["DEIG"], r["GAIN"]
+    n_bar = r["COM"].rank
+    assert np.allclose(s.A_rows[:, :n_bar] + s.B_rows @ g.K_hat[:, :n_bar], d.desired_rows)
+    assert np.allclose(g.K, g.K_hat @ r["TMAT"].T)

@@ -1,6 +1,7 @@
-"""Poles from specifications (the lecture's second-order formulas): DEIG shows them, RUN2 measures
-what they give, and an independent simulation (scipy.signal.lsim, and the closed form of the
-second-order step) agrees."""
+"""RUN2: the closed-loop response against scipy's solve_ivp and a 50-digit reference (mpmath) on an
+ill-conditioned loop, the control effort K x, overflow; and poles from specifications (the
+lecture's second-order formulas): RUN2 measures what they give, and an independent simulation
+(scipy.signal.lsim, and the closed form of the second-order step) agrees."""
 
 from __future__ import annotations
 
@@ -11,8 +12,11 @@ import pytest
 import scipy.optimize
 import scipy.signal
 
+from reference import reference_solution
 from thesis1.models import parse_models
 from thesis1.stages import run
+from thesis_data import K1_PRINTED
+from thesis1.simulate import propagate
 
 
 def model(specs: str, A="[[0, 1], [0, 0]]", B="[[0], [1]]", C="[[1, 0]]",
@@ -66,20 +70,6 @@ def test_double_integrator_overshoot_10_settling_4(models):
     # the last crossing of |y − 1| = 0.02: on the downswing after the second extremum
     last = scipy.optimize.brentq(lambda s: abs(dev(s)) - 0.02, 3.2, 3.8)
     assert err(last) > 0.02 and y1.settling_time == pytest.approx(last, abs=1e-3)
-
-
-def test_deig_shows_the_formulas_and_the_poles(models):
-    r = run(models["double-integrator-specs"])
-    section = next(s for s in r["DEIG"].sections() if s.heading == "POLES FROM SPECIFICATIONS")
-    assert section.kind == "text"
-    assert section.value.splitlines() == [
-        "ζ = −ln OS / √(π² + ln² OS) = −ln 0.1 / √(π² + ln² 0.1) = 0.591155   (overshoot OS)",
-        "ωn = 4 / (ζ t_s) = 4 / (0.591155 × 4 s) = 1.6916 rad/s   (2 % settling time t_s)",
-        "dominant pair −ζωn ± jωn√(1 − ζ²) = -1 ± 1.36438j   (roots of λ² + 2ζωn λ + ωn²)"]
-    assert r["DEIG"].to_json()["specs_formulas"] == section.value
-    # a model given poles has no such section
-    assert not any(s.heading == "POLES FROM SPECIFICATIONS"
-                   for s in run(models["double-integrator"])["DEIG"].sections())
 
 
 def test_spec_against_achieved_side_by_side(models):
@@ -147,3 +137,77 @@ def test_zeta_and_wn_and_the_rise_time():
     assert t90 - t10 == pytest.approx(1.0, abs=1e-3)
     tr = next(row for row in r["RUN2"].measures.specs if row.quantity == "rise time")
     assert tr.given and tr.met and tr.achieved == pytest.approx(1.0, abs=2e-3)
+
+
+def test_run2_agrees_with_solve_ivp(models):
+    r = run(models["III"], 2)
+    resp = r["RUN2"]
+    n = 201                                     # the first 20 s, where the states are large
+    expected = reference_solution(r["COE"].A_closed, resp.x0, resp.t[:n])
+    scale = np.abs(expected).max(axis=0)
+    assert np.max(np.abs(resp.x[:n] - expected) / scale) < 1e-9
+
+def test_run2_control_effort_is_K_x(models):
+    r = run(models["III"], 2)
+    resp = r["RUN2"]
+    u = resp.x @ r["GAIN"].K.T
+    np.testing.assert_allclose(resp.u, u)
+    np.testing.assert_allclose(resp.u_peak, np.abs(u).max(axis=0))
+    # At t = 0 the effort is K x0 exactly.
+    np.testing.assert_allclose(resp.u[0], r["GAIN"].K @ resp.x0)
+
+def test_an_overflowing_response_stops_and_names_the_unstable_poles(models):
+    """The thesis's printed K1 is unstable: over RUN2's 500 s the response overflows."""
+    r = run(models["III"], 1)
+    A_cl = r["ABMAT"].A + r["ABMAT"].B @ np.array(K1_PRINTED)
+    traj = propagate(A_cl, r["RUN2"].x0, 0.1, 5000)
+    assert traj.overflow_at is not None and traj.overflow_at < 500
+    assert np.all(np.isfinite(traj.x)) and np.abs(traj.x).max() <= 1e100
+    assert len(traj.t) == len(traj.x) == round(traj.overflow_at / 0.1)
+    # Through the stages: a model whose poles are unstable overflows the same way.
+    bad = run(models["III"], poles=[complex(1.885, 3.945), complex(1.885, -3.945), -1, -2])
+    w = bad["RUN2"].warnings
+    assert len(w) == 1 and w[0].startswith("RUN2: the response overflows at t = ")
+    assert "unstable poles: 1.885±3.945j" in w[0]
+    assert any("RUN2: the response overflows" in x for x in bad.warnings)
+    assert bad.ok          # the poles were placed as asked: the check passes, RUN2 warns
+
+@pytest.mark.parametrize("pole_set", [1, 2])
+def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pole_set):
+    """direct on Model III: κ(V) ≈ 4e9–4e10, κ_exp(A dt) ≈ 4e8–2e9, every pole stable.
+    Stepping a double-precision e^{A dt} amplified its rounding along the trace (5–50 % of the
+    peak, different on every OpenBLAS kernel; by squaring it made up an overflow at t = 53 s).
+    In the Schur basis the samples follow a 50-digit e^{A t} x0 (mpmath) to within the accuracy
+    that RUN2 states — its estimate from rounding-level perturbations of A — and that figure
+    is small (1e-2 would let the plain propagation's 5 % through)."""
+    import mpmath as mp
+
+    from thesis1.models import bundled_models_path, load_models
+    from thesis1.stages import run
+
+    III = next(m for m in load_models(bundled_models_path()) if m.name == "III")
+    r = run(III.with_values(method="direct"), pole_set)
+    resp, A = r["RUN2"], r["COE"].A_closed
+    assert resp.trajectory.overflow_at is None and len(resp.t) == 5001
+    traj = propagate(A, resp.x0, resp.dt, resp.steps)
+    np.testing.assert_array_equal(traj.x, resp.x)
+    assert traj.condition > 1e8 and traj.accuracy is not None and traj.accuracy < 1e-2
+    mp.mp.dps = 50
+    Phi = mp.expm(mp.matrix(A.tolist()) * mp.mpf(resp.dt))
+    cur, exact = mp.matrix(resp.x0.tolist()), [resp.x0]
+    for _ in range(resp.steps):
+        cur = Phi * cur
+        exact.append([float(cur[i]) for i in range(4)])
+    exact = np.array(exact)
+    peak = np.abs(exact).max()
+    error = np.abs(resp.x - exact).max() / peak
+    assert error <= traj.accuracy
+    assert np.abs(resp.x[-1]).max() < 1e-12 * peak
+    # RUN2 says so, with the figure rounded up (one digit)
+    stated = next(w for w in resp.warnings
+                  if w.startswith("RUN2: e^(A dt) is ill-conditioned (condition number "))
+    figure = float(stated.split("accurate to about ")[1].split()[0])
+    assert traj.accuracy <= figure < 2 * traj.accuracy
+    assert error <= figure
+    # the thesis's own gain: no such warning
+    assert not any("ill-conditioned" in w for w in run(III, 2)["RUN2"].warnings)
