@@ -9,9 +9,16 @@ results of the stages before it) and returns a frozen result holding its named m
 app), ``summary()`` says in one line what the stage found, ``to_json()`` gives plain data.
 
 >>> from thesis1 import load_models, run
->>> model = load_models("data/models.toml")[2]          # Model III
+>>> from thesis1.model import bundled_models_path
+>>> model = load_models(bundled_models_path())[2]       # Model III
 >>> result = run(model)                                  # the first pole set
->>> result["GAIN"].K                                     # u = K x + v (eq. 2.69)
+>>> K = result["GAIN"].K                                 # u = K x + v (eq. 2.69)
+>>> K.shape
+(2, 4)
+>>> [round(float(k)) for k in K[0]]      # [k_s, c_xx, M, c_xy]: spring, x damping, mass
+[500000, 6, 25, 3]
+>>> result["COE"].status
+'ok'
 
 Sign convention (the thesis's): u = K x + v, closed loop A + B K.
 
