@@ -81,6 +81,26 @@ def hand_damping(model: str, phi: float = 45.0):
 
 
 
+def hand_A_row(model: str) -> list[float]:
+    """Row 2 of the dynamic matrix (eq. 4.2), ẍ = −(k_s x + c_xx ẋ + c_xy ẏ)/M, from
+    :func:`hand_damping`."""
+    cxx, cxy, _ = hand_damping(model)
+    return [-SPRING / MASS, -cxx / MASS, 0.0, -cxy / MASS]
+
+
+def e15_8(x: float) -> str:
+    """Fortran's E15.8 written by hand: 0.dddddddd E±ee, right-aligned in 15 characters."""
+    if x == 0:
+        return "0.00000000E+00".rjust(15)
+    mantissa, exponent = f"{abs(x):.7e}".split("e")
+    return f"{'-' if x < 0 else ''}0.{mantissa.replace('.', '')}E{int(exponent) + 1:+03d}".rjust(15)
+
+
+def listing_row(values) -> str:
+    """A row of THESIS1's FORMAT(4(1X,E15.8)) after one blank."""
+    return " " + "".join(" " + e15_8(v) for v in values)
+
+
 def toml_matrix(M) -> str:
     """A matrix as a TOML array of rows, every float in its shortest round-trip form."""
     import numpy as np

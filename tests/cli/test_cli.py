@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from thesis_data import MODELS_TOML, ROOT
+from thesis_data import MODELS_TOML, ROOT, hand_A_row, listing_row
 from thesis1.cli import main
 
 ROTOR_DAMPING = ("crr", "crs", "csr", "css", "cxx", "cxy", "cyx", "cyy")
@@ -77,8 +77,9 @@ def test_text_mirrors_the_fortran_listing(capsys):
                 "CLOSED LOOP STATES AFTER STATE FEEDBACK"]
     pos = [out.index(f"***  {h}  ***") for h in headings]
     assert pos == sorted(pos)
-    # E15.8 as the Fortran's FORMAT(4(1X,E15.8)): the −20000 of the dynamic matrix.
-    assert "  -0.20000000E+05 -0.23470014E+00  0.00000000E+00 -0.12518854E+00" in out
+    # E15.8 as the Fortran's FORMAT(4(1X,E15.8)): the dynamic matrix's second row, recomputed
+    # from the bearing formulas (eq. 3.2–3.12, 4.2) and written by hand.
+    assert listing_row(hand_A_row("III")) in out
     assert "closed-loop eigenvalues match the desired ones" in out
     assert out.count("RESULT: ok") == 2
 

@@ -14,7 +14,7 @@ from thesis1.present.tables import (LISTING, RENDERERS, coefficient_lines, crate
                                     eigenvalue_lines, matrix_lines, mode_lines, ordinal, screen,
                                     section_lines, trace_lines)
 from thesis1.stages import Kind
-from thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3
+from thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3, hand_A_row, listing_row
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +42,8 @@ def test_listing_matrix_is_e15_8_as_the_fortran_format(iii):
     lines = matrix_lines(iii["ABMAT"].A, LISTING)
     # FORMAT(4(1X,E15.8)) after one blank: 1 + 4·16 characters per row
     assert all(len(x) == 1 + 4 * 16 for x in lines)
-    assert lines[1] == "  -0.20000000E+05 -0.23470014E+00  0.00000000E+00 -0.12518854E+00"
+    # Model III's second row, recomputed from eq. 3.2–3.12 and 4.2 and written by hand as E15.8
+    assert lines[1] == listing_row(hand_A_row("III"))
     values = [[float(x[1 + 16 * j: 1 + 16 * (j + 1)]) for j in range(4)] for x in lines]
     assert np.allclose(values, TABLE_4_1_2["III"], atol=1e-3)
 
