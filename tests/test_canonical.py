@@ -134,7 +134,7 @@ def test_thesis_models_have_no_numerical_warnings(pole_set):
     for model in load_models(MODELS_TOML)[:4]:
         r = run(model, pole_set)
         # RUN1's 0.01 s against 135–141 rad/s (Models I–III) is coarse sampling, not numerics
-        # (tests/test_plots.py pins that warning)
+        # (tests/present/test_plots.py pins that warning)
         numerical = [w for w in r.warnings if not (w.startswith("RUN1:") and "too coarse" in w)]
         assert numerical == [], (model.name, numerical)
         assert r["COE"].max_pole_error < POLE_WARNING

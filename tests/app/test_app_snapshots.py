@@ -12,7 +12,7 @@ screens show well-conditioned figures, and :func:`_mask_round_off` blanks what i
 program's stated accuracy — a pole error under COE's 1e-9 tolerance, a condition number past
 1/ε — before the picture is taken.
 
-Regenerate with ``pytest tests/test_app_snapshots.py --snapshot-update`` after checking the new
+Regenerate with ``pytest tests/app/test_app_snapshots.py --snapshot-update`` after checking the new
 pictures by eye (the stage panel is drawn by thesis1.present: a change
 there changes these pictures too; the app's plots are thesis1.present.canvas)."""
 

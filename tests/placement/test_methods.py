@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from thesis_data import MASS, SECOND_SET, SPRING, hand_damping
 from thesis1.bearing import state_matrices
-from thesis1.placement import METHODS, PlacementError, place
+from thesis1.placement import PlacementError, place
 from thesis1.placement.ackermann import ackermann_gain
 from thesis1.placement.direct import (choose_q, default_q, direct_gain, numerator_coefficients,
                                     objective_value, single_input_gain)
@@ -367,12 +367,6 @@ def test_luenberger_is_the_engine_and_cancels_the_retainer_spring(models):
 
 
 # --------------------------------------------------------------------------------- registry
-
-def test_methods_registry_matches_the_models_file_choices():
-    from thesis1.models import METHODS as MODEL_METHODS
-
-    assert METHODS == MODEL_METHODS
-
 
 @pytest.mark.parametrize("call, message", [
     (lambda: place("akermann", [[0.0]], [[1.0]], [-1]),

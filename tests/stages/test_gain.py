@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from thesis_data import FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping
+from thesis_data import (FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping,
+                         system_model)
 from thesis1.stages import run
-from thesis_data import system_model
 
 
 def rotor_gain_by_hand(model: str, poles) -> np.ndarray:
@@ -61,7 +61,7 @@ def test_model_III_printed_K1_does_not_place_the_first_set(models):
         3.945, abs=0.01)
     K1 = r["GAIN"].K
     np.testing.assert_allclose(K1[0], K1_PRINTED[0], atol=0.01)
-    np.testing.assert_allclose(K1[1], [-58.59375, -176.5578, 499784.375, -89.2630], atol=1e-3)
+    np.testing.assert_allclose(K1[1], rotor_gain_by_hand("III", FIRST_SET)[1], rtol=1e-9)
     assert r["COE"].max_pole_error < 1e-12
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(A + B @ K1)),
                                np.sort_complex(np.array(FIRST_SET, dtype=complex)), atol=1e-9)
