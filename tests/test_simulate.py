@@ -103,3 +103,31 @@ def test_overflow_is_found_at_its_sample_between_two_growth_checks():
     assert traj.overflow_at == pytest.approx(first * 0.01) and len(traj.t) == first
     assert traj.x[-1, 0] <= OVERFLOW_LIMIT < math.exp(first * 0.01)
     assert np.allclose(traj.x[:, 0], np.exp(traj.t), rtol=1e-9)
+
+
+def test_the_schur_path_is_taken_only_when_e_to_the_A_dt_is_ill_conditioned(models):
+    """The thesis's closed loops (κ_exp ≈ 0.5–25) are propagated by plain powers of Φ, with no
+    accuracy estimate; a non-normal A (κ_exp ≈ 5e7) goes through the Schur basis and its
+    samples follow a 50-digit e^{A t} x0 (mpmath) to within the accuracy it states."""
+    import mpmath as mp
+
+    from thesis1.simulate import SCHUR_CONDITION
+
+    r = run(models["III"], 2)
+    plain = propagate(r["COE"].A_closed, r["RUN2"].x0, 0.1, 500)
+    assert plain.condition < 100 and plain.accuracy is None
+    A = np.array([[-1.0, 3e4, 0.0], [0.0, -2.0, 3e4], [0.0, 0.0, -3.0]])
+    x0 = np.array([0.0, 0.0, 1e-8])
+    traj = propagate(A, x0, 0.05, 200)
+    assert traj.condition > SCHUR_CONDITION and traj.accuracy is not None
+    mp.mp.dps = 50
+    Phi = mp.expm(mp.matrix(A.tolist()) * mp.mpf(0.05))
+    cur, exact = mp.matrix(x0.tolist()), [x0]
+    for _ in range(200):
+        cur = Phi * cur
+        exact.append([float(cur[i]) for i in range(3)])
+    exact = np.array(exact)
+    error = np.abs(traj.x - exact).max() / np.abs(exact).max()
+    # the estimate assumes the Schur form's normwise backward error, which reaches the zeros
+    # below this A's diagonal: it overstates (about 2e-3) an error that is at round-off here
+    assert error < 1e-13 and error <= traj.accuracy < 1e-2

@@ -14,10 +14,10 @@ amplified along the trace — 5–50 % of its peak on direct's Model III loop, d
 OpenBLAS kernel.  The samples are then computed in the Schur basis, A = Q T Q^H (Q unitary,
 T triangular): y_k = F^k y_0 with F = e^{T dt} (its diagonal e^{t_ii dt} exact), x_k = Q y_k,
 so that the computed propagator has the exact eigenvalues of a nearby A.  Its error is then
-estimated by propagating A + E the same way for two random E of norm 2^-52‖A‖ (the size of the
-Schur form's backward error): twice the larger change is :attr:`Trajectory.accuracy` (on that
-loop 2e-4 – 3e-4 of the peak, against a true 1.4e-5 – 1.9e-5 from a 50-digit reference, on
-every kernel tried).
+estimated by propagating A + E the same way for two random E of norm n·u‖A‖ (u = 2^-53, the size
+of the Schur form's backward error): twice the larger change is :attr:`Trajectory.accuracy` (on
+that loop about 6e-4 of the peak, against a true 1.2e-5 – 2.5e-5 from a 50-digit reference, on
+every OpenBLAS kernel tried).
 """
 
 from __future__ import annotations
@@ -281,20 +281,24 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
     else:
         M, z0 = A, x0
     limit = _growth_limit(A, x0, forcing)
-    condition = expm_condition(M * dt) if M.size else 0.0
+    # κ_exp from one direction (a lower bound within a small factor), from three only when it
+    # comes near the Schur threshold: the ordinary loop pays for one 2n × 2n exponential.
+    condition = expm_condition(M * dt, samples=1) if M.size else 0.0
+    if condition > SCHUR_CONDITION / 100:
+        condition = expm_condition(M * dt)
     accuracy = None
     if condition > SCHUR_CONDITION and np.all(np.isfinite(M)):
         out, stop = _schur_samples(M, z0, dt, steps, limit)
-        # Schur's backward error is of size ε‖M‖ (normwise: it reaches the zeros of M as well):
-        # propagate M + E for two such E the same way; twice the larger change estimates the
-        # error (on direct's Model III loops it bounds the error against a 50-digit
-        # reference by a factor 2–15 on every OpenBLAS kernel tried).
+        # Schur's backward error is of size n·u‖M‖ (u = 2^-53; normwise: it reaches the zeros
+        # of M as well): propagate M + E for two such E the same way; twice the larger change
+        # estimates the error (on direct's Model III loops it bounds the error against a
+        # 50-digit reference by a factor 3–30 on every OpenBLAS kernel tried).
         rng = np.random.default_rng(0)
         peak = float(np.abs(out[:, :n]).max()) if len(out) else 0.0
         change = 0.0
         for _ in range(_ACCURACY_SAMPLES):
             E = rng.standard_normal(M.shape)
-            E *= 2.0 ** -52 * np.linalg.norm(M) / np.linalg.norm(E)
+            E *= len(M) * 2.0 ** -53 * np.linalg.norm(M) / np.linalg.norm(E)
             other, _ = _schur_samples(M + E, z0, dt, steps, limit)
             k = min(len(out), len(other))
             if k:

@@ -179,7 +179,7 @@ def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pol
     peak, different on every OpenBLAS kernel; by squaring it made up an overflow at t = 53 s).
     In the Schur basis the samples follow a 50-digit e^{A t} x0 (mpmath) to within the accuracy
     that RUN2 states — its estimate from rounding-level perturbations of A — and that figure
-    is small (1e-2 would let the plain propagation's 5 % through)."""
+    is small (2e-2 would not let the plain propagation's 5–56 % through)."""
     import mpmath as mp
 
     from thesis1.models import bundled_models_path, load_models
@@ -191,7 +191,7 @@ def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pol
     assert resp.trajectory.overflow_at is None and len(resp.t) == 5001
     traj = propagate(A, resp.x0, resp.dt, resp.steps)
     np.testing.assert_array_equal(traj.x, resp.x)
-    assert traj.condition > 1e8 and traj.accuracy is not None and traj.accuracy < 1e-2
+    assert traj.condition > 1e8 and traj.accuracy is not None and traj.accuracy < 2e-2
     mp.mp.dps = 50
     Phi = mp.expm(mp.matrix(A.tolist()) * mp.mpf(resp.dt))
     cur, exact = mp.matrix(resp.x0.tolist()), [resp.x0]

@@ -167,8 +167,12 @@ def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[st
 #: Above this condition number of e^(A dt) (:func:`thesis1.simulate.expm_condition`), Φ itself
 #: carries a relative error of κ_exp·ε ≳ 1e-9, which the plain propagation amplifies along the
 #: trace (direct on Model III, set 2, κ_exp = 1.7e9: 5–50 % of the peak depending on the OpenBLAS
-#: kernel); thesis1 then propagates in the Schur basis and states the estimated accuracy.
+#: kernel); thesis1 propagates in the Schur basis from κ_exp > 1e5 on
+#: (:data:`thesis1.simulate.SCHUR_CONDITION`) and states the estimated accuracy.
 TRAJECTORY_CONDITION_WARNING = 1e7
+#: ... and says so whenever that estimate is above this fraction of the peak (the listing's
+#: E15.8 shows 8 digits).
+TRAJECTORY_ACCURACY_WARNING = 1e-8
 
 
 def _accuracy_text(accuracy: float) -> str:
@@ -178,7 +182,7 @@ def _accuracy_text(accuracy: float) -> str:
     if accuracy <= 0:
         return "full accuracy"
     exponent = math.floor(math.log10(accuracy))
-    digit = math.ceil(accuracy / 10.0 ** exponent - 1e-9)
+    digit = math.ceil(accuracy / 10.0 ** exponent)
     if digit >= 10:
         digit, exponent = 1, exponent + 1
     return f"about {digit}e{exponent:+03d} of its peak"
@@ -186,11 +190,15 @@ def _accuracy_text(accuracy: float) -> str:
 
 def conditioning_warning(stage: str, traj: Trajectory) -> tuple[str, ...]:
     """A warning when e^(A dt) is so ill-conditioned (a non-normal A with large entries: the
-    ill-conditioned eigenvectors of a big gain) that the samples were computed in the Schur
-    basis, with their estimated accuracy (:attr:`thesis1.simulate.Trajectory.accuracy`:
+    ill-conditioned eigenvectors of a big gain) that the samples, computed in the Schur basis,
+    are less accurate than :data:`TRAJECTORY_ACCURACY_WARNING` of the peak, with their estimated
+    accuracy (:attr:`thesis1.simulate.Trajectory.accuracy`:
     twice the largest change under rounding-level perturbations of A, rounded up)."""
     kappa = traj.condition
-    if not kappa > TRAJECTORY_CONDITION_WARNING:
+    if traj.accuracy is not None:
+        if not traj.accuracy > TRAJECTORY_ACCURACY_WARNING:
+            return ()
+    elif not kappa > TRAJECTORY_CONDITION_WARNING:
         return ()
     if traj.accuracy is None:
         how = "the response is approximate"
