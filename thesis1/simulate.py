@@ -253,6 +253,16 @@ def _schur_samples(M: np.ndarray, z0: np.ndarray, dt: float, steps: int, limit: 
     return to_x(y), stop
 
 
+def _schur_or_none(M, z0, dt, steps, limit):
+    """:func:`_schur_samples`, or None when LAPACK cannot take M (entries so large that the
+    Schur form overflows)."""
+    try:
+        with np.errstate(all="ignore"):
+            return _schur_samples(M, z0, dt, steps, limit)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+
+
 def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Trajectory:
     """x(k·dt) for k = 0 … steps of ẋ = A x + f, exactly, with f a constant vector (or None).
 
@@ -287,23 +297,35 @@ def propagate(A: np.ndarray, x0, dt: float, steps: int, forcing=None) -> Traject
     if condition > SCHUR_CONDITION / 100:
         condition = expm_condition(M * dt)
     accuracy = None
+    schur = None
     if condition > SCHUR_CONDITION and np.all(np.isfinite(M)):
-        out, stop = _schur_samples(M, z0, dt, steps, limit)
+        schur = _schur_or_none(M, z0, dt, steps, limit)
+    if schur is not None:
+        out, stop = schur
         # Schur's backward error is of size n·u‖M‖ (u = 2^-53; normwise: it reaches the zeros
         # of M as well): propagate M + E for two such E the same way; twice the larger change
         # estimates the error (on direct's Model III loops it bounds the error against a
         # 50-digit reference by a factor 3–30 on every OpenBLAS kernel tried).
         rng = np.random.default_rng(0)
-        peak = float(np.abs(out[:, :n]).max()) if len(out) else 0.0
-        change = 0.0
-        for _ in range(_ACCURACY_SAMPLES):
+        with np.errstate(all="ignore"):
+            peak = float(np.abs(out[:, :n]).max()) if len(out) else 0.0
+            size = len(M) * 2.0 ** -53 * float(np.linalg.norm(M))
+        change = 0.0 if np.isfinite(size) else float("inf")
+        for _ in range(_ACCURACY_SAMPLES if np.isfinite(size) else 0):
             E = rng.standard_normal(M.shape)
-            E *= len(M) * 2.0 ** -53 * np.linalg.norm(M) / np.linalg.norm(E)
-            other, _ = _schur_samples(M + E, z0, dt, steps, limit)
-            k = min(len(out), len(other))
+            E *= size / np.linalg.norm(E)
+            other = _schur_or_none(M + E, z0, dt, steps, limit)
+            if other is None:
+                change = float("inf")
+                break
+            k = min(len(out), len(other[0]))
             if k:
-                change = max(change, float(np.abs(out[:k, :n] - other[:k, :n]).max()))
+                with np.errstate(all="ignore"):
+                    diff = float(np.abs(out[:k, :n] - other[0][:k, :n]).max())
+                change = max(change, diff) if np.isfinite(diff) else float("inf")
         accuracy = 2.0 * change / peak if peak > 0 and np.isfinite(peak) else float("inf")
+        if not np.isfinite(accuracy):
+            accuracy = float("inf")
     else:
         out, stop = _samples(expm(M * dt), z0, steps, limit)
     known = len(out)

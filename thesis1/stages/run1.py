@@ -177,8 +177,6 @@ TRAJECTORY_ACCURACY_WARNING = 1e-8
 
 def _accuracy_text(accuracy: float) -> str:
     """The estimate rounded up to one significant digit ("7e-05"), so that it stays a bound."""
-    if not math.isfinite(accuracy):
-        return "no accuracy"
     if accuracy <= 0:
         return "full accuracy"
     exponent = math.floor(math.log10(accuracy))
@@ -202,6 +200,9 @@ def conditioning_warning(stage: str, traj: Trajectory) -> tuple[str, ...]:
         return ()
     if traj.accuracy is None:
         how = "the response is approximate"
+    elif not math.isfinite(traj.accuracy):
+        how = ("the response is computed in the Schur basis, but its accuracy cannot be "
+               "estimated (its perturbed propagations overflow)")
     else:
         how = (f"the response is computed in the Schur basis, accurate to "
                f"{_accuracy_text(traj.accuracy)} (twice its largest change under "
