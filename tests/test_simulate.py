@@ -45,17 +45,21 @@ def test_expm_agrees_with_scipy():
     np.testing.assert_array_equal(expm(np.zeros((3, 3))), np.eye(3))
 
 
-def test_expm_of_the_rotor_is_not_overscaled(models):
-    """The rotor's A·dt has ‖A‖₁ ≈ 200 but spectral radius 1.4: scaling by ‖A‖ alone would
-    square six times and lose two digits; the ‖A^k‖^{1/k} scaling keeps e^{A dt} to 1e-14."""
-    from scipy.linalg import expm as scipy_expm
+def test_expm_of_the_rotor_is_accurate_to_its_conditioning(models):
+    """The rotor's A·dt has ‖A‖₁ ≈ 200 but spectral radius 1.4 (the ‖A^k‖^{1/k} scaling squares
+    less than ‖A‖ would). e^{A dt} against a 40-digit one (mpmath) to within κ_exp·u, the
+    accuracy its conditioning allows (1.3e-13 – 4.4e-13 here; measured 2e-16 – 1.3e-14, the
+    last digits differing between OpenBLAS kernels)."""
+    import mpmath as mp
 
-    from thesis1.simulate import expm
+    from thesis1.simulate import expm, expm_condition
 
+    mp.mp.dps = 40
     for name in ("I", "II", "III", "IV"):
         A = run(models[name], until="ABMAT")["ABMAT"].A * 0.01
-        E = scipy_expm(A)
-        assert np.abs(expm(A) - E).max() <= 1e-14 * np.abs(E).max(), name
+        exact = np.array(mp.expm(mp.matrix(A.tolist())).tolist(), dtype=float)
+        bound = expm_condition(A) * 2.0 ** -53
+        assert np.abs(expm(A) - exact).max() <= bound * np.abs(exact).max(), name
 
 
 def test_overflow_is_judged_relative_to_the_start():
