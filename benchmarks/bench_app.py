@@ -22,7 +22,7 @@ import asyncio
 import statistics
 import time
 
-from thesis1.models import bundled_models_path, load_models
+from thesis1.model import bundled_models_path, load_models
 from thesis1.stages import run, stage_names
 
 SIZE = (120, 40)

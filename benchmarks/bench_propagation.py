@@ -31,7 +31,7 @@ AIM_DIFFERENCE = 1e-9
 
 
 def closed_loop():
-    from thesis1.models import load_models
+    from thesis1.model import load_models
     from thesis1.stages import run
 
     model = next(m for m in load_models(MODELS) if m.name == "III")

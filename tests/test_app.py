@@ -21,7 +21,7 @@ import threading
 import numpy as np
 import pytest
 
-from thesis1.models import bundled_models_path, load_models
+from thesis1.model import bundled_models_path, load_models
 from thesis1.stages import run, stage_names
 
 from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1

@@ -18,7 +18,7 @@ import shutil
 
 import pytest
 
-from thesis1.models import load_models
+from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
 

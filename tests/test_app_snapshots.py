@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import pytest
 
-from thesis1.models import load_models
+from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
 

@@ -14,10 +14,11 @@ PACKAGE = Path(__file__).resolve().parent.parent / "thesis1"
 #: Lower numbers are lower layers; a module may import its own layer (within its own package)
 #: or any layer below.
 LAYERS = (
+    ("thesis1.choices", "thesis1.numbers"),       # plain Python, no imports of thesis1
     ("thesis1.poles", "thesis1.io", "thesis1.printable"),
     ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical"),
     ("thesis1.system",),
-    ("thesis1.model", "thesis1.models", "thesis1.store"),
+    ("thesis1.model",),
     ("thesis1.placement",),
     ("thesis1.stages",),
     ("thesis1.analysis",),

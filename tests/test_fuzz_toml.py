@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from thesis_data import MODEL_III_ROTOR_TOML
 
 from thesis1.cli import main
-from thesis1.models import ModelError, parse_models
+from thesis1.model import ModelError, parse_models
 from thesis1.present.json import dumps, json_document
 from thesis1.present.text import text_report
 from thesis1.stages import run_all
@@ -210,7 +210,7 @@ def test_small_documents(text):
                                                           MODEL_III.encode("utf-16-be")])),
        st.sampled_from(["\n", "\r\n", "\r"]))
 def test_random_bytes_and_byte_order_marks(tmp_path_factory, bom, body, newline):
-    from thesis1.models import load_models
+    from thesis1.model import load_models
 
     path = tmp_path_factory.mktemp("bytes") / "m.toml"
     path.write_bytes(bom + body.replace(b"\n", newline.encode()))

@@ -17,7 +17,7 @@ from thesis_data import MODELS_TOML
 from thesis1.analysis.measures import (noise_dc_gain, noise_h2, observer_speeds,
                                        parse_speeds, signal_measures)
 from thesis1.cli import main
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.stages import run
 
 

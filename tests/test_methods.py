@@ -369,7 +369,7 @@ def test_luenberger_is_the_engine_and_cancels_the_retainer_spring(models):
 # --------------------------------------------------------------------------------- registry
 
 def test_methods_registry_matches_the_models_file_choices():
-    from thesis1.models import METHODS as MODEL_METHODS
+    from thesis1.model import METHODS as MODEL_METHODS
 
     assert METHODS == MODEL_METHODS
 
@@ -413,7 +413,7 @@ def test_gain_stage_dispatches_the_models_method(models):
     g = run(given, 2)["GAIN"]
     assert np.allclose(g.K[0], 0) and "q = (0, 1) given" in g.notes
     # a method that does not apply is bad input (exit 2), refused before anything runs
-    from thesis1.models import ModelError
+    from thesis1.model import ModelError
 
     with pytest.raises(ModelError) as e:
         III.with_values(method="ackermann")

@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from thesis_data import MODELS_TOML, TABLE_4_1_1
-from thesis1.models import ModelError, load_models, parse_models, parse_pole
+from thesis1.model import ModelError, load_models, parse_models, parse_pole
 
 ROTOR = """
 [[model]]
@@ -139,7 +139,7 @@ def test_general_system_checks():
 
 
 def test_bundled_file_loads_from_the_package():
-    from thesis1.models import bundled_models_path
+    from thesis1.model import bundled_models_path
 
     assert load_models(bundled_models_path()) == load_models(MODELS_TOML)
 
@@ -147,7 +147,7 @@ def test_bundled_file_loads_from_the_package():
 # --- one schema ----------------------------------------------------------------------------
 
 def test_the_schema_declares_inter_1_to_8_with_the_fortrans_labels_and_units():
-    from thesis1.models import INTER_PARAMETERS
+    from thesis1.model import INTER_PARAMETERS
 
     assert INTER_PARAMETERS == (
         (1, "land_length", "LAND LENGTH OF BEARING", "m"),
@@ -166,7 +166,7 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
 
     from thesis1 import placement
     from thesis1.model import schema, store
-    from thesis1.models import DEFAULTS, FIELDS, METHODS, Model
+    from thesis1.model import DEFAULTS, FIELDS, METHODS, Model
 
     # the method list is one object, used by the loader and by the placement methods
     assert placement.METHODS is METHODS is schema.FIELD["method"].choices
@@ -242,7 +242,7 @@ def test_validation_builds_the_system_once_and_the_model_carries_it(monkeypatch,
 
 
 def test_the_system_takes_no_part_in_equality():
-    from thesis1.models import Model
+    from thesis1.model import Model
 
     a, b = parse_models(ROTOR)[0], parse_models(ROTOR)[0]
     assert a.system is not b.system and a == b and hash(a) == hash(b)
@@ -314,7 +314,7 @@ def test_observer_bad_input(lines, message):
 
 
 def test_specs_give_the_double_integrator_minus_one_plus_minus_1_364j():
-    from thesis1.models import Specs, poles_from_specs
+    from thesis1.model import Specs, poles_from_specs
 
     m = parse_models(SYSTEM + "specs = { overshoot = 0.10, settling_time = 4.0 }\n")[0]
     assert m.specs == Specs(overshoot=0.1, settling_time=4.0)
@@ -327,7 +327,7 @@ def test_specs_give_the_double_integrator_minus_one_plus_minus_1_364j():
 
 
 def test_the_other_poles_go_far_times_farther_left_real_and_distinct():
-    from thesis1.models import Specs, poles_from_specs
+    from thesis1.model import Specs, poles_from_specs
 
     poles = poles_from_specs(Specs(zeta=0.5, wn=2.0), 5)
     assert poles[0] == pytest.approx(complex(-1, math.sqrt(3)), abs=1e-12)
@@ -343,7 +343,7 @@ def test_a_rise_time_gives_the_natural_frequency_of_that_10_to_90_percent_rise()
     import numpy as np
     from scipy import signal
 
-    from thesis1.models import Specs
+    from thesis1.model import Specs
 
     for zeta, tr in ((0.3, 0.5), (0.5917, 2.0), (0.8, 1.0)):
         s = Specs(zeta=zeta, rise_time=tr)
@@ -413,7 +413,7 @@ def test_with_values_swaps_poles_and_specs():
                                        (complex(0.1 + 0.2, 1e-20), "0.30000000000000004+1e-20j"),
                                        (complex(-2.5e-7, 3), "-2.5e-07+3j"), (-1.1, -1.1)])
 def test_format_pole_is_the_shortest_form_that_reads_back(pole, text):
-    from thesis1.models import format_pole
+    from thesis1.model import format_pole
 
     assert format_pole(pole) == text
     assert parse_pole(format_pole(pole)) == pole
@@ -423,7 +423,7 @@ def test_format_pole_is_the_shortest_form_that_reads_back(pole, text):
 @given(st.floats(allow_nan=False, allow_infinity=False),
        st.floats(allow_nan=False, allow_infinity=False))
 def test_format_pole_round_trips_every_double(re_, im):
-    from thesis1.models import format_pole
+    from thesis1.model import format_pole
 
     z = complex(re_, im)
     text = format_pole(z)
@@ -515,7 +515,7 @@ def test_a_device_is_refused_without_reading_it():
 
 
 def test_a_file_beyond_the_cap_is_refused_with_the_figure(tmp_path):
-    from thesis1.models import MAX_FILE_BYTES
+    from thesis1.model import MAX_FILE_BYTES
 
     assert MAX_FILE_BYTES == 64 * 2 ** 20
     path = tmp_path / "big.toml"

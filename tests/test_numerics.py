@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from thesis1 import canonical
-from thesis1.models import Model, load_models
+from thesis1.model import Model, load_models
 from thesis1.poles import CONDITION_WARNING, POLE_WARNING
 from thesis1.stages import run
 

@@ -149,7 +149,7 @@ def test_partially_controllable_system(seed):
 
 
 def test_wrong_pole_count_for_partially_controllable_system_is_refused():
-    from thesis1.models import ModelError
+    from thesis1.model import ModelError
 
     A, B, _ = partially_controllable(4)
     with pytest.raises(ModelError) as e:

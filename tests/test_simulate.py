@@ -152,7 +152,7 @@ def test_an_ill_conditioned_stable_loop_does_not_make_up_an_overflow():
     that e^{A dt} itself allows at this conditioning, which RUN2 says."""
     import mpmath as mp
 
-    from thesis1.models import bundled_models_path, load_models
+    from thesis1.model import bundled_models_path, load_models
     from thesis1.stages import run
 
     III = next(m for m in load_models(bundled_models_path()) if m.name == "III")

@@ -11,7 +11,7 @@ import pytest
 import scipy.optimize
 import scipy.signal
 
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.stages import run
 
 

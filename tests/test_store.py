@@ -1,4 +1,4 @@
-"""thesis1.store: models written back into their TOML file with tomlkit, comments kept,
+"""thesis1.model.store: models written back into their TOML file with tomlkit, comments kept,
 loading back to the same parameters."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from thesis1.models import ModelError, load_models, parse_models
-from thesis1.store import new_document, save_models, updated_text
+from thesis1.model import ModelError, load_models, parse_models
+from thesis1.model.store import new_document, save_models, updated_text
 
 from thesis_data import MODELS_TOML
 

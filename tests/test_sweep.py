@@ -20,7 +20,7 @@ from thesis_data import MODELS_TOML, TABLE_4_1_1, TABLE_4_1_2, TABLE_4_1_3, hand
 from thesis1.analysis.sweep import resolve_parameter, sweep, sweep_values
 from thesis1.bearing import ROTOR_ARRAY_FIELDS, stacked_state_matrices, state_matrices
 from thesis1.cli import main
-from thesis1.models import ModelError
+from thesis1.model import ModelError
 from thesis1.present.sweep import sweep_json, sweep_table
 
 CLEARANCES = [TABLE_4_1_1[name][2] for name in ("I", "II", "III", "IV")]

@@ -105,6 +105,6 @@ def system_toml(A, B, poles, name: str = "s", **keys) -> str:
 
 def system_model(A, B, poles, name: str = "s", **keys):
     """The validated model of :func:`system_toml` (through the same loader as a file)."""
-    from thesis1.models import parse_models
+    from thesis1.model import parse_models
 
     return parse_models(system_toml(A, B, poles, name, **keys), "test.toml")[0]

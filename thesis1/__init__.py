@@ -15,8 +15,8 @@ Names are imported lazily so that ``thesis1 --help`` loads nothing numeric.
 __version__ = "0.1.0"
 
 _EXPORTS = {
-    "load_models": "models", "parse_models": "models", "Model": "models", "Rotor": "models",
-    "ModelError": "models", "bundled_models_path": "models",
+    "load_models": "model", "parse_models": "model", "Model": "model", "Rotor": "model",
+    "ModelError": "model", "bundled_models_path": "model",
     "run": "stages", "run_all": "stages", "Run": "stages", "Context": "stages",
     "PIPELINE": "stages", "STAGE_NAMES": "stages", "System": "system",
 }

@@ -71,7 +71,7 @@ def rotate(crr: float, crs: float, csr: float, css: float,
 
 
 def damping_coefficients(rotor) -> DampingCoefficients:
-    """Both sets of damping coefficients for a :class:`thesis1.models.Rotor`."""
+    """Both sets of damping coefficients for a :class:`thesis1.model.Rotor`."""
     polar = polar_coefficients(rotor.land_length, rotor.radius, rotor.clearance,
                                rotor.viscosity, rotor.eccentricity, rotor.film)
     return DampingCoefficients(*polar, *rotate(*polar, rotor.attitude_angle_rad))
@@ -105,7 +105,7 @@ def stacked_state_matrices(rotor, **arrays) -> tuple[np.ndarray, np.ndarray]:
 
     Parameters
     ----------
-    rotor : thesis1.models.Rotor
+    rotor : thesis1.model.Rotor
         The fixed parameters, its ``film`` and its ``angle_unit`` (an ``attitude_angle``
         array is in that unit, as the rotor's own value is).
     **arrays : array_like

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .choices import DESIRED_FORMS, SELECTIONS
 from .poles import sort_eigenvalues
 
 __all__ = ["Crate", "crate_search", "controllability_indices", "controllability_matrix",
@@ -28,11 +29,10 @@ __all__ = ["Crate", "crate_search", "controllability_indices", "controllability_
            "transformed_system", "uncontrollable_part", "uncontrollable_subspace",
            "companion_gain", "CompanionDesign",
            "companion_design", "DesiredForm", "desired_form", "partition_poles",
-           "DESIRED_FORMS", "DEFAULT_RANK_TOL"]
+           "DEFAULT_RANK_TOL"]
 
-#: The forms of the desired matrix A*: THESIS1's one companion matrix of degree n̄ (eq. 2.71),
-#: or one companion block per controllability index.
-DESIRED_FORMS = ("companion", "blocks")
+# DESIRED_FORMS (thesis1.choices): the forms of the desired matrix A*, THESIS1's one companion
+# matrix of degree n̄ (eq. 2.71), or one companion block per controllability index.
 
 #: Relative size of the part of A^j b_i outside the span of the vectors already selected below
 #: which the vector counts as dependent.
@@ -108,7 +108,7 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     n, m = B.shape
-    if selection not in ("rows", "columns"):
+    if selection not in SELECTIONS:
         raise ValueError(f"selection must be 'rows' or 'columns', got {selection!r}")
     if rank_test not in ("staircase", "powers"):
         raise ValueError(f"rank_test must be 'staircase' or 'powers', got {rank_test!r}")

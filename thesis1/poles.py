@@ -9,7 +9,9 @@ numpy arrays:
 * :func:`match_poles` — each desired pole paired with a distinct eigenvalue (the pairing that
   minimises the largest relative miss) and the relative errors;
 * :func:`correct_digits` and the thresholds COE and the methods judge a placement by;
-* :func:`complex_text` and :func:`pole_text` — the one way a complex number is written in text.
+* :func:`complex_pair` — a complex number as the JSON document holds it.
+
+Numbers as text (exact or for display) are :mod:`thesis1.numbers`'s.
 """
 
 from __future__ import annotations
@@ -20,10 +22,12 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from .numbers import complex_text, pole_text
+
 __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_order", "sort_eigenvalues", "match_poles", "relative_errors",
            "correct_digits", "digits_at_risk", "placement_status", "placement_verdict",
-           "complex_text", "pole_text", "complex_pair",
+           "complex_pair",
            "Requested", "split_requested", "polynomial_exponent", "POLYNOMIAL_LIMIT_EXPONENT",
            "Stability", "stability", "unstabilisable", "UNCONTROLLABLE_MATCH", "SPlane"]
 
@@ -210,19 +214,6 @@ def complex_pair(z: complex) -> list[float]:
     """[re, im] as the JSON document holds a complex number."""
     z = complex(z)
     return [z.real, z.imag]
-
-
-def complex_text(z: complex, digits: int = 6) -> str:
-    """z in text: ``-1.5`` when real, ``-1+0.5j`` otherwise (``digits`` significant)."""
-    z = complex(z)
-    if z.imag == 0:
-        return f"{z.real:.{digits}g}"
-    return f"{z.real:.{digits}g}{z.imag:+.{digits}g}j"
-
-
-def pole_text(poles: Iterable[complex], digits: int = 6) -> str:
-    """A pole list in text, comma separated."""
-    return ", ".join(complex_text(p, digits) for p in poles)
 
 
 #: A requested pole within this relative distance of an uncontrollable eigenvalue is "met" by it.

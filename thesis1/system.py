@@ -1,6 +1,6 @@
 """The System: what every stage, presenter and analysis works on.
 
-A model (:mod:`thesis1.models`) is what the user wrote: a rotor (INTER 1–8) or the matrices of
+A model (:mod:`thesis1.model`) is what the user wrote: a rotor (INTER 1–8) or the matrices of
 a general system.  :func:`System.from_model` is the one place that tells the two apart; after it,
 nothing branches on "is it a rotor?":
 
@@ -9,7 +9,7 @@ nothing branches on "is it a rotor?":
 * for a rotor, its damping coefficients (ABMAT's first table);
 * THESIS1's RUN1/RUN2 defaults (dt, steps, x0), which differ between rotors and general systems.
 
-Validation builds the System once (:func:`thesis1.models.build_model`) and the pipeline uses that
+Validation builds the System once (:func:`thesis1.model.build_model`) and the pipeline uses that
 same object, so A, B and the crate search are not computed twice.
 """
 
@@ -99,7 +99,7 @@ class System:
 
     @classmethod
     def from_model(cls, model) -> "System":
-        """The System of a :class:`thesis1.models.Model` — the one rotor-vs-(A, B) branch.
+        """The System of a :class:`thesis1.model.Model` — the one rotor-vs-(A, B) branch.
 
         A rotor's A and B are eq. 4.2 with the damping of eq. 3.2 (or 3.5) rotated by
         eq. 3.12 (ABMAT); a general system's are taken as given.

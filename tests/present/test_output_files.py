@@ -18,7 +18,7 @@ import pytest
 
 from thesis1 import load_models, run
 from thesis1.cli import main
-from thesis1.models import ModelError, parse_models
+from thesis1.model import ModelError, parse_models
 from thesis1.present import files
 from thesis1.present.files import (MANIFEST, MAX_SAMPLE_VALUES, OutputError, check_output_size,
                                    run_stems, slug, write_outputs, write_trace_csv)

@@ -95,7 +95,7 @@ def test_coe_reports_what_the_eigenvalues_say_and_blocks_do_better(case):
 def test_validation_and_com_share_one_system_and_one_crate():
     """The System is built once, when the model is validated, and the pipeline uses that same
     object and the crate search validation made (issue 8.2)."""
-    from thesis1.models import bundled_models_path, load_models
+    from thesis1.model import bundled_models_path, load_models
 
     model = next(m for m in load_models(bundled_models_path()) if m.name == "III")
     r = run(model, 2)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from thesis1 import canonical
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.placement import place
 from thesis1.poles import match_poles
 from thesis1.stages import run
@@ -140,7 +140,7 @@ def test_odd_blocks_without_real_poles_are_merged_so_pairs_stay_whole():
 
 
 def test_the_default_stays_thesis1s_K_bit_for_bit():
-    from thesis1.models import bundled_models_path, load_models
+    from thesis1.model import bundled_models_path, load_models
 
     model = next(m for m in load_models(bundled_models_path()) if m.name == "III")
     r = run(model, 2)

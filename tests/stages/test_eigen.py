@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from thesis1.models import bundled_models_path, load_models, parse_models
+from thesis1.model import bundled_models_path, load_models, parse_models
 from thesis1.poles import stability
 from thesis1.stages import run
 

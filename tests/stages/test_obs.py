@@ -11,7 +11,7 @@ import pytest
 import scipy.linalg
 import scipy.signal
 
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.stages import STAGE_NAMES, run, stage_names
 
 from thesis_data import MODEL_III_ROTOR_TOML

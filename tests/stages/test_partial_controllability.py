@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.placement import place
 from thesis1.stages import run
 from thesis_data import system_toml

@@ -30,7 +30,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ..canonical import DESIRED_FORMS
+from ..choices import DESIRED_FORMS
 from ..placement import METHODS, eigenvector_condition, gain_norm
 from ..poles import POLE_FAILURE
 from ..stages.run2 import SETTLING_BAND      # the 2 % band of the settling time, RUN2's
@@ -166,7 +166,7 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
 
     Parameters
     ----------
-    model : thesis1.models.Model
+    model : thesis1.model.Model
     pole_set : int, 1-based
     methods : the methods to try (default all, in :data:`METHODS` order)
     desired_forms : the desired forms THESIS1's method (luenberger) is run with — both by
@@ -184,7 +184,7 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
         ``pole_set`` out of range (the message names the model).
     """
     from ..model.schema import method_not_applicable
-    from ..models import ModelError
+    from ..model import ModelError
     from ..stages import run
 
     if not 1 <= pole_set <= len(model.pole_sets):

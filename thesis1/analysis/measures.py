@@ -153,7 +153,7 @@ def observer_speeds(model, speeds: Sequence[float], pole_set: int = 1) -> SpeedC
     ValueError
         The model has no output matrix C, or ``pole_set`` is out of range.
     """
-    from ..models import ModelError
+    from ..model import ModelError
     from ..stages import run
 
     if model.C is None:
@@ -210,9 +210,9 @@ def observer_speeds_all(models, speeds: Sequence[float], pole_set: int = 1,
                         ) -> list[SpeedComparison]:
     """:func:`observer_speeds` for each model with an output matrix C — ``thesis1 compare FILE
     --observer-speeds 2,5,10``.  Models without C are left out, unless they were named
-    (``named``): then, as when no model has C, a :class:`~thesis1.models.ModelError` naming
+    (``named``): then, as when no model has C, a :class:`~thesis1.model.ModelError` naming
     the file, the model and --observer-speeds (exit 2)."""
-    from ..models import ModelError
+    from ..model import ModelError
 
     if named:
         missing = next((m for m in models if m.C is None), None)

@@ -10,7 +10,7 @@ table, the figure and the JSON are :mod:`thesis1.present.sweep`'s, the command
 All the values are computed at once: the damping coefficients of eq. 3.2 (or 3.5) rotated by
 eq. 3.12 and the state matrices of eq. 4.2 for every value in one stacked (N, 4, 4) array
 (:func:`thesis1.bearing.stacked_state_matrices`), validated as a models file would be (the
-same :class:`~thesis1.models.ModelError` as :meth:`~thesis1.models.Model.with_values` for
+same :class:`~thesis1.model.ModelError` as :meth:`~thesis1.model.Model.with_values` for
 the first bad value), then their eigenvalues with ``numpy.linalg.eigvals`` chunk by chunk, so
 that Ctrl-C keeps the finished chunks and the progress callback fires after each.
 
@@ -230,7 +230,7 @@ def sweep(model: Model, param: str | int, values: Sequence[float],
 
     Parameters
     ----------
-    model : thesis1.models.Model
+    model : thesis1.model.Model
         A rotor model (INTER parameters 1–8).
     param : str or int
         The parameter name, or its INTER number 1–8.
@@ -248,10 +248,10 @@ def sweep(model: Model, param: str | int, values: Sequence[float],
 
     Raises
     ------
-    thesis1.models.ModelError
+    thesis1.model.ModelError
         A general (A, B) model (:data:`NOT_A_ROTOR`); a value the parameter cannot take
         (e.g. eccentricity ≥ 1, clearance ≤ 0) — the error of
-        :meth:`~thesis1.models.Model.with_values` for the first such value, naming the model
+        :meth:`~thesis1.model.Model.with_values` for the first such value, naming the model
         and the field.  Nothing is computed then.
     ValueError
         An unknown parameter.

@@ -9,7 +9,7 @@ from typing import Any, Callable, Iterator
 
 from textual.command import DiscoveryHit, Hit, Hits, Provider
 
-from ..models import DESIRED_FORMS, METHODS
+from ..model import DESIRED_FORMS, METHODS
 
 _FORM_HELP = {"companion": "DEIG's desired closed loop as one companion block (THESIS1)",
               "blocks": "DEIG's desired closed loop as one block per input"}

@@ -5,8 +5,8 @@ a ± bj, c, d, 13–15 the output switches, then lists them and asks "DO YOU WAN
 VARIABLE ?".  :func:`menu_rows` gives that listing for any model, followed by what THESIS1 fixed
 in its code and a models file may set: the placement method, DEIG's desired form and the RUN1 /
 RUN2 settings (dt, steps, x0, reference).  :func:`apply_edit` turns what the user typed into a
-new model through :meth:`~thesis1.models.Model.with_values`, which validates it exactly as a
-models file is validated (a bad value raises :class:`~thesis1.models.ModelError` and the old
+new model through :meth:`~thesis1.model.Model.with_values`, which validates it exactly as a
+models file is validated (a bad value raises :class:`~thesis1.model.ModelError` and the old
 model stays as it was).
 
 The labels keep the Fortran's wording and spelling ("IMAGINER PART …"); each row also carries
@@ -20,16 +20,17 @@ Plain module: no Textual import.
 
 from __future__ import annotations
 
+import enum
 import math
 import tomllib
 from dataclasses import dataclass
 from typing import Any, Sequence
 
-from ..models import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
+from ..model import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
+from ..numbers import display_text, exact_pole_text, exact_text
 
-__all__ = ["MenuRow", "menu_rows", "dominant_form", "apply_edit", "toggle", "pole_text",
-           "number_text", "keep_index", "change_text", "POLE_LABELS",
-           "SWITCH_LABELS", "POLE_KINDS"]
+__all__ = ["MenuRow", "RowKind", "menu_rows", "dominant_form", "apply_edit", "toggle",
+           "keep_index", "change_text", "POLE_LABELS", "SWITCH_LABELS", "POLE_KINDS"]
 
 #: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN"), with
 #: shorter labels of whole words for a narrow menu.
@@ -58,8 +59,28 @@ _ROTOR_SHORT = {
     "viscosity": ("VISCOSITY",),
 }
 POLE_UNIT = "1/s"
+
+
+class RowKind(enum.StrEnum):
+    """How a menu row is edited (a ``str``: ``RowKind.POLES == "poles"``)."""
+
+    NUMBER = "number"            #: INTER 1–8, one number
+    POLE_REAL = "pole_real"      #: INTER 9, a of a ± bj
+    POLE_IMAG = "pole_imag"      #: INTER 10, b of a ± bj
+    POLE3 = "pole3"              #: INTER 11, c
+    POLE4 = "pole4"              #: INTER 12, d
+    POLES = "poles"              #: INTER 9–12 as one list
+    MATRIX = "matrix"            #: A, B, C of a general system
+    SWITCH = "switch"            #: INTER 13, 14
+    PLOTTER = "plotter"          #: INTER 15
+    CHOICE = "choice"            #: the method, the desired form
+    RUN = "run"                  #: a RUN1/RUN2 setting
+
+
 #: The row kinds that edit the desired poles (INTER 9–12).
-POLE_KINDS = ("pole_real", "pole_imag", "pole3", "pole4", "poles")
+POLE_KINDS = (RowKind.POLE_REAL, RowKind.POLE_IMAG, RowKind.POLE3, RowKind.POLE4, RowKind.POLES)
+#: Rows 9–12 when the set is a ± bj, c, d.
+_FORM_KINDS = POLE_KINDS[:4]
 _RUN_FIELDS = (
     ("dt", "TIME STEP dt", ("STEP dt",), "s"),
     ("steps", "NUMBER OF STEPS", ("STEPS",), ""),
@@ -73,11 +94,12 @@ class MenuRow:
     """One line of the INTER menu.
 
     ``key`` is what the menu numbers it ("3", "9-12", "A"; "" for the rows beyond INTER's
-    fifteen); ``kind`` says how it is edited: "number" (INTER 1–8), "pole_real", "pole_imag",
-    "pole3", "pole4" (9–12 of a ± bj, c, d), "poles" (9–12 as one list), "matrix" (A, B, C of a
-    general system), "switch" (13, 14), "plotter" (15), "choice" (the method, the desired form)
-    and "run" (a RUN1/RUN2 setting; ``field`` is "run1.dt" and so on).  ``edit_text`` is what
-    the edit line starts with.  ``short`` holds shorter labels (whole words, longest first);
+    fifteen); ``kind`` (a :class:`RowKind`) says how it is edited: NUMBER (INTER 1–8),
+    POLE_REAL, POLE_IMAG, POLE3, POLE4 (9–12 of a ± bj, c, d), POLES (9–12 as one list), MATRIX
+    (A, B, C of a general system), SWITCH (13, 14), PLOTTER (15), CHOICE (the method, the
+    desired form) and RUN (a RUN1/RUN2 setting; ``field`` is "run1.dt" and so on).
+    ``edit_text`` is what the edit line starts with: the value in exact text
+    (:func:`thesis1.numbers.exact_text`, it reads back as the same double).  ``short`` holds shorter labels (whole words, longest first);
     ``default`` says the value is THESIS1's, not written in the file; ``choices`` lists what a
     "choice" row takes; ``hint`` is a line for the detail under the menu.
     """
@@ -86,7 +108,7 @@ class MenuRow:
     label: str
     unit: str
     value: str
-    kind: str
+    kind: RowKind
     field: str
     edit_text: str
     short: tuple[str, ...] = ()
@@ -102,7 +124,7 @@ class MenuRow:
 
     @property
     def is_toggle(self) -> bool:
-        return self.kind in ("switch", "plotter")
+        return self.kind in (RowKind.SWITCH, RowKind.PLOTTER)
 
     @property
     def is_pole(self) -> bool:
@@ -111,7 +133,7 @@ class MenuRow:
     @property
     def beyond_inter(self) -> bool:
         """A row THESIS1's INTER did not ask for (method, desired form, RUN settings)."""
-        return self.kind in ("choice", "run")
+        return self.kind in (RowKind.CHOICE, RowKind.RUN)
 
     @property
     def labels(self) -> tuple[str, ...]:
@@ -124,31 +146,12 @@ class MenuRow:
         return "" if self.unit == "-" else self.unit
 
 
-def number_text(v: float) -> str:
-    """A parameter value as the menu shows it and the edit line starts with (round-trips)."""
-    v = float(v)
-    short = f"{v:.6g}"
-    return short if float(short) == v else repr(v)
-
-
-def _complex_text(z: complex) -> str:
-    z = complex(z)
-    if z.imag == 0:
-        return number_text(z.real)
-    return f"{number_text(z.real)}{'+' if z.imag >= 0 else '-'}{number_text(abs(z.imag))}j"
-
-
-def pole_text(poles: Sequence[complex]) -> str:
-    """A pole list as one line: "-1+0.5j, -1-0.5j, -1.25, -1.5"."""
-    return ", ".join(_complex_text(p) for p in poles)
-
-
 def _vector_text(v: Sequence[float]) -> str:
-    return ", ".join(number_text(x) for x in v)
+    return ", ".join(exact_text(x) for x in v)
 
 
 def _matrix_text(rows: Sequence[Sequence[float]]) -> str:
-    return "[" + ", ".join("[" + ", ".join(number_text(v) for v in r) + "]" for r in rows) + "]"
+    return "[" + ", ".join("[" + ", ".join(exact_text(v) for v in r) + "]" for r in rows) + "]"
 
 
 def dominant_form(poles: Sequence[complex]) -> tuple[float, float, float, float] | None:
@@ -187,11 +190,11 @@ def _run_rows(model: Model) -> list[MenuRow]:
                 edit = ""
             elif key in ("x0", "reference"):
                 text = edit = _vector_text(value) if not default else \
-                    ", ".join(f"{x:.6g}" for x in value)
+                    ", ".join(display_text(x) for x in value)
             elif key == "steps":
                 text = edit = str(int(value))
             else:
-                text = edit = number_text(value)
+                text = edit = exact_text(value)
             if default:
                 edit = ""
             name = stage.upper()
@@ -203,7 +206,7 @@ def _run_rows(model: Model) -> list[MenuRow]:
                     s + (f" {u}" if u else "")
                     for s, u in zip(getattr(system, "state_labels", ()),
                                     getattr(system, "state_units", ()))) + "); " + hint
-            rows.append(MenuRow("", f"{name} {label}", unit, text, "run", f"{stage}.{key}",
+            rows.append(MenuRow("", f"{name} {label}", unit, text, RowKind.RUN, f"{stage}.{key}",
                                 edit, short=tuple(f"{name} {s}" for s in short),
                                 default=default, hint=hint))
     return rows
@@ -211,12 +214,13 @@ def _run_rows(model: Model) -> list[MenuRow]:
 
 def _beyond_inter(model: Model) -> list[MenuRow]:
     """What THESIS1 fixed in its code: the placement method, DEIG's desired form, RUN1/RUN2."""
-    rows = [MenuRow("", "PLACEMENT METHOD", "", model.method, "choice", "method", model.method,
+    rows = [MenuRow("", "PLACEMENT METHOD", "", model.method, RowKind.CHOICE, "method",
+                    model.method,
                     short=("METHOD",), default=model.method == METHODS[0], choices=METHODS,
                     hint=" | ".join(METHODS))]
     form = getattr(model, "desired_form", None)
     if form is not None:
-        rows.append(MenuRow("", "DESIRED FORM OF DEIG", "", form, "choice", "desired_form",
+        rows.append(MenuRow("", "DESIRED FORM OF DEIG", "", form, RowKind.CHOICE, "desired_form",
                             form, short=("DESIRED FORM", "FORM"), default=form == DESIRED_FORMS[0],
                             choices=DESIRED_FORMS,
                             hint="companion: one block (THESIS1) | blocks: one per input"))
@@ -232,8 +236,8 @@ def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
         for num, field, label, unit in INTER_PARAMETERS:
             v = getattr(r, field)
             u = r.angle_unit if field == "attitude_angle" else unit
-            rows.append(MenuRow(str(num), label, u, number_text(v), "number", field,
-                                number_text(v), short=_ROTOR_SHORT.get(field, ())))
+            rows.append(MenuRow(str(num), label, u, exact_text(v), RowKind.NUMBER, field,
+                                exact_text(v), short=_ROTOR_SHORT.get(field, ())))
     else:
         names = (("A", "DYNAMIC MATRIX", "DYNAMIC"), ("B", "INPUT MATRIX", "INPUT"),
                  ("C", "OUTPUT MATRIX", "OUTPUT"))
@@ -242,26 +246,26 @@ def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
             if value is None:
                 continue
             shape = f"{len(value)}×{len(value[0])}"
-            rows.append(MenuRow(key, f"{label} ({shape})", "", _matrix_text(value), "matrix",
+            rows.append(MenuRow(key, f"{label} ({shape})", "", _matrix_text(value), RowKind.MATRIX,
                                 key, _matrix_text(value), short=(f"{short} ({shape})", short),
                                 hint="a list of rows like [[0, 1], [-2, -3]]"))
     poles = model.pole_sets[pole_set - 1]
     form = dominant_form(poles)
     hint = 'or the whole list: "-2, -2, -2, -2", "-1+0.5j, -1-0.5j, -1.25, -1.5"'
     if form is not None:
-        kinds = ("pole_real", "pole_imag", "pole3", "pole4")
-        for (num, label, short), kind, v in zip(POLE_LABELS, kinds, form):
-            rows.append(MenuRow(str(num), label, POLE_UNIT, number_text(v), kind, "pole_sets",
-                                number_text(v), short=short, hint=hint))
+        for (num, label, short), kind, v in zip(POLE_LABELS, _FORM_KINDS, form):
+            rows.append(MenuRow(str(num), label, POLE_UNIT, exact_text(v), kind, "pole_sets",
+                                exact_text(v), short=short, hint=hint))
     else:
         rows.append(MenuRow("9-12", f"DESIRED POLES ({len(poles)}, as a list)", POLE_UNIT,
-                            pole_text(poles), "poles", "pole_sets", pole_text(poles),
+                            exact_pole_text(poles), RowKind.POLES, "pole_sets",
+                            exact_pole_text(poles),
                             short=(f"POLES ({len(poles)})", "POLES"),
                             hint="the whole list, complex poles with their conjugates"))
     for num, label, field in SWITCH_LABELS:
         on = bool(getattr(model, field))
         rows.append(MenuRow(str(num), label, "", "yes" if on else "no",
-                            "plotter" if num == 15 else "switch", field, "",
+                            RowKind.PLOTTER if num == 15 else RowKind.SWITCH, field, "",
                             short=_SWITCH_SHORT[num]))
     return rows + _beyond_inter(model)
 
@@ -284,8 +288,8 @@ def change_text(before: Model, after: Model, pole_set: int = 1) -> str:
         parts.append(f"{head} {was.value} → {row.value} {row.shown_unit}".rstrip())
     shapes = [[(r.key, r.kind) for r in rows if r.is_pole] for rows in (old_rows, new_rows)]
     if shapes[0] != shapes[1]:
-        parts.insert(0, f"9-12 POLES {pole_text(before.pole_sets[sets[0] - 1])} → "
-                        f"{pole_text(after.pole_sets[sets[1] - 1])} {POLE_UNIT}")
+        parts.insert(0, f"9-12 POLES {exact_pole_text(before.pole_sets[sets[0] - 1])} → "
+                        f"{exact_pole_text(after.pole_sets[sets[1] - 1])} {POLE_UNIT}")
     if not parts:
         return f"model {after.name} as it was"
     more = f" and {len(parts) - 3} more" if len(parts) > 3 else ""
@@ -426,13 +430,13 @@ def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
 
     Raises :class:`ModelError` (one line: model, field, reason); ``model`` is unchanged.
     """
-    if row.kind == "number":
+    if row.kind == RowKind.NUMBER:
         try:
             value: Any = float(text.strip())
         except ValueError:
             value = text.strip()      # the engine says what is wrong with it
         return model.with_values(**{row.field: value})
-    if row.kind == "matrix":
+    if row.kind == RowKind.MATRIX:
         try:
             value = tomllib.loads("value = " + text.strip())["value"]
         except tomllib.TOMLDecodeError:
@@ -440,35 +444,35 @@ def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
                              f"got {text.strip()!r}", model=model.name, field=row.field) \
                 from None
         return model.with_values(**{row.field: value})
-    if (row.kind == "poles" or row.is_pole) and _is_specs(text):
+    if row.is_pole and _is_specs(text):
         return model.with_values(specs=_parse_specs(model, text), poles=None, pole_sets=None)
-    if row.kind == "poles" or (row.is_pole and _is_pole_list(text)):
+    if row.kind == RowKind.POLES or (row.is_pole and _is_pole_list(text)):
         return _with_pole_set(model, pole_set, _parse_pole_list(text))
-    if row.kind in ("pole_real", "pole_imag", "pole3", "pole4"):
+    if row.kind in _FORM_KINDS:
         form = dominant_form(model.pole_sets[pole_set - 1])
         if form is None:  # the row is stale: the set changed form under it
             raise ModelError("the pole set is no longer of the form a ± bj, c, d",
                              model=model.name, field="poles")
         a, b, c, d = form
-        label = {"pole_real": "9 (real part a)", "pole_imag": "10 (imaginary part b)",
-                 "pole3": "11 (third pole c)", "pole4": "12 (fourth pole d)"}[row.kind]
+        label = {RowKind.POLE_REAL: "9 (real part a)", RowKind.POLE_IMAG: "10 (imaginary part b)",
+                 RowKind.POLE3: "11 (third pole c)", RowKind.POLE4: "12 (fourth pole d)"}[row.kind]
         v = _number(model, f"poles {label}", text)
-        if row.kind == "pole_real":
+        if row.kind == RowKind.POLE_REAL:
             a = v
-        elif row.kind == "pole_imag":
+        elif row.kind == RowKind.POLE_IMAG:
             if v < 0:
                 raise ModelError(f"give it with the + sign (the pair is a ± bj), got "
                                  f"{text.strip()}", model=model.name, field=f"poles {label}")
             b = v
-        elif row.kind == "pole3":
+        elif row.kind == RowKind.POLE3:
             c = v
         else:
             d = v
         pair = [format_pole(complex(a, b)), format_pole(complex(a, -b))]
         return _with_pole_set(model, pole_set, pair + [c, d])
-    if row.kind == "choice":
+    if row.kind == RowKind.CHOICE:
         return model.with_values(**{row.field: text.strip()})
-    if row.kind == "run":
+    if row.kind == RowKind.RUN:
         return _with_run_setting(model, row.field, text)
     if row.is_toggle:
         return toggle(model, row)

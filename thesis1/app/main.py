@@ -37,7 +37,7 @@ from textual.screen import Screen
 from textual.widgets import Footer, OptionList, Static
 from textual.widgets._toast import ToastRack
 
-from ..models import Model, ModelError, bundled_models_path
+from ..model import Model, ModelError, bundled_models_path
 from ..stages import STAGE_NAMES, Run, run as run_stages, stage_names
 from .banner import Banner, Problem, run_problems, stage_marks
 from .commands import InterCommands
@@ -952,7 +952,7 @@ class Thesis1App(App):
     def save(self, target: str) -> bool:
         """Save every model (only edited tables change) to ``target``; say what was saved and,
         when ``target`` is another file, that the app now edits it."""
-        from ..store import save_models
+        from ..model.store import save_models
 
         if is_bundled(target):
             self.notice(f"{target} is thesis1's own data file: not written", title="not saved",

@@ -12,7 +12,7 @@ from textual.containers import Vertical
 from textual.widgets import OptionList, Static
 from textual.widgets.option_list import Option
 
-from ..models import Model
+from ..model import Model
 from .dialog import Dialog
 
 

@@ -18,14 +18,14 @@ def handle(args) -> int:
     """Check the file and the model, then open the app on them; exit 0 when it closes."""
     import sys
 
-    from ..models import ModelError, bundled_models_path
+    from ..model import ModelError, bundled_models_path
     from .common import load
     from .errors import EXIT_OK
 
     path = args.file or str(bundled_models_path())
     models = load(path)
     if args.model:
-        from ..models import select_models
+        from ..model import select_models
 
         select_models(models, [args.model], path)
     if not (sys.stdout is not None and sys.stdout.isatty()) and not (

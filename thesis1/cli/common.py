@@ -8,7 +8,7 @@ from typing import Sequence
 def load(path: str, names: Sequence[str] = ()):
     """The models of ``path`` named in ``names`` (all when empty), each once, in the order
     first named (``--model III --model III`` runs III once); `ModelError` otherwise."""
-    from ..models import load_models, select_models
+    from ..model import load_models, select_models
 
     models = load_models(path)
     return select_models(models, list(dict.fromkeys(names)), path)
@@ -20,7 +20,7 @@ def check_out_dir(out: str) -> None:
     import tempfile
     from pathlib import Path
 
-    from ..models import ModelError
+    from ..model import ModelError
 
     if out == "":
         raise ModelError("expected a folder name, got ''", field="--out")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from ..choices import DESIRED_FORMS
+
 
 def add_arguments(p) -> None:
     """The options of ``thesis1 compare``."""
@@ -11,7 +13,7 @@ def add_arguments(p) -> None:
     p.add_argument("--model", action="append", default=[], metavar="NAME")
     p.add_argument("--pole-set", type=int, default=1, metavar="N")
     p.add_argument("--format", choices=("text", "json"), default="text")
-    p.add_argument("--desired-form", choices=("companion", "blocks"), default=None,
+    p.add_argument("--desired-form", choices=DESIRED_FORMS, default=None,
                    help="THESIS1's method (luenberger) in this desired form only; default: "
                         "both, side by side")
     p.add_argument("--observer-speeds", type=_speeds, default=None, metavar="S1,S2,...",
@@ -37,7 +39,7 @@ def handle(args) -> int:
     A pole set a model does not have is a `ModelError` naming the file, the model and
     --pole-set (exit 2 by the caller), before anything runs."""
     from ..analysis.compare import compare
-    from ..models import ModelError
+    from ..model import ModelError
     from ..present.compare import compare_document, comparison_text
     from ..present.json import dumps
     from .common import load
@@ -58,7 +60,7 @@ def handle(args) -> int:
         emit(dumps(speeds_document(speeds, args.file)) if args.format == "json"
              else "\n".join(speeds_text(c) for c in speeds))
         return EXIT_OK
-    forms = ("companion", "blocks") if args.desired_form is None else (args.desired_form,)
+    forms = DESIRED_FORMS if args.desired_form is None else (args.desired_form,)
     from .progress import progress
 
     comparisons = []

@@ -130,7 +130,7 @@ def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -
 
     A batch command runs with sys.stdout guarded (`_GuardedStdout`) and refused when closed;
     the app keeps the real streams (Textual drives the terminal itself)."""
-    from ..models import ModelError     # numpy: a command runs (--help has exited already)
+    from ..model import ModelError     # numpy: a command runs (--help has exited already)
 
     real = sys.stdout
     try:

@@ -20,7 +20,7 @@ def add_arguments(p) -> None:
 def handle(args) -> int:
     """Check the file and --out, draw, write; exit 0, or 1 when a run a figure draws failed
     its check (the figure is written all the same, its note says why)."""
-    from ..models import bundled_models_path
+    from ..model import bundled_models_path
     from .common import check_out_dir, load
     from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from ..choices import DESIRED_FORMS
+
 
 def add_arguments(p) -> None:
     """The options of ``thesis1 run``."""
@@ -15,7 +17,7 @@ def add_arguments(p) -> None:
                    "(CSV) and, for models with plotter output on, the plots into DIR")
     p.add_argument("--method", help="pole-placement method for every model (see `thesis1 "
                    "compare`); default: each model's own, else luenberger")
-    p.add_argument("--desired-form", choices=("companion", "blocks"), default=None,
+    p.add_argument("--desired-form", choices=DESIRED_FORMS, default=None,
                    help="DEIG's desired matrix for every model: THESIS1's one companion matrix "
                         "(eq. 2.71) or one companion block per controllability index "
                         "(far fewer digits lost); default: each model's own")
@@ -26,7 +28,7 @@ def add_arguments(p) -> None:
 def _with_method(models, method: str, path: str):
     """Every model with ``method``, or a `ModelError` naming --method."""
     from ..model.schema import method_not_applicable
-    from ..models import METHODS, ModelError, did_you_mean
+    from ..model import METHODS, ModelError, did_you_mean
 
     if method not in METHODS:
         raise ModelError(f"expected one of {', '.join(METHODS)}, got "

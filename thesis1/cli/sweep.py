@@ -33,7 +33,7 @@ def handle(args) -> int:
     from contextlib import nullcontext
 
     from ..analysis.sweep import require_rotor, resolve_parameter, sweep, sweep_values
-    from ..models import ModelError
+    from ..model import ModelError
     from ..present.json import dumps
     from ..present.sweep import interrupted_line, sweep_figure, sweep_json, sweep_table
     from .common import load

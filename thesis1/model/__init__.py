@@ -1,26 +1,47 @@
-"""The model layer: TOML ↔ validated :class:`Model` objects.
+"""The model layer, and the one place its names are imported from: TOML ↔ validated models.
 
 * :mod:`~thesis1.model.schema` — every key of a ``[[model]]`` table declared once (name, kind,
   default, unit, INTER number and label, range), the value types (:class:`Rotor`,
-  :class:`RunSettings`, :class:`Specs`) and the pole syntax;
+  :class:`RunSettings`, :class:`Specs`) and the pole syntax; the named choices
+  (:data:`METHODS`, :data:`DESIRED_FORMS`, …) come from :mod:`thesis1.choices`;
 * :mod:`~thesis1.model.load` — reading and validating a models file (:func:`load_models`), one
   :class:`ModelError` line per problem; each model's :class:`~thesis1.system.System` built once;
-* :mod:`~thesis1.model.store` — saving edited models back into their file, layout kept.
+* :mod:`~thesis1.model.store` — saving edited models back into their file, layout kept
+  (:func:`save_models`, :func:`updated_text`; loaded on first use, it needs tomlkit).
 
-``thesis1.models`` and ``thesis1.store`` re-export these names.
+``from thesis1.model import load_models, Model, ModelError, METHODS`` — there is no other path.
 """
 
 from .errors import ModelError, did_you_mean
 from .load import (MAX_FILE_BYTES, Model, build_model, bundled_models_path, decode_models,
                    load_models, parse_models, read_models_bytes, read_models_text,
                    select_models)
-from .schema import (DEFAULTS, DESIRED_FORMS, FIELD, FIELDS, INTER_PARAMETERS, INTER_SWITCHES,
-                     MAGNITUDE_LIMIT, METHODS, Field, Rotor, RunSettings, Specs, format_pole,
+from .schema import (ANGLE_UNITS, COMMON_KEYS, CONVENTIONS, DEFAULTS, DESIRED_FORMS,
+                     DIRECT_KEYS, DIRECT_OBJECTIVES, FIELD, FIELDS, FILMS, INTER_PARAMETERS,
+                     INTER_SWITCHES, MAGNITUDE_LIMIT, METHODS, OBSERVER_KEYS, POSITIVE_FIELDS,
+                     ROTOR_FIELDS, ROTOR_KEYS, RUN_KEYS, SELECTIONS, SPECS_KEYS, SYSTEM_KEYS,
+                     Field, Rotor, RunSettings, Specs, format_pole, method_not_applicable,
                      parse_pole, poles_from_specs, rise_time_factor)
 
-__all__ = ["ModelError", "did_you_mean", "Model", "Rotor", "RunSettings", "Specs", "Field",
-           "FIELDS", "FIELD", "DEFAULTS", "METHODS", "DESIRED_FORMS", "INTER_PARAMETERS",
-           "INTER_SWITCHES", "MAGNITUDE_LIMIT", "MAX_FILE_BYTES", "build_model", "parse_models",
-           "load_models", "read_models_bytes", "read_models_text", "decode_models",
-           "select_models", "bundled_models_path", "format_pole", "parse_pole",
-           "poles_from_specs", "rise_time_factor"]
+#: The saving functions, imported from :mod:`~thesis1.model.store` when first asked for.
+_STORE = ("updated_text", "save_models", "new_document", "write_keeping_mode")
+
+__all__ = [
+    "ModelError", "did_you_mean",
+    "MAX_FILE_BYTES", "Model", "build_model", "bundled_models_path", "decode_models",
+    "load_models", "parse_models", "read_models_bytes", "read_models_text", "select_models",
+    "ANGLE_UNITS", "COMMON_KEYS", "CONVENTIONS", "DEFAULTS", "DESIRED_FORMS", "DIRECT_KEYS",
+    "DIRECT_OBJECTIVES", "FIELD", "FIELDS", "FILMS", "INTER_PARAMETERS", "INTER_SWITCHES",
+    "MAGNITUDE_LIMIT", "METHODS", "OBSERVER_KEYS", "POSITIVE_FIELDS", "ROTOR_FIELDS",
+    "ROTOR_KEYS", "RUN_KEYS", "SELECTIONS", "SPECS_KEYS", "SYSTEM_KEYS", "Field", "Rotor",
+    "RunSettings", "Specs", "format_pole", "method_not_applicable", "parse_pole",
+    "poles_from_specs", "rise_time_factor", *_STORE,
+]
+
+
+def __getattr__(name: str):
+    if name in _STORE:
+        from . import store
+
+        return getattr(store, name)
+    raise AttributeError(f"module 'thesis1.model' has no attribute {name!r}")

@@ -3,8 +3,10 @@
 Each key is a :class:`Field`: its TOML name, what kind of value it takes, its default, its unit,
 its number and label in THESIS1's INTER menu, its range.  Everything else is derived from the
 table below — the loader's lists of allowed keys (:mod:`thesis1.model.load`), ``Model.to_dict``,
-the defaults the store leaves out of a file (:mod:`thesis1.model.store`), the INTER menu's
-parameters 1–8 (:data:`INTER_PARAMETERS`) and the list of placement methods (:data:`METHODS`).
+the defaults the store leaves out of a file (:mod:`thesis1.model.store`) and the INTER menu's
+parameters 1–8 (:data:`INTER_PARAMETERS`).  The named choices (:data:`METHODS`,
+:data:`DESIRED_FORMS`, …) are :mod:`thesis1.choices`'s, the one place they are declared (the
+engine below the model layer checks its arguments against them too).
 
 The small value types of a model live here too: :class:`Rotor` (INTER 1–8), :class:`RunSettings`
 (RUN1/RUN2), :class:`Specs` (desired poles given as time-domain specifications, with
@@ -19,11 +21,15 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
+from ..choices import (ANGLE_UNITS, CONVENTIONS, DESIRED_FORMS, DIRECT_OBJECTIVES, FILMS,
+                       METHODS, SELECTIONS)
+from ..numbers import exact_complex_text
+
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
            "method_not_applicable",
-           "DESIRED_FORMS", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
-           "Specs", "poles_from_specs", "rise_time_factor", "parse_pole", "format_pole",
-           "number_text"]
+           "DESIRED_FORMS", "SELECTIONS", "FILMS", "ANGLE_UNITS", "CONVENTIONS",
+           "DIRECT_OBJECTIVES", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
+           "Specs", "poles_from_specs", "rise_time_factor", "parse_pole", "format_pole"]
 
 #: The largest magnitude a number may have: beyond it, squares (norms) overflow a double.
 MAGNITUDE_LIMIT = 1e150
@@ -87,9 +93,6 @@ CHECKS: Mapping[str, tuple[Callable[[float], bool], str]] = {
     ">1": (lambda v: v > 1, "must be greater than 1"),
 }
 
-METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust")
-
-
 #: robust (scipy's Tits–Yang) is refused beyond this many poles: one iteration alone takes
 #: 15 s at n = 64 and about two minutes at n = 128 (it cannot be interrupted mid-iteration).
 ROBUST_MAX_STATES = 96
@@ -120,12 +123,10 @@ def method_not_applicable(method: str, m: int, poles) -> str | None:
         if worst > m:
             p = next(p for p in poles if times(p) == worst)
             return (f"a pole repeated more times than rank B = {m} cannot be placed "
-                    f"({number_text(p.real) if p.imag == 0 else format_pole(p)} is asked "
+                    f"({exact_complex_text(p)} is asked "
                     f"{worst} times); use method 'luenberger'")
     return None
 
-
-DESIRED_FORMS: tuple[str, ...] = ("companion", "blocks")
 
 _RUN = (
     Field("dt", "number", unit="s", check="positive", label="time step"),
@@ -154,9 +155,10 @@ FIELDS: tuple[Field, ...] = (
           label="MASS PER LAND OF THE BEARING", check="positive"),
     Field("viscosity", "number", "rotor", unit="N s/m²", inter=8,
           label="VISCOSITY OF OIL", check="positive"),
-    Field("angle_unit", "choice", "rotor", default="deg", choices=("deg", "rad"), written=True,
+    Field("angle_unit", "choice", "rotor", default=ANGLE_UNITS[0], choices=ANGLE_UNITS,
+          written=True,
           label="the unit of attitude_angle (THESIS1 passed it to COS/SIN: radians)"),
-    Field("film", "choice", "rotor", default="pi", choices=("pi", "2pi"),
+    Field("film", "choice", "rotor", default=FILMS[0], choices=FILMS,
           label="the squeeze film: π film (eq. 3.2) or 2π film (eq. 3.5)"),
     # A general system x' = A x + B u.
     Field("A", "matrix", "system", label="DYNAMIC MATRIX"),
@@ -177,13 +179,13 @@ FIELDS: tuple[Field, ...] = (
         Field("far", "number", default=5.0, unit="-", check=">1",
               label="how many times farther left the other poles go"),
     )),
-    Field("selection", "choice", default="rows", choices=("rows", "columns"),
+    Field("selection", "choice", default=SELECTIONS[0], choices=SELECTIONS,
           label="the crate search's order (COM)"),
-    Field("method", "choice", default="luenberger", choices=METHODS,
+    Field("method", "choice", default=METHODS[0], choices=METHODS,
           label="the pole-placement method"),
-    Field("desired_form", "choice", default="companion", choices=DESIRED_FORMS,
+    Field("desired_form", "choice", default=DESIRED_FORMS[0], choices=DESIRED_FORMS,
           label="the desired closed loop of DEIG: one companion block, or blocks"),
-    Field("convention", "choice", default="thesis", choices=("thesis", "lecture"),
+    Field("convention", "choice", default=CONVENTIONS[0], choices=CONVENTIONS,
           label="the sign GAIN also shows K in: the thesis's u = K x + v, or the lecture's "
                 "u = −K x"),
     # INTER parameters 13–15: the output switches.
@@ -197,7 +199,8 @@ FIELDS: tuple[Field, ...] = (
     Field("run2", "table", keys=_RUN, label="RUN2: the closed-loop response"),
     Field("direct", "table", attr="", label="the direct method's settings", keys=(
         Field("q", "vector", attr="direct_q", label="the input direction q (m numbers)"),
-        Field("objective", "choice", default="norm", choices=("norm", "condition"),
+        Field("objective", "choice", default=DIRECT_OBJECTIVES[0],
+              choices=DIRECT_OBJECTIVES,
               attr="direct_objective", label="what choose_q minimises"),
     )),
     # The estimator (§2.1, Fig. 2.1.4): a full-order Luenberger observer of x from y = C x.
@@ -228,9 +231,6 @@ RUN_KEYS = tuple(f.key for f in FIELD["run1"].keys)
 DIRECT_KEYS = tuple(f.key for f in FIELD["direct"].keys)
 SPECS_KEYS = tuple(f.key for f in FIELD["specs"].keys)
 OBSERVER_KEYS = tuple(f.key for f in FIELD["observer"].keys)
-FILMS = FIELD["film"].choices
-ANGLE_UNITS = FIELD["angle_unit"].choices
-SELECTIONS = FIELD["selection"].choices
 POSITIVE_FIELDS = tuple(k for k in ROTOR_FIELDS if FIELD[k].check == "positive")
 
 #: Keys of which a model holds at most one: giving another replaces it.
@@ -378,20 +378,12 @@ def poles_from_specs(specs: Specs, n: int) -> tuple[complex, ...]:
     return (p1, p2) + tuple(complex(base * (1.0 + 0.1 * k), 0.0) for k in range(n - 2))
 
 
-def number_text(x: float) -> str:
-    """The shortest text that reads back as ``x`` (repr), without a trailing ".0"."""
-    s = repr(float(x))
-    return s[:-2] if s.endswith(".0") else s
-
-
 def format_pole(p: complex) -> float | str:
     """A pole as TOML holds it: a plain number when real, else Python complex syntax in the
-    shortest form that reads back exactly ("-1.1+0.5j", never "-1.1000000000000001+0.5j")."""
+    shortest form that reads back exactly ("-1.1+0.5j", never "-1.1000000000000001+0.5j";
+    :func:`thesis1.numbers.exact_complex_text`)."""
     p = complex(p)
-    if p.imag == 0:
-        return float(p.real)
-    im = number_text(p.imag)
-    return f"{number_text(p.real)}{'' if im.startswith('-') else '+'}{im}j"
+    return float(p.real) if p.imag == 0 else exact_complex_text(p)
 
 
 def parse_pole(value: Any) -> complex:

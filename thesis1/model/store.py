@@ -1,6 +1,6 @@
 """Models back to TOML: the edited ``[[model]]`` tables updated in place, comments kept.
 
-The app edits a model through :meth:`thesis1.models.Model.with_values`; saving writes the new
+The app edits a model through :meth:`thesis1.model.Model.with_values`; saving writes the new
 values into the file the models came from (or into a new file), changing only the values that
 differ.  Everything else in the file stays as it was: comments, blank lines, key order, the
 other models, and the way each unchanged value was written (``1e-3`` stays ``1e-3``, ``6`` for
@@ -10,7 +10,7 @@ shortest form (``-1.1``, never ``-1.1000000000000001``).  This is tomlkit's job:
 TOML into a document that remembers its layout.
 
 The text is checked before it is written: it must load back through
-:func:`thesis1.models.parse_models` to exactly the models being saved, or nothing is written.
+:func:`thesis1.model.parse_models` to exactly the models being saved, or nothing is written.
 The file is replaced atomically, keeping its permissions (a new file gets what ``open()``
 would give under the umask), its UTF-8 BOM and its line endings if it had them; a symbolic
 link stays a link and its target is updated.

@@ -32,9 +32,11 @@ from typing import Mapping
 import numpy as np
 
 from ..canonical import crate_search, selected_controllability_matrix
-from ..model.schema import METHODS, method_not_applicable
-from ..models import did_you_mean
-from ..poles import pole_text, sort_eigenvalues, split_requested
+from ..choices import DIRECT_OBJECTIVES, METHODS
+from ..model.errors import did_you_mean
+from ..model.schema import method_not_applicable
+from ..numbers import pole_text
+from ..poles import sort_eigenvalues, split_requested
 from .ackermann import ackermann_gain
 from .direct import direct_placement
 from .errors import PlacementError
@@ -47,7 +49,7 @@ from .robust import robust_gain
 __all__ = ["METHODS", "Placement", "PlacementError", "place", "assess", "check_system",
            "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable"]
 
-#: METHODS (imported from the schema, where it is declared once) is the comparison's order.
+#: METHODS (thesis1.choices, where it is declared once) is the comparison's order.
 #: What each method is, in one line (for tables and help texts).
 DESCRIPTIONS: Mapping[str, str] = {
     "luenberger": "multi-input controllable companion form, THESIS1 (§2.4)",
@@ -101,7 +103,7 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
     if method not in METHODS:
         raise PlacementError(f"unknown method {method!r}{did_you_mean(str(method), METHODS)}; "
                              f"methods: {', '.join(METHODS)}")
-    if objective not in ("norm", "condition"):
+    if objective not in DIRECT_OBJECTIVES:
         raise PlacementError(f"objective must be 'norm' or 'condition', got {objective!r}")
     if q is not None and method != "direct":
         raise PlacementError(f"q is for method 'direct', not {method!r}")

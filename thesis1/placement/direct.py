@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..choices import DIRECT_OBJECTIVES
 from .errors import PlacementError
 from .result import assess, eigenvector_condition, is_controllable
 
@@ -195,7 +196,7 @@ def choose_q(A, B, poles, objective: str = "norm") -> QChoice:
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     m = B.shape[1]
-    if objective not in ("norm", "condition"):
+    if objective not in DIRECT_OBJECTIVES:
         raise PlacementError(f"direct: objective must be 'norm' or 'condition', got "
                              f"{objective!r}")
     count = 0

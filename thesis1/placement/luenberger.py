@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import canonical
-from ..poles import pole_text, split_requested
+from ..numbers import pole_text
+from ..poles import split_requested
 from .errors import PlacementError
 
 __all__ = ["luenberger_gain"]

@@ -17,7 +17,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..analysis.compare import COLUMNS
-from ..poles import complex_pair, pole_text
+from ..numbers import pole_text
+from ..poles import complex_pair
 from ..stages.base import as_lists
 from .format import format_number, printable
 

@@ -193,7 +193,7 @@ def sample_values(model: Any) -> tuple[int, int, int, int, int]:
 def check_output_size(models: Iterable[Any], path: str | None = None) -> None:
     """Refuse (`ModelError`, exit 2) models whose traces would hold more than
     :data:`MAX_SAMPLE_VALUES` numbers together — before anything runs or is written."""
-    from ..models import ModelError
+    from ..model import ModelError
 
     total = 0
     for model in models:

@@ -26,7 +26,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..poles import complex_text, pole_text
+from ..numbers import complex_text, pole_text
 
 __all__ = ["fortran_e", "eng", "format_number", "complex_text", "pole_text", "printable",
            "ROUNDOFF", "without_roundoff", "matrix_cells", "fit_decimals", "cell_width",

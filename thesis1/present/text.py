@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Iterable, Iterator, Sequence
 
-from ..models import INTER_PARAMETERS
+from ..model import INTER_PARAMETERS
 from ..stages import STAGE_NAMES, Kind, Run, Section
 from .format import pole_text, printable
 from .tables import LISTING, section_lines

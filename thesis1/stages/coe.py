@@ -8,9 +8,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ..numbers import pole_text
 from ..poles import (POLE_WARNING, SPlane, Stability, complex_pair, correct_digits, match_poles,
-                     placement_status, placement_verdict, pole_text, sort_eigenvalues,
-                     stability, unstabilisable)
+                     placement_status, placement_verdict, sort_eigenvalues, stability,
+                     unstabilisable)
 from .base import Context, Kind, PoleCheck, Role, Section, as_lists
 from .com import Com, accuracy_hint
 from .deig import Deig

@@ -10,7 +10,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
-from ..poles import (CONDITION_WARNING, complex_pair, digits_at_risk, pole_text)
+from ..numbers import pole_text
+from ..poles import CONDITION_WARNING, complex_pair, digits_at_risk
 from .base import Context, Kind, Section, as_lists
 
 __all__ = ["Com", "com", "ROBUST_HINT", "BLOCKS_HINT", "companion_method", "accuracy_hint"]

@@ -10,7 +10,8 @@ import numpy as np
 
 from .. import canonical
 from ..model.schema import rise_time_factor
-from ..poles import Requested, complex_pair, pole_text, split_requested
+from ..numbers import pole_text
+from ..poles import Requested, complex_pair, split_requested
 from .base import Context, Kind, Section, StageError, as_lists
 from .com import Com
 from .seig import Seig

@@ -8,7 +8,8 @@ from typing import Any, ClassVar, Sequence
 
 import numpy as np
 
-from ..poles import SPlane, Stability, complex_pair, pole_text, sort_order, stability
+from ..numbers import pole_text
+from ..poles import SPlane, Stability, complex_pair, sort_order, stability
 from .base import Context, Kind, Section
 
 __all__ = ["Mode", "Eigen", "eigen", "modes"]

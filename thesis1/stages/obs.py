@@ -44,8 +44,9 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
+from ..numbers import pole_text
 from ..poles import (CONDITION_WARNING, POLE_WARNING, complex_pair, correct_digits,
-                     digits_at_risk, match_poles, placement_status, placement_verdict, pole_text,
+                     digits_at_risk, match_poles, placement_status, placement_verdict,
                      sort_eigenvalues, split_requested, unstabilisable)
 from .base import Context, Kind, PoleCheck, Role, Section, StageError, as_lists
 from .com import Com

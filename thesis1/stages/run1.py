@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from ..poles import complex_text
+from ..numbers import complex_text
 from ..simulate import Trajectory, expm_condition, propagate
 from ..system import RunPlan
 from .base import Context, Kind, Section
