@@ -529,10 +529,10 @@ def test_a_file_beyond_the_cap_is_refused_with_the_figure(tmp_path):
 
 
 def test_the_cap_is_the_largest_file_read(tmp_path, monkeypatch):
-    from thesis1.model import load
+    from thesis1.model import read
 
     text = GOOD + "# " + "x" * 200 + "\n"
-    monkeypatch.setattr(load, "MAX_FILE_BYTES", len(text))
+    monkeypatch.setattr(read, "MAX_FILE_BYTES", len(text))
     path = tmp_path / "m.toml"
     path.write_text(text)
     assert load_models(path) == parse_models(GOOD)              # at the cap: read

@@ -135,7 +135,7 @@ def require_rotor(model: Model) -> None:
 
 def _suspects(name: str, values: np.ndarray, A: np.ndarray, B: np.ndarray) -> np.ndarray:
     """(N,) bool: the values that may break a rule of the models file — every value that does
-    is among them.  The rules are those :func:`thesis1.model.load.build_model` applies to a
+    is among them.  The rules are those :func:`thesis1.model.build_model` applies to a
     rotor field: a finite number at most MAGNITUDE_LIMIT in magnitude, in the field's range of
     the schema (:data:`thesis1.model.schema.CHECKS`: land length, radius, clearance, mass and
     viscosity positive, the spring stiffness not negative, ε in [0, 1)), and A and B of

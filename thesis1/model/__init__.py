@@ -4,8 +4,12 @@
   default, unit, INTER number and label, range), the value types (:class:`Rotor`,
   :class:`RunSettings`, :class:`Specs`) and the pole syntax; the named choices
   (:data:`METHODS`, :data:`DESIRED_FORMS`, …) come from :mod:`thesis1.choices`;
-* :mod:`~thesis1.model.load` — reading and validating a models file (:func:`load_models`), one
-  :class:`ModelError` line per problem; each model's :class:`~thesis1.system.System` built once;
+* :mod:`~thesis1.model.load` — a models file read, parsed and validated (:func:`load_models`),
+  one :class:`ModelError` line per problem (:mod:`~thesis1.model.errors`), from
+  :mod:`~thesis1.model.read` (the bytes: size, special files, encodings),
+  :mod:`~thesis1.model.model` (the :class:`Model`, and :func:`build_model` from a table) and
+  :mod:`~thesis1.model.validate` (the validators); each model's
+  :class:`~thesis1.system.System` built once;
 * :mod:`~thesis1.model.store` — saving edited models back into their file, layout kept
   (:func:`save_models`, :func:`updated_text`; loaded on first use, it needs tomlkit).
 
@@ -13,9 +17,9 @@
 """
 
 from .errors import ModelError, did_you_mean
-from .load import (MAX_FILE_BYTES, Model, build_model, bundled_models_path, decode_models,
-                   load_models, parse_models, read_models_bytes, read_models_text,
-                   select_models)
+from .load import bundled_models_path, load_models, parse_models, select_models
+from .model import Model, build_model
+from .read import MAX_FILE_BYTES, decode_models, read_models_bytes, read_models_text
 from .schema import (ANGLE_UNITS, COMMON_KEYS, CONVENTIONS, DEFAULTS, DESIRED_FORMS,
                      DIRECT_KEYS, DIRECT_OBJECTIVES, FIELD, FIELDS, FILMS, INTER_PARAMETERS,
                      INTER_SWITCHES, MAGNITUDE_LIMIT, METHODS, OBSERVER_KEYS, POSITIVE_FIELDS,

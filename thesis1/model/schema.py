@@ -2,7 +2,7 @@
 
 Each key is a :class:`Field`: its TOML name, what kind of value it takes, its default, its unit,
 its number and label in THESIS1's INTER menu, its range.  Everything else is derived from the
-table below — the loader's lists of allowed keys (:mod:`thesis1.model.load`), ``Model.to_dict``,
+table below — the validators' lists of allowed keys (:mod:`thesis1.model.validate`), ``Model.to_dict``,
 the defaults the store leaves out of a file (:mod:`thesis1.model.store`) and the INTER menu's
 parameters 1–8 (:data:`INTER_PARAMETERS`).  The named choices (:data:`METHODS`,
 :data:`DESIRED_FORMS`, …) are :mod:`thesis1.choices`'s, the one place they are declared (the

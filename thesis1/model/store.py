@@ -29,7 +29,9 @@ from tomlkit.items import AoT, Array, InlineTable, Item, Table
 
 from ..io import atomic_write
 from .errors import ModelError
-from .load import Model, build_model, decode_models, parse_models, read_models_bytes
+from .load import parse_models
+from .model import Model, build_model
+from .read import decode_models, read_models_bytes
 from .schema import DEFAULTS, EXCLUSIVE, FIELD, Field, parse_pole
 
 __all__ = ["updated_text", "save_models", "new_document", "write_keeping_mode"]
