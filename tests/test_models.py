@@ -454,7 +454,7 @@ def test_utf16_is_named(tmp_path, encoding):
     path.write_bytes(data)
     with pytest.raises(ModelError) as e:
         load_models(path)
-    assert str(e.value) == f"{path}: is UTF-16; save it as UTF-8"
+    assert str(e.value) == f"{path}: UTF-16 is not supported; save the file as UTF-8"
 
 
 @pytest.mark.parametrize("encoding", ["utf-16-le", "utf-16-be"])
@@ -463,7 +463,7 @@ def test_utf16_without_a_bom_is_named_too(tmp_path, encoding):
     path.write_bytes(GOOD.encode(encoding))
     with pytest.raises(ModelError) as e:
         load_models(path)
-    assert str(e.value) == f"{path}: is UTF-16; save it as UTF-8"
+    assert str(e.value) == f"{path}: UTF-16 is not supported; save the file as UTF-8"
 
 
 def test_a_bom_before_utf8_text_is_not_taken_for_utf16(tmp_path):
@@ -471,8 +471,8 @@ def test_a_bom_before_utf8_text_is_not_taken_for_utf16(tmp_path):
     path.write_bytes(b"\xff\xfe[[model]]\n")      # the catalog's "not text" case
     with pytest.raises(ModelError) as e:
         load_models(path)
-    assert str(e.value) == (f"{path}: cannot read: 'utf-8' codec can't decode byte 0xff in "
-                            f"position 0: invalid start byte")
+    assert str(e.value) == (f"{path}:1: byte 0xff at column 1 is not UTF-8 (perhaps Latin-1 or "
+                            f"Windows-1252); save the file as UTF-8")
 
 
 def test_windows_line_endings_load(tmp_path):

@@ -9,13 +9,15 @@ one :class:`~thesis1.model.errors.ModelError` line naming the file, the model an
 from __future__ import annotations
 
 import re
+import sys
 import tomllib
 from pathlib import Path
 from typing import Sequence
 
-from .errors import ModelError, did_you_mean
+from .errors import ModelError, did_you_mean, shorten
 from .model import Model, build_model
 from .read import read_models_text
+from .schema import MAGNITUDE_LIMIT
 
 __all__ = ["parse_models", "load_models", "select_models", "bundled_models_path"]
 
@@ -39,6 +41,12 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
     except RecursionError:
         raise ModelError("TOML syntax error: arrays or inline tables nested too deeply to "
                          "read (hundreds of levels)", path=path) from None
+    except ValueError:                 # int() refuses more than sys.get_int_max_str_digits()
+        m = re.search(r"\d{%d,}" % (sys.get_int_max_str_digits() + 1), text)
+        line = text.count("\n", 0, m.start()) + 1 if m else None
+        digits = f"of {len(m.group())} digits " if m else ""
+        raise ModelError(f"an integer {digits}is out of range (a number must be at most "
+                         f"{MAGNITUDE_LIMIT:g} in magnitude)", path=path, line=line) from None
     unknown = [k for k in doc if k != "model"]
     if unknown:
         raise ModelError(f"unknown top-level key{did_you_mean(unknown[0], ['model'])} (models go "
@@ -78,8 +86,8 @@ def select_models(models: Sequence[Model], names: Sequence[str] | None,
     out = []
     for name in names:
         if name not in by_name:
-            raise ModelError(f"no model named {name!r} (models: "
-                             f"{', '.join(by_name)}){did_you_mean(name, list(by_name))}",
+            raise ModelError(f"no model named {shorten(repr(name))} (models: "
+                             f"{shorten(', '.join(by_name))}){did_you_mean(name, list(by_name))}",
                              path=path, field="--model")
         out.append(by_name[name])
     return out

@@ -167,6 +167,8 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
         raise ModelError(f"expected a table, got {check.describe(raw)}", model=label)
     name = raw.get("name")
     if name is None:
+        # a misspelt key is the likelier mistake: "nmae: unknown key (did you mean 'name'?)"
+        check.check_keys(check.Where(label), raw, COMMON_KEYS + ROTOR_KEYS + SYSTEM_KEYS)
         raise ModelError("missing (every model needs a name)", model=label, field="name")
     if not isinstance(name, str) or not name.strip():
         raise ModelError(f"expected a non-empty string, got {check.describe(name)}",

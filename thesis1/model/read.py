@@ -70,7 +70,9 @@ def read_models_bytes(path: str | Path) -> bytes:
 
 def decode_models(data: bytes, path: str | None = None) -> str:
     """The text of a models file's bytes: UTF-8 (a BOM skipped), newlines as Python's text
-    mode reads them; a file in UTF-16 is named as such.  Raises :class:`ModelError`."""
+    mode reads them.  A file in UTF-16 or UTF-32 is refused naming its encoding; bytes that
+    are not UTF-8 (Latin-1, say) with the line and column of the first.  Raises
+    :class:`ModelError`."""
     return _decode(data, path).replace("\r\n", "\n").replace("\r", "\n")
 
 
@@ -84,23 +86,59 @@ def _too_large(size: int) -> str:
             f"models file may have; nothing was read")
 
 
+#: The byte order marks of UTF-32 (little-, big-endian) and UTF-16; UTF-32's are checked first
+#: (UTF-32-LE's begins with UTF-16-LE's).
+_UTF32_BOMS = (b"\xff\xfe\x00\x00", b"\x00\x00\xfe\xff")
+_UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
+
+
 def _decode(data: bytes, where: str | None) -> str:
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
-    elif data[:2] in (b"\xff\xfe", b"\xfe\xff") and _is_utf16(data, "utf-16"):
-        raise ModelError("is UTF-16; save it as UTF-8", path=where)
-    elif b"\x00" in data[:4096] and len(data) % 2 == 0 and any(
-            _is_utf16(data, e) for e in ("utf-16-le", "utf-16-be")):
-        raise ModelError("is UTF-16; save it as UTF-8", path=where)     # without a BOM
+    else:
+        encoding = _wide_encoding(data)
+        if encoding is not None:
+            raise ModelError(f"{encoding} is not supported; save the file as UTF-8", path=where)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
-        raise ModelError(f"cannot read: {e}", path=where) from None
+        line, message = _not_utf8(data, e.start)
+        raise ModelError(message, path=where, line=line) from None
 
 
-def _is_utf16(data: bytes, encoding: str) -> bool:
-    """Whether ``data`` is text in UTF-16 (``encoding``): it decodes, and most of it is ASCII
-    (a models file is keys, numbers and brackets)."""
+def _wide_encoding(data: bytes) -> str | None:
+    """"UTF-32" or "UTF-16" when ``data`` is text in one of them, with a byte order mark or
+    without one (then the NUL bytes of ASCII characters give it away); else None."""
+    if data[:4] in _UTF32_BOMS and _is_text(data, "utf-32"):
+        return "UTF-32"
+    if data[:2] in _UTF16_BOMS and _is_text(data, "utf-16"):
+        return "UTF-16"
+    if b"\x00" in data[:4096]:
+        if len(data) % 4 == 0 and any(_is_text(data, e) for e in ("utf-32-le", "utf-32-be")):
+            return "UTF-32"
+        if len(data) % 2 == 0 and any(_is_text(data, e) for e in ("utf-16-le", "utf-16-be")):
+            return "UTF-16"
+    return None
+
+
+def _not_utf8(data: bytes, start: int) -> tuple[int, str]:
+    """The line of the first byte at ``start`` that is not UTF-8, and the message: the byte,
+    its column (in characters) and a guess at the encoding."""
+    line = data.count(b"\n", 0, start) + 1
+    line_start = data.rfind(b"\n", 0, start) + 1
+    column = len(data[line_start:start].decode("utf-8", errors="replace")) + 1
+    try:
+        data.decode("cp1252")
+        guess = " (perhaps Latin-1 or Windows-1252)"
+    except UnicodeDecodeError:
+        guess = ""
+    return line, (f"byte 0x{data[start]:02x} at column {column} is not UTF-8{guess}; save the "
+                  f"file as UTF-8")
+
+
+def _is_text(data: bytes, encoding: str) -> bool:
+    """Whether ``data`` is text in ``encoding`` (UTF-16 or UTF-32): it decodes, and most of it
+    is ASCII (a models file is keys, numbers and brackets)."""
     try:
         text = data.decode(encoding)
     except UnicodeDecodeError:

@@ -24,6 +24,7 @@ from typing import Any, Callable, Mapping
 from ..choices import (ANGLE_UNITS, CONVENTIONS, DESIRED_FORMS, DIRECT_OBJECTIVES, FILMS,
                        METHODS, SELECTIONS)
 from ..numbers import exact_complex_text
+from .errors import describe, shorten
 
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
            "method_not_applicable",
@@ -387,20 +388,33 @@ def format_pole(p: complex) -> float | str:
 
 
 def parse_pole(value: Any) -> complex:
-    """A pole from a TOML value: a number, or a string in Python's complex syntax ("-1+0.5j")."""
+    """A pole from a TOML value: a number, or a string in Python's complex syntax ("-1+0.5j").
+
+    Raises ValueError (one line: the value shortened, :func:`~thesis1.model.errors.describe`)
+    when it is neither, when it is not finite, or when it is beyond the doubles (an integer of
+    400 digits, "1e400").
+    """
     if isinstance(value, bool):
         raise ValueError(f"expected a number or a complex string like \"-1+0.5j\", got {value!r}")
     if isinstance(value, (int, float)):
-        z = complex(value)
+        try:
+            z = complex(value)
+        except OverflowError:                  # an int beyond the largest double
+            raise ValueError(f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, got "
+                             f"{describe(value)}") from None
     elif isinstance(value, str):
         try:
             z = complex(value.replace(" ", "").replace("i", "j"))
         except ValueError:
-            raise ValueError(f"{value!r} is not a complex number (write it like \"-1+0.5j\")") \
-                from None
+            raise ValueError(f"{shorten(repr(value))} is not a complex number (write it like "
+                             f"\"-1+0.5j\")") from None
+        if not (math.isfinite(z.real) and math.isfinite(z.imag)) and not any(
+                w in value.lower() for w in ("inf", "nan")):       # "1e400": beyond the doubles
+            raise ValueError(f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, got "
+                             f"{shorten(repr(value))}")
     else:
         raise ValueError(f"expected a number or a complex string like \"-1+0.5j\", "
                          f"got {type(value).__name__}")
     if not (math.isfinite(z.real) and math.isfinite(z.imag)):
-        raise ValueError(f"{value!r} is not finite")
+        raise ValueError(f"{shorten(repr(value))} is not finite")
     return z

@@ -16,7 +16,7 @@ import math
 from typing import Any, Mapping, Sequence
 
 from ..poles import missing_conjugate
-from .errors import ModelError, did_you_mean
+from .errors import ModelError, describe, did_you_mean, shorten
 from .schema import (CHECKS, FIELD, INTER_PARAMETERS, MAGNITUDE_LIMIT, OBSERVER_KEYS, RUN_KEYS,
                      SPECS_KEYS, RunSettings, Specs, format_pole, method_not_applicable,
                      parse_pole)
@@ -44,7 +44,7 @@ def number(where: Where, key: str, value: Any) -> float:
     except OverflowError:
         v = math.inf
     if not math.isfinite(v) and not isinstance(value, int):
-        raise where.error(key, f"must be finite, got {value!r}")
+        raise where.error(key, f"must be finite, got {describe(value)}")
     if not abs(v) <= MAGNITUDE_LIMIT:
         raise where.error(key, f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, got "
                                f"{describe(value)}")
@@ -59,21 +59,6 @@ def in_range(where: Where, key: str, value: float, raw: Any, check: str | None,
         if not test(value):
             raise where.error(key, f"{message}, got {raw!r}{hint}")
     return value
-
-
-def describe(value: Any) -> str:
-    """A value from a file as a message shows it."""
-    if isinstance(value, str):
-        return f"the string {value!r}"
-    if isinstance(value, bool):
-        return f"{str(value).lower()} (a boolean)"
-    if isinstance(value, (list, tuple)):
-        return "a list" if value else "an empty list"
-    if isinstance(value, dict):
-        return "a table"
-    if isinstance(value, int) and abs(value) > 10 ** 20:
-        return f"an integer of {len(str(abs(value)))} digits"
-    return repr(value)
 
 
 def matrix(where: Where, key: str, value: Any, rows: int | None = None,
@@ -115,9 +100,9 @@ def boolean(where: Where, key: str, value: Any) -> bool:
 
 def choice(where: Where, key: str, value: Any, choices: Sequence[str]) -> str:
     if not isinstance(value, str) or value not in choices:
-        hint = did_you_mean(str(value), choices)
+        hint = did_you_mean(str(value), choices) if len(str(value)) <= 80 else ""
         raise where.error(key, f"expected one of {', '.join(repr(c) for c in choices)}, got "
-                               f"{value!r}{hint}")
+                               f"{shorten(repr(value))}{hint}")
     return value
 
 
@@ -146,7 +131,7 @@ def pole_list(where: Where, key: str, value: Any) -> tuple[complex, ...]:
             raise where.error(f"{key}[{i}]", str(e)) from None
         if abs(poles[-1]) > MAGNITUDE_LIMIT:
             raise where.error(f"{key}[{i}]", f"must be at most {MAGNITUDE_LIMIT:g} in magnitude, "
-                                             f"got {v!r}")
+                                             f"got {shorten(repr(v))}")
     missing = missing_conjugate(poles)
     if missing is not None:
         raise where.error(key, f"not closed under conjugation: {format_pole(missing)} has no "
