@@ -132,3 +132,12 @@ def test_engine_never_reaches_the_presenters_or_the_app(layer):
     bad = [f"{m} -> {t}" for m, ts in edges.items() if _layer(m) == _layer(layer) for t in ts
            if _layer(t) >= _layer("thesis1.present")]
     assert bad == []
+
+
+@pytest.mark.parametrize("module", ["thesis1.choices", "thesis1.numbers"])
+def test_the_bottom_modules_import_nothing(module):
+    """The choice tuples and the number formatters are plain Python: the schema, the command
+    line's parser and the app's menu use them without loading numpy."""
+    edges, external = _graph()
+    assert edges[module] == set()
+    assert external[module] <= {"__future__", "typing"}

@@ -37,6 +37,7 @@ class Where:
 
 
 def number(where: Where, key: str, value: Any) -> float:
+    """A number (not a boolean), finite, at most :data:`MAGNITUDE_LIMIT` in magnitude."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise where.error(key, f"expected a number, got {describe(value)}")
     try:
@@ -63,6 +64,8 @@ def in_range(where: Where, key: str, value: float, raw: Any, check: str | None,
 
 def matrix(where: Where, key: str, value: Any, rows: int | None = None,
             cols: int | None = None) -> tuple[tuple[float, ...], ...]:
+    """A matrix as a list of equal, non-empty rows of numbers (``rows`` × ``cols`` when
+    given)."""
     if not isinstance(value, (list, tuple)) or not value or not all(
             isinstance(r, (list, tuple)) for r in value):
         raise where.error(key, f"expected a matrix as a list of rows, got {describe(value)}")
@@ -80,6 +83,7 @@ def matrix(where: Where, key: str, value: Any, rows: int | None = None,
 
 
 def vector(where: Where, key: str, value: Any, length: int) -> tuple[float, ...]:
+    """A list of ``length`` numbers."""
     if not isinstance(value, (list, tuple)):
         raise where.error(key, f"expected a list of {length} numbers, got {describe(value)}")
     if len(value) != length:
@@ -88,6 +92,7 @@ def vector(where: Where, key: str, value: Any, length: int) -> tuple[float, ...]
 
 
 def boolean(where: Where, key: str, value: Any) -> bool:
+    """true or false (INTER's 6/8 for numerical output and 1/0 for the others accepted)."""
     # INTER asked 6/8 for numerical output and 1/0 for the others; accept those too.
     if isinstance(value, bool):
         return value
@@ -99,6 +104,7 @@ def boolean(where: Where, key: str, value: Any) -> bool:
 
 
 def choice(where: Where, key: str, value: Any, choices: Sequence[str]) -> str:
+    """One of ``choices`` (:mod:`thesis1.choices`), else the list and the nearest."""
     if not isinstance(value, str) or value not in choices:
         hint = did_you_mean(str(value), choices) if len(str(value)) <= 80 else ""
         raise where.error(key, f"expected one of {', '.join(repr(c) for c in choices)}, got "
@@ -108,12 +114,15 @@ def choice(where: Where, key: str, value: Any, choices: Sequence[str]) -> str:
 
 def check_keys(where: Where, table: Mapping[str, Any], allowed: Sequence[str],
                 prefix: str = "") -> None:
+    """Every key of ``table`` is in ``allowed``, else the first that is not, with the nearest
+    allowed key."""
     for key in table:
         if key not in allowed:
             raise where.error(f"{prefix}{key}", f"unknown key{did_you_mean(key, allowed)}")
 
 
 def table(where: Where, key: str, value: Any, allowed: Sequence[str]) -> Mapping[str, Any]:
+    """An inline table whose keys are all in ``allowed``."""
     if not isinstance(value, Mapping):
         raise where.error(key, f"expected a table, got {describe(value)}")
     check_keys(where, value, allowed, prefix=f"{key}.")
@@ -121,6 +130,8 @@ def table(where: Where, key: str, value: Any, allowed: Sequence[str]) -> Mapping
 
 
 def pole_list(where: Where, key: str, value: Any) -> tuple[complex, ...]:
+    """A non-empty list of poles (numbers or complex strings), each finite and at most
+    :data:`MAGNITUDE_LIMIT` in magnitude, closed under conjugation."""
     if not isinstance(value, (list, tuple)) or not value:
         raise where.error(key, f"expected a non-empty list of poles, got {describe(value)}")
     poles = []
@@ -140,6 +151,8 @@ def pole_list(where: Where, key: str, value: Any) -> tuple[complex, ...]:
 
 
 def run_settings(where: Where, key: str, value: Any, n: int, outputs: int) -> RunSettings:
+    """RUN1's or RUN2's table: dt > 0, whole steps, x0 of n numbers, RUN2's reference (one
+    number per output of C)."""
     value = table(where, key, value, RUN_KEYS)
     dt = steps = x0 = ref = None
     if "dt" in value:

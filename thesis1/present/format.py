@@ -26,7 +26,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..numbers import complex_text, pole_text
+from ..numbers import complex_text, exact_text, pole_text
 
 __all__ = ["fortran_e", "eng", "format_number", "complex_text", "pole_text", "printable",
            "ROUNDOFF", "without_roundoff", "matrix_cells", "fit_decimals", "cell_width",
@@ -188,7 +188,7 @@ _NON_FINITE = {"numpy": {"nan": "np.nan", "inf": "np.inf", "-inf": "-np.inf"},
 
 def _literal_number(v: float, style: str) -> str:
     if np.isfinite(v):
-        return repr(float(v))      # the shortest text that reads back as the same double
+        return exact_text(v, point=True)    # reads back as the same double, a float literal
     return _NON_FINITE[style]["nan" if np.isnan(v) else ("inf" if v > 0 else "-inf")]
 
 
