@@ -158,13 +158,13 @@ def test_shorten_and_describe():
     assert describe(10 ** 20) == "100000000000000000000"
 
 
-def test_select_models_shortens_the_list_of_names():
+def test_select_models_lists_ten_names_and_how_many_more():
     models = parse_models("".join(GOOD.replace("Café", f"model-{i:03d}") for i in range(40)))
     with pytest.raises(ModelError) as e:
         select_models(models, ["model-039x"], path="m.toml")
-    listing = ", ".join(f"model-{i:03d}" for i in range(40))
+    listing = ", ".join(f"model-{i:03d}" for i in range(10))
     assert str(e.value) == (f"m.toml: --model: no model named 'model-039x' (models: "
-                            f"{listing[:60]}…) (did you mean 'model-039'?)")
+                            f"{listing}, … (30 more)) (did you mean 'model-039'?)")
 
 
 # --- unknown keys: did you mean --------------------------------------------------------------

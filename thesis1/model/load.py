@@ -71,7 +71,6 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
     return models
 
 
-
 def load_models(path: str | Path) -> list[Model]:
     """Read and validate a models file.  Raises :class:`ModelError` naming the file."""
     return parse_models(read_models_text(path), str(path))
@@ -87,10 +86,21 @@ def select_models(models: Sequence[Model], names: Sequence[str] | None,
     for name in names:
         if name not in by_name:
             raise ModelError(f"no model named {shorten(repr(name))} (models: "
-                             f"{shorten(', '.join(by_name))}){did_you_mean(name, list(by_name))}",
+                             f"{_names_text(list(by_name))}){did_you_mean(name, list(by_name))}",
                              path=path, field="--model")
         out.append(by_name[name])
     return out
+
+
+#: A message lists at most this many model names.
+_LISTED = 10
+
+
+def _names_text(names: Sequence[str]) -> str:
+    """The model names of a file as a message lists them: the first :data:`_LISTED`, each
+    shortened, and how many more."""
+    text = ", ".join(shorten(n) for n in names[:_LISTED])
+    return text + (f", … ({len(names) - _LISTED} more)" if len(names) > _LISTED else "")
 
 
 def bundled_models_path() -> Path:

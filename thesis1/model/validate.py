@@ -225,8 +225,6 @@ def observer(where: Where, raw: Mapping[str, Any], n: int, outputs: int
     return None, speed
 
 
-
-
 def check_system(where: Where, model):
     """Build the model's System once and check what needs the numbers: A finite (a rotor's
     eq. 4.2 may overflow), B of full column rank, each pole set's characteristic polynomial
