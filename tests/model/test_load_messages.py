@@ -14,11 +14,14 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from thesis1.cli import main
 from thesis1.model import (COMMON_KEYS, METHODS, ModelError, did_you_mean, load_models,
                            parse_models, select_models)
 from thesis1.model.errors import SHORTEN_AT, SHORTEN_KEEP, describe, nearest, shorten
+from thesis1.printable import printable
 
 #: A valid general-system model, named with a non-ASCII letter (it tells the encodings apart).
 GOOD = ('[[model]]\nname = "Caf\u00e9"\nA = [[0, 1], [-2, -3]]\nB = [[0], [1]]\n'
@@ -227,6 +230,25 @@ def test_every_part_of_a_model_error_is_escaped():
     e = ModelError("bad\nvalue\x1b[2J", path="dir\n/m.toml", model="#1", field="a\rb")
     assert str(e) == "dir\\n/m.toml: model #1: a\\rb: bad\\nvalue\\x1b[2J"
     assert e.message == "bad\\nvalue\\x1b[2J"
+
+
+@settings(max_examples=200, deadline=None)
+@given(key=st.text(min_size=1, max_size=200), name=st.text(min_size=1, max_size=200))
+def test_any_key_or_name_gives_one_printable_line(key, name):
+    """Whatever characters a key or a name holds, the message is one printable line, and
+    neither is echoed beyond :data:`SHORTEN_AT` characters."""
+    from thesis1.model import build_model
+
+    raw = {"name": name, "A": [[0, 1], [-2, -3]], "B": [[0], [1]], "poles": [-1, -2],
+           "method": "none"}
+    if key not in raw:
+        raw[key] = 1
+    with pytest.raises(ModelError) as e:
+        build_model(raw, 0)
+    message = str(e.value)
+    assert "\n" not in message and "\r" not in message
+    assert printable(message) == message          # nothing left that drives a terminal
+    assert len(message) < 2 * SHORTEN_AT + 200
 
 
 def test_a_real_process_prints_one_line(tmp_path):

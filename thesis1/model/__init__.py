@@ -16,7 +16,7 @@
 ``from thesis1.model import load_models, Model, ModelError, METHODS`` — there is no other path.
 """
 
-from .errors import ModelError, did_you_mean
+from .errors import ModelError, did_you_mean, nearest
 from .load import bundled_models_path, load_models, parse_models, select_models
 from .model import Model, build_model
 from .read import MAX_FILE_BYTES, decode_models, read_models_bytes, read_models_text
@@ -31,7 +31,7 @@ from .schema import (ANGLE_UNITS, COMMON_KEYS, CONVENTIONS, DEFAULTS, DESIRED_FO
 _STORE = ("updated_text", "save_models", "new_document", "write_keeping_mode")
 
 __all__ = [
-    "ModelError", "did_you_mean",
+    "ModelError", "did_you_mean", "nearest",
     "MAX_FILE_BYTES", "Model", "build_model", "bundled_models_path", "decode_models",
     "load_models", "parse_models", "read_models_bytes", "read_models_text", "select_models",
     "ANGLE_UNITS", "COMMON_KEYS", "CONVENTIONS", "DEFAULTS", "DESIRED_FORMS", "DIRECT_KEYS",
