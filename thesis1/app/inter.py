@@ -99,9 +99,10 @@ class MenuRow:
     (A, B, C of a general system), SWITCH (13, 14), PLOTTER (15), CHOICE (the method, the
     desired form) and RUN (a RUN1/RUN2 setting; ``field`` is "run1.dt" and so on).
     ``edit_text`` is what the edit line starts with: the value in exact text
-    (:func:`thesis1.numbers.exact_text`, it reads back as the same double).  ``short`` holds shorter labels (whole words, longest first);
-    ``default`` says the value is THESIS1's, not written in the file; ``choices`` lists what a
-    "choice" row takes; ``hint`` is a line for the detail under the menu.
+    (:func:`thesis1.numbers.exact_text`, it reads back as the same double).  ``short`` holds
+    shorter labels (whole words, longest first); ``default`` says the value is THESIS1's, not
+    written in the file; ``choices`` lists what a CHOICE row takes; ``hint`` is a line for the
+    detail under the menu.
     """
 
     key: str
@@ -215,9 +216,8 @@ def _run_rows(model: Model) -> list[MenuRow]:
 def _beyond_inter(model: Model) -> list[MenuRow]:
     """What THESIS1 fixed in its code: the placement method, DEIG's desired form, RUN1/RUN2."""
     rows = [MenuRow("", "PLACEMENT METHOD", "", model.method, RowKind.CHOICE, "method",
-                    model.method,
-                    short=("METHOD",), default=model.method == METHODS[0], choices=METHODS,
-                    hint=" | ".join(METHODS))]
+                    model.method, short=("METHOD",), default=model.method == METHODS[0],
+                    choices=METHODS, hint=" | ".join(METHODS))]
     form = getattr(model, "desired_form", None)
     if form is not None:
         rows.append(MenuRow("", "DESIRED FORM OF DEIG", "", form, RowKind.CHOICE, "desired_form",
@@ -259,8 +259,7 @@ def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
     else:
         rows.append(MenuRow("9-12", f"DESIRED POLES ({len(poles)}, as a list)", POLE_UNIT,
                             exact_pole_text(poles), RowKind.POLES, "pole_sets",
-                            exact_pole_text(poles),
-                            short=(f"POLES ({len(poles)})", "POLES"),
+                            exact_pole_text(poles), short=(f"POLES ({len(poles)})", "POLES"),
                             hint="the whole list, complex poles with their conjugates"))
     for num, label, field in SWITCH_LABELS:
         on = bool(getattr(model, field))
