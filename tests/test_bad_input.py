@@ -316,9 +316,8 @@ def test_file_that_is_not_text(tmp_path, capsys):
     path = tmp_path / "binary.toml"
     path.write_bytes(b"\xff\xfe[[model]]\n")
     rc, stdout, stderr = run_cli(capsys, "run", str(path))
-    assert_refused(rc, stdout, stderr, f"thesis1: {path}:1: byte 0xff at column 1 is not UTF-8 "
-                                       f"(perhaps Latin-1 or Windows-1252); save the file as "
-                                       f"UTF-8")
+    assert_refused(rc, stdout, stderr, f"thesis1: {path}:1: byte 0xff at column 1 is not UTF-8; "
+                                       f"save the file as UTF-8")
 
 
 # --- as a real process: the exit status and no traceback ----------------------------------

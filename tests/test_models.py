@@ -471,8 +471,7 @@ def test_a_bom_before_utf8_text_is_not_taken_for_utf16(tmp_path):
     path.write_bytes(b"\xff\xfe[[model]]\n")      # the catalog's "not text" case
     with pytest.raises(ModelError) as e:
         load_models(path)
-    assert str(e.value) == (f"{path}:1: byte 0xff at column 1 is not UTF-8 (perhaps Latin-1 or "
-                            f"Windows-1252); save the file as UTF-8")
+    assert str(e.value) == f"{path}:1: byte 0xff at column 1 is not UTF-8; save the file as UTF-8"
 
 
 def test_windows_line_endings_load(tmp_path):

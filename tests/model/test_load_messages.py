@@ -83,6 +83,12 @@ def test_the_column_counts_characters_not_bytes(tmp_path, capsys):
         "file as UTF-8")
 
 
+def test_bytes_that_are_no_8_bit_text_get_no_guess(tmp_path, capsys):
+    # two bytes beyond ASCII in a row after a UTF-16 mark: not Latin-1 text, nor UTF-16
+    assert refused(tmp_path, capsys, b"\xff\xfe[[model]]\n") == (
+        ":1: byte 0xff at column 1 is not UTF-8; save the file as UTF-8")
+
+
 def test_utf8_with_and_without_a_bom_reads(tmp_path):
     path = tmp_path / "m.toml"
     for data in (GOOD.encode("utf-8"), b"\xef\xbb\xbf" + GOOD.encode("utf-8")):
@@ -142,7 +148,7 @@ def test_a_long_model_name_and_a_long_key_are_shortened():
     with pytest.raises(ModelError) as e:
         parse_models(GOOD.replace("Café", name) + "k" * 300 + " = 1\n")
     assert str(e.value) == f"model '{'n' * 59}…: {'k' * 60}…: unknown key"
-    assert e.value.model == name and e.value.field == "k" * 300    # kept whole for a program
+    assert e.value.model == name                  # kept whole for a program
 
 
 def test_a_long_string_where_a_number_goes_is_shortened():
@@ -208,6 +214,12 @@ def test_a_key_cannot_forge_a_second_line(tmp_path, capsys):
     text = GOOD + '"k\\nthesis1: forged line" = 1\n'
     assert refused(tmp_path, capsys, text) == (
         ": model 'Café': k\\nthesis1: forged line: unknown key")
+
+
+def test_a_long_top_level_key_is_shortened():
+    with pytest.raises(ModelError) as e:
+        parse_models("k" * 100 + " = 1\n" + GOOD, path="m.toml")
+    assert str(e.value) == f"m.toml: {'k' * 60}…: unknown top-level key (models go in [[model]] tables)"
 
 
 def test_an_escape_sequence_in_a_top_level_key_is_escaped():

@@ -28,8 +28,9 @@ class ModelError(ValueError):
     """Bad input: one line naming where it is (file, model, field) and what is wrong.
 
     ``message`` is kept with its control characters escaped; ``path``, ``model`` and ``field``
-    as given (a program may look them up) and escaped, the model and the field shortened,
-    when the error is shown (``str``).
+    as given (a program may look them up) and escaped, the model's name shortened, when the
+    error is shown (``str``).  A field made of a key the file wrote is shortened where it is
+    made (a path in ``--out DIR`` is not).
     """
 
     def __init__(self, message: str, *, path: str | None = None, model: str | None = None,
@@ -57,7 +58,7 @@ class ModelError(ValueError):
             parts.append(f"model {shorten(repr(self.model))}" if not self.model.startswith("#")
                          else f"model {printable(self.model)}")
         if self.field:
-            parts.append(shorten(printable(self.field)))
+            parts.append(printable(self.field))
         parts.append(self.message)
         return ": ".join(parts)
 

@@ -50,7 +50,7 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
     unknown = [k for k in doc if k != "model"]
     if unknown:
         raise ModelError(f"unknown top-level key{did_you_mean(unknown[0], ['model'])} (models go "
-                         f"in [[model]] tables)", path=path, field=unknown[0])
+                         f"in [[model]] tables)", path=path, field=shorten(unknown[0]))
     raw_models = doc.get("model")
     if raw_models is None or (isinstance(raw_models, list) and not raw_models):
         raise ModelError("no models (add a [[model]] table)", path=path)

@@ -127,9 +127,12 @@ def _not_utf8(data: bytes, start: int) -> tuple[int, str]:
     line = data.count(b"\n", 0, start) + 1
     line_start = data.rfind(b"\n", 0, start) + 1
     column = len(data[line_start:start].decode("utf-8", errors="replace")) + 1
+    # One byte alone between ASCII (é in "Café") is what Latin-1 or Windows-1252 text looks
+    # like; a run of such bytes (\xff\xfe…) is some other encoding, or not text.
+    alone = start + 1 == len(data) or data[start + 1] < 0x80
     try:
         data.decode("cp1252")
-        guess = " (perhaps Latin-1 or Windows-1252)"
+        guess = " (perhaps Latin-1 or Windows-1252)" if alone else ""
     except UnicodeDecodeError:
         guess = ""
     return line, (f"byte 0x{data[start]:02x} at column {column} is not UTF-8{guess}; save the "

@@ -118,7 +118,8 @@ def check_keys(where: Where, table: Mapping[str, Any], allowed: Sequence[str],
     allowed key."""
     for key in table:
         if key not in allowed:
-            raise where.error(f"{prefix}{key}", f"unknown key{did_you_mean(key, allowed)}")
+            hint = did_you_mean(key, allowed) if len(key) <= 80 else ""
+            raise where.error(shorten(f"{prefix}{key}"), f"unknown key{hint}")
 
 
 def table(where: Where, key: str, value: Any, allowed: Sequence[str]) -> Mapping[str, Any]:
