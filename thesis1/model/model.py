@@ -21,6 +21,7 @@ from typing import Any, Mapping
 
 from . import validate as check
 from .errors import ModelError
+from .freq import FreqGrid, UnbalanceSettings, freq_settings
 from .schema import (ANGLE_UNITS, CHECKS, COMMON_KEYS, DEFAULTS, DESIRED_FORMS, DIRECT_KEYS,
                      EXCLUSIVE, FIELD, FIELDS, FILMS, METHODS, ROTOR_FIELDS, ROTOR_KEYS,
                      SELECTIONS, SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole,
@@ -60,6 +61,8 @@ class Model:
     specs: Specs | None = None
     observer_poles: tuple[complex, ...] | None = None
     observer_speed: float | None = None
+    freq: FreqGrid | None = None                  # FREQ's grid (thesis1.model.freq)
+    unbalance: UnbalanceSettings | None = None
     system: Any = field(default=None, compare=False, repr=False)
 
     @property
@@ -281,6 +284,7 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
         kwargs["observer_poles"], kwargs["observer_speed"] = check.observer(where, raw, n,
                                                                             outputs)
 
+    kwargs.update(freq_settings(name, raw, rotor is not None))
     model = Model(name=name, pole_sets=pole_sets, rotor=rotor, A=A, B=B, C=C, **kwargs)
     object.__setattr__(model, "system", check.check_system(where, model))
     return model
