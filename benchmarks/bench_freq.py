@@ -30,7 +30,7 @@ from _common import MIN_REPEAT, MODELS, fmt_s, machine, median, timed  # noqa: E
 
 
 def model_iii():
-    from thesis1.models import load_models
+    from thesis1.model import load_models
     from thesis1.stages import run
 
     model = next(m for m in load_models(MODELS) if m.name == "III")

@@ -13,7 +13,7 @@ import pytest
 from thesis1.app.inter import apply_edit, menu_rows, typed_values
 from thesis1.app.session import RowId, Session
 from thesis1.model.store import SaveConflict
-from thesis1.models import ModelError, load_models
+from thesis1.model import ModelError, load_models
 
 from thesis_data import MODELS_TOML
 

@@ -10,7 +10,7 @@ import sys
 
 import pytest
 
-from thesis1.models import ModelError, parse_models
+from thesis1.model import ModelError, parse_models
 
 from thesis_data import MODEL_III_ROTOR_TOML, system_toml
 

@@ -10,7 +10,7 @@ import shutil
 import pytest
 
 from thesis1.model.store import Edit, remove_leftovers, save_edits
-from thesis1.models import load_models, parse_models
+from thesis1.model import load_models, parse_models
 
 from thesis_data import MODELS_TOML
 

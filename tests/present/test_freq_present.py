@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.present.bode import (bode_text, draw_bode_magnitude, draw_bode_phase,
                                   draw_unbalance, log_ticks)
 from thesis1.present.json import dumps, json_document
@@ -177,7 +177,7 @@ def test_the_app_shows_freq_with_its_figures():
     from thesis1.app.main import Thesis1App
     from thesis1.app.stage_bar import StageBar
     from thesis1.app.stage_view import StageView
-    from thesis1.models import load_models
+    from thesis1.model import load_models
 
     from thesis_data import MODELS_TOML
 

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 import pytest
 
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.simulate import propagate
 from thesis1.stages import run
 from thesis1.stages.freq import frequency_response, orbit_peak

@@ -13,7 +13,7 @@ import scipy.optimize
 import scipy.signal
 
 from reference import reference_solution
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.stages import run
 from thesis_data import K1_PRINTED
 from thesis1.simulate import propagate
@@ -182,7 +182,7 @@ def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pol
     is small (2e-2 would not let the plain propagation's 5–56 % through)."""
     import mpmath as mp
 
-    from thesis1.models import bundled_models_path, load_models
+    from thesis1.model import bundled_models_path, load_models
     from thesis1.stages import run
 
     III = next(m for m in load_models(bundled_models_path()) if m.name == "III")

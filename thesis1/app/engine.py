@@ -17,7 +17,7 @@ import multiprocessing
 import types
 from typing import Any, Callable
 
-from ..models import Model
+from ..model import Model
 from ..stages import run as run_stages
 
 __all__ = ["EngineJob", "in_process", "run_engine", "PROCESS_STATES"]

@@ -11,7 +11,7 @@ from textual import work
 from textual.widget import Widget
 from textual.worker import get_current_worker
 
-from ..models import Model
+from ..model import Model
 from .engine import EngineJob, run_engine
 from .messages import CompareFailed, Compared, Computed, EngineFailed
 

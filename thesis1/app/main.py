@@ -40,7 +40,7 @@ from textual.screen import Screen
 from textual.widgets import Footer
 
 from ..model.store import SaveConflict
-from ..models import Model, ModelError, bundled_models_path
+from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
 from ..stages import STAGE_NAMES, Run, stage_names
 from .banner import Problem, run_problems, stage_marks

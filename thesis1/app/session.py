@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Mapping, Sequence
 
 from ..model.store import Edit, Saved, remove_leftovers, save_edits
-from ..models import Model, bundled_models_path
+from ..model import Model, bundled_models_path
 from .inter import MenuRow
 
 __all__ = ["Session", "RowId", "row_id", "HISTORY", "is_bundled", "copy_name", "shown_path"]
@@ -235,13 +235,13 @@ class Session:
 
         The file is read again and only edited keys are written (see the module); raises
         :class:`~thesis1.model.store.SaveConflict` when an edited key also changed in the file
-        and ``resolve`` does not answer it, :class:`~thesis1.models.ModelError` (one line)
+        and ``resolve`` does not answer it, :class:`~thesis1.model.ModelError` (one line)
         when the file cannot be written.  Afterwards every model is as the file now has it
         (another editor's changes to keys not edited here come in) and nothing is edited.
         """
         dest = Path(target) if target is not None else Path(self.path)
         if is_bundled(dest):
-            from ..models import ModelError
+            from ..model import ModelError
 
             raise ModelError("is thesis1's own data file: not written", path=str(dest))
         saved = save_edits(self.path, self.edits(), dest, resolve)

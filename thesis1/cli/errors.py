@@ -169,7 +169,7 @@ def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -
     the app keeps the real streams (Textual drives the terminal itself)."""
     real = sys.stdout
     try:
-        from ..models import ModelError   # numpy: a command runs (--help has exited already)
+        from ..model import ModelError   # numpy: a command runs (--help has exited already)
     except MemoryError:
         say("out of memory")
         return EXIT_IO

@@ -53,7 +53,7 @@ def check_output_size(models: Iterable[Any], path: str | None = None) -> None:
     """Refuse (`ModelError`, exit 2) the first model one run of which (one pole set) would
     hold more than :data:`MAX_SAMPLE_VALUES` trace numbers — before anything runs or is
     written.  Runs are written as they finish, so the number of models does not count."""
-    from ..models import ModelError
+    from ..model import ModelError
 
     for model in models:
         values, s1, s2, n, m = sample_values(model)
@@ -70,7 +70,7 @@ def check_sweep_size(model: Any, count: int, path: str | None = None,
                      field: str = "--steps") -> None:
     """Refuse (`ModelError`, exit 2) a sweep of ``count`` values whose eigenvalues (``count``
     × n complex numbers, two values each) would pass :data:`MAX_SAMPLE_VALUES`."""
-    from ..models import ModelError
+    from ..model import ModelError
 
     n = model.n
     values = 2 * count * n
