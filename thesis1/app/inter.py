@@ -83,6 +83,8 @@ class RowKind(enum.StrEnum):
 #: The row kinds that edit the desired poles (INTER 9–12).
 POLE_KINDS = (RowKind.POLE_REAL, RowKind.POLE_IMAG, RowKind.POLE3, RowKind.POLE4, RowKind.POLES,
               RowKind.SPECS)
+#: Rows 9–12 when the set is a ± bj, c, d.
+_FORM_KINDS = POLE_KINDS[:4]
 _RUN_FIELDS = (
     ("dt", "TIME STEP dt", ("STEP dt",), "s"),
     ("steps", "NUMBER OF STEPS", ("STEPS",), ""),
