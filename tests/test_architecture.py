@@ -14,7 +14,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "thesis1"
 #: Lower numbers are lower layers; a module may import its own layer (within its own package)
 #: or any layer below.
 LAYERS = (
-    ("thesis1.poles", "thesis1.io", "thesis1.printable"),
+    ("thesis1.poles", "thesis1.io", "thesis1.printable", "thesis1.specs"),
     ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical"),
     ("thesis1.system",),
     ("thesis1.model", "thesis1.models", "thesis1.store"),
@@ -131,3 +131,87 @@ def test_engine_never_reaches_the_presenters_or_the_app(layer):
     bad = [f"{m} -> {t}" for m, ts in edges.items() if _layer(m) == _layer(layer) for t in ts
            if _layer(t) >= _layer("thesis1.present")]
     assert bad == []
+
+
+def _imported_names() -> dict[str, set[str]]:
+    """Module → every ``package.module.name`` it imports by name (``from ..stages import run``
+    gives ``thesis1.stages.run``), module level and inside functions, and every attribute it
+    reads of a module it imports whole (``from .. import stages`` … ``stages.run``)."""
+    mods = _modules()
+    out: dict[str, set[str]] = {m: set() for m in mods}
+    for m, (f, is_pkg) in mods.items():
+        base = m if is_pkg else m.rpartition(".")[0]
+        tree = ast.parse(f.read_text(encoding="utf-8"), str(f))
+        aliases: dict[str, str] = {}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                mod = node.module or ""
+                if node.level:
+                    b = base
+                    for _ in range(node.level - 1):
+                        b = b.rpartition(".")[0]
+                    mod = f"{b}.{mod}" if node.module else b
+                for a in node.names:
+                    out[m].add(f"{mod}.{a.name}")
+                    aliases[a.asname or a.name] = f"{mod}.{a.name}"
+            elif isinstance(node, ast.Import):
+                for a in node.names:
+                    out[m].add(a.name)
+                    aliases[a.asname or a.name.split(".")[0]] = a.name if a.asname else \
+                        a.name.split(".")[0]
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) \
+                    and node.value.id in aliases:
+                out[m].add(f"{aliases[node.value.id]}.{node.attr}")
+    return out
+
+
+#: What only the engine's callers (the CLI, the app's worker, analysis) may use: the runner.
+STAGE_RUNNER = {"thesis1.stages.run", "thesis1.stages.run_all", "thesis1.stages.PIPELINE"}
+#: The model validators: reading and checking a models file is the CLI's and the app's.
+MODEL_VALIDATORS = ("thesis1.model.load", "thesis1.model.validate", "thesis1.model.validators",
+                    "thesis1.models.load_models", "thesis1.models.parse_models",
+                    "thesis1.model.load_models", "thesis1.model.parse_models",
+                    "thesis1.model.ModelError", "thesis1.model.errors", "thesis1.models.ModelError")
+
+
+def test_presenters_never_run_the_engine_nor_validate_models():
+    """Issue 16: presenters are handed runs and limits — no module under present/ imports the
+    stage runner or the model validators (nor raises the model's bad-input error)."""
+    names = _imported_names()
+    bad = sorted(f"{m} uses {n}" for m, ns in names.items()
+                 if m == "thesis1.present" or m.startswith("thesis1.present.")
+                 for n in ns
+                 if n in STAGE_RUNNER or any(n == v or n.startswith(v + ".")
+                                             for v in MODEL_VALIDATORS))
+    assert bad == []
+
+
+def test_the_check_above_sees_what_it_looks_for():
+    """The name scan finds a runner import and a module attribute (so the test above can
+    fail): cli/run.py imports ``run`` from the stages."""
+    names = _imported_names()
+    assert "thesis1.stages.run" in names["thesis1.cli.run"]
+    assert "thesis1.model.errors.ModelError" in names["thesis1.cli.limits"]
+
+
+@pytest.mark.parametrize("layer", ["thesis1.stages", "thesis1.placement", "thesis1.specs"])
+def test_the_engine_imports_nothing_from_the_presenters(layer):
+    edges, _ = _graph()
+    bad = sorted(f"{m} -> {t}" for m, ts in edges.items()
+                 if m == layer or m.startswith(layer + ".") for t in ts
+                 if t == "thesis1.present" or t.startswith("thesis1.present."))
+    assert bad == []
+
+
+def test_the_specs_formulas_sit_in_the_bottom_layer_and_are_shared():
+    """thesis1.specs imports nothing of thesis1 (nor numpy); the model and the stages both use
+    it, and neither DEIG nor RUN2 reaches into model/ for a formula."""
+    edges, external = _graph()
+    assert _layer("thesis1.specs") == 0
+    assert edges["thesis1.specs"] == set() and external["thesis1.specs"] <= {"math", "typing",
+                                                                             "__future__"}
+    assert "thesis1.specs" in edges["thesis1.model.schema"]
+    assert "thesis1.specs" in edges["thesis1.stages.run2"]
+    for stage in ("thesis1.stages.deig", "thesis1.stages.run2"):
+        assert not any(t.startswith("thesis1.model") for t in edges[stage]), stage

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from thesis1 import load_models, run
+from thesis1.analysis.chapter4 import chapter4_runs
 from thesis1.cli import main
 from thesis1.present import figures as F
 from test_plots import canvases, inner
@@ -40,7 +41,7 @@ def run_cli(capsys, *args):
 
 @pytest.fixture(scope="module")
 def chapter4():
-    return F.chapter4_figures(load_models(MODELS_TOML), str(MODELS_TOML))
+    return F.chapter4_figures(chapter4_runs(load_models(MODELS_TOML), str(MODELS_TOML)))
 
 
 def test_every_figure_of_chapter_4_with_the_thesis_caption(chapter4):

@@ -7,6 +7,7 @@ import pytest
 
 from thesis_data import FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping
 from thesis1.stages import run
+from thesis1.present.results import sections, to_json
 
 
 def rotor_gain_by_hand(model: str, poles) -> np.ndarray:
@@ -146,16 +147,16 @@ def test_gain_says_its_sign_and_the_lectures_K(models):
     r = run(models["double-integrator"])
     g = r["GAIN"]
     assert np.allclose(g.K, [[-2.0, -3.0]]) and np.allclose(g.K_lecture, [[2.0, 3.0]])
-    headings = [s.heading for s in g.sections()]
+    headings = [s.heading for s in sections(g)]
     assert "GAIN IN THE LECTURE'S SIGN (u = -K x)" in headings
-    assert g.to_json()["K_lecture"] == [[2.0, 3.0]]
-    notes = [s.value for s in g.sections() if s.heading == "NOTE"]
+    assert to_json(g)["K_lecture"] == [[2.0, 3.0]]
+    notes = [s.value for s in sections(g) if s.heading == "NOTE"]
     assert notes[0].startswith("sign convention: u = K x + v (eq. 2.69)")
     rotor = run(models["III"], 2)["GAIN"]
     assert np.array_equal(rotor.difference, rotor.K_hat[:, :4]) and rotor.B_m_identity
-    assert "K_lecture" not in rotor.to_json()
+    assert "K_lecture" not in to_json(rotor)
     assert any("DIFFERENCE and the GAIN MATRIX are the same" in s.value
-               for s in rotor.sections() if s.heading == "NOTE")
+               for s in sections(rotor) if s.heading == "NOTE")
     # two inputs with a coupled crate: B̂ₘ is unit upper triangular, not I (Luenberger's form)
     from thesis_data import system_model
 
@@ -163,4 +164,4 @@ def test_gain_says_its_sign_and_the_lectures_K(models):
     g = run(system_model(rng.standard_normal((5, 5)), rng.standard_normal((5, 2)),
                          [-1, -2, -3, -4, -5]))["GAIN"]
     assert not g.B_m_identity
-    assert not any("are the same" in s.value for s in g.sections() if s.heading == "NOTE")
+    assert not any("are the same" in s.value for s in sections(g) if s.heading == "NOTE")

@@ -19,6 +19,7 @@ from thesis1.analysis.measures import (noise_dc_gain, noise_h2, observer_speeds,
 from thesis1.cli import main
 from thesis1.models import parse_models
 from thesis1.stages import run
+from thesis1.present.results import sections
 
 
 def second_order(zeta, wn):
@@ -104,7 +105,7 @@ def test_run2_measures_the_states_of_a_regulator(models):
     dev = np.abs(resp.x[:, 0])
     k = np.flatnonzero(dev > 0.02 * abs(resp.x0[0]))[-1]
     assert resp.t[k] <= x.settling_time <= resp.t[k + 1]
-    text = next(s.value for s in resp.sections() if s.heading == "STEP MEASURES")
+    text = next(s.value for s in sections(resp) if s.heading == "STEP MEASURES")
     assert f"peak |u|: u1 = {peak[0]:.6g} N, u2 = {peak[1]:.6g} N" in text
     assert f"{peak[0]:.6g}, {peak[1]:.6g}" == "411.066, 382.714"
 

@@ -10,6 +10,7 @@ from scipy.signal import place_poles
 
 from thesis1.canonical import crate_search
 from thesis1.stages import run
+from thesis1.present.results import to_json
 from thesis_data import system_model
 
 
@@ -142,7 +143,7 @@ def test_partially_controllable_system(seed):
     ev = np.sort_complex(np.linalg.eigvals(A + B @ r["GAIN"].K))
     np.testing.assert_allclose(ev.real, np.sort(np.concatenate([desired, unc])), atol=1e-7)
     assert r.ok and r["COE"].max_pole_error < 1e-8
-    assert "uncontrollable_eigenvalues" in com.to_json()
+    assert "uncontrollable_eigenvalues" in to_json(com)
     # Giving all n poles works too, when n − n̄ of them are the uncontrollable eigenvalues.
     r2 = run(system_model(A, B, desired + list(unc)))
     np.testing.assert_allclose(r2["GAIN"].K, r["GAIN"].K, rtol=1e-9, atol=1e-9)

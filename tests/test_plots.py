@@ -18,6 +18,7 @@ from thesis1.poles import SPlane
 from thesis1.present import plots
 from thesis1.present.json import dumps, json_document
 from thesis1.stages.run1 import _round_down_125, sampling_warning, slowest_settling
+from thesis1.present.results import sections
 
 
 def aio(test):
@@ -208,10 +209,10 @@ def marker_columns(text: str, marker: str) -> list[int]:
 
 def test_eigen_and_coe_have_an_splane_section_with_their_poles(models):
     r = run(models["III"])
-    (eig_sec,) = [s for s in r["EIGEN"].sections() if s.kind == "splane"]
+    (eig_sec,) = [s for s in sections(r["EIGEN"]) if s.kind == "splane"]
     assert eig_sec.value.open_loop == tuple(complex(z) for z in r["EIGEN"].eigenvalues)
     assert eig_sec.value.desired == () and eig_sec.value.achieved == ()
-    (coe_sec,) = [s for s in r["COE"].sections() if s.kind == "splane"]
+    (coe_sec,) = [s for s in sections(r["COE"]) if s.kind == "splane"]
     v = coe_sec.value
     assert v.open_loop == eig_sec.value.open_loop
     assert v.desired == (-1 + 0.5j, -1 - 0.5j, -1.25, -1.5)
@@ -235,7 +236,7 @@ def test_splane_markers_open_loop_desired_achieved_and_on_desired():
 
 def test_splane_of_model_iii_coe_zooms_on_the_desired_poles(models):
     r = run(models["III"])
-    (sec,) = [s for s in r["COE"].sections() if s.kind == "splane"]
+    (sec,) = [s for s in sections(r["COE"]) if s.kind == "splane"]
     boxes = plots.splane_boxes(plots.pole_groups(sec.value))
     assert [sub for sub, _ in boxes] == ["", "near the desired poles"]
     zoom = boxes[1][1]
@@ -248,7 +249,7 @@ def test_splane_of_model_iii_coe_zooms_on_the_desired_poles(models):
 
 
 def test_eigen_splane_of_model_iii_shows_four_open_loop_poles_and_no_zoom(models):
-    (sec,) = [s for s in run(models["III"])["EIGEN"].sections() if s.kind == "splane"]
+    (sec,) = [s for s in sections(run(models["III"])["EIGEN"]) if s.kind == "splane"]
     text = plots.splane_figure(sec.value)
     (plane,) = canvases(text)
     assert sum(inner(r).count("x") for r in plane) == 4
@@ -272,7 +273,7 @@ def test_eccentricity_near_one_keeps_poles_above_the_nyquist_limit_and_run2_says
                  f"31.4 rad/s: the samples alias to a slower oscillation); dt ≤ 0.002 s "
                  f"resolves it")
     assert w in r.warnings
-    assert any(s.role == "warning" and s.value == w for s in r["RUN2"].sections())
+    assert any(s.role == "warning" and s.value == w for s in sections(r["RUN2"]))
 
 
 def test_well_sampled_closed_loop_has_no_sampling_warning(models):
@@ -411,8 +412,8 @@ async def test_splane_widget_draws_one_plane_or_two(models):
         return Text.from_markup(w.border_title).plain
 
     r3, r4 = run(models["III"]), run(models["IV"])
-    (coe4,) = [s for s in r4["COE"].sections() if s.kind == "splane"]
-    (eig3,) = [s for s in r3["EIGEN"].sections() if s.kind == "splane"]
+    (coe4,) = [s for s in sections(r4["COE"]) if s.kind == "splane"]
+    (eig3,) = [s for s in sections(r3["EIGEN"]) if s.kind == "splane"]
     app = _demo_app(r3["RUN2"], coe4.value)
     async with app.run_test(size=(100, 80)) as pilot:
         await pilot.pause()

@@ -13,6 +13,7 @@ import scipy.signal
 
 from thesis1.models import parse_models
 from thesis1.stages import run
+from thesis1.present.results import sections, to_json
 
 
 def model(specs: str, A="[[0, 1], [0, 0]]", B="[[0], [1]]", C="[[1, 0]]",
@@ -70,16 +71,16 @@ def test_double_integrator_overshoot_10_settling_4(models):
 
 def test_deig_shows_the_formulas_and_the_poles(models):
     r = run(models["double-integrator-specs"])
-    section = next(s for s in r["DEIG"].sections() if s.heading == "POLES FROM SPECIFICATIONS")
+    section = next(s for s in sections(r["DEIG"]) if s.heading == "POLES FROM SPECIFICATIONS")
     assert section.kind == "text"
     assert section.value.splitlines() == [
         "ζ = −ln OS / √(π² + ln² OS) = −ln 0.1 / √(π² + ln² 0.1) = 0.591155   (overshoot OS)",
         "ωn = 4 / (ζ t_s) = 4 / (0.591155 × 4 s) = 1.6916 rad/s   (2 % settling time t_s)",
         "dominant pair −ζωn ± jωn√(1 − ζ²) = -1 ± 1.36438j   (roots of λ² + 2ζωn λ + ωn²)"]
-    assert r["DEIG"].to_json()["specs_formulas"] == section.value
+    assert to_json(r["DEIG"])["specs_formulas"] == section.value
     # a model given poles has no such section
     assert not any(s.heading == "POLES FROM SPECIFICATIONS"
-                   for s in run(models["double-integrator"])["DEIG"].sections())
+                   for s in sections(run(models["double-integrator"])["DEIG"]))
 
 
 def test_spec_against_achieved_side_by_side(models):
@@ -100,11 +101,11 @@ def test_spec_against_achieved_side_by_side(models):
            - scipy.optimize.brentq(lambda s: y(s) - 0.1, 0, math.pi / beta))
     assert tr.given is False and tr.spec == pytest.approx(tau / wn, rel=1e-9)
     assert tr.achieved == pytest.approx(tau / wn, rel=2e-3)
-    text = next(s.value for s in r["RUN2"].sections()
+    text = next(s.value for s in sections(r["RUN2"])
                 if s.heading == "SPECIFICATIONS AGAINST ACHIEVED")
     assert "overshoot                10 %" in text and "* implied by ζ and ωn" in text
     assert r["RUN2"].warnings == ()
-    assert r["RUN2"].to_json()["measures"]["specs"][0] == {
+    assert to_json(r["RUN2"])["measures"]["specs"][0] == {
         "quantity": "overshoot", "unit": "", "spec": 0.1, "given": True,
         "achieved": os_.achieved, "signal": "y1", "met": True}
 

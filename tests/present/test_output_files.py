@@ -20,8 +20,9 @@ from thesis1 import load_models, run
 from thesis1.cli import main
 from thesis1.models import ModelError, parse_models
 from thesis1.present import files
-from thesis1.present.files import (MANIFEST, MAX_SAMPLE_VALUES, OutputError, check_output_size,
-                                   run_stems, slug, write_outputs, write_trace_csv)
+from thesis1.cli.limits import MAX_SAMPLE_VALUES, check_output_size
+from thesis1.present.files import (MANIFEST, OutputError, run_stems, slug, write_outputs,
+                                   write_trace_csv)
 from thesis1.stages import run_all
 from thesis_data import MODELS_TOML
 

@@ -15,25 +15,33 @@ from thesis1.app.matrix_view import MatrixView  # noqa: E402
 from thesis1.app.stage_view import StageView, verdict_class  # noqa: E402
 from thesis1.present.format import fit_decimals  # noqa: E402
 from thesis1.present.tables import eigenvalue_lines, screen  # noqa: E402
-from thesis1.stages import Kind, Role, Section  # noqa: E402
+from thesis1.present.results import Kind, Role, Section, sections, summary  # noqa: E402
 from thesis_data import MODELS_TOML  # noqa: E402
 
 
 class Result:
+    """A result type of the test's own, with its presenters registered below (as a new stage's
+    would be in thesis1/present/)."""
+
     def __init__(self, sections, ok=True):
-        self._sections, self.ok = sections, ok
+        self.shown, self.ok = sections, ok
 
-    def sections(self):
-        return self._sections
 
-    def summary(self):
-        return "GAIN: a summary"
+@sections.register
+def _(result: Result):
+    return result.shown
+
+
+@summary.register
+def _(result: Result):
+    return "GAIN: a summary"
 
 
 class FakeRun:
     """What StageView reads of a Run: one stage, its summary, no error."""
 
     error = None
+    skipped = ()
 
     def __init__(self, result):
         self.result = result
@@ -43,9 +51,6 @@ class FakeRun:
 
     def __getitem__(self, stage):
         return self.result
-
-    def summary(self, stage):
-        return self.result.summary()
 
 
 def _widgets(sections, ok=True, numerical=True):

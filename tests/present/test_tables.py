@@ -13,7 +13,7 @@ from thesis1.present.format import eng, fortran_e
 from thesis1.present.tables import (LISTING, RENDERERS, coefficient_lines, crate_lines,
                                     eigenvalue_lines, matrix_lines, mode_lines, ordinal, screen,
                                     section_lines, trace_lines)
-from thesis1.stages import Kind
+from thesis1.present.results import Kind, sections
 from thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3
 
 
@@ -30,7 +30,7 @@ def test_every_section_of_every_bundled_run_renders_in_both_looks():
     for model in load_models(MODELS_TOML):
         r = run(model)
         for stage in r.stages:
-            for section in r[stage].sections():
+            for section in sections(r[stage]):
                 for style in (LISTING, screen(60)):
                     lines = section_lines(section, style)
                     assert lines and all(isinstance(x, str) and "\n" not in x for x in lines)

@@ -12,6 +12,7 @@ from thesis1 import load_models, run
 from thesis1.cli import main
 from thesis1.present.text import run_text, text_report
 from thesis1.stages import STAGE_NAMES
+from thesis1.present.results import summary
 from thesis_data import MODELS_TOML, ROOT
 
 
@@ -45,7 +46,7 @@ def test_numerical_output_off_prints_each_results_own_summary(models):
     text = run_text(r, plots=False)
     for stage in STAGE_NAMES:
         if stage in r:
-            assert f" [{stage}]\n {r[stage].summary()}\n" in text
+            assert f" [{stage}]\n {summary(r[stage])}\n" in text
     assert "DYNAMIC MATRIX" not in text
 
 

@@ -12,6 +12,7 @@ from thesis1.models import parse_models
 from thesis1.placement import place
 from thesis1.poles import match_poles
 from thesis1.stages import run
+from thesis1.present.results import sections, to_json
 
 mp.mp.dps = 60
 
@@ -155,7 +156,7 @@ def test_deig_names_the_form_and_the_partition():
                          'poles = [-2, -2, -3, -3]\ndesired_form = "blocks"\n')[0]
     r = run(model)
     assert r.ok and r["COE"].max_pole_error < 1e-12
-    text = next(s.value for s in r["DEIG"].sections() if s.heading == "DESIRED FORM")
+    text = next(s.value for s in sections(r["DEIG"]) if s.heading == "DESIRED FORM")
     assert text.startswith("desired form: blocks (2, 2) — one companion block per "
                            "controllability index")
-    assert r["DEIG"].to_json()["sizes"] == [2, 2]
+    assert to_json(r["DEIG"])["sizes"] == [2, 2]

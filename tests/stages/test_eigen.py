@@ -10,6 +10,7 @@ import pytest
 from thesis1.models import bundled_models_path, load_models, parse_models
 from thesis1.poles import stability
 from thesis1.stages import run
+from thesis1.present.results import summary, to_json
 
 
 @pytest.fixture(scope="module")
@@ -27,10 +28,10 @@ def test_two_disk_rigid_body_mode_is_not_stable(bundled):
     assert np.linalg.matrix_rank(A) == 3
     assert abs(np.poly(A)[-1]) < 1e-12 and abs(np.poly(A)[-2]) < 1e-12
     assert e.stability == "unstable" and e.stable is False
-    assert e.to_json()["stability"] == "unstable" and e.to_json()["stable"] is False
-    assert "0 is a double eigenvalue on the imaginary axis with 1 eigenvector" in e.summary()
+    assert to_json(e)["stability"] == "unstable" and to_json(e)["stable"] is False
+    assert "0 is a double eigenvalue on the imaginary axis with 1 eigenvector" in summary(e)
     assert r["COE"].stability == "asymptotically stable"
-    assert r["COE"].to_json()["stability"] == "asymptotically stable"
+    assert to_json(r["COE"])["stability"] == "asymptotically stable"
 
 
 def test_double_integrator_is_unstable_and_thesis_rotors_asymptotically_stable(bundled):
@@ -45,7 +46,7 @@ def test_simple_axis_eigenvalues_are_marginally_stable():
                          'poles = [-1, -2]\n')[0]
     e = run(model)["EIGEN"]
     assert e.stability == "marginally stable"
-    assert e.stability_text() == "marginally stable (on the imaginary axis: 0+2j, 0-2j)"
+    assert e.open_loop_stability.text() == "marginally stable (on the imaginary axis: 0+2j, 0-2j)"
 
 
 @pytest.mark.parametrize("A,verdict", [

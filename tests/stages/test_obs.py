@@ -13,6 +13,7 @@ import scipy.signal
 
 from thesis1.models import parse_models
 from thesis1.stages import STAGE_NAMES, run, stage_names
+from thesis1.present.results import sections, stage_summary, to_json
 
 from thesis_data import MODEL_III_ROTOR_TOML
 
@@ -222,9 +223,9 @@ def test_an_unobservable_mode_is_named_and_met():
     o = r["OBS"]
     assert o.rank == 2 and not o.observable and o.indices == (2,)
     np.testing.assert_allclose(o.unobservable, [-3.0], rtol=1e-12)
-    heads = [s.heading for s in o.sections()]
+    heads = [s.heading for s in sections(o)]
     assert "PARTIALLY OBSERVABLE" in heads and "UNOBSERVABLE EIGENVALUES" in heads
-    text = next(s.value for s in o.sections() if s.heading == "PARTIALLY OBSERVABLE")
+    text = next(s.value for s in sections(o) if s.heading == "PARTIALLY OBSERVABLE")
     assert text.startswith("only 2 of 3 states are observable from y = C x")
     assert "met by the unobservable eigenvalues: -3" in o.notes
     assert worst_relative(np.linalg.eigvals(A - o.L @ C), [-5, -6, -3]) < 1e-9
@@ -232,7 +233,7 @@ def test_an_unobservable_mode_is_named_and_met():
     digits = int(np.floor(-np.log10(o.max_pole_error))) if o.max_pole_error > 0 else 16
     assert o.verdict == (f"observer eigenvalues match the desired ones ({min(digits, 16)} "
                          f"digits); the unobservable eigenvalues -3 stay")
-    assert r["OBS"].to_json()["unobservable_eigenvalues"] == [[pytest.approx(-3.0), 0.0]]
+    assert to_json(r["OBS"])["unobservable_eigenvalues"] == [[pytest.approx(-3.0), 0.0]]
 
 
 def test_an_observer_pole_no_L_can_reach_fails_the_run():
@@ -311,7 +312,7 @@ def test_obs_is_skipped_without_an_observer(models):
     assert stage_names(models["III"]) == r.stage_names
     assert stage_names(models["III-sensors"]) == STAGE_NAMES
     assert STAGE_NAMES.index("OBS") == STAGE_NAMES.index("GAIN") + 1
-    assert r.summary("OBS") == "OBS: not run (the model asks for no observer)"
+    assert stage_summary(r, "OBS") == "OBS: not run (the model asks for no observer)"
     assert r["RUN2"].estimation_error is None and r["RUN2"].x_hat is None
 
 

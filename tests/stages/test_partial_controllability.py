@@ -13,6 +13,7 @@ import pytest
 from thesis1.models import parse_models
 from thesis1.placement import place
 from thesis1.stages import run
+from thesis1.present.results import to_json
 from thesis_data import system_toml
 
 METHODS_M1 = ("luenberger", "ackermann", "direct", "robust")
@@ -117,7 +118,7 @@ def test_not_stabilisable_is_said_and_fails():
     assert not r.ok
     assert r["COE"].verdict.startswith("the system cannot be stabilised: the uncontrollable "
                                        "eigenvalue 0.5 (Re ≥ 0)")
-    assert r["COE"].to_json()["unstabilisable"] == [[pytest.approx(0.5), pytest.approx(0.0)]]
+    assert to_json(r["COE"])["unstabilisable"] == [[pytest.approx(0.5), pytest.approx(0.0)]]
 
 
 def _cli(tmp_path: Path, text: str) -> subprocess.CompletedProcess:

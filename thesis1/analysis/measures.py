@@ -30,11 +30,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
-from ..poles import complex_pair
 from ..simulate import propagate
 from ..stages.run2 import (Measures, SignalMeasures, SpecRow, settling_of_norm,
                            signal_measures, spec_rows)
@@ -85,17 +84,6 @@ class SpeedRow:
     status: str
     notes: tuple[str, ...] = ()
 
-    def to_json(self) -> dict[str, Any]:
-        def num(v):
-            return None if v is None or not math.isfinite(v) else v
-        return {"label": self.label, "speed": self.speed,
-                "observer_poles": [complex_pair(p) for p in self.observer_poles],
-                "L": None if self.L is None else self.L.tolist(), "norm_L": num(self.norm_L),
-                "noise_dc_gain": num(self.noise_dc), "noise_h2": num(self.noise_h2),
-                "estimate_settling": num(self.estimate_settling),
-                "response_settling": num(self.response_settling), "u_peak": num(self.u_peak),
-                "status": self.status, "notes": list(self.notes)}
-
 
 @dataclass(frozen=True)
 class SpeedComparison:
@@ -106,12 +94,6 @@ class SpeedComparison:
     poles: tuple[complex, ...]
     rows: tuple[SpeedRow, ...]
     skipped: dict[float, str] = field(default_factory=dict)
-
-    def to_json(self) -> dict[str, Any]:
-        return {"model": self.model, "pole_set": self.pole_set,
-                "poles": [complex_pair(p) for p in self.poles],
-                "rows": [r.to_json() for r in self.rows],
-                "skipped": {f"{k:g}": v for k, v in self.skipped.items()}}
 
 
 def _row(label: str, speed: float | None, result) -> SpeedRow:

@@ -9,7 +9,8 @@ from rich.text import Text
 from textual import events
 from textual.widget import Widget
 
-from ..stages import STAGE_NAMES, Role, Run
+from ..present.results import Role, sections
+from ..stages import STAGE_NAMES, Run
 from .messages import StageSelected
 from .stage_bar import MARKS
 
@@ -35,10 +36,10 @@ def run_problems(run: Run | None) -> list[Problem]:
     out: list[Problem] = []
     for name, result in run.stages.items():
         try:
-            sections = result.sections()
+            shown = sections(result)
         except Exception:           # a presenter's problem must not hide the others
             continue
-        for s in sections:
+        for s in shown:
             if s.role == Role.VERDICT and s.ok is False:
                 severity = "failed" if getattr(result, "ok", False) is False else "warning"
                 out.append(Problem(name, severity, str(s.value)))

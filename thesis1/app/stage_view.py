@@ -1,6 +1,6 @@
 """The stage panel: one stage's results under THESIS1's headings.
 
-Each :class:`~thesis1.stages.Section` is drawn by its kind — a matrix as a :class:`MatrixView`
+Each :class:`~thesis1.present.results.Section` is drawn by its kind — a matrix as a :class:`MatrixView`
 (engineering notation, one precision for the panel), the tables (eigenvalues, modes, crate,
 damping coefficients, the sampled trace) by :mod:`thesis1.present.tables`, the s-plane as a
 :class:`SPlanePlot` — and coloured by its role: a verdict (COE's answer to "WHICH ARE SAME AS
@@ -21,7 +21,8 @@ from textual.widgets import Static
 from ..present.format import printable
 from ..present.plots import panels
 from ..present.tables import section_lines, screen
-from ..stages import Kind, Role, Run, Section
+from ..present.results import Kind, Role, Section, sections, stage_summary
+from ..stages import Run
 from .matrix_view import MatrixView
 from .splane_plot import SPlanePlot
 from .trace_plot import TracePlot
@@ -92,16 +93,17 @@ class StageView(VerticalScroll):
             return [Static(f"{stage} was not reached.\n{printable(reason)}", classes="error",
                            markup=False)]
         result = run[stage]
-        sections = result.sections()
-        verdicts = [s for s in sections if s.role == Role.VERDICT]
+        shown = sections(result)
+        verdicts = [s for s in shown if s.role == Role.VERDICT]
         out: list[Widget] = [Static(printable(str(s.value)), classes=verdict_class(s, result),
                                     markup=False) for s in verdicts]
         if not verdicts:
-            out.append(Static(printable(run.summary(stage)), classes="summary", markup=False))
+            out.append(Static(printable(stage_summary(run, stage)), classes="summary",
+                              markup=False))
         if stage in ("RUN1", "RUN2") and self.graphical:
             out += self._plots(result, stage)
         matrices: list[MatrixView] = []
-        for section in sections:
+        for section in shown:
             if section.role == Role.VERDICT:
                 continue                   # shown on its own, first
             if not self.numerical and section.role == Role.CONTENT:

@@ -26,9 +26,10 @@ def handle(args) -> int:
 
     path = args.file or str(bundled_models_path())
     models = load(path)
+    from ..analysis.chapter4 import chapter4_runs
     from ..present.figures import chapter4_figures, figure_kinds, write_figures
 
-    figures = chapter4_figures(models, path)          # bad input: FigureError (exit 2)
+    figures = chapter4_figures(chapter4_runs(models, path))   # bad input: FigureError (exit 2)
     check_out_dir(args.out)
     kinds = figure_kinds()
     try:

@@ -52,7 +52,7 @@ def handle(args) -> int:
         models = _with_method(models, args.method, args.file)
     if args.desired_form is not None:
         models = [m.with_values(desired_form=args.desired_form) for m in models]
-    from ..present.files import check_output_size
+    from .limits import check_output_size
 
     check_output_size(models, args.file)         # what cannot be bounded: refused (exit 2)
     if args.out is not None:

@@ -7,8 +7,8 @@ the defaults the store leaves out of a file (:mod:`thesis1.model.store`), the IN
 parameters 1–8 (:data:`INTER_PARAMETERS`) and the list of placement methods (:data:`METHODS`).
 
 The small value types of a model live here too: :class:`Rotor` (INTER 1–8), :class:`RunSettings`
-(RUN1/RUN2), :class:`Specs` (desired poles given as time-domain specifications, with
-:func:`poles_from_specs`), and the pole syntax (:func:`parse_pole`, :func:`format_pole`).
+(RUN1/RUN2), :class:`Specs` (desired poles given as time-domain specifications; the formulas, with
+:func:`poles_from_specs`, are :mod:`thesis1.specs`'s), and the pole syntax (:func:`parse_pole`, :func:`format_pole`).
 
 Plain module: no numpy.
 """
@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
+
+from ..specs import damping_of_overshoot, poles_from_specs, rise_time_factor
 
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
            "method_not_applicable",
@@ -302,8 +304,7 @@ class Specs:
             return self.zeta
         if self.overshoot is None:
             raise ValueError("specs without overshoot or zeta")
-        L = math.log(self.overshoot)
-        return -L / math.sqrt(math.pi ** 2 + L * L)
+        return damping_of_overshoot(self.overshoot)
 
     @property
     def natural_frequency(self) -> float:
@@ -331,51 +332,6 @@ class Specs:
         out = {f.key: getattr(self, f.key) for f in FIELD["specs"].keys}
         return {k: v for k, v in out.items()
                 if v is not None and not (k == "far" and v == FIELD["specs"].sub("far").default)}
-
-
-def rise_time_factor(zeta: float) -> float:
-    """ωn t_r of the 10–90 % rise of ωn² / (s² + 2ζωn s + ωn²), 0 < ζ < 1, solved exactly.
-
-    The unit step response y(τ) = 1 − e^{−ζτ} (cos βτ + ζ/β sin βτ), β = √(1 − ζ²), τ = ωn t,
-    rises monotonically until its first peak at τ = π/β; the crossings of 0.1 and 0.9 are found
-    by bisection there.  (Nise's fit 1 + 1.039ζ − 0.417ζ² + 1.76ζ³ agrees to about 2 %.)
-    """
-    if not 0 < zeta < 1:
-        raise ValueError(f"zeta must be in (0, 1), got {zeta!r}")
-    beta = math.sqrt(1.0 - zeta * zeta)
-
-    def y(tau: float) -> float:
-        return 1.0 - math.exp(-zeta * tau) * (math.cos(beta * tau)
-                                              + zeta / beta * math.sin(beta * tau))
-
-    def crossing(level: float) -> float:
-        lo, hi = 0.0, math.pi / beta
-        for _ in range(200):
-            mid = 0.5 * (lo + hi)
-            if y(mid) < level:
-                lo = mid
-            else:
-                hi = mid
-            if hi - lo <= 1e-15 * hi:
-                break
-        return 0.5 * (lo + hi)
-
-    return crossing(0.9) - crossing(0.1)
-
-
-def poles_from_specs(specs: Specs, n: int) -> tuple[complex, ...]:
-    """The ``n`` desired poles a :class:`Specs` gives.
-
-    The dominant pair −ζωn ± jωn√(1 − ζ²) (ζ from the overshoot, ζ = −ln OS / √(π² + ln² OS);
-    ωn from the 2 % settling time, ωn = 4 / (ζ t_s), or from the rise time or given); the other
-    n − 2 poles real and distinct, ``far`` times farther left than the pair:
-    far·Re(λ₁)·(1, 1.1, 1.2, …).
-    """
-    if n < 2:
-        raise ValueError(f"specs give a dominant pair: they need at least 2 states, got {n}")
-    p1, p2 = specs.dominant_pair()
-    base = specs.far * p1.real
-    return (p1, p2) + tuple(complex(base * (1.0 + 0.1 * k), 0.0) for k in range(n - 2))
 
 
 def number_text(x: float) -> str:

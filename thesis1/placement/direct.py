@@ -155,14 +155,6 @@ class QChoice:
             return math.inf
         return self.default_value / self.value
 
-    def to_json(self) -> dict:
-        def num(v):
-            return None if not math.isfinite(v) else v
-
-        return {"q": self.q.tolist(), "objective": self.objective, "value": num(self.value),
-                "default_value": num(self.default_value), "gain": num(self.gain),
-                "evaluations": self.evaluations}
-
 
 def choose_q(A, B, poles, objective: str = "norm") -> QChoice:
     """The unit q of K = q p for which (A, B q) is controllable and ‖K‖ (or κ(V)) is least.
@@ -291,7 +283,7 @@ def direct_placement(A, B, poles, q=None, objective: str = "norm"):
         choice = choose_q(A, B, poles, objective)
         q = choice.q
         K = direct_gain(A, B, poles, q)
-        details["q_search"] = choice.to_json()
+        details["q_search"] = choice
         what = "‖K‖" if objective == "norm" else "κ(V)"
         if math.isinf(choice.default_value):
             versus = f"q = (1, …, 1)/√{m} loses controllability"

@@ -10,7 +10,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from ..canonical import controllability_indices
-from ..poles import complex_pair, match_poles, missing_conjugate
+from ..poles import match_poles, missing_conjugate
 from .errors import PlacementError
 
 __all__ = ["Placement", "assess", "check_system", "eigenvector_condition", "gain_norm",
@@ -48,21 +48,6 @@ class Placement:
     q: np.ndarray | None = None
     notes: tuple[str, ...] = ()
     details: Mapping[str, Any] = field(default_factory=dict)
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"method": self.method, "K": np.asarray(self.K).tolist(),
-                             "poles": [complex_pair(p) for p in self.poles],
-                             "eigenvalues": [complex_pair(z) for z in self.eigenvalues],
-                             "pole_errors": self.pole_errors.tolist(),
-                             "max_pole_error": self.max_pole_error, "norm_K": self.norm_K,
-                             "kappa_V": self.kappa_V}
-        if self.q is not None:
-            d["q"] = self.q.tolist()
-        if self.notes:
-            d["notes"] = list(self.notes)
-        if self.details:
-            d["details"] = dict(self.details)
-        return d
 
 
 # ---------------------------------------------------------------------------------------------

@@ -20,6 +20,7 @@ from ..analysis.compare import COLUMNS
 from ..poles import complex_pair, pole_text
 from ..stages.base import as_lists
 from .format import format_number, printable
+from .results import to_json
 
 __all__ = ["comparison_text", "comparison_json", "compare_document"]
 
@@ -119,4 +120,4 @@ def speeds_document(comparisons: Sequence[Any], source: str | None = None) -> di
     from .. import __version__
 
     return {"thesis1": __version__, "file": source,
-            "observer_speeds": [c.to_json() for c in comparisons]}
+            "observer_speeds": [to_json(c) for c in comparisons]}

@@ -12,7 +12,8 @@ matplotlib is installed (``pip install 'thesis1[figures]'``).  A direction's fig
 panels, its displacement and its velocity, over the default window of
 :func:`thesis1.present.plots.default_window` (the title names it: "0–12 s of 500 s"); the
 run's warnings (e.g. RUN1's coarse sampling of a 141 rad/s mode) are printed under the
-caption.  Nothing here computes: the figures draw :class:`~thesis1.stages.Run` results.
+caption.  Nothing here computes: the figures draw the :class:`~thesis1.stages.Run` results
+:func:`thesis1.analysis.chapter4.chapter4_runs` made (the caller runs the engine).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any, Callable, Sequence
 
-from ..model.errors import ModelError
+from ..analysis.chapter4 import CHAPTER4_MODELS, Chapter4Runs, FigureError
 from ..poles import SPlane
 from . import plots
 
@@ -53,15 +54,6 @@ CAPTIONS: dict[str, str] = {
     "4.1.13": "Closed - loop response of Model III in the y-direction respect to the desired "
               "second set of eigenvalues.",
 }
-
-#: The models chapter 4 draws, by their names in the models file.
-CHAPTER4_MODELS = ("I", "II", "III", "IV")
-
-
-class FigureError(ModelError):
-    """Bad input for the figures: the models file cannot give chapter 4's figures (a model
-    missing, not a rotor, model III without a second pole set)."""
-
 
 @dataclass(frozen=True)
 class SPlanePanel:
@@ -105,43 +97,15 @@ class Figure:
 
 # -- which figures ----------------------------------------------------------------------------
 
-def _model(models: Sequence[Any], name: str, source: str) -> Any:
-    for m in models:
-        if m.name == name:
-            return m
-    have = ", ".join(m.name for m in models) or "none"
-    raise FigureError(f"chapter 4's figures need models {', '.join(CHAPTER4_MODELS[:-1])} "
-                      f"and {CHAPTER4_MODELS[-1]}; "
-                      f"there is no model {name} (the file has {have})", path=source)
-
-
-def _check_rotor(model, source: str) -> None:
-    from ..stages import system_of
-
-    system = system_of(model)
-    if set(system.directions) != {"x", "y"} or set(system.state_units) != {"m", "m/s"}:
-        raise FigureError("chapter 4's figures need a rotor (states x, x', y, y'), not a "
-                          "general system", path=source, model=model.name)
-
-
 def _direction(run, direction: str) -> tuple[int, ...]:
     return tuple(i for i, d in enumerate(run.system.directions) if d == direction)
 
 
-def chapter4_figures(models: Sequence[Any], source: str = "the models file") -> list[Figure]:
-    """Figs. 4.1.1–4.1.13 of the models named I, II, III and IV of ``models`` (III with two
-    pole sets), run through THESIS1's stages.  :class:`FigureError` when one is missing."""
-    from ..stages import run
-
-    chosen = [_model(models, name, source) for name in CHAPTER4_MODELS]
-    for m in chosen:
-        _check_rotor(m, source)
-    third = chosen[2]
-    if len(third.pole_sets) < 2:
-        raise FigureError(f"Figs. 4.1.12–4.1.13 need a second pole set; there is "
-                          f"{len(third.pole_sets)}", path=source, model=third.name,
-                          field="pole_sets")
-    first_runs = [run(m, 1) for m in chosen]
+def chapter4_figures(runs: Chapter4Runs) -> list[Figure]:
+    """Figs. 4.1.1–4.1.13 from the runs of Models I–IV (and III's second pole set) that
+    :func:`thesis1.analysis.chapter4.chapter4_runs` made: the figures draw them, nothing more."""
+    chosen = [r.model for r in runs.first]
+    first_runs = list(runs.first)
     figures: list[Figure] = []
     planes, notes = [], []
     for m, r in zip(chosen, first_runs):
@@ -156,7 +120,7 @@ def chapter4_figures(models: Sequence[Any], source: str = "the models file") -> 
         for direction in ("x", "y"):
             figures.append(_response_figure(f"4.1.{number}", r, "RUN1", direction))
             number += 1
-    second = run(third, 2)
+    second = runs.second
     for r in (first_runs[2], second):
         for direction in ("x", "y"):
             figures.append(_response_figure(f"4.1.{number}", r, "RUN2", direction))

@@ -19,8 +19,8 @@ One write is one **set**: ``thesis1-report.txt``, ``thesis1-results.json``, the 
 * **Modes**: a new file gets what ``open()`` gives (0666 less the umask, 0644 under umask 022);
   a replaced one keeps its mode.
 * **Bounded memory**: the JSON and the CSVs are written a block of rows at a time (orjson per
-  block); :func:`check_output_size` refuses, before anything runs, a file whose traces would
-  hold more than :data:`MAX_SAMPLE_VALUES` numbers.
+  block); :func:`thesis1.cli.limits.check_output_size` refuses, before anything runs, a file
+  whose traces would hold more than :data:`~thesis1.cli.limits.MAX_SAMPLE_VALUES` numbers.
 """
 
 from __future__ import annotations
@@ -40,13 +40,13 @@ import threading
 import time
 import unicodedata
 from pathlib import Path
-from typing import IO, Any, Callable, Iterable, Iterator, Sequence
+from typing import IO, Any, Callable, Iterator, Sequence
 
 from ..io import atomic_write, create_new
 
-__all__ = ["REPORT", "RESULTS", "MANIFEST", "MAX_SAMPLE_VALUES", "OutputError", "slug",
-           "run_stems", "atomic_write", "write_trace_csv", "write_outputs", "check_output_size",
-           "sample_values", "what_dir_holds"]
+__all__ = ["REPORT", "RESULTS", "MANIFEST", "OutputError", "slug",
+           "run_stems", "atomic_write", "write_trace_csv", "write_outputs",
+           "what_dir_holds"]
 
 REPORT = "thesis1-report.txt"
 RESULTS = "thesis1-results.json"
@@ -60,10 +60,6 @@ _SET_FILE = re.compile(r"(thesis1-report\.txt|thesis1-results\.json|"
 _LEGACY_TMP = re.compile(r"\.(thesis1-report\.txt|thesis1-results\.json|.+-run[12]\."
                          r"(csv|txt|html|svg|png))\.[^.]+\.tmp\Z")
 
-#: The largest number of trace values (RUN1 steps × n + RUN2 steps × (n + m), over every pole
-#: set of every model run at once) thesis1 accepts: 5·10⁷ numbers, 400 MB as float64.  The
-#: outputs are streamed, so a run peaks at about twice its traces (benchmarks/bench_memory.py).
-MAX_SAMPLE_VALUES = 50_000_000
 #: Longest stem, in UTF-8 bytes (a file name may have 255; the suffixes need ~20).
 _MAX_STEM_BYTES = 120
 #: Rows of a CSV are written in blocks of about this many numbers.
@@ -174,44 +170,6 @@ def write_trace_csv(resp: Any, f: IO[bytes]) -> None:
         else:                                     # inf and nan spelled as Python does
             f.write("".join(",".join(map(repr, row)) + "\n"
                             for row in block.tolist()).encode("ascii"))
-
-
-# -- how much a run would hold -----------------------------------------------------------------
-
-def sample_values(model: Any) -> tuple[int, int, int, int, int]:
-    """(values, RUN1 steps, RUN2 steps, n, m) of one model: ``values`` = (RUN1 steps × n +
-    RUN2 steps × (n + m)) × its pole sets — the numbers its traces hold."""
-    from ..stages import system_of
-
-    system = system_of(model)
-    n, m = system.A.shape[0], system.B.shape[1]
-    s1 = system.run1.steps if model.run1.steps is None else model.run1.steps
-    s2 = system.run2.steps if model.run2.steps is None else model.run2.steps
-    return (s1 * n + s2 * (n + m)) * len(model.pole_sets), s1, s2, n, m
-
-
-def check_output_size(models: Iterable[Any], path: str | None = None) -> None:
-    """Refuse (`ModelError`, exit 2) models whose traces would hold more than
-    :data:`MAX_SAMPLE_VALUES` numbers together — before anything runs or is written."""
-    from ..models import ModelError
-
-    total = 0
-    for model in models:
-        values, s1, s2, n, m = sample_values(model)
-        total += values
-        if total <= MAX_SAMPLE_VALUES:
-            continue
-        field = "run2.steps" if s2 * (n + m) >= s1 * n else "run1.steps"
-        if values > MAX_SAMPLE_VALUES:
-            sets = len(model.pole_sets)
-            what = (f"{s1} RUN1 steps × n = {n} + {s2} RUN2 steps × (n + m) = {n + m}"
-                    + (f", × {sets} pole sets" if sets > 1 else "")
-                    + f": {values:,} trace values")
-        else:
-            what = f"with this model the traces hold {total:,} values"
-        raise ModelError(f"{what}, more than the {MAX_SAMPLE_VALUES:,} one run may hold; "
-                         f"lower steps (raise dt) or run fewer models (--model)",
-                         path=path, model=model.name, field=field)
 
 
 # -- the set -----------------------------------------------------------------------------------

@@ -1,7 +1,7 @@
 """The JSON document of runs, written by orjson.
 
 ``{"thesis1": version, "file": source, "runs": [...]}``: one object per model and pole set, its
-stages' ``to_json()`` as they are — numpy arrays included (``OPT_SERIALIZE_NUMPY``), complex
+stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays included (``OPT_SERIALIZE_NUMPY``), complex
 numbers as ``[re, im]``.
 
 * **Layout**: compact (no spaces, no indentation), one trailing newline; ``jq .`` indents it.
@@ -22,6 +22,7 @@ import orjson
 
 from ..poles import complex_pair
 from ..stages import STAGE_NAMES, Run
+from .results import to_json
 
 __all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
            "iter_json", "write_json"]
@@ -49,7 +50,7 @@ def _default(o: Any) -> Any:
 
 
 def run_to_json(run: Run) -> dict[str, Any]:
-    """One run: the model, the pole set, ok, error, warnings and every stage's ``to_json()``."""
+    """One run: the model, the pole set, ok, error, warnings and every stage's JSON."""
     return {
         "model": run.model.name,
         "pole_set": run.pole_set,
@@ -57,7 +58,7 @@ def run_to_json(run: Run) -> dict[str, Any]:
         "ok": run.ok,
         "error": run.error,
         "warnings": run.warnings,
-        "stages": {name: run[name].to_json() for name in STAGE_NAMES if name in run},
+        "stages": {name: to_json(run[name]) for name in STAGE_NAMES if name in run},
     }
 
 

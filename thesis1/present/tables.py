@@ -1,6 +1,6 @@
 """The lines of every kind of section, written once for the text listing and the app.
 
-A stage result lists its :class:`~thesis1.stages.Section`\\ s; :func:`section_lines` turns one
+A stage result's sections (:class:`~thesis1.present.results.Section`); :func:`section_lines` turns one
 into lines of text according to its :class:`~thesis1.stages.Kind`.  The same table function
 serves both presenters; a :class:`Style` says which look:
 
@@ -23,9 +23,9 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from ..stages.base import Kind, Section
 from .format import (GAP, MIN_DECIMALS, cell_width, complex_text, eng, fit_decimals,
                      format_number, fortran_e, matrix_cells, printable, without_roundoff)
+from .results import Kind, Section
 
 __all__ = ["Style", "LISTING", "screen", "section_lines", "matrix_lines", "eigenvalue_lines",
            "mode_lines", "crate_lines", "coefficient_lines", "trace_lines", "text_lines",

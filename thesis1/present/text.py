@@ -15,8 +15,10 @@ from __future__ import annotations
 from typing import Iterable, Iterator, Sequence
 
 from ..models import INTER_PARAMETERS
-from ..stages import STAGE_NAMES, Kind, Run, Section
+from ..stages import STAGE_NAMES, Run
 from .format import pole_text, printable
+from .results import Kind, Section, sections
+from .results import stage_summary as _stage_summary
 from .tables import LISTING, section_lines
 
 __all__ = ["RULE", "format_section", "run_text", "iter_text", "text_report", "stage_summary"]
@@ -37,7 +39,7 @@ def format_section(section: Section, plots: bool = False) -> str:
 
 def stage_summary(run: Run, stage: str) -> str:
     """One line saying what ``stage`` of ``run`` found (or why it was not reached)."""
-    return printable(run.summary(stage))
+    return printable(_stage_summary(run, stage))
 
 
 def _parameters_block(model, poles) -> str:
@@ -76,7 +78,7 @@ def run_text(run: Run, plots: bool | None = None) -> str:
             continue
         out.append(f" [{stage}]")
         if model.numerical_output:
-            for section in run[stage].sections():
+            for section in sections(run[stage]):
                 out.append(format_section(section, draw))
         else:
             out.append(" " + stage_summary(run, stage))

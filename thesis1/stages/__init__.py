@@ -4,9 +4,10 @@ and OBS (the estimator of §2.1, after GAIN) when the model asks for an observer
 Each stage is a pure function named after its Fortran subroutine, in a module of the same name
 (``thesis1/stages/gain.py`` holds GAIN's result class and function).  It takes the immutable
 :class:`Context` (the model, its :class:`~thesis1.system.System`, the desired poles and the
-results of the stages before it) and returns a frozen result holding its named matrices;
-``sections()`` lists them under the Fortran's own headings for the presenters (text report,
-app), ``summary()`` says in one line what the stage found, ``to_json()`` gives plain data.
+results of the stages before it) and returns a frozen result holding its named matrices,
+numbers and notes (warnings, notes, verdicts) — data only.  The presenters turn each result
+type into sections under the Fortran's own headings, a one-line summary and JSON through one
+dispatch, :mod:`thesis1.present.results`.
 
 >>> from thesis1 import load_models, run
 >>> model = load_models("data/models.toml")[2]          # Model III
@@ -30,7 +31,7 @@ import numpy as np
 from ..system import System
 from .abmat import Abmat, abmat
 from .atra import Atra, atra
-from .base import Context, Kind, Role, Section, StageError
+from .base import Context, StageError
 from .coe import Coe, coe
 from .com import Com, com
 from .deig import Deig, deig
@@ -42,7 +43,7 @@ from .run2 import ClosedLoopResponse, Measures, SignalMeasures, SpecRow, run2
 from .seig import Seig, seig
 from .tmat import Tmat, tmat
 
-__all__ = ["Context", "Section", "Kind", "Role", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
+__all__ = ["Context", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
            "run", "run_all", "abmat", "eigen", "run1", "com", "tmat", "atra", "seig", "deig",
            "gain", "coe", "run2", "modes", "Abmat", "Eigen", "Mode", "Response", "Com", "Tmat",
            "Atra", "Seig", "Deig", "Gain", "Coe", "obs", "Obs", "stage_names", "APPLIES",
@@ -117,15 +118,6 @@ class Run:
     def label(self) -> str:
         return self.model.name if len(self.model.pole_sets) == 1 else \
             f"{self.model.name} (pole set {self.pole_set})"
-
-    def summary(self, stage: str) -> str:
-        """One line saying what a stage found (or why it was not reached)."""
-        if stage in self.skipped:
-            return f"{stage}: not run (the model asks for no observer)" if stage == "OBS" \
-                else f"{stage}: not run"
-        if stage not in self:
-            return f"{stage}: not reached" + (f" ({self.error})" if self.error else "")
-        return self[stage].summary()
 
 
 def system_of(model) -> System:

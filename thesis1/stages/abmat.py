@@ -4,13 +4,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from ..bearing import DampingCoefficients
 from ..system import System
-from .base import Context, Kind, Section, as_lists
+from .base import Context
 
 __all__ = ["Abmat", "abmat"]
 
@@ -46,28 +46,6 @@ class Abmat:
     @property
     def state_units(self) -> tuple[str, ...]:
         return self.system.state_units
-
-    def summary(self) -> str:
-        return (f"ABMAT: A is {self.A.shape[0]}×{self.A.shape[1]}, "
-                f"B is {self.B.shape[0]}×{self.B.shape[1]}")
-
-    def sections(self) -> list[Section]:
-        out = []
-        if self.damping is not None:
-            out.append(Section("DAMPING COEFFICIENTS", self.damping.as_dict(), Kind.COEFFICIENTS))
-        out.append(Section("DYNAMIC MATRIX", self.A))
-        out.append(Section("INPUT MATRIX", self.B))
-        if self.C is not None:
-            out.append(Section("OUTPUT MATRIX", self.C))
-        return out
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"A": as_lists(self.A), "B": as_lists(self.B)}
-        if self.C is not None:
-            d["C"] = as_lists(self.C)
-        if self.damping is not None:
-            d["damping"] = self.damping.as_dict()
-        return d
 
 
 def abmat(ctx: Context) -> Abmat:

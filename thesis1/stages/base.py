@@ -1,10 +1,10 @@
-"""What every stage shares: the :class:`Context` it reads, the typed :class:`Section` it returns
-for the presenters, and :class:`StageError`."""
+"""What every stage shares: the :class:`Context` it reads, :class:`StageError`, and
+:class:`PoleCheck` (the status of a stage that checks placed poles).  What the presenters make
+of a result (its sections, summary, JSON) is :mod:`thesis1.present.results`'s business."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import StrEnum
 from types import MappingProxyType
 from typing import Any, Mapping, TypeVar
 
@@ -13,52 +13,11 @@ import numpy as np
 from ..poles import correct_digits
 from ..system import System
 
-__all__ = ["Context", "Section", "Kind", "Role", "StageError", "as_lists", "PoleCheck"]
+__all__ = ["Context", "StageError", "as_lists", "PoleCheck"]
 
 
 class StageError(RuntimeError):
     """A stage cannot go on (e.g. B̂ singular); the run stops there with this message."""
-
-
-class Kind(StrEnum):
-    """What a section's value is, so a presenter knows how to draw it."""
-
-    MATRIX = "matrix"              # 2-D array
-    EIGENVALUES = "eigenvalues"    # complex list, THESIS1's EIGENVALUE NO / RE / IM table
-    MODES = "modes"                # list of eigen.Mode
-    TRACE = "trace"                # a run1.Response
-    CRATE = "crate"                # canonical.Crate
-    COEFFICIENTS = "coefficients"  # the damping coefficients, name → number
-    SPLANE = "splane"              # poles.SPlane: open-loop, desired and achieved poles
-    TEXT = "text"                  # a sentence
-
-
-class Role(StrEnum):
-    """What a section means to the reader: the app colours and the text report marks by it."""
-
-    CONTENT = "content"            # numbers under a Fortran heading
-    VERDICT = "verdict"            # a check's answer (COE); ``Section.ok`` says passed or not
-    WARNING = "warning"            # digits lost, overflow, coarse sampling …
-    NOTE = "note"                  # what the method wants the user to know
-
-
-@dataclass(frozen=True)
-class Section:
-    """One printed block of a stage: the Fortran heading and what is under it."""
-
-    heading: str
-    value: Any
-    kind: Kind = Kind.MATRIX
-    role: Role = Role.CONTENT
-    ok: bool | None = None
-
-    @classmethod
-    def warning(cls, text: str) -> "Section":
-        return cls("WARNING", text, Kind.TEXT, Role.WARNING)
-
-    @classmethod
-    def note(cls, text: str) -> "Section":
-        return cls("NOTE", text, Kind.TEXT, Role.NOTE)
 
 
 R = TypeVar("R")

@@ -4,14 +4,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
-from ..poles import (POLE_WARNING, SPlane, Stability, complex_pair, correct_digits, match_poles,
-                     placement_status, placement_verdict, pole_text, sort_eigenvalues,
-                     stability, unstabilisable)
-from .base import Context, Kind, PoleCheck, Role, Section, as_lists
+from ..poles import (POLE_WARNING, Stability, correct_digits, match_poles, placement_status,
+                     placement_verdict, pole_text, sort_eigenvalues, stability, unstabilisable)
+from .base import Context, PoleCheck
 from .com import Com, accuracy_hint
 from .deig import Deig
 from .gain import Gain
@@ -57,46 +56,6 @@ class Coe(PoleCheck):
         return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
                                  self.pole_errors, self.unreachable,
                                  "(A, B) is not controllable there") + stay
-
-    def summary(self) -> str:
-        return f"COE: {self.verdict}"
-
-    def sections(self) -> list[Section]:
-        out = [Section("CLOSED LOOP MATRIX AFTER FEEDBACK(A+BK)", self.A_closed),
-               Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
-               Section("WHICH ARE SAME AS DESIRED ONES ?", self.verdict, Kind.TEXT,
-                       Role.VERDICT, ok=self.status == "ok")]
-        if self.closed_loop_stability is not None:
-            out.append(Section("STABILITY", "closed loop: " + self.closed_loop_stability.text(),
-                               Kind.TEXT))
-        if len(self.uncontrollable):
-            out.append(Section("UNCONTROLLABLE EIGENVALUES (UNMOVED)", self.uncontrollable,
-                               Kind.EIGENVALUES))
-        if self.k_r is not None:
-            out.append(Section("REFERENCE GAIN k_r", self.k_r))
-        if self.open_loop is not None:
-            out.append(Section("S-PLANE", SPlane.of(self.open_loop, self.desired,
-                                                    self.eigenvalues), Kind.SPLANE))
-        return out + [Section.warning(w) for w in self.warnings]
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"A_closed": as_lists(self.A_closed),
-                             "eigenvalues": [complex_pair(z) for z in self.eigenvalues],
-                             "desired": [complex_pair(z) for z in self.desired],
-                             "matched": [complex_pair(z) for z in self.matched],
-                             "pole_errors": self.pole_errors.tolist(),
-                             "max_pole_error": self.max_pole_error, "digits": self.digits,
-                             "status": self.status, "verdict": self.verdict,
-                             "stability": self.stability}
-        if len(self.uncontrollable):
-            d["uncontrollable_eigenvalues"] = [complex_pair(z) for z in self.uncontrollable]
-        if self.unreachable:
-            d["unreachable"] = [complex_pair(z) for z in self.unreachable]
-        if self.unstabilisable:
-            d["unstabilisable"] = [complex_pair(z) for z in self.unstabilisable]
-        if self.k_r is not None:
-            d["k_r"] = as_lists(self.k_r)
-        return d
 
 
 def reference_gain(A_closed: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray | None:

@@ -5,13 +5,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from .. import canonical
-from ..poles import (CONDITION_WARNING, complex_pair, digits_at_risk, pole_text)
-from .base import Context, Kind, Section, as_lists
+from ..poles import CONDITION_WARNING, digits_at_risk
+from .base import Context
 
 __all__ = ["Com", "com", "ROBUST_HINT", "BLOCKS_HINT", "companion_method", "accuracy_hint"]
 
@@ -44,36 +44,6 @@ class Com:
     @property
     def controllable(self) -> bool:
         return self.rank == self.Q.shape[0]
-
-    def summary(self) -> str:
-        s = f"COM: controllability indices ({', '.join(map(str, self.indices))}), rank {self.rank}"
-        if not self.controllable:
-            s += (f" — partially controllable; uncontrollable: "
-                  f"{pole_text(self.uncontrollable_eigenvalues)}")
-        return s
-
-    def sections(self) -> list[Section]:
-        out = [Section("CONTROLLABILITY MATRIX (B,BA,..(B1,B2)", self.Q),
-               Section(f"CRATE SEARCH BY {self.crate.selection.upper()}", self.crate, Kind.CRATE),
-               Section("SELECTED CONTROLLABILITY MATRIX", self.P)]
-        if not self.controllable:
-            n = self.Q.shape[0]
-            out.append(Section("PARTIALLY CONTROLLABLE",
-                               f"only {self.rank} of {n} states are controllable; "
-                               f"these eigenvalues cannot be moved:", Kind.TEXT))
-            out.append(Section("UNCONTROLLABLE EIGENVALUES", self.uncontrollable_eigenvalues,
-                               Kind.EIGENVALUES))
-        return out + [Section.warning(w) for w in self.warnings]
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"Q": as_lists(self.Q), "indices": list(self.indices),
-                             "rank": self.rank, "selection": self.crate.selection,
-                             "crate": [list(r) for r in self.crate.cells], "P": as_lists(self.P),
-                             "condition_P": self.condition_P}
-        if not self.controllable:
-            d["uncontrollable_eigenvalues"] = [complex_pair(z)
-                                               for z in self.uncontrollable_eigenvalues]
-        return d
 
 
 def companion_method(ctx: Context) -> bool:

@@ -4,18 +4,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar, Sequence
+from typing import ClassVar, Sequence
 
 import numpy as np
 
-from ..poles import SPlane, Stability, complex_pair, pole_text, sort_order, stability
-from .base import Context, Kind, Section
+from ..poles import Stability, sort_order, stability
+from .base import Context
 
 __all__ = ["Mode", "Eigen", "eigen", "modes"]
-
-
-def _finite(v: float) -> float | None:
-    return None if math.isinf(v) or math.isnan(v) else v
 
 
 @dataclass(frozen=True)
@@ -28,11 +24,6 @@ class Mode:
     time_constant: float
     settling_time: float
     direction: str
-
-    def to_json(self) -> dict[str, Any]:
-        return {"eigenvalue": complex_pair(self.eigenvalue), "wn": self.natural_frequency,
-                "zeta": _finite(self.damping_ratio), "time_constant": _finite(self.time_constant),
-                "settling_time": _finite(self.settling_time), "direction": self.direction}
 
 
 def modes(A: np.ndarray, directions: Sequence[str]) -> list[Mode]:
@@ -87,27 +78,6 @@ class Eigen:
     def stable(self) -> bool:
         """Asymptotically stable (a rigid-body double zero is not)."""
         return self.stability == "asymptotically stable"
-
-    def stability_text(self) -> str:
-        return self.open_loop_stability.text()
-
-    def summary(self) -> str:
-        st = ", ".join(f"{k}: {'inf' if math.isinf(v) else format(v, '.4g')} s"
-                       for k, v in self.settling_times.items())
-        tail = f"; 2 % settling {st}" if self.stable else ""
-        return f"EIGEN: {pole_text(self.eigenvalues)} — {self.stability_text()}{tail}"
-
-    def sections(self) -> list[Section]:
-        return [Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
-                Section("STABILITY", "open loop: " + self.stability_text(), Kind.TEXT),
-                Section("MODES", list(self.modes), Kind.MODES),
-                Section("S-PLANE", SPlane.of(open_loop=self.eigenvalues), Kind.SPLANE)]
-
-    def to_json(self) -> dict[str, Any]:
-        return {"eigenvalues": [complex_pair(z) for z in self.eigenvalues],
-                "modes": [m.to_json() for m in self.modes],
-                "settling_times": {k: _finite(v) for k, v in self.settling_times.items()},
-                "stable": self.stable, "stability": self.stability}
 
 
 def eigen(ctx: Context) -> Eigen:

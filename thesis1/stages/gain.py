@@ -4,13 +4,13 @@ method of chapter 2 (:mod:`thesis1.placement`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from .. import canonical
 from ..placement import PlacementError, place
-from .base import Context, Section, StageError, as_lists
+from .base import Context, StageError
 from .com import Com
 from .deig import Deig
 from .seig import Seig
@@ -37,36 +37,6 @@ class Gain:
     def K_lecture(self) -> np.ndarray:
         """K in the lecture's sign, u = −K x (the negative of the thesis's K)."""
         return -self.K
-
-    def summary(self) -> str:
-        return "GAIN: K = " + "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]"
-                                        for row in self.K)
-
-    def sections(self) -> list[Section]:
-        out = [Section("DIFFERENCE OF EIGEN VALUES", self.difference),
-               Section("GAIN MATRIX", self.K_hat),
-               Section("TRANSFORMED GAIN MATRIX", self.K)]
-        if self.convention == "lecture":
-            out.append(Section("GAIN IN THE LECTURE'S SIGN (u = -K x)", self.K_lecture))
-        sign = ("sign convention: u = K x + v (eq. 2.69), closed loop A + B K"
-                + ("; the lecture writes u = −K x, with −K" if self.convention == "lecture"
-                   else ""))
-        out.append(Section.note(sign))
-        if self.B_m_identity:
-            out.append(Section.note("B̂ₘ, the rows k_i of B̂, is the identity here, so "
-                                    "K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) is A*ₘ − Âₘ itself: the DIFFERENCE "
-                                    "and the GAIN MATRIX are the same (eq. 2.74)"))
-        return out + [Section.note(n) for n in self.notes]
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"difference": as_lists(self.difference),
-                             "K_hat": as_lists(self.K_hat), "K": as_lists(self.K),
-                             "method": self.method}
-        if self.convention == "lecture":
-            d["K_lecture"] = as_lists(self.K_lecture)
-        if self.notes:
-            d["notes"] = list(self.notes)
-        return d
 
 
 def gain(ctx: Context) -> Gain:

@@ -44,10 +44,10 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
-from ..poles import (CONDITION_WARNING, POLE_WARNING, complex_pair, correct_digits,
-                     digits_at_risk, match_poles, placement_status, placement_verdict, pole_text,
-                     sort_eigenvalues, split_requested, unstabilisable)
-from .base import Context, Kind, PoleCheck, Role, Section, StageError, as_lists
+from ..poles import (CONDITION_WARNING, POLE_WARNING, correct_digits, digits_at_risk, match_poles,
+                     placement_status, placement_verdict, pole_text, sort_eigenvalues,
+                     split_requested, unstabilisable)
+from .base import Context, PoleCheck, StageError
 from .com import Com
 from .deig import Deig
 from .gain import Gain
@@ -168,6 +168,16 @@ class Obs(PoleCheck):
                                  "(A, C) is not observable there") + stay
 
     @property
+    def observer_ok(self) -> bool:
+        """A − L C has the observer's poles to the warning threshold, and the error decays."""
+        return placement_status(self.max_pole_error) == "ok" and not self.undetectable
+
+    @property
+    def separation_ok(self) -> bool:
+        """The 2n loop has the poles of A + B K and A − L C to the warning threshold."""
+        return placement_status(self.combined_max_error) == "ok"
+
+    @property
     def separation_verdict(self) -> str:
         """The answer for the 2n closed loop."""
         st = placement_status(self.combined_max_error)
@@ -181,85 +191,6 @@ class Obs(PoleCheck):
                 f"the loop with the observer has the poles of A + B K and A − L C to only "
                 f"{correct_digits(e)} digits")
         return f"{head}: largest relative error {e:.1e}"
-
-    def summary(self) -> str:
-        L = "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]" for row in self.L)
-        s = (f"OBS: observability indices ({', '.join(map(str, self.indices))}), rank "
-             f"{self.rank}; L = {L}; {self.verdict}")
-        if not self.observable:
-            s += f"; unobservable: {pole_text(self.unobservable)}"
-        return s
-
-    def sections(self) -> list[Section]:
-        d = self.design
-        n = self.L.shape[0]
-        out = [Section("OBSERVER POLES", f"{self.source}: {pole_text(self.requested)}",
-                       Kind.TEXT),
-               Section("OBSERVABILITY MATRIX (C',A'C',..(C1',C2')", self.Q),
-               Section(f"CRATE SEARCH BY {self.crate.selection.upper()} ON (A',C') "
-                       f"(b_i = c_i')", self.crate, Kind.CRATE),
-               Section("SELECTED OBSERVABILITY MATRIX", d.P)]
-        if not self.observable:
-            out.append(Section("PARTIALLY OBSERVABLE",
-                               f"only {self.rank} of {n} states are observable from y = C x; "
-                               f"these eigenvalues cannot be moved by any L (the estimation "
-                               f"error keeps them):", Kind.TEXT))
-            out.append(Section("UNOBSERVABLE EIGENVALUES", self.unobservable, Kind.EIGENVALUES))
-        out += [Section("T-MATRIX OF (A',C')", d.transformation.T),
-                Section("A'-TFORMED MATRIX (T*A'*TINV)", d.A_hat),
-                Section("B'-TFORMED MATRIX (T*C')", d.B_hat),
-                Section("DESIRED OBSERVER MATRIX", d.desired),
-                Section("DIFFERENCE OF EIGEN VALUES", d.difference),
-                Section("GAIN MATRIX OF (A',C')", d.K_hat),
-                Section("OBSERVER GAIN MATRIX L = -(KHAT*T)'", self.L),
-                Section("OBSERVER MATRIX (A-LC)", self.A_observer),
-                Section("EIGEN SOLUTION", self.eigenvalues, Kind.EIGENVALUES),
-                Section("WHICH ARE SAME AS DESIRED OBSERVER POLES ?", self.verdict, Kind.TEXT,
-                        Role.VERDICT,
-                        ok=(placement_status(self.max_pole_error) == "ok"
-                            and not self.undetectable)),
-                Section("CLOSED LOOP WITH OBSERVER (X,XHAT): [A BK; LC A+BK-LC]", self.combined),
-                Section("IN (X,E), E = X-XHAT: [A+BK -BK; 0 A-LC]", self.combined_xe),
-                Section("EIGEN SOLUTION (2N)", self.combined_eigenvalues, Kind.EIGENVALUES),
-                Section("WHICH ARE THOSE OF A+BK AND A-LC ?", self.separation_verdict,
-                        Kind.TEXT, Role.VERDICT,
-                        ok=placement_status(self.combined_max_error) == "ok")]
-        return out + [Section.note(t) for t in self.notes] + \
-            [Section.warning(w) for w in self.warnings]
-
-    def to_json(self) -> dict[str, Any]:
-        d = self.design
-        out: dict[str, Any] = {
-            "L": as_lists(self.L), "A_observer": as_lists(self.A_observer),
-            "eigenvalues": [complex_pair(z) for z in self.eigenvalues],
-            "requested": [complex_pair(z) for z in self.requested], "source": self.source,
-            "desired": [complex_pair(z) for z in self.desired],
-            "matched": [complex_pair(z) for z in self.matched],
-            "pole_errors": self.pole_errors.tolist(), "max_pole_error": self.max_pole_error,
-            "digits": self.digits, "status": self.status, "verdict": self.verdict,
-            "indices": list(self.indices), "rank": self.rank, "observable": self.observable,
-            "selection": self.crate.selection, "crate": [list(r) for r in self.crate.cells],
-            "Q": as_lists(self.Q), "P": as_lists(d.P), "T": as_lists(d.transformation.T),
-            "condition_T": self.condition_T, "A_hat": as_lists(d.A_hat),
-            "B_hat": as_lists(d.B_hat), "desired_matrix": as_lists(d.desired),
-            "difference": as_lists(d.difference), "K_hat": as_lists(d.K_hat),
-            "combined": as_lists(self.combined), "combined_xe": as_lists(self.combined_xe),
-            "block_residual": self.block_residual, "direct_error": self.direct_error,
-            "combined_eigenvalues": [complex_pair(z) for z in self.combined_eigenvalues],
-            "combined_expected": [complex_pair(z) for z in self.combined_expected],
-            "combined_max_error": self.combined_max_error,
-            "separation_verdict": self.separation_verdict}
-        if not self.observable:
-            out["unobservable_eigenvalues"] = [complex_pair(z) for z in self.unobservable]
-        if self.unreachable:
-            out["unreachable"] = [complex_pair(z) for z in self.unreachable]
-        if self.undetectable:
-            out["undetectable"] = [complex_pair(z) for z in self.undetectable]
-        if self.notes:
-            out["notes"] = list(self.notes)
-        if self.warnings:
-            out["warnings"] = list(self.warnings)
-        return out
 
 
 def observer_poles_of(ctx: Context) -> tuple[tuple[complex, ...], str]:

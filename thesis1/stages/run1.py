@@ -5,14 +5,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from ..poles import complex_text
 from ..simulate import Trajectory, expm_condition, propagate
 from ..system import RunPlan
-from .base import Context, Kind, Section
+from .base import Context
 
 __all__ = ["Response", "run1", "run_plan", "overflow_warning", "sampling_warning",
            "slowest_settling", "SAMPLING_LIMIT"]
@@ -56,33 +55,6 @@ class Response:
         if self.u is None:
             return None
         return np.max(np.abs(self.u), axis=0) if len(self.u) else np.zeros(self.u.shape[1])
-
-    def summary(self) -> str:
-        tail = ""
-        if self.u is not None:
-            tail = "; peak |u| " + ", ".join(f"{v:.4g}" for v in self.u_peak)
-        over = f"; OVERFLOW at t = {self.trajectory.overflow_at:g} s" \
-            if self.trajectory.overflow_at is not None else ""
-        return (f"{self.name}: {len(self.t)} samples, dt = {self.dt:g} s, x0 = "
-                f"({', '.join(f'{v:.4g}' for v in self.x0)}){tail}{over}")
-
-    def sections(self) -> list[Section]:
-        return [Section(self.heading, self, Kind.TRACE)] + [Section.warning(w)
-                                                           for w in self.warnings]
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"dt": self.dt, "steps": self.steps, "x0": self.x0,
-                             "t": self.t, "x": self.x,
-                             "overflow_at": self.trajectory.overflow_at}
-        if self.u is not None:
-            d["u_peak"] = self.u_peak
-            d["u"] = self.u
-        if self.reference is not None:
-            d["reference"] = self.reference
-            d["y"] = self.y
-        if self.warnings:
-            d["warnings"] = list(self.warnings)
-        return d
 
 
 def run_plan(ctx: Context, closed: bool) -> RunPlan:

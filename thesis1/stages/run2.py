@@ -25,7 +25,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..simulate import Trajectory, propagate
-from .base import Context, Kind, Section, StageError
+from ..specs import overshoot_of_damping, rise_time_factor, settling_time_of
+from .base import Context, StageError
 from .coe import Coe
 from .gain import Gain
 from .run1 import (Response, conditioning_warning, overflow_warning, run_plan, sampling_warning,
@@ -83,13 +84,6 @@ class SignalMeasures:
     def step(self) -> bool:
         """Whether the signal makes a change (overshoot and rise time are defined)."""
         return self.overshoot is not None
-
-    def to_json(self) -> dict[str, Any]:
-        return {"label": self.label, "unit": self.unit, "initial": self.initial,
-                "final": self.final, "target": self.target, "overshoot": self.overshoot,
-                "peak_time": self.peak_time, "rise_time": self.rise_time,
-                "settling_time": self.settling_time,
-                "steady_state_error": self.steady_state_error}
 
 
 def _crossing(t: np.ndarray, p: np.ndarray, level: float) -> float | None:
@@ -197,23 +191,16 @@ class SpecRow:
     signal: str
     met: bool | None
 
-    def to_json(self) -> dict[str, Any]:
-        return {"quantity": self.quantity, "unit": self.unit, "spec": self.spec,
-                "given": self.given, "achieved": self.achieved, "signal": self.signal,
-                "met": self.met}
-
 
 def spec_rows(specs: Any, signals: Sequence[SignalMeasures]) -> tuple[SpecRow, ...]:
     """Overshoot, settling time and rise time: specified (or implied by ζ, ωn) and achieved.
 
     The implied figures are the second-order ones: OS = exp(−πζ/√(1 − ζ²)), t_s = 4/(ζωn)
-    (2 %), t_r = τ_r(ζ)/ωn (10–90 %, :func:`thesis1.model.schema.rise_time_factor`).
+    (2 %), t_r = τ_r(ζ)/ωn (10–90 %, :func:`thesis1.specs.rise_time_factor`).
     """
-    from ..model.schema import rise_time_factor
-
     zeta, wn = specs.damping, specs.natural_frequency
-    implied = {"overshoot": math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta)),
-               "settling_time": 4.0 / (zeta * wn),
+    implied = {"overshoot": overshoot_of_damping(zeta),
+               "settling_time": settling_time_of(zeta, wn),
                "rise_time": rise_time_factor(zeta) / wn}
     steps = [s for s in signals if s.step]
     rows = []
@@ -269,52 +256,6 @@ class Measures:
     specs: tuple[SpecRow, ...] = ()
     notes: tuple[str, ...] = ()
 
-    def table(self) -> str:
-        """The measures as lines of text (the RUN2 section)."""
-        head = (f" {'signal':<10} {'initial':>11} {'final':>11} {'overshoot':>10} "
-                f"{'rise 10-90%':>12} {'settling 2%':>12} {'ss error':>11}")
-        lines = [f" of the {self.of}:", head]
-        for s in self.signals:
-            name = f"{s.label} {s.unit}".strip()
-            lines.append(f" {name:<10} {s.initial:>11.4g} {_fmt(s.final):>11} "
-                         f"{_fmt(s.overshoot, percent=True):>10} "
-                         f"{_fmt(s.rise_time, 's'):>12} {_fmt(s.settling_time, 's'):>12} "
-                         f"{_fmt(s.steady_state_error):>11}")
-        if self.u_peak:
-            lines.append(" peak |u|: " + ", ".join(
-                f"u{i + 1} = {v:.6g}" + (f" {u}" if u else "")
-                for i, (v, u) in enumerate(zip(self.u_peak, self.input_units))))
-        if self.estimate_settling is not None:
-            lines.append(f" estimation error ‖x − x̂‖ within 2 % of its peak from t = "
-                         f"{_fmt(self.estimate_settling, 's')}")
-        lines += [f" ({n})" for n in self.notes]
-        return "\n".join(lines)
-
-    def spec_table(self) -> str:
-        """Specification against achieved, one row per quantity."""
-        lines = [f" {'':<14} {'specified':>14} {'achieved':>14}  signal   met"]
-        for r in self.specs:
-            pct = r.quantity == "overshoot"
-            spec = _fmt(r.spec, r.unit, pct) + ("" if r.given else " *")
-            met = "-" if r.met is None else ("yes" if r.met else "NO")
-            lines.append(f" {r.quantity:<14} {spec:>14} {_fmt(r.achieved, r.unit, pct):>14}  "
-                         f"{r.signal:<8} {met}")
-        if any(not r.given for r in self.specs):
-            lines.append(" * implied by ζ and ωn (second-order formulas), not specified")
-        return "\n".join(lines)
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"of": self.of, "signals": [s.to_json() for s in self.signals],
-                             "u_peak": list(self.u_peak), "input_units": list(self.input_units),
-                             "t_end": self.t_end}
-        if self.estimate_settling is not None:
-            d["estimate_settling"] = self.estimate_settling
-        if self.specs:
-            d["specs"] = [r.to_json() for r in self.specs]
-        if self.notes:
-            d["notes"] = list(self.notes)
-        return d
-
 
 @dataclass(frozen=True)
 class ClosedLoopResponse(Response):
@@ -339,48 +280,6 @@ class ClosedLoopResponse(Response):
                         dt=self.dt, steps=self.steps,
                         state_labels=tuple(f"e({lab})" for lab in self.state_labels),
                         state_units=self.state_units, settling_time=self.settling_time)
-
-    def error_text(self) -> str:
-        e = self.estimation_error
-        norms = np.linalg.norm(e, axis=1) if e is not None and len(e) else np.zeros(0)
-        if not len(norms):
-            return "no samples"
-        if float(norms.max()) == 0.0:
-            return "‖x − x̂‖ = 0 throughout: x(0) = x̂(0) and the estimate never departs"
-        k = int(np.argmax(norms))
-        return (f"‖x − x̂‖ (over all states, each in its unit) = {norms[0]:.4g} at t = 0 "
-                f"(x̂(0) = 0), peak {norms[k]:.4g} at "
-                f"t = {self.t[k]:.4g} s, {norms[-1]:.4g} at t = {self.t[-1]:.4g} s "
-                f"({norms[-1] / norms[k]:.2e} of the peak)")
-
-    def summary(self) -> str:
-        s = super().summary()
-        if self.estimation_error is not None:
-            s += "; estimate: " + self.error_text()
-        return s
-
-    def sections(self) -> list[Section]:
-        out = [Section(self.heading, self, Kind.TRACE)]
-        er = self.error_response()
-        if er is not None:
-            out.append(Section("ESTIMATION ERROR X-XHAT (XHAT(0) = 0)", er, Kind.TRACE))
-            out.append(Section("ESTIMATION ERROR", self.error_text(), Kind.TEXT))
-        if self.measures is not None:
-            out.append(Section("STEP MEASURES", self.measures.table(), Kind.TEXT))
-            if self.measures.specs:
-                out.append(Section("SPECIFICATIONS AGAINST ACHIEVED",
-                                   self.measures.spec_table(), Kind.TEXT))
-        return out + [Section.warning(w) for w in self.warnings]
-
-    def to_json(self) -> dict[str, Any]:
-        d = super().to_json()
-        if self.estimation_error is not None:
-            d["x_hat"] = self.x_hat
-            d["estimation_error"] = self.estimation_error
-            d["estimation_error_norm"] = np.linalg.norm(self.estimation_error, axis=1)
-        if self.measures is not None:
-            d["measures"] = self.measures.to_json()
-        return d
 
 
 def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,

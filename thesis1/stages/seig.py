@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from .. import canonical
 from .atra import Atra
-from .base import Context, Section, as_lists
+from .base import Context
 from .com import Com
 
 __all__ = ["Seig", "seig"]
@@ -24,17 +24,6 @@ class Seig:
     rows: tuple[int, ...]
     A_rows: np.ndarray
     B_rows: np.ndarray
-
-    def summary(self) -> str:
-        return f"SEIG: rows k = ({', '.join(map(str, self.rows))}) of Â and B̂"
-
-    def sections(self) -> list[Section]:
-        return [Section("COEFF. OF CHARACTERISTIC MATRIX(SYSTEM)", self.A_rows),
-                Section("INPUT B-MATRIX OF SYSTEM", self.B_rows)]
-
-    def to_json(self) -> dict[str, Any]:
-        return {"rows": list(self.rows), "A_rows": as_lists(self.A_rows),
-                "B_rows": as_lists(self.B_rows)}
 
 
 def seig(ctx: Context) -> Seig:

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
 from .. import canonical
 from ..poles import CONDITION_WARNING, digits_at_risk
-from .base import Context, Section, as_lists
+from .base import Context
 from .com import Com, accuracy_hint, companion_method
 
 __all__ = ["Tmat", "tmat"]
@@ -26,18 +26,6 @@ class Tmat:
     T: np.ndarray
     condition_T: float
     warnings: tuple[str, ...] = ()
-
-    def summary(self) -> str:
-        return f"TMAT: T is {self.T.shape[0]}×{self.T.shape[1]}, cond(T) = {self.condition_T:.3g}"
-
-    def sections(self) -> list[Section]:
-        return [Section("INVERSE MATRIX", self.P_inverse),
-                Section("TRANSPOSE MATRIX", self.e),
-                Section("T-MATRIX", self.T)] + [Section.warning(w) for w in self.warnings]
-
-    def to_json(self) -> dict[str, Any]:
-        return {"P_inverse": as_lists(self.P_inverse), "e": as_lists(self.e),
-                "T": as_lists(self.T), "condition_T": self.condition_T}
 
 
 def tmat(ctx: Context) -> Tmat:

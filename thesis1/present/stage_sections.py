@@ -1,0 +1,422 @@
+"""The sections and the one-line summary of every stage result, under THESIS1's headings.
+
+One function pair per result type, registered with :func:`thesis1.present.results.sections`
+and :func:`~thesis1.present.results.summary`; the results themselves hold numbers, arrays and
+their notes only.  RUN2's STEP MEASURES and SPECIFICATIONS AGAINST ACHIEVED tables are written
+here too (:func:`measures_table`, :func:`spec_table`), and DEIG's POLES FROM SPECIFICATIONS
+(:func:`specs_formulas`).
+
+Nothing here computes a result: every figure shown was computed by the stage.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..poles import SPlane, pole_text
+from ..specs import rise_time_factor
+from ..stages.abmat import Abmat
+from ..stages.atra import Atra
+from ..stages.coe import Coe
+from ..stages.com import Com
+from ..stages.deig import Deig
+from ..stages.eigen import Eigen
+from ..stages.gain import Gain
+from ..stages.obs import Obs
+from ..stages.run1 import Response
+from ..stages.run2 import ClosedLoopResponse, Measures
+from ..stages.seig import Seig
+from ..stages.tmat import Tmat
+from .results import Kind, Role, Section, sections, summary
+
+__all__ = ["measures_table", "spec_table", "specs_formulas", "form_text", "error_text",
+           "measure_text", "MEASURES_WIDTH"]
+
+
+# -- ABMAT … SEIG --------------------------------------------------------------------------
+
+@summary.register
+def _(r: Abmat) -> str:
+    return (f"ABMAT: A is {r.A.shape[0]}×{r.A.shape[1]}, "
+            f"B is {r.B.shape[0]}×{r.B.shape[1]}")
+
+
+@sections.register
+def _(r: Abmat) -> list[Section]:
+    out = []
+    if r.damping is not None:
+        out.append(Section("DAMPING COEFFICIENTS", r.damping.as_dict(), Kind.COEFFICIENTS))
+    out.append(Section("DYNAMIC MATRIX", r.A))
+    out.append(Section("INPUT MATRIX", r.B))
+    if r.C is not None:
+        out.append(Section("OUTPUT MATRIX", r.C))
+    return out
+
+
+@summary.register
+def _(r: Eigen) -> str:
+    st = ", ".join(f"{k}: {'inf' if math.isinf(v) else format(v, '.4g')} s"
+                   for k, v in r.settling_times.items())
+    tail = f"; 2 % settling {st}" if r.stable else ""
+    return f"EIGEN: {pole_text(r.eigenvalues)} — {r.open_loop_stability.text()}{tail}"
+
+
+@sections.register
+def _(r: Eigen) -> list[Section]:
+    return [Section("EIGEN SOLUTION", r.eigenvalues, Kind.EIGENVALUES),
+            Section("STABILITY", "open loop: " + r.open_loop_stability.text(), Kind.TEXT),
+            Section("MODES", list(r.modes), Kind.MODES),
+            Section("S-PLANE", SPlane.of(open_loop=r.eigenvalues), Kind.SPLANE)]
+
+
+@summary.register
+def _(r: Com) -> str:
+    s = f"COM: controllability indices ({', '.join(map(str, r.indices))}), rank {r.rank}"
+    if not r.controllable:
+        s += (f" — partially controllable; uncontrollable: "
+              f"{pole_text(r.uncontrollable_eigenvalues)}")
+    return s
+
+
+@sections.register
+def _(r: Com) -> list[Section]:
+    out = [Section("CONTROLLABILITY MATRIX (B,BA,..(B1,B2)", r.Q),
+           Section(f"CRATE SEARCH BY {r.crate.selection.upper()}", r.crate, Kind.CRATE),
+           Section("SELECTED CONTROLLABILITY MATRIX", r.P)]
+    if not r.controllable:
+        n = r.Q.shape[0]
+        out.append(Section("PARTIALLY CONTROLLABLE",
+                           f"only {r.rank} of {n} states are controllable; "
+                           f"these eigenvalues cannot be moved:", Kind.TEXT))
+        out.append(Section("UNCONTROLLABLE EIGENVALUES", r.uncontrollable_eigenvalues,
+                           Kind.EIGENVALUES))
+    return out + [Section.warning(w) for w in r.warnings]
+
+
+@summary.register
+def _(r: Tmat) -> str:
+    return f"TMAT: T is {r.T.shape[0]}×{r.T.shape[1]}, cond(T) = {r.condition_T:.3g}"
+
+
+@sections.register
+def _(r: Tmat) -> list[Section]:
+    return [Section("INVERSE MATRIX", r.P_inverse),
+            Section("TRANSPOSE MATRIX", r.e),
+            Section("T-MATRIX", r.T)] + [Section.warning(w) for w in r.warnings]
+
+
+@summary.register
+def _(r: Atra) -> str:
+    return "ATRA: Â = T A T⁻¹ and B̂ = T B in companion form"
+
+
+@sections.register
+def _(r: Atra) -> list[Section]:
+    return [Section("A-TFORMED MATRIX (A*T*AINV)", r.A_hat),
+            Section("B-TFORMED MATRIX", r.B_hat)]
+
+
+@summary.register
+def _(r: Seig) -> str:
+    return f"SEIG: rows k = ({', '.join(map(str, r.rows))}) of Â and B̂"
+
+
+@sections.register
+def _(r: Seig) -> list[Section]:
+    return [Section("COEFF. OF CHARACTERISTIC MATRIX(SYSTEM)", r.A_rows),
+            Section("INPUT B-MATRIX OF SYSTEM", r.B_rows)]
+
+
+# -- DEIG ----------------------------------------------------------------------------------
+
+def form_text(r: Deig) -> str:
+    """The desired form DEIG used: one companion matrix, or the blocks and their poles."""
+    if r.form == "companion":
+        return (f"desired form: companion — one companion matrix of degree "
+                f"{len(r.poles)} (eq. 2.71)")
+    blocks = " | ".join(pole_text(b) for b in r.partition)
+    return (f"desired form: blocks {r.sizes} — one companion block per controllability "
+            f"index, poles dealt out by modulus: {blocks}"
+            + (f" ({r.note})" if r.note else ""))
+
+
+def specs_formulas(specs: Any, poles) -> str:
+    """How ``specs`` (a :class:`thesis1.model.schema.Specs`) gave ``poles``: the lecture's
+    second-order formulas with the numbers (ζ from the overshoot, ωn from the 2 % settling or
+    the rise time, the dominant pair, the other poles ``far`` times farther left)."""
+    zeta, wn = specs.damping, specs.natural_frequency
+    lines = []
+    if specs.zeta is not None:
+        lines.append(f"ζ = {zeta:.6g} (given)")
+    else:
+        lines.append(f"ζ = −ln OS / √(π² + ln² OS) = −ln {specs.overshoot:g} / "
+                     f"√(π² + ln² {specs.overshoot:g}) = {zeta:.6g}   (overshoot OS)")
+    if specs.wn is not None:
+        lines.append(f"ωn = {wn:.6g} rad/s (given)")
+    elif specs.settling_time is not None:
+        lines.append(f"ωn = 4 / (ζ t_s) = 4 / ({zeta:.6g} × {specs.settling_time:g} s) = "
+                     f"{wn:.6g} rad/s   (2 % settling time t_s)")
+    else:
+        lines.append(f"ωn = τ_r(ζ) / t_r = {rise_time_factor(zeta):.6g} / "
+                     f"{specs.rise_time:g} s = {wn:.6g} rad/s   (10–90 % rise time t_r; "
+                     f"τ_r = ωn t_r of ωn²/(s² + 2ζωn s + ωn²), solved exactly)")
+    sigma, wd = zeta * wn, wn * (1.0 - zeta * zeta) ** 0.5
+    lines.append(f"dominant pair −ζωn ± jωn√(1 − ζ²) = {-sigma:.6g} ± {wd:.6g}j   "
+                 f"(roots of λ² + 2ζωn λ + ωn²)")
+    rest = list(poles)[2:]
+    if rest:
+        lines.append(f"the other {len(rest)}: far · (−ζωn) · (1, 1.1, …) with far = "
+                     f"{specs.far:g}: {pole_text(rest)}")
+    return "\n".join(lines)
+
+
+def deig_specs_text(r: Deig) -> str:
+    """DEIG's POLES FROM SPECIFICATIONS ("" when the model gave poles)."""
+    return specs_formulas(r.specs, r.asked) if r.specs is not None else ""
+
+
+@summary.register
+def _(r: Deig) -> str:
+    tail = "" if r.form == "companion" else f" in blocks {r.sizes}"
+    return f"DEIG: desired poles {pole_text(r.poles)}{tail}"
+
+
+@sections.register
+def _(r: Deig) -> list[Section]:
+    out = [Section("DESIRED MATRIX", r.desired),
+           Section("COEFFICIENT OF DESIRED MATRIX", r.desired_rows),
+           Section("DESIRED FORM", form_text(r), Kind.TEXT)]
+    specs = deig_specs_text(r)
+    if specs:
+        out.append(Section("POLES FROM SPECIFICATIONS", specs, Kind.TEXT))
+    q = r.requested
+    if q is not None and (q.met or q.unreachable):
+        if q.met:
+            out.append(Section.note(f"met by the uncontrollable eigenvalues: "
+                                    f"{pole_text(q.met)}"))
+        if q.unreachable:
+            out.append(Section.warning(f"DEIG: cannot be reached by any feedback (no "
+                                       f"uncontrollable eigenvalue is there): "
+                                       f"{pole_text(q.unreachable)}"))
+    return out
+
+
+# -- GAIN, COE -----------------------------------------------------------------------------
+
+@summary.register
+def _(r: Gain) -> str:
+    return "GAIN: K = " + "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]"
+                                    for row in r.K)
+
+
+@sections.register
+def _(r: Gain) -> list[Section]:
+    out = [Section("DIFFERENCE OF EIGEN VALUES", r.difference),
+           Section("GAIN MATRIX", r.K_hat),
+           Section("TRANSFORMED GAIN MATRIX", r.K)]
+    if r.convention == "lecture":
+        out.append(Section("GAIN IN THE LECTURE'S SIGN (u = -K x)", r.K_lecture))
+    sign = ("sign convention: u = K x + v (eq. 2.69), closed loop A + B K"
+            + ("; the lecture writes u = −K x, with −K" if r.convention == "lecture"
+               else ""))
+    out.append(Section.note(sign))
+    if r.B_m_identity:
+        out.append(Section.note("B̂ₘ, the rows k_i of B̂, is the identity here, so "
+                                "K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) is A*ₘ − Âₘ itself: the DIFFERENCE "
+                                "and the GAIN MATRIX are the same (eq. 2.74)"))
+    return out + [Section.note(n) for n in r.notes]
+
+
+@summary.register
+def _(r: Coe) -> str:
+    return f"COE: {r.verdict}"
+
+
+@sections.register
+def _(r: Coe) -> list[Section]:
+    out = [Section("CLOSED LOOP MATRIX AFTER FEEDBACK(A+BK)", r.A_closed),
+           Section("EIGEN SOLUTION", r.eigenvalues, Kind.EIGENVALUES),
+           Section("WHICH ARE SAME AS DESIRED ONES ?", r.verdict, Kind.TEXT,
+                   Role.VERDICT, ok=r.status == "ok")]
+    if r.closed_loop_stability is not None:
+        out.append(Section("STABILITY", "closed loop: " + r.closed_loop_stability.text(),
+                           Kind.TEXT))
+    if len(r.uncontrollable):
+        out.append(Section("UNCONTROLLABLE EIGENVALUES (UNMOVED)", r.uncontrollable,
+                           Kind.EIGENVALUES))
+    if r.k_r is not None:
+        out.append(Section("REFERENCE GAIN k_r", r.k_r))
+    if r.open_loop is not None:
+        out.append(Section("S-PLANE", SPlane.of(r.open_loop, r.desired, r.eigenvalues),
+                           Kind.SPLANE))
+    return out + [Section.warning(w) for w in r.warnings]
+
+
+# -- OBS -----------------------------------------------------------------------------------
+
+@summary.register
+def _(r: Obs) -> str:
+    L = "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]" for row in r.L)
+    s = (f"OBS: observability indices ({', '.join(map(str, r.indices))}), rank "
+         f"{r.rank}; L = {L}; {r.verdict}")
+    if not r.observable:
+        s += f"; unobservable: {pole_text(r.unobservable)}"
+    return s
+
+
+@sections.register
+def _(r: Obs) -> list[Section]:
+    d = r.design
+    n = r.L.shape[0]
+    out = [Section("OBSERVER POLES", f"{r.source}: {pole_text(r.requested)}", Kind.TEXT),
+           Section("OBSERVABILITY MATRIX (C',A'C',..(C1',C2')", r.Q),
+           Section(f"CRATE SEARCH BY {r.crate.selection.upper()} ON (A',C') "
+                   f"(b_i = c_i')", r.crate, Kind.CRATE),
+           Section("SELECTED OBSERVABILITY MATRIX", d.P)]
+    if not r.observable:
+        out.append(Section("PARTIALLY OBSERVABLE",
+                           f"only {r.rank} of {n} states are observable from y = C x; "
+                           f"these eigenvalues cannot be moved by any L (the estimation "
+                           f"error keeps them):", Kind.TEXT))
+        out.append(Section("UNOBSERVABLE EIGENVALUES", r.unobservable, Kind.EIGENVALUES))
+    out += [Section("T-MATRIX OF (A',C')", d.transformation.T),
+            Section("A'-TFORMED MATRIX (T*A'*TINV)", d.A_hat),
+            Section("B'-TFORMED MATRIX (T*C')", d.B_hat),
+            Section("DESIRED OBSERVER MATRIX", d.desired),
+            Section("DIFFERENCE OF EIGEN VALUES", d.difference),
+            Section("GAIN MATRIX OF (A',C')", d.K_hat),
+            Section("OBSERVER GAIN MATRIX L = -(KHAT*T)'", r.L),
+            Section("OBSERVER MATRIX (A-LC)", r.A_observer),
+            Section("EIGEN SOLUTION", r.eigenvalues, Kind.EIGENVALUES),
+            Section("WHICH ARE SAME AS DESIRED OBSERVER POLES ?", r.verdict, Kind.TEXT,
+                    Role.VERDICT, ok=r.observer_ok),
+            Section("CLOSED LOOP WITH OBSERVER (X,XHAT): [A BK; LC A+BK-LC]", r.combined),
+            Section("IN (X,E), E = X-XHAT: [A+BK -BK; 0 A-LC]", r.combined_xe),
+            Section("EIGEN SOLUTION (2N)", r.combined_eigenvalues, Kind.EIGENVALUES),
+            Section("WHICH ARE THOSE OF A+BK AND A-LC ?", r.separation_verdict,
+                    Kind.TEXT, Role.VERDICT, ok=r.separation_ok)]
+    return out + [Section.note(t) for t in r.notes] + [Section.warning(w) for w in r.warnings]
+
+
+# -- RUN1, RUN2 ----------------------------------------------------------------------------
+
+@summary.register
+def _(r: Response) -> str:
+    tail = ""
+    if r.u is not None:
+        tail = "; peak |u| " + ", ".join(f"{v:.4g}" for v in r.u_peak)
+    over = f"; OVERFLOW at t = {r.trajectory.overflow_at:g} s" \
+        if r.trajectory.overflow_at is not None else ""
+    return (f"{r.name}: {len(r.t)} samples, dt = {r.dt:g} s, x0 = "
+            f"({', '.join(f'{v:.4g}' for v in r.x0)}){tail}{over}")
+
+
+@sections.register
+def _(r: Response) -> list[Section]:
+    return [Section(r.heading, r, Kind.TRACE)] + [Section.warning(w) for w in r.warnings]
+
+
+def error_text(r: ClosedLoopResponse) -> str:
+    """The estimation error ‖x − x̂‖ at the start, at its peak and at the end."""
+    e = r.estimation_error
+    norms = np.linalg.norm(e, axis=1) if e is not None and len(e) else np.zeros(0)
+    if not len(norms):
+        return "no samples"
+    if float(norms.max()) == 0.0:
+        return "‖x − x̂‖ = 0 throughout: x(0) = x̂(0) and the estimate never departs"
+    k = int(np.argmax(norms))
+    return (f"‖x − x̂‖ (over all states, each in its unit) = {norms[0]:.4g} at t = 0 "
+            f"(x̂(0) = 0), peak {norms[k]:.4g} at "
+            f"t = {r.t[k]:.4g} s, {norms[-1]:.4g} at t = {r.t[-1]:.4g} s "
+            f"({norms[-1] / norms[k]:.2e} of the peak)")
+
+
+@summary.register
+def _(r: ClosedLoopResponse) -> str:
+    s = summary.dispatch(Response)(r)
+    if r.estimation_error is not None:
+        s += "; estimate: " + error_text(r)
+    return s
+
+
+@sections.register
+def _(r: ClosedLoopResponse) -> list[Section]:
+    out = [Section(r.heading, r, Kind.TRACE)]
+    er = r.error_response()
+    if er is not None:
+        out.append(Section("ESTIMATION ERROR X-XHAT (XHAT(0) = 0)", er, Kind.TRACE))
+        out.append(Section("ESTIMATION ERROR", error_text(r), Kind.TEXT))
+    if r.measures is not None:
+        out.append(Section("STEP MEASURES", measures_table(r.measures), Kind.TEXT))
+        if r.measures.specs:
+            out.append(Section("SPECIFICATIONS AGAINST ACHIEVED",
+                               spec_table(r.measures), Kind.TEXT))
+    return out + [Section.warning(w) for w in r.warnings]
+
+
+# -- RUN2's measures as text ---------------------------------------------------------------
+
+#: The widest line of the STEP MEASURES table (an 80-column terminal, less the listing's
+#: one-space indent of a text section).
+MEASURES_WIDTH = 78
+
+
+def measure_text(v: float | None, unit: str = "", percent: bool = False) -> str:
+    """One measure in a table: ``-`` when it is not defined, ``not settled`` for inf."""
+    if v is None:
+        return "-"
+    if math.isnan(v):
+        return "-"
+    if math.isinf(v):
+        return "not settled"
+    if percent:
+        return f"{100 * v:.3g} %"
+    return f"{v:.4g}" + (f" {unit}" if unit else "")
+
+
+def _step_rows(m: Measures) -> list[str]:
+    head = (f" {'signal':<10} {'initial':>11} {'final':>11} {'overshoot':>10} "
+            f"{'rise 10-90%':>12} {'settling 2%':>12} {'ss error':>11}")
+    lines = [head]
+    for s in m.signals:
+        name = f"{s.label} {s.unit}".strip()
+        lines.append(f" {name:<10} {s.initial:>11.4g} {measure_text(s.final):>11} "
+                     f"{measure_text(s.overshoot, percent=True):>10} "
+                     f"{measure_text(s.rise_time, 's'):>12} {measure_text(s.settling_time, 's'):>12} "
+                     f"{measure_text(s.steady_state_error):>11}")
+    return lines
+
+
+def measures_table(m: Measures) -> str:
+    """RUN2's measures as lines of text, at most :data:`MEASURES_WIDTH` characters each.
+
+    With a reference step: overshoot, rise and settling time of each output; from x0 (an
+    initial-condition response, nothing to overshoot): the decay of each state — its peak |x|
+    and when, and when the envelope of |x| falls for good within 2 % of that peak."""
+    lines = [f" of the {m.of}:"] + _step_rows(m)
+    if m.u_peak:
+        lines.append(" peak |u|: " + ", ".join(
+            f"u{i + 1} = {v:.6g}" + (f" {u}" if u else "")
+            for i, (v, u) in enumerate(zip(m.u_peak, m.input_units))))
+    if m.estimate_settling is not None:
+        lines.append(f" estimation error ‖x − x̂‖ within 2 % of its peak from t = "
+                     f"{measure_text(m.estimate_settling, 's')}")
+    lines += [f" ({n})" for n in m.notes]
+    return "\n".join(lines)
+
+
+def spec_table(m: Measures) -> str:
+    """Specification against achieved, one row per quantity."""
+    lines = [f" {'':<14} {'specified':>14} {'achieved':>14}  signal   met"]
+    for r in m.specs:
+        pct = r.quantity == "overshoot"
+        spec = measure_text(r.spec, r.unit, pct) + ("" if r.given else " *")
+        met = "-" if r.met is None else ("yes" if r.met else "NO")
+        lines.append(f" {r.quantity:<14} {spec:>14} {measure_text(r.achieved, r.unit, pct):>14}  "
+                     f"{r.signal:<8} {met}")
+    if any(not r.given for r in m.specs):
+        lines.append(" * implied by ζ and ωn (second-order formulas), not specified")
+    return "\n".join(lines)
