@@ -4,6 +4,7 @@ screen's."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -152,7 +153,7 @@ def test_ordinal(k, text):
 
 def test_listing_trace_thins_to_about_50_rows(iii):
     resp = iii["RUN2"]                                    # 5001 samples of 0.1 s
-    lines = trace_lines(resp, LISTING)
+    lines = trace_lines(resp, replace(LISTING, window=(0.0, 500.0)))   # the whole record
     assert lines[0] == "      T " + "".join(f"{f'X({i})':>16}" for i in range(1, 5))
     rows = [x for x in lines[1:] if not x.startswith(" (") and not x.startswith(" peak")]
     assert len(rows) == 51                                # every 100th: t = 0, 10, …, 500
@@ -173,7 +174,7 @@ def test_listing_trace_shows_a_short_record_whole(iii):
 
 def test_screen_trace_shows_12_rows_and_the_last_sample(iii):
     resp = iii["RUN2"]
-    lines = trace_lines(resp, screen(70))
+    lines = trace_lines(resp, replace(screen(70), window=(0.0, 500.0)))   # the whole record
     stride = math.ceil(5000 / 11)
     assert lines[-1] == f" (every {ordinal(stride)} of 5001 samples; `w` writes them all as CSV)"
     rows = lines[1:-1]

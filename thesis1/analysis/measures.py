@@ -1,8 +1,10 @@
 """Measures of a run beyond RUN2's own: how fast an observer should be.
 
-RUN2 measures its step response itself (:class:`thesis1.stages.run2.Measures`: overshoot, rise
-and settling time, peak |u|, steady-state error, specs against achieved) — the stages cannot
-import this layer, so those measures live with RUN2 and are re-exported here.
+RUN2 measures its response itself (:class:`thesis1.stages.run2.Measures`: with a reference step
+overshoot, rise and settling time and the steady-state error; from x0 the decay — peak |x| and
+the envelope's 2 % settling, :class:`~thesis1.stages.run2.Decay`; peak |u|, specs against
+achieved) — the stages cannot import this layer, so those measures live with RUN2 and are
+re-exported here.
 
 :func:`observer_speeds` runs a model through the stages once per observer speed s (the
 observer's poles = the controller's × s, ``observer = { speed = s }``) and puts side by side
@@ -35,10 +37,11 @@ from typing import Sequence
 import numpy as np
 
 from ..simulate import propagate
-from ..stages.run2 import (Measures, SignalMeasures, SpecRow, settling_of_norm,
-                           signal_measures, spec_rows)
+from ..stages.run2 import (Decay, Measures, SignalMeasures, SpecRow, decay_measures,
+                           settling_of_norm, signal_measures, spec_rows)
 
-__all__ = ["Measures", "SignalMeasures", "SpecRow", "signal_measures", "settling_of_norm",
+__all__ = ["Measures", "SignalMeasures", "SpecRow", "Decay", "signal_measures", "decay_measures",
+           "settling_of_norm",
            "spec_rows", "noise_dc_gain", "noise_h2", "SpeedRow", "SpeedComparison",
            "observer_speeds", "parse_speeds", "observer_speeds_all"]
 

@@ -210,10 +210,15 @@ def _(r: ClosedLoopResponse) -> dict[str, Any]:
 
 @to_json.register
 def _(s: SignalMeasures) -> dict[str, Any]:
-    return {"label": s.label, "unit": s.unit, "initial": s.initial, "final": s.final,
-            "target": s.target, "overshoot": s.overshoot, "peak_time": s.peak_time,
-            "rise_time": s.rise_time, "settling_time": s.settling_time,
-            "steady_state_error": s.steady_state_error}
+    d: dict[str, Any] = {"label": s.label, "unit": s.unit, "initial": s.initial,
+                         "final": s.final, "target": s.target, "overshoot": s.overshoot,
+                         "peak_time": s.peak_time, "rise_time": s.rise_time,
+                         "settling_time": s.settling_time,
+                         "steady_state_error": s.steady_state_error}
+    if s.decay is not None:
+        d["decay"] = {"peak": s.decay.peak, "peak_time": s.decay.peak_time,
+                      "settling_time": s.decay.settling_time}
+    return d
 
 
 @to_json.register

@@ -377,16 +377,41 @@ def measure_text(v: float | None, unit: str = "", percent: bool = False) -> str:
     return f"{v:.4g}" + (f" {unit}" if unit else "")
 
 
+def _row(cells: list[tuple[str, int]]) -> str:
+    """One line of a measures table: the first cell left-aligned, the others right."""
+    (first, w0), rest = cells[0], cells[1:]
+    return f" {first:<{w0}}" + "".join(f" {c:>{w}}" for c, w in rest)
+
+
+#: (heading, width) of the columns: a step response's, and a decay's (from x0).
+_STEP_COLUMNS = (("signal", 8), ("initial", 10), ("final", 10), ("overshoot", 9),
+                 ("rise 10-90%", 11), ("settle 2%", 11), ("ss error", 10))
+_DECAY_COLUMNS = (("state", 8), ("initial", 10), ("peak |x|", 10), ("at t", 10),
+                  ("settled 2%", 11), ("final", 10))
+
+
 def _step_rows(m: Measures) -> list[str]:
-    head = (f" {'signal':<10} {'initial':>11} {'final':>11} {'overshoot':>10} "
-            f"{'rise 10-90%':>12} {'settling 2%':>12} {'ss error':>11}")
-    lines = [head]
+    lines = [_row(list(_STEP_COLUMNS))]
+    widths = [w for _, w in _STEP_COLUMNS]
     for s in m.signals:
-        name = f"{s.label} {s.unit}".strip()
-        lines.append(f" {name:<10} {s.initial:>11.4g} {measure_text(s.final):>11} "
-                     f"{measure_text(s.overshoot, percent=True):>10} "
-                     f"{measure_text(s.rise_time, 's'):>12} {measure_text(s.settling_time, 's'):>12} "
-                     f"{measure_text(s.steady_state_error):>11}")
+        cells = [f"{s.label} {s.unit}".strip(), f"{s.initial:.4g}", measure_text(s.final),
+                 measure_text(s.overshoot, percent=True), measure_text(s.rise_time, "s"),
+                 measure_text(s.settling_time, "s"), measure_text(s.steady_state_error)]
+        lines.append(_row(list(zip(cells, widths))))
+    return lines
+
+
+def _decay_rows(m: Measures) -> list[str]:
+    lines = [_row(list(_DECAY_COLUMNS))]
+    widths = [w for _, w in _DECAY_COLUMNS]
+    for s in m.signals:
+        d = s.decay
+        cells = [f"{s.label} {s.unit}".strip(), f"{s.initial:.4g}",
+                 "-" if d is None else f"{d.peak:.4g}",
+                 "-" if d is None else measure_text(d.peak_time, "s"),
+                 "-" if d is None else measure_text(d.settling_time, "s"),
+                 measure_text(s.final)]
+        lines.append(_row(list(zip(cells, widths))))
     return lines
 
 
@@ -396,7 +421,13 @@ def measures_table(m: Measures) -> str:
     With a reference step: overshoot, rise and settling time of each output; from x0 (an
     initial-condition response, nothing to overshoot): the decay of each state — its peak |x|
     and when, and when the envelope of |x| falls for good within 2 % of that peak."""
-    lines = [f" of the {m.of}:"] + _step_rows(m)
+    lines = [f" of the {m.of}:"]
+    if m.from_x0:
+        lines += _decay_rows(m)
+        lines.append(" peak |x|: largest |x − x∞|; settled 2%: its envelope within 2 % of it")
+        lines.append(" (no reference step: no overshoot or rise time to measure)")
+    else:
+        lines += _step_rows(m)
     if m.u_peak:
         lines.append(" peak |u|: " + ", ".join(
             f"u{i + 1} = {v:.6g}" + (f" {u}" if u else "")

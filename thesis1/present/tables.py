@@ -5,7 +5,7 @@ into lines of text according to its :class:`~thesis1.stages.Kind`.  The same tab
 serves both presenters; a :class:`Style` says which look:
 
 * :data:`LISTING` — THESIS1's printout: E15.8 (Fortran's ``FORMAT(4(1X,E15.8))``), the
-  Fortran's column layouts, traces thinned to about 50 rows;
+  Fortran's column layouts, traces over the window the plots show thinned to about 50 rows;
 * :func:`screen` — the app's panel: engineering notation with as many decimals as the width
   allows (one precision per panel), zeros written ``0``, traces thinned to 12 rows.
 
@@ -29,7 +29,7 @@ from .results import Kind, Section
 
 __all__ = ["Style", "LISTING", "screen", "section_lines", "matrix_lines", "eigenvalue_lines",
            "mode_lines", "crate_lines", "coefficient_lines", "trace_lines", "text_lines",
-           "ordinal", "RENDERERS"]
+           "ordinal", "RENDERERS", "shown_samples"]
 
 
 @dataclass(frozen=True)
@@ -40,12 +40,15 @@ class Style:
     notation fitted to ``width``).  ``trace_intervals``: a trace shows a sample every
     ⌈(samples − 1) / trace_intervals⌉, so at most trace_intervals + 1 rows plus the last.
     ``decimals``: the matrices' precision on screen (None: fitted to ``width``).
+    ``window``: the time window a trace lists (None: the one its plot shows by default).
     """
 
     fortran: bool
     width: int | None = None
     trace_intervals: int = 50
     decimals: int | None = None
+    #: the time window of a trace's table (None: the plots' default window)
+    window: tuple[float, float] | None = None
 
 
 #: THESIS1's listing (``thesis1 run``, ``thesis1-report.txt``).
@@ -175,35 +178,67 @@ def coefficient_lines(d: dict[str, float], style: Style = LISTING) -> list[str]:
 
 # -- RUN1 / RUN2 traces ------------------------------------------------------------------------
 
-def _sample_rows(count: int, intervals: int) -> tuple[list[int], int]:
-    """Sample indices at most ``intervals`` strides apart over the record, the last sample
-    always included, and the stride (1: every sample)."""
+def _sample_rows(count: int, intervals: int, first: int = 0) -> tuple[list[int], int]:
+    """Sample indices ``first`` … ``first + count − 1`` at most ``intervals`` strides apart,
+    the last one always included, and the stride (1: every sample)."""
     if count == 0:
         return [], 1
     stride = math.ceil((count - 1) / intervals) if count > intervals + 1 else 1
-    idx = list(range(0, count, stride))
-    if idx[-1] != count - 1:
-        idx.append(count - 1)
+    idx = list(range(first, first + count, stride))
+    if idx[-1] != first + count - 1:
+        idx.append(first + count - 1)
     return idx, stride
 
 
+def shown_samples(response: Any, window: tuple[float, float] | None = None
+                  ) -> tuple[int, int, tuple[float, float], bool]:
+    """The samples a table lists: those in the window the plots show (``window``, or
+    :func:`thesis1.present.plots.default_window` — a few settling times, not 500 s of
+    ``-190.83e-222``).  Returns (first index, how many, the window, whether it is the whole
+    record)."""
+    from .plots import clamp_window
+
+    t = np.asarray(response.t, dtype=float)
+    lo, hi = clamp_window(response, window)
+    tol = 1e-9 * max(abs(lo), abs(hi), float(t[1] - t[0]) if len(t) > 1 else 1.0)
+    inside = np.flatnonzero((t >= lo - tol) & (t <= hi + tol))
+    if not len(inside):                       # a window between two samples: the nearest
+        inside = np.array([int(np.argmin(np.abs(t - lo)))])
+    first, last = int(inside[0]), int(inside[-1])
+    return first, last - first + 1, (lo, hi), first == 0 and last == len(t) - 1
+
+
 def trace_lines(response: Any, style: Style = LISTING) -> list[str]:
-    """A RUN1/RUN2 trace: every k-th sample (t and the states), the first and the last
-    always (see :class:`Style`); the listing adds the peak control effort."""
+    """A RUN1/RUN2 trace over the window the plots show (:func:`shown_samples`; the whole
+    record is in the JSON and the CSV): every k-th sample (t and the states), the first and
+    the last of the window always (see :class:`Style`); the listing adds the peak control
+    effort of the whole record."""
     t, x = response.t, response.x
     count = len(t)
     if count == 0:
         return [" (no samples)"]
-    idx, stride = _sample_rows(count, style.trace_intervals)
+    first, shown, window, whole = shown_samples(response, style.window)
+    idx, stride = _sample_rows(shown, style.trace_intervals, first)
     n = x.shape[1] if x.ndim == 2 else 0
+    if whole:
+        part = ""
+    else:
+        from .plots import window_text
+
+        part = f"t = {window_text(response, window)}: "
     lines: list[str]
     if style.fortran:
         lines = ["      T " + "".join(f"{'X(' + str(i + 1) + ')':>16}" for i in range(n))]
         for k in idx:
             lines.append(f"{t[k]:8.3f}" + "".join(" " + fortran_e(v) for v in x[k]))
-        if stride > 1:
+        if whole and stride > 1:
             lines.append(f" (every {ordinal(stride)} of {count} samples shown; all of them are "
                          f"in the JSON and CSV output)")
+        elif not whole:
+            every = f"every {ordinal(stride)} of its {shown}" if stride > 1 else \
+                f"all {shown} of its"
+            lines.append(f" ({part}{every} samples shown;")
+            lines.append(f"  all {count} samples are in the JSON and CSV output)")
         if response.u is not None:
             lines.append(" peak control effort |u|: " +
                          ", ".join(f"u{i + 1} = {v:.6g}" for i, v in enumerate(response.u_peak)))
@@ -219,8 +254,11 @@ def trace_lines(response: Any, style: Style = LISTING) -> list[str]:
     lines = [f"{'t s':>8}" + "".join(GAP + lab.rjust(w) for lab in labels)]
     for k, row in zip(idx, cells):
         lines.append(f"{t[k]:>8.4g}" + "".join(GAP + c.rjust(w) for c in row))
-    if stride > 1:
+    if whole and stride > 1:
         lines.append(f" (every {ordinal(stride)} of {count} samples; `w` writes them all as CSV)")
+    elif not whole:
+        every = f"every {ordinal(stride)} of its {shown}" if stride > 1 else f"all {shown} of its"
+        lines.append(f" ({part}{every} samples; `w` writes all {count} as CSV)")
     return lines
 
 

@@ -10,16 +10,19 @@ in the coordinates (x, e), e = x − x̂, where OBS's S M S is block triangular 
 the error, which starts at x(0) and decays, is then propagated itself rather than found as the
 difference of two nearly equal numbers, and x̂ = x − e.
 
-The step measures (:class:`Measures`) are those of y = C x when the model gives a reference step,
-else of each state from x0: overshoot, 10–90 % rise time, 2 % settling time, the peak |u| of each
-input, and the steady-state error; with ``specs`` the specification and what was achieved side by
-side (:class:`SpecRow`).  :func:`signal_measures` measures one sampled signal.
+The step measures (:class:`Measures`) are those of y = C x when the model gives a reference step:
+overshoot, 10–90 % rise time, 2 % settling time and the steady-state error; else (an
+initial-condition response, nothing to overshoot or rise to) the decay of each state from x0:
+its peak |x − x∞| and when, and when the envelope of |x − x∞| falls within 2 % of that peak for
+good (:class:`Decay`).  Both give the peak |u| of each input; with ``specs`` the specification and
+what was achieved side by side (:class:`SpecRow`).  :func:`signal_measures` and
+:func:`decay_measures` measure one sampled signal.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Sequence
 
 import numpy as np
@@ -32,8 +35,8 @@ from .gain import Gain
 from .run1 import (Response, conditioning_warning, overflow_warning, run_plan, sampling_warning,
                    slowest_settling)
 
-__all__ = ["run2", "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow",
-           "signal_measures", "settling_of_norm", "spec_rows", "SETTLING_BAND", "RISE_LOW",
+__all__ = ["run2", "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "Decay",
+           "signal_measures", "decay_measures", "settling_of_norm", "spec_rows", "SETTLING_BAND", "RISE_LOW",
            "RISE_HIGH", "OVERSHOOT_TOLERANCE", "TIME_TOLERANCE"]
 
 #: The band of the settling time: 2 % of the change.
@@ -67,6 +70,8 @@ class SignalMeasures:
     settling_time : from when |s − s(∞)| stays within 2 % of |s(∞) − s(0)| (of the peak
         |s − s(∞)| when s(0) = s(∞)); inf when still outside at the end of the run
     steady_state_error : target − s(∞)
+    decay : for a response from x0 without a reference step (nothing to overshoot or rise to):
+        its :class:`Decay` — then ``overshoot``, ``peak_time`` and ``rise_time`` are None
     """
 
     label: str
@@ -79,6 +84,7 @@ class SignalMeasures:
     rise_time: float | None
     settling_time: float | None
     steady_state_error: float | None
+    decay: "Decay | None" = None
 
     @property
     def step(self) -> bool:
@@ -159,6 +165,42 @@ def signal_measures(t: Sequence[float], s: Sequence[float], final: float, target
     return SignalMeasures(label, unit, s0, final, target, overshoot,
                           when if overshoot > 0 else None, rise,
                           _settling(t, deviation, band * abs(change)), sse)
+
+
+@dataclass(frozen=True)
+class Decay:
+    """How a signal s(t) started away from its steady state s(∞) dies out (an initial-condition
+    response: no reference step, so no overshoot or rise time).
+
+    Attributes
+    ----------
+    peak : the largest |s − s(∞)| (refined between samples by the parabola through the three
+        around the largest sample); it may come after t = 0 (III's x grows from 473 to 820 µm)
+    peak_time : when
+    settling_time : when the envelope of |s − s(∞)| — max over τ ≥ t of |s(τ) − s(∞)| —
+        falls within 2 % of ``peak`` for good: the last exit from that band, linearly
+        interpolated; inf when still outside at the end of the run
+    """
+
+    peak: float
+    peak_time: float
+    settling_time: float
+
+
+def decay_measures(t: Sequence[float], s: Sequence[float], final: float,
+                   band: float = SETTLING_BAND) -> Decay | None:
+    """The :class:`Decay` of one signal about its steady state ``final`` (None when there is
+    none, NaN, or the signal never leaves it)."""
+    t = np.asarray(t, dtype=float)
+    s = np.asarray(s, dtype=float)
+    if not (len(s) and math.isfinite(final)):
+        return None
+    deviation = np.abs(s - final)
+    scale = float(deviation.max())
+    if not (scale > 0.0 and math.isfinite(scale)):
+        return None
+    peak, when = _peak(t, deviation)
+    return Decay(peak=peak, peak_time=when, settling_time=_settling(t, deviation, band * scale))
 
 
 def settling_of_norm(t: Sequence[float], e: np.ndarray, band: float = SETTLING_BAND
@@ -243,8 +285,8 @@ def _fmt(v: float | None, unit: str = "", percent: bool = False) -> str:
 
 @dataclass(frozen=True)
 class Measures:
-    """RUN2's step measures: one :class:`SignalMeasures` per output (reference step) or state
-    (from x0), the peak |u| per input, the estimate's settling (with an observer), and the specs
+    """RUN2's measures: one :class:`SignalMeasures` per output (reference step) or state
+    (from x0, with its :class:`Decay`), the peak |u| per input, the estimate's settling (with an observer), and the specs
     against what was achieved.  ``notes`` say why a figure is missing."""
 
     of: str
@@ -255,6 +297,9 @@ class Measures:
     estimate_settling: float | None = None
     specs: tuple[SpecRow, ...] = ()
     notes: tuple[str, ...] = ()
+    #: True for an initial-condition response (no reference step): the signals are the states
+    #: and each carries its :class:`Decay` in place of overshoot and rise time.
+    from_x0: bool = False
 
 
 @dataclass(frozen=True)
@@ -293,18 +338,20 @@ def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
                      "overshoot, rise or settling time")
     signals = []
     if ref is not None and y is not None:
-        of = "outputs y = C x (reference step)"
+        of, from_x0 = "outputs y = C x (reference step)", False
         y_final = system.C @ final_state if final_state is not None else \
             np.full(system.outputs, math.nan)
         for i in range(y.shape[1]):
             signals.append(signal_measures(t, y[:, i], float(y_final[i]), float(ref[i]),
                                            f"y{i + 1}"))
-    else:
-        of = "states from x0"
+    else:                       # an initial-condition response: how each state dies out
+        of, from_x0 = "states from x0", True
         x_final = final_state if final_state is not None else np.full(system.n, math.nan)
         for i in range(x.shape[1]):
-            signals.append(signal_measures(t, x[:, i], float(x_final[i]), 0.0,
-                                           system.state_labels[i], system.state_units[i]))
+            m = signal_measures(t, x[:, i], float(x_final[i]), 0.0, system.state_labels[i],
+                                system.state_units[i])
+            signals.append(replace(m, overshoot=None, peak_time=None, rise_time=None,
+                                   decay=decay_measures(t, x[:, i], float(x_final[i]))))
     dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
     fast = [s for s in signals if s.rise_time is not None and s.rise_time < dt]
     if fast:
@@ -321,7 +368,8 @@ def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
     rows = spec_rows(specs, signals) if specs is not None and stable else ()
     return Measures(of=of, signals=tuple(signals), u_peak=u_peak,
                     input_units=system.input_units, t_end=float(t[-1]) if len(t) else 0.0,
-                    estimate_settling=est, specs=rows, notes=tuple(notes))
+                    estimate_settling=est, specs=rows, notes=tuple(notes),
+                    from_x0=from_x0)
 
 
 def _spec_warnings(measures: Measures) -> tuple[str, ...]:
