@@ -172,7 +172,8 @@ STAGE_RUNNER = {"thesis1.stages.run", "thesis1.stages.run_all", "thesis1.stages.
 MODEL_VALIDATORS = ("thesis1.model.load", "thesis1.model.validate", "thesis1.model.validators",
                     "thesis1.models.load_models", "thesis1.models.parse_models",
                     "thesis1.model.load_models", "thesis1.model.parse_models",
-                    "thesis1.model.ModelError", "thesis1.model.errors", "thesis1.models.ModelError")
+                    "thesis1.model.ModelError", "thesis1.model.errors",
+                    "thesis1.models.ModelError")
 
 
 def test_presenters_never_run_the_engine_nor_validate_models():

@@ -7,8 +7,9 @@ the defaults the store leaves out of a file (:mod:`thesis1.model.store`), the IN
 parameters 1–8 (:data:`INTER_PARAMETERS`) and the list of placement methods (:data:`METHODS`).
 
 The small value types of a model live here too: :class:`Rotor` (INTER 1–8), :class:`RunSettings`
-(RUN1/RUN2), :class:`Specs` (desired poles given as time-domain specifications; the formulas, with
-:func:`poles_from_specs`, are :mod:`thesis1.specs`'s), and the pole syntax (:func:`parse_pole`, :func:`format_pole`).
+(RUN1/RUN2), :class:`Specs` (desired poles given as time-domain specifications; the formulas,
+with :func:`poles_from_specs`, are :mod:`thesis1.specs`'s), and the pole syntax
+(:func:`parse_pole`, :func:`format_pole`).
 
 Plain module: no numpy.
 """

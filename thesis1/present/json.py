@@ -1,8 +1,8 @@
 """The JSON document of runs, written by orjson.
 
 ``{"thesis1": version, "file": source, "runs": [...]}``: one object per model and pole set, its
-stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays included (``OPT_SERIALIZE_NUMPY``), complex
-numbers as ``[re, im]``.
+stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays included
+(``OPT_SERIALIZE_NUMPY``), complex numbers as ``[re, im]``.
 
 * **Layout**: compact (no spaces, no indentation), one trailing newline; ``jq .`` indents it.
 * **Non-finite numbers**: NaN, inf and −inf are written ``null`` — in floats, numpy scalars and

@@ -1,7 +1,7 @@
 """The lines of every kind of section, written once for the text listing and the app.
 
-A stage result's sections (:class:`~thesis1.present.results.Section`); :func:`section_lines` turns one
-into lines of text according to its :class:`~thesis1.stages.Kind`.  The same table function
+A stage result's sections (:class:`~thesis1.present.results.Section`); :func:`section_lines`
+turns one into lines of text according to its :class:`~thesis1.present.results.Kind`.  The same table function
 serves both presenters; a :class:`Style` says which look:
 
 * :data:`LISTING` — THESIS1's printout: E15.8 (Fortran's ``FORMAT(4(1X,E15.8))``), the

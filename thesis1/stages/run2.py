@@ -286,8 +286,8 @@ def _fmt(v: float | None, unit: str = "", percent: bool = False) -> str:
 @dataclass(frozen=True)
 class Measures:
     """RUN2's measures: one :class:`SignalMeasures` per output (reference step) or state
-    (from x0, with its :class:`Decay`), the peak |u| per input, the estimate's settling (with an observer), and the specs
-    against what was achieved.  ``notes`` say why a figure is missing."""
+    (from x0, with its :class:`Decay`), the peak |u| per input, the estimate's settling (with an
+    observer), and the specs against what was achieved.  ``notes`` say why a figure is missing."""
 
     of: str
     signals: tuple[SignalMeasures, ...]
