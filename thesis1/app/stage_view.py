@@ -2,8 +2,8 @@
 
 Each :class:`~thesis1.present.results.Section` is drawn by its kind — a matrix as a
 :class:`MatrixView` (engineering notation, one precision for the panel), the tables
-(eigenvalues, modes, crate, damping coefficients, the sampled trace) by :mod:`thesis1.present.tables`, the s-plane as a
-:class:`SPlanePlot` — and coloured by its role: a verdict (COE's answer to "WHICH ARE SAME AS
+(eigenvalues, modes, crate, damping coefficients, the sampled trace) by
+:mod:`thesis1.present.tables`, the s-plane as a :class:`SPlanePlot` — and coloured by its role: a verdict (COE's answer to "WHICH ARE SAME AS
 DESIRED ONES ?") is set apart first, framed green when it passed and loudly when it did not; a
 warning in the warning colour; a note plain.  On RUN1/RUN2 one plot per panel
 (:class:`TracePlot`).  Switch 13 (numerical output) hides the numbers, leaving the summary
