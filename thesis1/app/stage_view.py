@@ -1,11 +1,13 @@
 """The stage panel: one stage's results under THESIS1's headings.
 
-Each :class:`~thesis1.present.results.Section` is drawn by its kind — a matrix as a
+Each :class:`~thesis1.present.results.Section` (from the one dispatch,
+:func:`thesis1.present.results.sections`) is drawn by its kind — a matrix as a
 :class:`MatrixView` (engineering notation, one precision for the panel), the tables
 (eigenvalues, modes, crate, damping coefficients, the sampled trace) by
-:mod:`thesis1.present.tables`, the s-plane as a :class:`SPlanePlot` — and coloured by its role: a verdict (COE's answer to "WHICH ARE SAME AS
-DESIRED ONES ?") is set apart first, framed green when it passed and loudly when it did not; a
-warning in the warning colour; a note plain.  On RUN1/RUN2 one plot per panel
+:mod:`thesis1.present.tables`, the s-plane as a :class:`SPlanePlot` — and coloured by its role:
+a verdict (COE's answer to "WHICH ARE SAME AS DESIRED ONES ?") is set apart first, framed green
+when it passed and loudly when it did not; a warning in the warning colour; a note plain.  On
+RUN1/RUN2 one plot per panel
 (:class:`TracePlot`).  Switch 13 (numerical output) hides the numbers, leaving the summary
 line, the verdicts, warnings and notes; switch 14 (graphical output) hides the plots.  Nothing
 here computes: it shows a :class:`~thesis1.stages.Run`.
