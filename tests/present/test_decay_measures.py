@@ -133,3 +133,19 @@ def test_step_measures_fit_80_columns(models):
             lines = block.splitlines()[1:]
             assert lines and all(len(line) <= 80 for line in lines), (m.name, k, max(
                 lines, key=len))
+
+
+def test_specs_without_a_reference_step_say_they_are_not_measured():
+    """A decay has no overshoot or rise time: the specs rows stay empty, and a note says why
+    (they used to compare the specified rise time with the 90–10 % fall of x1)."""
+    model = parse_models('[[model]]\nname = "s"\nA = [[0, 1, 0], [0, 0, 1], [0, 0, 0]]\n'
+                         'B = [[0], [0], [1]]\nC = [[1, 0, 0]]\n'
+                         'specs = { zeta = 0.6, rise_time = 1.0 }\n', "s.toml")[0]
+    m = run(model)["RUN2"].measures
+    assert m.from_x0 and [r.achieved for r in m.specs] == [None, None, None]
+    assert m.notes == ("the specs are figures of a step response: not measured without a "
+                       "reference step (run2.reference, with C)",)
+    lines = measures_table(m).splitlines()
+    assert lines[-2:] == [" (the specs are figures of a step response: not measured without a "
+                          "reference", "  step (run2.reference, with C))"]
+    assert all(len(line) <= 78 for line in lines)

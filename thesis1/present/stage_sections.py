@@ -12,6 +12,7 @@ Nothing here computes a result: every figure shown was computed by the stage.
 from __future__ import annotations
 
 import math
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -429,14 +430,21 @@ def measures_table(m: Measures) -> str:
     else:
         lines += _step_rows(m)
     if m.u_peak:
-        lines.append(" peak |u|: " + ", ".join(
+        lines += _wrap("peak |u|: " + ", ".join(
             f"u{i + 1} = {v:.6g}" + (f" {u}" if u else "")
             for i, (v, u) in enumerate(zip(m.u_peak, m.input_units))))
     if m.estimate_settling is not None:
-        lines.append(f" estimation error ‖x − x̂‖ within 2 % of its peak from t = "
-                     f"{measure_text(m.estimate_settling, 's')}")
-    lines += [f" ({n})" for n in m.notes]
+        lines += _wrap(f"estimation error ‖x − x̂‖ within 2 % of its peak from t = "
+                       f"{measure_text(m.estimate_settling, 's')}")
+    for n in m.notes:
+        lines += _wrap(f"({n})")
     return "\n".join(lines)
+
+
+def _wrap(text: str) -> list[str]:
+    """A sentence under a measures table, in lines of at most :data:`MEASURES_WIDTH`."""
+    return textwrap.wrap(text, MEASURES_WIDTH - 1, initial_indent=" ", subsequent_indent="  ",
+                         break_on_hyphens=False)
 
 
 def spec_table(m: Measures) -> str:

@@ -366,6 +366,9 @@ def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
     est = settling_of_norm(t, error) if error is not None else None
     specs = getattr(ctx.model, "specs", None)
     rows = spec_rows(specs, signals) if specs is not None and stable else ()
+    if rows and from_x0:
+        notes.append("the specs are figures of a step response: not measured without a "
+                     "reference step (run2.reference, with C)")
     return Measures(of=of, signals=tuple(signals), u_peak=u_peak,
                     input_units=system.input_units, t_end=float(t[-1]) if len(t) else 0.0,
                     estimate_settling=est, specs=rows, notes=tuple(notes),
