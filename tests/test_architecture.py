@@ -166,8 +166,10 @@ def _imported_names() -> dict[str, set[str]]:
     return out
 
 
-#: What only the engine's callers (the CLI, the app's worker, analysis) may use: the runner.
-STAGE_RUNNER = {"thesis1.stages.run", "thesis1.stages.run_all", "thesis1.stages.PIPELINE"}
+#: What only the engine's callers (the CLI, the app's worker, analysis) may use: the runner,
+#: and the building of a model's System.
+STAGE_RUNNER = {"thesis1.stages.run", "thesis1.stages.run_all", "thesis1.stages.PIPELINE",
+                "thesis1.stages.system_of", "thesis1.system.System.from_model"}
 #: The model validators: reading and checking a models file is the CLI's and the app's.
 MODEL_VALIDATORS = ("thesis1.model.load", "thesis1.model.validate", "thesis1.model.validators",
                     "thesis1.models.load_models", "thesis1.models.parse_models",
