@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from thesis1.present.results import sections
 from thesis1 import load_models, run
 from thesis1.present.format import eng, fortran_e
 from thesis1.present.tables import (LISTING, RENDERERS, coefficient_lines, crate_lines,

@@ -8,6 +8,7 @@ import re
 import subprocess
 import sys
 
+from thesis1.present.results import summary
 from thesis1 import load_models, run
 from thesis1.cli import main
 from thesis1.present.text import run_text, text_report

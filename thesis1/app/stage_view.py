@@ -104,6 +104,11 @@ class StageView(VerticalScroll):
                               markup=False))
         if stage in ("RUN1", "RUN2") and self.graphical:
             out += self._plots(result, stage)
+        if stage == "FREQ" and self.graphical:
+            from ..present.bode import bode_text
+
+            out.append(Static(Text.from_ansi(bode_text(result, width=self._width(), mono=False)),
+                              classes="plot"))
         matrices: list[MatrixView] = []
         for section in shown:
             if section.role == Role.VERDICT:

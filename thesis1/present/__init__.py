@@ -5,4 +5,5 @@ Importing any presenter registers every result type's presenters with the one di
 presenters is listed here too.
 """
 
+from . import freq as _freq  # noqa: F401  (registers FREQ's presenters with results)
 from . import stage_json, stage_sections  # noqa: F401  (registers the presenters)

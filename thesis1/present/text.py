@@ -87,6 +87,11 @@ def run_text(run: Run, plots: bool | None = None) -> str:
 
             out.append(response_figure(run[stage], width=100, height=28,
                                        title=printable(f"{stage} — model {run.label}")))
+        if draw and stage == "FREQ":
+            from .bode import bode_text
+
+            out.append(bode_text(run[stage], width=100,
+                                 title=printable(f"FREQ — model {run.label}")))
         out.append("")
     if run.error:
         out.append(f" STOPPED: {printable(run.error)}")
