@@ -156,9 +156,10 @@ def test_stage_view_shows_freq():
 
 
 def test_thesis1_figures_draw_freq_in_text_and_svg(models):
+    from thesis1.analysis.chapter4 import chapter4_runs
     from thesis1.present import figures as F
 
-    figs = F.chapter4_figures(list(models.values()), "models.toml")
+    figs = F.chapter4_figures(chapter4_runs(list(models.values()), "models.toml"))
     fig = next(f for f in figs if f.number == "freq-III-set1")
     text = F.figure_text(fig)
     assert "|T11 (x/U_x)| (dB re 1 m/N):" in text and "ω (rad/s)" in text

@@ -18,10 +18,11 @@ import pytest
 
 from thesis1 import load_models, run
 from thesis1.cli import main
+from thesis1.cli.limits import MAX_SAMPLE_VALUES, check_output_size
 from thesis1.model import ModelError, parse_models
 from thesis1.present import files, trace_csv
-from thesis1.present.files import (CURRENT, MANIFEST, SETS, current_set, MAX_SAMPLE_VALUES, OutputError, check_output_size,
-                                   run_stems, slug, write_outputs, write_trace_csv)
+from thesis1.present.files import (CURRENT, MANIFEST, SETS, OutputError, current_set, run_stems,
+                                   slug, write_outputs, write_trace_csv)
 from thesis1.stages import run_all
 from thesis_data import MODELS_TOML
 

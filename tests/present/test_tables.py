@@ -4,6 +4,7 @@ screen's."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -14,7 +15,7 @@ from thesis1.present.format import eng, fortran_e
 from thesis1.present.tables import (LISTING, RENDERERS, coefficient_lines, crate_lines,
                                     eigenvalue_lines, matrix_lines, mode_lines, ordinal, screen,
                                     section_lines, trace_lines)
-from thesis1.stages import Kind
+from thesis1.present.results import Kind
 from thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3, hand_A_row, listing_row
 
 
@@ -154,7 +155,7 @@ def test_ordinal(k, text):
 
 def test_listing_trace_thins_to_about_50_rows(iii):
     resp = iii["RUN2"]                                    # 5001 samples of 0.1 s
-    lines = trace_lines(resp, LISTING)
+    lines = trace_lines(resp, replace(LISTING, window=(0.0, 500.0)))   # the whole record
     assert lines[0] == "      T " + "".join(f"{f'X({i})':>16}" for i in range(1, 5))
     rows = [x for x in lines[1:] if not x.startswith(" (") and not x.startswith(" peak")]
     assert len(rows) == 51                                # every 100th: t = 0, 10, …, 500
@@ -175,7 +176,7 @@ def test_listing_trace_shows_a_short_record_whole(iii):
 
 def test_screen_trace_shows_12_rows_and_the_last_sample(iii):
     resp = iii["RUN2"]
-    lines = trace_lines(resp, screen(70))
+    lines = trace_lines(resp, replace(screen(70), window=(0.0, 500.0)))   # the whole record
     stride = math.ceil(5000 / 11)
     assert lines[-1] == f" (every {ordinal(stride)} of 5001 samples; `w` writes them all as CSV)"
     rows = lines[1:-1]

@@ -13,6 +13,7 @@ from thesis1.model import parse_models
 from thesis1.placement import place
 from thesis1.poles import match_poles
 from thesis1.stages import run
+from thesis1.present.results import sections, to_json
 
 mp.mp.dps = 60
 
@@ -156,10 +157,10 @@ def test_deig_names_the_form_and_the_partition():
                          'poles = [-2, -2, -3, -3]\ndesired_form = "blocks"\n')[0]
     r = run(model)
     assert r.ok and r["COE"].max_pole_error < 1e-12
-    text = next(s.value for s in r["DEIG"].sections() if s.heading == "DESIRED FORM")
+    text = next(s.value for s in sections(r["DEIG"]) if s.heading == "DESIRED FORM")
     assert text.startswith("desired form: blocks (2, 2) — one companion block per "
                            "controllability index")
-    assert r["DEIG"].to_json()["sizes"] == [2, 2]
+    assert to_json(r["DEIG"])["sizes"] == [2, 2]
 
 
 def test_deig_companion_has_the_poles_and_their_coefficients(case):
@@ -172,13 +173,13 @@ def test_deig_companion_has_the_poles_and_their_coefficients(case):
 
 def test_deig_shows_the_formulas_and_the_poles(models):
     r = run(models["double-integrator-specs"])
-    section = next(s for s in r["DEIG"].sections() if s.heading == "POLES FROM SPECIFICATIONS")
+    section = next(s for s in sections(r["DEIG"]) if s.heading == "POLES FROM SPECIFICATIONS")
     assert section.kind == "text"
     assert section.value.splitlines() == [
         "ζ = −ln OS / √(π² + ln² OS) = −ln 0.1 / √(π² + ln² 0.1) = 0.591155   (overshoot OS)",
         "ωn = 4 / (ζ t_s) = 4 / (0.591155 × 4 s) = 1.6916 rad/s   (2 % settling time t_s)",
         "dominant pair −ζωn ± jωn√(1 − ζ²) = -1 ± 1.36438j   (roots of λ² + 2ζωn λ + ωn²)"]
-    assert r["DEIG"].to_json()["specs_formulas"] == section.value
+    assert to_json(r["DEIG"])["specs_formulas"] == section.value
     # a model given poles has no such section
     assert not any(s.heading == "POLES FROM SPECIFICATIONS"
-                   for s in run(models["double-integrator"])["DEIG"].sections())
+                   for s in sections(run(models["double-integrator"])["DEIG"]))

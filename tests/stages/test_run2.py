@@ -15,6 +15,7 @@ import scipy.signal
 from reference import reference_solution
 from thesis1.model import parse_models
 from thesis1.stages import run
+from thesis1.present.results import sections, summary, to_json
 from thesis_data import K1_PRINTED
 from thesis1.simulate import propagate
 
@@ -90,11 +91,11 @@ def test_spec_against_achieved_side_by_side(models):
            - scipy.optimize.brentq(lambda s: y(s) - 0.1, 0, math.pi / beta))
     assert tr.given is False and tr.spec == pytest.approx(tau / wn, rel=1e-9)
     assert tr.achieved == pytest.approx(tau / wn, rel=2e-3)
-    text = next(s.value for s in r["RUN2"].sections()
+    text = next(s.value for s in sections(r["RUN2"])
                 if s.heading == "SPECIFICATIONS AGAINST ACHIEVED")
     assert "overshoot                10 %" in text and "* implied by ζ and ωn" in text
     assert r["RUN2"].warnings == ()
-    assert r["RUN2"].to_json()["measures"]["specs"][0] == {
+    assert to_json(r["RUN2"])["measures"]["specs"][0] == {
         "quantity": "overshoot", "unit": "", "spec": 0.1, "given": True,
         "achieved": os_.achieved, "signal": "y1", "met": True}
 

@@ -1,8 +1,10 @@
 """Measures of a run beyond RUN2's own: how fast an observer should be.
 
-RUN2 measures its step response itself (:class:`thesis1.stages.run2.Measures`: overshoot, rise
-and settling time, peak |u|, steady-state error, specs against achieved) — the stages cannot
-import this layer, so those measures live with RUN2 and are re-exported here.
+RUN2 measures its response itself (:class:`thesis1.stages.run2.Measures`: with a reference step
+overshoot, rise and settling time and the steady-state error; from x0 the decay — peak |x| and
+the envelope's 2 % settling, :class:`~thesis1.stages.run2.Decay`; peak |u|, specs against
+achieved) — the stages cannot import this layer, so those measures live with RUN2 and are
+re-exported here.
 
 :func:`observer_speeds` runs a model through the stages once per observer speed s (the
 observer's poles = the controller's × s, ``observer = { speed = s }``) and puts side by side
@@ -30,16 +32,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Sequence
 
 import numpy as np
 
-from ..poles import complex_pair
 from ..simulate import propagate
-from ..stages.run2 import (Measures, SignalMeasures, SpecRow, settling_of_norm,
-                           signal_measures, spec_rows)
+from ..stages.run2 import (Decay, Measures, SignalMeasures, SpecRow, decay_measures,
+                           settling_of_norm, signal_measures, spec_rows)
 
-__all__ = ["Measures", "SignalMeasures", "SpecRow", "signal_measures", "settling_of_norm",
+__all__ = ["Measures", "SignalMeasures", "SpecRow", "Decay", "signal_measures", "decay_measures",
+           "settling_of_norm",
            "spec_rows", "noise_dc_gain", "noise_h2", "SpeedRow", "SpeedComparison",
            "observer_speeds", "parse_speeds", "observer_speeds_all"]
 
@@ -85,17 +87,6 @@ class SpeedRow:
     status: str
     notes: tuple[str, ...] = ()
 
-    def to_json(self) -> dict[str, Any]:
-        def num(v):
-            return None if v is None or not math.isfinite(v) else v
-        return {"label": self.label, "speed": self.speed,
-                "observer_poles": [complex_pair(p) for p in self.observer_poles],
-                "L": None if self.L is None else self.L.tolist(), "norm_L": num(self.norm_L),
-                "noise_dc_gain": num(self.noise_dc), "noise_h2": num(self.noise_h2),
-                "estimate_settling": num(self.estimate_settling),
-                "response_settling": num(self.response_settling), "u_peak": num(self.u_peak),
-                "status": self.status, "notes": list(self.notes)}
-
 
 @dataclass(frozen=True)
 class SpeedComparison:
@@ -106,12 +97,6 @@ class SpeedComparison:
     poles: tuple[complex, ...]
     rows: tuple[SpeedRow, ...]
     skipped: dict[float, str] = field(default_factory=dict)
-
-    def to_json(self) -> dict[str, Any]:
-        return {"model": self.model, "pole_set": self.pole_set,
-                "poles": [complex_pair(p) for p in self.poles],
-                "rows": [r.to_json() for r in self.rows],
-                "skipped": {f"{k:g}": v for k, v in self.skipped.items()}}
 
 
 def _row(label: str, speed: float | None, result) -> SpeedRow:

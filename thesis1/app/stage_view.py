@@ -1,11 +1,13 @@
 """The stage panel: one stage's results under THESIS1's headings.
 
-Each :class:`~thesis1.stages.Section` is drawn by its kind — a matrix as a :class:`MatrixView`
-(engineering notation, one precision for the panel), the tables (eigenvalues, modes, crate,
-damping coefficients, the sampled trace) by :mod:`thesis1.present.tables`, the s-plane as a
-:class:`SPlanePlot` — and coloured by its role: a verdict (COE's answer to "WHICH ARE SAME AS
-DESIRED ONES ?") is set apart first, framed green when it passed and loudly when it did not; a
-warning in the warning colour; a note plain.  On RUN1/RUN2 one plot per panel
+Each :class:`~thesis1.present.results.Section` (from the one dispatch,
+:func:`thesis1.present.results.sections`) is drawn by its kind — a matrix as a
+:class:`MatrixView` (engineering notation, one precision for the panel), the tables
+(eigenvalues, modes, crate, damping coefficients, the sampled trace) by
+:mod:`thesis1.present.tables`, the s-plane as a :class:`SPlanePlot` — and coloured by its role:
+a verdict (COE's answer to "WHICH ARE SAME AS DESIRED ONES ?") is set apart first, framed green
+when it passed and loudly when it did not; a warning in the warning colour; a note plain.  On
+RUN1/RUN2 one plot per panel
 (:class:`TracePlot`).  Switch 13 (numerical output) hides the numbers, leaving the summary
 line, the verdicts, warnings and notes; switch 14 (graphical output) hides the plots.  Nothing
 here computes: it shows a :class:`~thesis1.stages.Run`.
@@ -20,9 +22,9 @@ from textual.widgets import Static
 
 from ..present.format import printable
 from ..present.plots import panels
-from ..present.results import sections as sections_of, summary
 from ..present.tables import section_lines, screen
-from ..stages import Kind, Role, Run, Section
+from ..present.results import Kind, Role, Section, sections, stage_summary
+from ..stages import Run
 from .matrix_view import MatrixView
 from .splane_plot import SPlanePlot
 from .trace_plot import TracePlot
@@ -93,12 +95,13 @@ class StageView(VerticalScroll):
             return [Static(f"{stage} was not reached.\n{printable(reason)}", classes="error",
                            markup=False)]
         result = run[stage]
-        sections = sections_of(result)
-        verdicts = [s for s in sections if s.role == Role.VERDICT]
+        shown = sections(result)
+        verdicts = [s for s in shown if s.role == Role.VERDICT]
         out: list[Widget] = [Static(printable(str(s.value)), classes=verdict_class(s, result),
                                     markup=False) for s in verdicts]
         if not verdicts:
-            out.append(Static(printable(summary(result)), classes="summary", markup=False))
+            out.append(Static(printable(stage_summary(run, stage)), classes="summary",
+                              markup=False))
         if stage in ("RUN1", "RUN2") and self.graphical:
             out += self._plots(result, stage)
         if stage == "FREQ" and self.graphical:
@@ -107,7 +110,7 @@ class StageView(VerticalScroll):
             out.append(Static(Text.from_ansi(bode_text(result, width=self._width(), mono=False)),
                               classes="plot"))
         matrices: list[MatrixView] = []
-        for section in sections:
+        for section in shown:
             if section.role == Role.VERDICT:
                 continue                   # shown on its own, first
             if not self.numerical and section.role == Role.CONTENT:

@@ -51,7 +51,7 @@ def handle(args) -> int:
         if not 1 <= pole_set <= len(model.pole_sets):
             raise ModelError(f"expected 1 to {len(model.pole_sets)}, got {pole_set}",
                              path=args.file, model=model.name, field="--pole-set")
-    from ..present.files import check_output_size
+    from .limits import check_output_size
 
     check_output_size(models, args.file)     # each method's run holds one run's traces
     if args.observer_speeds is not None:

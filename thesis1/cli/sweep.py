@@ -64,7 +64,7 @@ def handle(args) -> int:
         except ModelError as e:
             raise bad(f"{option} {value:g}", f"{name} {e.message}") from None
 
-    from ..present.files import check_sweep_size
+    from .limits import check_sweep_size
 
     check_sweep_size(model, len(values), args.file)      # the trace cap (issue 17, item 4)
     long_sweep = len(values) >= PROGRESS_THRESHOLD

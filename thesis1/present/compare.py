@@ -21,6 +21,7 @@ from ..numbers import pole_text
 from ..poles import complex_pair
 from ..stages.base import as_lists
 from .format import format_number, printable
+from .results import to_json
 
 __all__ = ["comparison_text", "comparison_json", "compare_document"]
 
@@ -120,4 +121,4 @@ def speeds_document(comparisons: Sequence[Any], source: str | None = None) -> di
     from .. import __version__
 
     return {"thesis1": __version__, "file": source,
-            "observer_speeds": [c.to_json() for c in comparisons]}
+            "observer_speeds": [to_json(c) for c in comparisons]}

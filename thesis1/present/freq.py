@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..stages.base import Kind, Role, Section
+from .results import Kind, Role, Section
 from ..stages.freq import Freq, magnitude, phase_deg
 from .format import fortran_e, printable
 from .results import sections, summary, to_json

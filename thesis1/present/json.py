@@ -1,8 +1,8 @@
 """The JSON document of runs, written by orjson.
 
 ``{"thesis1": version, "file": source, "runs": [...]}``: one object per model and pole set, its
-stages' ``to_json()`` as they are — numpy arrays included (``OPT_SERIALIZE_NUMPY``), complex
-numbers as ``[re, im]``.
+stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays included
+(``OPT_SERIALIZE_NUMPY``), complex numbers as ``[re, im]``.
 
 * **Layout**: compact (no spaces, no indentation), one trailing newline; ``jq .`` indents it.
 * **Non-finite numbers**: NaN, inf and −inf are written ``null`` — in floats, numpy scalars and
@@ -53,7 +53,7 @@ def _default(o: Any) -> Any:
 
 
 def run_to_json(run: Run, stem: str | None = None) -> dict[str, Any]:
-    """One run: the model, the pole set, ok, error, warnings and every stage's ``to_json()``;
+    """One run: the model, the pole set, ok, error, warnings and every stage's JSON;
     with ``stem`` (a set written to a folder), the file stem of its traces and plots after
     the pole set."""
     head: dict[str, Any] = {"model": run.model.name, "pole_set": run.pole_set}

@@ -15,9 +15,10 @@ from __future__ import annotations
 from typing import Iterable, Iterator, Sequence
 
 from ..model import INTER_PARAMETERS
-from ..stages import STAGE_NAMES, Kind, Run, Section
+from ..stages import STAGE_NAMES, Run
 from .format import pole_text, printable
-from .results import sections, summary
+from .results import Kind, Section, sections
+from .results import stage_summary as _stage_summary
 from .tables import LISTING, section_lines
 
 __all__ = ["RULE", "format_section", "run_text", "iter_text", "text_report", "stage_summary"]
@@ -38,7 +39,7 @@ def format_section(section: Section, plots: bool = False) -> str:
 
 def stage_summary(run: Run, stage: str) -> str:
     """One line saying what ``stage`` of ``run`` found (or why it was not reached)."""
-    return printable(summary(run[stage]) if stage in run else run.summary(stage))
+    return printable(_stage_summary(run, stage))
 
 
 def _parameters_block(model, poles) -> str:

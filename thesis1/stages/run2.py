@@ -10,29 +10,33 @@ in the coordinates (x, e), e = x − x̂, where OBS's S M S is block triangular 
 the error, which starts at x(0) and decays, is then propagated itself rather than found as the
 difference of two nearly equal numbers, and x̂ = x − e.
 
-The step measures (:class:`Measures`) are those of y = C x when the model gives a reference step,
-else of each state from x0: overshoot, 10–90 % rise time, 2 % settling time, the peak |u| of each
-input, and the steady-state error; with ``specs`` the specification and what was achieved side by
-side (:class:`SpecRow`).  :func:`signal_measures` measures one sampled signal.
+The step measures (:class:`Measures`) are those of y = C x when the model gives a reference step:
+overshoot, 10–90 % rise time, 2 % settling time and the steady-state error; else (an
+initial-condition response, nothing to overshoot or rise to) the decay of each state from x0:
+its peak |x − x∞| and when, and when the envelope of |x − x∞| falls within 2 % of that peak for
+good (:class:`Decay`).  Both give the peak |u| of each input; with ``specs`` the specification and
+what was achieved side by side (:class:`SpecRow`).  :func:`signal_measures` and
+:func:`decay_measures` measure one sampled signal.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Sequence
 
 import numpy as np
 
 from ..simulate import Trajectory, propagate
-from .base import Context, Kind, Section, StageError
+from ..specs import overshoot_of_damping, rise_time_factor, settling_time_of
+from .base import Context, StageError
 from .coe import Coe
 from .gain import Gain
 from .run1 import (Response, conditioning_warning, overflow_warning, run_plan, sampling_warning,
                    slowest_settling)
 
-__all__ = ["run2", "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow",
-           "signal_measures", "settling_of_norm", "spec_rows", "SETTLING_BAND", "RISE_LOW",
+__all__ = ["run2", "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "Decay",
+           "signal_measures", "decay_measures", "settling_of_norm", "spec_rows", "SETTLING_BAND", "RISE_LOW",
            "RISE_HIGH", "OVERSHOOT_TOLERANCE", "TIME_TOLERANCE"]
 
 #: The band of the settling time: 2 % of the change.
@@ -66,6 +70,8 @@ class SignalMeasures:
     settling_time : from when |s − s(∞)| stays within 2 % of |s(∞) − s(0)| (of the peak
         |s − s(∞)| when s(0) = s(∞)); inf when still outside at the end of the run
     steady_state_error : target − s(∞)
+    decay : for a response from x0 without a reference step (nothing to overshoot or rise to):
+        its :class:`Decay` — then ``overshoot``, ``peak_time`` and ``rise_time`` are None
     """
 
     label: str
@@ -78,18 +84,12 @@ class SignalMeasures:
     rise_time: float | None
     settling_time: float | None
     steady_state_error: float | None
+    decay: "Decay | None" = None
 
     @property
     def step(self) -> bool:
         """Whether the signal makes a change (overshoot and rise time are defined)."""
         return self.overshoot is not None
-
-    def to_json(self) -> dict[str, Any]:
-        return {"label": self.label, "unit": self.unit, "initial": self.initial,
-                "final": self.final, "target": self.target, "overshoot": self.overshoot,
-                "peak_time": self.peak_time, "rise_time": self.rise_time,
-                "settling_time": self.settling_time,
-                "steady_state_error": self.steady_state_error}
 
 
 def _crossing(t: np.ndarray, p: np.ndarray, level: float) -> float | None:
@@ -167,6 +167,42 @@ def signal_measures(t: Sequence[float], s: Sequence[float], final: float, target
                           _settling(t, deviation, band * abs(change)), sse)
 
 
+@dataclass(frozen=True)
+class Decay:
+    """How a signal s(t) started away from its steady state s(∞) dies out (an initial-condition
+    response: no reference step, so no overshoot or rise time).
+
+    Attributes
+    ----------
+    peak : the largest |s − s(∞)| (refined between samples by the parabola through the three
+        around the largest sample); it may come after t = 0 (III's x grows from 473 to 820 µm)
+    peak_time : when
+    settling_time : when the envelope of |s − s(∞)| — max over τ ≥ t of |s(τ) − s(∞)| —
+        falls within 2 % of ``peak`` for good: the last exit from that band, linearly
+        interpolated; inf when still outside at the end of the run
+    """
+
+    peak: float
+    peak_time: float
+    settling_time: float
+
+
+def decay_measures(t: Sequence[float], s: Sequence[float], final: float,
+                   band: float = SETTLING_BAND) -> Decay | None:
+    """The :class:`Decay` of one signal about its steady state ``final`` (None when there is
+    none, NaN, or the signal never leaves it)."""
+    t = np.asarray(t, dtype=float)
+    s = np.asarray(s, dtype=float)
+    if not (len(s) and math.isfinite(final)):
+        return None
+    deviation = np.abs(s - final)
+    scale = float(deviation.max())
+    if not (scale > 0.0 and math.isfinite(scale)):
+        return None
+    peak, when = _peak(t, deviation)
+    return Decay(peak=peak, peak_time=when, settling_time=_settling(t, deviation, band * scale))
+
+
 def settling_of_norm(t: Sequence[float], e: np.ndarray, band: float = SETTLING_BAND
                      ) -> float | None:
     """When ‖e(t)‖ stays within ``band`` of its peak (None when e ≡ 0)."""
@@ -197,23 +233,16 @@ class SpecRow:
     signal: str
     met: bool | None
 
-    def to_json(self) -> dict[str, Any]:
-        return {"quantity": self.quantity, "unit": self.unit, "spec": self.spec,
-                "given": self.given, "achieved": self.achieved, "signal": self.signal,
-                "met": self.met}
-
 
 def spec_rows(specs: Any, signals: Sequence[SignalMeasures]) -> tuple[SpecRow, ...]:
     """Overshoot, settling time and rise time: specified (or implied by ζ, ωn) and achieved.
 
     The implied figures are the second-order ones: OS = exp(−πζ/√(1 − ζ²)), t_s = 4/(ζωn)
-    (2 %), t_r = τ_r(ζ)/ωn (10–90 %, :func:`thesis1.model.schema.rise_time_factor`).
+    (2 %), t_r = τ_r(ζ)/ωn (10–90 %, :func:`thesis1.specs.rise_time_factor`).
     """
-    from ..model.schema import rise_time_factor
-
     zeta, wn = specs.damping, specs.natural_frequency
-    implied = {"overshoot": math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta)),
-               "settling_time": 4.0 / (zeta * wn),
+    implied = {"overshoot": overshoot_of_damping(zeta),
+               "settling_time": settling_time_of(zeta, wn),
                "rise_time": rise_time_factor(zeta) / wn}
     steps = [s for s in signals if s.step]
     rows = []
@@ -256,9 +285,9 @@ def _fmt(v: float | None, unit: str = "", percent: bool = False) -> str:
 
 @dataclass(frozen=True)
 class Measures:
-    """RUN2's step measures: one :class:`SignalMeasures` per output (reference step) or state
-    (from x0), the peak |u| per input, the estimate's settling (with an observer), and the specs
-    against what was achieved.  ``notes`` say why a figure is missing."""
+    """RUN2's measures: one :class:`SignalMeasures` per output (reference step) or state
+    (from x0, with its :class:`Decay`), the peak |u| per input, the estimate's settling (with an
+    observer), and the specs against what was achieved.  ``notes`` say why a figure is missing."""
 
     of: str
     signals: tuple[SignalMeasures, ...]
@@ -268,52 +297,9 @@ class Measures:
     estimate_settling: float | None = None
     specs: tuple[SpecRow, ...] = ()
     notes: tuple[str, ...] = ()
-
-    def table(self) -> str:
-        """The measures as lines of text (the RUN2 section)."""
-        head = (f" {'signal':<10} {'initial':>11} {'final':>11} {'overshoot':>10} "
-                f"{'rise 10-90%':>12} {'settling 2%':>12} {'ss error':>11}")
-        lines = [f" of the {self.of}:", head]
-        for s in self.signals:
-            name = f"{s.label} {s.unit}".strip()
-            lines.append(f" {name:<10} {s.initial:>11.4g} {_fmt(s.final):>11} "
-                         f"{_fmt(s.overshoot, percent=True):>10} "
-                         f"{_fmt(s.rise_time, 's'):>12} {_fmt(s.settling_time, 's'):>12} "
-                         f"{_fmt(s.steady_state_error):>11}")
-        if self.u_peak:
-            lines.append(" peak |u|: " + ", ".join(
-                f"u{i + 1} = {v:.6g}" + (f" {u}" if u else "")
-                for i, (v, u) in enumerate(zip(self.u_peak, self.input_units))))
-        if self.estimate_settling is not None:
-            lines.append(f" estimation error ‖x − x̂‖ within 2 % of its peak from t = "
-                         f"{_fmt(self.estimate_settling, 's')}")
-        lines += [f" ({n})" for n in self.notes]
-        return "\n".join(lines)
-
-    def spec_table(self) -> str:
-        """Specification against achieved, one row per quantity."""
-        lines = [f" {'':<14} {'specified':>14} {'achieved':>14}  signal   met"]
-        for r in self.specs:
-            pct = r.quantity == "overshoot"
-            spec = _fmt(r.spec, r.unit, pct) + ("" if r.given else " *")
-            met = "-" if r.met is None else ("yes" if r.met else "NO")
-            lines.append(f" {r.quantity:<14} {spec:>14} {_fmt(r.achieved, r.unit, pct):>14}  "
-                         f"{r.signal:<8} {met}")
-        if any(not r.given for r in self.specs):
-            lines.append(" * implied by ζ and ωn (second-order formulas), not specified")
-        return "\n".join(lines)
-
-    def to_json(self) -> dict[str, Any]:
-        d: dict[str, Any] = {"of": self.of, "signals": [s.to_json() for s in self.signals],
-                             "u_peak": list(self.u_peak), "input_units": list(self.input_units),
-                             "t_end": self.t_end}
-        if self.estimate_settling is not None:
-            d["estimate_settling"] = self.estimate_settling
-        if self.specs:
-            d["specs"] = [r.to_json() for r in self.specs]
-        if self.notes:
-            d["notes"] = list(self.notes)
-        return d
+    #: True for an initial-condition response (no reference step): the signals are the states
+    #: and each carries its :class:`Decay` in place of overshoot and rise time.
+    from_x0: bool = False
 
 
 @dataclass(frozen=True)
@@ -340,48 +326,6 @@ class ClosedLoopResponse(Response):
                         state_labels=tuple(f"e({lab})" for lab in self.state_labels),
                         state_units=self.state_units, settling_time=self.settling_time)
 
-    def error_text(self) -> str:
-        e = self.estimation_error
-        norms = np.linalg.norm(e, axis=1) if e is not None and len(e) else np.zeros(0)
-        if not len(norms):
-            return "no samples"
-        if float(norms.max()) == 0.0:
-            return "‖x − x̂‖ = 0 throughout: x(0) = x̂(0) and the estimate never departs"
-        k = int(np.argmax(norms))
-        return (f"‖x − x̂‖ (over all states, each in its unit) = {norms[0]:.4g} at t = 0 "
-                f"(x̂(0) = 0), peak {norms[k]:.4g} at "
-                f"t = {self.t[k]:.4g} s, {norms[-1]:.4g} at t = {self.t[-1]:.4g} s "
-                f"({norms[-1] / norms[k]:.2e} of the peak)")
-
-    def summary(self) -> str:
-        s = super().summary()
-        if self.estimation_error is not None:
-            s += "; estimate: " + self.error_text()
-        return s
-
-    def sections(self) -> list[Section]:
-        out = [Section(self.heading, self, Kind.TRACE)]
-        er = self.error_response()
-        if er is not None:
-            out.append(Section("ESTIMATION ERROR X-XHAT (XHAT(0) = 0)", er, Kind.TRACE))
-            out.append(Section("ESTIMATION ERROR", self.error_text(), Kind.TEXT))
-        if self.measures is not None:
-            out.append(Section("STEP MEASURES", self.measures.table(), Kind.TEXT))
-            if self.measures.specs:
-                out.append(Section("SPECIFICATIONS AGAINST ACHIEVED",
-                                   self.measures.spec_table(), Kind.TEXT))
-        return out + [Section.warning(w) for w in self.warnings]
-
-    def to_json(self) -> dict[str, Any]:
-        d = super().to_json()
-        if self.estimation_error is not None:
-            d["x_hat"] = self.x_hat
-            d["estimation_error"] = self.estimation_error
-            d["estimation_error_norm"] = np.linalg.norm(self.estimation_error, axis=1)
-        if self.measures is not None:
-            d["measures"] = self.measures.to_json()
-        return d
-
 
 def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
               u: np.ndarray, final_state: np.ndarray | None, error: np.ndarray | None,
@@ -394,18 +338,20 @@ def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
                      "overshoot, rise or settling time")
     signals = []
     if ref is not None and y is not None:
-        of = "outputs y = C x (reference step)"
+        of, from_x0 = "outputs y = C x (reference step)", False
         y_final = system.C @ final_state if final_state is not None else \
             np.full(system.outputs, math.nan)
         for i in range(y.shape[1]):
             signals.append(signal_measures(t, y[:, i], float(y_final[i]), float(ref[i]),
                                            f"y{i + 1}"))
-    else:
-        of = "states from x0"
+    else:                       # an initial-condition response: how each state dies out
+        of, from_x0 = "states from x0", True
         x_final = final_state if final_state is not None else np.full(system.n, math.nan)
         for i in range(x.shape[1]):
-            signals.append(signal_measures(t, x[:, i], float(x_final[i]), 0.0,
-                                           system.state_labels[i], system.state_units[i]))
+            m = signal_measures(t, x[:, i], float(x_final[i]), 0.0, system.state_labels[i],
+                                system.state_units[i])
+            signals.append(replace(m, overshoot=None, peak_time=None, rise_time=None,
+                                   decay=decay_measures(t, x[:, i], float(x_final[i]))))
     dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
     fast = [s for s in signals if s.rise_time is not None and s.rise_time < dt]
     if fast:
@@ -420,9 +366,13 @@ def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
     est = settling_of_norm(t, error) if error is not None else None
     specs = getattr(ctx.model, "specs", None)
     rows = spec_rows(specs, signals) if specs is not None and stable else ()
+    if rows and from_x0:
+        notes.append("the specs are figures of a step response: not measured without a "
+                     "reference step (run2.reference, with C)")
     return Measures(of=of, signals=tuple(signals), u_peak=u_peak,
                     input_units=system.input_units, t_end=float(t[-1]) if len(t) else 0.0,
-                    estimate_settling=est, specs=rows, notes=tuple(notes))
+                    estimate_settling=est, specs=rows, notes=tuple(notes),
+                    from_x0=from_x0)
 
 
 def _spec_warnings(measures: Measures) -> tuple[str, ...]:
