@@ -15,7 +15,7 @@ import scipy.linalg
 import scipy.optimize
 
 from thesis1.analysis.measures import decay_measures
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.present.results import sections, to_json
 from thesis1.present.stage_sections import measures_table
 from thesis1.present.text import run_text
