@@ -23,7 +23,7 @@ import numpy as np
 from .bearing import DampingCoefficients, damping_coefficients, state_matrices
 from .canonical import Crate, crate_search, uncontrollable_subspace
 
-__all__ = ["System", "RunPlan"]
+__all__ = ["System", "RunPlan", "Scaling", "nondimensional_scaling"]
 
 
 @dataclass(frozen=True)
@@ -33,6 +33,58 @@ class RunPlan:
     dt: float
     steps: int
     x0: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Scaling:
+    """The non-dimensional states and inputs of eq. 3.13–3.14 and the way back.
+
+    With ω the reference frequency, the states are x_n = D x, D = diag(1/c, 1/(cω), 1/c,
+    1/(cω)) (x/c, ẋ/(cω), y/c, ẏ/(cω)), and the inputs u_n = f/(M c ω²), i.e. f = S u_n with
+    S = M c ω² I.  Time stays in seconds, so ẋ_n = A_n x_n + B_n u_n with
+
+        A_n = D A D⁻¹,   B_n = D B S   (eq. 3.14: A_n = ω L [[0, 1/L, 0, 0], …], B_n = ω e₂, ω e₄)
+
+    has the eigenvalues of A (a similarity), and a gain K_n of u_n = K_n x_n is, in newtons per
+    metre and per m/s, K = S K_n D (:meth:`physical_gain`).  Outputs keep their units:
+    C_n = C D⁻¹.
+
+    Attributes
+    ----------
+    omega : ω, rad/s
+    state_scale : the diagonal of D (x_n = D x)
+    input_scale : the diagonal of S (f = S u_n)
+    A, B, C : the physical matrices (m, m/s, N)
+    """
+
+    omega: float
+    state_scale: np.ndarray
+    input_scale: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray | None
+
+    def physical_gain(self, K: np.ndarray) -> np.ndarray:
+        """K of f = K x (N per m and per m/s) from K_n of u_n = K_n x_n: S K_n D."""
+        K = np.asarray(K, dtype=float)
+        return self.input_scale[:, None] * K * self.state_scale[None, :]
+
+    def physical_states(self, X: np.ndarray) -> np.ndarray:
+        """States (rows of X, or one vector) in m and m/s: x = D⁻¹ x_n."""
+        return np.asarray(X, dtype=float) / self.state_scale
+
+
+def nondimensional_scaling(rotor, A: np.ndarray, B: np.ndarray, C: np.ndarray | None
+                           ) -> Scaling:
+    """The :class:`Scaling` of eq. 3.13–3.14 for a rotor with physical A, B (and C): ω from
+    ``rotor.reference_frequency``, by default √(k_s/M)."""
+    c, M = rotor.clearance, rotor.mass
+    omega = rotor.reference_frequency
+    if omega is None:
+        omega = math.sqrt(rotor.spring_stiffness / M)
+    d = np.array([1.0 / c, 1.0 / (c * omega), 1.0 / c, 1.0 / (c * omega)])
+    s = np.full(B.shape[1], M * c * omega * omega)
+    return Scaling(omega=float(omega), state_scale=d, input_scale=s, A=A, B=B, C=C)
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,6 +101,8 @@ class System:
     input_units : one per input (the rotor: N)
     damping : the squeeze-film damping coefficients of a rotor (eq. 3.2/3.5, 3.12), else None
     run1, run2 : THESIS1's defaults for RUN1 and RUN2 (before the model's own settings)
+    scaling : for a rotor with ``states = "nondimensional"``, the :class:`Scaling` of
+        eq. 3.14 (A, B, C are then the non-dimensional ones); else None
     """
 
     A: np.ndarray
@@ -61,6 +115,7 @@ class System:
     damping: DampingCoefficients | None
     run1: RunPlan
     run2: RunPlan
+    scaling: Scaling | None = None
     _cache: dict = field(default_factory=dict, compare=False, repr=False)
 
     def crate(self, selection: str = "rows") -> Crate:
@@ -115,6 +170,16 @@ class System:
             # (c cos φ, 0, c sin φ, 0): its own swap of sin and cos, kept (README).
             start1 = np.array([c * math.sin(phi), 0.0, c * math.cos(phi), 0.0])
             start2 = np.array([c * math.cos(phi), 0.0, c * math.sin(phi), 0.0])
+            if rotor.states == "nondimensional":      # eq. 3.13–3.14
+                sc = nondimensional_scaling(rotor, A, B, C)
+                d = sc.state_scale
+                return cls(A=d[:, None] * A / d[None, :], B=d[:, None] * B * sc.input_scale,
+                           C=None if C is None else C / d[None, :],
+                           state_labels=("x/c", "x'/(cw)", "y/c", "y'/(cw)"),
+                           state_units=("-", "-", "-", "-"), directions=("x", "x", "y", "y"),
+                           input_units=("f/(Mcw²)", "f/(Mcw²)"), damping=damping,
+                           run1=RunPlan(0.01, 30, d * start1),
+                           run2=RunPlan(0.1, 5000, d * start2), scaling=sc)
             return cls(A=A, B=B, C=C, state_labels=("x", "x'", "y", "y'"),
                        state_units=("m", "m/s", "m", "m/s"), directions=("x", "x", "y", "y"),
                        input_units=("N", "N"), damping=damping,

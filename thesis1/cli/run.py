@@ -19,6 +19,10 @@ def add_arguments(p) -> None:
                    help="DEIG's desired matrix for every model: THESIS1's one companion matrix "
                         "(eq. 2.71) or one companion block per controllability index "
                         "(far fewer digits lost); default: each model's own")
+    p.add_argument("--states", choices=("physical", "nondimensional"), default=None,
+                   help="the states of every rotor: x, x', y, y' in m, m/s, or eq. 3.14's "
+                        "x/c, x'/(cω), y/c, y'/(cω) (inputs f/(M c ω²)); default: each "
+                        "model's own; general systems keep theirs")
     p.add_argument("--no-plots", action="store_true",
                    help="leave the plots out of the text output")
 
@@ -40,6 +44,29 @@ def _with_method(models, method: str, path: str):
     return [m.with_values(method=method) for m in models]
 
 
+def _with_states(models, states: str, path: str):
+    """Every rotor in ``states`` (a general system has no physical scale: kept, with a note),
+    or a `ModelError` naming --states (a rotor without k_s needs its reference_frequency)."""
+    from ..models import ModelError
+    from ..printable import printable
+    from .errors import note
+
+    out = []
+    for m in models:
+        if not m.is_rotor:
+            if states == "nondimensional":
+                note(f"--states: model {printable(repr(m.name))} is not a rotor; it keeps its "
+                     f"own states")
+            out.append(m)
+            continue
+        try:
+            out.append(m.with_values(states=states))
+        except ModelError as e:
+            raise ModelError(f"{e.field}: {e.message}", path=path, model=m.name,
+                             field="--states") from None
+    return out
+
+
 def handle(args) -> int:
     """Check everything, run, write --out, print; exit 0 when every run passed COE, else 1."""
     import sys
@@ -52,6 +79,8 @@ def handle(args) -> int:
         models = _with_method(models, args.method, args.file)
     if args.desired_form is not None:
         models = [m.with_values(desired_form=args.desired_form) for m in models]
+    if args.states is not None:
+        models = _with_states(models, args.states, args.file)
     from ..present.files import check_output_size
 
     check_output_size(models, args.file)         # what cannot be bounded: refused (exit 2)

@@ -30,8 +30,8 @@ from .errors import ModelError, did_you_mean
 from .schema import (ANGLE_UNITS, CHECKS, COMMON_KEYS, DEFAULTS, DESIRED_FORMS, DIRECT_KEYS,
                      EXCLUSIVE, FIELD, FIELDS, FILMS, INTER_PARAMETERS, MAGNITUDE_LIMIT, METHODS,
                      OBSERVER_KEYS, ROTOR_FIELDS, ROTOR_KEYS, RUN_KEYS, SELECTIONS, SPECS_KEYS,
-                     SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole, method_not_applicable,
-                     parse_pole, poles_from_specs)
+                     STATES, SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole,
+                     method_not_applicable, parse_pole, poles_from_specs)
 
 __all__ = ["Model", "build_model", "parse_models", "load_models", "select_models",
            "bundled_models_path", "read_models_bytes", "decode_models", "read_models_text",
@@ -424,7 +424,8 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
                       angle_unit=_choice(where, "angle_unit",
                                          raw.get("angle_unit", DEFAULTS["angle_unit"]),
                                          ANGLE_UNITS),
-                      film=_choice(where, "film", raw.get("film", DEFAULTS["film"]), FILMS))
+                      film=_choice(where, "film", raw.get("film", DEFAULTS["film"]), FILMS),
+                      **_scaling(where, raw, values))
         n, m = 4, 2
     if "C" in raw:
         C = _matrix(where, "C", raw["C"], cols=n)
@@ -490,6 +491,23 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
     model = Model(name=name, pole_sets=pole_sets, rotor=rotor, A=A, B=B, C=C, **kwargs)
     object.__setattr__(model, "system", _check_system(where, model))
     return model
+
+
+def _scaling(where: _Where, raw: Mapping[str, Any], values: Mapping[str, float]
+             ) -> dict[str, Any]:
+    """A rotor's ``states`` and ``reference_frequency`` (eq. 3.13–3.14): ω must be positive,
+    and without k_s the default √(k_s/M) is 0, so ω must then be given."""
+    out: dict[str, Any] = {}
+    if "states" in raw:
+        out["states"] = _choice(where, "states", raw["states"], STATES)
+    if "reference_frequency" in raw:
+        w = _number(where, "reference_frequency", raw["reference_frequency"])
+        _in_range(where, "reference_frequency", w, raw["reference_frequency"], "positive")
+        out["reference_frequency"] = w
+    elif out.get("states") == "nondimensional" and values["spring_stiffness"] == 0:
+        raise where.error("reference_frequency", "missing: with spring_stiffness = 0 the "
+                                                 "default ω = √(k_s/M) is 0; give ω in rad/s")
+    return out
 
 
 def _check_system(where: _Where, model: Model):

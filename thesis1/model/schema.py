@@ -21,7 +21,7 @@ from typing import Any, Callable, Mapping
 
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
            "method_not_applicable",
-           "DESIRED_FORMS", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
+           "DESIRED_FORMS", "STATES", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
            "Specs", "poles_from_specs", "rise_time_factor", "parse_pole", "format_pole",
            "number_text"]
 
@@ -127,6 +127,9 @@ def method_not_applicable(method: str, m: int, poles) -> str | None:
 
 DESIRED_FORMS: tuple[str, ...] = ("companion", "blocks")
 
+#: The states of a rotor: THESIS1's physical ones, or the non-dimensional ones of eq. 3.14.
+STATES: tuple[str, ...] = ("physical", "nondimensional")
+
 _RUN = (
     Field("dt", "number", unit="s", check="positive", label="time step"),
     Field("steps", "whole", label="number of steps"),
@@ -158,6 +161,11 @@ FIELDS: tuple[Field, ...] = (
           label="the unit of attitude_angle (THESIS1 passed it to COS/SIN: radians)"),
     Field("film", "choice", "rotor", default="pi", choices=("pi", "2pi"),
           label="the squeeze film: π film (eq. 3.2) or 2π film (eq. 3.5)"),
+    Field("states", "choice", "rotor", default="physical", choices=STATES,
+          label="the states every stage works in: x, ẋ, y, ẏ in m, m/s, or eq. 3.14's "
+                "x/c, ẋ/(cω), y/c, ẏ/(cω) with inputs f/(M c ω²)"),
+    Field("reference_frequency", "number", "rotor", unit="rad/s", check="positive",
+          label="ω of the non-dimensional states (eq. 3.13; default √(k_s/M))"),
     # A general system x' = A x + B u.
     Field("A", "matrix", "system", label="DYNAMIC MATRIX"),
     Field("B", "matrix", "system", label="INPUT MATRIX"),
@@ -252,6 +260,8 @@ class Rotor:
     viscosity: float
     angle_unit: str = DEFAULTS["angle_unit"]
     film: str = DEFAULTS["film"]
+    states: str = DEFAULTS["states"]
+    reference_frequency: float | None = None
 
     @property
     def attitude_angle_rad(self) -> float:

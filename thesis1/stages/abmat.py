@@ -3,13 +3,14 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 
 from ..bearing import DampingCoefficients
-from ..system import System
+from ..system import System, nondimensional_scaling
 from .base import Context, Kind, Section, as_lists
 
 __all__ = ["Abmat", "abmat"]
@@ -22,6 +23,14 @@ class Abmat:
     name: ClassVar[str] = "ABMAT"
     title: ClassVar[str] = "state-space matrices A, B from the oil-film coefficients"
     system: System
+    #: cond(A) (2-norm) of the A the stages use.
+    condition_A: float = math.nan
+    #: A rotor's cond(A) in m, m/s and in eq. 3.14's non-dimensional states (the lecture's
+    #: "does normalisation matter?"), whichever states it runs in; None for a general system.
+    condition_A_physical: float | None = None
+    condition_A_nondimensional: float | None = None
+    #: ω of the non-dimensional states (rad/s), for a rotor.
+    reference_frequency: float | None = None
 
     @property
     def A(self) -> np.ndarray:
@@ -59,6 +68,22 @@ class Abmat:
         out.append(Section("INPUT MATRIX", self.B))
         if self.C is not None:
             out.append(Section("OUTPUT MATRIX", self.C))
+        out += [Section.note(t) for t in self.condition_notes()]
+        return out
+
+    def condition_notes(self) -> list[str]:
+        """What the states are and cond(A) in both forms (plain text, for the presenters)."""
+        if self.condition_A_physical is None:
+            return [f"cond(A) = {self.condition_A:.3g}"]
+        w = f"ω = {self.reference_frequency:.6g} rad/s"
+        out = []
+        if self.system.scaling is not None:
+            out.append(f"states x/c, x'/(cω), y/c, y'/(cω) and inputs f/(M c ω²) of eq. 3.14, "
+                       f"{w}; time stays in seconds, so the eigenvalues are the physical "
+                       f"model's; GAIN also gives K in N per m and per m/s")
+        out.append(f"cond(A) = {self.condition_A_physical:.3g} in m, m/s; "
+                   f"{self.condition_A_nondimensional:.3g} in the non-dimensional states of "
+                   f"eq. 3.14 ({w})")
         return out
 
     def to_json(self) -> dict[str, Any]:
@@ -67,6 +92,12 @@ class Abmat:
             d["C"] = as_lists(self.C)
         if self.damping is not None:
             d["damping"] = self.damping.as_dict()
+        d["states"] = "nondimensional" if self.system.scaling is not None else "physical"
+        d["condition_A"] = self.condition_A
+        if self.condition_A_physical is not None:
+            d["condition_A_physical"] = self.condition_A_physical
+            d["condition_A_nondimensional"] = self.condition_A_nondimensional
+            d["reference_frequency"] = self.reference_frequency
         return d
 
 
@@ -76,4 +107,27 @@ def abmat(ctx: Context) -> Abmat:
     A general system's A and B are taken as given.  Both come from the context's
     :class:`~thesis1.system.System`, built once when the model was validated.
     """
-    return Abmat(system=ctx.system)
+    system = ctx.system
+    cond = _condition(system.A)
+    rotor = getattr(ctx.model, "rotor", None)
+    if rotor is None:
+        return Abmat(system=system, condition_A=cond)
+    sc = system.scaling
+    if sc is None:                   # physical states: the non-dimensional A for comparison
+        sc = nondimensional_scaling(rotor, system.A, system.B, system.C)
+        d = sc.state_scale
+        physical, nondim = cond, _condition(d[:, None] * system.A / d[None, :])
+    else:
+        physical, nondim = _condition(sc.A), cond
+    return Abmat(system=system, condition_A=cond, condition_A_physical=physical,
+                 condition_A_nondimensional=nondim, reference_frequency=sc.omega)
+
+
+def _condition(A: np.ndarray) -> float:
+    """cond(A) in the 2-norm (inf when A is singular or not finite)."""
+    with np.errstate(all="ignore"):
+        try:
+            c = float(np.linalg.cond(A))
+        except np.linalg.LinAlgError:
+            return math.inf
+    return c if math.isfinite(c) else math.inf

@@ -3,7 +3,7 @@ method of chapter 2 (:mod:`thesis1.placement`)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 import numpy as np
@@ -32,6 +32,9 @@ class Gain:
     notes: tuple[str, ...] = ()
     B_m_identity: bool = False
     convention: str = "thesis"
+    #: With non-dimensional states (eq. 3.14): K in N per m and per m/s, f = K_physical x,
+    #: placing the same poles on the physical A, B; else None.
+    K_physical: np.ndarray | None = None
 
     @property
     def K_lecture(self) -> np.ndarray:
@@ -48,6 +51,8 @@ class Gain:
                Section("TRANSFORMED GAIN MATRIX", self.K)]
         if self.convention == "lecture":
             out.append(Section("GAIN IN THE LECTURE'S SIGN (u = -K x)", self.K_lecture))
+        if self.K_physical is not None:
+            out.append(Section("GAIN IN PHYSICAL UNITS (N/m, N s/m): f = K x", self.K_physical))
         sign = ("sign convention: u = K x + v (eq. 2.69), closed loop A + B K"
                 + ("; the lecture writes u = −K x, with −K" if self.convention == "lecture"
                    else ""))
@@ -64,12 +69,24 @@ class Gain:
                              "method": self.method}
         if self.convention == "lecture":
             d["K_lecture"] = as_lists(self.K_lecture)
+        if self.K_physical is not None:
+            d["K_physical"] = as_lists(self.K_physical)
         if self.notes:
             d["notes"] = list(self.notes)
         return d
 
 
 def gain(ctx: Context) -> Gain:
+    """GAIN (:func:`_gain`), and with non-dimensional states (eq. 3.14) K in physical units,
+    K_physical = S K D (:meth:`thesis1.system.Scaling.physical_gain`)."""
+    g = _gain(ctx)
+    sc = ctx.system.scaling
+    if sc is None:
+        return g
+    return replace(g, K_physical=sc.physical_gain(g.K))
+
+
+def _gain(ctx: Context) -> Gain:
     """GAIN: K̂_c = B̂ₘ⁻¹ (A*ₘ − Âₘ) on the first n̄ columns (eq. 2.74), K̂ = [K̂_c, 0],
     K = K̂ T (eq. 2.76).  Inputs the crate search did not use get zero gain.
 
