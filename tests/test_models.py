@@ -177,7 +177,7 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
                 "numerical_output", "graphical_output", "plotter_output"):
         assert fields[key] == DEFAULTS[key]
     assert DEFAULTS == {"description": "", "angle_unit": "deg", "film": "pi",
-                        "selection": "rows", "method": "luenberger",
+                        "states": "physical", "selection": "rows", "method": "luenberger",
                         "desired_form": "companion", "convention": "thesis",
                         "numerical_output": True,
                         "graphical_output": True, "plotter_output": False}
@@ -189,7 +189,7 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
     keys = {f.key for f in FIELDS}
     assert set(schema.COMMON_KEYS + schema.ROTOR_KEYS + schema.SYSTEM_KEYS) == keys
     assert schema.SYSTEM_KEYS == ("A", "B")
-    assert schema.ROTOR_KEYS[-2:] == ("angle_unit", "film")
+    assert schema.ROTOR_KEYS[-4:] == ("angle_unit", "film", "states", "reference_frequency")
     assert schema.SPECS_KEYS == ("overshoot", "settling_time", "zeta", "wn", "rise_time", "far")
 
 

@@ -28,7 +28,7 @@ __all__ = ["Crate", "crate_search", "controllability_indices", "controllability_
            "transformed_system", "uncontrollable_part", "uncontrollable_subspace",
            "companion_gain", "CompanionDesign",
            "companion_design", "DesiredForm", "desired_form", "partition_poles",
-           "DESIRED_FORMS", "DEFAULT_RANK_TOL"]
+           "DESIRED_FORMS", "DEFAULT_RANK_TOL", "decision_scaling"]
 
 #: The forms of the desired matrix A*: THESIS1's one companion matrix of degree n̄ (eq. 2.71),
 #: or one companion block per controllability index.
@@ -75,8 +75,47 @@ def _residual(basis: np.ndarray, v: np.ndarray) -> float:
     return float(np.linalg.norm(w))
 
 
+def decision_scaling(A: np.ndarray, sweeps: int = 60) -> np.ndarray:
+    """A diagonal D (powers of 2) such that the rows of D⁻¹ A D have comparable norms.
+
+    Rank decisions must not depend on units: a state's scale (metres against metres per
+    second, or a mass of 1e-9 kg) changes ‖A^j b_i‖'s components by orders of magnitude while
+    the controllability indices are the same for every D (they are invariant under a change of
+    state coordinates).  Each sweep moves every d_i by half of log₂(r_i/ρ), where r_i is the
+    off-diagonal norm of row i of D⁻¹ A D and ρ the largest row norm (the diagonal, which no D
+    changes, included): a row whose couplings are small next to the rest of the matrix — the
+    structural 1 of ẋ = v beside dampings of 1e11 s⁻¹ — is scaled up until it counts.  Rows
+    without couplings keep d_i = 1.  Powers of 2 make D⁻¹ A D exact (no rounding).
+    """
+    A = np.asarray(A, dtype=float)
+    n = A.shape[0]
+    e = np.zeros(n)                                  # d = 2**e
+    if n < 2 or not np.all(np.isfinite(A)):
+        return np.ones(n)
+    absA = np.abs(A)
+    diag = np.diag(absA).copy()
+    off = absA - np.diag(diag)
+    for _ in range(sweeps):
+        d = np.exp2(e)
+        S = off * (d[None, :] / d[:, None])
+        r = np.sqrt(np.sum(S * S, axis=1))
+        rho = float(np.max(np.maximum(r, diag)))
+        live = r > 0
+        if not rho > 0 or not np.any(live):
+            break
+        step = np.zeros(n)
+        step[live] = np.round(0.5 * np.log2(r[live] / rho))
+        step = np.clip(step, -64, 64)
+        if not np.any(step):
+            break
+        e = e + step
+        e = np.clip(e - e.max(), -900, 0)            # only the ratios matter
+    return np.exp2(e)
+
+
 def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
-                 tol: float = DEFAULT_RANK_TOL, *, rank_test: str = "staircase") -> Crate:
+                 tol: float = DEFAULT_RANK_TOL, *, rank_test: str = "staircase",
+                 scaled: bool = True) -> Crate:
     """Select n̄ independent vectors A^j b_i, keeping every lower power of a selected chain.
 
     Parameters
@@ -98,6 +137,11 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
         are — on stiff systems (eigenvalues spread over decades) the tests on the powers
         declare controllable systems partially controllable from n ≈ 10 on.
         ``"powers"`` tests the powers A^j b_i themselves (the plain rank tests of §2.4.4).
+    scaled : bool
+        Decide on D⁻¹ A D, D⁻¹ B with D of :func:`decision_scaling` (the default): the indices
+        do not depend on D in exact arithmetic, and with it they do not depend on the units
+        in floating point either (a rotor with ε = 0.9999999 or M = 1e-9 kg is found
+        controllable, as it is for any parameters).  ``False`` decides on A, B as given.
 
     Returns
     -------
@@ -113,6 +157,10 @@ def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
     if rank_test not in ("staircase", "powers"):
         raise ValueError(f"rank_test must be 'staircase' or 'powers', got {rank_test!r}")
     staircase = rank_test == "staircase"
+    if scaled:
+        d = decision_scaling(A)
+        A = A * (d[None, :] / d[:, None])
+        B = B / d[:, None]
     basis = np.zeros((n, 0))
     cells = [["" for _ in range(m)] for _ in range(n + 1)]
     p = [0] * m

@@ -101,9 +101,9 @@ def test_roundoff_is_shown_as_the_zero_it_stands_for():
     assert T[0, 2] != 0                                  # the input is not changed
 
 
-def test_roundoff_is_relative_to_the_matrix():
+def test_roundoff_is_relative_to_its_row_and_column():
     # a rotor's B (1/M = 0.04) beside a tiny entry 1e-15 above the threshold 1e-12·0.04
-    B = np.array([[0.04, 5e-13], [1e-14, 0.0]])
+    B = np.array([[0.04, 5e-13], [1e-14, 0.04]])
     clean = without_roundoff(B)
     assert clean[0, 1] == 5e-13 and clean[1, 0] == 0.0
     assert ROUNDOFF * 0.04 == pytest.approx(4e-14)
@@ -112,6 +112,19 @@ def test_roundoff_is_relative_to_the_matrix():
     with_nan = np.array([[np.nan, 1.0, 1e-15]])
     out = without_roundoff(with_nan)
     assert np.isnan(out[0, 0]) and out[0, 1] == 1.0 and out[0, 2] == 0.0
+
+
+def test_a_structural_entry_is_never_hidden_by_the_scale_of_other_rows():
+    # Model III with M = 1e-9 kg (issue 19): ẋ = v's 1 beside k_s/M = 5e14 and c/M ≈ 2e11;
+    # a matrix-wide threshold (1e-12 · 5e14 = 500) printed row 1 as 0 0 0 0
+    A = np.array([[0.0, 1.0, 0.0, 0.0], [-5e14, -2.3e11, 0.0, -1.3e11],
+                  [0.0, 0.0, 0.0, 1.0], [0.0, -1.3e11, -5e14, -1.2e12]])
+    assert np.array_equal(without_roundoff(A), A)
+    # round-off in a row of ones is still round-off there
+    A[0, 3] = 3e-13
+    assert without_roundoff(A)[0, 3] == 0.0
+    # a lone entry of a row whose column is large: kept (it is its row's scale)
+    assert without_roundoff(np.array([[1e-14, 0.0], [0.04, 0.04]]))[0, 0] == 1e-14
 
 
 def test_zeros_are_written_0_on_the_units_digit():

@@ -8,8 +8,8 @@ output files and the app.
 * :func:`format_number` — a float in a table, ``inf`` / ``-inf`` / ``-`` (NaN) spelled out;
 * :func:`complex_text`, :func:`pole_text` — complex numbers, :mod:`thesis1.poles`'s (the only
   complex formatter);
-* :func:`without_roundoff` — a matrix with its round-off (entries below ``ROUNDOFF·max|M|``)
-  shown as the zeros it stands for;
+* :func:`without_roundoff` — a matrix with its round-off (entries below ``ROUNDOFF`` times the
+  largest of their row and of their column) shown as the zeros it stands for;
 * :func:`matrix_cells`, :func:`fit_decimals` — one precision per matrix, zeros written ``0``;
 * :func:`printable` — user text (model names, labels) with control characters escaped, so that
   a name cannot start a line of its own in a listing (``RESULT: ok``).
@@ -32,7 +32,8 @@ __all__ = ["fortran_e", "eng", "format_number", "complex_text", "pole_text", "pr
            "ROUNDOFF", "without_roundoff", "matrix_cells", "fit_decimals", "cell_width",
            "MAX_DECIMALS", "MIN_DECIMALS", "GAP", "matrix_literal", "LITERAL_STYLES"]
 
-#: An entry smaller than this times the largest entry of its matrix is round-off: shown as 0
+#: An entry smaller than this times the largest entry of its row and of its column is round-off:
+#: shown as 0
 #: (the JSON and the CSV keep every value as computed).
 ROUNDOFF = 1e-12
 #: The most and the fewest decimals a matrix gets in engineering notation.
@@ -125,16 +126,30 @@ def printable(text: str) -> str:
 
 
 def without_roundoff(a: np.ndarray, tol: float = ROUNDOFF) -> np.ndarray:
-    """A copy of the matrix ``a`` in which every entry smaller than ``tol`` times its largest
-    finite entry is 0 (and −0 is 0): round-off shown as the zero it stands for.
+    """A copy of the matrix ``a`` in which every entry smaller than ``tol`` times the largest
+    finite entry of its row *and* of its column is 0 (and −0 is 0): round-off shown as the
+    zero it stands for, never an entry that counts on its own row's or column's scale.
 
-    ``T = 25·I`` computed as ``[[25, 0, -3.1e-14, 1.1e-17], …]`` reads ``[[25, 0, 0, 0], …]``.
+    ``T = 25·I`` computed as ``[[25, 0, -3.1e-14, 1.1e-17], …]`` reads ``[[25, 0, 0, 0], …]``;
+    the structural 1 of ẋ = v in a rotor's A stays beside dampings of 1e16 s⁻¹ (its row is
+    ``[0, 1, 0, 0]``).  A single row (or column) is judged against itself alone.
     """
     a = np.array(a, dtype=float, copy=True)
     finite = np.isfinite(a)
     if not finite.any():
         return a
-    scale = float(np.max(np.abs(a[finite])))
+    mag = np.where(finite, np.abs(a), 0.0)
+    if mag.ndim != 2:
+        scale = float(mag.max())
+    else:
+        rows = mag.max(axis=1, keepdims=True)
+        cols = mag.max(axis=0, keepdims=True)
+        if a.shape[0] == 1:
+            scale = rows
+        elif a.shape[1] == 1:
+            scale = cols
+        else:
+            scale = np.minimum(rows, cols)
     small = finite & (np.abs(a) < tol * scale)
     a[small] = 0.0
     return a
