@@ -36,7 +36,8 @@ from ..poles import sort_order
 from ..system import System
 
 __all__ = ["Sweep", "sweep", "sweep_values", "resolve_parameter", "require_rotor",
-           "PARAMETERS", "MAX_STEPS", "NOT_A_ROTOR"]
+           "PARAMETERS", "MAX_STEPS", "NOT_A_ROTOR", "ClosedLoopSweep", "closed_loop_sweep",
+           "nominal_gain"]
 
 #: The parameters a sweep can change: INTER 1–8 (name → (number, Fortran label, unit)).
 PARAMETERS = {name: (number, label, unit) for number, name, label, unit in INTER_PARAMETERS}
@@ -282,3 +283,147 @@ def sweep(model: Model, param: str | int, values: Sequence[float],
     return Sweep(model=model.name, param=name, unit=unit,
                  values=values[:len(eigenvalues)].copy(), eigenvalues=eigenvalues,
                  requested=len(values), interrupted=interrupted)
+
+
+# ---------------------------------------------------------------------------------------------
+# The nominal K against drift (issue 19, item 3)
+# ---------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ClosedLoopSweep:
+    """The gain designed at the model's own values, held fixed while one parameter drifts.
+
+    Attributes
+    ----------
+    open_loop : the :class:`Sweep` of the open-loop eigenvalues of A(p)
+    gain : (m, n) K of f = K x in the physical states (N per m and per m/s; for a model in
+        non-dimensional states, GAIN's K_physical), designed at the model's own values
+    method, pole_set : how K was designed (the model's method, which pole set)
+    nominal : the model's own value of the parameter
+    eigenvalues : (k, n) complex, the eigenvalues of A(p) + B(p) K at each value, tracked
+    stable : (k,) bool, every eigenvalue with Re < 0
+    stable_range : (lo, hi), the stretch of stable values around the nominal one (or, when
+        the nominal value is outside the sweep or unstable, the first stable stretch), with
+        each end refined by bisection between grid points; None when no value is stable
+    first_unstable : (below, above), the first unstable value found by bisection beyond each
+        end of ``stable_range`` (None where the loop is stable to the end of the sweep)
+    design_error : GAIN's/COE's verdict on K at the nominal point when it failed, else None
+    """
+
+    open_loop: Sweep
+    gain: np.ndarray
+    method: str
+    pole_set: int
+    nominal: float
+    eigenvalues: np.ndarray
+    stable: np.ndarray
+    stable_range: tuple[float, float] | None
+    first_unstable: tuple[float | None, float | None]
+    design_error: str | None = None
+
+    @property
+    def values(self) -> np.ndarray:
+        return self.open_loop.values
+
+    @property
+    def zeta(self) -> np.ndarray:
+        """(k, n) damping ratios of the closed-loop eigenvalues (nan for λ = 0)."""
+        with np.errstate(all="ignore"):
+            mag = np.abs(self.eigenvalues)
+            return np.where(mag > 0, -self.eigenvalues.real / np.where(mag > 0, mag, 1.0),
+                            np.nan)
+
+
+def nominal_gain(model: Model, pole_set: int = 1) -> tuple[np.ndarray, str | None]:
+    """K of f = K x in the physical states, designed by the model's own method at its own
+    values (the pipeline up to COE), and COE's verdict when the placement failed (else None).
+    """
+    from ..stages import run
+
+    r = run(model, pole_set, until="COE")
+    if "GAIN" not in r:
+        raise ModelError(f"no gain to hold: {r.error}", model=model.name)
+    g = r["GAIN"]
+    K = g.K_physical if getattr(g, "K_physical", None) is not None else g.K
+    coe = r.context.results.get("COE")
+    failed = None if coe is not None and coe.ok else (coe.verdict if coe is not None
+                                                       else r.error)
+    return np.array(K, dtype=float), failed
+
+
+def _stable(lam: np.ndarray) -> np.ndarray:
+    return np.all(lam.real < 0, axis=-1)
+
+
+def closed_loop_sweep(model: Model, param: str | int, values: Sequence[float],
+                      pole_set: int = 1, progress: Callable[[int, int], None] | None = None,
+                      bisections: int = 60) -> ClosedLoopSweep:
+    """The eigenvalues of A(p) + B(p) K, K designed at the model's own values (eq. 2.69's
+    u = K x + v with v = 0), for each value p of INTER parameter ``param``.
+
+    The open loop is :func:`sweep`'s; K is held in physical units (f = K x, N per m and per
+    m/s) so that it is the same controller whatever the parameter does to the states' scale
+    (B(p) = 1/M changes with the mass).  Where the loop changes from stable to unstable between
+    two grid values, the boundary is bisected (``bisections`` halvings at most, down to
+    1e-12 relative): :attr:`ClosedLoopSweep.first_unstable` is the first unstable value found.
+
+    Raises the same errors as :func:`sweep`.
+    """
+    open_loop = sweep(model, param, values, progress=progress)
+    name = open_loop.param
+    K, failed = nominal_gain(model, pole_set)
+    vals = open_loop.values
+    n = K.shape[1]
+
+    def closed(v: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            A, B = stacked_state_matrices(model.rotor, **{name: np.asarray(v, dtype=float)})
+            return np.linalg.eigvals(A + B @ K)
+
+    track = _Tracker(n)
+    lam = track(closed(vals)) if len(vals) else np.empty((0, n), dtype=complex)
+    stable = _stable(lam)
+    nominal = float(getattr(model.rotor, name))
+
+    def boundary(good: float, bad: float) -> tuple[float, float]:
+        """Bisect between a stable and an unstable value: the first unstable value found."""
+        for _ in range(bisections):
+            if abs(bad - good) <= 1e-12 * max(abs(bad), abs(good)):
+                break
+            mid = 0.5 * (good + bad)
+            if _stable(closed(np.array([mid])))[0]:
+                good = mid
+            else:
+                bad = mid
+        return bad, good           # the first unstable value, the last stable one
+
+    stable_range = None
+    first = (None, None)
+    if stable.any():
+        order = np.argsort(vals, kind="stable")
+        sv, ss = vals[order], stable[order]
+        inside = sv[0] <= nominal <= sv[-1]
+        if inside:
+            k = int(np.searchsorted(sv, nominal))
+            k = min(k, len(sv) - 1)
+            if not ss[k] and k > 0 and ss[k - 1]:
+                k -= 1
+        if not inside or not ss[k]:
+            k = int(np.flatnonzero(ss)[0])
+        lo = hi = k
+        while lo > 0 and ss[lo - 1]:
+            lo -= 1
+        while hi < len(sv) - 1 and ss[hi + 1]:
+            hi += 1
+        low, high = float(sv[lo]), float(sv[hi])
+        below = above = None
+        if lo > 0:
+            below, low = boundary(float(sv[lo]), float(sv[lo - 1]))
+        if hi < len(sv) - 1:
+            above, high = boundary(float(sv[hi]), float(sv[hi + 1]))
+        stable_range = (low, high)
+        first = (below, above)
+    return ClosedLoopSweep(open_loop=open_loop, gain=K, method=model.method, pole_set=pole_set,
+                           nominal=nominal, eigenvalues=lam, stable=stable,
+                           stable_range=stable_range, first_unstable=first,
+                           design_error=failed)

@@ -17,6 +17,12 @@ def add_arguments(p) -> None:
     p.add_argument("--steps", type=int, default=50, metavar="N")
     p.add_argument("--log", action="store_true", help="space the values logarithmically")
     p.add_argument("--format", choices=("text", "json"), default="text")
+    p.add_argument("--closed-loop", action="store_true",
+                   help="hold the K designed at the model's own values (its method and pole "
+                        "set) and report the eigenvalues of A(p) + B K, their ζ and the range "
+                        "over which the loop stays stable")
+    p.add_argument("--pole-set", type=int, default=1, metavar="N",
+                   help="with --closed-loop: the pole set K is designed for (default 1)")
 
 
 #: Sweeps of at least this many values show a progress bar (when stderr is a terminal).
@@ -32,10 +38,12 @@ def handle(args) -> int:
     """
     from contextlib import nullcontext
 
-    from ..analysis.sweep import require_rotor, resolve_parameter, sweep, sweep_values
+    from ..analysis.sweep import (closed_loop_sweep, require_rotor, resolve_parameter, sweep,
+                                  sweep_values)
     from ..models import ModelError
     from ..present.json import dumps
-    from ..present.sweep import interrupted_line, sweep_figure, sweep_json, sweep_table
+    from ..present.sweep import (closed_loop_figure, closed_loop_json, closed_loop_table,
+                                 interrupted_line, sweep_figure, sweep_json, sweep_table)
     from .common import load
     from .errors import EXIT_INTERRUPTED, EXIT_OK, emit, say
     from .progress import progress
@@ -64,17 +72,35 @@ def handle(args) -> int:
         except ModelError as e:
             raise bad(f"{option} {value:g}", f"{name} {e.message}") from None
 
+    closed_loop = bool(getattr(args, "closed_loop", False))
+    if closed_loop and not 1 <= args.pole_set <= len(model.pole_sets):
+        raise bad("--pole-set", f"the model has {len(model.pole_sets)} pole set(s), not "
+                                f"{args.pole_set}")
     long_sweep = len(values) >= PROGRESS_THRESHOLD
     with progress(len(values), "sweep") if long_sweep else nullcontext() as bar:
         def advance(done: int, total: int) -> None:
             bar.advance(done - bar.completed)
 
         try:
-            result = sweep(model, name, values, progress=advance if bar is not None else None)
+            step = advance if bar is not None else None
+            if closed_loop:
+                held = closed_loop_sweep(model, name, values, args.pole_set, progress=step)
+                result = held.open_loop
+            else:
+                result = sweep(model, name, values, progress=step)
         except ModelError as e:        # a value inside the range the model refuses
             raise e.located(args.file) from None
     if result.interrupted:
         say(interrupted_line(result))
+    if closed_loop:
+        if args.format == "json":
+            text = dumps({"source": args.file, "sweep": closed_loop_json(held)})
+        else:
+            text = closed_loop_table(held)
+            if result.completed >= 2:
+                text += "\n" + closed_loop_figure(held, log=bool(args.log)) + "\n"
+        emit(text)
+        return EXIT_INTERRUPTED if result.interrupted else EXIT_OK
     if args.format == "json":
         text = dumps({"source": args.file, "sweep": sweep_json(result)})
     else:

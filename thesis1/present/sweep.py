@@ -3,7 +3,10 @@
 * :func:`sweep_table` — one line per value: the parameter, then Re λ, Im λ and ζ of each branch;
 * :func:`sweep_figure` — two plotext panels: Re λ against the parameter, and the s-plane track;
 * :func:`sweep_json` — the plain data of the JSON document (numpy arrays, which the JSON writer
-  takes as they are; NaN, as ζ of λ = 0, is written as null).
+  takes as they are; NaN, as ζ of λ = 0, is written as null);
+* :func:`closed_loop_table`, :func:`closed_loop_figure`, :func:`closed_loop_json` — the same for
+  ``--closed-loop`` (:class:`thesis1.analysis.sweep.ClosedLoopSweep`: the nominal K held while
+  the parameter drifts), the open loop beside it.
 """
 
 from __future__ import annotations
@@ -14,7 +17,8 @@ import numpy as np
 
 from .format import printable
 
-__all__ = ["sweep_table", "sweep_figure", "sweep_json", "interrupted_line"]
+__all__ = ["sweep_table", "sweep_figure", "sweep_json", "interrupted_line", "closed_loop_lines",
+           "closed_loop_table", "closed_loop_figure", "closed_loop_json"]
 
 
 def interrupted_line(result) -> str:
@@ -98,3 +102,115 @@ def sweep_json(result) -> dict[str, Any]:
             "eigenvalues": np.ascontiguousarray(np.stack([lam.real, lam.imag], axis=-1),
                                                 dtype=float),
             "zeta": np.ascontiguousarray(result.zeta, dtype=float)}
+
+
+# -- the nominal K against drift (analysis.sweep.ClosedLoopSweep) -----------------------------
+
+def _number(v) -> str:
+    return "—" if v is None else f"{v:.6g}"
+
+
+def closed_loop_lines(result) -> list[str]:
+    """What the closed-loop sweep found, in sentences: K, the stable range, its ends."""
+    ol = result.open_loop
+    unit = "" if ol.unit in ("-", "") else f" {ol.unit}"
+    K = "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]" for row in result.gain)
+    out = [f"Model {printable(ol.model)}: K (f = K x, N/m and N s/m; {result.method}, pole set "
+           f"{result.pole_set}) designed at {ol.param} = {result.nominal:.6g}{unit} and held: "
+           f"K = {K}"]
+    if result.design_error:
+        out.append(f"WARNING: the nominal design itself failed COE: "
+                   f"{printable(result.design_error)}")
+    if result.stable_range is None:
+        out.append(f"the loop is unstable at every value swept ({ol.values.min():.6g} to "
+                   f"{ol.values.max():.6g}{unit})")
+    else:
+        lo, hi = result.stable_range
+        below, above = result.first_unstable
+        ends = []
+        ends.append(f"unstable from {below:.6g}{unit} down" if below is not None
+                    else "stable to the lowest value swept")
+        ends.append(f"unstable from {above:.6g}{unit} up" if above is not None
+                    else "stable to the highest value swept")
+        out.append(f"stable range of {ol.param}: {lo:.6g} to {hi:.6g}{unit} "
+                   f"({'; '.join(ends)}; ends bisected between grid values)")
+    return out
+
+
+def closed_loop_table(result) -> str:
+    """The sentences of :func:`closed_loop_lines`, then one line per value: the parameter, the
+    loop's stability, and Re, Im and ζ of each closed-loop eigenvalue of A(p) + B K."""
+    ol = result.open_loop
+    n = result.eigenvalues.shape[1] if result.eigenvalues.ndim == 2 else 0
+    unit = f" ({ol.unit})" if ol.unit not in ("-", "") else ""
+    head = closed_loop_lines(result)
+    head.append(f"closed-loop eigenvalues of A + B K against {ol.param}{unit}")
+    cols = [f"{ol.param:>14}", "stable"] + [f"{'Re λ' + str(i + 1):>13}"
+                                            f"{'Im λ' + str(i + 1):>13}{'ζ' + str(i + 1):>9}"
+                                            for i in range(n)]
+    head.append(" ".join(cols))
+    lam, zeta = result.eigenvalues, result.zeta
+    for v, s, row, z in zip(result.values.tolist(), result.stable.tolist(), lam, zeta):
+        cells = " ".join(f"{e.real:>13.6f}{e.imag:>13.6f}{zz:>9.5f}" for e, zz in zip(row, z))
+        head.append(f"{v:>14.6g} {'yes' if s else 'NO':>6} {cells}")
+    if ol.interrupted:
+        head.append(f"(interrupted: {ol.completed} of {ol.requested} values computed)")
+    return "\n".join(head) + "\n"
+
+
+def closed_loop_figure(result, width: int = 100, height: int = 24, log: bool = False) -> str:
+    """Two plotext panels side by side: Re λ of the closed loop A(p) + B K against the
+    parameter, and Re λ of the open loop A(p) beside it."""
+    import plotext as plt
+
+    from .plots import COLORS, _reset, drawn_text
+
+    ol = result.open_loop
+    stride = max(1, -(-ol.completed // (2 * width)))
+    x = ol.values[::stride].tolist()
+    panels = (("closed loop A + B K", result.eigenvalues[::stride]),
+              ("open loop A", ol.eigenvalues[::stride]))
+
+    def build() -> list[str]:
+        try:
+            _reset(plt, width, height)
+            plt.subplots(1, 2)
+            for col, (title, lam) in enumerate(panels, start=1):
+                plt.subplot(1, col)
+                plt.theme("clear")
+                for i in range(lam.shape[1] if len(x) else 0):
+                    plt.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
+                             color=COLORS[i % len(COLORS)], marker="braille")
+                if log:
+                    plt.xscale("log")
+                plt.title(f"Re λ, {title}")
+                plt.xlabel(f"{ol.param} ({ol.unit})")
+                plt.ylabel("Re λ (1/s)")
+            return [plt.build()]
+        finally:
+            plt.main()
+            plt.clf()
+
+    return drawn_text(build, mono=True)
+
+
+def closed_loop_json(result) -> dict[str, Any]:
+    """The open loop's :func:`sweep_json` and: ``gain`` (m × n, physical units),
+    ``closed_loop_eigenvalues`` ([point][eigenvalue] as [re, im]), ``closed_loop_zeta``,
+    ``closed_loop_stable`` ([point] bool), ``stable_range`` ([lo, hi] or null),
+    ``first_unstable`` ([below, above], null where stable to the end), ``nominal``."""
+    d = sweep_json(result.open_loop)
+    lam = result.eigenvalues
+    d.update({"gain": np.ascontiguousarray(result.gain, dtype=float),
+              "method": result.method, "pole_set": result.pole_set,
+              "nominal": result.nominal,
+              "closed_loop_eigenvalues": np.ascontiguousarray(
+                  np.stack([lam.real, lam.imag], axis=-1), dtype=float),
+              "closed_loop_zeta": np.ascontiguousarray(result.zeta, dtype=float),
+              "closed_loop_stable": [bool(s) for s in result.stable],
+              "stable_range": None if result.stable_range is None
+              else [float(result.stable_range[0]), float(result.stable_range[1])],
+              "first_unstable": [None if v is None else float(v)
+                                 for v in result.first_unstable],
+              "design_error": result.design_error})
+    return d
