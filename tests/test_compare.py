@@ -55,7 +55,8 @@ def test_one_row_per_method_that_applies(comparison_III):
     assert [r.desired_form for r in comparison_III.rows][:2] == ["companion", "blocks"]
     assert comparison_III.skipped == {
         "ackermann": "single input only (B has m = 2 columns); use method 'direct' "
-                     "(K = q p, §2.3.4) for m > 1"}
+                     "(K = q p, §2.3.4) for m > 1",
+        "output": "output: needs the output matrix C (u = K₀ y = K₀ C x, eq. 2.6)"}
 
 
 def test_norm_and_condition_number_recomputed(comparison_III, models):
@@ -88,9 +89,14 @@ def test_effort_and_settling_recomputed_from_the_run2_start(comparison_III, mode
         t, x = independent_response(A + B @ row.K, x0)
         u = x @ row.K.T
         assert row.u_peak == pytest.approx(np.abs(u).max(), rel=1e-6)
-        norms = np.linalg.norm(x, axis=1)
-        last_out = max(k for k in range(len(t)) if norms[k] > 0.02 * norms.max())
-        assert row.settling_time == pytest.approx(t[last_out + 1], abs=1e-9)
+        # each state against its own peak (metres and m/s never mixed), the latest wins
+        per_state = []
+        for i in range(x.shape[1]):
+            a = np.abs(x[:, i])
+            last_out = max(k for k in range(len(t)) if a[k] > 0.02 * a.max())
+            per_state.append(t[last_out + 1])
+        assert row.settling_per_state == pytest.approx(per_state, abs=1e-9)
+        assert row.settling_time == pytest.approx(max(per_state), abs=1e-9)
 
 
 def test_direct_effort_is_of_the_order_its_gain_implies(comparison_III, models):
@@ -181,7 +187,13 @@ def test_json_writes_non_finite_numbers_as_null(comparison_III):
 def test_single_input_rows_agree(models):
     c = compare(models["double-integrator"])
     rows = {r.method: r for r in c.rows}
-    assert set(rows) == {"luenberger", "ackermann", "direct", "robust"}
+    assert set(rows) == {"luenberger", "ackermann", "direct", "robust", "output"}
+    # output feedback with y = z places p = 1 pole, the slower one (−1): u = k₀ z, so
+    # z'' = k₀ z has eigenvalues ±√k₀; −1 among them means k₀ = 1 and the other is +1
+    out = rows.pop("output")
+    assert out.placed_poles == (-1,)
+    assert out.K == pytest.approx(np.array([[1.0, 0.0]]), abs=1e-12)
+    assert not out.stable and not out.competes
     for r in rows.values():                       # the lecture: K = [2, 3] in u = −K z
         assert np.allclose(r.K, [[-2, -3]], atol=1e-12)
     assert c.skipped["modal"].startswith("GAIN: modal: A is not diagonalizable")
@@ -190,9 +202,12 @@ def test_single_input_rows_agree(models):
     t = np.arange(141) * 0.05
     x_inf = np.array([1.0, 0.0])
     x = np.array([x_inf - expm(A * tk) @ x_inf for tk in t])   # x(0) = 0
-    e = np.linalg.norm(x - x_inf, axis=1)
-    last_out = max(k for k in range(len(t)) if e[k] > 0.02 * e.max())
-    assert rows["luenberger"].settling_time == pytest.approx(t[last_out + 1])
+    settle = []
+    for i in range(2):
+        e = np.abs(x[:, i] - x_inf[i])
+        last_out = max(k for k in range(len(t)) if e[k] > 0.02 * e.max())
+        settle.append(t[last_out + 1])
+    assert rows["luenberger"].settling_time == pytest.approx(max(settle))
     assert rows["luenberger"].u_peak == pytest.approx(2.0)       # u(0) = k_r r = 2
 
 

@@ -377,7 +377,7 @@ def test_methods_registry_matches_the_models_file_choices():
 @pytest.mark.parametrize("call, message", [
     (lambda: place("akermann", [[0.0]], [[1.0]], [-1]),
      "unknown method 'akermann' (did you mean 'ackermann'?); methods: luenberger, ackermann, "
-     "direct, modal, robust"),
+     "direct, modal, robust, output"),
     (lambda: place("robust", np.eye(2), [[1.0], [0.0]], [-1, -2, -3]),
      "robust: expected 1 poles (the controllable part: 1 of 2 states) or 2, got 3"),
     (lambda: place("robust", np.diag([1.0, 2.0]), [[1.0], [1.0]], [-1, -2, -3]),

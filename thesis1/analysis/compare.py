@@ -13,12 +13,17 @@ max pole error     the largest relative error |λ − λ_d| / |λ_d| of the plac
 κ(V)               condition number of the unit-column eigenvector matrix of A + B K: how far
                    a relative perturbation ε of A + B K can move the poles (≈ κ(V)·ε·‖A+BK‖)
 peak |u|           max over inputs and samples of |u_i(t_k)| in RUN2
-settling (s)       :func:`settling_time` of the RUN2 response
+settling (s)       the latest of the states' own settling times (:func:`state_settling_times`:
+                   each state within 2 % of its own peak for good), so that no unit weighs
+                   more than another (metres against m/s); each state's in
+                   :attr:`Row.settling_per_state`
 =================  ===========================================================================
 
 The best (smallest) value of each numeric column (:attr:`Comparison.best`) is found among the
-methods that place the poles (a method missing them by more than COE's 10 % is listed but never
-best).  This module only computes: the table and the JSON are :mod:`thesis1.present.compare`'s,
+methods that place the poles and whose RUN2 did not overflow (a method missing them by more
+than COE's 10 %, or whose response overflowed, is listed but never best).  Output feedback
+(``output``, §2.2) places p = rank C poles: it is run with the p slowest of the set (conjugate
+pairs kept whole) and listed beside the state-feedback methods.  This module only computes: the table and the JSON are :mod:`thesis1.present.compare`'s,
 the command ``thesis1 compare`` is :mod:`thesis1.cli.compare`'s.
 """
 
@@ -35,7 +40,8 @@ from ..placement import METHODS, eigenvector_condition, gain_norm
 from ..poles import POLE_FAILURE
 from ..stages.run2 import SETTLING_BAND      # the 2 % band of the settling time, RUN2's
 
-__all__ = ["Row", "Comparison", "compare", "settling_time", "COLUMNS", "SETTLING_BAND"]
+__all__ = ["Row", "Comparison", "compare", "settling_time", "state_settling_times", "COLUMNS",
+           "SETTLING_BAND"]
 
 #: The numeric columns: attribute → heading.
 COLUMNS: Mapping[str, str] = {
@@ -72,6 +78,18 @@ def settling_time(t: np.ndarray, x: np.ndarray, final: np.ndarray | None = None,
     return math.inf if j + 1 >= len(t) else float(t[j + 1])
 
 
+def state_settling_times(t: np.ndarray, x: np.ndarray, final: np.ndarray | None = None,
+                         band: float = SETTLING_BAND) -> np.ndarray:
+    """:func:`settling_time` of each state alone (column of ``x``), each against its own peak:
+    a figure that does not depend on the states' units."""
+    x = np.asarray(x, dtype=float)
+    f = None if final is None else np.asarray(final, dtype=float)
+    if x.ndim != 2:
+        return np.zeros(0)
+    return np.array([settling_time(t, x[:, [i]], None if f is None else f[[i]], band)
+                     for i in range(x.shape[1])])
+
+
 def _final_state(run) -> np.ndarray | None:
     """x_∞ of RUN2: zero without a reference, −(A + B K)⁻¹ B k_r r with one."""
     resp = run["RUN2"]
@@ -97,6 +115,20 @@ class Row:
     settling_time: float
     notes: tuple[str, ...] = ()
     desired_form: str = "companion"
+    #: RUN2's response overflowed (its figures are not to be trusted nor starred).
+    overflowed: bool = False
+    #: Each state's own settling time (s), in the order of the states.
+    settling_per_state: tuple[float, ...] = ()
+    #: The poles this row placed (output feedback: the p slowest of the set), when not all.
+    placed_poles: tuple[complex, ...] = ()
+    #: The closed loop is asymptotically stable (COE).
+    stable: bool = True
+
+    @property
+    def competes(self) -> bool:
+        """Whether the row may be best of a column: it places its poles (COE's 10 %), its loop
+        is stable and its RUN2 did not overflow."""
+        return self.max_pole_error <= POLE_FAILURE and not self.overflowed and self.stable
 
     @property
     def label(self) -> str:
@@ -121,11 +153,12 @@ class Comparison:
         the smallest finite value (the first of equals).
 
         Only methods that place the poles compete: a row whose pole error passes COE's failure
-        limit (10 %) is shown but never best — its small gain buys the wrong poles."""
+        limit (10 %) is shown but never best — its small gain buys the wrong poles; nor is a
+        row whose RUN2 overflowed."""
         out = {}
         for col in COLUMNS:
             values = [(getattr(r, col), r.label) for r in self.rows
-                      if math.isfinite(getattr(r, col)) and r.max_pole_error <= POLE_FAILURE]
+                      if math.isfinite(getattr(r, col)) and r.competes]
             if values:
                 out[col] = min(values, key=lambda v: v[0])[1]
         return out
@@ -138,8 +171,7 @@ class Comparison:
             return False
         ref = getattr(next(r for r in self.rows if r.label == best), col)
         v = getattr(row, col)
-        return (math.isfinite(v) and row.max_pole_error <= POLE_FAILURE
-                and v <= ref * (1 + 1e-9) + 1e-300)
+        return (math.isfinite(v) and row.competes and v <= ref * (1 + 1e-9) + 1e-300)
 
 
 def _row(method: str, run, desired_form: str = "companion") -> Row:
@@ -151,13 +183,41 @@ def _row(method: str, run, desired_form: str = "companion") -> Row:
     notes += list(resp.warnings)
     u_peak = float(np.max(resp.u_peak)) if resp.u_peak is not None and len(resp.u_peak) \
         else math.nan
-    if resp.trajectory.overflow_at is not None:
+    overflowed = resp.trajectory.overflow_at is not None
+    n = run.system.n
+    if overflowed:
         u_peak, settle = math.inf, math.inf
+        per_state = (math.inf,) * n
     else:
-        settle = settling_time(resp.t, resp.x, _final_state(run))
+        per_state = tuple(float(v) for v in state_settling_times(resp.t, resp.x,
+                                                                  _final_state(run)))
+        settle = max(per_state) if per_state else math.inf
+    placed = tuple(run.poles) if method == "output" else ()
     return Row(method=method, K=K, norm_K=gain_norm(K), max_pole_error=c.max_pole_error,
                kappa_V=eigenvector_condition(c.A_closed), u_peak=u_peak,
-               settling_time=settle, notes=tuple(notes), desired_form=desired_form)
+               settling_time=settle, notes=tuple(notes), desired_form=desired_form,
+               overflowed=overflowed, settling_per_state=per_state, placed_poles=placed,
+               stable=c.closed_loop_stability is None or c.closed_loop_stability.asymptotic)
+
+
+def _slowest(poles, p: int) -> tuple[complex, ...] | None:
+    """The p slowest poles (smallest |Re|, then |λ|), conjugate pairs whole; None when p
+    poles closed under conjugation cannot be chosen so."""
+    from ..poles import sort_eigenvalues
+
+    rest = list(sort_eigenvalues(np.asarray(poles, dtype=complex)))
+    out: list[complex] = []
+    while rest and len(out) < p:
+        z = rest.pop(0)
+        if abs(z.imag) > 1e-12 * max(1.0, abs(z)):
+            j = min(range(len(rest)), key=lambda k: abs(rest[k] - z.conjugate()))
+            pair = [z, rest.pop(j)]
+            if len(out) + 2 > p:
+                continue
+            out += pair
+        else:
+            out.append(z)
+    return tuple(out) if len(out) == p else None
 
 
 def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
@@ -183,7 +243,7 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
     ValueError
         ``pole_set`` out of range (the message names the model).
     """
-    from ..model.schema import method_not_applicable
+    from ..model.schema import format_pole, method_not_applicable
     from ..models import ModelError
     from ..stages import run
 
@@ -200,12 +260,22 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
         forms = desired_forms if method == "luenberger" else ("companion",)
         for form in forms:
             label = method if form == "companion" else f"{method} ({form})"
+            poles = None
+            if method == "output" and model.C is not None:   # p = rank C of the set (§2.2)
+                p = int(np.linalg.matrix_rank(np.asarray(model.C, dtype=float)))
+                poles = _slowest(model.pole_sets[pole_set - 1], p)
+                if poles is None:
+                    skipped[label] = (f"output: cannot choose p = rank C = {p} of the poles "
+                                      f"without splitting a conjugate pair")
+                    continue
             try:
-                variant = model.with_values(method=method, desired_form=form)
+                variant = model.with_values(method=method, desired_form=form) if poles is None \
+                    else model.with_values(method=method, desired_form=form,
+                                           poles=[format_pole(z) for z in poles])
             except ModelError as e:
                 skipped[label] = e.message
                 continue
-            result = run(variant, pole_set)
+            result = run(variant, 1 if poles is not None else pole_set)
             if result.error is not None:
                 skipped[label] = result.error
                 continue

@@ -533,6 +533,20 @@ def _check_system(where: _Where, model: Model):
     def key_of(i: int) -> str:
         return "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
 
+    if model.method == "output":             # u = K₀ y (§2.2): p = rank C poles, eq. 2.7
+        if system.C is None:
+            raise where.error("method", "output: needs the output matrix C (u = K₀ y = "
+                                        "K₀ C x, eq. 2.6)")
+        p = int(np.linalg.matrix_rank(system.C))
+        if p != system.C.shape[0]:
+            raise where.error("C", f"output: C has {system.C.shape[0]} rows but rank {p} "
+                                   f"(drop the dependent outputs)")
+        for i, poles in enumerate(model.pole_sets):
+            if len(poles) != p:
+                raise where.error(key_of(i), f"output: expected p = rank C = {p} poles "
+                                             f"(output feedback places exactly p, eq. 2.7), "
+                                             f"got {len(poles)}")
+        return system
     for i, poles in enumerate(model.pole_sets):
         key = key_of(i)
         exponent = polynomial_exponent(poles)

@@ -87,7 +87,7 @@ CHECKS: Mapping[str, tuple[Callable[[float], bool], str]] = {
     ">1": (lambda v: v > 1, "must be greater than 1"),
 }
 
-METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust")
+METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust", "output")
 
 
 #: robust (scipy's Tits–Yang) is refused beyond this many poles: one iteration alone takes

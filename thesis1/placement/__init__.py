@@ -11,6 +11,8 @@ direct        §2.3.3–2.3.4 (Fallside–Seraji): K = q p, p from eq. 2.34 for 
               q given, or chosen on the unit sphere (see :func:`thesis1.placement.direct.choose_q`)
 modal         §2.3.2, eq. 2.31: the pseudo-inverse modal design (often only approximate)
 robust        scipy.signal.place_poles (Tits–Yang), converted to u = K x
+output        §2.2, eq. 2.6–2.7: output feedback u = K₀ y, p = rank C poles placed by the
+              eigenvector construction (:mod:`thesis1.placement.output`); K = K₀ C
 ============  ==========================================================================
 
 :func:`place` dispatches to one module per method and returns a :class:`Placement`: K and
@@ -27,6 +29,7 @@ array([[-2., -3.]])
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Mapping
 
 import numpy as np
@@ -40,12 +43,14 @@ from .direct import direct_placement
 from .errors import PlacementError
 from .luenberger import luenberger_gain
 from .modal import modal_placement
+from .output import output_gain
 from .result import (Placement, assess, check_system, eigenvector_condition, gain_norm,
                      is_controllable)
 from .robust import robust_gain
 
 __all__ = ["METHODS", "Placement", "PlacementError", "place", "assess", "check_system",
-           "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable"]
+           "eigenvector_condition", "gain_norm", "is_controllable", "not_applicable",
+           "other_eigenvalues"]
 
 #: METHODS (imported from the schema, where it is declared once) is the comparison's order.
 #: What each method is, in one line (for tables and help texts).
@@ -55,11 +60,12 @@ DESCRIPTIONS: Mapping[str, str] = {
     "direct": "Fallside–Seraji direct design K = q p (§2.3.3–2.3.4, eq. 2.34)",
     "modal": "pseudo-inverse modal control (§2.3.2, eq. 2.31)",
     "robust": "Tits–Yang robust placement (scipy.signal.place_poles)",
+    "output": "output feedback u = K0 y, p = rank C poles (§2.2, eq. 2.6–2.7)",
 }
 
 
 def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
-          selection: str = "rows", form: str = "companion") -> Placement:
+          selection: str = "rows", form: str = "companion", C=None) -> Placement:
     """K of u = K x + v placing the eigenvalues of A + B K at ``poles``, by ``method``.
 
     Parameters
@@ -78,6 +84,9 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
         ``luenberger`` only: the crate search scheme (§2.4.4).
     form : {"companion", "blocks"}
         ``luenberger`` only: the desired form (:func:`thesis1.canonical.desired_form`).
+    C : (p, n) array_like, optional
+        ``output`` only (required there): y = C x; ``poles`` are then p = rank C poles, K is
+        K₀ C and ``details["K0"]`` holds K₀ (m × p).
 
     Returns
     -------
@@ -107,6 +116,10 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
         raise PlacementError(f"q is for method 'direct', not {method!r}")
     A, B, poles = check_system(A, B, poles)
     n, m = B.shape
+    if method == "output":
+        return _place_output(A, B, C, poles)
+    if C is not None:
+        raise PlacementError(f"C is for method 'output', not {method!r}")
     reason = not_applicable(method, m, poles)
     if reason:
         raise PlacementError(f"{method}: {reason}")
@@ -146,6 +159,38 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
 #: Why a method does not apply (ackermann with m > 1, robust with a pole repeated more than
 #: rank B times or beyond 96 states), or None: the model layer's own check, also used at load.
 not_applicable = method_not_applicable
+
+
+def _place_output(A, B, C, poles) -> Placement:
+    """Output feedback (§2.2): K₀ from :func:`thesis1.placement.output.output_gain`, K = K₀ C,
+    judged on the p poles asked; the other n − p eigenvalues named in a note."""
+    if C is None:
+        raise PlacementError("output: needs the output matrix C (u = K₀ y = K₀ C x, eq. 2.6)")
+    try:
+        C = np.array(C, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise PlacementError(f"output: C must be numeric: {e}") from None
+    if C.ndim != 2 or C.shape[1] != A.shape[0]:
+        raise PlacementError(f"output: C must have {A.shape[0]} columns, got shape {C.shape}")
+    with np.errstate(all="ignore"):
+        K0, cond = output_gain(A, B, C, poles)
+    K = K0 @ C
+    placed = assess("output", A, B, K, poles, details={"K0": K0, "condition_CV": cond})
+    others = other_eigenvalues(np.linalg.eigvals(A + B @ K), placed.eigenvalues)
+    note = (f"output feedback places p = {len(poles)} of the {A.shape[0]} poles (eq. 2.7); "
+            f"the other {len(others)} landed at {pole_text(others)}")
+    return replace(placed, notes=(note,))
+
+
+def other_eigenvalues(eigenvalues, matched) -> np.ndarray:
+    """The eigenvalues left once each of ``matched`` (a subset, as match_poles returns it) is
+    taken out once, slowest first."""
+    rest = list(np.asarray(eigenvalues, dtype=complex))
+    for z in np.asarray(matched, dtype=complex):
+        if rest:
+            j = int(np.argmin([abs(r - z) for r in rest]))
+            rest.pop(j)
+    return sort_eigenvalues(np.asarray(rest, dtype=complex))
 
 
 def _place_controllable(method: str, A, B, poles, q, objective) -> Placement:

@@ -47,8 +47,18 @@ def comparison_text(c) -> str:
             head.append(line.rstrip())
             if k == 0:
                 head.append("  " + "-" * (sum(widths) + 2 * (len(widths) - 1)))
-        head.append("  * best of the column (among methods within 10 % of the poles).  "
-                    "settling: ‖x(t) − x∞‖ stays within 2 % of its peak (RUN2)")
+        head.append("  * best of the column (among methods within 10 % of the poles, with a "
+                    "stable loop whose RUN2 did not overflow).")
+        head.append("  settling: the latest of the states' own settling times, each state "
+                    "within 2 % of its own peak for good (RUN2; no unit outweighs another)")
+        flagged = [r for r in c.rows if r.overflowed]
+        if flagged:
+            head.append("  RUN2 overflowed (never starred): "
+                        + ", ".join(r.label for r in flagged))
+        partial = [r for r in c.rows if r.placed_poles]
+        for r in partial:
+            head.append(f"  {r.label}: places p = {len(r.placed_poles)} poles, "
+                        f"{pole_text(r.placed_poles)} (the slowest of the set; §2.2)")
         head.append("")
         head.append("  K (u = K x + v):")
         name_w = max(len(r.label) for r in c.rows)
@@ -76,7 +86,11 @@ def _finite(v: float) -> float | None:
 def comparison_json(c) -> dict[str, Any]:
     """One comparison as plain JSON data (non-finite numbers as None)."""
     rows = [{"method": r.method, "desired_form": r.desired_form, "K": as_lists(r.K),
-             **{col: _finite(getattr(r, col)) for col in COLUMNS}, "notes": list(r.notes)}
+             **{col: _finite(getattr(r, col)) for col in COLUMNS}, "notes": list(r.notes),
+             "overflowed": r.overflowed, "stable": r.stable,
+             "settling_per_state": [_finite(v) for v in r.settling_per_state],
+             **({"placed_poles": [complex_pair(z) for z in r.placed_poles]}
+                if r.placed_poles else {})}
             for r in c.rows]
     return {"model": c.model, "pole_set": c.pole_set,
             "poles": [complex_pair(p) for p in c.poles],

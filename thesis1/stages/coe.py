@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
@@ -11,6 +11,7 @@ import numpy as np
 from ..poles import (POLE_WARNING, SPlane, Stability, complex_pair, correct_digits, match_poles,
                      placement_status, placement_verdict, pole_text, sort_eigenvalues,
                      stability, unstabilisable)
+from ..placement import other_eigenvalues
 from .base import Context, Kind, PoleCheck, Role, Section, as_lists
 from .com import Com, accuracy_hint
 from .deig import Deig
@@ -40,6 +41,8 @@ class Coe(PoleCheck):
     closed_loop_stability: Stability | None = None
     #: EIGEN's open-loop eigenvalues, for the s-plane section (None when EIGEN did not run).
     open_loop: np.ndarray | None = None
+    #: Output feedback (§2.2): the n − p eigenvalues of A + B K₀ C not asked for (else empty).
+    other_eigenvalues: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=complex))
 
     @property
     def stability(self) -> str:
@@ -54,9 +57,16 @@ class Coe(PoleCheck):
                     f"{pole_text(self.unstabilisable)} (Re ≥ 0) cannot be moved by any feedback")
         stay = (f"; the uncontrollable eigenvalues {pole_text(self.uncontrollable)} stay"
                 if len(self.uncontrollable) else "")
+        others = ""
+        if len(self.other_eigenvalues):
+            s = self.closed_loop_stability
+            others = (f"; the other {len(self.other_eigenvalues)} eigenvalues (output "
+                      f"feedback places only p = {len(self.desired)}) landed at "
+                      f"{pole_text(self.other_eigenvalues)}"
+                      + (f"; the loop is {s.verdict}" if s is not None else ""))
         return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
                                  self.pole_errors, self.unreachable,
-                                 "(A, B) is not controllable there") + stay
+                                 "(A, B) is not controllable there") + stay + others
 
     def summary(self) -> str:
         return f"COE: {self.verdict}"
@@ -72,6 +82,9 @@ class Coe(PoleCheck):
         if len(self.uncontrollable):
             out.append(Section("UNCONTROLLABLE EIGENVALUES (UNMOVED)", self.uncontrollable,
                                Kind.EIGENVALUES))
+        if len(self.other_eigenvalues):
+            out.append(Section("THE OTHER EIGENVALUES (NOT PLACED BY OUTPUT FEEDBACK)",
+                               self.other_eigenvalues, Kind.EIGENVALUES))
         if self.k_r is not None:
             out.append(Section("REFERENCE GAIN k_r", self.k_r))
         if self.open_loop is not None:
@@ -90,6 +103,8 @@ class Coe(PoleCheck):
                              "stability": self.stability}
         if len(self.uncontrollable):
             d["uncontrollable_eigenvalues"] = [complex_pair(z) for z in self.uncontrollable]
+        if len(self.other_eigenvalues):
+            d["other_eigenvalues"] = [complex_pair(z) for z in self.other_eigenvalues]
         if self.unreachable:
             d["unreachable"] = [complex_pair(z) for z in self.unreachable]
         if self.unstabilisable:
@@ -134,6 +149,14 @@ def coe(ctx: Context) -> Coe:
         status = "failed"
     k_r = reference_gain(Acl, system.B, system.C) if system.C is not None else None
     warnings: list[str] = []
+    others = np.zeros(0, dtype=complex)
+    cl_stability = stability(Acl, eig)
+    if g.method == "output":
+        others = other_eigenvalues(eig, matched)
+        if cl_stability is not None and not cl_stability.asymptotic:
+            warnings.append(f"COE: output feedback placed the {len(desired)} poles asked, but "
+                            f"the loop is {cl_stability.verdict}: the other eigenvalues "
+                            f"{pole_text(others)} are not all in the left half-plane")
     if unstab:
         warnings.append(f"COE: not stabilisable: the uncontrollable eigenvalue"
                         f"{'s' if len(unstab) > 1 else ''} {pole_text(unstab)} (Re ≥ 0) "
@@ -149,5 +172,6 @@ def coe(ctx: Context) -> Coe:
     return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
-               unstabilisable=unstab, closed_loop_stability=stability(Acl, eig),
-               open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None)
+               unstabilisable=unstab, closed_loop_stability=cl_stability,
+               open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None,
+               other_eigenvalues=others)

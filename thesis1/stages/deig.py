@@ -123,6 +123,14 @@ def deig(ctx: Context) -> Deig:
     one that no feedback can reach is named here and judged in COE.
     """
     c = ctx.get(Com)
+    if ctx.model.method == "output":     # u = K₀ y places p = rank C poles (§2.2): no A*
+        poles = tuple(ctx.poles)
+        AD = canonical.companion_matrix(poles)
+        return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
+                    desired=AD, desired_rows=np.zeros((0, len(poles))), form="companion",
+                    sizes=(len(poles),), partition=(poles,), requested=None,
+                    note="output feedback (§2.2, eq. 2.7): these p = rank C poles are placed "
+                         "by K₀ of u = K₀ y; the companion form's A* is not used")
     try:
         requested = split_requested(ctx.poles, c.rank, c.uncontrollable_eigenvalues)
     except ValueError as e:

@@ -35,6 +35,8 @@ class Gain:
     #: With non-dimensional states (eq. 3.14): K in N per m and per m/s, f = K_physical x,
     #: placing the same poles on the physical A, B; else None.
     K_physical: np.ndarray | None = None
+    #: method "output" (§2.2): K₀ (m × p) of u = K₀ y; K = K₀ C.
+    K0: np.ndarray | None = None
 
     @property
     def K_lecture(self) -> np.ndarray:
@@ -51,6 +53,8 @@ class Gain:
                Section("TRANSFORMED GAIN MATRIX", self.K)]
         if self.convention == "lecture":
             out.append(Section("GAIN IN THE LECTURE'S SIGN (u = -K x)", self.K_lecture))
+        if self.K0 is not None:
+            out.append(Section("OUTPUT FEEDBACK GAIN K0 (u = K0 y, eq. 2.6)", self.K0))
         if self.K_physical is not None:
             out.append(Section("GAIN IN PHYSICAL UNITS (N/m, N s/m): f = K x", self.K_physical))
         sign = ("sign convention: u = K x + v (eq. 2.69), closed loop A + B K"
@@ -71,6 +75,8 @@ class Gain:
             d["K_lecture"] = as_lists(self.K_lecture)
         if self.K_physical is not None:
             d["K_physical"] = as_lists(self.K_physical)
+        if self.K0 is not None:
+            d["K0"] = as_lists(self.K0)
         if self.notes:
             d["notes"] = list(self.notes)
         return d
@@ -98,13 +104,16 @@ def _gain(ctx: Context) -> Gain:
         try:
             placement = place(method, ctx.system.A, ctx.system.B, ctx.get(Deig).poles,
                               q=ctx.model.direct_q if method == "direct" else None,
-                              objective=ctx.model.direct_objective, selection=ctx.model.selection)
+                              objective=ctx.model.direct_objective, selection=ctx.model.selection,
+                              C=ctx.system.C if method == "output" else None)
         except PlacementError as e:
             raise StageError(str(e)) from None
         empty = np.zeros((0, 0))
+        K0 = placement.details.get("K0") if method == "output" else None
         return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
-                    notes=(f"K by {method}, not THESIS1's companion form",) + placement.notes,
-                    convention=ctx.model.convention)
+                    notes=(f"K by {method}, not THESIS1's companion form"
+                           + (" (K = K0 C)" if K0 is not None else ""),) + placement.notes,
+                    convention=ctx.model.convention, K0=K0)
     c, s, d = ctx.get(Com), ctx.get(Seig), ctx.get(Deig)
     try:
         difference, K_hat = canonical.companion_gain(s.A_rows, s.B_rows, d.desired_rows,
