@@ -13,11 +13,17 @@ from ..poles import (POLE_WARNING, SPlane, Stability, complex_pair, correct_digi
                      stability, unstabilisable)
 from ..placement import other_eigenvalues
 from .base import Context, Kind, PoleCheck, Role, Section, as_lists
-from .com import Com, accuracy_hint
+from .com import Com
 from .deig import Deig
 from .gain import Gain
 
-__all__ = ["Coe", "coe", "reference_gain"]
+__all__ = ["Coe", "coe", "reference_gain", "pole_residuals", "RESIDUAL_OK", "ROBUST_TRY_LIMIT"]
+
+#: A requested pole whose relative residual σ_min(Ã − λI)/‖Ã‖ is at most this is an eigenvalue
+#: of A + B K to rounding (a few thousand ε), whatever eig's own error on it.
+RESIDUAL_OK = 1e-12
+#: COE tries robust (Tits–Yang) as an alternative only up to this many states (it is slow).
+ROBUST_TRY_LIMIT = 30
 
 
 @dataclass(frozen=True)
@@ -43,6 +49,17 @@ class Coe(PoleCheck):
     open_loop: np.ndarray | None = None
     #: Output feedback (§2.2): the n − p eigenvalues of A + B K₀ C not asked for (else empty).
     other_eigenvalues: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=complex))
+    #: Each requested pole's relative residual σ_min(Ã − λI)/‖Ã‖₂, Ã the closed loop
+    #: balanced by :func:`thesis1.canonical.decision_scaling` (:func:`pole_residuals`).
+    residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: eig's errors passed the warning but every residual is at rounding level: placed.
+    resolved_by_residual: bool = False
+    #: The alternatives COE tried when digits were lost: (what to write, its largest error).
+    alternatives: tuple[tuple[str, float], ...] = ()
+
+    @property
+    def max_residual(self) -> float:
+        return float(self.residuals.max()) if len(self.residuals) else 0.0
 
     @property
     def stability(self) -> str:
@@ -64,6 +81,11 @@ class Coe(PoleCheck):
                       f"feedback places only p = {len(self.desired)}) landed at "
                       f"{pole_text(self.other_eigenvalues)}"
                       + (f"; the loop is {s.verdict}" if s is not None else ""))
+        if self.resolved_by_residual:
+            return (f"closed-loop eigenvalues match the desired ones: each is an eigenvalue of "
+                    f"A + B K to a relative residual of {self.max_residual:.1e} "
+                    f"(σ_min(A + B K − λI)/‖A + B K‖, balanced); eig itself resolves these "
+                    f"poles only to {self.max_pole_error:.1e}" + stay + others)
         return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
                                  self.pole_errors, self.unreachable,
                                  "(A, B) is not controllable there") + stay + others
@@ -105,6 +127,11 @@ class Coe(PoleCheck):
             d["uncontrollable_eigenvalues"] = [complex_pair(z) for z in self.uncontrollable]
         if len(self.other_eigenvalues):
             d["other_eigenvalues"] = [complex_pair(z) for z in self.other_eigenvalues]
+        d["residuals"] = self.residuals.tolist()
+        d["max_residual"] = self.max_residual
+        d["resolved_by_residual"] = self.resolved_by_residual
+        if self.alternatives:
+            d["alternatives"] = [{"try": t, "max_pole_error": e} for t, e in self.alternatives]
         if self.unreachable:
             d["unreachable"] = [complex_pair(z) for z in self.unreachable]
         if self.unstabilisable:
@@ -125,6 +152,88 @@ def reference_gain(A_closed: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.nda
         return None
 
 
+def pole_residuals(A_closed: np.ndarray, poles) -> np.ndarray:
+    """σ_min(Ã − λI) / ‖Ã‖₂ for each λ of ``poles``, Ã = D⁻¹ (A + B K) D with D of
+    :func:`thesis1.canonical.decision_scaling` (exact powers of 2: the same eigenvalues, and no
+    state's unit outweighing another's).
+
+    λ is an exact eigenvalue of Ã + E with ‖E‖₂ = σ_min(Ã − λI): the residual is that relative
+    backward error.  Unlike eig's forward error it does not grow with the eigenvalue's
+    condition number, so it tells a K that places a pole from an eig that cannot resolve it
+    (poles spread over decades: eig reports 1e-8 where the exact closed loop is 1e-12 off).
+    """
+    from ..canonical import decision_scaling
+
+    M = np.asarray(A_closed, dtype=float)
+    n = M.shape[0]
+    if not len(poles) or not np.all(np.isfinite(M)):
+        return np.full(len(poles), np.inf if len(poles) else 0.0)
+    d = decision_scaling(M)
+    Mb = M * (d[None, :] / d[:, None])
+    norm = float(np.linalg.norm(Mb, 2))
+    if norm == 0:
+        return np.zeros(len(poles))
+    out = []
+    for lam in poles:
+        s = np.linalg.svd(Mb - complex(lam) * np.eye(n), compute_uv=False)
+        out.append(float(s[-1]) / norm)
+    return np.array(out)
+
+
+def _alternatives(ctx: Context, worst: float) -> tuple[tuple[str, float], ...]:
+    """The other designs COE tries when digits are lost — THESIS1's method with one companion
+    block per index, and robust (Tits–Yang, up to :data:`ROBUST_TRY_LIMIT` states) — each with
+    its largest pole error on the same A, B and poles; a failure is left out."""
+    from ..model.schema import method_not_applicable
+    from ..placement import PlacementError, place
+
+    model, system = ctx.model, ctx.system
+    if model.method == "output":
+        return ()
+    tries = []
+    if model.desired_form != "blocks" and model.method in ("luenberger",):
+        tries.append(('desired_form = "blocks"', "luenberger", "blocks"))
+    if (model.method != "robust" and system.n <= ROBUST_TRY_LIMIT
+            and method_not_applicable("robust", system.m, ctx.poles) is None):
+        tries.append(('method = "robust"', "robust", "companion"))
+    out = []
+    for label, method, form in tries:
+        try:
+            with np.errstate(all="ignore"):
+                pl = place(method, system.A, system.B, ctx.poles, selection=model.selection,
+                           form=form)
+        except (PlacementError, np.linalg.LinAlgError, ValueError):
+            continue
+        out.append((label, float(pl.max_pole_error)))
+    return tuple(out)
+
+
+def _pair_outside(eig: np.ndarray, desired, unc, requested) -> tuple[np.ndarray, np.ndarray]:
+    """Each requested pole paired with a closed-loop eigenvalue (bottleneck pairing), the
+    placed poles only among the eigenvalues that are not the uncontrollable ones COE lists as
+    staying (each uncontrollable eigenvalue takes out its nearest closed-loop eigenvalue)."""
+    desired = list(desired)
+    if not len(unc) or requested is None:
+        return match_poles(eig, desired)
+    from ..placement import other_eigenvalues
+
+    staying, _ = match_poles(eig, unc)
+    rest = other_eigenvalues(eig, staying)
+    matched = np.zeros(len(desired), dtype=complex)
+    errors = np.zeros(len(desired))
+    placed = [i for i, p in enumerate(desired)
+              if any(abs(p - q) <= 1e-12 * max(1.0, abs(p)) for q in requested.placed)][
+        :len(requested.placed)]
+    others = [i for i in range(len(desired)) if i not in placed]
+    if placed:
+        m, e = match_poles(rest, [desired[i] for i in placed])
+        matched[placed], errors[placed] = m, e
+    if others:
+        m, e = match_poles(staying, [desired[i] for i in others])
+        matched[others], errors[others] = m, e
+    return matched, errors
+
+
 def coe(ctx: Context) -> Coe:
     """COE: A + B K and its eigenvalues, compared with every requested pole.
 
@@ -140,9 +249,9 @@ def coe(ctx: Context) -> Coe:
     Acl = system.A + system.B @ g.K
     eig = sort_eigenvalues(np.linalg.eigvals(Acl))
     desired = tuple(ctx.poles)
-    matched, errors = match_poles(eig, desired)
-    worst = float(errors.max()) if len(errors) else 0.0
     unc = c.uncontrollable_eigenvalues
+    matched, errors = _pair_outside(eig, desired, unc, d.requested)
+    worst = float(errors.max()) if len(errors) else 0.0
     unstab = unstabilisable(unc, float(np.linalg.norm(system.A)))
     status = placement_status(worst)
     if unstab:
@@ -166,12 +275,30 @@ def coe(ctx: Context) -> Coe:
                         f"partially controllable ({c.rank} of {system.n} states); give the "
                         f"{c.rank} poles of the controllable part, or the uncontrollable "
                         f"eigenvalues {pole_text(unc)} among the {system.n}")
-    elif not worst <= POLE_WARNING and g.method != "robust":
+    placed_poles = d.poles if d.requested is not None else desired
+    residuals = pole_residuals(Acl, placed_poles)
+    resolved = False
+    alternatives: tuple[tuple[str, float], ...] = ()
+    if (status != "ok" and not unstab and not d.unreachable and len(residuals)
+            and float(residuals.max()) <= RESIDUAL_OK):
+        status, resolved = "ok", True        # eig cannot resolve them; the residual can
+    elif not d.unreachable and not worst <= POLE_WARNING:
+        alternatives = _alternatives(ctx, worst)
+        better = sorted((a for a in alternatives if a[1] < worst), key=lambda a: a[1])
+        if better:
+            hint = "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
+        elif alternatives:
+            hint = ("no alternative tried does better here (" +
+                    ", ".join(f"{t}: {e:.1e}" for t, e in alternatives) + ")")
+        else:
+            hint = "no alternative applies here"
         warnings.append(f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g} "
-                        f"({correct_digits(worst)} correct digits); {accuracy_hint(ctx)}")
+                        f"({correct_digits(worst)} correct digits; largest residual "
+                        f"{float(residuals.max()) if len(residuals) else 0.0:.1e}); {hint}")
     return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
                unstabilisable=unstab, closed_loop_stability=cl_stability,
                open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None,
-               other_eigenvalues=others)
+               other_eigenvalues=others, residuals=residuals, resolved_by_residual=resolved,
+               alternatives=alternatives)
