@@ -77,19 +77,38 @@ def test_ill_conditioned_P_and_T_are_reported_with_their_condition_numbers():
     assert any(x.startswith("TMAT: cond(T) = ") for x in r.warnings)
 
 
+def exact_errors(A, B, K, poles, digits=60):
+    """Each pole's relative miss by the eigenvalues of A + B K computed in 60 digits (the
+    oracle; COE itself uses 34), paired by sorting."""
+    import mpmath
+
+    with mpmath.workdps(digits):
+        M = mpmath.matrix(np.asarray(A).tolist()) + mpmath.matrix(np.asarray(B).tolist()) * \
+            mpmath.matrix(np.asarray(K).tolist())
+        ev = [complex(z) for z in mpmath.eig(M, left=False, right=False)]
+    return relative_errors_by_sorting(np.array(ev), poles)
+
+
 def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
     A, B, poles = vandermonde_case(8)
     r = run(system_model(A, B, poles))
     K = r["GAIN"].K
-    errors = relative_errors_by_sorting(np.linalg.eigvals(A + B @ K), poles)
-    worst = errors.max()
+    coe = r["COE"]
+    worst = exact_errors(A, B, K, poles).max()
     assert POLE_WARNING < worst < 0.1          # lost digits, but not a failed run
-    (w,) = r["COE"].warnings
-    digits = math.floor(-math.log10(r["COE"].max_pole_error))
-    assert w == (f"COE: largest relative pole error {r['COE'].max_pole_error:.1e} > 1e-09 "
-                 f"({digits} correct digits); {HINT}")
-    assert float(w.split("error ")[1].split(" ")[0]) == pytest.approx(worst, rel=0.06)
-    assert r["COE"].status == "warning"
+    # eig in double precision over-reports it (issue 19, item 5): COE's figure is the exact one
+    eig_worst = relative_errors_by_sorting(np.linalg.eigvals(A + B @ K), poles).max()
+    assert coe.high_precision and coe.eig_error == pytest.approx(eig_worst, rel=0.06)
+    assert eig_worst > 100 * worst
+    assert coe.max_pole_error == pytest.approx(worst, rel=1e-6)
+    (w,) = coe.warnings
+    digits = math.floor(-math.log10(coe.max_pole_error))
+    assert w.startswith(f"COE: largest relative pole error {coe.max_pole_error:.1e} > 1e-09 "
+                        f"({digits} correct digits; largest residual ")
+    # an alternative is suggested only when it was tried and found better: here neither is
+    assert "no alternative tried does better here" in w
+    assert all(e >= coe.max_pole_error * (1 - 1e-6) for _, e in coe.alternatives)
+    assert coe.status == "warning"
     assert w in r.warnings
 
 
@@ -100,7 +119,7 @@ def test_text_and_json_outputs_carry_the_warning(tmp_path):
     A, B, poles = vandermonde_case(8)
     r = run(system_model(A, B, poles))
     text = text_report([r], plots=False)
-    assert "COE: largest relative pole error" in text and HINT in text
+    assert "COE: largest relative pole error" in text and "no alternative tried" in text
     doc = json_document([r])
     assert any("largest relative pole error" in w for w in doc["runs"][0]["warnings"])
 
@@ -112,14 +131,18 @@ def test_well_conditioned_case_has_no_warning():
     assert r["COE"].max_pole_error < POLE_WARNING == 1e-9
 
 
-def test_seven_lost_digits_are_no_longer_silent():
-    """vandermonde_case(5) keeps 8 digits: below the old 1e-6 threshold, above 1e-9."""
+def test_eig_over_reporting_is_not_a_lost_digit():
+    """vandermonde_case(5): eig reports ~1e-8, but the exact closed loop of that K is 11
+    digits right (60-digit oracle): COE checks in 34 digits and passes it, saying both."""
     A, B, poles = vandermonde_case(5)
     r = run(system_model(A, B, poles))
-    errors = relative_errors_by_sorting(np.linalg.eigvals(A + B @ r["GAIN"].K), poles)
-    assert 1e-9 < errors.max() < 1e-6
-    assert r["COE"].status == "warning"
-    assert [w for w in r.warnings if w.startswith("COE: largest relative pole error")]
+    K = r["GAIN"].K
+    assert 1e-9 < relative_errors_by_sorting(np.linalg.eigvals(A + B @ K), poles).max() < 1e-6
+    assert exact_errors(A, B, K, poles).max() < 1e-9
+    coe = r["COE"]
+    assert coe.status == "ok" and coe.high_precision and coe.eig_error > 1e-9
+    assert "eig in double precision reported" in coe.verdict
+    assert not [w for w in r.warnings if w.startswith("COE: largest relative pole error")]
 
 
 def test_robust_method_is_not_told_to_use_robust():

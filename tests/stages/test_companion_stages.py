@@ -86,8 +86,13 @@ def test_coe_reports_what_the_eigenvalues_say_and_blocks_do_better(case):
     A, B, poles, r = case
     eig = np.linalg.eigvals(A + B @ r["GAIN"].K)
     worst = max(min(abs(eig - p)) / abs(p) for p in poles)   # nearest: a lower bound
-    assert r["COE"].max_pole_error >= worst * (1 - 1e-9)
-    assert (r["COE"].status == "ok") == (r["COE"].max_pole_error <= 1e-9)
+    assert r["COE"].max_pole_error >= worst * (1 - 1e-9) or r["COE"].high_precision
+    # ok exactly when the reported error (eig's, or where eig over-reports the 34-digit
+    # eigenvalues' — issue 19, item 5) is within 1e-9
+    coe = r["COE"]
+    assert (coe.status == "ok") == (coe.max_pole_error <= 1e-9)
+    if coe.high_precision:
+        assert coe.eig_error > 1e-9
     blocks = run(system_model(A, B, poles, desired_form="blocks"))
     assert blocks["COE"].max_pole_error <= max(r["COE"].max_pole_error, 1e-12)
 

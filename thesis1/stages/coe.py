@@ -19,11 +19,17 @@ from .gain import Gain
 
 __all__ = ["Coe", "coe", "reference_gain", "pole_residuals", "RESIDUAL_OK", "ROBUST_TRY_LIMIT"]
 
-#: A requested pole whose relative residual σ_min(Ã − λI)/‖Ã‖ is at most this is an eigenvalue
-#: of A + B K to rounding (a few thousand ε), whatever eig's own error on it.
+#: A relative residual σ_min(Ã − λI)/‖Ã‖ at most this is rounding level (a few thousand ε):
+#: λ is then an eigenvalue of a matrix within rounding of A + B K (a backward error: it says
+#: nothing of how far the exact eigenvalue is when it is ill-conditioned, so COE reports it
+#: beside the forward error and never passes a pole on it alone).
 RESIDUAL_OK = 1e-12
 #: COE tries robust (Tits–Yang) as an alternative only up to this many states (it is slow).
 ROBUST_TRY_LIMIT = 30
+#: When eig reports a pole error above POLE_WARNING, COE recomputes the eigenvalues of
+#: A + B K (its double entries, exactly) in 34-digit arithmetic up to this many states.
+HIGH_PRECISION_LIMIT = 12
+HIGH_PRECISION_DIGITS = 34
 
 
 @dataclass(frozen=True)
@@ -52,8 +58,10 @@ class Coe(PoleCheck):
     #: Each requested pole's relative residual σ_min(Ã − λI)/‖Ã‖₂, Ã the closed loop
     #: balanced by :func:`thesis1.canonical.decision_scaling` (:func:`pole_residuals`).
     residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    #: eig's errors passed the warning but every residual is at rounding level: placed.
-    resolved_by_residual: bool = False
+    #: The errors are those of A + B K's eigenvalues computed in 34-digit arithmetic (eig in
+    #: double precision over-reported them: its own figure is ``eig_error``).
+    high_precision: bool = False
+    eig_error: float | None = None
     #: The alternatives COE tried when digits were lost: (what to write, its largest error).
     alternatives: tuple[tuple[str, float], ...] = ()
 
@@ -81,11 +89,12 @@ class Coe(PoleCheck):
                       f"feedback places only p = {len(self.desired)}) landed at "
                       f"{pole_text(self.other_eigenvalues)}"
                       + (f"; the loop is {s.verdict}" if s is not None else ""))
-        if self.resolved_by_residual:
-            return (f"closed-loop eigenvalues match the desired ones: each is an eigenvalue of "
-                    f"A + B K to a relative residual of {self.max_residual:.1e} "
-                    f"(σ_min(A + B K − λI)/‖A + B K‖, balanced); eig itself resolves these "
-                    f"poles only to {self.max_pole_error:.1e}" + stay + others)
+        if self.high_precision:
+            how = (f" (A + B K's eigenvalues computed in {HIGH_PRECISION_DIGITS}-digit "
+                   f"arithmetic; eig in double precision reported {self.eig_error:.1e})")
+            return placement_verdict("closed-loop", self.max_pole_error, self.desired,
+                                     self.matched, self.pole_errors, self.unreachable,
+                                     "(A, B) is not controllable there") + how + stay + others
         return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
                                  self.pole_errors, self.unreachable,
                                  "(A, B) is not controllable there") + stay + others
@@ -129,7 +138,9 @@ class Coe(PoleCheck):
             d["other_eigenvalues"] = [complex_pair(z) for z in self.other_eigenvalues]
         d["residuals"] = self.residuals.tolist()
         d["max_residual"] = self.max_residual
-        d["resolved_by_residual"] = self.resolved_by_residual
+        d["high_precision"] = self.high_precision
+        if self.eig_error is not None:
+            d["eig_error"] = self.eig_error
         if self.alternatives:
             d["alternatives"] = [{"try": t, "max_pole_error": e} for t, e in self.alternatives]
         if self.unreachable:
@@ -180,7 +191,31 @@ def pole_residuals(A_closed: np.ndarray, poles) -> np.ndarray:
     return np.array(out)
 
 
-def _alternatives(ctx: Context, worst: float) -> tuple[tuple[str, float], ...]:
+def high_precision_eigenvalues(A: np.ndarray, B: np.ndarray, K: np.ndarray
+                               ) -> np.ndarray | None:
+    """The eigenvalues of A + B K — the matrix of the double entries of A, B and K, formed
+    and solved in :data:`HIGH_PRECISION_DIGITS`-digit arithmetic (mpmath) — rounded to
+    doubles: what the gain really gives, where eig in double precision over-reports the error
+    of ill-conditioned eigenvalues.  None when mpmath fails to converge."""
+    import mpmath
+
+    ctx = mpmath.mp.clone() if hasattr(mpmath.mp, "clone") else mpmath.mp
+    old = ctx.dps
+    ctx.dps = HIGH_PRECISION_DIGITS
+    try:
+        M = ctx.matrix(np.asarray(A, dtype=float).tolist()) + \
+            ctx.matrix(np.asarray(B, dtype=float).tolist()) * \
+            ctx.matrix(np.asarray(K, dtype=float).tolist())
+        ev = ctx.eig(M, left=False, right=False)
+        return sort_eigenvalues(np.array([complex(z) for z in ev], dtype=complex))
+    except (ZeroDivisionError, ValueError, ArithmeticError):
+        return None
+    finally:
+        ctx.dps = old
+
+
+def _alternatives(ctx: Context, worst: float, high: bool = False
+                  ) -> tuple[tuple[str, float], ...]:
     """The other designs COE tries when digits are lost — THESIS1's method with one companion
     block per index, and robust (Tits–Yang, up to :data:`ROBUST_TRY_LIMIT` states) — each with
     its largest pole error on the same A, B and poles; a failure is left out."""
@@ -204,7 +239,12 @@ def _alternatives(ctx: Context, worst: float) -> tuple[tuple[str, float], ...]:
                            form=form)
         except (PlacementError, np.linalg.LinAlgError, ValueError):
             continue
-        out.append((label, float(pl.max_pole_error)))
+        err = float(pl.max_pole_error)
+        if high and not err <= POLE_WARNING:          # judged as COE judged its own K
+            exact = high_precision_eigenvalues(system.A, system.B, pl.K)
+            if exact is not None:
+                err = float(match_poles(exact, list(ctx.poles))[1].max())
+        out.append((label, err))
     return tuple(out)
 
 
@@ -277,13 +317,19 @@ def coe(ctx: Context) -> Coe:
                         f"eigenvalues {pole_text(unc)} among the {system.n}")
     placed_poles = d.poles if d.requested is not None else desired
     residuals = pole_residuals(Acl, placed_poles)
-    resolved = False
+    high = False
+    eig_error = None
     alternatives: tuple[tuple[str, float], ...] = ()
-    if (status != "ok" and not unstab and not d.unreachable and len(residuals)
-            and float(residuals.max()) <= RESIDUAL_OK):
-        status, resolved = "ok", True        # eig cannot resolve them; the residual can
-    elif not d.unreachable and not worst <= POLE_WARNING:
-        alternatives = _alternatives(ctx, worst)
+    if not worst <= POLE_WARNING and system.n <= HIGH_PRECISION_LIMIT and not d.unreachable:
+        exact = high_precision_eigenvalues(system.A, system.B, g.K)
+        if exact is not None:
+            m2, e2 = _pair_outside(exact, desired, unc, d.requested)
+            eig_error, high = worst, True
+            matched, errors = m2, e2
+            worst = float(errors.max()) if len(errors) else 0.0
+            status = "failed" if unstab else placement_status(worst)
+    if not d.unreachable and not worst <= POLE_WARNING:
+        alternatives = _alternatives(ctx, worst, high)
         better = sorted((a for a in alternatives if a[1] < worst), key=lambda a: a[1])
         if better:
             hint = "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
@@ -300,5 +346,5 @@ def coe(ctx: Context) -> Coe:
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
                unstabilisable=unstab, closed_loop_stability=cl_stability,
                open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None,
-               other_eigenvalues=others, residuals=residuals, resolved_by_residual=resolved,
-               alternatives=alternatives)
+               other_eigenvalues=others, residuals=residuals,
+               alternatives=alternatives, high_precision=high, eig_error=eig_error)
