@@ -76,6 +76,15 @@ def test_norm_and_condition_number_recomputed(comparison_III, models):
         total = [np.abs(eig[p] - d).sum() for p in perms]
         optimal = [p for p, tot in zip(perms, total) if tot <= min(total) * (1 + 1e-9)]
         worst = [float(np.max(np.abs(eig[p] - d) / np.abs(d))) for p in optimal]
+        if min(worst) > 1e-9:        # COE judges these by A + B K's exact eigenvalues
+            import mpmath
+            with mpmath.workdps(60):
+                M = mpmath.matrix(A.tolist()) + mpmath.matrix(B.tolist()) * \
+                    mpmath.matrix(row.K.tolist())
+                ex = np.array([complex(z) for z in mpmath.eig(M, left=False, right=False)])
+            total = [np.abs(ex[p] - d).sum() for p in perms]
+            optimal = [p for p, tot in zip(perms, total) if tot <= min(total) * (1 + 1e-9)]
+            worst += [float(np.max(np.abs(ex[p] - d) / np.abs(d))) for p in optimal]
         assert any(row.max_pole_error == pytest.approx(w, rel=1e-3, abs=1e-12) for w in worst)
 
 

@@ -407,8 +407,12 @@ def test_gain_stage_dispatches_the_models_method(models):
         g = r["GAIN"]
         assert g.method == method and g.K_hat.size == 0 and g.difference.size == 0
         assert np.allclose(g.K, place(method, A, B, SECOND_SET).K, rtol=1e-9)
-        assert r["COE"].max_pole_error == pytest.approx(
-            relative_errors(A, B, g.K, SECOND_SET).max(), rel=1e-6)
+        coe = r["COE"]
+        # eig's own figure; where it passes 1e-9 COE judges by the 34-digit eigenvalues
+        eig_figure = coe.eig_error if coe.high_precision else coe.max_pole_error
+        assert eig_figure == pytest.approx(relative_errors(A, B, g.K, SECOND_SET).max(),
+                                           rel=1e-6)
+        assert coe.max_pole_error <= eig_figure * (1 + 1e-6)
     given = III.with_values(method="direct", direct={"q": [0.0, 1.0]})
     g = run(given, 2)["GAIN"]
     assert np.allclose(g.K[0], 0) and "q = (0, 1) given" in g.notes

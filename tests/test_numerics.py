@@ -149,7 +149,15 @@ def test_robust_method_is_not_told_to_use_robust():
     A, B, poles = vandermonde_case(8)
     r = run(system_model(A, B, poles, method="robust"))
     assert r["COM"].warnings == () and r["TMAT"].warnings == ()
-    assert r["COE"].warnings == ()
+    # its lost digits are said with the exact figure, and no other method is suggested
+    # unless it was tried and found better (issue 19, item 5)
+    coe = r["COE"]
+    assert all("robust" not in w for w in coe.warnings)
+    if coe.warnings:
+        (w,) = coe.warnings
+        assert w.endswith("no alternative applies here")
+        assert coe.max_pole_error == pytest.approx(
+            exact_errors(A, B, r["GAIN"].K, poles).max(), rel=1e-6)
 
 
 @pytest.mark.parametrize("pole_set", [1, 2])
