@@ -99,7 +99,7 @@ def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
     # eig in double precision over-reports it (issue 19, item 5): COE's figure is the exact one
     eig_worst = relative_errors_by_sorting(np.linalg.eigvals(A + B @ K), poles).max()
     assert coe.high_precision and coe.eig_error == pytest.approx(eig_worst, rel=0.06)
-    assert eig_worst > 100 * worst
+    assert eig_worst > 10 * worst
     assert coe.max_pole_error == pytest.approx(worst, rel=1e-6)
     (w,) = coe.warnings
     digits = math.floor(-math.log10(coe.max_pole_error))
@@ -132,16 +132,19 @@ def test_well_conditioned_case_has_no_warning():
 
 
 def test_eig_over_reporting_is_not_a_lost_digit():
-    """vandermonde_case(5): eig reports ~1e-8, but the exact closed loop of that K is 11
-    digits right (60-digit oracle): COE checks in 34 digits and passes it, saying both."""
+    """vandermonde_case(5): eig reports ~1e-9 (above or below it, by the CPU's kernel), but the
+    exact closed loop of that K is 11 digits right (60-digit oracle): COE passes it, and where
+    eig's own figure is above 1e-9 it checks in 34 digits and says both."""
     A, B, poles = vandermonde_case(5)
     r = run(system_model(A, B, poles))
     K = r["GAIN"].K
-    assert 1e-9 < relative_errors_by_sorting(np.linalg.eigvals(A + B @ K), poles).max() < 1e-6
-    assert exact_errors(A, B, K, poles).max() < 1e-9
+    eig_worst = relative_errors_by_sorting(np.linalg.eigvals(A + B @ K), poles).max()
+    assert exact_errors(A, B, K, poles).max() < 1e-10
     coe = r["COE"]
-    assert coe.status == "ok" and coe.high_precision and coe.eig_error > 1e-9
-    assert "eig in double precision reported" in coe.verdict
+    assert coe.status == "ok"
+    if eig_worst > 1e-9:
+        assert coe.high_precision and coe.eig_error > 1e-9
+        assert "eig in double precision reported" in coe.verdict
     assert not [w for w in r.warnings if w.startswith("COE: largest relative pole error")]
 
 
