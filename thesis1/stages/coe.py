@@ -30,6 +30,8 @@ ROBUST_TRY_LIMIT = 30
 #: A + B K (its double entries, exactly) in 34-digit arithmetic up to this many states.
 HIGH_PRECISION_LIMIT = 12
 HIGH_PRECISION_DIGITS = 34
+#: The residuals (one SVD of an n × n matrix per pole) are computed up to this many states.
+RESIDUAL_LIMIT = 64
 
 
 @dataclass(frozen=True)
@@ -55,8 +57,9 @@ class Coe(PoleCheck):
     open_loop: np.ndarray | None = None
     #: Output feedback (§2.2): the n − p eigenvalues of A + B K₀ C not asked for (else empty).
     other_eigenvalues: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=complex))
-    #: Each requested pole's relative residual σ_min(Ã − λI)/‖Ã‖₂, Ã the closed loop
-    #: balanced by :func:`thesis1.canonical.decision_scaling` (:func:`pole_residuals`).
+    #: Each placed pole's relative residual σ_min(Ã − λI)/‖Ã‖₂, Ã the closed loop balanced
+    #: by :func:`thesis1.canonical.decision_scaling` (:func:`pole_residuals`); empty beyond
+    #: :data:`RESIDUAL_LIMIT` states.
     residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
     #: The errors are those of A + B K's eigenvalues computed in 34-digit arithmetic (eig in
     #: double precision over-reported them: its own figure is ``eig_error``).
@@ -316,7 +319,8 @@ def coe(ctx: Context) -> Coe:
                         f"{c.rank} poles of the controllable part, or the uncontrollable "
                         f"eigenvalues {pole_text(unc)} among the {system.n}")
     placed_poles = d.poles if d.requested is not None else desired
-    residuals = pole_residuals(Acl, placed_poles)
+    residuals = pole_residuals(Acl, placed_poles) if system.n <= RESIDUAL_LIMIT else \
+        np.zeros(0)
     high = False
     eig_error = None
     alternatives: tuple[tuple[str, float], ...] = ()
