@@ -51,6 +51,21 @@ def test_iii_sensors_places_both_poles():
     assert len(coe.to_json()["other_eigenvalues"]) == 2
 
 
+def test_compare_lists_output_beside_state_feedback_with_an_observer(models):
+    from thesis1.analysis.compare import compare
+
+    c = compare(models["III-sensors"])
+    rows = {r.label: r for r in c.rows}
+    assert "luenberger" in rows and "output" in rows
+    out = rows["output"]
+    # the two slowest of the set: −1 ± 0.5j, checked on A + B K (K = K₀ C)
+    assert sorted(out.placed_poles, key=lambda z: z.imag) == [-1 - 0.5j, -1 + 0.5j]
+    s = models["III-sensors"].system
+    err, _ = misses(np.linalg.eigvals(s.A + s.B @ out.K), [-1 + 0.5j, -1 - 0.5j])
+    assert err.max() < 1e-9
+    assert np.allclose(out.K[:, [1, 3]], 0)             # only the measured displacements
+
+
 def test_full_state_output_places_all_n():
     # C = I: p = n, output feedback is state feedback (K₀ = K)
     A = np.array([[0, 1.0, 0], [0, 0, 1.0], [-1.0, -2.0, -3.0]])
@@ -66,5 +81,8 @@ def test_bad_input():
     with pytest.raises(ModelError, match=r"method: output: needs the output matrix C"):
         parse_models(f'[[model]]\nname = "R"\n{MODEL_III_ROTOR_TOML}method = "output"\n'
                      f'poles = [-1, -2]\n')
+    with pytest.raises(ModelError, match=r"observer_poles: output feedback \(u = K₀ y\) uses no "
+                                         r"estimator"):
+        sensors_model(extra='observer_poles = [-20, -21, -22, -23]\n')
     with pytest.raises(PlacementError, match="needs the output matrix C"):
         place("output", np.eye(2), np.ones((2, 1)), [-1])

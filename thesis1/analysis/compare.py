@@ -23,7 +23,8 @@ The best (smallest) value of each numeric column (:attr:`Comparison.best`) is fo
 methods that place the poles and whose RUN2 did not overflow (a method missing them by more
 than COE's 10 %, or whose response overflowed, is listed but never best).  Output feedback
 (``output``, §2.2) places p = rank C poles: it is run with the p slowest of the set (conjugate
-pairs kept whole) and listed beside the state-feedback methods.  This module only computes: the table and the JSON are :mod:`thesis1.present.compare`'s,
+pairs kept whole), without the model's observer (u = K₀ y needs none), and listed beside the
+state-feedback methods (with the observer, when the model has one).  This module only computes: the table and the JSON are :mod:`thesis1.present.compare`'s,
 the command ``thesis1 compare`` is :mod:`thesis1.cli.compare`'s.
 """
 
@@ -271,7 +272,8 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
             try:
                 variant = model.with_values(method=method, desired_form=form) if poles is None \
                     else model.with_values(method=method, desired_form=form,
-                                           poles=[format_pole(z) for z in poles])
+                                           poles=[format_pole(z) for z in poles],
+                                           observer_poles=None, observer=None)
             except ModelError as e:
                 skipped[label] = e.message
                 continue

@@ -537,6 +537,11 @@ def _check_system(where: _Where, model: Model):
         if system.C is None:
             raise where.error("method", "output: needs the output matrix C (u = K₀ y = "
                                         "K₀ C x, eq. 2.6)")
+        if model.has_observer:
+            raise where.error("observer_poles" if model.observer_poles is not None
+                              else "observer", "output feedback (u = K₀ y) uses no estimator: "
+                                               "drop the observer, or use a state-feedback "
+                                               "method")
         p = int(np.linalg.matrix_rank(system.C))
         if p != system.C.shape[0]:
             raise where.error("C", f"output: C has {system.C.shape[0]} rows but rank {p} "
