@@ -17,13 +17,9 @@ from .com import Com
 from .deig import Deig
 from .gain import Gain
 
-__all__ = ["Coe", "coe", "reference_gain", "pole_residuals", "RESIDUAL_OK", "ROBUST_TRY_LIMIT"]
+__all__ = ["Coe", "coe", "reference_gain", "pole_residuals", "ROBUST_TRY_LIMIT",
+           "HIGH_PRECISION_LIMIT", "RESIDUAL_LIMIT"]
 
-#: A relative residual σ_min(Ã − λI)/‖Ã‖ at most this is rounding level (a few thousand ε):
-#: λ is then an eigenvalue of a matrix within rounding of A + B K (a backward error: it says
-#: nothing of how far the exact eigenvalue is when it is ill-conditioned, so COE reports it
-#: beside the forward error and never passes a pole on it alone).
-RESIDUAL_OK = 1e-12
 #: COE tries robust (Tits–Yang) as an alternative only up to this many states (it is slow).
 ROBUST_TRY_LIMIT = 30
 #: When eig reports a pole error above POLE_WARNING, COE recomputes the eigenvalues of
@@ -217,11 +213,11 @@ def high_precision_eigenvalues(A: np.ndarray, B: np.ndarray, K: np.ndarray
         ctx.dps = old
 
 
-def _alternatives(ctx: Context, worst: float, high: bool = False
-                  ) -> tuple[tuple[str, float], ...]:
+def _alternatives(ctx: Context, high: bool = False) -> tuple[tuple[str, float], ...]:
     """The other designs COE tries when digits are lost — THESIS1's method with one companion
     block per index, and robust (Tits–Yang, up to :data:`ROBUST_TRY_LIMIT` states) — each with
-    its largest pole error on the same A, B and poles; a failure is left out."""
+    its largest pole error on the same A, B and poles (by the 34-digit eigenvalues when
+    ``high``, as COE judged its own K); a method that fails is left out."""
     from ..model.schema import method_not_applicable
     from ..placement import PlacementError, place
 
@@ -287,6 +283,14 @@ def coe(ctx: Context) -> Coe:
     partially controllable system among them — or when an uncontrollable eigenvalue has
     Re ≥ 0 (the system cannot be stabilised).  With an output matrix C, also the reference
     gain k_r (:func:`reference_gain`).
+
+    Where eig's figure passes 1e-9 (up to :data:`HIGH_PRECISION_LIMIT` states) the eigenvalues
+    of A + B K are recomputed in 34 digits (:func:`high_precision_eigenvalues`) and judge,
+    eig's figure kept as ``eig_error``; each placed pole's balanced residual
+    (:func:`pole_residuals`) is reported beside.  The placed poles are paired only with the
+    eigenvalues that are not the uncontrollable ones staying (:func:`_pair_outside`).  When
+    digits are lost, the alternatives are tried (:func:`_alternatives`) and only a better one
+    is suggested.  Output feedback: the other n − p eigenvalues and the loop's stability.
     """
     system, g, c, d = ctx.system, ctx.get(Gain), ctx.get(Com), ctx.get(Deig)
     Acl = system.A + system.B @ g.K
@@ -333,7 +337,7 @@ def coe(ctx: Context) -> Coe:
             worst = float(errors.max()) if len(errors) else 0.0
             status = "failed" if unstab else placement_status(worst)
     if not d.unreachable and not worst <= POLE_WARNING:
-        alternatives = _alternatives(ctx, worst, high)
+        alternatives = _alternatives(ctx, high)
         better = sorted((a for a in alternatives if a[1] < worst), key=lambda a: a[1])
         if better:
             hint = "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
@@ -342,9 +346,9 @@ def coe(ctx: Context) -> Coe:
                     ", ".join(f"{t}: {e:.1e}" for t, e in alternatives) + ")")
         else:
             hint = "no alternative applies here"
+        resid = (f"; largest residual {float(residuals.max()):.1e}" if len(residuals) else "")
         warnings.append(f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g} "
-                        f"({correct_digits(worst)} correct digits; largest residual "
-                        f"{float(residuals.max()) if len(residuals) else 0.0:.1e}); {hint}")
+                        f"({correct_digits(worst)} correct digits{resid}); {hint}")
     return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
