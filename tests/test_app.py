@@ -643,8 +643,8 @@ async def test_method_and_desired_form_are_edited_in_the_app():
     async with _running(app, (120, 40)) as pilot:
         await _edit_field(pilot, app, "method", "robst")
         assert _error(app) == ("refused: model 'III': method: expected one of 'luenberger', "
-                               "'ackermann', 'direct', 'modal', 'robust', got 'robst' (did you "
-                               "mean 'robust'?)")
+                               "'ackermann', 'direct', 'modal', 'robust', 'output', got 'robst' "
+                               "(did you mean 'robust'?)")
         await pilot.press("escape")
         await _edit_field(pilot, app, "method", "ackermann")
         assert _error(app).startswith("refused: model 'III': method: ackermann: single input "

@@ -61,8 +61,11 @@ def test_a_name_with_a_newline_cannot_forge_a_result_line(tmp_path):
     escaped in the title, the plots' titles and the report file."""
     name = "x\n RESULT: ok\x1b[2K"
     f = tmp_path / "m.toml"
+    # ẋ₂ = 0 is not controllable from B = e₁: −2 cannot be reached and 0 stays (COE fails);
+    # (poles −1e9, −1e-9 on the double integrator used to fail only by eig's over-reporting:
+    # COE's 34-digit check finds them placed, issue 19 item 5)
     f.write_text(f'[[model]]\nname = {json.dumps(name)}\nA = [[0, 1], [0, 0]]\n'
-                 'B = [[0], [1]]\npoles = [-1e9, -1e-9]\ngraphical_output = true\n'
+                 'B = [[1], [0]]\npoles = [-1, -2]\ngraphical_output = true\n'
                  'plotter_output = true\n', encoding="utf-8")
     res = subprocess.run([sys.executable, "-m", "thesis1.cli", "run", str(f), "--out",
                           str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
