@@ -95,19 +95,32 @@ def test_numerical_output_off_prints_summaries(capsys, tmp_path):
 
 
 def test_a_failed_check_exits_1(capsys, tmp_path):
-    """Poles 18 decades apart: K = [−1, −1e9 − 1e−9] is exact, but in double precision the
-    eigenvalues of A + B K come out as −1e9 and 0 — COE says so and the run fails (exit 1)."""
+    """ẋ₂ = 0 is not controllable from B = e₁: −2 cannot be reached and 0 stays — COE fails
+    and the run exits 1."""
     f = tmp_path / "m.toml"
-    f.write_text('[[model]]\nname = "far"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\n'
-                 'poles = [-1e9, -1e-9]\n')
+    f.write_text('[[model]]\nname = "stuck"\nA = [[0, 1], [0, 0]]\nB = [[1], [0]]\n'
+                 'poles = [-1, -2]\n')
     code, out, _ = run_cli(capsys, "run", str(f), "--format", "json")
     assert code == 1
     run = json.loads(out)["runs"][0]
     assert run["ok"] is False
-    coe = run["stages"]["COE"]
-    assert coe["status"] == "failed" and coe["max_pole_error"] == pytest.approx(1.0)
-    assert coe["verdict"].startswith("closed-loop eigenvalues do NOT match the desired ones: "
-                                     "-1e-09 landed at 0")
+    assert run["stages"]["COE"]["status"] == "failed"
+
+
+def test_eig_over_reporting_does_not_fail_a_placed_pole(capsys, tmp_path):
+    """Poles 18 decades apart: K = [−1, −1e9 − 1e−9] (−1e9 in double). eig of A + B K gives
+    −1e9 and 0, but that double matrix's eigenvalues are the roots of s² + 1e9 s + 1: −1e9 and
+    −1e-9 to 1e-18 — COE checks in 34 digits and passes it, saying what eig reported."""
+    f = tmp_path / "m.toml"
+    f.write_text('[[model]]\nname = "far"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\n'
+                 'poles = [-1e9, -1e-9]\n')
+    code, out, _ = run_cli(capsys, "run", str(f), "--format", "json")
+    assert code == 0
+    coe = json.loads(out)["runs"][0]["stages"]["COE"]
+    assert coe["status"] == "ok" and coe["high_precision"] is True
+    assert coe["eig_error"] == pytest.approx(1.0, abs=1e-6) and coe["max_pole_error"] < 1e-12
+    assert "eig in double precision reported 1.0e+00" in coe["verdict"]
+    run = json.loads(out)["runs"][0]
     assert run["stages"]["GAIN"]["K"][0] == pytest.approx([-1.0, -1e9 - 1e-9], rel=1e-15)
 
 

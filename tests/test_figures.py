@@ -172,8 +172,10 @@ def test_a_failed_placement_is_drawn_noted_and_exits_1(capsys, tmp_path):
     r = run([m for m in load_models(f) if m.name == "III"][0])
     assert not r["COE"].ok and code == 1     # ε → 1: COE fails, and the exit code says so
     txt = (out / "fig-4.1.10.txt").read_text()
-    (w,) = [w for w in r["RUN2"].warnings if "too coarse" in w]
-    assert f" note: {w}" in txt and "beyond the Nyquist limit" in w
+    # (the rotor is controllable at ε = 0.9999999, issue 19 item 2: K is designed for all four
+    # states and misses them by the digits the companion form loses; COE's verdict is noted)
+    assert f" note: COE: {r['COE'].verdict}" in txt
+    assert r["COE"].verdict.startswith("closed-loop eigenvalues do NOT match")
 
 
 def test_plotter_output_writes_the_same_kinds(models):

@@ -257,8 +257,10 @@ def test_eigen_splane_of_model_iii_shows_four_open_loop_poles_and_no_zoom(models
 
 # -- item 3: sampling honesty ------------------------------------------------------------------
 
-def test_eccentricity_near_one_keeps_poles_above_the_nyquist_limit_and_run2_says_so(models):
-    m = models["III"].with_values(eccentricity=0.9999999)
+def test_poles_above_the_nyquist_limit_and_run2_says_so(models):
+    # (ε = 0.9999999 used to leave the 141 rad/s modes in place only because its crate search
+    # called the rotor partially controllable; issue 19 item 2. Asked for directly here.)
+    m = models["III"].with_values(poles=["-1+150j", "-1-150j", -2, -3])
     r = run(m)
     acl = np.linalg.eigvals(r["COE"].A_closed)
     omega = float(np.max(np.abs(acl.imag)))
