@@ -108,3 +108,7 @@ def test_reference_frequency_and_its_errors():
     with pytest.raises(ModelError, match="reference_frequency: missing"):
         parse_models(f'[[model]]\nname = "R"\n{text}states = "nondimensional"\n'
                      f'poles = [-1, -2, -3, -4]\n')
+    # in physical states without k_s, ABMAT has no default ω: cond(A) alone
+    r = run(parse_models(f'[[model]]\nname = "R"\n{text}poles = [-1, -2, -3, -4]\n')[0],
+            until="ABMAT")
+    assert r.error is None and r["ABMAT"].condition_A_nondimensional is None

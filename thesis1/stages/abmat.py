@@ -113,6 +113,8 @@ def abmat(ctx: Context) -> Abmat:
     if rotor is None:
         return Abmat(system=system, condition_A=cond)
     sc = system.scaling
+    if sc is None and rotor.reference_frequency is None and not rotor.spring_stiffness > 0:
+        return Abmat(system=system, condition_A=cond)    # no k_s: no default ω to scale by
     if sc is None:                   # physical states: the non-dimensional A for comparison
         sc = nondimensional_scaling(rotor, system.A, system.B, system.C)
         d = sc.state_scale
