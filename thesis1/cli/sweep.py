@@ -76,6 +76,9 @@ def handle(args) -> int:
     if closed_loop and not 1 <= args.pole_set <= len(model.pole_sets):
         raise bad("--pole-set", f"the model has {len(model.pole_sets)} pole set(s), not "
                                 f"{args.pole_set}")
+    from ..present.files import check_sweep_size
+
+    check_sweep_size(model, len(values), args.file)      # the trace cap (issue 17, item 4)
     long_sweep = len(values) >= PROGRESS_THRESHOLD
     with progress(len(values), "sweep") if long_sweep else nullcontext() as bar:
         def advance(done: int, total: int) -> None:
