@@ -11,10 +11,10 @@ the importer sits below the model layer.
 from __future__ import annotations
 
 __all__ = ["METHODS", "DESIRED_FORMS", "SELECTIONS", "FILMS", "ANGLE_UNITS", "CONVENTIONS",
-           "DIRECT_OBJECTIVES"]
+           "DIRECT_OBJECTIVES", "STATES"]
 
 #: The pole-placement methods, in the order the comparison lists them (``method``).
-METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust")
+METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust", "output")
 #: DEIG's desired closed loop: one companion block, or blocks of the controllability indices.
 DESIRED_FORMS: tuple[str, ...] = ("companion", "blocks")
 #: The crate search's order in COM (``selection``): row by row (Scheme III) or input by input.
@@ -27,3 +27,5 @@ ANGLE_UNITS: tuple[str, ...] = ("deg", "rad")
 CONVENTIONS: tuple[str, ...] = ("thesis", "lecture")
 #: What the direct method's choose_q minimises: ‖K‖ or κ(V) of A + B K.
 DIRECT_OBJECTIVES: tuple[str, ...] = ("norm", "condition")
+#: The states of a rotor: THESIS1's physical ones, or the non-dimensional ones of eq. 3.14.
+STATES: tuple[str, ...] = ("physical", "nondimensional")

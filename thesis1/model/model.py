@@ -218,7 +218,8 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
                                               raw.get("angle_unit", DEFAULTS["angle_unit"]),
                                               ANGLE_UNITS),
                       film=check.choice(where, "film", raw.get("film", DEFAULTS["film"]),
-                                        FILMS))
+                                        FILMS),
+                      **check.scaling(where, raw, values))
         n, m = 4, 2
     if "C" in raw:
         C = check.matrix(where, "C", raw["C"], cols=n)

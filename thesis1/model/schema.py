@@ -23,14 +23,14 @@ from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
 from ..choices import (ANGLE_UNITS, CONVENTIONS, DESIRED_FORMS, DIRECT_OBJECTIVES, FILMS,
-                       METHODS, SELECTIONS)
+                       METHODS, SELECTIONS, STATES)
 from ..numbers import exact_complex_text
 from .errors import describe, shorten
 from ..specs import damping_of_overshoot, poles_from_specs, rise_time_factor
 
 __all__ = ["Field", "FIELDS", "FIELD", "INTER_PARAMETERS", "INTER_SWITCHES", "METHODS",
            "method_not_applicable",
-           "DESIRED_FORMS", "SELECTIONS", "FILMS", "ANGLE_UNITS", "CONVENTIONS",
+           "DESIRED_FORMS", "STATES", "SELECTIONS", "FILMS", "ANGLE_UNITS", "CONVENTIONS",
            "DIRECT_OBJECTIVES", "DEFAULTS", "CHECKS", "MAGNITUDE_LIMIT", "Rotor", "RunSettings",
            "Specs", "poles_from_specs", "rise_time_factor", "parse_pole", "format_pole"]
 
@@ -170,6 +170,11 @@ FIELDS: tuple[Field, ...] = (
           label="the unit of attitude_angle (THESIS1 passed it to COS/SIN: radians)"),
     Field("film", "choice", "rotor", default=FILMS[0], choices=FILMS,
           label="the squeeze film: π film (eq. 3.2) or 2π film (eq. 3.5)"),
+    Field("states", "choice", "rotor", default="physical", choices=STATES,
+          label="the states every stage works in: x, ẋ, y, ẏ in m, m/s, or eq. 3.14's "
+                "x/c, ẋ/(cω), y/c, ẏ/(cω) with inputs f/(M c ω²)"),
+    Field("reference_frequency", "number", "rotor", unit="rad/s", check="positive",
+          label="ω of the non-dimensional states (eq. 3.13; default √(k_s/M))"),
     # A general system x' = A x + B u.
     Field("A", "matrix", "system", label="DYNAMIC MATRIX"),
     Field("B", "matrix", "system", label="INPUT MATRIX"),
@@ -270,6 +275,8 @@ class Rotor:
     viscosity: float
     angle_unit: str = DEFAULTS["angle_unit"]
     film: str = DEFAULTS["film"]
+    states: str = DEFAULTS["states"]
+    reference_frequency: float | None = None
 
     @property
     def attitude_angle_rad(self) -> float:

@@ -18,10 +18,11 @@ from typing import Any, Mapping, Sequence
 from ..poles import missing_conjugate
 from .errors import ModelError, describe, did_you_mean, shorten
 from .schema import (CHECKS, FIELD, INTER_PARAMETERS, MAGNITUDE_LIMIT, OBSERVER_KEYS, RUN_KEYS,
-                     SPECS_KEYS, RunSettings, Specs, format_pole, method_not_applicable,
+                     SPECS_KEYS, STATES, RunSettings, Specs, format_pole, method_not_applicable,
                      parse_pole)
 
 __all__ = ["Where", "number", "in_range", "describe", "matrix", "vector", "boolean", "choice",
+           "scaling",
            "check_keys", "table", "pole_list", "run_settings", "specs", "observer",
            "check_system", "system_of"]
 
@@ -226,6 +227,23 @@ def observer(where: Where, raw: Mapping[str, Any], n: int, outputs: int
     return None, speed
 
 
+def scaling(where: Where, raw: Mapping[str, Any], values: Mapping[str, float]
+            ) -> dict[str, Any]:
+    """A rotor's ``states`` and ``reference_frequency`` (eq. 3.13–3.14): ω must be positive,
+    and without k_s the default √(k_s/M) is 0, so ω must then be given."""
+    out: dict[str, Any] = {}
+    if "states" in raw:
+        out["states"] = choice(where, "states", raw["states"], STATES)
+    if "reference_frequency" in raw:
+        w = number(where, "reference_frequency", raw["reference_frequency"])
+        in_range(where, "reference_frequency", w, raw["reference_frequency"], "positive")
+        out["reference_frequency"] = w
+    elif out.get("states") == "nondimensional" and values["spring_stiffness"] == 0:
+        raise where.error("reference_frequency", "missing: with spring_stiffness = 0 the "
+                                                 "default ω = √(k_s/M) is 0; give ω in rad/s")
+    return out
+
+
 def check_system(where: Where, model):
     """Build the model's System once and check what needs the numbers: A finite (a rotor's
     eq. 4.2 may overflow), B of full column rank, each pole set's characteristic polynomial
@@ -249,6 +267,25 @@ def check_system(where: Where, model):
     def key_of(i: int) -> str:
         return "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
 
+    if model.method == "output":             # u = K₀ y (§2.2): p = rank C poles, eq. 2.7
+        if system.C is None:
+            raise where.error("method", "output: needs the output matrix C (u = K₀ y = "
+                                        "K₀ C x, eq. 2.6)")
+        if model.has_observer:
+            raise where.error("observer_poles" if model.observer_poles is not None
+                              else "observer", "output feedback (u = K₀ y) uses no estimator: "
+                                               "drop the observer, or use a state-feedback "
+                                               "method")
+        p = int(np.linalg.matrix_rank(system.C))
+        if p != system.C.shape[0]:
+            raise where.error("C", f"output: C has {system.C.shape[0]} rows but rank {p} "
+                                   f"(drop the dependent outputs)")
+        for i, poles in enumerate(model.pole_sets):
+            if len(poles) != p:
+                raise where.error(key_of(i), f"output: expected p = rank C = {p} poles "
+                                             f"(output feedback places exactly p, eq. 2.7), "
+                                             f"got {len(poles)}")
+        return system
     for i, poles in enumerate(model.pole_sets):
         key = key_of(i)
         exponent = polynomial_exponent(poles)

@@ -51,6 +51,12 @@ def _(r: Abmat) -> dict[str, Any]:
         d["C"] = as_lists(r.C)
     if r.damping is not None:
         d["damping"] = r.damping.as_dict()
+    d["states"] = "nondimensional" if r.system.scaling is not None else "physical"
+    d["condition_A"] = r.condition_A
+    if r.condition_A_physical is not None:
+        d["condition_A_physical"] = r.condition_A_physical
+        d["condition_A_nondimensional"] = r.condition_A_nondimensional
+        d["reference_frequency"] = r.reference_frequency
     return d
 
 
@@ -118,6 +124,10 @@ def _(r: Gain) -> dict[str, Any]:
                          "K_hat": as_lists(r.K_hat), "K": as_lists(r.K), "method": r.method}
     if r.convention == "lecture":
         d["K_lecture"] = as_lists(r.K_lecture)
+    if r.K_physical is not None:
+        d["K_physical"] = as_lists(r.K_physical)
+    if r.K0 is not None:
+        d["K0"] = as_lists(r.K0)
     if r.notes:
         d["notes"] = list(r.notes)
     return d
@@ -134,6 +144,15 @@ def _(r: Coe) -> dict[str, Any]:
                          "status": r.status, "verdict": r.verdict, "stability": r.stability}
     if len(r.uncontrollable):
         d["uncontrollable_eigenvalues"] = [complex_pair(z) for z in r.uncontrollable]
+    if len(r.other_eigenvalues):
+        d["other_eigenvalues"] = [complex_pair(z) for z in r.other_eigenvalues]
+    d["residuals"] = r.residuals.tolist()
+    d["max_residual"] = r.max_residual
+    d["high_precision"] = r.high_precision
+    if r.eig_error is not None:
+        d["eig_error"] = r.eig_error
+    if r.alternatives:
+        d["alternatives"] = [{"try": t, "max_pole_error": e} for t, e in r.alternatives]
     if r.unreachable:
         d["unreachable"] = [complex_pair(z) for z in r.unreachable]
     if r.unstabilisable:

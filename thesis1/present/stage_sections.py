@@ -34,7 +34,7 @@ from ..stages.tmat import Tmat
 from .results import Kind, Role, Section, sections, summary
 
 __all__ = ["measures_table", "spec_table", "specs_formulas", "form_text", "error_text",
-           "measure_text", "MEASURES_WIDTH"]
+           "measure_text", "MEASURES_WIDTH", "abmat_condition_notes"]
 
 
 # -- ABMAT … SEIG --------------------------------------------------------------------------
@@ -54,6 +54,22 @@ def _(r: Abmat) -> list[Section]:
     out.append(Section("INPUT MATRIX", r.B))
     if r.C is not None:
         out.append(Section("OUTPUT MATRIX", r.C))
+    return out + [Section.note(t) for t in abmat_condition_notes(r)]
+
+
+def abmat_condition_notes(r: Abmat) -> list[str]:
+    """What the states are and cond(A) in both forms (eq. 3.14's scaling, for a rotor)."""
+    if r.condition_A_physical is None:
+        return [f"cond(A) = {r.condition_A:.3g}"]
+    w = f"ω = {r.reference_frequency:.6g} rad/s"
+    out = []
+    if r.system.scaling is not None:
+        out.append(f"states x/c, x'/(cω), y/c, y'/(cω) and inputs f/(M c ω²) of eq. 3.14, "
+                   f"{w}; time stays in seconds, so the eigenvalues are the physical "
+                   f"model's; GAIN also gives K in N per m and per m/s")
+    out.append(f"cond(A) = {r.condition_A_physical:.3g} in m, m/s; "
+               f"{r.condition_A_nondimensional:.3g} in the non-dimensional states of "
+               f"eq. 3.14 ({w})")
     return out
 
 
@@ -220,6 +236,10 @@ def _(r: Gain) -> list[Section]:
            Section("TRANSFORMED GAIN MATRIX", r.K)]
     if r.convention == "lecture":
         out.append(Section("GAIN IN THE LECTURE'S SIGN (u = -K x)", r.K_lecture))
+    if r.K0 is not None:
+        out.append(Section("OUTPUT FEEDBACK GAIN K0 (u = K0 y, eq. 2.6)", r.K0))
+    if r.K_physical is not None:
+        out.append(Section("GAIN IN PHYSICAL UNITS (N/m, N s/m): f = K x", r.K_physical))
     sign = ("sign convention: u = K x + v (eq. 2.69), closed loop A + B K"
             + ("; the lecture writes u = −K x, with −K" if r.convention == "lecture"
                else ""))
@@ -248,6 +268,9 @@ def _(r: Coe) -> list[Section]:
     if len(r.uncontrollable):
         out.append(Section("UNCONTROLLABLE EIGENVALUES (UNMOVED)", r.uncontrollable,
                            Kind.EIGENVALUES))
+    if len(r.other_eigenvalues):
+        out.append(Section("THE OTHER EIGENVALUES (NOT PLACED BY OUTPUT FEEDBACK)",
+                           r.other_eigenvalues, Kind.EIGENVALUES))
     if r.k_r is not None:
         out.append(Section("REFERENCE GAIN k_r", r.k_r))
     if r.open_loop is not None:

@@ -3,13 +3,14 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
 from ..bearing import DampingCoefficients
-from ..system import System
+from ..system import System, nondimensional_scaling
 from .base import Context
 
 __all__ = ["Abmat", "abmat"]
@@ -22,6 +23,14 @@ class Abmat:
     name: ClassVar[str] = "ABMAT"
     title: ClassVar[str] = "state-space matrices A, B from the oil-film coefficients"
     system: System
+    #: cond(A) (2-norm) of the A the stages use.
+    condition_A: float = math.nan
+    #: A rotor's cond(A) in m, m/s and in eq. 3.14's non-dimensional states (the lecture's
+    #: "does normalisation matter?"), whichever states it runs in; None for a general system.
+    condition_A_physical: float | None = None
+    condition_A_nondimensional: float | None = None
+    #: ω of the non-dimensional states (rad/s), for a rotor.
+    reference_frequency: float | None = None
 
     @property
     def A(self) -> np.ndarray:
@@ -54,4 +63,29 @@ def abmat(ctx: Context) -> Abmat:
     A general system's A and B are taken as given.  Both come from the context's
     :class:`~thesis1.system.System`, built once when the model was validated.
     """
-    return Abmat(system=ctx.system)
+    system = ctx.system
+    cond = _condition(system.A)
+    rotor = getattr(ctx.model, "rotor", None)
+    if rotor is None:
+        return Abmat(system=system, condition_A=cond)
+    sc = system.scaling
+    if sc is None and rotor.reference_frequency is None and not rotor.spring_stiffness > 0:
+        return Abmat(system=system, condition_A=cond)    # no k_s: no default ω to scale by
+    if sc is None:                   # physical states: the non-dimensional A for comparison
+        sc = nondimensional_scaling(rotor, system.A, system.B, system.C)
+        d = sc.state_scale
+        physical, nondim = cond, _condition(d[:, None] * system.A / d[None, :])
+    else:
+        physical, nondim = _condition(sc.A), cond
+    return Abmat(system=system, condition_A=cond, condition_A_physical=physical,
+                 condition_A_nondimensional=nondim, reference_frequency=sc.omega)
+
+
+def _condition(A: np.ndarray) -> float:
+    """cond(A) in the 2-norm (inf when A is singular or not finite)."""
+    with np.errstate(all="ignore"):
+        try:
+            c = float(np.linalg.cond(A))
+        except np.linalg.LinAlgError:
+            return math.inf
+    return c if math.isfinite(c) else math.inf

@@ -3,8 +3,8 @@ method of chapter 2 (:mod:`thesis1.placement`)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import ClassVar
+from dataclasses import dataclass, replace
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -32,6 +32,11 @@ class Gain:
     notes: tuple[str, ...] = ()
     B_m_identity: bool = False
     convention: str = "thesis"
+    #: With non-dimensional states (eq. 3.14): K in N per m and per m/s, f = K_physical x,
+    #: placing the same poles on the physical A, B; else None.
+    K_physical: np.ndarray | None = None
+    #: method "output" (§2.2): K₀ (m × p) of u = K₀ y; K = K₀ C.
+    K0: np.ndarray | None = None
 
     @property
     def K_lecture(self) -> np.ndarray:
@@ -40,6 +45,16 @@ class Gain:
 
 
 def gain(ctx: Context) -> Gain:
+    """GAIN (:func:`_gain`), and with non-dimensional states (eq. 3.14) K in physical units,
+    K_physical = S K D (:meth:`thesis1.system.Scaling.physical_gain`)."""
+    g = _gain(ctx)
+    sc = ctx.system.scaling
+    if sc is None:
+        return g
+    return replace(g, K_physical=sc.physical_gain(g.K))
+
+
+def _gain(ctx: Context) -> Gain:
     """GAIN: K̂_c = B̂ₘ⁻¹ (A*ₘ − Âₘ) on the first n̄ columns (eq. 2.74), K̂ = [K̂_c, 0],
     K = K̂ T (eq. 2.76).  Inputs the crate search did not use get zero gain.
 
@@ -51,13 +66,16 @@ def gain(ctx: Context) -> Gain:
         try:
             placement = place(method, ctx.system.A, ctx.system.B, ctx.get(Deig).poles,
                               q=ctx.model.direct_q if method == "direct" else None,
-                              objective=ctx.model.direct_objective, selection=ctx.model.selection)
+                              objective=ctx.model.direct_objective, selection=ctx.model.selection,
+                              C=ctx.system.C if method == "output" else None)
         except PlacementError as e:
             raise StageError(str(e)) from None
         empty = np.zeros((0, 0))
+        K0 = placement.details.get("K0") if method == "output" else None
         return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
-                    notes=(f"K by {method}, not THESIS1's companion form",) + placement.notes,
-                    convention=ctx.model.convention)
+                    notes=(f"K by {method}, not THESIS1's companion form"
+                           + (" (K = K0 C)" if K0 is not None else ""),) + placement.notes,
+                    convention=ctx.model.convention, K0=K0)
     c, s, d = ctx.get(Com), ctx.get(Seig), ctx.get(Deig)
     try:
         difference, K_hat = canonical.companion_gain(s.A_rows, s.B_rows, d.desired_rows,
