@@ -186,14 +186,23 @@ def test_explicit_window_and_height_are_kept(models):
 
 
 def test_html_keeps_colours_and_escapes(models):
+    """rich writes the HTML: plotext's colour 1 (red, the first trace) in rich's default
+    terminal palette, 256-colour and true-colour codes, the characters escaped."""
+    from rich.terminal_theme import DEFAULT_TERMINAL_THEME as theme
+
+    def span(rgb: str) -> str:
+        return f'<span style="color: {rgb}; text-decoration-color: {rgb}">'
+
     page = plots.response_html(run(models["III"])["RUN2"], title="RUN2 <III>")
     assert page.startswith("<!DOCTYPE html>") and "RUN2 &lt;III&gt;" in page
-    assert 'style="color:#cd0000"' in page            # x in red, its legend sample too
+    red = theme.ansi_colors[1].hex                    # x in red, its legend sample too
+    assert page.count(span(red) + "━━</span> x") == 1
     assert "\x1b[" not in page
     assert plots.ansi_to_html("\x1b[38;5;4mab\x1b[0m<c") == \
-        '<span style="color:#0000ee">ab</span>&lt;c'
-    assert plots.ansi_to_html("\x1b[38;2;1;2;3m&\x1b[39m") == \
-        '<span style="color:#010203">&amp;</span>'
+        f"{span(theme.ansi_colors[4].hex)}ab</span>&lt;c"
+    assert plots.ansi_to_html("\x1b[38;5;208mab\x1b[0m") == f"{span('#ff8700')}ab</span>"
+    assert plots.ansi_to_html("\x1b[38;2;1;2;3m&\x1b[39m") == f"{span('#010203')}&amp;</span>"
+    assert plots.uncolorize("\x1b[38;5;1m⠤⠤\x1b[0m x\x1b[0m") == "⠤⠤ x"
 
 
 # -- item 2: the s-plane -----------------------------------------------------------------------
@@ -427,36 +436,3 @@ async def test_splane_widget_draws_one_plane_or_two(models):
         await pilot.pause()
         planes = list(app.query(PlanePlot))
         assert len(planes) == 1 and title(planes[0]) == "s-plane, Im s (rad/s):  x open loop"
-
-
-@aio
-async def test_a_panel_is_rasterised_once_per_drawing_and_size(models, monkeypatch):
-    """The app's panel (the canvas through the line API): every line as wide as the widget,
-    the figure turned into strips once per drawing and size, a repaint for another reason (a
-    neighbour, the border title) reusing them."""
-    from thesis1.app.trace_plot import TracePlot
-    from thesis1.present.canvas import Canvas
-
-    resp = run(models["III"])["RUN2"]
-    calls = []
-    rows = Canvas.rows
-    monkeypatch.setattr(Canvas, "rows", lambda self: calls.append(self.size) or rows(self))
-    app = _demo_app(resp)
-    async with app.run_test(size=(100, 40)) as pilot:
-        await pilot.pause()
-        first = app.query(TracePlot).first()
-        w, h = first.size
-        lines = [first.render_line(y) for y in range(h)]
-        assert [s.cell_length for s in lines] == [w] * h
-        text = "\n".join(s.text for s in lines)
-        assert "┌" in text and "└" in text and any(0x2800 < ord(c) < 0x2900 for c in text)
-        before = len(calls)
-        first.border_title = "another title"
-        first.refresh()
-        await pilot.pause()
-        first.render_line(0)
-        assert len(calls) == before                    # the strips were reused
-        first.set_window((0.0, 3.0))
-        await pilot.pause()
-        first.render_line(0)
-        assert len(calls) == before + 1 and calls[-1] == (w, h)

@@ -1,5 +1,6 @@
 """The s-plane of EIGEN and COE (the thesis's Fig. 4.1.1), drawn by the batch's
-:func:`~thesis1.present.plots.draw_splane` on a :class:`~thesis1.app.canvas_plot.CanvasPlot`.
+:func:`~thesis1.present.plots.draw_splane` on a :class:`~thesis1.app.figure_plot.FigurePlot`
+(a plotext figure built in a worker).
 
 Open-loop eigenvalues ``x``, desired poles ``o``, achieved closed-loop poles ``+`` (``⊕`` where
 an achieved pole sits on its desired one) — :func:`thesis1.present.plots.draw_splane`.  When
@@ -13,13 +14,13 @@ from __future__ import annotations
 from rich.text import Text
 from textual.containers import Vertical
 
-from ..present.plots import Box, draw_splane, pole_groups, splane_boxes
-from .canvas_plot import RICH_COLOURS, CanvasPlot
+from ..present.plots import Box, draw_splane, pole_groups, splane_boxes, splane_marks
+from .figure_plot import FigurePlot, legend_style
 
 __all__ = ["SPlanePlot", "PlanePlot"]
 
 
-class PlanePlot(CanvasPlot):
+class PlanePlot(FigurePlot):
     """One box of the s-plane."""
 
     DEFAULT_CSS = """
@@ -31,21 +32,39 @@ class PlanePlot(CanvasPlot):
         super().__init__(**kwargs)
         self.value, self.box, self.subtitle = value, box, subtitle
 
+    def figure_key(self):
+        return (self.box,)
+
+    def drawer(self):
+        groups, box = pole_groups(self.value), self.box
+        return lambda fig, width, height: draw_splane(fig, groups, box, width, height)
+
     def draw(self) -> None:
-        self.canvas.clear_figure()
-        drawn = draw_splane(self.canvas, pole_groups(self.value), self.box,
-                            self.size.width or 80, self.size.height or 16)
+        """The legend (what :func:`draw_splane` draws in this box) now, the plane in a
+        worker."""
+        drawn = self._drawn()
         t = Text(no_wrap=True, overflow="ellipsis")
         t.append("s-plane" + (f", {self.subtitle}" if self.subtitle else "") +
                  ", Im s (rad/s):")
         for label, color, marker in drawn:
             t.append("  ")
-            t.append(marker, style=RICH_COLOURS.get(color, color))
+            t.append(marker, style=legend_style(color))
             t.append(f" {label}")
         self.border_title = t
-        self.drawn()
+        self.redraw()
+
+    def _drawn(self) -> list[tuple[str, str, str]]:
+        """The legend entries of this box at this size, as :func:`draw_splane` draws them."""
+        width, height = self.size
+        return [(m.label, m.color, m.marker) for m in
+                splane_marks(pole_groups(self.value), self.box, width or 80, height or 16)]
+
+    def on_resize(self) -> None:
+        self.draw()                       # the ⊕ cells depend on the size
 
     def show(self, value, box: Box, subtitle: str) -> None:
+        if value is not self.value:
+            self.new_data()
         self.value, self.box, self.subtitle = value, box, subtitle
         self.draw()
 

@@ -1,9 +1,9 @@
-"""One panel of a RUN1/RUN2 response (braille traces on :class:`~thesis1.app.canvas_plot.
-CanvasPlot`, drawn by the batch's :func:`~thesis1.present.plots.draw_panel`), and the keys
+"""One panel of a RUN1/RUN2 response (a plotext figure on :class:`~thesis1.app.figure_plot.
+FigurePlot`, drawn by the batch's :func:`~thesis1.present.plots.draw_panel`), and the keys
 that zoom and pan its time axis.
 
-The panel opens on :func:`thesis1.present.plots.default_window` (a few settling times of the
-propagated system, capped at the record); the time keys act on every panel of the stage at
+The panel opens on :func:`thesis1.present.plots.default_window` (1.5 × the response's own
+settling, capped at the record); the time keys act on every panel of the stage at
 once, so displacement, velocity and effort keep one time axis:
 
 =====================  ==========================================
@@ -14,8 +14,10 @@ once, so displacement, velocity and effort keep one time axis:
 =====================  ==========================================
 
 A screen gets them by inheriting :class:`TimeAxisKeys` and adding :data:`TIME_BINDINGS` to its
-``BINDINGS``.  The legend and the window ("0–12 s of 500 s") are the panel's border title, a
-row of its own, so they never cover data; the panel redraws itself when resized.
+``BINDINGS``.  The legend is the panel's border title, a row of its own, so it never covers
+data: the axis's quantity and unit and the traces first (they fit in 80 columns), then on the
+first panel the stage's title and window ("RUN2 closed-loop response, 0–12 s of 500 s"); the
+panel redraws itself when resized.
 """
 
 from __future__ import annotations
@@ -24,8 +26,8 @@ from rich.text import Text
 from textual.binding import Binding
 
 from ..present.plots import (clamp_window, default_window, draw_panel, legend_entries,
-                             panels, window_text)
-from .canvas_plot import RICH_COLOURS, CanvasPlot
+                             panel_label, panels, window_text)
+from .figure_plot import FigurePlot, legend_style
 
 __all__ = ["TracePlot", "TimeAxisKeys", "TIME_BINDINGS", "zoom_time", "pan_time",
            "toggle_whole_record", "panel_height"]
@@ -48,7 +50,7 @@ def panel_height(count: int) -> str:
     return f"{max(10, min(30, 84 // max(1, count)))}vh"
 
 
-class TracePlot(CanvasPlot):
+class TracePlot(FigurePlot):
     """The states of one panel (displacements, velocities, control effort) against time,
     one colour per state, axes labelled with units — :func:`thesis1.present.plots.draw_panel`.
 
@@ -75,30 +77,39 @@ class TracePlot(CanvasPlot):
         return clamp_window(self.response, self.window) if self.window is not None \
             else default_window(self.response)
 
+    def _last(self) -> bool:
+        return self.panel == panels(self.response)[-1]     # "time (s)" under the last only
+
+    def figure_key(self):
+        return (self.panel, self.shown_window, self._last())
+
+    def drawer(self):
+        response, panel, window, last = self.response, self.panel, self.shown_window, \
+            self._last()
+        return lambda fig, width, height: draw_panel(fig, response, panel, width=width,
+                                                     height=height, window=window, xlabel=last)
+
     def draw(self) -> None:
-        """(Re)draw the panel for the widget's size; the samples are thinned to what its width
-        can show."""
+        """The legend now, the panel for the widget's size (a plotext figure built in a
+        worker, the samples thinned to what its width can show)."""
         window = self.shown_window
-        self.canvas.clear_figure()
-        width = self.size.width or 120
-        last = self.panel == panels(self.response)[-1]     # "time (s)" under the last only
-        label = draw_panel(self.canvas, self.response, self.panel, width=width,
-                           height=self.size.height or 12, window=window, xlabel=last)
-        self.border_title = self._legend(label, window)
-        self.drawn()
+        self.border_title = self._legend(panel_label(self.response, self.panel, window), window)
+        self.redraw()
 
     def _legend(self, label: str, window: tuple[float, float]) -> Text:
         t = Text(no_wrap=True, overflow="ellipsis")
-        if self.title:
-            t.append(f"{self.title}, {window_text(self.response, window)}  ", style="bold")
         t.append(f"{label}:")
         for name, color, sample in legend_entries(self.response, self.panel):
             t.append("  ")
-            t.append(sample, style=RICH_COLOURS.get(color, color))
+            t.append(sample, style=legend_style(color))
             t.append(f" {name}")
+        if self.title:
+            t.append(f"   {self.title}, {window_text(self.response, window)}", style="bold")
         return t
 
     def show(self, response, panel: str, title: str | None) -> None:
+        if response is not self.response:
+            self.new_data()
         self.response, self.panel, self.title = response, panel, title
         self.draw()
 

@@ -47,43 +47,33 @@ def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) 
 
     Long sweeps are drawn from at most 4 × ``width`` evenly spaced values (the table and the
     JSON keep them all)."""
-    import plotext as plt
-
-    from .plots import COLORS, _reset, drawn_text
+    from .plots import COLORS, figure_text, uncolorize
 
     stride = max(1, -(-result.completed // (4 * width)))
     lam = result.eigenvalues[::stride]
     x = result.values[::stride].tolist()
     n = lam.shape[1] if len(x) else 0
 
-    def build() -> list[str]:
-        try:
-            _reset(plt, width, height)
-            plt.subplots(2, 1)
-            plt.subplot(1, 1)
-            plt.theme("clear")
-            for i in range(n):
-                plt.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
-                         color=COLORS[i % len(COLORS)], marker="braille")
-            if log:
-                plt.xscale("log")
-            plt.title(f"Model {printable(result.model)}: Re λ against {result.param}")
-            plt.xlabel(f"{result.param} ({result.unit})")
-            plt.ylabel("Re λ (1/s)")
-            plt.subplot(2, 1)
-            plt.theme("clear")
-            for i in range(n):
-                plt.plot(lam[:, i].real.tolist(), lam[:, i].imag.tolist(), label=f"λ{i + 1}",
-                         color=COLORS[i % len(COLORS)], marker="braille")
-            plt.title("s-plane track")
-            plt.xlabel("Re λ (1/s)")
-            plt.ylabel("Im λ (rad/s)")
-            return [plt.build()]
-        finally:
-            plt.main()
-            plt.clf()
+    def draw(fig) -> None:
+        fig.subplots(2, 1)
+        top = fig.subplot(1, 1)
+        for i in range(n):
+            top.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
+                     color=COLORS[i % len(COLORS)], marker="braille")
+        if log:
+            top.xscale("log")
+        top.title(f"Model {printable(result.model)}: Re λ against {result.param}")
+        top.xlabel(f"{result.param} ({result.unit})")
+        top.ylabel("Re λ (1/s)")
+        track = fig.subplot(2, 1)
+        for i in range(n):
+            track.plot(lam[:, i].real.tolist(), lam[:, i].imag.tolist(), label=f"λ{i + 1}",
+                       color=COLORS[i % len(COLORS)], marker="braille")
+        track.title("s-plane track")
+        track.xlabel("Re λ (1/s)")
+        track.ylabel("Im λ (rad/s)")
 
-    return drawn_text(build, mono=True)
+    return uncolorize(figure_text(draw, width, height))
 
 
 def sweep_json(result) -> dict[str, Any]:

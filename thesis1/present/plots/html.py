@@ -1,0 +1,55 @@
+"""ANSI text (what plotext builds) to plain text and to HTML, through rich: ``Text.from_ansi``
+reads the escape codes, ``Console(record=True).export_html()`` writes the spans.  Also the
+colour of a plotext colour name, for legends drawn beside a figure."""
+
+from __future__ import annotations
+
+import functools
+import html
+import io
+
+from rich.console import Console
+from rich.style import Style
+from rich.text import Text
+
+__all__ = ["uncolorize", "ansi_to_html", "html_page", "colored", "legend_style"]
+
+
+def uncolorize(text: str) -> str:
+    """``text`` without its ANSI escape codes."""
+    return Text.from_ansi(text).plain if "\x1b" in text else text
+
+
+def ansi_to_html(text: str) -> str:
+    """Text with ANSI colour codes as HTML spans (inline styles; the characters escaped),
+    without a page around it."""
+    console = Console(record=True, file=io.StringIO(), width=10_000, color_system="truecolor",
+                      force_terminal=True, legacy_windows=False)
+    console.print(Text.from_ansi(text), end="", soft_wrap=True, crop=False)
+    return console.export_html(inline_styles=True, code_format="{code}")
+
+
+def html_page(title: str, ansi_text: str, caption: str | None = None) -> str:
+    """A standalone HTML page holding ``ansi_text`` in a <pre> (its colours kept)."""
+    cap = f"<p class=\"caption\">{html.escape(caption)}</p>\n" if caption else ""
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+            f"<title>{html.escape(title)}</title>\n"
+            "<style>body{background:#fff;color:#000;font-family:sans-serif}"
+            "pre{font-family:'DejaVu Sans Mono',Menlo,Consolas,monospace;font-size:12px;"
+            "line-height:1.15}.caption{font-style:italic}</style></head><body>\n"
+            f"<pre>{ansi_to_html(ansi_text)}</pre>\n{cap}</body></html>\n")
+
+
+def colored(text: str, color: str) -> str:
+    """``text`` in plotext's colour ``color`` (ANSI codes, as plotext draws its traces)."""
+    import plotext
+
+    return plotext.colorize(text, color)
+
+
+@functools.lru_cache(maxsize=None)
+def legend_style(color: str) -> Style:
+    """The rich style of plotext's colour ``color`` (a legend beside a plotext figure shows
+    its traces' own colours)."""
+    spans = Text.from_ansi(colored("x", color)).spans
+    return spans[0].style if spans else Style()
