@@ -75,7 +75,8 @@ def test_direction_figures_draw_that_direction_only(chapter4):
     text = F.figure_text(by["4.1.3"])
     assert " displacement (µm):   ⠤⠤ y" in text and "velocity" in text
     assert "⠤⠤ x" not in text
-    assert "RUN1 — model I, y-direction, free response, 0–0.3 s, the whole record" in text
+    # the window: 1.5 × the response's own settling (about the thesis's 0.102 s) → 0.2 s
+    assert "RUN1 — model I, y-direction, free response, 0–0.2 s of 0.3 s" in text
 
 
 def test_closed_loop_figures_open_on_three_settling_times(chapter4):

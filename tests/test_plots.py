@@ -53,7 +53,8 @@ def inner(row: str) -> str:
 def test_default_run2_window_of_model_iii_ends_within_60_s_and_json_keeps_all_samples(models):
     r = run(models["III"])
     resp = r["RUN2"]
-    # the slowest closed-loop pole is -1 ± 0.5j: 2 % settling 4/1 = 4 s, window 3 × 4 = 12 s
+    # the slowest closed-loop pole is -1 ± 0.5j: 2 % settling 4/1 = 4 s; the traces
+    # themselves settle in 7.5 s (tests/present/test_plot_axes.py): window 1.5 × 7.5 → 12 s
     slowest = max(np.linalg.eigvals(r["COE"].A_closed).real)
     assert resp.settling_time == pytest.approx(4.0 / -slowest, rel=1e-9)
     assert resp.settling_time == pytest.approx(4.0, rel=1e-9)
@@ -71,14 +72,14 @@ def test_default_run2_window_of_model_iii_ends_within_60_s_and_json_keeps_all_sa
     assert len(run2["x"]) == 5001
 
 
-def test_second_pole_set_window_is_three_settling_times_of_its_slowest_pole(models):
+def test_second_pole_set_window_follows_its_faster_settling(models):
     resp = run(models["III"], 2)["RUN2"]             # poles -2, -3, -4, -5: 4/2 = 2 s
     assert resp.settling_time == pytest.approx(2.0, rel=1e-9)
     assert plots.default_window(resp) == (0.0, 6.0)
     assert plots.window_text(resp, plots.default_window(resp)) == "0–6 s of 500 s"
 
 
-def test_run1_window_uses_the_open_loop_poles_and_is_capped_at_the_record(models):
+def test_run1_window_of_a_record_shorter_than_its_settling_is_the_record(models):
     r = run(models["III"])
     resp = r["RUN1"]
     sigma = max(np.linalg.eigvals(r["ABMAT"].A).real)            # -0.109197

@@ -119,6 +119,7 @@ class FigurePlot(Widget):
     def _build(self, key: Hashable, draw: Drawer, width: int, height: int) -> None:
         """In the worker thread: plotext builds the picture, rich reads its ANSI codes."""
         text = figure_text(lambda fig: draw(fig, width, height), width, height)
+        text = text[:-1] if text.endswith("\n") else text     # plotext ends with one
         self.post_message(self.Built(key, Text.from_ansi(text).split("\n", allow_blank=True)))
 
     def on_figure_plot_built(self, message: Built) -> None:

@@ -41,7 +41,7 @@ from .response import (PANEL_HEIGHT, legend_line, response_ansi, response_figure
 from .splane import (ACHIEVED_MARKER, DESIRED_MARKER, ON_DESIRED_MARKER, OPEN_MARKER, Box,
                      Marks, PoleGroup, draw_splane, pole_groups, splane_ansi, splane_boxes,
                      splane_figure, splane_html, splane_marks)
-from .ticks import axis_ticks, nice_ticks, nice_up, scaled_unit
+from .ticks import axis_ticks, nice_ticks, nice_up, scaled_unit, tick_cells
 from .windows import (SETTLING_BAND, WINDOW_SETTLING_TIMES, clamp_window, default_window,
                       response_settling, visible_samples, window_text)
 
@@ -53,6 +53,6 @@ __all__ = ["new_figure", "figure_text", "not_drawn", "PLOTEXT_FAILURES",
            "ACHIEVED_MARKER", "DESIRED_MARKER", "ON_DESIRED_MARKER", "OPEN_MARKER", "Box",
            "Marks", "PoleGroup", "splane_marks", "draw_splane", "pole_groups", "splane_ansi", "splane_boxes",
            "splane_figure", "splane_html",
-           "axis_ticks", "nice_ticks", "nice_up", "scaled_unit",
+           "axis_ticks", "tick_cells", "nice_ticks", "nice_up", "scaled_unit",
            "SETTLING_BAND", "WINDOW_SETTLING_TIMES", "clamp_window", "default_window",
            "response_settling", "visible_samples", "window_text"]

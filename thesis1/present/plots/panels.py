@@ -179,8 +179,8 @@ def draw_panel(plt, response, panel: str, title: str | None = None,
     lo, hi = lo - pad, hi + pad
     if lo < 0 < hi:
         plt.hline(0.0, "gray")
-    room = plot_rows(height or 16, xlabel, bool(title))
-    yt, yl = axis_ticks(lo, hi, max(2, int(room / 2.5)), room)
+    rows = plot_rows(height or 16, xlabel, bool(title))
+    yt, yl = axis_ticks(lo, hi, max(2, int(rows / 2.5)), rows)
     plt.ylim(lo, hi)
     if yt:
         plt.yticks(yt, yl)

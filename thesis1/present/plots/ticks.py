@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["nice_up", "nice_ticks", "axis_ticks", "scaled_unit"]
+__all__ = ["nice_up", "nice_ticks", "axis_ticks", "tick_cells", "scaled_unit"]
 
 _NICE = (1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
 
@@ -30,10 +30,18 @@ def _step(span: float, count: int) -> float:
     return 10.0 ** (k + 1)                                 # pragma: no cover
 
 
+def _decimals(step: float) -> int:
+    """The decimals that write every multiple of ``step`` exactly (0.25 → 2, 500 → 0)."""
+    for d in range(0, 16):
+        if abs(round(step, d) - step) <= 1e-9 * step:
+            return d
+    return 16                                              # pragma: no cover
+
+
 def _grid(lo: float, hi: float, step: float) -> tuple[list[float], list[str]]:
     first = math.ceil(lo / step - 1e-9)
     last = math.floor(hi / step + 1e-9)
-    decimals = max(0, -math.floor(math.log10(step) + 1e-12))
+    decimals = _decimals(step)
     ticks, labels = [], []
     for i in range(first, last + 1):
         v = i * step
@@ -51,28 +59,45 @@ def nice_ticks(lo: float, hi: float, count: int) -> tuple[list[float], list[str]
     return _grid(lo, hi, _step(hi - lo, count))
 
 
-def axis_ticks(lo: float, hi: float, count: int, room: int) -> tuple[list[float], list[str]]:
-    """:func:`nice_ticks` for an axis ``room`` characters (rows or columns) long: about
-    ``count`` ticks, and at least two whenever ``room`` ≥ 2, no two in one character.
+def tick_cells(ticks: list[float], lo: float, hi: float, room: int) -> list[int]:
+    """The cell (row or column, 0 … ``room`` − 1) of each tick, as plotext places a tick:
+    ⌊½ + (room − 1)(v − lo)/(hi − lo)⌋."""
+    return [math.floor(round(0.5 + (room - 1) * (v - lo) / (hi - lo), 8)) for v in ticks]
 
-    A 1-2-5 step can leave a single tick (0 on a symmetric axis, ±158 with 3 asked for gets a
-    step of 200); the step is then halved in 1-2-5 order (200 → 100 → 50 …) until two ticks
-    fit, never finer than one tick per character of ``room``."""
+
+def _fits(ticks: list[float], lo: float, hi: float, room: int) -> bool:
+    cells = tick_cells(ticks, lo, hi, room)
+    return len(set(cells)) == len(cells) and all(0 <= c < room for c in cells)
+
+
+def axis_ticks(lo: float, hi: float, count: int, room: int) -> tuple[list[float], list[str]]:
+    """:func:`nice_ticks` for an axis of ``room`` cells (the rows of a panel; for an x axis,
+    slots a label wide): about ``count`` ticks, and at least two whenever ``room`` ≥ 2, never
+    two in one cell (:func:`tick_cells`) — plotext would print one label over the other.
+
+    When the 1-2-5 step asked for leaves a single tick (0 on a symmetric axis: ±158 with 3
+    asked for gets a step of 200) or crowds two into a cell, the coarsest step that gives two
+    or more in cells of their own is taken: first on the 1-2-5 grid (200 → 100 → 50 …), else
+    on 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 × 10^k.  (−339 … 366 on 3 rows: 500 leaves 0
+    alone; 200 gives −200, 0, 200 in rows 0, 1, 2.)"""
     ticks, labels = nice_ticks(lo, hi, count)
-    if len(ticks) >= 2 or room < 2 or not (math.isfinite(lo) and math.isfinite(hi)) \
-            or hi <= lo:
+    if room < 2 or not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
+        return ticks, labels
+    if len(ticks) >= 2 and _fits(ticks, lo, hi, room):
         return ticks, labels
     span = hi - lo
-    step = _step(span, max(1, count))
-    while True:
-        mant = round(step / 10.0 ** math.floor(math.log10(step)), 6)
-        step = step / 2.5 if mant == 5.0 else step / 2.0        # 5 → 2 → 1 → 0.5 …
-        if step < span / room * (1 - 1e-9):                     # finer than a character
-            break
-        ticks, labels = _grid(lo, hi, step)
-        if len(ticks) >= 2:
-            return ticks, labels
-    return ticks, labels
+    top = math.floor(math.log10(span))
+    bottom = math.floor(math.log10(span / room)) - 1
+    for mantissas in ((10.0, 5.0, 2.0, 1.0), tuple(reversed(_NICE))):
+        for k in range(top, bottom - 1, -1):
+            for m in mantissas:
+                step = float(f"{m * 10.0 ** k:.12g}")
+                if step > span:
+                    continue
+                grid, names = _grid(lo, hi, step)
+                if len(grid) >= 2 and _fits(grid, lo, hi, room):
+                    return grid, names
+    return (ticks, labels) if len(ticks) < 2 else (ticks[:1], labels[:1])
 
 
 _SI_UNITS = {"m", "m/s", "m/s²", "N", "N·m", "Nm", "s", "rad", "rad/s", "kg", "V", "A", "Pa",

@@ -1,0 +1,207 @@
+"""Benchmark (not a test): the app in a real terminal — tmux at 120×40 on Model III — timed from
+a key to what the terminal shows, read back with ``tmux capture-pane``.
+
+    python benchmarks/bench_terminal.py [--repeat 7] [--size 120x40] [--model III]
+
+What is timed, each the same way (send the keys with ``tmux send-keys``, poll ``capture-pane``
+every ~5 ms until the screen differs from the one before the key, then until it has not changed
+for :data:`QUIET` seconds):
+
+* **start**: ``thesis1 FILE --model III`` launched → the first screen showing the stage bar
+  (``ABMAT``), and → the screen settled;
+* **edit on RUN2**: on RUN2 (three plotext panels), parameter 3 (clearance) switched between
+  0.0004 and 0.0009 as a user does it (``3``, enter, the number, enter): from the last enter
+  → the first change on the screen, and → settled (the panels drawn);
+* **edit on ABMAT**: the same edit with the view on ABMAT (no plot), for scale;
+* **bare redraw**: ``?`` (the help screen: Textual redraws, thesis1 computes nothing) → the
+  first change; escape closes it;
+* **engine alone**: ``thesis1.stages.run`` on the same model in this process (median).
+
+The ratio the issue asks for is *edit on RUN2, first change* ÷ *bare redraw, first change*.
+A capture costs a few milliseconds (a tmux client process), so both sides of a ratio carry
+the same polling error.  Needs tmux; the app is the installed ``thesis1`` of this venv.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+#: A screen that has not changed for this long is settled.
+QUIET = 0.5
+#: Give up waiting for a change after this long.
+TIMEOUT = 20.0
+SESSION = f"thesis1-bench-{os.getpid()}"
+
+
+def _tmux(*args: str) -> str:
+    return subprocess.run(["tmux", *args], check=True, capture_output=True,
+                          text=True).stdout
+
+
+def capture() -> str:
+    return _tmux("capture-pane", "-p", "-t", SESSION)
+
+
+def send(*keys: str) -> None:
+    _tmux("send-keys", "-t", SESSION, *keys)
+
+
+def watch(before: str, t0: float, until=None) -> tuple[float, float, str]:
+    """(first change, settled) in seconds after ``t0``, and the settled screen: the first
+    capture that differs from ``before`` (and satisfies ``until``, when given), then the last
+    change before the screen stays the same for :data:`QUIET`."""
+    first = None
+    screen = before
+    changed_at = None
+    while True:
+        now = time.perf_counter()
+        if now - t0 > TIMEOUT:
+            raise TimeoutError(f"no change within {TIMEOUT} s")
+        text = capture()
+        now = time.perf_counter()
+        if first is None:
+            if text != before and (until is None or until(text)):
+                first = changed_at = now
+                screen = text
+        elif text != screen:
+            screen, changed_at = text, now
+        elif now - changed_at >= QUIET:
+            return first - t0, changed_at - t0, screen
+        time.sleep(0.004)
+
+
+def settle() -> str:
+    """Wait until the screen has not changed for :data:`QUIET`; return it."""
+    screen, since = capture(), time.perf_counter()
+    while time.perf_counter() - since < QUIET:
+        time.sleep(0.01)
+        text = capture()
+        if text != screen:
+            screen, since = text, time.perf_counter()
+    return screen
+
+
+def start(size: tuple[int, int], model: str) -> tuple[float, float]:
+    exe = Path(sys.executable).with_name("thesis1")
+    cmd = f"{exe} {ROOT / 'data' / 'models.toml'} --model {model}"
+    t0 = time.perf_counter()
+    _tmux("new-session", "-d", "-s", SESSION, "-x", str(size[0]), "-y", str(size[1]), cmd)
+    first, settled, _ = watch("", t0, until=lambda s: "ABMAT" in s)
+    return first, settled
+
+
+def goto(stage: str) -> None:
+    """Step with ``n``/``p`` until the stage bar brackets ``stage``."""
+    for _ in range(30):
+        screen = settle()
+        bar = screen.splitlines()[0] if screen else ""
+        if f"[{stage}" in bar:
+            return
+        names = [w.strip("[]!✗ ") for w in bar.split("·")]
+        here = next((i for i, w in enumerate(bar.split("·")) if "[" in w), 0)
+        want = names.index(stage) if stage in names else len(names) - 1
+        send("n" if want > here else "p")
+    raise RuntimeError(f"could not reach {stage}")
+
+
+def edit(value: str) -> tuple[float, float]:
+    """Parameter 3 set to ``value``: from the last enter to the first change / settled."""
+    send("3")
+    settle()
+    send("Enter")
+    settle()
+    send(*value)
+    before = settle()
+    t0 = time.perf_counter()
+    send("Enter")
+    first, settled, _ = watch(before, t0)
+    return first, settled
+
+
+def bare_redraw() -> float:
+    before = settle()
+    t0 = time.perf_counter()
+    send("?")
+    first, _, _ = watch(before, t0)
+    send("Escape")
+    settle()
+    return first
+
+
+def engine_alone(model: str, repeat: int) -> float:
+    from thesis1.model import bundled_models_path, load_models
+    from thesis1.stages import run
+
+    m = next(x for x in load_models(bundled_models_path()) if x.name == model)
+    run(m)
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        run(m)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def _ms(xs: list[float]) -> str:
+    return (f"median {statistics.median(xs) * 1e3:6.0f} ms (min {min(xs) * 1e3:.0f}, "
+            f"max {max(xs) * 1e3:.0f}; {len(xs)} runs)")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--size", default="120x40")
+    ap.add_argument("--model", default="III")
+    args = ap.parse_args()
+    if not shutil.which("tmux"):
+        sys.exit("bench_terminal: needs tmux")
+    size = tuple(int(v) for v in args.size.split("x"))
+    starts, start_settled = [], []
+    run2_first, run2_settled, abmat_first, abmat_settled, bare = [], [], [], [], []
+    values = ("0.0004", "0.0009")
+    for i in range(args.repeat):
+        try:
+            first, settled = start(size, args.model)
+            starts.append(first)
+            start_settled.append(settled)
+            goto("RUN2")
+            for k in range(2):
+                f, s = edit(values[k % 2])
+                run2_first.append(f)
+                run2_settled.append(s)
+                bare.append(bare_redraw())
+            goto("ABMAT")
+            f, s = edit(values[0])
+            abmat_first.append(f)
+            abmat_settled.append(s)
+            bare.append(bare_redraw())
+        finally:
+            subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+        print(f"  round {i + 1}/{args.repeat} done", file=sys.stderr)
+    engine = engine_alone(args.model, 9)
+    w, h = size
+    b = statistics.median(bare)
+    print(f"terminal {w}×{h}, Model {args.model}, tmux capture-pane polling:")
+    print(f"start → first screen             {_ms(starts)}")
+    print(f"start → settled                  {_ms(start_settled)}")
+    print(f"edit on RUN2 → first change      {_ms(run2_first)}  "
+          f"({statistics.median(run2_first) / b:.2f}× the bare redraw)")
+    print(f"edit on RUN2 → settled (plots)   {_ms(run2_settled)}  (settled = last change; "
+          f"{QUIET * 1e3:.0f} ms quiet after it)")
+    print(f"edit on ABMAT → first change     {_ms(abmat_first)}  "
+          f"({statistics.median(abmat_first) / b:.2f}× the bare redraw)")
+    print(f"edit on ABMAT → settled          {_ms(abmat_settled)}")
+    print(f"bare redraw (? help) → change    {_ms(bare)}")
+    print(f"engine alone (stages.run)        median {engine * 1e3:6.1f} ms")
+
+
+if __name__ == "__main__":
+    main()
