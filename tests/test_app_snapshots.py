@@ -7,7 +7,8 @@ the quit dialog and the command palette.
 
 Regenerate with ``pytest tests/test_app_snapshots.py --snapshot-update`` after checking the new
 pictures by eye (the stage panel is drawn by thesis1.present: a change
-there changes these pictures too; the app's plots are thesis1.present.canvas)."""
+there changes these pictures too; the app's plots are plotext figures drawn by
+thesis1.present.plots, built in workers — _computed waits for them)."""
 
 from __future__ import annotations
 
