@@ -5,14 +5,15 @@ recomputed (worker thread) → the screen redrawn.
 
 Model III in a 120×40 terminal, parameter 3 (clearance) switched between 0.0004 and 0.0009 as
 enter on the edit line does it, with the view on each of the eleven stages in turn (RUN1 and
-RUN2 draw braille panels, EIGEN and COE the s-plane; RUN2's hold 5001 samples). One edit is
+RUN2 draw plotext panels, EIGEN and COE the s-plane; RUN2's hold 5001 samples). One edit is
 timed from the edit to the end of the first full frame showing the new results: the worker's
 result handed back, every pending message processed (the new widgets mounted), the layout
 refreshed and the whole screen rendered by Textual's compositor. Reports the median of the
 repetitions and, for scale, the engine alone (``thesis1.stages.run``) on the same model, and a
 bare redraw of the stage without recomputing (what the app adds to the engine). Last, one RUN2
-panel as the app draws it (70 × 10 cells): thesis1's braille canvas against plotext (what
-textual-plotext would draw), from ``draw_panel`` to styled rows.
+panel as the app's worker thread builds it (plotext, then rich reading its ANSI text). The
+plots are built in thread workers: this Pilot benchmark's frame may show the previous picture;
+``bench_terminal.py`` times what a real terminal shows.
 """
 
 from __future__ import annotations
@@ -94,41 +95,30 @@ def bench_engine(repeat: int) -> list[float]:
     return out
 
 
-def bench_panel(repeat: int) -> tuple[float, float]:
-    """Median seconds to draw RUN2's displacement panel at 70 × 10 cells on the canvas (to
-    rows) and on plotext (to its ANSI text and rich's Text, as textual-plotext renders)."""
-    import plotext
+def bench_panel(repeat: int) -> dict[str, float]:
+    """Median seconds to build one RUN2 panel as the app does (in its worker thread): plotext's
+    figure drawn and built, then its ANSI text read by rich (``Text.from_ansi``), at the sizes
+    of a panel at 80×24 (47 × 8) and 120×40 (71 × 11)."""
     from rich.text import Text
 
     from thesis1.present import plots
-    from thesis1.present.canvas import Canvas
 
     resp = run(model_iii())["RUN2"]
-    w, h = 70, 10
-    canvas = Canvas()
+    out = {}
+    for w, h in ((47, 8), (71, 11)):
+        def build():
+            text = plots.figure_text(lambda f: plots.draw_panel(f, resp, "displacement",
+                                                                width=w, height=h), w, h)
+            return Text.from_ansi(text).split("\n")
 
-    def on_canvas():
-        canvas.clear_figure()
-        canvas.plotsize(w, h)
-        plots.draw_panel(canvas, resp, "displacement", width=w, height=h)
-        return canvas.rows()
-
-    def on_plotext():
-        with plots._PLOTEXT_LOCK:
-            plots._reset(plotext, w, h)
-            plots.draw_panel(plotext, resp, "displacement", width=w, height=h)
-            return Text.from_ansi(plotext.build())
-
-    out = []
-    for f in (on_canvas, on_plotext):
-        f()
+        build()
         ts = []
         for _ in range(max(repeat, 20)):
             t0 = time.perf_counter()
-            f()
+            build()
             ts.append(time.perf_counter() - t0)
-        out.append(statistics.median(ts))
-    return out[0], out[1]
+        out[f"{w}×{h}"] = statistics.median(ts)
+    return out
 
 
 def main() -> None:
@@ -148,9 +138,9 @@ def main() -> None:
               f"{med * 1e3:7.1f} ms (min {min(t) * 1e3:.1f}, max {max(t) * 1e3:.1f}; "
               f"{len(t)} edits; {med / engine:.1f}× the engine; redraw alone "
               f"{statistics.median(r) * 1e3:.1f} ms)")
-    mine, plotext_ = bench_panel(repeat)
-    print(f"one RUN2 panel, 70×10: braille canvas {mine * 1e3:.2f} ms, plotext "
-          f"{plotext_ * 1e3:.2f} ms ({mine / plotext_:.2f}× plotext)")
+    for size, t in bench_panel(repeat).items():
+        print(f"one RUN2 panel {size}, plotext figure + rich Text.from_ansi (the app's worker): "
+              f"median {t * 1e3:.2f} ms")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """Benchmark (not a test): the app in a real terminal — tmux at 120×40 on Model III — timed from
 a key to what the terminal shows, read back with ``tmux capture-pane``.
 
-    python benchmarks/bench_terminal.py [--repeat 7] [--size 120x40] [--model III]
+    python benchmarks/bench_terminal.py [--repeat 7] [--size 120x40] [--model III] [--code DIR]
 
 What is timed, each the same way (send the keys with ``tmux send-keys``, poll ``capture-pane``
 every ~5 ms until the screen differs from the one before the key, then until it has not changed
@@ -89,9 +89,11 @@ def settle() -> str:
     return screen
 
 
-def start(size: tuple[int, int], model: str) -> tuple[float, float]:
+def start(size: tuple[int, int], model: str, code: str | None = None) -> tuple[float, float]:
     exe = Path(sys.executable).with_name("thesis1")
     cmd = f"{exe} {ROOT / 'data' / 'models.toml'} --model {model}"
+    if code:                                     # another checkout's thesis1, same venv
+        cmd = f"env PYTHONPATH={code} {cmd}"
     t0 = time.perf_counter()
     _tmux("new-session", "-d", "-s", SESSION, "-x", str(size[0]), "-y", str(size[1]), cmd)
     first, settled, _ = watch("", t0, until=lambda s: "ABMAT" in s)
@@ -160,6 +162,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--size", default="120x40")
     ap.add_argument("--model", default="III")
+    ap.add_argument("--code", help="run the app from this checkout (PYTHONPATH), e.g. an "
+                    "extract of main, to compare before and after in one session")
     args = ap.parse_args()
     if not shutil.which("tmux"):
         sys.exit("bench_terminal: needs tmux")
@@ -169,7 +173,7 @@ def main() -> None:
     values = ("0.0004", "0.0009")
     for i in range(args.repeat):
         try:
-            first, settled = start(size, args.model)
+            first, settled = start(size, args.model, args.code)
             starts.append(first)
             start_settled.append(settled)
             goto("RUN2")
@@ -189,7 +193,8 @@ def main() -> None:
     engine = engine_alone(args.model, 9)
     w, h = size
     b = statistics.median(bare)
-    print(f"terminal {w}×{h}, Model {args.model}, tmux capture-pane polling:")
+    print(f"terminal {w}×{h}, Model {args.model}, tmux capture-pane polling"
+          + (f", code from {args.code}" if args.code else "") + ":")
     print(f"start → first screen             {_ms(starts)}")
     print(f"start → settled                  {_ms(start_settled)}")
     print(f"edit on RUN2 → first change      {_ms(run2_first)}  "
