@@ -54,7 +54,7 @@ def test_default_run2_window_of_model_iii_ends_within_60_s_and_json_keeps_all_sa
     r = run(models["III"])
     resp = r["RUN2"]
     # the slowest closed-loop pole is -1 ± 0.5j: 2 % settling 4/1 = 4 s; the traces
-    # themselves settle in 7.5 s (tests/present/test_plot_axes.py): window 1.5 × 7.5 → 12 s
+    # themselves settle in 7.6 s (tests/present/test_plot_axes.py): window 1.5 × 7.6 → 12 s
     slowest = max(np.linalg.eigvals(r["COE"].A_closed).real)
     assert resp.settling_time == pytest.approx(4.0 / -slowest, rel=1e-9)
     assert resp.settling_time == pytest.approx(4.0, rel=1e-9)
