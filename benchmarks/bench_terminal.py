@@ -1,7 +1,7 @@
 """Benchmark (not a test): the app in a real terminal — tmux at 120×40 on Model III — timed from
 a key to what the terminal shows, read back with ``tmux capture-pane``.
 
-    python benchmarks/bench_terminal.py [--repeat 7] [--size 120x40] [--model III] [--code DIR]
+    python benchmarks/bench_terminal.py [--repeat 3] [--size 120x40] [--model III] [--code DIR]
 
 What is timed, each the same way (send the keys with ``tmux send-keys``, poll ``capture-pane``
 every ~5 ms until the screen differs from the one before the key, then until it has not changed
@@ -159,7 +159,8 @@ def _ms(xs: list[float]) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="sessions (each: 4 edits on RUN2, 2 on ABMAT, 6 help redraws)")
     ap.add_argument("--size", default="120x40")
     ap.add_argument("--model", default="III")
     ap.add_argument("--code", help="run the app from this checkout (PYTHONPATH), e.g. an "
@@ -177,16 +178,17 @@ def main() -> None:
             starts.append(first)
             start_settled.append(settled)
             goto("RUN2")
-            for k in range(2):
+            for k in range(4):
                 f, s = edit(values[k % 2])
                 run2_first.append(f)
                 run2_settled.append(s)
                 bare.append(bare_redraw())
             goto("ABMAT")
-            f, s = edit(values[0])
-            abmat_first.append(f)
-            abmat_settled.append(s)
-            bare.append(bare_redraw())
+            for k in range(2):
+                f, s = edit(values[k % 2])
+                abmat_first.append(f)
+                abmat_settled.append(s)
+                bare.append(bare_redraw())
         finally:
             subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
         print(f"  round {i + 1}/{args.repeat} done", file=sys.stderr)

@@ -40,8 +40,11 @@ def _demo_app(response):
 
 
 async def _built(app, pilot) -> None:
-    await app.workers.wait_for_complete()
-    await pilot.pause()
+    """Every figure asked for is built and shown (a build starts after the next refresh)."""
+    for _ in range(2):
+        await pilot.pause()
+        await app.workers.wait_for_complete()
+        await pilot.pause()
 
 
 @aio
@@ -122,7 +125,7 @@ async def test_keys_are_handled_while_plotext_builds_a_figure(models, monkeypatc
         await _built(app, pilot)
         await _built(app, pilot)
         first = panels[0]
-        assert first._shown[0] == first.wanted_key       # the newest window is shown
+        assert first.shown_key == first.wanted_key       # the newest window is shown
 
 
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])

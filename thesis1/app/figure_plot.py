@@ -6,7 +6,8 @@ besides the size) and :meth:`FigurePlot.drawer` (a function drawing it on a plot
 only data that does not change) — and calls :meth:`FigurePlot.redraw` when either changes; a
 resize redraws by itself.  A figure not seen at this size before is built by plotext in a thread
 worker (one per widget: a newer request replaces an older one), so keys, edits and the rest of
-the screen never wait for plotext; until it arrives the previous picture stays.  The last
+the screen never wait for plotext (the worker starts after the next refresh, so the screen first
+shows what else changed); until it arrives the previous picture stays.  The last
 :data:`FigurePlot.CACHE_SIZE` pictures (ANSI text read by rich's ``Text.from_ansi``) are kept,
 so going back to a size or a window shows at once.  Lines are turned into strips once per
 picture and theme; a repaint for another reason (a neighbour, the border title) reuses them.
@@ -95,6 +96,11 @@ class FigurePlot(Widget):
             return None
         return (self._generation, self.figure_key(), width, height)
 
+    @property
+    def shown_key(self) -> Hashable | None:
+        """The key of the picture shown (None before the first one arrives)."""
+        return self._shown[0] if self._shown is not None else None
+
     def redraw(self) -> None:
         """Show the picture for the current data and size: from the cache, or built by plotext
         in a thread worker."""
@@ -113,6 +119,13 @@ class FigurePlot(Widget):
         if draw is None:
             return
         width, height = key[-2], key[-1]
+        # after the next refresh: the screen shows what changed (the numbers, the legend)
+        # before plotext's thread competes with it for the interpreter
+        self.call_after_refresh(self._start, key, draw, width, height)
+
+    def _start(self, key: Hashable, draw: Drawer, width: int, height: int) -> None:
+        if key != self._wanted or not self.is_attached:
+            return                        # a newer picture was asked for meanwhile
         self.run_worker(lambda: self._build(key, draw, width, height), name="figure",
                         group="figure", thread=True, exclusive=True)
 
