@@ -7,7 +7,8 @@
 1. batch — ``thesis1 run`` on the eight thesis cases vs a python-control script (bench_batch.py)
 2. propagation — RUN2 vs control.initial_response and solve_ivp (bench_propagation.py)
 3. placement — luenberger and robust vs scipy's place_poles, n = 4 … 20 (bench_placement.py)
-4. the terminal app — edit → recomputed → redrawn (bench_app.py, run as it is)
+4. the terminal app — edit → recomputed → redrawn (bench_app.py, run as it is; and
+   bench_terminal.py in tmux when tmux is there)
 5. numerical honesty — the companion form's pole error against n (bench_numerics.py)
 6. memory — peak RSS of long runs against their traces; the JSON encoder (bench_memory.py)
 7. sweep — a 100,000-point bearing sweep vs a bare numpy script (bench_sweep.py)
@@ -19,6 +20,7 @@ the library versions head the file.
 from __future__ import annotations
 
 import argparse
+import shutil
 import subprocess
 import sys
 import time
@@ -37,14 +39,14 @@ import bench_sweep  # noqa: E402
 from _common import machine  # noqa: E402
 
 
-def app_section(repeat: int) -> str:
-    script = HERE / "bench_app.py"
+def app_section(repeat: int, name: str = "bench_app.py") -> str:
+    script = HERE / name
     if not script.exists():
-        return "(bench_app.py is not there)\n"
+        return f"({name} is not there)\n"
     proc = subprocess.run([sys.executable, str(script), "--repeat", str(repeat)],
                           capture_output=True, text=True, timeout=900)
     if proc.returncode:
-        return f"bench_app.py failed ({proc.returncode}):\n\n```\n{proc.stderr[-2000:]}\n```\n"
+        return f"{name} failed ({proc.returncode}):\n\n```\n{proc.stderr[-2000:]}\n```\n"
     return "```\n" + proc.stdout.strip() + "\n```\n"
 
 
@@ -72,7 +74,12 @@ def main() -> int:
                  + bench_placement.table(bench_placement.measure(systems)))
     print("4/7 app …", file=sys.stderr)
     parts.append("## 4. The terminal app: edit → recomputed → redrawn (Model III)\n\n"
-                 + app_section(max(reps, 5)))
+                 + app_section(max(reps, 5))
+                 + "\nIn a real terminal (tmux 120×40, `bench_terminal.py`: keys sent, "
+                 "`capture-pane` polled; the issue's aim: an edit's first change on RUN2 within "
+                 "1.3× of the bare help redraw, start to first screen ≤ 1 s):\n\n"
+                 + (app_section(3, "bench_terminal.py") if shutil.which("tmux")
+                    else "(no tmux: not measured)\n"))
     print("5/7 numerical honesty …", file=sys.stderr)
     honesty = bench_numerics.measure(systems)
     parts.append("## 5. Numerical honesty: the companion form against n\n\n"
