@@ -9,7 +9,6 @@ import threading
 from importlib.metadata import version
 from pathlib import Path
 
-import pytest
 
 from thesis1.present import plots
 from thesis1.present.plots.figure import PLOTEXT_VERSIONS

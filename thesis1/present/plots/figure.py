@@ -17,9 +17,10 @@ pinned to ``>=5.3.2,<5.4`` (pyproject) so an upgrade is a deliberate step.  Ever
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
-__all__ = ["new_figure", "figure_text", "PLOTEXT_FAILURES", "not_drawn", "PLOTEXT_VERSIONS"]
+__all__ = ["new_figure", "figure_text", "drawn_text", "PLOTEXT_FAILURES", "not_drawn",
+           "PLOTEXT_VERSIONS"]
 
 #: The plotext releases :func:`new_figure` is written for (the pin in pyproject).
 PLOTEXT_VERSIONS = ("5.3.2", "5.4")
@@ -60,3 +61,16 @@ def figure_text(draw: Callable[[Any], None], width: int, height: int) -> str:
         return fig.build()
     except PLOTEXT_FAILURES as e:
         return not_drawn(e)
+
+
+def drawn_text(build: Callable[[], Sequence[str]], mono: bool) -> str:
+    """The lines ``build`` returns — each figure in them drawn on a :func:`new_figure` of its
+    own and built — joined; without colour codes when ``mono``; or :func:`not_drawn`'s line
+    when plotext cannot scale the values.  (No lock: figures share nothing.)"""
+    from .html import uncolorize
+
+    try:
+        text = "\n".join(build())
+    except PLOTEXT_FAILURES as e:
+        return not_drawn(e)
+    return uncolorize(text) if mono else text

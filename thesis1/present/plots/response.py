@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from typing import Iterable, Sequence
 
-from .figure import PLOTEXT_FAILURES, new_figure, not_drawn
-from .html import colored, html_page, uncolorize
+from .figure import drawn_text, new_figure
+from .html import colored, html_page
 from .panels import draw_panel, legend_entries, panels
 from .windows import clamp_window, window_text
 
@@ -54,11 +54,8 @@ def _panel_height(response, height: int | None, panel_height: int,
 def _text(response, width, height, title, window, panel_height, states, names,
           mono: bool) -> str:
     rows = _panel_height(response, height, panel_height, names)
-    try:
-        text = "\n".join(_parts(response, width, rows, title, window, mono, states, names))
-    except PLOTEXT_FAILURES as e:
-        return not_drawn(e)
-    return uncolorize(text) if mono else text
+    return drawn_text(lambda: _parts(response, width, rows, title, window, mono, states, names),
+                      mono)
 
 
 def response_figure(response, width: int = 100, height: int | None = None,

@@ -9,8 +9,8 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
-from .figure import PLOTEXT_FAILURES, new_figure, not_drawn
-from .html import html_page, uncolorize
+from .figure import drawn_text, new_figure
+from .html import html_page
 from .response import legend_line
 from .ticks import axis_ticks
 
@@ -163,11 +163,7 @@ def _splane_parts(groups: Sequence[PoleGroup], width: int, height: int, title: s
 
 
 def _text(groups, width, height, title, mono: bool) -> str:
-    try:
-        text = "\n".join(_splane_parts(groups, width, height, title, mono))
-    except PLOTEXT_FAILURES as e:
-        return not_drawn(e)
-    return uncolorize(text) if mono else text
+    return drawn_text(lambda: _splane_parts(groups, width, height, title, mono), mono)
 
 
 def splane_figure(value, width: int = 100, height: int = 20, title: str | None = None,

@@ -9,7 +9,6 @@ samples the figure shows.
 
 from __future__ import annotations
 
-import math
 from typing import Iterator
 
 import numpy as np
