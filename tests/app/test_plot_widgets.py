@@ -120,12 +120,16 @@ async def test_keys_are_handled_while_plotext_builds_a_figure(models, monkeypatc
         await pilot.press("plus")                        # handled while the build waits
         await pilot.pause()
         assert all(p.shown_window == (0.0, 3.0) for p in panels)
+        first = panels[0]
+        assert first.stale                               # the old picture, drawn dim
+        assert all(seg.style.dim for seg in list(first.render_line(1)) if seg.text.strip())
         assert "0–3 s of 500 s" in Text.from_markup(panels[0].border_title).plain
         release.set()
         await _built(app, pilot)
         await _built(app, pilot)
-        first = panels[0]
         assert first.shown_key == first.wanted_key       # the newest window is shown
+        assert not first.stale
+        assert not any(seg.style and seg.style.dim for seg in list(first.render_line(1)))
 
 
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])

@@ -7,7 +7,7 @@ only data that does not change) — and calls :meth:`FigurePlot.redraw` when eit
 resize redraws by itself.  A figure not seen at this size before is built by plotext in a thread
 worker (one per widget: a newer request replaces an older one), so keys, edits and the rest of
 the screen never wait for plotext (the worker starts after the next refresh, so the screen first
-shows what else changed); until it arrives the previous picture stays.  The last
+shows what else changed); until it arrives the previous picture stays, drawn dim.  The last
 :data:`FigurePlot.CACHE_SIZE` pictures (ANSI text read by rich's ``Text.from_ansi``) are kept,
 so going back to a size or a window shows at once.  Lines are turned into strips once per
 picture and theme; a repaint for another reason (a neighbour, the border title) reuses them.
@@ -19,6 +19,7 @@ from collections import OrderedDict
 from typing import Any, Callable, Hashable
 
 from rich.segment import Segment
+from rich.style import Style
 from rich.text import Text
 from textual.message import Message
 from textual.strip import Strip
@@ -107,7 +108,9 @@ class FigurePlot(Widget):
         key = self.wanted_key
         if key is None:
             return
-        self._wanted = key
+        if key != self._wanted:
+            self._wanted = key
+            self.refresh()                # the picture shown is dim until the new one comes
         if self._shown is not None and self._shown[0] == key:
             return
         lines = self._cache.get(key)
@@ -150,15 +153,23 @@ class FigurePlot(Widget):
         self.draws += 1
         self.refresh()
 
+    @property
+    def stale(self) -> bool:
+        """The picture shown is not the one asked for (its data, window or size changed and
+        the new one is being built): it is drawn dim until the new one arrives."""
+        return self._shown is not None and self._shown[0] != self._wanted
+
     def _lines(self) -> list[Strip]:
         if self._shown is None:
             return []
         width = self.size.width
-        key = (self._shown[0], width, self.app.theme)
+        stale = self.stale
+        key = (self._shown[0], width, self.app.theme, stale)
         if self._strips is None or self._strips[0] != key:
             base = self.rich_style
+            post = Style(dim=True) if stale else None
             console = self.app.console
-            strips = [Strip(list(Segment.apply_style(line.render(console, end=""), base)))
+            strips = [Strip(list(Segment.apply_style(line.render(console, end=""), base, post)))
                       .adjust_cell_length(width, base) for line in self._shown[1]]
             self._strips = (key, strips)
         return self._strips[1]
