@@ -17,7 +17,7 @@ def test_every_subpackage_is_listed_in_pyproject():
     assert "*.toml" in config["package-data"]["thesis1.data"]
 
 
-def test_plotext_is_pinned_below_6():
+def test_plotext_is_pinned_to_the_5_3_line_its_figure_adapter_was_written_for():
     deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
-    assert any(d.replace(" ", "").startswith("plotext") and "<6" in d for d in deps)
+    assert any(d.replace(" ", "") == "plotext>=5.3.2,<5.4" for d in deps)
     assert any(d.startswith("textual==") for d in deps)
