@@ -25,6 +25,7 @@ the same polling error.  Needs tmux; the app is the installed ``thesis1`` of thi
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import statistics
@@ -208,6 +209,9 @@ def main() -> None:
     print(f"edit on ABMAT → settled          {_ms(abmat_settled)}")
     print(f"bare redraw (? help) → change    {_ms(bare)}")
     print(f"engine alone (stages.run)        median {engine * 1e3:6.1f} ms")
+    raw = {"start": starts, "run2_first": run2_first, "run2_settled": run2_settled,
+           "abmat_first": abmat_first, "abmat_settled": abmat_settled, "bare": bare}
+    print("raw ms: " + json.dumps({k: [round(x * 1e3, 1) for x in v] for k, v in raw.items()}))
 
 
 if __name__ == "__main__":
