@@ -14,10 +14,11 @@ PACKAGE = Path(__file__).resolve().parent.parent / "thesis1"
 #: Lower numbers are lower layers; a module may import its own layer (within its own package)
 #: or any layer below.
 LAYERS = (
+    ("thesis1.choices", "thesis1.numbers"),       # plain Python, no imports of thesis1
     ("thesis1.poles", "thesis1.io", "thesis1.printable"),
     ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical"),
     ("thesis1.system",),
-    ("thesis1.model", "thesis1.models", "thesis1.store"),
+    ("thesis1.model",),
     ("thesis1.placement",),
     ("thesis1.stages",),
     ("thesis1.analysis",),
@@ -131,3 +132,12 @@ def test_engine_never_reaches_the_presenters_or_the_app(layer):
     bad = [f"{m} -> {t}" for m, ts in edges.items() if _layer(m) == _layer(layer) for t in ts
            if _layer(t) >= _layer("thesis1.present")]
     assert bad == []
+
+
+@pytest.mark.parametrize("module", ["thesis1.choices", "thesis1.numbers"])
+def test_the_bottom_modules_import_nothing(module):
+    """The choice tuples and the number formatters are plain Python: the schema, the command
+    line's parser and the app's menu use them without loading numpy."""
+    edges, external = _graph()
+    assert edges[module] == set()
+    assert external[module] <= {"__future__", "typing"}

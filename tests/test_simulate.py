@@ -1,4 +1,6 @@
-"""RUN1 and RUN2: exact propagation against scipy's solve_ivp, THESIS1's defaults, overflow."""
+"""thesis1.simulate: exact propagation against scipy's solve_ivp, expm against scipy's, the
+condition estimate against scipy's expm_cond, overflow judged and found at its sample. (RUN1 and
+RUN2 through the stages: tests/stages/test_run1.py, test_run2.py.)"""
 
 from __future__ import annotations
 
@@ -6,36 +8,10 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
-from thesis_data import K1_PRINTED
+from reference import reference_solution
 from thesis1.simulate import propagate
 from thesis1.stages import run
-
-
-def reference_solution(A, x0, t, forcing=None):
-    f = np.zeros(len(x0)) if forcing is None else forcing
-    sol = solve_ivp(lambda _t, x: A @ x + f, (t[0], t[-1]), x0, t_eval=t, method="DOP853",
-                    rtol=1e-13, atol=1e-30)
-    assert sol.success
-    return sol.y.T
-
-
-def test_run1_agrees_with_solve_ivp(models):
-    r = run(models["I"], until="RUN1")
-    resp = r["RUN1"]
-    expected = reference_solution(r["ABMAT"].A, resp.x0, resp.t)
-    scale = np.abs(expected).max(axis=0)
-    assert np.max(np.abs(resp.x - expected) / scale) < 1e-9
-
-
-def test_run2_agrees_with_solve_ivp(models):
-    r = run(models["III"], 2)
-    resp = r["RUN2"]
-    n = 201                                     # the first 20 s, where the states are large
-    expected = reference_solution(r["COE"].A_closed, resp.x0, resp.t[:n])
-    scale = np.abs(expected).max(axis=0)
-    assert np.max(np.abs(resp.x[:n] - expected) / scale) < 1e-9
 
 
 def test_propagate_with_a_constant_input_against_solve_ivp():
@@ -48,53 +24,6 @@ def test_propagate_with_a_constant_input_against_solve_ivp():
     assert np.max(np.abs(traj.x - expected)) < 1e-10 * np.abs(expected).max()
     # The steady state of ẋ = A x + f.
     np.testing.assert_allclose(traj.x[-1], -np.linalg.solve(A, f), atol=1e-5)
-
-
-def test_thesis_defaults_and_the_swapped_start(models):
-    """RUN1: dt 0.01 s, 30 steps, x0 = (c sin φ, 0, c cos φ, 0); RUN2: dt 0.1 s, 5000 steps,
-    x0 = (c cos φ, 0, c sin φ, 0) — THESIS1 swaps sin and cos between the two."""
-    r = run(models["III"])
-    c, phi = 0.0009, 45.0                       # φ as THESIS1 used it: 45 rad
-    r1, r2 = r["RUN1"], r["RUN2"]
-    assert (r1.dt, r1.steps, len(r1.t)) == (0.01, 30, 31)
-    assert (r2.dt, r2.steps, len(r2.t)) == (0.1, 5000, 5001)
-    np.testing.assert_allclose(r1.x0, [c * math.sin(phi), 0, c * math.cos(phi), 0])
-    np.testing.assert_allclose(r2.x0, [c * math.cos(phi), 0, c * math.sin(phi), 0])
-    assert r2.t[-1] == pytest.approx(500.0)
-
-
-def test_run2_control_effort_is_K_x(models):
-    r = run(models["III"], 2)
-    resp = r["RUN2"]
-    u = resp.x @ r["GAIN"].K.T
-    np.testing.assert_allclose(resp.u, u)
-    np.testing.assert_allclose(resp.u_peak, np.abs(u).max(axis=0))
-    # At t = 0 the effort is K x0 exactly.
-    np.testing.assert_allclose(resp.u[0], r["GAIN"].K @ resp.x0)
-
-
-def test_overriding_run_settings(models):
-    m = models["III"].with_values(run1={"dt": 0.002, "steps": 7, "x0": [1e-4, 0, 0, 0]})
-    r1 = run(m, until="RUN1")["RUN1"]
-    assert len(r1.t) == 8 and r1.t[-1] == pytest.approx(0.014)
-    np.testing.assert_array_equal(r1.x0, [1e-4, 0, 0, 0])
-
-
-def test_an_overflowing_response_stops_and_names_the_unstable_poles(models):
-    """The thesis's printed K1 is unstable: over RUN2's 500 s the response overflows."""
-    r = run(models["III"], 1)
-    A_cl = r["ABMAT"].A + r["ABMAT"].B @ np.array(K1_PRINTED)
-    traj = propagate(A_cl, r["RUN2"].x0, 0.1, 5000)
-    assert traj.overflow_at is not None and traj.overflow_at < 500
-    assert np.all(np.isfinite(traj.x)) and np.abs(traj.x).max() <= 1e100
-    assert len(traj.t) == len(traj.x) == round(traj.overflow_at / 0.1)
-    # Through the stages: a model whose poles are unstable overflows the same way.
-    bad = run(models["III"], poles=[complex(1.885, 3.945), complex(1.885, -3.945), -1, -2])
-    w = bad["RUN2"].warnings
-    assert len(w) == 1 and w[0].startswith("RUN2: the response overflows at t = ")
-    assert "unstable poles: 1.885±3.945j" in w[0]
-    assert any("RUN2: the response overflows" in x for x in bad.warnings)
-    assert bad.ok          # the poles were placed as asked: the check passes, RUN2 warns
 
 
 def test_expm_agrees_with_scipy():
@@ -116,17 +45,21 @@ def test_expm_agrees_with_scipy():
     np.testing.assert_array_equal(expm(np.zeros((3, 3))), np.eye(3))
 
 
-def test_expm_of_the_rotor_is_not_overscaled(models):
-    """The rotor's A·dt has ‖A‖₁ ≈ 200 but spectral radius 1.4: scaling by ‖A‖ alone would
-    square six times and lose two digits; the ‖A^k‖^{1/k} scaling keeps e^{A dt} to 1e-14."""
-    from scipy.linalg import expm as scipy_expm
+def test_expm_of_the_rotor_is_accurate_to_its_conditioning(models):
+    """The rotor's A·dt has ‖A‖₁ ≈ 200 but spectral radius 1.4 (the ‖A^k‖^{1/k} scaling squares
+    less than ‖A‖ would). e^{A dt} against a 40-digit one (mpmath) to within κ_exp·u, the
+    accuracy its conditioning allows (1.3e-13 – 4.4e-13 here; measured 2e-16 – 1.3e-14, the
+    last digits differing between OpenBLAS kernels)."""
+    import mpmath as mp
 
-    from thesis1.simulate import expm
+    from thesis1.simulate import expm, expm_condition
 
+    mp.mp.dps = 40
     for name in ("I", "II", "III", "IV"):
         A = run(models[name], until="ABMAT")["ABMAT"].A * 0.01
-        E = scipy_expm(A)
-        assert np.abs(expm(A) - E).max() <= 1e-14 * np.abs(E).max(), name
+        exact = np.array(mp.expm(mp.matrix(A.tolist())).tolist(), dtype=float)
+        bound = expm_condition(A) * 2.0 ** -53
+        assert np.abs(expm(A) - exact).max() <= bound * np.abs(exact).max(), name
 
 
 def test_overflow_is_judged_relative_to_the_start():
@@ -143,34 +76,6 @@ def test_overflow_is_judged_relative_to_the_start():
     grow = propagate(np.array([[0.0, 1.0], [1.0, 0.0]]), [1e101, 0.0], 1.0, 1000)
     # e^t passes 1e100 × 1e101 (the scale of x0 times OVERFLOW_LIMIT) at t = ln(1e100) ≈ 230.3
     assert grow.overflow_at == 231.0
-
-
-def test_an_ill_conditioned_stable_loop_does_not_make_up_an_overflow():
-    """direct on Model III, set 2: κ(V) ≈ 4.5e9 but every pole is stable. Filling the samples
-    by squaring (Φ^{2k} = (Φ^k)²) amplified rounding past 1e100 at t = 53 s; successive
-    products follow the solution — checked against a 50-digit e^{A t} x0 (mpmath) — to the 1 %
-    that e^{A dt} itself allows at this conditioning, which RUN2 says."""
-    import mpmath as mp
-
-    from thesis1.models import bundled_models_path, load_models
-    from thesis1.stages import run
-
-    III = next(m for m in load_models(bundled_models_path()) if m.name == "III")
-    r = run(III.with_values(method="direct"), 2)
-    resp, A = r["RUN2"], r["COE"].A_closed
-    assert resp.trajectory.overflow_at is None and len(resp.t) == 5001
-    mp.mp.dps = 50
-    Am, x0 = mp.matrix(A.tolist()), mp.matrix(resp.x0.tolist())
-    scale = np.abs(resp.x).max()
-    for k in (10, 50, 100, 200):
-        exact = mp.expm(Am * mp.mpf(k) / 10) * x0
-        exact = np.array([float(exact[i]) for i in range(4)])
-        assert np.abs(resp.x[k] - exact).max() < 0.02 * scale
-    assert np.abs(resp.x[-1]).max() < 1e-12 * scale
-    assert any(w.startswith("RUN2: e^(A dt) is ill-conditioned (condition number ")
-               for w in resp.warnings)
-    # the thesis's own gain: no such warning
-    assert not any("ill-conditioned" in w for w in run(III, 2)["RUN2"].warnings)
 
 
 def test_expm_condition_against_the_frechet_derivative_of_scipy():
@@ -202,3 +107,31 @@ def test_overflow_is_found_at_its_sample_between_two_growth_checks():
     assert traj.overflow_at == pytest.approx(first * 0.01) and len(traj.t) == first
     assert traj.x[-1, 0] <= OVERFLOW_LIMIT < math.exp(first * 0.01)
     assert np.allclose(traj.x[:, 0], np.exp(traj.t), rtol=1e-9)
+
+
+def test_the_schur_path_is_taken_only_when_e_to_the_A_dt_is_ill_conditioned(models):
+    """The thesis's closed loops (κ_exp ≈ 0.5–25) are propagated by plain powers of Φ, with no
+    accuracy estimate; a non-normal A (κ_exp ≈ 5e7) goes through the Schur basis and its
+    samples follow a 50-digit e^{A t} x0 (mpmath) to within the accuracy it states."""
+    import mpmath as mp
+
+    from thesis1.simulate import SCHUR_CONDITION
+
+    r = run(models["III"], 2)
+    plain = propagate(r["COE"].A_closed, r["RUN2"].x0, 0.1, 500)
+    assert plain.condition < 100 and plain.accuracy is None
+    A = np.array([[-1.0, 3e4, 0.0], [0.0, -2.0, 3e4], [0.0, 0.0, -3.0]])
+    x0 = np.array([0.0, 0.0, 1e-8])
+    traj = propagate(A, x0, 0.05, 200)
+    assert traj.condition > SCHUR_CONDITION and traj.accuracy is not None
+    mp.mp.dps = 50
+    Phi = mp.expm(mp.matrix(A.tolist()) * mp.mpf(0.05))
+    cur, exact = mp.matrix(x0.tolist()), [x0]
+    for _ in range(200):
+        cur = Phi * cur
+        exact.append([float(cur[i]) for i in range(3)])
+    exact = np.array(exact)
+    error = np.abs(traj.x - exact).max() / np.abs(exact).max()
+    # the estimate assumes the Schur form's normwise backward error, which reaches the zeros
+    # below this A's diagonal: it overstates (about 2e-3) an error that is at round-off here
+    assert error < 1e-13 and error <= traj.accuracy < 1e-2

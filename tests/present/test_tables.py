@@ -8,13 +8,14 @@ import math
 import numpy as np
 import pytest
 
+from thesis1.present.results import sections
 from thesis1 import load_models, run
 from thesis1.present.format import eng, fortran_e
 from thesis1.present.tables import (LISTING, RENDERERS, coefficient_lines, crate_lines,
                                     eigenvalue_lines, matrix_lines, mode_lines, ordinal, screen,
                                     section_lines, trace_lines)
 from thesis1.stages import Kind
-from thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3
+from thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3, hand_A_row, listing_row
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,7 @@ def test_every_section_of_every_bundled_run_renders_in_both_looks():
     for model in load_models(MODELS_TOML):
         r = run(model)
         for stage in r.stages:
-            for section in r[stage].sections():
+            for section in sections(r[stage]):
                 for style in (LISTING, screen(60)):
                     lines = section_lines(section, style)
                     assert lines and all(isinstance(x, str) and "\n" not in x for x in lines)
@@ -42,7 +43,8 @@ def test_listing_matrix_is_e15_8_as_the_fortran_format(iii):
     lines = matrix_lines(iii["ABMAT"].A, LISTING)
     # FORMAT(4(1X,E15.8)) after one blank: 1 + 4·16 characters per row
     assert all(len(x) == 1 + 4 * 16 for x in lines)
-    assert lines[1] == "  -0.20000000E+05 -0.23470014E+00  0.00000000E+00 -0.12518854E+00"
+    # Model III's second row, recomputed from eq. 3.2–3.12 and 4.2 and written by hand as E15.8
+    assert lines[1] == listing_row(hand_A_row("III"))
     values = [[float(x[1 + 16 * j: 1 + 16 * (j + 1)]) for j in range(4)] for x in lines]
     assert np.allclose(values, TABLE_4_1_2["III"], atol=1e-3)
 

@@ -32,20 +32,38 @@ class ResourceError(Exception):
     """An I/O or resource failure that is not the input's fault (exit 3); str is the line."""
 
 
-def say(message: str) -> None:
-    """``thesis1: message`` on stderr; a closed or full stderr is not worth a traceback."""
+def _to_stderr(line: str) -> None:
+    """``line`` and a newline on stderr, or nowhere: never on stdout (``print(file=None)``
+    would write to stdout when stderr is closed, ``2>&-``), never a traceback."""
+    from ..printable import printable
+
+    stream = sys.stderr
+    if stream is None:
+        return
     try:
-        print(f"thesis1: {message}", file=sys.stderr, flush=True)
+        stream.write(printable(line) + "\n")
+        stream.flush()
     except (OSError, ValueError, AttributeError):
         pass
+
+
+def say(message: str) -> None:
+    """``thesis1: message`` on stderr (control characters escaped: one line stays one line);
+    a closed or full stderr is not worth a traceback."""
+    _to_stderr(f"thesis1: {message}")
 
 
 def note(message: str) -> None:
     """A line on stderr as it is (``wrote …``), as quietly failing as :func:`say`."""
+    _to_stderr(message)
+
+
+def stdout_is_terminal() -> bool:
+    """Whether standard output is a terminal (then a progress bar would draw over it)."""
     try:
-        print(message, file=sys.stderr, flush=True)
-    except (OSError, ValueError, AttributeError):
-        pass
+        return sys.stdout is not None and sys.stdout.isatty()
+    except (AttributeError, ValueError, OSError):
+        return False
 
 
 def _silence_stdout(stream) -> None:
@@ -72,6 +90,10 @@ class _GuardedStdout:
     def __init__(self, stream):
         self._stream = stream
         self._gone = False
+        try:
+            self._fd: int | None = stream.fileno()
+        except (OSError, ValueError, AttributeError):     # not a file (a test's capture)
+            self._fd = None
 
     def _guard(self, call, *args):
         if self._gone:
@@ -88,9 +110,24 @@ class _GuardedStdout:
                 from None
         return None
 
+    def _write_all(self, text: str) -> int:
+        """``text`` to the file descriptor, every byte or an OSError: a buffered write that
+        the kernel cut short (a file size limit, a full disk) is otherwise dropped without a
+        word (CPython's BufferedWriter takes a short write of a large block as done)."""
+        s = self._stream
+        data = text.encode(getattr(s, "encoding", None) or "utf-8",
+                           getattr(s, "errors", None) or "strict")
+        s.flush()                                     # anything printed before, in order
+        view = memoryview(data)
+        while view:
+            view = view[os.write(self._fd, view):]
+        return len(text)
+
     def write(self, text: str):
         """Write ``text`` (see the class)."""
-        return self._guard(self._stream.write, text)
+        if self._fd is None:
+            return self._guard(self._stream.write, text)
+        return self._guard(self._write_all, text)
 
     def writelines(self, lines) -> None:
         """Write each of ``lines``."""
@@ -130,9 +167,17 @@ def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -
 
     A batch command runs with sys.stdout guarded (`_GuardedStdout`) and refused when closed;
     the app keeps the real streams (Textual drives the terminal itself)."""
-    from ..models import ModelError     # numpy: a command runs (--help has exited already)
-
     real = sys.stdout
+    try:
+        from ..model import ModelError   # numpy: a command runs (--help has exited already)
+    except MemoryError:
+        say("out of memory")
+        return EXIT_IO
+    except ImportError as e:
+        say(f"out of memory or a broken install: cannot import {e.name or 'numpy'}: "
+            f"{' '.join(str(e).split())}")
+        return EXIT_IO
+
     try:
         if batch:
             stdout_open()

@@ -33,7 +33,7 @@ def handle(args) -> int:
     from contextlib import nullcontext
 
     from ..analysis.sweep import require_rotor, resolve_parameter, sweep, sweep_values
-    from ..models import ModelError
+    from ..model import ModelError
     from ..present.json import dumps
     from ..present.sweep import interrupted_line, sweep_figure, sweep_json, sweep_table
     from .common import load
@@ -64,6 +64,9 @@ def handle(args) -> int:
         except ModelError as e:
             raise bad(f"{option} {value:g}", f"{name} {e.message}") from None
 
+    from ..present.files import check_sweep_size
+
+    check_sweep_size(model, len(values), args.file)      # the trace cap (issue 17, item 4)
     long_sweep = len(values) >= PROGRESS_THRESHOLD
     with progress(len(values), "sweep") if long_sweep else nullcontext() as bar:
         def advance(done: int, total: int) -> None:

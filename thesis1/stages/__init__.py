@@ -9,9 +9,16 @@ results of the stages before it) and returns a frozen result holding its named m
 app), ``summary()`` says in one line what the stage found, ``to_json()`` gives plain data.
 
 >>> from thesis1 import load_models, run
->>> model = load_models("data/models.toml")[2]          # Model III
+>>> from thesis1.model import bundled_models_path
+>>> model = load_models(bundled_models_path())[2]       # Model III
 >>> result = run(model)                                  # the first pole set
->>> result["GAIN"].K                                     # u = K x + v (eq. 2.69)
+>>> K = result["GAIN"].K                                 # u = K x + v (eq. 2.69)
+>>> K.shape
+(2, 4)
+>>> [round(float(k)) for k in K[0]]      # [k_s, c_xx, M, c_xy]: spring, x damping, mass
+[500000, 6, 25, 3]
+>>> result["COE"].status
+'ok'
 
 Sign convention (the thesis's): u = K x + v, closed loop A + B K.
 
@@ -35,6 +42,7 @@ from .coe import Coe, coe
 from .com import Com, com
 from .deig import Deig, deig
 from .eigen import Eigen, Mode, eigen, modes
+from .freq import Freq, freq
 from .gain import Gain, gain
 from .obs import Obs, obs, observer_requested
 from .run1 import Response, run1
@@ -46,7 +54,7 @@ __all__ = ["Context", "Section", "Kind", "Role", "StageError", "Run", "STAGE_NAM
            "run", "run_all", "abmat", "eigen", "run1", "com", "tmat", "atra", "seig", "deig",
            "gain", "coe", "run2", "modes", "Abmat", "Eigen", "Mode", "Response", "Com", "Tmat",
            "Atra", "Seig", "Deig", "Gain", "Coe", "obs", "Obs", "stage_names", "APPLIES",
-           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow"]
+           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "freq", "Freq"]
 
 StageFunction = Callable[[Context], Any]
 
@@ -54,7 +62,7 @@ StageFunction = Callable[[Context], Any]
 PIPELINE: tuple[tuple[str, StageFunction], ...] = (
     ("ABMAT", abmat), ("EIGEN", eigen), ("RUN1", run1), ("COM", com), ("TMAT", tmat),
     ("ATRA", atra), ("SEIG", seig), ("DEIG", deig), ("GAIN", gain), ("OBS", obs),
-    ("COE", coe), ("RUN2", run2),
+    ("COE", coe), ("RUN2", run2), ("FREQ", freq),
 )
 STAGE_NAMES: tuple[str, ...] = tuple(name for name, _ in PIPELINE)
 
