@@ -14,7 +14,8 @@ program's stated accuracy — a pole error under COE's 1e-9 tolerance, a conditi
 
 Regenerate with ``pytest tests/app/test_app_snapshots.py --snapshot-update`` after checking the new
 pictures by eye (the stage panel is drawn by thesis1.present: a change
-there changes these pictures too; the app's plots are thesis1.present.canvas)."""
+there changes these pictures too; the app's plots are plotext figures drawn by
+thesis1.present.plots, built in workers — _computed waits for them)."""
 
 from __future__ import annotations
 

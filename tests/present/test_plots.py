@@ -54,7 +54,8 @@ def inner(row: str) -> str:
 def test_default_run2_window_of_model_iii_ends_within_60_s_and_json_keeps_all_samples(models):
     r = run(models["III"])
     resp = r["RUN2"]
-    # the slowest closed-loop pole is -1 ± 0.5j: 2 % settling 4/1 = 4 s, window 3 × 4 = 12 s
+    # the slowest closed-loop pole is -1 ± 0.5j: 2 % settling 4/1 = 4 s; the traces
+    # themselves settle in 7.6 s (tests/present/test_plot_axes.py): window 1.5 × 7.6 → 12 s
     slowest = max(np.linalg.eigvals(r["COE"].A_closed).real)
     assert resp.settling_time == pytest.approx(4.0 / -slowest, rel=1e-9)
     assert resp.settling_time == pytest.approx(4.0, rel=1e-9)
@@ -72,14 +73,14 @@ def test_default_run2_window_of_model_iii_ends_within_60_s_and_json_keeps_all_sa
     assert len(run2["x"]) == 5001
 
 
-def test_second_pole_set_window_is_three_settling_times_of_its_slowest_pole(models):
+def test_second_pole_set_window_follows_its_faster_settling(models):
     resp = run(models["III"], 2)["RUN2"]             # poles -2, -3, -4, -5: 4/2 = 2 s
     assert resp.settling_time == pytest.approx(2.0, rel=1e-9)
     assert plots.default_window(resp) == (0.0, 6.0)
     assert plots.window_text(resp, plots.default_window(resp)) == "0–6 s of 500 s"
 
 
-def test_run1_window_uses_the_open_loop_poles_and_is_capped_at_the_record(models):
+def test_run1_window_of_a_record_shorter_than_its_settling_is_the_record(models):
     r = run(models["III"])
     resp = r["RUN1"]
     sigma = max(np.linalg.eigvals(r["ABMAT"].A).real)            # -0.109197
@@ -187,14 +188,23 @@ def test_explicit_window_and_height_are_kept(models):
 
 
 def test_html_keeps_colours_and_escapes(models):
+    """rich writes the HTML: plotext's colour 1 (red, the first trace) in rich's default
+    terminal palette, 256-colour and true-colour codes, the characters escaped."""
+    from rich.terminal_theme import DEFAULT_TERMINAL_THEME as theme
+
+    def span(rgb: str) -> str:
+        return f'<span style="color: {rgb}; text-decoration-color: {rgb}">'
+
     page = plots.response_html(run(models["III"])["RUN2"], title="RUN2 <III>")
     assert page.startswith("<!DOCTYPE html>") and "RUN2 &lt;III&gt;" in page
-    assert 'style="color:#cd0000"' in page            # x in red, its legend sample too
+    red = theme.ansi_colors[1].hex                    # x in red, its legend sample too
+    assert page.count(span(red) + "━━</span> x") == 1
     assert "\x1b[" not in page
     assert plots.ansi_to_html("\x1b[38;5;4mab\x1b[0m<c") == \
-        '<span style="color:#0000ee">ab</span>&lt;c'
-    assert plots.ansi_to_html("\x1b[38;2;1;2;3m&\x1b[39m") == \
-        '<span style="color:#010203">&amp;</span>'
+        f"{span(theme.ansi_colors[4].hex)}ab</span>&lt;c"
+    assert plots.ansi_to_html("\x1b[38;5;208mab\x1b[0m") == f"{span('#ff8700')}ab</span>"
+    assert plots.ansi_to_html("\x1b[38;2;1;2;3m&\x1b[39m") == f"{span('#010203')}&amp;</span>"
+    assert plots.uncolorize("\x1b[38;5;1m⠤⠤\x1b[0m x\x1b[0m") == "⠤⠤ x"
 
 
 # -- item 2: the s-plane -----------------------------------------------------------------------
@@ -430,36 +440,3 @@ async def test_splane_widget_draws_one_plane_or_two(models):
         await pilot.pause()
         planes = list(app.query(PlanePlot))
         assert len(planes) == 1 and title(planes[0]) == "s-plane, Im s (rad/s):  x open loop"
-
-
-@aio
-async def test_a_panel_is_rasterised_once_per_drawing_and_size(models, monkeypatch):
-    """The app's panel (the canvas through the line API): every line as wide as the widget,
-    the figure turned into strips once per drawing and size, a repaint for another reason (a
-    neighbour, the border title) reusing them."""
-    from thesis1.app.trace_plot import TracePlot
-    from thesis1.present.canvas import Canvas
-
-    resp = run(models["III"])["RUN2"]
-    calls = []
-    rows = Canvas.rows
-    monkeypatch.setattr(Canvas, "rows", lambda self: calls.append(self.size) or rows(self))
-    app = _demo_app(resp)
-    async with app.run_test(size=(100, 40)) as pilot:
-        await pilot.pause()
-        first = app.query(TracePlot).first()
-        w, h = first.size
-        lines = [first.render_line(y) for y in range(h)]
-        assert [s.cell_length for s in lines] == [w] * h
-        text = "\n".join(s.text for s in lines)
-        assert "┌" in text and "└" in text and any(0x2800 < ord(c) < 0x2900 for c in text)
-        before = len(calls)
-        first.border_title = "another title"
-        first.refresh()
-        await pilot.pause()
-        first.render_line(0)
-        assert len(calls) == before                    # the strips were reused
-        first.set_window((0.0, 3.0))
-        await pilot.pause()
-        first.render_line(0)
-        assert len(calls) == before + 1 and calls[-1] == (w, h)

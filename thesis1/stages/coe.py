@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
@@ -12,7 +12,7 @@ from ..placement import other_eigenvalues
 from ..poles import (POLE_WARNING, Stability, correct_digits, match_poles, placement_status,
                      placement_verdict, pole_text, sort_eigenvalues, stability, unstabilisable)
 from .base import Context, PoleCheck
-from .com import Com, accuracy_hint
+from .com import Com
 from .deig import Deig
 from .gain import Gain
 

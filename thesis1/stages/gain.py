@@ -4,7 +4,7 @@ method of chapter 2 (:mod:`thesis1.placement`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
