@@ -26,6 +26,7 @@ import tomllib
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
+from ..choices import STATES
 from ..model import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
 from ..numbers import display_text, exact_pole_text, exact_text
 
@@ -247,6 +248,55 @@ def _speed_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
     return {"observer": {"speed": _number(model, "observer.speed", body)}}
 
 
+def _toml_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
+    """What was typed as a TOML value (``{ from = 1, to = 1e4, points = 400 }``, ``1e-5``, a
+    bare word for a choice); empty or "none" removes the key.  The engine validates it."""
+    body = text.strip()
+    if not body or body.lower() == "none":
+        return {field: None}
+    return {field: _inline_value(model, field, body)}
+
+
+def _inline_value(model: Model, field: str, body: str) -> Any:
+    try:
+        return tomllib.loads("value = " + body)["value"]
+    except tomllib.TOMLDecodeError:
+        if body.replace("_", "").isalnum():
+            return body                       # a bare word: the engine checks the choice
+        raise ModelError(f"expected a TOML value like {_EXAMPLES.get(field, '1.0')}, got "
+                         f"{body!r}", model=model.name, field=field) from None
+
+
+def _inline_text(body: str) -> str:
+    """What was typed, as TOML text: as typed when TOML reads it, else a quoted string."""
+    try:
+        tomllib.loads("value = " + body)
+        return body
+    except tomllib.TOMLDecodeError:
+        return '"' + body.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def _grid_text(grid: Any) -> str:
+    return (f"{{ from = {exact_text(grid.start)}, to = {exact_text(grid.stop)}, "
+            f"points = {int(grid.points)} }}")
+
+
+def _unbalance_text(m: Model) -> str | None:
+    u = m.unbalance
+    if u is None:
+        return None
+    speeds = "" if u.speeds is None else f", speeds = {_grid_text(u.speeds)}"
+    return f"{{ mass_eccentricity = {exact_text(u.mass_eccentricity)}{speeds} }}"
+
+
+_EXAMPLES = {
+    "states": '"nondimensional"',
+    "reference_frequency": "141.4",
+    "freq": "{ from = 1, to = 1e4, points = 400 }",
+    "unbalance": "{ mass_eccentricity = 1e-5 }",
+}
+
+
 @dataclass(frozen=True)
 class KeyRow:
     """A menu row beyond INTER that sets one model key: how it is labelled, when a model has
@@ -262,6 +312,8 @@ class KeyRow:
     text: Callable[[Model], str | None]
     parse: Callable[[Model, str, str], dict[str, Any]]
     hint: str
+    #: What the menu shows when the key is not set (its default).
+    unset: str = "none"
 
 
 #: The keys a models file may set that INTER did not ask for and no other row edits.
@@ -278,6 +330,22 @@ KEY_ROWS: tuple[KeyRow, ...] = (
            "", lambda m: m.C is not None and m.observer_poles is None,
            lambda m: None if m.observer_speed is None else exact_text(m.observer_speed),
            _speed_or_none, "observer poles = controller poles × speed; empty: no observer"),
+    KeyRow("states", "STATES OF THE STAGES", ("STATES",), "", lambda m: m.is_rotor,
+           lambda m: None if m.rotor.states == STATES[0] else m.rotor.states, _toml_or_none,
+           " | ".join(STATES) + " (eq. 3.14's x/c, ẋ/(cω) …); empty: physical",
+           unset=STATES[0]),
+    KeyRow("reference_frequency", "REFERENCE FREQUENCY ω OF THE STATES", ("REFERENCE ω",
+           "ω REF"), "rad/s", lambda m: m.is_rotor,
+           lambda m: None if m.rotor.reference_frequency is None
+           else exact_text(m.rotor.reference_frequency), _toml_or_none,
+           "ω of the non-dimensional states (eq. 3.13); empty: √(k_s/M)", unset="√(k_s/M)"),
+    KeyRow("freq", "FREQ GRID OF ω", ("FREQ GRID", "FREQ"), "rad/s", lambda m: True,
+           lambda m: None if m.freq is None else _grid_text(m.freq), _toml_or_none,
+           "{ from = 1, to = 1e4, points = 400 } (log grid); empty: FREQ's default",
+           unset="default"),
+    KeyRow("unbalance", "MASS UNBALANCE m·e", ("UNBALANCE",), "kg·m", lambda m: m.is_rotor,
+           _unbalance_text, _toml_or_none,
+           "{ mass_eccentricity = 1e-5, speeds = { from, to, points } }; empty: none"),
 )
 KEY_ROW = {r.field: r for r in KEY_ROWS}
 
@@ -288,7 +356,7 @@ def _key_rows(model: Model) -> list[MenuRow]:
         if not k.applies(model):
             continue
         value = k.text(model)
-        rows.append(MenuRow("", k.label, k.unit, "none" if value is None else value, "key",
+        rows.append(MenuRow("", k.label, k.unit, k.unset if value is None else value, "key",
                             k.field, value or "", short=k.short, default=value is None,
                             hint=k.hint))
     return rows
@@ -559,6 +627,8 @@ def typed_values(model: Model, pole_set: int, row: MenuRow, text: str,
                                                       for t in _tokens(text)) + "]"}
         if row.field == "observer":
             return {"observer": f"{{ speed = {_token_literal(body)} }}"}
+        if KEY_ROW[row.field].parse is _toml_or_none and body.lower() != "none":
+            return {row.field: _inline_text(body)}
         return {}
     if not (row.kind == "poles" or row.is_pole) or new.specs is not None:
         return {}
