@@ -1,6 +1,6 @@
 """FREQ's figures: Bode magnitude (dB) and phase, open and closed loop on one panel each, and
 the unbalance amplitude against speed — drawn on a plotext-like figure object (the plotext
-module, a plotext figure, or any object with ``plot``, ``xlim``, ``ylim``, ``xticks``,
+figure of :func:`thesis1.present.plots.new_figure`, or any object with ``plot``, ``xlim``, ``ylim``, ``xticks``,
 ``yticks``, ``xlabel``, ``title``), like :func:`thesis1.present.plots.draw_panel`.
 
 The frequency axis is logarithmic: the curves are drawn against log₁₀ ω and the ticks are
@@ -198,44 +198,45 @@ def _legend(entries: Sequence[tuple[str, str]], mono: bool) -> str:
     return "   ".join(parts)
 
 
-def _reset(plt, width: int, height: int) -> None:
-    plt.main()
-    plt.clf()
-    plt.theme("clear")
-    plt.limitsize(False)
-    plt.plotsize(width, height)
+def _panel(draw, width: int, height: int) -> tuple[str, str]:
+    """``draw(fig)`` on a figure of its own (:func:`thesis1.present.plots.new_figure`): the
+    label it returns and the built text."""
+    from .plots import new_figure
+
+    fig = new_figure(width, height)
+    label = draw(fig)
+    return label, fig.build()
 
 
 def bode_panels(freq: Freq, width: int, mono: bool, rows: int = PANEL_ROWS) -> list[str]:
-    """The lines of FREQ's figure drawn with the plotext module: per shown channel its
-    magnitude and its phase panel, then the unbalance panel (each with a legend line)."""
-    import plotext as plt
-
+    """The lines of FREQ's figure, each panel on a plotext figure of its own: per shown
+    channel its magnitude and its phase panel, then the unbalance panel (each with a legend
+    line).  A value plotext cannot scale raises one of
+    :data:`~thesis1.present.plots.PLOTEXT_FAILURES` (:func:`bode_text` says so in one line)."""
     from .freq import shown_channels
 
     loops = [("open loop", OPEN_COLOR), ("closed loop", CLOSED_COLOR)]
     out = []
     for i, j in shown_channels(freq):
         for draw in (draw_bode_magnitude, draw_bode_phase):
-            _reset(plt, width, rows)
-            label = draw(plt, freq, i, j, width=width, height=rows, mono=mono)
+            label, text = _panel(lambda fig: draw(fig, freq, i, j, width=width, height=rows,
+                                                  mono=mono), width, rows)
             out.append(f" {label}:   {_legend(loops, mono)}")
-            out.append(plt.build())
-            plt.clf()
+            out.append(text)
     if freq.unbalance is not None:
         for d in (0, 1):
-            _reset(plt, width, rows + 2)
-            label = draw_unbalance(plt, freq, d, width=width, height=rows + 2, mono=mono)
+            label, text = _panel(lambda fig: draw_unbalance(fig, freq, d, width=width,
+                                                            height=rows + 2, mono=mono),
+                                 width, rows + 2)
             out.append(f" {label}:   " + _legend(loops, mono))
-            out.append(plt.build())
-            plt.clf()
+            out.append(text)
     return out
 
 
 def bode_text(freq: Freq, width: int = 100, mono: bool = True, title: str | None = None,
               rows: int = PANEL_ROWS) -> str:
-    """FREQ's figure as text (plain markers when ``mono``, else ANSI colours), drawn under
-    the plotext lock that every thesis1 figure shares."""
+    """FREQ's figure as text (plain markers when ``mono``, else ANSI colours); each panel on
+    a figure of its own, so figures may be drawn in several threads at once."""
     from .plots import drawn_text
 
     head = [f" {title}"] if title else []
