@@ -25,7 +25,7 @@ from thesis_data import MODELS_TOML
 pytest.importorskip("textual")
 
 from textual import events  # noqa: E402
-from textual.keys import REPLACED_KEYS, _character_to_key, _get_unicode_name_from_key  # noqa
+from textual.app import App  # noqa: E402
 
 from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
 
@@ -61,31 +61,38 @@ def key_stream(rng: random.Random, count: int) -> list[str]:
     return keys[:count]
 
 
-def key_event(key: str) -> events.Key:
-    """The event Textual's Pilot would send for ``key``."""
-    import unicodedata
+#: The keys of the stream that are not their own character: key → (Textual's key name, its
+#: character), as Pilot.press sends them (test_key_events_are_what_pilot_sends checks it).
+NAMED_KEYS = {
+    "+": ("plus", "+"), "-": ("minus", "-"), ".": ("full_stop", "."),
+    "backspace": ("backspace", "\x08"), "delete": ("delete", "\x7f"),
+    "escape": ("escape", "\x1b"), "tab": ("tab", "\t"), "space": ("space", " "),
+    "comma": ("comma", ","), "question_mark": ("question_mark", "?"),
+    "left_square_bracket": ("left_square_bracket", "["),
+    "right_square_bracket": ("right_square_bracket", "]"),
+}
 
-    if len(key) == 1 and not key.isalnum():
-        key = _character_to_key(key)
-    try:
-        char = unicodedata.lookup(_get_unicode_name_from_key(REPLACED_KEYS.get(key, key)))
-    except KeyError:
-        char = key if len(key) == 1 else None
-    return events.Key(key, char)
+
+def key_event(key: str) -> events.Key:
+    """The event Textual's Pilot would send for ``key`` (a letter or digit is its own
+    character; enter, the arrows, home … and ctrl+p have none)."""
+    if key in NAMED_KEYS:
+        return events.Key(*NAMED_KEYS[key])
+    return events.Key(key, key if len(key) == 1 else None)
 
 
 async def type_keys(app, pilot, keys: list[str], paced: bool = True) -> None:
     """Press ``keys``: one at a time, each handled before the next (``paced``), or queued all
-    at once as when a key is held down or text is pasted.  (Pilot.press also waits until the
-    process looks idle after every key, ~50 ms each: too slow for thousands of keys.)"""
+    at once as when a key is held down or text is pasted.  (Pilot.press also waits for the
+    animator and twice until the process looks idle after every key: too slow for thousands
+    of keys; a posted key and one ``pilot.pause()`` is handled just the same.)"""
     for key in keys:
         event = key_event(key)
         event.set_sender(app)
-        app._driver.send_message(event)
+        app.post_message(event)
         if paced:
-            await pilot._wait_for_screen()
-    await pilot._wait_for_screen()
-    await asyncio.sleep(0)
+            await pilot.pause()
+    await pilot.pause()
 
 
 async def session(path, keys: list[str]) -> int:
@@ -105,8 +112,8 @@ async def session(path, keys: list[str]) -> int:
                                if len(k) == 1 or k == "enter")
                 paste = events.Paste(text)
                 paste.set_sender(app)
-                app._driver.send_message(paste)
-                await pilot._wait_for_screen()
+                app.post_message(paste)
+                await pilot.pause()
             else:
                 await type_keys(app, pilot, group, paced=i % 64 != 48)  # some bursts
             pressed += len(group)
@@ -114,7 +121,7 @@ async def session(path, keys: list[str]) -> int:
             await app.workers.wait_for_complete()
             await pilot.pause()
             assert isinstance(app.screen_stack[0], InterScreen)
-    assert app._exception is None, app._exception
+    # an exception in the app is raised again when run_test's block ends: it fails the test
     assert app.return_code in (None, 0)
     for model in app.models.values():       # what the app holds still validates
         assert model.with_values() == model
@@ -152,6 +159,40 @@ def test_enter_held_down_in_a_dialog(tmp_path, monkeypatch, opener):
             await type_keys(app, pilot, ["enter", "enter"], paced=False)
             await pilot.pause()
             assert isinstance(app.screen, InterScreen)
-        assert app._exception is None
+        # (an exception in the app is raised again as run_test's block ends)
 
     asyncio.run(go())
+
+
+class _Recorder(App):
+    """Records the key events it is sent."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.seen: list[tuple[str, str | None]] = []
+
+    def on_key(self, event: events.Key) -> None:
+        self.seen.append((event.key, event.character))
+
+
+def test_key_events_are_what_pilot_sends():
+    """The events the fuzz posts are the ones Pilot.press sends for the same keys."""
+    keys = sorted(set(COMMANDS + RARE + TYPING) - {"ctrl+p", "tab"}) + ["+", "-", "."]
+
+    async def go():
+        app = _Recorder()
+        async with app.run_test() as pilot:
+            for key in keys:
+                await pilot.press(key)
+            pressed = list(app.seen)
+            app.seen.clear()
+            for key in keys:
+                event = key_event(key)
+                event.set_sender(app)
+                app.post_message(event)
+            await pilot.pause()
+            return pressed, list(app.seen)
+
+    pressed, posted = asyncio.run(go())
+    assert len(pressed) == len(keys)
+    assert posted == pressed
