@@ -187,8 +187,8 @@ async def test_menu_lists_the_fifteen_inter_parameters():
         assert [r.unit for r in inter[:8]] == ["m", "m", "m", "rad", "-", "N/m", "kg", "N s/m²"]
         # then what THESIS1 fixed in its code: the method, DEIG's form, RUN1 and RUN2
         assert [r.field for r in rows[15:]] == [
-            "method", "desired_form", "C", "run1.dt", "run1.steps", "run1.x0", "run2.dt",
-            "run2.steps", "run2.x0"]
+            "method", "desired_form", "C", "states", "reference_frequency", "freq",
+            "unbalance", "run1.dt", "run1.steps", "run1.x0", "run2.dt", "run2.steps", "run2.x0"]
         # THESIS1's defaults for a rotor, shown as such (§III: RUN1 30 × 0.01 s, RUN2
         # 5000 × 0.1 s, x0 = (c sin φ, 0, c cos φ, 0) and (c cos φ, 0, c sin φ, 0))
         by = {r.field: r for r in rows[15:]}

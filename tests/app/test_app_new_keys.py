@@ -98,9 +98,11 @@ async def test_states_and_reference_frequency_are_edited_and_saved(tmp_path):
         assert (m.rotor.states, m.rotor.reference_frequency) == ("nondimensional", 100.0)
         abmat = app.screen.run_result["ABMAT"]
         assert abmat.system.scaling is not None and abmat.reference_frequency == 100.0
-        # the same physics: A's eigenvalues do not depend on the states' units
+        # the same physics: A's eigenvalues do not depend on the states' units.  Tolerance:
+        # the two pairs near 141.42 rad/s are 1.2e-3 apart, so round-off eps·‖A‖ (‖A‖ ≈ 2e4
+        # in m, m/s) may move them by at worst eps·‖A‖²/(gap·|λ|) ≈ 5e-7 of |λ| ≈ 141
         np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(abmat.A)),
-                                   np.sort_complex(np.linalg.eigvals(before.A)), rtol=1e-9)
+                                   np.sort_complex(np.linalg.eigvals(before.A)), rtol=2e-6)
         rows = {r.field: r for r in app.screen.menu_rows()}
         assert (rows["states"].value, rows["reference_frequency"].value) \
             == ("nondimensional", "100")
