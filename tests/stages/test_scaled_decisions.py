@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from thesis1.canonical import crate_search, decision_scaling
-from thesis1.models import parse_models
+from thesis1.model import parse_models
 from thesis1.present.text import text_report
 from thesis1.stages import run
 from thesis_data import MODEL_III_ROTOR_TOML
