@@ -11,6 +11,7 @@ import threading
 import pytest
 from rich.text import Text
 
+from thesis1.present.results import sections, to_json
 from thesis1 import run
 from thesis1.present import plots
 
@@ -163,7 +164,7 @@ async def test_the_splane_widget_builds_its_planes_in_workers(models):
 
     from thesis1.app.splane_plot import PlanePlot, SPlanePlot
 
-    (coe4,) = [s for s in run(models["IV"])["COE"].sections() if s.kind == "splane"]
+    (coe4,) = [s for s in sections(run(models["IV"])["COE"]) if s.kind == "splane"]
 
     class Demo(App):
         def compose(self):

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment
 
+from thesis1.present.results import sections, to_json
 from thesis1.model import ModelError, parse_models
 from thesis1.placement import PlacementError, place
 from thesis1.stages import run
@@ -46,9 +47,9 @@ def test_iii_sensors_places_both_poles():
     assert coe.status == "ok" and len(coe.other_eigenvalues) == 2
     assert "the loop is unstable" in coe.verdict
     assert any("not all in the left half-plane" in w for w in coe.warnings)
-    d = g.to_json()
+    d = to_json(g)
     assert np.array(d["K0"]).shape == (2, 2)
-    assert len(coe.to_json()["other_eigenvalues"]) == 2
+    assert len(to_json(coe)["other_eigenvalues"]) == 2
 
 
 def test_compare_lists_output_beside_state_feedback_with_an_observer(models):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment
 
+from thesis1.present.results import sections, to_json
 from thesis1.model import ModelError, parse_models
 from thesis1.stages import run
 from thesis_data import FIRST_SET, MODEL_III_ROTOR_TOML, SECOND_SET
@@ -83,7 +84,7 @@ def test_k_physical_places_the_poles_on_the_physical_a_b(pole_set, poles):
     c, M, w = 0.0009, 25.0, math.sqrt(5.0e5 / 25.0)
     D = np.diag([1 / c, 1 / (c * w), 1 / c, 1 / (c * w)])
     np.testing.assert_allclose(Kp, M * c * w * w * g.K @ D, rtol=1e-14)
-    assert "K_physical" in g.to_json()
+    assert "K_physical" in to_json(g)
 
 
 def test_time_stays_in_seconds_and_the_start_is_scaled():

@@ -151,9 +151,7 @@ def closed_loop_table(result) -> str:
 def closed_loop_figure(result, width: int = 100, height: int = 24, log: bool = False) -> str:
     """Two plotext panels side by side: Re λ of the closed loop A(p) + B K against the
     parameter, and Re λ of the open loop A(p) beside it."""
-    import plotext as plt
-
-    from .plots import COLORS, _reset, drawn_text
+    from .plots import COLORS, figure_text, uncolorize
 
     ol = result.open_loop
     stride = max(1, -(-ol.completed // (2 * width)))
@@ -161,27 +159,21 @@ def closed_loop_figure(result, width: int = 100, height: int = 24, log: bool = F
     panels = (("closed loop A + B K", result.eigenvalues[::stride]),
               ("open loop A", ol.eigenvalues[::stride]))
 
-    def build() -> list[str]:
-        try:
-            _reset(plt, width, height)
-            plt.subplots(1, 2)
-            for col, (title, lam) in enumerate(panels, start=1):
-                plt.subplot(1, col)
-                plt.theme("clear")
-                for i in range(lam.shape[1] if len(x) else 0):
-                    plt.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
-                             color=COLORS[i % len(COLORS)], marker="braille")
-                if log:
-                    plt.xscale("log")
-                plt.title(f"Re λ, {title}")
-                plt.xlabel(f"{ol.param} ({ol.unit})")
-                plt.ylabel("Re λ (1/s)")
-            return [plt.build()]
-        finally:
-            plt.main()
-            plt.clf()
+    def draw(fig) -> None:
+        fig.subplots(1, 2)
+        for col, (title, lam) in enumerate(panels, start=1):
+            panel = fig.subplot(1, col)
+            panel.theme("clear")
+            for i in range(lam.shape[1] if len(x) else 0):
+                panel.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
+                           color=COLORS[i % len(COLORS)], marker="braille")
+            if log:
+                panel.xscale("log")
+            panel.title(f"Re λ, {title}")
+            panel.xlabel(f"{ol.param} ({ol.unit})")
+            panel.ylabel("Re λ (1/s)")
 
-    return drawn_text(build, mono=True)
+    return uncolorize(figure_text(draw, width, height))
 
 
 def closed_loop_json(result) -> dict[str, Any]:
