@@ -13,7 +13,14 @@ def test_coe_reports_what_the_eigenvalues_say_and_blocks_do_better(case):
     A, B, poles, r = case
     eig = np.linalg.eigvals(A + B @ r["GAIN"].K)
     worst = max(min(abs(eig - p)) / abs(p) for p in poles)   # nearest: a lower bound
-    assert r["COE"].max_pole_error >= worst * (1 - 1e-9)
+    coe = r["COE"]
+    if coe.high_precision:
+        # eig's double-precision figure was above 1e-9, so COE judged by the closed loop's
+        # eigenvalues in 34 digits: eig's own figure is kept beside it, and bounds it
+        assert coe.eig_error >= worst * (1 - 1e-9)
+        assert coe.max_pole_error <= coe.eig_error * (1 + 1e-9)
+    else:
+        assert coe.max_pole_error >= worst * (1 - 1e-9)
     assert (r["COE"].status == "ok") == (r["COE"].max_pole_error <= 1e-9)
     blocks = run(system_model(A, B, poles, desired_form="blocks"))
     assert blocks["COE"].max_pole_error <= max(r["COE"].max_pole_error, 1e-12)

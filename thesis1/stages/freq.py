@@ -173,6 +173,14 @@ def _singular_mask(M: np.ndarray) -> np.ndarray:
     return ~(sv[:, -1] > sv[:, 0] * np.finfo(float).eps)
 
 
+#: The largest stack of jωI − A solved at once (complex numbers, 2²² = 64 MB): the grid is
+#: batched in blocks of this size, so memory does not grow with the number of frequencies.
+_BATCH_NUMBERS = 1 << 22
+#: The most matrix entries the peak search may solve for when the modal form is not usable
+#: (an ill-conditioned eigenvector matrix): beyond it the peaks are the dense grid's.
+_ZOOM_BUDGET = 1 << 26
+
+
 def frequency_response(A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
                        omega: np.ndarray, condition: bool = True
                        ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -201,6 +209,12 @@ def frequency_response(A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
     B = np.asarray(B, dtype=float)
     w = np.asarray(omega, dtype=float)
     n, m = B.shape
+    chunk = max(1, _BATCH_NUMBERS // (n * n))
+    if len(w) > chunk:                       # memory bounded: the stack a block of ω at a time
+        parts = [frequency_response(A, B, C, w[k:k + chunk], condition)
+                 for k in range(0, len(w), chunk)]
+        G = np.concatenate([g for g, _ in parts], axis=-1)
+        return G, (np.concatenate([c for _, c in parts]) if condition else None)
     M = -np.broadcast_to(A, (len(w), n, n)).astype(complex)
     M[:, np.arange(n), np.arange(n)] += 1j * w[:, None]
     Bc = B.astype(complex)
@@ -379,12 +393,13 @@ def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
             if not np.all(np.isfinite(v)) or v.max() <= ZERO_CHANNEL * row_max[i]:
                 continue
             for k in _local_maxima(v):
-                found.append((i, j, dense[k - 1], dense[k + 1]))
+                found.append((i, j, dense[k - 1], dense[k + 1], dense[k]))
     if not found:
         return []
-    idx = np.array([(i, j) for i, j, _, _ in found])
-    a = np.array([lo for _, _, lo, _ in found])
-    b = np.array([hi for _, _, _, hi in found])
+    idx = np.array([(i, j) for i, j, _, _, _ in found])
+    a = np.array([lo for _, _, lo, _, _ in found])
+    b = np.array([hi for _, _, _, hi, _ in found])
+    centre = np.array([c for _, _, _, _, c in found])
 
     modal = _modal_form(A, B, C)
     rows = np.arange(len(idx))[:, None]
@@ -399,7 +414,11 @@ def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
             Gw = evaluate(W)                                               # (p, m, K, P)
             return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], rows, np.arange(W.shape[1])])
 
-    w_star, _ = _zoom_max(mags, a, b)
+    n = A.shape[0]
+    if modal is None and len(idx) * 65 * n * n > _ZOOM_BUDGET:
+        w_star = centre              # too many solves to refine: the dense grid's maxima
+    else:
+        w_star, _ = _zoom_max(mags, a, b)
     Gs, _ = frequency_response(A, B, C, w_star, condition=False)
     m_star = np.abs(Gs[idx[:, 0], idx[:, 1], np.arange(len(w_star))])
     return [(int(i), int(j), float(w), float(mv))
@@ -629,7 +648,11 @@ def _freq(ctx: Context) -> Freq:
 
     unb = None
     ub = getattr(ctx.model, "unbalance", None)
-    if ub is not None and system.damping is not None:
+    if ub is not None and system.damping is not None and system.scaling is not None:
+        warnings.append("FREQ: the unbalance response is given in the physical states "
+                        "(m, N): with states = \"nondimensional\" it is not computed; run the "
+                        "model with states = \"physical\" for it")
+    elif ub is not None and system.damping is not None:
         speeds = grid if ub.speeds is None else np.geomspace(ub.speeds.start, ub.speeds.stop,
                                                              ub.speeds.points)
         xy = (system.state_labels.index("x"), system.state_labels.index("y"))
