@@ -778,7 +778,8 @@ async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
         assert wrote[0].message.endswith("(×3)")
         app.notice("a refusal of some length, as a save that failed would give it",
                    severity="error")
-        await pilot.pause(0.2)
+        while not all(t.region.width for t in app.screen.query("Toast")):
+            await pilot.pause()                          # until every toast is laid out
         left = app.screen.query_one("#left").region
         toasts = list(app.screen.query("Toast"))
         assert toasts

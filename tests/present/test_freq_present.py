@@ -185,12 +185,11 @@ def test_the_app_shows_freq_with_its_figures():
     async def main():
         app = Thesis1App(str(MODELS_TOML), load_models(MODELS_TOML), model_name="III")
         async with app.run_test(size=(120, 40)) as pilot:
-            for _ in range(100):
-                await pilot.pause(0.05)
-                if app.screen.query(StageView).first().run is not None:
-                    break
+            while app.screen.query(StageView).first().run is None:
+                await pilot.pause()                     # until the first run is shown
             await pilot.press("left")                   # ← from ABMAT: the last stage
-            await pilot.pause(0.2)
+            await app.workers.wait_for_complete()
+            await pilot.pause()
             assert app.screen.query_one(StageBar).current == "FREQ"
             view = app.screen.query_one(StageView)
             texts = "\n".join(str(w.render()) for w in view.query(Static))
