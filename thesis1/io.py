@@ -13,7 +13,7 @@ import os
 import stat
 from pathlib import Path
 
-__all__ = ["atomic_write", "create_new"]
+__all__ = ["atomic_write", "create_new", "temp_beside"]
 
 
 def create_new(path: str | Path) -> int:
@@ -22,6 +22,18 @@ def create_new(path: str | Path) -> int:
     ``path`` exists."""
     return os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0),
                    0o666)
+
+
+def temp_beside(path: str | Path) -> tuple[Path, int]:
+    """A new temporary file beside ``path`` (``.NAME.<hex>.tmp``, same folder, so a rename
+    replaces ``path`` atomically), opened for writing: (its path, a file descriptor)."""
+    path = Path(path)
+    while True:
+        tmp = path.parent / f".{path.name}.{os.urandom(6).hex()}.tmp"
+        try:
+            return tmp, create_new(tmp)
+        except FileExistsError:                    # pragma: no cover - 48 random bits
+            continue
 
 
 def atomic_write(path: str | Path, data: str | bytes, *, durable: bool = False) -> None:
@@ -37,13 +49,7 @@ def atomic_write(path: str | Path, data: str | bytes, *, durable: bool = False) 
         old = os.stat(path)
     except FileNotFoundError:
         old = None
-    while True:
-        tmp = path.parent / f".{path.name}.{os.urandom(6).hex()}.tmp"
-        try:
-            fd = create_new(tmp)
-            break
-        except FileExistsError:                    # pragma: no cover - 48 random bits
-            continue
+    tmp, fd = temp_beside(path)
     try:
         if old is not None:
             os.chmod(tmp, stat.S_IMODE(old.st_mode))

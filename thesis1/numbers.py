@@ -17,7 +17,7 @@ from __future__ import annotations
 from typing import Iterable
 
 __all__ = ["exact_text", "exact_complex_text", "exact_pole_text", "display_text",
-           "complex_text", "pole_text"]
+           "complex_text", "pole_text", "measure_text"]
 
 
 def exact_text(x: float, *, point: bool = False) -> str:
@@ -69,3 +69,15 @@ def complex_text(z: complex, digits: int = 6) -> str:
 def pole_text(poles: Iterable[complex], digits: int = 6) -> str:
     """A pole list for display, comma separated (``digits`` significant)."""
     return ", ".join(complex_text(p, digits) for p in poles)
+
+
+def measure_text(v: float | None, unit: str = "", percent: bool = False) -> str:
+    """One step or decay measure as a table cell shows it: ``-`` when it is not defined (None
+    or NaN), ``not settled`` for inf, a percentage or four significant digits and the unit."""
+    if v is None or v != v:
+        return "-"
+    if v in (float("inf"), float("-inf")):
+        return "not settled"
+    if percent:
+        return f"{100 * v:.3g} %"
+    return f"{v:.4g}" + (f" {unit}" if unit else "")

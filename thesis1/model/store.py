@@ -32,7 +32,7 @@ from typing import Any, Mapping, Sequence
 import tomlkit
 from tomlkit.items import AoT, Array, InlineTable, Item, Table
 
-from ..io import atomic_write, create_new
+from ..io import atomic_write, temp_beside
 from .errors import ModelError
 from .load import parse_models
 from .model import Model, build_model
@@ -617,13 +617,7 @@ def write_keeping_owner(path: str | Path, data: bytes) -> Path:
     can_chown = os.geteuid() == 0 if hasattr(os, "geteuid") else False
     mine = hasattr(os, "geteuid") and old.st_uid == os.geteuid()
     if (mine or can_chown) and os.access(real.parent, os.W_OK | os.X_OK):
-        while True:
-            tmp = real.parent / f".{real.name}.{os.urandom(6).hex()}.tmp"
-            try:
-                fd = create_new(tmp)
-                break
-            except FileExistsError:                 # pragma: no cover - 48 random bits
-                continue
+        tmp, fd = temp_beside(real)
         try:
             with os.fdopen(fd, "wb") as f:
                 os.fchmod(f.fileno(), stat.S_IMODE(old.st_mode))

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from ..numbers import measure_text
 from ..poles import SPlane, pole_text
 from ..specs import rise_time_factor
 from ..stages.abmat import Abmat
@@ -386,19 +387,6 @@ def _(r: ClosedLoopResponse) -> list[Section]:
 #: The widest line of the STEP MEASURES table (an 80-column terminal, less the listing's
 #: one-space indent of a text section).
 MEASURES_WIDTH = 78
-
-
-def measure_text(v: float | None, unit: str = "", percent: bool = False) -> str:
-    """One measure in a table: ``-`` when it is not defined, ``not settled`` for inf."""
-    if v is None:
-        return "-"
-    if math.isnan(v):
-        return "-"
-    if math.isinf(v):
-        return "not settled"
-    if percent:
-        return f"{100 * v:.3g} %"
-    return f"{v:.4g}" + (f" {unit}" if unit else "")
 
 
 def _row(cells: list[tuple[str, int]]) -> str:

@@ -27,6 +27,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..numbers import measure_text
 from ..simulate import Trajectory, propagate
 from ..specs import overshoot_of_damping, rise_time_factor, settling_time_of
 from .base import Context, StageError
@@ -271,18 +272,6 @@ def spec_rows(specs: Any, signals: Sequence[SignalMeasures]) -> tuple[SpecRow, .
 
 # -- the measures of RUN2 ----------------------------------------------------------------------
 
-def _fmt(v: float | None, unit: str = "", percent: bool = False) -> str:
-    if v is None:
-        return "-"
-    if math.isnan(v):
-        return "-"
-    if math.isinf(v):
-        return "not settled"
-    if percent:
-        return f"{100 * v:.3g} %"
-    return f"{v:.4g}" + (f" {unit}" if unit else "")
-
-
 @dataclass(frozen=True)
 class Measures:
     """RUN2's measures: one :class:`SignalMeasures` per output (reference step) or state
@@ -381,9 +370,9 @@ def _spec_warnings(measures: Measures) -> tuple[str, ...]:
         if r.given and r.met is False:
             pct = r.quantity == "overshoot"
             what = "is not reached within the run" if r.achieved is None else \
-                f"{_fmt(r.achieved, r.unit, pct)} ({r.signal})"
+                f"{measure_text(r.achieved, r.unit, pct)} ({r.signal})"
             out.append(f"RUN2: {r.quantity} {what} misses the specified "
-                       f"{_fmt(r.spec, r.unit, pct)}")
+                       f"{measure_text(r.spec, r.unit, pct)}")
     return tuple(out)
 
 
