@@ -51,7 +51,7 @@ def _with_method(models, method: str, path: str):
 def _with_states(models, states: str, path: str):
     """Every rotor in ``states`` (a general system has no physical scale: kept, with a note),
     or a `ModelError` naming --states (a rotor without k_s needs its reference_frequency)."""
-    from ..models import ModelError
+    from ..model import ModelError
     from ..printable import printable
     from .errors import note
 
