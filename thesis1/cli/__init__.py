@@ -26,10 +26,10 @@ __all__ = ["main", "COMMANDS", "EXIT_OK", "EXIT_FAILED", "EXIT_BAD_INPUT", "EXIT
 
 #: (name, module of this package, one-line help); the app is the command line without a name.
 COMMANDS: tuple[tuple[str, str, str], ...] = (
-    ("run", "run", "run every stage (ABMAT … RUN2) in batch, text or JSON"),
+    ("run", "run", "run every stage (ABMAT … RUN2, FREQ) in batch, text or JSON"),
     ("models", "models", "list the models of a file"),
     ("compare", "compare", "compare the pole-placement methods on each model"),
-    ("sweep", "sweep", "open-loop eigenvalues against a bearing parameter"),
+    ("sweep", "sweep", "eigenvalues against a bearing parameter (--closed-loop: the nominal K held)"),
     ("figures", "figures", "every figure of chapter 4 (text, HTML; SVG, PNG with matplotlib)"),
 )
 APP = ("app", "open the terminal app (default FILE: the bundled models)")
