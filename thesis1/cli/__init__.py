@@ -29,7 +29,7 @@ COMMANDS: tuple[tuple[str, str, str], ...] = (
     ("run", "run", "run every stage (ABMAT … RUN2, FREQ) in batch, text or JSON"),
     ("models", "models", "list the models of a file"),
     ("compare", "compare", "compare the pole-placement methods on each model"),
-    ("sweep", "sweep", "eigenvalues against a bearing parameter (--closed-loop: the nominal K held)"),
+    ("sweep", "sweep", "eigenvalues against a bearing parameter (open or closed loop)"),
     ("figures", "figures", "every figure of chapter 4 (text, HTML; SVG, PNG with matplotlib)"),
 )
 APP = ("app", "open the terminal app (default FILE: the bundled models)")
