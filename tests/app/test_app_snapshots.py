@@ -59,20 +59,43 @@ def _masked(match: re.Match) -> str:
     return text
 
 
+#: The imaginary part of a real eigenvalue as printed: round-off whose sign and digits are the
+#: kernel's ("-1.375-8.56031e-36j" on one processor, "-1.375+1.2e-35j" on another).
+_ROUND_OFF_IMAG = re.compile(r"(?<=\d)[-+]\d+(?:\.\d+)?e-\d+j")
+
+
+def _masked_imag(match: re.Match) -> str:
+    """A round-off imaginary part (|b| < 1e-9) as one fixed-width mask, sign included."""
+    text = match.group(0)
+    return "±<1e-9j".rjust(13) if abs(float(text[:-1])) < 1e-9 else text
+
+
+def _mask_text(text: str) -> str:
+    return _E_NUMBER.sub(_masked, _ROUND_OFF_IMAG.sub(_masked_imag, text))
+
+
 def _mask_round_off(app) -> None:
-    """Every text shown by a Static of the screen, with :func:`_masked` figures."""
+    """Every text shown by a Static of the screen, with :func:`_masked` figures (and round-off
+    imaginary parts masked whole, :func:`_masked_imag`)."""
     for widget in app.screen.query(Static):
         content = widget.content
         if isinstance(content, Text):
-            masked = _E_NUMBER.sub(_masked, content.plain)
+            masked = _mask_text(content.plain)
             if masked != content.plain:
                 copy = content.copy()
-                copy.plain = masked               # same length: the styles stay
+                copy.plain = masked               # the styles stay (a masked imaginary part
+                                                  # may change the length by a character)
                 widget.update(copy)
         elif isinstance(content, str):
-            masked = _E_NUMBER.sub(_masked, content)
+            masked = _mask_text(content)
             if masked != content:
                 widget.update(masked)
+
+
+def test_a_round_off_imaginary_part_is_masked_whole_whatever_its_sign():
+    for raw in ("-1.375-8.56031e-36j (error", "-1.375+1.2e-35j (error"):
+        assert _mask_text(raw) == "-1.375      ±<1e-9j (error"
+    assert _mask_text("-0.554598-8.39716j") == "-0.554598-8.39716j"     # a real imaginary part
 
 
 def test_masking_blanks_only_round_off():

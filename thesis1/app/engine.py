@@ -80,6 +80,8 @@ class EngineJob:
                     try:
                         return self._recv.recv()
                     except EOFError:
+                        if should_stop():            # ended by cancel(): not an error
+                            return None
                         return ("error", f"the engine's process ended (exit code "
                                          f"{self.process.exitcode})")
                 if not self.process.is_alive() and not self._recv.poll(0):
@@ -87,16 +89,17 @@ class EngineJob:
                                      f"{self.process.exitcode})")
         finally:
             self.cancel()
+            self._recv.close()          # the pipe is this thread's alone: closed once, here
 
     def cancel(self) -> None:
-        """End the process now (nothing happens when it has ended)."""
+        """End the process now (nothing happens when it has ended).  Safe from any thread:
+        the app's thread ends the process while the worker's thread waits on the pipe."""
         if self.process.is_alive():
             self.process.terminate()
             self.process.join(1.0)
             if self.process.is_alive():
                 self.process.kill()
         self.process.join(1.0)
-        self._recv.close()
 
 
 def run_engine(model: Model, pole_set: int, should_stop: Callable[[], bool],
