@@ -27,3 +27,20 @@ def test_newlines_can_be_kept_for_a_description_and_nothing_else():
 def test_a_safe_string_is_returned_as_it_is():
     s = "Model III"
     assert printable(s) is s
+
+
+@pytest.mark.parametrize("raw, shown", [
+    ("a\u061cb", "a\\u061cb"),          # Arabic letter mark (a bidi control, category Cf)
+    ("soft\u00adhyphen", "soft\\xadhyphen"),
+    ("f\u2061x", "f\\u2061x"),          # function application, invisible
+    ("tag\U000e0001", "tag\\U000e0001"),
+    ("a\u2029b", "a\\u2029b"),          # paragraph separator
+])
+def test_every_format_character_is_escaped(raw, shown):
+    assert printable(raw) == shown
+
+
+def test_the_presenters_use_the_same_function():
+    from thesis1.present import format
+
+    assert format.printable is printable

@@ -1,4 +1,5 @@
-"""Text from a file, made safe to show: the bottom of thesis1's import graph (nothing imported).
+"""Text from a file, made safe to show: the bottom of thesis1's import graph (the standard
+library only).
 
 A models file is somebody else's text.  A name such as ``"evil\\x1b]0;pwned\\x07"`` would set the
 terminal's title if it were printed as it stands, an OSC 52 sequence would write the clipboard,
@@ -9,25 +10,25 @@ terminal, in the app and in every batch line (stdout and stderr).
 
 from __future__ import annotations
 
+import unicodedata
+
 __all__ = ["printable"]
 
-# C0 controls, DEL and the C1 controls (0x80-0x9f: 0x9b is a one-byte CSI), and the Unicode
-# format characters that reorder or hide text (bidirectional overrides and isolates, the
-# zero-width marks): shown as escapes, never sent.
+#: The Unicode categories shown as escapes, never sent: control characters (Cc: C0, DEL and
+#: the C1 controls, 0x9b being a one-byte CSI), format characters (Cf: the bidirectional
+#: overrides and isolates, the zero-width marks, the soft hyphen, U+061C …), the line and
+#: paragraph separators (Zl, Zp) and lone surrogates (Cs).
+_ESCAPED_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp", "Cs"})
 _NAMED = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
-_INVISIBLE = frozenset([0x200B, 0x200C, 0x200D, 0x200E, 0x200F, 0x2028, 0x2029, 0xFEFF,
-                        *range(0x202A, 0x202F), *range(0x2066, 0x206A)])
 
 
 def _escape(ch: str) -> str:
     if ch in _NAMED:
         return _NAMED[ch]
     code = ord(ch)
-    return f"\\x{code:02x}" if code <= 0xFF else f"\\u{code:04x}"
-
-
-def _unsafe(code: int) -> bool:
-    return code < 0x20 or 0x7F <= code <= 0x9F or code in _INVISIBLE
+    if code <= 0xFF:
+        return f"\\x{code:02x}"
+    return f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
 
 
 def printable(text: object, *, keep_newlines: bool = False) -> str:
@@ -43,7 +44,7 @@ def printable(text: object, *, keep_newlines: bool = False) -> str:
     'two\\\\nlines'
     """
     s = str(text)
-    if not any(_unsafe(ord(c)) for c in s):
+    if s.isprintable():
         return s
-    return "".join(c if not _unsafe(ord(c)) or (keep_newlines and c == "\n") else _escape(c)
-                   for c in s)
+    return "".join(_escape(c) if unicodedata.category(c) in _ESCAPED_CATEGORIES
+                   and not (keep_newlines and c == "\n") else c for c in s)

@@ -11,8 +11,9 @@ output files and the app.
 * :func:`without_roundoff` — a matrix with its round-off (entries below ``ROUNDOFF`` times the
   largest of their row and of their column) shown as the zeros it stands for;
 * :func:`matrix_cells`, :func:`fit_decimals` — one precision per matrix, zeros written ``0``;
-* :func:`printable` — user text (model names, labels) with control characters escaped, so that
-  a name cannot start a line of its own in a listing (``RESULT: ok``).
+* :func:`printable` — :func:`thesis1.printable.printable`, re-exported for the presenters: user
+  text with control characters escaped, so that a name cannot start a line of its own in a
+  listing (``RESULT: ok``).
 
 Plain module: numpy only, no Textual; nothing here computes a result.
 """
@@ -20,13 +21,13 @@ Plain module: numpy only, no Textual; nothing here computes a result.
 from __future__ import annotations
 
 import math
-import unicodedata
 from decimal import ROUND_HALF_EVEN, Decimal
 from typing import Sequence
 
 import numpy as np
 
 from ..numbers import complex_text, exact_text, pole_text
+from ..printable import printable
 
 __all__ = ["fortran_e", "eng", "format_number", "complex_text", "pole_text", "printable",
            "ROUNDOFF", "without_roundoff", "matrix_cells", "fit_decimals", "cell_width",
@@ -101,28 +102,6 @@ def format_number(v: float | None, spec: str = ".4g") -> str:
     if math.isinf(v):
         return "inf" if v > 0 else "-inf"
     return format(v, spec)
-
-
-#: Characters that would move the cursor, end a line or reorder text.
-_ESCAPED_CATEGORIES = frozenset({"Cc", "Cf", "Zl", "Zp", "Cs"})
-
-
-def printable(text: str) -> str:
-    """``text`` with every control character (newlines, escapes, bidi overrides, line
-    separators) written as its Python escape: ``printable("a\\nb") == "a\\\\nb"``.
-
-    Letters of any script are kept.  Used for everything the user wrote that a listing prints
-    (model names, descriptions, labels), so that no name can forge a line of the listing.
-    """
-    if text.isprintable():
-        return text
-    out = []
-    for ch in text:
-        if unicodedata.category(ch) in _ESCAPED_CATEGORIES:
-            out.append(ch.encode("unicode_escape").decode("ascii"))
-        else:
-            out.append(ch)
-    return "".join(out)
 
 
 def without_roundoff(a: np.ndarray, tol: float = ROUNDOFF) -> np.ndarray:
