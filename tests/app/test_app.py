@@ -9,12 +9,9 @@ on the model the edit should have produced, never copied from the app's own outp
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import dataclasses
-import functools
 import math
-import shutil
 import sys
 import threading
 
@@ -25,6 +22,7 @@ from thesis1.model import bundled_models_path, load_models
 from thesis1.stages import run, stage_names
 
 from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
+from pilot_helpers import aio, copy_models as _copy, settle as _settle
 
 pytest.importorskip("textual")
 
@@ -52,14 +50,6 @@ FORTRAN_LABELS = [
 ]
 MODEL_III_VALUES = ["0.024", "0.0016", "0.0009", "45", "0.6", "500000", "25", "0.103",
                     "-1", "0.5", "-1.25", "-1.5", "yes", "yes", "no"]
-
-
-def aio(test):
-    """Run an async test in its own event loop (no pytest-asyncio needed)."""
-    @functools.wraps(test)
-    def wrapper(*args, **kwargs):
-        return asyncio.run(test(*args, **kwargs))
-    return wrapper
 
 
 def hand_A(clearance: float, land=0.024, radius=0.0016, eta=0.103, phi=45.0,
@@ -90,19 +80,6 @@ def _models():
 def _app(models=None, path=MODELS_TOML, name="III", **kw) -> Thesis1App:
     models = models if models is not None else load_models(path)
     return Thesis1App(str(path), models, model_name=name, **kw)
-
-
-def _copy(tmp_path, name="m.toml"):
-    src = tmp_path / name
-    shutil.copy(MODELS_TOML, src)
-    return src
-
-
-async def _settle(app, pilot) -> None:
-    await app.workers.wait_for_complete()
-    await pilot.pause()
-    await app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 @contextlib.asynccontextmanager

@@ -5,8 +5,6 @@ writes each key as it was typed."""
 
 from __future__ import annotations
 
-import asyncio
-import functools
 import shutil
 
 import numpy as np
@@ -15,6 +13,7 @@ import pytest
 from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
+from pilot_helpers import aio, settle as _settle
 
 pytest.importorskip("textual")
 
@@ -22,20 +21,6 @@ from textual.widgets import Input, Static  # noqa: E402
 
 from thesis1.app.main import Thesis1App  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
-
-
-def aio(test):
-    @functools.wraps(test)
-    def wrapper(*args, **kwargs):
-        return asyncio.run(test(*args, **kwargs))
-    return wrapper
-
-
-async def _settle(app, pilot) -> None:
-    await app.workers.wait_for_complete()
-    await pilot.pause()
-    await app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 async def _edit_row(pilot, app, field: str, text: str) -> None:

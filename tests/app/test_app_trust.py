@@ -5,9 +5,6 @@ a read-only file, a killed save's leftover; OSC, CSI and C1 bytes in names and d
 
 from __future__ import annotations
 
-import asyncio
-import functools
-import shutil
 import time
 
 import numpy as np
@@ -16,40 +13,21 @@ import pytest
 from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
+from pilot_helpers import aio, copy_models as _copy, settle as _settle
 
 pytest.importorskip("textual")
 
 from textual.widgets import Input  # noqa: E402
 
 from thesis1.app.conflict_dialog import ConflictDialog  # noqa: E402
-from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.main import Thesis1App  # noqa: E402
 from thesis1.app.model_picker import ModelPicker  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 from thesis1.app.stage_bar import StageBar  # noqa: E402
 
 
-def aio(test):
-    @functools.wraps(test)
-    def wrapper(*args, **kwargs):
-        return asyncio.run(test(*args, **kwargs))
-    return wrapper
-
-
-def _copy(tmp_path, name="m.toml"):
-    src = tmp_path / name
-    shutil.copy(MODELS_TOML, src)
-    return src
-
-
 def _app(path, name="III") -> Thesis1App:
     return Thesis1App(str(path), load_models(path), model_name=name)
-
-
-async def _settle(app, pilot) -> None:
-    await app.workers.wait_for_complete()
-    await pilot.pause()
-    await app.workers.wait_for_complete()
-    await pilot.pause()
 
 
 async def _edit(pilot, app, keys: str, text: str) -> None:

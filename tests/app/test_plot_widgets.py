@@ -5,22 +5,15 @@ window, and the legend's unit first so it shows at 80 columns."""
 from __future__ import annotations
 
 import asyncio
-import functools
 import threading
 
 import pytest
 from rich.text import Text
 
-from thesis1.present.results import sections, to_json
+from pilot_helpers import aio
+from thesis1.present.results import sections
 from thesis1 import run
 from thesis1.present import plots
-
-
-def aio(test):
-    @functools.wraps(test)
-    def wrapper(*args, **kwargs):
-        return asyncio.run(test(*args, **kwargs))
-    return wrapper
 
 
 def _demo_app(response):

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment
 
-from thesis1.present.results import sections, to_json
+from thesis1.present.results import to_json
 from thesis1.model import ModelError, parse_models
 from thesis1.placement import PlacementError, place
 from thesis1.stages import run

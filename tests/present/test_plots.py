@@ -4,8 +4,6 @@ time keys and resizing."""
 
 from __future__ import annotations
 
-import asyncio
-import functools
 import json
 import math
 import re
@@ -13,20 +11,13 @@ import re
 import numpy as np
 import pytest
 
+from pilot_helpers import aio
 from thesis1 import run
 from thesis1.poles import SPlane
 from thesis1.present import plots
 from thesis1.present.json import dumps, json_document
 from thesis1.stages.run1 import _round_down_125, sampling_warning, slowest_settling
 from thesis1.present.results import sections
-
-
-def aio(test):
-    """Run an async test in its own event loop (no pytest-asyncio needed)."""
-    @functools.wraps(test)
-    def wrapper(*args, **kwargs):
-        return asyncio.run(test(*args, **kwargs))
-    return wrapper
 
 
 def canvases(text: str) -> list[list[str]]:

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment
 
-from thesis1.present.results import sections, to_json
+from thesis1.present.results import to_json
 from thesis1.model import ModelError, parse_models
 from thesis1.stages import run
 from thesis_data import FIRST_SET, MODEL_III_ROTOR_TOML, SECOND_SET
