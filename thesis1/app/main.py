@@ -470,7 +470,7 @@ class InterScreen(TimeAxisKeys, Screen):
         if len(self.model.pole_sets) == 1:
             self.app.notice(f"model {self.model.name} has one pole set")
             return
-        self.goto_pole_set((self.pole_set - 1 + delta) % len(self.model.pole_sets) + 1)
+        self.goto_pole_set(self.session.step_pole_set(delta))
 
     def goto_pole_set(self, k: int) -> None:
         self.session.pole_set = k
@@ -702,10 +702,6 @@ class Thesis1App(App):
     @property
     def models(self) -> dict[str, Model]:
         return self.session.models
-
-    @property
-    def saved(self) -> dict[str, Model]:
-        return self.session.saved
 
     @property
     def undo_stack(self) -> dict[str, list[Model]]:

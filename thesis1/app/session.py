@@ -19,7 +19,7 @@ from typing import Mapping, Sequence
 
 from ..model.store import Edit, Saved, remove_leftovers, save_edits
 from ..model import Model, bundled_models_path
-from .inter import MenuRow
+from .inter import POLE_KINDS, MenuRow
 
 __all__ = ["Session", "RowId", "row_id", "HISTORY", "is_bundled", "copy_name", "shown_path"]
 
@@ -149,7 +149,7 @@ class Session:
             for i, r in enumerate(rows):
                 if row_id(r) == wanted:
                     return i
-            if wanted.kind in ("pole_real", "pole_imag", "pole3", "pole4", "poles"):
+            if wanted.kind in POLE_KINDS:
                 for i, r in enumerate(rows):
                     if r.is_pole:
                         return i
