@@ -23,7 +23,7 @@ import numpy as np
 from .bearing import DampingCoefficients, damping_coefficients, state_matrices
 from .canonical import Crate, crate_search, uncontrollable_subspace
 
-__all__ = ["System", "RunPlan", "Scaling", "nondimensional_scaling"]
+__all__ = ["System", "RunPlan", "Scaling", "nondimensional_scaling", "scaling_frequency"]
 
 
 @dataclass(frozen=True)
@@ -54,37 +54,51 @@ class Scaling:
     omega : ω, rad/s
     state_scale : the diagonal of D (x_n = D x)
     input_scale : the diagonal of S (f = S u_n)
-    A, B, C : the physical matrices (m, m/s, N)
+    A : the physical dynamic matrix (m, m/s)
     """
 
     omega: float
     state_scale: np.ndarray
     input_scale: np.ndarray
     A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray | None
+
+    def states_of(self, A: np.ndarray) -> np.ndarray:
+        """A physical dynamic matrix in the non-dimensional states: D A D⁻¹ (eq. 3.14)."""
+        d = self.state_scale
+        return d[:, None] * np.asarray(A, dtype=float) / d[None, :]
 
     def physical_gain(self, K: np.ndarray) -> np.ndarray:
         """K of f = K x (N per m and per m/s) from K_n of u_n = K_n x_n: S K_n D."""
         K = np.asarray(K, dtype=float)
         return self.input_scale[:, None] * K * self.state_scale[None, :]
 
-    def physical_states(self, X: np.ndarray) -> np.ndarray:
-        """States (rows of X, or one vector) in m and m/s: x = D⁻¹ x_n."""
-        return np.asarray(X, dtype=float) / self.state_scale
-
-
-def nondimensional_scaling(rotor, A: np.ndarray, B: np.ndarray, C: np.ndarray | None
-                           ) -> Scaling:
-    """The :class:`Scaling` of eq. 3.13–3.14 for a rotor with physical A, B (and C): ω from
-    ``rotor.reference_frequency``, by default √(k_s/M)."""
-    c, M = rotor.clearance, rotor.mass
-    omega = rotor.reference_frequency
+def scaling_frequency(clearance: float, mass: float, spring_stiffness: float,
+                      reference_frequency: float | None = None) -> float | None:
+    """ω of eq. 3.13: ``reference_frequency``, by default √(k_s/M) — or None when the scales
+    1/(c ω) and M c ω² it gives are not finite, positive doubles (k_s = 0, or so small that
+    √(k_s/M) underflows): then there is no non-dimensional form to work in."""
+    omega = reference_frequency
     if omega is None:
-        omega = math.sqrt(rotor.spring_stiffness / M)
+        omega = math.sqrt(spring_stiffness / mass)
+    if not omega > 0:
+        return None
+    with np.errstate(all="ignore"):
+        state, force = 1.0 / (clearance * omega), mass * clearance * omega * omega
+    ok = math.isfinite(state) and state > 0 and math.isfinite(force) and force > 0
+    return float(omega) if ok else None
+
+
+def nondimensional_scaling(rotor, A: np.ndarray, inputs: int) -> Scaling:
+    """The :class:`Scaling` of eq. 3.13–3.14 for a rotor with physical A and ``inputs``
+    forces: ω from :func:`scaling_frequency` (``rotor.reference_frequency``, by default
+    √(k_s/M)); ValueError when there is none."""
+    c, M = rotor.clearance, rotor.mass
+    omega = scaling_frequency(c, M, rotor.spring_stiffness, rotor.reference_frequency)
+    if omega is None:
+        raise ValueError("no reference frequency: the scales 1/(c ω), M c ω² are not finite")
     d = np.array([1.0 / c, 1.0 / (c * omega), 1.0 / c, 1.0 / (c * omega)])
-    s = np.full(B.shape[1], M * c * omega * omega)
-    return Scaling(omega=float(omega), state_scale=d, input_scale=s, A=A, B=B, C=C)
+    s = np.full(inputs, M * c * omega * omega)
+    return Scaling(omega=float(omega), state_scale=d, input_scale=s, A=A)
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,9 +185,9 @@ class System:
             start1 = np.array([c * math.sin(phi), 0.0, c * math.cos(phi), 0.0])
             start2 = np.array([c * math.cos(phi), 0.0, c * math.sin(phi), 0.0])
             if rotor.states == "nondimensional":      # eq. 3.13–3.14
-                sc = nondimensional_scaling(rotor, A, B, C)
+                sc = nondimensional_scaling(rotor, A, B.shape[1])
                 d = sc.state_scale
-                return cls(A=d[:, None] * A / d[None, :], B=d[:, None] * B * sc.input_scale,
+                return cls(A=sc.states_of(A), B=d[:, None] * B * sc.input_scale,
                            C=None if C is None else C / d[None, :],
                            state_labels=("x/c", "x'/(cw)", "y/c", "y'/(cw)"),
                            state_units=("-", "-", "-", "-"), directions=("x", "x", "y", "y"),

@@ -113,3 +113,18 @@ def test_reference_frequency_and_its_errors():
     r = run(parse_models(f'[[model]]\nname = "R"\n{text}poles = [-1, -2, -3, -4]\n')[0],
             until="ABMAT")
     assert r.error is None and r["ABMAT"].condition_A_nondimensional is None
+
+
+def test_a_spring_so_soft_that_the_default_omega_underflows():
+    """k_s = 5e-324 (found by the TOML fuzz test): √(k_s/M) is 0 in doubles, 1/(c ω) is not
+    finite — in physical states ABMAT states cond(A) alone, and the non-dimensional states are
+    refused with the reason, never a ZeroDivisionError."""
+    text = MODEL_III_ROTOR_TOML.replace("spring_stiffness = 5.0e5", "spring_stiffness = 5e-324")
+    assert math.sqrt(5e-324 / 25.0) == 0.0
+    r = run(parse_models(f'[[model]]\nname = "R"\n{text}poles = [-1, -2, -3, -4]\n')[0],
+            until="ABMAT")
+    assert r.error is None and r["ABMAT"].condition_A_nondimensional is None
+    with pytest.raises(ModelError, match="reference_frequency: the states x/c, x'/.cω. and "
+                                         "the inputs f/.M c ω². of eq. 3.14 are not finite"):
+        parse_models(f'[[model]]\nname = "R"\n{text}states = "nondimensional"\n'
+                     f'poles = [-1, -2, -3, -4]\n')

@@ -10,7 +10,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..bearing import DampingCoefficients
-from ..system import System, nondimensional_scaling
+from ..system import System, nondimensional_scaling, scaling_frequency
 from .base import Context
 
 __all__ = ["Abmat", "abmat"]
@@ -69,12 +69,12 @@ def abmat(ctx: Context) -> Abmat:
     if rotor is None:
         return Abmat(system=system, condition_A=cond)
     sc = system.scaling
-    if sc is None and rotor.reference_frequency is None and not rotor.spring_stiffness > 0:
-        return Abmat(system=system, condition_A=cond)    # no k_s: no default ω to scale by
+    if sc is None and scaling_frequency(rotor.clearance, rotor.mass, rotor.spring_stiffness,
+                                        rotor.reference_frequency) is None:
+        return Abmat(system=system, condition_A=cond)    # no ω to scale by (k_s = 0 …)
     if sc is None:                   # physical states: the non-dimensional A for comparison
-        sc = nondimensional_scaling(rotor, system.A, system.B, system.C)
-        d = sc.state_scale
-        physical, nondim = cond, _condition(d[:, None] * system.A / d[None, :])
+        sc = nondimensional_scaling(rotor, system.A, system.B.shape[1])
+        physical, nondim = cond, _condition(sc.states_of(system.A))
     else:
         physical, nondim = _condition(sc.A), cond
     return Abmat(system=system, condition_A=cond, condition_A_physical=physical,
