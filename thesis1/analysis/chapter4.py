@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 from ..model.errors import ModelError
-from ..stages import Run, run, system_of
+from ..stages import Run, run
 
 __all__ = ["CHAPTER4_MODELS", "FigureError", "Chapter4Runs", "chapter4_runs"]
 
@@ -41,10 +41,12 @@ def _model(models: Sequence[Any], name: str, source: str) -> Any:
 
 
 def _check_rotor(model, source: str) -> None:
-    system = system_of(model)
-    if set(system.directions) != {"x", "y"} or set(system.state_units) != {"m", "m/s"}:
+    if not model.is_rotor:
         raise FigureError("chapter 4's figures need a rotor (states x, x', y, y'), not a "
                           "general system", path=source, model=model.name)
+    if model.rotor.states != "physical":
+        raise FigureError("chapter 4's figures are in the physical states (m, m/s): give "
+                          "this model states = \"physical\"", path=source, model=model.name)
 
 
 def chapter4_runs(models: Sequence[Any], source: str = "the models file") -> Chapter4Runs:

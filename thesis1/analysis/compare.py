@@ -38,7 +38,8 @@ import numpy as np
 
 from ..choices import DESIRED_FORMS
 from ..placement import METHODS, eigenvector_condition, gain_norm
-from ..poles import POLE_FAILURE
+from ..placement.output import output_rank
+from ..poles import POLE_FAILURE, sort_eigenvalues
 from ..stages.run2 import SETTLING_BAND      # the 2 % band of the settling time, RUN2's
 
 __all__ = ["Row", "Comparison", "compare", "settling_time", "state_settling_times", "COLUMNS",
@@ -204,7 +205,6 @@ def _row(method: str, run, desired_form: str = "companion") -> Row:
 def _slowest(poles, p: int) -> tuple[complex, ...] | None:
     """The p slowest poles (smallest |Re|, then |λ|), conjugate pairs whole; None when p
     poles closed under conjugation cannot be chosen so."""
-    from ..poles import sort_eigenvalues
 
     rest = list(sort_eigenvalues(np.asarray(poles, dtype=complex)))
     out: list[complex] = []
@@ -263,7 +263,7 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
             label = method if form == "companion" else f"{method} ({form})"
             poles = None
             if method == "output" and model.C is not None:   # p = rank C of the set (§2.2)
-                p = int(np.linalg.matrix_rank(np.asarray(model.C, dtype=float)))
+                p = output_rank(model.C)
                 poles = _slowest(model.pole_sets[pole_set - 1], p)
                 if poles is None:
                     skipped[label] = (f"output: cannot choose p = rank C = {p} of the poles "

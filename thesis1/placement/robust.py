@@ -71,11 +71,8 @@ def _blas_threads(n: int) -> Iterator[None]:
     if n > SINGLE_THREAD_STATES:
         yield
         return
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:                              # pragma: no cover - a dependency
-        yield
-        return
+    from threadpoolctl import threadpool_limits
+
     with threadpool_limits(limits=1, user_api="blas"):
         yield
 

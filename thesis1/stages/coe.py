@@ -56,12 +56,17 @@ class Coe(PoleCheck):
     #: by :func:`thesis1.canonical.decision_scaling` (:func:`pole_residuals`); empty beyond
     #: :data:`RESIDUAL_LIMIT` states.
     residuals: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    #: The errors are those of A + B K's eigenvalues computed in 34-digit arithmetic (eig in
-    #: double precision over-reported them: its own figure is ``eig_error``).
-    high_precision: bool = False
+    #: eig's own (double-precision) figure, when COE judged by A + B K's eigenvalues computed
+    #: in 34-digit arithmetic instead (:attr:`high_precision`); None otherwise.
     eig_error: float | None = None
     #: The alternatives COE tried when digits were lost: (what to write, its largest error).
     alternatives: tuple[tuple[str, float], ...] = ()
+
+    @property
+    def high_precision(self) -> bool:
+        """The errors are those of A + B K's eigenvalues computed in 34-digit arithmetic (eig
+        in double precision over-reported them: its own figure is ``eig_error``)."""
+        return self.eig_error is not None
 
     @property
     def max_residual(self) -> float:
@@ -87,15 +92,12 @@ class Coe(PoleCheck):
                       f"feedback places only p = {len(self.desired)}) landed at "
                       f"{pole_text(self.other_eigenvalues)}"
                       + (f"; the loop is {s.verdict}" if s is not None else ""))
-        if self.high_precision:
-            how = (f" (A + B K's eigenvalues computed in {HIGH_PRECISION_DIGITS}-digit "
-                   f"arithmetic; eig in double precision reported {self.eig_error:.1e})")
-            return placement_verdict("closed-loop", self.max_pole_error, self.desired,
-                                     self.matched, self.pole_errors, self.unreachable,
-                                     "(A, B) is not controllable there") + how + stay + others
+        how = "" if not self.high_precision else (
+            f" (A + B K's eigenvalues computed in {HIGH_PRECISION_DIGITS}-digit arithmetic; "
+            f"eig in double precision reported {self.eig_error:.1e})")
         return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
                                  self.pole_errors, self.unreachable,
-                                 "(A, B) is not controllable there") + stay + others
+                                 "(A, B) is not controllable there") + how + stay + others
 
 
 def reference_gain(A_closed: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray | None:
@@ -145,8 +147,7 @@ def high_precision_eigenvalues(A: np.ndarray, B: np.ndarray, K: np.ndarray
     of ill-conditioned eigenvalues.  None when mpmath fails to converge."""
     import mpmath
 
-    ctx = mpmath.mp.clone() if hasattr(mpmath.mp, "clone") else mpmath.mp
-    old = ctx.dps
+    ctx = mpmath.mp.clone()          # a context of its own: the global precision is untouched
     ctx.dps = HIGH_PRECISION_DIGITS
     try:
         M = ctx.matrix(np.asarray(A, dtype=float).tolist()) + \
@@ -156,8 +157,6 @@ def high_precision_eigenvalues(A: np.ndarray, B: np.ndarray, K: np.ndarray
         return sort_eigenvalues(np.array([complex(z) for z in ev], dtype=complex))
     except (ZeroDivisionError, ValueError, ArithmeticError):
         return None
-    finally:
-        ctx.dps = old
 
 
 def _alternatives(ctx: Context, high: bool = False) -> tuple[tuple[str, float], ...]:
@@ -201,8 +200,6 @@ def _pair_outside(eig: np.ndarray, desired, unc, requested) -> tuple[np.ndarray,
     desired = list(desired)
     if not len(unc) or requested is None:
         return match_poles(eig, desired)
-    from ..placement import other_eigenvalues
-
     staying, _ = match_poles(eig, unc)
     rest = other_eigenvalues(eig, staying)
     matched = np.zeros(len(desired), dtype=complex)
@@ -272,7 +269,7 @@ def coe(ctx: Context) -> Coe:
     placed_poles = d.poles if d.requested is not None else desired
     residuals = pole_residuals(Acl, placed_poles) if system.n <= RESIDUAL_LIMIT else \
         np.zeros(0)
-    high = False
+    high = False                     # judged by the 34-digit eigenvalues
     eig_error = None
     alternatives: tuple[tuple[str, float], ...] = ()
     if not worst <= POLE_WARNING and system.n <= HIGH_PRECISION_LIMIT and not d.unreachable:
@@ -302,4 +299,4 @@ def coe(ctx: Context) -> Coe:
                unstabilisable=unstab, closed_loop_stability=cl_stability,
                open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None,
                other_eigenvalues=others, residuals=residuals,
-               alternatives=alternatives, high_precision=high, eig_error=eig_error)
+               alternatives=alternatives, eig_error=eig_error)
