@@ -54,7 +54,8 @@ def say(message: str) -> None:
 
 
 def note(message: str) -> None:
-    """A line on stderr as it is (``wrote …``), as quietly failing as :func:`say`."""
+    """A line on stderr (``wrote …``; control characters escaped), as quietly failing as
+    :func:`say`."""
     _to_stderr(message)
 
 

@@ -12,7 +12,7 @@ from ..stages import system_of
 __all__ = ["MAX_SAMPLE_VALUES", "sample_values", "check_output_size", "check_sweep_size"]
 
 #: The largest number of trace values one run may hold (RUN1 steps × n + RUN2 steps × (n + m)
-#: of one model and pole set; ``compare`` counts every method it runs on the model): 5·10⁷
+#: of one model and pole set; ``compare`` and ``sweep`` apply the same cap to a run): 5·10⁷
 #: numbers, 400 MB as float64.  Runs are written as they finish and the outputs are streamed,
 #: so a batch peaks at about twice its largest run's traces (benchmarks/bench_memory.py).
 MAX_SAMPLE_VALUES = 50_000_000

@@ -11,7 +11,7 @@ def add_arguments(p) -> None:
 
 def handle(args) -> int:
     """Print name, kind, n, m, the number of pole sets and the description; exit 0."""
-    from ..present.format import printable
+    from ..printable import printable
     from .common import load
     from .errors import EXIT_OK, emit
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..choices import DESIRED_FORMS
+from ..choices import DESIRED_FORMS, STATES
 
 
 def add_arguments(p) -> None:
@@ -21,7 +21,7 @@ def add_arguments(p) -> None:
                    help="DEIG's desired matrix for every model: THESIS1's one companion matrix "
                         "(eq. 2.71) or one companion block per controllability index "
                         "(far fewer digits lost); default: each model's own")
-    p.add_argument("--states", choices=("physical", "nondimensional"), default=None,
+    p.add_argument("--states", choices=STATES, default=None,
                    help="the states of every rotor: x, x', y, y' in m, m/s, or eq. 3.14's "
                         "x/c, x'/(cω), y/c, y'/(cω) (inputs f/(M c ω²)); default: each "
                         "model's own; general systems keep theirs")
@@ -35,9 +35,8 @@ def _with_method(models, method: str, path: str):
     from ..model import METHODS, ModelError, did_you_mean
 
     if method not in METHODS:
-        folded = [m for m in METHODS if m.casefold() == method.casefold()]
-        hint = f" (did you mean {folded[0]!r}?)" if folded else did_you_mean(method, METHODS)
-        raise ModelError(f"expected one of {', '.join(METHODS)}, got {method!r}{hint}",
+        raise ModelError(f"expected one of {', '.join(METHODS)}, got {method!r}"
+                         f"{did_you_mean(method, METHODS)}",
                          field="--method")
     for m in models:                     # the model check's words, said of --method
         for poles in m.pole_sets:
@@ -52,14 +51,13 @@ def _with_states(models, states: str, path: str):
     """Every rotor in ``states`` (a general system has no physical scale: kept, with a note),
     or a `ModelError` naming --states (a rotor without k_s needs its reference_frequency)."""
     from ..model import ModelError
-    from ..printable import printable
     from .errors import note
 
     out = []
     for m in models:
         if not m.is_rotor:
             if states == "nondimensional":
-                note(f"--states: model {printable(repr(m.name))} is not a rotor; it keeps its "
+                note(f"--states: model {m.name!r} is not a rotor; it keeps its "
                      f"own states")
             out.append(m)
             continue

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from .errors import ModelError, did_you_mean
+from .errors import ModelError, describe, did_you_mean, shorten
 from .schema import MAGNITUDE_LIMIT
 
 __all__ = ["FreqGrid", "UnbalanceSettings", "freq_settings", "MAX_POINTS", "GRID_KEYS",
@@ -51,40 +51,28 @@ class UnbalanceSettings:
         return None if self.speeds is None else self.speeds.as_dict()
 
 
-def _describe(value: Any) -> str:
-    if isinstance(value, str):
-        return f"the string {value!r}"
-    if isinstance(value, bool):
-        return f"{str(value).lower()} (a boolean)"
-    if isinstance(value, Mapping):
-        return "a table"
-    if isinstance(value, (list, tuple)):
-        return "a list"
-    return repr(value)
-
-
 def _positive(model: str, key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ModelError(f"expected a number, got {_describe(value)}", model=model, field=key)
+        raise ModelError(f"expected a number, got {describe(value)}", model=model, field=key)
     try:
         v = float(value)
     except OverflowError:
         v = math.inf
     if not (math.isfinite(v) and abs(v) <= MAGNITUDE_LIMIT):
-        raise ModelError(f"must be finite and at most {MAGNITUDE_LIMIT:g}, got {value!r}",
+        raise ModelError(f"must be finite and at most {MAGNITUDE_LIMIT:g}, got {describe(value)}",
                          model=model, field=key)
     if not v > 0:
-        raise ModelError(f"must be positive, got {value!r}", model=model, field=key)
+        raise ModelError(f"must be positive, got {describe(value)}", model=model, field=key)
     return v
 
 
 def _table(model: str, key: str, value: Any, allowed: tuple[str, ...]) -> Mapping[str, Any]:
     if not isinstance(value, Mapping):
-        raise ModelError(f"expected a table, got {_describe(value)}", model=model, field=key)
+        raise ModelError(f"expected a table, got {describe(value)}", model=model, field=key)
     for k in value:
         if k not in allowed:
-            raise ModelError(f"unknown key{did_you_mean(k, allowed)}", model=model,
-                             field=f"{key}.{k}")
+            raise ModelError(f"unknown key{did_you_mean(shorten(k), allowed)}",
+                             model=model, field=f"{key}.{shorten(k)}")
     return value
 
 
@@ -102,7 +90,7 @@ def _grid(model: str, key: str, value: Any) -> FreqGrid:
     p = t["points"]
     if isinstance(p, bool) or not isinstance(p, int) or not 2 <= p <= MAX_POINTS:
         raise ModelError(f"expected a whole number from 2 to {MAX_POINTS}, got "
-                         f"{_describe(p)}", model=model, field=f"{key}.points")
+                         f"{describe(p)}", model=model, field=f"{key}.points")
     return FreqGrid(start, stop, p)
 
 

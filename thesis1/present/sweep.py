@@ -96,10 +96,6 @@ def sweep_json(result) -> dict[str, Any]:
 
 # -- the nominal K against drift (analysis.sweep.ClosedLoopSweep) -----------------------------
 
-def _number(v) -> str:
-    return "—" if v is None else f"{v:.6g}"
-
-
 def closed_loop_lines(result) -> list[str]:
     """What the closed-loop sweep found, in sentences: K, the stable range, its ends."""
     ol = result.open_loop
