@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from .results import Kind, Role, Section
-from ..stages.freq import Freq, magnitude, phase_deg
+from ..stages.freq import Freq, phase_deg
 from .format import fortran_e, printable
 from .results import sections, summary, to_json
 
@@ -57,12 +57,6 @@ def polynomial_text(coefficients: np.ndarray, var: str = "s") -> str:
         return "0"
     text = " ".join(terms)
     return text[2:] if text.startswith("+ ") else "−" + text[1:]
-
-
-def _unit_ratio(out_unit: str, in_unit: str) -> str:
-    if out_unit and in_unit:
-        return f"{out_unit}/{in_unit}"
-    return out_unit or (f"1/{in_unit}" if in_unit else "")
 
 
 def shown_channels(result: Freq) -> list[tuple[int, int]]:
@@ -208,7 +202,7 @@ def freq_summary(result: Freq) -> str:
 
 
 def _bode(G: np.ndarray) -> dict[str, Any]:
-    return {"magnitude": magnitude(G), "phase": phase_deg(G)}
+    return {"magnitude": np.abs(G), "phase": phase_deg(G)}
 
 
 @to_json.register

@@ -27,7 +27,7 @@ from .base import Context, StageError
 from .gain import Gain
 
 __all__ = ["Freq", "Channel", "Peak", "CrossTerms", "Unbalance", "freq", "frequency_response",
-           "default_grid", "channel_name", "transfer_numerators", "magnitude", "phase_deg", "orbit_peak",
+           "default_grid", "channel_name", "transfer_numerators", "phase_deg", "orbit_peak",
            "unbalance_response", "COND_WARNING", "POINTS_PER_DECADE", "MIN_POINTS",
            "MAX_DEFAULT_POINTS"]
 
@@ -156,11 +156,6 @@ class Freq:
 
 
 # -- the numerics ----------------------------------------------------------------------------
-
-def magnitude(G: np.ndarray) -> np.ndarray:
-    """|G| (the same shape)."""
-    return np.abs(G)
-
 
 def phase_deg(G: np.ndarray) -> np.ndarray:
     """The phase of G in degrees, unwrapped along the last axis (ω), starting in (−180, 180]."""
@@ -355,13 +350,18 @@ def _modal_form(A: np.ndarray, B: np.ndarray, C: np.ndarray | None
         return None
 
 
-def _evaluator(A: np.ndarray, B: np.ndarray, C: np.ndarray | None
+#: "not computed yet" for :func:`_evaluator`'s ``modal`` (None means "not usable").
+_MODAL_UNSET = object()
+
+
+def _evaluator(A: np.ndarray, B: np.ndarray, C: np.ndarray | None, modal: Any = _MODAL_UNSET
                ) -> Callable[[np.ndarray], np.ndarray]:
     """ω (any shape) → G(jω) (p, m, *shape), for searching maxima: from the eigenvectors once,
     G = (C V) diag(1/(jω − λ)) (V⁻¹ B), when V is well conditioned (no solve a point);
     otherwise :func:`frequency_response`.  The values reported are always recomputed by
     :func:`frequency_response` at the frequencies found."""
-    modal = _modal_form(A, B, C)
+    if modal is _MODAL_UNSET:
+        modal = _modal_form(A, B, C)
     if modal is None:
         def solved(w: np.ndarray) -> np.ndarray:
             w = np.asarray(w, dtype=float)
@@ -383,7 +383,8 @@ def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
            eigenvalues: np.ndarray) -> list[tuple[int, int, float, float]]:
     """(i, j, ω, |G_ij|) of every resonance of C (sI − A)⁻¹ B within the grid's range."""
     dense = _dense_candidates(grid, eigenvalues)
-    evaluate = _evaluator(A, B, C)
+    modal = _modal_form(A, B, C)                     # once: the search and the zoom share it
+    evaluate = _evaluator(A, B, C, modal)
     mag = np.abs(evaluate(dense))
     row_max = np.nanmax(mag, axis=(1, 2)) if mag.size else np.zeros(0)
     found = []
@@ -401,7 +402,6 @@ def _peaks(A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
     b = np.array([hi for _, _, _, hi, _ in found])
     centre = np.array([c for _, _, _, _, c in found])
 
-    modal = _modal_form(A, B, C)
     rows = np.arange(len(idx))[:, None]
     if modal is not None:                 # one channel a bracket: Σ_k r_k / (jω − λ_k)
         lam, left, right = modal
@@ -680,10 +680,11 @@ def _freq(ctx: Context) -> Freq:
         po = [_refined_max(amp("open", d), speeds, eig_open)[0] for d in (0, 1)]
         pc = [_refined_max(amp("closed", d), speeds, eig_closed)[0] for d in (0, 1)]
         fw = _refined_max(force_at, speeds, np.concatenate([eig_open, eig_closed]))[0]
-        po = [(w, float(exact(w)[0][d])) for d, w in enumerate(po)]
+        at_open = [exact(w) for w in po]                 # at the open loop's peaks
+        at_peak = tuple(float(at_open[d][1][d]) for d in (0, 1))
+        po = [(w, float(at_open[d][0][d])) for d, w in enumerate(po)]
         pc = [(w, float(exact(w)[1][d])) for d, w in enumerate(pc)]
         fpk = exact(fw)[2]
-        at_peak = tuple(float(exact(po[d][0])[1][d]) for d in (0, 1))
         unb = Unbalance(mass_eccentricity=me, speed=speeds, amplitude_open=amp_o,
                         amplitude_closed=amp_c, force=force,
                         peak_open=(po[0][1], po[1][1]), peak_open_speed=(po[0][0], po[1][0]),
