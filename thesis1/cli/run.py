@@ -133,16 +133,17 @@ def handle(args) -> int:
                 r = run(item.model, item.pole_set)
                 ok = ok and r.ok
                 stem = None if stems is None else stems[k]
+                text = None if stream is not None else run_text(r, plots)
                 if writer is not None:              # the files first: a failure there
                     try:                            # leaves stdout without this run
-                        writer.add(r, stem)
+                        writer.add(r, stem, listing=text if plots is False else None)
                     except OutputError as e:
                         raise failed(e) from None
                 if stream is not None:
                     stream.add(r, stem)
                 else:
-                    emit(("\n" if k else "") + run_text(r, plots))
-                del r, item
+                    emit(("\n" if k else "") + text)
+                del r, item, text
                 plan[k] = None                      # the run and its model are let go
                 bar.advance(1)
         if stream is not None:

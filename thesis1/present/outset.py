@@ -300,15 +300,18 @@ class SetWriter:
         with self._open(name) as f:
             write(f)
 
-    def add(self, run: Any, stem: str) -> None:
-        """Write one run: its listing into the report, its JSON, its traces and plots."""
+    def add(self, run: Any, stem: str, listing: str | None = None) -> None:
+        """Write one run: its listing into the report, its JSON, its traces and plots.
+        ``listing``: the run's ``run_text(run, plots=False)`` when the caller has it already
+        (``thesis1 run --no-plots`` printed the same text)."""
         from .text import run_text
         from .trace_csv import write_trace_csv
 
         assert self._report is not None and self._json is not None
         with self._failing():
-            self._report.write((("\n" if self._count else "")
-                                + run_text(run, plots=False)).encode("utf-8"))
+            if listing is None:
+                listing = run_text(run, plots=False)
+            self._report.write((("\n" if self._count else "") + listing).encode("utf-8"))
             self._json.add(run, stem)
             self._count += 1
             self._table.append(stem_table([run], [stem])[0])
