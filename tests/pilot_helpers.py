@@ -32,3 +32,36 @@ def copy_models(tmp_path, name="m.toml"):
     src = tmp_path / name
     shutil.copy(MODELS_TOML, src)
     return src
+
+
+async def until(pilot, condition, seconds: float = 60.0, what: str = "the condition") -> None:
+    """Let the app run (``pilot.pause()``, no fixed sleep) until ``condition()`` holds; a test
+    failure, not a hang, when it does not within ``seconds``."""
+    import time
+
+    import pytest
+
+    deadline = time.monotonic() + seconds
+    while not condition():
+        if time.monotonic() > deadline:
+            pytest.fail(f"{what} did not happen within {seconds:g} s")
+        await pilot.pause()
+
+
+async def edit_row(pilot, app, field: str, text: str) -> None:
+    """Edit the menu row of ``field`` to ``text`` as a user would (the palette's "edit: …",
+    the keys, enter) and wait for the run it starts."""
+    from textual.widgets import Input
+
+    app.screen.edit_field(field)
+    await pilot.pause()
+    assert app.screen.focused is app.screen.query_one("#edit-input", Input)
+    await pilot.press(*text, "enter")
+    await settle(app, pilot)
+
+
+def model_table(text: str, name: str) -> str:
+    """The ``[[model]]`` table of ``name`` in a models file's text (up to the next one)."""
+    start = text.index(f'name = "{name}"')
+    end = text.find("[[model]]", start)
+    return text[start: end if end >= 0 else len(text)]

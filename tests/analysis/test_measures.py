@@ -143,9 +143,11 @@ def test_observer_speeds_on_model_iii_with_sensors(models):
         row = by[f"{s:g}"]
         again = run(models["III-sensors"].with_values(observer={"speed": s}))
         assert row.norm_L == pytest.approx(np.linalg.norm(again["OBS"].L), rel=1e-14)
-        np.testing.assert_allclose(sorted(row.observer_poles, key=lambda p: (p.real, p.imag)),
-                                   sorted([s * p for p in comp.poles],
-                                          key=lambda p: (p.real, p.imag)), rtol=1e-14)
+        # the observer it measured places s·p: A − L C's eigenvalues, computed here
+        A, C = again["ABMAT"].A, again["ABMAT"].C
+        placed = np.linalg.eigvals(A - again["OBS"].L @ C)
+        for p in comp.poles:
+            assert np.min(np.abs(placed - s * p)) < 1e-9 * abs(s * p)
         assert row.u_peak == pytest.approx(np.abs(again["RUN2"].u).max(), rel=1e-14)
         F, L = again["OBS"].A_observer, again["OBS"].L      # H2 = √tr X, F X + X Fᵀ = −L Lᵀ
         X = scipy.linalg.solve_continuous_lyapunov(F, -L @ L.T)

@@ -22,7 +22,7 @@ from thesis1.model import bundled_models_path, load_models
 from thesis1.stages import run, stage_names
 
 from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
-from pilot_helpers import aio, copy_models as _copy, settle as _settle
+from pilot_helpers import aio, copy_models as _copy, settle as _settle, until
 
 pytest.importorskip("textual")
 
@@ -262,8 +262,8 @@ async def test_menu_labels_keep_whole_words_and_units_at_80_and_120():
             assert view.outer_size.width == size[0] - app.screen.query_one("#left").outer_size.width
             for i, row in enumerate(menu.rows):
                 prompt = menu.get_option_at_index(menu._option_of_row(i)).prompt.plain
-                assert any(f" {label} " in prompt or prompt.startswith(f" {label} ")
-                           or f" {label}" in prompt for label in row.labels), (size, prompt)
+                assert any(f" {label} " in prompt or prompt.endswith(f" {label}")
+                           for label in row.labels), (size, prompt)
                 if row.shown_unit and not row.beyond_inter:
                     assert prompt.rstrip().endswith(row.shown_unit), (size, prompt)
                 if not row.beyond_inter:                    # nothing cut: words and numbers
@@ -355,8 +355,10 @@ async def test_eigen_shows_the_modes_and_coe_its_verdict():
         await pilot.press("n")
         await pilot.pause()
         text = _text(app)
-        # Table 4.1.3, Model III: -0.109 ± 141.421j and -0.597 ± 141.420j
-        assert "-0.109197" in text and "141.421314" in text and "-0.597894" in text
+        # Table 4.1.3, Model III: -0.109 ± 141.421j and -0.597 ± 141.420j; to the six
+        # decimals shown, the eigenvalues of A computed here from the bearing formulas
+        for z in np.linalg.eigvals(hand_A(0.0009)):
+            assert f"{z.real:.6f}" in text and f"{abs(z.imag):.6f}" in text
         app.screen.goto_stage("COE")
         await pilot.pause()
         verdict = app.screen.query_one(".verdict", Static)
@@ -755,8 +757,8 @@ async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
         assert wrote[0].message.endswith("(×3)")
         app.notice("a refusal of some length, as a save that failed would give it",
                    severity="error")
-        while not all(t.region.width for t in app.screen.query("Toast")):
-            await pilot.pause()                          # until every toast is laid out
+        await until(pilot, lambda: all(t.region.width for t in app.screen.query("Toast")),
+                    what="the toasts' layout")
         left = app.screen.query_one("#left").region
         toasts = list(app.screen.query("Toast"))
         assert toasts

@@ -13,7 +13,7 @@ import pytest
 from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
-from pilot_helpers import aio, settle as _settle
+from pilot_helpers import aio, edit_row as _edit_row, model_table as _table, settle as _settle
 
 pytest.importorskip("textual")
 
@@ -21,21 +21,6 @@ from textual.widgets import Input, Static  # noqa: E402
 
 from thesis1.app.main import Thesis1App  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
-
-
-async def _edit_row(pilot, app, field: str, text: str) -> None:
-    app.screen.edit_field(field)                # as the palette's "edit: …" does
-    await pilot.pause()
-    inp = app.screen.query_one("#edit-input", Input)
-    assert app.screen.focused is inp
-    await pilot.press(*text, "enter")
-    await _settle(app, pilot)
-
-
-def _table(text: str, name: str) -> str:
-    start = text.index(f'name = "{name}"')
-    end = text.find("[[model]]", start)
-    return text[start: end if end >= 0 else len(text)]
 
 
 async def _save(pilot) -> None:

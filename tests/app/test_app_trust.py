@@ -13,11 +13,10 @@ import pytest
 from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
-from pilot_helpers import aio, copy_models as _copy, settle as _settle
+from pilot_helpers import (aio, copy_models as _copy, edit_row as _edit_row,
+                           model_table as _table, settle as _settle, until)
 
 pytest.importorskip("textual")
-
-from textual.widgets import Input  # noqa: E402
 
 from thesis1.app.conflict_dialog import ConflictDialog  # noqa: E402
 from thesis1.app.main import Thesis1App  # noqa: E402
@@ -45,12 +44,6 @@ async def _save(pilot, app) -> None:
 
 def _notices(app) -> list[str]:
     return [n.message for n in app._notifications]
-
-
-def _table(text: str, name: str) -> str:
-    start = text.index(f'name = "{name}"')
-    end = text.find("[[model]]", start)
-    return text[start: end if end >= 0 else len(text)]
 
 
 # -- saving keeps everyone's work ----------------------------------------------------------
@@ -222,8 +215,7 @@ def _big_robust(tmp_path, n=60, m=3):
 
 async def _running_job(app, pilot):
     """Wait (on the app's own events, no fixed sleep) until the engine's process runs."""
-    while app.screen.job is None:
-        await pilot.pause()
+    await until(pilot, lambda: app.screen.job is not None, what="the engine's process")
     return app.screen.job
 
 
@@ -235,8 +227,7 @@ async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key)
     async with app.run_test(size=(80, 24)) as pilot:
         job = await _running_job(app, pilot)
         bar = app.screen.query_one(StageBar)
-        while not bar.progress:                               # over a second: it counts
-            await pilot.pause()
+        await until(pilot, lambda: bar.progress, what="the progress")   # over 1 s: it counts
         assert bar.progress.endswith(" s") and "computing…" in str(bar.render())
         assert job.process.is_alive() and app.screen.busy     # still computing
         await pilot.press(key)
@@ -254,8 +245,7 @@ async def test_quitting_during_a_long_comparison_ends_its_process(tmp_path):
     async with app.run_test(size=(80, 24)) as pilot:
         engine = await _running_job(app, pilot)
         await pilot.press("c")
-        while app.screen.job is engine:
-            await pilot.pause()
+        await until(pilot, lambda: app.screen.job is not engine, what="the comparison's process")
         job = app.screen.job
         assert job.process.is_alive()
         await pilot.press("q")
@@ -271,8 +261,7 @@ async def test_a_new_edit_replaces_a_running_tits_yang(tmp_path):
     async with app.run_test(size=(80, 24)) as pilot:
         first = await _running_job(app, pilot)
         app.screen.set_value("method", "luenberger")          # a new edit: another run
-        while first.process.is_alive():
-            await pilot.pause()
+        await until(pilot, lambda: not first.process.is_alive(), what="the first run's end")
         assert first.process.exitcode < 0                     # ended, not finished
         await app.workers.wait_for_complete()
         await pilot.pause()
@@ -299,14 +288,6 @@ async def test_help_lists_thesis1s_keys_not_textuals_internals(tmp_path):
 
 
 # -- everything a models file can set is editable -----------------------------------------
-
-async def _edit_row(pilot, app, field: str, text: str) -> None:
-    app.screen.edit_field(field)                # as the palette's "edit: …" does
-    await pilot.pause()
-    inp = app.screen.query_one("#edit-input", Input)
-    assert app.screen.focused is inp
-    await pilot.press(*text, "enter")
-    await _settle(app, pilot)
 
 
 @aio

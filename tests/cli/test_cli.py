@@ -353,7 +353,9 @@ def test_reader_that_goes_away_is_not_a_failure():
     proc.stdout.close()
     err = proc.stderr.read()
     assert proc.wait(timeout=120) == 0
-    assert first.startswith(b"=") or first.strip()
+    whole = subprocess.run([str(THESIS1), "run", str(MODELS_TOML)], capture_output=True,
+                           timeout=120).stdout
+    assert first == whole.splitlines(keepends=True)[0]          # the report's own first line
     assert err == b""
 
 

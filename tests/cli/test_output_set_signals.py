@@ -151,5 +151,6 @@ def test_a_signal_at_any_moment_leaves_one_whole_set(setup, sig):
     # a later write removes what the interrupted ones left, and ends whole
     source = a if EXPECTED[whole_set(out)] == "b" else b
     assert _write(source, out).wait(timeout=120) == 0
-    assert whole_set(out) != EXPECTED and EXPECTED[whole_set(out)] == source.stem
+    models = whole_set(out)
+    assert models in EXPECTED and EXPECTED[models] == source.stem
     assert len(os.listdir(out / ".thesis1-sets")) <= 2     # the current set and the one before

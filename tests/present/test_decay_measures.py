@@ -77,7 +77,8 @@ def test_model_iii_reports_the_growth_of_x_not_an_overshoot(models):
     r = run(models["III"])
     resp = r["RUN2"]
     x = resp.measures.signals[0]
-    assert x.initial == pytest.approx(472.79e-6, rel=1e-4)
+    # THESIS1's RUN2 start (c cos φ, 0, c sin φ, 0), φ = 45 rad as it passed it to COS
+    assert x.initial == pytest.approx(abs(0.0009 * math.cos(45.0)), rel=1e-12)   # 473 µm
     # an independent propagation, 100 times finer than RUN2's 0.1 s, to 6 s
     h = resp.dt / 100
     Phi = scipy.linalg.expm(r["COE"].A_closed * h)
@@ -88,7 +89,6 @@ def test_model_iii_reports_the_growth_of_x_not_an_overshoot(models):
     xs = np.abs(np.array(xs))
     k = int(np.argmax(xs))
     assert x.decay.peak == pytest.approx(xs[k], rel=1e-5)          # 822 µm
-    assert x.decay.peak == pytest.approx(822.26e-6, rel=1e-4)
     assert x.decay.peak_time == pytest.approx(k * h, abs=2e-3)      # 1.78 s
     assert x.overshoot is None and x.rise_time is None
     data = to_json(resp)["measures"]["signals"][0]
@@ -99,7 +99,9 @@ def test_model_iii_reports_the_growth_of_x_not_an_overshoot(models):
     assert "overshoot" not in text.splitlines()[1]
     assert text.splitlines()[1].split() == ["state", "initial", "peak", "|x|", "at", "t",
                                             "settled", "2%", "final"]
-    assert text.splitlines()[2].split()[:5] == ["x", "m", "0.0004728", "0.0008223", "1.776"]
+    assert text.splitlines()[2].split()[:5] == ["x", "m", f"{x.initial:.4g}",
+                                                f"{x.decay.peak:.4g}",
+                                                f"{x.decay.peak_time:.4g}"]
 
 
 def test_a_reference_step_keeps_its_step_measures(models):

@@ -180,13 +180,14 @@ def test_the_app_shows_freq_with_its_figures():
     from thesis1.app.stage_view import StageView
     from thesis1.model import load_models
 
+    from pilot_helpers import until
     from thesis_data import MODELS_TOML
 
     async def main():
         app = Thesis1App(str(MODELS_TOML), load_models(MODELS_TOML), model_name="III")
         async with app.run_test(size=(120, 40)) as pilot:
-            while app.screen.query(StageView).first().run is None:
-                await pilot.pause()                     # until the first run is shown
+            await until(pilot, lambda: app.screen.query(StageView).first().run is not None,
+                        what="the first run")
             await pilot.press("left")                   # ← from ABMAT: the last stage
             await app.workers.wait_for_complete()
             await pilot.pause()
