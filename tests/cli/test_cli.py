@@ -197,6 +197,27 @@ def test_help_imports_nothing_numeric():
     assert not {"numpy", "scipy", "textual", "plotext", "rich"} & mods
 
 
+def test_each_batch_path_imports_only_what_it_uses():
+    """--no-plots draws nothing (no plotext, no rich); JSON writes no listing; without --out
+    nothing of the files' set (tempfile, csv, the set writer) is loaded."""
+    def after(*args: str) -> set[str]:
+        return _modules_after("from thesis1 import cli\nimport contextlib, io\n"
+                              "with contextlib.redirect_stdout(io.StringIO()):\n"
+                              f"    cli.main(['run', {str(MODELS_TOML)!r}, *{args!r}])")
+
+    sets = {"thesis1.present.files", "thesis1.present.outset", "tempfile", "csv"}
+    plain = after("--no-plots")
+    assert "thesis1.present.text" in plain and "threadpoolctl" in plain
+    assert not {"plotext", "rich", "textual", "tomlkit", "thesis1.present.json"} & plain
+    assert not sets & plain
+    doc = after("--format", "json")
+    assert "thesis1.present.json" in doc
+    assert not {"plotext", "rich", "thesis1.present.text", "tomlkit"} & doc
+    assert not sets & doc
+    drawn = after()
+    assert "plotext" in drawn and not {"rich", "textual", "tomlkit"} & drawn
+
+
 def test_batch_mode_never_imports_textual():
     mods = _modules_after("from thesis1 import cli\nimport contextlib, io\n"
                           "with contextlib.redirect_stdout(io.StringIO()):\n"

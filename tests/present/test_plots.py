@@ -10,6 +10,8 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pilot_helpers import aio
 from thesis1 import run
@@ -196,6 +198,39 @@ def test_html_keeps_colours_and_escapes(models):
     assert plots.ansi_to_html("\x1b[38;5;208mab\x1b[0m") == f"{span('#ff8700')}ab</span>"
     assert plots.ansi_to_html("\x1b[38;2;1;2;3m&\x1b[39m") == f"{span('#010203')}&amp;</span>"
     assert plots.uncolorize("\x1b[38;5;1m⠤⠤\x1b[0m x\x1b[0m") == "⠤⠤ x"
+
+
+
+_ANSI_PIECES = ["\x1b", "[", "]", "(", "m", "0", "1", ";", "38", "5", "\\", "\r", "\n", "\x07",
+                "\x08", "\x0b", "\x0c", "a", " ", "?", "@", "Z", "_", "~", "K", "é", "⠤",
+                "\x1b[0m", "\x1b[38;5;1m", "\x1b[1;4m", "\x1b]8;;http://x\x1b\\", "\x1b[2K"]
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.lists(st.sampled_from(_ANSI_PIECES), max_size=24).map("".join))
+def test_uncolorize_is_the_plain_text_rich_reads(text):
+    """The regular expression takes out exactly what rich's Text.from_ansi does (escape codes,
+    each line's text before its last carriage return, bell, backspace, VT, FF)."""
+    from rich.text import Text
+
+    if "\x1b" in text:
+        assert plots.uncolorize(text) == Text.from_ansi(text).plain
+    else:
+        assert plots.uncolorize(text) == text
+
+
+def test_uncolorize_of_the_listings_figures_is_riches_plain_text(models):
+    """Byte for byte on what plotext draws: RUN2's three panels, the s-plane, FREQ's Bode."""
+    from rich.text import Text
+
+    from thesis1.present.bode import bode_text
+
+    r = run(models["III"])
+    figures = [plots.response_ansi(r["RUN2"], width=100, height=40),
+               bode_text(r["FREQ"], width=100, mono=False)]
+    for text in figures:
+        assert text.count("\x1b[") > 100
+        assert plots.uncolorize(text) == Text.from_ansi(text).plain
 
 
 # -- item 2: the s-plane -----------------------------------------------------------------------

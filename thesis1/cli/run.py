@@ -69,6 +69,27 @@ def _with_states(models, states: str, path: str):
     return out
 
 
+def _blas_limit():
+    """``one_blas_thread(model)``: a context holding OpenBLAS to one thread while the engine
+    runs a model of at most ``SINGLE_THREAD_STATES`` states (threadpoolctl, as robust does).
+    The engine's matrices are small: on a shared 2-core machine a second BLAS thread only
+    waits for the core the other process holds (a 100-state run took 3× as long)."""
+    import contextlib
+
+    from threadpoolctl import ThreadpoolController
+
+    from ..placement.robust import SINGLE_THREAD_STATES
+
+    controller = ThreadpoolController()        # the loaded libraries, found once
+
+    def one_blas_thread(model):
+        if model.n > SINGLE_THREAD_STATES:
+            return contextlib.nullcontext()
+        return controller.limit(limits=1, user_api="blas")
+
+    return one_blas_thread
+
+
 class _Planned:
     """One run to come: its model and pole set (what the file stems depend on)."""
 
@@ -100,9 +121,16 @@ def handle(args) -> int:
     if args.out is not None:
         check_out_dir(args.out)
 
-    from ..present.files import OutputError, SetWriter, run_stems
-    from ..present.json import JsonStream
-    from ..present.text import run_text
+    # Only what this run's path uses is imported: the --out set's machinery (shutil, hashlib,
+    # tempfile, csv) with --out, the listing for text, the JSON writer for json.
+    if args.out is not None:
+        from ..present.files import OutputError, SetWriter, run_stems
+    else:
+        OutputError = ()                      # an except clause that catches nothing
+    if args.format == "json":
+        from ..present.json import JsonStream
+    else:
+        from ..present.text import run_text
     from ..stages import run
     from .progress import progress
 
@@ -110,6 +138,8 @@ def handle(args) -> int:
     del models
     stems = run_stems(plan) if args.out is not None else None
     plots = False if args.no_plots else None
+
+    one_blas_thread = _blas_limit()
 
     def failed(e: OSError) -> ResourceError:
         return ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}")
@@ -130,7 +160,8 @@ def handle(args) -> int:
         with progress(len(plan), "run", enabled=not stdout_is_terminal()) as bar:
             for k in range(len(plan)):
                 item = plan[k]
-                r = run(item.model, item.pole_set)
+                with one_blas_thread(item.model):
+                    r = run(item.model, item.pole_set)
                 ok = ok and r.ok
                 stem = None if stems is None else stems[k]
                 text = None if stream is not None else run_text(r, plots)

@@ -1,0 +1,174 @@
+"""Benchmark (issue 27, the batch rows): ``thesis1 run`` against its import floor, and the text
+listing against the JSON document — whole processes, interleaved, as ratios.
+
+    python benchmarks/bench_batch_floor.py [--repeat 9]
+
+Interleaved rounds (A B C D, A B C D, …: the commands share the machine's noise; the first round
+warms the caches and is not counted) of
+
+* floor — ``python -c "import numpy, orjson, tomllib"``: what any batch run must import;
+* json  — ``thesis1 run data/models.toml --format json`` (the 12 bundled runs, one document);
+* text  — ``thesis1 run data/models.toml`` (the default: the listing with its plotext figures);
+* text --no-plots — for scale: the listing without its figures.
+
+It prints the medians and the two ratios of the issue's Proof table — json / floor (aim ≤ 1.6×)
+and text / json (aim ≤ 1.5×) — with the spread of the per-round ratios (each round's ratio of
+the same round's runs, so a burst of load on the shared machine moves both sides of it), then
+where the text run's time goes in one process (the engine, the listing without figures, the
+figures by kind).
+
+The children run with bytecode caching on (``PYTHONDONTWRITEBYTECODE`` removed from their
+environment): an installed thesis1 has its ``.pyc`` files, and a run that compiles every module
+of the package measures the compiler, not thesis1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _common import MIN_REPEAT, MODELS, ROOT, fmt_s, machine, thesis1_command  # noqa: E402
+
+AIM_JSON_FLOOR = 1.6
+AIM_TEXT_JSON = 1.5
+
+
+def commands() -> dict[str, list[str]]:
+    thesis1 = thesis1_command()
+    return {
+        "floor": [sys.executable, "-c", "import numpy, orjson, tomllib"],
+        "json": thesis1 + ["run", str(MODELS), "--format", "json"],
+        "text": thesis1 + ["run", str(MODELS)],
+        "text --no-plots": thesis1 + ["run", str(MODELS), "--no-plots"],
+    }
+
+
+def child_env() -> dict[str, str]:
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
+
+
+def measure(repeat: int = 9) -> dict:
+    """Whole-process wall times, interleaved; the per-round ratios."""
+    cmds = commands()
+    env = child_env()
+    times: dict[str, list[float]] = {k: [] for k in cmds}
+    for i in range(max(repeat, MIN_REPEAT) + 1):       # round 0 warms the caches (and the .pyc)
+        for name, cmd in cmds.items():
+            with open(os.devnull, "wb") as sink:
+                t0 = time.perf_counter()
+                proc = subprocess.run(cmd, stdout=sink, stderr=subprocess.PIPE, cwd=ROOT,
+                                      env=env)
+                t = time.perf_counter() - t0
+            if proc.returncode not in (0, 1):
+                raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): "
+                                   f"{proc.stderr.decode(errors='replace')[-500:]}")
+            if i:
+                times[name].append(t)
+    rounds = range(len(times["floor"]))
+    per_round = {
+        "json / floor": [times["json"][k] / times["floor"][k] for k in rounds],
+        "text / json": [times["text"][k] / times["json"][k] for k in rounds],
+    }
+    med = {k: statistics.median(v) for k, v in times.items()}
+    return {"median": med, "times": times, "per_round": per_round,
+            "ratio": {k: statistics.median(v) for k, v in per_round.items()},
+            "repeat": len(times["floor"])}
+
+
+def breakdown() -> dict[str, float]:
+    """One process: seconds of the engine, the listing without figures, and each kind of
+    figure, for the 12 bundled runs (after one untimed pass, so imports are not counted)."""
+    from thesis1 import load_models, run
+    from thesis1.present.bode import bode_text
+    from thesis1.present.json import dumps, json_document
+    from thesis1.present.plots import response_figure, splane_figure
+    from thesis1.present.results import Kind, sections
+    from thesis1.present.text import run_text
+
+    models = load_models(MODELS)
+
+    def engine():
+        return [run(m, k + 1) for m in models for k in range(len(m.pole_sets))]
+
+    runs = engine()
+    planes = [s for r in runs for st in ("EIGEN", "COE") if st in r
+              for s in sections(r[st]) if s.kind == Kind.SPLANE]
+    parts = {
+        "engine (12 runs)": engine,
+        "JSON document": lambda: dumps(json_document(runs)),
+        "listing without figures": lambda: [run_text(r, plots=False) for r in runs],
+        "RUN1/RUN2 figures": lambda: [response_figure(r[s], width=100, height=28)
+                                      for r in runs for s in ("RUN1", "RUN2") if s in r],
+        "FREQ figures": lambda: [bode_text(r["FREQ"], width=100) for r in runs if "FREQ" in r],
+        "s-planes": lambda: [splane_figure(p.value, width=100, height=20) for p in planes],
+        "listing with figures": lambda: [run_text(r) for r in runs],
+    }
+    out = {}
+    for name, fn in parts.items():
+        fn()
+        best = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            fn()
+            best.append(time.perf_counter() - t0)
+        out[name] = min(best)
+    return out
+
+
+def table(result: dict) -> str:
+    m, r = result["median"], result["ratio"]
+    spread = {k: (min(v), max(v)) for k, v in result["per_round"].items()}
+
+    def mark(ok: bool) -> str:
+        return "✓" if ok else "✗"
+
+    rows = [
+        "| whole process | median | ratio (median of rounds; min–max) | aim |",
+        "|---|---:|---:|---|",
+        f"| `python -c \"import numpy, orjson, tomllib\"` | {fmt_s(m['floor'])} | 1 | |",
+        f"| `thesis1 run data/models.toml --format json` | {fmt_s(m['json'])} | "
+        f"**{r['json / floor']:.2f}×** floor ({spread['json / floor'][0]:.2f}–"
+        f"{spread['json / floor'][1]:.2f}) | ≤ {AIM_JSON_FLOOR}× "
+        f"{mark(r['json / floor'] <= AIM_JSON_FLOOR)} |",
+        f"| `thesis1 run data/models.toml` (text, figures) | {fmt_s(m['text'])} | "
+        f"**{r['text / json']:.2f}×** json ({spread['text / json'][0]:.2f}–"
+        f"{spread['text / json'][1]:.2f}) | ≤ {AIM_TEXT_JSON}× "
+        f"{mark(r['text / json'] <= AIM_TEXT_JSON)} |",
+        f"| for scale: `thesis1 run data/models.toml --no-plots` | "
+        f"{fmt_s(m['text --no-plots'])} | {m['text --no-plots'] / m['json']:.2f}× json | |",
+    ]
+    return "\n".join(rows) + f"\n\n({result['repeat']} interleaved rounds)\n"
+
+
+def breakdown_table(parts: dict[str, float]) -> str:
+    rows = ["| in one process (best of 3) | time |", "|---|---:|"]
+    rows += [f"| {k} | {fmt_s(v)} |" for k, v in parts.items()]
+    return "\n".join(rows) + "\n"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=9)
+    ap.add_argument("--no-breakdown", action="store_true")
+    args = ap.parse_args()
+    print(f"machine: {machine()}")
+    try:
+        print(f"load average: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
+    except OSError:
+        print()
+    print(table(measure(args.repeat)))
+    if not args.no_breakdown:
+        print(breakdown_table(breakdown()))
+
+
+if __name__ == "__main__":
+    main()
