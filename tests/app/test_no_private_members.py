@@ -3,8 +3,8 @@
 How it is checked, precisely (a grep for ``._`` would flag the app's own helpers and miss an
 override):
 
-1. An AST walk over every module of ``thesis1/app/`` (and ``thesis1/model/store.py``, which
-   uses tomlkit): every attribute access ``x._name`` (not a dunder) must name something
+1. An AST walk over every module of ``thesis1/app/`` (and the save pipeline's
+   ``thesis1/model/store.py``, ``merge.py``, ``toml_edit.py``, which use tomlkit): every attribute access ``x._name`` (not a dunder) must name something
    thesis1 itself defines — a function, method or class, or an attribute it assigns
    (``self._name = …``, a class-level ``_name = …``) somewhere in ``thesis1/``.  Anything
    else is another library's private member (``_bindings``, ``_unnotify``, ``_begin_batch``…).
@@ -29,11 +29,12 @@ import pytest
 import thesis1
 
 ROOT = Path(thesis1.__file__).parent
-CHECKED = sorted((ROOT / "app").glob("*.py")) + [ROOT / "model" / "store.py"]
+CHECKED = sorted((ROOT / "app").glob("*.py")) + [ROOT / "model" / f"{m}.py" for m in
+                                                  ("store", "merge", "toml_edit")]
 KNOWN_EXCEPTIONS = {
-    # tomlkit has no public way to put a key at a given place in a table; store.py falls
-    # back to appending when this private call is not there (see _put_in_place_of).
-    ("store.py", "_insert_at"),
+    # tomlkit has no public way to put a key at a given place in a table; toml_edit.py falls
+    # back to appending when this private call is not there (see put_in_place_of).
+    ("toml_edit.py", "_insert_at"),
 }
 
 

@@ -165,7 +165,7 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
     import dataclasses
 
     from thesis1 import placement
-    from thesis1.model import schema, store
+    from thesis1.model import schema, toml_edit
     from thesis1.model import DEFAULTS, FIELDS, METHODS, Model
 
     # the method list is one object, used by the loader and by the placement methods
@@ -182,8 +182,8 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
                         "numerical_output": True,
                         "graphical_output": True, "plotter_output": False}
     # the store leaves out of a table exactly what the schema's defaults say
-    assert all(store._is_default(k, v) for k, v in DEFAULTS.items())
-    assert not any(store._is_default(k, v) for k, v in (
+    assert all(toml_edit.is_default(k, v) for k, v in DEFAULTS.items())
+    assert not any(toml_edit.is_default(k, v) for k, v in (
         ("method", "robust"), ("plotter_output", True), ("film", "2pi"), ("name", "")))
     # every key is allowed exactly where its group says
     keys = {f.key for f in FIELDS}

@@ -137,7 +137,9 @@ def test_a_broken_source_is_an_error_naming_the_file_and_nothing_is_written(tmp_
     target = tmp_path / "out.toml"
     with pytest.raises(ModelError) as e:
         save_models(src, [models["III"]], target)
-    assert str(e.value).startswith(f"{target}: TOML syntax error: ")
+    # the file named is the one with the syntax error: the source (the target is not written)
+    assert str(e.value) == (f"{src}: TOML syntax error: Unexpected character: '\\n' at "
+                            f"line 1 col 8")
     assert not target.exists()
 
 

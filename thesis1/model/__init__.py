@@ -10,8 +10,9 @@
   :mod:`~thesis1.model.model` (the :class:`Model`, and :func:`build_model` from a table) and
   :mod:`~thesis1.model.validate` (the validators); each model's
   :class:`~thesis1.system.System` built once;
-* :mod:`~thesis1.model.store` — saving edited models back into their file, layout kept
-  (:func:`save_models`, :func:`updated_text`; loaded on first use, it needs tomlkit).
+* :mod:`~thesis1.model.store` — saving edited models back into their file, layout kept, never
+  cut (:func:`save_models`, :func:`updated_text`; loaded on first use, it needs tomlkit), by
+  :mod:`~thesis1.model.merge` (the three-way merge) and :mod:`~thesis1.model.toml_edit`.
 
 ``from thesis1.model import load_models, Model, ModelError, METHODS`` — there is no other path.
 """
@@ -28,7 +29,7 @@ from .schema import (ANGLE_UNITS, COMMON_KEYS, CONVENTIONS, DEFAULTS, DESIRED_FO
                      parse_pole, poles_from_specs, rise_time_factor)
 
 #: The saving functions, imported from :mod:`~thesis1.model.store` when first asked for.
-_STORE = ("updated_text", "save_models", "new_document", "write_keeping_mode")
+_STORE = ("updated_text", "save_models", "new_document")
 
 __all__ = [
     "ModelError", "did_you_mean", "nearest",
