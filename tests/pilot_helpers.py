@@ -48,6 +48,13 @@ async def until(pilot, condition, seconds: float = 60.0, what: str = "the condit
         await pilot.pause()
 
 
+async def saved(pilot, app) -> None:
+    """Until the save started (the app's save runs in a worker: thesis1.app.saving) has ended
+    and what it said is shown (a notice, the conflict dialog)."""
+    await until(pilot, lambda: not app.saving.running, what="the save")
+    await pilot.pause()
+
+
 async def edit_row(pilot, app, field: str, text: str) -> None:
     """Edit the menu row of ``field`` to ``text`` as a user would (the palette's "edit: …",
     the keys, enter) and wait for the run it starts."""

@@ -22,7 +22,7 @@ from thesis1.model import bundled_models_path, load_models
 from thesis1.stages import run, stage_names
 
 from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
-from pilot_helpers import aio, copy_models as _copy, settle as _settle, until
+from pilot_helpers import aio, copy_models as _copy, saved, settle as _settle, until
 
 pytest.importorskip("textual")
 
@@ -912,7 +912,7 @@ async def test_s_writes_a_toml_that_loads_back_to_the_same_parameters(tmp_path):
         assert isinstance(app.screen, SaveDialog)
         assert app.screen.query_one("#save-path", Input).value == str(src)
         await pilot.press("enter")
-        await pilot.pause()
+        await saved(pilot, app)
         assert not app.edited_names()
         assert any(n.message.startswith(f"saved to {src}: wrote I (")
                    for n in app._notifications)
@@ -946,7 +946,7 @@ async def test_save_as_switches_files_and_says_so(tmp_path, monkeypatch):
         await pilot.pause()
         app.screen.query_one("#save-path", Input).value = str(target)
         await pilot.press("enter")
-        await pilot.pause()
+        await saved(pilot, app)
         assert app.path == str(target)
         assert any(n.message == "saved to ./edited.toml: wrote III (mass); now editing "
                                 "./edited.toml (models.toml unchanged)"
@@ -982,7 +982,7 @@ async def test_the_bundled_models_are_saved_as_a_copy_in_the_current_folder(tmp_
             f"{bundled} is thesis1's own data file")
         path_input.value = "./models.toml"
         await pilot.press("enter")
-        await pilot.pause()
+        await saved(pilot, app)
         assert isinstance(app.screen, InterScreen)
         assert app.path == "models.toml"
         assert not app.edited_names()

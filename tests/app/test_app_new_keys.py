@@ -13,7 +13,8 @@ import pytest
 from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
-from pilot_helpers import aio, edit_row as _edit_row, model_table as _table, settle as _settle
+from pilot_helpers import (aio, edit_row as _edit_row, model_table as _table, saved,
+                           settle as _settle)
 
 pytest.importorskip("textual")
 
@@ -28,7 +29,7 @@ async def _save(pilot) -> None:
     await pilot.pause()
     assert isinstance(pilot.app.screen, SaveDialog)
     await pilot.press("enter")
-    await pilot.pause()
+    await saved(pilot, pilot.app)
 
 
 async def _refused(pilot, app, field: str, text: str, message: str) -> None:

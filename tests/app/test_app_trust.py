@@ -13,7 +13,7 @@ import pytest
 from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
-from pilot_helpers import (aio, copy_models as _copy, edit_row as _edit_row,
+from pilot_helpers import (aio, saved, copy_models as _copy, edit_row as _edit_row,
                            model_table as _table, settle as _settle, until)
 
 pytest.importorskip("textual")
@@ -39,7 +39,7 @@ async def _save(pilot, app) -> None:
     await pilot.pause()
     assert isinstance(app.screen, SaveDialog)
     await pilot.press("enter")
-    await pilot.pause()
+    await saved(pilot, app)
 
 
 def _notices(app) -> list[str]:

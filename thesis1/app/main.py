@@ -39,7 +39,6 @@ from textual.reactive import var
 from textual.screen import Screen
 from textual.widgets import Footer
 
-from ..model.store import SaveConflict
 from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
 from ..stages import STAGE_NAMES, Run, stage_names
@@ -47,7 +46,6 @@ from .banner import Problem, run_problems, stage_marks
 from .commands import InterCommands
 from .compare_screen import CompareScreen
 from .confirm_quit import ConfirmQuit
-from .conflict_dialog import ConflictDialog
 from .edit_line import EditLine
 from .engine import EngineJob
 from .engine_runner import EngineRunner
@@ -59,6 +57,7 @@ from .messages import (CompareFailed, Compared, Computed, EngineFailed, StageSel
                        WriteFailed, Written)
 from .model_picker import ModelPicker
 from .save_dialog import SaveDialog
+from .saving import SaveFlow
 from .session import HISTORY, Session, copy_name, is_bundled, row_id, shown_path
 from .stage_bar import StageBar
 from .stage_panel import StagePanel
@@ -693,6 +692,7 @@ class Thesis1App(App):
         self.last_notice: tuple[str, int, float] | None = None
         self.lasting_until = 0.0
         self.write_lock = threading.Lock()
+        self.saving = SaveFlow(self, self._saved_models_shown)
 
     # The session's state, by the names the app has always had.
     @property
@@ -791,50 +791,16 @@ class Thesis1App(App):
     # -- files -----------------------------------------------------------------------------
 
     def save(self, target: str, then=None, resolve=None) -> None:
-        """Save the edits to ``target`` (see :meth:`Session.save`); say what was written.
-        An edited value that the file changed too is asked about first.  ``then(ok)`` is
-        called when the save is done or given up."""
-        s = self.session
-        before = s.path
-        models_before = dict(s.models)
-        try:
-            saved = s.save(target, resolve)
-        except SaveConflict as e:
-            conflicts = e.conflicts
+        """Save the edits to ``target`` in a worker (:mod:`thesis1.app.saving`); say what was
+        written.  An edited value that the file changed too is asked about first.
+        ``then(ok)`` is called when the save is done or given up."""
+        self.saving.start(target, then, resolve)
 
-            def answered(choice: str | None) -> None:
-                if choice in ("mine", "theirs"):
-                    self.save(target, then, {(c.model, c.key): choice for c in conflicts})
-                else:
-                    self.notice("not saved: the file is as the other program left it",
-                                title="not saved")
-                    if then is not None:
-                        then(False)
-
-            self.push_screen(ConflictDialog(shown_path(target), conflicts), answered)
-            return
-        except ModelError as e:
-            self.notice(str(e), title="not saved", severity="error", timeout=10)
-            if then is not None:
-                then(False)
-            return
-        where = shown_path(saved.path)
-        came = [n for n, m in models_before.items() if s.models.get(n) != m]
-        what = f"wrote {saved.summary()}"
-        if came:
-            what += f"; the file's other changes came in ({', '.join(came)})"
-        switched = Path(saved.path).resolve() != Path(before).resolve()
-        if switched:
-            kept = "the bundled models" if is_bundled(before) else Path(before).name
-            self.notice(f"saved to {where}: {what}; now editing {where} ({kept} unchanged)",
-                        timeout=6)
-        else:
-            self.notice(f"saved to {where}: {what}", timeout=6)
+    def _saved_models_shown(self) -> None:
+        """A save may have brought the file's other changes in: the menu shows them."""
         screen = self.screen_stack[0] if self.screen_stack else None
         if isinstance(screen, InterScreen):
             screen.model_replaced()
-        if then is not None:
-            then(True)
 
     def write_outputs(self, run: Run, why: str) -> None:
         """Write the report, JSON, CSV traces and plots of ``run`` (in a worker)."""

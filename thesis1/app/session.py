@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Sequence
 
-from ..model.store import Edit, Saved, remove_leftovers, save_edits
+from ..model.store import Edit, Progress, Saved, remove_leftovers, save_edits
 from ..model import Model, bundled_models_path
 from .inter import POLE_KINDS, MenuRow
 
@@ -231,7 +231,8 @@ class Session:
 
     def save(self, target: str | Path | None = None,
              resolve: Mapping[tuple[str, str], str] | None = None) -> Saved:
-        """Write the edits into the file (or into ``target``, which the session then edits).
+        """Write the edits into the file (or into ``target``, which the session then edits):
+        :meth:`write`, then :meth:`saved_as`.
 
         The file is read again and only edited keys are written (see the module); raises
         :class:`~thesis1.model.store.SaveConflict` when an edited key also changed in the file
@@ -239,19 +240,42 @@ class Session:
         when the file cannot be written.  Afterwards every model is as the file now has it
         (another editor's changes to keys not edited here come in) and nothing is edited.
         """
+        edits = self.edits()
+        saved = self.write(edits, target, resolve)
+        self.saved_as(saved, edits, target)
+        return saved
+
+    def write(self, edits: Sequence[Edit], target: str | Path | None = None,
+              resolve: Mapping[tuple[str, str], str] | None = None,
+              progress: Progress | None = None) -> Saved:
+        """Save ``edits`` (:meth:`edits`, taken before) into the file or ``target``; the
+        session itself is not changed (the app runs this in a worker thread)."""
         dest = Path(target) if target is not None else Path(self.path)
         if is_bundled(dest):
             from ..model import ModelError
 
             raise ModelError("is thesis1's own data file: not written", path=str(dest))
-        saved = save_edits(self.path, self.edits(), dest, resolve)
-        self.path = str(dest)
+        return save_edits(self.path, edits, dest, resolve, progress)
+
+    def saved_as(self, saved: Saved, edits: Sequence[Edit],
+                 target: str | Path | None = None) -> list[str]:
+        """After :meth:`write` of ``edits``: the session edits ``target``, each model is as
+        the file now has it — but one edited again while it was being saved keeps that edit
+        (it stays edited).  The names of the models whose values came from the file."""
+        if target is not None:
+            self.path = str(target)
+        sent = {e.name: e.mine for e in edits}
+        came = []
         for name in self.models:
             now = saved.models.get(name)
             if now is None:
                 continue
+            if name in sent and self.models[name] != sent[name]:
+                self.saved[name] = now                 # edited during the save: kept
+                continue
             if now != self.models[name]:
                 self.replace_model(now)            # theirs came in: undo can take it back
+                came.append(name)
             self.saved[name] = now
-        self.typed.clear()
-        return saved
+            self.typed.pop(name, None)
+        return came
