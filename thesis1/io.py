@@ -361,4 +361,7 @@ def keep_line_endings(original: str, out: str) -> str:
         prev_i, prev_j = i, j
     if last_open and result:
         result[-1] = new[-1]
+    for k in range(1, len(result)):
+        if result[k] == "\n" and result[k - 1].endswith("\r"):
+            result[k] = "\r"            # an empty line after a CR: "\r\n" would join them
     return "".join(result)
