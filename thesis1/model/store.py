@@ -28,14 +28,12 @@ from __future__ import annotations
 import os
 import stat
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 from ..io import Changed, Locked, Unsafe, atomic_write, folder_lock, keep_line_endings, \
     remove_leftovers
 from .errors import ModelError
-from .load import parse_models
-from .merge import Conflict, Edit, Merged, SaveConflict, Saved, check, edited_keys, merge, \
-    table_view
+from .merge import Conflict, Edit, SaveConflict, Saved, check, edited_keys, merge, table_view
 from .model import Model
 from .read import decode_models, read_models_bytes
 from .toml_edit import key_name, parse_document
