@@ -1,0 +1,199 @@
+"""Saving in the app never drops a model and never holds the screen (issue 23 §2), driven with
+Textual's Pilot: the file deleted or emptied while the app is open (`s` writes every model and
+says the file was recreated; `q` still asks), two apps saving one file at once (both edits
+kept), and a 2,000-model CRLF file saved in a worker while the screen answers a key."""
+
+from __future__ import annotations
+
+import threading
+
+import pytest
+
+from thesis1.model import load_models
+from thesis1.model import store
+
+from pilot_helpers import aio, copy_models, model_table, saved, settle, until
+
+pytest.importorskip("textual")
+
+from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
+from thesis1.app.help_screen import HelpScreen  # noqa: E402
+from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.save_dialog import SaveDialog  # noqa: E402
+
+
+def _app(path, name="III") -> Thesis1App:
+    return Thesis1App(str(path), load_models(path), model_name=name)
+
+
+def _notices(app) -> list[str]:
+    """What the app said (every notice goes through Thesis1App.notice)."""
+    return app.said
+
+
+def _record(app) -> None:
+    app.said = []
+    notice = app.notice
+
+    def recording(message, **kw):
+        app.said.append(message)
+        notice(message, **kw)
+
+    app.notice = recording
+
+
+async def _edit(pilot, app, keys: str, text: str) -> None:
+    await pilot.press(*keys, "enter", *text, "enter")
+    await settle(app, pilot)
+
+
+async def _save(pilot, app) -> None:
+    await pilot.press("s")
+    await until(pilot, lambda: isinstance(app.screen, SaveDialog), what="the save dialog")
+    await pilot.press("enter")
+    await saved(pilot, app)
+
+
+class _Gate:
+    """Holds the save's worker thread inside the pipeline (while it checks the text, the
+    folder's lock held) until the test opens it."""
+
+    def __init__(self, monkeypatch, hold: int = 1) -> None:
+        self.inside = threading.Event()
+        self.open = threading.Event()
+        self.hold = hold
+        real = store.check
+
+        def check(text, merged, path=None):
+            if self.hold > 0:
+                self.hold -= 1
+                self.inside.set()
+                assert self.open.wait(60), "the test never opened the gate"
+            return real(text, merged, path)
+
+        monkeypatch.setattr(store, "check", check)
+
+
+# -- the file deleted or emptied while the app is open -----------------------------------------
+
+@pytest.mark.parametrize("gone", ["deleted", "emptied"])
+@aio
+async def test_s_after_the_file_went_writes_every_model_and_says_it_was_recreated(tmp_path,
+                                                                                  gone):
+    src = copy_models(tmp_path)
+    names = [m.name for m in load_models(src)]
+    app = _app(src)
+    _record(app)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await settle(app, pilot)
+        await _edit(pilot, app, "7", "30")                 # III's mass
+        src.unlink() if gone == "deleted" else src.write_text("")
+        await _save(pilot, app)
+        assert (f"saved to {src}: wrote all {len(names)} models (the file was recreated)"
+                in _notices(app))
+        assert not app.edited_names()
+    back = {m.name: m for m in load_models(src)}
+    assert list(back) == names                              # every model, in its order
+    assert back["III"].rotor.mass == 30
+    assert "mass = 30\n" in model_table(src.read_text(), "III")
+
+
+@aio
+async def test_q_still_asks_about_unsaved_edits_after_the_file_was_deleted(tmp_path):
+    src = copy_models(tmp_path)
+    app = _app(src)
+    _record(app)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await settle(app, pilot)
+        await _edit(pilot, app, "7", "30")
+        src.unlink()
+        await pilot.press("q")
+        await until(pilot, lambda: isinstance(app.screen, ConfirmQuit), what="the quit dialog")
+        assert "Model III has edits that are not saved." in str(
+            app.screen.query_one("#confirm-text").render())
+        await pilot.press("s")                              # save, then quit
+        await until(pilot, lambda: not app.is_running, what="the app to end")
+    back = {m.name: m for m in load_models(src)}
+    assert len(back) == 8 and back["III"].rotor.mass == 30
+
+
+# -- two apps on one file ---------------------------------------------------------------------
+
+@aio
+async def test_two_apps_saving_one_file_at_once_keep_both_edits(tmp_path, monkeypatch):
+    """App one's save is held inside the folder's lock; app two saves meanwhile: it waits for
+    the lock, then reads one's result and merges its own edit into it."""
+    src = copy_models(tmp_path)
+    one, two = _app(src, "III"), _app(src, "IV")
+    _record(one)
+    _record(two)
+    gate = _Gate(monkeypatch)
+    async with one.run_test(size=(100, 30)) as p1:
+        await settle(one, p1)
+        await _edit(p1, one, "3", "0.0008")                 # III's clearance
+        async with two.run_test(size=(100, 30)) as p2:      # loads the file as it was
+            await settle(two, p2)
+            await _edit(p2, two, "7", "30")                 # IV's mass
+            await p1.press("s")
+            await until(p1, lambda: isinstance(one.screen, SaveDialog), what="one's dialog")
+            await p1.press("enter")
+            await until(p1, lambda: gate.inside.is_set(), what="one's save in the lock")
+            await p2.press("s")
+            await until(p2, lambda: isinstance(two.screen, SaveDialog), what="two's dialog")
+            await p2.press("enter")
+            await until(p2, lambda: two.saving.running, what="two's save")
+            assert two.saving.step is None                  # waiting for the lock: not read
+            gate.open.set()
+            await saved(p1, one)
+            await saved(p2, two)
+            assert f"saved to {src}: wrote III (clearance)" in _notices(one)
+            assert f"saved to {src}: wrote IV (mass); the file's other changes came in (III)" \
+                in _notices(two)
+    back = {m.name: m for m in load_models(src)}
+    assert back["III"].rotor.clearance == 0.0008 and back["IV"].rotor.mass == 30
+
+
+# -- a large file: saved in a worker, the screen answers meanwhile ------------------------------
+
+def _large(tmp_path, n: int = 2000):
+    """The bundled models and ``n`` small general systems, every line ending in CRLF (about
+    130 KB of models beside the bundled file)."""
+    text = copy_models(tmp_path).read_text()
+    text += "".join(f'\n[[model]]\nname = "m{i:04d}"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\n'
+                    f'poles = [-1, -2]\n' for i in range(n))
+    src = tmp_path / "m.toml"
+    src.write_bytes(text.replace("\n", "\r\n").encode())
+    return src
+
+
+@aio
+async def test_a_2000_model_crlf_file_is_saved_in_a_worker_while_a_key_is_answered(tmp_path,
+                                                                                  monkeypatch):
+    """The save's worker is held inside the pipeline; `?` pressed meanwhile opens the help
+    while the save is still running (order, not milliseconds); then the save ends: one line
+    changed, every line's CRLF kept, the progress said."""
+    src = _large(tmp_path)
+    original = src.read_bytes()
+    app = _app(src)
+    _record(app)
+    gate = _Gate(monkeypatch)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await settle(app, pilot)
+        await _edit(pilot, app, "7", "30")
+        await pilot.press("s")
+        await until(pilot, lambda: isinstance(app.screen, SaveDialog), what="the dialog")
+        await pilot.press("enter")
+        await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
+        await pilot.press("question_mark")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen), what="the help")
+        assert app.saving.running and app.saving.worker.is_running   # still saving
+        await pilot.press("escape")
+        gate.open.set()
+        await saved(pilot, app)
+        assert isinstance(app.screen, InterScreen)
+        assert f"saving {src}: checking the 2,008 models…" in _notices(app)
+        assert f"saved to {src}: wrote III (mass)" in _notices(app)
+    table = model_table(original.decode(), "III")
+    expected = original.decode().replace(table, table.replace("mass = 25.0\r\n",
+                                                              "mass = 30\r\n"))
+    assert expected != original.decode() and src.read_bytes() == expected.encode()
