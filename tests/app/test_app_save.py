@@ -47,10 +47,17 @@ async def _edit(pilot, app, keys: str, text: str) -> None:
     await settle(app, pilot)
 
 
-async def _save(pilot, app) -> None:
+async def _start_save(pilot, app) -> None:
+    """`s`, enter in the save dialog: the save starts (its worker runs)."""
     await pilot.press("s")
     await until(pilot, lambda: isinstance(app.screen, SaveDialog), what="the save dialog")
     await pilot.press("enter")
+    await until(pilot, lambda: app.saving.running or not isinstance(app.screen, SaveDialog),
+                what="the save to start")
+
+
+async def _save(pilot, app) -> None:
+    await _start_save(pilot, app)
     await saved(pilot, app)
 
 
@@ -134,14 +141,10 @@ async def test_two_apps_saving_one_file_at_once_keep_both_edits(tmp_path, monkey
         async with two.run_test(size=(100, 30)) as p2:      # loads the file as it was
             await settle(two, p2)
             await _edit(p2, two, "7", "30")                 # IV's mass
-            await p1.press("s")
-            await until(p1, lambda: isinstance(one.screen, SaveDialog), what="one's dialog")
-            await p1.press("enter")
+            await _start_save(p1, one)
             await until(p1, lambda: gate.inside.is_set(), what="one's save in the lock")
-            await p2.press("s")
-            await until(p2, lambda: isinstance(two.screen, SaveDialog), what="two's dialog")
-            await p2.press("enter")
-            await until(p2, lambda: two.saving.running, what="two's save")
+            await _start_save(p2, two)
+            assert two.saving.running
             assert two.saving.step is None                  # waiting for the lock: not read
             gate.open.set()
             await saved(p1, one)
@@ -180,9 +183,7 @@ async def test_a_2000_model_crlf_file_is_saved_in_a_worker_while_a_key_is_answer
     async with app.run_test(size=(100, 30)) as pilot:
         await settle(app, pilot)
         await _edit(pilot, app, "7", "30")
-        await pilot.press("s")
-        await until(pilot, lambda: isinstance(app.screen, SaveDialog), what="the dialog")
-        await pilot.press("enter")
+        await _start_save(pilot, app)
         await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
         await pilot.press("question_mark")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen), what="the help")

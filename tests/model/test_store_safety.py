@@ -34,6 +34,13 @@ def _copy(folder: Path) -> Path:
     return src
 
 
+def _set(src: Path, model: str, old: str, new: str) -> None:
+    """Another program changes one line of ``model``'s table in the file."""
+    text = src.read_text()
+    table = model_table(text, model)
+    src.write_text(text.replace(table, table.replace(old, new)))
+
+
 def _loaded(path) -> dict:
     return {m.name: m for m in load_models(path)}
 
@@ -170,9 +177,7 @@ def test_a_change_made_during_the_save_is_merged_not_lost(tmp_path, monkeypatch)
     base = _loaded(src)
 
     def theirs():
-        text = src.read_text()
-        src.write_text(text.replace(model_table(text, "I"),
-                                    model_table(text, "I").replace("mass = 25.0", "mass = 26")))
+        _set(src, "I", "mass = 25.0", "mass = 26")
 
     calls = _writer_during(monkeypatch, theirs)
     save_edits(src, [Edit(base["III"], base["III"].with_values(viscosity=0.2))])
@@ -186,9 +191,7 @@ def test_the_same_key_changed_during_the_save_is_asked_about(tmp_path, monkeypat
     base = _loaded(src)
 
     def theirs():
-        text = src.read_text()
-        src.write_text(text.replace(model_table(text, "III"), model_table(text, "III")
-                                    .replace("viscosity = 0.103", "viscosity = 0.5")))
+        _set(src, "III", "viscosity = 0.103", "viscosity = 0.5")
 
     _writer_during(monkeypatch, theirs)
     with pytest.raises(SaveConflict) as e:
@@ -260,9 +263,7 @@ def test_save_models_goes_through_the_pipeline_and_keeps_a_change_made_during_it
     base = _loaded(src)
 
     def theirs():
-        text = src.read_text()
-        src.write_text(text.replace(model_table(text, "I"),
-                                    model_table(text, "I").replace("mass = 25.0", "mass = 26")))
+        _set(src, "I", "mass = 25.0", "mass = 26")
 
     _writer_during(monkeypatch, theirs)
     save_models(src, [base["IV"].with_values(mass=30.0)])
@@ -273,9 +274,7 @@ def test_save_models_goes_through_the_pipeline_and_keeps_a_change_made_during_it
 def test_save_models_with_a_base_writes_only_what_was_changed(tmp_path):
     src = _copy(tmp_path)
     loaded = list(load_models(src))
-    text = src.read_text()
-    iv = model_table(text, "IV")
-    src.write_text(text.replace(iv, iv.replace("viscosity = 0.103", "viscosity = 0.3")))
+    _set(src, "IV", "viscosity = 0.103", "viscosity = 0.3")
     mine = {m.name: m for m in loaded}["IV"].with_values(mass=30.0)
     save_models(src, [mine], base=loaded)            # mass changed here, viscosity there
     back = _loaded(src)["IV"]
