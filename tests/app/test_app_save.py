@@ -198,3 +198,32 @@ async def test_a_2000_model_crlf_file_is_saved_in_a_worker_while_a_key_is_answer
     expected = original.decode().replace(table, table.replace("mass = 25.0\r\n",
                                                               "mass = 30\r\n"))
     assert expected != original.decode() and src.read_bytes() == expected.encode()
+
+
+@aio
+async def test_s_during_a_save_says_one_is_under_way_and_an_unexpected_error_is_said(
+        tmp_path, monkeypatch):
+    src = copy_models(tmp_path)
+    app = _app(src)
+    _record(app)
+    gate = _Gate(monkeypatch)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await settle(app, pilot)
+        await _edit(pilot, app, "7", "30")
+        await _start_save(pilot, app)
+        await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
+        await _start_save(pilot, app)                       # a second s meanwhile
+        assert "a save is under way: wait for it to end" in _notices(app)
+        gate.open.set()
+        await saved(pilot, app)
+        assert f"saved to {src}: wrote III (mass)" in _notices(app)
+
+        def broken(*args, **kwargs):
+            raise RuntimeError("a bug")
+
+        monkeypatch.setattr(store, "check", broken)
+        await _edit(pilot, app, "7", "31")
+        before = src.read_bytes()
+        await _save(pilot, app)
+        assert f"{src}: not saved: RuntimeError: a bug; the file is as it was" in _notices(app)
+        assert app.is_running and app.is_edited("III") and src.read_bytes() == before

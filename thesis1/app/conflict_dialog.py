@@ -11,7 +11,7 @@ from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Static
 
-from ..model.store import Conflict
+from ..model.merge import Conflict
 from ..printable import printable
 from .dialog import Dialog
 

@@ -43,8 +43,9 @@ class SaveDialog(Dialog[str | None]):
                 note = (f"The file {printable(self.source)} is read again and only what was "
                         f"edited here is written into it: other models, another editor's "
                         f"changes, comments and the numbers as written are kept (a value "
-                        f"both changed is asked about).  Name another file to save a copy "
-                        f"(the app then edits the copy).")
+                        f"both changed is asked about).  It is replaced whole or not at all: "
+                        f"a full disk or a kill leaves it as it was.  Name another file to "
+                        f"save a copy (the app then edits the copy).")
             yield Static(note, classes="note", markup=False)
             yield Input(value=self.proposal, id="save-path", select_on_focus=False)
             yield Static("", id="save-warning", markup=False)
