@@ -153,7 +153,9 @@ def atomic_write(path: str | Path, data: str | bytes, *, durable: bool = False,
                      real.parent) from None
     try:
         if old is not None:
-            os.fchmod(fd, stat.S_IMODE(old.st_mode)) if hasattr(os, "fchmod") else \
+            if hasattr(os, "fchmod"):
+                os.fchmod(fd, stat.S_IMODE(old.st_mode))
+            else:                                    # pragma: no cover - Windows
                 os.chmod(tmp, stat.S_IMODE(old.st_mode))
             if (durable or keep_owner) and hasattr(os, "fchown"):
                 st = os.fstat(fd)

@@ -79,3 +79,20 @@ def test_leftovers_of_this_file_only_are_removed(tmp_path):
         p.write_text("x")
     assert remove_leftovers(src) == [mine]
     assert not mine.exists() and not_hex.exists() and other.exists()
+
+
+def test_a_file_with_cr_only_line_endings_keeps_them(tmp_path):
+    """Old Mac files end lines with CR alone: saved, every line still ends in CR (issue 28
+    §4: they were rewritten with LF)."""
+    src = tmp_path / "m.toml"
+    original = TEXT.replace("\n", "\r")
+    src.write_bytes(original.encode())
+    base = {m.name: m for m in load_models(src)}
+    save_edits(src, [Edit(base["IV"], base["IV"].with_values(mass=30.0), {"mass": "30"})])
+    out = src.read_bytes().decode()
+    assert "\n" not in out
+    old_lines, new_lines = original.split("\r"), out.split("\r")
+    assert [(a, b) for a, b in zip(old_lines, new_lines) if a != b] == [
+        ("mass = 25.0", "mass = 30")]
+    assert len(old_lines) == len(new_lines)
+    assert {m.name: m for m in load_models(src)}["IV"].rotor.mass == 30.0

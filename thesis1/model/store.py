@@ -133,11 +133,12 @@ def _save_once(source: Path, dest: Path, edits: Sequence[Edit],
     progress("merging", 0, len(edits))
     merged = merge(text, edits, resolve, str(source))
     out = keep_line_endings(raw, merged.text) if raw else merged.text
+    payload = (_BOM if data.startswith(_BOM) else b"") + out.encode("utf-8")
     progress("checking", 0, out.count("[[model]]"))
-    loaded = check(out, merged, str(dest))
+    # checked as the next load will read it: the bytes written, decoded
+    loaded = check(decode_models(payload, str(dest)), merged, str(dest))
     written = tuple((e.name, tuple(_key_names(e, keys))) for e, keys in merged.plan)
     appended = tuple(e.name for e in merged.appended)
-    payload = (_BOM if data.startswith(_BOM) else b"") + out.encode("utf-8")
     if payload != data or dest != source:
         progress("writing", 0, len(payload))
         existed = dest.exists()
