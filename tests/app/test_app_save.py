@@ -227,3 +227,27 @@ async def test_s_during_a_save_says_one_is_under_way_and_an_unexpected_error_is_
         await _save(pilot, app)
         assert f"{src}: not saved: RuntimeError: a bug; the file is as it was" in _notices(app)
         assert app.is_running and app.is_edited("III") and src.read_bytes() == before
+
+
+@aio
+async def test_an_edit_typed_while_the_file_is_saved_stays_open_and_unsaved(tmp_path,
+                                                                           monkeypatch):
+    src = copy_models(tmp_path)
+    app = _app(src)
+    _record(app)
+    gate = _Gate(monkeypatch)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await settle(app, pilot)
+        await _edit(pilot, app, "7", "30")
+        await _start_save(pilot, app)
+        await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
+        await pilot.press("7", "enter", "3", "1")           # mass again, while it saves
+        await until(pilot, lambda: app.screen.panel.editing, what="the edit line")
+        gate.open.set()
+        await saved(pilot, app)
+        assert f"saved to {src}: wrote III (mass)" in _notices(app)
+        assert app.screen.panel.editing                     # the save did not close it
+        await pilot.press("enter")
+        await settle(app, pilot)
+        assert app.current_model.rotor.mass == 31 and app.is_edited("III")
+    assert {m.name: m for m in load_models(src)}["III"].rotor.mass == 30

@@ -796,10 +796,12 @@ class Thesis1App(App):
         ``then(ok)`` is called when the save is done or given up."""
         self.saving.start(target, then, resolve)
 
-    def _saved_models_shown(self) -> None:
-        """A save may have brought the file's other changes in: the menu shows them."""
+    def _saved_models_shown(self, came: Sequence[str]) -> None:
+        """A save ended (``came``: the models whose values came from the file): the menu shows
+        them — but an edit the user is typing meanwhile stays open unless its model came in."""
         screen = self.screen_stack[0] if self.screen_stack else None
-        if isinstance(screen, InterScreen):
+        if isinstance(screen, InterScreen) and (self.session.model_name in came
+                                                or not screen.panel.editing):
             screen.model_replaced()
 
     def write_outputs(self, run: Run, why: str) -> None:

@@ -31,10 +31,10 @@ def progress_text(where: str, step: str, done: int, total: int) -> str:
 
 
 class SaveFlow:
-    """The save of one app, start to end.  ``replaced()`` is called (on the event loop)
-    when the models shown may have changed (the file's other changes came in)."""
+    """The save of one app, start to end.  ``replaced(came)`` is called (on the event loop)
+    when a save ended: ``came`` names the models whose values came from the file."""
 
-    def __init__(self, app, replaced: Callable[[], None]) -> None:
+    def __init__(self, app, replaced: Callable[[list[str]], None]) -> None:
         self.app = app
         self.replaced = replaced
         self.worker = None
@@ -122,6 +122,6 @@ class SaveFlow:
                             f"unchanged)", timeout=6)
         else:
             self.app.notice(f"saved to {where}: {what}", timeout=6)
-        self.replaced()
+        self.replaced(came)
         if then is not None:
             then(True)
