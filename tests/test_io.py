@@ -214,3 +214,41 @@ def test_a_2000_model_file_is_aligned_in_linear_pieces(monkeypatch):
     kept = keep_line_endings(models, out)
     assert kept == out.replace("\n", "\r\n")
     assert max(sizes, default=0) <= tio.LIMIT
+
+
+# -- one writer, one pipeline (issue 24 §2, §3) ----------------------------------------------
+
+def _calls(path: Path) -> set[str]:
+    """``module.function`` of every call of an attribute of a name (``os.replace``)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return {f"{n.func.value.id}.{n.func.attr}" for n in ast.walk(tree)
+            if isinstance(n, ast.Call) and isinstance(n.func, ast.Attribute)
+            and isinstance(n.func.value, ast.Name)}
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return {n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+
+
+def test_one_atomic_writer_and_one_save_pipeline():
+    """Only io.py replaces files (the output set's switch of its links aside, issue 28's);
+    the model layer writes nothing itself; the save modules stack toml_edit → merge →
+    store, and the app saves through store.save_edits alone."""
+    package = IO_PY.parent
+    writers = {str(p.relative_to(package)) for p in package.rglob("*.py")
+               if _calls(p) & {"os.replace", "os.rename", "os.fsync"}}
+    assert writers == {"io.py", "present/outset.py"}
+    outset = (package / "present" / "outset.py").read_text(encoding="utf-8")
+    assert outset.count("os.replace(") == 1 and "os.symlink(target, tmp)" in outset
+    model = package / "model"
+    assert not any(_calls(p) & {"os.open", "os.write", "os.fdopen"} or "open(" in
+                   p.read_text(encoding="utf-8").replace("os.open(", "")
+                   for p in (model / "store.py", model / "merge.py", model / "toml_edit.py"))
+    assert not _imports(model / "toml_edit.py") & {"merge", "store"}
+    assert "store" not in _imports(model / "merge.py")
+    app = package / "app"
+    users = {p.name for p in app.glob("*.py")
+             for n in ast.walk(ast.parse(p.read_text(encoding="utf-8")))
+             if isinstance(n, ast.ImportFrom) and "save_edits" in {a.name for a in n.names}}
+    assert users == {"session.py"}

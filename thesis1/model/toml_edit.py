@@ -55,13 +55,19 @@ def plain(value: Any) -> Any:
     return value.unwrap() if isinstance(value, Item) else value
 
 
+def _comment_ws(ws: str, grow: int) -> str:
+    """The space before an end-of-line comment once the value before it grew by ``grow``
+    characters (shrank, if negative): the comment stays in its column (at least one space)."""
+    if grow > 0:
+        return " " * max(1, len(ws) - grow)
+    return ws + " " * -grow
+
+
 def _shift_comment(item: Any, grow: int) -> None:
     """After ``item`` grew by ``grow`` characters in place, keep its end-of-line comment where
-    it was (at least one space before it)."""
-    if not isinstance(item, Item) or not item.trivia.comment or not grow:
-        return
-    ws = item.trivia.comment_ws
-    item.trivia.comment_ws = " " * max(1, len(ws) - grow) if grow > 0 else ws + " " * -grow
+    it was."""
+    if isinstance(item, Item) and item.trivia.comment and grow:
+        item.trivia.comment_ws = _comment_ws(item.trivia.comment_ws, grow)
 
 
 def _keep_comment_column(container: Any, key: Any, old_item: Any) -> None:
@@ -74,13 +80,8 @@ def _keep_comment_column(container: Any, key: Any, old_item: Any) -> None:
     if not old_item.trivia.comment:
         return
     grow = len(new_item.as_string()) - len(old_item.as_string())
-    ws = old_item.trivia.comment_ws
-    if grow > 0:
-        ws = " " * max(1, len(ws) - grow)
-    elif grow < 0:
-        ws = ws + " " * (-grow)
     new_item.trivia.comment = old_item.trivia.comment
-    new_item.trivia.comment_ws = ws
+    new_item.trivia.comment_ws = _comment_ws(old_item.trivia.comment_ws, grow)
 
 
 def _is_default_text(spec: Field | None, value: Any) -> bool:
