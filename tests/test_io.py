@@ -252,3 +252,15 @@ def test_one_atomic_writer_and_one_save_pipeline():
              for n in ast.walk(ast.parse(p.read_text(encoding="utf-8")))
              if isinstance(n, ast.ImportFrom) and "save_edits" in {a.name for a in n.names}}
     assert users == {"session.py"}
+
+
+def test_a_save_under_way_keeps_its_temporary_file(tmp_path):
+    """Another app opening the file while a save holds the folder's lock does not take the
+    save's temporary file for a leftover."""
+    src = tmp_path / "m.toml"
+    src.write_text("x")
+    tmp = tmp_path / ".m.toml.a1b2c3d4e5f6.tmp"
+    tmp.write_text("the save's new text")
+    with folder_lock(src):
+        assert remove_leftovers(src) == [] and tmp.exists()
+    assert remove_leftovers(src) == [tmp] and not tmp.exists()

@@ -85,19 +85,21 @@ def leftover_pattern(path: Path) -> "re.Pattern[str]":
 
 def remove_leftovers(path: str | Path) -> list[Path]:
     """Delete what a killed write left beside ``path`` (``.m.toml.<hex>.tmp``); the paths
-    removed."""
+    removed.  Nothing while a save in that folder holds its lock (:func:`folder_lock`): its
+    temporary file is not a leftover."""
     path = Path(os.path.realpath(path))
     pattern = leftover_pattern(path)
-    removed = []
+    removed: list[Path] = []
     try:
-        entries = list(path.parent.iterdir())
-    except OSError:
-        return removed
-    for entry in entries:
-        if pattern.fullmatch(entry.name) and entry.is_file() and not entry.is_symlink():
-            with contextlib.suppress(OSError):
-                entry.unlink()
-                removed.append(entry)
+        with folder_lock(path, wait=0):
+            entries = list(path.parent.iterdir())
+            for entry in entries:
+                if pattern.fullmatch(entry.name) and entry.is_file() and not entry.is_symlink():
+                    with contextlib.suppress(OSError):
+                        entry.unlink()
+                        removed.append(entry)
+    except (Locked, OSError):
+        pass
     return removed
 
 
