@@ -23,7 +23,10 @@ from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 
 
 def _app(path, name="III") -> Thesis1App:
-    return Thesis1App(str(path), load_models(path), model_name=name)
+    """The app on ``path``, its notices recorded (:func:`_notices`)."""
+    app = Thesis1App(str(path), load_models(path), model_name=name)
+    _record(app)
+    return app
 
 
 def _notices(app) -> list[str]:
@@ -81,6 +84,14 @@ class _Gate:
         monkeypatch.setattr(store, "check", check)
 
 
+async def _held_save(pilot, app, gate: _Gate) -> None:
+    """III's mass edited to 30, saved: the save's worker is held by ``gate``."""
+    await settle(app, pilot)
+    await _edit(pilot, app, "7", "30")
+    await _start_save(pilot, app)
+    await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
+
+
 # -- the file deleted or emptied while the app is open -----------------------------------------
 
 @pytest.mark.parametrize("gone", ["deleted", "emptied"])
@@ -90,7 +101,6 @@ async def test_s_after_the_file_went_writes_every_model_and_says_it_was_recreate
     src = copy_models(tmp_path)
     names = [m.name for m in load_models(src)]
     app = _app(src)
-    _record(app)
     async with app.run_test(size=(100, 30)) as pilot:
         await settle(app, pilot)
         await _edit(pilot, app, "7", "30")                 # III's mass
@@ -109,7 +119,6 @@ async def test_s_after_the_file_went_writes_every_model_and_says_it_was_recreate
 async def test_q_still_asks_about_unsaved_edits_after_the_file_was_deleted(tmp_path):
     src = copy_models(tmp_path)
     app = _app(src)
-    _record(app)
     async with app.run_test(size=(100, 30)) as pilot:
         await settle(app, pilot)
         await _edit(pilot, app, "7", "30")
@@ -132,8 +141,6 @@ async def test_two_apps_saving_one_file_at_once_keep_both_edits(tmp_path, monkey
     the lock, then reads one's result and merges its own edit into it."""
     src = copy_models(tmp_path)
     one, two = _app(src, "III"), _app(src, "IV")
-    _record(one)
-    _record(two)
     gate = _Gate(monkeypatch)
     async with one.run_test(size=(100, 30)) as p1:
         await settle(one, p1)
@@ -178,13 +185,9 @@ async def test_a_2000_model_crlf_file_is_saved_in_a_worker_while_a_key_is_answer
     src = _large(tmp_path)
     original = src.read_bytes()
     app = _app(src)
-    _record(app)
     gate = _Gate(monkeypatch)
     async with app.run_test(size=(100, 30)) as pilot:
-        await settle(app, pilot)
-        await _edit(pilot, app, "7", "30")
-        await _start_save(pilot, app)
-        await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
+        await _held_save(pilot, app, gate)
         await pilot.press("question_mark")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen), what="the help")
         assert app.saving.running and app.saving.worker.is_running   # still saving
@@ -205,13 +208,9 @@ async def test_s_during_a_save_says_one_is_under_way_and_an_unexpected_error_is_
         tmp_path, monkeypatch):
     src = copy_models(tmp_path)
     app = _app(src)
-    _record(app)
     gate = _Gate(monkeypatch)
     async with app.run_test(size=(100, 30)) as pilot:
-        await settle(app, pilot)
-        await _edit(pilot, app, "7", "30")
-        await _start_save(pilot, app)
-        await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
+        await _held_save(pilot, app, gate)
         await _start_save(pilot, app)                       # a second s meanwhile
         assert "a save is under way: wait for it to end" in _notices(app)
         gate.open.set()
@@ -234,13 +233,9 @@ async def test_an_edit_typed_while_the_file_is_saved_stays_open_and_unsaved(tmp_
                                                                            monkeypatch):
     src = copy_models(tmp_path)
     app = _app(src)
-    _record(app)
     gate = _Gate(monkeypatch)
     async with app.run_test(size=(100, 30)) as pilot:
-        await settle(app, pilot)
-        await _edit(pilot, app, "7", "30")
-        await _start_save(pilot, app)
-        await until(pilot, lambda: gate.inside.is_set(), what="the save in its worker")
+        await _held_save(pilot, app, gate)
         await pilot.press("7", "enter", "3", "1")           # mass again, while it saves
         await until(pilot, lambda: app.screen.panel.editing, what="the edit line")
         gate.open.set()
@@ -260,7 +255,6 @@ async def test_the_screen_answers_while_the_real_save_holds_the_interpreter(tmp_
     opens the help before it ends."""
     src = _large(tmp_path)
     app = _app(src)
-    _record(app)
     async with app.run_test(size=(100, 30)) as pilot:
         await settle(app, pilot)
         await _edit(pilot, app, "7", "30")
