@@ -139,7 +139,7 @@ def test_a_broken_source_is_an_error_naming_the_file_and_nothing_is_written(tmp_
         save_models(src, [models["III"]], target)
     # the file named is the one with the syntax error: the source (the target is not written)
     assert str(e.value) == (f"{src}: TOML syntax error: Unexpected character: '\\n' at "
-                            f"line 1 col 8")
+                            f"line 1 col 8; nothing was written")
     assert not target.exists()
 
 

@@ -291,3 +291,15 @@ def test_save_models_without_a_source_keeps_a_file_already_there(tmp_path):
     save_models(None, [models["IV"]], target)        # appended, III kept
     assert list(_loaded(target)) == ["III", "IV"]
     assert parse_models(target.read_text())[0] == models["III"]
+
+
+def test_a_file_another_program_broke_is_left_as_it_is_and_said(tmp_path):
+    src = _copy(tmp_path)
+    base = _loaded(src)
+    broken = TEXT.replace("[[model]]\nname = \"III\"", "[[model]\nname = \"III\"").encode()
+    src.write_bytes(broken)
+    with pytest.raises(ModelError) as e:
+        save_edits(src, [Edit(base["III"], base["III"].with_values(mass=30.0))])
+    assert str(e.value).startswith(f"{src}: TOML syntax error: ")
+    assert str(e.value).endswith("; nothing was written")
+    assert src.read_bytes() == broken

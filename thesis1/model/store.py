@@ -129,9 +129,12 @@ def save_edits(path: str | Path, edits: Sequence[Edit], target: str | Path | Non
 def _save_once(source: Path, dest: Path, edits: Sequence[Edit],
                resolve: Mapping[tuple[str, str], str] | None, progress: Progress) -> Saved:
     progress("reading", 0, 1)
-    data, text, raw = _read(source)
-    progress("merging", 0, len(edits))
-    merged = merge(text, edits, resolve, str(source))
+    try:
+        data, text, raw = _read(source)
+        progress("merging", 0, len(edits))
+        merged = merge(text, edits, resolve, str(source))
+    except ModelError as e:              # the file as it is now: unreadable, not TOML, …
+        raise _nothing_written(e) from None
     out = keep_line_endings(raw, merged.text) if raw else merged.text
     payload = (_BOM if data.startswith(_BOM) else b"") + out.encode("utf-8")
     progress("checking", 0, out.count("[[model]]"))
@@ -156,6 +159,12 @@ def _save_once(source: Path, dest: Path, edits: Sequence[Edit],
         real = Path(os.path.realpath(dest))
     progress("writing", len(payload), len(payload))
     return Saved(real, written, appended, loaded, merged.taken, merged.recreated)
+
+
+def _nothing_written(e: ModelError) -> ModelError:
+    """``e`` (about the file as it is now), saying that the save wrote nothing."""
+    return ModelError(f"{e.message}; nothing was written", path=e.path, model=e.model,
+                      field=e.field, line=e.line)
 
 
 def _key_names(edit: Edit, keys: Sequence[str]) -> list[str]:
@@ -220,7 +229,10 @@ def save_models(source: str | Path | None, models: Sequence[Model],
         edits = [Edit(bases.get(m.name), m) for m in models]
     else:
         _refuse(Path(source))
-        _, text, _ = _read(Path(source))
-        edits = _file_edits(text, models, str(source))
+        try:
+            _, text, _ = _read(Path(source))
+            edits = _file_edits(text, models, str(source))
+        except ModelError as e:
+            raise _nothing_written(e) from None
     save_edits(source, edits, target)
     return Path(target) if target is not None else Path(source)
