@@ -15,7 +15,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "thesis1"
 #: or any layer below.
 LAYERS = (
     ("thesis1.choices", "thesis1.numbers", "thesis1.specs"),   # plain Python: no thesis1 imports
-    ("thesis1.poles", "thesis1.io", "thesis1.printable"),
+    ("thesis1.poles", "thesis1.io", "thesis1.printable", "thesis1.output_set"),
     ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical"),
     ("thesis1.system",),
     ("thesis1.model",),

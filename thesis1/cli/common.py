@@ -15,7 +15,8 @@ def load(path: str, names: Sequence[str] = ()):
 
 
 def check_out_dir(out: str) -> None:
-    """Refuse an --out folder that cannot be written, before anything runs (`ModelError`)."""
+    """Refuse an --out folder that cannot be written, or whose ``latest`` is not thesis1's
+    pointer, before anything runs (`ModelError`)."""
     import os
     import tempfile
     from pathlib import Path
@@ -44,3 +45,9 @@ def check_out_dir(out: str) -> None:
     except OSError as e:
         raise ModelError(f"cannot write there: {e.strerror or e}", field=f"--out {out}") \
             from None
+    from ..output_set import PointerError, check_pointer
+
+    try:
+        check_pointer(p)
+    except PointerError as e:
+        raise ModelError(e.strerror, field=f"--out {out}") from None

@@ -81,7 +81,7 @@ class _Planned:
 def handle(args) -> int:
     """Check everything, then run model by model: each run is printed (text or JSON) and
     written into the --out set as it finishes, and let go (memory bounded by one run); the set
-    is switched in at the end.  Exit 0 when every run passed COE, else 1."""
+    is renamed into place at the end.  Exit 0 when every run passed COE, else 1."""
     import sys
 
     from .common import check_out_dir, load
@@ -100,7 +100,9 @@ def handle(args) -> int:
     if args.out is not None:
         check_out_dir(args.out)
 
-    from ..present.files import OutputError, SetWriter, run_stems
+    from pathlib import Path
+
+    from ..present.files import LATEST, OutputError, SetWriter, run_stems
     from ..present.json import JsonStream
     from ..present.text import run_text
     from ..stages import run
@@ -117,11 +119,7 @@ def handle(args) -> int:
     writer = None
     try:
         writer = SetWriter(args.out, args.file) if args.out is not None else None
-        if writer is not None:
-            writer.refuse_in_the_way(stems)
     except OutputError as e:
-        if writer is not None:
-            writer.abort()
         raise failed(e) from None
     ok = True
     try:
@@ -154,8 +152,8 @@ def handle(args) -> int:
                 written = writer.commit()
             except OutputError as e:
                 raise failed(e) from None
-            for p in written:
-                note(f"wrote {p}")
+            note(f"wrote {len(written) + 1} files into {writer.folder} "
+                 f"({Path(args.out) / LATEST} names it)")
     finally:
         if writer is not None:
             writer.abort()
