@@ -1035,6 +1035,11 @@ def _run_files() -> list[str]:
 RUN_FILES = set(_run_files())
 
 
+def _latest(out):
+    """The set ``out/latest`` names."""
+    return out / (out / "latest").read_text().strip()
+
+
 @aio
 async def test_w_writes_the_report_traces_and_plots_and_says_where(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -1044,17 +1049,17 @@ async def test_w_writes_the_report_traces_and_plots_and_says_where(tmp_path, mon
         assert _value_shown(app, "15") == "no"
         await pilot.press("w")
         await _settle(app, pilot)
-        written = sorted(p.name for p in (tmp_path / "out").iterdir()
-                         if not p.name.startswith(".") and p.name != "current")   # the set
+        folder = _latest(tmp_path / "out")
+        written = sorted(p.name for p in folder.iterdir() if not p.name.startswith("."))
         assert RUN_FILES <= set(written)                                 # plots included
         assert {"thesis1-report.txt", "thesis1-results.json"} <= set(written)
         note = next(n.message for n in app._notifications if "wrote" in n.message)
         assert note.endswith("to ./out/")
         assert note.startswith(f"wrote {len(written)} files")
-    rows = (tmp_path / "out" / "III-set1-run1.csv").read_text().splitlines()
+    rows = (folder / "III-set1-run1.csv").read_text().splitlines()
     assert rows[0] == "t,x (m),x' (m/s),y (m),y' (m/s)"
     assert len(rows) == 1 + 31            # THESIS1's RUN1: 30 steps of 0.01 s
-    assert len((tmp_path / "out" / "III-set1-run2.csv").read_text().splitlines()) == 1 + 301
+    assert len((folder / "III-set1-run2.csv").read_text().splitlines()) == 1 + 301
 
 
 @aio
@@ -1066,9 +1071,9 @@ async def test_switch_15_writes_plots_traces_and_report(tmp_path):
         await pilot.press("1", "5", "enter")
         await _settle(app, pilot)
         assert _value_shown(app, "15") == "yes"
-    names = sorted(p.name for p in (tmp_path / "out").iterdir())
+    names = sorted(p.name for p in _latest(tmp_path / "out").iterdir())
     assert RUN_FILES <= set(names)
-    report = (tmp_path / "out" / "thesis1-report.txt").read_text()
+    report = (_latest(tmp_path / "out") / "thesis1-report.txt").read_text()
     assert " 3-CLEARANCE BETWEEN HOUSING AND JOURNAL BEARING : 0.0009 m" in report
     assert " 15-PLOTTER OUTPUT : yes" in report             # the run written is the edited one
 
@@ -1080,15 +1085,17 @@ async def test_each_w_writes_one_consistent_set(tmp_path):
     async with _running(app, (100, 30)) as pilot:
         await pilot.press("w")
         await _settle(app, pilot)
-        assert (tmp_path / "out" / "I-set1-run1.csv").exists()
+        first = _latest(tmp_path / "out")
+        assert (first / "I-set1-run1.csv").exists()
         app.screen.open_model("III")
         await _settle(app, pilot)
         await pilot.press("w")
         await _settle(app, pilot)
-    names = {p.name for p in (tmp_path / "out").iterdir() if not p.name.startswith(".")}
-    assert not any(n.startswith("I-") for n in names)       # model I's files went with its set
+    assert _latest(tmp_path / "out") != first and (first / "I-set1-run1.csv").exists()
+    names = {p.name for p in _latest(tmp_path / "out").iterdir() if not p.name.startswith(".")}
+    assert not any(n.startswith("I-") for n in names)       # model I's files: its own set
     assert RUN_FILES <= names
-    report = (tmp_path / "out" / "thesis1-report.txt").read_text()
+    report = (_latest(tmp_path / "out") / "thesis1-report.txt").read_text()
     assert " 3-CLEARANCE BETWEEN HOUSING AND JOURNAL BEARING : 0.0009 m" in report   # III
     assert "0.000126" not in report                                                  # not I
 

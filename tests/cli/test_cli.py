@@ -146,25 +146,25 @@ def test_out_writes_report_traces_and_nothing_on_bad_input(capsys, tmp_path):
     code, _, err = run_cli(capsys, "run", str(MODELS_TOML), "--model", "III", "--out",
                            str(out_dir), "--format", "json")
     assert code == 0
-    names = sorted(p.name for p in (out_dir / "current").iterdir())
+    folder = out_dir / (out_dir / "latest").read_text().strip()     # the set latest names
+    names = sorted(p.name for p in folder.iterdir())
     assert names == [".thesis1-manifest.json", "III-set1-run1.csv", "III-set1-run2.csv",
                      "III-set2-run1.csv", "III-set2-run2.csv", "thesis1-report.txt",
                      "thesis1-results.json"]
-    assert sorted(p.name for p in out_dir.iterdir()) == sorted(names + [".thesis1-sets",
-                                                                        "current"])
-    manifest = json.loads((out_dir / ".thesis1-manifest.json").read_text())
+    assert sorted(p.name for p in out_dir.iterdir()) == sorted([folder.name, "latest"])
+    manifest = json.loads((folder / ".thesis1-manifest.json").read_text())
     assert sorted(manifest["files"]) == names[1:]
-    csv_lines = (out_dir / "III-set2-run2.csv").read_text().splitlines()
+    csv_lines = (folder / "III-set2-run2.csv").read_text().splitlines()
     assert csv_lines[0] == "t,x (m),x' (m/s),y (m),y' (m/s),u1,u2"
     assert len(csv_lines) == 5002
-    assert json.loads((out_dir / "thesis1-results.json").read_text())["runs"][1]["pole_set"] == 2
-    before = {p.name: p.read_bytes() for p in out_dir.iterdir() if p.is_file()}
+    assert json.loads((folder / "thesis1-results.json").read_text())["runs"][1]["pole_set"] == 2
+    before = {p: p.read_bytes() for p in out_dir.rglob("*") if p.is_file()}
     bad = tmp_path / "bad.toml"
     bad.write_text(MODELS_TOML.read_text().replace("clearance = 0.0009", "clearance = -0.0009"))
     code, _, err = run_cli(capsys, "run", str(bad), "--out", str(out_dir))
     assert code == 2
     assert err == f"thesis1: {bad}: model 'III': clearance: must be positive, got -0.0009\n"
-    assert {p.name: p.read_bytes() for p in out_dir.iterdir() if p.is_file()} == before
+    assert {p: p.read_bytes() for p in out_dir.rglob("*") if p.is_file()} == before
 
 
 def test_method_ackermann_on_a_two_input_model_is_bad_input_naming_it(capsys):
@@ -283,8 +283,11 @@ def test_a_model_named_twice_runs_once(capsys, tmp_path):
     runs = json.loads(out)["runs"]
     assert [(r["model"], r["pole_set"]) for r in runs] == [("III", 1), ("III", 2), ("I", 1),
                                                          ("I", 2)]
-    wrote = err.splitlines()
-    assert len(wrote) == len(set(wrote)) == 10    # 8 CSVs, the report and the JSON, once each
+    o = tmp_path / "o"
+    folder = o / (o / "latest").read_text().strip()
+    assert err == f"wrote 11 files into {folder} ({o / 'latest'} names it)\n"
+    files = json.loads((folder / ".thesis1-manifest.json").read_text())["files"]
+    assert len(files) == len(set(files)) == 10    # 8 CSVs, the report and the JSON, once each
 
 
 def test_dangling_symlink_as_out_says_what_is_there(capsys, tmp_path):

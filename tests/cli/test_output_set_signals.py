@@ -1,11 +1,11 @@
 """Whole output sets under any signal (issue 17, item 1), by real processes.
 
-``thesis1 run --out DIR`` writing a set of a few hundred files is sent SIGTERM, SIGHUP, SIGINT
-or SIGKILL at spread-out moments — while the runs are computed and the files written, and at
-the commit itself (the moment its manifest is complete) — and, during the write and after the
-signal, DIR must hold one whole set, old or new, that its manifest names: every file the
-manifest lists in ``DIR/current`` and nothing else, the report, the JSON and the traces of the
-same runs, and DIR's own names leading into that set.
+``thesis1 run --out DIR`` writing a set of a hundred files is sent SIGTERM, SIGHUP, SIGINT or
+SIGKILL at spread-out moments — while the runs are computed and the files written, and at the
+commit itself (the moment its manifest is complete) — and, during the write and after the
+signal, the folder ``DIR/latest`` names must be one whole set, old or new, that its manifest
+names: every file the manifest lists and nothing else, the report, the JSON and the traces of
+the same runs; and every set folder in DIR is whole (a set is there whole or not at all).
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ import pytest
 THESIS1 = Path(sys.executable).parent / "thesis1"
 MANIFEST = ".thesis1-manifest.json"
 MODELS = 50                     # 100 CSVs, the report, the JSON: ~1 s a write here
+TMP = ".thesis1-tmp-"           # a write under way (or a killed one's)
 
 
 def _models(prefix: str, steps: int) -> str:
@@ -37,36 +38,39 @@ run2 = {{ steps = {steps} }}
 ''' for i in range(MODELS))
 
 
-def whole_set(out: Path) -> tuple[str, ...]:
-    """Check that DIR holds one complete set its manifest names; return its models."""
-    cur = Path(os.path.realpath(out / "current"))
-    assert cur.parent == out / ".thesis1-sets"
-    manifest = json.loads((cur / MANIFEST).read_bytes())
+def _whole(folder: Path) -> tuple[str, ...]:
+    """Check that ``folder`` is one complete set its manifest names; return its models."""
+    manifest = json.loads((folder / MANIFEST).read_bytes())
     files = manifest["files"]
-    assert sorted(os.listdir(cur)) == sorted(files + [MANIFEST])
+    assert sorted(os.listdir(folder)) == sorted(files + [MANIFEST])
     stems = [r["stem"] for r in manifest["runs"]]
     models = tuple(r["model"] for r in manifest["runs"])
     assert files == (["thesis1-report.txt", "thesis1-results.json"]
                      + [f"{s}-run{k}.csv" for s in stems for k in (1, 2)])
-    doc = json.loads((cur / "thesis1-results.json").read_bytes())
+    doc = json.loads((folder / "thesis1-results.json").read_bytes())
     assert [(r["model"], r["stem"]) for r in doc["runs"]] == list(zip(models, stems))
-    report = (cur / "thesis1-report.txt").read_text(encoding="utf-8")
+    report = (folder / "thesis1-report.txt").read_text(encoding="utf-8")
     assert tuple(line.split()[1] for line in report.splitlines()
                  if line.startswith(" MODEL ")) == models
     assert report.rstrip().endswith("RESULT: ok")
     steps = {r["model"]: r["stages"]["RUN2"]["steps"] for r in doc["runs"]}
     for model, stem in zip(models, stems):
         for k in (1, 2):
-            lines = (cur / f"{stem}-run{k}.csv").read_bytes().split(b"\n")
+            lines = (folder / f"{stem}-run{k}.csv").read_bytes().split(b"\n")
             assert lines[-1] == b"" and len(lines) == steps[model] + 3   # header, t = 0 … end
     return models
 
 
-def _check_links(out: Path, cur: Path) -> None:
-    """DIR's names of the current set lead to its files."""
-    manifest = json.loads((cur / MANIFEST).read_bytes())
-    for name in manifest["files"] + [MANIFEST]:
-        assert (out / name).read_bytes() == (cur / name).read_bytes()
+def whole_set(out: Path) -> tuple[str, ...]:
+    """What a reader does: read ``DIR/latest`` once, then the set it names, checked whole."""
+    name = (out / "latest").read_bytes()
+    assert name.endswith(b"\n") and b"/" not in name
+    return _whole(out / name[:-1].decode("ascii"))
+
+
+def _sets(out: Path) -> list[Path]:
+    """The finished sets in DIR (every entry but latest and the writes under way)."""
+    return [out / n for n in os.listdir(out) if n != "latest" and not n.startswith(TMP)]
 
 
 def _write(models: Path, out: Path) -> subprocess.Popen:
@@ -75,8 +79,7 @@ def _write(models: Path, out: Path) -> subprocess.Popen:
 
 
 def _new_sets(out: Path, before: set[str]) -> list[Path]:
-    sets = out / ".thesis1-sets"
-    return [sets / d for d in os.listdir(sets) if d not in before]
+    return [out / d for d in os.listdir(out) if d.startswith(TMP) and d not in before]
 
 
 def _started(out: Path, before: set[str]) -> bool:
@@ -91,7 +94,7 @@ def _at_commit(out: Path, before: set[str]) -> bool:
 
 def _timed_write(models: Path, out: Path) -> float:
     """Seconds from the set's folder appearing to the end of the write."""
-    before = set(os.listdir(out / ".thesis1-sets"))
+    before = set(os.listdir(out))
     proc = _write(models, out)
     while not _started(out, before) and proc.poll() is None:
         time.sleep(0.002)
@@ -125,7 +128,7 @@ def test_a_signal_at_any_moment_leaves_one_whole_set(setup, sig):
     # written, and at the commit (its manifest complete, the switch to come)
     for moment in (0.0, 0.35, 0.7, "commit"):
         source = a if EXPECTED[whole_set(out)] == "b" else b
-        before = set(os.listdir(out / ".thesis1-sets"))
+        before = set(os.listdir(out))
         proc = _write(source, out)
         while not _started(out, before) and proc.poll() is None:
             time.sleep(0.002)
@@ -145,7 +148,8 @@ def test_a_signal_at_any_moment_leaves_one_whole_set(setup, sig):
         assert code in (0, -sig, 130), proc.stderr.read()
         models = whole_set(out)
         assert models in EXPECTED
-        _check_links(out, Path(os.path.realpath(out / "current")))
+        for folder in _sets(out):                  # no set in DIR is ever a part of one
+            assert _whole(folder) in EXPECTED
         seen.add((moment, code, EXPECTED[models]))
     assert any(code != 0 for _, code, _ in seen), seen     # at least one signal landed
     # a later write removes what the interrupted ones left, and ends whole
@@ -153,4 +157,5 @@ def test_a_signal_at_any_moment_leaves_one_whole_set(setup, sig):
     assert _write(source, out).wait(timeout=120) == 0
     models = whole_set(out)
     assert models in EXPECTED and EXPECTED[models] == source.stem
-    assert len(os.listdir(out / ".thesis1-sets")) <= 2     # the current set and the one before
+    assert not [n for n in os.listdir(out) if n.startswith(TMP)]       # the killed ones' gone
+    assert all(_whole(folder) in EXPECTED for folder in _sets(out))

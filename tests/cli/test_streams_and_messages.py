@@ -62,7 +62,8 @@ def test_with_stderr_closed_the_json_on_stdout_is_still_json(tmp_path):
                    stderr=subprocess.DEVNULL, preexec_fn=lambda: os.close(2))
     assert res.returncode == 0
     doc = json.loads(res.stdout)
-    assert doc["runs"] and (out / "current" / "thesis1-results.json").read_bytes() == \
+    assert doc["runs"] and (out / (out / "latest").read_text().strip()
+                          / "thesis1-results.json").read_bytes() == \
         res.stdout
     assert b"wrote" not in res.stdout
 
@@ -144,12 +145,13 @@ def test_hashed_stems_lead_back_to_their_models(tmp_path):
     assert res.returncode == 0
     h = {n: hashlib.sha1(n.encode()).hexdigest()[:6] for n in ("a/b", "a b")}
     want = [(n, k, f"a-b-{h[n]}-set{k}") for n in ("a/b", "a b") for k in (1, 2)]
-    manifest = json.loads((out / ".thesis1-manifest.json").read_text())
+    folder = out / (out / "latest").read_text().strip()
+    manifest = json.loads((folder / ".thesis1-manifest.json").read_text())
     assert [(r["model"], r["pole_set"], r["stem"]) for r in manifest["runs"]] == want
     doc = json.loads(res.stdout)
     assert [(r["model"], r["pole_set"], r["stem"]) for r in doc["runs"]] == want
     for _, _, stem in want:
-        assert (out / f"{stem}-run1.csv").is_file()
+        assert (folder / f"{stem}-run1.csv").is_file()
 
 
 def test_without_out_the_json_is_the_documented_document():

@@ -189,7 +189,7 @@ def test_command_line_on_mutated_files(tmp_path_factory, capsys, text):
         assert captured.out == "" and not out.exists()
     else:
         json.loads(captured.out)
-        assert (out / "thesis1-results.json").is_file()
+        assert (out / (out / "latest").read_text().strip() / "thesis1-results.json").is_file()
 
 
 # (the JSON writer's own properties: tests/present/test_json_writer.py)

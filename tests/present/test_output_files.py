@@ -1,5 +1,6 @@
-"""thesis1.present.files: the --out set — unique names, all or nothing, the umask, streamed
-CSV, leftovers, concurrent writers, and the size refused up front (issue 12)."""
+"""thesis1.present.files and thesis1.output_set: the --out set — unique names, a new folder of
+plain files per write (the umask, cp and tar, no links, the user's files kept), all or nothing,
+leftovers, concurrent writers without flock, and the size refused up front (issues 12, 28)."""
 
 from __future__ import annotations
 
@@ -21,8 +22,9 @@ from thesis1.cli import main
 from thesis1.cli.limits import MAX_SAMPLE_VALUES, check_output_size
 from thesis1.model import ModelError, parse_models
 from thesis1.present import files, trace_csv
-from thesis1.present.files import (CURRENT, MANIFEST, SETS, OutputError, current_set, run_stems,
-                                   slug, write_outputs, write_trace_csv)
+from thesis1 import output_set
+from thesis1.present.files import (LATEST, MANIFEST, OutputError, run_stems, slug, write_outputs,
+                                   write_trace_csv)
 from thesis1.stages import run_all
 from thesis_data import MODELS_TOML
 
@@ -76,6 +78,16 @@ def test_a_second_pole_set_does_not_take_another_models_name():
     assert run_stems(runs) == ["x-set1", "x-set2", "x-set1-2"]
 
 
+def the_set(out: Path) -> Path:
+    """The folder ``DIR/latest`` names, checked whole: its manifest lists exactly its files."""
+    name = (out / LATEST).read_text(encoding="ascii")
+    assert name.endswith("\n") and "/" not in name
+    folder = out / name[:-1]
+    manifest = json.loads((folder / MANIFEST).read_bytes())
+    assert sorted(os.listdir(folder)) == sorted(manifest["files"] + [MANIFEST])
+    return folder
+
+
 def test_colliding_names_write_every_trace_once(tmp_path, capsys):
     names = ["a/b", "a b", "Ротор", "Статор", "III", "III "]
     f = tmp_path / "m.toml"
@@ -83,36 +95,36 @@ def test_colliding_names_write_every_trace_once(tmp_path, capsys):
                  encoding="utf-8")
     out = tmp_path / "out"
     assert main(["run", str(f), "--out", str(out), "--format", "json"]) == 0
-    wrote = capsys.readouterr().err.splitlines()
-    assert len(wrote) == len(set(wrote)) == 2 + 2 * len(names)
-    csvs = sorted(p for p in out.iterdir() if p.name.endswith("-run1.csv"))
+    folder = the_set(out)
+    assert capsys.readouterr().err == (f"wrote {3 + 2 * len(names)} files into {folder} "
+                                       f"({out / LATEST} names it)\n")
+    csvs = sorted(p for p in folder.iterdir() if p.name.endswith("-run1.csv"))
     assert len(csvs) == len(names)
     # each model's RUN1 trace has its own number of steps: nothing was overwritten
     assert sorted(len(p.read_text().splitlines()) - 1 for p in csvs) == \
         [4 + i for i in range(len(names))]
 
 
-# -- 12.3: the umask -----------------------------------------------------------------------------
+# -- the umask: files and folders as mkdir and open make them ---------------------------------
 
-@pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o077, 0o600), (0o002, 0o664)])
-def test_files_follow_the_umask(tmp_path, umask, mode):
+@pytest.mark.parametrize("umask, file_mode, dir_mode", [(0o022, 0o644, 0o755),
+                                                        (0o077, 0o600, 0o700),
+                                                        (0o002, 0o664, 0o775)])
+def test_files_and_folders_follow_the_umask(tmp_path, umask, file_mode, dir_mode):
     runs = runs_of(system("s"))
     old = os.umask(umask)
     try:
-        written = write_outputs(runs, tmp_path / "out")
+        written = write_outputs(runs, tmp_path / "out" / "sub")
     finally:
         os.umask(old)
-    assert written and all(stat.S_IMODE(p.stat().st_mode) == mode for p in written)
-    assert stat.S_IMODE((tmp_path / "out" / MANIFEST).stat().st_mode) == mode
-
-
-def test_a_replaced_file_keeps_its_mode(tmp_path):
-    runs = runs_of(system("s"))
     out = tmp_path / "out"
-    write_outputs(runs, out)
-    os.chmod(out / "thesis1-report.txt", 0o640)
-    write_outputs(runs, out)
-    assert stat.S_IMODE((out / "thesis1-report.txt").stat().st_mode) == 0o640
+    folder = the_set(out / "sub")
+    assert written and all(p.parent == folder for p in written)
+    for p in [*written, folder / MANIFEST, out / "sub" / LATEST]:
+        assert stat.S_IMODE(p.lstat().st_mode) == file_mode, p
+        assert stat.S_ISREG(p.lstat().st_mode)
+    for d in (out, out / "sub", folder):
+        assert stat.S_IMODE(d.stat().st_mode) == dir_mode, d
 
 
 def test_atomic_write_follows_the_umask(tmp_path):
@@ -124,59 +136,150 @@ def test_atomic_write_follows_the_umask(tmp_path):
     assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o644
 
 
-# -- 12.2: one set -------------------------------------------------------------------------------
+# -- plain files: copied by cp and tar, no links needed ------------------------------------------
 
-def test_a_new_set_replaces_the_earlier_one_and_leaves_other_files(tmp_path):
+def test_cp_and_tar_of_the_output_give_the_files_byte_for_byte(tmp_path):
+    out = tmp_path / "out"
+    write_outputs(runs_of(system("a") + system("b")), out, plots=True)
+    write_outputs(runs_of(system("c")), out)
+    mine = {}
+    for root, dirs, names in os.walk(out):
+        for n in dirs + names:
+            p = Path(root) / n
+            st = p.lstat()
+            assert stat.S_ISREG(st.st_mode) or stat.S_ISDIR(st.st_mode), p    # no links
+            if stat.S_ISREG(st.st_mode):
+                mine[p.relative_to(out)] = p.read_bytes()
+    sets = [json.loads(b)["files"] for p, b in mine.items() if p.name == MANIFEST]
+    assert len(mine) == 1 + sum(len(f) + 1 for f in sets)      # latest; each file, manifest
+    assert sorted(len(f) for f in sets)[0] == 4 and any("a-run2.html" in f for f in sets)
+    for copy in (["cp", "-r", str(out), str(tmp_path / "cp-r")],
+                 ["cp", "-a", str(out), str(tmp_path / "cp-a")]):
+        subprocess.run(copy, check=True)
+    subprocess.run(["tar", "-cf", str(tmp_path / "o.tar"), "-C", str(tmp_path), "out"],
+                   check=True)
+    (tmp_path / "untar").mkdir()
+    subprocess.run(["tar", "-xf", str(tmp_path / "o.tar"), "-C", str(tmp_path / "untar")],
+                   check=True)
+    # and the newest set alone, through its pointer: cp -r "DIR/$(cat DIR/latest)"
+    subprocess.run(f'cp -r "{out}/$(cat "{out}/latest")" "{tmp_path}/newest"', shell=True,
+                   check=True)
+    for copy in ("cp-r", "cp-a", "untar/out"):
+        got = {p.relative_to(tmp_path / copy): p.read_bytes()
+               for p in (tmp_path / copy).rglob("*") if p.is_file()}
+        assert got == mine, copy
+    newest = {p.name: p.read_bytes() for p in (tmp_path / "newest").iterdir()}
+    assert newest == {p.name: b for p, b in mine.items() if p.parent == the_set(out).relative_to(out)}
+    assert json.loads(newest[MANIFEST])["files"] == ["thesis1-report.txt", "thesis1-results.json",
+                                                     "c-run1.csv", "c-run2.csv"]
+
+
+def test_it_works_where_links_cannot_be_made(tmp_path, monkeypatch):
+    """As on vfat or SMB (no symbolic or hard links): refused links change nothing."""
+    def refused(*a, **kw):
+        raise OSError(1, "Operation not permitted")
+
+    monkeypatch.setattr(os, "symlink", refused)
+    monkeypatch.setattr(os, "link", refused)
+    out = tmp_path / "out"
+    write_outputs(runs_of(system("a")), out)
+    write_outputs(runs_of(system("b")), out)
+    folder = the_set(out)
+    assert "MODEL b" in (folder / "thesis1-report.txt").read_text()
+    assert len([n for n in os.listdir(out) if output_set.STAMP.match(n)]) == 2
+
+
+# -- a new set per write; nothing of the user's replaced ---------------------------------------
+
+def test_each_write_is_a_new_set_and_the_earlier_ones_stay(tmp_path):
     out = tmp_path / "out"
     write_outputs(runs_of(system("one") + system("two")), out)
-    (out / "notes.txt").write_text("mine\n")
-    (out / "mine-run1.csv").write_text("not thesis1's\n")       # a name of the pattern
+    first = the_set(out)
+    before = listing(first)
     written = write_outputs(runs_of(system("two")), out)
-    names = set(os.listdir(out))
-    assert names == {MANIFEST, "notes.txt", "mine-run1.csv", "thesis1-report.txt",
-                     "thesis1-results.json", "two-run1.csv", "two-run2.csv", SETS, CURRENT}
-    assert sorted(os.listdir(current_set(out))) == sorted([MANIFEST, "thesis1-report.txt",
-                                                           "thesis1-results.json",
-                                                           "two-run1.csv", "two-run2.csv"])
-    manifest = json.loads((out / MANIFEST).read_text())
+    second = the_set(out)
+    assert second != first and listing(first) == before
+    assert sorted(os.listdir(out)) == sorted([first.name, second.name, LATEST])
+    assert sorted(os.listdir(second)) == sorted([MANIFEST, "thesis1-report.txt",
+                                                 "thesis1-results.json", "two-run1.csv",
+                                                 "two-run2.csv"])
+    manifest = json.loads((second / MANIFEST).read_text())
     assert manifest["files"] == [p.name for p in written]
-    assert (out / "notes.txt").read_text() == "mine\n"
+    assert manifest["runs"] == [{"stem": "two", "model": "two", "pole_set": 1}]
 
 
-def test_a_folder_in_the_way_changes_nothing_and_says_what_is_there(tmp_path):
+def test_a_users_files_named_like_outputs_survive(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "thesis1-report.txt").write_text("my report\n")
+    (out / "s-run1.csv").write_text("my trace\n")
+    (out / MANIFEST).write_text("mine\n")
+    (out / "current").mkdir()                                 # the earlier design's names
+    before = listing(out)
+    write_outputs(runs_of(system("s")), out)
+    write_outputs(runs_of(system("s")), out)
+    after = listing(out)
+    assert {k: v for k, v in after.items() if k in before} == before
+    assert (out / "thesis1-report.txt").read_text() == "my report\n"
+    assert "MODEL s" in (the_set(out) / "thesis1-report.txt").read_text()
+
+
+@pytest.mark.parametrize("renameat2", [True, False], ids=["renameat2", "rename"])
+def test_a_folder_with_the_stamps_name_is_never_replaced(tmp_path, monkeypatch, renameat2):
+    """Two writes in one second, and the user's own (empty) folder named like the stamp: each
+    set takes a name no one has (rename(2) alone would replace an empty folder)."""
+    out = tmp_path / "out"
+    (out / "20260102-030405").mkdir(parents=True)
+    monkeypatch.setattr(output_set.time, "strftime", lambda fmt, *a: "20260102-030405")
+    if not renameat2:
+        monkeypatch.setattr(output_set, "_renameat2", False)
+    write_outputs(runs_of(system("a")), out)
+    write_outputs(runs_of(system("b")), out)
+    assert os.listdir(out / "20260102-030405") == []
+    assert sorted(os.listdir(out)) == ["20260102-030405", "20260102-030405-2",
+                                       "20260102-030405-3", LATEST]
+    assert the_set(out).name == "20260102-030405-3"
+    assert "MODEL a" in (out / "20260102-030405-2" / "thesis1-report.txt").read_text()
+
+
+# -- failures: nothing changed, and said ---------------------------------------------------------
+
+def test_a_failure_at_the_rename_changes_nothing(tmp_path, monkeypatch):
     out = tmp_path / "out"
     write_outputs(runs_of(system("s")), out)
-    (out / "s-run2.csv").unlink()
-    (out / "s-run2.csv").mkdir()                                 # a directory in the way
-    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    first = the_set(out)
+    before = listing(out)
+
+    def full(src, dst):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(output_set, "_rename_noreplace", full)
     with pytest.raises(OutputError) as e:
         write_outputs(runs_of(system("s", steps=9)), out)
-    manifest = json.loads((out / MANIFEST).read_text())
-    assert e.value.strerror == (f"{out / 's-run2.csv'} is a folder; nothing was changed: "
-                                f"{out} still holds the earlier set (4 files, written "
-                                f"{manifest['written']})")
-    after = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
-    assert after == before
-    assert sorted(os.listdir(out)) == sorted([*before, "s-run2.csv", SETS, CURRENT])
+    written = json.loads((first / MANIFEST).read_text())["written"]
+    assert e.value.strerror == (f"No space left on device; nothing was changed: {out / LATEST}"
+                                f" still names {first.name} (4 files, written {written})")
+    assert listing(out) == before and os.listdir(first) == os.listdir(the_set(out))
 
 
-def test_a_failure_at_the_switch_changes_nothing(tmp_path, monkeypatch):
+def test_a_failure_at_the_pointer_says_the_set_is_whole_where_it_is(tmp_path, monkeypatch):
     out = tmp_path / "out"
-    write_outputs(runs_of(system("s")), out)
-    before, cur = listing(out), current_set(out)
+    write_outputs(runs_of(system("a")), out)
+    first = the_set(out)
     real = os.replace
 
-    def failing(src, dst, *a, **kw):
-        if Path(dst) == out / CURRENT:             # the one rename that switches the set
+    def full(src, dst, *a, **kw):
+        if Path(dst) == out / LATEST:
             raise OSError(28, "No space left on device")
         return real(src, dst, *a, **kw)
 
-    monkeypatch.setattr(os, "replace", failing)
-    with pytest.raises(OutputError, match="No space left on device; nothing was changed"):
-        write_outputs(runs_of(system("s", steps=9)), out)
-    monkeypatch.undo()
-    assert listing(out) == before and current_set(out) == cur
-    assert os.listdir(out / SETS) == [cur.name]        # the unfinished set is gone
+    monkeypatch.setattr(os, "replace", full)
+    with pytest.raises(OutputError) as e:
+        write_outputs(runs_of(system("b")), out)
+    (new,) = [n for n in os.listdir(out) if n not in (first.name, LATEST)]
+    assert e.value.strerror == (f"No space left on device; the new set is whole in {out / new},"
+                                f" but {out / LATEST} still names the earlier one")
+    assert the_set(out) == first and "MODEL b" in (out / new / "thesis1-report.txt").read_text()
 
 
 def test_a_full_disk_on_a_new_folder_writes_nothing(tmp_path, monkeypatch):
@@ -194,79 +297,68 @@ def test_a_full_disk_on_a_new_folder_writes_nothing(tmp_path, monkeypatch):
     assert os.listdir(out) == []                        # not even the set's folder
 
 
-def test_leftovers_of_killed_writes_are_removed_and_nothing_else(tmp_path):
-    out = tmp_path / "out"
-    (out / SETS).mkdir(parents=True)
-    stale = out / SETS / "20260101-000000-dead1234"             # a killed run's set
-    stale.mkdir()
-    (stale / "thesis1-results.json").write_bytes(b"x" * 100_000)
-    os.symlink(f"{SETS}/elsewhere", out / SETS / ".link-0123456789ab")   # a killed switch
-    mine = out / ".thesis1-mine.tmp"                             # the user's own folder
-    mine.mkdir()
-    (mine / "keep.txt").write_text("mine\n")
-    (out / ".thesis1-results.json.a1b2c3.tmp").write_text("not ours to guess")
-    (out / ".models.toml.abc.tmp").write_text("a save, not ours")
-    write_outputs(runs_of(system("s")), out)
-    assert os.listdir(out / SETS) == [current_set(out).name]
-    assert (mine / "keep.txt").read_text() == "mine\n"
-    assert {".thesis1-results.json.a1b2c3.tmp", ".models.toml.abc.tmp"} <= set(os.listdir(out))
-
-
-def test_the_set_a_write_replaces_stays_until_the_next_write(tmp_path):
-    """A reader still in the earlier set keeps it for one more write."""
-    out = tmp_path / "out"
-    write_outputs(runs_of(system("a")), out)
-    first = current_set(out)
-    write_outputs(runs_of(system("b")), out)
-    second = current_set(out)
-    assert sorted(os.listdir(out / SETS)) == sorted([first.name, second.name])
-    assert (first / "a-run1.csv").is_file() and not (out / "a-run1.csv").exists()
-    write_outputs(runs_of(system("c")), out)
-    assert sorted(os.listdir(out / SETS)) == sorted([second.name, current_set(out).name])
-
-
-def test_an_earlier_versions_set_in_dir_is_replaced_by_links(tmp_path):
-    """DIR as thesis1 0.1 left it (the files in DIR itself, named by its manifest)."""
+@pytest.mark.parametrize("what", ["folder", "text", "link", "long"])
+def test_a_latest_that_is_not_thesis1s_is_refused_and_kept(tmp_path, capsys, what):
     out = tmp_path / "out"
     out.mkdir()
-    for name in ("thesis1-report.txt", "thesis1-results.json", "old-run1.csv", "old-run2.csv"):
-        (out / name).write_text("old\n")
-    os.chmod(out / "thesis1-report.txt", 0o600)
-    (out / MANIFEST).write_text(json.dumps({"files": ["thesis1-report.txt",
-                                                      "thesis1-results.json", "old-run1.csv",
-                                                      "old-run2.csv"]}))
-    (out / "mine-run1.csv").write_text("not named by the manifest\n")
-    write_outputs(runs_of(system("new")), out)
-    assert sorted(os.listdir(out)) == sorted([SETS, CURRENT, MANIFEST, "thesis1-report.txt",
-                                              "thesis1-results.json", "new-run1.csv",
-                                              "new-run2.csv", "mine-run1.csv"])
-    assert os.readlink(out / "thesis1-report.txt") == f"{CURRENT}/thesis1-report.txt"
-    assert stat.S_IMODE((out / "thesis1-report.txt").stat().st_mode) == 0o600
-    assert "MODEL new" in (out / "thesis1-report.txt").read_text()
-
-
-def test_something_else_named_current_is_not_replaced(tmp_path):
-    out = tmp_path / "out"
-    (out / CURRENT).mkdir(parents=True)
-    (out / CURRENT / "mine.txt").write_text("mine\n")
-    with pytest.raises(OutputError, match=r"current is in the way \(not thesis1's link"):
+    latest = out / LATEST
+    if what == "folder":
+        latest.mkdir()
+        (latest / "mine.txt").write_text("mine\n")
+        why = "is a folder, not thesis1's pointer to its newest set; rename or remove it"
+    elif what == "link":
+        os.symlink("elsewhere", latest)
+        why = "is a symbolic link, not thesis1's pointer to its newest set; rename or remove it"
+    else:
+        latest.write_text("my notes\n" if what == "text" else "20260102-030405" * 10 + "\n")
+        why = ("is not thesis1's pointer to its newest set (one line, a folder name like "
+               "20261223-160501); rename or remove it")
+    before = listing(out) if what != "link" else None
+    with pytest.raises(OutputError) as e:
         write_outputs(runs_of(system("s")), out)
-    assert os.listdir(out / CURRENT) == ["mine.txt"]
+    assert e.value.strerror == f"{latest} {why}"
+    f = tmp_path / "m.toml"
+    f.write_text(system("s"))
+    assert main(["run", str(f), "--out", str(out)]) == 2       # bad input, before any run
+    assert capsys.readouterr() == ("", f"thesis1: --out {out}: {latest} {why}\n")
+    assert os.listdir(out) == [LATEST]
+    if before is not None:
+        assert listing(out) == before
 
 
-def test_a_live_writers_folder_is_left_alone(tmp_path):
-    import fcntl
+# -- leftovers of killed writes ---------------------------------------------------------------
 
+def _leftover(out: Path, pid: int, host: str | None = None) -> Path:
+    p = out / f".thesis1-tmp-{pid}-{os.urandom(6).hex()}-{host or output_set._host()}"
+    p.mkdir(parents=True)
+    (p / "thesis1-results.json").write_bytes(b"x" * 1000)
+    return p
+
+
+def test_leftovers_of_dead_writes_are_removed_and_nothing_else(tmp_path):
     out = tmp_path / "out"
-    live = out / SETS / "20260101-000000-live5678"
-    live.mkdir(parents=True)
-    fd = os.open(live, os.O_RDONLY)
-    fcntl.flock(fd, fcntl.LOCK_EX)                                # another write is using it
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    live = subprocess.Popen(["sleep", "60"])
     try:
+        gone = _leftover(out, dead.pid)
+        alive = _leftover(out, live.pid)                       # another write is filling it
+        other = _leftover(out, dead.pid, host="another-host")   # not ours to judge
+        killed_pointer = out / f".thesis1-tmp-{dead.pid}-{'0' * 12}-{output_set._host()}"
+        killed_pointer.write_text("20260101-000000\n")
+        mine = out / ".thesis1-mine.tmp"                         # the user's own folder
+        mine.mkdir()
+        (mine / "keep.txt").write_text("mine\n")
+        (out / ".models.toml.abc.tmp").write_text("a save, not ours")
         write_outputs(runs_of(system("s")), out)
-        assert live.is_dir()
+        names = set(os.listdir(out))
+        assert not gone.exists() and not killed_pointer.exists()
+        assert {alive.name, other.name, mine.name, ".models.toml.abc.tmp"} <= names
+        assert (mine / "keep.txt").read_text() == "mine\n"
+        assert len(names) == 4 + 2                              # the set and latest
     finally:
-        os.close(fd)
+        live.kill()
+        live.wait()
 
 
 def test_a_killed_run_leaves_the_earlier_set_and_the_next_one_cleans_up(tmp_path):
@@ -278,6 +370,7 @@ def test_a_killed_run_leaves_the_earlier_set_and_the_next_one_cleans_up(tmp_path
     assert subprocess.run([str(THESIS1), "run", str(small), "--out", str(out)],
                           capture_output=True, timeout=120).returncode == 0
     before = listing(out)
+    first = the_set(out)
     big = tmp_path / "big.toml"
     big.write_text(system("s", steps=1_000_000))
     proc = subprocess.Popen([str(THESIS1), "run", str(big), "--out", str(out), "--format",
@@ -285,21 +378,39 @@ def test_a_killed_run_leaves_the_earlier_set_and_the_next_one_cleans_up(tmp_path
     deadline = time.monotonic() + 60
     staged = []
     while time.monotonic() < deadline and not staged:
-        staged = [p for p in (out / SETS).iterdir() if p != current_set(out)
+        staged = [p for p in out.iterdir() if p.name.startswith(".thesis1-tmp-")
                   and any(p.iterdir())]
         time.sleep(0.02)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=60)
     assert staged, "the big run never started writing"
-    assert listing(out) == before
+    after = listing(out)
+    assert {k: v for k, v in after.items() if not k.startswith(".thesis1-tmp-")} == before
+    assert listing(first) == listing(the_set(out))
     assert subprocess.run([str(THESIS1), "run", str(small), "--out", str(out)],
                           capture_output=True, timeout=120).returncode == 0
-    assert staged[0].name not in os.listdir(out / SETS)
+    assert not staged[0].exists()
+    assert not [n for n in os.listdir(out) if n.startswith(".thesis1-tmp-")]
 
 
-def test_concurrent_runs_leave_one_whole_set(tmp_path):
-    """Four processes write different model sets into one folder at once: the folder ends
-    with exactly one of the sets, whole — its manifest, report, JSON and CSVs agree."""
+_NO_FLOCK = '''\
+import errno, fcntl
+def _fail(*a, **kw):
+    raise OSError(errno.ENOLCK, "No locks available")
+fcntl.flock = fcntl.lockf = _fail
+'''
+
+
+def test_concurrent_runs_all_end_whole_without_flock(tmp_path):
+    """Four processes write different model sets into one folder at once, with flock and
+    lockf failing (NFS without lockd): each ends with its set whole, and latest names one."""
+    site = tmp_path / "site"
+    site.mkdir()
+    (site / "sitecustomize.py").write_text(_NO_FLOCK)
+    env = dict(os.environ, PYTHONPATH=str(site))
+    check = subprocess.run([sys.executable, "-c", "import fcntl; fcntl.flock(0, 2)"], env=env,
+                           capture_output=True, text=True)
+    assert "No locks available" in check.stderr                 # flock does fail in them
     out = tmp_path / "out"
     sets = {k: [f"m{k}{i}" for i in range(k + 1)] for k in range(4)}
     procs = []
@@ -307,37 +418,52 @@ def test_concurrent_runs_leave_one_whole_set(tmp_path):
         f = tmp_path / f"set{k}.toml"
         f.write_text("".join(system(n, steps=2000) for n in names))
         procs.append(subprocess.Popen([str(THESIS1), "run", str(f), "--out", str(out)],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE))
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                      env=env))
     for p in procs:
         assert p.wait(timeout=120) == 0, p.stderr.read()
-    manifest = json.loads((out / MANIFEST).read_text())
-    on_disk = sorted(n for n in os.listdir(current_set(out)) if n != MANIFEST)
-    assert sorted(manifest["files"]) == on_disk
-    doc = json.loads((out / "thesis1-results.json").read_text())
-    models = [r["model"] for r in doc["runs"]]
-    assert models in sets.values()
-    assert on_disk == sorted(["thesis1-report.txt", "thesis1-results.json"]
-                             + [f"{m}-run{i}.csv" for m in models for i in (1, 2)])
-    report = (out / "thesis1-report.txt").read_text()
-    assert [line.split()[1] for line in report.splitlines()
-            if line.startswith(" MODEL ")] == models
+    folders = [out / n for n in os.listdir(out) if n != LATEST]
+    assert len(folders) == 4 and all(output_set.STAMP.match(p.name) for p in folders)
+    found = []
+    for folder in folders:
+        manifest = json.loads((folder / MANIFEST).read_text())
+        models = [r["model"] for r in manifest["runs"]]
+        on_disk = sorted(n for n in os.listdir(folder) if n != MANIFEST)
+        assert on_disk == sorted(manifest["files"]) == sorted(
+            ["thesis1-report.txt", "thesis1-results.json"]
+            + [f"{m}-run{i}.csv" for m in models for i in (1, 2)])
+        doc = json.loads((folder / "thesis1-results.json").read_text())
+        assert [r["model"] for r in doc["runs"]] == models
+        report = (folder / "thesis1-report.txt").read_text()
+        assert [line.split()[1] for line in report.splitlines()
+                if line.startswith(" MODEL ")] == models
+        for m in models:
+            assert len((folder / f"{m}-run2.csv").read_text().splitlines()) == 2002
+        found.append(models)
+    assert sorted(found) == sorted(sets.values())
+    assert the_set(out) in folders
 
 
-def test_the_cli_says_what_dir_holds_when_it_cannot_write(tmp_path, capsys):
+def test_the_cli_says_what_dir_holds_when_it_cannot_write(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
     f = tmp_path / "m.toml"
     f.write_text(system("s"))
     assert main(["run", str(f), "--out", str(out)]) == 0
     capsys.readouterr()
-    (out / "thesis1-results.json").unlink()
-    (out / "thesis1-results.json").mkdir()
+    first = the_set(out)
+
+    def full(src, dst):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(output_set, "_rename_noreplace", full)
     assert main(["run", str(f), "--out", str(out)]) == 3
     captured = capsys.readouterr()
-    written = json.loads((out / MANIFEST).read_text())["written"]
-    assert captured.out == ""
-    assert captured.err == (f"thesis1: --out {out}: cannot write: {out / 'thesis1-results.json'}"
-                            f" is a folder; nothing was changed: {out} still holds the earlier"
-                            f" set (4 files, written {written})\n")
+    written = json.loads((first / MANIFEST).read_text())["written"]
+    assert captured.out.rstrip().endswith("RESULT: ok")      # the listing, then the failure
+    assert captured.err == (f"thesis1: --out {out}: cannot write: No space left on device; "
+                            f"nothing was changed: {out / LATEST} still names {first.name} "
+                            f"(4 files, written {written})\n")
+    assert sorted(os.listdir(out)) == [first.name, LATEST]
 
 
 # -- 12.5: streamed CSV, the size refused up front ---------------------------------------------

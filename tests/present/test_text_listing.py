@@ -71,12 +71,13 @@ def test_a_name_with_a_newline_cannot_forge_a_result_line(tmp_path):
     res = subprocess.run([sys.executable, "-m", "thesis1.cli", "run", str(f), "--out",
                           str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
     assert res.returncode == 1
-    for text in (res.stdout, (tmp_path / "out" / "thesis1-report.txt").read_text()):
+    folder = tmp_path / "out" / (tmp_path / "out" / "latest").read_text().strip()
+    for text in (res.stdout, (folder / "thesis1-report.txt").read_text()):
         results = [line for line in text.splitlines() if re.match(r"\s*RESULT", line)]
         assert len(results) == 1 and results[0].startswith(" RESULT: FAILED")
         assert " MODEL x\\n RESULT: ok\\x1b[2K" in text.splitlines()
         assert "\x1b" not in text
-    figure = next((tmp_path / "out").glob("*-run1.txt")).read_text()
+    figure = next(folder.glob("*-run1.txt")).read_text()
     assert "\n RESULT" not in figure and "model x\\n RESULT: ok" in figure
 
 

@@ -144,13 +144,13 @@ class SetWriter:
                                 run, stage, f"{stem}-{stage.lower()}", title):
                             self._file(name, write)
 
-    def _manifest(self) -> bytes:
+    def _manifest(self, files: list[str]) -> bytes:
         from .. import __version__
         from .json import dumps_bytes
 
         return dumps_bytes({"thesis1": __version__, "source": self.source,
                             "written": time.strftime("%Y-%m-%d %H:%M:%S"),
-                            "files": list(self.names), "runs": self._table})
+                            "files": files, "runs": self._table})
 
     def commit(self) -> list[Path]:
         """Finish the files, write the manifest, rename the set into place (``DIR/<stamp>``,
@@ -161,7 +161,7 @@ class SetWriter:
                 f.close()                      # a full disk or a file size limit: here
             files = list(self.names)
             with self._set.open(MANIFEST) as f:
-                f.write(self._manifest())
+                f.write(self._manifest(files))
             self.folder = self._set.commit()
         self._stack.close()
         return [self.folder / name for name in files]
