@@ -131,11 +131,15 @@ def table(where: Where, key: str, value: Any, allowed: Sequence[str]) -> Mapping
     return value
 
 
-def pole_list(where: Where, key: str, value: Any) -> tuple[complex, ...]:
+def pole_list(where: Where, key: str, value: Any, most: int | None = None
+              ) -> tuple[complex, ...]:
     """A non-empty list of poles (numbers or complex strings), each finite and at most
-    :data:`MAGNITUDE_LIMIT` in magnitude, closed under conjugation."""
+    :data:`MAGNITUDE_LIMIT` in magnitude, closed under conjugation; more than ``most`` (n: no
+    method places more than one per state) refused before any is read."""
     if not isinstance(value, (list, tuple)) or not value:
         raise where.error(key, f"expected a non-empty list of poles, got {describe(value)}")
+    if most is not None and len(value) > most:
+        raise where.error(key, f"expected {most} poles (one per state), got {len(value)}")
     poles = []
     for i, v in enumerate(value):
         try:
@@ -296,19 +300,18 @@ def check_system(where: Where, model):
                                              f"got {len(poles)}")
         return system
     for i, poles in enumerate(model.pole_sets):
-        key = key_of(i)
+        key = key_of(i)                 # the count first: a long list is refused for its length
+        if len(poles) not in (n, n_bar):
+            if n_bar < n:
+                raise where.error(key, f"expected {n_bar} poles (the controllable part: "
+                                       f"{n_bar} of {n} states) or {n}, got {len(poles)}")
+            raise where.error(key, f"expected {n} poles (one per state), got {len(poles)}")
         exponent = polynomial_exponent(poles)
         if exponent > POLYNOMIAL_LIMIT_EXPONENT:
             raise where.error(key, f"the characteristic polynomial of these poles overflows: "
                                    f"its coefficients reach about 1e{exponent:.0f}, beyond "
                                    f"1e{POLYNOMIAL_LIMIT_EXPONENT} (scale time, e.g. ms for s, "
                                    f"or give smaller poles)")
-        if len(poles) in (n, n_bar):
-            continue
-        if n_bar < n:
-            raise where.error(key, f"expected {n_bar} poles (the controllable part: "
-                                   f"{n_bar} of {n} states) or {n}, got {len(poles)}")
-        raise where.error(key, f"expected {n} poles (one per state), got {len(poles)}")
     if n_bar < n and any(len(p) == n for p in model.pole_sets):
         from ..poles import split_requested
 
