@@ -1,5 +1,5 @@
-"""Long pole lists (issue 28 §2): refused for their length, before anything else, and the
-conjugate check of a long list in O(N log N) — checked against the quadratic reference."""
+"""Long pole lists (issue 28 §2): refused for their count before the polynomial is formed, and
+the conjugate check of a long list in O(N log N) — checked against the quadratic reference."""
 
 from __future__ import annotations
 
@@ -100,11 +100,11 @@ def test_32000_poles_on_a_2_state_model_are_refused_for_their_count(tmp_path, ca
                                        f"(one per state), got 32000\n")
 
 
-def test_the_count_comes_before_the_polynomial_and_the_conjugates():
-    """Three poles on two states, whose polynomial would overflow and one of which has no
-    partner: the count is what is said."""
+def test_the_count_comes_before_the_polynomial():
+    """Three poles on two states whose polynomial would overflow: the count is what is said
+    (it was "the characteristic polynomial of these poles overflows")."""
     text = ('[[model]]\nname = "s"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\n'
-            'pole_sets = [[-1, -2], ["-1e200+1e200j", -1e200, -1e200]]\n')
+            'pole_sets = [[-1, -2], [-1e120, -1e120, -1e120]]\n')
     with pytest.raises(ModelError) as e:
         parse_models(text, "m.toml")
     assert str(e.value) == ("m.toml: model 's': pole_sets[1]: expected 2 poles (one per "

@@ -234,17 +234,15 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
             raise where.error("specs", f"give either {other} or specs, not both")
         specs = check.specs(where, raw["specs"], n)
         pole_sets = (poles_from_specs(specs, n),)
-    elif "poles" in raw:                # output feedback places p ≤ n: counted by check_system
-        most = None if raw.get("method") == "output" else n
-        pole_sets = (check.pole_list(where, "poles", raw["poles"], most),)
+    elif "poles" in raw:
+        pole_sets = (check.pole_list(where, "poles", raw["poles"]),)
     elif "pole_sets" in raw:
         sets = raw["pole_sets"]
         if not isinstance(sets, (list, tuple)) or not sets or not all(
                 isinstance(s, (list, tuple)) for s in sets):
             raise where.error("pole_sets", f"expected a list of pole lists, got "
                                            f"{check.describe(sets)}")
-        most = None if raw.get("method") == "output" else n
-        pole_sets = tuple(check.pole_list(where, f"pole_sets[{i}]", s, most)
+        pole_sets = tuple(check.pole_list(where, f"pole_sets[{i}]", s)
                           for i, s in enumerate(sets))
     else:
         raise where.error("poles", "missing (give the desired poles: poles = [...] or "

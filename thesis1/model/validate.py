@@ -131,15 +131,11 @@ def table(where: Where, key: str, value: Any, allowed: Sequence[str]) -> Mapping
     return value
 
 
-def pole_list(where: Where, key: str, value: Any, most: int | None = None
-              ) -> tuple[complex, ...]:
+def pole_list(where: Where, key: str, value: Any) -> tuple[complex, ...]:
     """A non-empty list of poles (numbers or complex strings), each finite and at most
-    :data:`MAGNITUDE_LIMIT` in magnitude, closed under conjugation; more than ``most`` (n: no
-    method places more than one per state) refused before any is read."""
+    :data:`MAGNITUDE_LIMIT` in magnitude, closed under conjugation."""
     if not isinstance(value, (list, tuple)) or not value:
         raise where.error(key, f"expected a non-empty list of poles, got {describe(value)}")
-    if most is not None and len(value) > most:
-        raise where.error(key, f"expected {most} poles (one per state), got {len(value)}")
     poles = []
     for i, v in enumerate(value):
         try:
