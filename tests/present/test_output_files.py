@@ -505,7 +505,7 @@ def test_csv_spells_out_infinities():
 
 
 def test_the_bundled_models_are_well_within_the_limit():
-    check_output_size(load_models(MODELS_TOML))
+    check_output_size(load_models(MODELS_TOML), freq=True)
 
 
 def test_a_run_too_large_to_hold_is_refused_with_the_figure():
@@ -527,3 +527,49 @@ def test_many_models_together_are_not_refused_runs_are_written_as_they_finish():
     models = parse_models("".join(system(f"m{i}", steps=each) for i in range(3)), "m.toml")
     check_output_size(models, "m.toml")                         # 6e7 in all, 2e7 a run
     assert MAX_SAMPLE_VALUES == 50_000_000
+
+
+def _wide(points: int | None, n: int = 20, m: int = 10) -> str:
+    """An n-state, m-input chain (stable, C = I) with FREQ on ``points`` points."""
+    A = [[(1.0 if j == i + 1 else 0.0) - (0.5 + 0.1 * i if j == i else 0.0) for j in range(n)]
+         for i in range(n)]
+    B = [[1.0 if i % m == j else 0.0 for j in range(m)] for i in range(n)]
+    grid = "" if points is None else f"freq = {{ from = 0.01, to = 100.0, points = {points} }}\n"
+    return (f'[[model]]\nname = "wide"\nA = {json.dumps(A)}\nB = {json.dumps(B)}\n'
+            f'poles = {json.dumps([-1.0 - 0.3 * k for k in range(n)])}\n'
+            f'run1 = {{ steps = 10 }}\nrun2 = {{ steps = 10 }}\n{grid}')
+
+
+def test_freqs_output_is_counted_before_anything_runs(tmp_path, capsys):
+    """20 states × 10 inputs at FREQ's 100,000 points (2.1 GB before): refused, with the size
+    and the most points this model may have."""
+    f = tmp_path / "wide.toml"
+    f.write_text(_wide(100_000))
+    # G(jω): 2 loops × 20 × 10 × 100,000 complex values, 7 trace values each; traces: RUN1 10
+    # steps × 20, RUN2 10 × 30 = 500; the most points: (5e7 − 500) // (7 · 2 · 200) = 17,856
+    assert (50_000_000 - 500) // (7 * 2 * 20 * 10) == 17_856
+    out = tmp_path / "out"
+    assert main(["run", str(f), "--out", str(out)]) == 2
+    assert capsys.readouterr() == ("", (
+        f"thesis1: {f}: model 'wide': freq.points: FREQ on 100,000 points × p = 20 outputs × "
+        f"m = 10 inputs, open and closed loop: 40,000,000 complex values of G(jω), held as "
+        f"280,000,000 (with the traces' 500: 280,000,500), more than the 50,000,000 one run "
+        f"may hold; lower freq.points (at most 17,856 for this model)\n"))
+    assert not out.exists()
+    check_output_size(parse_models(_wide(17_856), "w.toml"), "w.toml", freq=True)
+    with pytest.raises(ModelError, match="at most 17,856 for this model"):
+        check_output_size(parse_models(_wide(17_857), "w.toml"), "w.toml", freq=True)
+    check_output_size(parse_models(_wide(100_000), "w.toml"), "w.toml")   # compare: no FREQ
+
+
+def test_the_default_grid_is_counted_at_its_most_points():
+    """No freq table: the default grid's 4,000 points at most (stages.freq.MAX_DEFAULT_POINTS)
+    — 40 states × 40 inputs: 2 · 1,600 · 4,000 · 7 = 89,600,000."""
+    with pytest.raises(ModelError) as e:
+        check_output_size(parse_models(_wide(None, 40, 40), "w.toml"), "w.toml", freq=True)
+    assert str(e.value).startswith("w.toml: model 'wide': freq: FREQ on 4,000 points × p = 40 "
+                                   "outputs × m = 40 inputs, open and closed loop: 12,800,000 "
+                                   "complex values of G(jω), held as 89,600,000")
+    # traces: RUN1 10 × 40 + RUN2 10 × 80 = 1,200; (5e7 − 1,200) // (7 · 2 · 1,600) = 2,232
+    assert (50_000_000 - 1_200) // (7 * 2 * 1_600) == 2_232
+    assert str(e.value).endswith("give freq = { from, to, points } with at most 2,232 points")

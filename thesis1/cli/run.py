@@ -96,7 +96,7 @@ def handle(args) -> int:
         models = _with_states(models, args.states, args.file)
     from .limits import check_output_size
 
-    check_output_size(models, args.file)         # what cannot be bounded: refused (exit 2)
+    check_output_size(models, args.file, freq=True)   # what cannot be bounded: refused (exit 2)
     if args.out is not None:
         check_out_dir(args.out)
 
