@@ -459,7 +459,7 @@ def test_the_cli_says_what_dir_holds_when_it_cannot_write(tmp_path, capsys, monk
     assert main(["run", str(f), "--out", str(out)]) == 3
     captured = capsys.readouterr()
     written = json.loads((first / MANIFEST).read_text())["written"]
-    assert captured.out.rstrip().endswith("RESULT: ok")      # the listing, then the failure
+    assert " RESULT: ok\n" in captured.out and " SUMMARY: 1 run, 1 ok\n" in captured.out
     assert captured.err == (f"thesis1: --out {out}: cannot write: No space left on device; "
                             f"nothing was changed: {out / LATEST} still names {first.name} "
                             f"(4 files, written {written})\n")

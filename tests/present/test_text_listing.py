@@ -29,7 +29,9 @@ def test_the_readme_excerpt_is_what_the_listing_prints(capsys):
     out = capsys.readouterr().out
     assert code == 0
     lines = out.splitlines()
-    second = lines.index(" MODEL III (pole set 2) — " + load_models(MODELS_TOML)[2].description)
+    title = " MODEL III (pole set 2) — " + load_models(MODELS_TOML)[2].description
+    second = next(i for i, line in enumerate(lines) if line.startswith(title[:60]))
+    assert " ".join(lines[second:second + 2]).replace("     ", "") == title   # in 80 columns
     excerpt = _readme_excerpt()
     assert len(excerpt) == 5
     pos = second
@@ -43,7 +45,7 @@ def test_the_readme_excerpt_is_what_the_listing_prints(capsys):
 def test_numerical_output_off_prints_each_results_own_summary(models):
     model = models["III"].with_values(numerical_output=False)
     r = run(model)
-    text = run_text(r, plots=False)
+    text = run_text(r, plots=False, width=1000)         # the summaries unbroken
     for stage in STAGE_NAMES:
         if stage in r:
             assert f" [{stage}]\n {summary(r[stage])}\n" in text

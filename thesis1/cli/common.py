@@ -1,4 +1,5 @@
-"""What several commands share: loading the models, checking --out before anything runs."""
+"""What several commands share: loading the models, checking --out before anything runs, the
+width of the text."""
 
 from __future__ import annotations
 
@@ -51,3 +52,42 @@ def check_out_dir(out: str) -> None:
         check_pointer(p)
     except PointerError as e:
         raise ModelError(e.strerror, field=f"--out {out}") from None
+
+
+#: The narrowest and widest text ``--width`` (and COLUMNS) may ask for.
+MIN_WIDTH, MAX_WIDTH = 40, 1000
+
+
+def width_option(text: str) -> int:
+    """``--width N``: a whole number of columns from MIN_WIDTH to MAX_WIDTH (argparse: exit 2
+    with the value otherwise)."""
+    import argparse
+
+    try:
+        n = int(text)
+    except ValueError:
+        n = None
+    if n is None or not MIN_WIDTH <= n <= MAX_WIDTH:
+        raise argparse.ArgumentTypeError(f"expected a whole number of columns from {MIN_WIDTH} "
+                                         f"to {MAX_WIDTH}, got {text!r}")
+    return n
+
+
+def text_width(asked: int | None) -> int:
+    """The columns the text may take: ``--width`` when given, else ``COLUMNS`` (a whole number
+    within the bounds), else the terminal standard output is, else 80."""
+    import os
+    import sys
+
+    if asked is not None:
+        return asked
+    env = os.environ.get("COLUMNS", "").strip()
+    if env.isdigit() and MIN_WIDTH <= int(env) <= MAX_WIDTH:
+        return int(env)
+    try:
+        stream = sys.__stdout__
+        if stream is not None and stream.isatty():
+            return max(MIN_WIDTH, min(MAX_WIDTH, os.get_terminal_size(stream.fileno()).columns))
+    except (OSError, ValueError, AttributeError):
+        pass
+    return 80

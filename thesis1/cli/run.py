@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..choices import DESIRED_FORMS, STATES
+from .common import width_option
 
 
 def add_arguments(p) -> None:
@@ -27,6 +28,9 @@ def add_arguments(p) -> None:
                         "model's own; general systems keep theirs")
     p.add_argument("--no-plots", action="store_true",
                    help="leave the plots out of the text output")
+    p.add_argument("--width", type=width_option, metavar="N",
+                   help="columns of the text: plots, tables and the summary (default: "
+                        "COLUMNS, else the terminal's, else 80)")
 
 
 def _with_method(models, method: str, path: str):
@@ -84,7 +88,7 @@ def handle(args) -> int:
     is renamed into place at the end.  Exit 0 when every run passed COE, else 1."""
     import sys
 
-    from .common import check_out_dir, load
+    from .common import check_out_dir, load, text_width
     from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note, stdout_is_terminal
 
     models = load(args.file, args.model)
@@ -104,7 +108,7 @@ def handle(args) -> int:
 
     from ..present.files import LATEST, OutputError, SetWriter, run_stems
     from ..present.json import JsonStream
-    from ..present.text import run_text
+    from ..present.text import run_text, summary_row, summary_text
     from ..stages import run
     from .progress import progress
 
@@ -112,13 +116,15 @@ def handle(args) -> int:
     del models
     stems = run_stems(plan) if args.out is not None else None
     plots = False if args.no_plots else None
+    width = text_width(getattr(args, "width", None))
+    rows = []                                       # the summary's, one small row a run
 
     def failed(e: OSError) -> ResourceError:
         return ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}")
 
     writer = None
     try:
-        writer = SetWriter(args.out, args.file) if args.out is not None else None
+        writer = SetWriter(args.out, args.file, width=width) if args.out is not None else None
     except OutputError as e:
         raise failed(e) from None
     ok = True
@@ -131,7 +137,9 @@ def handle(args) -> int:
                 r = run(item.model, item.pole_set)
                 ok = ok and r.ok
                 stem = None if stems is None else stems[k]
-                text = None if stream is not None else run_text(r, plots)
+                text = None if stream is not None else run_text(r, plots, width)
+                if stream is None:
+                    rows.append(summary_row(r))
                 if writer is not None:              # the files first: a failure there
                     try:                            # leaves stdout without this run
                         writer.add(r, stem, listing=text if plots is False else None)
@@ -147,6 +155,8 @@ def handle(args) -> int:
         if stream is not None:
             stream.close()
             sys.stdout.flush()
+        else:
+            emit("\n" + summary_text(rows, width))
         if writer is not None:
             try:
                 written = writer.commit()

@@ -72,11 +72,13 @@ class SetWriter:
     source : the models file named in the JSON and the manifest
     plots : draw RUN1/RUN2 into files for every run (True), none (False), or as each model's
         plotter output (INTER 15) says (None)
+    width : the report's columns (None: the listing's 80)
     """
 
     def __init__(self, outdir: str | Path, source: str | None = None,
-                 plots: bool | None = None):
+                 plots: bool | None = None, width: int | None = None):
         self.out = Path(outdir)
+        self.width = width
         self.source = source
         self.plots = plots
         self.folder: Path | None = None          # the finished set, after commit
@@ -117,14 +119,15 @@ class SetWriter:
 
     def add(self, run: Any, stem: str, listing: str | None = None) -> None:
         """Write one run: its listing into the report, its JSON, its traces and plots.
-        ``listing``: the run's ``run_text(run, plots=False)`` when the caller has it already
+        ``listing``: the run's ``run_text(run, False, width)`` when the caller has it already
         (``thesis1 run --no-plots`` printed the same text)."""
         from .text import run_text
         from .trace_csv import write_trace_csv
 
         with self._failing():
             if listing is None:
-                listing = run_text(run, plots=False)
+                listing = run_text(run, False) if self.width is None else \
+                    run_text(run, False, self.width)
             self._report.write((("\n" if self._count else "") + listing).encode("utf-8"))
             self._json.add(run, stem)
             self._count += 1

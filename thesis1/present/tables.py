@@ -27,7 +27,7 @@ from .format import (GAP, MIN_DECIMALS, cell_width, complex_text, eng, fit_decim
                      format_number, fortran_e, matrix_cells, printable, without_roundoff)
 from .results import Kind, Section
 
-__all__ = ["Style", "LISTING", "screen", "section_lines", "matrix_lines", "eigenvalue_lines",
+__all__ = ["Style", "LISTING", "listing", "screen", "section_lines", "matrix_lines", "eigenvalue_lines",
            "mode_lines", "crate_lines", "coefficient_lines", "trace_lines", "text_lines",
            "ordinal", "RENDERERS", "shown_samples"]
 
@@ -51,8 +51,14 @@ class Style:
     window: tuple[float, float] | None = None
 
 
-#: THESIS1's listing (``thesis1 run``, ``thesis1-report.txt``).
+#: THESIS1's listing (``thesis1 run``, ``thesis1-report.txt``), as wide as its matrices are.
 LISTING = Style(fortran=True, trace_intervals=50)
+
+
+def listing(width: int | None) -> Style:
+    """THESIS1's listing within ``width`` columns: a matrix wider than that in blocks of
+    columns headed "columns i–j" (E15.8 kept)."""
+    return Style(fortran=True, width=width, trace_intervals=50)
 
 
 def screen(width: int | None, decimals: int | None = None) -> Style:
@@ -90,7 +96,17 @@ def matrix_lines(a: np.ndarray, style: Style = LISTING) -> list[str]:
         return [" (empty)"]
     if style.fortran:
         clean = without_roundoff(a)
-        return [" " + "".join(" " + fortran_e(v) for v in row) for row in clean]
+        per = a.shape[1] if style.width is None else max(1, (style.width - 1) // 16)
+        if per >= a.shape[1]:
+            return [" " + "".join(" " + fortran_e(v) for v in row) for row in clean]
+        out: list[str] = []
+        for start in range(0, a.shape[1], per):
+            stop = min(a.shape[1], start + per)
+            out.append(f"  columns {start + 1}–{stop}" if stop > start + 1
+                       else f"  column {start + 1}")
+            out += [" " + "".join(" " + fortran_e(v) for v in row[start:stop])
+                    for row in clean]
+        return out
     d = style.decimals if style.decimals is not None else fit_decimals(a, style.width)
     cells = matrix_cells(a, d)
     w = cell_width(cells)

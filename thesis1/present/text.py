@@ -12,6 +12,7 @@ Everything the user wrote (names, descriptions, labels) goes through
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Iterable, Iterator, Sequence
 
 from ..model import INTER_PARAMETERS
@@ -19,22 +20,44 @@ from ..stages import STAGE_NAMES, Run
 from .format import pole_text, printable
 from .results import Kind, Section, sections
 from .results import stage_summary as _stage_summary
-from .tables import LISTING, section_lines
+from .tables import listing, section_lines
 
-__all__ = ["RULE", "format_section", "run_text", "iter_text", "text_report", "stage_summary"]
+__all__ = ["RULE", "WIDTH", "fit_lines", "format_section", "run_text", "iter_text", "text_report",
+           "stage_summary", "SummaryRow", "summary_row", "summary_text"]
 
 RULE = "-" * 52
+#: The columns a listing takes when nothing says otherwise (not a terminal, no --width).
+WIDTH = 80
 
 
-def format_section(section: Section, plots: bool = False) -> str:
+def format_section(section: Section, plots: bool = False, width: int = WIDTH) -> str:
     """One section as THESIS1 printed it: the heading between rules, then the values (an
-    s-plane drawn when ``plots``, else its poles listed)."""
+    s-plane ``width`` columns wide drawn when ``plots``, else its poles listed)."""
     head = f"        {RULE}\n        ***  {printable(section.heading)}  ***\n        {RULE}"
     if plots and section.kind == Kind.SPLANE:
         from .plots import splane_figure
 
-        return head + "\n" + splane_figure(section.value, width=100, height=20)
-    return head + "\n" + "\n".join(section_lines(section, LISTING))
+        return head + "\n" + splane_figure(section.value, width=width, height=20)
+    return head + "\n" + "\n".join(section_lines(section, listing(width)))
+
+
+def fit_lines(text: str, width: int = WIDTH) -> str:
+    """``text`` with every line longer than ``width`` broken at spaces, each continuation
+    indented four more than its line (a word longer than the room is cut: nothing is lost)."""
+    import textwrap
+
+    out = []
+    for line in text.split("\n"):
+        if len(line) <= width:
+            out.append(line)
+            continue
+        lead = line[:len(line) - len(line.lstrip(" "))]
+        if len(lead) > width // 2:
+            lead = lead[:width // 2]
+        out += textwrap.wrap(line.strip(" "), width=width, initial_indent=lead,
+                             subsequent_indent=lead + "    ", break_on_hyphens=False,
+                             drop_whitespace=True) or [line[:width]]
+    return "\n".join(out)
 
 
 def stage_summary(run: Run, stage: str) -> str:
@@ -62,10 +85,11 @@ def _parameters_block(model, poles) -> str:
     return "\n".join(lines)
 
 
-def run_text(run: Run, plots: bool | None = None) -> str:
+def run_text(run: Run, plots: bool | None = None, width: int = WIDTH) -> str:
     """The listing of one run: parameters, then every stage under the Fortran headings.
 
-    ``plots``: draw RUN1/RUN2 (None: as the model's graphical output, INTER 14, says).
+    ``plots``: draw RUN1/RUN2 (None: as the model's graphical output, INTER 14, says);
+    ``width``: the columns the plots take (the terminal's, ``thesis1 run --width``).
     """
     model = run.model
     bar = "=" * 78
@@ -79,18 +103,18 @@ def run_text(run: Run, plots: bool | None = None) -> str:
         out.append(f" [{stage}]")
         if model.numerical_output:
             for section in sections(run[stage]):
-                out.append(format_section(section, draw))
+                out.append(format_section(section, draw, width))
         else:
             out.append(" " + stage_summary(run, stage))
         if draw and stage in ("RUN1", "RUN2"):
             from .plots import response_figure
 
-            out.append(response_figure(run[stage], width=100, height=28,
+            out.append(response_figure(run[stage], width=width, height=28,
                                        title=printable(f"{stage} — model {run.label}")))
         if draw and stage == "FREQ":
             from .bode import bode_text
 
-            out.append(bode_text(run[stage], width=100,
+            out.append(bode_text(run[stage], width=width,
                                  title=printable(f"FREQ — model {run.label}")))
         out.append("")
     if run.error:
@@ -98,15 +122,73 @@ def run_text(run: Run, plots: bool | None = None) -> str:
     out.append(f" RESULT: {'ok' if run.ok else 'FAILED'}" +
                ("" if not run.warnings else " — " + " | ".join(printable(w)
                                                              for w in run.warnings)))
-    return "\n".join(out) + "\n"
+    return fit_lines("\n".join(out), width) + "\n"
 
 
-def iter_text(runs: Iterable[Run], plots: bool | None = None) -> Iterator[str]:
+def iter_text(runs: Iterable[Run], plots: bool | None = None,
+              width: int = WIDTH) -> Iterator[str]:
     """The listing run by run (to write it out without holding all of it)."""
     for i, r in enumerate(runs):
-        yield ("\n" if i else "") + run_text(r, plots)
+        yield ("\n" if i else "") + run_text(r, plots, width)
 
 
-def text_report(runs: Sequence[Run], plots: bool | None = None) -> str:
+def text_report(runs: Sequence[Run], plots: bool | None = None, width: int = WIDTH) -> str:
     """All runs as text, one after the other."""
-    return "".join(iter_text(runs, plots))
+    return "".join(iter_text(runs, plots, width))
+
+
+# -- the summary that ends ``thesis1 run`` -----------------------------------------------------
+
+@dataclass(frozen=True)
+class SummaryRow:
+    """What the summary says of one run (kept after the run itself is let go)."""
+
+    model: str
+    pole_set: int
+    method: str
+    status: str                       # "ok", "FAILED", "stopped"
+    worst_pole_error: float | None    # COE's largest relative pole error
+    stability: str | None             # COE's verdict on A + B K
+
+
+def summary_row(run: Run) -> SummaryRow:
+    """The summary's row of ``run``."""
+    coe = run["COE"] if "COE" in run else None
+    gain = run["GAIN"] if "GAIN" in run else None
+    verdict = getattr(coe, "closed_loop_stability", None) if coe is not None else None
+    return SummaryRow(model=run.model.name, pole_set=run.pole_set,
+                      method=getattr(gain, "method", None) or run.model.method or "",
+                      status="stopped" if run.error else ("ok" if run.ok else "FAILED"),
+                      worst_pole_error=None if coe is None else float(coe.max_pole_error),
+                      stability=None if verdict is None else verdict.verdict)
+
+
+_STABLE = {"asymptotically stable": "stable", "marginally stable": "marginal",
+           "unstable": "UNSTABLE"}
+
+
+def summary_text(rows: Sequence[SummaryRow], width: int = WIDTH) -> str:
+    """The one-screen summary: a line per run (model, pole set, method, status, worst pole
+    error, closed loop stable or not), the model names cut with "…" to fit ``width``."""
+    failed = sum(r.status != "ok" for r in rows)
+    head = (f" SUMMARY: {len(rows)} run{'s' if len(rows) != 1 else ''}, "
+            f"{len(rows) - failed} ok" + (f", {failed} not" if failed else ""))
+    cells = [(printable(r.model), str(r.pole_set), printable(r.method), r.status,
+              "—" if r.worst_pole_error is None else f"{r.worst_pole_error:.1e}",
+              "—" if r.stability is None else _STABLE.get(r.stability, r.stability))
+             for r in rows]
+    header = ("model", "set", "method", "status", "pole error", "closed loop")
+    widths = [max([len(header[i])] + [len(c[i]) for c in cells]) for i in range(6)]
+    room = width - 1 - sum(widths[1:]) - 2 * 5
+    widths[0] = max(5, min(widths[0], room))
+
+    def cut(text: str, w: int) -> str:
+        return text if len(text) <= w else text[:w - 1] + "…"
+
+    def line(c: Sequence[str]) -> str:
+        parts = [cut(c[0], widths[0]).ljust(widths[0]), c[1].rjust(widths[1]),
+                 cut(c[2], widths[2]).ljust(widths[2]), c[3].ljust(widths[3]),
+                 c[4].rjust(widths[4]), c[5]]
+        return (" " + "  ".join(parts)).rstrip()
+
+    return fit_lines("\n".join([head, line(header)] + [line(c) for c in cells]), width) + "\n"
