@@ -42,7 +42,7 @@ from typing import IO
 from .io import create_new
 
 __all__ = ["LATEST", "STAMP", "PointerError", "OutputSet", "read_latest", "latest_set",
-           "check_pointer", "remove_leftovers"]
+           "check_pointer", "remove_leftovers", "replace_file"]
 
 #: The pointer file naming the newest set.
 LATEST = "latest"
@@ -145,6 +145,34 @@ def remove_leftovers(out: str | Path) -> list[str]:
                 os.unlink(e.path)
             removed.append(e.name)
     return removed
+
+
+def replace_file(path: str | Path, data: bytes) -> None:
+    """Write ``path`` whole: a ``.thesis1-tmp-<pid>-…`` file beside it, then one rename (an
+    existing file keeps its mode; a new one gets 0666 less the umask).  A write killed
+    half-way leaves that temporary file, which :func:`remove_leftovers` removes later."""
+    path = Path(path)
+    try:
+        mode = stat.S_IMODE(os.stat(path).st_mode)
+    except FileNotFoundError:
+        mode = None
+    while True:
+        tmp = path.parent / _temp_name()
+        try:
+            fd = create_new(tmp)
+            break
+        except FileExistsError:                          # pragma: no cover - 48 random bits
+            continue
+    try:
+        if mode is not None:
+            os.chmod(tmp, mode)
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
 
 
 # -- renaming into place -----------------------------------------------------------------------

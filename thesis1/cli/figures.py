@@ -32,8 +32,11 @@ def handle(args) -> int:
     figures = chapter4_figures(chapter4_runs(models, path))   # bad input: FigureError (exit 2)
     check_out_dir(args.out)
     kinds = figure_kinds()
-    try:
-        write_figures(figures, args.out, kinds)
+    from .progress import progress
+
+    try:               # about 20 s (a minute or more with matplotlib): a bar on a terminal
+        with progress(len(figures) * len(kinds) + 1, "figures") as bar:
+            write_figures(figures, args.out, kinds, advance=bar.advance)
     except OSError as e:
         raise ResourceError(f"--out {args.out}: cannot write: {e.strerror or e}") from None
     suffix = "{" + ",".join(kinds) + "}"

@@ -21,9 +21,12 @@ caption.  Nothing here computes: the figures draw the :class:`~thesis1.stages.Ru
 
 from __future__ import annotations
 
+import contextlib
 import html as _html
 import io
 import math
+import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any, Callable, Sequence
@@ -377,22 +380,37 @@ def response_figure_writers(run, stage: str, stem: str, title: str, width: int =
     return out
 
 
+#: What an earlier version's killed ``thesis1 figures`` left (io.temp_beside's names).
+_OLD_TEMP = re.compile(r"\.(fig-.+|index\.html)\.[0-9a-f]{12}\.tmp\Z")
+
+
 def write_figures(figures: Sequence[Figure], outdir: str | Path,
-                  kinds: Sequence[str] | None = None) -> list[Path]:
-    """Write every figure (and ``index.html``) into ``outdir``, each file atomically.
-    Returns the paths written."""
-    from ..io import atomic_write
+                  kinds: Sequence[str] | None = None,
+                  advance: Callable[[int], None] | None = None) -> list[Path]:
+    """Write every figure (and ``index.html``) into ``outdir``, each file whole (a temporary
+    file, then a rename); first remove what a killed earlier write left there.  ``advance(1)``
+    is called as each file is written (a progress bar).  Returns the paths written."""
+    from ..output_set import remove_leftovers, replace_file
 
     kinds = figure_kinds() if kinds is None else tuple(kinds)
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
+    remove_leftovers(out)
+    for e in os.scandir(out):
+        if _OLD_TEMP.match(e.name) and e.is_file(follow_symlinks=False):
+            with contextlib.suppress(OSError):
+                os.unlink(e.path)
     written = []
     for fig in figures:
         for name, write in figure_files(fig, kinds):
             buf = io.BytesIO()
             write(buf)
-            atomic_write(out / name, buf.getvalue())
+            replace_file(out / name, buf.getvalue())
             written.append(out / name)
-    atomic_write(out / "index.html", index_html(figures, kinds))
+            if advance is not None:
+                advance(1)
+    replace_file(out / "index.html", index_html(figures, kinds).encode("utf-8"))
     written.append(out / "index.html")
+    if advance is not None:
+        advance(1)
     return written
