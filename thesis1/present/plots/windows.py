@@ -38,7 +38,12 @@ def _groups(response) -> Iterator[np.ndarray]:
         v = np.asarray(values, dtype=float).reshape(n, -1)
         if by_unit and len(units) == v.shape[1]:
             for unit in dict.fromkeys(units):
-                yield v[:, [i for i, u in enumerate(units) if u == unit]]
+                cols = [i for i, u in enumerate(units) if u == unit]
+                step = cols[1] - cols[0] if len(cols) > 1 else 1
+                if cols == list(range(cols[0], cols[-1] + 1, step)):   # a view, not a copy
+                    yield v[:, cols[0]:cols[-1] + 1:step]
+                else:
+                    yield v[:, cols]
         else:
             yield v
 
