@@ -103,5 +103,8 @@ def test_traces_beyond_the_cap_are_refused_up_front_with_the_figure(tmp_path):
     r = thesis1("run", f, "--format", "json", "--out", tmp_path / "out")
     assert r.returncode == 2 and r.stdout == "" and not (tmp_path / "out").exists()
     assert r.stderr == (f"thesis1: {f}: model 'long': run2.steps: 200 RUN1 steps × n = 8 + "
-                        f"9000000 RUN2 steps × (n + m) = 9: 81,001,600 trace values, more than "
-                        f"the 50,000,000 one run may hold; lower steps (raise dt)\n")
+                        f"9000000 RUN2 steps × (n + m) = 9: 81,001,600 trace values (and "
+                        f"FREQ's 448,000), more than the 50,000,000 one run may hold; lower "
+                        f"steps (raise dt)\n")
+    # FREQ on the default grid's 4,000 points at most: 2 loops × 8 × 1 × 4,000 × 7
+    assert 2 * 8 * 1 * 4_000 * 7 == 448_000
