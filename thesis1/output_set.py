@@ -35,6 +35,7 @@ import re
 import shutil
 import socket
 import stat
+import sys
 import time
 from pathlib import Path
 from typing import IO
@@ -189,7 +190,7 @@ def _rename_noreplace(src: Path, dst: Path) -> None:
     global _renameat2
     if _renameat2 is None:
         _renameat2 = False
-        if os.uname().sysname == "Linux":
+        if sys.platform.startswith("linux"):
             with contextlib.suppress(OSError, AttributeError):
                 import ctypes
 

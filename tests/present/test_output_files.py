@@ -236,6 +236,8 @@ def test_a_folder_with_the_stamps_name_is_never_replaced(tmp_path, monkeypatch, 
     write_outputs(runs_of(system("a")), out)
     write_outputs(runs_of(system("b")), out)
     assert os.listdir(out / "20260102-030405") == []
+    if renameat2 and sys.platform.startswith("linux"):
+        assert output_set._renameat2                 # the flag was there and was used
     assert sorted(os.listdir(out)) == ["20260102-030405", "20260102-030405-2",
                                        "20260102-030405-3", LATEST]
     assert the_set(out).name == "20260102-030405-3"
