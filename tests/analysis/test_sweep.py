@@ -291,7 +291,8 @@ def test_json_data_are_the_sweeps_arrays(models):
     assert np.array_equal(doc["zeta"], result.zeta) and doc["completed"] == 2
 
 
-def test_command_text_table_and_plot(capsys):
+def test_command_text_table_and_plot(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")                  # the four branches on one row
     code, out, err = run_cli(capsys, "--model", "III", "--param", "clearance", "--from", "3e-4",
                              "--to", "9e-4", "--steps", "4")
     assert code == 0
@@ -305,6 +306,27 @@ def test_command_text_table_and_plot(capsys):
                          TABLE_4_1_3["III"])
     assert "Model III: Re λ against clearance" in out and "s-plane track" in out
     assert err == ""                             # no progress bar when stderr is no terminal
+
+
+def test_command_text_at_80_columns_lists_the_branches_in_blocks(capsys, monkeypatch):
+    """COLUMNS=80: one branch a block (14 + 36 columns each), the same numbers as the table in
+    one block at 200 columns."""
+    argv = ("--model", "III", "--param", "clearance", "--from", "3e-4", "--to", "9e-4",
+            "--steps", "4")
+    monkeypatch.setenv("COLUMNS", "200")
+    wide = run_cli(capsys, *argv)[1].split("\n\n")[0].splitlines()
+    monkeypatch.setenv("COLUMNS", "80")
+    code, out, _ = run_cli(capsys, *argv)
+    assert code == 0 and max(len(line) for line in out.splitlines()) <= 80
+    narrow = out.split("\n\n")[0].splitlines()
+    assert narrow[0] == wide[0] and len(narrow) == 1 + 4 * (1 + 4)
+    for b in range(4):                                    # block b: branch b + 1
+        block = narrow[1 + 5 * b: 6 + 5 * b]
+        assert block[0].split() == ["clearance", "Re", f"λ{b + 1}", "Im", f"λ{b + 1}",
+                                    f"ζ{b + 1}"]
+        for row, full in zip(block[1:], wide[2:6]):
+            cells = full.split()
+            assert row.split() == [cells[0]] + cells[1 + 3 * b: 4 + 3 * b]
 
 
 def test_command_json(capsys):
@@ -338,6 +360,7 @@ def test_command_progress_bar_on_a_terminal(capsys, monkeypatch):
 
 
 def test_command_ctrl_c_prints_what_was_computed(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")                  # the four branches on one row
     interrupt_at_eigvals_call(monkeypatch, 4)
     code, out, err = run_cli(capsys, "--model", "III", "--param", "clearance", "--from", "1e-4",
                              "--to", "1e-3", "--steps", "10")

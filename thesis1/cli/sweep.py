@@ -95,20 +95,23 @@ def handle(args) -> int:
             raise e.located(args.file) from None
     if result.interrupted:
         say(interrupted_line(result))
+    from .common import text_width
+
+    width = text_width(None)               # COLUMNS, else the terminal's, else 80
     if closed_loop:
         if args.format == "json":
             text = dumps({"source": args.file, "sweep": closed_loop_json(held)})
         else:
-            text = closed_loop_table(held)
+            text = closed_loop_table(held, width)
             if result.completed >= 2:
-                text += "\n" + closed_loop_figure(held, log=bool(args.log)) + "\n"
+                text += "\n" + closed_loop_figure(held, width, log=bool(args.log)) + "\n"
         emit(text)
         return EXIT_INTERRUPTED if result.interrupted else EXIT_OK
     if args.format == "json":
         text = dumps({"source": args.file, "sweep": sweep_json(result)})
     else:
-        text = sweep_table(result)
+        text = sweep_table(result, width)
         if result.completed >= 2:
-            text += "\n" + sweep_figure(result, log=bool(args.log)) + "\n"
+            text += "\n" + sweep_figure(result, width, log=bool(args.log)) + "\n"
     emit(text)
     return EXIT_INTERRUPTED if result.interrupted else EXIT_OK

@@ -26,21 +26,31 @@ def interrupted_line(result) -> str:
     return f"sweep interrupted: {result.completed} of {result.requested} values computed"
 
 
-def sweep_table(result) -> str:
-    """One line per value: the parameter, then Re, Im and ζ of each branch."""
+def _branch_blocks(n: int, width: int | None, lead: int) -> list[range]:
+    """The branches (36 columns each: Re, Im, ζ) in blocks that fit ``width`` after ``lead``
+    columns (all in one when ``width`` is None)."""
+    per = n if width is None else max(1, (width - lead) // 36)
+    return [range(i, min(n, i + per)) for i in range(0, n, per)] or [range(0)]
+
+
+def sweep_table(result, width: int | None = None) -> str:
+    """One line per value: the parameter, then Re, Im and ζ of each branch — within
+    ``width`` columns in blocks of branches, each block under its own header."""
     n = result.eigenvalues.shape[1] if result.eigenvalues.ndim == 2 else 0
     unit = f" ({result.unit})" if result.unit not in ("-", "") else ""
     head = [f"Model {printable(result.model)}: open-loop eigenvalues against "
             f"{result.param}{unit}"]
-    cols = [f"{result.param:>14}"] + [f"{'Re λ' + str(i + 1):>13}{'Im λ' + str(i + 1):>13}"
-                                      f"{'ζ' + str(i + 1):>9}" for i in range(n)]
-    head.append(" ".join(cols))
-    row = "{:>14.6g} " + " ".join(["{:>13.6f}{:>13.6f}{:>9.5f}"] * n)
     lam, zeta = result.eigenvalues, result.zeta
     cells = np.empty((len(result.values), 1 + 3 * n))
     cells[:, 0] = result.values
     cells[:, 1::3], cells[:, 2::3], cells[:, 3::3] = lam.real, lam.imag, zeta
-    head += [row.format(*r) for r in cells.tolist()]
+    for block in _branch_blocks(n, width, 15):
+        cols = [f"{result.param:>14}"] + [f"{'Re λ' + str(i + 1):>13}{'Im λ' + str(i + 1):>13}"
+                                          f"{'ζ' + str(i + 1):>9}" for i in block]
+        head.append(" ".join(cols))
+        row = "{:>14.6g} " + " ".join(["{:>13.6f}{:>13.6f}{:>9.5f}"] * len(block))
+        keep = [0] + [1 + 3 * i + k for i in block for k in range(3)]
+        head += [row.format(*r) for r in cells[:, keep].tolist()]
     if result.interrupted:
         head.append(f"(interrupted: {result.completed} of {result.requested} values computed)")
     return "\n".join(head) + "\n"
@@ -123,22 +133,25 @@ def closed_loop_lines(result) -> list[str]:
     return out
 
 
-def closed_loop_table(result) -> str:
+def closed_loop_table(result, width: int | None = None) -> str:
     """The sentences of :func:`closed_loop_lines`, then one line per value: the parameter, the
-    loop's stability, and Re, Im and ζ of each closed-loop eigenvalue of A(p) + B K."""
+    loop's stability, and Re, Im and ζ of each closed-loop eigenvalue of A(p) + B K — within
+    ``width`` columns in blocks of eigenvalues, each block under its own header."""
     ol = result.open_loop
     n = result.eigenvalues.shape[1] if result.eigenvalues.ndim == 2 else 0
     unit = f" ({ol.unit})" if ol.unit not in ("-", "") else ""
     head = closed_loop_lines(result)
     head.append(f"closed-loop eigenvalues of A + B K against {ol.param}{unit}")
-    cols = [f"{ol.param:>14}", "stable"] + [f"{'Re λ' + str(i + 1):>13}"
-                                            f"{'Im λ' + str(i + 1):>13}{'ζ' + str(i + 1):>9}"
-                                            for i in range(n)]
-    head.append(" ".join(cols))
     lam, zeta = result.eigenvalues, result.zeta
-    for v, s, row, z in zip(result.values.tolist(), result.stable.tolist(), lam, zeta):
-        cells = " ".join(f"{e.real:>13.6f}{e.imag:>13.6f}{zz:>9.5f}" for e, zz in zip(row, z))
-        head.append(f"{v:>14.6g} {'yes' if s else 'NO':>6} {cells}")
+    for block in _branch_blocks(n, width, 22):
+        cols = [f"{ol.param:>14}", "stable"] + [f"{'Re λ' + str(i + 1):>13}"
+                                                f"{'Im λ' + str(i + 1):>13}{'ζ' + str(i + 1):>9}"
+                                                for i in block]
+        head.append(" ".join(cols))
+        for v, s, row, z in zip(result.values.tolist(), result.stable.tolist(), lam, zeta):
+            cells = " ".join(f"{row[i].real:>13.6f}{row[i].imag:>13.6f}{z[i]:>9.5f}"
+                             for i in block)
+            head.append(f"{v:>14.6g} {'yes' if s else 'NO':>6} {cells}")
     if ol.interrupted:
         head.append(f"(interrupted: {ol.completed} of {ol.requested} values computed)")
     return "\n".join(head) + "\n"
