@@ -29,7 +29,9 @@ def test_the_readme_excerpt_is_what_the_listing_prints(capsys):
     out = capsys.readouterr().out
     assert code == 0
     lines = out.splitlines()
-    second = lines.index(" MODEL III (pole set 2) — " + load_models(MODELS_TOML)[2].description)
+    title = " MODEL III (pole set 2) — " + load_models(MODELS_TOML)[2].description
+    second = next(i for i, line in enumerate(lines) if line.startswith(title[:60]))
+    assert " ".join(lines[second:second + 2]).replace("     ", "") == title   # in 80 columns
     excerpt = _readme_excerpt()
     assert len(excerpt) == 5
     pos = second
@@ -43,7 +45,7 @@ def test_the_readme_excerpt_is_what_the_listing_prints(capsys):
 def test_numerical_output_off_prints_each_results_own_summary(models):
     model = models["III"].with_values(numerical_output=False)
     r = run(model)
-    text = run_text(r, plots=False)
+    text = run_text(r, plots=False, width=1000)         # the summaries unbroken
     for stage in STAGE_NAMES:
         if stage in r:
             assert f" [{stage}]\n {summary(r[stage])}\n" in text
@@ -71,12 +73,13 @@ def test_a_name_with_a_newline_cannot_forge_a_result_line(tmp_path):
     res = subprocess.run([sys.executable, "-m", "thesis1.cli", "run", str(f), "--out",
                           str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
     assert res.returncode == 1
-    for text in (res.stdout, (tmp_path / "out" / "thesis1-report.txt").read_text()):
+    folder = tmp_path / "out" / (tmp_path / "out" / "latest").read_text().strip()
+    for text in (res.stdout, (folder / "thesis1-report.txt").read_text()):
         results = [line for line in text.splitlines() if re.match(r"\s*RESULT", line)]
         assert len(results) == 1 and results[0].startswith(" RESULT: FAILED")
         assert " MODEL x\\n RESULT: ok\\x1b[2K" in text.splitlines()
         assert "\x1b" not in text
-    figure = next((tmp_path / "out").glob("*-run1.txt")).read_text()
+    figure = next(folder.glob("*-run1.txt")).read_text()
     assert "\n RESULT" not in figure and "model x\\n RESULT: ok" in figure
 
 

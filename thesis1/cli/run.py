@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..choices import DESIRED_FORMS, STATES
+from .common import width_option
 
 
 def add_arguments(p) -> None:
@@ -27,6 +28,9 @@ def add_arguments(p) -> None:
                         "model's own; general systems keep theirs")
     p.add_argument("--no-plots", action="store_true",
                    help="leave the plots out of the text output")
+    p.add_argument("--width", type=width_option, metavar="N",
+                   help="columns of the text: plots, tables and the summary (default: "
+                        "COLUMNS, else the terminal's, else 80)")
 
 
 def _with_method(models, method: str, path: str):
@@ -102,10 +106,10 @@ class _Planned:
 def handle(args) -> int:
     """Check everything, then run model by model: each run is printed (text or JSON) and
     written into the --out set as it finishes, and let go (memory bounded by one run); the set
-    is switched in at the end.  Exit 0 when every run passed COE, else 1."""
+    is renamed into place at the end.  Exit 0 when every run passed COE, else 1."""
     import sys
 
-    from .common import check_out_dir, load
+    from .common import check_out_dir, load, text_width
     from .errors import EXIT_FAILED, EXIT_OK, ResourceError, emit, note, stdout_is_terminal
 
     models = load(args.file, args.model)
@@ -117,20 +121,22 @@ def handle(args) -> int:
         models = _with_states(models, args.states, args.file)
     from .limits import check_output_size
 
-    check_output_size(models, args.file)         # what cannot be bounded: refused (exit 2)
+    check_output_size(models, args.file, freq=True)   # what cannot be bounded: refused (exit 2)
     if args.out is not None:
         check_out_dir(args.out)
 
     # Only what this run's path uses is imported: the --out set's machinery (shutil, hashlib,
     # tempfile, csv) with --out, the listing for text, the JSON writer for json.
     if args.out is not None:
-        from ..present.files import OutputError, SetWriter, run_stems
+        from pathlib import Path
+
+        from ..present.files import LATEST, OutputError, SetWriter, run_stems
     else:
         OutputError = ()                      # an except clause that catches nothing
     if args.format == "json":
         from ..present.json import JsonStream
     else:
-        from ..present.text import run_text
+        from ..present.text import run_text, summary_row, summary_text
     from ..stages import run
     from .progress import progress
 
@@ -138,6 +144,8 @@ def handle(args) -> int:
     del models
     stems = run_stems(plan) if args.out is not None else None
     plots = False if args.no_plots else None
+    width = text_width(getattr(args, "width", None))
+    rows = []                                       # the summary's, one small row a run
 
     one_blas_thread = _blas_limit()
 
@@ -146,12 +154,8 @@ def handle(args) -> int:
 
     writer = None
     try:
-        writer = SetWriter(args.out, args.file) if args.out is not None else None
-        if writer is not None:
-            writer.refuse_in_the_way(stems)
+        writer = SetWriter(args.out, args.file, width=width) if args.out is not None else None
     except OutputError as e:
-        if writer is not None:
-            writer.abort()
         raise failed(e) from None
     ok = True
     try:
@@ -164,7 +168,9 @@ def handle(args) -> int:
                     r = run(item.model, item.pole_set)
                 ok = ok and r.ok
                 stem = None if stems is None else stems[k]
-                text = None if stream is not None else run_text(r, plots)
+                text = None if stream is not None else run_text(r, plots, width)
+                if stream is None:
+                    rows.append(summary_row(r))
                 if writer is not None:              # the files first: a failure there
                     try:                            # leaves stdout without this run
                         writer.add(r, stem, listing=text if plots is False else None)
@@ -180,13 +186,15 @@ def handle(args) -> int:
         if stream is not None:
             stream.close()
             sys.stdout.flush()
+        else:
+            emit("\n" + summary_text(rows, width))
         if writer is not None:
             try:
                 written = writer.commit()
             except OutputError as e:
                 raise failed(e) from None
-            for p in written:
-                note(f"wrote {p}")
+            note(f"wrote {len(written) + 1} files into {writer.folder} "
+                 f"({Path(args.out) / LATEST} names it)")
     finally:
         if writer is not None:
             writer.abort()
