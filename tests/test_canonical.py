@@ -59,7 +59,7 @@ def relative_errors_by_sorting(actual, desired):
 
 def test_ill_conditioned_P_and_T_are_reported_with_their_condition_numbers():
     A, B, poles = vandermonde_case(12)
-    r = run(system_model(A, B, poles))
+    r = run(system_model(A, B, poles), until="TMAT")     # what COM and TMAT say; nothing after
     cond_P = np.linalg.cond(np.vander(np.arange(1.0, 13), increasing=True))
     cond_T = np.linalg.cond(independent_T(A, B))
     assert cond_P > CONDITION_WARNING and cond_T > CONDITION_WARNING

@@ -367,16 +367,18 @@ def test_closed_stdout_is_one_line_and_exit_3(command):
 
 
 def test_reader_that_goes_away_is_not_a_failure():
-    """``thesis1 run FILE | head -1``: the rest is dropped, the run's own exit code, no noise."""
-    proc = subprocess.Popen([str(THESIS1), "run", str(MODELS_TOML)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE)
+    """``thesis1 run FILE | head -1``: the rest is dropped, the run's own exit code, no noise.
+    (Every run is written by the same emit whether it draws figures or not: --no-plots.)"""
+    proc = subprocess.Popen([str(THESIS1), "run", str(MODELS_TOML), "--no-plots"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     first = proc.stdout.readline()
     proc.stdout.close()
     err = proc.stderr.read()
     assert proc.wait(timeout=120) == 0
-    whole = subprocess.run([str(THESIS1), "run", str(MODELS_TOML)], capture_output=True,
-                           timeout=120).stdout
-    assert first == whole.splitlines(keepends=True)[0]          # the report's own first line
+    # the report's own first line: its first model's (model I's listing opens the report)
+    whole = subprocess.run([str(THESIS1), "run", str(MODELS_TOML), "--model", "I",
+                            "--no-plots"], capture_output=True, timeout=120).stdout
+    assert first == whole.splitlines(keepends=True)[0] == b"=" * 78 + b"\n"
     assert err == b""
 
 

@@ -47,10 +47,12 @@ def test_a_report_into_a_full_file_is_exit_3_with_one_line(tmp_path, fmt, limit)
 
 
 def test_the_text_report_within_the_limit_is_whole_and_exit_0(tmp_path):
-    whole = _thesis1("run", MODELS_TOML).stdout
+    # the listing without its figures: the size limit does not care what the bytes are
+    whole = _thesis1("run", MODELS_TOML, "--no-plots").stdout
+    assert len(whole) > 200_000
     report = tmp_path / "report"
     with open(report, "wb") as f:
-        res = _thesis1("run", MODELS_TOML, stdout=f,
+        res = _thesis1("run", MODELS_TOML, "--no-plots", stdout=f,
                        preexec_fn=_file_size_limit(len(whole) + 1))
     assert res.returncode == 0 and report.read_bytes() == whole
 

@@ -165,7 +165,8 @@ def test_model_iii_with_one_pole_set_is_refused(capsys, tmp_path):
                       f"second pole set; there is 1\n")
 
 
-def test_a_failed_placement_is_drawn_noted_and_exits_1(capsys, tmp_path):
+def test_a_failed_placement_is_drawn_noted_and_exits_1(capsys, tmp_path, monkeypatch):
+    monkeypatch.setattr(F, "matplotlib_available", lambda: False)    # the text figure is read
     src = MODELS_TOML.read_text()
     head, sep, tail = src.partition('name = "III"')
     tail = tail.replace("eccentricity = 0.6", "eccentricity = 0.9999999", 1)
