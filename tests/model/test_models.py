@@ -542,11 +542,34 @@ def test_the_cap_is_the_largest_file_read(tmp_path, monkeypatch):
 
 
 def test_an_unreadable_file_says_so(tmp_path):
-    if os.geteuid() == 0:
-        pytest.skip("root reads everything")
-    path = tmp_path / "secret.toml"
-    path.write_text(GOOD)
-    path.chmod(0)
-    with pytest.raises(ModelError) as e:
-        load_models(path)
-    assert str(e.value) == f"{path}: cannot read: Permission denied"
+    if os.geteuid() != 0:
+        path = tmp_path / "secret.toml"
+        path.write_text(GOOD)
+        path.chmod(0)
+        with pytest.raises(ModelError) as e:
+            load_models(path)
+        assert str(e.value) == f"{path}: cannot read: Permission denied"
+        return
+    # root reads everything: the same load in a process of user nobody (setpriv), on a file
+    # in a folder nobody may enter but not list (pytest's own tmp folders are root's alone)
+    import shutil
+    import tempfile
+
+    setpriv = shutil.which("setpriv")
+    if setpriv is None:
+        pytest.skip("root reads everything, and there is no setpriv to drop privileges")
+    code = ("import sys\nfrom thesis1.model import ModelError, load_models\n"
+            "try:\n    load_models(sys.argv[1])\nexcept ModelError as e:\n    print(e)\n")
+    with tempfile.TemporaryDirectory(prefix="thesis1-test-") as folder:
+        os.chmod(folder, 0o711)
+        path = os.path.join(folder, "secret.toml")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(GOOD)
+        os.chmod(path, 0)
+        res = subprocess.run([setpriv, "--reuid=65534", "--regid=65534", "--clear-groups",
+                              sys.executable, "-c", code, path], capture_output=True,
+                             text=True, cwd=folder, timeout=120)
+    if res.returncode != 0 and "setpriv" in res.stderr:
+        pytest.skip(f"cannot drop privileges: {res.stderr.strip()}")
+    assert res.returncode == 0, res.stderr
+    assert res.stdout == f"{path}: cannot read: Permission denied\n"
