@@ -40,33 +40,46 @@ AIM_JSON_FLOOR = 1.6
 AIM_TEXT_JSON = 1.5
 
 
-def commands() -> dict[str, list[str]]:
-    thesis1 = thesis1_command()
-    return {
-        "floor": [sys.executable, "-c", "import numpy, orjson, tomllib"],
-        "json": thesis1 + ["run", str(MODELS), "--format", "json"],
-        "text": thesis1 + ["run", str(MODELS)],
-        "text --no-plots": thesis1 + ["run", str(MODELS), "--no-plots"],
+def commands(baseline: str | None = None) -> dict[str, tuple[list[str], str | None]]:
+    """name → (command, PYTHONPATH).  With ``baseline`` (a checkout of an earlier commit,
+    e.g. ``git archive COMMIT | tar -x -C DIR``) both versions run as ``python -m
+    thesis1.cli`` from their own tree (its folder the working directory, so that it, not the
+    editable install, is imported), in the same rounds."""
+    def cli(root: str | None) -> list[str]:
+        return [sys.executable, "-m", "thesis1.cli"] if root else thesis1_command()
+
+    here = str(ROOT) if baseline else None
+    out = {
+        "floor": ([sys.executable, "-c", "import numpy, orjson, tomllib"], None),
+        "json": (cli(here) + ["run", str(MODELS), "--format", "json"], here),
+        "text": (cli(here) + ["run", str(MODELS)], here),
+        "text --no-plots": (cli(here) + ["run", str(MODELS), "--no-plots"], here),
     }
+    if baseline:
+        out["baseline json"] = (cli(baseline) + ["run", str(MODELS), "--format", "json"],
+                                baseline)
+        out["baseline text"] = (cli(baseline) + ["run", str(MODELS)], baseline)
+    return out
 
 
-def child_env() -> dict[str, str]:
+def child_env(pythonpath: str | None = None) -> dict[str, str]:
     env = dict(os.environ)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
+    if pythonpath:
+        env["PYTHONPATH"] = pythonpath
     return env
 
 
-def measure(repeat: int = 9) -> dict:
+def measure(repeat: int = 9, baseline: str | None = None) -> dict:
     """Whole-process wall times, interleaved; the per-round ratios."""
-    cmds = commands()
-    env = child_env()
+    cmds = commands(baseline)
     times: dict[str, list[float]] = {k: [] for k in cmds}
     for i in range(max(repeat, MIN_REPEAT) + 1):       # round 0 warms the caches (and the .pyc)
-        for name, cmd in cmds.items():
+        for name, (cmd, path) in cmds.items():
             with open(os.devnull, "wb") as sink:
                 t0 = time.perf_counter()
-                proc = subprocess.run(cmd, stdout=sink, stderr=subprocess.PIPE, cwd=ROOT,
-                                      env=env)
+                proc = subprocess.run(cmd, stdout=sink, stderr=subprocess.PIPE,
+                                      cwd=path or ROOT, env=child_env(path))
                 t = time.perf_counter() - t0
             if proc.returncode not in (0, 1):
                 raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): "
@@ -78,6 +91,11 @@ def measure(repeat: int = 9) -> dict:
         "json / floor": [times["json"][k] / times["floor"][k] for k in rounds],
         "text / json": [times["text"][k] / times["json"][k] for k in rounds],
     }
+    if baseline:
+        per_round["baseline json / floor"] = [times["baseline json"][k] / times["floor"][k]
+                                              for k in rounds]
+        per_round["baseline text / json"] = [times["baseline text"][k] / times["baseline json"][k]
+                                             for k in rounds]
     med = {k: statistics.median(v) for k, v in times.items()}
     return {"median": med, "times": times, "per_round": per_round,
             "ratio": {k: statistics.median(v) for k, v in per_round.items()},
@@ -146,6 +164,13 @@ def table(result: dict) -> str:
         f"| for scale: `thesis1 run data/models.toml --no-plots` | "
         f"{fmt_s(m['text --no-plots'])} | {m['text --no-plots'] / m['json']:.2f}× json | |",
     ]
+    if "baseline json" in m:
+        rows += [
+            f"| baseline: `run … --format json` | {fmt_s(m['baseline json'])} | "
+            f"{r['baseline json / floor']:.2f}× floor | |",
+            f"| baseline: `run …` (text) | {fmt_s(m['baseline text'])} | "
+            f"{r['baseline text / json']:.2f}× its json | |",
+        ]
     return "\n".join(rows) + f"\n\n({result['repeat']} interleaved rounds)\n"
 
 
@@ -159,13 +184,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=9)
     ap.add_argument("--no-breakdown", action="store_true")
+    ap.add_argument("--baseline", metavar="DIR", help="a checkout of an earlier commit, run "
+                    "in the same rounds (git archive COMMIT | tar -x -C DIR)")
     args = ap.parse_args()
     print(f"machine: {machine()}")
     try:
         print(f"load average: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
     except OSError:
         print()
-    print(table(measure(args.repeat)))
+    print(table(measure(args.repeat, args.baseline)))
     if not args.no_breakdown:
         print(breakdown_table(breakdown()))
 
