@@ -199,11 +199,13 @@ def test_help_imports_nothing_numeric():
 
 def test_each_batch_path_imports_only_what_it_uses():
     """--no-plots draws nothing (no plotext, no rich); JSON writes no listing; without --out
-    nothing of the files' set (tempfile, csv, the set writer) is loaded."""
+    nothing of the files' set (tempfile, csv, the set writer) is loaded.  (Model III: every
+    stage, FREQ and both pole sets' figures; the imports do not depend on the model count.)"""
     def after(*args: str) -> set[str]:
         return _modules_after("from thesis1 import cli\nimport contextlib, io\n"
                               "with contextlib.redirect_stdout(io.StringIO()):\n"
-                              f"    cli.main(['run', {str(MODELS_TOML)!r}, *{args!r}])")
+                              f"    cli.main(['run', {str(MODELS_TOML)!r}, '--model', 'III', "
+                              f"*{args!r}])")
 
     sets = {"thesis1.present.files", "thesis1.present.outset", "tempfile", "csv"}
     plain = after("--no-plots")
