@@ -33,8 +33,10 @@ def test_an_overflowed_run2_is_never_starred(models):
 
 def test_an_unstable_loop_is_never_starred(models):
     """III-sensors' output feedback places 2 of 4 poles; the other pair lands in Re s > 0
-    (COE says so): its small ‖K‖ is listed but never best."""
-    c = compare(models["III-sensors"])
+    (COE says so): it is listed but never best — here against THESIS1's method alone (both
+    desired forms), so an unstable row would win a column all the more easily."""
+    c = compare(models["III-sensors"], methods=("luenberger", "output"))
+    assert [r.label for r in c.rows] == ["luenberger", "luenberger (blocks)", "output"]
     out = next(r for r in c.rows if r.label == "output")
     assert not out.stable
     assert not any(c.is_best(out, col) for col in ("norm_K", "max_pole_error", "kappa_V",
