@@ -199,11 +199,13 @@ def test_help_imports_nothing_numeric():
 
 def test_each_batch_path_imports_only_what_it_uses():
     """--no-plots draws nothing (no plotext, no rich); JSON writes no listing; without --out
-    nothing of the files' set (tempfile, csv, the set writer) is loaded."""
+    nothing of the files' set (tempfile, csv, the set writer) is loaded.  (Model III: every
+    stage, FREQ and both pole sets' figures; the imports do not depend on the model count.)"""
     def after(*args: str) -> set[str]:
         return _modules_after("from thesis1 import cli\nimport contextlib, io\n"
                               "with contextlib.redirect_stdout(io.StringIO()):\n"
-                              f"    cli.main(['run', {str(MODELS_TOML)!r}, *{args!r}])")
+                              f"    cli.main(['run', {str(MODELS_TOML)!r}, '--model', 'III', "
+                              f"*{args!r}])")
 
     sets = {"thesis1.present.files", "thesis1.present.outset", "tempfile", "csv"}
     plain = after("--no-plots")
@@ -370,16 +372,18 @@ def test_closed_stdout_is_one_line_and_exit_3(command):
 
 
 def test_reader_that_goes_away_is_not_a_failure():
-    """``thesis1 run FILE | head -1``: the rest is dropped, the run's own exit code, no noise."""
-    proc = subprocess.Popen([str(THESIS1), "run", str(MODELS_TOML)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE)
+    """``thesis1 run FILE | head -1``: the rest is dropped, the run's own exit code, no noise.
+    (Every run is written by the same emit whether it draws figures or not: --no-plots.)"""
+    proc = subprocess.Popen([str(THESIS1), "run", str(MODELS_TOML), "--no-plots"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     first = proc.stdout.readline()
     proc.stdout.close()
     err = proc.stderr.read()
     assert proc.wait(timeout=120) == 0
-    whole = subprocess.run([str(THESIS1), "run", str(MODELS_TOML)], capture_output=True,
-                           timeout=120).stdout
-    assert first == whole.splitlines(keepends=True)[0]          # the report's own first line
+    # the report's own first line: its first model's (model I's listing opens the report)
+    whole = subprocess.run([str(THESIS1), "run", str(MODELS_TOML), "--model", "I",
+                            "--no-plots"], capture_output=True, timeout=120).stdout
+    assert first == whole.splitlines(keepends=True)[0] == b"=" * 78 + b"\n"
     assert err == b""
 
 
