@@ -7,3 +7,4 @@ presenters is listed here too.
 
 from . import freq as _freq  # noqa: F401  (registers FREQ's presenters with results)
 from . import stage_json, stage_sections  # noqa: F401  (registers the presenters)
+from . import margins as _margins  # noqa: F401  (registers MARGINS's presenters)

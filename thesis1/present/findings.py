@@ -66,4 +66,28 @@ def registered_codes() -> frozenset[str]:
 
 # --- MARGINS, LQR --------------------------------------------------------------------------------
 
+def _loop_name(f) -> str:
+    return "" if f.get("loop", "state feedback") == "state feedback" else " (with the estimator)"
+
+
+@words("tiny-gain-margin")
+def _(f):
+    way = "an increase" if f["direction"] == "up" else "a decrease"
+    return (f"input {f['input']} ({f['label']}){_loop_name(f)}: a gain change of "
+            f"{f['change_percent']:.2g} % ({way} to a factor {f['factor']:.7g}) makes the loop "
+            f"unstable; its disk margin is {f['disk_margin']:.2g}")
+
+
+@words("closed-loop-unstable")
+def _(f):
+    return (f"the closed loop{_loop_name(f)} is not stable: it has no stability margins")
+
+
+@words("lqr-guarantee-missed")
+def _(f):
+    return (f"input {f['input']}: LQR's guaranteed margins (gain 1/2 to ∞, phase ≥ 60°) are not "
+            f"met (gain up {f['gain_margin']}, down {f['gain_margin_low']}, phase "
+            f"{f['phase_margin']}°): the gain is not the Riccati solution's")
+
+
 # --- Stopped runs (StageError) -------------------------------------------------------------------

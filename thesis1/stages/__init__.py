@@ -45,6 +45,7 @@ from .deig import Deig, deig
 from .eigen import Eigen, Mode, eigen, modes
 from .freq import Freq, freq
 from .gain import Gain, gain
+from .margins import Margins, margins
 from .obs import Obs, obs, observer_requested
 from .run1 import Response, run1
 from .run2 import ClosedLoopResponse, Measures, SignalMeasures, SpecRow, run2
@@ -55,7 +56,8 @@ __all__ = ["Context", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
            "run", "run_all", "abmat", "eigen", "run1", "com", "tmat", "atra", "seig", "deig",
            "gain", "coe", "run2", "modes", "Abmat", "Eigen", "Mode", "Response", "Com", "Tmat",
            "Atra", "Seig", "Deig", "Gain", "Coe", "obs", "Obs", "stage_names", "APPLIES",
-           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "freq", "Freq"]
+           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "freq", "Freq",
+           "margins", "Margins"]
 
 StageFunction = Callable[[Context], Any]
 
@@ -64,6 +66,7 @@ PIPELINE: tuple[tuple[str, StageFunction], ...] = (
     ("ABMAT", abmat), ("EIGEN", eigen), ("RUN1", run1), ("COM", com), ("TMAT", tmat),
     ("ATRA", atra), ("SEIG", seig), ("DEIG", deig), ("GAIN", gain), ("OBS", obs),
     ("COE", coe), ("RUN2", run2), ("FREQ", freq),
+    ("MARGINS", margins),
 )
 STAGE_NAMES: tuple[str, ...] = tuple(name for name, _ in PIPELINE)
 

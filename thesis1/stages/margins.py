@@ -1,0 +1,460 @@
+"""MARGINS: how much the placed loop can take — gain, phase, delay and disk margins at the plant
+input, and the sensitivity peak ‖S‖∞.
+
+Not a THESIS1 subroutine: pole placement says where the poles go, not how robust the loop is.
+The loop is broken at the plant input.  With u = K x + v (eq. 2.69) the return ratio is
+
+    L(s) = −K (sI − A)⁻¹ B                         (state feedback)
+    L(s) = −K (sI − A − B K + L_o C)⁻¹ L_o C (sI − A)⁻¹ B   (the estimator of §2.1 in the loop)
+
+(m × m), so that the closed loop is (I + L)⁻¹ — A + B K, or OBS's 2n loop.  Each is handled as
+one realization (A_L, B_L, C_L) with L(s) = C_L (sI − A_L)⁻¹ B_L; closing loop j is
+A_L − b_j c_j.
+
+Per input i, the other loops closed (A_i = A_L − Σ_{j≠i} b_j c_j, L_i = c_i (sI − A_i)⁻¹ b_i):
+
+* gain margins: the factors k below and above 1 at which A_i − k b_i c_i first has an
+  eigenvalue on the imaginary axis, i.e. 1 + k L_i(jω) = 0: where L_i(jω) is real and negative
+  (the phase crossovers, ω = 0 included), k = −1/L_i(jω).  The crossovers are the imaginary
+  zeros of L_i(s) − L_i(−s) (a generalized eigenvalue problem) and the sign changes of Im L_i
+  on the grid, each refined by bisection (Brent) to the double's precision: exact, not
+  grid-limited;
+* phase margin: at the gain crossovers |L_i(jω)| = 1 (the imaginary eigenvalues of the
+  Hamiltonian [[−A_i, b c], [−b c, A_i]] and the grid's sign changes, refined), the phase
+  margin mod(∠L_i, 360°) − 180° with the smallest magnitude (python-control's convention), its
+  crossover, and the delay margin: the smallest delay τ = (PM mod 360°)/ω_c over the crossovers
+  (a delay only lags);
+* the symmetric disk margin α = 2 / max_ω |S_i − T_i| (S_i − T_i = (1 − L_i)/(1 + L_i)).
+
+For all inputs: the multi-loop disk margin 2 / max_ω σ̄(S − T), S = (I + L)⁻¹, T = L S, and the
+sensitivity peak ‖S‖∞ = max_ω σ̄(S) in dB with its frequency, and its zone of ISO 14839-3
+(magnetic-bearing rotor systems: A below 9.5 dB, B below 12, C below 14, D above), named as a
+reference.  The maxima over ω are the grid's refined by golden sections between the neighbours
+of each local maximum (the value is exact to ~1e-12 there: the curve is flat).
+
+A tiny margin is said as a finding (Model III, pole set 1: a gain change of 0.0014 % on input 1
+makes the loop unstable).  An unstable closed loop has no margins: a finding says so and the
+figures are None.
+
+Nothing here formats: :mod:`thesis1.present.margins` does.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, ClassVar
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+
+from ..findings import Finding, Severity
+from .base import Context
+from .gain import Gain
+
+__all__ = ["Margins", "LoopMargins", "LoopSet", "margins", "loop_margins", "loop_set",
+           "loop_response", "iso14839_zone", "state_feedback_loop", "observer_loop",
+           "TINY_GAIN_CHANGE", "ISO14839_ZONES", "POINTS_PER_DECADE"]
+
+#: Below this relative gain change (10 %) to instability a loop's gain margin is called tiny.
+TINY_GAIN_CHANGE = 0.10
+#: ISO 14839-3's zones of the sensitivity peak (dB): (zone, upper limit), D above the last.
+ISO14839_ZONES: tuple[tuple[str, float], ...] = (("A", 9.5), ("B", 12.0), ("C", 14.0))
+#: The grid: this many points a decade, from 1e-3 × the slowest to 1e3 × the fastest mode.
+POINTS_PER_DECADE = 200
+#: A crossover candidate is searched for a sign change within ± this fraction of it.
+_BRACKET = 1e-3
+
+
+def loop_response(A: np.ndarray, B: np.ndarray, C: np.ndarray,
+                  omega: np.ndarray) -> np.ndarray:
+    """C (jωI − A)⁻¹ B at every ω: (N, p, m) complex, one batched ``numpy.linalg.solve``
+    (``nan`` where jωI − A is singular).  The one evaluator of this module (to be swapped for
+    :mod:`thesis1.frequency`'s when it exists)."""
+    A = np.asarray(A, dtype=float)
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    n, m = B.shape
+    out = np.empty((len(w), C.shape[0], m), dtype=complex)
+    chunk = max(1, (1 << 22) // max(1, n * n))
+    for k in range(0, len(w), chunk):
+        ww = w[k:k + chunk]
+        M = -np.broadcast_to(A, (len(ww), n, n)).astype(complex)
+        M[:, np.arange(n), np.arange(n)] += 1j * ww[:, None]
+        rhs = np.broadcast_to(B.astype(complex), (len(ww), n, m))
+        try:
+            X = np.linalg.solve(M, rhs)
+        except np.linalg.LinAlgError:
+            X = np.full((len(ww), n, m), np.nan + 0j)
+            for j in range(len(ww)):
+                try:
+                    X[j] = np.linalg.solve(M[j], rhs[j])
+                except np.linalg.LinAlgError:
+                    pass
+        out[k:k + chunk] = C @ X
+    return out
+
+
+@dataclass(frozen=True)
+class LoopMargins:
+    """One input's margins, the other loops closed (``input`` 0-based; None: there is none)."""
+
+    input: int
+    label: str
+    gain_margin: float | None          # the factor above 1 at which the loop goes unstable
+    gain_margin_omega: float | None    # rad/s, where (the phase crossover)
+    gain_margin_low: float | None      # the factor below 1 (None: down to 0 stays stable)
+    gain_margin_low_omega: float | None
+    phase_margin: float | None         # degrees, mod(∠L, 360°) − 180° of the least magnitude
+    crossover: float | None            # rad/s, its gain crossover
+    delay_margin: float | None         # s, the smallest delay making the loop unstable
+    disk_margin: float                 # α = 2 / max |S_i − T_i|
+    disk_margin_omega: float           # rad/s, where max |S_i − T_i| is
+
+    @property
+    def gain_change(self) -> float | None:
+        """The smallest relative gain change that makes the loop unstable (None: none)."""
+        out = [abs(k - 1.0) for k in (self.gain_margin, self.gain_margin_low) if k is not None]
+        return min(out) if out else None
+
+
+@dataclass(frozen=True)
+class LoopSet:
+    """The margins of one loop (state feedback, or with the estimator): per input and for
+    all inputs at once; ``omega``, ``sigma_S``, ``sigma_T`` are the grid's σ̄(S), σ̄(T)."""
+
+    kind: str                          # "state feedback" or "observer"
+    stable: bool
+    loop_at_a_time: tuple[LoopMargins, ...]
+    multiloop_disk_margin: float | None
+    multiloop_disk_omega: float | None
+    sensitivity_peak: float | None     # ‖S‖∞ (absolute)
+    sensitivity_peak_omega: float | None
+    complementary_peak: float | None   # ‖T‖∞
+    omega: np.ndarray
+    sigma_S: np.ndarray
+    sigma_T: np.ndarray
+
+    @property
+    def sensitivity_peak_db(self) -> float | None:
+        p = self.sensitivity_peak
+        return None if p is None else (math.inf if p == math.inf else 20.0 * math.log10(p))
+
+    @property
+    def iso14839_zone(self) -> str | None:
+        return iso14839_zone(self.sensitivity_peak_db)
+
+
+@dataclass(frozen=True)
+class Margins:
+    """MARGINS: the loop broken at the plant input (state feedback, and with the estimator
+    where OBS ran)."""
+
+    name: ClassVar[str] = "MARGINS"
+    title: ClassVar[str] = "stability margins at the plant input"
+    state_feedback: LoopSet
+    observer: LoopSet | None
+    method: str
+    #: LQR with a diagonal R: the margins it guarantees per loop (gain 1/2 to ∞, phase ≥ 60°).
+    lqr_guarantee: bool = False
+    findings: tuple[Finding, ...] = ()
+
+
+def iso14839_zone(peak_db: float | None) -> str | None:
+    """The zone of ISO 14839-3 for a sensitivity peak in dB (None: no peak)."""
+    if peak_db is None or not math.isfinite(peak_db) and peak_db != math.inf:
+        return None
+    for zone, limit in ISO14839_ZONES:
+        if peak_db < limit:
+            return zone
+    return "D"
+
+
+# -- the loops ------------------------------------------------------------------------------
+
+def state_feedback_loop(A, B, K) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A_L, B_L, C_L) of L(s) = −K (sI − A)⁻¹ B."""
+    return np.asarray(A, float), np.asarray(B, float), -np.asarray(K, float)
+
+
+def observer_loop(A, B, C, K, L) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A_L, B_L, C_L) of the loop with the estimator x̂' = (A + B K − L C) x̂ + L y, u = K x̂,
+    broken at the plant input: states (x, x̂), closing it gives OBS's [[A, B K], [L C,
+    A + B K − L C]]."""
+    A, B, C, K, L = (np.asarray(a, float) for a in (A, B, C, K, L))
+    n, m = B.shape
+    AL = np.block([[A, np.zeros((n, n))], [L @ C, A + B @ K - L @ C]])
+    BL = np.vstack([B, np.zeros((n, m))])
+    CL = np.hstack([np.zeros((m, n)), -K])
+    return AL, BL, CL
+
+
+def _stable(M: np.ndarray) -> bool:
+    ev = np.linalg.eigvals(M)
+    return bool(np.all(np.isfinite(ev)) and np.all(ev.real < 0))
+
+
+def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
+    """A log grid from 1e-3 × the slowest to 1e3 × the fastest eigenvalue of ``matrices``,
+    with the lightly damped modes' frequencies and ``extra`` added."""
+    ev = np.concatenate([np.linalg.eigvals(M) for M in matrices])
+    r = np.abs(ev)
+    r = r[np.isfinite(r) & (r > 1e-290)]
+    lo, hi = (float(r.min()) * 1e-3, float(r.max()) * 1e3) if len(r) else (1e-3, 1e3)
+    pts = int(math.ceil(POINTS_PER_DECADE * math.log10(hi / lo))) + 1
+    grid = np.geomspace(lo, hi, min(pts, 20000))
+    modes = [abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33) for z in ev
+             if np.isfinite(z) and abs(z.imag) > 0]
+    more = [np.asarray(extra, float)] + [m[m > 0] for m in modes]
+    return np.unique(np.concatenate([grid, *more]))
+
+
+def _crossings(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
+               candidates: np.ndarray) -> list[float]:
+    """The ω > 0 where the real function f changes sign: on the grid and within ±_BRACKET of
+    each candidate, each refined by Brent's method to the double's precision."""
+    out: list[float] = []
+
+    def scan(w: np.ndarray) -> None:
+        v = f(w)
+        ok = np.isfinite(v)
+        s = np.sign(v)
+        for k in np.flatnonzero(ok[:-1] & ok[1:] & (s[:-1] * s[1:] < 0)):
+            try:
+                out.append(scipy.optimize.brentq(lambda x: float(f(np.array([x]))[0]),
+                                                 w[k], w[k + 1], xtol=1e-300, rtol=1e-15,
+                                                 maxiter=200))
+            except (ValueError, RuntimeError):
+                continue
+        for k in np.flatnonzero(ok & (v == 0)):
+            out.append(float(w[k]))
+
+    scan(grid)
+    for c in candidates:
+        if c > 0 and np.isfinite(c):
+            scan(np.linspace(c * (1 - _BRACKET), c * (1 + _BRACKET), 41))
+    out.sort()
+    unique: list[float] = []
+    for w in out:
+        if not unique or w - unique[-1] > 1e-9 * w:
+            unique.append(w)
+    return unique
+
+
+def _imaginary(z: np.ndarray, rtol: float = 1e-3) -> np.ndarray:
+    """The |Im| of the finite values of z close to the imaginary axis."""
+    z = z[np.isfinite(z)]
+    return np.abs(z[np.abs(z.real) <= rtol * np.maximum(np.abs(z), 1e-300)].imag)
+
+
+def _phase_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """The imaginary zeros of L(s) − L(−s) (where L(jω) is real): the finite generalized
+    eigenvalues of the pencil of its realization (diag(A, −A), [b; b], [c, c])."""
+    n = A.shape[0]
+    Ah = np.block([[A, np.zeros((n, n))], [np.zeros((n, n)), -A]])
+    top = np.hstack([Ah, np.vstack([b, b])])
+    bottom = np.hstack([np.hstack([c, c]), np.zeros((1, 1))])
+    E = np.zeros((2 * n + 1, 2 * n + 1))
+    E[:2 * n, :2 * n] = np.eye(2 * n)
+    try:
+        z = scipy.linalg.eigvals(np.vstack([top, bottom]), E)
+    except (np.linalg.LinAlgError, ValueError):
+        return np.zeros(0)
+    return _imaginary(z)
+
+
+def _gain_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """The imaginary eigenvalues of [[−A, b c], [−b c, A]]: where |L(jω)| = 1."""
+    bc = b @ c
+    try:
+        z = np.linalg.eigvals(np.block([[-A, bc], [-bc, A]]))
+    except np.linalg.LinAlgError:
+        return np.zeros(0)
+    return _imaginary(z)
+
+
+def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, values: np.ndarray,
+                 top: int = 8) -> tuple[float, float]:
+    """max f over ω ≥ 0: the grid's (and ω = 0's, values[0] being f(0) when grid[0] == 0) best
+    local maxima refined between their neighbours by golden sections on log ω."""
+    v = np.where(np.isfinite(values), values, -np.inf)
+    if not np.any(np.isfinite(v)):
+        return math.nan, math.nan
+    interior = np.flatnonzero((v[1:-1] >= v[:-2]) & (v[1:-1] >= v[2:])) + 1
+    order = interior[np.argsort(-v[interior])][:top]
+    best_w, best_v = float(grid[int(np.argmax(v))]), float(np.max(v))
+    for k in order:
+        a, b = grid[k - 1], grid[k + 1]
+        if a <= 0:
+            a = grid[k] * 1e-3
+        try:
+            r = scipy.optimize.minimize_scalar(
+                lambda t: -float(f(np.array([math.exp(t)]))[0]),
+                bounds=(math.log(a), math.log(b)), method="bounded",
+                options={"xatol": 1e-12})
+        except (ValueError, FloatingPointError):
+            continue
+        val = -float(r.fun)
+        if math.isfinite(val) and val > best_v:
+            best_w, best_v = math.exp(float(r.x)), val
+    return best_w, best_v
+
+
+def _grid0(grid: np.ndarray) -> np.ndarray:
+    return np.concatenate([[0.0], grid])
+
+
+def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray,
+                 index: int = 0, label: str = "") -> LoopMargins:
+    """The margins of the SISO loop L(s) = c (sI − A_i)⁻¹ b (closed: A_i − b c, assumed
+    stable) — see the module's docstring."""
+    b = np.asarray(b, float).reshape(-1, 1)
+    c = np.asarray(c, float).reshape(1, -1)
+
+    def L(w: np.ndarray) -> np.ndarray:
+        return loop_response(A_i, b, c, w)[:, 0, 0]
+
+    # gain margins: L(jω) real and negative, ω = 0 included
+    w180 = _crossings(lambda w: L(w).imag, grid, _phase_candidates(A_i, b, c))
+    factors: list[tuple[float, float]] = []
+    for w in [0.0] + w180:
+        Lw = L(np.array([w]))[0]
+        if np.isfinite(Lw) and Lw.real < 0 and abs(Lw) < 1e300:
+            factors.append((-1.0 / Lw.real, w))
+    up = [(k, w) for k, w in factors if k > 1.0]
+    low = [(k, w) for k, w in factors if 0.0 <= k < 1.0]
+    gm, gm_w = min(up) if up else (None, None)
+    gml, gml_w = max(low) if low else (None, None)
+    # phase margin: |L(jω)| = 1
+    wc = _crossings(lambda w: np.log(np.abs(L(w))), grid, _gain_candidates(A_i, b, c))
+    pm = pm_w = dm = None
+    if wc:
+        Lc = L(np.array(wc))
+        pms = np.remainder(np.degrees(np.angle(Lc)), 360.0) - 180.0
+        j = int(np.argmin(np.abs(pms)))
+        pm, pm_w = float(pms[j]), float(wc[j])
+        delays = np.radians(np.remainder(pms, 360.0)) / np.array(wc)
+        dm = float(delays.min())
+    # the disk margin: max |(1 − L)/(1 + L)|
+    g0 = _grid0(grid)
+
+    def st(w: np.ndarray) -> np.ndarray:
+        Lw = L(w)
+        return np.abs((1 - Lw) / (1 + Lw))
+
+    w_peak, peak = _refined_max(st, g0, st(g0))
+    disk = 2.0 / peak if peak > 0 else math.inf
+    return LoopMargins(input=index, label=label,
+                       gain_margin=None if gm is None else float(gm),
+                       gain_margin_omega=None if gm_w is None else float(gm_w),
+                       gain_margin_low=None if gml is None else float(gml),
+                       gain_margin_low_omega=None if gml_w is None else float(gml_w),
+                       phase_margin=pm, crossover=pm_w, delay_margin=dm,
+                       disk_margin=float(disk), disk_margin_omega=float(w_peak))
+
+
+def loop_set(AL: np.ndarray, BL: np.ndarray, CL: np.ndarray, kind: str = "state feedback",
+             labels: tuple[str, ...] = ()) -> LoopSet:
+    """Every margin of the loop L(s) = C_L (sI − A_L)⁻¹ B_L (m × m), broken at the plant
+    input."""
+    m = BL.shape[1]
+    labels = labels or tuple(f"u{i + 1}" for i in range(m))
+    closed = AL - BL @ CL
+    stable = _stable(closed)
+    grid = _grid(AL, closed)
+    if not stable:
+        empty = np.zeros(0)
+        return LoopSet(kind=kind, stable=False, loop_at_a_time=(), multiloop_disk_margin=None,
+                       multiloop_disk_omega=None, sensitivity_peak=None,
+                       sensitivity_peak_omega=None, complementary_peak=None, omega=empty,
+                       sigma_S=empty, sigma_T=empty)
+    loops = []
+    for i in range(m):
+        others = [j for j in range(m) if j != i]
+        A_i = AL - BL[:, others] @ CL[others] if others else AL
+        loops.append(loop_margins(A_i, BL[:, i], CL[i], grid, i, labels[i]))
+
+    def S_of(w: np.ndarray) -> np.ndarray:
+        Lw = loop_response(AL, BL, CL, w)
+        eye = np.broadcast_to(np.eye(m), Lw.shape)
+        with np.errstate(all="ignore"):
+            return np.linalg.inv(eye + Lw)
+
+    def sv(M: np.ndarray) -> np.ndarray:
+        bad = ~np.all(np.isfinite(M), axis=(1, 2))
+        M = np.where(bad[:, None, None], 0, M)
+        s = np.linalg.svd(M, compute_uv=False)[:, 0]
+        return np.where(bad, np.nan, s)
+
+    def sig_S(w):
+        return sv(S_of(w))
+
+    def sig_ST(w):
+        S = S_of(w)
+        return sv(2 * S - np.eye(m))
+
+    g0 = _grid0(grid)
+    S = S_of(g0)
+    sS = sv(S)
+    sT = sv(np.eye(m) - S)
+    sST = sv(2 * S - np.eye(m))
+    ws, ps = _refined_max(sig_S, g0, sS)
+    wd, pd = _refined_max(sig_ST, g0, sST)
+    _, pt = _refined_max(lambda w: sv(np.eye(m) - S_of(w)), g0, sT)
+    return LoopSet(kind=kind, stable=True, loop_at_a_time=tuple(loops),
+                   multiloop_disk_margin=float(2.0 / pd) if pd > 0 else math.inf,
+                   multiloop_disk_omega=float(wd), sensitivity_peak=float(ps),
+                   sensitivity_peak_omega=float(ws), complementary_peak=float(pt),
+                   omega=grid, sigma_S=sS[1:], sigma_T=sT[1:])
+
+
+def _findings(s: LoopSet) -> list[Finding]:
+    if not s.stable:
+        return [Finding("MARGINS", "closed-loop-unstable", Severity.WARNING,
+                        {"loop": s.kind})]
+    out = []
+    for lm in s.loop_at_a_time:
+        change = lm.gain_change
+        if change is not None and change < TINY_GAIN_CHANGE:
+            up = lm.gain_margin is not None and abs(lm.gain_margin - 1) == change
+            out.append(Finding("MARGINS", "tiny-gain-margin", Severity.WARNING, {
+                "loop": s.kind, "input": lm.input + 1, "label": lm.label,
+                "factor": lm.gain_margin if up else lm.gain_margin_low,
+                "change_percent": 100.0 * change, "direction": "up" if up else "down",
+                "disk_margin": lm.disk_margin}))
+    return out
+
+
+def _lqr_diagonal_R(model: Any) -> bool:
+    R = getattr(model, "lqr_R", None)
+    if R is None:
+        return getattr(model, "method", "") == "lqr"     # the default R = I
+    R = np.atleast_2d(np.asarray(R, float))
+    return bool(np.count_nonzero(R - np.diag(np.diag(R))) == 0)
+
+
+def margins(ctx: Context) -> Margins:
+    """MARGINS: the margins of the state-feedback loop, and of the loop with the estimator
+    where OBS ran (Doyle 1978: an observer can lose the state feedback's margins)."""
+    system, g = ctx.system, ctx.get(Gain)
+    m = system.m
+    labels = ("U_x", "U_y") if system.damping is not None and m == 2 else tuple(
+        f"u{i + 1}" for i in range(m))          # FREQ's names of the inputs
+    sf = loop_set(*state_feedback_loop(system.A, system.B, g.K), "state feedback", labels)
+    ob = None
+    if "OBS" in ctx and system.C is not None:
+        ob = loop_set(*observer_loop(system.A, system.B, system.C, g.K, ctx["OBS"].L),
+                      "observer", labels)
+    findings = _findings(sf) + (_findings(ob) if ob is not None else [])
+    method = g.method
+    lqr = method == "lqr" and _lqr_diagonal_R(ctx.model)
+    if lqr and sf.stable:
+        for lm in sf.loop_at_a_time:
+            low_ok = lm.gain_margin_low is None or lm.gain_margin_low <= 0.5 + 1e-9
+            pm_ok = lm.phase_margin is None or abs(lm.phase_margin) >= 60 - 1e-6
+            if lm.gain_margin is not None or not low_ok or not pm_ok:
+                findings.append(Finding("MARGINS", "lqr-guarantee-missed", Severity.WARNING, {
+                    "input": lm.input + 1, "gain_margin": lm.gain_margin,
+                    "gain_margin_low": lm.gain_margin_low, "phase_margin": lm.phase_margin}))
+    return Margins(state_feedback=sf, observer=ob, method=method, lqr_guarantee=lqr,
+                   findings=tuple(findings))
