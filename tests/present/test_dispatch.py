@@ -35,9 +35,9 @@ NESTED_TYPES = [Mode, Measures, SignalMeasures, SpecRow, Placement, QChoice, Spe
 
 def test_the_pipeline_is_annotated_with_its_result_types():
     names = {t.__name__ for t in PIPELINE_TYPES}
-    assert len(PIPELINE) == len(STAGE_NAMES) == 13
+    assert len(PIPELINE) == len(STAGE_NAMES) == 14
     assert {"Abmat", "Eigen", "Response", "Com", "Tmat", "Atra", "Seig", "Deig", "Gain", "Obs",
-            "Coe", "ClosedLoopResponse", "Freq"} == names
+            "Coe", "ClosedLoopResponse", "Freq", "Margins"} == names
 
 
 @pytest.mark.parametrize("result_type", PIPELINE_TYPES, ids=lambda t: t.__name__)

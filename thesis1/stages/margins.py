@@ -29,7 +29,8 @@ Per input i, the other loops closed (A_i = A_L − Σ_{j≠i} b_j c_j, L_i = c_i
 For all inputs: the multi-loop disk margin 2 / max_ω σ̄(S − T), S = (I + L)⁻¹, T = L S, and the
 sensitivity peak ‖S‖∞ = max_ω σ̄(S) in dB with its frequency, and its zone of ISO 14839-3
 (magnetic-bearing rotor systems: A below 9.5 dB, B below 12, C below 14, D above), named as a
-reference.  The maxima over ω are the grid's refined by golden sections between the neighbours
+reference.  L is strictly proper, so S = I at ω = ∞: ‖S‖∞ ≥ 1 (0 dB) and α ≤ 2, the
+supremum at ω = ∞ (``inf``) when no finite frequency is higher.  The maxima over ω are the grid's refined by golden sections between the neighbours
 of each local maximum (the value is exact to ~1e-12 there: the curve is flat).
 
 A tiny margin is said as a finding (Model III, pole set 1: a gain change of 0.0014 % on input 1
@@ -300,6 +301,12 @@ def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, values
     return best_w, best_v
 
 
+def _at_infinity(w: float, peak: float) -> tuple[float, float]:
+    """A strictly proper L has S = I and S − T = I at ω = ∞ (σ̄ = 1): the supremum is 1
+    there when nothing on the grid is higher."""
+    return (w, peak) if peak >= 1.0 else (math.inf, 1.0)
+
+
 def _grid0(grid: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], grid])
 
@@ -342,7 +349,7 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
         Lw = L(w)
         return np.abs((1 - Lw) / (1 + Lw))
 
-    w_peak, peak = _refined_max(st, g0, st(g0))
+    w_peak, peak = _at_infinity(*_refined_max(st, g0, st(g0)))
     disk = 2.0 / peak if peak > 0 else math.inf
     return LoopMargins(input=index, label=label,
                        gain_margin=None if gm is None else float(gm),
@@ -398,8 +405,8 @@ def loop_set(AL: np.ndarray, BL: np.ndarray, CL: np.ndarray, kind: str = "state 
     sS = sv(S)
     sT = sv(np.eye(m) - S)
     sST = sv(2 * S - np.eye(m))
-    ws, ps = _refined_max(sig_S, g0, sS)
-    wd, pd = _refined_max(sig_ST, g0, sST)
+    ws, ps = _at_infinity(*_refined_max(sig_S, g0, sS))
+    wd, pd = _at_infinity(*_refined_max(sig_ST, g0, sST))
     _, pt = _refined_max(lambda w: sv(np.eye(m) - S_of(w)), g0, sT)
     return LoopSet(kind=kind, stable=True, loop_at_a_time=tuple(loops),
                    multiloop_disk_margin=float(2.0 / pd) if pd > 0 else math.inf,
