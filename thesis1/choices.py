@@ -14,7 +14,8 @@ __all__ = ["METHODS", "DESIRED_FORMS", "SELECTIONS", "FILMS", "ANGLE_UNITS", "CO
            "DIRECT_OBJECTIVES", "STATES"]
 
 #: The pole-placement methods, in the order the comparison lists them (``method``).
-METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust", "output")
+METHODS: tuple[str, ...] = ("luenberger", "ackermann", "direct", "modal", "robust", "output",
+                            "lqr")
 #: DEIG's desired closed loop: one companion block, or blocks of the controllability indices.
 DESIRED_FORMS: tuple[str, ...] = ("companion", "blocks")
 #: The crate search's order in COM (``selection``): row by row (Scheme III) or input by input.

@@ -13,6 +13,9 @@ max pole error     the largest relative error |λ − λ_d| / |λ_d| of the plac
 κ(V)               condition number of the unit-column eigenvector matrix of A + B K: how far
                    a relative perturbation ε of A + B K can move the poles (≈ κ(V)·ε·‖A+BK‖)
 peak |u|           max over inputs and samples of |u_i(t_k)| in RUN2
+gain change %      MARGINS: the smallest change of one input's gain (%) that makes the loop
+                   unstable (inf: none does)
+disk margin        MARGINS: the multi-loop disk margin 2 / max σ̄(S − T)
 settling (s)       the latest of the states' own settling times (:func:`state_settling_times`:
                    each state within 2 % of its own peak for good), so that no unit weighs
                    more than another (metres against m/s); each state's in
@@ -43,6 +46,7 @@ from ..poles import POLE_FAILURE, sort_eigenvalues
 from ..stages.run2 import SETTLING_BAND      # the 2 % band of the settling time, RUN2's
 
 __all__ = ["Row", "Comparison", "compare", "settling_time", "state_settling_times", "COLUMNS",
+           "LARGER_BETTER",
            "SETTLING_BAND"]
 
 #: The numeric columns: attribute → heading.
@@ -52,7 +56,12 @@ COLUMNS: Mapping[str, str] = {
     "kappa_V": "κ(V)",
     "u_peak": "peak |u|",
     "settling_time": "settling (s)",
+    "gain_change": "gain change %",
+    "disk_margin": "disk margin",
 }
+#: The columns where more is better (MARGINS's: the smallest gain change that destabilises, in
+#: %, and the multi-loop disk margin); the others are best when smallest.
+LARGER_BETTER = frozenset({"gain_change", "disk_margin"})
 
 
 def settling_time(t: np.ndarray, x: np.ndarray, final: np.ndarray | None = None,
@@ -125,12 +134,16 @@ class Row:
     placed_poles: tuple[complex, ...] = ()
     #: The closed loop is asymptotically stable (COE).
     stable: bool = True
+    #: MARGINS: the smallest relative gain change (%) that destabilises, the disk margin.
+    gain_change: float = math.nan
+    disk_margin: float = math.nan
 
     @property
     def competes(self) -> bool:
         """Whether the row may be best of a column: it places its poles (COE's 10 %), its loop
         is stable and its RUN2 did not overflow."""
-        return self.max_pole_error <= POLE_FAILURE and not self.overflowed and self.stable
+        return ((self.max_pole_error <= POLE_FAILURE or self.method == "lqr")
+                and not self.overflowed and self.stable)
 
     @property
     def label(self) -> str:
@@ -162,7 +175,8 @@ class Comparison:
             values = [(getattr(r, col), r.label) for r in self.rows
                       if math.isfinite(getattr(r, col)) and r.competes]
             if values:
-                out[col] = min(values, key=lambda v: v[0])[1]
+                pick = max if col in LARGER_BETTER else min
+                out[col] = pick(values, key=lambda v: v[0])[1]
         return out
 
     def is_best(self, row: Row, col: str) -> bool:
@@ -173,6 +187,8 @@ class Comparison:
             return False
         ref = getattr(next(r for r in self.rows if r.label == best), col)
         v = getattr(row, col)
+        if col in LARGER_BETTER:
+            return math.isfinite(v) and row.competes and v >= ref * (1 - 1e-9)
         return (math.isfinite(v) and row.competes and v <= ref * (1 + 1e-9) + 1e-300)
 
 
@@ -195,11 +211,26 @@ def _row(method: str, run, desired_form: str = "companion") -> Row:
                                                                   _final_state(run)))
         settle = max(per_state) if per_state else math.inf
     placed = tuple(run.poles) if method == "output" else ()
-    return Row(method=method, K=K, norm_K=gain_norm(K), max_pole_error=c.max_pole_error,
+    gain_change, disk = _margins_of(run)
+    return Row(method=method, K=K, norm_K=gain_norm(K),
+               max_pole_error=math.nan if c.chosen else c.max_pole_error,
+               gain_change=gain_change, disk_margin=disk,
                kappa_V=eigenvector_condition(c.A_closed), u_peak=u_peak,
                settling_time=settle, notes=tuple(notes), desired_form=desired_form,
                overflowed=overflowed, settling_per_state=per_state, placed_poles=placed,
                stable=c.closed_loop_stability is None or c.closed_loop_stability.asymptotic)
+
+
+def _margins_of(run) -> tuple[float, float]:
+    """MARGINS's smallest destabilising gain change (%, inf when none) and multi-loop disk
+    margin (nan when MARGINS did not run or the loop is unstable)."""
+    if "MARGINS" not in run or not run["MARGINS"].state_feedback.stable:
+        return math.nan, math.nan
+    s = run["MARGINS"].state_feedback
+    changes = [lm.gain_change for lm in s.loop_at_a_time if lm.gain_change is not None]
+    disk = s.multiloop_disk_margin
+    return (100.0 * min(changes) if changes else math.inf,
+            math.nan if disk is None else float(disk))
 
 
 def _slowest(poles, p: int) -> tuple[complex, ...] | None:

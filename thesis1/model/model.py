@@ -22,6 +22,7 @@ from typing import Any, Mapping
 from . import validate as check
 from .errors import ModelError
 from .freq import FreqGrid, UnbalanceSettings, freq_settings
+from .schema import LQR_KEYS
 from .schema import (ANGLE_UNITS, CHECKS, COMMON_KEYS, DEFAULTS, DESIRED_FORMS, DIRECT_KEYS,
                      EXCLUSIVE, FIELD, FIELDS, FILMS, METHODS, ROTOR_FIELDS, ROTOR_KEYS,
                      SELECTIONS, SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole,
@@ -59,6 +60,8 @@ class Model:
     desired_form: str = DEFAULTS["desired_form"]
     convention: str = DEFAULTS["convention"]
     specs: Specs | None = None
+    lqr_Q: tuple | None = None                    # method lqr: as written (rows, or a diagonal)
+    lqr_R: tuple | None = None
     observer_poles: tuple[complex, ...] | None = None
     observer_speed: float | None = None
     freq: FreqGrid | None = None                  # FREQ's grid (thesis1.model.freq)
@@ -281,6 +284,11 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
             kwargs["direct_objective"] = check.choice(where, "direct.objective",
                                                       d["objective"],
                                                       FIELD["direct"].sub("objective").choices)
+    if "lqr" in raw:
+        t = check.table(where, "lqr", raw["lqr"], LQR_KEYS)
+        for key, size in (("Q", n), ("R", m)):
+            if key in t:
+                kwargs[f"lqr_{key}"] = check.weights(where, f"lqr.{key}", t[key], size)
     if "observer_poles" in raw or "observer" in raw:
         kwargs["observer_poles"], kwargs["observer_speed"] = check.observer(where, raw, n,
                                                                             outputs)

@@ -218,6 +218,13 @@ FIELDS: tuple[Field, ...] = (
               choices=DIRECT_OBJECTIVES,
               attr="direct_objective", label="what choose_q minimises"),
     )),
+    # method = "lqr": the weights of ∫ xᵀ Q x + uᵀ R u dt (thesis1.placement.lqr); default I.
+    Field("lqr", "table", attr="", label="LQR's weights (method lqr)", keys=(
+        Field("Q", "matrix", attr="lqr_Q",
+              label="the state weight Q (n × n, symmetric ≥ 0; a list: its diagonal)"),
+        Field("R", "matrix", attr="lqr_R",
+              label="the input weight R (m × m, symmetric > 0; a list: its diagonal)"),
+    )),
     # The estimator (§2.1, Fig. 2.1.4): a full-order Luenberger observer of x from y = C x.
     Field("observer_poles", "poles", label="the observer's poles (n, needs C)"),
     Field("observer", "table", attr="", label="the observer's poles from the controller's",
@@ -254,6 +261,7 @@ RUN_KEYS = tuple(f.key for f in FIELD["run1"].keys)
 DIRECT_KEYS = tuple(f.key for f in FIELD["direct"].keys)
 SPECS_KEYS = tuple(f.key for f in FIELD["specs"].keys)
 OBSERVER_KEYS = tuple(f.key for f in FIELD["observer"].keys)
+LQR_KEYS = tuple(f.key for f in FIELD["lqr"].keys)
 POSITIVE_FIELDS = tuple(k for k in ROTOR_FIELDS if FIELD[k].check == "positive")
 
 #: Keys of which a model holds at most one: giving another replaces it.

@@ -92,6 +92,18 @@ def vector(where: Where, key: str, value: Any, length: int) -> tuple[float, ...]
     return tuple(number(where, f"{key}[{i}]", x) for i, x in enumerate(value))
 
 
+def weights(where: Where, key: str, value: Any, size: int) -> tuple:
+    """LQR's Q or R: a ``size`` × ``size`` matrix, or a list of ``size`` numbers (its
+    diagonal), kept as written."""
+    if isinstance(value, (list, tuple)) and value and all(
+            isinstance(r, (list, tuple)) for r in value):
+        return matrix(where, key, value, rows=size, cols=size)
+    if isinstance(value, (list, tuple)) and not any(isinstance(r, (list, tuple)) for r in value):
+        return vector(where, key, value, size)
+    raise where.error(key, f"expected a {size} × {size} matrix or a list of {size} numbers "
+                           f"(its diagonal), got {describe(value)}")
+
+
 def boolean(where: Where, key: str, value: Any) -> bool:
     """true or false (INTER's 6/8 for numerical output and 1/0 for the others accepted)."""
     # INTER asked 6/8 for numerical output and 1/0 for the others; accept those too.
@@ -276,6 +288,14 @@ def check_system(where: Where, model):
     def key_of(i: int) -> str:
         return "poles" if len(model.pole_sets) == 1 else f"pole_sets[{i}]"
 
+    if model.method == "lqr":                # Q ≥ 0, R > 0, (A, B) stabilisable, (Q, A) detectable
+        from .lqr import lqr_problems, weight_matrices
+        Q, R = weight_matrices(model.lqr_Q, model.lqr_R, n, m)
+        with np.errstate(all="ignore"):
+            problem = lqr_problems(system.A, system.B, Q, R)
+        if problem is not None:
+            raise where.error("lqr." + problem[0] if problem[0] in "QR" else problem[0],
+                              "lqr: " + problem[1])
     if model.method == "output":             # u = K₀ y (§2.2): p = rank C poles, eq. 2.7
         if system.C is None:
             raise where.error("method", "output: needs the output matrix C (u = K₀ y = "

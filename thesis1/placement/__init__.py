@@ -13,6 +13,8 @@ modal         §2.3.2, eq. 2.31: the pseudo-inverse modal design (often only app
 robust        scipy.signal.place_poles (Tits–Yang), converted to u = K x
 output        §2.2, eq. 2.6–2.7: output feedback u = K₀ y, p = rank C poles placed by the
               eigenvector construction (:mod:`thesis1.placement.output`); K = K₀ C
+lqr           LQR beside placement: K = −R⁻¹ Bᵀ P, P of the Riccati equation
+              (:mod:`thesis1.placement.lqr`); the poles are chosen, not requested
 ============  ==========================================================================
 
 :func:`place` dispatches to one module per method and returns a :class:`Placement`: K and
@@ -44,6 +46,7 @@ from .ackermann import ackermann_gain
 from .direct import direct_placement
 from .errors import PlacementError
 from .luenberger import luenberger_gain
+from .lqr import lqr_gain
 from .modal import modal_placement
 from .output import output_gain
 from .result import (Placement, assess, check_system, eigenvector_condition, gain_norm,
@@ -63,11 +66,13 @@ DESCRIPTIONS: Mapping[str, str] = {
     "modal": "pseudo-inverse modal control (§2.3.2, eq. 2.31)",
     "robust": "Tits–Yang robust placement (scipy.signal.place_poles)",
     "output": "output feedback u = K0 y, p = rank C poles (§2.2, eq. 2.6–2.7)",
+    "lqr": "linear-quadratic regulator K = −R⁻¹ Bᵀ P (the poles chosen, not placed)",
 }
 
 
 def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
-          selection: str = "rows", form: str = "companion", C=None) -> Placement:
+          selection: str = "rows", form: str = "companion", C=None, Q=None,
+          R=None) -> Placement:
     """K of u = K x + v placing the eigenvalues of A + B K at ``poles``, by ``method``.
 
     Parameters
@@ -116,8 +121,15 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
         raise PlacementError(f"objective must be 'norm' or 'condition', got {objective!r}")
     if q is not None and method != "direct":
         raise PlacementError(f"q is for method 'direct', not {method!r}")
+    if (Q is not None or R is not None) and method != "lqr":
+        raise PlacementError(f"Q and R are for method 'lqr', not {method!r}")
     A, B, poles = check_system(A, B, poles)
     n, m = B.shape
+    if method == "lqr":                  # the poles are LQR's choice: judged against them
+        K = lqr_gain(A, B, Q, R)
+        chosen = sort_eigenvalues(np.linalg.eigvals(A + B @ K))
+        return assess(method, A, B, K, tuple(chosen),
+                      notes=(f"LQR chose the poles {pole_text(chosen)} (not requested)",))
     if method == "output":
         return _place_output(A, B, C, poles)
     if C is not None:

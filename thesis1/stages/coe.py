@@ -61,6 +61,8 @@ class Coe(PoleCheck):
     eig_error: float | None = None
     #: The alternatives COE tried when digits were lost: (what to write, its largest error).
     alternatives: tuple[tuple[str, float], ...] = ()
+    #: method "lqr": the poles are LQR's choice (``desired`` holds them), none was requested.
+    chosen: bool = False
 
     @property
     def high_precision(self) -> bool:
@@ -79,6 +81,9 @@ class Coe(PoleCheck):
 
     @property
     def verdict(self) -> str:
+        if self.chosen:
+            return (f"LQR chose the closed-loop poles (none was requested): "
+                    f"{pole_text(self.eigenvalues)}; the loop is {self.stability}")
         if self.unstabilisable:
             return (f"the system cannot be stabilised: the uncontrollable eigenvalue"
                     f"{'s' if len(self.unstabilisable) > 1 else ''} "
@@ -240,6 +245,14 @@ def coe(ctx: Context) -> Coe:
     Acl = system.A + system.B @ g.K
     eig = sort_eigenvalues(np.linalg.eigvals(Acl))
     desired = tuple(ctx.poles)
+    if g.method == "lqr":            # LQR chooses the poles: listed where they landed, not missed
+        return Coe(A_closed=Acl, eigenvalues=eig, desired=tuple(eig), matched=eig,
+                   pole_errors=np.zeros(len(eig)), max_pole_error=0.0,
+                   status="ok" if np.all(eig.real < 0) else "failed",
+                   uncontrollable=c.uncontrollable_eigenvalues,
+                   k_r=reference_gain(Acl, system.B, system.C) if system.C is not None else None,
+                   closed_loop_stability=stability(Acl, eig),
+                   open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None, chosen=True)
     unc = c.uncontrollable_eigenvalues
     matched, errors = _pair_outside(eig, desired, unc, d.requested)
     worst = float(errors.max()) if len(errors) else 0.0

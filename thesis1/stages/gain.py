@@ -67,7 +67,9 @@ def _gain(ctx: Context) -> Gain:
             placement = place(method, ctx.system.A, ctx.system.B, ctx.get(Deig).poles,
                               q=ctx.model.direct_q if method == "direct" else None,
                               objective=ctx.model.direct_objective, selection=ctx.model.selection,
-                              C=ctx.system.C if method == "output" else None)
+                              C=ctx.system.C if method == "output" else None,
+                              **({"Q": ctx.model.lqr_Q, "R": ctx.model.lqr_R}
+                                 if method == "lqr" else {}))
         except PlacementError as e:
             raise StageError(str(e)) from None
         empty = np.zeros((0, 0))
