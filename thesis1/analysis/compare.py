@@ -173,7 +173,7 @@ class Comparison:
         out = {}
         for col in COLUMNS:
             values = [(getattr(r, col), r.label) for r in self.rows
-                      if math.isfinite(getattr(r, col)) and r.competes]
+                      if _ranked(getattr(r, col), col) and r.competes]
             if values:
                 pick = max if col in LARGER_BETTER else min
                 out[col] = pick(values, key=lambda v: v[0])[1]
@@ -188,8 +188,14 @@ class Comparison:
         ref = getattr(next(r for r in self.rows if r.label == best), col)
         v = getattr(row, col)
         if col in LARGER_BETTER:
-            return math.isfinite(v) and row.competes and v >= ref * (1 - 1e-9)
+            return _ranked(v, col) and row.competes and v >= ref * (1 - 1e-9)
         return (math.isfinite(v) and row.competes and v <= ref * (1 + 1e-9) + 1e-300)
+
+
+def _ranked(v: float, col: str) -> bool:
+    """A value that can be best: finite, or +inf where more is better (no gain change
+    destabilises)."""
+    return math.isfinite(v) or (col in LARGER_BETTER and v == math.inf)
 
 
 def _row(method: str, run, desired_form: str = "companion") -> Row:

@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from ..numbers import pole_text
+
 __all__ = ["weight_matrices", "lqr_problems", "SYMMETRY_TOL"]
 
 #: Q and R are symmetric when |M − Mᵀ| ≤ this × max |M|.
@@ -44,7 +46,7 @@ def _unstable_modes_seen(A: np.ndarray, M: np.ndarray, side: str) -> list[comple
         Al = (A - lam * np.eye(n)) / a
         P = np.hstack([Al, Mn]) if side == "right" else np.vstack([Al, Mn])
         s = np.linalg.svd(P, compute_uv=False)
-        if s[n - 1] <= 1e-10:
+        if s[n - 1] <= 1e-10 and not any(abs(lam - z) <= 1e-9 * a for z in bad):
             bad.append(complex(lam))
     return bad
 
@@ -68,9 +70,9 @@ def lqr_problems(A, B, Q, R) -> tuple[str, str] | None:
     bad = _unstable_modes_seen(A, B, "right")
     if bad:
         return "B", (f"(A, B) is not stabilisable: the eigenvalue(s) "
-                     f"{', '.join(f'{z:.6g}' for z in bad)} (Re ≥ 0) cannot be moved")
+                     f"{pole_text(bad)} (Re ≥ 0) cannot be moved")
     bad = _unstable_modes_seen(A, Q, "below")
     if bad:
         return "Q", (f"(Q, A) is not detectable: Q does not see the eigenvalue(s) "
-                     f"{', '.join(f'{z:.6g}' for z in bad)} (Re ≥ 0)")
+                     f"{pole_text(bad)} (Re ≥ 0)")
     return None

@@ -294,8 +294,9 @@ def check_system(where: Where, model):
         with np.errstate(all="ignore"):
             problem = lqr_problems(system.A, system.B, Q, R)
         if problem is not None:
-            raise where.error("lqr." + problem[0] if problem[0] in "QR" else problem[0],
-                              "lqr: " + problem[1])
+            key, text = problem
+            raise where.error(f"lqr.{key}", text) if key in ("Q", "R") else \
+                where.error("method", f"lqr: {text}")
     if model.method == "output":             # u = K₀ y (§2.2): p = rank C poles, eq. 2.7
         if system.C is None:
             raise where.error("method", "output: needs the output matrix C (u = K₀ y = "

@@ -436,7 +436,9 @@ def _lqr_diagonal_R(model: Any) -> bool:
     R = getattr(model, "lqr_R", None)
     if R is None:
         return getattr(model, "method", "") == "lqr"     # the default R = I
-    R = np.atleast_2d(np.asarray(R, float))
+    R = np.asarray(R, float)
+    if R.ndim == 1:                                       # written as its diagonal
+        return True
     return bool(np.count_nonzero(R - np.diag(np.diag(R))) == 0)
 
 
