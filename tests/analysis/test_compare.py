@@ -46,7 +46,7 @@ def independent_response(A_closed, x0, dt=0.1, steps=5000, horizon=600):
     return t, x
 
 
-LABELS = ["luenberger", "luenberger (blocks)", "direct", "modal", "robust"]
+LABELS = ["luenberger", "luenberger (blocks)", "direct", "modal", "robust", "lqr"]
 
 
 def test_one_row_per_method_that_applies(comparison_III):
@@ -69,6 +69,9 @@ def test_norm_and_condition_number_recomputed(comparison_III, models):
         s = np.linalg.svd(V, compute_uv=False)
         assert row.kappa_V == pytest.approx(s[0] / s[-1], rel=1e-2 if row.kappa_V > 1e6
                                             else 1e-8)
+        if row.method == "lqr":      # LQR chooses its poles: no pole error (the lqr tests)
+            assert math.isnan(row.max_pole_error)
+            continue
         # each desired pole to a distinct eigenvalue, least total distance (ties: any)
         eig = np.linalg.eigvals(A + B @ row.K)
         d = np.array(SECOND_SET, dtype=complex)
@@ -149,7 +152,7 @@ def test_text_marks_the_best_of_each_column(comparison_III):
     assert lines[0] == "Model III, pole set 2: desired poles -2, -3, -4, -5"
     header = lines[1].split()
     assert header[0] == "method" and "‖K‖" in lines[1] and "κ(V)" in lines[1]
-    rows = {label: next(ln for ln in lines[3:8] if ln.startswith("  " + label + "  "))
+    rows = {label: next(ln for ln in lines[3:9] if ln.startswith("  " + label + "  "))
             for label in LABELS}
     marks = {m: ln.count("*") for m, ln in rows.items()}
     best = comparison_III.best
@@ -168,11 +171,12 @@ def test_json_is_plain_data(comparison_III):
     assert doc["model"] == "III" and doc["pole_set"] == 2
     assert doc["poles"] == [[-2, 0], [-3, 0], [-4, 0], [-5, 0]]
     assert [r["method"] for r in doc["rows"]] == ["luenberger", "luenberger", "direct", "modal",
-                                                  "robust"]
+                                                  "robust", "lqr"]
     assert [r["desired_form"] for r in doc["rows"]][:2] == ["companion", "blocks"]
     for r, row in zip(doc["rows"], comparison_III.rows):
         assert r["K"] == row.K.tolist() and r["norm_K"] == row.norm_K
-        assert r["max_pole_error"] == row.max_pole_error and r["kappa_V"] == row.kappa_V
+        assert r["max_pole_error"] == (None if row.method == "lqr" else row.max_pole_error)
+        assert r["kappa_V"] == row.kappa_V
     assert doc["rows"][0]["K"][0][0] == pytest.approx(500000.0)
     assert doc["best"] == comparison_III.best
     assert doc["skipped"] == comparison_III.skipped
@@ -196,7 +200,8 @@ def test_json_writes_non_finite_numbers_as_null(comparison_III):
 def test_single_input_rows_agree(models):
     c = compare(models["double-integrator"])
     rows = {r.method: r for r in c.rows}
-    assert set(rows) == {"luenberger", "ackermann", "direct", "robust", "output"}
+    assert set(rows) == {"luenberger", "ackermann", "direct", "robust", "output", "lqr"}
+    rows.pop("lqr")                       # its poles are its own (tests/placement/test_lqr.py)
     # output feedback with y = z places p = 1 pole, the slower one (−1): u = k₀ z, so
     # z'' = k₀ z has eigenvalues ±√k₀; −1 among them means k₀ = 1 and the other is +1
     out = rows.pop("output")

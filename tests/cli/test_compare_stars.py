@@ -17,7 +17,7 @@ def test_an_overflowed_run2_is_never_starred(models):
     c = compare(models["II"])
     direct = next(r for r in c.rows if r.label == "direct")
     # its ‖K‖ is the smallest of all: an overflowed direct would win that column
-    assert direct.norm_K < min(r.norm_K for r in c.rows if r is not direct)
+    assert direct.norm_K < min(r.norm_K for r in c.rows if r is not direct and r.competes)
     gone = replace(direct, overflowed=True, settling_time=math.inf,
                    settling_per_state=(math.nan,) * 4)
     c = replace(c, rows=tuple(gone if r is direct else r for r in c.rows))

@@ -119,7 +119,7 @@ def test_method_in_capitals_gets_did_you_mean():
     res = _thesis1("run", MODELS_TOML, "--method", "ROBUST")
     assert (res.returncode, res.stdout) == (2, b"")
     assert res.stderr == (b"thesis1: --method: expected one of luenberger, ackermann, direct, "
-                          b"modal, robust, output, got 'ROBUST' (did you mean 'robust'?)\n")
+                          b"modal, robust, output, lqr, got 'ROBUST' (did you mean 'robust'?)\n")
 
 
 def test_a_message_with_control_characters_stays_one_line(tmp_path):

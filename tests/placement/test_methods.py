@@ -371,7 +371,7 @@ def test_luenberger_is_the_engine_and_cancels_the_retainer_spring(models):
 @pytest.mark.parametrize("call, message", [
     (lambda: place("akermann", [[0.0]], [[1.0]], [-1]),
      "unknown method 'akermann' (did you mean 'ackermann'?); methods: luenberger, ackermann, "
-     "direct, modal, robust, output"),
+     "direct, modal, robust, output, lqr"),
     (lambda: place("robust", np.eye(2), [[1.0], [0.0]], [-1, -2, -3]),
      "robust: expected 1 poles (the controllable part: 1 of 2 states) or 2, got 3"),
     (lambda: place("robust", np.diag([1.0, 2.0]), [[1.0], [1.0]], [-1, -2, -3]),

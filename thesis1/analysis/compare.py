@@ -142,8 +142,15 @@ class Row:
     def competes(self) -> bool:
         """Whether the row may be best of a column: it places its poles (COE's 10 %), its loop
         is stable and its RUN2 did not overflow."""
-        return ((self.max_pole_error <= POLE_FAILURE or self.method == "lqr")
-                and not self.overflowed and self.stable)
+        return self.max_pole_error <= POLE_FAILURE and not self.overflowed and self.stable
+
+    def competes_in(self, col: str) -> bool:
+        """Whether the row may be best of column ``col``: of a margin column, any stable loop
+        whose RUN2 did not overflow (LQR's included: it places no requested pole); of the
+        others, only a row that :attr:`competes`."""
+        if col in LARGER_BETTER:
+            return self.stable and not self.overflowed
+        return self.competes
 
     @property
     def label(self) -> str:
@@ -173,7 +180,7 @@ class Comparison:
         out = {}
         for col in COLUMNS:
             values = [(getattr(r, col), r.label) for r in self.rows
-                      if _ranked(getattr(r, col), col) and r.competes]
+                      if _ranked(getattr(r, col), col) and r.competes_in(col)]
             if values:
                 pick = max if col in LARGER_BETTER else min
                 out[col] = pick(values, key=lambda v: v[0])[1]
@@ -188,7 +195,7 @@ class Comparison:
         ref = getattr(next(r for r in self.rows if r.label == best), col)
         v = getattr(row, col)
         if col in LARGER_BETTER:
-            return _ranked(v, col) and row.competes and v >= ref * (1 - 1e-9)
+            return _ranked(v, col) and row.competes_in(col) and v >= ref * (1 - 1e-9)
         return (math.isfinite(v) and row.competes and v <= ref * (1 + 1e-9) + 1e-300)
 
 
