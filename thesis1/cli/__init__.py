@@ -5,6 +5,7 @@
     thesis1 models FILE
     thesis1 compare FILE [--model NAME ...] [--format text|json]
     thesis1 sweep FILE --model NAME --param P --from X --to Y [--steps N] [--log]
+    thesis1 export FILE [--model NAME] [--pole-set N] --to mat|python|json -o PATH
 
 Each command is a module of this package with ``add_arguments(parser)`` and ``handle(args) ->
 int``; :data:`COMMANDS` lists them and :func:`main` builds the parser of the one asked for.
@@ -31,11 +32,12 @@ COMMANDS: tuple[tuple[str, str, str], ...] = (
     ("compare", "compare", "compare the pole-placement methods on each model"),
     ("sweep", "sweep", "eigenvalues against a bearing parameter (open or closed loop)"),
     ("figures", "figures", "every figure of chapter 4 (text, HTML; SVG, PNG with matplotlib)"),
+    ("export", "export", "one design as a MATLAB file, a python-control script or JSON"),
 )
 APP = ("app", "open the terminal app (default FILE: the bundled models)")
 
 _USAGE = {"run": "FILE", "models": "FILE", "compare": "FILE", "sweep": "FILE ...",
-          "figures": "[FILE] [--out DIR]"}
+          "figures": "[FILE] [--out DIR]", "export": "FILE --to mat|python|json -o PATH"}
 
 
 def _description() -> str:
