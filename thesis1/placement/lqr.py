@@ -22,7 +22,6 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
 from ..model.lqr import SYMMETRY_TOL, lqr_problems, weight_matrices
 from .errors import PlacementError
@@ -31,7 +30,10 @@ __all__ = ["lqr_gain", "weight_matrices", "lqr_problems", "riccati", "SYMMETRY_T
 
 
 def riccati(A, B, Q, R) -> np.ndarray:
-    """P of Aᵀ P + P A − P B R⁻¹ Bᵀ P + Q = 0 (``scipy.linalg.solve_continuous_are``)."""
+    """P of Aᵀ P + P A − P B R⁻¹ Bᵀ P + Q = 0 (``scipy.linalg.solve_continuous_are``;
+    imported here: a batch run of the other methods imports no scipy)."""
+    import scipy.linalg
+
     try:
         return scipy.linalg.solve_continuous_are(np.asarray(A, float), np.asarray(B, float),
                                                  Q, R)

@@ -16,9 +16,9 @@ Per input i, the other loops closed (A_i = A_L − Σ_{j≠i} b_j c_j, L_i = c_i
 * gain margins: the factors k below and above 1 at which A_i − k b_i c_i first has an
   eigenvalue on the imaginary axis, i.e. 1 + k L_i(jω) = 0: where L_i(jω) is real and negative
   (the phase crossovers, ω = 0 included), k = −1/L_i(jω).  The crossovers are the imaginary
-  zeros of L_i(s) − L_i(−s) (a generalized eigenvalue problem) and the sign changes of Im L_i
-  on the grid, each refined by bisection (Brent) to the double's precision: exact, not
-  grid-limited;
+  zeros of L_i(s) − L_i(−s) (the eigenvalues of its zero dynamics) and the sign changes of
+  Im L_i on the grid (packed around every lightly damped mode), each refined by bisection to
+  the double's precision: exact, not grid-limited;
 * phase margin: at the gain crossovers |L_i(jω)| = 1 (the imaginary eigenvalues of the
   Hamiltonian [[−A_i, b c], [−b c, A_i]] and the grid's sign changes, refined), the phase
   margin mod(∠L_i, 360°) − 180° with the smallest magnitude (python-control's convention), its
@@ -29,9 +29,10 @@ Per input i, the other loops closed (A_i = A_L − Σ_{j≠i} b_j c_j, L_i = c_i
 For all inputs: the multi-loop disk margin 2 / max_ω σ̄(S − T), S = (I + L)⁻¹, T = L S, and the
 sensitivity peak ‖S‖∞ = max_ω σ̄(S) in dB with its frequency, and its zone of ISO 14839-3
 (magnetic-bearing rotor systems: A below 9.5 dB, B below 12, C below 14, D above), named as a
-reference.  L is strictly proper, so S = I at ω = ∞: ‖S‖∞ ≥ 1 (0 dB) and α ≤ 2, the
-supremum at ω = ∞ (``inf``) when no finite frequency is higher.  The maxima over ω are the grid's refined by golden sections between the neighbours
-of each local maximum (the value is exact to ~1e-12 there: the curve is flat).
+reference.  L is strictly proper, so S = I at ω = ∞: ‖S‖∞ ≥ 1 (0 dB) and α ≤ 2, the supremum
+at ω = ∞ (``inf``) when no finite frequency is higher.  The maxima over ω are the grid's,
+refined between the neighbours of each local maximum by a zoom to 1e-12 (the value is exact
+there: the curve is flat).  numpy only: a batch run imports no scipy.
 
 A tiny margin is said as a finding (Model III, pole set 1: a gain change of 0.0014 % on input 1
 makes the loop unstable).  An unstable closed loop has no margins: a finding says so and the
@@ -47,8 +48,6 @@ from dataclasses import dataclass
 from typing import Any, Callable, ClassVar
 
 import numpy as np
-import scipy.linalg
-import scipy.optimize
 
 from ..findings import Finding, Severity
 from .base import Context
@@ -210,10 +209,26 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
     return np.unique(np.concatenate([grid, *more]))
 
 
+def _root(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, fa: float) -> float:
+    """The sign change of f in [a, b] (f(a) = fa), by bisection to the double's precision."""
+    for _ in range(200):
+        mid = 0.5 * (a + b)
+        if not a < mid < b:
+            break
+        fm = float(f(np.array([mid]))[0])
+        if fm == 0 or not math.isfinite(fm):
+            return mid
+        if (fm < 0) == (fa < 0):
+            a, fa = mid, fm
+        else:
+            b = mid
+    return 0.5 * (a + b)
+
+
 def _crossings(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
                candidates: np.ndarray) -> list[float]:
     """The ω > 0 where the real function f changes sign: on the grid and within ±_BRACKET of
-    each candidate, each refined by Brent's method to the double's precision."""
+    each candidate, each refined by bisection to the double's precision (no grid limit)."""
     out: list[float] = []
 
     def scan(w: np.ndarray) -> None:
@@ -221,12 +236,7 @@ def _crossings(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
         ok = np.isfinite(v)
         s = np.sign(v)
         for k in np.flatnonzero(ok[:-1] & ok[1:] & (s[:-1] * s[1:] < 0)):
-            try:
-                out.append(scipy.optimize.brentq(lambda x: float(f(np.array([x]))[0]),
-                                                 w[k], w[k + 1], xtol=1e-300, rtol=1e-15,
-                                                 maxiter=200))
-            except (ValueError, RuntimeError):
-                continue
+            out.append(_root(f, float(w[k]), float(w[k + 1]), float(v[k])))
         for k in np.flatnonzero(ok & (v == 0)):
             out.append(float(w[k]))
 
@@ -249,17 +259,21 @@ def _imaginary(z: np.ndarray, rtol: float = 1e-3) -> np.ndarray:
 
 
 def _phase_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """The imaginary zeros of L(s) − L(−s) (where L(jω) is real): the finite generalized
-    eigenvalues of the pencil of its realization (diag(A, −A), [b; b], [c, c])."""
+    """The imaginary zeros of H(s) = L(s) − L(−s) (where L(jω) is real), H realised by
+    (diag(A, −A), [b; b], [c, c]): with C_h B_h = 2 c b ≠ 0 (relative degree 1) they are the
+    eigenvalues of P A_h, P = I − B_h (C_h B_h)⁻¹ C_h (the zero dynamics, and 0); otherwise
+    none (the grid's sign changes alone find the crossovers)."""
     n = A.shape[0]
     Ah = np.block([[A, np.zeros((n, n))], [np.zeros((n, n)), -A]])
-    top = np.hstack([Ah, np.vstack([b, b])])
-    bottom = np.hstack([np.hstack([c, c]), np.zeros((1, 1))])
-    E = np.zeros((2 * n + 1, 2 * n + 1))
-    E[:2 * n, :2 * n] = np.eye(2 * n)
+    Bh = np.vstack([b, b])
+    Ch = np.hstack([c, c])
+    cb = float((Ch @ Bh)[0, 0])
+    if not abs(cb) > 1e-12 * float(np.linalg.norm(Ch) * np.linalg.norm(Bh)):
+        return np.zeros(0)
+    P = np.eye(2 * n) - Bh @ Ch / cb
     try:
-        z = scipy.linalg.eigvals(np.vstack([top, bottom]), E)
-    except (np.linalg.LinAlgError, ValueError):
+        z = np.linalg.eigvals(P @ Ah)
+    except np.linalg.LinAlgError:
         return np.zeros(0)
     return _imaginary(z)
 
@@ -274,10 +288,29 @@ def _gain_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     return _imaginary(z)
 
 
+def _zoom(f: Callable[[np.ndarray], np.ndarray], a: float, b: float,
+          points: int = 33, rtol: float = 1e-12) -> tuple[float, float]:
+    """The maximum of f in [a, b]: ``points`` frequencies (log-spaced) a round, the bracket
+    shrunk to the best's neighbours (16× a round), until it is ``rtol`` wide."""
+    la, lb = math.log(a), math.log(b)
+    best_w, best_v = a, -math.inf
+    for _ in range(40):
+        w = np.exp(np.linspace(la, lb, points))
+        v = f(w)
+        v = np.where(np.isfinite(v), v, -np.inf)
+        k = int(np.argmax(v))
+        if v[k] > best_v:
+            best_w, best_v = float(w[k]), float(v[k])
+        la, lb = math.log(w[max(k - 1, 0)]), math.log(w[min(k + 1, points - 1)])
+        if lb - la <= rtol:
+            break
+    return best_w, best_v
+
+
 def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, values: np.ndarray,
                  top: int = 8) -> tuple[float, float]:
-    """max f over ω ≥ 0: the grid's (and ω = 0's, values[0] being f(0) when grid[0] == 0) best
-    local maxima refined between their neighbours by golden sections on log ω."""
+    """max f over ω ≥ 0: the grid's (ω = 0 included when grid[0] == 0) best local maxima
+    refined between their neighbours (:func:`_zoom`)."""
     v = np.where(np.isfinite(values), values, -np.inf)
     if not np.any(np.isfinite(v)):
         return math.nan, math.nan
@@ -288,16 +321,9 @@ def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, values
         a, b = grid[k - 1], grid[k + 1]
         if a <= 0:
             a = grid[k] * 1e-3
-        try:
-            r = scipy.optimize.minimize_scalar(
-                lambda t: -float(f(np.array([math.exp(t)]))[0]),
-                bounds=(math.log(a), math.log(b)), method="bounded",
-                options={"xatol": 1e-12})
-        except (ValueError, FloatingPointError):
-            continue
-        val = -float(r.fun)
+        w, val = _zoom(f, float(a), float(b))
         if math.isfinite(val) and val > best_v:
-            best_w, best_v = math.exp(float(r.x)), val
+            best_w, best_v = w, val
     return best_w, best_v
 
 
