@@ -1,6 +1,6 @@
 """The command palette's thesis1 commands (ctrl+p): jump to a stage, open a model, choose the
-placement method or DEIG's desired form, another pole set, undo, redo, revert, copy K, edit
-any parameter."""
+placement method or DEIG's desired form, another pole set, undo, redo, revert, copy K, export
+the design, sweep a bearing parameter with K held, edit any parameter."""
 
 from __future__ import annotations
 
@@ -58,6 +58,8 @@ class InterCommands(Provider):
                "GAIN's K to the clipboard as np.array([...]), every digit (y)")
         yield ("copy K as MATLAB", partial(screen.action_copy_gain, "matlab"),
                "GAIN's K to the clipboard as [a b; c d], every digit")
+        from .sweep_screen import design_commands
+        yield from design_commands(screen)          # export, the closed-loop sweep
         for row in screen.menu_rows():
             if row.is_toggle:
                 continue

@@ -74,7 +74,8 @@ INTRO = ("INTER 1–8 are the bearing (a general system lists A, B instead), 9�
          "graphical output (the plots), 15 plotter output (writes the report, traces and "
          "plots to the output folder after every run).  Below them: the placement method, "
          "DEIG's desired form, C, the observer and the RUN1/RUN2 settings (an empty value "
-         "restores THESIS1's default).  ✗ in the stage bar: a check failed; !: a warning.")
+         "restores THESIS1's default).  ✗ in the stage bar: a check failed; !: a warning.  "
+         "x exports the design; ctrl+p “Screenshot” (Textual's own) saves the screen as SVG.")
 
 DIGIT_WINDOW = 1.0      # seconds in which "1" then "3" means 13
 MIN_MENU = 31           # the menu's width in 80 columns: 49 left for a 4×4 matrix
@@ -123,6 +124,9 @@ class InterScreen(TimeAxisKeys, Screen):
                 tooltip="undo the last edit of this model (again: the one before)"),
         Binding("U,ctrl+y", "redo", "redo", show=False, key_display="U",
                 tooltip="redo the edit last undone"),
+        Binding("x", "export_design('python')", "export", show=False,
+                tooltip="export the design as a python-control script into the output folder "
+                        "(the palette: .mat, JSON)"),
         Binding("y", "copy_gain('numpy')", "copy K", show=False,
                 tooltip="copy GAIN's K as a NumPy literal (every digit; MATLAB: the palette)"),
         Binding("tab", "toggle_focus", "panel", show=False,
@@ -636,6 +640,12 @@ class InterScreen(TimeAxisKeys, Screen):
         lang = {"numpy": "NumPy", "matlab": "MATLAB"}[style]
         self.app.notice(f"copied K ({K.shape[0]}×{K.shape[1]}, {sign}) as {lang}: {text}",
                         timeout=8)
+
+    def action_export_design(self, to: str = "python") -> None:
+        """The current design into the output folder (thesis1.app.sweep_screen, a worker)."""
+        from .sweep_screen import export_design
+
+        export_design(self, to)
 
     def help_rows(self) -> list[tuple[str, str]]:
         """thesis1's keys: the main screen's, the edit line's and the app's own bindings."""

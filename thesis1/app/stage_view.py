@@ -109,6 +109,11 @@ class StageView(VerticalScroll):
 
             out.append(Static(Text.from_ansi(bode_text(result, width=self._width(), mono=False)),
                               classes="plot"))
+        if stage == "MARGINS" and self.graphical:
+            from ..present.margins import sensitivity_text
+
+            out.append(Static(Text.from_ansi(sensitivity_text(result, width=self._width(),
+                                                              mono=False)), classes="plot"))
         matrices: list[MatrixView] = []
         for section in shown:
             if section.role == Role.VERDICT:

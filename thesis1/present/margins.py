@@ -31,6 +31,7 @@ from .findings import Severity, finding_text
 from .results import Kind, Role, Section, sections, summary, to_json
 
 __all__ = ["margins_sections", "margins_summary", "margins_json", "loop_table", "HEADING",
+           "sensitivity_text", "sensitivity_panels", "draw_sensitivity",
            "LQR_GUARANTEE"]
 
 HEADING = "STABILITY MARGINS AT THE PLANT INPUT, L(s) = −K (sI − A)⁻¹ B"
@@ -151,3 +152,61 @@ def margins_json(result: Margins) -> dict[str, Any]:
                       "message": finding_text(f), "values": dict(f.values)}
                      for f in result.findings]
     return d
+
+
+# -- the figure: σ̄(S) and σ̄(T) against ω (plotext, as FREQ's Bode panels) -------------------
+
+S_COLOR = "red"
+T_COLOR = "blue"
+PANEL_ROWS = 14
+
+
+def draw_sensitivity(plt, s: LoopSet, width: int = 100, height: int = PANEL_ROWS,
+                     mono: bool = False, title: str | None = None) -> str:
+    """σ̄(S) (red / ``•``) and σ̄(T) (blue / ``+``) in dB against log₁₀ ω on one panel, the
+    peak ‖S‖∞ marked by a horizontal line; returns the axis label."""
+    import numpy as np
+
+    from .bode import _curve, _frame
+
+    w = np.asarray(s.omega, dtype=float)
+    with np.errstate(divide="ignore"):
+        sS = 20 * np.log10(np.asarray(s.sigma_S, dtype=float))
+        sT = 20 * np.log10(np.asarray(s.sigma_T, dtype=float))
+    _curve(plt, w, sS, S_COLOR, mono)
+    _curve(plt, w, sT, T_COLOR, mono)
+    both = np.concatenate([sS, sT])
+    both = both[np.isfinite(both)]
+    lo, hi = (float(both.min()), float(both.max())) if len(both) else (-1.0, 1.0)
+    lo = max(lo, hi - 200.0)                 # the peak's neighbourhood, not the tails' depth
+    _frame(plt, float(w[0]), float(w[-1]), lo, hi, width, height)
+    if title:
+        plt.title(title)
+    return "σ̄(S), σ̄(T) (dB)"
+
+
+def sensitivity_panels(result: Margins, width: int, mono: bool,
+                       rows: int = PANEL_ROWS) -> list[str]:
+    """The lines of MARGINS's figure: a panel for the state feedback, one for the loop with
+    the estimator (each on a plotext figure of its own, with a legend line)."""
+    from .bode import _legend, _panel
+
+    out = []
+    for s in (result.state_feedback, result.observer):
+        if s is None or not s.stable or not len(s.omega):
+            continue
+        label, text = _panel(lambda fig: draw_sensitivity(fig, s, width=width, height=rows,
+                                                          mono=mono), width, rows)
+        head = "state feedback" if s.kind == "state feedback" else "with the estimator"
+        out.append(f" {head}: {label}:   "
+                   + _legend([("σ̄(S)", S_COLOR), ("σ̄(T)", T_COLOR)], mono)
+                   + f"   ‖S‖∞ = {_db(s.sensitivity_peak_db)}")
+        out.append(text)
+    return out
+
+
+def sensitivity_text(result: Margins, width: int = 100, mono: bool = True) -> str:
+    """MARGINS's figure as text (plain markers when ``mono``, else ANSI colours)."""
+    from .plots import drawn_text
+
+    return drawn_text(lambda: sensitivity_panels(result, width, mono), mono=mono)

@@ -204,8 +204,8 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
     pts = int(math.ceil(POINTS_PER_DECADE * math.log10(hi / lo))) + 1
     grid = np.geomspace(lo, hi, min(pts, 20000))
     modes = [abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33) for z in ev
-             if np.isfinite(z) and abs(z.imag) > 0]
-    more = [np.asarray(extra, float)] + [m[m > 0] for m in modes]
+             if np.isfinite(z) and abs(z.imag) > 1e-8 * abs(z)]
+    more = [np.asarray(extra, float)] + [m[(m >= lo) & (m <= hi)] for m in modes]
     return np.unique(np.concatenate([grid, *more]))
 
 
