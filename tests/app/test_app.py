@@ -294,7 +294,8 @@ HEADINGS = {"ABMAT": "DYNAMIC MATRIX", "EIGEN": "EIGEN SOLUTION",
             "SEIG": "COEFF. OF CHARACTERISTIC MATRIX(SYSTEM)", "DEIG": "DESIRED MATRIX",
             "GAIN": "TRANSFORMED GAIN MATRIX", "COE": "CLOSED LOOP MATRIX AFTER FEEDBACK(A+BK)",
             "RUN2": "CLOSED LOOP STATES AFTER STATE FEEDBACK",
-            "FREQ": "CHARACTERISTIC EQUATION Δ(s) = |sI − A| (EQ. 3.18)"}
+            "FREQ": "CHARACTERISTIC EQUATION Δ(s) = |sI − A| (EQ. 3.18)",
+            "MARGINS": "STABILITY MARGINS AT THE PLANT INPUT, L(s) = −K (sI − A)⁻¹ B"}
 
 
 @aio
@@ -315,8 +316,8 @@ async def test_n_and_p_walk_the_stages_of_the_model():
             await pilot.press("p")
             await pilot.pause()
             assert bar.current == name
-        await pilot.press("left")            # ← before ABMAT goes round to FREQ
-        assert bar.current == "FREQ"
+        await pilot.press("left")            # ← before ABMAT goes round to MARGINS
+        assert bar.current == "MARGINS"
         await pilot.press("right")
         assert bar.current == "ABMAT"
 
@@ -379,7 +380,7 @@ async def test_run_stages_draw_their_panels():
         await pilot.pause()
         plots = list(app.screen.query(TracePlot))
         assert [p.panel for p in plots][:2] == ["displacement", "velocity"]
-        await pilot.press("p", "p", "p", "p")     # RUN2 (before FREQ): also the control effort
+        await pilot.press("p", "p", "p", "p", "p")   # RUN2 (before FREQ, MARGINS): the effort
         await pilot.pause()
         plots = list(app.screen.query(TracePlot))
         assert "effort" in [p.panel for p in plots]
@@ -618,8 +619,8 @@ async def test_method_and_desired_form_are_edited_in_the_app():
     async with _running(app, (120, 40)) as pilot:
         await _edit_field(pilot, app, "method", "robst")
         assert _error(app) == ("refused: model 'III': method: expected one of 'luenberger', "
-                               "'ackermann', 'direct', 'modal', 'robust', 'output', got 'robst' "
-                               "(did you mean 'robust'?)")
+                               "'ackermann', 'direct', 'modal', 'robust', 'output', 'lqr', got "
+                               "'robst' (did you mean 'robust'?)")
         await pilot.press("escape")
         await _edit_field(pilot, app, "method", "ackermann")
         assert _error(app).startswith("refused: model 'III': method: ackermann: single input "
