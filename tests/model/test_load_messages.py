@@ -133,7 +133,7 @@ def test_a_long_value_is_shortened(tmp_path, capsys):
     text = GOOD + 'method = "' + "x" * 5000 + '"\n'
     line = refused(tmp_path, capsys, text)
     assert line == (": model 'Café': method: expected one of 'luenberger', 'ackermann', 'direct', "
-                    "'modal', 'robust', 'output', got '" + "x" * 59 + "…")
+                    "'modal', 'robust', 'output', 'lqr', got '" + "x" * 59 + "…")
 
 
 def test_a_long_pole_string_is_shortened():
@@ -234,7 +234,7 @@ def test_a_model_name_with_control_characters_is_escaped():
         parse_models(GOOD.replace("Café", "a\\u009bb\\u202ec") + "method = 1\n")
     message = str(e.value)
     assert message == ("model 'a\\x9bb\\u202ec': method: expected one of 'luenberger', "
-                       "'ackermann', 'direct', 'modal', 'robust', 'output', got 1")
+                       "'ackermann', 'direct', 'modal', 'robust', 'output', 'lqr', got 1")
     assert message.isprintable()
 
 

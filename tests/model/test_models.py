@@ -170,7 +170,7 @@ def test_defaults_methods_and_key_lists_come_from_the_schema():
 
     # the method list is one object, used by the loader and by the placement methods
     assert placement.METHODS is METHODS is schema.FIELD["method"].choices
-    assert METHODS == ("luenberger", "ackermann", "direct", "modal", "robust", "output")
+    assert METHODS == ("luenberger", "ackermann", "direct", "modal", "robust", "output", "lqr")
     # the Model's defaults are the schema's
     fields = {f.name: f.default for f in dataclasses.fields(Model)}
     for key in ("description", "selection", "method", "desired_form", "convention",

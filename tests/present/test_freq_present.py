@@ -188,7 +188,7 @@ def test_the_app_shows_freq_with_its_figures():
         async with app.run_test(size=(120, 40)) as pilot:
             await until(pilot, lambda: app.screen.query(StageView).first().run is not None,
                         what="the first run")
-            await pilot.press("left")                   # ← from ABMAT: the last stage
+            await pilot.press("left", "left")           # ← from ABMAT: MARGINS, then FREQ
             await app.workers.wait_for_complete()
             await pilot.pause()
             assert app.screen.query_one(StageBar).current == "FREQ"
