@@ -82,7 +82,7 @@ CATALOG: list[tuple[str, str, str]] = [
      f": {IN}: angle_unit: expected one of 'deg', 'rad', got 'degree' (did you mean 'deg'?)"),
     ("unknown-method", system(method='"robst"'),
      f": {S}: method: expected one of 'luenberger', 'ackermann', 'direct', 'modal', 'robust', "
-     f"'output', got 'robst' (did you mean 'robust'?)"),
+     f"'output', 'lqr', got 'robst' (did you mean 'robust'?)"),
     ("steps-not-whole", system(run2="{ steps = 1.5 }"),
      f": {S}: run2.steps: expected a whole number from 1 to 10000000, got 1.5"),
     ("steps-zero", system(run2="{ steps = 0 }"),
@@ -280,7 +280,7 @@ def test_unknown_method_option(good, out, capsys):
                                  str(out))
     assert_refused(rc, stdout, stderr,
                    "thesis1: --method: expected one of luenberger, ackermann, direct, modal, "
-                   "robust, output, got 'robst' (did you mean 'robust'?)")
+                   "robust, output, lqr, got 'robst' (did you mean 'robust'?)")
 
 
 def test_out_folder_below_a_file(good, tmp_path, capsys):

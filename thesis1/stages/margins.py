@@ -63,6 +63,8 @@ TINY_GAIN_CHANGE = 0.10
 ISO14839_ZONES: tuple[tuple[str, float], ...] = (("A", 9.5), ("B", 12.0), ("C", 14.0))
 #: The grid: this many points a decade, from 1e-3 × the slowest to 1e3 × the fastest mode.
 POINTS_PER_DECADE = 200
+#: ... at most this many (the modes' packed points come on top).
+MAX_POINTS = 4000
 #: A crossover candidate is searched for a sign change within ± this fraction of it.
 _BRACKET = 1e-3
 
@@ -202,7 +204,7 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
     r = r[np.isfinite(r) & (r > 1e-290)]
     lo, hi = (float(r.min()) * 1e-3, float(r.max()) * 1e3) if len(r) else (1e-3, 1e3)
     pts = int(math.ceil(POINTS_PER_DECADE * math.log10(hi / lo))) + 1
-    grid = np.geomspace(lo, hi, min(pts, 20000))
+    grid = np.geomspace(lo, hi, min(pts, MAX_POINTS))
     modes = [abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33) for z in ev
              if np.isfinite(z) and abs(z.imag) > 1e-8 * abs(z)]
     more = [np.asarray(extra, float)] + [m[(m >= lo) & (m <= hi)] for m in modes]
