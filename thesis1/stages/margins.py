@@ -17,8 +17,8 @@ Per input i, the other loops closed (A_i = A_L − Σ_{j≠i} b_j c_j, L_i = c_i
   eigenvalue on the imaginary axis, i.e. 1 + k L_i(jω) = 0: where L_i(jω) is real and negative
   (the phase crossovers, ω = 0 included), k = −1/L_i(jω).  The crossovers are the imaginary
   zeros of L_i(s) − L_i(−s) (the eigenvalues of its zero dynamics) and the sign changes of
-  Im L_i on the grid (packed around every lightly damped mode), each refined by bisection to
-  the double's precision: exact, not grid-limited;
+  Im L_i on the grid (packed around every lightly damped mode), each refined (regula falsi,
+  Illinois) to the double's precision: exact, not grid-limited;
 * phase margin: at the gain crossovers |L_i(jω)| = 1 (the imaginary eigenvalues of the
   Hamiltonian [[−A_i, b c], [−b c, A_i]] and the grid's sign changes, refined), the phase
   margin mod(∠L_i, 360°) − 180° with the smallest magnitude (python-control's convention), its
@@ -31,8 +31,8 @@ sensitivity peak ‖S‖∞ = max_ω σ̄(S) in dB with its frequency, and its z
 (magnetic-bearing rotor systems: A below 9.5 dB, B below 12, C below 14, D above), named as a
 reference.  L is strictly proper, so S = I at ω = ∞: ‖S‖∞ ≥ 1 (0 dB) and α ≤ 2, the supremum
 at ω = ∞ (``inf``) when no finite frequency is higher.  The maxima over ω are the grid's,
-refined between the neighbours of each local maximum by a zoom to 1e-12 (the value is exact
-there: the curve is flat).  numpy only: a batch run imports no scipy.
+refined between the neighbours of the three highest local maxima by a zoom to 1e-10 in
+log ω (the value is exact there: the curve is flat).  numpy only: a batch run imports no scipy.
 
 A tiny margin is said as a finding (Model III, pole set 1: a gain change of 0.0014 % on input 1
 makes the loop unstable).  An unstable closed loop has no margins: a finding says so and the
@@ -212,25 +212,38 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
 
 
 def _root(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, fa: float) -> float:
-    """The sign change of f in [a, b] (f(a) = fa), by bisection to the double's precision."""
+    """The sign change of f in [a, b] (f(a) = fa), to the double's precision: the Illinois
+    variant of regula falsi (superlinear, the bracket kept), a bisection step where the
+    interpolated point would leave the bracket."""
+    fb = float(f(np.array([b]))[0])
+    side = 0
     for _ in range(200):
-        mid = 0.5 * (a + b)
-        if not a < mid < b:
+        if not b - a > 4 * np.finfo(float).eps * max(abs(a), abs(b)):
             break
-        fm = float(f(np.array([mid]))[0])
-        if fm == 0 or not math.isfinite(fm):
-            return mid
-        if (fm < 0) == (fa < 0):
-            a, fa = mid, fm
+        c = (a * fb - b * fa) / (fb - fa) if fb != fa else 0.5 * (a + b)
+        if not a < c < b or not math.isfinite(c):
+            c = 0.5 * (a + b)
+        fc = float(f(np.array([c]))[0])
+        if fc == 0 or not math.isfinite(fc):
+            return c
+        if (fc < 0) == (fa < 0):
+            a, fa = c, fc
+            if side == -1:
+                fb *= 0.5
+            side = -1
         else:
-            b = mid
+            b, fb = c, fc
+            if side == 1:
+                fa *= 0.5
+            side = 1
     return 0.5 * (a + b)
 
 
 def _crossings(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
                candidates: np.ndarray) -> list[float]:
     """The ω > 0 where the real function f changes sign: on the grid and within ±_BRACKET of
-    each candidate, each refined by bisection to the double's precision (no grid limit)."""
+    each candidate, each refined by :func:`_root` to the double's precision (no grid
+    limit)."""
     out: list[float] = []
 
     def scan(w: np.ndarray) -> None:
@@ -291,9 +304,10 @@ def _gain_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
 
 
 def _zoom(f: Callable[[np.ndarray], np.ndarray], a: float, b: float,
-          points: int = 33, rtol: float = 1e-12) -> tuple[float, float]:
+          points: int = 33, rtol: float = 1e-10) -> tuple[float, float]:
     """The maximum of f in [a, b]: ``points`` frequencies (log-spaced) a round, the bracket
-    shrunk to the best's neighbours (16× a round), until it is ``rtol`` wide."""
+    shrunk to the best's neighbours (16× a round), until it is ``rtol`` wide in log ω (the
+    value is then exact to ~rtol²: the curve is flat at its maximum)."""
     la, lb = math.log(a), math.log(b)
     best_w, best_v = a, -math.inf
     for _ in range(40):
@@ -310,7 +324,7 @@ def _zoom(f: Callable[[np.ndarray], np.ndarray], a: float, b: float,
 
 
 def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, values: np.ndarray,
-                 top: int = 8) -> tuple[float, float]:
+                 top: int = 3) -> tuple[float, float]:
     """max f over ω ≥ 0: the grid's (ω = 0 included when grid[0] == 0) best local maxima
     refined between their neighbours (:func:`_zoom`)."""
     v = np.where(np.isfinite(values), values, -np.inf)
@@ -346,7 +360,14 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
     b = np.asarray(b, float).reshape(-1, 1)
     c = np.asarray(c, float).reshape(1, -1)
 
+    eye = np.eye(A_i.shape[0])
+
     def L(w: np.ndarray) -> np.ndarray:
+        if len(w) == 1:                 # the root finders' points: one solve, no batching
+            try:
+                return np.array([(c @ np.linalg.solve(1j * w[0] * eye - A_i, b))[0, 0]])
+            except np.linalg.LinAlgError:
+                return np.array([np.nan + 0j])
         return loop_response(A_i, b, c, w)[:, 0, 0]
 
     # gain margins: L(jω) real and negative, ω = 0 included
@@ -392,6 +413,11 @@ def loop_set(AL: np.ndarray, BL: np.ndarray, CL: np.ndarray, kind: str = "state 
              labels: tuple[str, ...] = ()) -> LoopSet:
     """Every margin of the loop L(s) = C_L (sI − A_L)⁻¹ B_L (m × m), broken at the plant
     input."""
+    with np.errstate(all="ignore"):
+        return _loop_set(AL, BL, CL, kind, labels)
+
+
+def _loop_set(AL, BL, CL, kind, labels) -> LoopSet:
     m = BL.shape[1]
     labels = labels or tuple(f"u{i + 1}" for i in range(m))
     closed = AL - BL @ CL
@@ -435,7 +461,7 @@ def loop_set(AL: np.ndarray, BL: np.ndarray, CL: np.ndarray, kind: str = "state 
     sST = sv(2 * S - np.eye(m))
     ws, ps = _at_infinity(*_refined_max(sig_S, g0, sS))
     wd, pd = _at_infinity(*_refined_max(sig_ST, g0, sST))
-    _, pt = _refined_max(lambda w: sv(np.eye(m) - S_of(w)), g0, sT)
+    pt = float(np.nanmax(sT)) if np.any(np.isfinite(sT)) else math.nan    # ‖T‖∞: the grid's
     return LoopSet(kind=kind, stable=True, loop_at_a_time=tuple(loops),
                    multiloop_disk_margin=float(2.0 / pd) if pd > 0 else math.inf,
                    multiloop_disk_omega=float(wd), sensitivity_peak=float(ps),
