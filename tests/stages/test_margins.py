@@ -228,3 +228,19 @@ def test_the_listing_the_summary_and_the_json(runs):
     assert d["multiloop_disk_margin"] == res.state_feedback.multiloop_disk_margin
     assert d["iso14839_zone"] == "D" and d["observer"] is None
     assert [f["code"] for f in d["findings"]] == ["tiny-gain-margin"] * 2
+
+
+def test_the_words_of_the_other_codes():
+    from thesis1.findings import Finding
+    from thesis1.present.findings import finding_text, registered_codes
+
+    assert {"tiny-gain-margin", "closed-loop-unstable", "lqr-guarantee-missed"} <= \
+        registered_codes()
+    assert finding_text(Finding("MARGINS", "closed-loop-unstable", values={
+        "loop": "observer"}), with_stage=True) == (
+        "MARGINS: the closed loop (with the estimator) is not stable: it has no stability "
+        "margins")
+    assert finding_text(Finding("MARGINS", "lqr-guarantee-missed", values={
+        "input": 2, "gain_margin": 3.5, "gain_margin_low": None, "phase_margin": 41.0})) == (
+        "input 2: LQR's guaranteed margins (gain 1/2 to ∞, phase ≥ 60°) are not met (gain up "
+        "3.5, down none, phase 41°): the gain is not the Riccati solution's")

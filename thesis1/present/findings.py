@@ -85,9 +85,12 @@ def _(f):
 
 @words("lqr-guarantee-missed")
 def _(f):
+    def g(x):
+        return "none" if x is None else f"{x:.6g}"
+
     return (f"input {f['input']}: LQR's guaranteed margins (gain 1/2 to ∞, phase ≥ 60°) are not "
-            f"met (gain up {f['gain_margin']}, down {f['gain_margin_low']}, phase "
-            f"{f['phase_margin']}°): the gain is not the Riccati solution's")
+            f"met (gain up {g(f['gain_margin'])}, down {g(f['gain_margin_low'])}, phase "
+            f"{g(f['phase_margin'])}°): the gain is not the Riccati solution's")
 
 
 # --- Stopped runs (StageError) -------------------------------------------------------------------
