@@ -103,3 +103,17 @@ def test_bad_arguments_are_one_line(tmp_path, args, line):
 def test_an_unknown_format_is_refused():
     p = _thesis1(MODELS, "--model", "III", "--to", "xls", "-o", "x")
     assert p.returncode == 2 and "invalid choice: 'xls'" in p.stderr
+
+
+def test_a_failed_check_is_exit_1_with_the_file_written(tmp_path):
+    from thesis_data import MODEL_III_ROTOR_TOML
+
+    f = tmp_path / "m.toml"
+    f.write_text(f'[[model]]\nname = "III-modal"\n{MODEL_III_ROTOR_TOML}'
+                 f'poles = ["-1+0.5j", "-1-0.5j", -1.25, -1.5]\nmethod = "modal"\n')
+    out = tmp_path / "x.json"
+    p = _thesis1(str(f), "--to", "json", "-o", str(out))
+    assert p.returncode == 1 and out.exists()
+    assert p.stderr.strip() == (f"thesis1: {f}: model 'III-modal': exported to {out}, but the "
+                                f"run's check failed (thesis1 run says which)")
+    assert json.loads(out.read_text())["runs"][0]["ok"] is False

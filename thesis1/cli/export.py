@@ -21,8 +21,9 @@ def add_arguments(p) -> None:
 
 
 def handle(args) -> int:
-    """Load the model, run it, write the file (exit 0); a run that stopped before COE has no
-    design: exit 1, nothing written."""
+    """Load the model, run it, write the file (exit 0; exit 1 when a check of the run
+    failed, the file written all the same); a run that stopped before COE has no design:
+    exit 1, nothing written."""
     from ..io import atomic_write
     from ..model import ModelError
     from ..present.export import ExportError, export_bytes
@@ -49,4 +50,10 @@ def handle(args) -> int:
         say(f"{printable(args.file)}: model {printable(model.name)!r}: {printable(str(e))}")
         return EXIT_FAILED
     atomic_write(args.output, data)
+    if not result.ok:                    # written, but as `thesis1 run` would: a check failed
+        from ..printable import printable
+
+        say(f"{printable(args.file)}: model {printable(model.name)!r}: exported to "
+            f"{printable(args.output)}, but the run's check failed (thesis1 run says which)")
+        return EXIT_FAILED
     return EXIT_OK
