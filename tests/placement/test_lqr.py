@@ -64,6 +64,9 @@ def test_the_rotor_through_the_stages():
     np.testing.assert_allclose(np.sort_complex(c.eigenvalues),
                                np.sort_complex(np.linalg.eigvals(A - B @ B.T @ P)), rtol=1e-8)
     assert "LQR chose the closed-loop poles" in c.verdict and "NOT" not in c.verdict
+    from thesis1.present.json import run_to_json
+    coe = run_to_json(r)["stages"]["COE"]
+    assert coe["chosen"] is True and coe["status"] == "ok" and coe["max_pole_error"] == 0.0
 
 
 @pytest.mark.parametrize("which", ["rotor", "double-integrator", "random"])

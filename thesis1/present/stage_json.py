@@ -142,6 +142,8 @@ def _(r: Coe) -> dict[str, Any]:
                          "pole_errors": r.pole_errors.tolist(),
                          "max_pole_error": r.max_pole_error, "digits": r.digits,
                          "status": r.status, "verdict": r.verdict, "stability": r.stability}
+    if r.chosen:                         # method lqr: "desired" holds the poles LQR chose
+        d["chosen"] = True
     if len(r.uncontrollable):
         d["uncontrollable_eigenvalues"] = [complex_pair(z) for z in r.uncontrollable]
     if len(r.other_eigenvalues):
