@@ -27,17 +27,17 @@ __all__ = ["main", "COMMANDS", "EXIT_OK", "EXIT_FAILED", "EXIT_BAD_INPUT", "EXIT
 
 #: (name, module of this package, one-line help); the app is the command line without a name.
 COMMANDS: tuple[tuple[str, str, str], ...] = (
-    ("run", "run", "run every stage (ABMAT … RUN2, FREQ) in batch, text or JSON"),
+    ("run", "run", "run every stage (ABMAT … FREQ, MARGINS) in batch, text or JSON"),
     ("models", "models", "list the models of a file"),
     ("compare", "compare", "compare the pole-placement methods on each model"),
     ("sweep", "sweep", "eigenvalues against a bearing parameter (open or closed loop)"),
     ("figures", "figures", "every figure of chapter 4 (text, HTML; SVG, PNG with matplotlib)"),
-    ("export", "export", "one design as a MATLAB file, a python-control script or JSON"),
+    ("export", "export", "one design as .mat, a python-control script or JSON (--to)"),
 )
 APP = ("app", "open the terminal app (default FILE: the bundled models)")
 
 _USAGE = {"run": "FILE", "models": "FILE", "compare": "FILE", "sweep": "FILE ...",
-          "figures": "[FILE] [--out DIR]", "export": "FILE --to mat|python|json -o PATH"}
+          "figures": "[FILE] [--out DIR]", "export": "FILE -o PATH"}
 
 
 def _description() -> str:
