@@ -27,7 +27,7 @@ __all__ = ["main", "COMMANDS", "EXIT_OK", "EXIT_FAILED", "EXIT_BAD_INPUT", "EXIT
 
 #: (name, module of this package, one-line help); the app is the command line without a name.
 COMMANDS: tuple[tuple[str, str, str], ...] = (
-    ("run", "run", "run every stage (ABMAT … FREQ, MARGINS) in batch, text or JSON"),
+    ("run", "run", "run every stage (ABMAT … MARGINS) in batch, text or JSON"),
     ("models", "models", "list the models of a file"),
     ("compare", "compare", "compare the pole-placement methods on each model"),
     ("sweep", "sweep", "eigenvalues against a bearing parameter (open or closed loop)"),
