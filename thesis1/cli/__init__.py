@@ -5,6 +5,7 @@
     thesis1 models FILE
     thesis1 compare FILE [--model NAME ...] [--format text|json]
     thesis1 sweep FILE --model NAME --param P --from X --to Y [--steps N] [--log]
+    thesis1 export FILE [--model NAME] [--pole-set N] --to mat|python|json -o PATH
 
 Each command is a module of this package with ``add_arguments(parser)`` and ``handle(args) ->
 int``; :data:`COMMANDS` lists them and :func:`main` builds the parser of the one asked for.
@@ -26,16 +27,17 @@ __all__ = ["main", "COMMANDS", "EXIT_OK", "EXIT_FAILED", "EXIT_BAD_INPUT", "EXIT
 
 #: (name, module of this package, one-line help); the app is the command line without a name.
 COMMANDS: tuple[tuple[str, str, str], ...] = (
-    ("run", "run", "run every stage (ABMAT … RUN2, FREQ) in batch, text or JSON"),
+    ("run", "run", "run every stage (ABMAT … MARGINS) in batch, text or JSON"),
     ("models", "models", "list the models of a file"),
     ("compare", "compare", "compare the pole-placement methods on each model"),
     ("sweep", "sweep", "eigenvalues against a bearing parameter (open or closed loop)"),
     ("figures", "figures", "every figure of chapter 4 (text, HTML; SVG, PNG with matplotlib)"),
+    ("export", "export", "one design as .mat, a python-control script or JSON (--to)"),
 )
 APP = ("app", "open the terminal app (default FILE: the bundled models)")
 
 _USAGE = {"run": "FILE", "models": "FILE", "compare": "FILE", "sweep": "FILE ...",
-          "figures": "[FILE] [--out DIR]"}
+          "figures": "[FILE] [--out DIR]", "export": "FILE -o PATH"}
 
 
 def _description() -> str:
