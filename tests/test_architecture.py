@@ -14,8 +14,9 @@ PACKAGE = Path(__file__).resolve().parent.parent / "thesis1"
 #: Lower numbers are lower layers; a module may import its own layer (within its own package)
 #: or any layer below.
 LAYERS = (
-    ("thesis1.choices", "thesis1.numbers", "thesis1.specs"),   # plain Python: no thesis1 imports
-    ("thesis1.poles", "thesis1.io", "thesis1.printable"),
+    ("thesis1.choices", "thesis1.numbers", "thesis1.specs",    # plain Python: no thesis1 imports
+     "thesis1.findings"),
+    ("thesis1.poles", "thesis1.io", "thesis1.printable", "thesis1.step_info"),
     ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical"),
     ("thesis1.system",),
     ("thesis1.model",),
@@ -228,3 +229,111 @@ def test_the_specs_formulas_sit_in_the_bottom_layer_and_are_shared():
     assert "thesis1.specs" in edges["thesis1.stages.run2"]
     for stage in ("thesis1.stages.deig", "thesis1.stages.run2"):
         assert not any(t.startswith("thesis1.model") for t in edges[stage]), stage
+
+
+# -- one settling time (issue 24 §2) --------------------------------------------------------
+
+#: The modules that measure a response's settling, each through thesis1.step_info.
+SETTLING_USERS = ("thesis1.stages.run1", "thesis1.stages.run2", "thesis1.stages.eigen",
+                  "thesis1.analysis.compare", "thesis1.analysis.measures",
+                  "thesis1.present.plots.windows")
+
+
+def _sources() -> dict[str, ast.Module]:
+    return {m: ast.parse(f.read_text(encoding="utf-8"), str(f))
+            for m, (f, _) in _modules().items()}
+
+
+def test_the_settling_time_is_defined_once_and_used_by_all_its_users():
+    """step_info alone assigns SETTLING_BAND; every module defining a function about settling
+    (``*settl*``) imports thesis1.step_info; each user of the measure imports it."""
+    edges, _ = _graph()
+    trees = _sources()
+    bands = sorted(m for m, tree in trees.items() for node in ast.walk(tree)
+                   if isinstance(node, (ast.Assign, ast.AnnAssign))
+                   and any(isinstance(t, ast.Name) and t.id == "SETTLING_BAND"
+                           for t in (node.targets if isinstance(node, ast.Assign)
+                                     else [node.target])))
+    assert bands == ["thesis1.step_info"]
+    definers = {m for m, tree in trees.items() for node in ast.walk(tree)
+                if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+                and "settl" in node.name.lower()}
+    assert "thesis1.step_info" in definers and "thesis1.present.plots.windows" in definers
+    # (thesis1.specs, the bottom layer, has the design formula t_s = 4/(ζωn): step_info
+    # imports its constant)
+    assert sorted(m for m in definers - {"thesis1.step_info"}
+                  if "thesis1.step_info" not in edges[m]
+                  and m not in edges["thesis1.step_info"]) == []
+    assert [m for m in SETTLING_USERS if "thesis1.step_info" not in edges[m]] == []
+
+
+# -- findings are data (issue 24 §1) -------------------------------------------------------
+
+#: Names whose text no consumer may take apart: the run's error and the findings.
+_FINDING_NAMES = ("error", "warning", "note", "verdict")
+_PARSING = {"split", "rsplit", "partition", "rpartition", "startswith", "endswith"}
+
+
+def _outside_present(m: str) -> bool:
+    return not (m == "thesis1.present" or m.startswith("thesis1.present."))
+
+
+def _parses_a_finding(tree: ast.AST) -> list[str]:
+    """``x.error.split(…)``, ``w.startswith(…)`` on a name or attribute that speaks of an error,
+    a warning, a note or a verdict, and ``… in run.error`` / ``… in str(w)`` — reading words."""
+    def named(node: ast.AST) -> bool:
+        while isinstance(node, (ast.Call, ast.Subscript)):
+            if isinstance(node, ast.Subscript):
+                node = node.value
+            elif isinstance(node.func, ast.Name) and node.func.id == "str" and node.args:
+                node = node.args[0]
+            else:
+                break
+        name = node.attr if isinstance(node, ast.Attribute) else \
+            node.id if isinstance(node, ast.Name) else ""
+        return any(k in name.lower() for k in _FINDING_NAMES)
+
+    # a loop or comprehension variable over the findings speaks of them too (``for n in notes``)
+    bound = {n.target.id for n in ast.walk(tree)
+             if isinstance(n, (ast.comprehension, ast.For)) and isinstance(n.target, ast.Name)
+             and named(n.iter)}
+
+    def speaks(node: ast.AST) -> bool:
+        return named(node) or (isinstance(node, ast.Name) and node.id in bound)
+
+    bad = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) \
+                and node.func.attr in _PARSING and speaks(node.func.value):
+            bad.append(f"line {node.lineno}: .{node.func.attr}() on {ast.unparse(node.func.value)}")
+        elif isinstance(node, ast.Compare) and any(isinstance(o, (ast.In, ast.NotIn))
+                                                   for o in node.ops) \
+                and isinstance(node.left, ast.Constant) and isinstance(node.left.value, str) \
+                and any(speaks(c) for c in node.comparators):
+            bad.append(f"line {node.lineno}: {ast.unparse(node)}")
+    return bad
+
+
+def test_no_consumer_outside_the_presenters_formats_or_parses_a_finding():
+    """Outside present/, nothing imports finding_text (the words are the presenters'), and
+    nothing splits, partitions or prefix-matches an error, warning, note or verdict, nor looks
+    for words in one: readers test ``f.stage``, ``f.code`` and ``f.values``."""
+    names = _imported_names()
+    trees = _sources()
+    words = sorted(m for m, ns in names.items() if _outside_present(m)
+                   and any(n.endswith(".finding_text") for n in ns))
+    assert words == []
+    parsing = sorted(f"{m} {b}" for m, tree in trees.items() if _outside_present(m)
+                     for b in _parses_a_finding(tree))
+    assert parsing == []
+
+
+def test_the_finding_check_sees_what_it_looks_for():
+    """The check above can fail: it flags the banner's old ``run.error.split(":", 1)``,
+    compare's old ``n.startswith("K by ")`` and ``"do NOT match" in coe.verdict``."""
+    for src in ('head = run.error.split(":", 1)[0]',
+                'notes = [n for n in g.notes if not n.startswith("K by ")]',
+                'ok = "do NOT match" in coe.verdict',
+                'ok = "x" in str(r.warnings[0])'):
+        assert _parses_a_finding(ast.parse(src)), src
+    assert _parses_a_finding(ast.parse('f.code == "overflow" and f.stage == "RUN1"')) == []

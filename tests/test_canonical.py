@@ -20,7 +20,9 @@ from thesis1.model import Model, load_models
 from thesis1.poles import CONDITION_WARNING, POLE_WARNING
 from thesis1.stages import run
 
-HINT = 'try desired_form = "blocks", then method = "robust"'
+from findings_helpers import codes, texts
+
+HINT = "blocks"             # try desired_form = "blocks", then method = "robust"
 MODELS_TOML = Path(__file__).resolve().parent.parent / "data" / "models.toml"
 
 
@@ -64,17 +66,17 @@ def test_ill_conditioned_P_and_T_are_reported_with_their_condition_numbers():
     cond_T = np.linalg.cond(independent_T(A, B))
     assert cond_P > CONDITION_WARNING and cond_T > CONDITION_WARNING
     digits_P = min(16, math.floor(math.log10(cond_P)))
-    assert r["COM"].warnings == (
-        f"COM: cond(P) = {cond_P:.1e}: the selected controllability vectors are nearly "
-        f"dependent and the companion form may lose up to {digits_P} digits; {HINT}",)
+    (p,) = r["COM"].warnings
+    assert (p.stage, p.code, p["digits"], p["hint"]) == ("COM", "ill-conditioned-P", digits_P,
+                                                         HINT)
+    assert p["cond"] == pytest.approx(cond_P, rel=0.05)
     # T is itself computed in floating point from an ill-conditioned P: compare the figure
     # to one significant digit of the exponent.
-    (w,) = r["TMAT"].warnings
-    assert w.startswith("TMAT: cond(T) = ") and w.endswith(f"digits; {HINT}")
-    shown = float(w.split("= ")[1].split(":")[0])
-    assert abs(math.log10(shown) - math.log10(cond_T)) < 0.5
-    assert any(x.startswith("COM: cond(P) = ") for x in r.warnings)
-    assert any(x.startswith("TMAT: cond(T) = ") for x in r.warnings)
+    (t,) = r["TMAT"].warnings
+    assert (t.stage, t.code, t["hint"]) == ("TMAT", "ill-conditioned-T", HINT)
+    assert abs(math.log10(t["cond"]) - math.log10(cond_T)) < 0.5
+    assert t["digits"] == min(16, math.floor(math.log10(t["cond"])))
+    assert {("COM", "ill-conditioned-P"), ("TMAT", "ill-conditioned-T")} <= set(codes(r.warnings))
 
 
 def exact_errors(A, B, K, poles, digits=60):
@@ -101,7 +103,7 @@ def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
     assert coe.high_precision and coe.eig_error == pytest.approx(eig_worst, rel=0.06)
     assert eig_worst > 10 * worst
     assert coe.max_pole_error == pytest.approx(worst, rel=1e-6)
-    (w,) = coe.warnings
+    (w,) = texts(coe.warnings, "COE")
     digits = math.floor(-math.log10(coe.max_pole_error))
     assert w.startswith(f"COE: largest relative pole error {coe.max_pole_error:.1e} > 1e-09 "
                         f"({digits} correct digits; largest residual ")
@@ -109,7 +111,7 @@ def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
     assert "no alternative tried does better here" in w
     assert all(e >= coe.max_pole_error * (1 - 1e-6) for _, e in coe.alternatives)
     assert coe.status == "warning"
-    assert w in r.warnings
+    assert w in texts(r.warnings)
 
 
 def test_text_and_json_outputs_carry_the_warning(tmp_path):
@@ -121,7 +123,8 @@ def test_text_and_json_outputs_carry_the_warning(tmp_path):
     text = text_report([r], plots=False)
     assert "COE: largest relative pole error" in text and "no alternative tried" in text
     doc = json_document([r])
-    assert any("largest relative pole error" in w for w in doc["runs"][0]["warnings"])
+    assert any(w["stage"] == "COE" and "largest relative pole error" in w["message"]
+               for w in doc["runs"][0]["warnings"])
 
 
 def test_well_conditioned_case_has_no_warning():
@@ -145,7 +148,7 @@ def test_eig_over_reporting_is_not_a_lost_digit():
     if eig_worst > 1e-9:
         assert coe.high_precision and coe.eig_error > 1e-9
         assert "eig in double precision reported" in coe.verdict
-    assert not [w for w in r.warnings if w.startswith("COE: largest relative pole error")]
+    assert not [w for w in texts(r.warnings) if w.startswith("COE: largest relative pole error")]
 
 
 def test_robust_method_is_not_told_to_use_robust():
@@ -155,9 +158,9 @@ def test_robust_method_is_not_told_to_use_robust():
     # its lost digits are said with the exact figure, and no other method is suggested
     # unless it was tried and found better (issue 19, item 5)
     coe = r["COE"]
-    assert all("robust" not in w for w in coe.warnings)
+    assert all("robust" not in w for w in texts(coe.warnings, "COE"))
     if coe.warnings:
-        (w,) = coe.warnings
+        (w,) = texts(coe.warnings, "COE")
         assert w.endswith("no alternative applies here")
         assert coe.max_pole_error == pytest.approx(
             exact_errors(A, B, r["GAIN"].K, poles).max(), rel=1e-6)
@@ -169,7 +172,7 @@ def test_thesis_models_have_no_numerical_warnings(pole_set):
         r = run(model, pole_set)
         # RUN1's 0.01 s against 135–141 rad/s (Models I–III) is coarse sampling, not numerics
         # (tests/present/test_plots.py pins that warning)
-        numerical = [w for w in r.warnings if not (w.startswith("RUN1:") and "too coarse" in w)]
+        numerical = [f for f in codes(r.warnings) if f != ("RUN1", "coarse-sampling")]
         assert numerical == [], (model.name, numerical)
         assert r["COE"].max_pole_error < POLE_WARNING
 

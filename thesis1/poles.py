@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Any, Iterable, Sequence
 
 import numpy as np
 
@@ -28,7 +28,8 @@ __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_order", "sort_eigenvalues", "match_poles", "relative_errors",
            "correct_digits", "digits_at_risk", "placement_status", "placement_verdict",
            "complex_pair",
-           "Requested", "split_requested", "polynomial_exponent", "POLYNOMIAL_LIMIT_EXPONENT",
+           "Requested", "split_requested", "PoleSplitError", "damping_ratio", "polynomial_exponent",
+           "POLYNOMIAL_LIMIT_EXPONENT",
            "Stability", "stability", "unstabilisable", "UNCONTROLLABLE_MATCH", "SPlane"]
 
 #: COE warns when the largest relative pole error passes this (seven of sixteen digits lost) ...
@@ -180,6 +181,20 @@ def digits_at_risk(cond: float) -> int:
     return 16 if not math.isfinite(cond) else int(min(16, max(0, math.floor(math.log10(cond)))))
 
 
+def damping_ratio(eigenvalues: Any) -> Any:
+    """ζ = −Re λ / |λ| of each eigenvalue (the lecture's damping ratio of λ = −ζωn ± jωn√(1 − ζ²));
+    NaN for λ = 0.  A scalar gives a float, an array an array of its shape.
+
+    >>> float(damping_ratio(complex(-3, 4)))
+    0.6
+    """
+    lam = np.asarray(eigenvalues, dtype=complex)
+    mag = np.abs(lam)
+    with np.errstate(all="ignore"):
+        zeta = np.where(mag > 0, -lam.real / np.where(mag > 0, mag, 1.0), np.nan)
+    return float(zeta) if zeta.ndim == 0 else zeta
+
+
 def placement_status(worst: float) -> str:
     """``ok`` / ``warning`` / ``failed`` for a largest relative pole error: up to
     :data:`POLE_WARNING`, up to :data:`POLE_FAILURE`, beyond (or NaN)."""
@@ -253,6 +268,16 @@ def _conjugate_units(poles: list[complex], indices: list[int]) -> list[list[int]
     return units
 
 
+class PoleSplitError(ValueError):
+    """:func:`split_requested` cannot sort the requested poles out: ``code`` and ``values``
+    (the figures) for a stage's :class:`~thesis1.findings.Stopped`; ``str(e)`` is the sentence
+    the model's validation shows beside its key."""
+
+    def __init__(self, message: str, code: str, **values: Any) -> None:
+        super().__init__(message)
+        self.code, self.values = code, values
+
+
 def split_requested(poles: Sequence[complex], n_bar: int,
                     uncontrollable: Sequence[complex]) -> Requested:
     """Which of the requested poles the controllable part is to be given.
@@ -273,8 +298,9 @@ def split_requested(poles: Sequence[complex], n_bar: int,
     if len(poles) == n_bar:
         return Requested(tuple(poles), (), ())
     if len(poles) != n:
-        raise ValueError(f"expected {n_bar} poles (the controllable part: {n_bar} of {n} "
-                         f"states) or {n}, got {len(poles)}")
+        raise PoleSplitError(f"expected {n_bar} poles (the controllable part: {n_bar} of {n} "
+                             f"states) or {n}, got {len(poles)}", "pole-count",
+                             n_bar=n_bar, n=n, given=len(poles))
     met: list[int] = []
     unmatched = list(unc)
     if len(unc):
@@ -302,12 +328,15 @@ def split_requested(poles: Sequence[complex], n_bar: int,
             excess -= len(u)
     if excess:
         pair = next(u for u in units if len(u) == 2 and u[0] not in unreachable)
-        raise ValueError(f"{n_bar} of the {len(poles)} poles go to the controllable part "
-                         f"({n_bar} of {n} states) and the rest cannot be reached, but that "
-                         f"splits the pair {complex_text(poles[pair[0]])}, "
-                         f"{complex_text(poles[pair[1]])}; give the {n_bar} poles of the "
-                         f"controllable part, or the uncontrollable eigenvalues "
-                         f"{pole_text(unc)} among the {n}")
+        raise PoleSplitError(f"{n_bar} of the {len(poles)} poles go to the controllable part "
+                             f"({n_bar} of {n} states) and the rest cannot be reached, but that "
+                             f"splits the pair {complex_text(poles[pair[0]])}, "
+                             f"{complex_text(poles[pair[1]])}; give the {n_bar} poles of the "
+                             f"controllable part, or the uncontrollable eigenvalues "
+                             f"{pole_text(unc)} among the {n}", "pair-split",
+                             n_bar=n_bar, n=n, given=len(poles),
+                             pair=(poles[pair[0]], poles[pair[1]]),
+                             uncontrollable=tuple(complex(z) for z in unc))
     placed = [k for k in remaining if k not in unreachable]
     return Requested(tuple(poles[k] for k in placed), tuple(poles[k] for k in met),
                      tuple(poles[k] for k in sorted(unreachable)))

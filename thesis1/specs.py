@@ -19,7 +19,9 @@ import math
 from typing import Any
 
 __all__ = ["damping_of_overshoot", "overshoot_of_damping", "settling_time_of",
-           "rise_time_factor", "poles_from_specs"]
+           "SETTLING_TIME_CONSTANTS", "rise_time_factor", "poles_from_specs"]
+
+
 
 
 def damping_of_overshoot(overshoot: float) -> float:
@@ -33,9 +35,14 @@ def overshoot_of_damping(zeta: float) -> float:
     return math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta))
 
 
+#: The 2 % settling time is this many time constants of the envelope e^{−ζωn t} (e⁻⁴ ≈ 1.8 %);
+#: :func:`settling_time_of` and :func:`thesis1.step_info.pole_settling_time` both use it.
+SETTLING_TIME_CONSTANTS = 4.0
+
+
 def settling_time_of(zeta: float, wn: float) -> float:
     """t_s = 4 / (ζωn), the 2 % settling time (four time constants of the envelope)."""
-    return 4.0 / (zeta * wn)
+    return SETTLING_TIME_CONSTANTS / (zeta * wn)
 
 
 def rise_time_factor(zeta: float) -> float:

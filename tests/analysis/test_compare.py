@@ -19,7 +19,9 @@ from thesis_data import MODELS_TOML, SECOND_SET, SPRING
 from thesis1.bearing import state_matrices
 from thesis1.cli import main
 from thesis1.placement import place
-from thesis1.analysis.compare import compare, settling_time
+from thesis1.analysis.compare import compare
+from thesis1.present.findings import finding_line
+from thesis1.step_info import state_settling_times
 from thesis1.present.compare import compare_document, comparison_json, comparison_text
 
 
@@ -99,11 +101,7 @@ def test_effort_and_settling_recomputed_from_the_run2_start(comparison_III, mode
         u = x @ row.K.T
         assert row.u_peak == pytest.approx(np.abs(u).max(), rel=1e-6)
         # each state against its own peak (metres and m/s never mixed), the latest wins
-        per_state = []
-        for i in range(x.shape[1]):
-            a = np.abs(x[:, i])
-            last_out = max(k for k in range(len(t)) if a[k] > 0.02 * a.max())
-            per_state.append(t[last_out + 1])
+        per_state = [_last_exit(t, np.abs(x[:, i])) for i in range(x.shape[1])]
         assert row.settling_per_state == pytest.approx(per_state, abs=1e-9)
         assert row.settling_time == pytest.approx(max(per_state), abs=1e-9)
 
@@ -205,27 +203,48 @@ def test_single_input_rows_agree(models):
     assert not out.stable and not out.competes
     for r in rows.values():                       # the lecture: K = [2, 3] in u = −K z
         assert np.allclose(r.K, [[-2, -3]], atol=1e-12)
-    assert c.skipped["modal"].startswith("GAIN: modal: A is not diagonalizable")
+    assert c.skipped["modal"].stage == "GAIN"             # the run stopped in GAIN
+    assert finding_line(c.skipped["modal"]).startswith("GAIN: modal: A is not diagonalizable")
     # reference step y_r = 1: x∞ = (1, 0); settling of ‖x − x∞‖, recomputed
     A = np.array([[0.0, 1.0], [-2.0, -3.0]])
     t = np.arange(141) * 0.05
     x_inf = np.array([1.0, 0.0])
     x = np.array([x_inf - expm(A * tk) @ x_inf for tk in t])   # x(0) = 0
-    settle = []
-    for i in range(2):
-        e = np.abs(x[:, i] - x_inf[i])
-        last_out = max(k for k in range(len(t)) if e[k] > 0.02 * e.max())
-        settle.append(t[last_out + 1])
+    settle = [_last_exit(t, np.abs(x[:, i] - x_inf[i])) for i in range(2)]
     assert rows["luenberger"].settling_time == pytest.approx(max(settle))
     assert rows["luenberger"].u_peak == pytest.approx(2.0)       # u(0) = k_r r = 2
 
 
+def _last_exit(t, a, band=0.02):
+    """When a ≥ 0 leaves band × its peak for the last time, by hand: the last sample k outside,
+    then the straight line from (t_k, a_k) to (t_k+1, a_k+1) meets the band."""
+    level = band * a.max()
+    k = max(j for j in range(len(t)) if a[j] > level)
+    return t[k] + (a[k] - level) / (a[k] - a[k + 1]) * (t[k + 1] - t[k])
+
+
 def test_settling_time_definition():
+    """The comparison's settling is step_info's: the last exit from 2 % of the peak,
+    interpolated between samples (RUN2's), per state."""
     t = np.arange(6.0)
     x = np.array([[1.0], [0.5], [0.03], [0.01], [0.019], [0.0]])
-    assert settling_time(t, x) == 3.0                    # last outside 2 %: t = 2
-    assert settling_time(t, np.array([[1.0], [0.5], [0.3], [0.2], [0.1], [0.05]])) == math.inf
-    assert settling_time(t, np.zeros((6, 1))) == 0.0
+    # last outside 2 % (0.02): t = 2 at 0.03, then 0.01 at t = 3: 2 + 0.01/0.02 = 2.5
+    assert state_settling_times(t, x)[0] == pytest.approx(2.5, abs=1e-15)
+    assert state_settling_times(t, np.array([[1.0], [0.5], [0.3], [0.2], [0.1], [0.05]])
+                                )[0] == math.inf
+    assert state_settling_times(t, np.zeros((6, 1)))[0] == 0.0
+
+
+def test_the_comparison_and_run2_agree_on_when_a_state_settles(models):
+    """One definition: the comparison's settling of each state is RUN2's decay "settled 2%"
+    of that state, to the last bit (Model III, from x0, no reference step)."""
+    from thesis1 import run
+
+    row = {r.method: r for r in compare(models["III"], methods=("luenberger",),
+                                        desired_forms=("companion",)).rows}["luenberger"]
+    measures = run(models["III"])["RUN2"].measures
+    assert measures.from_x0
+    assert list(row.settling_per_state) == [s.decay.settling_time for s in measures.signals]
 
 
 def test_direct_row_uses_the_models_q(models):

@@ -14,8 +14,8 @@ import scipy.linalg
 import scipy.optimize
 
 from thesis_data import MODELS_TOML
-from thesis1.analysis.measures import (noise_dc_gain, noise_h2, observer_speeds,
-                                       parse_speeds, signal_measures)
+from thesis1.analysis.measures import noise_dc_gain, noise_h2, observer_speeds, parse_speeds
+from thesis1.step_info import signal_measures
 from thesis1.cli import main
 from thesis1.model import parse_models
 from thesis1.stages import run
@@ -115,7 +115,7 @@ def test_an_unstable_loop_has_no_step_measures():
                      'poles = [1, -2]\nrun2 = { dt = 0.01, steps = 100 }\n')[0]
     meas = run(m)["RUN2"].measures
     assert all(s.overshoot is None and s.settling_time is None for s in meas.signals)
-    assert meas.notes[0].startswith("the closed loop is not asymptotically stable")
+    assert meas.notes[0].code == "no-steady-state" and meas.notes[0].stage == "RUN2"
 
 
 # -- observer speeds ---------------------------------------------------------------------------
@@ -176,7 +176,7 @@ def test_observer_speeds_from_rest_use_the_error_dynamics(models):
     norms = np.linalg.norm(e, axis=1)
     k = np.flatnonzero(norms > 0.02 * norms.max())[-1]
     assert t[k] <= row.estimate_settling <= t[k + 1]
-    assert any("from e(0) = RUN1's x0" in n for n in row.notes)
+    assert any(n.code == "estimate-from-x0" for n in row.notes)
 
 
 def test_parse_speeds():

@@ -14,7 +14,7 @@ import pytest
 import scipy.linalg
 import scipy.optimize
 
-from thesis1.analysis.measures import decay_measures
+from thesis1.step_info import decay_measures
 from thesis1.model import parse_models
 from thesis1.present.results import sections, to_json
 from thesis1.present.stage_sections import measures_table
@@ -145,8 +145,7 @@ def test_specs_without_a_reference_step_say_they_are_not_measured():
                          'specs = { zeta = 0.6, rise_time = 1.0 }\n', "s.toml")[0]
     m = run(model)["RUN2"].measures
     assert m.from_x0 and [r.achieved for r in m.specs] == [None, None, None]
-    assert m.notes == ("the specs are figures of a step response: not measured without a "
-                       "reference step (run2.reference, with C)",)
+    assert [(n.stage, n.code) for n in m.notes] == [("RUN2", "specs-need-step")]
     lines = measures_table(m).splitlines()
     assert lines[-2:] == [" (the specs are figures of a step response: not measured without a "
                           "reference", "  step (run2.reference, with C))"]

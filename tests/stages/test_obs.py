@@ -15,6 +15,8 @@ from thesis1.model import parse_models
 from thesis1.stages import STAGE_NAMES, run, stage_names
 from thesis1.present.results import sections, stage_summary, to_json
 
+from findings_helpers import texts     # TRANSITION: OBS speaks sentences until converted
+
 from thesis_data import MODEL_III_ROTOR_TOML
 
 ROTOR = MODEL_III_ROTOR_TOML + """\
@@ -115,7 +117,7 @@ def test_rotor_speed_5_in_thesis1s_companion_form():
     assert worst_relative(o.combined_eigenvalues, CONTROLLER + observer) < 1e-9
     direct = worst_relative(np.linalg.eigvals(M), CONTROLLER + observer)
     assert 1e-9 < direct < 1e-4                        # the ill-conditioning, as reported
-    warning = next(w for w in r.warnings
+    warning = next(w for w in texts(r.warnings)
                    if w.startswith("OBS: the eigenvalues of the loop in (x, x̂) are "
                                    "ill-conditioned"))
     assert f"to only {o.direct_error:.1e} (relative)" in warning
@@ -189,12 +191,12 @@ def test_larger_random_systems_say_when_digits_are_lost(seed, form):
         assert o.max_pole_error == pytest.approx(err, rel=0.1)
         assert o.status in ("warning", "failed")
         assert any(w.startswith(f"OBS: largest relative observer pole error "
-                                f"{o.max_pole_error:.1e}") for w in r.warnings)
+                                f"{o.max_pole_error:.1e}") for w in texts(r.warnings))
     direct = worst_relative(np.linalg.eigvals(combined(A, B, C, r["GAIN"].K, o.L)),
                             np.concatenate([np.linalg.eigvals(A + B @ r["GAIN"].K),
                                             np.linalg.eigvals(A - o.L @ C)]))
     if o.direct_error > 1e-9:
-        assert any(f"to only {o.direct_error:.1e} (relative)" in w for w in r.warnings)
+        assert any(f"to only {o.direct_error:.1e} (relative)" in w for w in texts(r.warnings))
     assert direct <= max(1e-9, 10 * o.direct_error)
 
 
@@ -247,7 +249,8 @@ def test_an_observer_pole_no_L_can_reach_fails_the_run():
     assert "-5 landed at -3 (error 4.0e-01) — cannot be reached: (A, C) is not observable " \
            "there" in o.verdict
     assert ("OBS: -5 cannot be reached: (A, C) is only partially observable (2 of 3 states); "
-            "give the unobservable eigenvalues -3 among the observer's 3 poles") in r.warnings
+            "give the unobservable eigenvalues -3 among the observer's 3 poles") in \
+        texts(r.warnings)
 
 
 def test_an_unstable_unobservable_mode_is_not_detectable():

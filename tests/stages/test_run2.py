@@ -112,11 +112,11 @@ def test_a_zero_the_formulas_ignore_misses_the_specs_and_says_so():
     assert rows["overshoot"].met is False and rows["settling time"].met is False
     assert rows["overshoot"].achieved == pytest.approx(overshoot, abs=2e-5)
     assert rows["settling time"].achieved == pytest.approx(settling, abs=2e-3)
-    assert list(r["RUN2"].warnings) == [
-        f"RUN2: overshoot {100 * rows['overshoot'].achieved:.3g} % (y1) misses the specified "
-        f"10 %",
-        f"RUN2: settling time {rows['settling time'].achieved:.4g} s (y1) misses the "
-        f"specified 4 s"]
+    assert [(f.stage, f.code, dict(f.values)) for f in r["RUN2"].warnings] == [
+        ("RUN2", "spec-missed", {"quantity": "overshoot", "unit": "", "signal": "y1",
+                                 "achieved": rows["overshoot"].achieved, "spec": 0.1}),
+        ("RUN2", "spec-missed", {"quantity": "settling time", "unit": "s", "signal": "y1",
+                                 "achieved": rows["settling time"].achieved, "spec": 4.0})]
     assert all(w in r.warnings for w in r["RUN2"].warnings)
     assert r.ok                                  # the poles are placed: COE's check passes
 
@@ -167,10 +167,12 @@ def test_an_overflowing_response_stops_and_names_the_unstable_poles(models):
     assert len(traj.t) == len(traj.x) == round(traj.overflow_at / 0.1)
     # Through the stages: a model whose poles are unstable overflows the same way.
     bad = run(models["III"], poles=[complex(1.885, 3.945), complex(1.885, -3.945), -1, -2])
-    w = bad["RUN2"].warnings
-    assert len(w) == 1 and w[0].startswith("RUN2: the response overflows at t = ")
-    assert "unstable poles: 1.885±3.945j" in w[0]
-    assert any("RUN2: the response overflows" in x for x in bad.warnings)
+    (w,) = bad["RUN2"].warnings
+    assert (w.stage, w.code) == ("RUN2", "overflow")
+    assert w["at"] == bad["RUN2"].trajectory.overflow_at < 500
+    (z,) = w["unstable"]                     # one of the pair, +Im: the placed 1.885 ± 3.945j
+    assert z == pytest.approx(complex(1.885, 3.945), rel=1e-9)
+    assert w in bad.warnings
     assert bad.ok          # the poles were placed as asked: the check passes, RUN2 warns
 
 @pytest.mark.parametrize("pole_set", [1, 2])
@@ -205,10 +207,8 @@ def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pol
     assert error <= traj.accuracy
     assert np.abs(resp.x[-1]).max() < 1e-12 * peak
     # RUN2 says so, with the figure rounded up (one digit)
-    stated = next(w for w in resp.warnings
-                  if w.startswith("RUN2: e^(A dt) is ill-conditioned (condition number "))
-    figure = float(stated.split("accurate to about ")[1].split()[0])
-    assert traj.accuracy <= figure < 2 * traj.accuracy
-    assert error <= figure
+    stated = next(w for w in resp.warnings if w.code == "ill-conditioned-expm")
+    assert stated.stage == "RUN2" and stated["condition"] == traj.condition
+    assert stated["accuracy"] == traj.accuracy and error <= stated["accuracy"]
     # the thesis's own gain: no such warning
-    assert not any("ill-conditioned" in w for w in run(III, 2)["RUN2"].warnings)
+    assert not any(w.code == "ill-conditioned-expm" for w in run(III, 2)["RUN2"].warnings)

@@ -13,8 +13,9 @@ max pole error     the largest relative error |λ − λ_d| / |λ_d| of the plac
 κ(V)               condition number of the unit-column eigenvector matrix of A + B K: how far
                    a relative perturbation ε of A + B K can move the poles (≈ κ(V)·ε·‖A+BK‖)
 peak |u|           max over inputs and samples of |u_i(t_k)| in RUN2
-settling (s)       the latest of the states' own settling times (:func:`state_settling_times`:
-                   each state within 2 % of its own peak for good), so that no unit weighs
+settling (s)       the latest of the states' own settling times
+                   (:func:`thesis1.step_info.state_settling_times`: each state within 2 % of
+                   its own peak for good, RUN2's "settled 2%"), so that no unit weighs
                    more than another (metres against m/s); each state's in
                    :attr:`Row.settling_per_state`
 =================  ===========================================================================
@@ -37,13 +38,14 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..choices import DESIRED_FORMS
+from ..findings import Finding, Severity, Stopped, as_findings
 from ..placement import METHODS, eigenvector_condition, gain_norm
 from ..placement.output import output_rank
 from ..poles import POLE_FAILURE, sort_eigenvalues
-from ..stages.run2 import SETTLING_BAND      # the 2 % band of the settling time, RUN2's
+from ..stages import pole_check_finding
+from ..step_info import state_settling_times
 
-__all__ = ["Row", "Comparison", "compare", "settling_time", "state_settling_times", "COLUMNS",
-           "SETTLING_BAND"]
+__all__ = ["Row", "Comparison", "compare", "COLUMNS"]
 
 #: The numeric columns: attribute → heading.
 COLUMNS: Mapping[str, str] = {
@@ -53,43 +55,6 @@ COLUMNS: Mapping[str, str] = {
     "u_peak": "peak |u|",
     "settling_time": "settling (s)",
 }
-
-
-def settling_time(t: np.ndarray, x: np.ndarray, final: np.ndarray | None = None,
-                  band: float = SETTLING_BAND) -> float:
-    """The time from which the response stays inside the band for good.
-
-    With e_k = x(t_k) − x_∞ (x_∞ = ``final``, zero when not given), the settling time is
-    t_{j+1} for the last sample j at which ‖e_j‖ > band · max_k ‖e_k‖ — the sample after the
-    last time the state norm leaves 2 % of its peak; 0 when it never does.  inf when the
-    response is still outside the band at its last sample (or is empty).
-    """
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(x, dtype=float)
-    if not len(t):
-        return math.inf
-    e = x if final is None else x - np.asarray(final, dtype=float)
-    norms = np.linalg.norm(e, axis=1)
-    peak = float(norms.max())
-    if peak == 0 or not math.isfinite(peak):
-        return 0.0 if peak == 0 else math.inf
-    outside = np.flatnonzero(norms > band * peak)
-    if not len(outside):
-        return 0.0
-    j = int(outside[-1])
-    return math.inf if j + 1 >= len(t) else float(t[j + 1])
-
-
-def state_settling_times(t: np.ndarray, x: np.ndarray, final: np.ndarray | None = None,
-                         band: float = SETTLING_BAND) -> np.ndarray:
-    """:func:`settling_time` of each state alone (column of ``x``), each against its own peak:
-    a figure that does not depend on the states' units."""
-    x = np.asarray(x, dtype=float)
-    f = None if final is None else np.asarray(final, dtype=float)
-    if x.ndim != 2:
-        return np.zeros(0)
-    return np.array([settling_time(t, x[:, [i]], None if f is None else f[[i]], band)
-                     for i in range(x.shape[1])])
 
 
 def _final_state(run) -> np.ndarray | None:
@@ -115,7 +80,9 @@ class Row:
     kappa_V: float
     u_peak: float
     settling_time: float
-    notes: tuple[str, ...] = ()
+    #: GAIN's notes (less the method's own), COE's warnings when the check did not pass, RUN2's
+    #: warnings
+    notes: tuple[Finding, ...] = ()
     desired_form: str = "companion"
     #: RUN2's response overflowed (its figures are not to be trusted nor starred).
     overflowed: bool = False
@@ -147,7 +114,8 @@ class Comparison:
     pole_set: int
     poles: tuple[complex, ...]
     rows: tuple[Row, ...]
-    skipped: Mapping[str, str] = field(default_factory=dict)
+    #: label → why it was not run: the model error's message, or the run's Stopped
+    skipped: Mapping[str, "str | Stopped"] = field(default_factory=dict)
 
     @property
     def best(self) -> dict[str, str]:
@@ -179,10 +147,11 @@ class Comparison:
 def _row(method: str, run, desired_form: str = "companion") -> Row:
     g, c, resp = run["GAIN"], run["COE"], run["RUN2"]
     K = np.asarray(g.K, dtype=float)
-    notes = [n for n in g.notes if not n.startswith("K by ")]
-    if c.status != "ok":
-        notes.append("COE: " + c.verdict)
-    notes += list(resp.warnings)
+    notes = [n for n in as_findings("GAIN", g.notes, Severity.NOTE)
+             if n.code != "placement-method"]              # the row's method says it
+    if c.status != "ok":                                   # COE's own warning has the figure
+        notes += list(as_findings("COE", c.warnings)) or [pole_check_finding("COE", c)]
+    notes += list(as_findings("RUN2", resp.warnings))
     u_peak = float(np.max(resp.u_peak)) if resp.u_peak is not None and len(resp.u_peak) \
         else math.nan
     overflowed = resp.trajectory.overflow_at is not None

@@ -2,9 +2,8 @@
 
 RUN2 measures its response itself (:class:`thesis1.stages.run2.Measures`: with a reference step
 overshoot, rise and settling time and the steady-state error; from x0 the decay — peak |x| and
-the envelope's 2 % settling, :class:`~thesis1.stages.run2.Decay`; peak |u|, specs against
-achieved) — the stages cannot import this layer, so those measures live with RUN2 and are
-re-exported here.
+the envelope's 2 % settling; peak |u|, specs against achieved); every measure, here as there,
+is :mod:`thesis1.step_info`'s.
 
 :func:`observer_speeds` runs a model through the stages once per observer speed s (the
 observer's poles = the controller's × s, ``observer = { speed = s }``) and puts side by side
@@ -36,13 +35,12 @@ from typing import Sequence
 
 import numpy as np
 
+from ..findings import Finding, Severity, Stopped
 from ..simulate import propagate
-from ..stages.run2 import (Decay, Measures, SignalMeasures, SpecRow, decay_measures,
-                           settling_of_norm, signal_measures, spec_rows)
+from ..stages.run2 import Measures
+from ..step_info import settling_of_norm
 
-__all__ = ["Measures", "SignalMeasures", "SpecRow", "Decay", "signal_measures", "decay_measures",
-           "settling_of_norm",
-           "spec_rows", "noise_dc_gain", "noise_h2", "SpeedRow", "SpeedComparison",
+__all__ = ["noise_dc_gain", "noise_h2", "SpeedRow", "SpeedComparison",
            "observer_speeds", "parse_speeds", "observer_speeds_all"]
 
 
@@ -85,7 +83,7 @@ class SpeedRow:
     response_settling: float
     u_peak: float
     status: str
-    notes: tuple[str, ...] = ()
+    notes: tuple[Finding, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -96,7 +94,8 @@ class SpeedComparison:
     pole_set: int
     poles: tuple[complex, ...]
     rows: tuple[SpeedRow, ...]
-    skipped: dict[float, str] = field(default_factory=dict)
+    #: speed → why it was not run: the model error's message, or the run's Stopped
+    skipped: dict[float, "str | Stopped"] = field(default_factory=dict)
 
 
 def _row(label: str, speed: float | None, result) -> SpeedRow:
@@ -120,8 +119,7 @@ def _row(label: str, speed: float | None, result) -> SpeedRow:
         if traj.overflow_at is not None or (estimate is not None and not
                                             np.isfinite(traj.x[-1]).all()):
             estimate = math.inf
-        notes.append("estimate settling from e(0) = RUN1's x0 (RUN2 starts at x = x̂ = 0, "
-                     "where the error stays 0)")
+        notes.append(Finding("OBS", "estimate-from-x0", Severity.NOTE))
     return SpeedRow(label, speed, tuple(o.desired), o.L, float(np.linalg.norm(o.L)),
                     noise_dc_gain(o.A_observer, o.L), noise_h2(o.A_observer, o.L),
                     estimate, settle, u_peak, o.status if result.ok else "FAILED",
@@ -149,7 +147,7 @@ def observer_speeds(model, speeds: Sequence[float], pole_set: int = 1) -> SpeedC
     base = model.with_values(observer_poles=None, observer=None) \
         if getattr(model, "has_observer", False) else model
     rows = []
-    skipped: dict[float, str] = {}
+    skipped: dict[float, str | Stopped] = {}
     plain = run(base, pole_set)
     if plain.error is None:
         rows.append(_row("none", None, plain))

@@ -30,14 +30,15 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..bearing import stacked_state_matrices
+from ..findings import Finding, Stopped, as_findings
 from ..model import Model, ModelError, did_you_mean
 from ..model.schema import CHECKS, FIELD, INTER_PARAMETERS, MAGNITUDE_LIMIT
-from ..poles import sort_order
+from ..poles import damping_ratio, sort_order
 from ..system import System
 
-__all__ = ["Sweep", "sweep", "sweep_values", "resolve_parameter", "require_rotor",
+__all__ = ["Sweep", "sweep", "sweep_values", "SweepRangeError", "resolve_parameter", "require_rotor",
            "PARAMETERS", "MAX_STEPS", "NOT_A_ROTOR", "ClosedLoopSweep", "closed_loop_sweep",
-           "nominal_gain"]
+           "nominal_gain", "NoNominalGain"]
 
 #: The parameters a sweep can change: INTER 1–8 (name → (number, Fortran label, unit)).
 PARAMETERS = {name: (number, label, unit) for number, name, label, unit in INTER_PARAMETERS}
@@ -79,10 +80,7 @@ class Sweep:
     @property
     def zeta(self) -> np.ndarray:
         """(k, n) damping ratios ζ = −Re λ / |λ| (nan for λ = 0)."""
-        with np.errstate(all="ignore"):
-            mag = np.abs(self.eigenvalues)
-            return np.where(mag > 0, -self.eigenvalues.real / np.where(mag > 0, mag, 1.0),
-                            np.nan)
+        return damping_ratio(self.eigenvalues)
 
     @property
     def completed(self) -> int:
@@ -103,26 +101,37 @@ def resolve_parameter(param: str | int) -> str:
                      f"{', '.join(names)}")
 
 
+class SweepRangeError(ValueError):
+    """:func:`sweep_values` refuses its arguments: the argument at fault (``field``: "steps",
+    "range" for start and stop together, or "log"), a stable ``code`` and its figures
+    (``values``).  The caller words it in its own vocabulary (the CLI's flags)."""
+
+    def __init__(self, field: str, code: str, **values) -> None:
+        super().__init__(code)
+        self.field, self.code, self.values = field, code, values
+
+
 def sweep_values(start: float, stop: float, steps: int, log: bool = False) -> np.ndarray:
     """``steps`` values from ``start`` to ``stop``, evenly or (``log``) geometrically spaced.
 
     Raises
     ------
-    ValueError
-        The message starts with the option at fault (``"--steps: …"``) when there is one.
+    SweepRangeError
+        ``steps`` not a whole number ≥ 2 (code ``too-few-steps``) or above :data:`MAX_STEPS`
+        (``too-many-steps``); ``start``/``stop`` not finite (``not-finite``) or equal
+        (``empty-range``); ``log`` with a bound ≤ 0 (``log-not-positive``).
     """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 2:
-        raise ValueError(f"--steps: expected a whole number of at least 2, got {steps!r}")
+        raise SweepRangeError("steps", "too-few-steps", steps=steps)
     if steps > MAX_STEPS:
-        raise ValueError(f"--steps: at most {MAX_STEPS}, got {steps}")
+        raise SweepRangeError("steps", "too-many-steps", steps=steps, limit=MAX_STEPS)
     if not (math.isfinite(start) and math.isfinite(stop)):
-        raise ValueError("--from and --to must be finite")
+        raise SweepRangeError("range", "not-finite", start=start, stop=stop)
     if start == stop:
-        raise ValueError(f"--from and --to are equal ({start:g}): nothing to sweep")
+        raise SweepRangeError("range", "empty-range", start=start, stop=stop)
     if log:
         if start <= 0 or stop <= 0:
-            raise ValueError(f"--log needs positive --from and --to, got {start:g} and "
-                             f"{stop:g}")
+            raise SweepRangeError("log", "log-not-positive", start=start, stop=stop)
         return np.geomspace(start, stop, steps)
     return np.linspace(start, stop, steps)
 
@@ -307,7 +316,8 @@ class ClosedLoopSweep:
         each end refined by bisection between grid points; None when no value is stable
     first_unstable : (below, above), the first unstable value found by bisection beyond each
         end of ``stable_range`` (None where the loop is stable to the end of the sweep)
-    design_error : GAIN's/COE's verdict on K at the nominal point when it failed, else None
+    design_error : why the design of K at the nominal point failed (COE's finding, or the
+        Stopped of a run that stopped in COE), else None
     """
 
     open_loop: Sweep
@@ -319,7 +329,7 @@ class ClosedLoopSweep:
     stable: np.ndarray
     stable_range: tuple[float, float] | None
     first_unstable: tuple[float | None, float | None]
-    design_error: str | None = None
+    design_error: Finding | Stopped | None = None
 
     @property
     def values(self) -> np.ndarray:
@@ -328,26 +338,40 @@ class ClosedLoopSweep:
     @property
     def zeta(self) -> np.ndarray:
         """(k, n) damping ratios of the closed-loop eigenvalues (nan for λ = 0)."""
-        with np.errstate(all="ignore"):
-            mag = np.abs(self.eigenvalues)
-            return np.where(mag > 0, -self.eigenvalues.real / np.where(mag > 0, mag, 1.0),
-                            np.nan)
+        return damping_ratio(self.eigenvalues)
 
 
-def nominal_gain(model: Model, pole_set: int = 1) -> tuple[np.ndarray, str | None]:
+class NoNominalGain(Exception):
+    """The pipeline stopped before GAIN at the model's own values: no K to hold.  ``stopped``
+    says where and why (a :class:`~thesis1.findings.Stopped`), ``model`` names the model; the
+    caller words it (bad input for ``thesis1 sweep --closed-loop``)."""
+
+    def __init__(self, stopped: Stopped | None, model: str) -> None:
+        super().__init__(model)
+        self.stopped, self.model = stopped, model
+
+
+def nominal_gain(model: Model, pole_set: int = 1) -> tuple[np.ndarray, Finding | Stopped | None]:
     """K of f = K x in the physical states, designed by the model's own method at its own
-    values (the pipeline up to COE), and COE's verdict when the placement failed (else None).
+    values (the pipeline up to COE), and why the design failed (else None): COE's first
+    warning (or its ``closed-loop-check``) when its check failed, the Stopped of a run that
+    stopped in COE.
+
+    Raises :class:`NoNominalGain` when the run stopped before GAIN.
     """
-    from ..stages import run
+    from ..stages import pole_check_finding, run
 
     r = run(model, pole_set, until="COE")
     if "GAIN" not in r:
-        raise ModelError(f"no gain to hold: {r.error}", model=model.name)
+        raise NoNominalGain(r.error, model.name)
     g = r["GAIN"]
     K = g.K_physical if getattr(g, "K_physical", None) is not None else g.K
     coe = r.context.results.get("COE")
-    failed = None if coe is not None and coe.ok else (coe.verdict if coe is not None
-                                                       else r.error)
+    failed: Finding | Stopped | None = None
+    if coe is None:
+        failed = r.error
+    elif not coe.ok:
+        failed = (as_findings("COE", coe.warnings) or (pole_check_finding("COE", coe),))[0]
     return np.array(K, dtype=float), failed
 
 

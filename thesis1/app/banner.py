@@ -9,8 +9,9 @@ from rich.text import Text
 from textual import events
 from textual.widget import Widget
 
+from ..present.findings import stopped_text
 from ..present.results import Role, sections
-from ..stages import STAGE_NAMES, Run
+from ..stages import Run
 from .messages import StageSelected
 from .stage_bar import MARKS
 
@@ -20,7 +21,7 @@ MAX_LINES = 3
 @dataclass(frozen=True)
 class Problem:
     """One thing the user must not miss: ``stage`` (its name), ``severity`` ("failed" or
-    "warning") and the stage's own words."""
+    "warning") and its line, ``"STAGE: …"`` (the presenters' words)."""
 
     stage: str
     severity: str
@@ -42,15 +43,11 @@ def run_problems(run: Run | None) -> list[Problem]:
         for s in shown:
             if s.role == Role.VERDICT and s.ok is False:
                 severity = "failed" if getattr(result, "ok", False) is False else "warning"
-                out.append(Problem(name, severity, str(s.value)))
-            elif s.role == Role.WARNING:
+                out.append(Problem(name, severity, f"{name}: {s.value}"))
+            elif s.role == Role.WARNING:         # its words are "STAGE: …" already
                 out.append(Problem(name, "warning", str(s.value)))
-    if run.error:
-        head = run.error.split(":", 1)[0]
-        stage = head if head in STAGE_NAMES else next(
-            (s for s in getattr(run, "stage_names", STAGE_NAMES) if s not in run),
-            STAGE_NAMES[-1])
-        out.insert(0, Problem(stage, "failed", run.error))
+    if run.error is not None:
+        out.insert(0, Problem(run.error.stage, "failed", stopped_text(run.error)))
     return out
 
 
@@ -95,8 +92,7 @@ class Banner(Widget):
         for p in shown:
             t = Text(no_wrap=True, overflow="ellipsis")
             t.append(f"{MARKS.get(p.severity, '')} ", style="bold")
-            text = p.text if p.text.startswith(f"{p.stage}:") else f"{p.stage}: {p.text}"
-            t.append(text, style="bold" if p.severity == "failed" else "")
+            t.append(p.text, style="bold" if p.severity == "failed" else "")
             out.append(t)
         rest = len(self.problems) - len(shown)
         if rest:

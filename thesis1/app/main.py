@@ -619,13 +619,15 @@ class InterScreen(TimeAxisKeys, Screen):
     def action_copy_gain(self, style: str = "numpy") -> None:
         """GAIN's K to the clipboard as source text that reads back exactly; in the lecture's
         sign (u = −K x) for a model that states it."""
+        from ..present.findings import stopped_text
         from ..present.format import matrix_literal
 
         r = self.run_result
         gain = r["GAIN"] if r is not None and "GAIN" in r else None
         if gain is None:
             why = "the stages are still being computed" if r is None else \
-                (r.error or "the run stopped before GAIN")
+                (stopped_text(r.error) if r.error is not None else
+                 "the run stopped before GAIN")
             self.app.notice(f"no gain to copy: {why}", severity="warning")
             return
         lecture = self.model.convention == "lecture"

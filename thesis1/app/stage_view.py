@@ -20,6 +20,7 @@ from textual.containers import VerticalScroll
 from textual.widget import Widget
 from textual.widgets import Static
 
+from ..present.findings import stopped_text
 from ..present.format import printable
 from ..present.plots import panels
 from ..present.tables import section_lines, screen
@@ -91,7 +92,8 @@ class StageView(VerticalScroll):
     def widgets_for(self, run: Run, stage: str) -> list[Widget]:
         """The widgets showing ``stage`` of ``run``."""
         if stage not in run:
-            reason = run.error or "the run stopped before this stage"
+            reason = stopped_text(run.error) if run.error is not None else \
+                "the run stopped before this stage"
             return [Static(f"{stage} was not reached.\n{printable(reason)}", classes="error",
                            markup=False)]
         result = run[stage]
@@ -116,8 +118,8 @@ class StageView(VerticalScroll):
             if not self.numerical and section.role == Role.CONTENT:
                 continue
             out += self._section_widgets(section, matrices)
-        if run.error and run.error.startswith(f"{stage}:"):
-            out.append(Static(printable(run.error), classes="error", markup=False))
+        if run.error is not None and run.error.stage == stage:
+            out.append(Static(printable(stopped_text(run.error)), classes="error", markup=False))
         return out
 
     def show(self, run: Run | None, stage: str, numerical: bool = True,

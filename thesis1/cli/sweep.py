@@ -29,6 +29,30 @@ def add_arguments(p) -> None:
 PROGRESS_THRESHOLD = 50
 
 
+def range_error(e) -> tuple[str | None, str]:
+    """(the flag at fault or None, the message) of a
+    :class:`~thesis1.analysis.sweep.SweepRangeError`, in the command line's words."""
+    v = e.values
+    if e.code == "too-few-steps":
+        return "--steps", f"expected a whole number of at least 2, got {v['steps']!r}"
+    if e.code == "too-many-steps":
+        return "--steps", f"at most {v['limit']}, got {v['steps']}"
+    if e.code == "not-finite":
+        return None, "--from and --to must be finite"
+    if e.code == "empty-range":
+        return None, f"--from and --to are equal ({v['start']:g}): nothing to sweep"
+    return None, f"--log needs positive --from and --to, got {v['start']:g} and {v['stop']:g}"
+
+
+def _outputs(closed_loop: bool):
+    """(to_json, table, figure) of the open-loop sweep or of the closed-loop one."""
+    from ..present.sweep import (closed_loop_figure, closed_loop_json, closed_loop_table,
+                                 sweep_figure, sweep_json, sweep_table)
+
+    return ((closed_loop_json, closed_loop_table, closed_loop_figure) if closed_loop
+            else (sweep_json, sweep_table, sweep_figure))
+
+
 def handle(args) -> int:
     """Check the options, sweep, print the table and figure (or the JSON).
 
@@ -38,12 +62,12 @@ def handle(args) -> int:
     """
     from contextlib import nullcontext
 
-    from ..analysis.sweep import (closed_loop_sweep, require_rotor, resolve_parameter, sweep,
-                                  sweep_values)
+    from ..analysis.sweep import (NoNominalGain, SweepRangeError, closed_loop_sweep,
+                                  require_rotor, resolve_parameter, sweep, sweep_values)
+    from ..present.findings import stopped_text
     from ..model import ModelError
     from ..present.json import dumps
-    from ..present.sweep import (closed_loop_figure, closed_loop_json, closed_loop_table,
-                                 interrupted_line, sweep_figure, sweep_json, sweep_table)
+    from ..present.sweep import interrupted_line
     from .common import load
     from .errors import EXIT_INTERRUPTED, EXIT_OK, emit, say
     from .progress import progress
@@ -63,9 +87,8 @@ def handle(args) -> int:
         raise bad("--param", str(e)) from None
     try:
         values = sweep_values(args.start, args.stop, args.steps, bool(args.log))
-    except ValueError as e:
-        option, _, rest = str(e).partition(": ")
-        raise bad(option if rest else None, rest or str(e)) from None
+    except SweepRangeError as e:
+        raise bad(*range_error(e)) from None
     for option, value in (("--from", args.start), ("--to", args.stop)):
         try:
             model.with_values(**{name: float(value)})
@@ -87,28 +110,23 @@ def handle(args) -> int:
         try:
             step = advance if bar is not None else None
             if closed_loop:
-                held = closed_loop_sweep(model, name, values, args.pole_set, progress=step)
-                result = held.open_loop
+                shown = closed_loop_sweep(model, name, values, args.pole_set, progress=step)
+                result = shown.open_loop
             else:
-                result = sweep(model, name, values, progress=step)
+                shown = result = sweep(model, name, values, progress=step)
         except ModelError as e:        # a value inside the range the model refuses
             raise e.located(args.file) from None
+        except NoNominalGain as e:     # the model's own design stops before GAIN
+            raise bad(None, "no gain to hold" + (f": {stopped_text(e.stopped)}" if e.stopped
+                                                 else "")) from None
     if result.interrupted:
         say(interrupted_line(result))
-    if closed_loop:
-        if args.format == "json":
-            text = dumps({"source": args.file, "sweep": closed_loop_json(held)})
-        else:
-            text = closed_loop_table(held)
-            if result.completed >= 2:
-                text += "\n" + closed_loop_figure(held, log=bool(args.log)) + "\n"
-        emit(text)
-        return EXIT_INTERRUPTED if result.interrupted else EXIT_OK
+    to_json, table, figure = _outputs(closed_loop)
     if args.format == "json":
-        text = dumps({"source": args.file, "sweep": sweep_json(result)})
+        text = dumps({"source": args.file, "sweep": to_json(shown)})
     else:
-        text = sweep_table(result)
+        text = table(shown)
         if result.completed >= 2:
-            text += "\n" + sweep_figure(result, log=bool(args.log)) + "\n"
+            text += "\n" + figure(shown, log=bool(args.log)) + "\n"
     emit(text)
     return EXIT_INTERRUPTED if result.interrupted else EXIT_OK

@@ -20,6 +20,7 @@ from ..analysis.compare import COLUMNS
 from ..numbers import pole_text
 from ..poles import complex_pair
 from ..stages.base import as_lists
+from .findings import finding_line, finding_or_text_json, findings_json
 from .format import format_number, printable
 from .results import to_json
 
@@ -73,11 +74,11 @@ def comparison_text(c) -> str:
         if notes:
             head.append("")
             head.append("  notes:")
-            head += [f"    {m}: {n}" for m, n in notes]
+            head += [f"    {m}: {finding_line(n)}" for m, n in notes]
     if c.skipped:
         head.append("")
         head.append("  not applicable:")
-        head += [f"    {m}: {why}" for m, why in c.skipped.items()]
+        head += [f"    {m}: {finding_line(why)}" for m, why in c.skipped.items()]
     return "\n".join(head) + "\n"
 
 
@@ -88,7 +89,7 @@ def _finite(v: float) -> float | None:
 def comparison_json(c) -> dict[str, Any]:
     """One comparison as plain JSON data (non-finite numbers as None)."""
     rows = [{"method": r.method, "desired_form": r.desired_form, "K": as_lists(r.K),
-             **{col: _finite(getattr(r, col)) for col in COLUMNS}, "notes": list(r.notes),
+             **{col: _finite(getattr(r, col)) for col in COLUMNS}, "notes": findings_json(r.notes),
              "overflowed": r.overflowed, "stable": r.stable,
              "settling_per_state": [_finite(v) for v in r.settling_per_state],
              **({"placed_poles": [complex_pair(z) for z in r.placed_poles]}
@@ -96,7 +97,8 @@ def comparison_json(c) -> dict[str, Any]:
             for r in c.rows]
     return {"model": c.model, "pole_set": c.pole_set,
             "poles": [complex_pair(p) for p in c.poles],
-            "columns": dict(COLUMNS), "rows": rows, "best": c.best, "skipped": dict(c.skipped)}
+            "columns": dict(COLUMNS), "rows": rows, "best": c.best,
+            "skipped": {k: finding_or_text_json(v) for k, v in c.skipped.items()}}
 
 
 def compare_document(comparisons: Sequence, source: str | None = None) -> dict[str, Any]:
@@ -124,9 +126,9 @@ def speeds_text(c) -> str:
                  "from x̂(0) = 0")
     for r in c.rows:
         for note in r.notes:
-            lines.append(f"   {r.label}: {note}")
+            lines.append(f"   {r.label}: {finding_line(note)}")
     for s, why in c.skipped.items():
-        lines.append(f"   speed {s:g}: not run — {why}")
+        lines.append(f"   speed {s:g}: not run — {finding_line(why)}")
     return "\n".join(lines) + "\n"
 
 

@@ -31,6 +31,7 @@ from typing import IO, Any, Callable, Sequence
 from ..analysis.chapter4 import CHAPTER4_MODELS, Chapter4Runs, FigureError
 from ..poles import SPlane
 from . import plots
+from .findings import stopped_text, warning_lines
 
 __all__ = ["Figure", "SPlanePanel", "ResponsePanel", "CAPTIONS", "FigureError",
            "chapter4_figures", "figure_text", "figure_html", "figure_svg", "figure_png",
@@ -115,7 +116,7 @@ def chapter4_figures(runs: Chapter4Runs) -> list[Figure]:
         if "EIGEN" in r:
             planes.append(SPlanePanel(f"MODEL {m.name}", SPlane.of(r["EIGEN"].eigenvalues)))
         else:
-            notes.append(f"model {m.name}: not drawn: {r.error}")
+            notes.append(f"model {m.name}: not drawn: {stopped_text(r.error)}")
     figures.append(Figure("4.1.1", CAPTIONS["4.1.1"], tuple(planes), tuple(notes),
                           ok=not notes))
     number = 2
@@ -142,23 +143,23 @@ def _freq_figure(run) -> Figure:
                f"(desired set {run.pole_set}; §3.2.4)")
     if "FREQ" not in run:
         return Figure(number, caption, (), (f"not drawn: FREQ was not reached "
-                                            f"({run.error})",), ok=False)
+                                            f"({stopped_text(run.error)})",), ok=False)
     title = f"FREQ — model {run.model.name}, pole set {run.pole_set}"
     return Figure(number, caption, (FreqPanel(title, run["FREQ"]),),
-                  tuple(run["FREQ"].warnings))
+                  warning_lines("FREQ", run["FREQ"].warnings))
 
 
 def _response_figure(number: str, run, stage: str, direction: str) -> Figure:
     caption = CAPTIONS[number]
     if stage not in run:
         return Figure(number, caption, (), (f"not drawn: {stage} was not reached "
-                                            f"({run.error})",), ok=False)
+                                            f"({stopped_text(run.error)})",), ok=False)
     states = _direction(run, direction)
     resp = run[stage]
     what = "free response" if stage == "RUN1" else \
         f"closed-loop response, pole set {run.pole_set}"
     title = f"{stage} — model {run.model.name}, {direction}-direction, {what}"
-    notes = tuple(resp.warnings)
+    notes = warning_lines(stage, resp.warnings)
     ok = True
     if stage == "RUN2" and "COE" in run and run["COE"].status != "ok":
         notes = (f"COE: {run['COE'].verdict}",) + notes
@@ -364,7 +365,7 @@ def response_figure_writers(run, stage: str, stem: str, title: str, width: int =
     resp = run[stage]
     names = tuple(plots.panels(resp))
     fig = Figure("", title, (ResponsePanel(title, resp, tuple(range(len(resp.state_labels))),
-                                           names),), tuple(resp.warnings))
+                                           names),), warning_lines(stage, resp.warnings))
     out: list[tuple[str, Callable[[IO[bytes]], None]]] = [
         (f"{stem}.txt", lambda f: f.write((plots.response_figure(
             resp, width=width, title=title) + "\n").encode("utf-8"))),

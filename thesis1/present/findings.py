@@ -14,11 +14,16 @@ checks that every code the engine emits has its words here.
 
 from __future__ import annotations
 
-from typing import Callable
+import math
+from typing import Any, Callable, Iterable
 
-from ..findings import Finding, Severity, Stopped
+from ..findings import LEGACY, Finding, Severity, Stopped, as_finding
+from ..numbers import complex_text, measure_text, pole_text
+from ..poles import POLE_WARNING, complex_pair
 
-__all__ = ["words", "finding_text", "registered_codes", "Finding", "Severity", "Stopped"]
+__all__ = ["words", "finding_text", "registered_codes", "finding_json", "stopped_json",
+           "stopped_text", "json_values", "findings_json", "finding_line", "warning_lines",
+           "finding_or_text_json", "Finding", "Severity", "Stopped"]
 
 _WORDS: dict[str, Callable[[Finding | Stopped], str]] = {}
 
@@ -49,12 +54,203 @@ def registered_codes() -> frozenset[str]:
     return frozenset(_WORDS)
 
 
+def finding_line(f: Finding | Stopped | str) -> str:
+    """One line for a list of findings (a comparison's notes, its skipped methods): a note's
+    words alone, a warning's or a stopped run's after its stage; a plain string (a model
+    error's message) as it is."""
+    if isinstance(f, str):
+        return f
+    if isinstance(f, Finding) and f.severity == Severity.NOTE:
+        return finding_text(f)
+    return finding_text(f, with_stage=True)
+
+
+def warning_lines(stage: str, items: Iterable[Finding | str]) -> tuple[str, ...]:
+    """Each warning's words after its stage (``"RUN1: dt = …"``); a legacy sentence through
+    the transition shim."""
+    return tuple(finding_text(as_finding(stage, f), with_stage=True) for f in items)
+
+
+def finding_or_text_json(f: Finding | Stopped | str) -> Any:
+    """A comparison's skipped reason as JSON: a Stopped as :func:`stopped_json`, a string as
+    it is."""
+    return stopped_json(f) if isinstance(f, Stopped) else f
+
+
+def stopped_text(s: Stopped | None) -> str:
+    """Why a run stopped, as one line: ``"STAGE: ..."`` (None: it was told to stop early)."""
+    if s is None:
+        return "the run was stopped before it"
+    return finding_text(s, with_stage=True)
+
+
+def json_values(v: Any) -> Any:
+    """A finding's figures as JSON holds them: complex numbers as ``[re, im]``
+    (:func:`thesis1.poles.complex_pair`), tuples as lists, numpy scalars as numbers; NaN and
+    inf are left to the writer (orjson writes ``null``)."""
+    if isinstance(v, dict):
+        return {k: json_values(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [json_values(x) for x in v]
+    if isinstance(v, complex):
+        return complex_pair(v)
+    if hasattr(v, "item") and not isinstance(v, (str, bytes)):     # a numpy scalar
+        return json_values(v.item())
+    return v
+
+
+def finding_json(f: Finding | str, stage: str = "",
+                 severity: Severity = Severity.WARNING) -> dict[str, Any]:
+    """``{stage, code, severity, message, values}`` (a legacy sentence through the transition
+    shim, :func:`thesis1.findings.as_finding`)."""
+    f = as_finding(stage, f, severity)
+    return {"stage": f.stage, "code": f.code, "severity": f.severity.value,
+            "message": finding_text(f), "values": json_values(dict(f.values))}
+
+
+def findings_json(items: Iterable[Finding | str], stage: str = "",
+                  severity: Severity = Severity.WARNING) -> list[dict[str, Any]]:
+    """:func:`finding_json` of each."""
+    return [finding_json(f, stage, severity) for f in items]
+
+
+def stopped_json(s: Stopped | None) -> dict[str, Any] | None:
+    """``{stage, code, message}`` of a stopped run, None for one that ran to the end."""
+    if s is None:
+        return None
+    return {"stage": s.stage, "code": s.code, "message": finding_text(s)}
+
+
 # --- The codes, grouped by the stage that emits them.  Keep each group in its own block ----------
 # (several people add codes at once: a block per stage keeps their edits apart).
 
 # --- ABMAT, EIGEN, RUN1 --------------------------------------------------------------------------
 
+def _hint(name: str) -> str:
+    return ('try desired_form = "blocks", then method = "robust"' if name == "blocks"
+            else 'try method = "robust"')
+
+
+def _mode(z: complex) -> str:
+    return f"{z.real:.6g}±{z.imag:.6g}j"
+
+
+@words("overflow")
+def _(f):
+    head = f"the response overflows at t = {f['at']:.6g} s and stops there; "
+    if not f["unstable"]:
+        return (head + "no pole is unstable: the growth is rounding error amplified by an "
+                       "ill-conditioned matrix (see κ(V) in `thesis1 compare`)")
+    poles = ", ".join(_mode(z) if z.imag else complex_text(z) for z in f["unstable"])
+    return head + f"unstable poles: {poles}"
+
+
+@words("coarse-sampling")
+def _(f):
+    how = (f"beyond the Nyquist limit π/dt = {f['nyquist']:.3g} rad/s: the samples alias to a "
+           f"slower oscillation" if f["aliased"] else
+           f"{f['samples']:.2g} samples per period, fewer than 8: the plot cannot "
+           f"show the oscillation")
+    return (f"dt = {f['dt']:g} s is too coarse for the mode {_mode(f['mode'])} "
+            f"(dt·|Im λ| = {f['turn']:.3g} > π/4; {how}); dt ≤ {f['fine']:g} s resolves it")
+
+
+def _accuracy_text(accuracy: float) -> str:
+    """The estimate rounded up to one significant digit ("7e-05"), so that it stays a bound."""
+    if accuracy <= 0:
+        return "full accuracy"
+    exponent = math.floor(math.log10(accuracy))
+    digit = math.ceil(accuracy / 10.0 ** exponent)
+    if digit >= 10:
+        digit, exponent = 1, exponent + 1
+    return f"about {digit}e{exponent:+03d} of its peak"
+
+
+@words("ill-conditioned-expm")
+def _(f):
+    accuracy = f["accuracy"]
+    if accuracy is None:
+        how = "the response is approximate"
+    elif not math.isfinite(accuracy):
+        how = ("the response is computed in the Schur basis, but its accuracy cannot be "
+               "estimated (its perturbed propagations overflow)")
+    else:
+        how = (f"the response is computed in the Schur basis, accurate to "
+               f"{_accuracy_text(accuracy)} (twice its largest change under "
+               f"rounding-level perturbations of A)")
+    return (f"e^(A dt) is ill-conditioned (condition number {f['condition']:.1e}): {how}; a "
+            f"better-conditioned K helps (κ(V) in thesis1 compare)")
+
 # --- COM, TMAT, ATRA, SEIG, DEIG, GAIN, placement methods ---------------------------------------
+
+@words("ill-conditioned-P")
+def _(f):
+    return (f"cond(P) = {f['cond']:.1e}: the selected controllability vectors are nearly "
+            f"dependent and the companion form may lose up to {f['digits']} digits; "
+            f"{_hint(f['hint'])}")
+
+
+@words("ill-conditioned-T")
+def _(f):
+    return (f"cond(T) = {f['cond']:.1e}: the companion form is ill-conditioned and may lose up "
+            f"to {f['digits']} digits; {_hint(f['hint'])}")
+
+
+@words("unreachable-poles")
+def _(f):
+    return (f"cannot be reached by any feedback (no uncontrollable eigenvalue is there): "
+            f"{pole_text(f['poles'])}")
+
+
+@words("met-by-uncontrollable")
+def _(f):
+    return f"met by the uncontrollable eigenvalues: {pole_text(f['poles'])}"
+
+
+@words("pole-count")
+def _(f):
+    return (f"expected {f['n_bar']} poles (the controllable part: {f['n_bar']} of {f['n']} "
+            f"states) or {f['n']}, got {f['given']}")
+
+
+@words("pair-split")
+def _(f):
+    a, b = f["pair"]
+    return (f"{f['n_bar']} of the {f['given']} poles go to the controllable part "
+            f"({f['n_bar']} of {f['n']} states) and the rest cannot be reached, but that "
+            f"splits the pair {complex_text(a)}, {complex_text(b)}; give the {f['n_bar']} "
+            f"poles of the controllable part, or the uncontrollable eigenvalues "
+            f"{pole_text(f['uncontrollable'])} among the {f['n']}")
+
+
+@words("placement-method")
+def _(f):
+    return (f"K by {f['method']}, not THESIS1's companion form"
+            + (" (K = K0 C)" if f["output"] else ""))
+
+
+@words("unused-inputs")
+def _(f):
+    return (f"input(s) {', '.join(map(str, f['inputs']))} not selected by the crate search: "
+            f"zero gain")
+
+
+@words("singular-B-m")
+def _(f):
+    return "B̂_m, the rows k_i of B̂, is singular: cannot solve eq. 2.74"
+
+
+# --- shared by COE and OBS: an unstable eigenvalue no feedback (no L) can move ------------------
+
+@words("unmovable-unstable")
+def _(f):
+    z = f["eigenvalues"]
+    plural = "s" if len(z) > 1 else ""
+    if f["kind"] == "unobservable":
+        return (f"not detectable: the unobservable eigenvalue{plural} {pole_text(z)} (Re ≥ 0) "
+                f"cannot be moved by any L: the estimation error does not decay")
+    return (f"not stabilisable: the uncontrollable eigenvalue{plural} {pole_text(z)} (Re ≥ 0) "
+            f"cannot be moved by any feedback")
 
 # --- COE (and output feedback) ------------------------------------------------------------------
 
@@ -62,8 +258,75 @@ def registered_codes() -> frozenset[str]:
 
 # --- RUN2 and the step measures -------------------------------------------------------------------
 
+def _spec_figure(v: float | None, unit: str, quantity: str) -> str:
+    return measure_text(v, unit, quantity == "overshoot")
+
+
+@words("spec-missed")
+def _(f):
+    what = "is not reached within the run" if f["achieved"] is None else \
+        f"{_spec_figure(f['achieved'], f['unit'], f['quantity'])} ({f['signal']})"
+    return (f"{f['quantity']} {what} misses the specified "
+            f"{_spec_figure(f['spec'], f['unit'], f['quantity'])}")
+
+
+@words("no-reference-gain")
+def _(f):
+    return ("the reference gain k_r could not be computed ((A + B K) or C (A + B K)⁻¹ B is "
+            "singular)")
+
+
+@words("no-steady-state")
+def _(f):
+    return ("the closed loop is not asymptotically stable: no steady state, so no overshoot, "
+            "rise or settling time")
+
+
+@words("rise-unresolved")
+def _(f):
+    return (f"a rise within one sample interval ({f['signal']}: {f['rise_time']:.3g} s < "
+            f"dt = {f['dt']:g} s) is not resolved: lower run2.dt")
+
+
+@words("not-settled")
+def _(f):
+    return f"not settled within the run (t = {f['t_end']:.4g} s): lengthen run2.steps or run2.dt"
+
+
+@words("specs-need-step")
+def _(f):
+    return ("the specs are figures of a step response: not measured without a reference step "
+            "(run2.reference, with C)")
+
+@words("estimate-from-x0")
+def _(f):
+    return ("estimate settling from e(0) = RUN1's x0 (RUN2 starts at x = x̂ = 0, where the error "
+            "stays 0)")
+
+
 # --- FREQ ----------------------------------------------------------------------------------------
 
 # --- MARGINS, LQR --------------------------------------------------------------------------------
 
 # --- Stopped runs (StageError) -------------------------------------------------------------------
+
+@words("linear-algebra")
+def _(f):
+    return f"{f['reason']}"
+
+
+@words("closed-loop-check")
+def _(f):
+    """COE's check did not pass and COE said nothing itself (Run.warnings adds this)."""
+    if f["status"] == "failed":
+        return (f"closed-loop eigenvalues do NOT match the desired ones (largest relative "
+                f"error {f['max_pole_error']:.1e})")
+    return (f"closed-loop eigenvalues match the desired ones to only {f['digits']} digits "
+            f"(largest relative error {f['max_pole_error']:.1e} > {POLE_WARNING:g})")
+
+
+# --- TRANSITION SHIM: a sentence not yet converted (thesis1.findings.legacy); remove at the merge
+
+@words(LEGACY)
+def _(f):
+    return str(f["text"])

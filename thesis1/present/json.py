@@ -25,6 +25,7 @@ import orjson
 
 from ..poles import complex_pair
 from ..stages import STAGE_NAMES, Run
+from .findings import finding_json, stopped_json
 from .results import to_json
 
 __all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
@@ -53,7 +54,8 @@ def _default(o: Any) -> Any:
 
 
 def run_to_json(run: Run, stem: str | None = None) -> dict[str, Any]:
-    """One run: the model, the pole set, ok, error, warnings and every stage's JSON;
+    """One run: the model, the pole set, ok, error (``{stage, code, message}`` or null), its
+    warnings and notes (each ``{stage, code, severity, message, values}``) and every stage's JSON;
     with ``stem`` (a set written to a folder), the file stem of its traces and plots after
     the pole set."""
     head: dict[str, Any] = {"model": run.model.name, "pole_set": run.pole_set}
@@ -63,8 +65,9 @@ def run_to_json(run: Run, stem: str | None = None) -> dict[str, Any]:
         **head,
         "poles": [complex_pair(p) for p in run.poles],
         "ok": run.ok,
-        "error": run.error,
-        "warnings": run.warnings,
+        "error": stopped_json(run.error),
+        "warnings": [finding_json(f) for f in run.warnings],
+        "notes": [finding_json(f) for f in run.notes],
         "stages": {name: to_json(run[name]) for name in STAGE_NAMES if name in run},
     }
 

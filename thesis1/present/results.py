@@ -1,6 +1,6 @@
 """One dispatch from a result's type to what the presenters show of it.
 
-A stage or analysis result holds numbers, arrays and its notes (warnings, notes, verdicts) only.
+A stage or analysis result holds numbers, arrays and its findings (:class:`thesis1.findings.Finding`) only.
 What a reader sees of it is made here, by type: :func:`sections` (the blocks under the
 Fortran's headings, each a :class:`Section`, for the text listing and the app), :func:`summary`
 (one line: what the stage found) and :func:`to_json` (plain data for the JSON document).  A new
@@ -24,6 +24,8 @@ from dataclasses import dataclass
 from enum import StrEnum
 from functools import singledispatch
 from typing import Any
+
+from .findings import stopped_text
 
 __all__ = ["Section", "Kind", "Role", "sections", "summary", "to_json", "stage_summary",
            "NoPresenter"]
@@ -104,5 +106,5 @@ def stage_summary(run: Any, stage: str) -> str:
         return f"{stage}: not run (the model asks for no observer)" if stage == "OBS" \
             else f"{stage}: not run"
     if stage not in run:
-        return f"{stage}: not reached" + (f" ({run.error})" if run.error else "")
+        return f"{stage}: not reached" + (f" ({stopped_text(run.error)})" if run.error else "")
     return summary(run[stage])

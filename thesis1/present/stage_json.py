@@ -30,6 +30,7 @@ from ..stages.run1 import Response
 from ..stages.run2 import ClosedLoopResponse, Measures, SignalMeasures, SpecRow
 from ..stages.seig import Seig
 from ..stages.tmat import Tmat
+from .findings import Severity, finding_or_text_json, findings_json
 from .results import to_json
 from .stage_sections import deig_specs_text
 
@@ -129,7 +130,7 @@ def _(r: Gain) -> dict[str, Any]:
     if r.K0 is not None:
         d["K0"] = as_lists(r.K0)
     if r.notes:
-        d["notes"] = list(r.notes)
+        d["notes"] = findings_json(r.notes, "GAIN", Severity.NOTE)
     return d
 
 
@@ -192,9 +193,9 @@ def _(r: Obs) -> dict[str, Any]:
     if r.undetectable:
         out["undetectable"] = [complex_pair(z) for z in r.undetectable]
     if r.notes:
-        out["notes"] = list(r.notes)
+        out["notes"] = findings_json(r.notes, "OBS", Severity.NOTE)
     if r.warnings:
-        out["warnings"] = list(r.warnings)
+        out["warnings"] = findings_json(r.warnings, "OBS")
     return out
 
 
@@ -211,7 +212,7 @@ def _(r: Response) -> dict[str, Any]:
         d["reference"] = r.reference
         d["y"] = r.y
     if r.warnings:
-        d["warnings"] = list(r.warnings)
+        d["warnings"] = findings_json(r.warnings, r.name)
     return d
 
 
@@ -256,7 +257,7 @@ def _(m: Measures) -> dict[str, Any]:
     if m.specs:
         d["specs"] = [to_json(r) for r in m.specs]
     if m.notes:
-        d["notes"] = list(m.notes)
+        d["notes"] = findings_json(m.notes, "RUN2", Severity.NOTE)
     return d
 
 
@@ -303,7 +304,7 @@ def _(r: SpeedRow) -> dict[str, Any]:
             "noise_dc_gain": _num(r.noise_dc), "noise_h2": _num(r.noise_h2),
             "estimate_settling": _num(r.estimate_settling),
             "response_settling": _num(r.response_settling), "u_peak": _num(r.u_peak),
-            "status": r.status, "notes": list(r.notes)}
+            "status": r.status, "notes": findings_json(r.notes)}
 
 
 @to_json.register
@@ -311,4 +312,4 @@ def _(c: SpeedComparison) -> dict[str, Any]:
     return {"model": c.model, "pole_set": c.pole_set,
             "poles": [complex_pair(p) for p in c.poles],
             "rows": [to_json(r) for r in c.rows],
-            "skipped": {f"{k:g}": v for k, v in c.skipped.items()}}
+            "skipped": {f"{k:g}": finding_or_text_json(v) for k, v in c.skipped.items()}}

@@ -32,10 +32,26 @@ from ..stages.run1 import Response
 from ..stages.run2 import ClosedLoopResponse, Measures
 from ..stages.seig import Seig
 from ..stages.tmat import Tmat
+from ..findings import Finding, Severity, as_finding
+from .findings import finding_text
 from .results import Kind, Role, Section, sections, summary
 
 __all__ = ["measures_table", "spec_table", "specs_formulas", "form_text", "error_text",
-           "measure_text", "MEASURES_WIDTH", "abmat_condition_notes"]
+           "measure_text", "MEASURES_WIDTH", "abmat_condition_notes", "warning_sections",
+           "note_sections"]
+
+
+# -- findings as sections ------------------------------------------------------------------
+
+def warning_sections(stage: str, items: Iterable[Finding | str]) -> list[Section]:
+    """One WARNING section per finding, its words after its stage (``"COM: cond(P) = …"``)."""
+    return [Section.warning(finding_text(as_finding(stage, f), with_stage=True)) for f in items]
+
+
+def note_sections(stage: str, items: Iterable[Finding | str]) -> list[Section]:
+    """One NOTE section per finding, its words alone."""
+    return [Section.note(finding_text(as_finding(stage, f, Severity.NOTE))) for f in items]
+
 
 
 # -- ABMAT … SEIG --------------------------------------------------------------------------
@@ -111,7 +127,7 @@ def _(r: Com) -> list[Section]:
                            f"these eigenvalues cannot be moved:", Kind.TEXT))
         out.append(Section("UNCONTROLLABLE EIGENVALUES", r.uncontrollable_eigenvalues,
                            Kind.EIGENVALUES))
-    return out + [Section.warning(w) for w in r.warnings]
+    return out + warning_sections("COM", r.warnings)
 
 
 @summary.register
@@ -123,7 +139,7 @@ def _(r: Tmat) -> str:
 def _(r: Tmat) -> list[Section]:
     return [Section("INVERSE MATRIX", r.P_inverse),
             Section("TRANSPOSE MATRIX", r.e),
-            Section("T-MATRIX", r.T)] + [Section.warning(w) for w in r.warnings]
+            Section("T-MATRIX", r.T)] + warning_sections("TMAT", r.warnings)
 
 
 @summary.register
@@ -210,16 +226,7 @@ def _(r: Deig) -> list[Section]:
     specs = deig_specs_text(r)
     if specs:
         out.append(Section("POLES FROM SPECIFICATIONS", specs, Kind.TEXT))
-    q = r.requested
-    if q is not None and (q.met or q.unreachable):
-        if q.met:
-            out.append(Section.note(f"met by the uncontrollable eigenvalues: "
-                                    f"{pole_text(q.met)}"))
-        if q.unreachable:
-            out.append(Section.warning(f"DEIG: cannot be reached by any feedback (no "
-                                       f"uncontrollable eigenvalue is there): "
-                                       f"{pole_text(q.unreachable)}"))
-    return out
+    return out + note_sections("DEIG", r.notes) + warning_sections("DEIG", r.warnings)
 
 
 # -- GAIN, COE -----------------------------------------------------------------------------
@@ -249,7 +256,7 @@ def _(r: Gain) -> list[Section]:
         out.append(Section.note("B̂ₘ, the rows k_i of B̂, is the identity here, so "
                                 "K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) is A*ₘ − Âₘ itself: the DIFFERENCE "
                                 "and the GAIN MATRIX are the same (eq. 2.74)"))
-    return out + [Section.note(n) for n in r.notes]
+    return out + note_sections("GAIN", r.notes)
 
 
 @summary.register
@@ -277,7 +284,7 @@ def _(r: Coe) -> list[Section]:
     if r.open_loop is not None:
         out.append(Section("S-PLANE", SPlane.of(r.open_loop, r.desired, r.eigenvalues),
                            Kind.SPLANE))
-    return out + [Section.warning(w) for w in r.warnings]
+    return out + warning_sections("COE", r.warnings)
 
 
 # -- OBS -----------------------------------------------------------------------------------
@@ -323,7 +330,7 @@ def _(r: Obs) -> list[Section]:
             Section("EIGEN SOLUTION (2N)", r.combined_eigenvalues, Kind.EIGENVALUES),
             Section("WHICH ARE THOSE OF A+BK AND A-LC ?", r.separation_verdict,
                     Kind.TEXT, Role.VERDICT, ok=r.separation_ok)]
-    return out + [Section.note(t) for t in r.notes] + [Section.warning(w) for w in r.warnings]
+    return out + note_sections("OBS", r.notes) + warning_sections("OBS", r.warnings)
 
 
 # -- RUN1, RUN2 ----------------------------------------------------------------------------
@@ -341,7 +348,7 @@ def _(r: Response) -> str:
 
 @sections.register
 def _(r: Response) -> list[Section]:
-    return [Section(r.heading, r, Kind.TRACE)] + [Section.warning(w) for w in r.warnings]
+    return [Section(r.heading, r, Kind.TRACE)] + warning_sections(r.name, r.warnings)
 
 
 def error_text(r: ClosedLoopResponse) -> str:
@@ -379,7 +386,7 @@ def _(r: ClosedLoopResponse) -> list[Section]:
         if r.measures.specs:
             out.append(Section("SPECIFICATIONS AGAINST ACHIEVED",
                                spec_table(r.measures), Kind.TEXT))
-    return out + [Section.warning(w) for w in r.warnings]
+    return out + warning_sections(r.name, r.warnings)
 
 
 # -- RUN2's measures as text ---------------------------------------------------------------
@@ -448,7 +455,7 @@ def measures_table(m: Measures) -> str:
         lines += _wrap(f"estimation error ‖x − x̂‖ within 2 % of its peak from t = "
                        f"{measure_text(m.estimate_settling, 's')}")
     for n in m.notes:
-        lines += _wrap(f"({n})")
+        lines += _wrap(f"({finding_text(n)})")
     return "\n".join(lines)
 
 

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from ..findings import Stopped
+from .findings import finding_json, finding_line, stopped_json
 from .format import printable
 
 __all__ = ["sweep_table", "sweep_figure", "sweep_json", "interrupted_line", "closed_loop_lines",
@@ -46,6 +48,20 @@ def sweep_table(result) -> str:
     return "\n".join(head) + "\n"
 
 
+def _draw_re_lambda(panel, x: list, lam: np.ndarray, log: bool, title: str, xlabel: str) -> None:
+    """One plotext panel of Re λ of each branch (columns of ``lam``) against the values ``x``."""
+    from .plots import COLORS
+
+    for i in range(lam.shape[1] if len(x) else 0):
+        panel.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
+                   color=COLORS[i % len(COLORS)], marker="braille")
+    if log:
+        panel.xscale("log")
+    panel.title(title)
+    panel.xlabel(xlabel)
+    panel.ylabel("Re λ (1/s)")
+
+
 def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) -> str:
     """Two plotext panels as text: Re λ against the parameter, and the s-plane track.
 
@@ -60,15 +76,9 @@ def sweep_figure(result, width: int = 100, height: int = 36, log: bool = False) 
 
     def draw(fig) -> None:
         fig.subplots(2, 1)
-        top = fig.subplot(1, 1)
-        for i in range(n):
-            top.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
-                     color=COLORS[i % len(COLORS)], marker="braille")
-        if log:
-            top.xscale("log")
-        top.title(f"Model {printable(result.model)}: Re λ against {result.param}")
-        top.xlabel(f"{result.param} ({result.unit})")
-        top.ylabel("Re λ (1/s)")
+        _draw_re_lambda(fig.subplot(1, 1), x, lam, log,
+                        f"Model {printable(result.model)}: Re λ against {result.param}",
+                        f"{result.param} ({result.unit})")
         track = fig.subplot(2, 1)
         for i in range(n):
             track.plot(lam[:, i].real.tolist(), lam[:, i].imag.tolist(), label=f"λ{i + 1}",
@@ -106,7 +116,7 @@ def closed_loop_lines(result) -> list[str]:
            f"K = {K}"]
     if result.design_error:
         out.append(f"WARNING: the nominal design itself failed COE: "
-                   f"{printable(result.design_error)}")
+                   f"{printable(finding_line(result.design_error))}")
     if result.stable_range is None:
         out.append(f"the loop is unstable at every value swept ({ol.values.min():.6g} to "
                    f"{ol.values.max():.6g}{unit})")
@@ -147,7 +157,7 @@ def closed_loop_table(result) -> str:
 def closed_loop_figure(result, width: int = 100, height: int = 24, log: bool = False) -> str:
     """Two plotext panels side by side: Re λ of the closed loop A(p) + B K against the
     parameter, and Re λ of the open loop A(p) beside it."""
-    from .plots import COLORS, figure_text, uncolorize
+    from .plots import figure_text, uncolorize
 
     ol = result.open_loop
     stride = max(1, -(-ol.completed // (2 * width)))
@@ -160,14 +170,7 @@ def closed_loop_figure(result, width: int = 100, height: int = 24, log: bool = F
         for col, (title, lam) in enumerate(panels, start=1):
             panel = fig.subplot(1, col)
             panel.theme("clear")
-            for i in range(lam.shape[1] if len(x) else 0):
-                panel.plot(x, lam[:, i].real.tolist(), label=f"λ{i + 1}",
-                           color=COLORS[i % len(COLORS)], marker="braille")
-            if log:
-                panel.xscale("log")
-            panel.title(f"Re λ, {title}")
-            panel.xlabel(f"{ol.param} ({ol.unit})")
-            panel.ylabel("Re λ (1/s)")
+            _draw_re_lambda(panel, x, lam, log, f"Re λ, {title}", f"{ol.param} ({ol.unit})")
 
     return uncolorize(figure_text(draw, width, height))
 
@@ -190,5 +193,7 @@ def closed_loop_json(result) -> dict[str, Any]:
               else [float(result.stable_range[0]), float(result.stable_range[1])],
               "first_unstable": [None if v is None else float(v)
                                  for v in result.first_unstable],
-              "design_error": result.design_error})
+              "design_error": None if result.design_error is None
+              else stopped_json(result.design_error) if isinstance(result.design_error, Stopped)
+              else finding_json(result.design_error)})
     return d

@@ -16,6 +16,7 @@ from typing import Iterable, Iterator, Sequence
 
 from ..model import INTER_PARAMETERS
 from ..stages import STAGE_NAMES, Run
+from .findings import finding_text, stopped_text
 from .format import pole_text, printable
 from .results import Kind, Section, sections
 from .results import stage_summary as _stage_summary
@@ -94,10 +95,10 @@ def run_text(run: Run, plots: bool | None = None) -> str:
                                  title=printable(f"FREQ — model {run.label}")))
         out.append("")
     if run.error:
-        out.append(f" STOPPED: {printable(run.error)}")
+        out.append(f" STOPPED: {printable(stopped_text(run.error))}")
     out.append(f" RESULT: {'ok' if run.ok else 'FAILED'}" +
-               ("" if not run.warnings else " — " + " | ".join(printable(w)
-                                                             for w in run.warnings)))
+               ("" if not run.warnings else " — " + " | ".join(
+                   printable(finding_text(w, with_stage=True)) for w in run.warnings)))
     return "\n".join(out) + "\n"
 
 

@@ -35,6 +35,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from ..findings import Finding, Severity, Stopped, as_findings
 from ..system import System
 from .abmat import Abmat, abmat
 from .atra import Atra, atra
@@ -84,7 +85,8 @@ class Run:
     pole_set: int
     poles: tuple[complex, ...]
     context: Context
-    error: str | None = None
+    #: why the run stopped (the stage, a code and its figures), None when every stage ran
+    error: Stopped | None = None
     skipped: tuple[str, ...] = ()
 
     def __getitem__(self, stage: str) -> Any:
@@ -113,19 +115,39 @@ class Run:
                 and ("OBS" not in self.context or self.context["OBS"].ok))
 
     @property
-    def warnings(self) -> list[str]:
-        out = []
-        for result in self.context.results.values():
-            out += list(getattr(result, "warnings", ()))
+    def warnings(self) -> list[Finding]:
+        """Every stage's warnings, in stage order, as :class:`~thesis1.findings.Finding`s; a
+        COE check that did not pass and said nothing itself adds its ``pole-check`` finding
+        (once: COE's own warning has the figure)."""
+        out: list[Finding] = []
+        for name, result in self.context.results.items():
+            out += as_findings(name, getattr(result, "warnings", ()))
         coe_result = self.context.results.get("COE")
         if coe_result is not None and coe_result.status != "ok" and not coe_result.warnings:
-            out.append("COE: " + coe_result.verdict)   # once: COE's own warning has the figure
+            out.append(pole_check_finding("COE", coe_result))
+        return out
+
+    @property
+    def notes(self) -> list[Finding]:
+        """Every stage's notes, in stage order, as :class:`~thesis1.findings.Finding`s."""
+        out: list[Finding] = []
+        for name, result in self.context.results.items():
+            out += as_findings(name, getattr(result, "notes", ()), Severity.NOTE)
         return out
 
     @property
     def label(self) -> str:
         return self.model.name if len(self.model.pole_sets) == 1 else \
             f"{self.model.name} (pole set {self.pole_set})"
+
+
+def pole_check_finding(stage: str, check: Any) -> Finding:
+    """``closed-loop-check``: a pole check (COE's) that did not pass, with its status, its
+    largest relative pole error and the correct digits."""
+    return Finding(stage, "closed-loop-check",
+                   Severity.FAILED if check.status == "failed" else Severity.WARNING,
+                   {"status": check.status, "max_pole_error": float(check.max_pole_error),
+                    "digits": check.digits})
 
 
 def system_of(model) -> System:
@@ -159,8 +181,11 @@ def run(model, pole_set: int = 1, poles: Sequence[complex] | None = None,
         try:
             with np.errstate(all="ignore"):
                 ctx = ctx.with_result(stage(ctx))
-        except (StageError, np.linalg.LinAlgError) as e:
-            error = f"{name}: {e}"
+        except StageError as e:
+            error = e.at(name)
+            break
+        except np.linalg.LinAlgError as e:
+            error = Stopped(name, "linear-algebra", {"reason": str(e)})
             break
         if name == until:
             break

@@ -10,14 +10,31 @@ from typing import Any, Mapping, TypeVar
 
 import numpy as np
 
+from ..findings import LEGACY, Finding, Severity, Stopped
 from ..poles import correct_digits
 from ..system import System
 
-__all__ = ["Context", "StageError", "as_lists", "PoleCheck"]
+__all__ = ["Context", "StageError", "as_lists", "PoleCheck", "unmovable_unstable"]
 
 
 class StageError(RuntimeError):
-    """A stage cannot go on (e.g. B̂ singular); the run stops there with this message."""
+    """A stage cannot go on (e.g. B̂ singular): the run stops there, with :attr:`stopped`
+    (a :class:`~thesis1.findings.Stopped`: the stage, a stable code and its figures).
+
+    ``StageError(stage, code, **values)``; the runner fills an empty ``stage``.  A single
+    string argument is a legacy sentence (transition shim, :data:`~thesis1.findings.LEGACY`;
+    coe.py, obs.py and freq.py until they are converted)."""
+
+    def __init__(self, stage: str, code: str | None = None, **values: Any) -> None:
+        if code is None:                       # TRANSITION SHIM: StageError("a sentence")
+            stage, code, values = "", LEGACY, {"text": stage}
+        super().__init__(code)
+        self.stopped = Stopped(stage, code, values)
+
+    def at(self, stage: str) -> Stopped:
+        """:attr:`stopped`, its stage ``stage`` when the raiser left it empty."""
+        s = self.stopped
+        return s if s.stage else Stopped(stage, s.code, s.values)
 
 
 R = TypeVar("R")
@@ -73,3 +90,11 @@ class PoleCheck:
     def digits(self) -> int:
         """Correct significant digits of the worst placed pole (16 at most)."""
         return correct_digits(self.max_pole_error)
+
+
+def unmovable_unstable(stage: str, kind: str, eigenvalues) -> Finding:
+    """``unmovable-unstable``: eigenvalues with Re ≥ 0 that no feedback can move — ``kind``
+    "uncontrollable" (COE: the system cannot be stabilised) or "unobservable" (OBS: (A, C) is
+    not detectable, the estimation error does not decay).  The one finding of both."""
+    return Finding(stage, "unmovable-unstable", Severity.FAILED,
+                   {"kind": kind, "eigenvalues": tuple(complex(z) for z in eigenvalues)})

@@ -10,13 +10,16 @@ from typing import ClassVar
 import numpy as np
 
 from .. import canonical
+from ..findings import Finding, Severity
 from ..poles import CONDITION_WARNING, digits_at_risk
 from .base import Context
 
 __all__ = ["Com", "com", "ROBUST_HINT", "BLOCKS_HINT", "companion_method", "accuracy_hint"]
 
-ROBUST_HINT = 'try method = "robust"'
-BLOCKS_HINT = 'try desired_form = "blocks", then method = "robust"'
+#: What :func:`accuracy_hint` advises, by name (the words are the presenters'): the robust
+#: method, or the block desired form first and then the robust method.
+ROBUST_HINT = "robust"
+BLOCKS_HINT = "blocks"
 
 
 @dataclass(frozen=True)
@@ -31,7 +34,7 @@ class Com:
     uncontrollable_eigenvalues: np.ndarray
     condition_P: float
     complement: np.ndarray
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[Finding, ...] = ()
 
     @property
     def indices(self) -> tuple[int, ...]:
@@ -52,8 +55,8 @@ def companion_method(ctx: Context) -> bool:
 
 
 def accuracy_hint(ctx: Context) -> str:
-    """What to try when digits are lost: the block desired form first (if not in use), then
-    the robust method."""
+    """What to try when digits are lost, by name: :data:`BLOCKS_HINT` (the block desired form
+    first, if not in use, then the robust method) or :data:`ROBUST_HINT`."""
     if companion_method(ctx) and ctx.model.desired_form != "blocks":
         return BLOCKS_HINT
     return ROBUST_HINT
@@ -70,11 +73,11 @@ def com(ctx: Context) -> Com:
     P = canonical.selected_controllability_matrix(A, B, crate.indices)
     W1, unc = ctx.system.uncontrollable(ctx.model.selection)
     cond = float(np.linalg.cond(P)) if P.shape[1] else math.inf
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[Finding, ...] = ()
     if P.shape[1] and companion_method(ctx) and not cond <= CONDITION_WARNING:
-        warnings = (f"COM: cond(P) = {cond:.1e}: the selected controllability vectors are "
-                    f"nearly dependent and the companion form may lose up to "
-                    f"{digits_at_risk(cond)} digits; {accuracy_hint(ctx)}",)
+        warnings = (Finding("COM", "ill-conditioned-P", Severity.WARNING,
+                            {"cond": cond, "digits": digits_at_risk(cond),
+                             "hint": accuracy_hint(ctx)}),)
     return Com(Q=canonical.controllability_matrix(A, B), crate=crate, P=P,
                uncontrollable_eigenvalues=unc, condition_P=cond, complement=W1,
                warnings=warnings)

@@ -9,7 +9,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
-from ..poles import Requested, split_requested
+from ..findings import Finding, Severity
+from ..poles import PoleSplitError, Requested, split_requested
 from .base import Context, StageError
 from .com import Com
 from .seig import Seig
@@ -38,6 +39,22 @@ class Deig:
     asked: tuple[complex, ...] = ()
 
     @property
+    def warnings(self) -> tuple[Finding, ...]:
+        """``unreachable-poles``: requested poles no feedback can reach (COE judges them)."""
+        if not self.unreachable:
+            return ()
+        return (Finding("DEIG", "unreachable-poles", Severity.WARNING,
+                        {"poles": tuple(self.unreachable)}),)
+
+    @property
+    def notes(self) -> tuple[Finding, ...]:
+        """``met-by-uncontrollable``: requested poles an uncontrollable eigenvalue already has."""
+        q = self.requested
+        if q is None or not q.met:
+            return ()
+        return (Finding("DEIG", "met-by-uncontrollable", Severity.NOTE, {"poles": tuple(q.met)}),)
+
+    @property
     def unreachable(self) -> tuple[complex, ...]:
         """Requested poles no feedback can reach (partially controllable system)."""
         return self.requested.unreachable if self.requested else ()
@@ -62,8 +79,8 @@ def deig(ctx: Context) -> Deig:
                          "by K₀ of u = K₀ y; the companion form's A* is not used")
     try:
         requested = split_requested(ctx.poles, c.rank, c.uncontrollable_eigenvalues)
-    except ValueError as e:
-        raise StageError(str(e)) from None
+    except PoleSplitError as e:
+        raise StageError("DEIG", e.code, **e.values) from None
     poles = requested.placed
     form = canonical.desired_form(poles, c.indices, ctx.model.desired_form)
     rows = ctx.get(Seig).rows

@@ -8,7 +8,8 @@ from typing import ClassVar, Sequence
 
 import numpy as np
 
-from ..poles import Stability, sort_order, stability
+from ..poles import Stability, damping_ratio, sort_order, stability
+from ..step_info import pole_settling_time
 from .base import Context
 
 __all__ = ["Mode", "Eigen", "eigen", "modes"]
@@ -42,11 +43,11 @@ def modes(A: np.ndarray, directions: Sequence[str]) -> list[Mode]:
         weight = member @ (np.abs(vectors[:, i]) ** 2)
         wn = abs(lam)
         sigma = -lam.real
-        zeta = sigma / wn if wn > 0 else float("nan")
+        zeta = damping_ratio(lam)
         tc = 1.0 / sigma if sigma != 0 else math.inf
         out.append(Mode(eigenvalue=lam, natural_frequency=wn, damping_ratio=zeta,
                         time_constant=tc if tc > 0 else math.inf,
-                        settling_time=4.0 * tc if tc > 0 else math.inf,
+                        settling_time=pole_settling_time(lam),
                         direction=names[int(np.argmax(weight))]))
     return out
 

@@ -9,6 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from .. import canonical
+from ..findings import LEGACY, Finding, Severity
 from ..placement import PlacementError, place
 from .base import Context, StageError
 from .com import Com
@@ -29,7 +30,9 @@ class Gain:
     K_hat: np.ndarray
     K: np.ndarray
     method: str = "luenberger"
-    notes: tuple[str, ...] = ()
+    #: what the method reports (Findings; a placement method's legacy sentences until
+    #: placement/ is converted)
+    notes: tuple[Finding | str, ...] = ()
     B_m_identity: bool = False
     convention: str = "thesis"
     #: With non-dimensional states (eq. 3.14): K in N per m and per m/s, f = K_physical x,
@@ -68,26 +71,26 @@ def _gain(ctx: Context) -> Gain:
                               q=ctx.model.direct_q if method == "direct" else None,
                               objective=ctx.model.direct_objective, selection=ctx.model.selection,
                               C=ctx.system.C if method == "output" else None)
-        except PlacementError as e:
-            raise StageError(str(e)) from None
+        except PlacementError as e:              # TRANSITION: placement/ speaks sentences
+            raise StageError("GAIN", LEGACY, text=str(e)) from None
         empty = np.zeros((0, 0))
         K0 = placement.details.get("K0") if method == "output" else None
         return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
-                    notes=(f"K by {method}, not THESIS1's companion form"
-                           + (" (K = K0 C)" if K0 is not None else ""),) + placement.notes,
+                    notes=(Finding("GAIN", "placement-method", Severity.NOTE,
+                                   {"method": method, "output": K0 is not None}),)
+                    + tuple(placement.notes),
                     convention=ctx.model.convention, K0=K0)
     c, s, d = ctx.get(Com), ctx.get(Seig), ctx.get(Deig)
     try:
         difference, K_hat = canonical.companion_gain(s.A_rows, s.B_rows, d.desired_rows,
                                                      c.indices)
     except np.linalg.LinAlgError:
-        raise StageError("B̂_m, the rows k_i of B̂, is singular: cannot solve eq. 2.74") from None
+        raise StageError("GAIN", "singular-B-m") from None
     m = s.B_rows.shape[1]
     notes = []
     unused = [i + 1 for i in range(m) if not c.indices[i]]
     if unused:
-        notes.append(f"input(s) {', '.join(map(str, unused))} not selected by the crate search: "
-                     f"zero gain")
+        notes.append(Finding("GAIN", "unused-inputs", Severity.NOTE, {"inputs": tuple(unused)}))
     used = [i for i in range(m) if c.indices[i]]
     Bm = s.B_rows[:, used]
     identity = bool(Bm.size and np.allclose(Bm, np.eye(len(used)), rtol=0, atol=1e-12))

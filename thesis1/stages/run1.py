@@ -8,13 +8,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..numbers import complex_text
+from ..findings import Finding, Severity
 from ..simulate import Trajectory, propagate
+from ..step_info import slowest_settling
 from ..system import RunPlan
 from .base import Context
 
 __all__ = ["Response", "run1", "run_plan", "overflow_warning", "sampling_warning",
-           "slowest_settling", "SAMPLING_LIMIT"]
+           "conditioning_warning", "SAMPLING_LIMIT"]
 
 
 @dataclass(frozen=True)
@@ -32,7 +33,7 @@ class Response:
     u: np.ndarray | None = None
     reference: np.ndarray | None = None
     y: np.ndarray | None = None
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[Finding, ...] = ()
     input_units: tuple[str, ...] = ()
     #: 2 % settling time of the propagated system's slowest pole (:func:`slowest_settling`):
     #: the plots' default window is a few of these.  None when not known.
@@ -68,33 +69,20 @@ def run_plan(ctx: Context, closed: bool) -> RunPlan:
                    else np.array(settings.x0, dtype=float))
 
 
-def overflow_warning(stage: str, traj: Trajectory, eigenvalues: np.ndarray) -> tuple[str, ...]:
-    """The warning of a response that overflowed: where, and which poles are unstable."""
+def overflow_warning(stage: str, traj: Trajectory, eigenvalues: np.ndarray
+                     ) -> tuple[Finding, ...]:
+    """``overflow``: the response overflowed at ``at`` (s) and stops there; ``unstable`` the
+    unstable poles (Re ≥ 0, one of each conjugate pair; empty: the growth is rounding error
+    amplified by an ill-conditioned matrix)."""
     if traj.overflow_at is None:
         return ()
-    unstable = [z for z in eigenvalues if z.real >= 0 and z.imag >= 0]
-    head = f"{stage}: the response overflows at t = {traj.overflow_at:.6g} s and stops there; "
-    if not unstable:
-        return (head + "no pole is unstable: the growth is rounding error amplified by an "
-                       "ill-conditioned matrix (see κ(V) in `thesis1 compare`)",)
-    poles = ", ".join(f"{z.real:.6g}±{z.imag:.6g}j" if z.imag else complex_text(z)
-                      for z in unstable)
-    return (head + f"unstable poles: {poles}",)
+    unstable = tuple(complex(z) for z in eigenvalues if z.real >= 0 and z.imag >= 0)
+    return (Finding(stage, "overflow", Severity.WARNING,
+                    {"at": float(traj.overflow_at), "unstable": unstable}),)
 
 
 #: dt · |Im λ| above this (π/4: fewer than 8 samples per period) is too coarse to draw the mode.
 SAMPLING_LIMIT = math.pi / 4
-
-
-def slowest_settling(eigenvalues: np.ndarray) -> float:
-    """2 % settling time of the slowest pole, 4/|σ| with σ the largest real part (§4.1.1: "the
-    settling time is approximately four times the time constant"); inf when a pole is on or
-    right of the imaginary axis (nothing settles), 0 without poles."""
-    re = np.real(np.asarray(eigenvalues, dtype=complex))
-    if not len(re):
-        return 0.0
-    sigma = float(np.max(re))
-    return math.inf if not sigma < 0 else 4.0 / -sigma
 
 
 def _round_down_125(x: float) -> float:
@@ -107,13 +95,15 @@ def _round_down_125(x: float) -> float:
     return float(f"{10.0 ** (k - 1) * 5:.12g}")          # pragma: no cover
 
 
-def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[str, ...]:
-    """The warning of a response sampled too coarsely for its fastest oscillation.
+def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[Finding, ...]:
+    """``coarse-sampling``: a response sampled too coarsely for its fastest oscillation.
 
     A mode e^{σt} cos(ωt) sampled every dt turns by ω·dt per sample; above
     :data:`SAMPLING_LIMIT` = π/4 (fewer than 8 samples per period) the plot no longer shows the
-    oscillation, and above π (the Nyquist limit ω = π/dt) the samples alias to a slower one.
-    The warning names the mode and a dt that resolves it: π/(8 ω), rounded down to 1-2-5.
+    oscillation, and above π (the Nyquist limit ω = π/dt, ``aliased``) the samples alias to a
+    slower one.  The values: ``dt``, the ``mode`` (its eigenvalue, +Im), ``turn`` = dt·|Im λ|,
+    ``nyquist`` = π/dt, ``samples`` per period 2π/turn, and ``fine``, a dt that resolves it:
+    π/(8 ω), rounded down to 1-2-5.
     """
     values = np.asarray(eigenvalues, dtype=complex)
     values = values[np.isfinite(values)]
@@ -124,16 +114,11 @@ def sampling_warning(stage: str, dt: float, eigenvalues: np.ndarray) -> tuple[st
     turn = dt * omega
     if not turn > SAMPLING_LIMIT:
         return ()
-    lam = complex(values[k])
-    mode = f"{lam.real:.6g}±{omega:.6g}j"
-    nyquist = math.pi / dt
-    how = (f"beyond the Nyquist limit π/dt = {nyquist:.3g} rad/s: the samples alias to a "
-           f"slower oscillation" if turn > math.pi else
-           f"{2 * math.pi / turn:.2g} samples per period, fewer than 8: the plot cannot "
-           f"show the oscillation")
-    fine = _round_down_125(math.pi / (8 * omega))
-    return (f"{stage}: dt = {dt:g} s is too coarse for the mode {mode} "
-            f"(dt·|Im λ| = {turn:.3g} > π/4; {how}); dt ≤ {fine:g} s resolves it",)
+    lam = complex(float(values[k].real), omega)
+    return (Finding(stage, "coarse-sampling", Severity.WARNING,
+                    {"dt": float(dt), "mode": lam, "turn": turn, "nyquist": math.pi / dt,
+                     "samples": 2 * math.pi / turn, "aliased": turn > math.pi,
+                     "fine": _round_down_125(math.pi / (8 * omega))}),)
 
 
 #: Above this condition number of e^(A dt) (:func:`thesis1.simulate.expm_condition`), Φ itself
@@ -147,40 +132,23 @@ TRAJECTORY_CONDITION_WARNING = 1e7
 TRAJECTORY_ACCURACY_WARNING = 1e-8
 
 
-def _accuracy_text(accuracy: float) -> str:
-    """The estimate rounded up to one significant digit ("7e-05"), so that it stays a bound."""
-    if accuracy <= 0:
-        return "full accuracy"
-    exponent = math.floor(math.log10(accuracy))
-    digit = math.ceil(accuracy / 10.0 ** exponent)
-    if digit >= 10:
-        digit, exponent = 1, exponent + 1
-    return f"about {digit}e{exponent:+03d} of its peak"
-
-
-def conditioning_warning(stage: str, traj: Trajectory) -> tuple[str, ...]:
-    """A warning when e^(A dt) is so ill-conditioned (a non-normal A with large entries: the
-    ill-conditioned eigenvectors of a big gain) that the samples, computed in the Schur basis,
-    are less accurate than :data:`TRAJECTORY_ACCURACY_WARNING` of the peak, with their estimated
-    accuracy (:attr:`thesis1.simulate.Trajectory.accuracy`:
-    twice the largest change under rounding-level perturbations of A, rounded up)."""
+def conditioning_warning(stage: str, traj: Trajectory) -> tuple[Finding, ...]:
+    """``ill-conditioned-expm``: e^(A dt) is so ill-conditioned (a non-normal A with large
+    entries: the ill-conditioned eigenvectors of a big gain) that the samples, computed in the
+    Schur basis, are less accurate than :data:`TRAJECTORY_ACCURACY_WARNING` of the peak.  The
+    values: ``condition`` (κ of e^(A dt)) and ``accuracy``
+    (:attr:`thesis1.simulate.Trajectory.accuracy`, twice the largest change under
+    rounding-level perturbations of A, as a fraction of the peak; inf when the perturbed
+    propagations overflow; None when not estimated)."""
     kappa = traj.condition
     if traj.accuracy is not None:
         if not traj.accuracy > TRAJECTORY_ACCURACY_WARNING:
             return ()
     elif not kappa > TRAJECTORY_CONDITION_WARNING:
         return ()
-    if traj.accuracy is None:
-        how = "the response is approximate"
-    elif not math.isfinite(traj.accuracy):
-        how = ("the response is computed in the Schur basis, but its accuracy cannot be "
-               "estimated (its perturbed propagations overflow)")
-    else:
-        how = (f"the response is computed in the Schur basis, accurate to "
-               f"{_accuracy_text(traj.accuracy)} (twice its largest change under "
-               f"rounding-level perturbations of A)")
-    return (f"{stage}: e^(A dt) is ill-conditioned (condition number {kappa:.1e}): {how}; a "
-            f"better-conditioned K helps (κ(V) in thesis1 compare)",)
+    return (Finding(stage, "ill-conditioned-expm", Severity.WARNING,
+                    {"condition": float(kappa),
+                     "accuracy": None if traj.accuracy is None else float(traj.accuracy)}),)
 
 
 def run1(ctx: Context) -> Response:

@@ -8,6 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from .. import canonical
+from ..findings import Finding, Severity
 from ..poles import CONDITION_WARNING, digits_at_risk
 from .base import Context
 from .com import Com, accuracy_hint, companion_method
@@ -25,7 +26,7 @@ class Tmat:
     e: np.ndarray
     T: np.ndarray
     condition_T: float
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[Finding, ...] = ()
 
 
 def tmat(ctx: Context) -> Tmat:
@@ -34,8 +35,9 @@ def tmat(ctx: Context) -> Tmat:
     c = ctx.get(Com)
     tr = canonical.transformation(ctx.system.A, c.P, c.indices)
     cond = float(np.linalg.cond(tr.T))
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[Finding, ...] = ()
     if companion_method(ctx) and not cond <= CONDITION_WARNING:
-        warnings = (f"TMAT: cond(T) = {cond:.1e}: the companion form is ill-conditioned and "
-                    f"may lose up to {digits_at_risk(cond)} digits; {accuracy_hint(ctx)}",)
+        warnings = (Finding("TMAT", "ill-conditioned-T", Severity.WARNING,
+                            {"cond": cond, "digits": digits_at_risk(cond),
+                             "hint": accuracy_hint(ctx)}),)
     return Tmat(P_inverse=tr.P_inverse, e=tr.e, T=tr.T, condition_T=cond, warnings=warnings)

@@ -13,6 +13,7 @@ from typing import Iterator
 
 import numpy as np
 
+from ...step_info import SETTLING_BAND, settling_time
 from .ticks import nice_up
 
 __all__ = ["default_window", "response_settling", "window_text", "clamp_window",
@@ -21,8 +22,6 @@ __all__ = ["default_window", "response_settling", "window_text", "clamp_window",
 #: The default window is this many times the response's own settling time (rounded up to a
 #: round number, capped at the record): the settling and a calm stretch after it.
 WINDOW_SETTLING_TIMES = 1.5
-#: A trace has settled when it stays within this fraction of its panel's largest excursion.
-SETTLING_BAND = 0.02
 
 
 def _groups(response) -> Iterator[np.ndarray]:
@@ -45,9 +44,10 @@ def _groups(response) -> Iterator[np.ndarray]:
 
 def response_settling(response) -> float | None:
     """How long the response takes to settle, read from its samples: the time from its first
-    sample to the last sample at which a trace is farther than :data:`SETTLING_BAND` (2 %) of
-    its panel's largest excursion from its final value (traces sharing a panel — the
-    displacements, the velocities, the inputs … — share one band).
+    sample to the first sample after which every trace stays within
+    :data:`~thesis1.step_info.SETTLING_BAND` (2 %) of its panel's largest excursion from its
+    final value (:func:`thesis1.step_info.settling_time`, at a sample; traces sharing a panel —
+    the displacements, the velocities, the inputs … — share one band).
 
     0 when nothing moves; None when a sample is not finite (an overflowed record).  A response
     still moving at the end of its record settles at its last sample (its final value is then
@@ -55,7 +55,7 @@ def response_settling(response) -> float | None:
     t = np.asarray(response.t, dtype=float)
     if len(t) < 2:
         return 0.0
-    last = 0
+    last = float(t[0])
     for v in _groups(response):
         if v.size == 0:
             continue
@@ -66,10 +66,9 @@ def response_settling(response) -> float | None:
         scale = float(np.abs(v).max())
         if peak <= 1e-12 * scale or peak == 0.0:      # constant, up to round-off
             continue
-        moving = np.flatnonzero((d > SETTLING_BAND * peak).any(axis=1))
-        if len(moving):
-            last = max(last, int(moving[-1]) + 1)      # the first sample inside the band
-    return float(t[min(last, len(t) - 1)] - t[0])
+        settled = settling_time(t, d.max(axis=1), SETTLING_BAND * peak, interpolate=False)
+        last = max(last, min(settled, float(t[-1])))   # still moving: the whole record
+    return last - float(t[0])
 
 
 def default_window(response) -> tuple[float, float]:
