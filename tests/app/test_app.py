@@ -30,6 +30,8 @@ from textual import events  # noqa: E402
 from textual.widgets import Footer, Input, Static  # noqa: E402
 
 from thesis1.app.banner import Banner  # noqa: E402
+from thesis1.findings import Stopped  # noqa: E402
+from thesis1.present.findings import finding_text  # noqa: E402
 from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
 from thesis1.app.edit_line import EditLine  # noqa: E402
 from thesis1.app.inter import menu_rows  # noqa: E402
@@ -650,7 +652,7 @@ async def test_a_failed_check_marks_its_stage_and_stays_in_the_banner_until_the_
         banner = app.screen.query_one(Banner)
         assert banner.display and banner.has_class("-failed")
         assert banner.problems[0].stage == "COE"
-        assert banner.problems[0].text == expected["COE"].verdict
+        assert banner.problems[0].text == f"COE: {expected['COE'].verdict}"
         for key in ("n", "n", "p", "right"):               # reading other stages: it stays
             await pilot.press(key)
             await pilot.pause()
@@ -677,10 +679,9 @@ async def test_an_overflowing_response_marks_run1_as_a_warning(tmp_path):
         banner = app.screen.query_one(Banner)
         # the engine's own warning, naming the unstable pole +√400 = 20 of A
         warning = run(load_models(src)[0])["RUN1"].warnings[0]
-        assert warning.startswith("RUN1: the response overflows at t = ")
-        assert warning.endswith("unstable poles: 20")
+        assert (warning.code, warning["unstable"]) == ("overflow", (20 + 0j,))
         run1 = [p for p in banner.problems if p.stage == "RUN1"]
-        assert [p.text for p in run1] == [warning]
+        assert [p.text for p in run1] == [finding_text(warning, with_stage=True)]
         assert app.screen.query_one(StageBar).problems["RUN1"] == "warning"
         await pilot.press("n", "n")
         await pilot.pause()
@@ -693,7 +694,8 @@ async def test_an_engine_error_marks_its_stage_and_is_shown_in_the_panel(monkeyp
 
     def stopped(model, pole_set=1):
         r = run(model, pole_set, until="TMAT")
-        return dataclasses.replace(r, error="ATRA: B̂ is singular")
+        return dataclasses.replace(r, error=Stopped("ATRA", "linear-algebra",
+                                                    {"reason": "B̂ is singular"}))
 
     monkeypatch.setattr(main, "run_stages", stopped)
     app = _app()

@@ -154,11 +154,11 @@ def test_hashed_stems_lead_back_to_their_models(tmp_path):
 
 def test_without_out_the_json_is_the_documented_document():
     """No set, no stems: the JSON's runs are model, pole_set, poles, ok, error, warnings,
-    stages (README, JSON)."""
+    notes, stages (README, JSON)."""
     doc = json.loads(_thesis1("run", MODELS_TOML, "--format", "json", "--model", "III").stdout)
     assert list(doc) == ["thesis1", "file", "runs"]
-    assert [list(r)[:7] for r in doc["runs"]] == [["model", "pole_set", "poles", "ok", "error",
-                                                   "warnings", "stages"]] * 2
+    assert [list(r)[:8] for r in doc["runs"]] == [["model", "pole_set", "poles", "ok", "error",
+                                                   "warnings", "notes", "stages"]] * 2
 
 
 def test_compare_applies_the_trace_cap(tmp_path):

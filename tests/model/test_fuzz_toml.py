@@ -19,6 +19,7 @@ from thesis_data import MODEL_III_ROTOR_TOML
 
 from thesis1.cli import main
 from thesis1.model import ModelError, parse_models
+from thesis1.present.findings import stopped_text
 from thesis1.present.json import dumps, json_document
 from thesis1.present.text import text_report
 from thesis1.stages import run_all
@@ -53,7 +54,7 @@ def exercise(text: str) -> None:
         return
     runs = run_all(models)
     for r in runs:
-        assert r.error is None or ("\n" not in r.error and r.error)
+        assert r.error is None or ("\n" not in stopped_text(r.error) and stopped_text(r.error))
     text_report(runs, plots=False)
     json.loads(dumps(json_document(runs, "fuzz.toml")))
 

@@ -95,7 +95,8 @@ def test_a_pole_no_feedback_can_reach_is_named_and_fails_the_run(method):
     # −4 and −5 placed, −3 asked where only −0.7 is left: |−0.7 + 3| / 3
     assert coe.max_pole_error == pytest.approx(2.3 / 3, rel=1e-9)
     assert "cannot be reached" in coe.verdict
-    assert any("cannot be reached" in w for w in r.warnings)
+    deig = [f for f in r.warnings if f.stage == "DEIG"]
+    assert [(f.code, f["poles"]) for f in deig] == [("unreachable-poles", (-3 + 0j,))]
 
 
 def test_modal_keeps_the_uncontrollable_eigenvalues_and_says_what_it_misses():

@@ -167,4 +167,4 @@ def test_unused_input_gets_zero_gain():
     assert r["COM"].indices == (3, 0)
     np.testing.assert_array_equal(r["GAIN"].K[1], 0)
     assert r["COE"].max_pole_error < 1e-12
-    assert any("not selected" in n for n in r["GAIN"].notes)
+    assert [(n.code, n["inputs"]) for n in r["GAIN"].notes] == [("unused-inputs", (2,))]

@@ -16,7 +16,9 @@ from thesis1 import run
 from thesis1.poles import SPlane
 from thesis1.present import plots
 from thesis1.present.json import dumps, json_document
-from thesis1.stages.run1 import _round_down_125, sampling_warning, slowest_settling
+from thesis1.present.findings import finding_text
+from thesis1.stages.run1 import _round_down_125, sampling_warning
+from thesis1.step_info import slowest_settling
 from thesis1.present.results import sections
 
 
@@ -269,28 +271,39 @@ def test_poles_above_the_nyquist_limit_and_run2_says_so(models):
     assert omega > 140 and 0.1 * omega > math.pi      # beyond π/dt = 31.4 rad/s
     fine = math.pi / (8 * omega)                      # 0.00277 s → 0.002 s
     assert 0.002 <= fine < 0.005
-    (w,) = [w for w in r["RUN2"].warnings if "too coarse" in w]
+    (w,) = [w for w in r["RUN2"].warnings if w.code == "coarse-sampling"]
     k = int(np.argmax(np.abs(acl.imag)))
-    assert w == (f"RUN2: dt = 0.1 s is too coarse for the mode {acl[k].real:.6g}±{omega:.6g}j "
-                 f"(dt·|Im λ| = {0.1 * omega:.3g} > π/4; beyond the Nyquist limit π/dt = "
-                 f"31.4 rad/s: the samples alias to a slower oscillation); dt ≤ 0.002 s "
-                 f"resolves it")
+    assert w.stage == "RUN2" and w["dt"] == 0.1 and w["aliased"] and w["fine"] == 0.002
+    assert w["mode"] == pytest.approx(complex(acl[k].real, omega), rel=1e-9)
+    assert w["turn"] == pytest.approx(0.1 * omega, rel=1e-9)
+    assert w["nyquist"] == pytest.approx(math.pi / 0.1, rel=1e-15)
     assert w in r.warnings
-    assert any(s.role == "warning" and s.value == w for s in sections(r["RUN2"]))
+    # the words, once: the mode, the turn per sample and the Nyquist limit with their figures
+    text = finding_text(w, with_stage=True)
+    assert text == (f"RUN2: dt = 0.1 s is too coarse for the mode {w['mode'].real:.6g}±"
+                    f"{w['mode'].imag:.6g}j (dt·|Im λ| = {w['turn']:.3g} > π/4; beyond the "
+                    f"Nyquist limit π/dt = 31.4 rad/s: the samples alias to a slower "
+                    f"oscillation); dt ≤ 0.002 s resolves it")
+    assert any(s.role == "warning" and s.value == text for s in sections(r["RUN2"]))
 
 
 def test_well_sampled_closed_loop_has_no_sampling_warning(models):
     r = run(models["III"])                            # |Im λ| = 0.5: 0.05 rad per step
-    assert not [w for w in r["RUN2"].warnings if "too coarse" in w]
+    assert not [w for w in r["RUN2"].warnings if w.code == "coarse-sampling"]
 
 
 def test_run1_at_thesis_dt_is_coarse_for_141_rad_s_and_says_how_many_samples(models):
     r = run(models["III"])
     (w,) = r["RUN1"].warnings
     omega = float(np.max(np.abs(r["EIGEN"].eigenvalues.imag)))
-    assert f"dt·|Im λ| = {0.01 * omega:.3g} > π/4" in w
-    assert f"{2 * math.pi / (0.01 * omega):.2g} samples per period, fewer than 8" in w
-    assert w.endswith("dt ≤ 0.002 s resolves it")
+    assert (w.stage, w.code, w["dt"], w["aliased"], w["fine"]) == ("RUN1", "coarse-sampling",
+                                                                   0.01, False, 0.002)
+    assert w["turn"] == pytest.approx(0.01 * omega, rel=1e-12) and w["turn"] > math.pi / 4
+    assert w["samples"] == pytest.approx(2 * math.pi / (0.01 * omega), rel=1e-12)
+    assert w["samples"] < 8
+    text = finding_text(w)
+    assert f"{w['samples']:.2g} samples per period, fewer than 8" in text
+    assert text.endswith("dt ≤ 0.002 s resolves it")
     # Model IV's poles are real: nothing to alias
     assert run(models["IV"])["RUN1"].warnings == ()
 
