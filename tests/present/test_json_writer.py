@@ -121,3 +121,51 @@ def test_cli_json_is_one_line_and_passes_the_contract_shape():
     assert res.stdout.count("\n") == 1 and res.stdout.endswith("}\n")
     doc = _strict(res.stdout)
     assert [r["pole_set"] for r in doc["runs"]] == [1, 2]
+
+
+# -- the finding objects (issue 24 §1) -----------------------------------------------------
+
+FINDING_KEYS = ["stage", "code", "severity", "message", "values"]
+
+
+def _check_finding(f: dict, severities: set[str]) -> None:
+    assert list(f) == FINDING_KEYS, f
+    assert isinstance(f["stage"], str) and f["stage"] and isinstance(f["code"], str)
+    assert f["code"] == f["code"].lower() and " " not in f["code"]          # kebab-case
+    assert f["severity"] in severities and isinstance(f["message"], str) and f["message"]
+    assert isinstance(f["values"], dict)
+
+
+def test_the_runs_warnings_notes_and_error_are_finding_objects():
+    """Every run's ``warnings`` and ``notes`` entry is {stage, code, severity, message, values}
+    with its figures as data (a mode as [re, im]), ``error`` null; a stopped run's error is
+    {stage, code, message}; every stage's own warnings and notes have the same shape."""
+    models = load_models(MODELS_TOML)
+    III = next(m for m in models if m.name == "III")
+    stopped = run(III, poles=[-1, -2, -3])                     # 3 poles for 4 states
+    doc = _strict(dumps(json_document([run(m) for m in models] + [stopped])))
+    seen = set()
+    for r in doc["runs"][:-1]:
+        assert r["error"] is None
+        for f in r["warnings"]:
+            _check_finding(f, {"warning", "failed"})
+            seen.add((f["stage"], f["code"]))
+        for f in r["notes"]:
+            _check_finding(f, {"note"})
+        for name, stage in r["stages"].items():
+            if name == "FREQ":              # TRANSITION: present/freq.py is converted by "freq"
+                continue
+            for key in ("warnings", "notes"):
+                for f in stage.get(key, ()):
+                    _check_finding(f, {"note", "warning", "failed"})
+                    assert f["stage"] == name
+    assert ("RUN1", "coarse-sampling") in seen                 # Models I–III at dt = 0.01 s
+    coarse = next(f for f in doc["runs"][2]["warnings"] if f["code"] == "coarse-sampling")
+    omega = max(abs(z.imag) for z in run(III)["EIGEN"].eigenvalues)
+    assert coarse["values"]["mode"][1] == pytest.approx(omega, rel=1e-12)
+    assert coarse["values"]["dt"] == 0.01 and coarse["values"]["aliased"] is False
+    error = doc["runs"][-1]["error"]
+    assert error == {"stage": "DEIG", "code": "pole-count",
+                     "message": "expected 4 poles (the controllable part: 4 of 4 states) or 4, "
+                                "got 3"}
+    assert not doc["runs"][-1]["ok"] and "DEIG" not in doc["runs"][-1]["stages"]

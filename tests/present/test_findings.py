@@ -1,0 +1,214 @@
+"""The words of the findings, asserted once per code (present/findings.py); every code the
+engine can emit has its words; a finding's JSON object; the transition shim for sentences."""
+
+from __future__ import annotations
+
+import ast
+import math
+from pathlib import Path
+
+import orjson
+import pytest
+
+from thesis1.findings import LEGACY, Finding, Severity, Stopped, as_finding, legacy
+from thesis1.present.findings import (finding_json, finding_line, finding_text,
+                                      registered_codes, stopped_json, stopped_text, words)
+
+PACKAGE = Path(__file__).resolve().parents[2] / "thesis1"
+
+
+def W(stage, code, **values):
+    return Finding(stage, code, Severity.WARNING, values)
+
+
+def N(stage, code, **values):
+    return Finding(stage, code, Severity.NOTE, values)
+
+
+#: (finding, its words) — one per code, figures chosen by hand.
+WORDS = [
+    (W("COM", "ill-conditioned-P", cond=3.2e9, digits=9, hint="blocks"),
+     "cond(P) = 3.2e+09: the selected controllability vectors are nearly dependent and the "
+     "companion form may lose up to 9 digits; try desired_form = \"blocks\", then method = "
+     "\"robust\""),
+    (W("TMAT", "ill-conditioned-T", cond=1.04e12, digits=12, hint="robust"),
+     "cond(T) = 1.0e+12: the companion form is ill-conditioned and may lose up to 12 digits; "
+     "try method = \"robust\""),
+    (W("DEIG", "unreachable-poles", poles=(-3 + 0j, -1 + 2j)),
+     "cannot be reached by any feedback (no uncontrollable eigenvalue is there): -3, -1+2j"),
+    (N("DEIG", "met-by-uncontrollable", poles=(-0.7 + 0j,)),
+     "met by the uncontrollable eigenvalues: -0.7"),
+    (Stopped("DEIG", "pole-count", {"n_bar": 2, "n": 3, "given": 5}),
+     "expected 2 poles (the controllable part: 2 of 3 states) or 3, got 5"),
+    (Stopped("DEIG", "pair-split", {"n_bar": 1, "n": 2, "given": 2, "pair": (-1 + 1j, -1 - 1j),
+                                    "uncontrollable": (-4 + 0j,)}),
+     "1 of the 2 poles go to the controllable part (1 of 2 states) and the rest cannot be "
+     "reached, but that splits the pair -1+1j, -1-1j; give the 1 poles of the controllable "
+     "part, or the uncontrollable eigenvalues -4 among the 2"),
+    (N("GAIN", "placement-method", method="robust", output=False),
+     "K by robust, not THESIS1's companion form"),
+    (N("GAIN", "placement-method", method="output", output=True),
+     "K by output, not THESIS1's companion form (K = K0 C)"),
+    (N("GAIN", "unused-inputs", inputs=(2, 3)),
+     "input(s) 2, 3 not selected by the crate search: zero gain"),
+    (Stopped("GAIN", "singular-B-m"), "B̂_m, the rows k_i of B̂, is singular: cannot solve eq. 2.74"),
+    (W("COE", "unmovable-unstable", kind="uncontrollable", eigenvalues=(0.5 + 0j,)),
+     "not stabilisable: the uncontrollable eigenvalue 0.5 (Re ≥ 0) cannot be moved by any "
+     "feedback"),
+    (W("OBS", "unmovable-unstable", kind="unobservable", eigenvalues=(0j, 1 + 0j)),
+     "not detectable: the unobservable eigenvalues 0, 1 (Re ≥ 0) cannot be moved by any L: the "
+     "estimation error does not decay"),
+    (W("RUN1", "overflow", at=53.25, unstable=(20 + 0j,)),
+     "the response overflows at t = 53.25 s and stops there; unstable poles: 20"),
+    (W("RUN2", "overflow", at=7.0, unstable=(1.885 + 3.945j,)),
+     "the response overflows at t = 7 s and stops there; unstable poles: 1.885±3.945j"),
+    (W("RUN2", "overflow", at=7.0, unstable=()),
+     "the response overflows at t = 7 s and stops there; no pole is unstable: the growth is "
+     "rounding error amplified by an ill-conditioned matrix (see κ(V) in `thesis1 compare`)"),
+    (W("RUN1", "coarse-sampling", dt=0.01, mode=-0.5 + 141.42j, turn=1.4142, nyquist=314.159,
+       samples=4.443, aliased=False, fine=0.002),
+     "dt = 0.01 s is too coarse for the mode -0.5±141.42j (dt·|Im λ| = 1.41 > π/4; 4.4 samples "
+     "per period, fewer than 8: the plot cannot show the oscillation); dt ≤ 0.002 s resolves it"),
+    (W("RUN2", "coarse-sampling", dt=0.1, mode=-1 + 150j, turn=15.0, nyquist=31.4159,
+       samples=0.419, aliased=True, fine=0.002),
+     "dt = 0.1 s is too coarse for the mode -1±150j (dt·|Im λ| = 15 > π/4; beyond the Nyquist "
+     "limit π/dt = 31.4 rad/s: the samples alias to a slower oscillation); dt ≤ 0.002 s "
+     "resolves it"),
+    (W("RUN2", "ill-conditioned-expm", condition=1.7e9, accuracy=6.2e-5),
+     "e^(A dt) is ill-conditioned (condition number 1.7e+09): the response is computed in the "
+     "Schur basis, accurate to about 7e-05 of its peak (twice its largest change under "
+     "rounding-level perturbations of A); a better-conditioned K helps (κ(V) in thesis1 "
+     "compare)"),
+    (W("RUN2", "ill-conditioned-expm", condition=2e8, accuracy=math.inf),
+     "e^(A dt) is ill-conditioned (condition number 2.0e+08): the response is computed in the "
+     "Schur basis, but its accuracy cannot be estimated (its perturbed propagations overflow); "
+     "a better-conditioned K helps (κ(V) in thesis1 compare)"),
+    (W("RUN1", "ill-conditioned-expm", condition=3e7, accuracy=None),
+     "e^(A dt) is ill-conditioned (condition number 3.0e+07): the response is approximate; a "
+     "better-conditioned K helps (κ(V) in thesis1 compare)"),
+    (W("RUN2", "spec-missed", quantity="overshoot", unit="", achieved=0.4321, signal="y1",
+       spec=0.1),
+     "overshoot 43.2 % (y1) misses the specified 10 %"),
+    (W("RUN2", "spec-missed", quantity="settling time", unit="s", achieved=None, signal="y1",
+       spec=4.0),
+     "settling time is not reached within the run misses the specified 4 s"),
+    (Stopped("RUN2", "no-reference-gain"),
+     "the reference gain k_r could not be computed ((A + B K) or C (A + B K)⁻¹ B is singular)"),
+    (N("RUN2", "no-steady-state"),
+     "the closed loop is not asymptotically stable: no steady state, so no overshoot, rise or "
+     "settling time"),
+    (N("RUN2", "rise-unresolved", signal="y1", rise_time=0.0042, dt=0.01),
+     "a rise within one sample interval (y1: 0.0042 s < dt = 0.01 s) is not resolved: lower "
+     "run2.dt"),
+    (N("RUN2", "not-settled", t_end=150.0),
+     "not settled within the run (t = 150 s): lengthen run2.steps or run2.dt"),
+    (N("RUN2", "specs-need-step"),
+     "the specs are figures of a step response: not measured without a reference step "
+     "(run2.reference, with C)"),
+    (N("OBS", "estimate-from-x0"),
+     "estimate settling from e(0) = RUN1's x0 (RUN2 starts at x = x̂ = 0, where the error stays "
+     "0)"),
+    (Stopped("ATRA", "linear-algebra", {"reason": "Singular matrix"}), "Singular matrix"),
+    (Finding("COE", "closed-loop-check", Severity.FAILED,
+             {"status": "failed", "max_pole_error": 0.56, "digits": 0}),
+     "closed-loop eigenvalues do NOT match the desired ones (largest relative error 5.6e-01)"),
+    (W("COE", "closed-loop-check", status="warning", max_pole_error=2.3e-7, digits=6),
+     "closed-loop eigenvalues match the desired ones to only 6 digits (largest relative error "
+     "2.3e-07 > 1e-09)"),
+    (legacy("COE", "COE: a sentence not yet converted"), "a sentence not yet converted"),
+]
+
+#: The codes whose words belong to other engineers' blocks (COE, OBS, FREQ, MARGINS): their
+#: tests assert them.
+OTHERS = frozenset()
+
+
+@pytest.mark.parametrize("finding, text", WORDS, ids=[f"{f.stage}-{f.code}" for f, _ in WORDS])
+def test_the_words_of_each_code(finding, text):
+    assert finding_text(finding) == text
+    assert finding_text(finding, with_stage=True) == f"{finding.stage}: {text}"
+
+
+def test_every_registered_code_of_these_blocks_is_worded_above():
+    assert registered_codes() - OTHERS == {f.code for f, _ in WORDS}
+
+
+def _emitted_codes() -> set[str]:
+    """Every code written as a literal where a Finding, a Stopped, a StageError or a
+    PoleSplitError is made anywhere in thesis1 (the words are the only other place)."""
+    makers = {"Finding": 1, "Stopped": 1, "StageError": 1, "PoleSplitError": 1}
+    constants = {"LEGACY": LEGACY}
+    out = set()
+    for f in PACKAGE.rglob("*.py"):
+        if f.parent.name == "present":
+            continue
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                    and node.func.id in makers):
+                continue
+            args = node.args
+            k = makers[node.func.id]
+            if len(args) > k:
+                a = args[k]
+                if isinstance(a, ast.Constant) and isinstance(a.value, str):
+                    out.add(a.value)
+                elif isinstance(a, ast.Name) and a.id in constants:
+                    out.add(constants[a.id])
+    return out
+
+
+def test_every_code_the_engine_can_emit_has_its_words():
+    emitted = _emitted_codes()
+    assert {"ill-conditioned-P", "overflow", "spec-missed", "pole-count", "linear-algebra",
+            "no-reference-gain", "unmovable-unstable", "closed-loop-check"} <= emitted
+    assert emitted - registered_codes() == set()
+
+
+def test_the_emitted_codes_of_a_run_are_worded():
+    """The bundled models run: each warning and note has its words, none is empty."""
+    from thesis1 import load_models, run
+    from thesis1.model import bundled_models_path
+
+    for model in load_models(bundled_models_path()):
+        r = run(model)
+        for f in r.warnings + r.notes:
+            assert finding_text(f).strip(), (model.name, f)
+
+
+def test_a_code_cannot_be_worded_twice_and_an_unworded_code_is_named():
+    with pytest.raises(ValueError, match="'overflow' already has its words"):
+        words("overflow")(lambda f: "")
+    with pytest.raises(KeyError, match="'no-such-code' \\(stage RUN1\\) has no words"):
+        finding_text(Finding("RUN1", "no-such-code"))
+
+
+def test_a_finding_as_json_keeps_its_figures_as_data():
+    f = W("RUN2", "coarse-sampling", dt=0.1, mode=-1 + 150j, turn=15.0, nyquist=31.4159,
+          samples=0.419, aliased=True, fine=0.002)
+    d = finding_json(f)
+    assert list(d) == ["stage", "code", "severity", "message", "values"]
+    assert (d["stage"], d["code"], d["severity"]) == ("RUN2", "coarse-sampling", "warning")
+    assert d["message"] == finding_text(f)
+    assert d["values"]["mode"] == [-1.0, 150.0]                # complex as [re, im]
+    assert d["values"]["aliased"] is True and d["values"]["dt"] == 0.1
+    poles = finding_json(W("DEIG", "unreachable-poles", poles=(-3 + 0j, -1 + 2j)))["values"]
+    assert poles == {"poles": [[-3.0, 0.0], [-1.0, 2.0]]}
+    assert orjson.loads(orjson.dumps(d)) == d                  # plain JSON through and through
+    s = Stopped("RUN2", "no-reference-gain")
+    assert stopped_json(s) == {"stage": "RUN2", "code": "no-reference-gain",
+                               "message": finding_text(s)}
+    assert stopped_json(None) is None
+    assert stopped_text(s) == f"RUN2: {finding_text(s)}"
+
+
+def test_the_transition_shim_makes_a_sentence_a_finding_once():
+    f = as_finding("OBS", "OBS: cond(T) = 3e+09 on (A', C')")
+    assert (f.stage, f.code, f["text"]) == ("OBS", LEGACY, "cond(T) = 3e+09 on (A', C')")
+    assert as_finding("OBS", f) is f
+    assert as_finding("OBS", "met by the unobservable eigenvalues: -3",
+                      Severity.NOTE).severity == Severity.NOTE
+    assert finding_line(f) == "OBS: cond(T) = 3e+09 on (A', C')"
+    assert finding_line(N("GAIN", "unused-inputs", inputs=(2,))) == \
+        "input(s) 2 not selected by the crate search: zero gain"
+    assert finding_line("model 'x': a model error's own message") == \
+        "model 'x': a model error's own message"
