@@ -347,24 +347,22 @@ class Stability:
     """How the eigenvalues of a matrix lie: ``"asymptotically stable"`` (all Re < −tol),
     ``"marginally stable"`` (some on the imaginary axis, each semisimple) or ``"unstable"``
     (Re > tol, or an eigenvalue on the axis that is repeated with fewer eigenvectors than its
-    multiplicity, e.g. the double zero of a rigid-body mode), with the tolerance used."""
+    multiplicity, e.g. the double zero of a rigid-body mode), with the tolerance used.
+
+    Why an unstable one is: ``right_half`` (the eigenvalues with Re > tol, +Im of each pair)
+    and ``defective`` (centre, multiplicity, eigenvectors) of each repeated axis eigenvalue
+    short of eigenvectors (+Im of each pair); the words are the presenters'."""
 
     verdict: str
     tolerance: float
     on_axis: tuple[complex, ...] = ()
     unstable: tuple[complex, ...] = ()
-    reasons: tuple[str, ...] = ()
+    right_half: tuple[complex, ...] = ()
+    defective: tuple[tuple[complex, int, int], ...] = ()
 
     @property
     def asymptotic(self) -> bool:
         return self.verdict == "asymptotically stable"
-
-    def text(self) -> str:
-        if self.asymptotic:
-            return self.verdict
-        if self.verdict == "marginally stable":
-            return f"marginally stable (on the imaginary axis: {pole_text(self.on_axis)})"
-        return "NOT stable: " + "; ".join(self.reasons)
 
 
 def stability(A: np.ndarray, eigenvalues: Sequence[complex] | None = None) -> Stability:
@@ -380,7 +378,8 @@ def stability(A: np.ndarray, eigenvalues: Sequence[complex] | None = None) -> St
     norm = float(np.linalg.norm(A)) if A.size else 0.0
     tol = math.sqrt(np.finfo(float).eps) * max(1.0, norm if math.isfinite(norm) else 1.0)
     unstable = [complex(z) for z in lam if z.real > tol]
-    reasons = [f"{complex_text(z, 4)} has Re > 0" for z in unstable if z.imag >= 0]
+    right_half = [z for z in unstable if z.imag >= 0]
+    defective: list[tuple[complex, int, int]] = []
     axis = [complex(z) for z in lam if abs(z.real) <= tol]
     clusters: list[list[complex]] = []
     for z in sorted(axis, key=lambda z: z.imag):
@@ -398,14 +397,10 @@ def stability(A: np.ndarray, eigenvalues: Sequence[complex] | None = None) -> St
                 centre = complex(0.0, 0.0 if abs(centre.imag) <= tol else centre.imag)
                 unstable += [centre] * len(c)
                 if centre.imag >= 0:
-                    times = {2: "double", 3: "triple"}.get(len(c), f"{len(c)}-fold")
-                    growth = len(c) - kernel
-                    reasons.append(f"{complex_text(centre, 4)} is a {times} eigenvalue on the "
-                                   f"imaginary axis with {kernel} eigenvector"
-                                   f"{'s' if kernel != 1 else ''} (it grows like "
-                                   f"t{'' if growth == 1 else '^' + str(growth)})")
+                    defective.append((centre, len(c), kernel))
     if unstable:
-        return Stability("unstable", tol, tuple(axis), tuple(unstable), tuple(reasons))
+        return Stability("unstable", tol, tuple(axis), tuple(unstable), tuple(right_half),
+                         tuple(defective))
     if axis:
         return Stability("marginally stable", tol, tuple(axis))
     return Stability("asymptotically stable", tol)

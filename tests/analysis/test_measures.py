@@ -88,7 +88,7 @@ def test_run2_measures_the_states_of_a_regulator(models):
     r = run(models["III"])
     resp = r["RUN2"]
     m = resp.measures
-    assert m.of == "states from x0"
+    assert m.from_x0
     assert [(s.label, s.unit) for s in m.signals] == [("x", "m"), ("x'", "m/s"), ("y", "m"),
                                                       ("y'", "m/s")]
     # peak |u| = max_k |K x_k|, x_k = e^{(A + B K) k dt} x0 stepped by scipy's expm

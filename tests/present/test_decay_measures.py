@@ -17,7 +17,7 @@ import scipy.optimize
 from thesis1.step_info import decay_measures
 from thesis1.model import parse_models
 from thesis1.present.results import sections, to_json
-from thesis1.present.stage_sections import measures_table
+from thesis1.present.stage_sections import measures_subject, measures_table
 from thesis1.present.text import run_text
 from thesis1.stages import run
 
@@ -53,7 +53,7 @@ def oscillator():
 def test_the_oscillator_decays_as_its_closed_form(oscillator):
     resp = oscillator["RUN2"]
     m = resp.measures
-    assert m.of == "states from x0" and m.from_x0
+    assert m.from_x0 and measures_subject(m) == "states from x0"
     x, v = m.signals
     # peak of |x| where ẋ = 0: tan ωt* = ω/σ, |x(t*)| = e^{−σt*}/√(σ² + ω²)  (by hand)
     t_star = math.atan(OMEGA / SIGMA) / OMEGA

@@ -5,6 +5,7 @@ without presenters fails loudly; results carry no presentation methods of their 
 from __future__ import annotations
 
 import dataclasses
+import types
 import typing
 
 import pytest
@@ -16,7 +17,8 @@ from thesis1.present.results import (NoPresenter, Section, sections, stage_summa
                                      to_json)
 from thesis1.stages import PIPELINE, STAGE_NAMES, run
 from thesis1.stages.eigen import Mode
-from thesis1.stages.run2 import Measures, SignalMeasures, SpecRow
+from thesis1.stages.run2 import Measures, SpecRow
+from thesis1.step_info import SignalMeasures
 
 
 def _returned_types(fn) -> list[type]:
@@ -52,13 +54,64 @@ def test_every_nested_and_analysis_result_has_its_json(result_type):
     assert to_json.dispatch(result_type) is not to_json.dispatch(object)
 
 
+#: The str a result may hold: names and labels — identifiers, units, a method's, a state's or a
+#: signal's name, a status or a stability verdict's name — never a sentence.
+NAME_FIELDS = {"name", "method", "convention", "form", "status", "stability", "label", "unit",
+               "quantity", "signal", "direction", "selection", "model", "param", "objective",
+               "grid"}
+#: TRANSITION (issue 24 §1.2): the str still made by results the other branches own — COE's
+#: and OBS's verdicts and titles, OBS's source ("accuracy"), FREQ's title ("freq"), and the
+#: remark canonical.desired_form makes (DEIG's ``note``); their words are to move to present/.
+NOT_YET = {("Coe", "verdict"), ("Coe", "title"), ("Obs", "verdict"), ("Obs", "title"),
+           ("Obs", "separation_verdict"), ("Obs", "source"), ("Freq", "title"),
+           ("Deig", "note")}            # canonical.desired_form's remark on merged blocks
+
+
+def _is_text(hint) -> bool:
+    """``str``, ``str | None`` or ``ClassVar[str]`` — a value that is one string (a tuple of
+    names such as ``state_labels: tuple[str, ...]`` is labels, not text)."""
+    if hint is str:
+        return True
+    origin = typing.get_origin(hint)
+    return origin in (typing.Union, typing.ClassVar, types.UnionType) and \
+        any(_is_text(a) for a in typing.get_args(hint))
+
+
+def _str_members(result_type) -> list[str]:
+    """The fields (ClassVars included) and properties of ``result_type`` and its bases that
+    are, or return, one str."""
+    out = [name for name, hint in typing.get_type_hints(result_type).items() if _is_text(hint)]
+    for cls in result_type.__mro__:
+        for name, member in vars(cls).items():
+            if isinstance(member, property) and \
+                    _is_text(typing.get_type_hints(member.fget).get("return")):
+                out.append(name)
+    return sorted(set(out))
+
+
 @pytest.mark.parametrize("result_type", PIPELINE_TYPES + NESTED_TYPES, ids=lambda t: t.__name__)
-def test_results_are_data_without_presentation_methods(result_type):
-    """Issue 16: a result formats nothing itself — no sections/summary/to_json/table method."""
+def test_results_are_data_their_only_words_are_names(result_type):
+    """Issue 24 §1.2: a result's str fields and properties are names and labels only (its
+    words — verdicts, headings, notes — are the presenters'); no presentation method."""
     assert dataclasses.is_dataclass(result_type)
-    for name in ("sections", "summary", "to_json", "table", "spec_table", "error_text",
-                 "form_text", "stability_text"):
+    text = [n for n in _str_members(result_type)
+            if n not in NAME_FIELDS and (result_type.__name__, n) not in NOT_YET]
+    assert text == []
+    for name in ("sections", "summary", "to_json", "text", "table", "verdict_text"):
         assert not hasattr(result_type, name), (result_type.__name__, name)
+
+
+def test_the_str_check_sees_a_sentence_field():
+    @dataclasses.dataclass(frozen=True)
+    class Told:
+        name: str
+        heading: str
+
+        @property
+        def verdict(self) -> str:
+            return "said"
+
+    assert _str_members(Told) == ["heading", "name", "verdict"]
 
 
 def test_a_type_without_presenters_fails_loudly():

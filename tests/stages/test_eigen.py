@@ -11,6 +11,7 @@ from thesis1.model import bundled_models_path, load_models, parse_models
 from thesis1.poles import stability
 from thesis1.stages import run
 from thesis1.present.results import sections, summary, to_json
+from thesis1.present.stage_sections import stability_text
 import math
 from thesis_data import TABLE_4_1_3
 
@@ -48,7 +49,8 @@ def test_simple_axis_eigenvalues_are_marginally_stable():
                          'poles = [-1, -2]\n')[0]
     e = run(model)["EIGEN"]
     assert e.stability == "marginally stable"
-    assert e.open_loop_stability.text() == "marginally stable (on the imaginary axis: 0+2j, 0-2j)"
+    assert stability_text(e.open_loop_stability) == \
+        "marginally stable (on the imaginary axis: 0+2j, 0-2j)"
 
 
 @pytest.mark.parametrize("A,verdict", [

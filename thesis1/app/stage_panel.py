@@ -10,6 +10,7 @@ from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.widgets import Static
 
+from ..present.stage_sections import stage_title
 from ..printable import printable
 from ..stages import Run
 from .banner import Banner, Problem
@@ -31,7 +32,7 @@ class StagePanel(Vertical):
         title = Text(no_wrap=True, overflow="ellipsis")
         title.append(f" {stage} ", style="bold reverse")
         if run is not None and stage in run:
-            title.append(f" {printable(run[stage].title)}")
+            title.append(f" {printable(stage_title(run[stage]))}")
         if run is not None and sets > 1:
             title.append(f"  · {printable(run.label)}", style="dim")
         self.query_one("#stage-title", Static).update(title)

@@ -25,6 +25,7 @@ from ..present.format import printable
 from ..present.plots import panels
 from ..present.tables import section_lines, screen
 from ..present.results import Kind, Role, Section, sections, stage_summary
+from ..present.stage_sections import stage_title
 from ..stages import Run
 from .matrix_view import MatrixView
 from .splane_plot import SPlanePlot
@@ -85,8 +86,9 @@ class StageView(VerticalScroll):
 
     def _plots(self, response, stage: str) -> list[Widget]:
         names = panels(response)
-        return [TracePlot(response, name, f"{stage} {response.title}" if i == 0 else None,
-                          share=len(names), classes="plot")
+        title = f"{stage} {stage_title(response)}"
+        return [TracePlot(response, name, title if i == 0 else None, share=len(names),
+                          classes="plot")
                 for i, name in enumerate(names)]
 
     def widgets_for(self, run: Run, stage: str) -> list[Widget]:

@@ -32,7 +32,7 @@ from ..stages.seig import Seig
 from ..stages.tmat import Tmat
 from .findings import Severity, finding_or_text_json, findings_json
 from .results import to_json
-from .stage_sections import deig_specs_text
+from .stage_sections import deig_specs_text, measures_subject
 
 __all__: list[str] = []
 
@@ -249,7 +249,7 @@ def _(r: SpecRow) -> dict[str, Any]:
 
 @to_json.register
 def _(m: Measures) -> dict[str, Any]:
-    d: dict[str, Any] = {"of": m.of, "signals": [to_json(s) for s in m.signals],
+    d: dict[str, Any] = {"of": measures_subject(m), "signals": [to_json(s) for s in m.signals],
                          "u_peak": list(m.u_peak), "input_units": list(m.input_units),
                          "t_end": m.t_end}
     if m.estimate_settling is not None:

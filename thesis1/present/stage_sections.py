@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from ..numbers import measure_text
-from ..poles import SPlane, pole_text
+from ..numbers import complex_text, measure_text
+from ..poles import SPlane, Stability, pole_text
 from ..specs import rise_time_factor
 from ..stages.abmat import Abmat
 from ..stages.atra import Atra
@@ -38,7 +38,33 @@ from .results import Kind, Role, Section, sections, summary
 
 __all__ = ["measures_table", "spec_table", "specs_formulas", "form_text", "error_text",
            "measure_text", "MEASURES_WIDTH", "abmat_condition_notes", "warning_sections",
-           "note_sections"]
+           "note_sections", "stability_text", "measures_subject", "RESPONSE_HEADINGS",
+           "STAGE_TITLES", "stage_title"]
+
+
+# -- the stages' titles (the app's stage panel) ---------------------------------------------
+
+#: What each stage computes, in a few words (the app's title line over a stage).
+STAGE_TITLES = {
+    "ABMAT": "state-space matrices A, B from the oil-film coefficients",
+    "EIGEN": "open-loop eigenvalues and modes",
+    "RUN1": "open-loop response",
+    "COM": "controllability matrix and the selected vectors P",
+    "TMAT": "P⁻¹, the rows e_i and the transformation T",
+    "ATRA": "the companion form Â = T A T⁻¹, B̂ = T B",
+    "SEIG": "the rows k_i of Â and B̂",
+    "DEIG": "the desired companion matrix",
+    "GAIN": "the feedback gain K = K̂ T",
+    "OBS": "the estimator x̂' = A x̂ + B u + L (y − C x̂), checked",
+    "COE": "the closed loop A + B K, checked",
+    "RUN2": "closed-loop response",
+    "FREQ": "frequency response and unbalance, open and closed loop (§3.2.4)",
+}
+
+
+def stage_title(result: Any) -> str:
+    """The title of a stage's result (by its stage name, :data:`STAGE_TITLES`)."""
+    return STAGE_TITLES[result.name]
 
 
 # -- findings as sections ------------------------------------------------------------------
@@ -52,6 +78,25 @@ def note_sections(stage: str, items: Iterable[Finding | str]) -> list[Section]:
     """One NOTE section per finding, its words alone."""
     return [Section.note(finding_text(as_finding(stage, f, Severity.NOTE))) for f in items]
 
+
+
+def stability_text(s: Stability) -> str:
+    """How the eigenvalues lie (:func:`thesis1.poles.stability`): "asymptotically stable",
+    "marginally stable (on the imaginary axis: …)", or "NOT stable: " and why — each
+    eigenvalue with Re > 0, each repeated axis eigenvalue short of eigenvectors and how it
+    grows."""
+    if s.asymptotic:
+        return s.verdict
+    if s.verdict == "marginally stable":
+        return f"marginally stable (on the imaginary axis: {pole_text(s.on_axis)})"
+    reasons = [f"{complex_text(z, 4)} has Re > 0" for z in s.right_half]
+    for centre, size, kernel in s.defective:
+        times = {2: "double", 3: "triple"}.get(size, f"{size}-fold")
+        growth = size - kernel
+        reasons.append(f"{complex_text(centre, 4)} is a {times} eigenvalue on the imaginary "
+                       f"axis with {kernel} eigenvector{'s' if kernel != 1 else ''} (it grows "
+                       f"like t{'' if growth == 1 else '^' + str(growth)})")
+    return "NOT stable: " + "; ".join(reasons)
 
 
 # -- ABMAT … SEIG --------------------------------------------------------------------------
@@ -95,13 +140,14 @@ def _(r: Eigen) -> str:
     st = ", ".join(f"{k}: {'inf' if math.isinf(v) else format(v, '.4g')} s"
                    for k, v in r.settling_times.items())
     tail = f"; 2 % settling {st}" if r.stable else ""
-    return f"EIGEN: {pole_text(r.eigenvalues)} — {r.open_loop_stability.text()}{tail}"
+    return f"EIGEN: {pole_text(r.eigenvalues)} — {stability_text(r.open_loop_stability)}{tail}"
 
 
 @sections.register
 def _(r: Eigen) -> list[Section]:
     return [Section("EIGEN SOLUTION", r.eigenvalues, Kind.EIGENVALUES),
-            Section("STABILITY", "open loop: " + r.open_loop_stability.text(), Kind.TEXT),
+            Section("STABILITY", "open loop: " + stability_text(r.open_loop_stability),
+                    Kind.TEXT),
             Section("MODES", list(r.modes), Kind.MODES),
             Section("S-PLANE", SPlane.of(open_loop=r.eigenvalues), Kind.SPLANE)]
 
@@ -271,8 +317,8 @@ def _(r: Coe) -> list[Section]:
            Section("WHICH ARE SAME AS DESIRED ONES ?", r.verdict, Kind.TEXT,
                    Role.VERDICT, ok=r.status == "ok")]
     if r.closed_loop_stability is not None:
-        out.append(Section("STABILITY", "closed loop: " + r.closed_loop_stability.text(),
-                           Kind.TEXT))
+        out.append(Section("STABILITY",
+                           "closed loop: " + stability_text(r.closed_loop_stability), Kind.TEXT))
     if len(r.uncontrollable):
         out.append(Section("UNCONTROLLABLE EIGENVALUES (UNMOVED)", r.uncontrollable,
                            Kind.EIGENVALUES))
@@ -346,9 +392,15 @@ def _(r: Response) -> str:
             f"({', '.join(f'{v:.4g}' for v in r.x0)}){tail}{over}")
 
 
+#: THESIS1's headings of the responses (RUN1's free response, RUN2's closed loop).
+RESPONSE_HEADINGS = {"RUN1": "OPEN LOOP STATES OF SYSTEM",
+                     "RUN2": "CLOSED LOOP STATES AFTER STATE FEEDBACK"}
+
+
 @sections.register
 def _(r: Response) -> list[Section]:
-    return [Section(r.heading, r, Kind.TRACE)] + warning_sections(r.name, r.warnings)
+    return [Section(RESPONSE_HEADINGS[r.name], r, Kind.TRACE)] + \
+        warning_sections(r.name, r.warnings)
 
 
 def error_text(r: ClosedLoopResponse) -> str:
@@ -376,7 +428,7 @@ def _(r: ClosedLoopResponse) -> str:
 
 @sections.register
 def _(r: ClosedLoopResponse) -> list[Section]:
-    out = [Section(r.heading, r, Kind.TRACE)]
+    out = [Section(RESPONSE_HEADINGS[r.name], r, Kind.TRACE)]
     er = r.error_response()
     if er is not None:
         out.append(Section("ESTIMATION ERROR X-XHAT (XHAT(0) = 0)", er, Kind.TRACE))
@@ -434,13 +486,18 @@ def _decay_rows(m: Measures) -> list[str]:
     return lines
 
 
+def measures_subject(m: Measures) -> str:
+    """What RUN2 measured: the outputs of a reference step, or the states from x0."""
+    return "states from x0" if m.from_x0 else "outputs y = C x (reference step)"
+
+
 def measures_table(m: Measures) -> str:
     """RUN2's measures as lines of text, at most :data:`MEASURES_WIDTH` characters each.
 
     With a reference step: overshoot, rise and settling time of each output; from x0 (an
     initial-condition response, nothing to overshoot): the decay of each state — its peak |x|
     and when, and when the envelope of |x| falls for good within 2 % of that peak."""
-    lines = [f" of the {m.of}:"]
+    lines = [f" of the {measures_subject(m)}:"]
     if m.from_x0:
         lines += _decay_rows(m)
         lines.append(" peak |x|: largest |x − x∞|; settled 2%: its envelope within 2 % of it")

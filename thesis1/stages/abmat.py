@@ -21,7 +21,6 @@ class Abmat:
     """ABMAT: the damping coefficients (rotors) and the state-space matrices."""
 
     name: ClassVar[str] = "ABMAT"
-    title: ClassVar[str] = "state-space matrices A, B from the oil-film coefficients"
     system: System
     #: cond(A) (2-norm) of the A the stages use.
     condition_A: float = math.nan

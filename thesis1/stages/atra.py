@@ -19,7 +19,6 @@ class Atra:
     """ATRA: Â and B̂."""
 
     name: ClassVar[str] = "ATRA"
-    title: ClassVar[str] = "the companion form Â = T A T⁻¹, B̂ = T B"
     A_hat: np.ndarray
     B_hat: np.ndarray
 

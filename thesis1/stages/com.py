@@ -27,7 +27,6 @@ class Com:
     """COM: the controllability matrix, the crate search and P."""
 
     name: ClassVar[str] = "COM"
-    title: ClassVar[str] = "controllability matrix and the selected vectors P"
     Q: np.ndarray
     crate: canonical.Crate
     P: np.ndarray

@@ -23,7 +23,6 @@ class Deig:
     """DEIG: the poles to place, A* and its rows k_i, the form and the partition."""
 
     name: ClassVar[str] = "DEIG"
-    title: ClassVar[str] = "the desired companion matrix"
     poles: tuple[complex, ...]
     coefficients: np.ndarray
     desired: np.ndarray
@@ -32,6 +31,7 @@ class Deig:
     sizes: tuple[int, ...] = ()
     partition: tuple[tuple[complex, ...], ...] = ()
     requested: Requested | None = None
+    #: canonical.desired_form's remark on the blocks (e.g. merged), "" when none
     note: str = ""
     #: the model's specifications (a :class:`thesis1.model.schema.Specs`) when the poles came
     #: from them, else None; ``asked`` the poles of the run (all of them, placed or not)
@@ -74,9 +74,7 @@ def deig(ctx: Context) -> Deig:
         AD = canonical.companion_matrix(poles)
         return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
                     desired=AD, desired_rows=np.zeros((0, len(poles))), form="companion",
-                    sizes=(len(poles),), partition=(poles,), requested=None,
-                    note="output feedback (§2.2, eq. 2.7): these p = rank C poles are placed "
-                         "by K₀ of u = K₀ y; the companion form's A* is not used")
+                    sizes=(len(poles),), partition=(poles,), requested=None)
     try:
         requested = split_requested(ctx.poles, c.rank, c.uncontrollable_eigenvalues)
     except PoleSplitError as e:

@@ -57,7 +57,6 @@ class Eigen:
     """EIGEN: the eigenvalues of A and their modes."""
 
     name: ClassVar[str] = "EIGEN"
-    title: ClassVar[str] = "open-loop eigenvalues and modes"
     eigenvalues: np.ndarray
     modes: tuple[Mode, ...]
     open_loop_stability: Stability

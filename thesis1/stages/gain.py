@@ -25,7 +25,6 @@ class Gain:
     """GAIN: the difference, K̂ and K of u = K x + v (eq. 2.69)."""
 
     name: ClassVar[str] = "GAIN"
-    title: ClassVar[str] = "the feedback gain K = K̂ T"
     difference: np.ndarray
     K_hat: np.ndarray
     K: np.ndarray

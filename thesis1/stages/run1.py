@@ -23,7 +23,6 @@ class Response:
     """RUN1 / RUN2: the sampled states (and, closed loop, the control effort)."""
 
     name: str
-    heading: str
     trajectory: Trajectory
     x0: np.ndarray
     dt: float
@@ -38,10 +37,6 @@ class Response:
     #: 2 % settling time of the propagated system's slowest pole (:func:`slowest_settling`):
     #: the plots' default window is a few of these.  None when not known.
     settling_time: float | None = None
-
-    @property
-    def title(self) -> str:
-        return "open-loop response" if self.name == "RUN1" else "closed-loop response"
 
     @property
     def t(self) -> np.ndarray:
@@ -160,7 +155,7 @@ def run1(ctx: Context) -> Response:
     system = ctx.system
     plan = run_plan(ctx, closed=False)
     traj = propagate(system.A, plan.x0, plan.dt, plan.steps)
-    return Response(name="RUN1", heading="OPEN LOOP STATES OF SYSTEM", trajectory=traj,
+    return Response(name="RUN1", trajectory=traj,
                     x0=plan.x0, dt=plan.dt, steps=plan.steps,
                     state_labels=system.state_labels, state_units=system.state_units,
                     warnings=overflow_warning("RUN1", traj, ctx["EIGEN"].eigenvalues)

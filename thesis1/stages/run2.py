@@ -110,7 +110,6 @@ class Measures:
     (from x0, with its :class:`~thesis1.step_info.Decay`), the peak |u| per input, the estimate's settling (with an
     observer), and the specs against what was achieved.  ``notes`` say why a figure is missing."""
 
-    of: str
     signals: tuple[SignalMeasures, ...]
     u_peak: tuple[float, ...]
     input_units: tuple[str, ...]
@@ -141,7 +140,7 @@ class ClosedLoopResponse(Response):
         e = self.estimation_error
         if e is None:
             return None
-        return Response(name="RUN2", heading="ESTIMATION ERROR X-XHAT",
+        return Response(name="RUN2",
                         trajectory=Trajectory(t=self.t, x=e), x0=e[0] if len(e) else self.x0,
                         dt=self.dt, steps=self.steps,
                         state_labels=tuple(f"e({lab})" for lab in self.state_labels),
@@ -158,14 +157,14 @@ def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
         notes.append(Finding("RUN2", "no-steady-state", Severity.NOTE))
     signals = []
     if ref is not None and y is not None:
-        of, from_x0 = "outputs y = C x (reference step)", False
+        from_x0 = False
         y_final = system.C @ final_state if final_state is not None else \
             np.full(system.outputs, math.nan)
         for i in range(y.shape[1]):
             signals.append(signal_measures(t, y[:, i], float(y_final[i]), float(ref[i]),
                                            f"y{i + 1}"))
     else:                       # an initial-condition response: how each state dies out
-        of, from_x0 = "states from x0", True
+        from_x0 = True
         x_final = final_state if final_state is not None else np.full(system.n, math.nan)
         for i in range(x.shape[1]):
             m = signal_measures(t, x[:, i], float(x_final[i]), 0.0, system.state_labels[i],
@@ -187,7 +186,7 @@ def _measures(ctx: Context, t: np.ndarray, x: np.ndarray, y: np.ndarray | None,
     rows = spec_rows(specs, signals) if specs is not None and stable else ()
     if rows and from_x0:
         notes.append(Finding("RUN2", "specs-need-step", Severity.NOTE))
-    return Measures(of=of, signals=tuple(signals), u_peak=u_peak,
+    return Measures(signals=tuple(signals), u_peak=u_peak,
                     input_units=system.input_units, t_end=float(t[-1]) if len(t) else 0.0,
                     estimate_settling=est, specs=rows, notes=tuple(notes),
                     from_x0=from_x0)
@@ -240,7 +239,7 @@ def run2(ctx: Context) -> ClosedLoopResponse:
         final_state = z_final[:n]
     measures = _measures(ctx, traj.t, x, y, u, final_state, error, stable)
     return ClosedLoopResponse(
-        name="RUN2", heading="CLOSED LOOP STATES AFTER STATE FEEDBACK",
+        name="RUN2",
         trajectory=Trajectory(t=traj.t, x=x, overflow_at=traj.overflow_at), x0=plan.x0,
         dt=plan.dt, steps=plan.steps, state_labels=system.state_labels,
         state_units=system.state_units, u=u,

@@ -20,7 +20,6 @@ class Seig:
     """SEIG: Âₘ and B̂ₘ, the rows k_i = p_1 + … + p_i of Â and B̂."""
 
     name: ClassVar[str] = "SEIG"
-    title: ClassVar[str] = "the rows k_i of Â and B̂"
     rows: tuple[int, ...]
     A_rows: np.ndarray
     B_rows: np.ndarray

@@ -21,7 +21,6 @@ class Tmat:
     """INV, TTRA and TMAT: P⁻¹, the rows e_i and T."""
 
     name: ClassVar[str] = "TMAT"
-    title: ClassVar[str] = "P⁻¹, the rows e_i and the transformation T"
     P_inverse: np.ndarray
     e: np.ndarray
     T: np.ndarray
