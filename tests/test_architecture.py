@@ -5,6 +5,7 @@ results → presenters.  (An ast reading of the sources, like ../shared/tools/im
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -337,3 +338,19 @@ def test_the_finding_check_sees_what_it_looks_for():
                 'ok = "x" in str(r.warnings[0])'):
         assert _parses_a_finding(ast.parse(src)), src
     assert _parses_a_finding(ast.parse('f.code == "overflow" and f.stage == "RUN1"')) == []
+
+
+def test_the_analysis_layer_speaks_no_command_line_flags():
+    """A flag name ("--steps") is the CLI's word: analysis/ and the engine raise typed errors
+    with the field (analysis.sweep.SweepRangeError) and cli/ words them (review 3, §1.1)."""
+    trees = _sources()
+    flags = []
+    for m, tree in trees.items():
+        if not m.startswith(("thesis1.analysis", "thesis1.stages", "thesis1.step_info",
+                             "thesis1.findings", "thesis1.poles")):
+            continue
+        docs = {id(n.value) for n in ast.walk(tree) if isinstance(n, ast.Expr)}
+        flags += [f"{m}:{node.lineno} {node.value!r}" for node in ast.walk(tree)
+                  if isinstance(node, ast.Constant) and isinstance(node.value, str)
+                  and id(node) not in docs and re.search(r"(^|\s)--[a-z]", node.value)]
+    assert flags == []

@@ -194,16 +194,15 @@ def observer_speeds_all(models, speeds: Sequence[float], pole_set: int = 1,
     """:func:`observer_speeds` for each model with an output matrix C — ``thesis1 compare FILE
     --observer-speeds 2,5,10``.  Models without C are left out, unless they were named
     (``named``): then, as when no model has C, a :class:`~thesis1.model.ModelError` naming
-    the file, the model and --observer-speeds (exit 2)."""
+    the file and the model (the caller names its option as the field; exit 2)."""
     from ..model import ModelError
 
     if named:
         missing = next((m for m in models if m.C is None), None)
         if missing is not None:
             raise ModelError("no output matrix C: no observer to compare", path=path,
-                             model=missing.name, field="--observer-speeds")
+                             model=missing.name)
     chosen = [m for m in models if m.C is not None]
     if not chosen:
-        raise ModelError("no model has an output matrix C: no observer to compare", path=path,
-                         field="--observer-speeds")
+        raise ModelError("no model has an output matrix C: no observer to compare", path=path)
     return [observer_speeds(m, speeds, pole_set) for m in chosen]

@@ -58,8 +58,12 @@ def handle(args) -> int:
         from ..analysis.measures import observer_speeds_all
         from ..present.compare import speeds_document, speeds_text
 
-        speeds = observer_speeds_all(models, args.observer_speeds, pole_set, args.file,
-                                     named=bool(args.model))
+        try:
+            speeds = observer_speeds_all(models, args.observer_speeds, pole_set, args.file,
+                                         named=bool(args.model))
+        except ModelError as e:                      # no C: the option is what is at fault
+            raise ModelError(e.message, path=e.path, model=e.model,
+                             field="--observer-speeds") from None
         emit(dumps(speeds_document(speeds, args.file)) if args.format == "json"
              else "\n".join(speeds_text(c) for c in speeds))
         return EXIT_OK
