@@ -19,7 +19,6 @@ from ..placement.result import Placement
 from ..poles import complex_pair
 from ..stages.abmat import Abmat
 from ..stages.atra import Atra
-from ..stages.base import as_lists
 from ..stages.coe import Coe
 from ..stages.com import Com
 from ..stages.deig import Deig
@@ -27,10 +26,12 @@ from ..stages.eigen import Eigen, Mode
 from ..stages.gain import Gain
 from ..stages.obs import Obs
 from ..stages.run1 import Response
-from ..stages.run2 import ClosedLoopResponse, Measures, SignalMeasures, SpecRow
+from ..stages.run2 import ClosedLoopResponse, Measures, SpecRow
 from ..stages.seig import Seig
 from ..stages.tmat import Tmat
+from ..step_info import SignalMeasures
 from .findings import Severity, finding_or_text_json, findings_json
+from .json import as_lists
 from .results import to_json
 from .stage_sections import deig_specs_text, measures_subject
 

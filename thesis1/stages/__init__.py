@@ -36,6 +36,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from ..findings import Finding, Severity, Stopped, as_findings
+from ..step_info import SignalMeasures
 from ..system import System
 from .abmat import Abmat, abmat
 from .atra import Atra, atra
@@ -48,7 +49,7 @@ from .freq import Freq, freq
 from .gain import Gain, gain
 from .obs import Obs, obs, observer_requested
 from .run1 import Response, run1
-from .run2 import ClosedLoopResponse, Measures, SignalMeasures, SpecRow, run2
+from .run2 import ClosedLoopResponse, Measures, SpecRow, run2
 from .seig import Seig, seig
 from .tmat import Tmat, tmat
 
@@ -56,7 +57,8 @@ __all__ = ["Context", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
            "run", "run_all", "abmat", "eigen", "run1", "com", "tmat", "atra", "seig", "deig",
            "gain", "coe", "run2", "modes", "Abmat", "Eigen", "Mode", "Response", "Com", "Tmat",
            "Atra", "Seig", "Deig", "Gain", "Coe", "obs", "Obs", "stage_names", "APPLIES",
-           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "freq", "Freq"]
+           "ClosedLoopResponse", "Measures", "SignalMeasures", "SpecRow", "freq", "Freq",
+           "pole_check_finding"]
 
 StageFunction = Callable[[Context], Any]
 

@@ -1,5 +1,6 @@
-"""What every stage shares: the :class:`Context` it reads, :class:`StageError`, and
-:class:`PoleCheck` (the status of a stage that checks placed poles).  What the presenters make
+"""What every stage shares: the :class:`Context` it reads, :class:`StageError`,
+:class:`PoleCheck` (the status of a stage that checks placed poles) and the one
+``unmovable-unstable`` finding of COE and OBS.  What the presenters make
 of a result (its sections, summary, JSON) is :mod:`thesis1.present.results`'s business."""
 
 from __future__ import annotations
@@ -8,13 +9,11 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Mapping, TypeVar
 
-import numpy as np
-
 from ..findings import LEGACY, Finding, Severity, Stopped
 from ..poles import correct_digits
 from ..system import System
 
-__all__ = ["Context", "StageError", "as_lists", "PoleCheck", "unmovable_unstable"]
+__all__ = ["Context", "StageError", "PoleCheck", "unmovable_unstable"]
 
 
 class StageError(RuntimeError):
@@ -67,11 +66,6 @@ class Context:
     def with_result(self, result: Any) -> "Context":
         return Context(self.model, self.system, self.poles, self.pole_set,
                        MappingProxyType({**self.results, result.name: result}))
-
-
-def as_lists(a: np.ndarray | None) -> list | None:
-    """A matrix as JSON's lists of rows (None stays None)."""
-    return None if a is None else np.asarray(a, dtype=float).tolist()
 
 
 class PoleCheck:
