@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 
 from thesis1 import load_models, run
 from thesis1.present import json as pjson
+from thesis1.present.findings import finding_text
 from thesis1.present.json import dumps, dumps_bytes, iter_json, json_document, write_json
 from thesis_data import MODELS_TOML
 
@@ -165,7 +166,8 @@ def test_the_runs_warnings_notes_and_error_are_finding_objects():
     assert coarse["values"]["mode"][1] == pytest.approx(omega, rel=1e-12)
     assert coarse["values"]["dt"] == 0.01 and coarse["values"]["aliased"] is False
     error = doc["runs"][-1]["error"]
-    assert error == {"stage": "DEIG", "code": "pole-count",
-                     "message": "expected 4 poles (the controllable part: 4 of 4 states) or 4, "
-                                "got 3"}
+    assert list(error) == ["stage", "code", "message"]
+    assert (error["stage"], error["code"]) == ("DEIG", "pole-count")
+    assert error["message"] == finding_text(stopped.error)      # the words: test_findings.py
+    assert stopped.error.values == {"n_bar": 4, "n": 4, "given": 3}
     assert not doc["runs"][-1]["ok"] and "DEIG" not in doc["runs"][-1]["stages"]
