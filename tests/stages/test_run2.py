@@ -212,3 +212,22 @@ def test_an_ill_conditioned_stable_loop_is_propagated_to_its_stated_accuracy(pol
     assert stated["accuracy"] == traj.accuracy and error <= stated["accuracy"]
     # the thesis's own gain: no such warning
     assert not any(w.code == "ill-conditioned-expm" for w in run(III, 2)["RUN2"].warnings)
+
+
+def test_the_estimation_error_norm_is_the_error_recomputed_from_its_own_decay():
+    """With an observer (x̂(0) = 0, so e(0) = x0), e(t) = e^{(A − L C) t} x0: its norm at each
+    sample, computed here by scipy's expm, is RUN2's estimation_error_norm (and the JSON's)."""
+    from scipy.linalg import expm
+
+    m = parse_models('[[model]]\nname = "o"\nA = [[0, 1], [-2, -3]]\nB = [[0], [1]]\n'
+                     'C = [[1, 0]]\npoles = [-2, -3]\nobserver_poles = [-6, -7]\n'
+                     'run1 = { x0 = [1, 0] }\nrun2 = { dt = 0.05, steps = 60, x0 = [1, 0.5] }\n'
+                     )[0]
+    r = run(m)
+    resp, obs = r["RUN2"], r["OBS"]
+    x0 = np.array([1.0, 0.5])
+    want = [np.linalg.norm(expm(obs.A_observer * t) @ x0) for t in resp.t]
+    np.testing.assert_allclose(resp.estimation_error_norm, want, rtol=1e-10, atol=1e-14)
+    np.testing.assert_array_equal(to_json(resp)["estimation_error_norm"],
+                                  resp.estimation_error_norm)
+    assert run(model("{ zeta = 0.5, wn = 2.0 }"))["RUN2"].estimation_error_norm is None

@@ -223,7 +223,7 @@ def _(r: ClosedLoopResponse) -> dict[str, Any]:
     if r.estimation_error is not None:
         d["x_hat"] = r.x_hat
         d["estimation_error"] = r.estimation_error
-        d["estimation_error_norm"] = np.linalg.norm(r.estimation_error, axis=1)
+        d["estimation_error_norm"] = r.estimation_error_norm
     if r.measures is not None:
         d["measures"] = to_json(r.measures)
     return d

@@ -405,9 +405,8 @@ def _(r: Response) -> list[Section]:
 
 def error_text(r: ClosedLoopResponse) -> str:
     """The estimation error ‖x − x̂‖ at the start, at its peak and at the end."""
-    e = r.estimation_error
-    norms = np.linalg.norm(e, axis=1) if e is not None and len(e) else np.zeros(0)
-    if not len(norms):
+    norms = r.estimation_error_norm
+    if norms is None or not len(norms):
         return "no samples"
     if float(norms.max()) == 0.0:
         return "‖x − x̂‖ = 0 throughout: x(0) = x̂(0) and the estimate never departs"

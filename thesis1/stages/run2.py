@@ -131,6 +131,15 @@ class ClosedLoopResponse(Response):
     measures: Measures | None = None
 
     @property
+    def estimation_error_norm(self) -> np.ndarray | None:
+        """‖x − x̂‖ at each sample (over all states, each in its unit; None without an
+        observer)."""
+        e = self.estimation_error
+        if e is None:
+            return None
+        return np.linalg.norm(e, axis=1) if len(e) else np.zeros(0)
+
+    @property
     def x_hat(self) -> np.ndarray | None:
         """The estimate x̂ = x − e at each sample (None without an observer)."""
         return None if self.estimation_error is None else self.x - self.estimation_error
