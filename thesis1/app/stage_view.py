@@ -20,10 +20,12 @@ from textual.containers import VerticalScroll
 from textual.widget import Widget
 from textual.widgets import Static
 
+from ..present.findings import stopped_text
 from ..present.format import printable
 from ..present.plots import panels
 from ..present.tables import section_lines, screen
 from ..present.results import Kind, Role, Section, sections, stage_summary
+from ..present.stage_sections import stage_title
 from ..stages import Run
 from .matrix_view import MatrixView
 from .splane_plot import SPlanePlot
@@ -84,14 +86,16 @@ class StageView(VerticalScroll):
 
     def _plots(self, response, stage: str) -> list[Widget]:
         names = panels(response)
-        return [TracePlot(response, name, f"{stage} {response.title}" if i == 0 else None,
-                          share=len(names), classes="plot")
+        title = f"{stage} {stage_title(response)}"
+        return [TracePlot(response, name, title if i == 0 else None, share=len(names),
+                          classes="plot")
                 for i, name in enumerate(names)]
 
     def widgets_for(self, run: Run, stage: str) -> list[Widget]:
         """The widgets showing ``stage`` of ``run``."""
         if stage not in run:
-            reason = run.error or "the run stopped before this stage"
+            reason = stopped_text(run.error) if run.error is not None else \
+                "the run stopped before this stage"
             return [Static(f"{stage} was not reached.\n{printable(reason)}", classes="error",
                            markup=False)]
         result = run[stage]
@@ -121,8 +125,8 @@ class StageView(VerticalScroll):
             if not self.numerical and section.role == Role.CONTENT:
                 continue
             out += self._section_widgets(section, matrices)
-        if run.error and run.error.startswith(f"{stage}:"):
-            out.append(Static(printable(run.error), classes="error", markup=False))
+        if run.error is not None and run.error.stage == stage:
+            out.append(Static(printable(stopped_text(run.error)), classes="error", markup=False))
         return out
 
     def show(self, run: Run | None, stage: str, numerical: bool = True,

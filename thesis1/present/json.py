@@ -25,9 +25,10 @@ import orjson
 
 from ..poles import complex_pair
 from ..stages import STAGE_NAMES, Run
+from .findings import finding_json, stopped_json
 from .results import to_json
 
-__all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
+__all__ = ["as_lists", "OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
            "iter_json", "write_json", "JsonStream"]
 
 #: orjson's options for every document thesis1 writes.
@@ -36,6 +37,11 @@ OPTIONS = orjson.OPT_SERIALIZE_NUMPY
 #: (a block is ~20 bytes a number of JSON while it is written: 1 << 17 made the writer's
 #: transient buffers 4× the traces of a 10⁵-step run; this keeps them near 1 MB).
 CHUNK = 1 << 14
+
+
+def as_lists(a: np.ndarray | None) -> list | None:
+    """A matrix as JSON's lists of rows (None stays None)."""
+    return None if a is None else np.asarray(a, dtype=float).tolist()
 
 
 def _default(o: Any) -> Any:
@@ -53,7 +59,8 @@ def _default(o: Any) -> Any:
 
 
 def run_to_json(run: Run, stem: str | None = None) -> dict[str, Any]:
-    """One run: the model, the pole set, ok, error, warnings and every stage's JSON;
+    """One run: the model, the pole set, ok, error (``{stage, code, message}`` or null), its
+    warnings and notes (each ``{stage, code, severity, message, values}``) and every stage's JSON;
     with ``stem`` (a set written to a folder), the file stem of its traces and plots after
     the pole set."""
     head: dict[str, Any] = {"model": run.model.name, "pole_set": run.pole_set}
@@ -63,8 +70,9 @@ def run_to_json(run: Run, stem: str | None = None) -> dict[str, Any]:
         **head,
         "poles": [complex_pair(p) for p in run.poles],
         "ok": run.ok,
-        "error": run.error,
-        "warnings": run.warnings,
+        "error": stopped_json(run.error),
+        "warnings": [finding_json(f) for f in run.warnings],
+        "notes": [finding_json(f) for f in run.notes],
         "stages": {name: to_json(run[name]) for name in STAGE_NAMES if name in run},
     }
 

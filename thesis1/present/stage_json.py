@@ -19,7 +19,6 @@ from ..placement.result import Placement
 from ..poles import complex_pair
 from ..stages.abmat import Abmat
 from ..stages.atra import Atra
-from ..stages.base import as_lists
 from ..stages.coe import Coe
 from ..stages.com import Com
 from ..stages.deig import Deig
@@ -27,11 +26,14 @@ from ..stages.eigen import Eigen, Mode
 from ..stages.gain import Gain
 from ..stages.obs import Obs
 from ..stages.run1 import Response
-from ..stages.run2 import ClosedLoopResponse, Measures, SignalMeasures, SpecRow
+from ..stages.run2 import ClosedLoopResponse, Measures, SpecRow
 from ..stages.seig import Seig
 from ..stages.tmat import Tmat
+from ..step_info import SignalMeasures
+from .findings import Severity, finding_or_text_json, findings_json
+from .json import as_lists
 from .results import to_json
-from .stage_sections import deig_specs_text
+from .stage_sections import deig_specs_text, measures_subject
 
 __all__: list[str] = []
 
@@ -129,7 +131,7 @@ def _(r: Gain) -> dict[str, Any]:
     if r.K0 is not None:
         d["K0"] = as_lists(r.K0)
     if r.notes:
-        d["notes"] = list(r.notes)
+        d["notes"] = findings_json(r.notes, "GAIN", Severity.NOTE)
     return d
 
 
@@ -194,9 +196,9 @@ def _(r: Obs) -> dict[str, Any]:
     if r.undetectable:
         out["undetectable"] = [complex_pair(z) for z in r.undetectable]
     if r.notes:
-        out["notes"] = list(r.notes)
+        out["notes"] = findings_json(r.notes, "OBS", Severity.NOTE)
     if r.warnings:
-        out["warnings"] = list(r.warnings)
+        out["warnings"] = findings_json(r.warnings, "OBS")
     return out
 
 
@@ -213,7 +215,7 @@ def _(r: Response) -> dict[str, Any]:
         d["reference"] = r.reference
         d["y"] = r.y
     if r.warnings:
-        d["warnings"] = list(r.warnings)
+        d["warnings"] = findings_json(r.warnings, r.name)
     return d
 
 
@@ -223,7 +225,7 @@ def _(r: ClosedLoopResponse) -> dict[str, Any]:
     if r.estimation_error is not None:
         d["x_hat"] = r.x_hat
         d["estimation_error"] = r.estimation_error
-        d["estimation_error_norm"] = np.linalg.norm(r.estimation_error, axis=1)
+        d["estimation_error_norm"] = r.estimation_error_norm
     if r.measures is not None:
         d["measures"] = to_json(r.measures)
     return d
@@ -250,7 +252,7 @@ def _(r: SpecRow) -> dict[str, Any]:
 
 @to_json.register
 def _(m: Measures) -> dict[str, Any]:
-    d: dict[str, Any] = {"of": m.of, "signals": [to_json(s) for s in m.signals],
+    d: dict[str, Any] = {"of": measures_subject(m), "signals": [to_json(s) for s in m.signals],
                          "u_peak": list(m.u_peak), "input_units": list(m.input_units),
                          "t_end": m.t_end}
     if m.estimate_settling is not None:
@@ -258,7 +260,7 @@ def _(m: Measures) -> dict[str, Any]:
     if m.specs:
         d["specs"] = [to_json(r) for r in m.specs]
     if m.notes:
-        d["notes"] = list(m.notes)
+        d["notes"] = findings_json(m.notes, "RUN2", Severity.NOTE)
     return d
 
 
@@ -305,7 +307,7 @@ def _(r: SpeedRow) -> dict[str, Any]:
             "noise_dc_gain": _num(r.noise_dc), "noise_h2": _num(r.noise_h2),
             "estimate_settling": _num(r.estimate_settling),
             "response_settling": _num(r.response_settling), "u_peak": _num(r.u_peak),
-            "status": r.status, "notes": list(r.notes)}
+            "status": r.status, "notes": findings_json(r.notes)}
 
 
 @to_json.register
@@ -313,4 +315,4 @@ def _(c: SpeedComparison) -> dict[str, Any]:
     return {"model": c.model, "pole_set": c.pole_set,
             "poles": [complex_pair(p) for p in c.poles],
             "rows": [to_json(r) for r in c.rows],
-            "skipped": {f"{k:g}": v for k, v in c.skipped.items()}}
+            "skipped": {f"{k:g}": finding_or_text_json(v) for k, v in c.skipped.items()}}

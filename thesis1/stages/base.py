@@ -1,5 +1,6 @@
-"""What every stage shares: the :class:`Context` it reads, :class:`StageError`, and
-:class:`PoleCheck` (the status of a stage that checks placed poles).  What the presenters make
+"""What every stage shares: the :class:`Context` it reads, :class:`StageError`,
+:class:`PoleCheck` (the status of a stage that checks placed poles) and the one
+``unmovable-unstable`` finding of COE and OBS.  What the presenters make
 of a result (its sections, summary, JSON) is :mod:`thesis1.present.results`'s business."""
 
 from __future__ import annotations
@@ -8,16 +9,31 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Mapping, TypeVar
 
-import numpy as np
-
+from ..findings import LEGACY, Finding, Severity, Stopped
 from ..poles import correct_digits
 from ..system import System
 
-__all__ = ["Context", "StageError", "as_lists", "PoleCheck"]
+__all__ = ["Context", "StageError", "PoleCheck", "unmovable_unstable"]
 
 
 class StageError(RuntimeError):
-    """A stage cannot go on (e.g. B̂ singular); the run stops there with this message."""
+    """A stage cannot go on (e.g. B̂ singular): the run stops there, with :attr:`stopped`
+    (a :class:`~thesis1.findings.Stopped`: the stage, a stable code and its figures).
+
+    ``StageError(stage, code, **values)``; the runner fills an empty ``stage``.  A single
+    string argument is a legacy sentence (transition shim, :data:`~thesis1.findings.LEGACY`;
+    coe.py, obs.py and freq.py until they are converted)."""
+
+    def __init__(self, stage: str, code: str | None = None, **values: Any) -> None:
+        if code is None:                       # TRANSITION SHIM: StageError("a sentence")
+            stage, code, values = "", LEGACY, {"text": stage}
+        super().__init__(code)
+        self.stopped = Stopped(stage, code, values)
+
+    def at(self, stage: str) -> Stopped:
+        """:attr:`stopped`, its stage ``stage`` when the raiser left it empty."""
+        s = self.stopped
+        return s if s.stage else Stopped(stage, s.code, s.values)
 
 
 R = TypeVar("R")
@@ -52,11 +68,6 @@ class Context:
                        MappingProxyType({**self.results, result.name: result}))
 
 
-def as_lists(a: np.ndarray | None) -> list | None:
-    """A matrix as JSON's lists of rows (None stays None)."""
-    return None if a is None else np.asarray(a, dtype=float).tolist()
-
-
 class PoleCheck:
     """What a stage that checks placed poles (COE for A + B K, OBS for A − L C) has besides
     its ``status`` ("ok", "warning" or "failed") and ``max_pole_error``."""
@@ -73,3 +84,11 @@ class PoleCheck:
     def digits(self) -> int:
         """Correct significant digits of the worst placed pole (16 at most)."""
         return correct_digits(self.max_pole_error)
+
+
+def unmovable_unstable(stage: str, kind: str, eigenvalues) -> Finding:
+    """``unmovable-unstable``: eigenvalues with Re ≥ 0 that no feedback can move — ``kind``
+    "uncontrollable" (COE: the system cannot be stabilised) or "unobservable" (OBS: (A, C) is
+    not detectable, the estimation error does not decay).  The one finding of both."""
+    return Finding(stage, "unmovable-unstable", Severity.FAILED,
+                   {"kind": kind, "eigenvalues": tuple(complex(z) for z in eigenvalues)})

@@ -9,7 +9,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
-from ..poles import Requested, split_requested
+from ..findings import Finding, Severity
+from ..poles import PoleSplitError, Requested, split_requested
 from .base import Context, StageError
 from .com import Com
 from .seig import Seig
@@ -22,7 +23,6 @@ class Deig:
     """DEIG: the poles to place, A* and its rows k_i, the form and the partition."""
 
     name: ClassVar[str] = "DEIG"
-    title: ClassVar[str] = "the desired companion matrix"
     poles: tuple[complex, ...]
     coefficients: np.ndarray
     desired: np.ndarray
@@ -31,11 +31,28 @@ class Deig:
     sizes: tuple[int, ...] = ()
     partition: tuple[tuple[complex, ...], ...] = ()
     requested: Requested | None = None
+    #: canonical.desired_form's remark on the blocks (e.g. merged), "" when none
     note: str = ""
     #: the model's specifications (a :class:`thesis1.model.schema.Specs`) when the poles came
     #: from them, else None; ``asked`` the poles of the run (all of them, placed or not)
     specs: Any = None
     asked: tuple[complex, ...] = ()
+
+    @property
+    def warnings(self) -> tuple[Finding, ...]:
+        """``unreachable-poles``: requested poles no feedback can reach (COE judges them)."""
+        if not self.unreachable:
+            return ()
+        return (Finding("DEIG", "unreachable-poles", Severity.WARNING,
+                        {"poles": tuple(self.unreachable)}),)
+
+    @property
+    def notes(self) -> tuple[Finding, ...]:
+        """``met-by-uncontrollable``: requested poles an uncontrollable eigenvalue already has."""
+        q = self.requested
+        if q is None or not q.met:
+            return ()
+        return (Finding("DEIG", "met-by-uncontrollable", Severity.NOTE, {"poles": tuple(q.met)}),)
 
     @property
     def unreachable(self) -> tuple[complex, ...]:
@@ -57,13 +74,11 @@ def deig(ctx: Context) -> Deig:
         AD = canonical.companion_matrix(poles)
         return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
                     desired=AD, desired_rows=np.zeros((0, len(poles))), form="companion",
-                    sizes=(len(poles),), partition=(poles,), requested=None,
-                    note="output feedback (§2.2, eq. 2.7): these p = rank C poles are placed "
-                         "by K₀ of u = K₀ y; the companion form's A* is not used")
+                    sizes=(len(poles),), partition=(poles,), requested=None)
     try:
         requested = split_requested(ctx.poles, c.rank, c.uncontrollable_eigenvalues)
-    except ValueError as e:
-        raise StageError(str(e)) from None
+    except PoleSplitError as e:
+        raise StageError("DEIG", e.code, **e.values) from None
     poles = requested.placed
     form = canonical.desired_form(poles, c.indices, ctx.model.desired_form)
     rows = ctx.get(Seig).rows
