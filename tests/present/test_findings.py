@@ -118,9 +118,9 @@ WORDS = [
     (legacy("COE", "COE: a sentence not yet converted"), "a sentence not yet converted"),
 ]
 
-#: The codes whose words belong to other engineers' blocks (COE, OBS, FREQ, MARGINS): their
-#: tests assert them.
-OTHERS = frozenset()
+#: The codes whose words are asserted in their own stage's tests (MARGINS:
+#: tests/stages/test_margins.py).
+OTHERS = frozenset({"tiny-gain-margin", "closed-loop-unstable", "lqr-guarantee-missed"})
 
 
 @pytest.mark.parametrize("finding, text", WORDS, ids=[f"{f.stage}-{f.code}" for f, _ in WORDS])

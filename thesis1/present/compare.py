@@ -21,7 +21,7 @@ from ..numbers import pole_text
 from ..poles import complex_pair
 from .findings import finding_line, finding_or_text_json, findings_json
 from .format import format_number, printable
-from .json import as_lists
+from .stage_json import as_lists
 from .results import to_json
 
 __all__ = ["comparison_text", "comparison_json", "compare_document"]

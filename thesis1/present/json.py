@@ -28,7 +28,7 @@ from ..stages import STAGE_NAMES, Run
 from .findings import finding_json, stopped_json
 from .results import to_json
 
-__all__ = ["as_lists", "OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
+__all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
            "iter_json", "write_json", "JsonStream"]
 
 #: orjson's options for every document thesis1 writes.
@@ -37,11 +37,6 @@ OPTIONS = orjson.OPT_SERIALIZE_NUMPY
 #: (a block is ~20 bytes a number of JSON while it is written: 1 << 17 made the writer's
 #: transient buffers 4× the traces of a 10⁵-step run; this keeps them near 1 MB).
 CHUNK = 1 << 14
-
-
-def as_lists(a: np.ndarray | None) -> list | None:
-    """A matrix as JSON's lists of rows (None stays None)."""
-    return None if a is None else np.asarray(a, dtype=float).tolist()
 
 
 def _default(o: Any) -> Any:

@@ -31,11 +31,15 @@ from ..stages.seig import Seig
 from ..stages.tmat import Tmat
 from ..step_info import SignalMeasures
 from .findings import Severity, finding_or_text_json, findings_json
-from .json import as_lists
 from .results import to_json
 from .stage_sections import deig_specs_text, measures_subject
 
-__all__: list[str] = []
+__all__ = ["as_lists"]
+
+
+def as_lists(a: np.ndarray | None) -> list | None:
+    """A matrix as JSON's lists of rows (None stays None)."""
+    return None if a is None else np.asarray(a, dtype=float).tolist()
 
 
 def _finite(v: float) -> float | None:

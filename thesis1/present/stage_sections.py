@@ -59,6 +59,7 @@ STAGE_TITLES = {
     "COE": "the closed loop A + B K, checked",
     "RUN2": "closed-loop response",
     "FREQ": "frequency response and unbalance, open and closed loop (§3.2.4)",
+    "MARGINS": "stability margins at the plant input",
 }
 
 

@@ -153,7 +153,6 @@ class Margins:
     where OBS ran)."""
 
     name: ClassVar[str] = "MARGINS"
-    title: ClassVar[str] = "stability margins at the plant input"
     state_feedback: LoopSet
     observer: LoopSet | None
     method: str
