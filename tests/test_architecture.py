@@ -14,9 +14,10 @@ PACKAGE = Path(__file__).resolve().parent.parent / "thesis1"
 #: Lower numbers are lower layers; a module may import its own layer (within its own package)
 #: or any layer below.
 LAYERS = (
-    ("thesis1.choices", "thesis1.numbers", "thesis1.specs"),   # plain Python: no thesis1 imports
+    ("thesis1.choices", "thesis1.numbers", "thesis1.specs",    # plain Python: no thesis1 imports
+     "thesis1.findings"),
     ("thesis1.poles", "thesis1.io", "thesis1.printable"),
-    ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical"),
+    ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical", "thesis1.frequency"),
     ("thesis1.system",),
     ("thesis1.model",),
     ("thesis1.placement",),

@@ -229,35 +229,111 @@ def test_orbit_peak_is_the_ellipse_semi_major_axis():
             1j * theta), u)), axis=1)), rel=1e-9)
 
 
-def test_the_grid_is_one_batched_call(monkeypatch):
+def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
+    """frequency_response reduces A once (scipy's Schur form) and solves nothing per point."""
+    import scipy.linalg
+
     calls = []
-    real_solve, real_inv = np.linalg.solve, np.linalg.inv
+    real_schur = scipy.linalg.schur
 
-    def solve(a, b):
-        calls.append(("solve", np.shape(a)))
-        return real_solve(a, b)
+    def schur(a, *args, **kw):
+        calls.append(("schur", np.shape(a)))
+        return real_schur(a, *args, **kw)
 
-    def inv(a):
-        calls.append(("inv", np.shape(a)))
-        return real_inv(a)
+    def forbidden(*args, **kw):
+        raise AssertionError("a dense solve or inverse per point")
 
-    monkeypatch.setattr(freq_module.np.linalg, "solve", solve)
-    monkeypatch.setattr(freq_module.np.linalg, "inv", inv)
+    monkeypatch.setattr(scipy.linalg, "schur", schur)
+    for name in ("solve", "inv"):
+        monkeypatch.setattr(np.linalg, name, forbidden)
     A = np.array([[0.0, 1.0], [-4.0, -0.1]])
     B = np.array([[0.0], [1.0]])
     w = np.geomspace(0.1, 100, 500)
     G, cond = frequency_response(A, B, None, w)
-    assert calls == [("inv", (500, 2, 2))]
-    assert G.shape == (2, 1, 500) and cond.shape == (500,)
-    # κ₁ exactly, as numpy.linalg.cond(·, 1) computes it point by point
-    M = np.stack([1j * x * np.eye(2) - A for x in w])
-    monkeypatch.undo()
-    assert np.allclose(cond, np.linalg.cond(M, 1), rtol=1e-12)
-    calls.clear()
-    monkeypatch.setattr(freq_module.np.linalg, "solve", solve)
     G2, none = frequency_response(A, B, None, w, condition=False)
-    assert calls == [("solve", (500, 2, 2))] and none is None
-    assert np.allclose(G2, G, rtol=1e-13, atol=0)
+    monkeypatch.undo()
+    assert calls == [("schur", (2, 2))] * 2
+    assert G.shape == (2, 1, 500) and cond.shape == (500,) and none is None
+    assert np.array_equal(G2, G)
+    # by hand: (jωI − A)⁻¹ B = (1, jω)ᵀ / (4 − ω² + 0.1 jω)
+    d = 4.0 - w ** 2 + 0.1j * w
+    ref = np.stack([1.0 / d, 1j * w / d])[:, None, :]
+    assert np.all(np.abs(G - ref) <= 20 * cond * EPS * np.abs(ref).max(axis=(0, 1)))
+
+
+def _random_stable(n: int, m: int, seed: int):
+    rng = np.random.default_rng(seed)
+    A = rng.normal(size=(n, n)) / np.sqrt(n)
+    A -= (np.max(np.linalg.eigvals(A).real) + 0.1) * np.eye(n)
+    return A, rng.normal(size=(n, m)), rng.normal(size=(3, n))
+
+
+def _exact_cond(M: np.ndarray) -> np.ndarray:
+    return np.linalg.cond(M, 1)
+
+
+def _scale(C, X):
+    """The stated accuracy's scale a point: ‖C‖₂ max_j ‖X_j‖₂ (X the states' response)."""
+    norm_c = 1.0 if C is None else np.linalg.norm(C, 2)
+    return norm_c * np.sqrt((np.abs(X) ** 2).sum(axis=0)).max(axis=0)
+
+
+@pytest.mark.parametrize("n, m, seed", [(10, 2, 1), (25, 1, 2), (50, 3, 3), (100, 2, 4)])
+def test_random_systems_are_the_per_point_solve(n, m, seed):
+    """10–100 states: G within 10·n·κ·ε ‖C‖ ‖X‖ at each ω (κ FREQ's estimate, X the states'
+    response) of numpy.linalg.solve point by point, with an output matrix C and without."""
+    A, B, C = _random_stable(n, m, seed)
+    w = np.geomspace(1e-2, 1e2, 150)
+    X = direct(A, B, np.eye(n), w)
+    for Cm in (None, C):
+        G, cond = frequency_response(A, B, Cm, w)
+        ref = direct(A, B, np.eye(n) if Cm is None else Cm, w)
+        assert np.all(np.abs(G - ref).max(axis=(0, 1)) <= 10 * n * cond * EPS * _scale(Cm, X))
+
+
+@pytest.mark.parametrize("n, seed", [(4, 5), (20, 6), (60, 7)])
+def test_the_condition_estimate_is_a_lower_bound_within_a_small_factor(n, seed):
+    """Hager's estimate of κ₁(jωI − T) (T A's Schur form): never above the exact κ₁ (numpy's,
+    of the same triangular stack) and within 10× of it; jωI − T has jωI − A's κ₂."""
+    from thesis1.frequency import reduce
+
+    A, B, _ = _random_stable(n, 2, seed)
+    w = np.geomspace(1e-2, 1e2, 60)
+    red = reduce(A, B)
+    _, est = red(w, condition=True)
+    MT = np.stack([1j * x * np.eye(n) - red.T for x in w])
+    MA = np.stack([1j * x * np.eye(n) - A for x in w])
+    exact = _exact_cond(MT)
+    assert np.all(est <= exact * (1 + 1e-8)) and np.all(est >= exact / 10)
+    assert np.allclose(np.linalg.cond(MT, 2), np.linalg.cond(MA, 2), rtol=1e-6)
+
+
+BUNDLED = ["I", "II", "III", "IV", "double-integrator", "two-disk", "III-sensors"]
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_bundled_models_are_the_per_point_solve(models, name):
+    """Every bundled model, open and closed loop: G(jω) within 10·n·κ·ε ‖C‖ ‖X‖ of the
+    per-point numpy solve (κ numpy's exact κ₁; FREQ's worst estimate within 10× of its
+    worst), and every resonance listed a local maximum of the solved |G_ij|."""
+    r = run(models[name])
+    f = r["FREQ"]
+    A, B = r.system.A, r.system.B
+    C = r.system.C if r.system.C is not None else np.eye(A.shape[0])
+    n = A.shape[0]
+    for G, M, worst in ((f.open_loop, A, f.condition_open),
+                        (f.closed_loop, A + B @ r["GAIN"].K, f.condition_closed)):
+        ref = direct(M, B, C, f.omega)
+        scale = _scale(r.system.C, direct(M, B, np.eye(n), f.omega))
+        Ms = np.stack([1j * x * np.eye(n) - M for x in f.omega])
+        kappa = _exact_cond(Ms)
+        assert worst >= kappa.max() / 10 and worst <= kappa.max() * 10
+        assert np.all(np.abs(G - ref).max(axis=(0, 1)) <= 10 * n * kappa * EPS * scale)
+    for p in f.peaks:
+        w = p.omega * np.array([1 - 1e-6, 1.0, 1 + 1e-6])
+        g = np.abs(direct(A, B, C, w)[p.output, p.input])
+        assert g[1] == pytest.approx(p.magnitude_open, rel=1e-9)
+        assert g[1] >= max(g[0], g[2]) * (1 - 1e-9)
 
 
 def test_a_pole_on_the_axis_is_reported_not_silent():
@@ -268,8 +344,10 @@ def test_a_pole_on_the_axis_is_reported_not_silent():
     f = r["FREQ"]
     assert np.all(np.isnan(f.open_loop[:, :, 1]))
     assert np.all(np.isfinite(f.open_loop[:, :, [0, 2]]))
-    assert any("ill-conditioned at ω = 1 rad/s" in w and "singular" in w for w in f.warnings)
-    assert any("open loop is not asymptotically stable" in n for n in f.notes)
+    bad = [w for w in f.warnings if w.code == "ill-conditioned"]
+    assert [(w["loop"], w["omega"], w["singular"]) for w in bad] == [("A", 1.0, True)]
+    assert bad[0]["cond"] == math.inf
+    assert "open-loop-not-stable" in {n.code for n in f.notes}
 
 
 def test_a_coarse_model_grid_says_it_steps_over_the_peak():
@@ -277,7 +355,14 @@ def test_a_coarse_model_grid_says_it_steps_over_the_peak():
     f = r["FREQ"]
     assert f.grid == "model" and len(f.omega) == 200
     assert np.allclose(f.omega, np.geomspace(10, 1000, 200), rtol=1e-15)
-    assert any("steps over the resonance" in w for w in f.warnings)
+    missed = [w for w in f.warnings if w.code == "grid-misses-peak"]
+    assert len(missed) == 1 and 141.3 < missed[0]["omega"] < 141.5
+    # the curve's best point beside the refined peak is that many dB below it
+    p = next(q for q in f.peaks if q.channel == missed[0]["channel"])
+    k = np.searchsorted(f.omega, p.omega)
+    best = np.abs(f.open_loop[p.output, p.input, k - 1:k + 1]).max()
+    assert missed[0]["db"] == pytest.approx(20 * math.log10(p.magnitude_open / best), rel=1e-9)
+    assert missed[0]["db"] > 1.0
     assert f.peaks and all(141.3 < p.omega < 141.5 for p in f.peaks)   # refined all the same
 
 
@@ -364,4 +449,4 @@ def test_with_an_observer_v_to_y_is_the_state_feedback_loop(models):
     G = direct(big, np.vstack([B, B]), np.hstack([C, np.zeros_like(C)]), f.omega)
     scale = np.abs(G).max(axis=(0, 1))
     assert np.all(np.abs(f.closed_loop - G) <= 1e-9 * scale)
-    assert any("separation" in n for n in f.notes)
+    assert "observer-separation" in {n.code for n in f.notes}

@@ -102,25 +102,32 @@ def _channel_label(freq: Freq, i: int, j: int) -> tuple[str, str]:
     return f"{name} ({io})", unit
 
 
+def _two_curves(plt, freq: Freq, open_: np.ndarray, closed: np.ndarray, fallback: tuple[float, float],
+                width: int, height: int, mono: bool, title: str | None, xlabel: bool) -> None:
+    """Open (red / ``•``) and closed loop (blue / ``+``) against log ω on one panel, framed
+    on the finite range of both (``fallback`` when neither has a finite value)."""
+    w = np.asarray(freq.omega, dtype=float)
+    _curve(plt, w, open_, OPEN_COLOR, mono)
+    _curve(plt, w, closed, CLOSED_COLOR, mono)
+    both = np.concatenate([open_, closed])
+    both = both[np.isfinite(both)]
+    lo, hi = (float(both.min()), float(both.max())) if len(both) else fallback
+    _frame(plt, float(w[0]), float(w[-1]), lo, hi, width, height,
+           xlabel="ω (rad/s)" if xlabel else None)
+    if title:
+        plt.title(title)
+
+
 def draw_bode_magnitude(plt, freq: Freq, i: int, j: int, width: int = 100,
                         height: int = PANEL_ROWS, mono: bool = False,
                         title: str | None = None, xlabel: bool = True) -> str:
     """|G_ij(jω)| in dB, open loop (red / ``•``) and closed loop (blue / ``+``) on one panel;
     returns the axis label (``|T32 (y/U_y)| (dB re 1 m/N)``)."""
-    w = np.asarray(freq.omega, dtype=float)
     with np.errstate(divide="ignore"):
-        o = 20 * np.log10(np.abs(freq.open_loop[i, j]))
-        c = 20 * np.log10(np.abs(freq.closed_loop[i, j]))
-    _curve(plt, w, o, OPEN_COLOR, mono)
-    _curve(plt, w, c, CLOSED_COLOR, mono)
-    both = np.concatenate([o, c])
-    both = both[np.isfinite(both)]
-    lo, hi = (float(both.min()), float(both.max())) if len(both) else (-1.0, 1.0)
-    _frame(plt, float(w[0]), float(w[-1]), lo, hi, width, height,
-           xlabel="ω (rad/s)" if xlabel else None)
+        o = 20 * np.log10(freq.open_magnitude[i, j])
+        c = 20 * np.log10(freq.closed_magnitude[i, j])
+    _two_curves(plt, freq, o, c, (-1.0, 1.0), width, height, mono, title, xlabel)
     name, unit = _channel_label(freq, i, j)
-    if title:
-        plt.title(title)
     return f"|{name}| (dB re 1 {unit})" if unit else f"|{name}| (dB)"
 
 
@@ -128,20 +135,8 @@ def draw_bode_phase(plt, freq: Freq, i: int, j: int, width: int = 100,
                     height: int = PANEL_ROWS, mono: bool = False,
                     title: str | None = None, xlabel: bool = True) -> str:
     """The phase of G_ij(jω) in degrees (unwrapped), open and closed loop on one panel."""
-    from ..stages.freq import phase_deg
-
-    w = np.asarray(freq.omega, dtype=float)
-    o = phase_deg(freq.open_loop[i, j])
-    c = phase_deg(freq.closed_loop[i, j])
-    _curve(plt, w, o, OPEN_COLOR, mono)
-    _curve(plt, w, c, CLOSED_COLOR, mono)
-    both = np.concatenate([o, c])
-    both = both[np.isfinite(both)]
-    lo, hi = (float(both.min()), float(both.max())) if len(both) else (-180.0, 180.0)
-    _frame(plt, float(w[0]), float(w[-1]), lo, hi, width, height,
-           xlabel="ω (rad/s)" if xlabel else None)
-    if title:
-        plt.title(title)
+    _two_curves(plt, freq, freq.open_phase[i, j], freq.closed_phase[i, j], (-180.0, 180.0),
+                width, height, mono, title, xlabel)
     name, _ = _channel_label(freq, i, j)
     return f"phase of {name} (deg)"
 
@@ -268,7 +263,6 @@ def mpl_freq_figure(panel: FreqPanel, caption: str):
     (µm) against speed."""
     from matplotlib.figure import Figure as MplFigure
 
-    from ..stages.freq import phase_deg
     from .freq import shown_channels
 
     f = panel.freq
@@ -281,10 +275,11 @@ def mpl_freq_figure(panel: FreqPanel, caption: str):
     for i, j in pairs:
         name, unit = _channel_label(f, i, j)
         with np.errstate(divide="ignore"):
-            for G, label, color in ((f.open_loop, "open loop", "tab:red"),
-                                    (f.closed_loop, "closed loop", "tab:blue")):
-                axes[k].semilogx(w, 20 * np.log10(np.abs(G[i, j])), color=color, label=label)
-                axes[k + 1].semilogx(w, phase_deg(G[i, j]), color=color, label=label)
+            for mag, phase, label, color in (
+                    (f.open_magnitude, f.open_phase, "open loop", "tab:red"),
+                    (f.closed_magnitude, f.closed_phase, "closed loop", "tab:blue")):
+                axes[k].semilogx(w, 20 * np.log10(mag[i, j]), color=color, label=label)
+                axes[k + 1].semilogx(w, phase[i, j], color=color, label=label)
         axes[k].set_ylabel(f"|{name}| (dB re 1 {unit})" if unit else f"|{name}| (dB)")
         axes[k + 1].set_ylabel(f"phase of {name.split(' ')[0]} (deg)")
         for ax in axes[k:k + 2]:

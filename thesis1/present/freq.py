@@ -6,12 +6,13 @@ JSON (``stages.FREQ``; shapes [output][input][omega] and [2][speed], x then y)::
 
     omega                      rad/s, increasing
     open_loop.magnitude        |G(jω)| of C (jωI − A)⁻¹ B (output unit per input unit)
-    open_loop.phase            degrees, unwrapped along ω
+    open_loop.phase            degrees, unwrapped along ω (``Freq.open_phase``)
     closed_loop.magnitude/.phase   the same of C (jωI − A − B K)⁻¹ B (from v, u = K x + v)
     characteristic_polynomial  Δ(s) of A, highest power first (eq. 3.18)
     peaks                      the open loop's resonances: channel, omega, magnitude_open,
                                magnitude_closed, reduction_db
     unbalance.speed, .amplitude_open, .amplitude_closed (m), .force (N), .force_peak …
+    warnings, notes            FREQ's findings: {stage, code, severity, message, values}
 
 Nothing here computes a result: the numbers are the stage's.
 """
@@ -23,9 +24,11 @@ from typing import Any
 
 import numpy as np
 
-from .results import Kind, Role, Section
-from ..stages.freq import Freq, phase_deg
+from ..findings import Finding
+from ..stages.freq import Freq
+from .findings import finding_text
 from .format import fortran_e, printable
+from .results import Kind, Section
 from .results import sections, summary, to_json
 
 __all__ = ["freq_sections", "freq_summary", "freq_json", "polynomial_text", "shown_channels",
@@ -69,7 +72,7 @@ def shown_channels(result: Freq) -> list[tuple[int, int]]:
     pairs = [(i, j) for i in range(p) for j in range(m)]
     if len(pairs) <= 4:
         return pairs
-    peak = {(i, j): float(np.nanmax(np.abs(result.open_loop[i, j]))) for i, j in pairs}
+    peak = {(i, j): float(np.nanmax(result.open_magnitude[i, j])) for i, j in pairs}
     return sorted(sorted(pairs, key=lambda ij: -peak[ij])[:4])
 
 
@@ -79,32 +82,11 @@ def _channel_table(result: Freq) -> str:
         f"{('s' + str(n - 1 - k).translate(_SUP)) if n - 1 - k > 1 else ('s' if n - 1 - k == 1 else '1'):>15}"
         for k in range(n)) + "   eq."
     rows = [head]
-    for ch in result.channels:
+    for ch in result.channels:           # coefficients below their rounding level are 0 (FREQ)
         io = f"{printable(result.output_labels[ch.output])}/{result.input_labels[ch.input]}"
-        scale = float(np.max(np.abs(ch.numerator))) if ch.numerator.size else 0.0
-        cells = " ".join(fortran_e(0.0 if abs(v) <= 1e-12 * scale else float(v))
-                         for v in ch.numerator)
+        cells = " ".join(fortran_e(float(v)) for v in ch.numerator)
         rows.append(f"  {ch.name:<5} {io:<13} {cells}   {ch.equation or ''}".rstrip())
     return "\n".join(rows)
-
-
-def _cross_note(result: Freq) -> Section | None:
-    ct = result.cross_terms
-    if ct is None:
-        return None
-    form = f"T₃₂ = 1/(M s² + c_{ct.direct} s + k_s)"
-    if ct.vanish:
-        return Section.note(
-            f"φ₀ = {ct.angle_deg:g}°: the cross damping terms vanish (c_xy = {ct.cxy:.3g}, "
-            f"c_yx = {ct.cyx:.3g} N s/m), x and y are uncoupled: {form} (eq. {ct.equation}); "
-            f"checked on the grid: T₃₂ agrees to {ct.reduced_error:.1e} (relative)")
-    return Section("CROSS TERMS AT φ₀ = %g° (EQ. %s)" % (ct.angle_deg, ct.equation),
-                   f"φ₀ = {ct.angle_deg:g}° with the {'180°' if ct.film == 'pi' else '360°'} "
-                   f"film: the cross terms do NOT vanish (c_xy = {ct.cxy:.6g}, c_yx = "
-                   f"{ct.cyx:.6g} N s/m: eq. 3.12 gives c_xy = ±c_rs there, and c_rs ≠ 0 for "
-                   f"ε > 0); eq. {ct.equation}'s {form} is off by up to "
-                   f"{ct.reduced_error:.1e} (relative) on the grid — it holds for the 2π film "
-                   f"(film = \"2pi\") or ε = 0", Kind.TEXT, Role.WARNING)
 
 
 def _peak_table(result: Freq) -> str:
@@ -159,14 +141,12 @@ def freq_sections(result: Freq) -> list[Section]:
                    + "\nclosed loop: " + polynomial_text(result.closed_polynomial), Kind.TEXT),
            Section("TRANSFER FUNCTIONS T_ij(s) = N_ij(s)/Δ(s) OF G(s) = C|sI − A|⁻¹B "
                    "(EQ. 3.17, 3.19)", _channel_table(result), Kind.TEXT)]
-    note = _cross_note(result)
-    if note is not None:
-        out.append(note)
-    grid = ("a decade below the slowest to a decade above the fastest mode, with each "
-            "peak added" if result.grid == "default" else "the model's freq")
+    grid = ("a decade below the slowest to a decade above the fastest mode"
+            + (" not at zero" if result.zero_modes else "") + ", with each peak added"
+            if result.grid == "default" else "the model's freq")
     out.append(Section("FREQUENCY RESPONSE", (
         f"{len(result.omega)} frequencies, {_g(result.omega[0], 5)}–{_g(result.omega[-1], 5)} "
-        f"rad/s ({grid}); one batched inverse per loop; condition κ₁ of jωI − A at most "
+        f"rad/s ({grid}); one Schur reduction per loop; condition κ₁ of jωI − A (estimated) at most "
         f"{result.condition_open:.2g} (open), {result.condition_closed:.2g} (closed); "
         f"N_ij/Δ reproduce G to {result.polynomial_error:.1e}"), Kind.TEXT))
     if result.peaks:
@@ -180,8 +160,8 @@ def freq_sections(result: Freq) -> list[Section]:
     if result.unbalance is not None:
         out.append(Section("UNBALANCE RESPONSE (STEADY-STATE ORBIT)", _unbalance_text(result),
                            Kind.TEXT))
-    return out + [Section.note(n) for n in result.notes] + \
-        [Section.warning(w) for w in result.warnings]
+    return out + [Section.note(finding_text(n)) for n in result.notes] + \
+        [Section.warning(finding_text(w, with_stage=True)) for w in result.warnings]
 
 
 @summary.register
@@ -201,8 +181,9 @@ def freq_summary(result: Freq) -> str:
     return text
 
 
-def _bode(G: np.ndarray) -> dict[str, Any]:
-    return {"magnitude": np.abs(G), "phase": phase_deg(G)}
+def _finding_json(f: Finding) -> dict[str, Any]:
+    return {"stage": f.stage, "code": f.code, "severity": f.severity.value,
+            "message": finding_text(f), "values": dict(f.values)}
 
 
 @to_json.register
@@ -211,8 +192,8 @@ def freq_json(result: Freq) -> dict[str, Any]:
     d: dict[str, Any] = {
         "omega": result.omega,
         "outputs": list(result.output_labels), "inputs": list(result.input_labels),
-        "open_loop": _bode(result.open_loop),
-        "closed_loop": _bode(result.closed_loop),
+        "open_loop": {"magnitude": result.open_magnitude, "phase": result.open_phase},
+        "closed_loop": {"magnitude": result.closed_magnitude, "phase": result.closed_phase},
         "characteristic_polynomial": result.characteristic_polynomial,
         "closed_loop_polynomial": result.closed_polynomial,
         "channels": [{"name": c.name, "output": c.output, "input": c.input,
@@ -228,7 +209,8 @@ def freq_json(result: Freq) -> dict[str, Any]:
         "condition": {"open": result.condition_open, "closed": result.condition_closed},
         "polynomial_error": result.polynomial_error,
         "grid": result.grid,
-        "notes": list(result.notes), "warnings": list(result.warnings),
+        "notes": [_finding_json(f) for f in result.notes],
+        "warnings": [_finding_json(f) for f in result.warnings],
     }
     ct = result.cross_terms
     if ct is not None:

@@ -1,0 +1,575 @@
+"""Frequency responses of x' = A x + B u, y = C x: G(jω) = C (jωI − A)⁻¹ B on a grid (eq. 3.17),
+its condition, its transfer-function coefficients (eq. 3.18–3.19), its resonances and a rotor's
+unbalance response (§3.2.1) — the numerics of FREQ, usable on their own (MARGINS evaluates its
+loop L(jω) = −K (jωI − A)⁻¹ B with :func:`frequency_response`).
+
+**One reduction a loop, O(n²) a frequency.**  A is reduced once to its complex Schur form
+A = U T Uᴴ (U unitary, T upper triangular; ``scipy.linalg.schur``), so that
+
+    G(jω) = (C U) (jωI − T)⁻¹ (Uᴴ B)
+
+and each frequency is one triangular back substitution, done for the whole grid at once (a
+loop over the n rows, each a BLAS product over every frequency and input): O(n² m) a point
+against the O(n³) of a solve.  The Schur form is backward stable (the T computed is exactly
+similar to A + E, ‖E‖ ≈ ε‖A‖) and so is the triangular solve, so X = (jωI − A)⁻¹ B is good
+to about n·κ·ε relative to its norm, κ the condition of jωI − A — the accuracy an LU solve
+gives — and each entry of G = C X to n·κ·ε ‖C‖ ‖X‖ (with C = I: relative to G's largest
+entry at that ω).  Laub (1981) reduces to Hessenberg form for the same reason (SLICOT's
+TB05AD).
+
+**The condition, estimated.**  κ₁(jωI − T) = ‖jωI − T‖₁ ‖(jωI − T)⁻¹‖₁: the first norm exactly
+(column sums of the triangle), the second by the first step of Hager's estimator (Hager 1984,
+Higham 1988, as LAPACK's zlacn2 does for zgecon and TB05AD): y = M⁻¹ e/n solved beside G, then
+z = M⁻ᴴ sign(y), and ‖M⁻¹‖₁ ≥ max(‖y‖₁, ‖z‖_∞).  That is a lower bound of κ₁(jωI − T), in
+practice within a factor 4 (the tests check 10× against numpy's exact κ₁ on the bundled models
+and on random systems); jωI − T has the 2-norm condition of jωI − A (they are unitarily
+similar), its 1-norm condition is within a factor n of it.  Cost: two more columns per point
+instead of forming the inverse (which costs 2–3 solves).
+
+Nothing here knows of a stage, a model or a presenter: arrays in, arrays out.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Iterable
+
+import numpy as np
+import scipy.linalg
+
+__all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg",
+           "transfer_numerators", "numerator_levels", "characteristic_polynomial", "rounding_levels", "horner",
+           "zero_modes", "default_grid", "resonances", "orbit_peak", "unbalance_response",
+           "unbalance_peaks", "UnbalancePeaks", "COND_WARNING", "POINTS_PER_DECADE",
+           "MIN_POINTS", "MAX_DEFAULT_POINTS", "ZERO_CHANNEL", "PROMINENCE"]
+
+EPS = float(np.finfo(float).eps)
+
+#: A solve of condition κ loses about log10(κ) digits; beyond this, FREQ warns (≤ 6 digits
+#: left of G relative to its largest entry at that frequency).
+COND_WARNING = 1e10
+#: The default grid: this many points a decade, at least :data:`MIN_POINTS`.
+POINTS_PER_DECADE = 100
+MIN_POINTS = 200
+#: ... and at most this many (modes 30 decades apart get 133 points a decade).
+MAX_DEFAULT_POINTS = 4000
+#: A channel whose largest magnitude is below this fraction of its output row's is taken as
+#: structurally zero (a cross term that vanishes): it has no resonance.
+ZERO_CHANNEL = 1e-10
+#: A local maximum is a resonance when it stands at least this far (0.1 dB) above the lower of
+#: the two valleys beside it.
+PROMINENCE = 10 ** (0.1 / 20)
+#: The largest block of the grid solved at once, in complex numbers of the work array (2²²:
+#: 64 MB), so that memory does not grow with the number of frequencies.
+_BLOCK_NUMBERS = 1 << 22
+
+
+def phase_deg(G: np.ndarray) -> np.ndarray:
+    """The phase of G in degrees, unwrapped along the last axis (ω), starting in (−180, 180]."""
+    return np.degrees(np.unwrap(np.angle(G), axis=-1))
+
+
+# -- the evaluator ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Reduction:
+    """One loop reduced once: A = U T Uᴴ, with C U and Uᴴ B (:func:`reduce`)."""
+
+    T: np.ndarray            # (n, n) complex upper triangular
+    left: np.ndarray         # (p, n) C U
+    right: np.ndarray        # (n, m) Uᴴ B
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        """(p, m, n): outputs, inputs, states."""
+        return self.left.shape[0], self.right.shape[1], self.T.shape[0]
+
+    def __call__(self, omega: np.ndarray, condition: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray | None]:
+        """G(jω) at every ω (any shape): (p, m, *shape), and κ₁ per ω (*shape) or None."""
+        G, cond, _ = self.evaluate(omega, condition)
+        return G, cond
+
+    def evaluate(self, omega: np.ndarray, condition: bool = True
+                 ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+        """G(jω), κ₁ per ω (or None) and the scale of G's accuracy per ω: ‖C‖₂ times the
+        largest ‖(jωI − A)⁻¹ B_j‖₂ (G is good to about n κ ε times it, entry by entry)."""
+        w = np.asarray(omega, dtype=float)
+        flat = w.reshape(-1)
+        p, m, n = self.shape
+        r = m + 1 if condition else m
+        block = max(1, _BLOCK_NUMBERS // (max(n, 1) * r))
+        G = np.empty((p, m, len(flat)), complex)
+        cond = np.empty(len(flat)) if condition else None
+        scale = np.empty(len(flat))
+        norm_c = float(np.linalg.norm(self.left, 2)) if self.left.size else 0.0
+        for k in range(0, len(flat), block):
+            part = flat[k:k + block]
+            G[:, :, k:k + block], c, x = _evaluate(self, part, condition)
+            scale[k:k + block] = norm_c * x
+            if condition:
+                cond[k:k + block] = c
+        return (G.reshape((p, m) + w.shape), None if cond is None else cond.reshape(w.shape),
+                scale.reshape(w.shape))
+
+
+def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reduction:
+    """The complex Schur form of A with C U and Uᴴ B (C None: the identity, every state an
+    output): one O(n³) reduction, then O(n² m) a frequency."""
+    A = np.asarray(A, dtype=float)
+    B = np.asarray(B, dtype=float)
+    if A.shape[0] == 0:
+        return Reduction(np.zeros((0, 0), complex), np.zeros((0 if C is None else len(C), 0)),
+                         np.zeros((0, B.shape[1])))
+    T, U = scipy.linalg.schur(A, output="complex")
+    left = U if C is None else np.asarray(C, dtype=float) @ U
+    return Reduction(T, left, U.conj().T @ B)
+
+
+def _evaluate(red: Reduction, w: np.ndarray, condition: bool
+              ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+    """One block of the grid: the back substitution for every ω and input at once; G, κ₁
+    (or None) and the largest ‖(jωI − T)⁻¹ Uᴴ B_j‖₂ (= ‖(jωI − A)⁻¹ B_j‖₂) per ω."""
+    T, left, right = red.T, red.left, red.right
+    p, m, n = red.shape
+    N = len(w)
+    if n == 0:
+        return np.zeros((p, m, N), complex), (np.ones(N) if condition else None), np.zeros(N)
+    r = m + 1 if condition else m
+    diag = np.diag(T)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = 1j * w[None, :] - diag[:, None]                          # (n, N)
+        inv = 1.0 / den
+    Y = np.empty((n, N, r), complex)
+    Y[:, :, :m] = right[:, None, :]
+    if condition:
+        Y[:, :, m] = 1.0 / n                                           # Hager's start e/n
+    X = _back(T, inv, Y.reshape(n, N * r), r)
+    X = X.reshape(n, N, r)
+    G = np.moveaxis((left @ X[:, :, :m].reshape(n, N * m)).reshape(p, N, m), 1, 2)
+    with np.errstate(invalid="ignore", over="ignore"):
+        xnorm = np.sqrt((np.abs(X[:, :, :m]) ** 2).sum(axis=0)).max(axis=-1) if m else \
+            np.zeros(N)
+    singular = ~np.all(np.isfinite(inv), axis=0)
+    cond = None
+    if condition:
+        with np.errstate(invalid="ignore", over="ignore"):
+            y = X[:, :, m]                                             # (n, N) = M⁻¹ e/n
+            est = np.abs(y).sum(axis=0)
+            a = np.abs(y)
+            xi = np.where(a > 0, y / np.where(a > 0, a, 1.0), 1.0)
+            z = _forward_adjoint(T, inv, xi)                           # M⁻ᴴ sign(y)
+            est = np.maximum(est, np.abs(z).max(axis=0))
+            off = np.abs(np.triu(T, 1)).sum(axis=0)                    # Σ_{l<k} |T_lk|
+            norm = (np.abs(den) + off[:, None]).max(axis=0)            # ‖jωI − T‖₁
+            cond = norm * est
+        singular |= ~(cond * EPS < 1.0)                                # numerically singular
+        cond = np.where(singular, np.inf, cond)
+    if singular.any():
+        G[:, :, singular] = np.nan
+    return G, cond, xnorm
+
+
+def _back(T: np.ndarray, inv: np.ndarray, Y: np.ndarray, r: int) -> np.ndarray:
+    """X with (jωI − T) X = Y for every ω: Y (n, N·r) holds r columns a frequency; row k is
+    X_k = (Y_k + T_k,k+1: X_k+1:) / (jω − T_kk), one BLAS product over the grid a row."""
+    n = T.shape[0]
+    X = np.empty_like(Y)
+    invr = np.repeat(inv, r, axis=1) if r > 1 else inv
+    with np.errstate(all="ignore"):
+        X[n - 1] = Y[n - 1] * invr[n - 1]
+        for k in range(n - 2, -1, -1):
+            X[k] = (Y[k] + T[k, k + 1:].copy() @ X[k + 1:]) * invr[k]    # (a copy: BLAS)
+    return X
+
+
+def _forward_adjoint(T: np.ndarray, inv: np.ndarray, Y: np.ndarray) -> np.ndarray:
+    """Z with (jωI − T)ᴴ Z = Y (one column a frequency): the lower triangle, forward."""
+    n = T.shape[0]
+    Tc = T.conj()
+    invc = inv.conj()
+    Z = np.empty_like(Y)
+    with np.errstate(all="ignore"):
+        Z[0] = Y[0] * invc[0]
+        for k in range(1, n):
+            Z[k] = (Y[k] + Tc[:k, k].copy() @ Z[:k]) * invc[k]
+    return Z
+
+
+def frequency_response(A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
+                       omega: np.ndarray, condition: bool = True
+                       ) -> tuple[np.ndarray, np.ndarray | None]:
+    """G(jω) = C (jωI − A)⁻¹ B at every ω (eq. 3.17), on one Schur reduction of A.
+
+    Parameters
+    ----------
+    A, B, C : (n, n), (n, m), (p, n) arrays (C None: the identity, every state an output).
+        For a loop transfer function pass C = −K: L(jω) = −K (jωI − A)⁻¹ B.
+    omega : (N,) frequencies, rad/s (any order, any shape)
+    condition : also return the estimated κ₁ of jωI − A per point (the module's docstring)
+
+    Returns
+    -------
+    G : (p, m, *omega.shape) complex, each entry good to about n·κ·ε relative to
+        ‖C‖₂ ‖(jωI − A)⁻¹ B_j‖₂ at that ω (with C = I: to G's own largest entry, as a
+        backward-stable solve); ``nan`` where jωI − A is singular (κ·ε ≥ 1: a pole on the
+        imaginary axis).  :meth:`Reduction.evaluate` returns that scale.
+    cond : (*omega.shape) float or None; ``inf`` where singular.
+    """
+    return reduce(A, B, C)(omega, condition)
+
+
+def responses(loops: Iterable[tuple[np.ndarray, np.ndarray, np.ndarray | None]],
+              omega: np.ndarray, condition: bool = True
+              ) -> list[tuple[np.ndarray, np.ndarray | None]]:
+    """:func:`frequency_response` of several loops (A, B, C) on one grid, each reduced once."""
+    return [reduce(A, B, C)(omega, condition) for A, B, C in loops]
+
+
+# -- polynomials -----------------------------------------------------------------------------
+
+def transfer_numerators(A: np.ndarray, B: np.ndarray, C: np.ndarray,
+                        poly: np.ndarray) -> np.ndarray:
+    """N_ij(s) = C_i adj(sI − A) B_j (eq. 3.17–3.19), (p, m, n) coefficients, highest first.
+
+    Faddeev–LeVerrier with Δ's own coefficients a_k (``poly``, from the eigenvalues):
+    adj(sI − A) = Σ_k N_k s^{n−1−k}, N_0 = I, N_k = A N_{k−1} + a_k I; only C N_k B is formed.
+    Each coefficient is a sum of the products that make it, so a structural zero (the s³ term
+    of T₁₂) comes out zero or at round-off of its own terms, not of Δ's.
+    """
+    n = A.shape[0]
+    C = np.asarray(C, dtype=float)
+    NB = np.asarray(B, dtype=float).copy()          # N_k B, k = 0
+    out = np.empty((C.shape[0], B.shape[1], n))
+    for k in range(n):
+        out[:, :, k] = C @ NB
+        NB = A @ NB + poly[k + 1] * B
+    return out
+
+
+def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
+    """How far a rounding-level change of A moves each coefficient of Δ(s) = Π (s − λ_i)
+    (highest power first, n + 1 numbers, the leading 1 exact): to first order
+    |∂a_k/∂λ_i| = |e_{k−1}(λ without λ_i)| times the eigenvalue's change ε‖A‖₁ κ(λ_i)
+    (κ(λ_i) = ‖x_i‖ ‖y_i‖ / |y_iᴴ x_i| from the right and left eigenvectors; at least 1, and
+    1/ε where they are orthogonal: a defective eigenvalue), plus the rounding of the product
+    itself, n ε e_k(|λ|)."""
+    lam = np.asarray(eigenvalues, dtype=complex)
+    n = len(lam)
+    if n == 0:
+        return np.zeros(1)
+    A = np.asarray(A, dtype=float)
+    try:
+        w, vl, vr = scipy.linalg.eig(A, left=True, right=True)
+        order = [int(np.argmin(np.abs(w - x))) for x in lam]
+        x, y = vr[:, order], vl[:, order]
+        dot = np.abs(np.sum(y.conj() * x, axis=0))
+        kappa = np.linalg.norm(x, axis=0) * np.linalg.norm(y, axis=0) / np.maximum(
+            dot, EPS * np.linalg.norm(x, axis=0) * np.linalg.norm(y, axis=0))
+    except (np.linalg.LinAlgError, ValueError):
+        kappa = np.full(n, 1.0 / EPS)
+    delta = EPS * float(np.abs(A).sum(axis=0).max()) * np.maximum(kappa, 1.0)
+    out = n * EPS * np.abs(np.poly(np.abs(lam)))
+    for i in range(n):
+        others = np.abs(np.poly(np.delete(lam, i)))                 # e_{k−1}(λ ∖ λ_i), k ≥ 1
+        out[1:] += others * delta[i]
+    out[0] = 0.0
+    return out
+
+
+def characteristic_polynomial(A: np.ndarray, eigenvalues: np.ndarray
+                              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Δ(s) = |sI − A| (eq. 3.18) from the eigenvalues, highest power first, with its rounding
+    levels (:func:`rounding_levels`); a coefficient no larger than its level is set to 0 (a
+    mode at zero makes the constant term round-off: −3.2e-18 s for the two-disk example).
+    Returns (coefficients, levels, mask of the zeroed ones)."""
+    poly = np.real_if_close(np.poly(eigenvalues), tol=1e6).real
+    level = rounding_levels(A, eigenvalues)
+    zeroed = (np.abs(poly) <= level) & (poly != 0)
+    zeroed[0] = False
+    return np.where(zeroed, 0.0, poly), level, zeroed
+
+
+def horner(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Polynomials (..., k) (highest power first) at the points s (N,): (..., N)."""
+    out = np.zeros(coefficients.shape[:-1] + s.shape, dtype=complex)
+    for k in range(coefficients.shape[-1]):
+        out = out * s + coefficients[..., k, None]
+    return out
+
+
+# -- the grid --------------------------------------------------------------------------------
+
+def zero_modes(eigenvalues: np.ndarray, A: np.ndarray) -> np.ndarray:
+    """Which eigenvalues are at zero within rounding: |λ| ≤ √ε ‖A‖₁ (a double or defective
+    zero eigenvalue is computed as a pair ≈ ±√(ε‖A‖), 3.6e-9 for the two-disk example)."""
+    lam = np.asarray(eigenvalues)
+    scale = float(np.abs(np.asarray(A, dtype=float)).sum(axis=0).max()) if np.size(A) else 0.0
+    return np.abs(lam) <= math.sqrt(EPS) * scale
+
+
+def default_grid(eigenvalues: np.ndarray) -> tuple[float, float, int]:
+    """A decade below the slowest mode to a decade above the fastest (|λ| of the modes given;
+    zero and beyond 1e±290 left out), :data:`POINTS_PER_DECADE` a decade, at least
+    :data:`MIN_POINTS`, at most :data:`MAX_DEFAULT_POINTS`."""
+    r = np.abs(np.asarray(eigenvalues))
+    r = r[np.isfinite(r) & (r > 1e-290) & (r < 1e290)]
+    lo, hi = (float(r.min()) / 10.0, float(r.max()) * 10.0) if len(r) else (0.01, 100.0)
+    if hi <= lo * 10:
+        lo, hi = lo / 3.0, hi * 3.0
+    decades = math.log10(hi) - math.log10(lo)
+    points = min(MAX_DEFAULT_POINTS,
+                 max(MIN_POINTS, int(math.ceil(POINTS_PER_DECADE * decades)) + 1))
+    return lo, hi, points
+
+
+def _dense_candidates(grid: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
+    """The grid with points packed around each lightly damped mode (ω_d ± 6|σ|, within the
+    grid's range): no resonance narrower than the grid's spacing is stepped over."""
+    lo, hi = float(grid[0]), float(grid[-1])
+    extra = []
+    for lam in np.asarray(eigenvalues):
+        if lam.imag > 0 and np.isfinite(lam):
+            width = max(abs(lam.real), 1e-9 * lam.imag)
+            pts = lam.imag + width * np.linspace(-6.0, 6.0, 97)
+            extra.append(pts[(pts > lo) & (pts < hi)])
+    return np.unique(np.concatenate([grid, *extra])) if extra else grid
+
+
+# -- maxima ----------------------------------------------------------------------------------
+
+def _zoom_max(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
+              points: int = 65, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
+    """The maxima of ``f`` in the brackets [a_k, b_k], all at once: each round evaluates
+    ``points`` frequencies across every bracket and keeps the two intervals around the best
+    (the bracket shrinks 32× a round; about 6 rounds from a grid's spacing to ``rtol``).
+    ``f`` maps a (K, P) array of ω to the (K, P) values, row k for bracket k.  Returns
+    (ω*, f(ω*))."""
+    a, b = np.array(a, dtype=float), np.array(b, dtype=float)
+    t = np.linspace(0.0, 1.0, points)
+    rows = np.arange(len(a))
+    for _ in range(40):
+        W = a[:, None] + (b - a)[:, None] * t
+        k = np.nanargmax(f(W), axis=1)
+        lo = np.clip(k - 1, 0, points - 1)
+        hi = np.clip(k + 1, 0, points - 1)
+        a, b = W[rows, lo], W[rows, hi]
+        if np.all(b - a <= rtol * b):
+            break
+    x = 0.5 * (a + b)
+    return x, f(x[:, None])[:, 0]
+
+
+def _local_maxima(v: np.ndarray, floor: np.ndarray | None = None
+                  ) -> list[tuple[int, int, int]]:
+    """(k, left valley, right valley) of the interior local maxima of ``v`` that stand
+    :data:`PROMINENCE` above the higher of the valleys on either side (each valley the lowest
+    point up to a higher one or the end) and, with ``floor`` (the values' accuracy a point),
+    more than the accuracy of the three points above that valley."""
+    out = []
+    N = len(v)
+    for k in np.flatnonzero((v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:])) + 1:
+        left = v[:k][::-1]
+        stop = np.flatnonzero(left > v[k])
+        left_k = k - 1 - int(np.argmin(left[: stop[0] if len(stop) else N]))
+        right = v[k + 1:]
+        stop = np.flatnonzero(right > v[k])
+        right_k = k + 1 + int(np.argmin(right[: stop[0] if len(stop) else N]))
+        valley = max(v[left_k], v[right_k])
+        if v[k] < PROMINENCE * valley:
+            continue
+        if floor is not None:
+            j = left_k if v[left_k] >= v[right_k] else right_k
+            if v[k] - valley <= 2.0 * (floor[k] + floor[j]):
+                continue                      # a bump of rounding, not of the response
+        out.append((int(k), left_k, right_k))
+    return out
+
+
+def resonances(red: Reduction, A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
+               grid: np.ndarray, eigenvalues: np.ndarray
+               ) -> tuple[list[tuple[int, int, float, float]], int]:
+    """(i, j, ω, |G_ij(jω)|) of every resonance of C (sI − A)⁻¹ B within the grid's range,
+    and how many candidate maxima were dropped as unconfirmed.
+
+    The search: |G| on the grid packed around the lightly damped modes, by the Schur
+    evaluator (``red``) with its per-point accuracy (:meth:`Reduction.evaluate`); the local
+    maxima standing
+    :data:`PROMINENCE` and more than that accuracy above their valleys are refined by the same
+    evaluator (:func:`_zoom_max`), then **confirmed by direct LU solves** (``numpy.linalg.solve``
+    of jωI − A at the peak and at both valleys): a resonance is listed only when the solved
+    peak still stands :data:`PROMINENCE` above the solved valleys."""
+    dense = _dense_candidates(grid, eigenvalues)
+    G, cond, scale = red.evaluate(dense, condition=True)
+    mag = np.abs(G)
+    p, m = mag.shape[:2]
+    with np.errstate(invalid="ignore"):
+        floor = red.shape[2] * np.where(np.isfinite(cond), cond, np.inf) * EPS * scale
+    row_max = np.nanmax(mag, axis=(1, 2)) if mag.size else np.zeros(0)
+    found = []
+    for i in range(p):
+        for j in range(m):
+            v = mag[i, j]
+            if not np.all(np.isfinite(v)) or v.max() <= ZERO_CHANNEL * row_max[i]:
+                continue
+            for k, lk, rk in _local_maxima(v, floor):
+                found.append((i, j, k, lk, rk))
+    if not found:
+        return [], 0
+    idx = np.array([(i, j) for i, j, *_ in found])
+    a = np.array([dense[k - 1] for _, _, k, _, _ in found])
+    b = np.array([dense[k + 1] for _, _, k, _, _ in found])
+
+    def mags(W: np.ndarray) -> np.ndarray:                  # row q: channel idx[q] along W[q]
+        Gw, _ = red(W)                                       # (p, m, K, P)
+        return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], np.arange(W.shape[0])[:, None],
+                         np.arange(W.shape[1])])
+
+    w_star, _ = _zoom_max(mags, a, b)
+    valleys = np.array([[dense[lk], dense[rk]] for _, _, _, lk, rk in found])
+    solved = _solved(A, B, C, np.concatenate([w_star, valleys.ravel()]))
+    K = len(found)
+    rows = np.arange(K)
+    peak = np.abs(solved[idx[:, 0], idx[:, 1], rows])
+    vals = np.abs(solved[idx[:, 0, None], idx[:, 1, None],
+                         K + 2 * rows[:, None] + np.arange(2)])
+    ok = peak >= PROMINENCE * vals.max(axis=1)
+    out = [(int(i), int(j), float(w), float(mv))
+           for (i, j), w, mv, keep in zip(idx, w_star, peak, ok) if keep]
+    return out, int(K - ok.sum())
+
+
+def _solved(A: np.ndarray, B: np.ndarray, C: np.ndarray | None, w: np.ndarray) -> np.ndarray:
+    """C (jωI − A)⁻¹ B by one LU solve a point (numpy.linalg.solve): the check, (p, m, N)."""
+    n = A.shape[0]
+    M = -np.broadcast_to(np.asarray(A, dtype=float), (len(w), n, n)).astype(complex)
+    M[:, np.arange(n), np.arange(n)] += 1j * np.asarray(w)[:, None]
+    Bc = np.broadcast_to(np.asarray(B, dtype=complex), (len(w), n, B.shape[1]))
+    try:
+        X = np.linalg.solve(M, Bc)
+    except np.linalg.LinAlgError:
+        X = np.full((len(w), n, B.shape[1]), np.nan + 0j)
+        for k in range(len(w)):
+            try:
+                X[k] = np.linalg.solve(M[k], Bc[k])
+            except np.linalg.LinAlgError:
+                pass
+    Y = X if C is None else np.asarray(C, dtype=float) @ X
+    return np.moveaxis(Y, 0, -1)
+
+
+# -- the unbalance ---------------------------------------------------------------------------
+
+def orbit_peak(U: np.ndarray) -> np.ndarray:
+    """The largest |Re(U e^{jθ})| over θ for complex vectors U (..., k): the semi-major axis of
+    the ellipse they trace, √((|a|² + |b|²)/2 + |UᵀU|/2) with U = a + jb."""
+    U = np.asarray(U)
+    s = np.sum(np.abs(U) ** 2, axis=-1)
+    q = np.abs(np.sum(U * U, axis=-1))
+    return np.sqrt(np.maximum(0.5 * (s + q), 0.0))
+
+
+_F = np.array([1.0, -1.0j])            # f = m e Ω² (cos Ωt, sin Ωt) = Re(m e Ω² (1, −j) e^{jΩt})
+
+
+def _phasors(red: Reduction, me: float, w: np.ndarray) -> np.ndarray:
+    """X (n, *shape) of the steady orbit x = Re(X e^{jΩt}) under f = m e Ω² (1, −j)."""
+    G, _ = red(w)                                                  # (n, 2, *shape)
+    return np.tensordot(_F, np.moveaxis(G, 1, 0), axes=(0, 0)) * (me * np.asarray(w) ** 2)
+
+
+def unbalance_response(A: np.ndarray, B: np.ndarray, K: np.ndarray, me: float,
+                       speed: np.ndarray, xy: tuple[int, int] = (0, 2)
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The steady state under f = m e Ω² (cos Ωt, sin Ωt) on the two inputs (§3.2.1).
+
+    x(t) = Re(X e^{jΩt}) with X = (jΩI − A_·)⁻¹ B F, F = m e Ω² (1, −j).
+
+    Returns
+    -------
+    amp_open, amp_closed : (2, N) the amplitudes |X_x|, |X_y| (m), open loop A and closed
+        loop A + B K
+    force : (N,) the largest |K x(t)| along the closed-loop orbit (N)
+    X_closed : (n, N) complex, the closed-loop orbit's phasors
+    """
+    speed = np.asarray(speed, dtype=float)
+    X_open = _phasors(reduce(A, B), me, speed)
+    X_closed = _phasors(reduce(A + B @ K, B), me, speed)
+    amp_open = np.abs(X_open[list(xy)])
+    amp_closed = np.abs(X_closed[list(xy)])
+    force = orbit_peak((K @ X_closed).T)
+    return amp_open, amp_closed, force, X_closed
+
+
+def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
+                 eigenvalues: np.ndarray) -> tuple[float, float]:
+    """The largest value of f (an array function of ω) over the grid's range: the best of the
+    grid and the points packed around the modes, refined (:func:`_zoom_max`) between its
+    neighbours."""
+    dense = _dense_candidates(grid, eigenvalues)
+    v = f(dense)
+    k = int(np.nanargmax(v))
+    if 0 < k < len(dense) - 1:
+        w, fw = _zoom_max(lambda W: f(W.ravel()).reshape(W.shape),
+                          np.array([dense[k - 1]]), np.array([dense[k + 1]]))
+        if fw[0] >= v[k]:
+            return float(w[0]), float(fw[0])
+    return float(dense[k]), float(v[k])
+
+
+@dataclass(frozen=True)
+class UnbalancePeaks:
+    """The unbalance orbit's peaks over the speeds' range (refined between the speeds)."""
+
+    open: tuple[float, float]                 # x, y amplitude (m)
+    open_speed: tuple[float, float]           # rad/s
+    closed: tuple[float, float]
+    closed_speed: tuple[float, float]
+    force: float                              # the largest |K x| (N)
+    force_speed: float
+    closed_at_open_peak: tuple[float, float]  # the closed loop's x, y at open_speed
+
+
+def unbalance_peaks(A: np.ndarray, B: np.ndarray, K: np.ndarray, me: float,
+                    speeds: np.ndarray, eig_open: np.ndarray, eig_closed: np.ndarray,
+                    xy: tuple[int, int] = (0, 2)) -> UnbalancePeaks:
+    """Where the x and y amplitudes of the open and closed orbits and the control force peak
+    over the speeds' range: searched and refined on each loop's one reduction, the values
+    reported from :func:`unbalance_response` at the speeds found."""
+    A = np.asarray(A, dtype=float)
+    red = {"open": reduce(A, B), "closed": reduce(A + B @ K, B)}
+
+    def amp(which: str, d: int) -> Callable[[np.ndarray], np.ndarray]:
+        return lambda w: np.abs(_phasors(red[which], me, w)[xy[d]])
+
+    def force_at(w: np.ndarray) -> np.ndarray:
+        X = _phasors(red["closed"], me, w)                          # (n, *shape)
+        return orbit_peak(np.moveaxis(np.tensordot(K, X, axes=(1, 0)), 0, -1))
+
+    po = [_refined_max(amp("open", d), speeds, eig_open)[0] for d in (0, 1)]
+    pc = [_refined_max(amp("closed", d), speeds, eig_closed)[0] for d in (0, 1)]
+    fw = _refined_max(force_at, speeds, np.concatenate([eig_open, eig_closed]))[0]
+    at = np.array(po + pc + [fw])
+    o, c, f, _ = unbalance_response(A, B, K, me, at, xy)
+    return UnbalancePeaks(open=(float(o[0, 0]), float(o[1, 1])), open_speed=(po[0], po[1]),
+                          closed=(float(c[0, 2]), float(c[1, 3])), closed_speed=(pc[0], pc[1]),
+                          force=float(f[4]), force_speed=fw,
+                          closed_at_open_peak=(float(c[0, 0]), float(c[1, 1])))
+
+
+def numerator_levels(A: np.ndarray, B: np.ndarray, C: np.ndarray, poly: np.ndarray,
+                     poly_levels: np.ndarray) -> np.ndarray:
+    """The rounding level of each coefficient of :func:`transfer_numerators` (p, m, n): the
+    same recursion in magnitudes, n ε |C| P_k with P_k = |A| P_{k−1} + |a_k| |B| (the sum of
+    the magnitudes of the products that make the coefficient), plus what Δ's own levels
+    (``poly_levels``) carry in: |C| Q_k, Q_k = |A| Q_{k−1} + level(a_k) |B|."""
+    n = A.shape[0]
+    aA, aB, aC = np.abs(A), np.abs(B), np.abs(np.asarray(C, dtype=float))
+    P, Q = aB.copy(), np.zeros_like(aB)
+    out = np.empty((aC.shape[0], aB.shape[1], n))
+    for k in range(n):
+        out[:, :, k] = n * EPS * (aC @ P) + aC @ Q
+        P = aA @ P + abs(poly[k + 1]) * aB
+        Q = aA @ Q + poly_levels[k + 1] * aB
+    return out
