@@ -198,3 +198,123 @@ def test_the_app_shows_freq_with_its_figures():
             assert "ω (rad/s)" in texts and "|T11 (x/U_x)| (dB re 1 m/N)" in texts
 
     asyncio.run(main())
+
+
+# -- FREQ's findings: the words of each code, once ---------------------------------------------
+
+FREQ_WORDS = {
+    ("ill-conditioned", (("loop", "A"), ("omega", 1.0), ("cond", 2.5e12), ("digits", 3),
+                         ("singular", False))):
+        "jωI − (A) is ill-conditioned at ω = 1 rad/s (condition 2.5e+12): G there has about "
+        "3 correct digits",
+    ("ill-conditioned", (("loop", "A + B K"), ("omega", 2.0), ("cond", math.inf),
+                         ("digits", 0), ("singular", True))):
+        "jωI − (A + B K) is ill-conditioned at ω = 2 rad/s (condition inf): singular — a pole "
+        "on the imaginary axis; G is not finite there (NaN, null in the JSON)",
+    ("polynomial-error", (("error", 3.2e-5), ("states", 12))):
+        "the coefficients of T_ij = N_ij/Δ reproduce G(jω) only to 3.2e-05 (relative): "
+        "polynomial forms of 12 states lose digits; the frequency response is from the "
+        "state-space solve",
+    ("grid-misses-peak", (("channel", "T11"), ("omega", 141.42), ("db", 3.14))):
+        "the grid steps over the resonance of T11 at 141.42 rad/s: the curve misses its peak "
+        "by 3.1 dB (the peak in PEAKS is refined; give more points)",
+    ("grid-without-zero-modes", (("count", 2), ("largest", 3.6e-9), ("start", 0.1))):
+        "2 mode(s) at zero (|λ| ≤ 3.6e-09, round-off of 0) are left out of the default grid, "
+        "which starts at 0.1 rad/s from the modes that are not at zero; |G| grows without "
+        "bound towards ω = 0",
+    ("coefficients-at-rounding-level", (("loop", "open"), ("powers", (2, 1, 0)))):
+        "Δ(s) of the open loop: the coefficient(s) of s^2, s, 1 are shown as 0 — smaller than "
+        "a rounding-level change of A makes them (ε‖A‖ in each eigenvalue, times its "
+        "condition number); so are the N_ij coefficients below the rounding of their own "
+        "products",
+    ("unconfirmed-maxima", (("loop", "closed"), ("count", 4))):
+        "4 local maxima of the closed loop's |G| are not listed: a direct solve at the peak "
+        "and at its valleys did not confirm them (a bump of rounding, not a resonance)",
+    ("observer-separation", ()):
+        "with the observer the closed loop from v to y is the same C(sI − A − BK)⁻¹B: the "
+        "estimation error is not excited by v (the separation of §2.1), so its poles do not "
+        "appear here",
+    ("open-loop-not-stable", ()):
+        "the open loop is not asymptotically stable: its G(jω) is not a steady-state response "
+        "(the closed loop's is what the loop delivers)",
+    ("no-open-loop-orbit", ()):
+        "the open loop is not asymptotically stable: it has no steady unbalance orbit "
+        "(amplitude_open is G(jΩ)'s, not a response)",
+    ("closed-loop-not-stable", ()):
+        "the closed loop is not asymptotically stable: its G(jω) is not a steady-state response",
+    ("unbalance-nondimensional", ()):
+        "the unbalance response is given in the physical states (m, N): with states = "
+        "\"nondimensional\" it is not computed; run the model with states = \"physical\" for it",
+    ("cross-terms-vanish", (("angle_deg", 0.0), ("equation", "3.22"), ("direct", "ss"),
+                            ("cxy", 0.0), ("cyx", 0.0), ("reduced_error", 1e-15),
+                            ("film", "2pi"))):
+        "φ₀ = 0°: the cross damping terms vanish (c_xy = 0, c_yx = 0 N s/m), x and y are "
+        "uncoupled: T₃₂ = 1/(M s² + c_ss s + k_s) (eq. 3.22); checked on the grid: T₃₂ agrees "
+        "to 1.0e-15 (relative)",
+    ("cross-terms-do-not-vanish", (("angle_deg", 90.0), ("equation", "3.23"), ("direct", "rr"),
+                                   ("cxy", 12.5), ("cyx", -12.5), ("reduced_error", 0.25),
+                                   ("film", "pi"))):
+        "φ₀ = 90° with the 180° film: the cross terms do NOT vanish (c_xy = 12.5, c_yx = -12.5 "
+        "N s/m: eq. 3.12 gives c_xy = ±c_rs there, and c_rs ≠ 0 for ε > 0); eq. 3.23's "
+        "T₃₂ = 1/(M s² + c_rr s + k_s) is off by up to 2.5e-01 (relative) on the grid — it "
+        "holds for the 2π film (film = \"2pi\") or ε = 0",
+}
+
+
+@pytest.mark.parametrize("code, values", list(FREQ_WORDS))
+def test_the_words_of_each_freq_finding(code, values):
+    from thesis1.findings import Finding
+    from thesis1.present.findings import finding_text
+
+    f = Finding("FREQ", code, values=dict(values))
+    assert finding_text(f) == FREQ_WORDS[(code, values)]
+    assert finding_text(f, with_stage=True) == "FREQ: " + FREQ_WORDS[(code, values)]
+
+
+def test_every_freq_code_the_stage_emits_has_its_words():
+    """The codes written in stages/freq.py are those worded here (and registered)."""
+    import importlib
+    import re
+    from pathlib import Path
+
+    from thesis1.present.findings import registered_codes
+
+    stage = importlib.import_module("thesis1.stages.freq")
+    source = Path(stage.__file__).read_text(encoding="utf-8")
+    emitted = set(re.findall(r'_(?:note|warning)\("([a-z0-9-]+)"', source))
+    emitted |= {"cross-terms-vanish", "cross-terms-do-not-vanish"}
+    assert emitted == {code for code, _ in FREQ_WORDS}
+    assert emitted <= registered_codes()
+
+
+def test_findings_in_the_listing_and_the_json(models):
+    """The two-disk example: its notes as sections of the listing (words from the codes) and
+    as {stage, code, severity, message, values} objects in the JSON, no warning."""
+    from thesis1.present.findings import finding_text
+
+    r = run(models["two-disk"])
+    f = r["FREQ"]
+    assert f.warnings == ()
+    notes = [s.value for s in sections(f) if s.role.name == "NOTE"]
+    assert notes == [finding_text(n) for n in f.notes]
+    assert [n.code for n in f.notes] == ["grid-without-zero-modes",
+                                         "coefficients-at-rounding-level", "open-loop-not-stable"]
+    doc = to_json(f)
+    assert doc["warnings"] == []
+    first = doc["notes"][0]
+    assert set(first) == {"stage", "code", "severity", "message", "values"}
+    assert (first["stage"], first["code"], first["severity"]) == \
+        ("FREQ", "grid-without-zero-modes", "note")
+    assert first["values"] == dict(f.notes[0].values)
+    assert first["message"] == finding_text(f.notes[0])
+    assert '"code":"grid-without-zero-modes"' in dumps(json_document([r]))
+
+
+def test_delta_shows_the_zeroed_coefficients_as_zero(models):
+    """Two-disk: Δ(s) = s⁴ + 0.1 s³ + s² (the rigid-body mode's s and 1 are round-off)."""
+    from thesis1.present.freq import polynomial_text
+
+    f = run(models["two-disk"])["FREQ"]
+    block = next(s.value for s in sections(f) if s.heading.startswith("CHARACTERISTIC"))
+    assert block.splitlines()[0] == "open loop:   " + polynomial_text(f.characteristic_polynomial)
+    assert polynomial_text(f.characteristic_polynomial) == "s⁴ + 0.1 s³ + s²"

@@ -31,6 +31,7 @@ from typing import IO, Any, Callable, Sequence
 from ..analysis.chapter4 import CHAPTER4_MODELS, Chapter4Runs, FigureError
 from ..poles import SPlane
 from . import plots
+from .findings import finding_text
 
 __all__ = ["Figure", "SPlanePanel", "ResponsePanel", "CAPTIONS", "FigureError",
            "chapter4_figures", "figure_text", "figure_html", "figure_svg", "figure_png",
@@ -145,7 +146,7 @@ def _freq_figure(run) -> Figure:
                                             f"({run.error})",), ok=False)
     title = f"FREQ — model {run.model.name}, pole set {run.pole_set}"
     return Figure(number, caption, (FreqPanel(title, run["FREQ"]),),
-                  tuple(run["FREQ"].warnings))
+                  tuple(finding_text(w, with_stage=True) for w in run["FREQ"].warnings))
 
 
 def _response_figure(number: str, run, stage: str, direction: str) -> Figure:

@@ -18,7 +18,7 @@ from typing import Callable
 
 from ..findings import Finding, Severity, Stopped
 
-__all__ = ["words", "finding_text", "registered_codes", "Finding", "Severity", "Stopped"]
+__all__ = ["words", "finding_text", "finding_json", "registered_codes", "Finding", "Severity", "Stopped"]
 
 _WORDS: dict[str, Callable[[Finding | Stopped], str]] = {}
 
@@ -42,6 +42,12 @@ def finding_text(f: Finding | Stopped, *, with_stage: bool = False) -> str:
                        f"thesis1.present.findings") from None
     text = fn(f)
     return f"{f.stage}: {text}" if with_stage else text
+
+
+def finding_json(f: Finding) -> dict:
+    """``{stage, code, severity, message, values}``: a finding in the JSON (issue 24 §1)."""
+    return {"stage": f.stage, "code": f.code, "severity": f.severity.value,
+            "message": finding_text(f), "values": dict(f.values)}
 
 
 def registered_codes() -> frozenset[str]:

@@ -24,9 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from ..findings import Finding
 from ..stages.freq import Freq
-from .findings import finding_text
+from .findings import finding_json, finding_text
 from .format import fortran_e, printable
 from .results import Kind, Section
 from .results import sections, summary, to_json
@@ -52,8 +51,8 @@ def polynomial_text(coefficients: np.ndarray, var: str = "s") -> str:
             continue
         p = n - k
         mono = "" if p == 0 else (var if p == 1 else var + str(p).translate(_SUP))
-        mag = abs(a)
-        num = "" if (mag == 1 and p) else _g(mag, 8)
+        num = _g(abs(a), 8)
+        num = "" if (num == "1" and p) else num
         body = f"{num} {mono}".strip() if num and mono else (num or mono)
         terms.append(("− " if a < 0 else "+ ") + body)
     if not terms:
@@ -181,11 +180,6 @@ def freq_summary(result: Freq) -> str:
     return text
 
 
-def _finding_json(f: Finding) -> dict[str, Any]:
-    return {"stage": f.stage, "code": f.code, "severity": f.severity.value,
-            "message": finding_text(f), "values": dict(f.values)}
-
-
 @to_json.register
 def freq_json(result: Freq) -> dict[str, Any]:
     """FREQ as plain data (the keys documented in the README's JSON section)."""
@@ -209,8 +203,8 @@ def freq_json(result: Freq) -> dict[str, Any]:
         "condition": {"open": result.condition_open, "closed": result.condition_closed},
         "polynomial_error": result.polynomial_error,
         "grid": result.grid,
-        "notes": [_finding_json(f) for f in result.notes],
-        "warnings": [_finding_json(f) for f in result.warnings],
+        "notes": [finding_json(f) for f in result.notes],
+        "warnings": [finding_json(f) for f in result.warnings],
     }
     ct = result.cross_terms
     if ct is not None:

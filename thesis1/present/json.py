@@ -23,8 +23,10 @@ from typing import IO, Any, Iterator, Sequence
 import numpy as np
 import orjson
 
+from ..findings import Finding
 from ..poles import complex_pair
 from ..stages import STAGE_NAMES, Run
+from .findings import finding_json
 from .results import to_json
 
 __all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
@@ -64,7 +66,7 @@ def run_to_json(run: Run, stem: str | None = None) -> dict[str, Any]:
         "poles": [complex_pair(p) for p in run.poles],
         "ok": run.ok,
         "error": run.error,
-        "warnings": run.warnings,
+        "warnings": [finding_json(w) if isinstance(w, Finding) else w for w in run.warnings],
         "stages": {name: to_json(run[name]) for name in STAGE_NAMES if name in run},
     }
 

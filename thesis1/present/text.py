@@ -14,8 +14,10 @@ from __future__ import annotations
 
 from typing import Iterable, Iterator, Sequence
 
+from ..findings import Finding
 from ..model import INTER_PARAMETERS
 from ..stages import STAGE_NAMES, Run
+from .findings import finding_text
 from .format import pole_text, printable
 from .results import Kind, Section, sections
 from .results import stage_summary as _stage_summary
@@ -96,8 +98,9 @@ def run_text(run: Run, plots: bool | None = None) -> str:
     if run.error:
         out.append(f" STOPPED: {printable(run.error)}")
     out.append(f" RESULT: {'ok' if run.ok else 'FAILED'}" +
-               ("" if not run.warnings else " — " + " | ".join(printable(w)
-                                                             for w in run.warnings)))
+               ("" if not run.warnings else " — " + " | ".join(printable(
+                   finding_text(w, with_stage=True) if isinstance(w, Finding) else w)
+                   for w in run.warnings)))
     return "\n".join(out) + "\n"
 
 
