@@ -450,3 +450,116 @@ def test_with_an_observer_v_to_y_is_the_state_feedback_loop(models):
     scale = np.abs(G).max(axis=(0, 1))
     assert np.all(np.abs(f.closed_loop - G) <= 1e-9 * scale)
     assert "observer-separation" in {n.code for n in f.notes}
+
+
+def _is_solved_maximum(A, B, C, p, magnitude):
+    w = p.omega * np.array([1 - 1e-6, 1.0, 1 + 1e-6])
+    g = np.abs(direct(A, B, C, w)[p.output, p.input])
+    return g[1] == pytest.approx(magnitude, rel=1e-8) and g[1] >= max(g[0], g[2]) * (1 - 1e-9)
+
+
+def test_model_iv_on_a_wide_grid_lists_only_confirmed_resonances(models):
+    """Issue 25 §3: Model IV with freq = { from = 1e-3, to = 1e6, points = 2000 } listed 93
+    closed-loop resonances, 87 of them on T₁₂ between 4.8e4 and 1e6 rad/s where |G₁₂| falls as
+    1/ω⁴.  Now the wide grid lists the resonances of the default grid, each a maximum of the
+    per-point solve."""
+    import dataclasses
+
+    from thesis1.model.freq import FreqGrid
+
+    base = run(models["IV"])["FREQ"]
+    r = run(dataclasses.replace(models["IV"], freq=FreqGrid(1e-3, 1e6, 2000)))
+    f = r["FREQ"]
+    A, B = r.system.A, r.system.B
+    Acl, C = A + B @ r["GAIN"].K, np.eye(4)
+    for wide, default in ((f.peaks, base.peaks), (f.closed_peaks, base.closed_peaks)):
+        assert [p.channel for p in wide] == [p.channel for p in default]
+        assert [p.omega for p in wide] == pytest.approx([p.omega for p in default], rel=1e-6)
+    assert all(p.omega < 4.8e4 for p in f.peaks + f.closed_peaks)
+    assert all(_is_solved_maximum(A, B, C, p, p.magnitude_open) for p in f.peaks)
+    assert all(_is_solved_maximum(Acl, B, C, p, p.magnitude_closed) for p in f.closed_peaks)
+    # |G₁₂| of the closed loop does fall steadily there (the listing has no bump to show)
+    hi = f.omega > 4.8e4
+    assert np.all(np.diff(np.abs(direct(Acl, B, C, f.omega[hi])[0, 1])) < 0)
+
+
+def test_a_noisy_evaluator_is_overruled_by_the_direct_solve(models):
+    """The confirmation: an evaluator with a 5 % ripple above 1e3 rad/s (0.4 dB, above the
+    0.1 dB prominence; the old modal sum's noise on Model IV was about 1 %) makes local maxima
+    there; the direct solves drop every one of them and count them."""
+    from thesis1 import frequency as fq
+
+    class Noisy(fq.Reduction):
+        def evaluate(self, omega, condition=True):
+            G, cond, scale = super().evaluate(omega, condition)
+            w = np.asarray(omega)
+            ripple = 1.0 + 0.05 * np.where(w > 1e3, np.sin(40 * np.log(np.maximum(w, 1))), 0.0)
+            return G * ripple, cond, scale
+
+    r = run(models["IV"])
+    A, B = r.system.A, r.system.B
+    Acl = A + B @ r["GAIN"].K
+    grid = np.geomspace(1e-3, 1e6, 2000)
+    eig = np.linalg.eigvals(Acl)
+    clean = fq.reduce(Acl, B)
+    noisy = Noisy(clean.T, clean.left, clean.right)
+    want, dropped_clean = fq.resonances(clean, Acl, B, None, grid, eig)
+    got, dropped = fq.resonances(noisy, Acl, B, None, grid, eig)
+    assert dropped_clean == 0 and dropped > 10
+    assert [(i, j) for i, j, _, _ in got] == [(i, j) for i, j, _, _ in want]
+    assert [w for _, _, w, _ in got] == pytest.approx([w for _, _, w, _ in want], rel=1e-5)
+
+
+def test_the_two_disk_example_with_its_mode_at_zero(models):
+    """Issue 25 §3, the lecture's two-disk example (a rigid-body mode at 0): the default grid
+    from the modes not at zero (a decade below |λ| = 1: 0.1 rad/s, not 3.6e-10), said in a
+    note with its figures; Δ(s) = s⁴ + 0.1 s³ + s² with the round-off s and 1 terms shown as
+    0 (their rounding level computed independently below); no warning (the 5.1e+08 relative
+    error of the polynomial form is gone with the grid)."""
+    from thesis1.frequency import rounding_levels
+
+    r = run(models["two-disk"])
+    f = r["FREQ"]
+    A = r.system.A
+    lam = np.linalg.eigvals(A)
+    nonzero = np.abs(lam) > 1e-6
+    assert f.omega[0] == pytest.approx(np.abs(lam[nonzero]).min() / 10, rel=1e-9)
+    assert f.omega[0] == pytest.approx(0.1, rel=1e-6) and f.grid == "default"
+    note = next(n for n in f.notes if n.code == "grid-without-zero-modes")
+    assert note["count"] == 2 and note["largest"] < 1e-7 and note["start"] == f.omega[0]
+    assert f.zero_modes == 2
+    # det(sI − A) by hand: s²(s² + 0.1 s + 1) — J₁ = 10/9, J₂ = 10, c = 0.1, k = 1
+    assert f.characteristic_polynomial.tolist() == pytest.approx([1.0, 0.1, 1.0, 0.0, 0.0],
+                                                                  rel=1e-12, abs=0)
+    assert f.characteristic_polynomial[3:].tolist() == [0.0, 0.0]
+    raw = np.poly(lam).real
+    level = rounding_levels(A, lam)
+    assert np.all(np.abs(raw[3:]) <= level[3:]) and np.all(np.abs(raw[:3]) > 1e3 * level[:3])
+    assert f.characteristic_zeroed == (1, 0)
+    zeroed = next(n for n in f.notes if n.code == "coefficients-at-rounding-level")
+    assert zeroed["loop"] == "open" and zeroed["powers"] == (1, 0)
+    assert f.warnings == ()
+    assert f.polynomial_error < 1e-9
+    # the closed loop (poles −2, −1, −1 ± 1j) keeps every coefficient: (s+2)(s+1)(s²+2s+2)
+    assert f.closed_polynomial.tolist() == pytest.approx(
+        np.poly([-2, -1, -1 + 1j, -1 - 1j]).real.tolist(), rel=1e-9)
+    assert f.closed_zeroed == ()
+
+
+def test_rounding_levels_follow_a_perturbation_of_a(models):
+    """The first-order rounding level of Δ's coefficients against what 20 random relative
+    perturbations of A's entries by 2⁻⁵² actually do to np.poly(eig): never more than the
+    level (norm-wise, so above it on a badly scaled A), and the level far below every
+    coefficient of Model III (none is taken for round-off)."""
+    from thesis1.frequency import rounding_levels
+
+    A = run(models["III"]).system.A
+    lam = np.linalg.eigvals(A)
+    level = rounding_levels(A, lam)
+    rng = np.random.default_rng(9)
+    base = np.poly(lam).real
+    moved = np.zeros_like(base)
+    for _ in range(20):
+        E = A * (1 + EPS / 2 * rng.choice([-1.0, 1.0], size=A.shape))
+        moved = np.maximum(moved, np.abs(np.poly(np.linalg.eigvals(E)).real - base))
+    assert np.all(moved[1:] <= level[1:]) and np.all(level[1:] <= 1e-9 * np.abs(base[1:]))
