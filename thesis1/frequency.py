@@ -40,7 +40,8 @@ import scipy.linalg
 
 __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg",
            "transfer_numerators", "numerator_levels", "characteristic_polynomial", "rounding_levels", "horner",
-           "zero_modes", "default_grid", "resonances", "orbit_peak", "unbalance_response",
+           "zero_modes", "default_grid", "dense_grid", "on_grid", "resonances", "orbit_peak",
+           "unbalance_response", "horner_jw",
            "unbalance_peaks", "UnbalancePeaks", "COND_WARNING", "POINTS_PER_DECADE",
            "MIN_POINTS", "MAX_DEFAULT_POINTS", "ZERO_CHANNEL", "PROMINENCE"]
 
@@ -114,6 +115,28 @@ class Reduction:
                 scale.reshape(w.shape))
 
 
+    def channels(self, outputs: np.ndarray, inputs: np.ndarray, omega: np.ndarray
+                 ) -> np.ndarray:
+        """G_ij(jω) of one channel a row: row q of ``omega`` (K, P) for output ``outputs[q]``
+        and input ``inputs[q]`` — one back substitution a point for that input only (the peak
+        zoom's evaluator: O(n²) a point whatever p and m)."""
+        W = np.asarray(omega, dtype=float)
+        K, P = W.shape
+        n = self.shape[2]
+        out = np.empty((K, P), complex)
+        rows = max(1, _BLOCK_NUMBERS // (max(n, 1) * max(P, 1)))
+        for a in range(0, K, rows):
+            q = slice(a, a + rows)
+            w = W[q].reshape(-1)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                inv = 1.0 / (1j * w[None, :] - np.diag(self.T)[:, None])
+            Y = np.repeat(self.right[:, inputs[q]], P, axis=1).astype(complex)[:, None, :]
+            X = _back(self.T, inv, Y, len(w))[:, 0]
+            L = np.repeat(self.left[outputs[q]].T, P, axis=1)
+            out[q] = (L * X).sum(axis=0).reshape(-1, P)
+        return out
+
+
 def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reduction:
     """The complex Schur form of A with C U and Uᴴ B (C None: the identity, every state an
     output): one O(n³) reduction, then O(n² m) a frequency."""
@@ -141,23 +164,23 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool
     with np.errstate(divide="ignore", invalid="ignore"):
         den = 1j * w[None, :] - diag[:, None]                          # (n, N)
         inv = 1.0 / den
-    Y = np.empty((n, N, r), complex)
-    Y[:, :, :m] = right[:, None, :]
+    Y = np.empty((n, r, 1), complex)                                   # the same at every ω
+    Y[:, :m, 0] = right
     if condition:
-        Y[:, :, m] = 1.0 / n                                           # Hager's start e/n
-    X = _back(T, inv, Y.reshape(n, N * r), r)
-    X = X.reshape(n, N, r)
-    G = np.moveaxis((left @ X[:, :, :m].reshape(n, N * m)).reshape(p, N, m), 1, 2)
+        Y[:, m, 0] = 1.0 / n                                           # Hager's start e/n
+    X = _back(T, inv, Y, N)                                            # (n, r, N)
+    G = (left @ X[:, :m].reshape(n, m * N)).reshape(p, m, N)
     with np.errstate(invalid="ignore", over="ignore"):
-        xnorm = np.sqrt((np.abs(X[:, :, :m]) ** 2).sum(axis=0)).max(axis=-1) if m else \
+        Xm = X[:, :m]
+        xnorm = np.sqrt((Xm.real ** 2 + Xm.imag ** 2).sum(axis=0)).max(axis=0) if m else \
             np.zeros(N)
     singular = ~np.all(np.isfinite(inv), axis=0)
     cond = None
     if condition:
         with np.errstate(invalid="ignore", over="ignore"):
-            y = X[:, :, m]                                             # (n, N) = M⁻¹ e/n
-            est = np.abs(y).sum(axis=0)
+            y = X[:, m]                                                # (n, N) = M⁻¹ e/n
             a = np.abs(y)
+            est = a.sum(axis=0)
             xi = np.where(a > 0, y / np.where(a > 0, a, 1.0), 1.0)
             z = _forward_adjoint(T, inv, xi)                           # M⁻ᴴ sign(y)
             est = np.maximum(est, np.abs(z).max(axis=0))
@@ -171,16 +194,20 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool
     return G, cond, xnorm
 
 
-def _back(T: np.ndarray, inv: np.ndarray, Y: np.ndarray, r: int) -> np.ndarray:
-    """X with (jωI − T) X = Y for every ω: Y (n, N·r) holds r columns a frequency; row k is
-    X_k = (Y_k + T_k,k+1: X_k+1:) / (jω − T_kk), one BLAS product over the grid a row."""
-    n = T.shape[0]
-    X = np.empty_like(Y)
-    invr = np.repeat(inv, r, axis=1) if r > 1 else inv
+def _back(T: np.ndarray, inv: np.ndarray, Y: np.ndarray, N: int) -> np.ndarray:
+    """X (n, r, N) with (jωI − T) X = Y at every ω: ``inv`` (n, N) holds 1/(jω − T_kk), Y
+    (n, r, N or 1) the right-hand sides.  Row k is X_k = (Y_k + T_k,k+1: X_k+1:) / (jω − T_kk):
+    one BLAS product over every frequency and column a row."""
+    n, r = Y.shape[:2]
+    X = np.empty((n, r, N), complex)
+    flat = X.reshape(n, r * N)
     with np.errstate(all="ignore"):
-        X[n - 1] = Y[n - 1] * invr[n - 1]
+        X[n - 1] = Y[n - 1] * inv[n - 1]
         for k in range(n - 2, -1, -1):
-            X[k] = (Y[k] + T[k, k + 1:].copy() @ X[k + 1:]) * invr[k]    # (a copy: BLAS)
+            acc = (T[k, k + 1:].copy() @ flat[k + 1:]).reshape(r, N)   # (a copy: BLAS)
+            acc += Y[k]
+            acc *= inv[k]
+            X[k] = acc
     return X
 
 
@@ -295,8 +322,29 @@ def horner(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Polynomials (..., k) (highest power first) at the points s (N,): (..., N)."""
     out = np.zeros(coefficients.shape[:-1] + s.shape, dtype=complex)
     for k in range(coefficients.shape[-1]):
-        out = out * s + coefficients[..., k, None]
+        out *= s
+        out += coefficients[..., k, None]
     return out
+
+
+def horner_jw(coefficients: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Polynomials (..., k) (highest power first) at s = jω (ω real, (N,)): (..., N) complex,
+    by two real Horner passes in ω² (the even and the odd powers; (jω)² = −ω²), a quarter of
+    the complex pass's work."""
+    c = np.asarray(coefficients, dtype=float)
+    w = np.asarray(omega, dtype=float)
+    k = c.shape[-1]
+    u = -(w * w)
+    deg = np.arange(k)[::-1]                                 # the power of each coefficient
+    parts = []
+    for parity in (0, 1):
+        cols = c[..., deg % 2 == parity]                     # highest first, powers 2q + parity
+        acc = np.zeros(c.shape[:-1] + w.shape)
+        for q in range(cols.shape[-1]):
+            acc *= u
+            acc += cols[..., q, None]
+        parts.append(acc)
+    return parts[0] + 1j * w * parts[1]
 
 
 # -- the grid --------------------------------------------------------------------------------
@@ -324,7 +372,7 @@ def default_grid(eigenvalues: np.ndarray) -> tuple[float, float, int]:
     return lo, hi, points
 
 
-def _dense_candidates(grid: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
+def dense_grid(grid: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     """The grid with points packed around each lightly damped mode (ω_d ± 6|σ|, within the
     grid's range): no resonance narrower than the grid's spacing is stepped over."""
     lo, hi = float(grid[0]), float(grid[-1])
@@ -337,13 +385,28 @@ def _dense_candidates(grid: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     return np.unique(np.concatenate([grid, *extra])) if extra else grid
 
 
+def on_grid(red: Reduction, grid: np.ndarray, known: np.ndarray, G: np.ndarray,
+            cond: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """G and κ₁ on ``grid`` (increasing), taking the values at the frequencies of ``known``
+    (increasing, evaluated already as ``G``, ``cond``) and evaluating only the others."""
+    k = np.clip(np.searchsorted(known, grid), 0, max(len(known) - 1, 0))
+    have = (known[k] == grid) if len(known) else np.zeros(len(grid), bool)
+    out = np.empty(G.shape[:2] + (len(grid),), complex)
+    c = np.empty(len(grid))
+    out[:, :, have], c[have] = G[:, :, k[have]], cond[k[have]]
+    if (~have).any():
+        out[:, :, ~have], c[~have] = red(grid[~have], condition=True)
+    return out, c
+
+
 # -- maxima ----------------------------------------------------------------------------------
 
 def _zoom_max(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
               points: int = 65, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
     """The maxima of ``f`` in the brackets [a_k, b_k], all at once: each round evaluates
     ``points`` frequencies across every bracket and keeps the two intervals around the best
-    (the bracket shrinks 32× a round; about 6 rounds from a grid's spacing to ``rtol``).
+    (the bracket shrinks (points − 1)/2 times a round: with 17 points 8×, about 10 rounds from a
+    grid's spacing to ``rtol``).
     ``f`` maps a (K, P) array of ω to the (K, P) values, row k for bracket k.  Returns
     (ω*, f(ω*))."""
     a, b = np.array(a, dtype=float), np.array(b, dtype=float)
@@ -388,20 +451,21 @@ def _local_maxima(v: np.ndarray, floor: np.ndarray | None = None
 
 
 def resonances(red: Reduction, A: np.ndarray, B: np.ndarray, C: np.ndarray | None,
-               grid: np.ndarray, eigenvalues: np.ndarray
+               dense: np.ndarray,
+               evaluated: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
                ) -> tuple[list[tuple[int, int, float, float]], int]:
     """(i, j, ω, |G_ij(jω)|) of every resonance of C (sI − A)⁻¹ B within the grid's range,
     and how many candidate maxima were dropped as unconfirmed.
 
-    The search: |G| on the grid packed around the lightly damped modes, by the Schur
-    evaluator (``red``) with its per-point accuracy (:meth:`Reduction.evaluate`); the local
-    maxima standing
-    :data:`PROMINENCE` and more than that accuracy above their valleys are refined by the same
-    evaluator (:func:`_zoom_max`), then **confirmed by direct LU solves** (``numpy.linalg.solve``
-    of jωI − A at the peak and at both valleys): a resonance is listed only when the solved
-    peak still stands :data:`PROMINENCE` above the solved valleys."""
-    dense = _dense_candidates(grid, eigenvalues)
-    G, cond, scale = red.evaluate(dense, condition=True)
+    The search: |G| on ``dense`` (the grid packed around the lightly damped modes,
+    :func:`dense_grid`), by the Schur evaluator ``red`` with its per-point accuracy
+    (:meth:`Reduction.evaluate`; ``evaluated`` is its result on ``dense`` when the caller has
+    it); the local maxima standing :data:`PROMINENCE` and more than that accuracy above their
+    valleys are refined by the same evaluator, one channel a bracket (:meth:`Reduction.channels`,
+    :func:`_zoom_max`), then **confirmed by direct LU solves** (``numpy.linalg.solve`` of
+    jωI − A at the peak and at both valleys): a resonance is listed only when the solved peak
+    still stands :data:`PROMINENCE` above the solved valleys."""
+    G, cond, scale = red.evaluate(dense, condition=True) if evaluated is None else evaluated
     mag = np.abs(G)
     p, m = mag.shape[:2]
     with np.errstate(invalid="ignore"):
@@ -422,11 +486,9 @@ def resonances(red: Reduction, A: np.ndarray, B: np.ndarray, C: np.ndarray | Non
     b = np.array([dense[k + 1] for _, _, k, _, _ in found])
 
     def mags(W: np.ndarray) -> np.ndarray:                  # row q: channel idx[q] along W[q]
-        Gw, _ = red(W)                                       # (p, m, K, P)
-        return np.abs(Gw[idx[:, 0, None], idx[:, 1, None], np.arange(W.shape[0])[:, None],
-                         np.arange(W.shape[1])])
+        return np.abs(red.channels(idx[:, 0], idx[:, 1], W))
 
-    w_star, _ = _zoom_max(mags, a, b)
+    w_star, _ = _zoom_max(mags, a, b, points=17)
     valleys = np.array([[dense[lk], dense[rk]] for _, _, _, lk, rk in found])
     solved = _solved(A, B, C, np.concatenate([w_star, valleys.ravel()]))
     K = len(found)
@@ -507,7 +569,7 @@ def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
     """The largest value of f (an array function of ω) over the grid's range: the best of the
     grid and the points packed around the modes, refined (:func:`_zoom_max`) between its
     neighbours."""
-    dense = _dense_candidates(grid, eigenvalues)
+    dense = dense_grid(grid, eigenvalues)
     v = f(dense)
     k = int(np.nanargmax(v))
     if 0 < k < len(dense) - 1:

@@ -503,8 +503,9 @@ def test_a_noisy_evaluator_is_overruled_by_the_direct_solve(models):
     eig = np.linalg.eigvals(Acl)
     clean = fq.reduce(Acl, B)
     noisy = Noisy(clean.T, clean.left, clean.right)
-    want, dropped_clean = fq.resonances(clean, Acl, B, None, grid, eig)
-    got, dropped = fq.resonances(noisy, Acl, B, None, grid, eig)
+    dense = fq.dense_grid(grid, eig)
+    want, dropped_clean = fq.resonances(clean, Acl, B, None, dense)
+    got, dropped = fq.resonances(noisy, Acl, B, None, dense)
     assert dropped_clean == 0 and dropped > 10
     assert [(i, j) for i, j, _, _ in got] == [(i, j) for i, j, _, _ in want]
     assert [w for _, _, w, _ in got] == pytest.approx([w for _, _, w, _ in want], rel=1e-5)

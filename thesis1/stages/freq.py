@@ -301,14 +301,16 @@ def _freq(ctx: Context) -> Freq:
         notes.append(_note("grid-without-zero-modes", count=int(at_zero.sum()),
                            largest=float(np.max(np.abs(modes[at_zero]))), start=float(grid[0])))
     red_open, red_closed = fq.reduce(A, B, C), fq.reduce(Acl, B, C)
-    peaks_open, lost_open = fq.resonances(red_open, A, B, C, grid, eig_open)
-    peaks_closed, lost_closed = fq.resonances(red_closed, Acl, B, C, grid, eig_closed)
+    dense_open, dense_closed = fq.dense_grid(grid, eig_open), fq.dense_grid(grid, eig_closed)
+    ev_open, ev_closed = red_open.evaluate(dense_open), red_closed.evaluate(dense_closed)
+    peaks_open, lost_open = fq.resonances(red_open, A, B, C, dense_open, ev_open)
+    peaks_closed, lost_closed = fq.resonances(red_closed, Acl, B, C, dense_closed, ev_closed)
     if kind == "default":          # the curves pass through every peak (and its half-power)
         extra = [w for _, _, w, _ in peaks_open + peaks_closed]
         extra += [lam.imag + d * abs(lam.real) for lam in modes if lam.imag > 0 for d in (-1, 1)]
         grid = _with_points(grid, extra)
-    G_open, cond_open = red_open(grid, condition=True)
-    G_closed, cond_closed = red_closed(grid, condition=True)
+    G_open, cond_open = fq.on_grid(red_open, grid, dense_open, *ev_open[:2])
+    G_closed, cond_closed = fq.on_grid(red_closed, grid, dense_closed, *ev_closed[:2])
     poly_open, num_open, zeroed_open = _polynomials(A, B, C, eig_open)
     poly_closed, num_closed, zeroed_closed = _polynomials(Acl, B, C, eig_closed)
     for loop, powers in (("open", zeroed_open), ("closed", zeroed_closed)):
@@ -316,8 +318,7 @@ def _freq(ctx: Context) -> Freq:
             notes.append(_note("coefficients-at-rounding-level", loop=loop, powers=powers))
     with np.errstate(all="ignore"), _warnings.catch_warnings():
         _warnings.simplefilter("ignore", RuntimeWarning)        # all-NaN columns (singular ω)
-        s = 1j * grid
-        rebuilt = fq.horner(num_open, s) / np.polyval(poly_open, s)
+        rebuilt = fq.horner_jw(num_open, grid) / fq.horner_jw(poly_open, grid)
         G_scale = np.nanmax(np.abs(G_open), axis=(0, 1))
         poly_err = float(np.nanmax(np.abs(rebuilt - G_open) / G_scale)) if G_open.size else 0.0
     if not poly_err <= 1e-6:
