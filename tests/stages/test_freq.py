@@ -139,6 +139,10 @@ def test_uncoupled_forms_eq_3_22_and_3_23(phi, film, vanish, direct):
     reduced = 1.0 / (25.0 * s * s + c * s + 5.0e5)       # eq. 3.22/3.23, dimensional
     err = np.max(np.abs(f.open_loop[2, 1] - reduced)) / np.max(np.abs(f.open_loop[2, 1]))
     assert ct.reduced_error == pytest.approx(err, rel=1e-6, abs=1e-15)
+    code = "cross-terms-vanish" if vanish else "cross-terms-do-not-vanish"
+    found = [x for x in (f.notes if vanish else f.warnings) if x.code == code]
+    assert len(found) == 1 and found[0]["reduced_error"] == ct.reduced_error
+    assert (found[0]["cxy"], found[0]["equation"], found[0]["film"]) == (ct.cxy, ct.equation, film)
     if vanish:
         assert err < 1e-10
     else:          # the 180° film: c_xy = ±c_rs ≠ 0 at φ₀ = 0°, 90°; the reduction is off
@@ -564,3 +568,11 @@ def test_rounding_levels_follow_a_perturbation_of_a(models):
         E = A * (1 + EPS / 2 * rng.choice([-1.0, 1.0], size=A.shape))
         moved = np.maximum(moved, np.abs(np.poly(np.linalg.eigvals(E)).real - base))
     assert np.all(moved[1:] <= level[1:]) and np.all(level[1:] <= 1e-9 * np.abs(base[1:]))
+
+
+def test_the_unbalance_in_nondimensional_states_is_refused_with_a_warning():
+    r = run(rotor('states = "nondimensional"\nunbalance = { mass_eccentricity = 1e-5 }'))
+    f = r["FREQ"]
+    assert f.unbalance is None
+    assert [w.code for w in f.warnings if w.code.startswith("unbalance")] == \
+        ["unbalance-nondimensional"]
