@@ -89,31 +89,32 @@ class Reduction:
     def __call__(self, omega: np.ndarray, condition: bool = False
                  ) -> tuple[np.ndarray, np.ndarray | None]:
         """G(jω) at every ω (any shape): (p, m, *shape), and κ₁ per ω (*shape) or None."""
-        G, cond, _ = self.evaluate(omega, condition)
+        G, cond, _ = self._blocks(omega, condition, False)
         return G, cond
 
     def evaluate(self, omega: np.ndarray, condition: bool = True
                  ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
         """G(jω), κ₁ per ω (or None) and the scale of G's accuracy per ω: ‖C‖₂ times the
         largest ‖(jωI − A)⁻¹ B_j‖₂ (G is good to about n κ ε times it, entry by entry)."""
+        return self._blocks(omega, condition, True)
+
+    def _blocks(self, omega: np.ndarray, condition: bool, scale: bool) -> tuple:
         w = np.asarray(omega, dtype=float)
         flat = w.reshape(-1)
         p, m, n = self.shape
         r = m + 1 if condition else m
         block = max(1, _BLOCK_NUMBERS // (max(n, 1) * r))
-        G = np.empty((p, m, len(flat)), complex)
-        cond = np.empty(len(flat)) if condition else None
-        scale = np.empty(len(flat))
-        norm_c = float(np.linalg.norm(self.left, 2)) if self.left.size else 0.0
-        for k in range(0, len(flat), block):
-            part = flat[k:k + block]
-            G[:, :, k:k + block], c, x = _evaluate(self, part, condition)
-            scale[k:k + block] = norm_c * x
-            if condition:
-                cond[k:k + block] = c
+        norm_c = float(np.linalg.norm(self.left, 2)) if scale and self.left.size else 0.0
+        parts = [_evaluate(self, flat[k:k + block], condition, scale)
+                 for k in range(0, max(len(flat), 1), block)]
+        if len(parts) == 1:
+            G, cond, x = parts[0]
+        else:
+            G = np.concatenate([g for g, _, _ in parts], axis=-1)
+            cond = np.concatenate([c for _, c, _ in parts]) if condition else None
+            x = np.concatenate([x for _, _, x in parts]) if scale else None
         return (G.reshape((p, m) + w.shape), None if cond is None else cond.reshape(w.shape),
-                scale.reshape(w.shape))
-
+                None if x is None else (norm_c * x).reshape(w.shape))
 
     def channels(self, outputs: np.ndarray, inputs: np.ndarray, omega: np.ndarray
                  ) -> np.ndarray:
@@ -150,8 +151,8 @@ def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reducti
     return Reduction(T, left, U.conj().T @ B)
 
 
-def _evaluate(red: Reduction, w: np.ndarray, condition: bool
-              ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool = True
+              ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
     """One block of the grid: the back substitution for every ω and input at once; G, κ₁
     (or None) and the largest ‖(jωI − T)⁻¹ Uᴴ B_j‖₂ (= ‖(jωI − A)⁻¹ B_j‖₂) per ω."""
     T, left, right = red.T, red.left, red.right
@@ -162,7 +163,9 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool
     r = m + 1 if condition else m
     diag = np.diag(T)
     with np.errstate(divide="ignore", invalid="ignore"):
-        den = 1j * w[None, :] - diag[:, None]                          # (n, N)
+        den = np.empty((n, N), complex)                                # jω − T_kk
+        den.real = -diag.real[:, None]
+        den.imag = w[None, :] - diag.imag[:, None]
         inv = 1.0 / den
     Y = np.empty((n, r, 1), complex)                                   # the same at every ω
     Y[:, :m, 0] = right
@@ -170,23 +173,26 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool
         Y[:, m, 0] = 1.0 / n                                           # Hager's start e/n
     X = _back(T, inv, Y, N)                                            # (n, r, N)
     G = (left @ X[:, :m].reshape(n, m * N)).reshape(p, m, N)
-    with np.errstate(invalid="ignore", over="ignore"):
-        Xm = X[:, :m]
-        xnorm = np.sqrt((Xm.real ** 2 + Xm.imag ** 2).sum(axis=0)).max(axis=0) if m else \
-            np.zeros(N)
+    xnorm = None
+    if scale:
+        with np.errstate(invalid="ignore", over="ignore"):
+            xnorm = np.linalg.norm(X[:, :m], axis=0).max(axis=0) if m else np.zeros(N)
     singular = ~np.all(np.isfinite(inv), axis=0)
     cond = None
     if condition:
-        with np.errstate(invalid="ignore", over="ignore"):
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             y = X[:, m]                                                # (n, N) = M⁻¹ e/n
             a = np.abs(y)
             est = a.sum(axis=0)
-            xi = np.where(a > 0, y / np.where(a > 0, a, 1.0), 1.0)
+            a[a == 0] = 1.0
+            xi = y / a                                                 # sign(y), 1 where 0
+            xi[y == 0] = 1.0
             z = _forward_adjoint(T, inv, xi)                           # M⁻ᴴ sign(y)
-            est = np.maximum(est, np.abs(z).max(axis=0))
+            np.maximum(est, np.abs(z).max(axis=0), out=est)
             off = np.abs(np.triu(T, 1)).sum(axis=0)                    # Σ_{l<k} |T_lk|
-            norm = (np.abs(den) + off[:, None]).max(axis=0)            # ‖jωI − T‖₁
-            cond = norm * est
+            norm = np.abs(den)
+            norm += off[:, None]
+            cond = norm.max(axis=0) * est                              # ‖jωI − T‖₁ ‖M⁻¹‖₁
         singular |= ~(cond * EPS < 1.0)                                # numerically singular
         cond = np.where(singular, np.inf, cond)
     if singular.any():
@@ -202,12 +208,12 @@ def _back(T: np.ndarray, inv: np.ndarray, Y: np.ndarray, N: int) -> np.ndarray:
     X = np.empty((n, r, N), complex)
     flat = X.reshape(n, r * N)
     with np.errstate(all="ignore"):
-        X[n - 1] = Y[n - 1] * inv[n - 1]
-        for k in range(n - 2, -1, -1):
-            acc = (T[k, k + 1:].copy() @ flat[k + 1:]).reshape(r, N)   # (a copy: BLAS)
-            acc += Y[k]
-            acc *= inv[k]
-            X[k] = acc
+        X[n - 1] = Y[n - 1]
+        X[n - 1] *= inv[n - 1]
+        for k in range(n - 2, -1, -1):                       # in place: no temporary arrays
+            np.matmul(T[k, k + 1:].copy(), flat[k + 1:], out=flat[k])   # (a copy: BLAS)
+            X[k] += Y[k]
+            X[k] *= inv[k]
     return X
 
 
@@ -218,9 +224,11 @@ def _forward_adjoint(T: np.ndarray, inv: np.ndarray, Y: np.ndarray) -> np.ndarra
     invc = inv.conj()
     Z = np.empty_like(Y)
     with np.errstate(all="ignore"):
-        Z[0] = Y[0] * invc[0]
+        np.multiply(Y[0], invc[0], out=Z[0])
         for k in range(1, n):
-            Z[k] = (Y[k] + Tc[:k, k].copy() @ Z[:k]) * invc[k]
+            np.matmul(Tc[:k, k].copy(), Z[:k], out=Z[k])
+            Z[k] += Y[k]
+            Z[k] *= invc[k]
     return Z
 
 
