@@ -39,9 +39,9 @@ import numpy as np
 import scipy.linalg
 
 __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg",
-           "transfer_numerators", "numerator_levels", "characteristic_polynomial", "rounding_levels", "horner",
+           "transfer_numerators", "numerator_levels", "characteristic_polynomial", "rounding_levels",
            "zero_modes", "default_grid", "dense_grid", "on_grid", "resonances", "orbit_peak",
-           "unbalance_response", "horner_jw",
+           "unbalance_response", "rational_jw",
            "unbalance_peaks", "UnbalancePeaks", "COND_WARNING", "POINTS_PER_DECADE",
            "MIN_POINTS", "MAX_DEFAULT_POINTS", "ZERO_CHANNEL", "PROMINENCE"]
 
@@ -306,9 +306,14 @@ def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
         kappa = np.full(n, 1.0 / EPS)
     delta = EPS * float(np.abs(A).sum(axis=0).max()) * np.maximum(kappa, 1.0)
     out = n * EPS * np.abs(np.poly(np.abs(lam)))
-    for i in range(n):
-        others = np.abs(np.poly(np.delete(lam, i)))                 # e_{k−1}(λ ∖ λ_i), k ≥ 1
-        out[1:] += others * delta[i]
+    others = np.zeros((n, n), complex)            # row i: Π_{j≠i} (s − λ_j), highest first
+    others[:, 0] = 1.0
+    for j in range(n):                            # the products of np.poly, every row at once
+        step = others.copy()
+        step[:, 1:] -= lam[j] * others[:, :-1]
+        step[j] = others[j]
+        others = step
+    out[1:] += np.abs(others).T @ delta           # Σ_i |e_{k−1}(λ ∖ λ_i)| δ_i, k ≥ 1
     out[0] = 0.0
     return out
 
@@ -326,33 +331,30 @@ def characteristic_polynomial(A: np.ndarray, eigenvalues: np.ndarray
     return np.where(zeroed, 0.0, poly), level, zeroed
 
 
-def horner(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """Polynomials (..., k) (highest power first) at the points s (N,): (..., N)."""
-    out = np.zeros(coefficients.shape[:-1] + s.shape, dtype=complex)
-    for k in range(coefficients.shape[-1]):
-        out *= s
-        out += coefficients[..., k, None]
-    return out
-
-
-def horner_jw(coefficients: np.ndarray, omega: np.ndarray) -> np.ndarray:
-    """Polynomials (..., k) (highest power first) at s = jω (ω real, (N,)): (..., N) complex,
-    by two real Horner passes in ω² (the even and the odd powers; (jω)² = −ω²), a quarter of
-    the complex pass's work."""
-    c = np.asarray(coefficients, dtype=float)
+def rational_jw(numerators: np.ndarray, denominator: np.ndarray, omega: np.ndarray
+                ) -> np.ndarray:
+    """N(jω)/Δ(jω) for numerators (..., n) and Δ (n + 1), highest power first, at real ω (N,):
+    (..., N).  Both polynomials as one matrix product on the powers of t = jω where |ω| ≤ 1
+    and of t = 1/(jω) (both divided by (jω)ⁿ) where |ω| > 1, so that no power exceeds 1 in
+    magnitude (no overflow at ω = 1e6 and n = 60)."""
+    num = np.asarray(numerators, dtype=float)
+    den = np.asarray(denominator, dtype=float)
     w = np.asarray(omega, dtype=float)
-    k = c.shape[-1]
-    u = -(w * w)
-    deg = np.arange(k)[::-1]                                 # the power of each coefficient
-    parts = []
-    for parity in (0, 1):
-        cols = c[..., deg % 2 == parity]                     # highest first, powers 2q + parity
-        acc = np.zeros(c.shape[:-1] + w.shape)
-        for q in range(cols.shape[-1]):
-            acc *= u
-            acc += cols[..., q, None]
-        parts.append(acc)
-    return parts[0] + 1j * w * parts[1]
+    n = den.shape[-1] - 1
+    big = np.abs(w) > 1.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(big, 1.0 / (1j * np.where(big, w, 1.0)), 1j * w)
+    P = np.cumprod(np.vstack([np.ones((1, len(w)), complex),
+                              np.broadcast_to(t, (n, len(w)))]), axis=0)   # (n + 1, N): t^q
+    flat = num.reshape(-1, num.shape[-1])
+    out = np.empty((flat.shape[0], len(w)), complex)
+    small = ~big
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # |ω| ≤ 1: Σ c t^power (the reversed coefficients on t⁰ … tⁿ⁻¹) over Σ a t^power
+        out[:, small] = (flat[:, ::-1] @ P[:n, small]) / (den[::-1] @ P[:, small])
+        # |ω| > 1: N/(jω)ⁿ = Σ_k c_k u^(k+1), Δ/(jω)ⁿ = Σ_k a_k u^k, u = 1/(jω)
+        out[:, big] = (flat @ P[1:n + 1, big]) / (den @ P[:, big])
+    return out.reshape(num.shape[:-1] + (len(w),))
 
 
 # -- the grid --------------------------------------------------------------------------------

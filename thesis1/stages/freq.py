@@ -318,7 +318,7 @@ def _freq(ctx: Context) -> Freq:
             notes.append(_note("coefficients-at-rounding-level", loop=loop, powers=powers))
     with np.errstate(all="ignore"), _warnings.catch_warnings():
         _warnings.simplefilter("ignore", RuntimeWarning)        # all-NaN columns (singular ω)
-        rebuilt = fq.horner_jw(num_open, grid) / fq.horner_jw(poly_open, grid)
+        rebuilt = fq.rational_jw(num_open, poly_open, grid)
         G_scale = np.nanmax(np.abs(G_open), axis=(0, 1))
         poly_err = float(np.nanmax(np.abs(rebuilt - G_open) / G_scale)) if G_open.size else 0.0
     if not poly_err <= 1e-6:
