@@ -234,14 +234,15 @@ FREQ_WORDS = {
         "with the observer the closed loop from v to y is the same C(sI − A − BK)⁻¹B: the "
         "estimation error is not excited by v (the separation of §2.1), so its poles do not "
         "appear here",
-    ("open-loop-not-stable", ()):
-        "the open loop is not asymptotically stable: its G(jω) is not a steady-state response "
-        "(the closed loop's is what the loop delivers)",
+    ("open-loop-not-stable", (("real", 2.2e-18),)):
+        "the open loop is not asymptotically stable (largest Re λ = 2.2e-18): its G(jω) is not "
+        "a steady-state response (the closed loop's is what the loop delivers)",
     ("no-open-loop-orbit", ()):
         "the open loop is not asymptotically stable: it has no steady unbalance orbit "
         "(amplitude_open is G(jΩ)'s, not a response)",
-    ("closed-loop-not-stable", ()):
-        "the closed loop is not asymptotically stable: its G(jω) is not a steady-state response",
+    ("closed-loop-not-stable", (("real", 0.5),)):
+        "the closed loop is not asymptotically stable (largest Re λ = 0.5): its G(jω) is not a "
+        "steady-state response",
     ("unbalance-nondimensional", ()):
         "the unbalance response is given in the physical states (m, N): with states = "
         "\"nondimensional\" it is not computed; run the model with states = \"physical\" for it",
@@ -318,3 +319,18 @@ def test_delta_shows_the_zeroed_coefficients_as_zero(models):
     block = next(s.value for s in sections(f) if s.heading.startswith("CHARACTERISTIC"))
     assert block.splitlines()[0] == "open loop:   " + polynomial_text(f.characteristic_polynomial)
     assert polynomial_text(f.characteristic_polynomial) == "s⁴ + 0.1 s³ + s²"
+
+
+def test_the_phase_panel_of_the_two_disk_example_has_its_own_ticks(models):
+    """Issue 25 §3: the y ticks of a wide phase range are thesis1's 1-2-5 ticks (plotext's own
+    read 381.7, 294.4)."""
+    f = run(models["two-disk"])["FREQ"]
+    rec = Recorder()
+    draw_bode_phase(rec, f, 0, 0, width=80)
+    (ticks, labels), _ = rec.named("yticks")[0][1:]
+    lo = min(np.nanmin(f.open_phase), np.nanmin(f.closed_phase))
+    hi = max(np.nanmax(f.open_phase), np.nanmax(f.closed_phase))
+    assert len(ticks) >= 2 and labels == [f"{t:g}" for t in ticks]
+    step = ticks[1] - ticks[0]
+    assert step in (50.0, 100.0, 200.0, 250.0, 500.0)
+    assert all(t % step == 0 for t in ticks) and lo - 0.1 * (hi - lo) <= ticks[0]

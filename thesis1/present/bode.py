@@ -50,13 +50,15 @@ def log_ticks(lo: float, hi: float, room: int = 8) -> tuple[list[float], list[st
 
 def _nice(lo: float, hi: float, count: int) -> list[float]:
     """Ticks on a 1-2-5 grid inside [lo, hi]: the coarsest step giving at least two, at most
-    ``count`` + 1."""
+    ``count`` + 1 (from ten times the span's decade down, so that a span of 513° still gets
+    ticks: −250, 0, 250 — not plotext's own 381.7, 294.4)."""
     span = hi - lo
     if not span > 0:
         return [lo]
     mag = 10 ** math.floor(math.log10(span))
     best: list[float] = []
-    for step in (m * mag for m in (1, 0.5, 0.25, 0.2, 0.1, 0.05, 0.025, 0.02, 0.01)):
+    for step in (m * mag for m in (10, 5, 2.5, 2, 1, 0.5, 0.25, 0.2, 0.1, 0.05, 0.025, 0.02,
+                                   0.01)):
         first = math.ceil(lo / step - 1e-9) * step
         ticks = [first + k * step for k in range(int((hi - first) / step + 1e-9) + 1)]
         if len(ticks) > max(2, count) + 1:

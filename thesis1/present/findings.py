@@ -126,8 +126,9 @@ def _freq_observer_separation(f):
 
 @words("open-loop-not-stable")
 def _freq_open_loop_not_stable(f):
-    return ("the open loop is not asymptotically stable: its G(jω) is not a steady-state "
-            "response (the closed loop's is what the loop delivers)")
+    return (f"the open loop is not asymptotically stable (largest Re λ = {f['real']:.3g}): its "
+            f"G(jω) is not a steady-state response (the closed loop's is what the loop "
+            f"delivers)")
 
 
 @words("no-open-loop-orbit")
@@ -138,8 +139,8 @@ def _freq_no_open_loop_orbit(f):
 
 @words("closed-loop-not-stable")
 def _freq_closed_loop_not_stable(f):
-    return ("the closed loop is not asymptotically stable: its G(jω) is not a steady-state "
-            "response")
+    return (f"the closed loop is not asymptotically stable (largest Re λ = {f['real']:.3g}): "
+            f"its G(jω) is not a steady-state response")
 
 
 @words("unbalance-nondimensional")

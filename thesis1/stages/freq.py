@@ -347,11 +347,11 @@ def _freq(ctx: Context) -> Freq:
         notes.append(_note("observer-separation"))
     ub = getattr(ctx.model, "unbalance", None)
     if not _stable(eig_open):
-        notes.append(_note("open-loop-not-stable"))
+        notes.append(_note("open-loop-not-stable", real=float(np.max(eig_open.real))))
         if ub is not None:
             warnings.append(_warning("no-open-loop-orbit"))
     if not _stable(eig_closed):
-        warnings.append(_warning("closed-loop-not-stable"))
+        warnings.append(_warning("closed-loop-not-stable", real=float(np.max(eig_closed.real))))
     cross = _cross_terms(ctx, grid, G_open)
     if cross is not None:
         (notes if cross.vanish else warnings).append(_cross_finding(cross))
