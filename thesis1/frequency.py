@@ -61,9 +61,12 @@ ZERO_CHANNEL = 1e-10
 #: A local maximum is a resonance when it stands at least this far (0.1 dB) above the lower of
 #: the two valleys beside it.
 PROMINENCE = 10 ** (0.1 / 20)
-#: The largest block of the grid solved at once, in complex numbers of the work array (2²²:
-#: 64 MB), so that memory does not grow with the number of frequencies.
-_BLOCK_NUMBERS = 1 << 22
+#: The grid is evaluated a block of frequencies at a time: about this many complex numbers of
+#: work array a block (2¹⁴, 256 kB: the work stays in cache and its temporaries are reused, not
+#: mapped afresh — 2–4× faster than one block of the whole grid at n = 4 … 20) ...
+_BLOCK_NUMBERS = 1 << 14
+#: ... but at least this many frequencies (the loop over the n rows costs per block).
+_BLOCK_POINTS = 512
 
 
 def phase_deg(G: np.ndarray) -> np.ndarray:
@@ -103,7 +106,7 @@ class Reduction:
         flat = w.reshape(-1)
         p, m, n = self.shape
         r = m + 1 if condition else m
-        block = max(1, _BLOCK_NUMBERS // (max(n, 1) * r))
+        block = max(_BLOCK_POINTS, _BLOCK_NUMBERS // (max(n, 1) * r))
         norm_c = float(np.linalg.norm(self.left, 2)) if scale and self.left.size else 0.0
         parts = [_evaluate(self, flat[k:k + block], condition, scale)
                  for k in range(0, max(len(flat), 1), block)]
@@ -125,7 +128,7 @@ class Reduction:
         K, P = W.shape
         n = self.shape[2]
         out = np.empty((K, P), complex)
-        rows = max(1, _BLOCK_NUMBERS // (max(n, 1) * max(P, 1)))
+        rows = max(1, max(_BLOCK_POINTS, _BLOCK_NUMBERS // max(n, 1)) // max(P, 1))
         for a in range(0, K, rows):
             q = slice(a, a + rows)
             w = W[q].reshape(-1)
