@@ -282,8 +282,7 @@ def _freq(ctx: Context) -> Freq:
     and half-power frequencies added so that the curves pass through their peaks.
     """
     system = ctx.system
-    A, B = system.A, system.B
-    K = ctx.get(Gain).K
+    A, B, K = system.A, system.B, ctx.get(Gain).K
     Acl = A + B @ K
     n, m = B.shape
     C = system.C if system.C is not None else np.eye(n)
@@ -293,73 +292,46 @@ def _freq(ctx: Context) -> Freq:
         raise StageError("A or A + B K is not finite: no frequency response")
     modes = np.concatenate([eig_open, eig_closed])
     at_zero = np.concatenate([fq.zero_modes(eig_open, A), fq.zero_modes(eig_closed, Acl)])
-    settings = getattr(ctx.model, "freq", None)
-    grid, kind = _grid(settings, modes[~at_zero])
+    grid, kind = _grid(getattr(ctx.model, "freq", None), modes[~at_zero])
     warnings: list[Finding] = []
     notes: list[Finding] = []
     if kind == "default" and at_zero.any():
         notes.append(_note("grid-without-zero-modes", count=int(at_zero.sum()),
                            largest=float(np.max(np.abs(modes[at_zero]))), start=float(grid[0])))
-    red_open, red_closed = fq.reduce(A, B, C), fq.reduce(Acl, B, C)
-    dense_open, dense_closed = fq.dense_grid(grid, eig_open), fq.dense_grid(grid, eig_closed)
-    ev_open, ev_closed = red_open.evaluate(dense_open), red_closed.evaluate(dense_closed)
-    peaks_open, lost_open = fq.resonances(red_open, A, B, C, dense_open, ev_open)
-    peaks_closed, lost_closed = fq.resonances(red_closed, Acl, B, C, dense_closed, ev_closed)
+    loops = [_Loop(A, B, C, grid, eig_open), _Loop(Acl, B, C, grid, eig_closed)]
     if kind == "default":          # the curves pass through every peak (and its half-power)
-        extra = [w for _, _, w, _ in peaks_open + peaks_closed]
+        extra = [w for lp in loops for _, _, w, _ in lp.peaks]
         extra += [lam.imag + d * abs(lam.real) for lam in modes if lam.imag > 0 for d in (-1, 1)]
         grid = _with_points(grid, extra)
-    G_open, cond_open = fq.on_grid(red_open, grid, dense_open, *ev_open[:2])
-    G_closed, cond_closed = fq.on_grid(red_closed, grid, dense_closed, *ev_closed[:2])
+    (G_open, cond_open), (G_closed, cond_closed) = (lp.on(grid) for lp in loops)
     poly_open, num_open, zeroed_open = _polynomials(A, B, C, eig_open)
     poly_closed, num_closed, zeroed_closed = _polynomials(Acl, B, C, eig_closed)
-    for loop, powers in (("open", zeroed_open), ("closed", zeroed_closed)):
-        if powers:
-            notes.append(_note("coefficients-at-rounding-level", loop=loop, powers=powers))
-    with np.errstate(all="ignore"), _warnings.catch_warnings():
-        _warnings.simplefilter("ignore", RuntimeWarning)        # all-NaN columns (singular ω)
-        rebuilt = fq.rational_jw(num_open, poly_open, grid)
-        G_scale = np.nanmax(np.abs(G_open), axis=(0, 1))
-        poly_err = float(np.nanmax(np.abs(rebuilt - G_open) / G_scale)) if G_open.size else 0.0
+    poly_err = _polynomial_error(num_open, poly_open, grid, G_open)
     if not poly_err <= 1e-6:
         warnings.append(_warning("polynomial-error", error=poly_err, states=n))
     names = [[channel_name(i, j, C.shape[0], m) for j in range(m)] for i in range(C.shape[0])]
-    G_at = red_closed(np.array([w for _, _, w, _ in peaks_open]))[0]
+    G_at = loops[1].red(np.array([w for _, _, w, _ in loops[0].peaks]))[0]
     peaks = tuple(Peak(names[i][j], i, j, w, mv, float(np.abs(G_at[i, j, k])))
-                  for k, (i, j, w, mv) in enumerate(peaks_open))
-    closed_peaks = tuple(Peak(names[i][j], i, j, w, mv, mv) for i, j, w, mv in peaks_closed)
-    for loop, lost in (("open", lost_open), ("closed", lost_closed)):
-        if lost:
-            notes.append(_note("unconfirmed-maxima", loop=loop, count=lost))
-    for label, cond in (("A", cond_open), ("A + B K", cond_closed)):
-        found = _condition_finding(label, cond, grid)
-        if found is not None:
-            warnings.append(found)
+                  for k, (i, j, w, mv) in enumerate(loops[0].peaks))
+    closed_peaks = tuple(Peak(names[i][j], i, j, w, mv, mv) for i, j, w, mv in loops[1].peaks)
+    for loop, lp, powers in (("open", loops[0], zeroed_open), ("closed", loops[1], zeroed_closed)):
+        if powers:
+            notes.append(_note("coefficients-at-rounding-level", loop=loop, powers=powers))
+        if lp.lost:
+            notes.append(_note("unconfirmed-maxima", loop=loop, count=lp.lost))
+    warnings += [f for f in (_condition_finding("A", cond_open, grid),
+                             _condition_finding("A + B K", cond_closed, grid)) if f is not None]
     if kind == "model":
-        for p in peaks:
-            k = np.searchsorted(grid, p.omega)
-            best = float(np.max(np.abs(G_open[p.output, p.input, max(0, k - 1):k + 1])))
-            if best > 0 and 20 * math.log10(p.magnitude_open / best) > 1.0:
-                warnings.append(_warning("grid-misses-peak", channel=p.channel, omega=p.omega,
-                                         db=20 * math.log10(p.magnitude_open / best)))
-                break
-    if "OBS" in ctx:
-        notes.append(_note("observer-separation"))
-    ub = getattr(ctx.model, "unbalance", None)
-    if not _stable(eig_open):
-        notes.append(_note("open-loop-not-stable", real=float(np.max(eig_open.real))))
-        if ub is not None:
-            warnings.append(_warning("no-open-loop-orbit"))
-    if not _stable(eig_closed):
-        warnings.append(_warning("closed-loop-not-stable", real=float(np.max(eig_closed.real))))
+        warnings += _missed_peak(peaks, grid, G_open)
     cross = _cross_terms(ctx, grid, G_open)
-    if cross is not None:
-        (notes if cross.vanish else warnings).append(_cross_finding(cross))
+    ub = getattr(ctx.model, "unbalance", None)
+    _stability(ctx, eig_open, eig_closed, ub, cross, notes, warnings)
     unb = None
     if ub is not None and system.damping is not None and system.scaling is not None:
         warnings.append(_warning("unbalance-nondimensional"))
     elif ub is not None and system.damping is not None:
         unb = _unbalance(system, A, B, K, ub, grid, eig_open, eig_closed)
+    rotor_states = system.C is None and system.damping is not None
     return Freq(omega=grid, output_labels=tuple(system.state_labels) if system.C is None else
                 tuple(f"y{i + 1}" for i in range(C.shape[0])),
                 input_labels=("U_x", "U_y") if system.damping is not None and m == 2 else
@@ -368,9 +340,8 @@ def _freq(ctx: Context) -> Freq:
                 ("",) * C.shape[0], input_units=tuple(system.input_units),
                 C=C, open_loop=G_open, closed_loop=G_closed,
                 characteristic_polynomial=poly_open, closed_polynomial=poly_closed,
-                channels=_channels(C, num_open, system.C is None and system.damping is not None),
-                closed_channels=_channels(C, num_closed,
-                                          system.C is None and system.damping is not None),
+                channels=_channels(C, num_open, rotor_states),
+                closed_channels=_channels(C, num_closed, rotor_states),
                 peaks=peaks, closed_peaks=closed_peaks,
                 condition_open=float(np.max(cond_open)),
                 condition_closed=float(np.max(cond_closed)),
@@ -379,7 +350,60 @@ def _freq(ctx: Context) -> Freq:
                 polynomial_error=poly_err, grid=kind, cross_terms=cross, unbalance=unb,
                 warnings=tuple(warnings), notes=tuple(notes),
                 zero_modes=int(at_zero.sum()), characteristic_zeroed=zeroed_open,
-                closed_zeroed=zeroed_closed, unconfirmed=(lost_open, lost_closed))
+                closed_zeroed=zeroed_closed, unconfirmed=(loops[0].lost, loops[1].lost))
+
+
+class _Loop:
+    """One loop's reduction, its evaluation on the grid packed around its modes, and its
+    confirmed resonances (:func:`thesis1.frequency.resonances`)."""
+
+    def __init__(self, A: np.ndarray, B: np.ndarray, C: np.ndarray, grid: np.ndarray,
+                 eig: np.ndarray) -> None:
+        self.red = fq.reduce(A, B, C)
+        self.dense = fq.dense_grid(grid, eig)
+        self.evaluated = self.red.evaluate(self.dense)
+        self.peaks, self.lost = fq.resonances(self.red, A, B, C, self.dense, self.evaluated)
+
+    def on(self, grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """G and κ on the final grid, from the evaluation already made where it has them."""
+        return fq.on_grid(self.red, grid, self.dense, *self.evaluated[:2])
+
+
+def _polynomial_error(num: np.ndarray, poly: np.ndarray, grid: np.ndarray,
+                      G: np.ndarray) -> float:
+    """max |N/Δ − G| / max |G| over the grid (a point where G is singular left out)."""
+    with np.errstate(all="ignore"), _warnings.catch_warnings():
+        _warnings.simplefilter("ignore", RuntimeWarning)        # all-NaN columns (singular ω)
+        rebuilt = fq.rational_jw(num, poly, grid)
+        scale = np.nanmax(np.abs(G), axis=(0, 1))
+        return float(np.nanmax(np.abs(rebuilt - G) / scale)) if G.size else 0.0
+
+
+def _missed_peak(peaks: tuple[Peak, ...], grid: np.ndarray, G: np.ndarray) -> list[Finding]:
+    """A model grid that steps over a resonance by more than 1 dB (the first one)."""
+    for p in peaks:
+        k = np.searchsorted(grid, p.omega)
+        best = float(np.max(np.abs(G[p.output, p.input, max(0, k - 1):k + 1])))
+        if best > 0 and 20 * math.log10(p.magnitude_open / best) > 1.0:
+            return [_warning("grid-misses-peak", channel=p.channel, omega=p.omega,
+                             db=20 * math.log10(p.magnitude_open / best))]
+    return []
+
+
+def _stability(ctx: Context, eig_open: np.ndarray, eig_closed: np.ndarray, ub: Any,
+               cross: CrossTerms | None, notes: list[Finding],
+               warnings: list[Finding]) -> None:
+    """The observer's, the loops' stability and the cross terms' findings."""
+    if "OBS" in ctx:
+        notes.append(_note("observer-separation"))
+    if not _stable(eig_open):
+        notes.append(_note("open-loop-not-stable", real=float(np.max(eig_open.real))))
+        if ub is not None:
+            warnings.append(_warning("no-open-loop-orbit"))
+    if not _stable(eig_closed):
+        warnings.append(_warning("closed-loop-not-stable", real=float(np.max(eig_closed.real))))
+    if cross is not None:
+        (notes if cross.vanish else warnings).append(_cross_finding(cross))
 
 
 def _unbalance(system: Any, A: np.ndarray, B: np.ndarray, K: np.ndarray, ub: Any,
