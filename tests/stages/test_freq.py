@@ -576,3 +576,36 @@ def test_the_unbalance_in_nondimensional_states_is_refused_with_a_warning():
     assert f.unbalance is None
     assert [w.code for w in f.warnings if w.code.startswith("unbalance")] == \
         ["unbalance-nondimensional"]
+
+
+def test_the_peak_zoom_solves_only_to_confirm(monkeypatch):
+    """A nearly defective A (cond(V) ≈ 1e7: the old search fell back to a full solve a point
+    there) is zoomed on its Schur form: the only dense solves are the one batched call that
+    confirms the peaks (three points a peak), and each peak is a maximum of the direct solve."""
+    from thesis1 import frequency as fq
+
+    # two lightly damped modes at 10 rad/s, coupled so that their eigenvectors nearly align
+    J = np.array([[-0.01, 10.0], [-10.0, -0.01]])
+    A = np.block([[J, np.eye(2)], [np.zeros((2, 2)), J + 1e-7 * np.eye(2)]])
+    B = np.array([[0.0], [1.0], [0.0], [1.0]])
+    assert np.linalg.cond(np.linalg.eig(A)[1]) > 1e6
+    calls = []
+    real_solve = np.linalg.solve
+
+    def solve(a, b):
+        calls.append(np.shape(a))
+        return real_solve(a, b)
+
+    monkeypatch.setattr(np.linalg, "solve", solve)
+    grid = np.geomspace(1.0, 100.0, 400)
+    eig = np.linalg.eigvals(A)
+    red = fq.reduce(A, B)
+    peaks, lost = fq.resonances(red, A, B, None, fq.dense_grid(grid, eig))
+    monkeypatch.undo()
+    assert peaks and lost == 0
+    assert calls == [(3 * len(peaks), 4, 4)]
+    C = np.eye(4)
+    for i, j, w, mag in peaks:
+        g = np.abs(direct(A, B, C, w * np.array([1 - 1e-7, 1.0, 1 + 1e-7]))[i, j])
+        assert g[1] == pytest.approx(mag, rel=1e-9) and g[1] >= max(g[0], g[2]) * (1 - 1e-9)
+        assert abs(w - 10.0) < 0.01

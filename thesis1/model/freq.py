@@ -20,7 +20,8 @@ from .schema import MAGNITUDE_LIMIT
 __all__ = ["FreqGrid", "UnbalanceSettings", "freq_settings", "MAX_POINTS", "GRID_KEYS",
            "UNBALANCE_KEYS"]
 
-#: The most points a grid may have (each is one small solve per loop; the JSON holds them all).
+#: The most points a grid may have (each is O(n²) work a loop on its Schur form; the JSON holds
+#: them all).
 MAX_POINTS = 100_000
 GRID_KEYS = ("from", "to", "points")
 UNBALANCE_KEYS = ("mass_eccentricity", "speeds")
