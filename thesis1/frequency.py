@@ -36,7 +36,6 @@ from dataclasses import dataclass
 from typing import Callable, Iterable
 
 import numpy as np
-import scipy.linalg
 
 __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg",
            "transfer_numerators", "numerator_levels", "characteristic_polynomial", "rounding_levels",
@@ -144,6 +143,8 @@ class Reduction:
 def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reduction:
     """The complex Schur form of A with C U and Uᴴ B (C None: the identity, every state an
     output): one O(n³) reduction, then O(n² m) a frequency."""
+    import scipy.linalg           # here: a path that never reduces a loop does not import scipy
+
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     if A.shape[0] == 0:
@@ -297,6 +298,8 @@ def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     n = len(lam)
     if n == 0:
         return np.zeros(1)
+    import scipy.linalg
+
     A = np.asarray(A, dtype=float)
     try:
         w, vl, vr = scipy.linalg.eig(A, left=True, right=True)
