@@ -4,7 +4,7 @@ unbalance response (§3.2.1) — the numerics of FREQ, usable on their own (MARG
 loop L(jω) = −K (jωI − A)⁻¹ B with :func:`frequency_response`).
 
 **One reduction a loop, O(n²) a frequency.**  A is reduced once to its complex Schur form
-A = U T Uᴴ (U unitary, T upper triangular; ``scipy.linalg.schur``), so that
+A = U T Uᴴ (U unitary, T upper triangular; :func:`reduce`), so that
 
     G(jω) = (C U) (jωI − T)⁻¹ (Uᴴ B)
 
@@ -60,6 +60,9 @@ ZERO_CHANNEL = 1e-10
 #: A local maximum is a resonance when it stands at least this far (0.1 dB) above the lower of
 #: the two valleys beside it.
 PROMINENCE = 10 ** (0.1 / 20)
+#: The Schur form from the eigenvectors' QR is accepted while its measured backward error is at
+#: most this many n ε ‖A‖_F (:func:`reduce`).
+SCHUR_TOLERANCE = 8.0
 #: The grid is evaluated a block of frequencies at a time: about this many complex numbers of
 #: work array a block (2¹⁴, 256 kB: the work stays in cache and its temporaries are reused, not
 #: mapped afresh — 2–4× faster than one block of the whole grid at n = 4 … 20) ...
@@ -141,18 +144,37 @@ class Reduction:
 
 
 def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reduction:
-    """The complex Schur form of A with C U and Uᴴ B (C None: the identity, every state an
-    output): one O(n³) reduction, then O(n² m) a frequency."""
-    import scipy.linalg           # here: a path that never reduces a loop does not import scipy
+    """A complex Schur form of A with C U and Uᴴ B (C None: the identity, every state an
+    output): one O(n³) reduction, then O(n² m) a frequency.
 
+    From numpy alone where it is good enough: the eigenvectors V (``numpy.linalg.eig``), the
+    unitary U of their QR factorization, and T = Uᴴ A U computed by unitary products, whose
+    strictly lower triangle is dropped — T is then the exact Schur form of A + E with
+    ‖E‖_F = ‖tril(Uᴴ A U, −1)‖_F, measured, and accepted when at most :data:`SCHUR_TOLERANCE`
+    n ε ‖A‖_F (1–13 ε ‖A‖ on the bundled models and random systems of 10–100 states, even where
+    V is nearly singular: the QR keeps the invariant subspaces).  Otherwise (a defective A
+    whose eigenvectors do not span them) ``scipy.linalg.schur``, imported only then: a batch
+    run of the bundled models imports no scipy."""
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
-    if A.shape[0] == 0:
+    n = A.shape[0]
+    if n == 0:
         return Reduction(np.zeros((0, 0), complex), np.zeros((0 if C is None else len(C), 0)),
                          np.zeros((0, B.shape[1])))
-    T, U = scipy.linalg.schur(A, output="complex")
+    U = None
+    if np.all(np.isfinite(A)):
+        _, V = np.linalg.eig(A)
+        U, _ = np.linalg.qr(V)
+        full = U.conj().T @ A @ U
+        T = np.triu(full)
+        if not np.linalg.norm(full - T) <= SCHUR_TOLERANCE * n * EPS * np.linalg.norm(A):
+            U = None
+    if U is None:
+        import scipy.linalg          # only here: the defective case
+
+        T, U = scipy.linalg.schur(A, output="complex")
     left = U if C is None else np.asarray(C, dtype=float) @ U
-    return Reduction(T, left, U.conj().T @ B)
+    return Reduction(np.ascontiguousarray(T), left, U.conj().T @ B)
 
 
 def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool = True
@@ -291,23 +313,21 @@ def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     """How far a rounding-level change of A moves each coefficient of Δ(s) = Π (s − λ_i)
     (highest power first, n + 1 numbers, the leading 1 exact): to first order
     |∂a_k/∂λ_i| = |e_{k−1}(λ without λ_i)| times the eigenvalue's change ε‖A‖₁ κ(λ_i)
-    (κ(λ_i) = ‖x_i‖ ‖y_i‖ / |y_iᴴ x_i| from the right and left eigenvectors; at least 1, and
-    1/ε where they are orthogonal: a defective eigenvalue), plus the rounding of the product
-    itself, n ε e_k(|λ|)."""
+    (κ(λ_i) = ‖x_i‖ ‖y_i‖ with y_iᴴ the rows of V⁻¹, so y_iᴴ x_i = 1; at least 1, and 1/ε
+    where V is singular: a defective eigenvalue), plus the rounding of the product itself,
+    n ε e_k(|λ|)."""
     lam = np.asarray(eigenvalues, dtype=complex)
     n = len(lam)
     if n == 0:
         return np.zeros(1)
-    import scipy.linalg
-
     A = np.asarray(A, dtype=float)
-    try:
-        w, vl, vr = scipy.linalg.eig(A, left=True, right=True)
+    try:                          # κ(λ_i) = ‖x_i‖ ‖y_i‖, y_iᴴ the rows of V⁻¹ (y_iᴴ x_i = 1)
+        w, vr = np.linalg.eig(A)
         order = [int(np.argmin(np.abs(w - x))) for x in lam]
-        x, y = vr[:, order], vl[:, order]
-        dot = np.abs(np.sum(y.conj() * x, axis=0))
-        kappa = np.linalg.norm(x, axis=0) * np.linalg.norm(y, axis=0) / np.maximum(
-            dot, EPS * np.linalg.norm(x, axis=0) * np.linalg.norm(y, axis=0))
+        x = vr[:, order]
+        y = np.linalg.inv(x)
+        kappa = np.linalg.norm(x, axis=0) * np.linalg.norm(y, axis=1)
+        kappa = np.where(np.isfinite(kappa), kappa, 1.0 / EPS)
     except (np.linalg.LinAlgError, ValueError):
         kappa = np.full(n, 1.0 / EPS)
     delta = EPS * float(np.abs(A).sum(axis=0).max()) * np.maximum(kappa, 1.0)

@@ -234,20 +234,22 @@ def test_orbit_peak_is_the_ellipse_semi_major_axis():
 
 
 def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
-    """frequency_response reduces A once (scipy's Schur form) and solves nothing per point."""
-    import scipy.linalg
-
+    """frequency_response reduces A once (one eig and one QR: the Schur form of
+    thesis1.frequency.reduce) and solves nothing per point."""
     calls = []
-    real_schur = scipy.linalg.schur
+    real = {name: getattr(np.linalg, name) for name in ("eig", "qr")}
 
-    def schur(a, *args, **kw):
-        calls.append(("schur", np.shape(a)))
-        return real_schur(a, *args, **kw)
+    def counted(name):
+        def fn(a, *args, **kw):
+            calls.append((name, np.shape(a)))
+            return real[name](a, *args, **kw)
+        return fn
 
     def forbidden(*args, **kw):
         raise AssertionError("a dense solve or inverse per point")
 
-    monkeypatch.setattr(scipy.linalg, "schur", schur)
+    for name in real:
+        monkeypatch.setattr(np.linalg, name, counted(name))
     for name in ("solve", "inv"):
         monkeypatch.setattr(np.linalg, name, forbidden)
     A = np.array([[0.0, 1.0], [-4.0, -0.1]])
@@ -256,13 +258,40 @@ def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
     G, cond = frequency_response(A, B, None, w)
     G2, none = frequency_response(A, B, None, w, condition=False)
     monkeypatch.undo()
-    assert calls == [("schur", (2, 2))] * 2
+    assert calls == [("eig", (2, 2)), ("qr", (2, 2))] * 2
     assert G.shape == (2, 1, 500) and cond.shape == (500,) and none is None
     assert np.array_equal(G2, G)
     # by hand: (jωI − A)⁻¹ B = (1, jω)ᵀ / (4 − ω² + 0.1 jω)
     d = 4.0 - w ** 2 + 0.1j * w
     ref = np.stack([1.0 / d, 1j * w / d])[:, None, :]
     assert np.all(np.abs(G - ref) <= 20 * cond * EPS * np.abs(ref).max(axis=(0, 1)))
+
+
+@pytest.mark.parametrize("A", [
+    np.diag([-1.0] * 6) + np.diag([1.0] * 5, 1),          # one Jordan block: V is singular
+    np.array([[0.0, 1.0], [0.0, 0.0]]),                    # the double integrator
+    np.kron(np.eye(3), np.array([[-0.01, 10.0], [-10.0, -0.01]])) + np.diag([1.0] * 5, 1),
+])
+@pytest.mark.parametrize("path", ["qr", "scipy"])
+def test_the_reduction_is_a_schur_form_of_a_nearby_a(A, path, monkeypatch):
+    """reduce: U unitary, T upper triangular and U T Uᴴ within 8 n ε ‖A‖ of A, by either
+    path (the eigenvectors' QR; scipy's Schur form, forced here by a tolerance of −1), and the
+    same G as a per-point solve."""
+    from thesis1 import frequency as fq
+
+    if path == "scipy":
+        monkeypatch.setattr(fq, "SCHUR_TOLERANCE", -1.0)
+    n = A.shape[0]
+    B = np.ones((n, 1))
+    red = fq.reduce(A, B)
+    U = red.left                                           # C = I: left is U itself
+    assert np.allclose(U.conj().T @ U, np.eye(n), atol=10 * n * EPS)
+    assert np.array_equal(red.T, np.triu(red.T))
+    assert np.linalg.norm(U @ red.T @ U.conj().T - A) <= 8 * n * EPS * max(np.linalg.norm(A), 1)
+    w = np.geomspace(0.5, 50, 40)
+    G, cond = red(w, condition=True)
+    X = direct(A, B, np.eye(n), w)
+    assert np.all(np.abs(G - X).max(axis=(0, 1)) <= 10 * n * cond * EPS * _scale(None, X))
 
 
 def _random_stable(n: int, m: int, seed: int):
