@@ -38,7 +38,8 @@ from typing import Callable, Iterable
 import numpy as np
 
 __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg",
-           "transfer_numerators", "numerator_levels", "characteristic_polynomial", "rounding_levels",
+           "transfer_numerators", "numerator_levels", "characteristic_polynomial",
+           "rounding_levels",
            "zero_modes", "default_grid", "dense_grid", "on_grid", "resonances", "orbit_peak",
            "unbalance_response", "rational_jw",
            "unbalance_peaks", "UnbalancePeaks", "COND_WARNING", "POINTS_PER_DECADE",

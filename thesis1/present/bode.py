@@ -104,8 +104,9 @@ def _channel_label(freq: Freq, i: int, j: int) -> tuple[str, str]:
     return f"{name} ({io})", unit
 
 
-def _two_curves(plt, freq: Freq, open_: np.ndarray, closed: np.ndarray, fallback: tuple[float, float],
-                width: int, height: int, mono: bool, title: str | None, xlabel: bool) -> None:
+def _two_curves(plt, freq: Freq, open_: np.ndarray, closed: np.ndarray,
+                fallback: tuple[float, float], width: int, height: int, mono: bool,
+                title: str | None, xlabel: bool) -> None:
     """Open (red / ``•``) and closed loop (blue / ``+``) against log ω on one panel, framed
     on the finite range of both (``fallback`` when neither has a finite value)."""
     w = np.asarray(freq.omega, dtype=float)

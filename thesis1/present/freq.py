@@ -145,7 +145,8 @@ def freq_sections(result: Freq) -> list[Section]:
             if result.grid == "default" else "the model's freq")
     out.append(Section("FREQUENCY RESPONSE", (
         f"{len(result.omega)} frequencies, {_g(result.omega[0], 5)}–{_g(result.omega[-1], 5)} "
-        f"rad/s ({grid}); one Schur reduction per loop; condition κ₁ of jωI − A (estimated) at most "
+        f"rad/s ({grid}); one Schur reduction per loop; condition κ₁ of jωI − A (estimated) "
+        f"at most "
         f"{result.condition_open:.2g} (open), {result.condition_closed:.2g} (closed); "
         f"N_ij/Δ reproduce G to {result.polynomial_error:.1e}"), Kind.TEXT))
     if result.peaks:
