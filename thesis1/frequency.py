@@ -43,7 +43,8 @@ __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg"
            "zero_modes", "default_grid", "dense_grid", "on_grid", "resonances", "orbit_peak",
            "unbalance_response", "rational_jw",
            "unbalance_peaks", "UnbalancePeaks", "COND_WARNING", "POINTS_PER_DECADE",
-           "MIN_POINTS", "MAX_DEFAULT_POINTS", "ZERO_CHANNEL", "PROMINENCE"]
+           "MIN_POINTS", "MAX_DEFAULT_POINTS", "ZERO_CHANNEL", "PROMINENCE", "LEVEL_SAMPLES",
+           "LEVEL_MARGIN"]
 
 EPS = float(np.finfo(float).eps)
 
@@ -310,37 +311,36 @@ def transfer_numerators(A: np.ndarray, B: np.ndarray, C: np.ndarray,
     return out
 
 
+#: How many rounding-level perturbations of A :func:`rounding_levels` tries, and the margin it
+#: keeps above the largest change they make.
+LEVEL_SAMPLES = 4
+LEVEL_MARGIN = 10.0
+
+
 def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     """How far a rounding-level change of A moves each coefficient of Δ(s) = Π (s − λ_i)
-    (highest power first, n + 1 numbers, the leading 1 exact): to first order
-    |∂a_k/∂λ_i| = |e_{k−1}(λ without λ_i)| times the eigenvalue's change ε‖A‖₁ κ(λ_i)
-    (κ(λ_i) = ‖x_i‖ ‖y_i‖ with y_iᴴ the rows of V⁻¹, so y_iᴴ x_i = 1; at least 1, and 1/ε
-    where V is singular: a defective eigenvalue), plus the rounding of the product itself,
-    n ε e_k(|λ|)."""
+    computed from the eigenvalues (highest power first, n + 1 numbers, the leading 1 exact):
+    :data:`LEVEL_MARGIN` times the largest change that :data:`LEVEL_SAMPLES` perturbations of
+    every entry of A by a relative ε (uniform in [−ε, ε], a fixed seed: one file, one answer)
+    make in np.poly(eig(A)), plus the rounding of the product itself, n ε e_k(|λ|).
+
+    Measured rather than derived from the eigenvalue condition numbers: a defective
+    eigenvalue moves by ε^(1/k), yet the coefficients — smooth functions of A's entries — move
+    by O(ε); a first-order bound with κ(λ) = 1/ε would have called a critically damped pair's
+    coefficients round-off."""
     lam = np.asarray(eigenvalues, dtype=complex)
     n = len(lam)
     if n == 0:
         return np.zeros(1)
     A = np.asarray(A, dtype=float)
-    try:                          # κ(λ_i) = ‖x_i‖ ‖y_i‖, y_iᴴ the rows of V⁻¹ (y_iᴴ x_i = 1)
-        w, vr = np.linalg.eig(A)
-        order = [int(np.argmin(np.abs(w - x))) for x in lam]
-        x = vr[:, order]
-        y = np.linalg.inv(x)
-        kappa = np.linalg.norm(x, axis=0) * np.linalg.norm(y, axis=1)
-        kappa = np.where(np.isfinite(kappa), kappa, 1.0 / EPS)
-    except (np.linalg.LinAlgError, ValueError):
-        kappa = np.full(n, 1.0 / EPS)
-    delta = EPS * float(np.abs(A).sum(axis=0).max()) * np.maximum(kappa, 1.0)
-    out = n * EPS * np.abs(np.poly(np.abs(lam)))
-    others = np.zeros((n, n), complex)            # row i: Π_{j≠i} (s − λ_j), highest first
-    others[:, 0] = 1.0
-    for j in range(n):                            # the products of np.poly, every row at once
-        step = others.copy()
-        step[:, 1:] -= lam[j] * others[:, :-1]
-        step[j] = others[j]
-        others = step
-    out[1:] += np.abs(others).T @ delta           # Σ_i |e_{k−1}(λ ∖ λ_i)| δ_i, k ≥ 1
+    base = np.poly(lam)
+    rng = np.random.default_rng(20261223)
+    moved = np.zeros(n + 1)
+    with np.errstate(all="ignore"):
+        for _ in range(LEVEL_SAMPLES):
+            E = A * (EPS * rng.uniform(-1.0, 1.0, A.shape))
+            moved = np.maximum(moved, np.abs(np.poly(np.linalg.eigvals(A + E)) - base))
+    out = LEVEL_MARGIN * moved + n * EPS * np.abs(np.poly(np.abs(lam)))
     out[0] = 0.0
     return out
 

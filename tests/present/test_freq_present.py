@@ -223,10 +223,9 @@ FREQ_WORDS = {
         "which starts at 0.1 rad/s from the modes that are not at zero; |G| grows without "
         "bound towards ω = 0",
     ("coefficients-at-rounding-level", (("loop", "open"), ("powers", (2, 1, 0)))):
-        "Δ(s) of the open loop: the coefficient(s) of s^2, s, 1 are shown as 0 — smaller than "
-        "a rounding-level change of A makes them (ε‖A‖ in each eigenvalue, times its "
-        "condition number); so are the N_ij coefficients below the rounding of their own "
-        "products",
+        "Δ(s) of the open loop: the coefficient(s) of s^2, s, 1 are shown as 0 — no larger than "
+        "what a rounding-level change of A's entries (relative ε) makes of them; so are the "
+        "N_ij coefficients below the rounding of their own products",
     ("unconfirmed-maxima", (("loop", "closed"), ("count", 4))):
         "4 local maxima of the closed loop's |G| are not listed: a direct solve at the peak "
         "and at its valleys did not confirm them (a bump of rounding, not a resonance)",

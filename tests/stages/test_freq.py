@@ -581,10 +581,10 @@ def test_the_two_disk_example_with_its_mode_at_zero(models):
 
 
 def test_rounding_levels_follow_a_perturbation_of_a(models):
-    """The first-order rounding level of Δ's coefficients against what 20 random relative
-    perturbations of A's entries by 2⁻⁵² actually do to np.poly(eig): never more than the
-    level (norm-wise, so above it on a badly scaled A), and the level far below every
-    coefficient of Model III (none is taken for round-off)."""
+    """The rounding level of Δ's coefficients (10× what 4 seeded perturbations do) against
+    what 20 other random relative perturbations of A's entries by 2⁻⁵² do to np.poly(eig):
+    never more than the level, and the level far below every coefficient of Model III (none
+    is taken for round-off)."""
     from thesis1.frequency import rounding_levels
 
     A = run(models["III"]).system.A
@@ -638,3 +638,15 @@ def test_the_peak_zoom_solves_only_to_confirm(monkeypatch):
         g = np.abs(direct(A, B, C, w * np.array([1 - 1e-7, 1.0, 1 + 1e-7]))[i, j])
         assert g[1] == pytest.approx(mag, rel=1e-9) and g[1] >= max(g[0], g[2]) * (1 - 1e-9)
         assert abs(w - 10.0) < 0.01
+
+
+def test_a_critically_damped_pair_keeps_its_coefficients():
+    """A defective eigenvalue (a Jordan block at −1: (s + 1)², eigenvalues computed as
+    −1 ± 1.5e-8) moves by √ε under rounding, but Δ's coefficients do not: 2 and 1 stay."""
+    from thesis1.frequency import characteristic_polynomial
+
+    A = np.array([[-1.0, 1.0], [0.0, -1.0]])
+    poly, level, zeroed = characteristic_polynomial(A, np.linalg.eigvals(A))
+    assert not zeroed.any()
+    assert poly.tolist() == pytest.approx([1.0, 2.0, 1.0], rel=1e-12)
+    assert np.all(level[1:] < 1e-12)

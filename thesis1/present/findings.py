@@ -105,9 +105,8 @@ def _freq_grid_without_zero_modes(f):
 def _freq_coefficients_at_rounding_level(f):
     powers = ", ".join("s" + (f"^{p}" if p > 1 else "") if p else "1" for p in f["powers"])
     return (f"Δ(s) of the {f['loop']} loop: the coefficient(s) of {powers} are shown as 0 — "
-            f"smaller than a rounding-level change of A makes them (ε‖A‖ in each eigenvalue, "
-            f"times its condition number); so are the N_ij coefficients below the rounding of "
-            f"their own products")
+            f"no larger than what a rounding-level change of A's entries (relative ε) makes of "
+            f"them; so are the N_ij coefficients below the rounding of their own products")
 
 
 @words("unconfirmed-maxima")
