@@ -220,8 +220,8 @@ FREQ_WORDS = {
         "by 3.1 dB (the peak in PEAKS is refined; give more points)",
     ("grid-without-zero-modes", (("count", 2), ("largest", 3.6e-9), ("start", 0.1))):
         "2 mode(s) at zero (|λ| ≤ 3.6e-09, round-off of 0) are left out of the default grid, "
-        "which starts at 0.1 rad/s from the modes that are not at zero; |G| grows without "
-        "bound towards ω = 0",
+        "which starts at 0.1 rad/s from the modes that are not at zero (a pole at 0: |G| may "
+        "grow without bound towards ω = 0)",
     ("coefficients-at-rounding-level", (("loop", "open"), ("powers", (2, 1, 0)))):
         "Δ(s) of the open loop: the coefficient(s) of s^2, s, 1 are shown as 0 — no larger than "
         "what a rounding-level change of A's entries (relative ε) makes of them; so are the "

@@ -98,7 +98,7 @@ def _freq_grid_misses_peak(f):
 def _freq_grid_without_zero_modes(f):
     return (f"{f['count']} mode(s) at zero (|λ| ≤ {f['largest']:.1e}, round-off of 0) are left "
             f"out of the default grid, which starts at {f['start']:.4g} rad/s from the modes "
-            f"that are not at zero; |G| grows without bound towards ω = 0")
+            f"that are not at zero (a pole at 0: |G| may grow without bound towards ω = 0)")
 
 
 @words("coefficients-at-rounding-level")
