@@ -19,7 +19,7 @@ LAYERS = (
      "thesis1.findings"),
     ("thesis1.poles", "thesis1.io", "thesis1.printable", "thesis1.output_set",
      "thesis1.step_info"),
-    ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical"),
+    ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical", "thesis1.frequency"),
     ("thesis1.system",),
     ("thesis1.model",),
     ("thesis1.placement",),

@@ -139,6 +139,10 @@ def test_uncoupled_forms_eq_3_22_and_3_23(phi, film, vanish, direct):
     reduced = 1.0 / (25.0 * s * s + c * s + 5.0e5)       # eq. 3.22/3.23, dimensional
     err = np.max(np.abs(f.open_loop[2, 1] - reduced)) / np.max(np.abs(f.open_loop[2, 1]))
     assert ct.reduced_error == pytest.approx(err, rel=1e-6, abs=1e-15)
+    code = "cross-terms-vanish" if vanish else "cross-terms-do-not-vanish"
+    found = [x for x in (f.notes if vanish else f.warnings) if x.code == code]
+    assert len(found) == 1 and found[0]["reduced_error"] == ct.reduced_error
+    assert (found[0]["cxy"], found[0]["equation"], found[0]["film"]) == (ct.cxy, ct.equation, film)
     if vanish:
         assert err < 1e-10
     else:          # the 180° film: c_xy = ±c_rs ≠ 0 at φ₀ = 0°, 90°; the reduction is off
@@ -229,35 +233,140 @@ def test_orbit_peak_is_the_ellipse_semi_major_axis():
             1j * theta), u)), axis=1)), rel=1e-9)
 
 
-def test_the_grid_is_one_batched_call(monkeypatch):
+def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
+    """frequency_response reduces A once (one eig and one QR: the Schur form of
+    thesis1.frequency.reduce) and solves nothing per point."""
     calls = []
-    real_solve, real_inv = np.linalg.solve, np.linalg.inv
+    real = {name: getattr(np.linalg, name) for name in ("eig", "qr")}
 
-    def solve(a, b):
-        calls.append(("solve", np.shape(a)))
-        return real_solve(a, b)
+    def counted(name):
+        def fn(a, *args, **kw):
+            calls.append((name, np.shape(a)))
+            return real[name](a, *args, **kw)
+        return fn
 
-    def inv(a):
-        calls.append(("inv", np.shape(a)))
-        return real_inv(a)
+    def forbidden(*args, **kw):
+        raise AssertionError("a dense solve or inverse per point")
 
-    monkeypatch.setattr(freq_module.np.linalg, "solve", solve)
-    monkeypatch.setattr(freq_module.np.linalg, "inv", inv)
+    for name in real:
+        monkeypatch.setattr(np.linalg, name, counted(name))
+    for name in ("solve", "inv"):
+        monkeypatch.setattr(np.linalg, name, forbidden)
     A = np.array([[0.0, 1.0], [-4.0, -0.1]])
     B = np.array([[0.0], [1.0]])
     w = np.geomspace(0.1, 100, 500)
     G, cond = frequency_response(A, B, None, w)
-    assert calls == [("inv", (500, 2, 2))]
-    assert G.shape == (2, 1, 500) and cond.shape == (500,)
-    # κ₁ exactly, as numpy.linalg.cond(·, 1) computes it point by point
-    M = np.stack([1j * x * np.eye(2) - A for x in w])
-    monkeypatch.undo()
-    assert np.allclose(cond, np.linalg.cond(M, 1), rtol=1e-12)
-    calls.clear()
-    monkeypatch.setattr(freq_module.np.linalg, "solve", solve)
     G2, none = frequency_response(A, B, None, w, condition=False)
-    assert calls == [("solve", (500, 2, 2))] and none is None
-    assert np.allclose(G2, G, rtol=1e-13, atol=0)
+    monkeypatch.undo()
+    assert calls == [("eig", (2, 2)), ("qr", (2, 2))] * 2
+    assert G.shape == (2, 1, 500) and cond.shape == (500,) and none is None
+    assert np.array_equal(G2, G)
+    # by hand: (jωI − A)⁻¹ B = (1, jω)ᵀ / (4 − ω² + 0.1 jω)
+    d = 4.0 - w ** 2 + 0.1j * w
+    ref = np.stack([1.0 / d, 1j * w / d])[:, None, :]
+    assert np.all(np.abs(G - ref) <= 20 * cond * EPS * np.abs(ref).max(axis=(0, 1)))
+
+
+@pytest.mark.parametrize("A", [
+    np.diag([-1.0] * 6) + np.diag([1.0] * 5, 1),          # one Jordan block: V is singular
+    np.array([[0.0, 1.0], [0.0, 0.0]]),                    # the double integrator
+    np.kron(np.eye(3), np.array([[-0.01, 10.0], [-10.0, -0.01]])) + np.diag([1.0] * 5, 1),
+])
+@pytest.mark.parametrize("path", ["qr", "scipy"])
+def test_the_reduction_is_a_schur_form_of_a_nearby_a(A, path, monkeypatch):
+    """reduce: U unitary, T upper triangular and U T Uᴴ within 8 n ε ‖A‖ of A, by either
+    path (the eigenvectors' QR; scipy's Schur form, forced here by a tolerance of −1), and the
+    same G as a per-point solve."""
+    from thesis1 import frequency as fq
+
+    if path == "scipy":
+        monkeypatch.setattr(fq, "SCHUR_TOLERANCE", -1.0)
+    n = A.shape[0]
+    B = np.ones((n, 1))
+    red = fq.reduce(A, B)
+    U = red.left                                           # C = I: left is U itself
+    assert np.allclose(U.conj().T @ U, np.eye(n), atol=10 * n * EPS)
+    assert np.array_equal(red.T, np.triu(red.T))
+    assert np.linalg.norm(U @ red.T @ U.conj().T - A) <= 8 * n * EPS * max(np.linalg.norm(A), 1)
+    w = np.geomspace(0.5, 50, 40)
+    G, cond = red(w, condition=True)
+    X = direct(A, B, np.eye(n), w)
+    assert np.all(np.abs(G - X).max(axis=(0, 1)) <= 10 * n * cond * EPS * _scale(None, X))
+
+
+def _random_stable(n: int, m: int, seed: int):
+    rng = np.random.default_rng(seed)
+    A = rng.normal(size=(n, n)) / np.sqrt(n)
+    A -= (np.max(np.linalg.eigvals(A).real) + 0.1) * np.eye(n)
+    return A, rng.normal(size=(n, m)), rng.normal(size=(3, n))
+
+
+def _exact_cond(M: np.ndarray) -> np.ndarray:
+    return np.linalg.cond(M, 1)
+
+
+def _scale(C, X):
+    """The stated accuracy's scale a point: ‖C‖₂ max_j ‖X_j‖₂ (X the states' response)."""
+    norm_c = 1.0 if C is None else np.linalg.norm(C, 2)
+    return norm_c * np.sqrt((np.abs(X) ** 2).sum(axis=0)).max(axis=0)
+
+
+@pytest.mark.parametrize("n, m, seed", [(10, 2, 1), (25, 1, 2), (50, 3, 3), (100, 2, 4)])
+def test_random_systems_are_the_per_point_solve(n, m, seed):
+    """10–100 states: G within 10·n·κ·ε ‖C‖ ‖X‖ at each ω (κ FREQ's estimate, X the states'
+    response) of numpy.linalg.solve point by point, with an output matrix C and without."""
+    A, B, C = _random_stable(n, m, seed)
+    w = np.geomspace(1e-2, 1e2, 150)
+    X = direct(A, B, np.eye(n), w)
+    for Cm in (None, C):
+        G, cond = frequency_response(A, B, Cm, w)
+        ref = direct(A, B, np.eye(n) if Cm is None else Cm, w)
+        assert np.all(np.abs(G - ref).max(axis=(0, 1)) <= 10 * n * cond * EPS * _scale(Cm, X))
+
+
+@pytest.mark.parametrize("n, seed", [(4, 5), (20, 6), (60, 7)])
+def test_the_condition_estimate_is_a_lower_bound_within_a_small_factor(n, seed):
+    """Hager's estimate of κ₁(jωI − T) (T A's Schur form): never above the exact κ₁ (numpy's,
+    of the same triangular stack) and within 10× of it; jωI − T has jωI − A's κ₂."""
+    from thesis1.frequency import reduce
+
+    A, B, _ = _random_stable(n, 2, seed)
+    w = np.geomspace(1e-2, 1e2, 60)
+    red = reduce(A, B)
+    _, est = red(w, condition=True)
+    MT = np.stack([1j * x * np.eye(n) - red.T for x in w])
+    MA = np.stack([1j * x * np.eye(n) - A for x in w])
+    exact = _exact_cond(MT)
+    assert np.all(est <= exact * (1 + 1e-8)) and np.all(est >= exact / 10)
+    assert np.allclose(np.linalg.cond(MT, 2), np.linalg.cond(MA, 2), rtol=1e-6)
+
+
+BUNDLED = ["I", "II", "III", "IV", "double-integrator", "two-disk", "III-sensors"]
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_bundled_models_are_the_per_point_solve(models, name):
+    """Every bundled model, open and closed loop: G(jω) within 10·n·κ·ε ‖C‖ ‖X‖ of the
+    per-point numpy solve (κ numpy's exact κ₁; FREQ's worst estimate within 10× of its
+    worst), and every resonance listed a local maximum of the solved |G_ij|."""
+    r = run(models[name])
+    f = r["FREQ"]
+    A, B = r.system.A, r.system.B
+    C = r.system.C if r.system.C is not None else np.eye(A.shape[0])
+    n = A.shape[0]
+    for G, M, worst in ((f.open_loop, A, f.condition_open),
+                        (f.closed_loop, A + B @ r["GAIN"].K, f.condition_closed)):
+        ref = direct(M, B, C, f.omega)
+        scale = _scale(r.system.C, direct(M, B, np.eye(n), f.omega))
+        Ms = np.stack([1j * x * np.eye(n) - M for x in f.omega])
+        kappa = _exact_cond(Ms)
+        assert worst >= kappa.max() / 10 and worst <= kappa.max() * 10
+        assert np.all(np.abs(G - ref).max(axis=(0, 1)) <= 10 * n * kappa * EPS * scale)
+    for p in f.peaks:
+        w = p.omega * np.array([1 - 1e-6, 1.0, 1 + 1e-6])
+        g = np.abs(direct(A, B, C, w)[p.output, p.input])
+        assert g[1] == pytest.approx(p.magnitude_open, rel=1e-9)
+        assert g[1] >= max(g[0], g[2]) * (1 - 1e-9)
 
 
 def test_a_pole_on_the_axis_is_reported_not_silent():
@@ -268,8 +377,10 @@ def test_a_pole_on_the_axis_is_reported_not_silent():
     f = r["FREQ"]
     assert np.all(np.isnan(f.open_loop[:, :, 1]))
     assert np.all(np.isfinite(f.open_loop[:, :, [0, 2]]))
-    assert any("ill-conditioned at ω = 1 rad/s" in w and "singular" in w for w in f.warnings)
-    assert any("open loop is not asymptotically stable" in n for n in f.notes)
+    bad = [w for w in f.warnings if w.code == "ill-conditioned"]
+    assert [(w["loop"], w["omega"], w["singular"]) for w in bad] == [("A", 1.0, True)]
+    assert bad[0]["cond"] == math.inf
+    assert "open-loop-not-stable" in {n.code for n in f.notes}
 
 
 def test_a_coarse_model_grid_says_it_steps_over_the_peak():
@@ -277,7 +388,14 @@ def test_a_coarse_model_grid_says_it_steps_over_the_peak():
     f = r["FREQ"]
     assert f.grid == "model" and len(f.omega) == 200
     assert np.allclose(f.omega, np.geomspace(10, 1000, 200), rtol=1e-15)
-    assert any("steps over the resonance" in w for w in f.warnings)
+    missed = [w for w in f.warnings if w.code == "grid-misses-peak"]
+    assert len(missed) == 1 and 141.3 < missed[0]["omega"] < 141.5
+    # the curve's best point beside the refined peak is that many dB below it
+    p = next(q for q in f.peaks if q.channel == missed[0]["channel"])
+    k = np.searchsorted(f.omega, p.omega)
+    best = np.abs(f.open_loop[p.output, p.input, k - 1:k + 1]).max()
+    assert missed[0]["db"] == pytest.approx(20 * math.log10(p.magnitude_open / best), rel=1e-9)
+    assert missed[0]["db"] > 1.0
     assert f.peaks and all(141.3 < p.omega < 141.5 for p in f.peaks)   # refined all the same
 
 
@@ -364,4 +482,171 @@ def test_with_an_observer_v_to_y_is_the_state_feedback_loop(models):
     G = direct(big, np.vstack([B, B]), np.hstack([C, np.zeros_like(C)]), f.omega)
     scale = np.abs(G).max(axis=(0, 1))
     assert np.all(np.abs(f.closed_loop - G) <= 1e-9 * scale)
-    assert any("separation" in n for n in f.notes)
+    assert "observer-separation" in {n.code for n in f.notes}
+
+
+def _is_solved_maximum(A, B, C, p, magnitude):
+    w = p.omega * np.array([1 - 1e-6, 1.0, 1 + 1e-6])
+    g = np.abs(direct(A, B, C, w)[p.output, p.input])
+    return g[1] == pytest.approx(magnitude, rel=1e-8) and g[1] >= max(g[0], g[2]) * (1 - 1e-9)
+
+
+def test_model_iv_on_a_wide_grid_lists_only_confirmed_resonances(models):
+    """Issue 25 §3: Model IV with freq = { from = 1e-3, to = 1e6, points = 2000 } listed 93
+    closed-loop resonances, 87 of them on T₁₂ between 4.8e4 and 1e6 rad/s where |G₁₂| falls as
+    1/ω⁴.  Now the wide grid lists the resonances of the default grid, each a maximum of the
+    per-point solve."""
+    import dataclasses
+
+    from thesis1.model.freq import FreqGrid
+
+    base = run(models["IV"])["FREQ"]
+    r = run(dataclasses.replace(models["IV"], freq=FreqGrid(1e-3, 1e6, 2000)))
+    f = r["FREQ"]
+    A, B = r.system.A, r.system.B
+    Acl, C = A + B @ r["GAIN"].K, np.eye(4)
+    for wide, default in ((f.peaks, base.peaks), (f.closed_peaks, base.closed_peaks)):
+        assert [p.channel for p in wide] == [p.channel for p in default]
+        assert [p.omega for p in wide] == pytest.approx([p.omega for p in default], rel=1e-6)
+    assert all(p.omega < 4.8e4 for p in f.peaks + f.closed_peaks)
+    assert all(_is_solved_maximum(A, B, C, p, p.magnitude_open) for p in f.peaks)
+    assert all(_is_solved_maximum(Acl, B, C, p, p.magnitude_closed) for p in f.closed_peaks)
+    # |G₁₂| of the closed loop does fall steadily there (the listing has no bump to show)
+    hi = f.omega > 4.8e4
+    assert np.all(np.diff(np.abs(direct(Acl, B, C, f.omega[hi])[0, 1])) < 0)
+
+
+def test_a_noisy_evaluator_is_overruled_by_the_direct_solve(models):
+    """The confirmation: an evaluator with a 5 % ripple above 1e3 rad/s (0.4 dB, above the
+    0.1 dB prominence; the old modal sum's noise on Model IV was about 1 %) makes local maxima
+    there; the direct solves drop every one of them and count them."""
+    from thesis1 import frequency as fq
+
+    class Noisy(fq.Reduction):
+        def evaluate(self, omega, condition=True):
+            G, cond, scale = super().evaluate(omega, condition)
+            w = np.asarray(omega)
+            ripple = 1.0 + 0.05 * np.where(w > 1e3, np.sin(40 * np.log(np.maximum(w, 1))), 0.0)
+            return G * ripple, cond, scale
+
+    r = run(models["IV"])
+    A, B = r.system.A, r.system.B
+    Acl = A + B @ r["GAIN"].K
+    grid = np.geomspace(1e-3, 1e6, 2000)
+    eig = np.linalg.eigvals(Acl)
+    clean = fq.reduce(Acl, B)
+    noisy = Noisy(clean.T, clean.left, clean.right)
+    dense = fq.dense_grid(grid, eig)
+    want, dropped_clean = fq.resonances(clean, Acl, B, None, dense)
+    got, dropped = fq.resonances(noisy, Acl, B, None, dense)
+    assert dropped_clean == 0 and dropped > 10
+    assert [(i, j) for i, j, _, _ in got] == [(i, j) for i, j, _, _ in want]
+    assert [w for _, _, w, _ in got] == pytest.approx([w for _, _, w, _ in want], rel=1e-5)
+
+
+def test_the_two_disk_example_with_its_mode_at_zero(models):
+    """Issue 25 §3, the lecture's two-disk example (a rigid-body mode at 0): the default grid
+    from the modes not at zero (a decade below |λ| = 1: 0.1 rad/s, not 3.6e-10), said in a
+    note with its figures; Δ(s) = s⁴ + 0.1 s³ + s² with the round-off s and 1 terms shown as
+    0 (their rounding level computed independently below); no warning (the 5.1e+08 relative
+    error of the polynomial form is gone with the grid)."""
+    from thesis1.frequency import rounding_levels
+
+    r = run(models["two-disk"])
+    f = r["FREQ"]
+    A = r.system.A
+    lam = np.linalg.eigvals(A)
+    nonzero = np.abs(lam) > 1e-6
+    assert f.omega[0] == pytest.approx(np.abs(lam[nonzero]).min() / 10, rel=1e-9)
+    assert f.omega[0] == pytest.approx(0.1, rel=1e-6) and f.grid == "default"
+    note = next(n for n in f.notes if n.code == "grid-without-zero-modes")
+    assert note["count"] == 2 and note["largest"] < 1e-7 and note["start"] == f.omega[0]
+    assert f.zero_modes == 2
+    # det(sI − A) by hand: s²(s² + 0.1 s + 1) — J₁ = 10/9, J₂ = 10, c = 0.1, k = 1
+    assert f.characteristic_polynomial.tolist() == pytest.approx([1.0, 0.1, 1.0, 0.0, 0.0],
+                                                                  rel=1e-12, abs=0)
+    assert f.characteristic_polynomial[3:].tolist() == [0.0, 0.0]
+    raw = np.poly(lam).real
+    level = rounding_levels(A, lam)
+    assert np.all(np.abs(raw[3:]) <= level[3:]) and np.all(np.abs(raw[:3]) > 1e3 * level[:3])
+    assert f.characteristic_zeroed == (1, 0)
+    zeroed = next(n for n in f.notes if n.code == "coefficients-at-rounding-level")
+    assert zeroed["loop"] == "open" and zeroed["powers"] == (1, 0)
+    assert f.warnings == ()
+    assert f.polynomial_error < 1e-9
+    # the closed loop (poles −2, −1, −1 ± 1j) keeps every coefficient: (s+2)(s+1)(s²+2s+2)
+    assert f.closed_polynomial.tolist() == pytest.approx(
+        np.poly([-2, -1, -1 + 1j, -1 - 1j]).real.tolist(), rel=1e-9)
+    assert f.closed_zeroed == ()
+
+
+def test_rounding_levels_follow_a_perturbation_of_a(models):
+    """The rounding level of Δ's coefficients (10× what 4 seeded perturbations do) against
+    what 20 other random relative perturbations of A's entries by 2⁻⁵² do to np.poly(eig):
+    never more than the level, and the level far below every coefficient of Model III (none
+    is taken for round-off)."""
+    from thesis1.frequency import rounding_levels
+
+    A = run(models["III"]).system.A
+    lam = np.linalg.eigvals(A)
+    level = rounding_levels(A, lam)
+    rng = np.random.default_rng(9)
+    base = np.poly(lam).real
+    moved = np.zeros_like(base)
+    for _ in range(20):
+        E = A * (1 + EPS / 2 * rng.choice([-1.0, 1.0], size=A.shape))
+        moved = np.maximum(moved, np.abs(np.poly(np.linalg.eigvals(E)).real - base))
+    assert np.all(moved[1:] <= level[1:]) and np.all(level[1:] <= 1e-9 * np.abs(base[1:]))
+
+
+def test_the_unbalance_in_nondimensional_states_is_refused_with_a_warning():
+    r = run(rotor('states = "nondimensional"\nunbalance = { mass_eccentricity = 1e-5 }'))
+    f = r["FREQ"]
+    assert f.unbalance is None
+    assert [w.code for w in f.warnings if w.code.startswith("unbalance")] == \
+        ["unbalance-nondimensional"]
+
+
+def test_the_peak_zoom_solves_only_to_confirm(monkeypatch):
+    """A nearly defective A (cond(V) ≈ 1e7: the old search fell back to a full solve a point
+    there) is zoomed on its Schur form: the only dense solves are the one batched call that
+    confirms the peaks (three points a peak), and each peak is a maximum of the direct solve."""
+    from thesis1 import frequency as fq
+
+    # two lightly damped modes at 10 rad/s, coupled so that their eigenvectors nearly align
+    J = np.array([[-0.01, 10.0], [-10.0, -0.01]])
+    A = np.block([[J, np.eye(2)], [np.zeros((2, 2)), J + 1e-7 * np.eye(2)]])
+    B = np.array([[0.0], [1.0], [0.0], [1.0]])
+    assert np.linalg.cond(np.linalg.eig(A)[1]) > 1e6
+    calls = []
+    real_solve = np.linalg.solve
+
+    def solve(a, b):
+        calls.append(np.shape(a))
+        return real_solve(a, b)
+
+    monkeypatch.setattr(np.linalg, "solve", solve)
+    grid = np.geomspace(1.0, 100.0, 400)
+    eig = np.linalg.eigvals(A)
+    red = fq.reduce(A, B)
+    peaks, lost = fq.resonances(red, A, B, None, fq.dense_grid(grid, eig))
+    monkeypatch.undo()
+    assert peaks and lost == 0
+    assert calls == [(3 * len(peaks), 4, 4)]
+    C = np.eye(4)
+    for i, j, w, mag in peaks:
+        g = np.abs(direct(A, B, C, w * np.array([1 - 1e-7, 1.0, 1 + 1e-7]))[i, j])
+        assert g[1] == pytest.approx(mag, rel=1e-9) and g[1] >= max(g[0], g[2]) * (1 - 1e-9)
+        assert abs(w - 10.0) < 0.01
+
+
+def test_a_critically_damped_pair_keeps_its_coefficients():
+    """A defective eigenvalue (a Jordan block at −1: (s + 1)², eigenvalues computed as
+    −1 ± 1.5e-8) moves by √ε under rounding, but Δ's coefficients do not: 2 and 1 stay."""
+    from thesis1.frequency import characteristic_polynomial
+
+    A = np.array([[-1.0, 1.0], [0.0, -1.0]])
+    poly, level, zeroed = characteristic_polynomial(A, np.linalg.eigvals(A))
+    assert not zeroed.any()
+    assert poly.tolist() == pytest.approx([1.0, 2.0, 1.0], rel=1e-12)
+    assert np.all(level[1:] < 1e-12)

@@ -19,8 +19,6 @@ array([[-1.      , -1.732051]])
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from ..model.lqr import SYMMETRY_TOL, lqr_problems, weight_matrices
