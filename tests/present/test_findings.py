@@ -119,8 +119,13 @@ WORDS = [
 ]
 
 #: The codes whose words are asserted in their own stage's tests (MARGINS:
-#: tests/stages/test_margins.py).
-OTHERS = frozenset({"tiny-gain-margin", "closed-loop-unstable", "lqr-guarantee-missed"})
+#: tests/stages/test_margins.py; FREQ: tests/present/test_freq_present.py).
+OTHERS = frozenset({
+    "tiny-gain-margin", "closed-loop-unstable", "lqr-guarantee-missed",
+    "ill-conditioned", "polynomial-error", "grid-misses-peak", "grid-without-zero-modes",
+    "coefficients-at-rounding-level", "unconfirmed-maxima", "observer-separation",
+    "open-loop-not-stable", "no-open-loop-orbit", "closed-loop-not-stable",
+    "unbalance-nondimensional", "cross-terms-vanish", "cross-terms-do-not-vanish"})
 
 
 @pytest.mark.parametrize("finding, text", WORDS, ids=[f"{f.stage}-{f.code}" for f, _ in WORDS])
