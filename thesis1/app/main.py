@@ -31,7 +31,7 @@ import time
 from pathlib import Path
 from typing import Any, Sequence
 
-from textual import on, work
+from textual import events, on, work
 from textual.app import App, ComposeResult, SystemCommand
 from textual.binding import Binding
 from textual.containers import Horizontal
@@ -342,6 +342,43 @@ class InterScreen(TimeAxisKeys, Screen):
         self.run_result = result
         if self.model.plotter_output:
             self.app.write_outputs(result, "plotter output")
+
+    # -- keys, in the order they came -------------------------------------------------------
+
+    async def take_input(self, event: events.Key | events.Paste) -> bool:
+        """A key (or a paste) handled now, before the next one is looked at; False: left to
+        Textual's own routing (the priority keys: the palette, ctrl+q; keys no binding has).
+
+        Textual forwards a key to the widget focused when the app reads it and runs its
+        binding only once the key has bubbled back up, so in a burst a key could overtake
+        the one before, or reach the menu after an enter that was opening the edit line (a
+        clearance of 3 m committed where 0.0003 was typed).  Here each key does what it
+        does — an edit of the text, an edit opened or committed, a binding's action — before
+        the app reads the next: the keys after an enter reach the edit line it opened, the
+        keys after the enter that commits reach the menu, and no key edits a row the user did
+        not choose."""
+        if self.app.screen is not self or not self.is_mounted:
+            return False
+        if self.panel.editing:
+            edit = self.panel.edit_line
+            if isinstance(event, events.Paste):
+                edit.input.apply_paste(event.text)
+                return True
+            outcome = await edit.take_key(event)
+            if outcome == "submit" and edit.row is not None:
+                self.accept(edit.row, edit.text)
+            elif outcome == "cancel":
+                self.end_edit()
+            return outcome is not None
+        if isinstance(event, events.Paste):
+            return False
+        if event.key == "enter" and isinstance(self.focused, InterMenu):
+            self.action_edit()
+            return True
+        active = self.active_bindings.get(event.key)
+        if active is None or active.binding.priority or not active.enabled:
+            return False
+        return await self.app.run_action(active.binding.action, active.node)
 
     # -- actions ---------------------------------------------------------------------------
 
@@ -738,6 +775,16 @@ class Thesis1App(App):
 
     def get_default_screen(self) -> Screen:
         return InterScreen()
+
+    async def on_event(self, event: events.Event) -> None:
+        """Keys and pastes for the main screen go to it one at a time, in the order they came
+        (:meth:`InterScreen.take_input`); the rest as Textual routes them."""
+        if isinstance(event, (events.Key, events.Paste)) and not event.is_forwarded:
+            screen = self.screen
+            if isinstance(screen, InterScreen) and await screen.take_input(event):
+                self.app_focus = True
+                return
+        await super().on_event(event)
 
     def on_mount(self) -> None:
         removed = self.session.leftovers_removed
