@@ -65,3 +65,67 @@ def model_table(text: str, name: str) -> str:
     start = text.index(f'name = "{name}"')
     end = text.find("[[model]]", start)
     return text[start: end if end >= 0 else len(text)]
+
+
+class Tmux:
+    """The app in a real terminal: a tmux server of its own (``-L``), one window of ``size``
+    running ``command``; :meth:`send` types keys (one ``send-keys``: one burst), :meth:`screen`
+    reads what the terminal shows.  Skips the test when tmux is not installed."""
+
+    def __init__(self, command: str, cwd, size=(120, 40), env: dict | None = None) -> None:
+        import os
+        import shutil
+        import subprocess
+
+        import pytest
+
+        if shutil.which("tmux") is None:
+            pytest.skip("tmux is not installed")
+        self.socket = f"thesis1-test-{os.getpid()}-{id(self)}"
+        self._run = subprocess.run
+        full_env = {**os.environ, "TERM": "xterm-256color", **(env or {})}
+        full_env.pop("TMUX", None)
+        self.env = full_env
+        w, h = size
+        self.tmux("new-session", "-d", "-x", str(w), "-y", str(h), "-c", str(cwd),
+                  command)
+        self.tmux("set-option", "-g", "remain-on-exit", "on")
+
+    def tmux(self, *args: str) -> str:
+        return self._run(["tmux", "-L", self.socket, *args], check=True, capture_output=True,
+                         text=True, env=self.env).stdout
+
+    def send(self, *keys: str) -> None:
+        """``keys`` in one ``send-keys`` (tmux key names: Enter, C-u, BSpace; text as is)."""
+        self.tmux("send-keys", *keys)
+
+    def screen(self) -> str:
+        return self.tmux("capture-pane", "-p")
+
+    def pane_pid(self) -> int:
+        return int(self.tmux("display-message", "-p", "#{pane_pid}").strip())
+
+    def dead(self) -> bool:
+        return self.tmux("display-message", "-p", "#{pane_dead}").strip() == "1"
+
+    def wait_for(self, condition, seconds: float = 60.0, what: str = "the screen") -> str:
+        """The screen once ``condition(screen)`` holds (polled); a test failure after
+        ``seconds``."""
+        import time
+
+        import pytest
+
+        deadline = time.monotonic() + seconds
+        while True:
+            text = self.screen()
+            if condition(text):
+                return text
+            if time.monotonic() > deadline:
+                pytest.fail(f"{what} did not show within {seconds:g} s; the screen:\n{text}")
+            time.sleep(0.05)
+
+    def close(self) -> None:
+        import subprocess
+
+        subprocess.run(["tmux", "-L", self.socket, "kill-server"], capture_output=True,
+                       env=self.env)
