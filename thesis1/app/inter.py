@@ -31,7 +31,8 @@ from ..model import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError,
 from ..numbers import display_text, exact_pole_text, exact_text
 
 __all__ = ["MenuRow", "RowKind", "menu_rows", "dominant_form", "apply_edit", "toggle",
-           "keep_index", "change_text", "typed_values", "KEY_ROWS", "KeyRow", "POLE_LABELS",
+           "keep_index", "change_text", "typed_values", "MAX_NESTING", "nesting", "KEY_ROWS",
+           "KeyRow", "POLE_LABELS",
            "SWITCH_LABELS", "POLE_KINDS"]
 
 #: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN"), with
@@ -655,11 +656,32 @@ def typed_values(model: Model, pole_set: int, row: MenuRow, text: str,
     return {"pole_sets": "[" + ", ".join(lists) + "]"}
 
 
+#: The deepest nesting of [ ] and { } an edit may have: a matrix needs 2, a specification
+#: table 2 (a 600-deep paste overflowed the TOML parser's recursion).
+MAX_NESTING = 8
+
+
+def nesting(text: str) -> int:
+    """How deeply ``text``'s brackets ([ ] and { }) nest (unbalanced ones count as opened)."""
+    depth = deepest = 0
+    for c in text:
+        if c in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif c in "]}":
+            depth = max(0, depth - 1)
+    return deepest
+
+
 def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
     """The model with ``row`` set to what the user typed, validated as a file would be.
 
     Raises :class:`ModelError` (one line: model, field, reason); ``model`` is unchanged.
     """
+    deep = nesting(text)
+    if deep > MAX_NESTING:
+        raise ModelError(f"brackets nested {deep} deep (at most {MAX_NESTING}: a matrix is "
+                         f"2)", model=model.name, field=row.field)
     if row.kind == RowKind.NUMBER:
         try:
             value: Any = float(text.strip())

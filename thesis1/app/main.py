@@ -495,6 +495,10 @@ class InterScreen(TimeAxisKeys, Screen):
         except ModelError as e:
             self.panel.refuse(str(e))
             return
+        except Exception as e:  # noqa: BLE001 — never end the app (and lose edits) on one
+            self.panel.refuse(f"unexpected error, the value is not taken: "
+                              f"{type(e).__name__}: {e}")
+            return
         if self.panel.editing:
             self.end_edit()
         if new == model:
@@ -781,7 +785,13 @@ class Thesis1App(App):
         (:meth:`InterScreen.take_input`); the rest as Textual routes them."""
         if isinstance(event, (events.Key, events.Paste)) and not event.is_forwarded:
             screen = self.screen
-            if isinstance(screen, InterScreen) and await screen.take_input(event):
+            try:
+                taken = isinstance(screen, InterScreen) and await screen.take_input(event)
+            except Exception as e:  # noqa: BLE001 — shown; the app and its edits stay
+                self.notice(f"{type(e).__name__}: {e}", title="unexpected error",
+                            severity="error", timeout=10)
+                taken = True
+            if taken:
                 self.app_focus = True
                 return
         await super().on_event(event)
