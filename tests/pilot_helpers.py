@@ -81,7 +81,10 @@ class Tmux:
 
         if shutil.which("tmux") is None:
             pytest.skip("tmux is not installed")
-        self.socket = f"thesis1-test-{os.getpid()}-{id(self)}"
+        import itertools
+
+        Tmux.made = getattr(Tmux, "made", itertools.count())
+        self.socket = f"thesis1-test-{os.getpid()}-{next(Tmux.made)}"
         self._run = subprocess.run
         full_env = {**os.environ, "TERM": "xterm-256color", **(env or {})}
         full_env.pop("TMUX", None)
@@ -101,6 +104,17 @@ class Tmux:
 
     def screen(self) -> str:
         return self.tmux("capture-pane", "-p")
+
+    def record(self, path) -> None:
+        """From now on, every byte the program writes to the terminal is appended to
+        ``path``."""
+        import shlex
+
+        self.tmux("pipe-pane", "-o", f"cat >> {shlex.quote(str(path))}")
+
+    def status(self) -> str:
+        """The exit status of the program once it has ended ("" while it runs)."""
+        return self.tmux("display-message", "-p", "#{pane_dead_status}").strip()
 
     def pane_pid(self) -> int:
         return int(self.tmux("display-message", "-p", "#{pane_pid}").strip())

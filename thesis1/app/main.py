@@ -26,6 +26,9 @@ at once; the stage bar shows how long it has been computing.
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
+import signal
 import threading
 import time
 from pathlib import Path
@@ -796,6 +799,19 @@ class Thesis1App(App):
                 return
         await super().on_event(event)
 
+    def on_load(self) -> None:
+        """Before the terminal is touched: SIGTERM, SIGHUP and SIGINT end the app as q does —
+        the engine's process ended, the terminal given back (Textual's driver leaves the
+        alternate screen, turns the mouse off and the cursor on) — with exit status 128 + the
+        signal."""
+        loop = asyncio.get_running_loop()
+        for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
+            with contextlib.suppress(ValueError, RuntimeError, NotImplementedError):
+                loop.add_signal_handler(sig, self.signalled, sig)
+
+    def signalled(self, sig: int) -> None:
+        self.quit_now(return_code=128 + sig)
+
     def on_mount(self) -> None:
         removed = self.session.leftovers_removed
         if removed:
@@ -923,12 +939,12 @@ class Thesis1App(App):
 
     # -- quitting --------------------------------------------------------------------------
 
-    def quit_now(self) -> None:
+    def quit_now(self, return_code: int = 0) -> None:
         """Quit: a computation still going is ended first (its process too)."""
         for screen in self.screen_stack:
             if isinstance(screen, InterScreen):
                 screen.stop_engine()
-        self.exit()
+        self.exit(return_code=return_code)
 
     async def action_quit(self) -> None:
         """ctrl+q asks first too, when there are unsaved edits."""

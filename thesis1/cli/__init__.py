@@ -15,12 +15,55 @@ needs it, so ``thesis1 --help`` is instant; batch commands never import textual.
 
 from __future__ import annotations
 
-import argparse
-import importlib
 import sys
-from typing import Sequence
 
-from .errors import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_IO, EXIT_OK, run_guarded
+
+def _interrupted_early(signum, frame) -> None:
+    """Ctrl-C before a command has started (while Python imports numpy, scipy, textual): one
+    line and exit 130 at once — nothing has been written yet, nothing is to be undone."""
+    import os
+
+    try:
+        os.write(2, b"thesis1: interrupted\n")
+    except OSError:
+        pass
+    os._exit(130)
+
+
+def _early_interrupts() -> object:
+    """Ctrl-C is :func:`_interrupted_early` until the command itself runs; returns the handler
+    to restore (None when SIGINT is not ours to take: ignored, or not the main thread)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    before = signal.getsignal(signal.SIGINT)
+    if before is _interrupted_early:
+        return signal.default_int_handler       # taken when the command imported this module
+    if before is not signal.default_int_handler:
+        return None                 # ignored (nohup, a background job) or someone else's
+    signal.signal(signal.SIGINT, _interrupted_early)
+    return before
+
+
+def _is_the_command() -> bool:
+    """Whether this process is the ``thesis1`` command (its console script is ``__main__``),
+    not a program or a test that imports the package."""
+    import os
+
+    main_file = getattr(sys.modules.get("__main__"), "__file__", None) or ""
+    return os.path.basename(main_file) == "thesis1"
+
+
+if _is_the_command():           # from the first moment: the imports below take a while
+    _early_interrupts()
+
+import argparse  # noqa: E402
+import importlib  # noqa: E402
+from typing import Sequence  # noqa: E402
+
+from .errors import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_IO, EXIT_OK, run_guarded  # noqa: E402
 
 __all__ = ["main", "COMMANDS", "EXIT_OK", "EXIT_FAILED", "EXIT_BAD_INPUT", "EXIT_IO"]
 
@@ -148,11 +191,43 @@ def _hold_closed_descriptors() -> None:
                 os.close(nfd)
 
 
+def _interruptible(handle):
+    """``handle`` with Ctrl-C a KeyboardInterrupt again (the command ends itself cleanly:
+    a set of outputs kept whole, the app's terminal restored)."""
+    import functools
+    import signal
+
+    @functools.wraps(handle)
+    def wrapped(args):
+        if signal.getsignal(signal.SIGINT) is _interrupted_early:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+        return handle(args)
+
+    return wrapped
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Parse ``argv`` (default: ``sys.argv[1:]``), run the command, return its exit code.
 
     A MemoryError or a failed import (a memory limit, a broken install) anywhere, parsing and
-    importing included, is one line and exit 3; never a traceback."""
+    importing included, is one line and exit 3; never a traceback.  Ctrl-C at any moment is
+    one line, ``thesis1: interrupted``, and exit 130."""
+    restore = _early_interrupts()
+    try:
+        return _guarded_main(argv)
+    except KeyboardInterrupt:
+        from .errors import say
+
+        say("interrupted")
+        return 130
+    finally:
+        if restore is not None:
+            import signal
+
+            signal.signal(signal.SIGINT, restore)
+
+
+def _guarded_main(argv: Sequence[str] | None) -> int:
     from .errors import EXIT_IO, say
 
     try:
@@ -183,10 +258,7 @@ def _main(argv: Sequence[str] | None) -> int:
         parser = _Parser(prog="thesis1", description=_description(),
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     module.add_arguments(parser)
-    try:
-        args = parser.parse_args(rest)
-    except KeyboardInterrupt:
-        return 130
+    args = parser.parse_args(rest)
     if name is not None:
         refusal = _address_space_refusal()
         if refusal is not None:
@@ -194,7 +266,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
             say(refusal)
             return EXIT_IO
-    return run_guarded(module.handle, args, batch=name is not None)
+    return run_guarded(_interruptible(module.handle), args, batch=name is not None)
 
 
 if __name__ == "__main__":

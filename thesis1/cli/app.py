@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
+
 
 def add_arguments(p) -> None:
     """The options of the app (the command line without a subcommand)."""
@@ -14,10 +18,43 @@ def add_arguments(p) -> None:
                    help="print the version and exit")
 
 
-def handle(args) -> int:
-    """Check the file and the model, then open the app on them; exit 0 when it closes."""
-    import sys
+@contextlib.contextmanager
+def terminal_on_stderr():
+    """Textual draws on stderr.  When stderr is not the terminal (``thesis1 m.toml 2> log``),
+    the app draws on the terminal all the same — stdout when it is one, else ``/dev/tty`` —
+    and stderr is given back to the log when the app ends (what follows goes there)."""
+    try:
+        if os.isatty(2):
+            yield
+            return
+    except OSError:
+        pass
+    opened = None
+    if os.isatty(1):
+        target = 1
+    else:
+        try:
+            opened = target = os.open("/dev/tty", os.O_RDWR | os.O_NOCTTY)
+        except OSError:
+            yield                               # no terminal to draw on: as before
+            return
+    saved = os.dup(2)
+    try:
+        os.dup2(target, 2)
+        yield
+    finally:
+        for stream in (sys.__stderr__, sys.stderr):
+            with contextlib.suppress(Exception):
+                stream.flush()
+        os.dup2(saved, 2)
+        os.close(saved)
+        if opened is not None:
+            os.close(opened)
 
+
+def handle(args) -> int:
+    """Check the file and the model, then open the app on them; its exit code when it closes
+    (0; 128 + the signal when a SIGTERM, SIGHUP or SIGINT ended it)."""
     from ..model import ModelError, bundled_models_path
     from .common import load
     from .errors import EXIT_OK
@@ -33,5 +70,23 @@ def handle(args) -> int:
         raise ModelError("the app needs a terminal; for batch output use `thesis1 run FILE`")
     from ..app.main import Thesis1App
 
-    Thesis1App(path, models, model_name=args.model).run()
-    return EXIT_OK
+    app = Thesis1App(path, models, model_name=args.model)
+    with terminal_on_stderr():
+        app.run()
+    code = app.return_code or EXIT_OK
+    if code > 128:                          # a signal ended it: say so, once the screen is back
+        from .errors import say
+
+        lost = sorted(app.session.edited_names())
+        say(("interrupted" if code == 130 else f"ended by {_signal_name(code - 128)}")
+            + (f"; unsaved edits lost: {', '.join(lost)}" if lost else ""))
+    return code
+
+
+def _signal_name(number: int) -> str:
+    import signal
+
+    try:
+        return signal.Signals(number).name
+    except ValueError:
+        return f"signal {number}"
