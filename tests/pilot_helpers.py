@@ -112,9 +112,19 @@ class Tmux:
 
         self.tmux("pipe-pane", "-o", f"cat >> {shlex.quote(str(path))}")
 
-    def status(self) -> str:
-        """The exit status of the program once it has ended ("" while it runs)."""
-        return self.tmux("display-message", "-p", "#{pane_dead_status}").strip()
+    def status(self, seconds: float = 10.0) -> str:
+        """The exit status of the program once it has ended ("signal N" when a signal ended
+        it): waits until tmux has it."""
+        import time
+
+        deadline = time.monotonic() + seconds
+        while True:
+            status, sig = (self.tmux("display-message", "-p",
+                                     "#{pane_dead_status}|#{pane_dead_signal}").strip()
+                           .split("|"))
+            if status or sig or time.monotonic() > deadline:
+                return status or (f"signal {sig}" if sig else "")
+            time.sleep(0.05)
 
     def pane_pid(self) -> int:
         return int(self.tmux("display-message", "-p", "#{pane_pid}").strip())

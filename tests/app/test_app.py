@@ -1096,14 +1096,26 @@ async def test_each_w_writes_one_consistent_set(tmp_path):
 # -- the comparison ----------------------------------------------------------------------------
 
 @aio
-async def test_compare_key_without_the_methods_module(monkeypatch):
-    monkeypatch.setitem(sys.modules, "thesis1.analysis.compare", None)   # not importable
+async def test_a_comparison_that_fails_says_why_and_the_app_stays(monkeypatch):
+    from thesis1.app import main as app_main
+
+    def broken(model, pole_set):
+        raise RuntimeError("no methods today")
+
+    monkeypatch.setattr(app_main, "compared", broken)
     app = _app()
+    seen = []
     async with _running(app) as pilot:
+        monkeypatch.setattr(app, "notice", lambda message, **kw: seen.append((message, kw)))
         await pilot.press("c")
         await _settle(app, pilot)
-        assert any(n.message == "method comparison is not available"
-                   for n in app._notifications)
+        assert app.is_running
+        assert seen == [("comparing the methods…", {}),
+                        ("RuntimeError: no methods today",
+                         {"title": "comparison", "severity": "error"})]
+        await pilot.press("c")                  # the failed one is over: a new one starts
+        await _settle(app, pilot)
+        assert seen[-2][0] == "comparing the methods…"
 
 
 @aio

@@ -70,9 +70,11 @@ def test_ctrl_c_in_the_first_moments_of_a_batch_command_is_one_line(delay):
 def test_ctrl_c_while_the_app_starts_is_one_line(tmp_path):
     path = copy_models(tmp_path)
     outcomes = []
-    for delay in (0.0, 0.05, 0.1, 0.2, 0.3):
+    for k, delay in enumerate((0.0, 0.05, 0.1, 0.2, 0.3)):
         term = Tmux(_shell_command(path.name, "--model", "III"), tmp_path)
+        raw = tmp_path / f"raw{k}"
         try:
+            term.record(raw)
             _importing_numpy(term.pane_pid())
             time.sleep(delay)
             term.send("C-c")
@@ -81,10 +83,10 @@ def test_ctrl_c_while_the_app_starts_is_one_line(tmp_path):
                 assert time.monotonic() < deadline, term.screen()
                 time.sleep(0.02)
             if term.dead():
-                status = term.status()
-                lines = [ln for ln in term.screen().splitlines()
-                         if ln.strip() and not ln.startswith("Pane is dead")]
-                assert (status, lines) == ("130", ["thesis1: interrupted"])
+                assert term.status() == "130"
+                written = raw.read_bytes()
+                assert b"Traceback" not in written
+                assert written.rstrip().endswith(b"thesis1: interrupted"), written[-300:]
                 outcomes.append("interrupted")
             else:                       # the app was up: ctrl+c is a key there, not a signal
                 outcomes.append("running")

@@ -1,5 +1,5 @@
 """The engine, run where it can be stopped: the app never computes, it calls
-:func:`thesis1.stages.run` here, from a worker thread.
+:func:`thesis1.stages.run` (and the methods' comparison) here, from a worker thread.
 
 A run that may be long (robust's Tits–Yang iterations, a large system) goes to a child
 process, which :meth:`EngineJob.cancel` terminates at once: ``q``, ``ctrl+q`` and a new edit
@@ -7,33 +7,82 @@ end it (the worker that waits for it is cancelled by Textual and stops the proce
 run (the thesis's 4-state rotors: milliseconds) stays in the thread, where starting a
 process would cost more than the run.
 
+The children come from a ``forkserver`` (``spawn`` where there is none): a process started
+fresh, once, with the engine imported (:data:`PRELOAD`), which forks each run from its own
+single thread.  The app itself never forks: a fork of a process whose Textual, worker and
+OpenBLAS threads are alive may deadlock the child on a lock one of them held, and the child
+inherits the app's signal handlers — a forked engine ended by SIGTERM woke the app's own
+handler through the shared wakeup descriptor.  :func:`warm_up` starts the server early, so
+that the first long run does not wait for the imports.
+
+What crosses to the child is ``(model, pole_set)``; what comes back is the run (its
+:class:`~thesis1.stages.Context` pickles itself) or a line saying what failed.
+
 Plain module: no Textual import.
 """
 
 from __future__ import annotations
 
-import copyreg
 import multiprocessing
-import types
+import os
+import threading
+import time
 from typing import Any, Callable
 
 from ..model import Model
 from ..stages import run as run_stages
 
-__all__ = ["EngineJob", "in_process", "run_engine", "PROCESS_STATES"]
+__all__ = ["EngineJob", "in_process", "run_engine", "compared", "warm_up", "engine_context",
+           "prepare",
+           "PROCESS_STATES", "PRELOAD"]
 
 #: From this many states on (or with method = "robust") the engine runs in a process.
 PROCESS_STATES = 12
 #: How often the waiting thread looks whether it was cancelled (seconds).
 POLL = 0.05
+#: What the engine's server imports once, before it forks any run.
+PRELOAD = ["thesis1.app.engine", "thesis1.analysis.compare", "thesis1.present.compare"]
+
+_context: Any = None
+_context_lock = threading.Lock()
 
 
-def _proxy(d: dict) -> types.MappingProxyType:
-    return types.MappingProxyType(d)
+def engine_context() -> Any:
+    """The multiprocessing context of the engine's children: ``forkserver`` with
+    :data:`PRELOAD` (``spawn`` where forkserver does not exist)."""
+    global _context
+    with _context_lock:
+        if _context is None:
+            if "forkserver" in multiprocessing.get_all_start_methods():
+                ctx = multiprocessing.get_context("forkserver")
+                ctx.set_forkserver_preload(PRELOAD)
+            else:                                       # pragma: no cover - Windows
+                ctx = multiprocessing.get_context("spawn")
+            _context = ctx
+        return _context
 
 
-# A run's results hold read-only mappings; they cross the process boundary as dicts.
-copyreg.pickle(types.MappingProxyType, lambda mp: (_proxy, (dict(mp),)))
+def prepare() -> None:
+    """Ready the engine's processes before the app runs: the context, and multiprocessing's
+    resource tracker, which must be started while ``sys.stderr`` is still the process's own
+    (Textual's capture of it has no descriptor, and the tracker passes stderr's to its child:
+    "bad value(s) in fds_to_keep")."""
+    from multiprocessing import resource_tracker
+
+    engine_context()
+    resource_tracker.ensure_running()
+
+
+def _nothing() -> None:
+    """The warm-up's child: it does nothing (the server's imports were the point)."""
+
+
+def warm_up() -> None:
+    """Start the engine's server now, with the engine imported (a first child that does
+    nothing), so that the first long run starts at once."""
+    p = engine_context().Process(target=_nothing, daemon=True, name="thesis1-warm-up")
+    p.start()
+    p.join()
 
 
 def in_process(model: Model) -> bool:
@@ -41,7 +90,26 @@ def in_process(model: Model) -> bool:
     return model.method == "robust" or model.n >= PROCESS_STATES
 
 
+def compared(model: Model, pole_set: int) -> tuple[Any, str]:
+    """The comparison of the methods on ``model`` and its text, as the app shows it."""
+    from ..analysis.compare import compare
+    from ..present.compare import comparison_text
+
+    comparison = compare(model, pole_set)
+    return comparison, comparison_text(comparison)
+
+
+def _orphaned(parent: int) -> None:
+    """In the child: end when the server (and with it the app) has gone — a child the app
+    can no longer end never computes on for no one."""
+    while True:
+        time.sleep(0.5)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
 def _child(conn: Any, func: Callable[..., Any], args: tuple) -> None:
+    threading.Thread(target=_orphaned, args=(os.getppid(),), daemon=True).start()
     try:
         result = ("ok", func(*args))
     except BaseException as e:  # the engine promises not to raise; say so if it does
@@ -57,8 +125,7 @@ class EngineJob:
     process; :meth:`wait` for it, :meth:`cancel` it."""
 
     def __init__(self, *args: Any, func: Callable[..., Any] = run_stages) -> None:
-        # fork: the child has the engine imported already (a spawned one would take ~1 s).
-        ctx = multiprocessing.get_context("fork")
+        ctx = engine_context()
         self._recv, send = ctx.Pipe(duplex=False)
         self.process = ctx.Process(target=_child, args=(send, func, args), daemon=True,
                                    name="thesis1-engine")

@@ -41,6 +41,7 @@ from textual.containers import Horizontal
 from textual.reactive import var
 from textual.screen import Screen
 from textual.widgets import Footer
+from textual.worker import Worker, WorkerState, get_current_worker
 
 from ..model.store import SaveConflict
 from ..model import Model, ModelError, bundled_models_path
@@ -52,14 +53,12 @@ from .compare_screen import CompareScreen
 from .confirm_quit import ConfirmQuit
 from .conflict_dialog import ConflictDialog
 from .edit_line import EditLine
-from .engine import EngineJob
-from .engine_runner import EngineRunner
+from .engine import EngineJob, compared, in_process, prepare, run_engine, warm_up
 from .help_screen import HelpScreen, binding_rows
 from .inter import MenuRow, apply_edit, change_text, menu_rows, typed_values
 from .inter_menu import InterMenu, minimal_width, natural_width
 from .menu_panel import MenuPanel
-from .messages import (CompareFailed, Compared, Computed, EngineFailed, StageSelected,
-                       WriteFailed, Written)
+from .messages import StageSelected, WriteFailed, Written
 from .model_picker import ModelPicker
 from .save_dialog import SaveDialog
 from .session import HISTORY, Session, copy_name, is_bundled, row_id, shown_path
@@ -148,7 +147,13 @@ class InterScreen(TimeAxisKeys, Screen):
     def __init__(self) -> None:
         super().__init__()
         self.problems: list[Problem] = []
-        self.generation = 0
+        #: The workers of the latest run and comparison: what another worker reports is stale.
+        self.engine_worker: Worker | None = None
+        self.compare_worker: Worker | None = None
+        self.compare_of = ("", 1)               # the model and pole set being compared
+        #: The engine's child processes (the latest is ``job``): ended by :meth:`stop_engine`.
+        self.job: EngineJob | None = None
+        self.jobs: list[EngineJob] = []
         self.digits = ("", 0.0)
         self.busy_since = 0.0
         self.progress_timer: Any = None
@@ -161,7 +166,6 @@ class InterScreen(TimeAxisKeys, Screen):
             yield MenuPanel(id="left")
             yield StagePanel(id="right")
         yield Footer(compact=True, show_command_palette=False)
-        yield EngineRunner()
 
     @property
     def session(self) -> Session:
@@ -177,6 +181,8 @@ class InterScreen(TimeAxisKeys, Screen):
         self.set_focus(self.query_one(InterMenu))
         self.lay_out()
         self.subject = (self.model, self.pole_set)
+        if any(in_process(m) for m in self.session.model_list()):
+            self.warm_up_worker()           # a long run of this file: its server ready
 
     def on_resize(self) -> None:
         self.lay_out()
@@ -303,40 +309,70 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def compute(self) -> None:
         """Run all stages on the current model and pole set (never blocks the screen); a run
-        still going is replaced (its process, if it has one, is ended)."""
-        self.generation += 1
+        still going is replaced (its worker cancelled, its process, if it has one, ended)."""
         self.busy = True
-        self.runner.run(self.model, self.pole_set, self.generation)
+        self.engine_worker = self.engine_run(self.model, self.pole_set)
 
-    @property
-    def runner(self) -> EngineRunner:
-        return self.query_one(EngineRunner)
+    @work(thread=True, exclusive=True, group="engine", exit_on_error=False,
+          description="the stages")
+    def engine_run(self, model: Model, pole_set: int) -> tuple[str, Any] | None:
+        worker = get_current_worker()
+        return run_engine(model, pole_set, lambda: worker.is_cancelled, self._started)
 
-    @property
-    def job(self) -> EngineJob | None:
-        """The engine's latest child process (None before any)."""
-        return self.runner.job
+    @work(thread=True, exclusive=True, group="compare", exit_on_error=False,
+          description="the methods compared")
+    def compare_run(self, model: Model, pole_set: int) -> tuple[str, Any] | None:
+        worker = get_current_worker()
+        return run_engine(model, pole_set, lambda: worker.is_cancelled, self._started,
+                          func=compared)
+
+    @work(thread=True, group="warm-up", exit_on_error=False, description="engine server")
+    def warm_up_worker(self) -> None:
+        warm_up()
+
+    def _started(self, job: EngineJob) -> None:
+        """A worker's child process started (from the worker's thread)."""
+        self.jobs = [j for j in self.jobs if j.process.is_alive()] + [job]
+        self.job = job
 
     def stop_engine(self) -> None:
         """End a run (or a comparison) in progress now (quitting)."""
-        self.runner.stop()
+        self.workers.cancel_group(self, "engine")
+        self.workers.cancel_group(self, "compare")
+        for job in self.jobs:
+            job.cancel()
+        self.jobs.clear()
 
-    @on(EngineFailed)
-    def _on_engine_failed(self, message: EngineFailed) -> None:
-        if message.generation != self.generation:
+    @on(Worker.StateChanged)
+    def _worker_changed(self, event: Worker.StateChanged) -> None:
+        """Every worker's end, in one place: a result of the latest run or comparison is
+        shown, a stale one (a newer edit is computing) dropped."""
+        worker, state = event.worker, event.state
+        if state not in (WorkerState.SUCCESS, WorkerState.ERROR):
+            if worker is self.compare_worker and state == WorkerState.CANCELLED:
+                self.compare_worker = None
             return
-        self.busy = False
-        self.problems = [Problem("", "failed", f"engine error: {message.error}")]
-        self.query_one(StagePanel).show_problems(self.problems)
-        self.app.notice(message.error, title="engine error", severity="error", timeout=8)
-        self.run_result = None
-        self.redraw()
+        if state == WorkerState.SUCCESS:
+            out = worker.result
+        else:
+            out = ("error", f"{type(worker.error).__name__}: {worker.error}")
+        if worker is self.engine_worker:
+            if out is not None:
+                kind, value = out
+                (self.computed if kind == "ok" else self.engine_failed)(value)
+        elif worker is self.compare_worker:
+            self.compare_worker = None
+            if out is not None:
+                self.compare_done(*out)
 
-    @on(Computed)
-    def _on_computed(self, message: Computed) -> None:
-        if message.generation != self.generation:
-            return                  # a newer edit is being computed
-        result = message.run
+    def engine_failed(self, error: str) -> None:
+        self.busy = False
+        self.problems = [Problem("", "failed", f"engine error: {error}")]
+        self.query_one(StagePanel).show_problems(self.problems)
+        self.app.notice(error, title="engine error", severity="error", timeout=8)
+        self.run_result = None
+
+    def computed(self, result: Run) -> None:
         self.busy = False
         problems = run_problems(result)
         if problems != self.problems:
@@ -565,19 +601,24 @@ class InterScreen(TimeAxisKeys, Screen):
         self.app.write_outputs(self.run_result, "write")
 
     def action_compare(self) -> None:
-        if not self.runner.compare(self.model, self.pole_set):
+        if self.compare_worker is not None:
             self.app.notice("still comparing the methods…")
             return
+        self.compare_of = (self.model.name, self.pole_set)
+        self.compare_worker = self.compare_run(self.model, self.pole_set)
         self.app.notice("comparing the methods…")
 
-    @on(CompareFailed)
-    def _on_compare_failed(self, message: CompareFailed) -> None:
-        self.app.notice(message.error, title="comparison", severity=message.severity)
-
-    @on(Compared)
-    def _on_compared(self, message: Compared) -> None:
+    def compare_done(self, kind: str, value: Any) -> None:
+        if kind == "error":
+            self.app.notice(value, title="comparison", severity="error")
+            return
         self.app.clear_notice()             # "comparing the methods…" is done
-        c = message.comparison
+        comparison, text = value
+        name, pole_set = self.compare_of
+        self.show_comparison(comparison, text, name, pole_set)
+
+    def show_comparison(self, c: Any, text: str, name: str, pole_set: int) -> None:
+        """The comparison of model ``name``: a dialog from which a method is applied."""
         choices = []
         for r in c.rows:
             values = {"method": r.method}
@@ -588,19 +629,19 @@ class InterScreen(TimeAxisKeys, Screen):
         model = self.model
         current = next((label for label, v in choices
                         if all(getattr(model, k, None) == x for k, x in v.items())), None)
-        title = (f"Comparison of methods — model {printable(message.model)}, pole set "
-                 f"{message.pole_set}")
+        title = (f"Comparison of methods — model {printable(name)}, pole set "
+                 f"{pole_set}")
 
         def chosen(values: dict | None) -> None:
             if not values:
                 return
-            if self.model.name != message.model:
-                self.app.notice(f"the comparison was of model {message.model}: open it to "
+            if self.model.name != name:
+                self.app.notice(f"the comparison was of model {name}: open it to "
                                 f"apply {values['method']}", severity="warning")
                 return
             self.apply_values(values)
 
-        self.app.push_screen(CompareScreen(title, message.text, choices, current), chosen)
+        self.app.push_screen(CompareScreen(title, text, choices, current), chosen)
 
     def apply_values(self, values: dict[str, Any]) -> bool:
         """Set model keys (a method and its desired form, from the comparison), validated as
@@ -733,6 +774,7 @@ class Thesis1App(App):
     def __init__(self, path: str, models: Sequence[Model], model_name: str | None = None,
                  outdir: str | Path = "thesis1-out") -> None:
         super().__init__()
+        prepare()                           # the engine's processes: before Textual runs
         self.session = Session(path, models, model_name, outdir)
         self.last_notice: tuple[str, int, float] | None = None
         self.lasting_until = 0.0

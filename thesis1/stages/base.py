@@ -51,6 +51,16 @@ class Context:
         return Context(self.model, self.system, self.poles, self.pole_set,
                        MappingProxyType({**self.results, result.name: result}))
 
+    def __reduce__(self):
+        """Pickled (the app's engine process sends its runs back) with its results as a
+        dict: a read-only mapping does not pickle."""
+        return (_context, (self.model, self.system, self.poles, self.pole_set,
+                           dict(self.results)))
+
+
+def _context(model, system, poles, pole_set, results) -> Context:
+    return Context(model, system, poles, pole_set, MappingProxyType(results))
+
 
 def as_lists(a: np.ndarray | None) -> list | None:
     """A matrix as JSON's lists of rows (None stays None)."""
