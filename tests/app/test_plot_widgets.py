@@ -42,6 +42,28 @@ async def _built(app, pilot) -> None:
 
 
 @aio
+async def test_each_trace_has_its_own_marker_named_in_the_legend(models):
+    """Issue 23 §5: x and y (red, green) told apart without colour — trace k drawn with the
+    batch text's marker k, the legend naming each trace beside its marker."""
+    from thesis1.app.trace_plot import TracePlot
+
+    resp = run(models["III"])["RUN2"]
+    app = _demo_app(resp)
+    async with app.run_test(size=(100, 40)) as pilot:
+        await _built(app, pilot)
+        first = app.query(TracePlot).first()
+        legend = Text.from_markup(first.border_title).plain
+        rows, _, _ = plots.panel_traces(resp, "displacement")
+        samples = [plots.LEGEND_SAMPLE[plots.MONO_MARKERS[k]] for k in range(len(rows))]
+        assert len(rows) == 2 and len(set(samples)) == 2
+        for tr, sample in zip(rows, samples):
+            assert f"{sample} {tr.label}" in legend
+        drawn = "".join(first.render_line(y).text for y in range(first.size.height))
+        assert plots.MONO_MARKERS[1] in drawn          # the second trace's own glyph
+        assert any("\u2800" < c <= "\u28ff" for c in drawn)   # the first trace's braille
+
+
+@aio
 async def test_a_panel_shows_the_figure_plotext_draws_for_its_size(models):
     from thesis1.app.trace_plot import TracePlot
 
@@ -54,7 +76,8 @@ async def test_a_panel_shows_the_figure_plotext_draws_for_its_size(models):
         shown = [first.render_line(y).text for y in range(h)]
         expected = plots.uncolorize(plots.figure_text(
             lambda f: plots.draw_panel(f, resp, "displacement", width=w, height=h,
-                                       window=first.shown_window, xlabel=False), w, h))
+                                       window=first.shown_window, xlabel=False, mono=True),
+            w, h))
         assert [line.rstrip() for line in shown] == \
             [line.rstrip() for line in expected.split("\n")[:h]]
         assert all(first.render_line(y).cell_length == w for y in range(h))
@@ -144,7 +167,7 @@ async def test_the_first_panel_shows_its_unit_and_legend_at_80_columns(models, s
         await _built(app, pilot)
         await _built(app, pilot)
         first = app.screen.query(TracePlot).first()
-        legend = "displacement (µm):  ━━ x  ━━ y"
+        legend = "displacement (µm):  ⠤⠤ x  •• y"
         plain = Text.from_markup(first.border_title).plain
         assert plain.startswith(legend)
         assert len(legend) <= first.size.width           # it fits on the border row

@@ -86,8 +86,11 @@ class TracePlot(FigurePlot):
     def drawer(self):
         response, panel, window, last = self.response, self.panel, self.shown_window, \
             self._last()
+        # mono: trace k with marker k as well as its colour (a reader who cannot tell red
+        # from green tells ⠤⠤ from ••), named in the legend — as the batch's text does
         return lambda fig, width, height: draw_panel(fig, response, panel, width=width,
-                                                     height=height, window=window, xlabel=last)
+                                                     height=height, window=window, xlabel=last,
+                                                     mono=True)
 
     def draw(self) -> None:
         """The legend now, the panel for the widget's size (a plotext figure built in a
@@ -99,7 +102,7 @@ class TracePlot(FigurePlot):
     def _legend(self, label: str, window: tuple[float, float]) -> Text:
         t = Text(no_wrap=True, overflow="ellipsis")
         t.append(f"{label}:")
-        for name, color, sample in legend_entries(self.response, self.panel):
+        for name, color, sample in legend_entries(self.response, self.panel, mono=True):
             t.append("  ")
             t.append(sample, style=legend_style(color))
             t.append(f" {name}")
