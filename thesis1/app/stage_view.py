@@ -37,6 +37,21 @@ def _lines(lines: list[str], classes: str = "table") -> Static:
     return Static(Text("\n".join(lines), no_wrap=True), classes=classes)
 
 
+def _table(lines: list[str], classes: str = "table") -> list[Widget]:
+    """A table's rows never wrap: as wide as its widest row, the panel scrolls sideways to
+    it (its scroll bar says so).  The parenthesised note under a table (which samples are
+    shown) is a sentence: wrapped at words under it, so that it neither cuts a word nor widens
+    the table."""
+    end = len(lines)
+    while end > 1 and lines[end - 1].startswith(" (") and lines[end - 1].rstrip().endswith(")"):
+        end -= 1
+    out: list[Widget] = [_lines(lines[:end], classes)]
+    if end < len(lines):
+        out.append(Static(" ".join(line.strip() for line in lines[end:]), classes="note",
+                          markup=False))
+    return out
+
+
 def verdict_class(section: Section, result) -> str:
     """``verdict -ok`` when the check passed; ``-warn`` when it did not but the stage still
     counts as passed (digits lost); ``-bad`` when it failed."""
@@ -72,11 +87,14 @@ class StageView(VerticalScroll):
         elif kind == Kind.SPLANE:
             out.append(SPlanePlot(section.value, classes="plot"))
         elif kind == Kind.TEXT:
-            lines = str(section.value).split("\n")      # a table (STEP MEASURES): its lines
-            out.append(Static("\n".join(printable(line) for line in lines),
-                              classes=_TEXT_CLASS.get(section.role, "note"), markup=False))
+            lines = [printable(line) for line in str(section.value).split("\n")]
+            role = _TEXT_CLASS.get(section.role, "note")
+            if len(lines) == 1:                 # a sentence: wrapped at words
+                out.append(Static(lines[0], classes=role, markup=False))
+            else:                               # a table (STEP MEASURES, T_ij(s)): rows whole
+                out += _table(lines, f"table {role}")
         else:
-            out.append(_lines(section_lines(section, screen(self._width()))))
+            out += _table(section_lines(section, screen(self._width())))
         return out
 
     def _width(self) -> int:
