@@ -35,10 +35,11 @@ def model_iii():
 
 
 async def _frame(app, pilot) -> None:
-    """Process what is pending, then lay out and render one full frame now."""
-    await pilot._wait_for_screen()
-    app.screen._refresh_layout()
-    app.screen._compositor.render_update(full=True)
+    """Process what is pending, then lay out and render the whole screen now — through the
+    public API: ``export_screenshot`` renders every widget of the screen (its SVG export is a
+    constant that the edit and the redraw alone both carry)."""
+    await pilot.pause()
+    app.export_screenshot()
 
 
 async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:

@@ -15,7 +15,10 @@ for :data:`QUIET` seconds):
 * **edit on ABMAT**: the same edit with the view on ABMAT (no plot), for scale;
 * **bare redraw**: ``?`` (the help screen: Textual redraws, thesis1 computes nothing) → the
   first change; escape closes it;
-* **engine alone**: ``thesis1.stages.run`` on the same model in this process (median).
+* **engine alone**: ``thesis1.stages.run`` on the same model in this process (median);
+* **bare Textual app**: a Textual app of a DataTable (40 rows, the stage names in its header)
+  and a footer, started the same way, interleaved with the app's starts — the floor the
+  app's start is compared with (issue 27: ≤ 1.3×).
 
 The ratio the issue asks for is *edit on RUN2, first change* ÷ *bare redraw, first change*.
 A capture costs a few milliseconds (a tmux client process), so both sides of a ratio carry
@@ -101,6 +104,39 @@ def start(size: tuple[int, int], model: str, code: str | None = None) -> tuple[f
     return first, settled
 
 
+BARE_APP = """
+from textual.app import App
+from textual.widgets import DataTable, Footer
+
+class Bare(App):
+    def compose(self):
+        yield DataTable()
+        yield Footer()
+
+    def on_mount(self):
+        table = self.query_one(DataTable)
+        table.add_columns("ABMAT", "EIGEN", "RUN1", "COM", "TMAT", "GAIN", "RUN2")
+        for i in range(40):
+            table.add_row(*[f"{i * k:.6e}" for k in range(7)])
+
+Bare().run()
+"""
+
+
+def start_bare(size: tuple[int, int], folder: Path) -> float:
+    """A bare Textual app (a DataTable) launched → its first screen."""
+    script = folder / "bare_app.py"
+    script.write_text(BARE_APP)
+    t0 = time.perf_counter()
+    _tmux("new-session", "-d", "-s", SESSION, "-x", str(size[0]), "-y", str(size[1]),
+          f"{sys.executable} {script}")
+    try:
+        first, _, _ = watch("", t0, until=lambda s: "ABMAT" in s)
+    finally:
+        subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+    return first
+
+
 def goto(stage: str) -> None:
     """Step with ``n``/``p`` until the stage bar brackets ``stage``."""
     for _ in range(30):
@@ -170,10 +206,14 @@ def main() -> None:
     if not shutil.which("tmux"):
         sys.exit("bench_terminal: needs tmux")
     size = tuple(int(v) for v in args.size.split("x"))
-    starts, start_settled = [], []
+    starts, start_settled, bare_starts = [], [], []
+    import tempfile
+
+    folder = Path(tempfile.mkdtemp(prefix="thesis1-bench-"))
     run2_first, run2_settled, abmat_first, abmat_settled, bare = [], [], [], [], []
     values = ("0.0004", "0.0009")
     for i in range(args.repeat):
+        bare_starts.append(start_bare(size, folder))     # interleaved with the app's
         try:
             first, settled = start(size, args.model, args.code)
             starts.append(first)
@@ -198,7 +238,10 @@ def main() -> None:
     b = statistics.median(bare)
     print(f"terminal {w}×{h}, Model {args.model}, tmux capture-pane polling"
           + (f", code from {args.code}" if args.code else "") + ":")
-    print(f"start → first screen             {_ms(starts)}")
+    print(f"start → first screen             {_ms(starts)}  "
+          f"({statistics.median(starts) / statistics.median(bare_starts):.2f}× a bare Textual "
+          f"app)")
+    print(f"bare Textual app → first screen  {_ms(bare_starts)}")
     print(f"start → settled                  {_ms(start_settled)}")
     print(f"edit on RUN2 → first change      {_ms(run2_first)}  "
           f"({statistics.median(run2_first) / b:.2f}× the bare redraw)")
@@ -209,7 +252,7 @@ def main() -> None:
     print(f"edit on ABMAT → settled          {_ms(abmat_settled)}")
     print(f"bare redraw (? help) → change    {_ms(bare)}")
     print(f"engine alone (stages.run)        median {engine * 1e3:6.1f} ms")
-    raw = {"start": starts, "run2_first": run2_first, "run2_settled": run2_settled,
+    raw = {"start": starts, "bare_start": bare_starts, "run2_first": run2_first, "run2_settled": run2_settled,
            "abmat_first": abmat_first, "abmat_settled": abmat_settled, "bare": bare}
     print("raw ms: " + json.dumps({k: [round(x * 1e3, 1) for x in v] for k, v in raw.items()}))
 

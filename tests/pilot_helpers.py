@@ -153,3 +153,32 @@ class Tmux:
 
         subprocess.run(["tmux", "-L", self.socket, "kill-server"], capture_output=True,
                        env=self.env)
+
+
+_TOASTS: "dict[int, list[str]]" = {}
+
+
+def spy_toasts(app) -> list[str]:
+    """The messages of the toasts ``app`` shows, kept as it shows and clears them — a spy on
+    its public ``notify`` and ``clear_notifications`` (Textual's own list is private).  Call it
+    before the app runs; :func:`toasts` gives the list again."""
+    shown: list[str] = []
+    notify, clear = app.notify, app.clear_notifications
+
+    def spied_notify(message, *args, **kwargs):
+        shown.append(str(message))
+        return notify(message, *args, **kwargs)
+
+    def spied_clear(*args, **kwargs):
+        shown.clear()
+        return clear(*args, **kwargs)
+
+    app.notify = spied_notify
+    app.clear_notifications = spied_clear
+    _TOASTS[id(app)] = shown
+    return shown
+
+
+def toasts(app) -> list[str]:
+    """The toasts' messages of an app given to :func:`spy_toasts`."""
+    return _TOASTS[id(app)]

@@ -22,7 +22,7 @@ from thesis1.model import bundled_models_path, load_models
 from thesis1.stages import run, stage_names
 
 from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
-from pilot_helpers import aio, copy_models as _copy, settle as _settle, until
+from pilot_helpers import aio, copy_models as _copy, settle as _settle, spy_toasts, toasts, until
 
 pytest.importorskip("textual")
 
@@ -79,7 +79,9 @@ def _models():
 
 def _app(models=None, path=MODELS_TOML, name="III", **kw) -> Thesis1App:
     models = models if models is not None else load_models(path)
-    return Thesis1App(str(path), models, model_name=name, **kw)
+    app = Thesis1App(str(path), models, model_name=name, **kw)
+    spy_toasts(app)                     # toasts(app): what the app shows in toasts
+    return app
 
 
 @contextlib.asynccontextmanager
@@ -261,7 +263,7 @@ async def test_menu_labels_keep_whole_words_and_units_at_80_and_120():
             view = app.screen.query_one(StageView)
             assert view.outer_size.width == size[0] - app.screen.query_one("#left").outer_size.width
             for i, row in enumerate(menu.rows):
-                prompt = menu.get_option_at_index(menu._option_of_row(i)).prompt.plain
+                prompt = menu.get_option_at_index(menu.option_of_row(i)).prompt.plain
                 assert any(f" {label} " in prompt or prompt.endswith(f" {label}")
                            for label in row.labels), (size, prompt)
                 if row.shown_unit and not row.beyond_inter:
@@ -656,7 +658,7 @@ async def test_a_failed_check_marks_its_stage_and_stays_in_the_banner_until_the_
             await pilot.pause()
             assert banner.display and bar.problems["COE"] == "failed"
         # no toast carries the verdict: it is in the banner and the stage bar
-        assert not any(expected["COE"].verdict in n.message for n in app._notifications)
+        assert not any(expected["COE"].verdict in m for m in toasts(app))
         # a click on the line shows COE
         await pilot.click(Banner, offset=(3, 0))
         await pilot.pause()
@@ -718,8 +720,7 @@ async def test_an_engine_exception_never_crashes_the_app(monkeypatch):
     app = _app()
     async with _running(app):
         assert app.is_running
-        assert any(n.message == "FloatingPointError: overflow in propagate"
-                   for n in app._notifications)
+        assert "FloatingPointError: overflow in propagate" in toasts(app)
         assert app.screen.query_one(Banner).problems[0].text == (
             "engine error: FloatingPointError: overflow in propagate")
 
@@ -752,20 +753,20 @@ async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
         for _ in range(3):
             await pilot.press("w")
             await _settle(app, pilot)
-        wrote = [n for n in app._notifications if "wrote" in n.message]
+        wrote = [m for m in toasts(app) if "wrote" in m]
         assert len(wrote) == 1                               # merged, counted
-        assert wrote[0].message.endswith("(×3)")
+        assert wrote[0].endswith("(×3)")
         app.notice("a refusal of some length, as a save that failed would give it",
                    severity="error")
         await until(pilot, lambda: all(t.region.width for t in app.screen.query("Toast")),
                     what="the toasts' layout")
         left = app.screen.query_one("#left").region
-        toasts = list(app.screen.query("Toast"))
-        assert toasts
-        for toast in toasts:
+        placed = list(app.screen.query("Toast"))
+        assert placed
+        for toast in placed:
             assert toast.region.right <= left.right, toast.region
         panel = app.screen.query_one(StageView).region
-        assert all(not toast.region.overlaps(panel) for toast in toasts)
+        assert all(not toast.region.overlaps(panel) for toast in placed)
 
 
 # -- keys at paste speed --------------------------------------------------------------------------
@@ -914,8 +915,7 @@ async def test_s_writes_a_toml_that_loads_back_to_the_same_parameters(tmp_path):
         await pilot.press("enter")
         await pilot.pause()
         assert not app.edited_names()
-        assert any(n.message.startswith(f"saved to {src}: wrote I (")
-                   for n in app._notifications)
+        assert any(m.startswith(f"saved to {src}: wrote I (") for m in toasts(app))
     back = {m.name: m for m in load_models(src)}
     assert back["I"] == edited
     assert back["I"].rotor.clearance == 0.0004
@@ -948,9 +948,8 @@ async def test_save_as_switches_files_and_says_so(tmp_path, monkeypatch):
         await pilot.press("enter")
         await pilot.pause()
         assert app.path == str(target)
-        assert any(n.message == "saved to ./edited.toml: wrote III (mass); now editing "
-                                "./edited.toml (models.toml unchanged)"
-                   for n in app._notifications)
+        assert ("saved to ./edited.toml: wrote III (mass); now editing ./edited.toml "
+                "(models.toml unchanged)") in toasts(app)
         assert "edited.toml" in str(app.screen.query_one("#menu-title", Static).render())
     assert src.read_text() == MODELS_TOML.read_text()
     assert {m.name: m for m in load_models(target)}["III"].rotor.mass == 30.0
@@ -1048,7 +1047,7 @@ async def test_w_writes_the_report_traces_and_plots_and_says_where(tmp_path, mon
                          if not p.name.startswith(".") and p.name != "current")   # the set
         assert RUN_FILES <= set(written)                                 # plots included
         assert {"thesis1-report.txt", "thesis1-results.json"} <= set(written)
-        note = next(n.message for n in app._notifications if "wrote" in n.message)
+        note = next(m for m in toasts(app) if "wrote" in m)
         assert note.endswith("to ./out/")
         assert note.startswith(f"wrote {len(written)} files")
     rows = (tmp_path / "out" / "III-set1-run1.csv").read_text().splitlines()
@@ -1185,7 +1184,7 @@ def test_table_4_1_1_clearances_are_what_the_menu_starts_from(models):
 # -- undo, redo, revert, copy K -------------------------------------------------------------
 
 def _notices(app) -> list[str]:
-    return [n.message for n in app._notifications]
+    return toasts(app)
 
 
 @aio

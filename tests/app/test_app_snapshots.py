@@ -120,10 +120,13 @@ def _still(app) -> None:
         inp.cursor_blink = False
 
 
-async def _type(pilot, text: str) -> None:
-    from textual.keys import _character_to_key
+#: Textual's names of the keys of these characters.
+KEY_NAMES = {".": "full_stop", "-": "minus", "+": "plus", ",": "comma", " ": "space",
+             "=": "equals_sign", "[": "left_square_bracket", "]": "right_square_bracket"}
 
-    await pilot.press(*[c if c.isalnum() else _character_to_key(c) for c in text])
+
+async def _type(pilot, text: str) -> None:
+    await pilot.press(*[c if c.isalnum() else KEY_NAMES[c] for c in text])
 
 
 async def _edit(pilot, key: str, text: str) -> None:

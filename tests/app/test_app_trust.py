@@ -14,7 +14,8 @@ from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
 from pilot_helpers import (aio, copy_models as _copy, edit_row as _edit_row,
-                           model_table as _table, settle as _settle, until)
+                           model_table as _table, settle as _settle, spy_toasts, toasts,
+                           until)
 
 pytest.importorskip("textual")
 
@@ -26,7 +27,9 @@ from thesis1.app.stage_bar import StageBar  # noqa: E402
 
 
 def _app(path, name="III") -> Thesis1App:
-    return Thesis1App(str(path), load_models(path), model_name=name)
+    app = Thesis1App(str(path), load_models(path), model_name=name)
+    spy_toasts(app)
+    return app
 
 
 async def _edit(pilot, app, keys: str, text: str) -> None:
@@ -43,7 +46,7 @@ async def _save(pilot, app) -> None:
 
 
 def _notices(app) -> list[str]:
-    return [n.message for n in app._notifications]
+    return toasts(app)
 
 
 # -- saving keeps everyone's work ----------------------------------------------------------

@@ -151,7 +151,7 @@ class InterMenu(OptionList):
             self._row_of_option.append(i)
         return out
 
-    def _option_of_row(self, index: int) -> int:
+    def option_of_row(self, index: int) -> int:
         return self._row_of_option.index(index)
 
     def show_rows(self, rows: Sequence[MenuRow], keep: int | None = None) -> None:
@@ -169,11 +169,11 @@ class InterMenu(OptionList):
             kw, room, uw = columns(rows, width)
             for i, (a, b) in enumerate(zip(rows, old_rows)):
                 if a != b:
-                    self._replace_prompt(self._option_of_row(i), row_prompt(a, kw, room, uw))
+                    self._replace_prompt(self.option_of_row(i), row_prompt(a, kw, room, uw))
         else:
             self.set_options(self._menu_options(rows, width))
         if self.rows:
-            self.highlighted = self._option_of_row(keep_index(old_rows, old, self.rows))
+            self.highlighted = self.option_of_row(keep_index(old_rows, old, self.rows))
 
     def _replace_prompt(self, index: int, prompt: Text) -> None:
         """Give option ``index`` a new prompt (Textual's public way)."""
@@ -202,7 +202,7 @@ class InterMenu(OptionList):
         return None if i is None or not self.rows else self.rows[i]
 
     def select_row(self, index: int) -> None:
-        self.highlighted = self._option_of_row(index)
+        self.highlighted = self.option_of_row(index)
 
     def select_number(self, number: int) -> bool:
         """Highlight the row INTER numbers ``number``; False when there is none."""
