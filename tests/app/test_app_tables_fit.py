@@ -97,6 +97,15 @@ async def test_freq_at_120x40_keeps_removed_db_and_the_transfer_functions_on_one
                   "s³" in head)
         assert [r.split()[0] for r in str(tf.content).split("\n")[1:]] == \
             ["T11", "T12", "T21", "T22", "T31", "T32", "T41", "T42"]
+        # the Bode panels (issue 23 §5): open and closed loop each with its own marker
+        bode = next(w for w in app.screen.query_one(StageView).query(Static)
+                    if w.has_class("plot"))
+        drawn = _rendered(bode)
+        legends = [line for line in drawn if line.rstrip().endswith("closed loop")]
+        assert legends and all(line.endswith("•• open loop   ++ closed loop")
+                               for line in legends)
+        canvas = "".join(line for line in drawn if "│" in line)
+        assert "•" in canvas and "+" in canvas
 
 
 @pytest.mark.parametrize("size", [(80, 24), (120, 40)])

@@ -123,10 +123,13 @@ class StageView(VerticalScroll):
         if stage in ("RUN1", "RUN2") and self.graphical:
             out += self._plots(result, stage)
         if stage == "FREQ" and self.graphical:
-            from ..present.bode import bode_text
+            from ..present.bode import bode_panels
+            from ..present.plots import drawn_text
 
-            out.append(Static(Text.from_ansi(bode_text(result, width=self._width(), mono=False)),
-                              classes="plot"))
+            # open and closed loop each with its own marker (the batch text's) in its colour,
+            # the legend naming the marker: told apart without telling red from blue
+            text = drawn_text(lambda: bode_panels(result, self._width(), mono=True), mono=False)
+            out.append(Static(Text.from_ansi(text), classes="plot"))
         matrices: list[MatrixView] = []
         for section in shown:
             if section.role == Role.VERDICT:
