@@ -143,6 +143,12 @@ class InterScreen(TimeAxisKeys, Screen):
     stage: var[str] = var("ABMAT", init=False)
     #: The engine is computing a run for the latest edit (the stage bar shows it).
     busy: var[bool] = var(False, init=False)
+    #: What the stage bar shows besides ``stage`` and ``busy`` (bound to it: data_bind).
+    stage_names: var[tuple[str, ...]] = var(STAGE_NAMES, init=False)
+    reached: var[frozenset[str]] = var(frozenset(), init=False)
+    marks: var[dict[str, str]] = var(dict, init=False)
+    stopped: var[bool] = var(False, init=False)
+    progress: var[str] = var("", init=False)
 
     def __init__(self) -> None:
         super().__init__()
@@ -161,7 +167,9 @@ class InterScreen(TimeAxisKeys, Screen):
     # -- layout ----------------------------------------------------------------------------
 
     def compose(self) -> ComposeResult:
-        yield StageBar(id="stage-bar")
+        yield StageBar(id="stage-bar").data_bind(
+            InterScreen.stage, InterScreen.busy, InterScreen.reached, InterScreen.stopped,
+            InterScreen.progress, names=InterScreen.stage_names, problems=InterScreen.marks)
         with Horizontal(id="body"):
             yield MenuPanel(id="left")
             yield StagePanel(id="right")
@@ -246,10 +254,10 @@ class InterScreen(TimeAxisKeys, Screen):
     def redraw(self) -> None:
         """The stage bar and the stage panel for the current stage of the current run."""
         r = self.run_result
-        reached = frozenset(r.stages) if r is not None else frozenset()
-        self.query_one(StageBar).show(self.names, self.stage_index, reached,
-                                      stage_marks(self.problems), self.busy,
-                                      stopped=bool(r is not None and r.error))
+        self.stage_names = self.names
+        self.reached = frozenset(r.stages) if r is not None else frozenset()
+        self.marks = dict(stage_marks(self.problems))
+        self.stopped = bool(r is not None and r.error)
         self.query_one(StagePanel).show(r, self.stage, len(self.model.pole_sets),
                                         self.model.numerical_output,
                                         self.model.graphical_output)
@@ -279,8 +287,8 @@ class InterScreen(TimeAxisKeys, Screen):
         self.redraw()
 
     def watch_busy(self, busy: bool) -> None:
-        bar = self.query_one(StageBar)
-        bar.show(self.names, self.stage_index, bar.reached, bar.problems, busy, bar.stopped)
+        if not busy:
+            self.progress = ""
         if busy:
             self.busy_since = time.monotonic()
             if self.progress_timer is None:
@@ -293,9 +301,7 @@ class InterScreen(TimeAxisKeys, Screen):
         """Work over a second: the stage bar says how long it has been computing."""
         took = time.monotonic() - self.busy_since
         if self.busy and took >= PROGRESS_AFTER:
-            bar = self.query_one(StageBar)
-            bar.progress = f"{took:.0f} s"
-            bar.refresh()
+            self.progress = f"{took:.0f} s"
 
     def keep_stage(self) -> None:
         """After a change of model: the same stage, or the one before it when the new model

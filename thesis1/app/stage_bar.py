@@ -3,10 +3,11 @@ check failed or that warned marked too; a click on a name goes to that stage."""
 
 from __future__ import annotations
 
-from typing import Mapping, Sequence
+from typing import Mapping
 
 from rich.text import Text
 from textual import events
+from textual.reactive import reactive
 from textual.widget import Widget
 
 from ..stages import STAGE_NAMES
@@ -19,35 +20,37 @@ MARKS = {"failed": "✗", "warning": "!"}
 class StageBar(Widget):
     """THESIS1's stages in its order; the current one reversed, unreached ones dimmed, the one
     that stopped the run or whose check failed in red with ✗, one that warned in yellow
-    with !."""
+    with !.
+
+    Its state is reactive and bound from the screen (``data_bind``): the screen assigns its
+    own stage, busy flag, marks…, the bar redraws itself; nothing calls it."""
 
     DEFAULT_CSS = """
     StageBar { height: 1; width: 1fr; }
     """
 
+    #: The stages of the model shown.
+    names: reactive[tuple[str, ...]] = reactive(STAGE_NAMES)
+    #: The stage being read.
+    stage: reactive[str] = reactive("ABMAT")
+    #: The stages the last run reached.
+    reached: reactive[frozenset[str]] = reactive(frozenset())
+    #: Stage → "failed" or "warning".
+    problems: reactive[Mapping[str, str]] = reactive(dict)
+    #: The run stopped: the stages after the failed one are struck through.
+    stopped: reactive[bool] = reactive(False)
+    #: The engine is computing a run for the latest edit.
+    busy: reactive[bool] = reactive(False)
+    #: How long the engine has been computing, once it is over a second ("3 s").
+    progress: reactive[str] = reactive("")
+
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        self.names: tuple[str, ...] = STAGE_NAMES
-        self.index = 0
-        self.reached: frozenset[str] = frozenset()
-        self.problems: Mapping[str, str] = {}
-        self.stopped = False
-        self.busy = False
-        #: How long the engine has been computing, once it is over a second ("3 s").
-        self.progress = ""
         self._spans: list[tuple[int, int, str]] = []
 
-    def show(self, names: Sequence[str], index: int, reached: frozenset[str],
-             problems: Mapping[str, str], busy: bool, stopped: bool = False) -> None:
-        """``names``: the stages of the model, ``index`` the one shown; ``problems``: stage →
-        "failed" or "warning"; ``stopped``: the run stopped (the stages after the failed one
-        are struck through)."""
-        self.names = tuple(names)
-        self.index, self.reached, self.busy = index, reached, busy
-        if not busy:
-            self.progress = ""
-        self.problems, self.stopped = dict(problems), stopped
-        self.refresh()
+    @property
+    def index(self) -> int:
+        return self.names.index(self.stage) if self.stage in self.names else 0
 
     @property
     def current(self) -> str:
