@@ -155,7 +155,7 @@ class Tmux:
                        env=self.env)
 
 
-_TOASTS: "dict[int, list[str]]" = {}
+_TOASTS: "weakref.WeakKeyDictionary" = None  # app → its toasts (set on first use)
 
 
 def spy_toasts(app) -> list[str]:
@@ -173,12 +173,17 @@ def spy_toasts(app) -> list[str]:
         shown.clear()
         return clear(*args, **kwargs)
 
+    import weakref
+
+    global _TOASTS
+    if _TOASTS is None:
+        _TOASTS = weakref.WeakKeyDictionary()
     app.notify = spied_notify
     app.clear_notifications = spied_clear
-    _TOASTS[id(app)] = shown
+    _TOASTS[app] = shown
     return shown
 
 
 def toasts(app) -> list[str]:
     """The toasts' messages of an app given to :func:`spy_toasts`."""
-    return _TOASTS[id(app)]
+    return _TOASTS[app]

@@ -168,6 +168,7 @@ async def test_osc_csi_and_c1_bytes_in_names_and_descriptions_are_shown_escaped(
     models = load_models(src)
     assert {m.name for m in models} >= {EVIL} and any(m.description == OSC52 for m in models)
     app = Thesis1App(str(src), models, model_name=EVIL)
+    spy_toasts(app)
     async with app.run_test(size=(120, 40), notifications=True) as pilot:
         await _settle(app, pilot)
         screens = [app.export_screenshot()]

@@ -161,6 +161,7 @@ class InterScreen(TimeAxisKeys, Screen):
         self.job: EngineJob | None = None
         self.jobs: list[EngineJob] = []
         self.digits = ("", 0.0)
+        self.key_time: float | None = None      # the time of the key being handled
         self.busy_since = 0.0
         self.progress_timer: Any = None
 
@@ -417,6 +418,7 @@ class InterScreen(TimeAxisKeys, Screen):
             return outcome is not None
         if isinstance(event, events.Paste):
             return False
+        self.key_time = event.time          # when it was typed: "1" then "3" is 13 by it
         if event.key == "enter" and isinstance(self.focused, InterMenu):
             self.action_edit()
             return True
@@ -458,7 +460,10 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def action_digit(self, d: int) -> None:
         last, when = self.digits
-        now = time.monotonic()
+        # the time the key was typed (not when the app got to it: a loaded machine must not
+        # turn "1 3" into 1 then 3)
+        now = self.key_time if self.key_time is not None else time.monotonic()
+        self.key_time = None
         number = d
         if last == "1" and now - when < DIGIT_WINDOW and d <= 5:
             number = 10 + d
