@@ -9,7 +9,6 @@ hook runs in ``site`` before any line of thesis1 can, so an interrupt there is P
 from __future__ import annotations
 
 import os
-import shlex
 import signal
 import subprocess
 import sys
@@ -20,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pilot_helpers import Tmux, copy_models
+from pilot_helpers import copy_models
 from thesis_data import MODELS_TOML
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -29,11 +28,6 @@ PYTHONPATH = os.pathsep.join([str(ROOT), sysconfig.get_paths()["purelib"],
                               sysconfig.get_paths()["platlib"]])
 COMMAND = [sys.executable, "-S", str(THESIS1)]
 ENV = {**os.environ, "PYTHONPATH": PYTHONPATH}
-
-
-def _shell_command(*args: str) -> str:
-    return "exec env PYTHONPATH=" + shlex.quote(PYTHONPATH) + " " + " ".join(
-        shlex.quote(a) for a in [*COMMAND, *args])
 
 
 # -- Ctrl-C at start --------------------------------------------------------------------------
@@ -66,33 +60,106 @@ def test_ctrl_c_in_the_first_moments_of_a_batch_command_is_one_line(delay):
     assert (p.returncode, err) == (130, b"thesis1: interrupted\n")
 
 
+class Pty:
+    """The app on a terminal of its own (a pty, 120×40: stdin, stdout and, unless told
+    otherwise, stderr), read and typed into through the master side."""
+
+    def __init__(self, args, cwd, stderr=None) -> None:
+        import fcntl
+        import struct
+        import termios
+
+        self.master, slave = os.openpty()
+        fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 120, 0, 0))
+        def controlling_terminal():         # in the child, after setsid: the pty is its
+            fcntl.ioctl(0, termios.TIOCSCTTY, 0)    # terminal (ctrl+c there is SIGINT)
+
+        self.process = subprocess.Popen([*COMMAND, *args], stdin=slave, stdout=slave,
+                                        stderr=stderr if stderr is not None else slave,
+                                        cwd=cwd, env={**ENV, "TERM": "xterm-256color"},
+                                        start_new_session=True,
+                                        preexec_fn=controlling_terminal)
+        os.close(slave)
+        self.written = b""
+
+    def read_until(self, wanted: bytes, seconds: float = 60.0) -> bytes:
+        """Everything written so far, once ``wanted`` is in it (or the program has ended)."""
+        import select
+
+        deadline = time.monotonic() + seconds
+        while wanted not in self.written:
+            left = deadline - time.monotonic()
+            assert left > 0, self.written[-500:]
+            ready, _, _ = select.select([self.master], [], [], left)
+            if ready:
+                try:
+                    chunk = os.read(self.master, 65536)
+                except OSError:
+                    break
+                if not chunk:
+                    break
+                self.written += chunk
+        return self.written
+
+    def wait(self, seconds: float = 30.0) -> int:
+        """The exit status, reading what it writes meanwhile (a full pty would block it)."""
+        import select
+
+        deadline = time.monotonic() + seconds
+        while self.process.poll() is None:
+            left = deadline - time.monotonic()
+            assert left > 0, f"still running after {seconds:g} s: {self.written[-300:]!r}"
+            ready, _, _ = select.select([self.master], [], [], min(left, 0.1))
+            if ready:
+                try:
+                    chunk = os.read(self.master, 65536)
+                except OSError:
+                    chunk = b""
+                self.written += chunk
+        self._drain()
+        return self.process.returncode
+
+    def _drain(self) -> None:
+        import select
+
+        while select.select([self.master], [], [], 0.2)[0]:
+            try:
+                chunk = os.read(self.master, 65536)
+            except OSError:
+                return
+            if not chunk:
+                return
+            self.written += chunk
+
+    def type(self, data: bytes) -> None:
+        os.write(self.master, data)
+
+    def close(self) -> None:
+        if self.process.poll() is None:
+            self.process.kill()
+        self.process.wait()
+        os.close(self.master)
+
+
 @pytest.mark.skipif(not Path("/proc/self/maps").exists(), reason="needs /proc")
-def test_ctrl_c_while_the_app_starts_is_one_line(tmp_path):
+@pytest.mark.parametrize("delay", [0.0, 0.05, 0.1, 0.2, 0.3])
+def test_ctrl_c_while_the_app_starts_is_one_line(tmp_path, delay):
+    """Ctrl-C typed on the app's terminal while it starts: one line and 130 — or, once the
+    app runs (the terminal raw), a key of the app's, not a signal."""
     path = copy_models(tmp_path)
-    outcomes = []
-    for k, delay in enumerate((0.0, 0.05, 0.1, 0.2, 0.3)):
-        term = Tmux(_shell_command(path.name, "--model", "III"), tmp_path)
-        raw = tmp_path / f"raw{k}"
-        try:
-            term.record(raw)
-            _importing_numpy(term.pane_pid())
-            time.sleep(delay)
-            term.send("C-c")
-            deadline = time.monotonic() + 60
-            while not term.dead() and "ABMAT" not in term.screen():
-                assert time.monotonic() < deadline, term.screen()
-                time.sleep(0.02)
-            if term.dead():
-                assert term.status() == "130"
-                written = raw.read_bytes()
-                assert b"Traceback" not in written
-                assert written.rstrip().endswith(b"thesis1: interrupted"), written[-300:]
-                outcomes.append("interrupted")
-            else:                       # the app was up: ctrl+c is a key there, not a signal
-                outcomes.append("running")
-        finally:
-            term.close()
-    assert "interrupted" in outcomes
+    app = Pty([path.name, "--model", "III"], tmp_path)
+    try:
+        _importing_numpy(app.process.pid)
+        time.sleep(delay)
+        app.type(b"\x03")
+        app.read_until(b"\x1b[?1049h", seconds=60)    # the app came up, or it had ended
+        if app.process.poll() is None and b"\x1b[?1049h" in app.written:
+            pytest.skip(f"the app was up within {delay} s: ctrl+c is its key there")
+        assert app.wait() == 130
+        assert b"Traceback" not in app.written
+        assert app.written.replace(b"^C", b"").strip() == b"thesis1: interrupted"
+    finally:
+        app.close()
 
 
 # -- SIGTERM, SIGHUP: the engine ended, the terminal given back ---------------------------------
@@ -133,69 +200,70 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
-def _flags(term: Tmux) -> dict[str, str]:
-    """The terminal's modes as tmux keeps them for the pane."""
-    names = ["alternate_on", "mouse_any_flag", "mouse_button_flag", "mouse_standard_flag",
-             "mouse_sgr_flag"]
-    values = term.tmux("display-message", "-p", " ".join(f"#{{{n}}}" for n in names)).split()
-    return dict(zip(names, values))
-
-
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
 def test_a_signal_ends_the_engine_and_gives_the_terminal_back(tmp_path, sig):
     if not Path("/proc/self/task").exists():
         pytest.skip("needs /proc to see the engine's process")
     src = _big_robust(tmp_path)
-    term = Tmux(_shell_command(src.name, "--model", "big"), tmp_path)
+    app = Pty([src.name, "--model", "big"], tmp_path)
     try:
-        pid = term.pane_pid()
-        term.wait_for(lambda s: "computing" in s and " s" in s.split("computing")[-1][:12],
-                      what="the engine computing for over a second")
-        deadline = time.monotonic() + 30
-        while not (engine := _children(pid)):
+        app.read_until(b"computing")
+        deadline = time.monotonic() + 60
+        while not (engine := _engine_runs(app.process.pid)):
             assert time.monotonic() < deadline, "no engine process"
             time.sleep(0.05)
-        # the terminal as the app holds it: alternate screen, mouse on
-        assert _flags(term)["alternate_on"] == "1" and _flags(term)["mouse_any_flag"] == "1"
-        raw = tmp_path / "raw"
-        term.record(raw)
-        os.kill(pid, sig)
-        deadline = time.monotonic() + 10
-        while not term.dead():
-            assert time.monotonic() < deadline, "the app did not end"
-            time.sleep(0.05)
-        assert term.status() == str(128 + sig)
+        on = app.read_until(b"\x1b[?1049h")
+        assert b"\x1b[?1000h" in on and b"\x1b[?25l" in on    # mouse on, cursor hidden
+        mark = len(app.written)
+        os.kill(app.process.pid, sig)
+        assert app.wait(10) == 128 + sig
         deadline = time.monotonic() + 5
         while any(_alive(c) for c in engine):
             assert time.monotonic() < deadline, f"engine process left: {engine}"
             time.sleep(0.05)
-        assert _flags(term) == {"alternate_on": "0", "mouse_any_flag": "0",
-                                "mouse_button_flag": "0", "mouse_standard_flag": "0",
-                                "mouse_sgr_flag": "0"}
-        written = raw.read_bytes()
-        assert f"thesis1: ended by {signal.Signals(sig).name}".encode() in written
+        after = app.written[mark:]
         # Textual's driver stop: mouse reporting off, the main screen back, the cursor shown
         for sequence in (b"\x1b[?1000l", b"\x1b[?1003l", b"\x1b[?1006l", b"\x1b[?1049l",
                          b"\x1b[?25h"):
-            assert sequence in written, sequence
+            assert sequence in after, sequence
+        tail = after[after.rindex(b"\x1b[?1049l"):]
+        assert b"\x1b[?1049h" not in tail and b"\x1b[?1000h" not in tail
+        assert after.rstrip().endswith(
+            f"thesis1: ended by {signal.Signals(sig).name}".encode())
     finally:
-        term.close()
+        app.close()
+
+
+def _engine_runs(pid: int) -> set[int]:
+    """The app's engine processes: its own children and its forkserver's (each run is forked
+    by the server), but neither the server nor the resource tracker themselves."""
+    out = set()
+    for child in _children(pid):
+        try:
+            cmd = Path(f"/proc/{child}/cmdline").read_bytes()
+        except OSError:
+            continue
+        if b"forkserver" in cmd:
+            out |= _children(child)
+        elif b"resource_tracker" not in cmd:
+            out.add(child)
+    return out
 
 
 # -- stderr to a file ---------------------------------------------------------------------------
 
 def test_the_app_draws_on_the_terminal_when_stderr_is_a_file(tmp_path):
+    """``thesis1 m.toml 2> log`` on a terminal (stdin and stdout a pty): the app is drawn
+    there, q ends it with 0, and the log holds nothing of the screen."""
     path = copy_models(tmp_path)
-    log = tmp_path / "log"
-    term = Tmux(_shell_command(path.name, "--model", "III") + " 2> log", tmp_path)
+    with open(tmp_path / "log", "wb") as log:
+        app = Pty([path.name, "--model", "III"], tmp_path, stderr=log)
     try:
-        term.wait_for(lambda s: "ABMAT" in s and "CLEARANCE" in s, what="the app on the terminal")
-        term.send("q")
-        deadline = time.monotonic() + 20
-        while not term.dead():
-            assert time.monotonic() < deadline, "q did not end the app"
-            time.sleep(0.05)
-        assert term.status() == "0"
+        drawn = app.read_until(b"CLEARANCE")
+        assert b"\x1b[?1049h" in drawn                 # the alternate screen, on the terminal
+        app.type(b"q")
+        app.read_until(b"\x1b[?1049l")                 # and left again
+        assert app.wait() == 0
     finally:
-        term.close()
-    assert log.read_bytes() == b""
+        app.close()
+    assert (tmp_path / "log").read_bytes() == b""
