@@ -72,3 +72,125 @@ def model_table(text: str, name: str) -> str:
     start = text.index(f'name = "{name}"')
     end = text.find("[[model]]", start)
     return text[start: end if end >= 0 else len(text)]
+
+
+class Tmux:
+    """The app in a real terminal: a tmux server of its own (``-L``), one window of ``size``
+    running ``command``; :meth:`send` types keys (one ``send-keys``: one burst), :meth:`screen`
+    reads what the terminal shows.  Skips the test when tmux is not installed."""
+
+    def __init__(self, command: str, cwd, size=(120, 40), env: dict | None = None) -> None:
+        import os
+        import shutil
+        import subprocess
+
+        import pytest
+
+        if shutil.which("tmux") is None:
+            pytest.skip("tmux is not installed")
+        import itertools
+
+        Tmux.made = getattr(Tmux, "made", itertools.count())
+        self.socket = f"thesis1-test-{os.getpid()}-{next(Tmux.made)}"
+        self._run = subprocess.run
+        full_env = {**os.environ, "TERM": "xterm-256color", **(env or {})}
+        full_env.pop("TMUX", None)
+        self.env = full_env
+        w, h = size
+        self.tmux("new-session", "-d", "-x", str(w), "-y", str(h), "-c", str(cwd),
+                  command)
+        self.tmux("set-option", "-g", "remain-on-exit", "on")
+
+    def tmux(self, *args: str) -> str:
+        return self._run(["tmux", "-L", self.socket, *args], check=True, capture_output=True,
+                         text=True, env=self.env).stdout
+
+    def send(self, *keys: str) -> None:
+        """``keys`` in one ``send-keys`` (tmux key names: Enter, C-u, BSpace; text as is)."""
+        self.tmux("send-keys", *keys)
+
+    def screen(self) -> str:
+        return self.tmux("capture-pane", "-p")
+
+    def record(self, path) -> None:
+        """From now on, every byte the program writes to the terminal is appended to
+        ``path``."""
+        import shlex
+
+        self.tmux("pipe-pane", "-o", f"cat >> {shlex.quote(str(path))}")
+
+    def status(self, seconds: float = 10.0) -> str:
+        """The exit status of the program once it has ended ("signal N" when a signal ended
+        it): waits until tmux has it."""
+        import time
+
+        deadline = time.monotonic() + seconds
+        while True:
+            status, sig = (self.tmux("display-message", "-p",
+                                     "#{pane_dead_status}|#{pane_dead_signal}").strip()
+                           .split("|"))
+            if status or sig or time.monotonic() > deadline:
+                return status or (f"signal {sig}" if sig else "")
+            time.sleep(0.05)
+
+    def pane_pid(self) -> int:
+        return int(self.tmux("display-message", "-p", "#{pane_pid}").strip())
+
+    def dead(self) -> bool:
+        return self.tmux("display-message", "-p", "#{pane_dead}").strip() == "1"
+
+    def wait_for(self, condition, seconds: float = 60.0, what: str = "the screen") -> str:
+        """The screen once ``condition(screen)`` holds (polled); a test failure after
+        ``seconds``."""
+        import time
+
+        import pytest
+
+        deadline = time.monotonic() + seconds
+        while True:
+            text = self.screen()
+            if condition(text):
+                return text
+            if time.monotonic() > deadline:
+                pytest.fail(f"{what} did not show within {seconds:g} s; the screen:\n{text}")
+            time.sleep(0.05)
+
+    def close(self) -> None:
+        import subprocess
+
+        subprocess.run(["tmux", "-L", self.socket, "kill-server"], capture_output=True,
+                       env=self.env)
+
+
+_TOASTS: "weakref.WeakKeyDictionary" = None  # app → its toasts (set on first use)
+
+
+def spy_toasts(app) -> list[str]:
+    """The messages of the toasts ``app`` shows, kept as it shows and clears them — a spy on
+    its public ``notify`` and ``clear_notifications`` (Textual's own list is private).  Call it
+    before the app runs; :func:`toasts` gives the list again."""
+    shown: list[str] = []
+    notify, clear = app.notify, app.clear_notifications
+
+    def spied_notify(message, *args, **kwargs):
+        shown.append(str(message))
+        return notify(message, *args, **kwargs)
+
+    def spied_clear(*args, **kwargs):
+        shown.clear()
+        return clear(*args, **kwargs)
+
+    import weakref
+
+    global _TOASTS
+    if _TOASTS is None:
+        _TOASTS = weakref.WeakKeyDictionary()
+    app.notify = spied_notify
+    app.clear_notifications = spied_clear
+    _TOASTS[app] = shown
+    return shown
+
+
+def toasts(app) -> list[str]:
+    """The toasts' messages of an app given to :func:`spy_toasts`."""
+    return _TOASTS[app]

@@ -22,7 +22,7 @@ from thesis1.model import bundled_models_path, load_models
 from thesis1.stages import run, stage_names
 
 from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING, TABLE_4_1_1
-from pilot_helpers import aio, copy_models as _copy, saved, settle as _settle, until
+from pilot_helpers import aio, copy_models as _copy, saved, settle as _settle, spy_toasts, toasts, until
 
 pytest.importorskip("textual")
 
@@ -81,7 +81,9 @@ def _models():
 
 def _app(models=None, path=MODELS_TOML, name="III", **kw) -> Thesis1App:
     models = models if models is not None else load_models(path)
-    return Thesis1App(str(path), models, model_name=name, **kw)
+    app = Thesis1App(str(path), models, model_name=name, **kw)
+    spy_toasts(app)                     # toasts(app): what the app shows in toasts
+    return app
 
 
 @contextlib.asynccontextmanager
@@ -263,7 +265,7 @@ async def test_menu_labels_keep_whole_words_and_units_at_80_and_120():
             view = app.screen.query_one(StageView)
             assert view.outer_size.width == size[0] - app.screen.query_one("#left").outer_size.width
             for i, row in enumerate(menu.rows):
-                prompt = menu.get_option_at_index(menu._option_of_row(i)).prompt.plain
+                prompt = menu.get_option_at_index(menu.option_of_row(i)).prompt.plain
                 assert any(f" {label} " in prompt or prompt.endswith(f" {label}")
                            for label in row.labels), (size, prompt)
                 if row.shown_unit and not row.beyond_inter:
@@ -659,7 +661,7 @@ async def test_a_failed_check_marks_its_stage_and_stays_in_the_banner_until_the_
             await pilot.pause()
             assert banner.display and bar.problems["COE"] == "failed"
         # no toast carries the verdict: it is in the banner and the stage bar
-        assert not any(expected["COE"].verdict in n.message for n in app._notifications)
+        assert not any(expected["COE"].verdict in m for m in toasts(app))
         # a click on the line shows COE
         await pilot.click(Banner, offset=(3, 0))
         await pilot.pause()
@@ -721,8 +723,7 @@ async def test_an_engine_exception_never_crashes_the_app(monkeypatch):
     app = _app()
     async with _running(app):
         assert app.is_running
-        assert any(n.message == "FloatingPointError: overflow in propagate"
-                   for n in app._notifications)
+        assert "FloatingPointError: overflow in propagate" in toasts(app)
         assert app.screen.query_one(Banner).problems[0].text == (
             "engine error: FloatingPointError: overflow in propagate")
 
@@ -755,20 +756,20 @@ async def test_toasts_stay_over_the_menu_and_routine_ones_merge(tmp_path):
         for _ in range(3):
             await pilot.press("w")
             await _settle(app, pilot)
-        wrote = [n for n in app._notifications if "wrote" in n.message]
+        wrote = [m for m in toasts(app) if "wrote" in m]
         assert len(wrote) == 1                               # merged, counted
-        assert wrote[0].message.endswith("(×3)")
+        assert wrote[0].endswith("(×3)")
         app.notice("a refusal of some length, as a save that failed would give it",
                    severity="error")
         await until(pilot, lambda: all(t.region.width for t in app.screen.query("Toast")),
                     what="the toasts' layout")
         left = app.screen.query_one("#left").region
-        toasts = list(app.screen.query("Toast"))
-        assert toasts
-        for toast in toasts:
+        placed = list(app.screen.query("Toast"))
+        assert placed
+        for toast in placed:
             assert toast.region.right <= left.right, toast.region
         panel = app.screen.query_one(StageView).region
-        assert all(not toast.region.overlaps(panel) for toast in toasts)
+        assert all(not toast.region.overlaps(panel) for toast in placed)
 
 
 # -- keys at paste speed --------------------------------------------------------------------------
@@ -917,8 +918,7 @@ async def test_s_writes_a_toml_that_loads_back_to_the_same_parameters(tmp_path):
         await pilot.press("enter")
         await saved(pilot, app)
         assert not app.edited_names()
-        assert any(n.message.startswith(f"saved to {src}: wrote I (")
-                   for n in app._notifications)
+        assert any(m.startswith(f"saved to {src}: wrote I (") for m in toasts(app))
     back = {m.name: m for m in load_models(src)}
     assert back["I"] == edited
     assert back["I"].rotor.clearance == 0.0004
@@ -951,9 +951,8 @@ async def test_save_as_switches_files_and_says_so(tmp_path, monkeypatch):
         await pilot.press("enter")
         await saved(pilot, app)
         assert app.path == str(target)
-        assert any(n.message == "saved to ./edited.toml: wrote III (mass); now editing "
-                                "./edited.toml (models.toml unchanged)"
-                   for n in app._notifications)
+        assert ("saved to ./edited.toml: wrote III (mass); now editing ./edited.toml "
+                "(models.toml unchanged)") in toasts(app)
         assert "edited.toml" in str(app.screen.query_one("#menu-title", Static).render())
     assert src.read_text() == MODELS_TOML.read_text()
     assert {m.name: m for m in load_models(target)}["III"].rotor.mass == 30.0
@@ -1056,7 +1055,7 @@ async def test_w_writes_the_report_traces_and_plots_and_says_where(tmp_path, mon
         written = sorted(p.name for p in folder.iterdir() if not p.name.startswith("."))
         assert RUN_FILES <= set(written)                                 # plots included
         assert {"thesis1-report.txt", "thesis1-results.json"} <= set(written)
-        note = next(n.message for n in app._notifications if "wrote" in n.message)
+        note = next(m for m in toasts(app) if "wrote" in m)
         assert note.endswith("to ./out/")
         assert note.startswith(f"wrote {len(written)} files")
     rows = (folder / "III-set1-run1.csv").read_text().splitlines()
@@ -1106,14 +1105,26 @@ async def test_each_w_writes_one_consistent_set(tmp_path):
 # -- the comparison ----------------------------------------------------------------------------
 
 @aio
-async def test_compare_key_without_the_methods_module(monkeypatch):
-    monkeypatch.setitem(sys.modules, "thesis1.analysis.compare", None)   # not importable
+async def test_a_comparison_that_fails_says_why_and_the_app_stays(monkeypatch):
+    from thesis1.app import main as app_main
+
+    def broken(model, pole_set):
+        raise RuntimeError("no methods today")
+
+    monkeypatch.setattr(app_main, "compared", broken)
     app = _app()
+    seen = []
     async with _running(app) as pilot:
+        monkeypatch.setattr(app, "notice", lambda message, **kw: seen.append((message, kw)))
         await pilot.press("c")
         await _settle(app, pilot)
-        assert any(n.message == "method comparison is not available"
-                   for n in app._notifications)
+        assert app.is_running
+        assert seen == [("comparing the methods…", {}),
+                        ("RuntimeError: no methods today",
+                         {"title": "comparison", "severity": "error"})]
+        await pilot.press("c")                  # the failed one is over: a new one starts
+        await _settle(app, pilot)
+        assert seen[-2][0] == "comparing the methods…"
 
 
 @aio
@@ -1183,7 +1194,7 @@ def test_table_4_1_1_clearances_are_what_the_menu_starts_from(models):
 # -- undo, redo, revert, copy K -------------------------------------------------------------
 
 def _notices(app) -> list[str]:
-    return [n.message for n in app._notifications]
+    return toasts(app)
 
 
 @aio

@@ -14,7 +14,8 @@ from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
 from pilot_helpers import (aio, saved, copy_models as _copy, edit_row as _edit_row,
-                           model_table as _table, settle as _settle, until)
+                           model_table as _table, settle as _settle, spy_toasts, toasts,
+                           until)
 
 pytest.importorskip("textual")
 
@@ -26,7 +27,9 @@ from thesis1.app.stage_bar import StageBar  # noqa: E402
 
 
 def _app(path, name="III") -> Thesis1App:
-    return Thesis1App(str(path), load_models(path), model_name=name)
+    app = Thesis1App(str(path), load_models(path), model_name=name)
+    spy_toasts(app)
+    return app
 
 
 async def _edit(pilot, app, keys: str, text: str) -> None:
@@ -43,7 +46,7 @@ async def _save(pilot, app) -> None:
 
 
 def _notices(app) -> list[str]:
-    return [n.message for n in app._notifications]
+    return toasts(app)
 
 
 # -- saving keeps everyone's work ----------------------------------------------------------
@@ -165,6 +168,7 @@ async def test_osc_csi_and_c1_bytes_in_names_and_descriptions_are_shown_escaped(
     models = load_models(src)
     assert {m.name for m in models} >= {EVIL} and any(m.description == OSC52 for m in models)
     app = Thesis1App(str(src), models, model_name=EVIL)
+    spy_toasts(app)
     async with app.run_test(size=(120, 40), notifications=True) as pilot:
         await _settle(app, pilot)
         screens = [app.export_screenshot()]

@@ -26,18 +26,22 @@ at once; the stage bar shows how long it has been computing.
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
+import signal
 import threading
 import time
 from pathlib import Path
 from typing import Any, Sequence
 
-from textual import on, work
+from textual import events, on, work
 from textual.app import App, ComposeResult, SystemCommand
 from textual.binding import Binding
 from textual.containers import Horizontal
 from textual.reactive import var
 from textual.screen import Screen
 from textual.widgets import Footer
+from textual.worker import Worker, WorkerState, get_current_worker
 
 from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
@@ -47,14 +51,12 @@ from .commands import InterCommands
 from .compare_screen import CompareScreen
 from .confirm_quit import ConfirmQuit
 from .edit_line import EditLine
-from .engine import EngineJob
-from .engine_runner import EngineRunner
+from .engine import EngineJob, compared, in_process, prepare, run_engine, warm_up
 from .help_screen import HelpScreen, binding_rows
 from .inter import MenuRow, apply_edit, change_text, menu_rows, typed_values
 from .inter_menu import InterMenu, minimal_width, natural_width
 from .menu_panel import MenuPanel
-from .messages import (CompareFailed, Compared, Computed, EngineFailed, StageSelected,
-                       WriteFailed, Written)
+from .messages import StageSelected, WriteFailed, Written
 from .model_picker import ModelPicker
 from .save_dialog import SaveDialog
 from .saving import SaveFlow
@@ -144,24 +146,38 @@ class InterScreen(TimeAxisKeys, Screen):
     stage: var[str] = var("ABMAT", init=False)
     #: The engine is computing a run for the latest edit (the stage bar shows it).
     busy: var[bool] = var(False, init=False)
+    #: What the stage bar shows besides ``stage`` and ``busy`` (bound to it: data_bind).
+    stage_names: var[tuple[str, ...]] = var(STAGE_NAMES, init=False)
+    reached: var[frozenset[str]] = var(frozenset(), init=False)
+    marks: var[dict[str, str]] = var(dict, init=False)
+    stopped: var[bool] = var(False, init=False)
+    progress: var[str] = var("", init=False)
 
     def __init__(self) -> None:
         super().__init__()
         self.problems: list[Problem] = []
-        self.generation = 0
+        #: The workers of the latest run and comparison: what another worker reports is stale.
+        self.engine_worker: Worker | None = None
+        self.compare_worker: Worker | None = None
+        self.compare_of = ("", 1)               # the model and pole set being compared
+        #: The engine's child processes (the latest is ``job``): ended by :meth:`stop_engine`.
+        self.job: EngineJob | None = None
+        self.jobs: list[EngineJob] = []
         self.digits = ("", 0.0)
+        self.key_time: float | None = None      # the time of the key being handled
         self.busy_since = 0.0
         self.progress_timer: Any = None
 
     # -- layout ----------------------------------------------------------------------------
 
     def compose(self) -> ComposeResult:
-        yield StageBar(id="stage-bar")
+        yield StageBar(id="stage-bar").data_bind(
+            InterScreen.stage, InterScreen.busy, InterScreen.reached, InterScreen.stopped,
+            InterScreen.progress, names=InterScreen.stage_names, problems=InterScreen.marks)
         with Horizontal(id="body"):
             yield MenuPanel(id="left")
             yield StagePanel(id="right")
         yield Footer(compact=True, show_command_palette=False)
-        yield EngineRunner()
 
     @property
     def session(self) -> Session:
@@ -177,6 +193,8 @@ class InterScreen(TimeAxisKeys, Screen):
         self.set_focus(self.query_one(InterMenu))
         self.lay_out()
         self.subject = (self.model, self.pole_set)
+        if any(in_process(m) for m in self.session.model_list()):
+            self.warm_up_worker()           # a long run of this file: its server ready
 
     def on_resize(self) -> None:
         self.lay_out()
@@ -240,10 +258,10 @@ class InterScreen(TimeAxisKeys, Screen):
     def redraw(self) -> None:
         """The stage bar and the stage panel for the current stage of the current run."""
         r = self.run_result
-        reached = frozenset(r.stages) if r is not None else frozenset()
-        self.query_one(StageBar).show(self.names, self.stage_index, reached,
-                                      stage_marks(self.problems), self.busy,
-                                      stopped=bool(r is not None and r.error))
+        self.stage_names = self.names
+        self.reached = frozenset(r.stages) if r is not None else frozenset()
+        self.marks = dict(stage_marks(self.problems))
+        self.stopped = bool(r is not None and r.error)
         self.query_one(StagePanel).show(r, self.stage, len(self.model.pole_sets),
                                         self.model.numerical_output,
                                         self.model.graphical_output)
@@ -273,8 +291,8 @@ class InterScreen(TimeAxisKeys, Screen):
         self.redraw()
 
     def watch_busy(self, busy: bool) -> None:
-        bar = self.query_one(StageBar)
-        bar.show(self.names, self.stage_index, bar.reached, bar.problems, busy, bar.stopped)
+        if not busy:
+            self.progress = ""
         if busy:
             self.busy_since = time.monotonic()
             if self.progress_timer is None:
@@ -287,9 +305,7 @@ class InterScreen(TimeAxisKeys, Screen):
         """Work over a second: the stage bar says how long it has been computing."""
         took = time.monotonic() - self.busy_since
         if self.busy and took >= PROGRESS_AFTER:
-            bar = self.query_one(StageBar)
-            bar.progress = f"{took:.0f} s"
-            bar.refresh()
+            self.progress = f"{took:.0f} s"
 
     def keep_stage(self) -> None:
         """After a change of model: the same stage, or the one before it when the new model
@@ -303,40 +319,70 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def compute(self) -> None:
         """Run all stages on the current model and pole set (never blocks the screen); a run
-        still going is replaced (its process, if it has one, is ended)."""
-        self.generation += 1
+        still going is replaced (its worker cancelled, its process, if it has one, ended)."""
         self.busy = True
-        self.runner.run(self.model, self.pole_set, self.generation)
+        self.engine_worker = self.engine_run(self.model, self.pole_set)
 
-    @property
-    def runner(self) -> EngineRunner:
-        return self.query_one(EngineRunner)
+    @work(thread=True, exclusive=True, group="engine", exit_on_error=False,
+          description="the stages")
+    def engine_run(self, model: Model, pole_set: int) -> tuple[str, Any] | None:
+        worker = get_current_worker()
+        return run_engine(model, pole_set, lambda: worker.is_cancelled, self._started)
 
-    @property
-    def job(self) -> EngineJob | None:
-        """The engine's latest child process (None before any)."""
-        return self.runner.job
+    @work(thread=True, exclusive=True, group="compare", exit_on_error=False,
+          description="the methods compared")
+    def compare_run(self, model: Model, pole_set: int) -> tuple[str, Any] | None:
+        worker = get_current_worker()
+        return run_engine(model, pole_set, lambda: worker.is_cancelled, self._started,
+                          func=compared)
+
+    @work(thread=True, group="warm-up", exit_on_error=False, description="engine server")
+    def warm_up_worker(self) -> None:
+        warm_up()
+
+    def _started(self, job: EngineJob) -> None:
+        """A worker's child process started (from the worker's thread)."""
+        self.jobs = [j for j in self.jobs if j.process.is_alive()] + [job]
+        self.job = job
 
     def stop_engine(self) -> None:
         """End a run (or a comparison) in progress now (quitting)."""
-        self.runner.stop()
+        self.workers.cancel_group(self, "engine")
+        self.workers.cancel_group(self, "compare")
+        for job in self.jobs:
+            job.cancel()
+        self.jobs.clear()
 
-    @on(EngineFailed)
-    def _on_engine_failed(self, message: EngineFailed) -> None:
-        if message.generation != self.generation:
+    @on(Worker.StateChanged)
+    def _worker_changed(self, event: Worker.StateChanged) -> None:
+        """Every worker's end, in one place: a result of the latest run or comparison is
+        shown, a stale one (a newer edit is computing) dropped."""
+        worker, state = event.worker, event.state
+        if state not in (WorkerState.SUCCESS, WorkerState.ERROR):
+            if worker is self.compare_worker and state == WorkerState.CANCELLED:
+                self.compare_worker = None
             return
-        self.busy = False
-        self.problems = [Problem("", "failed", f"engine error: {message.error}")]
-        self.query_one(StagePanel).show_problems(self.problems)
-        self.app.notice(message.error, title="engine error", severity="error", timeout=8)
-        self.run_result = None
-        self.redraw()
+        if state == WorkerState.SUCCESS:
+            out = worker.result
+        else:
+            out = ("error", f"{type(worker.error).__name__}: {worker.error}")
+        if worker is self.engine_worker:
+            if out is not None:
+                kind, value = out
+                (self.computed if kind == "ok" else self.engine_failed)(value)
+        elif worker is self.compare_worker:
+            self.compare_worker = None
+            if out is not None:
+                self.compare_done(*out)
 
-    @on(Computed)
-    def _on_computed(self, message: Computed) -> None:
-        if message.generation != self.generation:
-            return                  # a newer edit is being computed
-        result = message.run
+    def engine_failed(self, error: str) -> None:
+        self.busy = False
+        self.problems = [Problem("", "failed", f"engine error: {error}")]
+        self.query_one(StagePanel).show_problems(self.problems)
+        self.app.notice(error, title="engine error", severity="error", timeout=8)
+        self.run_result = None
+
+    def computed(self, result: Run) -> None:
         self.busy = False
         problems = run_problems(result)
         if problems != self.problems:
@@ -345,6 +391,44 @@ class InterScreen(TimeAxisKeys, Screen):
         self.run_result = result
         if self.model.plotter_output:
             self.app.write_outputs(result, "plotter output")
+
+    # -- keys, in the order they came -------------------------------------------------------
+
+    async def take_input(self, event: events.Key | events.Paste) -> bool:
+        """A key (or a paste) handled now, before the next one is looked at; False: left to
+        Textual's own routing (the priority keys: the palette, ctrl+q; keys no binding has).
+
+        Textual forwards a key to the widget focused when the app reads it and runs its
+        binding only once the key has bubbled back up, so in a burst a key could overtake
+        the one before, or reach the menu after an enter that was opening the edit line (a
+        clearance of 3 m committed where 0.0003 was typed).  Here each key does what it
+        does — an edit of the text, an edit opened or committed, a binding's action — before
+        the app reads the next: the keys after an enter reach the edit line it opened, the
+        keys after the enter that commits reach the menu, and no key edits a row the user did
+        not choose."""
+        if self.app.screen is not self or not self.is_mounted:
+            return False
+        if self.panel.editing:
+            edit = self.panel.edit_line
+            if isinstance(event, events.Paste):
+                edit.input.apply_paste(event.text)
+                return True
+            outcome = await edit.take_key(event)
+            if outcome == "submit" and edit.row is not None:
+                self.accept(edit.row, edit.text)
+            elif outcome == "cancel":
+                self.end_edit()
+            return outcome is not None
+        if isinstance(event, events.Paste):
+            return False
+        self.key_time = event.time          # when it was typed: "1" then "3" is 13 by it
+        if event.key == "enter" and isinstance(self.focused, InterMenu):
+            self.action_edit()
+            return True
+        active = self.active_bindings.get(event.key)
+        if active is None or active.binding.priority or not active.enabled:
+            return False
+        return await self.app.run_action(active.binding.action, active.node)
 
     # -- actions ---------------------------------------------------------------------------
 
@@ -379,7 +463,10 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def action_digit(self, d: int) -> None:
         last, when = self.digits
-        now = time.monotonic()
+        # the time the key was typed (not when the app got to it: a loaded machine must not
+        # turn "1 3" into 1 then 3)
+        now = self.key_time if self.key_time is not None else time.monotonic()
+        self.key_time = None
         number = d
         if last == "1" and now - when < DIGIT_WINDOW and d <= 5:
             number = 10 + d
@@ -461,6 +548,10 @@ class InterScreen(TimeAxisKeys, Screen):
         except ModelError as e:
             self.panel.refuse(str(e))
             return
+        except Exception as e:  # noqa: BLE001 — never end the app (and lose edits) on one
+            self.panel.refuse(f"unexpected error, the value is not taken: "
+                              f"{type(e).__name__}: {e}")
+            return
         if self.panel.editing:
             self.end_edit()
         if new == model:
@@ -524,19 +615,24 @@ class InterScreen(TimeAxisKeys, Screen):
         self.app.write_outputs(self.run_result, "write")
 
     def action_compare(self) -> None:
-        if not self.runner.compare(self.model, self.pole_set):
+        if self.compare_worker is not None:
             self.app.notice("still comparing the methods…")
             return
+        self.compare_of = (self.model.name, self.pole_set)
+        self.compare_worker = self.compare_run(self.model, self.pole_set)
         self.app.notice("comparing the methods…")
 
-    @on(CompareFailed)
-    def _on_compare_failed(self, message: CompareFailed) -> None:
-        self.app.notice(message.error, title="comparison", severity=message.severity)
-
-    @on(Compared)
-    def _on_compared(self, message: Compared) -> None:
+    def compare_done(self, kind: str, value: Any) -> None:
+        if kind == "error":
+            self.app.notice(value, title="comparison", severity="error")
+            return
         self.app.clear_notice()             # "comparing the methods…" is done
-        c = message.comparison
+        comparison, text = value
+        name, pole_set = self.compare_of
+        self.show_comparison(comparison, text, name, pole_set)
+
+    def show_comparison(self, c: Any, text: str, name: str, pole_set: int) -> None:
+        """The comparison of model ``name``: a dialog from which a method is applied."""
         choices = []
         for r in c.rows:
             values = {"method": r.method}
@@ -547,19 +643,19 @@ class InterScreen(TimeAxisKeys, Screen):
         model = self.model
         current = next((label for label, v in choices
                         if all(getattr(model, k, None) == x for k, x in v.items())), None)
-        title = (f"Comparison of methods — model {printable(message.model)}, pole set "
-                 f"{message.pole_set}")
+        title = (f"Comparison of methods — model {printable(name)}, pole set "
+                 f"{pole_set}")
 
         def chosen(values: dict | None) -> None:
             if not values:
                 return
-            if self.model.name != message.model:
-                self.app.notice(f"the comparison was of model {message.model}: open it to "
+            if self.model.name != name:
+                self.app.notice(f"the comparison was of model {name}: open it to "
                                 f"apply {values['method']}", severity="warning")
                 return
             self.apply_values(values)
 
-        self.app.push_screen(CompareScreen(title, message.text, choices, current), chosen)
+        self.app.push_screen(CompareScreen(title, text, choices, current), chosen)
 
     def apply_values(self, values: dict[str, Any]) -> bool:
         """Set model keys (a method and its desired form, from the comparison), validated as
@@ -700,6 +796,7 @@ class Thesis1App(App):
     def __init__(self, path: str, models: Sequence[Model], model_name: str | None = None,
                  outdir: str | Path = "thesis1-out") -> None:
         super().__init__()
+        prepare()                           # the engine's processes: before Textual runs
         self.session = Session(path, models, model_name, outdir)
         self.last_notice: tuple[str, int, float] | None = None
         self.lasting_until = 0.0
@@ -750,6 +847,35 @@ class Thesis1App(App):
 
     def get_default_screen(self) -> Screen:
         return InterScreen()
+
+    async def on_event(self, event: events.Event) -> None:
+        """Keys and pastes for the main screen go to it one at a time, in the order they came
+        (:meth:`InterScreen.take_input`); the rest as Textual routes them."""
+        if isinstance(event, (events.Key, events.Paste)) and not event.is_forwarded:
+            screen = self.screen
+            try:
+                taken = isinstance(screen, InterScreen) and await screen.take_input(event)
+            except Exception as e:  # noqa: BLE001 — shown; the app and its edits stay
+                self.notice(f"{type(e).__name__}: {e}", title="unexpected error",
+                            severity="error", timeout=10)
+                taken = True
+            if taken:
+                self.app_focus = True
+                return
+        await super().on_event(event)
+
+    def on_load(self) -> None:
+        """Before the terminal is touched: SIGTERM, SIGHUP and SIGINT end the app as q does —
+        the engine's process ended, the terminal given back (Textual's driver leaves the
+        alternate screen, turns the mouse off and the cursor on) — with exit status 128 + the
+        signal."""
+        loop = asyncio.get_running_loop()
+        for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
+            with contextlib.suppress(ValueError, RuntimeError, NotImplementedError):
+                loop.add_signal_handler(sig, self.signalled, sig)
+
+    def signalled(self, sig: int) -> None:
+        self.quit_now(return_code=128 + sig)
 
     def on_mount(self) -> None:
         removed = self.session.leftovers_removed
@@ -846,12 +972,12 @@ class Thesis1App(App):
 
     # -- quitting --------------------------------------------------------------------------
 
-    def quit_now(self) -> None:
+    def quit_now(self, return_code: int = 0) -> None:
         """Quit: a computation still going is ended first (its process too)."""
         for screen in self.screen_stack:
             if isinstance(screen, InterScreen):
                 screen.stop_engine()
-        self.exit()
+        self.exit(return_code=return_code)
 
     async def action_quit(self) -> None:
         """ctrl+q asks first too, when there are unsaved edits."""
