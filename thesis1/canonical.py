@@ -75,7 +75,8 @@ def _residual(basis: np.ndarray, v: np.ndarray) -> float:
     return float(np.linalg.norm(w))
 
 
-def decision_scaling(A: np.ndarray, sweeps: int = 60) -> np.ndarray:
+def decision_scaling(A: np.ndarray, sweeps: int = 60, *, with_sweeps: bool = False
+                     ) -> np.ndarray | tuple[np.ndarray, int]:
     """A diagonal D (powers of 2) such that the rows of D⁻¹ A D have comparable norms.
 
     Rank decisions must not depend on units: a state's scale (metres against metres per
@@ -86,21 +87,37 @@ def decision_scaling(A: np.ndarray, sweeps: int = 60) -> np.ndarray:
     changes, included): a row whose couplings are small next to the rest of the matrix — the
     structural 1 of ẋ = v beside dampings of 1e11 s⁻¹ — is scaled up until it counts.  Rows
     without couplings keep d_i = 1.  Powers of 2 make D⁻¹ A D exact (no rounding).
+
+    **It stops when a sweep no longer improves** the balance, Σ log₂(r_i/ρ)² over the rows
+    with couplings: a sweep is kept only when it lowers that sum (by more than 1e-9 of it,
+    round-off); otherwise the D before it is returned.  The rounded half steps otherwise cycle
+    — period 2 or 4, or a drift along a direction where the sum is flat (the loop with
+    displacement sensors) — so a fixed number of sweeps ran to its cap on 8 of the 12 bundled
+    closed loops, ending on whichever member of the cycle the cap fell on.  ``sweeps`` is a
+    safety cap only; ``with_sweeps`` also returns the number of sweeps kept.
     """
     A = np.asarray(A, dtype=float)
     n = A.shape[0]
     e = np.zeros(n)                                  # d = 2**e
+    kept = 0
     if n < 2 or not np.all(np.isfinite(A)):
-        return np.ones(n)
+        return (np.ones(n), 0) if with_sweeps else np.ones(n)
     absA = np.abs(A)
     diag = np.diag(absA).copy()
     off = absA - np.diag(diag)
-    for _ in range(sweeps):
+
+    def measure(e: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, float]:
         d = np.exp2(e)
         S = off * (d[None, :] / d[:, None])
         r = np.sqrt(np.sum(S * S, axis=1))
         rho = float(np.max(np.maximum(r, diag)))
         live = r > 0
+        spread = float(np.sum(np.log2(r[live] / rho) ** 2)) if rho > 0 and live.any() \
+            else 0.0
+        return r, rho, live, spread
+
+    r, rho, live, spread = measure(e)
+    for _ in range(sweeps):
         if not rho > 0 or not np.any(live):
             break
         step = np.zeros(n)
@@ -108,9 +125,15 @@ def decision_scaling(A: np.ndarray, sweeps: int = 60) -> np.ndarray:
         step = np.clip(step, -64, 64)
         if not np.any(step):
             break
-        e = e + step
-        e = np.clip(e - e.max(), -900, 0)            # only the ratios matter
-    return np.exp2(e)
+        trial = e + step
+        trial = np.clip(trial - trial.max(), -900, 0)    # only the ratios matter
+        r2, rho2, live2, spread2 = measure(trial)
+        if not spread2 < spread - 1e-9 * max(1.0, spread):
+            break
+        e, r, rho, live, spread = trial, r2, rho2, live2, spread2
+        kept += 1
+    d = np.exp2(e)
+    return (d, kept) if with_sweeps else d
 
 
 def crate_search(A: np.ndarray, B: np.ndarray, selection: str = "rows",
