@@ -15,6 +15,12 @@ recomputed here with numpy and scipy, not by thesis1), median and worst over the
 * ``scipy`` — ``scipy.signal.place_poles`` called directly (K = −gain_matrix).
 
     python benchmarks/bench_placement.py [--systems 10]
+    python benchmarks/bench_placement.py --single-input     # issue 27 §4
+
+``--single-input``: at m = 1 and n = 30, 45, 60, :func:`thesis1.placement.place` (luenberger
+and robust: the gain, the closed loop's eigenvalues paired with the poles, κ(V)) against
+``scipy.signal.place_poles`` alone, interleaved (thesis1, scipy, thesis1, …): the ratio of the
+medians.  Before issue 27 §4 the pairing (a pure-Python bottleneck search) made it ~3×.
 """
 
 from __future__ import annotations
@@ -135,10 +141,54 @@ def table(rows: list[dict], sizes=SIZES) -> str:
     return "\n".join(out) + "\n"
 
 
+def single_input(sizes=(30, 45, 60), systems: int = 5, rounds: int = 5,
+                 seed: int = 20261223) -> str:
+    """The --single-input table: thesis1's place (with its check) / scipy's place_poles."""
+    from scipy.signal import place_poles
+
+    from thesis1.placement import PlacementError, place
+
+    rng = np.random.default_rng(seed)
+    out = ["| n | luenberger / scipy | robust / scipy |", "|---:|---:|---:|"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for n in sizes:
+            cases = [random_system(rng, n, 1) for _ in range(systems)]
+            runs = {"luenberger": [], "robust": [], "scipy": []}
+
+            def once(name):
+                t0 = time.perf_counter()
+                for A, B, poles in cases:
+                    try:
+                        if name == "scipy":
+                            place_poles(A, B, poles)
+                        else:
+                            place(name, A, B, poles)
+                    except (PlacementError, ValueError):
+                        pass
+                return time.perf_counter() - t0
+
+            for name in runs:
+                once(name)                                   # warm up (imports, caches)
+            for _ in range(rounds):
+                for name in runs:
+                    runs[name].append(once(name))
+            med = {k: float(np.median(v)) for k, v in runs.items()}
+            out.append(f"| {n} | {med['luenberger'] / med['scipy']:.2f} | "
+                       f"{med['robust'] / med['scipy']:.2f} |")
+    return "\n".join(out) + "\n"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--systems", type=int, default=10, help="systems per (n, m), ≥ 5")
+    ap.add_argument("--single-input", action="store_true",
+                    help="only the m = 1, n = 30–60 ratios against scipy (issue 27 §4)")
     args = ap.parse_args()
+    if args.single_input:
+        print(f"machine: {machine()}\n")
+        print(single_input())
+        return
     rows = measure(max(5, args.systems))
     print(f"machine: {machine()}\n")
     print(table(rows))

@@ -87,28 +87,30 @@ def _bottleneck_assignment(cost: np.ndarray) -> np.ndarray:
     """cols[i] for each row i of a square cost matrix: the assignment whose largest cost is
     the smallest possible (bottleneck assignment), ties broken by the least total cost.
 
-    Threshold search: for each candidate bottleneck (a distinct cost value, ascending, by
-    bisection) test whether a perfect matching exists using only cells ≤ it (Kuhn's
-    augmenting paths); then, among the cells ≤ the bottleneck, the least-total assignment.
+    Threshold search: the bottleneck is the smallest distinct cost value at which the cells
+    ≤ it hold a perfect matching, found by bisection between the largest row or column minimum
+    (which every assignment reaches) and the largest cost of the least-total assignment (which
+    one assignment meets), each test one ``scipy.optimize.linear_sum_assignment`` counting the
+    forbidden cells; then, among the cells ≤ the bottleneck, the least-total assignment.  The
+    bound is a property of the matrix, not of the search, so the pairing is the one the
+    pure-Python augmenting paths gave, at a fraction of their cost (issue 27 §4).
     """
-    k = cost.shape[0]
+    # scipy is imported only here, when nearest poles tie: a plain batch run does not load it
+    from scipy.optimize import linear_sum_assignment
+
     levels = np.unique(cost)
 
     def perfect_matching(allowed: np.ndarray) -> bool:
-        match_col = [-1] * k
+        # a perfect matching within the allowed cells is an assignment of forbidden count 0
+        forbidden = (~allowed).astype(float)
+        rows, cols = linear_sum_assignment(forbidden)
+        return not forbidden[rows, cols].any()
 
-        def augment(i: int, seen: list[bool]) -> bool:
-            for j in np.flatnonzero(allowed[i]):
-                if not seen[j]:
-                    seen[j] = True
-                    if match_col[j] < 0 or augment(match_col[j], seen):
-                        match_col[j] = i
-                        return True
-            return False
-
-        return all(augment(i, [False] * k) for i in range(k))
-
-    lo, hi = 0, len(levels) - 1
+    floor = max(float(cost.min(axis=1).max()), float(cost.min(axis=0).max()))
+    rows, cols = linear_sum_assignment(cost)         # a feasible bound: the least-total one
+    ceiling = float(cost[rows, cols].max())
+    lo = int(np.searchsorted(levels, floor))
+    hi = int(np.searchsorted(levels, ceiling))
     while lo < hi:
         mid = (lo + hi) // 2
         if perfect_matching(cost <= levels[mid]):
@@ -119,9 +121,6 @@ def _bottleneck_assignment(cost: np.ndarray) -> np.ndarray:
     # Least total cost among the assignments within the bottleneck (cells above it forbidden).
     big = float(np.sum(cost[np.isfinite(cost)])) * 4.0 + 1.0
     restricted = np.where(cost <= bound, cost, big)
-    # scipy is imported only here, when nearest poles tie: a plain batch run does not load it
-    from scipy.optimize import linear_sum_assignment
-
     _, cols = linear_sum_assignment(restricted)
     return np.asarray(cols)
 

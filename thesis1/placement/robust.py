@@ -65,15 +65,26 @@ def iteration_count(seconds_per_iteration: float, budget: float = TIME_BUDGET,
     return max(1, min(maxiter, int(budget / seconds_per_iteration)))
 
 
+_controller = None
+
+
 @contextlib.contextmanager
 def _blas_threads(n: int) -> Iterator[None]:
-    """One BLAS thread for a problem of at most :data:`SINGLE_THREAD_STATES` states."""
+    """One BLAS thread for a problem of at most :data:`SINGLE_THREAD_STATES` states.
+
+    The libraries are found once per process (threadpoolctl's search reads /proc's maps: 4 ms
+    a call, more than scipy's own placement of a 30-state single-input system); scipy.signal
+    is imported first, so that its BLAS is among them."""
+    global _controller
     if n > SINGLE_THREAD_STATES:
         yield
         return
-    from threadpoolctl import threadpool_limits
+    if _controller is None:
+        import scipy.signal  # noqa: F401
+        from threadpoolctl import ThreadpoolController
 
-    with threadpool_limits(limits=1, user_api="blas"):
+        _controller = ThreadpoolController()
+    with _controller.limit(limits=1, user_api="blas"):
         yield
 
 
