@@ -420,13 +420,12 @@ def test_gain_stage_dispatches_the_models_method(models):
 
 
 def test_robust_is_bounded_in_time():
-    """Tits–Yang is given the iterations that fit in 10 s at the speed measured on the problem
-    (tests/placement/test_robust.py), and beyond 96 states it is refused up front."""
+    """Tits–Yang is given a fixed amount of work, ⌊1,500,000 / n³⌋ iterations (1 at n = 96;
+    tests/placement/test_robust.py), and beyond 96 states it is refused up front."""
     from thesis1.model.schema import ROBUST_MAX_STATES, method_not_applicable
     from thesis1.placement.robust import iteration_count
 
-    assert iteration_count(0.07) == 30 and iteration_count(2.0) == 5
-    assert iteration_count(15.0) == 1 and iteration_count(0.5, maxiter=10) == 10
+    assert iteration_count(96) == 1 and iteration_count(64) == 5 and iteration_count(40) == 23
     assert method_not_applicable("robust", 4, list(-np.arange(1.0, 97))) is None
     assert method_not_applicable("robust", 4, list(-np.arange(1.0, 98))) == (
         "97 poles: one Tits–Yang iteration takes minutes beyond 96 states; use method "

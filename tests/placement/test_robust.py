@@ -1,4 +1,4 @@
-"""robust keeps its word: the iteration count measured on the problem, one BLAS thread, notes
+"""robust keeps its word: an iteration count fixed by the problem, one BLAS thread, notes
 that never claim what COE checks, a cooperative stop between iterations."""
 
 from __future__ import annotations
@@ -14,17 +14,6 @@ def _system(n: int = 12, m: int = 3, seed: int = 4):
     rng = np.random.default_rng(seed)
     poles = -np.arange(1.0, n + 1)
     return rng.normal(size=(n, n)), rng.normal(size=(n, m)), poles
-
-
-class _Clock:
-    """A clock that says each call to place_poles took ``per_call`` seconds."""
-
-    def __init__(self, per_call: float):
-        self.per_call, self.now = per_call, 0.0
-
-    def __call__(self) -> float:
-        self.now += self.per_call            # called before and after the timed iteration
-        return self.now
 
 
 def _calls(monkeypatch):
@@ -45,22 +34,64 @@ def _calls(monkeypatch):
     return calls
 
 
-def test_the_iterations_are_what_fits_the_budget_at_the_measured_speed(monkeypatch):
+def test_the_iterations_are_a_count_fixed_by_the_problem(monkeypatch):
+    """⌊1,500,000 / n³⌋ iterations, at least 1, at most maxiter: every one of the 30 at
+    n = 12, the budget said in the note when it cuts them short."""
+    from thesis1.placement.robust import ITERATION_WORK, iteration_count
+
+    assert ITERATION_WORK == 1_500_000
+    assert [iteration_count(n) for n in (4, 12, 36, 37, 40, 64, 96)] == [30, 30, 30, 29, 23,
+                                                                         5, 1]
+    assert iteration_count(64, maxiter=3) == 3 and iteration_count(12, maxiter=1) == 1
     calls = _calls(monkeypatch)
     A, B, poles = _system()
-    K, notes = robust_gain(A, B, poles, rtol=1e-14, budget=10.0, clock=_Clock(2.0))
-    assert [c[0] for c in calls] == [1, 5]            # 10 s / 2 s an iteration
-    assert notes[0] == ("YT given 5 of 30 iterations: one took 2 s on this n = 12 problem, "
-                        "10 s allowed; det V (eigenvector conditioning) is less optimised")
-    assert K.shape == (3, 12) and np.isfinite(K).all()
-
-
-def test_a_fast_problem_gets_every_iteration(monkeypatch):
-    calls = _calls(monkeypatch)
-    A, B, poles = _system()
-    _, notes = robust_gain(A, B, poles, rtol=1e-14, clock=_Clock(0.07))
+    K, notes = robust_gain(A, B, poles, rtol=1e-14)
     assert [c[0] for c in calls] == [1, 30]
     assert not any("given" in n for n in notes)
+    assert K.shape == (3, 12) and np.isfinite(K).all()
+    monkeypatch.setattr(robust, "ITERATION_WORK", 5 * 12 ** 3)
+    calls.clear()
+    _, notes = robust_gain(A, B, poles, rtol=1e-14)
+    assert [c[0] for c in calls] == [1, 5]
+    assert notes[0] == ("YT given 5 of 30 iterations (the budget ⌊8,640 / n³⌋ at n = 12); "
+                        "det V (eigenvector conditioning) is less optimised")
+
+
+def test_progress_is_told_the_iterations(monkeypatch):
+    _calls(monkeypatch)
+    A, B, poles = _system()
+    heard = []
+    robust_gain(A, B, poles, rtol=1e-14, progress=lambda done, total: heard.append((done, total)))
+    assert heard == [(1, 30), (30, 30)]
+    heard.clear()
+    with robust.progress_to(lambda d, t: heard.append((d, t))):
+        robust_gain(A, B, poles, rtol=1e-14)
+    assert heard == [(1, 30), (30, 30)] and robust._progress.get() is None
+
+
+def test_one_file_one_answer_whatever_the_clock(monkeypatch):
+    """Issue 25 §2: robust on a 40-state system, twice — once with every clock of the process
+    made slow (each reading 100 s after the last: the old 10 s budget would have allowed one
+    iteration) — gives the same K, bit for bit.  maxiter = 3 keeps the test to seconds (an
+    iteration at n = 40 takes ~1 s here); the count is still the problem's, min(3, ⌊1.5e6/40³⌋)."""
+    import time
+
+    rng = np.random.default_rng(40)
+    A, B = rng.normal(size=(40, 40)), rng.normal(size=(40, 3))
+    poles = -np.linspace(1.0, 8.0, 40)
+    calls = _calls(monkeypatch)
+    K1, notes1 = robust_gain(A, B, poles, maxiter=3)
+    slow = {"now": 0.0}
+
+    def crawl() -> float:
+        slow["now"] += 100.0
+        return slow["now"]
+
+    for name in ("perf_counter", "monotonic", "time", "process_time"):
+        monkeypatch.setattr(time, name, crawl)
+    K2, notes2 = robust_gain(A, B, poles, maxiter=3)
+    assert [c[0] for c in calls] == [1, 3, 1, 3]                 # not converged after one
+    assert K1.shape == (3, 40) and K1.tobytes() == K2.tobytes() and notes1 == notes2
 
 
 def test_blas_runs_on_one_thread(monkeypatch):
@@ -72,7 +103,7 @@ def test_blas_runs_on_one_thread(monkeypatch):
 
 def test_the_notes_never_say_the_poles_are_placed():
     A, B, poles = _system(n=20, m=2)
-    _, notes = robust_gain(A, B, poles, budget=0.0)
+    _, notes = robust_gain(A, B, poles, maxiter=2)
     assert notes and not any("placed" in n for n in notes)
 
 
@@ -84,7 +115,7 @@ def test_should_stop_gives_up_between_iterations(monkeypatch):
     with stop_when(lambda: True), pytest.raises(PlacementStopped):
         robust_gain(A, B, poles, rtol=1e-14)
     assert [c[0] for c in calls] == [1, 1]
-    robust_gain(A, B, poles, rtol=1e-14, clock=_Clock(0.07))     # outside: not stopped
+    robust_gain(A, B, poles, rtol=1e-14)                            # outside: not stopped
     assert robust._should_stop.get() is None
 
 

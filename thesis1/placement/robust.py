@@ -5,21 +5,30 @@ the gain of u = −K_s x (closed loop A − B K_s); in the thesis's sign u = K x
 For m > 1 the Tits–Yang iteration uses the freedom of the multi-input case to make the
 eigenvectors of A + B K as well conditioned as it can (it maximises |det V|).
 
-**Its time bound is measured, not assumed.**  The BLAS runs on one thread (the matrices of a
+**Its iterations are a function of the problem, not of the clock** (issue 25 §2): a gain is
+a function of the file, bit for bit, whatever the machine's load.  Tits–Yang is given
+:func:`iteration_count` (n) iterations — ``min(maxiter, max(1, ⌊ITERATION_WORK / n³⌋))``:
+one iteration sweeps the pairs of eigenvectors, at least n³ work, so the budget is a fixed
+amount of work — all 30 of scipy's default up to n = 36, 23 at n = 40, 5 at n = 64, 1 at
+n = 96 (measured on 2 cores: 0.40 s an iteration at n = 64 idle, 3 s beside eight busy
+processes; 9.5 s of CPU at n = 96, m = 4, benchmarks/RESULTS.md).  It stops
+earlier when it converges (scipy's ``rtol``).  The BLAS runs on one thread (the matrices of a
 problem of at most :data:`~thesis1.model.schema.ROBUST_MAX_STATES` states are small: on 2
-cores OpenBLAS's threads made one iteration at n = 64 take 4.1 s instead of 0.40 s,
-benchmarks/RESULTS.md).  One Tits–Yang iteration is timed on the problem itself, then the
-iterations that fit in :data:`TIME_BUDGET` seconds are run (at most ``maxiter``).  Fewer
-iterations leave det V less optimised; whether the poles are placed, and to how many digits,
-is COE's to say (these notes never claim it).  ``should_stop`` (or :func:`stop_when`) is
-checked between the timed iteration and the rest, so a caller can give up a long placement.
+cores OpenBLAS's threads made one iteration at n = 64 take 4.1 s instead of 0.40 s).
+
+Long runs can be followed and given up: the first iteration runs alone, then ``progress``
+(or :func:`progress_to`) is told ``(1, count)`` and ``should_stop`` (or :func:`stop_when`) is
+asked before the rest; ``progress`` hears ``(count, count)`` at the end.  (scipy's
+``place_poles`` cannot resume, so the rest is one call; the app, which runs robust in a child
+process, cancels it at any time by ending that process.)  Fewer iterations than ``maxiter``
+leave det V less optimised; whether the poles are placed, and to how many digits, is COE's to
+say (these notes never claim it).
 """
 
 from __future__ import annotations
 
 import contextlib
 import contextvars
-import time
 import warnings
 from typing import Callable, Iterator
 
@@ -27,17 +36,20 @@ import numpy as np
 
 from .errors import PlacementError
 
-__all__ = ["robust_gain", "iteration_count", "stop_when", "PlacementStopped", "TIME_BUDGET",
-           "SINGLE_THREAD_STATES"]
+__all__ = ["robust_gain", "iteration_count", "stop_when", "progress_to", "PlacementStopped",
+           "ITERATION_WORK", "SINGLE_THREAD_STATES"]
 
-#: Seconds of Tits–Yang iterations a placement is given (beyond the first, timed one).
-TIME_BUDGET = 10.0
+#: The Tits–Yang budget, in units of n³ (one iteration's work): ⌊ITERATION_WORK / n³⌋
+#: iterations, at least 1 (every one of scipy's default 30 up to n = 36).
+ITERATION_WORK = 1_500_000
 #: Up to this many states the BLAS is held to one thread while robust runs (every problem
 #: robust accepts: measured, threads only slow these sizes down).
 SINGLE_THREAD_STATES = 128
 
 _should_stop: contextvars.ContextVar[Callable[[], bool] | None] = \
     contextvars.ContextVar("thesis1_robust_should_stop", default=None)
+_progress: contextvars.ContextVar[Callable[[int, int], None] | None] = \
+    contextvars.ContextVar("thesis1_robust_progress", default=None)
 
 
 class PlacementStopped(PlacementError):
@@ -56,13 +68,21 @@ def stop_when(should_stop: Callable[[], bool] | None) -> Iterator[None]:
         _should_stop.reset(token)
 
 
-def iteration_count(seconds_per_iteration: float, budget: float = TIME_BUDGET,
-                    maxiter: int = 30) -> int:
-    """How many Tits–Yang iterations fit in ``budget`` seconds at the measured
-    ``seconds_per_iteration`` (at least 1, at most ``maxiter``)."""
-    if seconds_per_iteration <= 0:
-        return maxiter
-    return max(1, min(maxiter, int(budget / seconds_per_iteration)))
+@contextlib.contextmanager
+def progress_to(progress: Callable[[int, int], None] | None) -> Iterator[None]:
+    """Within the block, robust placements (in this thread or task) call
+    ``progress(done, total)`` with the Tits–Yang iterations run and budgeted."""
+    token = _progress.set(progress)
+    try:
+        yield
+    finally:
+        _progress.reset(token)
+
+
+def iteration_count(n: int, maxiter: int = 30) -> int:
+    """The Tits–Yang iterations a problem of n states is given: ⌊:data:`ITERATION_WORK` / n³⌋,
+    at least 1, at most ``maxiter`` — a count fixed by the problem."""
+    return max(1, min(maxiter, ITERATION_WORK // max(1, n) ** 3))
 
 
 _controller = None
@@ -102,9 +122,8 @@ def _place(A, B, poles, method, rtol, maxiter):
 
 
 def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30, rtol: float = 1e-3,
-                budget: float = TIME_BUDGET,
                 should_stop: Callable[[], bool] | None = None,
-                clock: Callable[[], float] = time.perf_counter
+                progress: Callable[[int, int], None] | None = None,
                 ) -> tuple[np.ndarray, tuple[str, ...]]:
     """K of u = K x by ``scipy.signal.place_poles`` (default Tits–Yang), and notes.
 
@@ -114,15 +133,16 @@ def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30, rtol: float 
     B : (n, m) array
     poles : n desired poles; none repeated more often than rank B
     method : {"YT", "KNV0"}
-    maxiter, rtol : passed to place_poles (``maxiter``: at most this many iterations)
-    budget : seconds the iterations after the first, timed one, may take
-    should_stop : called between iterations; True gives up (:class:`PlacementStopped`).
+    maxiter, rtol : passed to place_poles (``maxiter``: at most this many iterations; the
+        count run is :func:`iteration_count` (n, maxiter))
+    should_stop : asked after the first iteration; True gives up (:class:`PlacementStopped`).
         Default: the one set by :func:`stop_when`, if any.
-    clock : the timer (a test's fake clock)
+    progress : told ``(done, total)`` iterations (default: :func:`progress_to`'s, if any)
 
     Returns
     -------
-    K : (m, n) array, K = −place_poles(...).gain_matrix
+    K : (m, n) array, K = −place_poles(...).gain_matrix — the same bits for the same A, B,
+        poles on the same machine, whatever its load
     notes : the iterations run and why, whether Tits–Yang converged (never whether the poles
         are placed: COE checks that)
 
@@ -139,26 +159,26 @@ def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30, rtol: float 
     poles = np.asarray(poles, dtype=complex)
     n, m = A.shape[0], B.shape[1]
     stop = should_stop if should_stop is not None else _should_stop.get()
+    tell = progress if progress is not None else _progress.get()
     notes: list[str] = []
     with _blas_threads(n):
         if m == 1:                                   # no freedom: no iterations
             result, caught = _place(A, B, poles, method, rtol, maxiter)
         else:
-            start = clock()
+            count = iteration_count(n, maxiter)
             result, caught = _place(A, B, poles, method, rtol, 1)
-            per_iteration = clock() - start          # setup and one iteration: an upper bound
-            converged = not caught
-            if not converged and maxiter > 1:
+            if caught and count > 1:                 # not converged after one
+                if tell is not None:
+                    tell(1, count)
                 if stop is not None and stop():
                     raise PlacementStopped("robust: stopped after 1 Tits–Yang iteration")
-                count = iteration_count(per_iteration, budget, maxiter)
-                if count > 1:
-                    result, caught = _place(A, B, poles, method, rtol, count)
-                if count < maxiter:
-                    notes.append(f"{method} given {count} of {maxiter} iterations: one took "
-                                 f"{per_iteration:.2g} s on this n = {n} problem, "
-                                 f"{budget:g} s allowed; det V (eigenvector conditioning) is "
-                                 f"less optimised")
+                result, caught = _place(A, B, poles, method, rtol, count)
+            if tell is not None:
+                tell(count, count)
+            if count < maxiter and caught:
+                notes.append(f"{method} given {count} of {maxiter} iterations (the budget "
+                             f"⌊{ITERATION_WORK:,} / n³⌋ at n = {n}); det V (eigenvector "
+                             f"conditioning) is less optimised")
     for w in caught:
         notes.append("scipy: " + w)
     if m > 1 and not caught:
