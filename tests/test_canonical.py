@@ -100,7 +100,9 @@ def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
     eig_worst = relative_errors_by_sorting(np.linalg.eigvals(A + B @ K), poles).max()
     assert coe.high_precision and coe.eig_error == pytest.approx(eig_worst, rel=0.06)
     assert eig_worst > 10 * worst
-    assert coe.max_pole_error == pytest.approx(worst, rel=1e-6)
+    assert coe.max_exact_error == pytest.approx(worst, rel=1e-6)
+    # the figure is the worse of that and the rounding-level movement (issue 25 §1)
+    assert coe.max_pole_error == max(coe.max_exact_error, coe.max_rounding_error)
     (w,) = coe.warnings
     digits = math.floor(-math.log10(coe.max_pole_error))
     assert w.startswith(f"COE: largest relative pole error {coe.max_pole_error:.1e} > 1e-09 "
@@ -159,7 +161,7 @@ def test_robust_method_is_not_told_to_use_robust():
     if coe.warnings:
         (w,) = coe.warnings
         assert w.endswith("no alternative applies here")
-        assert coe.max_pole_error == pytest.approx(
+        assert coe.max_exact_error == pytest.approx(
             exact_errors(A, B, r["GAIN"].K, poles).max(), rel=1e-6)
 
 

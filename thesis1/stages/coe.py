@@ -9,6 +9,8 @@ from typing import ClassVar
 import numpy as np
 
 from ..placement import other_eigenvalues
+from ..placement.sensitivity import (HIGH_PRECISION_DIGITS, HIGH_PRECISION_LIMIT, ClosedLoop,
+                                     closed_loop)
 from ..poles import (POLE_WARNING, Stability, correct_digits, match_poles, placement_status,
                      placement_verdict, pole_text, sort_eigenvalues, stability, unstabilisable)
 from .base import Context, PoleCheck
@@ -17,14 +19,10 @@ from .deig import Deig
 from .gain import Gain
 
 __all__ = ["Coe", "coe", "reference_gain", "pole_residuals", "ROBUST_TRY_LIMIT",
-           "HIGH_PRECISION_LIMIT", "RESIDUAL_LIMIT"]
+           "HIGH_PRECISION_LIMIT", "RESIDUAL_LIMIT", "closed_loop_products", "judge"]
 
 #: COE tries robust (Tits–Yang) as an alternative only up to this many states (it is slow).
 ROBUST_TRY_LIMIT = 30
-#: When eig reports a pole error above POLE_WARNING, COE recomputes the eigenvalues of
-#: A + B K (its double entries, exactly) in 34-digit arithmetic up to this many states.
-HIGH_PRECISION_LIMIT = 12
-HIGH_PRECISION_DIGITS = 34
 #: The residuals (one SVD of an n × n matrix per pole) are computed up to this many states.
 RESIDUAL_LIMIT = 64
 
@@ -59,14 +57,45 @@ class Coe(PoleCheck):
     #: eig's own (double-precision) figure, when COE judged by A + B K's eigenvalues computed
     #: in 34-digit arithmetic instead (:attr:`high_precision`); None otherwise.
     eig_error: float | None = None
-    #: The alternatives COE tried when digits were lost: (what to write, its largest error).
+    #: The alternatives COE tried when digits were lost: (what to write, its figure — the
+    #: worse of its exact miss and its rounding-level movement, as COE judges its own K).
     alternatives: tuple[tuple[str, float], ...] = ()
+    #: Each requested pole's miss by the exact closed loop of the stored A, B, K (relative) ...
+    exact_errors: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: ... and how far rounding-level changes of A, B and K move its eigenvalue (relative;
+    #: :mod:`thesis1.placement.sensitivity`).  ``pole_errors`` is the worse of the two.
+    rounding_errors: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: How the rounding figure was found: "first-order" (the bound) or "perturbed" (measured).
+    rounding_method: str = "first-order"
+    #: The closed-loop eigenvalues were computed in 34-digit arithmetic.
+    exact_digits: bool = False
 
     @property
     def high_precision(self) -> bool:
-        """The errors are those of A + B K's eigenvalues computed in 34-digit arithmetic (eig
-        in double precision over-reported them: its own figure is ``eig_error``)."""
-        return self.eig_error is not None
+        """The closed loop's eigenvalues are A + B K's computed in 34-digit arithmetic (what
+        every reader shows as achieved: :attr:`achieved`)."""
+        return self.exact_digits
+
+    @property
+    def achieved(self) -> np.ndarray:
+        """The closed-loop eigenvalues COE judged — the one set S-PLANE, compare and the app
+        show (34-digit ones where COE computed them, else eig's)."""
+        return self.eigenvalues
+
+    @property
+    def max_exact_error(self) -> float:
+        return float(self.exact_errors.max()) if len(self.exact_errors) else 0.0
+
+    @property
+    def max_rounding_error(self) -> float:
+        return float(self.rounding_errors.max()) if len(self.rounding_errors) else 0.0
+
+    @property
+    def fragile(self) -> bool:
+        """Rounding-level changes of A, B, K move the poles more than the exact closed loop
+        misses them, beyond the warning threshold: the gain is numerically fragile."""
+        return (self.max_rounding_error > self.max_exact_error
+                and not self.max_rounding_error <= POLE_WARNING)
 
     @property
     def max_residual(self) -> float:
@@ -92,7 +121,7 @@ class Coe(PoleCheck):
                       f"feedback places only p = {len(self.desired)}) landed at "
                       f"{pole_text(self.other_eigenvalues)}"
                       + (f"; the loop is {s.verdict}" if s is not None else ""))
-        how = "" if not self.high_precision else (
+        how = "" if self.eig_error is None else (
             f" (A + B K's eigenvalues computed in {HIGH_PRECISION_DIGITS}-digit arithmetic; "
             f"eig in double precision reported {self.eig_error:.1e})")
         return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
@@ -143,27 +172,63 @@ def high_precision_eigenvalues(A: np.ndarray, B: np.ndarray, K: np.ndarray
                                ) -> np.ndarray | None:
     """The eigenvalues of A + B K — the matrix of the double entries of A, B and K, formed
     and solved in :data:`HIGH_PRECISION_DIGITS`-digit arithmetic (mpmath) — rounded to
-    doubles: what the gain really gives, where eig in double precision over-reports the error
-    of ill-conditioned eigenvalues.  None when mpmath fails to converge."""
-    import mpmath
+    doubles and sorted; None when mpmath fails to converge."""
+    from ..placement.sensitivity import _mp_eig
 
-    ctx = mpmath.mp.clone()          # a context of its own: the global precision is untouched
-    ctx.dps = HIGH_PRECISION_DIGITS
-    try:
-        M = ctx.matrix(np.asarray(A, dtype=float).tolist()) + \
-            ctx.matrix(np.asarray(B, dtype=float).tolist()) * \
-            ctx.matrix(np.asarray(K, dtype=float).tolist())
-        ev = ctx.eig(M, left=False, right=False)
-        return sort_eigenvalues(np.array([complex(z) for z in ev], dtype=complex))
-    except (ZeroDivisionError, ValueError, ArithmeticError):
-        return None
+    ev = _mp_eig(np.asarray(A, dtype=float), [(np.asarray(B, dtype=float),
+                                               np.asarray(K, dtype=float))], vectors=False)
+    return None if ev is None else sort_eigenvalues(ev)
 
 
-def _alternatives(ctx: Context, high: bool = False) -> tuple[tuple[str, float], ...]:
+def closed_loop_products(B: np.ndarray, K: np.ndarray, K0: np.ndarray | None = None,
+                         C: np.ndarray | None = None) -> list[tuple[np.ndarray, ...]]:
+    """The stored factors of the feedback term: (B, K), or (B, K₀, C) for output feedback
+    (u = K₀ y, y = C x: the gain stored and used is K₀, not K = K₀ C)."""
+    if K0 is not None and C is not None:
+        return [(B, np.asarray(K0, dtype=float), C)]
+    return [(B, K)]
+
+
+def judge(cl: ClosedLoop, desired, unc=(), requested=None
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Each requested pole paired with a closed-loop eigenvalue of ``cl``
+    (:func:`_pair_outside`): (matched, the exact closed loop's relative miss, the relative
+    rounding-level movement, the worse of the two).  In double precision the exact miss is
+    eig's plus eig's own error bound (what the exact eigenvalue may be off eig's)."""
+    matched, miss = _pair_outside(cl.eigenvalues, desired, np.asarray(unc, dtype=complex),
+                                  requested)
+    idx = [int(np.argmin(np.abs(cl.eigenvalues - z))) for z in matched]
+    d = np.asarray(list(desired), dtype=complex)
+    scale = np.where(np.abs(d) > 0, np.abs(d), 1.0)
+    if not idx:
+        return matched, miss, np.zeros(0), miss
+    rounding = cl.movement[idx] / scale
+    exact = miss + cl.eig_bound[idx] / scale
+    return matched, exact, rounding, np.maximum(exact, rounding)
+
+
+def closed_loop_figures(A, products, desired, unc=(), requested=None, n_high: int | None = None,
+                        below: float = POLE_WARNING
+                        ) -> tuple[ClosedLoop, tuple[np.ndarray, ...]]:
+    """:func:`closed_loop` judged by :func:`judge`, recomputed in 34 digits (up to
+    :data:`HIGH_PRECISION_LIMIT` states) where the double figures reach ``below``
+    (:data:`POLE_WARNING`: where they decide the status)."""
+    cl = closed_loop(A, products)
+    got = judge(cl, desired, unc, requested)
+    n = np.asarray(A).shape[0] if n_high is None else n_high
+    if n <= HIGH_PRECISION_LIMIT and len(got[3]) and not float(got[3].max()) <= below:
+        cl = closed_loop(A, products, high=True)
+        got = judge(cl, desired, unc, requested)
+    return cl, got
+
+
+def _alternatives(ctx: Context, worst: float = 0.0) -> tuple[tuple[str, float], ...]:
     """The other designs COE tries when digits are lost — THESIS1's method with one companion
     block per index, and robust (Tits–Yang, up to :data:`ROBUST_TRY_LIMIT` states) — each with
-    its largest pole error on the same A, B and poles (by the 34-digit eigenvalues when
-    ``high``, as COE judged its own K); a method that fails is left out."""
+    its figure on the same A, B and poles, judged as COE judges its own K (the worse of the
+    exact miss and the rounding-level movement; in 34 digits only where its double figure
+    does not already beat COE's ``worst``: an upper estimate that wins needs no refinement);
+    a method that fails is left out."""
     from ..model.schema import method_not_applicable
     from ..placement import PlacementError, place
 
@@ -182,14 +247,12 @@ def _alternatives(ctx: Context, high: bool = False) -> tuple[tuple[str, float], 
             with np.errstate(all="ignore"):
                 pl = place(method, system.A, system.B, ctx.poles, selection=model.selection,
                            form=form)
+                _, (*_, errors) = closed_loop_figures(system.A, [(system.B, pl.K)],
+                                                      list(ctx.poles),
+                                                      below=max(POLE_WARNING, worst))
         except (PlacementError, np.linalg.LinAlgError, ValueError):
             continue
-        err = float(pl.max_pole_error)
-        if high and not err <= POLE_WARNING:          # judged as COE judged its own K
-            exact = high_precision_eigenvalues(system.A, system.B, pl.K)
-            if exact is not None:
-                err = float(match_poles(exact, list(ctx.poles))[1].max())
-        out.append((label, err))
+        out.append((label, float(errors.max()) if len(errors) else 0.0))
     return tuple(out)
 
 
@@ -228,25 +291,40 @@ def coe(ctx: Context) -> Coe:
     Re ≥ 0 (the system cannot be stabilised).  With an output matrix C, also the reference
     gain k_r (:func:`reference_gain`).
 
-    Where eig's figure passes 1e-9 (up to :data:`HIGH_PRECISION_LIMIT` states) the eigenvalues
-    of A + B K are recomputed in 34 digits (:func:`high_precision_eigenvalues`) and judge,
-    eig's figure kept as ``eig_error``; each placed pole's balanced residual
+    **The figure is the worse of two** (issue 25 §1), pole by pole: the miss of the exact
+    closed loop of the stored A, B, K, and how far rounding-level changes of A, B and K (one
+    unit roundoff in each entry; output feedback: of A, B, K₀ and C) move its eigenvalue —
+    :func:`thesis1.placement.sensitivity.closed_loop`: a first-order bound from the eigenvalue
+    condition numbers, structured by the factors, computed in 34 digits where it matters (up
+    to :data:`HIGH_PRECISION_LIMIT` states: where the bound or eig's own error bound passes
+    1e-11, or eig's figure passes 1e-9) and measured by perturbed 34-digit evaluations where
+    it passes 1e-3.  Where 34 digits were used, their eigenvalues are the achieved poles every
+    reader shows (:attr:`Coe.achieved`) and eig's own figure is kept as ``eig_error``.  Digits
+    and status come from the worse figure; when rounding dominates, the warning says that the
+    gain is numerically fragile.  Each placed pole's balanced residual
     (:func:`pole_residuals`) is reported beside.  The placed poles are paired only with the
     eigenvalues that are not the uncontrollable ones staying (:func:`_pair_outside`).  When
-    digits are lost, the alternatives are tried (:func:`_alternatives`) and only a better one
-    is suggested.  Output feedback: the other n − p eigenvalues and the loop's stability.
+    digits are lost, the alternatives are tried (:func:`_alternatives`, judged the same way)
+    and only a better one is suggested.  Output feedback: the other n − p eigenvalues and the
+    loop's stability.
     """
     system, g, c, d = ctx.system, ctx.get(Gain), ctx.get(Com), ctx.get(Deig)
     Acl = system.A + system.B @ g.K
-    eig = sort_eigenvalues(np.linalg.eigvals(Acl))
     desired = tuple(ctx.poles)
     unc = c.uncontrollable_eigenvalues
-    matched, errors = _pair_outside(eig, desired, unc, d.requested)
+    products = closed_loop_products(system.B, g.K, g.K0 if g.method == "output" else None,
+                                    system.C)
+    cl, (matched, exact, rounding, errors) = closed_loop_figures(
+        system.A, products, desired, unc, d.requested,
+        n_high=HIGH_PRECISION_LIMIT + 1 if d.unreachable else None)
+    eig = cl.eigenvalues
+    eig_error = None
+    if cl.high_precision:                 # eig's own figure, for the record
+        _, eig_errors = _pair_outside(cl.eig_eigenvalues, desired, unc, d.requested)
+        eig_error = float(eig_errors.max()) if len(eig_errors) else 0.0
     worst = float(errors.max()) if len(errors) else 0.0
     unstab = unstabilisable(unc, float(np.linalg.norm(system.A)))
-    status = placement_status(worst)
-    if unstab:
-        status = "failed"
+    status = "failed" if unstab else placement_status(worst)
     k_r = reference_gain(Acl, system.B, system.C) if system.C is not None else None
     warnings: list[str] = []
     others = np.zeros(0, dtype=complex)
@@ -269,19 +347,9 @@ def coe(ctx: Context) -> Coe:
     placed_poles = d.poles if d.requested is not None else desired
     residuals = pole_residuals(Acl, placed_poles) if system.n <= RESIDUAL_LIMIT else \
         np.zeros(0)
-    high = False                     # judged by the 34-digit eigenvalues
-    eig_error = None
     alternatives: tuple[tuple[str, float], ...] = ()
-    if not worst <= POLE_WARNING and system.n <= HIGH_PRECISION_LIMIT and not d.unreachable:
-        exact = high_precision_eigenvalues(system.A, system.B, g.K)
-        if exact is not None:
-            m2, e2 = _pair_outside(exact, desired, unc, d.requested)
-            eig_error, high = worst, True
-            matched, errors = m2, e2
-            worst = float(errors.max()) if len(errors) else 0.0
-            status = "failed" if unstab else placement_status(worst)
     if not d.unreachable and not worst <= POLE_WARNING:
-        alternatives = _alternatives(ctx, high)
+        alternatives = _alternatives(ctx, worst)
         better = sorted((a for a in alternatives if a[1] < worst), key=lambda a: a[1])
         if better:
             hint = "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
@@ -291,12 +359,22 @@ def coe(ctx: Context) -> Coe:
         else:
             hint = "no alternative applies here"
         resid = (f"; largest residual {float(residuals.max()):.1e}" if len(residuals) else "")
+        ex = float(exact.max()) if len(exact) else 0.0
+        rd = float(rounding.max()) if len(rounding) else 0.0
+        factors = "A, B, K₀ and C" if len(products[0]) == 3 else "A, B and K"
+        figures = (f"the exact closed loop of the stored {factors} misses by {ex:.1e}, "
+                   f"rounding-level changes of them move its eigenvalues by {rd:.1e}")
+        fragile = ("; the gain is numerically fragile (rounding decides its poles)"
+                   if rd > ex else "")
         warnings.append(f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g} "
-                        f"({correct_digits(worst)} correct digits{resid}); {hint}")
+                        f"({correct_digits(worst)} correct digits{resid}): {figures}"
+                        f"{fragile}; {hint}")
     return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
                unstabilisable=unstab, closed_loop_stability=cl_stability,
                open_loop=ctx["EIGEN"].eigenvalues if "EIGEN" in ctx else None,
                other_eigenvalues=others, residuals=residuals,
-               alternatives=alternatives, eig_error=eig_error)
+               alternatives=alternatives, eig_error=eig_error, exact_errors=exact,
+               rounding_errors=rounding, rounding_method=cl.method,
+               exact_digits=cl.high_precision)
