@@ -125,6 +125,8 @@ class Row:
     placed_poles: tuple[complex, ...] = ()
     #: The closed loop is asymptotically stable (COE).
     stable: bool = True
+    #: The achieved closed-loop eigenvalues, COE's (:attr:`thesis1.stages.coe.Coe.achieved`).
+    achieved: tuple[complex, ...] = ()
 
     @property
     def competes(self) -> bool:
@@ -199,6 +201,7 @@ def _row(method: str, run, desired_form: str = "companion") -> Row:
                kappa_V=eigenvector_condition(c.A_closed), u_peak=u_peak,
                settling_time=settle, notes=tuple(notes), desired_form=desired_form,
                overflowed=overflowed, settling_per_state=per_state, placed_poles=placed,
+               achieved=tuple(complex(z) for z in c.achieved),
                stable=c.closed_loop_stability is None or c.closed_loop_stability.asymptotic)
 
 

@@ -35,12 +35,14 @@ warning threshold): M is formed from the stored doubles exactly and its eigenval
 eigenvectors computed in :data:`HIGH_PRECISION_DIGITS`-digit arithmetic (mpmath).  Those
 eigenvalues are the exact closed loop's (what double eig over- or under-reports there), and the
 bound is evaluated on their eigenvectors.  Past :data:`NONLINEAR` of a modulus the first-order bound no longer
-describes the movement (a nearly defective pair moves as the square root of the perturbation);
-there the figure of each such eigenvalue is measured instead: the eigenvalues of M for
-perturbed factors, again in 34 digits — for the most sensitive eigenvalue, the two sign
-patterns that align each term with the real and the imaginary direction, and two seeded random
-sign patterns — the largest movement over these :data:`PERTURBATIONS` evaluations (the
-eigenvalues within :data:`NONLINEAR` keep their bound).  Everything is a function of
+describes the movement (a nearly defective pair moves as the square root of the perturbation,
+and the bound may pass the eigenvalue's own size); there the figure of each such eigenvalue is
+the bound capped at |λ| (a movement of 100 %: rounding decides the pole), raised to what is
+measured where more: the eigenvalues of M for perturbed factors, again in 34 digits — for the
+most sensitive eigenvalue, the two sign patterns that align each term with the real and the
+imaginary direction, and two seeded random sign patterns — the largest movement over these
+:data:`PERTURBATIONS` evaluations (the eigenvalues within :data:`NONLINEAR` keep their
+bound).  Everything is a function of
 the matrices alone (a fixed seed): one input, one figure.
 """
 
@@ -144,6 +146,15 @@ def _mp_matrix(ctx, A: np.ndarray, products: list[list[np.ndarray]]):
     return M
 
 
+def _real_where_real(w: np.ndarray) -> np.ndarray:
+    """M is real: an imaginary part below 1e-16 of |λ| (the 34-digit QR's residue, beneath
+    what a double of λ can hold) is zero."""
+    w = w.copy()
+    tiny = np.abs(w.imag) <= 1e-16 * np.abs(w)
+    w[tiny] = w[tiny].real
+    return w
+
+
 def _mp_eig(A, products, vectors: bool):
     """Eigenvalues (and right, left eigenvector columns) of A + Σ products, formed exactly from
     the doubles and solved in 34 digits, rounded to complex doubles; None if mpmath fails."""
@@ -153,11 +164,11 @@ def _mp_eig(A, products, vectors: bool):
         n = M.rows
         if not vectors:
             ev = ctx.eig(M, left=False, right=False)
-            return np.array([complex(z) for z in ev], dtype=complex)
+            return _real_where_real(np.array([complex(z) for z in ev], dtype=complex))
         ev, EL, ER = ctx.eig(M, left=True, right=True)
     except (ZeroDivisionError, ValueError, ArithmeticError):
         return None
-    w = np.array([complex(z) for z in ev], dtype=complex)
+    w = _real_where_real(np.array([complex(z) for z in ev], dtype=complex))
     X = np.array([[complex(ER[j, i]) for i in range(n)] for j in range(n)], dtype=complex)
     # mpmath's left eigenvectors are rows with EL M = E EL: y = conj(row)
     Y = np.array([[complex(EL[i, j]) for i in range(n)] for j in range(n)],
@@ -258,8 +269,9 @@ def closed_loop(A: np.ndarray, products: Products, *, high: bool = False,
             if not float(np.nanmax(rel)) <= NONLINEAR:
                 worst = int(np.nanargmax(np.where(np.isfinite(rel), rel, np.inf)))
                 moved = _perturbed_movement(A, prods, w, X, Y, worst, u)
-                if moved is not None:            # measured where the bound does not apply
-                    s = np.where(rel <= NONLINEAR, s, moved)
+                if moved is not None:            # the bound, capped at |λ|, or the measured
+                    capped = np.minimum(s, np.abs(w))
+                    s = np.where(rel <= NONLINEAR, s, np.maximum(capped, moved))
                     method = "perturbed"
     order = sort_order(w)
     return ClosedLoop(eigenvalues=w[order], movement=np.asarray(s, dtype=float)[order],

@@ -149,6 +149,12 @@ def _(r: Coe) -> dict[str, Any]:
     d["residuals"] = r.residuals.tolist()
     d["max_residual"] = r.max_residual
     d["high_precision"] = r.high_precision
+    d["exact_errors"] = r.exact_errors.tolist()
+    d["rounding_errors"] = r.rounding_errors.tolist()
+    d["max_exact_error"] = r.max_exact_error
+    d["max_rounding_error"] = r.max_rounding_error
+    d["rounding_method"] = r.rounding_method
+    d["fragile"] = r.fragile
     if r.eig_error is not None:
         d["eig_error"] = r.eig_error
     if r.alternatives:

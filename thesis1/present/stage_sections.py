@@ -260,7 +260,7 @@ def _(r: Coe) -> str:
 @sections.register
 def _(r: Coe) -> list[Section]:
     out = [Section("CLOSED LOOP MATRIX AFTER FEEDBACK(A+BK)", r.A_closed),
-           Section("EIGEN SOLUTION", r.eigenvalues, Kind.EIGENVALUES),
+           Section("EIGEN SOLUTION", r.achieved, Kind.EIGENVALUES),
            Section("WHICH ARE SAME AS DESIRED ONES ?", r.verdict, Kind.TEXT,
                    Role.VERDICT, ok=r.status == "ok")]
     if r.closed_loop_stability is not None:
@@ -275,7 +275,7 @@ def _(r: Coe) -> list[Section]:
     if r.k_r is not None:
         out.append(Section("REFERENCE GAIN k_r", r.k_r))
     if r.open_loop is not None:
-        out.append(Section("S-PLANE", SPlane.of(r.open_loop, r.desired, r.eigenvalues),
+        out.append(Section("S-PLANE", SPlane.of(r.open_loop, r.desired, r.achieved),
                            Kind.SPLANE))
     return out + [Section.warning(w) for w in r.warnings]
 
