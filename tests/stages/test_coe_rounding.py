@@ -204,3 +204,67 @@ def test_splane_coe_compare_and_the_app_show_the_same_achieved_poles():
     (row,) = [row for row in cmp.rows if row.method == "direct"]
     assert row.achieved == tuple(complex(z) for z in achieved)
     assert row.max_pole_error == coe.max_pole_error
+
+
+def mp_loop_eigenvalues(A, factors, dps: int = 40) -> np.ndarray:
+    """The eigenvalues of A + F₁ F₂ … formed and solved in ``dps`` digits."""
+    ctx = mpmath.mp.clone()
+    ctx.dps = dps
+    P = ctx.matrix(np.asarray(factors[0]).tolist())
+    for F in factors[1:]:
+        P = P * ctx.matrix(np.asarray(F).tolist())
+    M = ctx.matrix(np.asarray(A).tolist()) + P
+    return np.array([complex(z) for z in ctx.eig(M, left=False, right=False)])
+
+
+def loop_movement(A, factors, desired, samples: int = 3, seed: int = 2) -> float:
+    rng = np.random.default_rng(seed)
+    exact = mp_loop_eigenvalues(A, factors)
+    d = np.asarray(desired, dtype=complex)
+    e, dd = pair(exact, d)
+    worst = 0.0
+    for _ in range(samples):
+        f = [X * (1 + U * rng.choice([-1.0, 1.0], size=np.shape(X))) for X in [A, *factors]]
+        m = mp_loop_eigenvalues(f[0], f[1:])
+        ee, mm = pair(e, m)
+        scale = np.abs(pair(ee, dd)[1])
+        worst = max(worst, float(np.max(np.abs(mm - ee) / scale)))
+    return worst
+
+
+def test_obs_judges_a_minus_l_c_the_same_way(models):
+    """OBS (A − L C, Model III with displacement sensors and THESIS1's single companion form:
+    ‖L‖ ≈ 4e8): its figure is at least what a unit roundoff of A, L and C does (measured
+    here), and the worse of the exact miss and that movement."""
+    m = models["III-sensors"].with_values(desired_form="companion")
+    r = run(m, until="OBS")
+    assert r.error is None
+    o = r["OBS"]
+    A, C, L = m.system.A, m.system.C, o.L
+    moved = loop_movement(A, [-L, C], o.desired)
+    assert o.max_pole_error >= moved / FACTOR > 0
+    assert o.max_pole_error == max(o.max_exact_error, o.max_rounding_error)
+    exact = mp_loop_eigenvalues(A, [-L, C])
+    e, d = pair(exact, np.asarray(o.desired, dtype=complex))
+    true_miss = float(np.max(np.abs(e - d) / np.abs(d)))
+    assert o.max_exact_error >= true_miss * (1 - 1e-6)
+    if o.max_pole_error > 1e-9:
+        (w,) = [w for w in o.warnings if "observer pole error" in w]
+        assert f"misses by {o.max_exact_error:.1e}" in w
+        assert f"move its eigenvalues by {o.max_rounding_error:.1e}" in w
+
+
+def test_output_feedback_judges_a_plus_b_k0_c_by_its_stored_factors():
+    """Output feedback (u = K₀ y, §2.2): the gain stored is K₀ (m × p); COE's figure covers a
+    unit roundoff of A, B, K₀ and C (measured here on A + B K₀ C)."""
+    m = parse_models(f'[[model]]\nname = "x"\n{MODEL_III_ROTOR_TOML}'
+                     'C = [[1, 0, 0, 0], [0, 0, 1, 0]]\nmethod = "output"\n'
+                     'poles = ["-1+0.5j", "-1-0.5j"]\n')[0]
+    r = run(m, 1, until="COE")
+    assert r.error is None
+    coe, g = r["COE"], r["GAIN"]
+    assert g.K0 is not None and g.K0.shape == (2, 2)
+    A, B, C = m.system.A, m.system.B, m.system.C
+    moved = loop_movement(A, [B, g.K0, C], coe.desired)
+    assert coe.max_rounding_error >= moved / FACTOR > 0
+    assert coe.max_pole_error == max(coe.max_exact_error, coe.max_rounding_error)

@@ -63,7 +63,9 @@ def test_model_III_printed_K1_does_not_place_the_first_set(models):
     K1 = r["GAIN"].K
     np.testing.assert_allclose(K1[0], K1_PRINTED[0], atol=0.01)
     np.testing.assert_allclose(K1[1], rotor_gain_by_hand("III", FIRST_SET)[1], rtol=1e-9)
-    assert r["COE"].max_pole_error < 1e-12
+    # COE's figure: the worse of the exact miss and what a unit roundoff of A, B, K does
+    # (issue 25 §1: 4e-10 here; eig's own 6e-15 was luck) — ok, 9 digits
+    assert r["COE"].status == "ok" and r["COE"].max_pole_error < 1e-9
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(A + B @ K1)),
                                np.sort_complex(np.array(FIRST_SET, dtype=complex)), atol=1e-9)
 

@@ -26,15 +26,16 @@ number) over-reports the movement there by 10¹¹.  The rounding of the product 
 factors and is covered by the same bound.
 
 **In double precision** the eigenvalues are eig's and each carries its own error bound,
-``eig_bound`` = u (‖M‖_F ‖x‖ ‖y‖ + |y|ᵀ k|F₁||F₂|… |x|) / |yᴴ x| (eig is backward stable: its eigenvalue is exact for
-some M + E, ‖E‖ of the order of u ‖M‖), plus the rounding of forming M from its factors
-(γ_k |F₁||F₂|…, componentwise, k the inner dimensions): a miss measured on them is the exact
-closed loop's within that bound.  **Where it matters it is computed in high precision** (``high=True``; COE
-asks for it up to :data:`HIGH_PRECISION_LIMIT` states where the double figures reach its
-warning threshold): M is formed from the stored doubles exactly and its eigenvalues and
-eigenvectors computed in :data:`HIGH_PRECISION_DIGITS`-digit arithmetic (mpmath).  Those
-eigenvalues are the exact closed loop's (what double eig over- or under-reports there), and the
-bound is evaluated on their eigenvectors.  Past :data:`NONLINEAR` of a modulus the first-order bound no longer
+``eig_bound`` = u (‖M‖_F ‖x‖ ‖y‖ + |y|ᵀ k|F₁||F₂|… |x|) / |yᴴ x|: eig is backward stable (its
+eigenvalue is exact for some M + E, ‖E‖ of the order of u ‖M‖), and forming M from its
+factors rounds by k|F₁||F₂|… u componentwise (k the inner dimensions); a miss measured on
+them is the exact closed loop's within that bound.  **Where it matters it is computed in
+high precision** (``high=True``; COE asks for it up to :data:`HIGH_PRECISION_LIMIT` states
+where the double figures reach its warning threshold): M is formed from the stored doubles
+exactly and its eigenvalues and eigenvectors computed in :data:`HIGH_PRECISION_DIGITS`-digit
+arithmetic (mpmath).  Those eigenvalues are the exact closed loop's (what double eig over- or
+under-reports there), and the bound is evaluated on their eigenvectors.  Past
+:data:`NONLINEAR` of a modulus the first-order bound no longer
 describes the movement (a nearly defective pair moves as the square root of the perturbation,
 and the bound may pass the eigenvalue's own size); there the figure of each such eigenvalue is
 the bound capped at |λ| (a movement of 100 %: rounding decides the pole), raised to what is

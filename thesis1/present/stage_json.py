@@ -190,7 +190,10 @@ def _(r: Obs) -> dict[str, Any]:
         "combined_eigenvalues": [complex_pair(z) for z in r.combined_eigenvalues],
         "combined_expected": [complex_pair(z) for z in r.combined_expected],
         "combined_max_error": r.combined_max_error,
-        "separation_verdict": r.separation_verdict}
+        "separation_verdict": r.separation_verdict,
+        "exact_errors": r.exact_errors.tolist(), "rounding_errors": r.rounding_errors.tolist(),
+        "max_exact_error": r.max_exact_error, "max_rounding_error": r.max_rounding_error,
+        "rounding_method": r.rounding_method, "high_precision": r.high_precision}
     if not r.observable:
         out["unobservable_eigenvalues"] = [complex_pair(z) for z in r.unobservable]
     if r.unreachable:

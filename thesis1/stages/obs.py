@@ -38,7 +38,7 @@ as A − L C.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
@@ -48,6 +48,7 @@ from ..poles import (CONDITION_WARNING, POLE_WARNING, correct_digits, digits_at_
                      placement_status, placement_verdict, pole_text, sort_eigenvalues,
                      split_requested, unstabilisable)
 from .base import Context, PoleCheck, StageError
+from .coe import closed_loop_figures
 from .com import Com
 from .deig import Deig
 from .gain import Gain
@@ -126,6 +127,22 @@ class Obs(PoleCheck):
     condition_T: float
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
+    #: Each observer pole's miss by the exact A − L C of the stored A, L, C (relative) and how
+    #: far rounding-level changes of them move it (:mod:`thesis1.placement.sensitivity`);
+    #: ``pole_errors`` is the worse of the two.
+    exact_errors: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    rounding_errors: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    rounding_method: str = "first-order"
+    #: A − L C's eigenvalues were computed in 34-digit arithmetic.
+    high_precision: bool = False
+
+    @property
+    def max_exact_error(self) -> float:
+        return float(self.exact_errors.max()) if len(self.exact_errors) else 0.0
+
+    @property
+    def max_rounding_error(self) -> float:
+        return float(self.rounding_errors.max()) if len(self.rounding_errors) else 0.0
 
     @property
     def crate(self) -> canonical.Crate:
@@ -245,10 +262,12 @@ def obs(ctx: Context) -> Obs | None:
     except ValueError as e:
         raise StageError(f"observer: {e}") from None
     A_obs = A - L @ C
-    eig = sort_eigenvalues(np.linalg.eigvals(A_obs))
     desired = tuple(requested) if len(requested) == n else \
         tuple(split.placed) + tuple(complex(z) for z in unobservable)
-    matched, errors = match_poles(eig, desired)
+    # the worse of the exact miss of A − L C for the stored L, C and how far rounding-level
+    # changes of A, L and C move its eigenvalues, as COE judges A + B K (issue 25 §1)
+    cl, (matched, exact, rounding, errors) = closed_loop_figures(A, [(-L, C)], desired)
+    eig = cl.eigenvalues
     worst = float(errors.max()) if len(errors) else 0.0
 
     K = ctx.get(Gain).K
@@ -256,7 +275,8 @@ def obs(ctx: Context) -> Obs | None:
     Mxe, residual = error_coordinates(M)
     combined = sort_eigenvalues(np.linalg.eigvals(Mxe))
     controller = np.linalg.eigvals(A + B @ K)
-    expected = sort_eigenvalues(np.concatenate([controller, eig]))
+    # the union computed apart, in double (as the 2n loop's eigenvalues are)
+    expected = sort_eigenvalues(np.concatenate([controller, cl.eig_eigenvalues]))
     _, c_errors = match_poles(combined, expected)
     c_worst = max(float(c_errors.max()) if len(c_errors) else 0.0, residual)
     _, d_errors = match_poles(np.linalg.eigvals(M), expected)
@@ -283,8 +303,15 @@ def obs(ctx: Context) -> Obs | None:
         warnings.append(f"OBS: observer pole(s) {pole_text(unstable)} not in the left "
                         f"half-plane: the estimation error does not decay")
     if not worst <= POLE_WARNING and not split.unreachable:
+        ex = float(exact.max()) if len(exact) else 0.0
+        rd = float(rounding.max()) if len(rounding) else 0.0
+        fragile = ("; the observer gain is numerically fragile (rounding decides its poles)"
+                   if rd > ex else "")
         warnings.append(f"OBS: largest relative observer pole error {worst:.1e} > "
-                        f"{POLE_WARNING:g}")
+                        f"{POLE_WARNING:g} ({correct_digits(worst)} correct digits): the "
+                        f"exact A − L C of the stored A, L and C misses by {ex:.1e}, "
+                        f"rounding-level changes of them move its eigenvalues by {rd:.1e}"
+                        f"{fragile}")
     if not c_worst <= POLE_WARNING:
         warnings.append(f"OBS: the 2n eigenvalues of the loop with the observer miss those of "
                         f"A + B K and A − L C by up to {c_worst:.1e} (relative)")
@@ -312,4 +339,6 @@ def obs(ctx: Context) -> Obs | None:
                combined_xe=Mxe, block_residual=residual, direct_error=direct,
                combined_eigenvalues=combined, combined_expected=expected,
                combined_errors=c_errors, combined_max_error=c_worst, condition_T=cond,
-               notes=tuple(notes), warnings=tuple(warnings))
+               notes=tuple(notes), warnings=tuple(warnings), exact_errors=exact,
+               rounding_errors=rounding, rounding_method=cl.method,
+               high_precision=cl.high_precision)
