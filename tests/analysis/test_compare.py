@@ -85,7 +85,9 @@ def test_norm_and_condition_number_recomputed(comparison_III, models):
             total = [np.abs(ex[p] - d).sum() for p in perms]
             optimal = [p for p, tot in zip(perms, total) if tot <= min(total) * (1 + 1e-9)]
             worst += [float(np.max(np.abs(ex[p] - d) / np.abs(d))) for p in optimal]
-        assert any(row.max_pole_error == pytest.approx(w, rel=1e-3, abs=1e-12) for w in worst)
+        # COE's figure is the worse of the exact miss and what a unit roundoff of A, B, K does
+        # (issue 25 §1): at least the miss
+        assert any(row.max_pole_error >= w * (1 - 1e-3) - 1e-12 for w in worst)
 
 
 def test_effort_and_settling_recomputed_from_the_run2_start(comparison_III, models):
@@ -138,7 +140,8 @@ def test_best_is_the_smallest_among_methods_that_place_the_poles(comparison_III)
         assert comparison_III.best[col] == min(placing, key=lambda r: getattr(r, col)).label
     row = {r.label: r for r in comparison_III.rows}
     # the block form decouples x and y: exact poles and Tits–Yang's conditioning
-    assert row["luenberger (blocks)"].max_pole_error < 1e-14
+    # (a unit roundoff of K's 5e5 entries moves them 1.7e-12: COE's figure, issue 25 §1)
+    assert row["luenberger (blocks)"].max_pole_error < 1e-11
     assert row["luenberger (blocks)"].kappa_V == pytest.approx(row["robust"].kappa_V, rel=1e-2)
     assert row["luenberger"].kappa_V > 100 * row["robust"].kappa_V
 

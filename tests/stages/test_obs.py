@@ -9,6 +9,7 @@ import json
 import numpy as np
 import pytest
 import scipy.linalg
+import scipy.optimize
 import scipy.signal
 
 from thesis1.model import parse_models
@@ -177,25 +178,56 @@ def test_random_mimo_systems_place_the_observer_and_separate(seed):
 @pytest.mark.parametrize("form", ["companion", "blocks"])
 @pytest.mark.parametrize("seed", range(10))
 def test_larger_random_systems_say_when_digits_are_lost(seed, form):
-    """n = 5 … 7: the companion form may lose digits; then OBS says so with the figure — the
-    error recomputed here — and never reports a miss as a match."""
+    """n = 5 … 7: the companion form may lose digits; then OBS says so with the figure — at
+    least the exact A − L C's miss (40-digit mpmath here) and at least half what a unit
+    roundoff of A, L and C does (measured here: issue 25 §1) — and never reports a miss as a
+    match."""
     A, B, C, ctrl, obs = random_case(200 + seed, (5, 7))
     r = run(system(A, B, C, ctrl, obs, f'desired_form = "{form}"'))
     o = r["OBS"]
-    err = worst_relative(np.linalg.eigvals(A - o.L @ C), obs)
-    if err <= 1e-9:
-        assert o.max_pole_error <= 1e-9 * 1.01
-    else:
-        assert o.max_pole_error == pytest.approx(err, rel=0.1)
+    exact, moved = _mp_miss_and_movement(A, -o.L, C, obs)
+    assert o.max_pole_error >= exact * (1 - 1e-6)
+    assert o.max_pole_error >= moved / 2
+    assert o.max_pole_error == max(o.max_exact_error, o.max_rounding_error)
+    if o.max_pole_error > 1e-9:
         assert o.status in ("warning", "failed")
         assert any(w.startswith(f"OBS: largest relative observer pole error "
                                 f"{o.max_pole_error:.1e}") for w in r.warnings)
+    if exact > 1e-9:
+        assert o.status != "ok"
     direct = worst_relative(np.linalg.eigvals(combined(A, B, C, r["GAIN"].K, o.L)),
                             np.concatenate([np.linalg.eigvals(A + B @ r["GAIN"].K),
                                             np.linalg.eigvals(A - o.L @ C)]))
     if o.direct_error > 1e-9:
         assert any(f"to only {o.direct_error:.1e} (relative)" in w for w in r.warnings)
     assert direct <= max(1e-9, 10 * o.direct_error)
+
+
+def _mp_miss_and_movement(A, F, C, desired, samples: int = 2) -> tuple[float, float]:
+    """The exact A + F C's largest relative miss of ``desired`` and the largest relative move of
+    its eigenvalues under a unit roundoff (2⁻⁵³, random signs) of A, F and C, in 40 digits."""
+    import mpmath
+
+    ctx = mpmath.mp.clone()
+    ctx.dps = 40
+
+    def eig(A, F, C):
+        M = ctx.matrix(A.tolist()) + ctx.matrix(F.tolist()) * ctx.matrix(C.tolist())
+        return np.array([complex(z) for z in ctx.eig(M, left=False, right=False)])
+
+    d = np.asarray(desired, dtype=complex)
+    e = eig(A, F, C)
+    miss = worst_relative(e, d)
+    rng = np.random.default_rng(5)
+    moved = 0.0
+    for _ in range(samples):
+        p = [X * (1 + 2.0 ** -53 * rng.choice([-1.0, 1.0], size=X.shape)) for X in (A, F, C)]
+        m = eig(*p)
+        rows, cols = scipy.optimize.linear_sum_assignment(np.abs(e[:, None] - m[None, :]))
+        r2, c2 = scipy.optimize.linear_sum_assignment(np.abs(e[rows][:, None] - d[None, :]))
+        scale = np.abs(d[c2])
+        moved = max(moved, float(np.max(np.abs(m[cols][r2] - e[rows][r2]) / scale)))
+    return miss, moved
 
 
 # -- partial observability ---------------------------------------------------------------------

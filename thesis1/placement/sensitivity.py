@@ -26,8 +26,9 @@ number) over-reports the movement there by 10¹¹.  The rounding of the product 
 factors and is covered by the same bound.
 
 **In double precision** the eigenvalues are eig's and each carries its own error bound,
-``eig_bound`` = u (‖M‖_F ‖x‖ ‖y‖ + |y|ᵀ k|F₁||F₂|… |x|) / |yᴴ x|: eig is backward stable (its
-eigenvalue is exact for some M + E, ‖E‖ of the order of u ‖M‖), and forming M from its
+``eig_bound`` = u (‖D⁻¹MD‖_F ‖D⁻¹x‖ ‖D y‖ + |y|ᵀ k|F₁||F₂|… |x|) / |yᴴ x|: eig is backward
+stable on the matrix it balances (its eigenvalue is exact for some D⁻¹MD + E, ‖E‖ of the order
+of u ‖D⁻¹MD‖; D is LAPACK's balancing, gebal), and forming M from its
 factors rounds by k|F₁||F₂|… u componentwise (k the inner dimensions); a miss measured on
 them is the exact closed loop's within that bound.  **Where it matters it is computed in
 high precision** (``high=True``; COE asks for it up to :data:`HIGH_PRECISION_LIMIT` states
@@ -119,6 +120,19 @@ def first_order_movement(A: np.ndarray, products: Products, X: np.ndarray, Y: np
     with np.errstate(divide="ignore", invalid="ignore"):
         out = u * total / yx
     return np.where(np.isfinite(out), out, np.inf)
+
+
+def _balancing(M: np.ndarray) -> np.ndarray:
+    """The diagonal D of LAPACK's balancing (gebal, as eig applies it: powers of 2), so that
+    eig's backward error is u ‖D⁻¹ M D‖ rather than u ‖M‖."""
+    import scipy.linalg
+
+    try:
+        _, (scale, _) = scipy.linalg.matrix_balance(M, permute=False, separate=True)
+    except (ValueError, np.linalg.LinAlgError):
+        return np.ones(M.shape[0])
+    scale = np.asarray(scale, dtype=float)
+    return scale if np.all(np.isfinite(scale)) and np.all(scale > 0) else np.ones(M.shape[0])
 
 
 def _double(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -249,9 +263,11 @@ def closed_loop(A: np.ndarray, products: Products, *, high: bool = False,
         for F in factors[1:]:
             P = P @ np.abs(F)
         formed = formed + sum(F.shape[0] for F in factors[1:]) * P
+    dscale = _balancing(M)                 # eig's backward error is the balanced matrix's
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        own = u * (float(np.linalg.norm(M)) * np.linalg.norm(X, axis=0) *
-                   np.linalg.norm(Y, axis=0)
+        Mb = M * (dscale[None, :] / dscale[:, None])
+        own = u * (float(np.linalg.norm(Mb)) * np.linalg.norm(X / dscale[:, None], axis=0) *
+                   np.linalg.norm(Y * dscale[:, None], axis=0)
                    + np.einsum("ji,jk,ki->i", np.abs(Y), formed, np.abs(X))) / \
             np.abs(np.einsum("ji,ji->i", Y.conj(), X))
     own = np.where(np.isfinite(own), own, np.inf)
