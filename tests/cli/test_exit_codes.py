@@ -80,7 +80,8 @@ def test_desired_form_option_on_run_and_compare():
     for run in json.loads(r.stdout)["runs"]:
         assert run["stages"]["DEIG"]["form"] == "blocks"
         assert run["stages"]["DEIG"]["sizes"] == [2, 2]
-        assert run["stages"]["COE"]["max_pole_error"] < 1e-13
+        # COE counts a unit roundoff of A, B, K (issue 25 §1): 2e-11 at most here
+        assert run["stages"]["COE"]["max_pole_error"] < 1e-10
     both = thesis1("compare", ROOT / "data" / "models.toml", "--model", "III")
     one = thesis1("compare", ROOT / "data" / "models.toml", "--model", "III",
                   "--desired-form", "companion")

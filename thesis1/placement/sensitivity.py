@@ -28,7 +28,8 @@ factors and is covered by the same bound.
 **In double precision** the eigenvalues are eig's and each carries its own error bound,
 ``eig_bound`` = u (‖D⁻¹MD‖_F ‖D⁻¹x‖ ‖D y‖ + |y|ᵀ k|F₁||F₂|… |x|) / |yᴴ x|: eig is backward
 stable on the matrix it balances (its eigenvalue is exact for some D⁻¹MD + E, ‖E‖ of the order
-of u ‖D⁻¹MD‖; D is LAPACK's balancing, gebal), and forming M from its
+of u ‖D⁻¹MD‖, D the balancing eig applies — LAPACK Users' Guide, 3rd ed., §4.8: the bound
+ε‖A‖/s_i, s_i = |yᴴx|/‖x‖‖y‖), and forming M from its
 factors rounds by k|F₁||F₂|… u componentwise (k the inner dimensions); a miss measured on
 them is the exact closed loop's within that bound.  **Where it matters it is computed in
 high precision** (``high=True``; COE asks for it up to :data:`HIGH_PRECISION_LIMIT` states
@@ -55,9 +56,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ..poles import match_poles, sort_order
+from ..poles import POLE_WARNING, match_poles, sort_order
 
-__all__ = ["ClosedLoop", "closed_loop", "first_order_movement", "UNIT_ROUNDOFF",
+__all__ = ["ClosedLoop", "closed_loop", "TwoFigures", "first_order_movement", "UNIT_ROUNDOFF",
            "HIGH_PRECISION_LIMIT", "HIGH_PRECISION_DIGITS", "NONLINEAR", "PERTURBATIONS"]
 
 #: u = 2⁻⁵³: the relative distance of a stored double from any number it rounds.
@@ -93,6 +94,30 @@ class ClosedLoop:
     eig_eigenvalues: np.ndarray
 
 
+class TwoFigures:
+    """What a check that judges by the worse of two figures has (COE, OBS): the per-pole
+    ``exact_errors`` and ``rounding_errors`` (fields of the dataclass using it), their maxima,
+    and whether rounding dominates past the warning threshold."""
+
+    exact_errors: np.ndarray
+    rounding_errors: np.ndarray
+
+    @property
+    def max_exact_error(self) -> float:
+        return float(self.exact_errors.max()) if len(self.exact_errors) else 0.0
+
+    @property
+    def max_rounding_error(self) -> float:
+        return float(self.rounding_errors.max()) if len(self.rounding_errors) else 0.0
+
+    @property
+    def fragile(self) -> bool:
+        """Rounding-level changes of the stored matrices move the poles more than the exact
+        loop misses them, beyond the warning threshold: the gain is numerically fragile."""
+        return (self.max_rounding_error > self.max_exact_error
+                and not self.max_rounding_error <= POLE_WARNING)
+
+
 def _as_products(products: Products) -> list[list[np.ndarray]]:
     return [[np.atleast_2d(np.asarray(F, dtype=float)) for F in p] for p in products]
 
@@ -122,25 +147,43 @@ def first_order_movement(A: np.ndarray, products: Products, X: np.ndarray, Y: np
     return np.where(np.isfinite(out), out, np.inf)
 
 
-def _balancing(M: np.ndarray) -> np.ndarray:
-    """The diagonal D of LAPACK's balancing (gebal, as eig applies it: powers of 2), so that
-    eig's backward error is u ‖D⁻¹ M D‖ rather than u ‖M‖."""
-    import scipy.linalg
-
-    try:
-        _, (scale, _) = scipy.linalg.matrix_balance(M, permute=False, separate=True)
-    except (ValueError, np.linalg.LinAlgError):
-        return np.ones(M.shape[0])
-    scale = np.asarray(scale, dtype=float)
-    return scale if np.all(np.isfinite(scale)) and np.all(scale > 0) else np.ones(M.shape[0])
+def _balancing(M: np.ndarray, sweeps: int = 64) -> np.ndarray:
+    """The diagonal D (powers of 2) of Parlett & Reinsch's balancing — LAPACK's xGEBAL without
+    its permutations, which eig applies before the QR algorithm — so that eig's backward
+    error is u ‖D⁻¹ M D‖ rather than u ‖M‖.  numpy only (a batch run does not load scipy)."""
+    n = M.shape[0]
+    d = np.ones(n)
+    A = np.abs(M).astype(float)
+    np.fill_diagonal(A, 0.0)
+    for _ in range(sweeps):
+        done = True
+        for i in range(n):
+            c = float(np.sum(A[:, i] * d[i] / d))       # column i of D⁻¹ |M| D, off-diagonal
+            r = float(np.sum(A[i, :] * d / d[i]))       # row i
+            if c == 0.0 or r == 0.0:
+                continue
+            f, s = 1.0, c + r
+            while c < r / 2.0:
+                c, r, f = c * 2.0, r / 2.0, f * 2.0
+            while c >= r * 2.0:
+                c, r, f = c / 2.0, r * 2.0, f / 2.0
+            if c + r < 0.95 * s:
+                d[i] *= f
+                done = False
+        if done:
+            break
+    return d
 
 
 def _double(M: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    import scipy.linalg
-
+    """eig's eigenvalues, right eigenvectors X and left ones Y = X⁻ᴴ (numpy only)."""
     with np.errstate(all="ignore"):
-        w, vl, vr = scipy.linalg.eig(M, left=True, right=True)
-    return w, vr, vl
+        w, X = np.linalg.eig(M)
+        try:
+            Y = np.linalg.inv(X).conj().T
+        except np.linalg.LinAlgError:
+            Y = np.full_like(X, np.nan)
+    return w, X, Y
 
 
 def _mp_context():

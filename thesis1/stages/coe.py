@@ -10,7 +10,7 @@ import numpy as np
 
 from ..placement import other_eigenvalues
 from ..placement.sensitivity import (HIGH_PRECISION_DIGITS, HIGH_PRECISION_LIMIT, ClosedLoop,
-                                     closed_loop)
+                                     TwoFigures, closed_loop)
 from ..poles import (POLE_WARNING, Stability, correct_digits, match_poles, placement_status,
                      placement_verdict, pole_text, sort_eigenvalues, stability, unstabilisable)
 from .base import Context, PoleCheck
@@ -28,7 +28,7 @@ RESIDUAL_LIMIT = 64
 
 
 @dataclass(frozen=True)
-class Coe(PoleCheck):
+class Coe(PoleCheck, TwoFigures):
     """COE: A + B K, its eigenvalues matched to every requested pole, the verdict, k_r."""
 
     name: ClassVar[str] = "COE"
@@ -81,21 +81,6 @@ class Coe(PoleCheck):
         """The closed-loop eigenvalues COE judged — the one set S-PLANE, compare and the app
         show (34-digit ones where COE computed them, else eig's)."""
         return self.eigenvalues
-
-    @property
-    def max_exact_error(self) -> float:
-        return float(self.exact_errors.max()) if len(self.exact_errors) else 0.0
-
-    @property
-    def max_rounding_error(self) -> float:
-        return float(self.rounding_errors.max()) if len(self.rounding_errors) else 0.0
-
-    @property
-    def fragile(self) -> bool:
-        """Rounding-level changes of A, B, K move the poles more than the exact closed loop
-        misses them, beyond the warning threshold: the gain is numerically fragile."""
-        return (self.max_rounding_error > self.max_exact_error
-                and not self.max_rounding_error <= POLE_WARNING)
 
     @property
     def max_residual(self) -> float:

@@ -44,6 +44,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
+from ..placement.sensitivity import TwoFigures
 from ..poles import (CONDITION_WARNING, POLE_WARNING, correct_digits, digits_at_risk, match_poles,
                      placement_status, placement_verdict, pole_text, sort_eigenvalues,
                      split_requested, unstabilisable)
@@ -97,7 +98,7 @@ def observer_gain(A: np.ndarray, C: np.ndarray, poles, selection: str = "rows",
 
 
 @dataclass(frozen=True)
-class Obs(PoleCheck):
+class Obs(PoleCheck, TwoFigures):
     """OBS: the observer gain L by duality, A − L C checked, and the 2n closed loop checked."""
 
     name: ClassVar[str] = "OBS"
@@ -135,14 +136,6 @@ class Obs(PoleCheck):
     rounding_method: str = "first-order"
     #: A − L C's eigenvalues were computed in 34-digit arithmetic.
     high_precision: bool = False
-
-    @property
-    def max_exact_error(self) -> float:
-        return float(self.exact_errors.max()) if len(self.exact_errors) else 0.0
-
-    @property
-    def max_rounding_error(self) -> float:
-        return float(self.rounding_errors.max()) if len(self.rounding_errors) else 0.0
 
     @property
     def crate(self) -> canonical.Crate:
