@@ -402,11 +402,15 @@ def test_gain_stage_dispatches_the_models_method(models):
         assert g.method == method and g.K_hat.size == 0 and g.difference.size == 0
         assert np.allclose(g.K, place(method, A, B, SECOND_SET).K, rtol=1e-9)
         coe = r["COE"]
-        # eig's own figure; where it passes 1e-9 COE judges by the 34-digit eigenvalues
-        eig_figure = coe.eig_error if coe.high_precision else coe.max_pole_error
-        assert eig_figure == pytest.approx(relative_errors(A, B, g.K, SECOND_SET).max(),
-                                           rel=1e-6)
-        assert coe.max_pole_error <= eig_figure * (1 + 1e-6)
+        # COE judges by the worse of the exact miss and a unit roundoff's movement (issue 25
+        # §1); in double the exact miss is eig's plus eig's own bound, where it reaches 1e-9
+        # the 34-digit eigenvalues' (eig's figure kept as eig_error)
+        eig_figure = relative_errors(A, B, g.K, SECOND_SET).max()
+        assert coe.max_pole_error == max(coe.max_exact_error, coe.max_rounding_error)
+        if coe.high_precision:
+            assert coe.eig_error == pytest.approx(eig_figure, rel=1e-6)
+        else:
+            assert coe.max_exact_error >= eig_figure * (1 - 1e-6)
     given = III.with_values(method="direct", direct={"q": [0.0, 1.0]})
     g = run(given, 2)["GAIN"]
     assert np.allclose(g.K[0], 0) and "q = (0, 1) given" in g.notes

@@ -125,24 +125,25 @@ def test_the_figure_is_at_least_what_rounding_does(name, runs):
 
 
 def test_the_figures_are_those_of_the_issue(runs):
-    """The issue's figures, recomputed: ε = 0.999999 misses by 17 % and 26 % exactly; Model III
-    direct's exact misses are 6.6e-6 and 3.6e-7 and rounding dominates both; the 12-state
-    system's exact miss is 2.5e-8 and rounding dominates (the gain is numerically fragile, and
-    a tried method that does better is named with its figure)."""
-    a = runs["III eps 0.999999 set 1"]["COE"]
-    b = runs["III eps 0.999999 set 2"]["COE"]
-    assert a.max_exact_error == pytest.approx(0.17, abs=0.01)
-    assert b.max_exact_error == pytest.approx(0.26, abs=0.01)
-    for name, exact in (("III direct set 1", 6.6e-6), ("III direct set 2", 3.6e-7),
-                        ("random 12x3", 2.5e-8)):
+    """Where rounding dominates, the exact miss is luck (its digits are the kernel's: they
+    differ under OPENBLAS_CORETYPE=Prescott), so only what does not depend on them is
+    asserted: ε = 0.999999 fails; Model III direct and the 12-state system warn, both figures
+    in the warning; on III direct rounding dominates (the gain is numerically fragile); a
+    tried method that does better is named with its figure."""
+    for name in ("III eps 0.999999 set 1", "III eps 0.999999 set 2"):
         c = runs[name]["COE"]
-        assert c.max_exact_error == pytest.approx(exact, rel=0.03)
-        assert c.max_rounding_error > c.max_exact_error and c.fragile
+        assert c.status == "failed" and c.max_rounding_error > 0.1
+    for name in ("III direct set 1", "III direct set 2", "random 12x3"):
+        c = runs[name]["COE"]
+        if name.startswith("III direct"):        # rounding 5–10× the exact miss, any kernel
+            assert c.max_rounding_error > c.max_exact_error and c.fragile
+        else:                                    # the same order: which wins is the kernel's
+            assert c.max_rounding_error > 1e-7
         assert c.status == "warning"
         (w,) = [w for w in c.warnings if "largest relative pole error" in w]
         assert f"misses by {c.max_exact_error:.1e}" in w
         assert f"move its eigenvalues by {c.max_rounding_error:.1e}" in w
-        assert "numerically fragile" in w
+        assert ("numerically fragile" in w) == c.fragile
         better = [(t, e) for t, e in c.alternatives if e < c.max_pole_error]
         assert better and all(f"{t} places them to {e:.1e} here" in w for t, e in better)
 
@@ -167,10 +168,11 @@ def test_a_well_conditioned_case_stays_at_the_rounding_level():
 
 
 def test_splane_coe_compare_and_the_app_show_the_same_achieved_poles():
-    """Model III direct: eig in double reports −1.00226 ± 0.50077j where the exact closed loop
-    is −0.999998 + 0.5j: every reader shows COE's (34-digit) values."""
+    """Model III direct: eig in double reported −1.00226 ± 0.50077j where the exact closed loop
+    is −0.999998 + 0.5j (the digits are the kernel's): every reader shows COE's (34-digit)
+    values, and none of eig's that differ from them."""
     from thesis1.analysis.compare import compare
-    from thesis1.numbers import pole_text
+    from thesis1.numbers import complex_text, pole_text
     from thesis1.present.plots import pole_groups
     from thesis1.present.results import Kind, sections
     from thesis1.present.text import text_report
@@ -183,9 +185,6 @@ def test_splane_coe_compare_and_the_app_show_the_same_achieved_poles():
     exact = mp_eigenvalues(m.system.A, m.system.B, r["GAIN"].K)
     a, b = pair(np.asarray(achieved), exact)
     assert np.max(np.abs(a - b)) < 1e-12
-    eig = np.linalg.eigvals(coe.A_closed)
-    assert np.max(np.abs(pair(np.asarray(achieved), eig)[1] - pair(np.asarray(achieved),
-                                                                   eig)[0])) > 1e-4
     shown = sections(coe)
     plane = next(s for s in shown if s.kind == Kind.SPLANE).value
     assert plane.achieved == tuple(complex(z) for z in achieved)
@@ -196,10 +195,11 @@ def test_splane_coe_compare_and_the_app_show_the_same_achieved_poles():
     text = text_report([r], plots=False)
     coe_text = text.split("[COE]")[1].split("[RUN2]")[0]
     plane_text = coe_text.split("S-PLANE")[1]
-    assert "-1.00226" not in text and "0.50077" not in text
     assert f"achieved: {pole_text(achieved)}" in plane_text
-    assert pole_text(achieved).startswith("-0.999998+0.5j, -0.999998-0.5j, -1.25001, -1.5")
-    assert "-1+0.5j landed at -0.999998+0.5j" in coe_text
+    assert f"-1+0.5j landed at {complex_text(coe.matched[0])}" in coe_text
+    eig = np.linalg.eigvals(coe.A_closed)                      # eig's, shown nowhere
+    far = [z for z in eig if np.min(np.abs(np.asarray(achieved) - z)) > 1e-6 * abs(z)]
+    assert all(pole_text([z]) not in coe_text for z in far)
     cmp = compare(m, 1, methods=("direct",))
     (row,) = [row for row in cmp.rows if row.method == "direct"]
     assert row.achieved == tuple(complex(z) for z in achieved)
