@@ -58,8 +58,9 @@ import numpy as np
 
 from ..poles import POLE_WARNING, match_poles, sort_order
 
-__all__ = ["ClosedLoop", "closed_loop", "TwoFigures", "first_order_movement", "UNIT_ROUNDOFF",
-           "HIGH_PRECISION_LIMIT", "HIGH_PRECISION_DIGITS", "NONLINEAR", "PERTURBATIONS"]
+__all__ = ["ClosedLoop", "closed_loop", "TwoFigures", "mp_closed_loop", "first_order_movement",
+           "UNIT_ROUNDOFF", "HIGH_PRECISION_LIMIT", "HIGH_PRECISION_DIGITS", "NONLINEAR",
+           "PERTURBATIONS"]
 
 #: u = 2⁻⁵³: the relative distance of a stored double from any number it rounds.
 UNIT_ROUNDOFF = 2.0 ** -53
@@ -213,7 +214,7 @@ def _real_where_real(w: np.ndarray) -> np.ndarray:
     return w
 
 
-def _mp_eig(A, products, vectors: bool):
+def mp_closed_loop(A, products, vectors: bool):
     """Eigenvalues (and right, left eigenvector columns) of A + Σ products, formed exactly from
     the doubles and solved in 34 digits, rounded to complex doubles; None if mpmath fails."""
     ctx = _mp_context()
@@ -268,7 +269,7 @@ def _perturbed_movement(A, products, w, X, Y, worst: int, u: float) -> np.ndarra
     for sA, sF in patterns:
         Ap = A * (1 + u * sA)
         Pp = [[F * (1 + u * s) for F, s in zip(p, ss)] for p, ss in zip(products, sF)]
-        ev = _mp_eig(Ap, Pp, vectors=False)
+        ev = mp_closed_loop(Ap, Pp, vectors=False)
         if ev is None:
             return None
         hit, _ = match_poles(ev, list(w))
@@ -317,7 +318,7 @@ def closed_loop(A: np.ndarray, products: Products, *, high: bool = False,
     eig = w[sort_order(w)]
     method = "first-order"
     if high:
-        got = _mp_eig(A, prods, vectors=True)
+        got = mp_closed_loop(A, prods, vectors=True)
         if got is None:
             high = False
         else:

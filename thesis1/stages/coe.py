@@ -158,10 +158,11 @@ def high_precision_eigenvalues(A: np.ndarray, B: np.ndarray, K: np.ndarray
     """The eigenvalues of A + B K — the matrix of the double entries of A, B and K, formed
     and solved in :data:`HIGH_PRECISION_DIGITS`-digit arithmetic (mpmath) — rounded to
     doubles and sorted; None when mpmath fails to converge."""
-    from ..placement.sensitivity import _mp_eig
+    from ..placement.sensitivity import mp_closed_loop
 
-    ev = _mp_eig(np.asarray(A, dtype=float), [(np.asarray(B, dtype=float),
-                                               np.asarray(K, dtype=float))], vectors=False)
+    ev = mp_closed_loop(np.asarray(A, dtype=float), [(np.asarray(B, dtype=float),
+                                                      np.asarray(K, dtype=float))],
+                        vectors=False)
     return None if ev is None else sort_eigenvalues(ev)
 
 
