@@ -157,6 +157,12 @@ def _(r: Coe) -> dict[str, Any]:
     d["residuals"] = r.residuals.tolist()
     d["max_residual"] = r.max_residual
     d["high_precision"] = r.high_precision
+    d["exact_errors"] = r.exact_errors.tolist()
+    d["rounding_errors"] = r.rounding_errors.tolist()
+    d["max_exact_error"] = r.max_exact_error
+    d["max_rounding_error"] = r.max_rounding_error
+    d["rounding_method"] = r.rounding_method
+    d["fragile"] = r.fragile
     if r.eig_error is not None:
         d["eig_error"] = r.eig_error
     if r.alternatives:
@@ -192,7 +198,10 @@ def _(r: Obs) -> dict[str, Any]:
         "combined_eigenvalues": [complex_pair(z) for z in r.combined_eigenvalues],
         "combined_expected": [complex_pair(z) for z in r.combined_expected],
         "combined_max_error": r.combined_max_error,
-        "separation_verdict": r.separation_verdict}
+        "separation_verdict": r.separation_verdict,
+        "exact_errors": r.exact_errors.tolist(), "rounding_errors": r.rounding_errors.tolist(),
+        "max_exact_error": r.max_exact_error, "max_rounding_error": r.max_rounding_error,
+        "rounding_method": r.rounding_method, "high_precision": r.high_precision}
     if not r.observable:
         out["unobservable_eigenvalues"] = [complex_pair(z) for z in r.unobservable]
     if r.unreachable:
