@@ -192,7 +192,7 @@ def test_splane_coe_compare_and_the_app_show_the_same_achieved_poles():
     assert groups["achieved"] == tuple(complex(z) for z in achieved)
     listed = next(s for s in shown if s.heading == "EIGEN SOLUTION").value
     assert np.array_equal(listed, achieved)
-    text = text_report([r], plots=False)
+    text = text_report([r], plots=False, width=400)           # one line a sentence
     coe_text = text.split("[COE]")[1].split("[RUN2]")[0]
     plane_text = coe_text.split("S-PLANE")[1]
     assert f"achieved: {pole_text(achieved)}" in plane_text
