@@ -36,7 +36,8 @@ def timed(fn: Callable[[], object], repeat: int = MIN_REPEAT, warmup: int = 1) -
 
 
 def wall(commands: dict[str, list[str]], repeat: int = MIN_REPEAT,
-         stdout_dir: Path | None = None) -> dict[str, list[float]]:
+         stdout_dir: Path | None = None, cwd: dict[str, Path] | None = None,
+         env: dict[str, dict[str, str]] | None = None) -> dict[str, list[float]]:
     """Whole-process wall times of several commands, interleaved (A B C A B C …) so that they
     share the machine's noise; stdout goes to a file (as ``> out.json`` would)."""
     times: dict[str, list[float]] = {k: [] for k in commands}
@@ -45,7 +46,9 @@ def wall(commands: dict[str, list[str]], repeat: int = MIN_REPEAT,
             target = (stdout_dir / f"{name}.out") if stdout_dir else Path(os.devnull)
             with open(target, "wb") as f:
                 t0 = time.perf_counter()
-                proc = subprocess.run(cmd, stdout=f, stderr=subprocess.PIPE, cwd=ROOT)
+                proc = subprocess.run(cmd, stdout=f, stderr=subprocess.PIPE,
+                                      cwd=(cwd or {}).get(name, ROOT),
+                                      env=(env or {}).get(name))
                 t = time.perf_counter() - t0
             if proc.returncode not in (0, 1):
                 raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): "

@@ -27,14 +27,13 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _common import MIN_REPEAT, MODELS, ROOT, fmt_s, machine, thesis1_command  # noqa: E402
+from _common import MODELS, ROOT, fmt_s, machine, thesis1_command, wall  # noqa: E402
 
 AIM_JSON_FLOOR = 1.6
 AIM_TEXT_JSON = 1.5
@@ -73,19 +72,9 @@ def child_env(pythonpath: str | None = None) -> dict[str, str]:
 def measure(repeat: int = 9, baseline: str | None = None) -> dict:
     """Whole-process wall times, interleaved; the per-round ratios."""
     cmds = commands(baseline)
-    times: dict[str, list[float]] = {k: [] for k in cmds}
-    for i in range(max(repeat, MIN_REPEAT) + 1):       # round 0 warms the caches (and the .pyc)
-        for name, (cmd, path) in cmds.items():
-            with open(os.devnull, "wb") as sink:
-                t0 = time.perf_counter()
-                proc = subprocess.run(cmd, stdout=sink, stderr=subprocess.PIPE,
-                                      cwd=path or ROOT, env=child_env(path))
-                t = time.perf_counter() - t0
-            if proc.returncode not in (0, 1):
-                raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): "
-                                   f"{proc.stderr.decode(errors='replace')[-500:]}")
-            if i:
-                times[name].append(t)
+    times = wall({k: cmd for k, (cmd, _) in cmds.items()}, repeat,
+                 cwd={k: Path(path) for k, (_, path) in cmds.items() if path},
+                 env={k: child_env(path) for k, (_, path) in cmds.items()})
     rounds = range(len(times["floor"]))
     per_round = {
         "json / floor": [times["json"][k] / times["floor"][k] for k in rounds],

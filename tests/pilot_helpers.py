@@ -67,6 +67,25 @@ async def edit_row(pilot, app, field: str, text: str) -> None:
     await settle(app, pilot)
 
 
+def big_robust_model(tmp_path, n=60, m=3):
+    """A 60-state model with robust placement: Tits–Yang runs for many seconds in the engine's
+    process (the long work the app must be able to end)."""
+    import numpy as np
+
+    rng = np.random.default_rng(1)
+    A, B = rng.standard_normal((n, n)).round(3), rng.standard_normal((n, m)).round(3)
+
+    def rows(M):
+        return "[" + ", ".join("[" + ", ".join(repr(float(x)) for x in r) + "]"
+                               for r in M) + "]"
+
+    poles = [-(1 + 0.5 * k) for k in range(n)]
+    src = tmp_path / "big.toml"
+    src.write_text(f'[[model]]\nname = "big"\nA = {rows(A)}\nB = {rows(B)}\n'
+                   f'poles = {poles}\nmethod = "robust"\n')
+    return src
+
+
 def model_table(text: str, name: str) -> str:
     """The ``[[model]]`` table of ``name`` in a models file's text (up to the next one)."""
     start = text.index(f'name = "{name}"')

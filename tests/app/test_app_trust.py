@@ -7,15 +7,14 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
 import pytest
 
 from thesis1.model import load_models
 
 from thesis_data import MODELS_TOML
-from pilot_helpers import (aio, saved, copy_models as _copy, edit_row as _edit_row,
-                           model_table as _table, settle as _settle, spy_toasts, toasts,
-                           until)
+from pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
+                           model_table as _table, saved, settle as _settle, spy_toasts,
+                           toasts, until)
 
 pytest.importorskip("textual")
 
@@ -202,21 +201,6 @@ async def test_osc_csi_and_c1_bytes_in_names_and_descriptions_are_shown_escaped(
 
 # -- long work is cancellable --------------------------------------------------------------
 
-def _big_robust(tmp_path, n=60, m=3):
-    rng = np.random.default_rng(1)
-    A, B = rng.standard_normal((n, n)).round(3), rng.standard_normal((n, m)).round(3)
-
-    def rows(M):
-        return "[" + ", ".join("[" + ", ".join(repr(float(x)) for x in r) + "]"
-                               for r in M) + "]"
-
-    poles = [-(1 + 0.5 * k) for k in range(n)]
-    src = tmp_path / "big.toml"
-    src.write_text(f'[[model]]\nname = "big"\nA = {rows(A)}\nB = {rows(B)}\n'
-                   f'poles = {poles}\nmethod = "robust"\n')
-    return src
-
-
 async def _running_job(app, pilot):
     """Wait (on the app's own events, no fixed sleep) until the engine's process runs."""
     await until(pilot, lambda: app.screen.job is not None, what="the engine's process")
@@ -226,7 +210,7 @@ async def _running_job(app, pilot):
 @pytest.mark.parametrize("key", ["q", "ctrl+q"])
 @aio
 async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key):
-    src = _big_robust(tmp_path)
+    src = big_robust_model(tmp_path)
     app = _app(src, "big")
     async with app.run_test(size=(80, 24)) as pilot:
         job = await _running_job(app, pilot)
@@ -244,7 +228,7 @@ async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key)
 
 @aio
 async def test_quitting_during_a_long_comparison_ends_its_process(tmp_path):
-    src = _big_robust(tmp_path)
+    src = big_robust_model(tmp_path)
     app = _app(src, "big")
     async with app.run_test(size=(80, 24)) as pilot:
         engine = await _running_job(app, pilot)
@@ -260,7 +244,7 @@ async def test_quitting_during_a_long_comparison_ends_its_process(tmp_path):
 
 @aio
 async def test_a_new_edit_replaces_a_running_tits_yang(tmp_path):
-    src = _big_robust(tmp_path)
+    src = big_robust_model(tmp_path)
     app = _app(src, "big")
     async with app.run_test(size=(80, 24)) as pilot:
         first = await _running_job(app, pilot)

@@ -16,10 +16,9 @@ import sysconfig
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 
-from pilot_helpers import copy_models
+from pilot_helpers import big_robust_model, copy_models
 from thesis_data import MODELS_TOML
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -164,23 +163,6 @@ def test_ctrl_c_while_the_app_starts_is_one_line(tmp_path, delay):
 
 # -- SIGTERM, SIGHUP: the engine ended, the terminal given back ---------------------------------
 
-def _big_robust(tmp_path, n=60, m=3):
-    """A 60-state model with robust placement: Tits–Yang runs for many seconds in the engine's
-    process."""
-    rng = np.random.default_rng(1)
-    A, B = rng.standard_normal((n, n)).round(3), rng.standard_normal((n, m)).round(3)
-
-    def rows(M):
-        return "[" + ", ".join("[" + ", ".join(repr(float(x)) for x in r) + "]"
-                               for r in M) + "]"
-
-    poles = [-(1 + 0.5 * k) for k in range(n)]
-    src = tmp_path / "big.toml"
-    src.write_text(f'[[model]]\nname = "big"\nA = {rows(A)}\nB = {rows(B)}\n'
-                   f'poles = {poles}\nmethod = "robust"\n')
-    return src
-
-
 def _children(pid: int) -> set[int]:
     """The processes whose parent is ``pid`` (every thread's children)."""
     out: set[int] = set()
@@ -204,7 +186,7 @@ def _alive(pid: int) -> bool:
 def test_a_signal_ends_the_engine_and_gives_the_terminal_back(tmp_path, sig):
     if not Path("/proc/self/task").exists():
         pytest.skip("needs /proc to see the engine's process")
-    src = _big_robust(tmp_path)
+    src = big_robust_model(tmp_path)
     app = Pty([src.name, "--model", "big"], tmp_path)
     try:
         app.read_until(b"computing")
