@@ -232,15 +232,16 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_one_atomic_writer_and_one_save_pipeline():
-    """Only io.py replaces files (the output set's switch of its links aside, issue 28's);
+    """Only io.py replaces files (the output set's files and its ``latest`` pointer aside:
+    output_set.py, whose temporary names its leftover sweep knows);
     the model layer writes nothing itself; the save modules stack toml_edit → merge →
     store, and the app saves through store.save_edits alone."""
     package = IO_PY.parent
     writers = {str(p.relative_to(package)) for p in package.rglob("*.py")
                if _calls(p) & {"os.replace", "os.rename", "os.fsync"}}
-    assert writers == {"io.py", "present/outset.py"}
-    outset = (package / "present" / "outset.py").read_text(encoding="utf-8")
-    assert outset.count("os.replace(") == 1 and "os.symlink(target, tmp)" in outset
+    assert writers == {"io.py", "output_set.py"}
+    output_set = (package / "output_set.py").read_text(encoding="utf-8")
+    assert output_set.count("os.replace(") == 2 and "os.symlink(" not in output_set
     model = package / "model"
     assert not any(_calls(p) & {"os.open", "os.write", "os.fdopen"} or "open(" in
                    p.read_text(encoding="utf-8").replace("os.open(", "")

@@ -32,6 +32,7 @@ Nothing here knows of a stage, a model or a presenter: arrays in, arrays out.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
@@ -507,7 +508,9 @@ def resonances(red: Reduction, A: np.ndarray, B: np.ndarray, C: np.ndarray | Non
     p, m = mag.shape[:2]
     with np.errstate(invalid="ignore"):
         floor = red.shape[2] * np.where(np.isfinite(cond), cond, np.inf) * EPS * scale
-    row_max = np.nanmax(mag, axis=(1, 2)) if mag.size else np.zeros(0)
+    with warnings.catch_warnings():      # an output that is NaN everywhere: skipped below
+        warnings.simplefilter("ignore", RuntimeWarning)
+        row_max = np.nanmax(mag, axis=(1, 2)) if mag.size else np.zeros(0)
     found = []
     for i in range(p):
         for j in range(m):

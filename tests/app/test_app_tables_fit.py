@@ -7,6 +7,7 @@ from __future__ import annotations
 import pytest
 
 from thesis1.model import load_models
+from thesis1.present.stage_sections import stage_title
 
 from thesis_data import MODELS_TOML
 from pilot_helpers import aio, settle
@@ -120,7 +121,7 @@ async def test_stage_titles_too_long_end_in_an_ellipsis(size):
             await pilot.pause()
             run = app.screen.run_result
             title = app.screen.query_one("#stage-title", Static)
-            full = f" {stage}  {run[stage].title}"
+            full = f" {stage}  {stage_title(run[stage])}"
             shown = title.render_line(0).text.rstrip()
             if len(full) > title.size.width:
                 assert shown.endswith("…") and full.startswith(shown[:-1].rstrip()), shown

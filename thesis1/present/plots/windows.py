@@ -47,6 +47,26 @@ def _groups(response) -> Iterator[np.ndarray]:
             yield v
 
 
+#: Rows of a record handled at once by :func:`_excursion` (its temporaries stay this small).
+_BLOCK_ROWS = 1 << 16
+
+
+def _excursion(v: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """Each sample's largest |v − v_end| across the traces of ``v`` (samples × traces) and the
+    largest |v|, worked out a block of rows at a time, so that a 10⁷-sample record costs one
+    column of temporaries, not a copy of itself; None when a sample is not finite."""
+    end = v[-1]
+    d = np.empty(len(v))
+    scale = 0.0
+    for i in range(0, len(v), _BLOCK_ROWS):
+        rows = v[i:i + _BLOCK_ROWS]
+        if not np.all(np.isfinite(rows)):
+            return None
+        np.abs(rows - end).max(axis=1, out=d[i:i + _BLOCK_ROWS])
+        scale = max(scale, float(np.abs(rows).max()))
+    return d, scale
+
+
 def response_settling(response) -> float | None:
     """How long the response takes to settle, read from its samples: the time from its first
     sample to the first sample after which every trace stays within
@@ -64,14 +84,14 @@ def response_settling(response) -> float | None:
     for v in _groups(response):
         if v.size == 0:
             continue
-        if not np.all(np.isfinite(v)):
+        excursion = _excursion(v)
+        if excursion is None:
             return None
-        d = np.abs(v - v[-1])
+        d, scale = excursion
         peak = float(d.max())
-        scale = float(np.abs(v).max())
         if peak <= 1e-12 * scale or peak == 0.0:      # constant, up to round-off
             continue
-        settled = settling_time(t, d.max(axis=1), SETTLING_BAND * peak, interpolate=False)
+        settled = settling_time(t, d, SETTLING_BAND * peak, interpolate=False)
         last = max(last, min(settled, float(t[-1])))   # still moving: the whole record
     return last - float(t[0])
 
