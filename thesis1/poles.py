@@ -139,7 +139,7 @@ def _bottleneck_assignment(cost: np.ndarray) -> np.ndarray:
     one assignment meets), each test one ``scipy.optimize.linear_sum_assignment`` counting the
     forbidden cells; then, among the cells ≤ the bottleneck, the least-total assignment.  The
     bound is a property of the matrix, not of the search, so the pairing is the one the
-    pure-Python augmenting paths gave, at a fraction of their cost (issue 27 §4).
+    pure-Python augmenting paths gave, at a fraction of their cost.
     """
     # scipy is imported only here, when nearest poles tie: a plain batch run does not load it
     from scipy.optimize import linear_sum_assignment

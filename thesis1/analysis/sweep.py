@@ -295,7 +295,7 @@ def sweep(model: Model, param: str | int, values: Sequence[float],
 
 
 # ---------------------------------------------------------------------------------------------
-# The nominal K against drift (issue 19, item 3)
+# The nominal K against drift: the closed-loop sweep
 # ---------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)

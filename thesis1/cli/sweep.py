@@ -101,7 +101,7 @@ def handle(args) -> int:
                                 f"{args.pole_set}")
     from .limits import check_sweep_size
 
-    check_sweep_size(model, len(values), args.file)      # the trace cap (issue 17, item 4)
+    check_sweep_size(model, len(values), args.file)      # the trace cap, before any work
     long_sweep = len(values) >= PROGRESS_THRESHOLD
     with progress(len(values), "sweep") if long_sweep else nullcontext() as bar:
         def advance(done: int, total: int) -> None:

@@ -16,7 +16,7 @@ Every public name is importable from here; the modules have one job each:
 :mod:`.html`       ANSI → plain text and → HTML through rich; plotext's colours for legends
 =================  ===========================================================================
 
-What the plots promise (issue 10, items 1–2; issue 20, item 7):
+What the plots promise:
 
 * **the time window shows what moves**: by default 1.5 × the response's own 2 % settling
   (read from its samples), capped at the record, and named in the title ("0–12 s of 500 s");
