@@ -20,7 +20,7 @@ from thesis1.model import Model, load_models
 from thesis1.poles import CONDITION_WARNING, POLE_WARNING
 from thesis1.stages import run
 
-from findings_helpers import codes, texts
+from findings_helpers import codes
 
 HINT = "blocks"             # try desired_form = "blocks", then method = "robust"
 MODELS_TOML = Path(__file__).resolve().parent.parent / "data" / "models.toml"
@@ -105,15 +105,16 @@ def test_pole_error_above_1e9_is_reported_with_the_figure_and_the_digits():
     assert coe.max_exact_error == pytest.approx(worst, rel=1e-6)
     # the figure is the worse of that and the rounding-level movement
     assert coe.max_pole_error == max(coe.max_exact_error, coe.max_rounding_error)
-    (w,) = texts(coe.warnings, "COE")
+    (w,) = coe.warnings
     digits = math.floor(-math.log10(coe.max_pole_error))
-    assert w.startswith(f"COE: largest relative pole error {coe.max_pole_error:.1e} > 1e-09 "
-                        f"({digits} correct digits; largest residual ")
+    assert (w.code, w["error"], w["limit"], w["digits"]) == (
+        "pole-error", coe.max_pole_error, POLE_WARNING, digits)
+    assert w["residual"] == coe.max_residual
     # an alternative is suggested only when it was tried and found better: here neither is
-    assert "no alternative tried does better here" in w
+    assert w["better"] == () and list(w["tried"]) == list(coe.alternatives) != []
     assert all(e >= coe.max_pole_error * (1 - 1e-6) for _, e in coe.alternatives)
     assert coe.status == "warning"
-    assert w in texts(r.warnings)
+    assert w in r.warnings
 
 
 def test_text_and_json_outputs_carry_the_warning(tmp_path):
@@ -150,7 +151,7 @@ def test_eig_over_reporting_is_not_a_lost_digit():
     if eig_worst > 1e-9:
         assert coe.high_precision and coe.eig_error > 1e-9
         assert "eig in double precision reported" in coe.verdict
-    assert not [w for w in texts(r.warnings) if w.startswith("COE: largest relative pole error")]
+    assert ("COE", "pole-error") not in codes(r.warnings)
 
 
 def test_robust_method_is_not_told_to_use_robust():
@@ -160,10 +161,9 @@ def test_robust_method_is_not_told_to_use_robust():
     # its lost digits are said with the exact figure, and no other method is suggested
     # unless it was tried and found better (issue 19, item 5)
     coe = r["COE"]
-    assert all("robust" not in w for w in texts(coe.warnings, "COE"))
     if coe.warnings:
-        (w,) = texts(coe.warnings, "COE")
-        assert w.endswith("no alternative applies here")
+        (w,) = coe.warnings
+        assert w.code == "pole-error" and w["better"] == () and w["tried"] == ()
         assert coe.max_exact_error == pytest.approx(
             exact_errors(A, B, r["GAIN"].K, poles).max(), rel=1e-6)
 

@@ -46,7 +46,10 @@ def test_iii_sensors_places_both_poles():
     coe = r["COE"]
     assert coe.status == "ok" and len(coe.other_eigenvalues) == 2
     assert "the loop is unstable" in coe.verdict
-    assert any("not all in the left half-plane" in w for w in coe.warnings)
+    (w,) = [w for w in coe.warnings if w.code == "output-loop-not-stable"]
+    assert w["placed"] == 2 and w["stability"] == "unstable"
+    np.testing.assert_allclose(sorted(w["others"], key=lambda z: z.imag),
+                               sorted(coe.other_eigenvalues, key=lambda z: z.imag))
     d = to_json(g)
     assert np.array(d["K0"]).shape == (2, 2)
     assert len(to_json(coe)["other_eigenvalues"]) == 2

@@ -116,6 +116,38 @@ WORDS = [
      "closed-loop eigenvalues match the desired ones to only 6 digits (largest relative error "
      "2.3e-07 > 1e-09)"),
     (legacy("COE", "COE: a sentence not yet converted"), "a sentence not yet converted"),
+    (W("COE", "output-loop-not-stable", placed=2, stability="unstable",
+       others=(-3 + 0j, 4 + 0j)),
+     "output feedback placed the 2 poles asked, but the loop is unstable: the other "
+     "eigenvalues -3, 4 are not all in the left half-plane"),
+    (W("COE", "partially-controllable", poles=(-5 + 0j,), rank=2, n=3,
+       uncontrollable=(-1 + 0j,)),
+     "-5 cannot be reached: (A, B) is only partially controllable (2 of 3 states); give the 2 "
+     "poles of the controllable part, or the uncontrollable eigenvalues -1 among the 3"),
+    (W("COE", "pole-error", error=3.2e-5, limit=1e-9, digits=4, residual=1.5e-14,
+       exact=1.1e-6, rounding=3.2e-5, output=False, fragile=True,
+       better=(('method = "robust"', 9.0e-12),), tried=(('method = "robust"', 9.0e-12),)),
+     "largest relative pole error 3.2e-05 > 1e-09 (4 correct digits; largest residual "
+     "1.5e-14): the exact closed loop of the stored A, B and K misses by 1.1e-06, "
+     "rounding-level changes of them move its eigenvalues by 3.2e-05; the gain is "
+     "numerically fragile (rounding decides its poles); method = \"robust\" places them to "
+     "9.0e-12 here"),
+    (W("COE", "pole-error", error=2e-8, limit=1e-9, digits=7, residual=None, exact=2e-8,
+       rounding=1e-9, output=True, fragile=False, better=(),
+       tried=(('desired_form = "blocks"', 3e-8),)),
+     "largest relative pole error 2.0e-08 > 1e-09 (7 correct digits): the exact closed loop of "
+     "the stored A, B, K₀ and C misses by 2.0e-08, rounding-level changes of them move its "
+     "eigenvalues by 1.0e-09; no alternative tried does better here (desired_form = "
+     "\"blocks\": 3.0e-08)"),
+    (W("COE", "pole-error", error=2e-8, limit=1e-9, digits=7, residual=None, exact=2e-8,
+       rounding=1e-9, output=False, fragile=False, better=(), tried=()),
+     "largest relative pole error 2.0e-08 > 1e-09 (7 correct digits): the exact closed loop of "
+     "the stored A, B and K misses by 2.0e-08, rounding-level changes of them move its "
+     "eigenvalues by 1.0e-09; no alternative applies here"),
+    (Finding("COE", "unmovable-unstable", Severity.FAILED,
+             {"kind": "uncontrollable", "eigenvalues": (1 + 0j,)}),
+     "not stabilisable: the uncontrollable eigenvalue 1 (Re ≥ 0) cannot be moved by any "
+     "feedback"),
 ]
 
 #: The codes whose words are asserted in their own stage's tests (MARGINS:

@@ -140,12 +140,13 @@ def test_the_figures_are_those_of_the_issue(runs):
         else:                                    # the same order: which wins is the kernel's
             assert c.max_rounding_error > 1e-7
         assert c.status == "warning"
-        (w,) = [w for w in c.warnings if "largest relative pole error" in w]
-        assert f"misses by {c.max_exact_error:.1e}" in w
-        assert f"move its eigenvalues by {c.max_rounding_error:.1e}" in w
-        assert ("numerically fragile" in w) == c.fragile
-        better = [(t, e) for t, e in c.alternatives if e < c.max_pole_error]
-        assert better and all(f"{t} places them to {e:.1e} here" in w for t, e in better)
+        (w,) = [w for w in c.warnings if w.code == "pole-error"]
+        assert (w["error"], w["exact"], w["rounding"]) == (
+            c.max_pole_error, c.max_exact_error, c.max_rounding_error)
+        assert w["fragile"] == c.fragile and w["digits"] == c.digits
+        better = sorted(((t, e) for t, e in c.alternatives if e < c.max_pole_error),
+                        key=lambda a: a[1])
+        assert better and list(w["better"]) == better
 
 
 def test_a_well_conditioned_case_stays_at_the_rounding_level():

@@ -47,7 +47,8 @@ def test_the_extremes_are_controllable(name):
         # placed, or failed with the digits lost said: never silent
         coe = r["COE"]
         if coe.status != "ok":
-            assert f"{coe.digits} correct digits" in " ".join(coe.warnings) or \
+            assert any(w.code == "pole-error" and w["digits"] == coe.digits
+                       for w in coe.warnings) or \
                 "do NOT match" in coe.verdict
 
 

@@ -254,6 +254,43 @@ def _(f):
 
 # --- COE (and output feedback) ------------------------------------------------------------------
 
+@words("output-loop-not-stable")
+def _coe_output_loop_not_stable(f):
+    return (f"output feedback placed the {f['placed']} poles asked, but the loop is "
+            f"{f['stability']}: the other eigenvalues {pole_text(f['others'])} are not all in "
+            f"the left half-plane")
+
+
+@words("partially-controllable")
+def _coe_partially_controllable(f):
+    return (f"{pole_text(f['poles'])} cannot be reached: (A, B) is only partially controllable "
+            f"({f['rank']} of {f['n']} states); give the {f['rank']} poles of the controllable "
+            f"part, or the uncontrollable eigenvalues {pole_text(f['uncontrollable'])} among "
+            f"the {f['n']}")
+
+
+def _tried_hint(better, tried) -> str:
+    """What COE says of the alternatives it tried: the better ones, else their figures."""
+    if better:
+        return "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
+    if tried:
+        return ("no alternative tried does better here ("
+                + ", ".join(f"{t}: {e:.1e}" for t, e in tried) + ")")
+    return "no alternative applies here"
+
+
+@words("pole-error")
+def _coe_pole_error(f):
+    resid = "" if f["residual"] is None else f"; largest residual {f['residual']:.1e}"
+    factors = "A, B, K₀ and C" if f["output"] else "A, B and K"
+    fragile = "; the gain is numerically fragile (rounding decides its poles)" \
+        if f["fragile"] else ""
+    return (f"largest relative pole error {f['error']:.1e} > {f['limit']:g} "
+            f"({f['digits']} correct digits{resid}): the exact closed loop of the stored "
+            f"{factors} misses by {f['exact']:.1e}, rounding-level changes of them move its "
+            f"eigenvalues by {f['rounding']:.1e}{fragile}; "
+            f"{_tried_hint(f['better'], f['tried'])}")
+
 # --- OBS -----------------------------------------------------------------------------------------
 
 # --- RUN2 and the step measures -------------------------------------------------------------------

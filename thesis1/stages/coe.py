@@ -13,7 +13,8 @@ from ..placement.sensitivity import (HIGH_PRECISION_DIGITS, HIGH_PRECISION_LIMIT
                                      TwoFigures, closed_loop)
 from ..poles import (POLE_WARNING, Stability, correct_digits, match_poles, placement_status,
                      placement_verdict, pole_text, sort_eigenvalues, stability, unstabilisable)
-from .base import Context, PoleCheck
+from ..findings import Finding, Severity
+from .base import Context, PoleCheck, unmovable_unstable
 from .com import Com
 from .deig import Deig
 from .gain import Gain
@@ -42,7 +43,7 @@ class Coe(PoleCheck, TwoFigures):
     status: str
     uncontrollable: np.ndarray
     k_r: np.ndarray | None = None
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[Finding, ...] = ()
     unreachable: tuple[complex, ...] = ()
     unstabilisable: tuple[complex, ...] = ()
     closed_loop_stability: Stability | None = None
@@ -326,24 +327,21 @@ def coe(ctx: Context) -> Coe:
     unstab = unstabilisable(unc, float(np.linalg.norm(system.A)))
     status = "failed" if unstab else placement_status(worst)
     k_r = reference_gain(Acl, system.B, system.C) if system.C is not None else None
-    warnings: list[str] = []
+    warnings: list[Finding] = []
     others = np.zeros(0, dtype=complex)
     cl_stability = stability(Acl, eig)
     if g.method == "output":
         others = other_eigenvalues(eig, matched)
         if cl_stability is not None and not cl_stability.asymptotic:
-            warnings.append(f"COE: output feedback placed the {len(desired)} poles asked, but "
-                            f"the loop is {cl_stability.verdict}: the other eigenvalues "
-                            f"{pole_text(others)} are not all in the left half-plane")
+            warnings.append(Finding("COE", "output-loop-not-stable", Severity.WARNING, {
+                "placed": len(desired), "stability": cl_stability.verdict,
+                "others": tuple(complex(z) for z in others)}))
     if unstab:
-        warnings.append(f"COE: not stabilisable: the uncontrollable eigenvalue"
-                        f"{'s' if len(unstab) > 1 else ''} {pole_text(unstab)} (Re ≥ 0) "
-                        f"cannot be moved by any feedback")
+        warnings.append(unmovable_unstable("COE", "uncontrollable", unstab))
     if d.unreachable:
-        warnings.append(f"COE: {pole_text(d.unreachable)} cannot be reached: (A, B) is only "
-                        f"partially controllable ({c.rank} of {system.n} states); give the "
-                        f"{c.rank} poles of the controllable part, or the uncontrollable "
-                        f"eigenvalues {pole_text(unc)} among the {system.n}")
+        warnings.append(Finding("COE", "partially-controllable", Severity.WARNING, {
+            "poles": tuple(complex(z) for z in d.unreachable), "rank": int(c.rank),
+            "n": int(system.n), "uncontrollable": tuple(complex(z) for z in unc)}))
     placed_poles = d.poles if d.requested is not None else desired
     residuals = pole_residuals(Acl, placed_poles) if system.n <= RESIDUAL_LIMIT else \
         np.zeros(0)
@@ -351,24 +349,14 @@ def coe(ctx: Context) -> Coe:
     if not d.unreachable and not worst <= POLE_WARNING:
         alternatives = _alternatives(ctx, worst)
         better = sorted((a for a in alternatives if a[1] < worst), key=lambda a: a[1])
-        if better:
-            hint = "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
-        elif alternatives:
-            hint = ("no alternative tried does better here (" +
-                    ", ".join(f"{t}: {e:.1e}" for t, e in alternatives) + ")")
-        else:
-            hint = "no alternative applies here"
-        resid = (f"; largest residual {float(residuals.max()):.1e}" if len(residuals) else "")
         ex = float(exact.max()) if len(exact) else 0.0
         rd = float(rounding.max()) if len(rounding) else 0.0
-        factors = "A, B, K₀ and C" if len(products[0]) == 3 else "A, B and K"
-        figures = (f"the exact closed loop of the stored {factors} misses by {ex:.1e}, "
-                   f"rounding-level changes of them move its eigenvalues by {rd:.1e}")
-        fragile = ("; the gain is numerically fragile (rounding decides its poles)"
-                   if rd > ex else "")
-        warnings.append(f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g} "
-                        f"({correct_digits(worst)} correct digits{resid}): {figures}"
-                        f"{fragile}; {hint}")
+        warnings.append(Finding("COE", "pole-error", Severity.WARNING, {
+            "error": worst, "limit": POLE_WARNING, "digits": correct_digits(worst),
+            "residual": float(residuals.max()) if len(residuals) else None,
+            "exact": ex, "rounding": rd, "output": len(products[0]) == 3,
+            "fragile": rd > ex,
+            "better": tuple(better), "tried": tuple(alternatives)}))
     return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
