@@ -144,6 +144,50 @@ WORDS = [
      "largest relative pole error 2.0e-08 > 1e-09 (7 correct digits): the exact closed loop of "
      "the stored A, B and K misses by 2.0e-08, rounding-level changes of them move its "
      "eigenvalues by 1.0e-09; no alternative applies here"),
+    (N("OBS", "met-by-unobservable", poles=(-3 + 0j,)),
+     "met by the unobservable eigenvalues: -3"),
+    (W("OBS", "partially-observable", poles=(-5 + 0j,), rank=2, n=3, unobservable=(-3 + 0j,)),
+     "-5 cannot be reached: (A, C) is only partially observable (2 of 3 states); give the "
+     "unobservable eigenvalues -3 among the observer's 3 poles"),
+    (W("OBS", "observer-poles-unstable", poles=(0.5 + 0j,)),
+     "observer pole(s) 0.5 not in the left half-plane: the estimation error does not decay"),
+    (W("OBS", "observer-pole-error", error=4.2e-7, limit=1e-9, digits=6, exact=4.2e-7,
+       rounding=3e-8, fragile=False),
+     "largest relative observer pole error 4.2e-07 > 1e-09 (6 correct digits): the exact "
+     "A − L C of the stored A, L and C misses by 4.2e-07, rounding-level changes of them move "
+     "its eigenvalues by 3.0e-08"),
+    (W("OBS", "observer-pole-error", error=4.2e-7, limit=1e-9, digits=6, exact=3e-8,
+       rounding=4.2e-7, fragile=True),
+     "largest relative observer pole error 4.2e-07 > 1e-09 (6 correct digits): the exact "
+     "A − L C of the stored A, L and C misses by 3.0e-08, rounding-level changes of them move "
+     "its eigenvalues by 4.2e-07; the observer gain is numerically fragile (rounding decides "
+     "its poles)"),
+    (W("OBS", "combined-pole-error", error=2.5e-8),
+     "the 2n eigenvalues of the loop with the observer miss those of A + B K and A − L C by up "
+     "to 2.5e-08 (relative)"),
+    (W("OBS", "combined-ill-conditioned", direct=1.3e-6, residual=2.2e-17, digits=10),
+     "the eigenvalues of the loop in (x, x̂) are ill-conditioned: computed from that matrix "
+     "they agree with those of A + B K and A − L C to only 1.3e-06 (relative) — a "
+     "rounding-level change of its entries moves them that far; in (x, e) the matrix is block "
+     "triangular (zero block 2.2e-17 ‖M‖) and they keep 10 digits"),
+    (W("OBS", "observer-ill-conditioned-T", cond=3e9, digits=9),
+     "cond(T) = 3.0e+09 on (A', C'): the companion form may lose up to 9 digits"),
+    (N("OBS", "observer-slower", observer=-1.5, controller=-2.25),
+     "the observer's slowest pole (Re -1.5) is slower than the controller's (Re -2.25): the "
+     "estimate lags the response (§2.1: the estimator should converge fast compared with the "
+     "system)"),
+    (Stopped("OBS", "observer-needs-C"),
+     "an observer needs an output matrix C (it estimates x from y = C x)"),
+    (Stopped("OBS", "observer-poles", {"split": "pole-count", "n_bar": 2, "n": 3, "given": 4}),
+     "observer poles: expected 2 poles (the controllable part: 2 of 3 states) or 3, got 4"),
+    (Stopped("OBS", "singular-C-rows"),
+     "the rows k_i of the transformed C' are singular: cannot solve eq. 2.74 for the observer"),
+    (Stopped("OBS", "observer-design", {"reason": "selection must be 'rows' or 'columns'"}),
+     "observer: selection must be 'rows' or 'columns'"),
+    (Finding("OBS", "unmovable-unstable", Severity.FAILED,
+             {"kind": "unobservable", "eigenvalues": (0.5 + 0j, 1 + 0j)}),
+     "not detectable: the unobservable eigenvalues 0.5, 1 (Re ≥ 0) cannot be moved by any L: "
+     "the estimation error does not decay"),
     (Finding("COE", "unmovable-unstable", Severity.FAILED,
              {"kind": "uncontrollable", "eigenvalues": (1 + 0j,)}),
      "not stabilisable: the uncontrollable eigenvalue 1 (Re ≥ 0) cannot be moved by any "

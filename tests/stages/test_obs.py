@@ -5,6 +5,7 @@ with the observer against an independent propagation (scipy's expm in the (x, x�
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -16,7 +17,6 @@ from thesis1.model import parse_models
 from thesis1.stages import STAGE_NAMES, run, stage_names
 from thesis1.present.results import sections, stage_summary, to_json
 
-from findings_helpers import texts     # TRANSITION: OBS speaks sentences until converted
 
 from thesis_data import MODEL_III_ROTOR_TOML
 
@@ -118,10 +118,10 @@ def test_rotor_speed_5_in_thesis1s_companion_form():
     assert worst_relative(o.combined_eigenvalues, CONTROLLER + observer) < 1e-9
     direct = worst_relative(np.linalg.eigvals(M), CONTROLLER + observer)
     assert 1e-9 < direct < 1e-4                        # the ill-conditioning, as reported
-    warning = next(w for w in texts(r.warnings)
-                   if w.startswith("OBS: the eigenvalues of the loop in (x, x̂) are "
-                                   "ill-conditioned"))
-    assert f"to only {o.direct_error:.1e} (relative)" in warning
+    (warning,) = [w for w in r.warnings if w.code == "combined-ill-conditioned"]
+    assert (warning.stage, warning["direct"], warning["residual"]) == (
+        "OBS", o.direct_error, o.block_residual)
+    assert warning["digits"] == math.floor(-math.log10(o.combined_max_error))
     assert o.direct_error == pytest.approx(direct, rel=0.5)
     assert o.status == "ok" and r.ok
 
@@ -193,15 +193,17 @@ def test_larger_random_systems_say_when_digits_are_lost(seed, form):
     assert o.max_pole_error == max(o.max_exact_error, o.max_rounding_error)
     if o.max_pole_error > 1e-9:
         assert o.status in ("warning", "failed")
-        assert any(w.startswith(f"OBS: largest relative observer pole error "
-                               f"{o.max_pole_error:.1e}") for w in texts(r.warnings))
+        assert any(w.code == "observer-pole-error" and w["error"] == o.max_pole_error
+                   and (w["exact"], w["rounding"]) == (o.max_exact_error, o.max_rounding_error)
+                   for w in r.warnings)
     if exact > 1e-9:
         assert o.status != "ok"
     direct = worst_relative(np.linalg.eigvals(combined(A, B, C, r["GAIN"].K, o.L)),
                             np.concatenate([np.linalg.eigvals(A + B @ r["GAIN"].K),
                                             np.linalg.eigvals(A - o.L @ C)]))
     if o.direct_error > 1e-9:
-        assert any(f"to only {o.direct_error:.1e} (relative)" in w for w in texts(r.warnings))
+        assert any(w.code == "combined-ill-conditioned" and w["direct"] == o.direct_error
+                   for w in r.warnings)
     assert direct <= max(1e-9, 10 * o.direct_error)
 
 
@@ -261,7 +263,8 @@ def test_an_unobservable_mode_is_named_and_met():
     assert "PARTIALLY OBSERVABLE" in heads and "UNOBSERVABLE EIGENVALUES" in heads
     text = next(s.value for s in sections(o) if s.heading == "PARTIALLY OBSERVABLE")
     assert text.startswith("only 2 of 3 states are observable from y = C x")
-    assert "met by the unobservable eigenvalues: -3" in o.notes
+    (met,) = [f for f in o.notes if f.code == "met-by-unobservable"]
+    np.testing.assert_allclose(met["poles"], [-3.0], rtol=1e-12)
     assert worst_relative(np.linalg.eigvals(A - o.L @ C), [-5, -6, -3]) < 1e-9
     assert o.status == "ok" and r.ok
     digits = int(np.floor(-np.log10(o.max_pole_error))) if o.max_pole_error > 0 else 16
@@ -280,9 +283,9 @@ def test_an_observer_pole_no_L_can_reach_fails_the_run():
     assert o.verdict.startswith("observer eigenvalues do NOT match the desired ones: ")
     assert "-5 landed at -3 (error 4.0e-01) — cannot be reached: (A, C) is not observable " \
            "there" in o.verdict
-    assert ("OBS: -5 cannot be reached: (A, C) is only partially observable (2 of 3 states); "
-            "give the unobservable eigenvalues -3 among the observer's 3 poles") in \
-        texts(r.warnings)
+    (w,) = [w for w in r.warnings if w.code == "partially-observable"]
+    assert (w.stage, w["poles"], w["rank"], w["n"]) == ("OBS", (-5 + 0j,), 2, 3)
+    np.testing.assert_allclose(w["unobservable"], [-3.0], rtol=1e-12)
 
 
 def test_an_unstable_unobservable_mode_is_not_detectable():
@@ -292,6 +295,9 @@ def test_an_unstable_unobservable_mode_is_not_detectable():
     assert o.undetectable == (pytest.approx(0.5),) and o.status == "failed" and not r.ok
     assert o.verdict == ("the estimation error cannot decay: the unobservable eigenvalue 0.5 "
                          "(Re ≥ 0) cannot be moved by any L ((A, C) is not detectable)")
+    (w,) = [w for w in r.warnings if w.code == "unmovable-unstable"]
+    assert (w.stage, w.severity, w["kind"]) == ("OBS", "failed", "unobservable")
+    np.testing.assert_allclose(w["eigenvalues"], [0.5], rtol=1e-12)
 
 
 # -- RUN2 with the observer --------------------------------------------------------------------

@@ -293,6 +293,83 @@ def _coe_pole_error(f):
 
 # --- OBS -----------------------------------------------------------------------------------------
 
+@words("met-by-unobservable")
+def _obs_met_by_unobservable(f):
+    return f"met by the unobservable eigenvalues: {pole_text(f['poles'])}"
+
+
+@words("partially-observable")
+def _obs_partially_observable(f):
+    return (f"{pole_text(f['poles'])} cannot be reached: (A, C) is only partially observable "
+            f"({f['rank']} of {f['n']} states); give the unobservable eigenvalues "
+            f"{pole_text(f['unobservable'])} among the observer's {f['n']} poles")
+
+
+@words("observer-poles-unstable")
+def _obs_observer_poles_unstable(f):
+    return (f"observer pole(s) {pole_text(f['poles'])} not in the left half-plane: the "
+            f"estimation error does not decay")
+
+
+@words("observer-pole-error")
+def _obs_observer_pole_error(f):
+    fragile = ("; the observer gain is numerically fragile (rounding decides its poles)"
+               if f["fragile"] else "")
+    return (f"largest relative observer pole error {f['error']:.1e} > {f['limit']:g} "
+            f"({f['digits']} correct digits): the exact A − L C of the stored A, L and C misses "
+            f"by {f['exact']:.1e}, rounding-level changes of them move its eigenvalues by "
+            f"{f['rounding']:.1e}{fragile}")
+
+
+@words("combined-pole-error")
+def _obs_combined_pole_error(f):
+    return (f"the 2n eigenvalues of the loop with the observer miss those of A + B K and "
+            f"A − L C by up to {f['error']:.1e} (relative)")
+
+
+@words("combined-ill-conditioned")
+def _obs_combined_ill_conditioned(f):
+    return (f"the eigenvalues of the loop in (x, x̂) are ill-conditioned: computed from that "
+            f"matrix they agree with those of A + B K and A − L C to only {f['direct']:.1e} "
+            f"(relative) — a rounding-level change of its entries moves them that far; in "
+            f"(x, e) the matrix is block triangular (zero block {f['residual']:.1e} ‖M‖) and "
+            f"they keep {f['digits']} digits")
+
+
+@words("observer-ill-conditioned-T")
+def _obs_observer_ill_conditioned_t(f):
+    return (f"cond(T) = {f['cond']:.1e} on (A', C'): the companion form may lose up to "
+            f"{f['digits']} digits")
+
+
+@words("observer-slower")
+def _obs_observer_slower(f):
+    return (f"the observer's slowest pole (Re {f['observer']:.4g}) is slower than the "
+            f"controller's (Re {f['controller']:.4g}): the estimate lags the response (§2.1: "
+            f"the estimator should converge fast compared with the system)")
+
+
+@words("observer-needs-C")
+def _obs_observer_needs_c(f):
+    return "an observer needs an output matrix C (it estimates x from y = C x)"
+
+
+@words("observer-poles")
+def _obs_observer_poles(f):
+    """The observer's poles cannot be sorted out (split_requested's codes, in its words)."""
+    inner = {k: v for k, v in f.values.items() if k != "split"}
+    return "observer poles: " + finding_text(Stopped(f.stage, f["split"], inner))
+
+
+@words("singular-C-rows")
+def _obs_singular_c_rows(f):
+    return "the rows k_i of the transformed C' are singular: cannot solve eq. 2.74 for the observer"
+
+
+@words("observer-design")
+def _obs_observer_design(f):
+    return f"observer: {f['reason']}"
+
 # --- RUN2 and the step measures -------------------------------------------------------------------
 
 def _spec_figure(v: float | None, unit: str, quantity: str) -> str:

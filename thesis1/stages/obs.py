@@ -44,11 +44,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from .. import canonical
+from ..findings import Finding, Severity
 from ..placement.sensitivity import TwoFigures
 from ..poles import (CONDITION_WARNING, POLE_WARNING, correct_digits, digits_at_risk, match_poles,
-                     placement_status, placement_verdict, pole_text, sort_eigenvalues,
+                     PoleSplitError, placement_status, placement_verdict, pole_text, sort_eigenvalues,
                      split_requested, unstabilisable)
-from .base import Context, PoleCheck, StageError
+from .base import Context, PoleCheck, StageError, unmovable_unstable
 from .coe import closed_loop_figures
 from .com import Com
 from .deig import Deig
@@ -97,6 +98,11 @@ def observer_gain(A: np.ndarray, C: np.ndarray, poles, selection: str = "rows",
     return -design.K.T, design
 
 
+
+def _complexes(zs) -> tuple[complex, ...]:
+    return tuple(complex(z) for z in zs)
+
+
 @dataclass(frozen=True)
 class Obs(PoleCheck, TwoFigures):
     """OBS: the observer gain L by duality, A − L C checked, and the 2n closed loop checked."""
@@ -126,8 +132,8 @@ class Obs(PoleCheck, TwoFigures):
     combined_errors: np.ndarray
     combined_max_error: float
     condition_T: float
-    notes: tuple[str, ...] = ()
-    warnings: tuple[str, ...] = ()
+    notes: tuple[Finding, ...] = ()
+    warnings: tuple[Finding, ...] = ()
     #: Each observer pole's miss by the exact A − L C of the stored A, L, C (relative) and how
     #: far rounding-level changes of them move it (:mod:`thesis1.placement.sensitivity`);
     #: ``pole_errors`` is the worse of the two.
@@ -236,7 +242,7 @@ def obs(ctx: Context) -> Obs | None:
     system = ctx.system
     A, B, C = system.A, system.B, system.C
     if C is None:
-        raise StageError("an observer needs an output matrix C (it estimates x from y = C x)")
+        raise StageError("OBS", "observer-needs-C")
     n = system.n
     requested, source = observer_poles_of(ctx)
     selection = ctx.model.selection
@@ -245,15 +251,14 @@ def obs(ctx: Context) -> Obs | None:
     _, unobservable = canonical.uncontrollable_subspace(A.T, C.T, crate.indices)   # by duality
     try:
         split = split_requested(requested, crate.rank, unobservable)
-    except ValueError as e:
-        raise StageError(f"observer poles: {e}") from None
+    except PoleSplitError as e:
+        raise StageError("OBS", "observer-poles", split=e.code, **e.values) from None
     try:
         L, design = observer_gain(A, C, split.placed, selection, form, crate)
     except np.linalg.LinAlgError:
-        raise StageError("the rows k_i of the transformed C' are singular: cannot solve eq. "
-                         "2.74 for the observer") from None
+        raise StageError("OBS", "singular-C-rows") from None
     except ValueError as e:
-        raise StageError(f"observer: {e}") from None
+        raise StageError("OBS", "observer-design", reason=str(e)) from None
     A_obs = A - L @ C
     desired = tuple(requested) if len(requested) == n else \
         tuple(split.placed) + tuple(complex(z) for z in unobservable)
@@ -277,53 +282,42 @@ def obs(ctx: Context) -> Obs | None:
 
     T = design.transformation.T
     cond = float(np.linalg.cond(T)) if T.size else math.inf
-    notes: list[str] = []
-    warnings: list[str] = []
+    notes: list[Finding] = []
+    warnings: list[Finding] = []
     if split.met:
-        notes.append(f"met by the unobservable eigenvalues: {pole_text(split.met)}")
+        notes.append(Finding("OBS", "met-by-unobservable", Severity.NOTE,
+                             {"poles": _complexes(split.met)}))
     undetectable = unstabilisable(unobservable, float(np.linalg.norm(A)))
     if undetectable:
-        warnings.append(f"OBS: not detectable: the unobservable eigenvalue"
-                        f"{'s' if len(undetectable) > 1 else ''} {pole_text(undetectable)} "
-                        f"(Re ≥ 0) cannot be moved by any L: the estimation error does not decay")
+        warnings.append(unmovable_unstable("OBS", "unobservable", undetectable))
     if split.unreachable:
-        warnings.append(f"OBS: {pole_text(split.unreachable)} cannot be reached: (A, C) is only "
-                        f"partially observable ({crate.rank} of {n} states); give the "
-                        f"unobservable eigenvalues {pole_text(unobservable)} among the "
-                        f"observer's {n} poles")
+        warnings.append(Finding("OBS", "partially-observable", Severity.WARNING, {
+            "poles": _complexes(split.unreachable), "rank": int(crate.rank), "n": int(n),
+            "unobservable": _complexes(unobservable)}))
     unstable = [z for z in split.placed if complex(z).real >= 0]
     if unstable:
-        warnings.append(f"OBS: observer pole(s) {pole_text(unstable)} not in the left "
-                        f"half-plane: the estimation error does not decay")
+        warnings.append(Finding("OBS", "observer-poles-unstable", Severity.WARNING,
+                                {"poles": _complexes(unstable)}))
     if not worst <= POLE_WARNING and not split.unreachable:
         ex = float(exact.max()) if len(exact) else 0.0
         rd = float(rounding.max()) if len(rounding) else 0.0
-        fragile = ("; the observer gain is numerically fragile (rounding decides its poles)"
-                   if rd > ex else "")
-        warnings.append(f"OBS: largest relative observer pole error {worst:.1e} > "
-                        f"{POLE_WARNING:g} ({correct_digits(worst)} correct digits): the "
-                        f"exact A − L C of the stored A, L and C misses by {ex:.1e}, "
-                        f"rounding-level changes of them move its eigenvalues by {rd:.1e}"
-                        f"{fragile}")
+        warnings.append(Finding("OBS", "observer-pole-error", Severity.WARNING, {
+            "error": worst, "limit": POLE_WARNING, "digits": correct_digits(worst),
+            "exact": ex, "rounding": rd, "fragile": rd > ex}))
     if not c_worst <= POLE_WARNING:
-        warnings.append(f"OBS: the 2n eigenvalues of the loop with the observer miss those of "
-                        f"A + B K and A − L C by up to {c_worst:.1e} (relative)")
+        warnings.append(Finding("OBS", "combined-pole-error", Severity.WARNING,
+                                {"error": c_worst}))
     if not direct <= POLE_WARNING:
-        warnings.append(f"OBS: the eigenvalues of the loop in (x, x̂) are ill-conditioned: "
-                        f"computed from that matrix they agree with those of A + B K and "
-                        f"A − L C to only {direct:.1e} (relative) — a rounding-level change of "
-                        f"its entries moves them that far; in (x, e) the matrix is block "
-                        f"triangular (zero block {residual:.1e} ‖M‖) and they keep "
-                        f"{correct_digits(c_worst)} digits")
+        warnings.append(Finding("OBS", "combined-ill-conditioned", Severity.WARNING, {
+            "direct": direct, "residual": residual, "digits": correct_digits(c_worst)}))
     if not cond <= CONDITION_WARNING:
-        warnings.append(f"OBS: cond(T) = {cond:.1e} on (A', C'): the companion form may lose up "
-                        f"to {digits_at_risk(cond)} digits")
+        warnings.append(Finding("OBS", "observer-ill-conditioned-T", Severity.WARNING,
+                                {"cond": cond, "digits": digits_at_risk(cond)}))
     slowest_obs = max((complex(z).real for z in eig), default=-math.inf)
     slowest_ctl = max((complex(z).real for z in controller), default=-math.inf)
     if slowest_obs > slowest_ctl:
-        notes.append(f"the observer's slowest pole (Re {slowest_obs:.4g}) is slower than the "
-                     f"controller's (Re {slowest_ctl:.4g}): the estimate lags the response "
-                     f"(§2.1: the estimator should converge fast compared with the system)")
+        notes.append(Finding("OBS", "observer-slower", Severity.NOTE,
+                             {"observer": slowest_obs, "controller": slowest_ctl}))
     return Obs(Q=canonical.controllability_matrix(A.T, C.T), design=design, L=L, A_observer=A_obs,
                eigenvalues=eig, requested=requested, source=source, desired=desired,
                matched=matched, pole_errors=errors, max_pole_error=worst,
