@@ -19,6 +19,7 @@ from thesis1 import canonical
 from thesis1.model import Model, load_models
 from thesis1.poles import CONDITION_WARNING, POLE_WARNING
 from thesis1.stages import run
+from thesis1.present.stage_sections import coe_verdict
 
 from findings_helpers import codes
 
@@ -150,7 +151,7 @@ def test_eig_over_reporting_is_not_a_lost_digit():
     assert coe.status == "ok"
     if eig_worst > 1e-9:
         assert coe.high_precision and coe.eig_error > 1e-9
-        assert "eig in double precision reported" in coe.verdict
+        assert "eig in double precision reported" in coe_verdict(coe)
     assert ("COE", "pole-error") not in codes(r.warnings)
 
 

@@ -40,6 +40,7 @@ from thesis1.app.main import InterScreen, Thesis1App, menu_width  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 from thesis1.app.stage_bar import StageBar  # noqa: E402
 from thesis1.app.stage_view import StageView  # noqa: E402
+from thesis1.present.stage_sections import coe_verdict  # noqa: E402
 
 # Subroutine INTER's prompts (Appendix III), 1–15, and Model III's values (Table 4.1.1, §4.1.1).
 FORTRAN_LABELS = [
@@ -655,13 +656,13 @@ async def test_a_failed_check_marks_its_stage_and_stays_in_the_banner_until_the_
         banner = app.screen.query_one(Banner)
         assert banner.display and banner.has_class("-failed")
         assert banner.problems[0].stage == "COE"
-        assert banner.problems[0].text == f"COE: {expected['COE'].verdict}"
+        assert banner.problems[0].text == f"COE: {coe_verdict(expected['COE'])}"
         for key in ("n", "n", "p", "right"):               # reading other stages: it stays
             await pilot.press(key)
             await pilot.pause()
             assert banner.display and bar.problems["COE"] == "failed"
         # no toast carries the verdict: it is in the banner and the stage bar
-        assert not any(expected["COE"].verdict in m for m in toasts(app))
+        assert not any(coe_verdict(expected["COE"]) in m for m in toasts(app))
         # a click on the line shows COE
         await pilot.click(Banner, offset=(3, 0))
         await pilot.pause()

@@ -17,6 +17,7 @@ from thesis1.model import ModelError, parse_models
 from thesis1.placement import PlacementError, place
 from thesis1.placement.lqr import lqr_gain
 from thesis1.stages import run
+from thesis1.present.stage_sections import coe_verdict
 from thesis_data import MODEL_III_ROTOR_TOML, system_toml
 
 control = pytest.importorskip("control")
@@ -63,7 +64,7 @@ def test_the_rotor_through_the_stages():
     assert c.chosen and c.status == "ok" and c.max_pole_error == 0.0
     np.testing.assert_allclose(np.sort_complex(c.eigenvalues),
                                np.sort_complex(np.linalg.eigvals(A - B @ B.T @ P)), rtol=1e-8)
-    assert "LQR chose the closed-loop poles" in c.verdict and "NOT" not in c.verdict
+    assert "LQR chose the closed-loop poles" in coe_verdict(c) and "NOT" not in coe_verdict(c)
     from thesis1.present.json import run_to_json
     coe = run_to_json(r)["stages"]["COE"]
     assert coe["chosen"] is True and coe["status"] == "ok" and coe["max_pole_error"] == 0.0

@@ -11,6 +11,7 @@ from thesis1.present.results import to_json
 from thesis1.model import ModelError, parse_models
 from thesis1.placement import PlacementError, place
 from thesis1.stages import run
+from thesis1.present.stage_sections import coe_verdict
 from thesis_data import MODEL_III_ROTOR_TOML
 
 SENSORS = 'C = [[1, 0, 0, 0], [0, 0, 1, 0]]\n'
@@ -45,7 +46,7 @@ def test_iii_sensors_places_both_poles():
     assert others.sum().real == pytest.approx(np.trace(A) + 60.0, rel=1e-9)
     coe = r["COE"]
     assert coe.status == "ok" and len(coe.other_eigenvalues) == 2
-    assert "the loop is unstable" in coe.verdict
+    assert "the loop is unstable" in coe_verdict(coe)
     (w,) = [w for w in coe.warnings if w.code == "output-loop-not-stable"]
     assert w["placed"] == 2 and w["stability"] == "unstable"
     np.testing.assert_allclose(sorted(w["others"], key=lambda z: z.imag),

@@ -14,6 +14,7 @@ from thesis1.model import parse_models
 from thesis1.placement import place
 from thesis1.stages import run
 from thesis1.present.results import to_json
+from thesis1.present.stage_sections import coe_verdict
 from thesis_data import system_toml
 
 METHODS_M1 = ("luenberger", "ackermann", "direct", "robust")
@@ -74,7 +75,7 @@ def test_given_n_poles_the_ones_equal_to_uncontrollable_eigenvalues_are_met(meth
     A, B = kalman_system([-0.7, -1.3], n_bar=3, m=1, seed=3)
     model = parse_models(toml_model("met", A, B, [-2, -3, -0.7, -4, -1.3], method))[0]
     r = run(model)
-    assert r.ok and r["COE"].status == "ok", r["COE"].verdict
+    assert r.ok and r["COE"].status == "ok", coe_verdict(r["COE"])
     assert r["COE"].max_pole_error < 1e-7
     assert sorted_c(r["DEIG"].poles).tolist() == sorted_c([-4, -3, -2]).tolist()
 
@@ -94,7 +95,7 @@ def test_a_pole_no_feedback_can_reach_is_named_and_fails_the_run(method):
     # the unreached request is judged with its true error: the nearest eigenvalue left to it
     # −4 and −5 placed, −3 asked where only −0.7 is left: |−0.7 + 3| / 3
     assert coe.max_pole_error == pytest.approx(2.3 / 3, rel=1e-9)
-    assert "cannot be reached" in coe.verdict
+    assert "cannot be reached" in coe_verdict(coe)
     deig = [f for f in r.warnings if f.stage == "DEIG"]
     assert [(f.code, f["poles"]) for f in deig] == [("unreachable-poles", (-3 + 0j,))]
 
@@ -117,7 +118,7 @@ def test_not_stabilisable_is_said_and_fails():
     model = parse_models(toml_model("unstab", A, B, [-1, -2]))[0]
     r = run(model)
     assert not r.ok
-    assert r["COE"].verdict.startswith("the system cannot be stabilised: the uncontrollable "
+    assert coe_verdict(r["COE"]).startswith("the system cannot be stabilised: the uncontrollable "
                                        "eigenvalue 0.5 (Re ≥ 0)")
     assert to_json(r["COE"])["unstabilisable"] == [[pytest.approx(0.5), pytest.approx(0.0)]]
 

@@ -58,13 +58,7 @@ def test_every_nested_and_analysis_result_has_its_json(result_type):
 #: signal's name, a status or a stability verdict's name — never a sentence.
 NAME_FIELDS = {"name", "method", "convention", "form", "status", "stability", "label", "unit",
                "quantity", "signal", "direction", "selection", "model", "param", "objective",
-               "grid"}
-#: TRANSITION (issue 24 §1.2): the str still made by results the other branches own — COE's
-#: and OBS's verdicts and titles, OBS's source ("accuracy"), FREQ's title ("freq"), and the
-#: remark canonical.desired_form makes (DEIG's ``note``); their words are to move to present/.
-NOT_YET = {("Coe", "verdict"), ("Coe", "title"), ("Obs", "verdict"), ("Obs", "title"),
-           ("Obs", "separation_verdict"), ("Obs", "source"), ("Freq", "title"),
-           ("Deig", "note")}            # canonical.desired_form's remark on merged blocks
+               "grid", "rounding_method"}
 
 
 def _is_text(hint) -> bool:
@@ -95,7 +89,7 @@ def test_results_are_data_their_only_words_are_names(result_type):
     words — verdicts, headings, notes — are the presenters'); no presentation method."""
     assert dataclasses.is_dataclass(result_type)
     text = [n for n in _str_members(result_type)
-            if n not in NAME_FIELDS and (result_type.__name__, n) not in NOT_YET]
+            if n not in NAME_FIELDS]
     assert text == []
     for name in ("sections", "summary", "to_json", "text", "table", "verdict_text"):
         assert not hasattr(result_type, name), (result_type.__name__, name)

@@ -12,6 +12,7 @@ from thesis1 import load_models, run
 from thesis1.analysis.chapter4 import chapter4_runs
 from thesis1.cli import main
 from thesis1.present import figures as F
+from thesis1.present.stage_sections import coe_verdict
 from test_plots import canvases, inner
 from thesis_data import MODELS_TOML
 
@@ -180,8 +181,8 @@ def test_a_failed_placement_is_drawn_noted_and_exits_1(capsys, tmp_path, monkeyp
     txt = (out / "fig-4.1.10.txt").read_text()
     # (the rotor is controllable at ε = 0.9999999, issue 19 item 2: K is designed for all four
     # states and misses them by the digits the companion form loses; COE's verdict is noted)
-    assert f" note: COE: {r['COE'].verdict}" in txt
-    assert r["COE"].verdict.startswith("closed-loop eigenvalues do NOT match")
+    assert f" note: COE: {coe_verdict(r['COE'])}" in txt
+    assert coe_verdict(r["COE"]).startswith("closed-loop eigenvalues do NOT match")
 
 
 def test_plotter_output_writes_the_same_kinds(models):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from thesis1.stages import run
+from thesis1.present.stage_sections import coe_verdict
 from thesis_data import system_model
 
 
@@ -38,4 +39,4 @@ def test_every_bundled_case_places_its_poles(models):
             ev = np.linalg.eigvals(Acl)
             for p in model.pole_sets[k]:
                 assert np.min(np.abs(ev - p)) / abs(p) < 1e-9, (r.label, p)
-            assert coe.status == "ok" and "match the desired ones" in coe.verdict
+            assert coe.status == "ok" and "match the desired ones" in coe_verdict(coe)

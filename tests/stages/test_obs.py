@@ -16,6 +16,7 @@ import scipy.signal
 from thesis1.model import parse_models
 from thesis1.stages import STAGE_NAMES, run, stage_names
 from thesis1.present.results import sections, stage_summary, to_json
+from thesis1.present.stage_sections import obs_verdict
 
 
 from thesis_data import MODEL_III_ROTOR_TOML
@@ -268,7 +269,7 @@ def test_an_unobservable_mode_is_named_and_met():
     assert worst_relative(np.linalg.eigvals(A - o.L @ C), [-5, -6, -3]) < 1e-9
     assert o.status == "ok" and r.ok
     digits = int(np.floor(-np.log10(o.max_pole_error))) if o.max_pole_error > 0 else 16
-    assert o.verdict == (f"observer eigenvalues match the desired ones ({min(digits, 16)} "
+    assert obs_verdict(o) == (f"observer eigenvalues match the desired ones ({min(digits, 16)} "
                          f"digits); the unobservable eigenvalues -3 stay")
     assert to_json(r["OBS"])["unobservable_eigenvalues"] == [[pytest.approx(-3.0), 0.0]]
 
@@ -280,9 +281,9 @@ def test_an_observer_pole_no_L_can_reach_fails_the_run():
     assert o.status == "failed" and not r.ok
     assert o.unreachable == (-5 + 0j,)            # the pole nearest the hidden -3 is lost
     assert worst_relative(np.linalg.eigvals(A - o.L @ C), [-6, -7, -3]) < 1e-9
-    assert o.verdict.startswith("observer eigenvalues do NOT match the desired ones: ")
+    assert obs_verdict(o).startswith("observer eigenvalues do NOT match the desired ones: ")
     assert "-5 landed at -3 (error 4.0e-01) — cannot be reached: (A, C) is not observable " \
-           "there" in o.verdict
+           "there" in obs_verdict(o)
     (w,) = [w for w in r.warnings if w.code == "partially-observable"]
     assert (w.stage, w["poles"], w["rank"], w["n"]) == ("OBS", (-5 + 0j,), 2, 3)
     np.testing.assert_allclose(w["unobservable"], [-3.0], rtol=1e-12)
@@ -293,7 +294,7 @@ def test_an_unstable_unobservable_mode_is_not_detectable():
     r = run(system(A, B, C, [-1.5, -2.5, -3.5], [-5, -6, 0.5]))
     o = r["OBS"]
     assert o.undetectable == (pytest.approx(0.5),) and o.status == "failed" and not r.ok
-    assert o.verdict == ("the estimation error cannot decay: the unobservable eigenvalue 0.5 "
+    assert obs_verdict(o) == ("the estimation error cannot decay: the unobservable eigenvalue 0.5 "
                          "(Re ≥ 0) cannot be moved by any L ((A, C) is not detectable)")
     (w,) = [w for w in r.warnings if w.code == "unmovable-unstable"]
     assert (w.stage, w.severity, w["kind"]) == ("OBS", "failed", "unobservable")

@@ -11,6 +11,7 @@ from thesis1.canonical import crate_search, decision_scaling
 from thesis1.model import parse_models
 from thesis1.present.text import text_report
 from thesis1.stages import run
+from thesis1.present.stage_sections import coe_verdict
 from thesis_data import MODEL_III_ROTOR_TOML
 
 EXTREMES = {"eccentricity 0.99999": ("eccentricity = 0.6", "eccentricity = 0.99999"),
@@ -49,7 +50,7 @@ def test_the_extremes_are_controllable(name):
         if coe.status != "ok":
             assert any(w.code == "pole-error" and w["digits"] == coe.digits
                        for w in coe.warnings) or \
-                "do NOT match" in coe.verdict
+                "do NOT match" in coe_verdict(coe)
 
 
 @pytest.mark.parametrize("name", list(EXTREMES))

@@ -35,6 +35,7 @@ from ..analysis.chapter4 import CHAPTER4_MODELS, Chapter4Runs, FigureError
 from ..poles import SPlane
 from . import plots
 from .findings import stopped_text, warning_lines
+from .stage_sections import coe_verdict
 
 __all__ = ["Figure", "SPlanePanel", "ResponsePanel", "CAPTIONS", "FigureError",
            "chapter4_figures", "figure_text", "figure_html", "figure_svg", "figure_png",
@@ -165,7 +166,7 @@ def _response_figure(number: str, run, stage: str, direction: str) -> Figure:
     notes = warning_lines(stage, resp.warnings)
     ok = True
     if stage == "RUN2" and "COE" in run and run["COE"].status != "ok":
-        notes = (f"COE: {run['COE'].verdict}",) + notes
+        notes = (f"COE: {coe_verdict(run['COE'])}",) + notes
         ok = run["COE"].ok
     return Figure(number, caption, (ResponsePanel(title, resp, states),), notes, ok=ok)
 

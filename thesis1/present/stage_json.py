@@ -32,7 +32,8 @@ from ..stages.tmat import Tmat
 from ..step_info import SignalMeasures
 from .findings import Severity, finding_or_text_json, findings_json
 from .results import to_json
-from .stage_sections import deig_specs_text, measures_subject
+from .stage_sections import (coe_verdict, deig_specs_text, measures_subject, obs_verdict,
+                             observer_source, separation_verdict)
 
 __all__ = ["as_lists"]
 
@@ -147,7 +148,7 @@ def _(r: Coe) -> dict[str, Any]:
                          "matched": [complex_pair(z) for z in r.matched],
                          "pole_errors": r.pole_errors.tolist(),
                          "max_pole_error": r.max_pole_error, "digits": r.digits,
-                         "status": r.status, "verdict": r.verdict, "stability": r.stability}
+                         "status": r.status, "verdict": coe_verdict(r), "stability": r.stability}
     if r.chosen:                         # method lqr: "desired" holds the poles LQR chose
         d["chosen"] = True
     if len(r.uncontrollable):
@@ -182,11 +183,11 @@ def _(r: Obs) -> dict[str, Any]:
     out: dict[str, Any] = {
         "L": as_lists(r.L), "A_observer": as_lists(r.A_observer),
         "eigenvalues": [complex_pair(z) for z in r.eigenvalues],
-        "requested": [complex_pair(z) for z in r.requested], "source": r.source,
+        "requested": [complex_pair(z) for z in r.requested], "source": observer_source(r),
         "desired": [complex_pair(z) for z in r.desired],
         "matched": [complex_pair(z) for z in r.matched],
         "pole_errors": r.pole_errors.tolist(), "max_pole_error": r.max_pole_error,
-        "digits": r.digits, "status": r.status, "verdict": r.verdict,
+        "digits": r.digits, "status": r.status, "verdict": obs_verdict(r),
         "indices": list(r.indices), "rank": r.rank, "observable": r.observable,
         "selection": r.crate.selection, "crate": [list(row) for row in r.crate.cells],
         "Q": as_lists(r.Q), "P": as_lists(d.P), "T": as_lists(d.transformation.T),
@@ -198,7 +199,7 @@ def _(r: Obs) -> dict[str, Any]:
         "combined_eigenvalues": [complex_pair(z) for z in r.combined_eigenvalues],
         "combined_expected": [complex_pair(z) for z in r.combined_expected],
         "combined_max_error": r.combined_max_error,
-        "separation_verdict": r.separation_verdict,
+        "separation_verdict": separation_verdict(r),
         "exact_errors": r.exact_errors.tolist(), "rounding_errors": r.rounding_errors.tolist(),
         "max_exact_error": r.max_exact_error, "max_rounding_error": r.max_rounding_error,
         "rounding_method": r.rounding_method, "high_precision": r.high_precision}

@@ -18,7 +18,9 @@ from typing import Any, Iterable
 import numpy as np
 
 from ..numbers import complex_text, measure_text
-from ..poles import SPlane, Stability, pole_text
+from ..placement.sensitivity import HIGH_PRECISION_DIGITS
+from ..poles import (SPlane, Stability, correct_digits, placement_status, placement_verdict,
+                     pole_text)
 from ..specs import rise_time_factor
 from ..stages.abmat import Abmat
 from ..stages.atra import Atra
@@ -39,7 +41,8 @@ from .results import Kind, Role, Section, sections, summary
 __all__ = ["measures_table", "spec_table", "specs_formulas", "form_text", "error_text",
            "measure_text", "MEASURES_WIDTH", "abmat_condition_notes", "warning_sections",
            "note_sections", "stability_text", "measures_subject", "RESPONSE_HEADINGS",
-           "STAGE_TITLES", "stage_title"]
+           "STAGE_TITLES", "stage_title", "coe_verdict", "obs_verdict", "separation_verdict",
+           "observer_source"]
 
 
 # -- the stages' titles (the app's stage panel) ---------------------------------------------
@@ -221,7 +224,8 @@ def form_text(r: Deig) -> str:
     blocks = " | ".join(pole_text(b) for b in r.partition)
     return (f"desired form: blocks {r.sizes} — one companion block per controllability "
             f"index, poles dealt out by modulus: {blocks}"
-            + (f" ({r.note})" if r.note else ""))
+            + (f" (blocks merged to {r.sizes} so that every complex pair stays in one block)"
+               if r.merged else ""))
 
 
 def specs_formulas(specs: Any, poles) -> str:
@@ -306,16 +310,43 @@ def _(r: Gain) -> list[Section]:
     return out + note_sections("GAIN", r.notes)
 
 
+def coe_verdict(r: Coe) -> str:
+    """COE's answer to THESIS1's "WHICH ARE SAME AS DESIRED ONES ?" (LQR's chosen poles, the
+    system that cannot be stabilised, or the match of every requested pole)."""
+    if r.chosen:
+        return (f"LQR chose the closed-loop poles (none was requested): "
+                f"{pole_text(r.eigenvalues)}; the loop is {r.stability}")
+    if r.unstabilisable:
+        return (f"the system cannot be stabilised: the uncontrollable eigenvalue"
+                f"{'s' if len(r.unstabilisable) > 1 else ''} "
+                f"{pole_text(r.unstabilisable)} (Re ≥ 0) cannot be moved by any feedback")
+    stay = (f"; the uncontrollable eigenvalues {pole_text(r.uncontrollable)} stay"
+            if len(r.uncontrollable) else "")
+    others = ""
+    if len(r.other_eigenvalues):
+        s = r.closed_loop_stability
+        others = (f"; the other {len(r.other_eigenvalues)} eigenvalues (output "
+                  f"feedback places only p = {len(r.desired)}) landed at "
+                  f"{pole_text(r.other_eigenvalues)}"
+                  + (f"; the loop is {s.verdict}" if s is not None else ""))
+    how = "" if r.eig_error is None else (
+        f" (A + B K's eigenvalues computed in {HIGH_PRECISION_DIGITS}-digit arithmetic; "
+        f"eig in double precision reported {r.eig_error:.1e})")
+    return placement_verdict("closed-loop", r.max_pole_error, r.desired, r.matched,
+                             r.pole_errors, r.unreachable,
+                             "(A, B) is not controllable there") + how + stay + others
+
+
 @summary.register
 def _(r: Coe) -> str:
-    return f"COE: {r.verdict}"
+    return f"COE: {coe_verdict(r)}"
 
 
 @sections.register
 def _(r: Coe) -> list[Section]:
     out = [Section("CLOSED LOOP MATRIX AFTER FEEDBACK(A+BK)", r.A_closed),
            Section("EIGEN SOLUTION", r.achieved, Kind.EIGENVALUES),
-           Section("WHICH ARE SAME AS DESIRED ONES ?", r.verdict, Kind.TEXT,
+           Section("WHICH ARE SAME AS DESIRED ONES ?", coe_verdict(r), Kind.TEXT,
                    Role.VERDICT, ok=r.status == "ok")]
     if r.closed_loop_stability is not None:
         out.append(Section("STABILITY",
@@ -336,11 +367,46 @@ def _(r: Coe) -> list[Section]:
 
 # -- OBS -----------------------------------------------------------------------------------
 
+def obs_verdict(r: Obs) -> str:
+    """OBS's answer for A − L C."""
+    if r.undetectable:
+        return (f"the estimation error cannot decay: the unobservable eigenvalue"
+                f"{'s' if len(r.undetectable) > 1 else ''} "
+                f"{pole_text(r.undetectable)} (Re ≥ 0) cannot be moved by any L "
+                f"((A, C) is not detectable)")
+    stay = (f"; the unobservable eigenvalues {pole_text(r.unobservable)} stay"
+            if len(r.unobservable) else "")
+    return placement_verdict("observer", r.max_pole_error, r.desired, r.matched,
+                             r.pole_errors, r.unreachable,
+                             "(A, C) is not observable there") + stay
+
+
+def separation_verdict(r: Obs) -> str:
+    """OBS's answer for the 2n closed loop (the separation of §2.1)."""
+    st = placement_status(r.combined_max_error)
+    e = r.combined_max_error
+    n2 = len(r.combined_eigenvalues)
+    if st == "ok":
+        return (f"the {n2} eigenvalues of the loop with the observer are those of A + B K "
+                f"and A − L C ({correct_digits(e)} digits; largest relative error {e:.1e})")
+    head = ("the loop with the observer does NOT have the poles of A + B K and A − L C"
+            if st == "failed" else
+            f"the loop with the observer has the poles of A + B K and A − L C to only "
+            f"{correct_digits(e)} digits")
+    return f"{head}: largest relative error {e:.1e}"
+
+
+def observer_source(r: Obs) -> str:
+    """Where the observer's poles come from: the model's ``observer_poles``, or the speed."""
+    return "observer_poles" if r.speed is None else \
+        f"speed {r.speed:g} × the controller's poles"
+
+
 @summary.register
 def _(r: Obs) -> str:
     L = "; ".join("[" + ", ".join(f"{v:.6g}" for v in row) + "]" for row in r.L)
     s = (f"OBS: observability indices ({', '.join(map(str, r.indices))}), rank "
-         f"{r.rank}; L = {L}; {r.verdict}")
+         f"{r.rank}; L = {L}; {obs_verdict(r)}")
     if not r.observable:
         s += f"; unobservable: {pole_text(r.unobservable)}"
     return s
@@ -350,7 +416,8 @@ def _(r: Obs) -> str:
 def _(r: Obs) -> list[Section]:
     d = r.design
     n = r.L.shape[0]
-    out = [Section("OBSERVER POLES", f"{r.source}: {pole_text(r.requested)}", Kind.TEXT),
+    out = [Section("OBSERVER POLES", f"{observer_source(r)}: {pole_text(r.requested)}",
+                   Kind.TEXT),
            Section("OBSERVABILITY MATRIX (C',A'C',..(C1',C2')", r.Q),
            Section(f"CRATE SEARCH BY {r.crate.selection.upper()} ON (A',C') "
                    f"(b_i = c_i')", r.crate, Kind.CRATE),
@@ -370,12 +437,12 @@ def _(r: Obs) -> list[Section]:
             Section("OBSERVER GAIN MATRIX L = -(KHAT*T)'", r.L),
             Section("OBSERVER MATRIX (A-LC)", r.A_observer),
             Section("EIGEN SOLUTION", r.eigenvalues, Kind.EIGENVALUES),
-            Section("WHICH ARE SAME AS DESIRED OBSERVER POLES ?", r.verdict, Kind.TEXT,
+            Section("WHICH ARE SAME AS DESIRED OBSERVER POLES ?", obs_verdict(r), Kind.TEXT,
                     Role.VERDICT, ok=r.observer_ok),
             Section("CLOSED LOOP WITH OBSERVER (X,XHAT): [A BK; LC A+BK-LC]", r.combined),
             Section("IN (X,E), E = X-XHAT: [A+BK -BK; 0 A-LC]", r.combined_xe),
             Section("EIGEN SOLUTION (2N)", r.combined_eigenvalues, Kind.EIGENVALUES),
-            Section("WHICH ARE THOSE OF A+BK AND A-LC ?", r.separation_verdict,
+            Section("WHICH ARE THOSE OF A+BK AND A-LC ?", separation_verdict(r),
                     Kind.TEXT, Role.VERDICT, ok=r.separation_ok)]
     return out + note_sections("OBS", r.notes) + warning_sections("OBS", r.warnings)
 

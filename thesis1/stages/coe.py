@@ -9,10 +9,9 @@ from typing import ClassVar
 import numpy as np
 
 from ..placement import other_eigenvalues
-from ..placement.sensitivity import (HIGH_PRECISION_DIGITS, HIGH_PRECISION_LIMIT, ClosedLoop,
-                                     TwoFigures, closed_loop)
+from ..placement.sensitivity import HIGH_PRECISION_LIMIT, ClosedLoop, TwoFigures, closed_loop
 from ..poles import (POLE_WARNING, Stability, correct_digits, match_poles, placement_status,
-                     placement_verdict, pole_text, sort_eigenvalues, stability, unstabilisable)
+                     sort_eigenvalues, stability, unstabilisable)
 from ..findings import Finding, Severity
 from .base import Context, PoleCheck, unmovable_unstable
 from .com import Com
@@ -33,7 +32,6 @@ class Coe(PoleCheck, TwoFigures):
     """COE: A + B K, its eigenvalues matched to every requested pole, the verdict, k_r."""
 
     name: ClassVar[str] = "COE"
-    title: ClassVar[str] = "the closed loop A + B K, checked"
     A_closed: np.ndarray
     eigenvalues: np.ndarray
     desired: tuple[complex, ...]
@@ -93,31 +91,6 @@ class Coe(PoleCheck, TwoFigures):
     def stability(self) -> str:
         s = self.closed_loop_stability
         return s.verdict if s is not None else ""
-
-    @property
-    def verdict(self) -> str:
-        if self.chosen:
-            return (f"LQR chose the closed-loop poles (none was requested): "
-                    f"{pole_text(self.eigenvalues)}; the loop is {self.stability}")
-        if self.unstabilisable:
-            return (f"the system cannot be stabilised: the uncontrollable eigenvalue"
-                    f"{'s' if len(self.unstabilisable) > 1 else ''} "
-                    f"{pole_text(self.unstabilisable)} (Re ≥ 0) cannot be moved by any feedback")
-        stay = (f"; the uncontrollable eigenvalues {pole_text(self.uncontrollable)} stay"
-                if len(self.uncontrollable) else "")
-        others = ""
-        if len(self.other_eigenvalues):
-            s = self.closed_loop_stability
-            others = (f"; the other {len(self.other_eigenvalues)} eigenvalues (output "
-                      f"feedback places only p = {len(self.desired)}) landed at "
-                      f"{pole_text(self.other_eigenvalues)}"
-                      + (f"; the loop is {s.verdict}" if s is not None else ""))
-        how = "" if self.eig_error is None else (
-            f" (A + B K's eigenvalues computed in {HIGH_PRECISION_DIGITS}-digit arithmetic; "
-            f"eig in double precision reported {self.eig_error:.1e})")
-        return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
-                                 self.pole_errors, self.unreachable,
-                                 "(A, B) is not controllable there") + how + stay + others
 
 
 def reference_gain(A_closed: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray | None:

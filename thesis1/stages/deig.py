@@ -31,8 +31,9 @@ class Deig:
     sizes: tuple[int, ...] = ()
     partition: tuple[tuple[complex, ...], ...] = ()
     requested: Requested | None = None
-    #: canonical.desired_form's remark on the blocks (e.g. merged), "" when none
-    note: str = ""
+    #: desired_form = "blocks": two neighbouring odd blocks were merged so that every complex
+    #: pair stays in one block (``sizes`` are the merged ones)
+    merged: bool = False
     #: the model's specifications (a :class:`thesis1.model.schema.Specs`) when the poles came
     #: from them, else None; ``asked`` the poles of the run (all of them, placed or not)
     specs: Any = None
@@ -86,5 +87,5 @@ def deig(ctx: Context) -> Deig:
     return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
                 desired=AD, desired_rows=AD[[k - 1 for k in rows], :], form=form.form,
                 sizes=form.sizes, partition=form.partition, requested=requested,
-                note=form.note, specs=ctx.model.specs,
+                merged=bool(form.note), specs=ctx.model.specs,
                 asked=tuple(ctx.poles))

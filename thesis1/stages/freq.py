@@ -119,7 +119,6 @@ class Freq:
     """FREQ: G(s) of eq. 3.17 open loop (A, B) and closed loop (A + B K), on a log grid."""
 
     name: ClassVar[str] = "FREQ"
-    title: ClassVar[str] = "frequency response and unbalance, open and closed loop (§3.2.4)"
     omega: np.ndarray                        # (N,) rad/s, increasing
     output_labels: tuple[str, ...]
     input_labels: tuple[str, ...]

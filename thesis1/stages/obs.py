@@ -108,14 +108,15 @@ class Obs(PoleCheck, TwoFigures):
     """OBS: the observer gain L by duality, A − L C checked, and the 2n closed loop checked."""
 
     name: ClassVar[str] = "OBS"
-    title: ClassVar[str] = "the estimator x̂' = A x̂ + B u + L (y − C x̂), checked"
     Q: np.ndarray                       # [c_1ᵀ, Aᵀ c_1ᵀ, …]: the observability matrix, transposed
     design: canonical.CompanionDesign   # on (Aᵀ, Cᵀ)
     L: np.ndarray
     A_observer: np.ndarray
     eigenvalues: np.ndarray
     requested: tuple[complex, ...]
-    source: str
+    #: ``observer = { speed = s }``: s (the poles are the controller's × s); None: the
+    #: model's ``observer_poles`` as written.
+    speed: float | None
     desired: tuple[complex, ...]        # the n poles asked for (or placed + unobservable)
     matched: np.ndarray
     pole_errors: np.ndarray
@@ -170,20 +171,6 @@ class Obs(PoleCheck, TwoFigures):
                    placement_status(self.combined_max_error), key=order.index)
 
     @property
-    def verdict(self) -> str:
-        """The answer for A − L C."""
-        if self.undetectable:
-            return (f"the estimation error cannot decay: the unobservable eigenvalue"
-                    f"{'s' if len(self.undetectable) > 1 else ''} "
-                    f"{pole_text(self.undetectable)} (Re ≥ 0) cannot be moved by any L "
-                    f"((A, C) is not detectable)")
-        stay = (f"; the unobservable eigenvalues {pole_text(self.unobservable)} stay"
-                if len(self.unobservable) else "")
-        return placement_verdict("observer", self.max_pole_error, self.desired, self.matched,
-                                 self.pole_errors, self.unreachable,
-                                 "(A, C) is not observable there") + stay
-
-    @property
     def observer_ok(self) -> bool:
         """A − L C has the observer's poles to the warning threshold, and the error decays."""
         return placement_status(self.max_pole_error) == "ok" and not self.undetectable
@@ -193,24 +180,10 @@ class Obs(PoleCheck, TwoFigures):
         """The 2n loop has the poles of A + B K and A − L C to the warning threshold."""
         return placement_status(self.combined_max_error) == "ok"
 
-    @property
-    def separation_verdict(self) -> str:
-        """The answer for the 2n closed loop."""
-        st = placement_status(self.combined_max_error)
-        e = self.combined_max_error
-        n2 = len(self.combined_eigenvalues)
-        if st == "ok":
-            return (f"the {n2} eigenvalues of the loop with the observer are those of A + B K "
-                    f"and A − L C ({correct_digits(e)} digits; largest relative error {e:.1e})")
-        head = ("the loop with the observer does NOT have the poles of A + B K and A − L C"
-                if st == "failed" else
-                f"the loop with the observer has the poles of A + B K and A − L C to only "
-                f"{correct_digits(e)} digits")
-        return f"{head}: largest relative error {e:.1e}"
 
-
-def observer_poles_of(ctx: Context) -> tuple[tuple[complex, ...], str]:
-    """The observer's poles for this run and where they come from.
+def observer_poles_of(ctx: Context) -> tuple[tuple[complex, ...], float | None]:
+    """The observer's poles for this run and where they come from: None (``observer_poles``
+    as written) or the speed s.
 
     ``observer_poles`` as written; or, with ``observer = { speed = s }``, each controller pole
     times s — the pole set's n poles, or (a partially controllable system given n̄ poles) the
@@ -219,14 +192,13 @@ def observer_poles_of(ctx: Context) -> tuple[tuple[complex, ...], str]:
     model = ctx.model
     given = getattr(model, "observer_poles", None)
     if given is not None:
-        return tuple(complex(p) for p in given), "observer_poles"
+        return tuple(complex(p) for p in given), None
     speed = float(model.observer_speed)
     n = ctx.system.n
     controller = list(ctx.poles)
     if len(controller) != n:
         controller = list(ctx.get(Deig).poles) + list(ctx.get(Com).uncontrollable_eigenvalues)
-    return (tuple(speed * complex(p) for p in controller),
-            f"speed {speed:g} × the controller's poles")
+    return tuple(speed * complex(p) for p in controller), speed
 
 
 def obs(ctx: Context) -> Obs | None:
@@ -244,7 +216,7 @@ def obs(ctx: Context) -> Obs | None:
     if C is None:
         raise StageError("OBS", "observer-needs-C")
     n = system.n
-    requested, source = observer_poles_of(ctx)
+    requested, speed = observer_poles_of(ctx)
     selection = ctx.model.selection
     form = ctx.model.desired_form
     crate = canonical.crate_search(A.T, C.T, selection)
@@ -319,7 +291,7 @@ def obs(ctx: Context) -> Obs | None:
         notes.append(Finding("OBS", "observer-slower", Severity.NOTE,
                              {"observer": slowest_obs, "controller": slowest_ctl}))
     return Obs(Q=canonical.controllability_matrix(A.T, C.T), design=design, L=L, A_observer=A_obs,
-               eigenvalues=eig, requested=requested, source=source, desired=desired,
+               eigenvalues=eig, requested=requested, speed=speed, desired=desired,
                matched=matched, pole_errors=errors, max_pole_error=worst,
                unobservable=unobservable, unreachable=tuple(split.unreachable),
                undetectable=tuple(undetectable), combined=M,
