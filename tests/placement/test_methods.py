@@ -236,7 +236,9 @@ def test_q_search_avoids_a_default_q_that_loses_controllability():
     assert math.isinf(choice.default_value) and math.isinf(choice.gain)
     assert krylov_rank_ok(A, B @ choice.q)
     placement = place("direct", A, B, [-5, -6, -7, -8])
-    assert "loses controllability" in placement.notes[0]
+    (note,) = placement.notes
+    assert note.code == "q-chosen" and math.isinf(note["default_value"])
+    np.testing.assert_allclose(note["q"], choice.q, rtol=0, atol=0)
     assert relative_errors(A, B, placement.K, [-5, -6, -7, -8]).max() < 1e-8
 
 
@@ -294,7 +296,7 @@ def test_modal_is_exact_when_B_n_is_invertible():
     placement = place("modal", A, B, poles)
     assert relative_errors(A, B, placement.K, poles).max() < 1e-12
     assert placement.max_pole_error < 1e-12
-    assert placement.notes[-1].startswith("places every pole")
+    assert placement.notes[-1].code == "modal-places-every-pole"
     lam, M = np.linalg.eig(A)
     assert np.allclose(np.linalg.solve(M, (A + B @ placement.K) @ M),
                        np.diag(np.linalg.solve(M, (A + B @ placement.K) @ M).diagonal()),
@@ -308,10 +310,12 @@ def test_modal_misses_on_model_III_and_says_where_each_pole_lands(models):
     errors = relative_errors(A, B, placement.K, SECOND_SET)
     assert placement.max_pole_error == pytest.approx(errors.max(), rel=1e-9)
     assert placement.max_pole_error > 0.5                  # a miss, not a rounding error
-    text = " ".join(placement.notes)
-    assert "not in the same form" in text                  # four real poles, two pairs
-    for d, landed in zip(placement.poles, placement.eigenvalues):
-        assert f"{d.real:.6g} lands at" in text
+    codes = [n.code for n in placement.notes]
+    assert codes == ["modal-realified", "modal-approximate"]    # four real poles, two pairs
+    misses = placement.notes[1]["misses"]
+    assert len(misses) == len(placement.poles)
+    for (d, landed, e), d0, e0 in zip(misses, placement.poles, placement.pole_errors):
+        assert d == d0 and e == e0
         assert np.min(np.abs(eig - landed)) < 1e-9
     # the pseudo-inverse solution of eq. 2.31, recomputed by hand with the same pairing
     K, K_complex, realified = modal_gain(A, B, SECOND_SET)
@@ -413,7 +417,8 @@ def test_gain_stage_dispatches_the_models_method(models):
             assert coe.max_exact_error >= eig_figure * (1 - 1e-6)
     given = III.with_values(method="direct", direct={"q": [0.0, 1.0]})
     g = run(given, 2)["GAIN"]
-    assert np.allclose(g.K[0], 0) and "q = (0, 1) given" in g.notes
+    assert np.allclose(g.K[0], 0)
+    assert [(n.code, n["q"]) for n in g.notes if n.code == "q-given"] == [("q-given", (0.0, 1.0))]
     # a method that does not apply is bad input (exit 2), refused before anything runs
     from thesis1.model import ModelError
 

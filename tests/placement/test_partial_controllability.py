@@ -54,7 +54,9 @@ def test_every_method_places_the_controllable_part_given_n_bar_poles(method):
     eig = sorted_c(np.linalg.eigvals(A + B @ p.K))
     assert np.allclose(eig, sorted_c([-4, -3, -2, -1.3, -0.7]), atol=1e-7)
     assert p.max_pole_error < 1e-7
-    assert any("uncontrollable eigenvalues" in note for note in p.notes)
+    (part,) = [n for n in p.notes if n.code == "placed-on-controllable-part"]
+    assert (part["rank"], part["n"]) == (3, 5)
+    np.testing.assert_allclose(sorted(z.real for z in part["uncontrollable"]), [-1.3, -0.7])
 
 
 @pytest.mark.parametrize("method", METHODS_M2)
@@ -108,9 +110,11 @@ def test_modal_keeps_the_uncontrollable_eigenvalues_and_says_what_it_misses():
     eig = np.linalg.eigvals(A + B @ p.K)
     for z in (-0.7, -1.3):
         assert np.min(np.abs(eig - z)) < 1e-8
-    assert any("uncontrollable eigenvalues" in note for note in p.notes)
+    (part,) = [n for n in p.notes if n.code == "placed-on-controllable-part"]
+    assert (part["rank"], part["n"]) == (3, 5)
+    np.testing.assert_allclose(sorted(z.real for z in part["uncontrollable"]), [-1.3, -0.7])
     if p.max_pole_error > 1e-9:
-        assert any(note.startswith("approximate") for note in p.notes)
+        assert any(note.code == "modal-approximate" for note in p.notes)
 
 
 def test_not_stabilisable_is_said_and_fails():

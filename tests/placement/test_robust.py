@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from thesis1.present.findings import finding_text
 from thesis1.placement import robust
 from thesis1.placement.robust import PlacementStopped, robust_gain, stop_when
 
@@ -47,14 +48,14 @@ def test_the_iterations_are_a_count_fixed_by_the_problem(monkeypatch):
     A, B, poles = _system()
     K, notes = robust_gain(A, B, poles, rtol=1e-14)
     assert [c[0] for c in calls] == [1, 30]
-    assert not any("given" in n for n in notes)
+    assert "robust-iterations-capped" not in [n.code for n in notes]   # all 30 were given
     assert K.shape == (3, 12) and np.isfinite(K).all()
     monkeypatch.setattr(robust, "ITERATION_WORK", 5 * 12 ** 3)
     calls.clear()
     _, notes = robust_gain(A, B, poles, rtol=1e-14)
     assert [c[0] for c in calls] == [1, 5]
-    assert notes[0] == ("YT given 5 of 30 iterations (the budget ⌊8,640 / n³⌋ at n = 12); "
-                        "det V (eigenvector conditioning) is less optimised")
+    assert (notes[0].code, dict(notes[0].values)) == ("robust-iterations-capped", {
+        "method": "YT", "count": 5, "maxiter": 30, "work": 8640, "n": 12})
 
 
 def test_progress_is_told_the_iterations(monkeypatch):
@@ -104,7 +105,8 @@ def test_blas_runs_on_one_thread(monkeypatch):
 def test_the_notes_never_say_the_poles_are_placed():
     A, B, poles = _system(n=20, m=2)
     _, notes = robust_gain(A, B, poles, maxiter=2)
-    assert notes and not any("placed" in n for n in notes)
+    assert notes and {n.code for n in notes} <= {"robust-iterations-capped", "scipy-warning"}
+    assert not any("placed" in finding_text(n) for n in notes)
 
 
 def test_should_stop_gives_up_between_iterations(monkeypatch):

@@ -144,6 +144,37 @@ WORDS = [
      "largest relative pole error 2.0e-08 > 1e-09 (7 correct digits): the exact closed loop of "
      "the stored A, B and K misses by 2.0e-08, rounding-level changes of them move its "
      "eigenvalues by 1.0e-09; no alternative applies here"),
+    (N("GAIN", "lqr-chose-poles", poles=(-1.5 + 0.5j, -1.5 - 0.5j, -3 + 0j)),
+     "LQR chose the poles -1.5+0.5j, -1.5-0.5j, -3 (not requested)"),
+    (N("GAIN", "placed-on-controllable-part", rank=3, n=5, uncontrollable=(-1.3 + 0j, -0.7 + 0j)),
+     "partially controllable (3 of 5 states): placed on the controllable part; the "
+     "uncontrollable eigenvalues -1.3, -0.7 stay"),
+    (N("GAIN", "unreachable-by-feedback", poles=(-4 + 0j,)),
+     "cannot be reached by any feedback: -4"),
+    (N("GAIN", "output-places-p", p=2, n=4, others=(-0.5 + 0j, 3 + 0j)),
+     "output feedback places p = 2 of the 4 poles (eq. 2.7); the other 2 landed at -0.5, 3"),
+    (N("GAIN", "q-given", q=(0.0, 1.0)), "q = (0, 1) given"),
+    (N("GAIN", "q-chosen", q=(0.6, 0.8), objective="norm", value=14.44321, m=2,
+       default_value=15.35, gain=1.0628),
+     "q = (0.6, 0.8) chosen to minimise ‖K‖: 14.4432, 1.063× smaller than with "
+     "q = (1, …, 1)/√2 (15.35)"),
+    (N("GAIN", "q-chosen", q=(0.6, 0.8), objective="condition", value=3.5, m=2,
+       default_value=math.inf, gain=math.inf),
+     "q = (0.6, 0.8) chosen to minimise κ(V): 3.5, q = (1, …, 1)/√2 loses controllability"),
+    (N("GAIN", "modal-realified"),
+     "the desired poles are not in the same form as the open-loop eigenvalues (complex pairs "
+     "for complex pairs): K is the real part of eq. 2.31"),
+    (N("GAIN", "modal-approximate", misses=((-1 + 2j, -0.5 + 1.25j, 0.15), (-4 + 0j, -2 + 0j, 0.5))),
+     "approximate (B_n is not invertible, m < n): -1+2j lands at -0.5+1.25j (error 0.15); -4 "
+     "lands at -2 (error 0.5)"),
+    (N("GAIN", "modal-places-every-pole"),
+     "places every pole (B_n (Λ' − Λ) lies in the range of B_n)"),
+    (N("GAIN", "robust-iterations-capped", method="YT", count=5, maxiter=30, work=8640, n=12),
+     "YT given 5 of 30 iterations (the budget ⌊8,640 / n³⌋ at n = 12); det V (eigenvector "
+     "conditioning) is less optimised"),
+    (N("GAIN", "scipy-warning", message="Convergence was not reached after maxiter iterations."),
+     "scipy: Convergence was not reached after maxiter iterations."),
+    (N("GAIN", "robust-converged", method="YT", iterations=3), "YT converged after 3 iteration(s)"),
     (N("OBS", "met-by-unobservable", poles=(-3 + 0j,)),
      "met by the unobservable eigenvalues: -3"),
     (W("OBS", "partially-observable", poles=(-5 + 0j,), rank=2, n=3, unobservable=(-3 + 0j,)),

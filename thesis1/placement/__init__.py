@@ -40,11 +40,10 @@ from ..canonical import crate_search, selected_controllability_matrix
 from ..choices import DIRECT_OBJECTIVES, METHODS
 from ..model.errors import did_you_mean
 from ..model.schema import method_not_applicable
-from ..numbers import pole_text
 from ..poles import sort_eigenvalues, split_requested
 from .ackermann import ackermann_gain
 from .direct import direct_placement
-from .errors import PlacementError
+from .errors import PlacementError, _complexes, note
 from .luenberger import luenberger_gain
 from .lqr import lqr_gain
 from .modal import modal_placement
@@ -129,7 +128,7 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
         K = lqr_gain(A, B, Q, R)
         chosen = sort_eigenvalues(np.linalg.eigvals(A + B @ K))
         return assess(method, A, B, K, tuple(chosen),
-                      notes=(f"LQR chose the poles {pole_text(chosen)} (not requested)",))
+                      notes=(note("lqr-chose-poles", poles=_complexes(chosen)),))
     if method == "output":
         return _place_output(A, B, C, poles)
     if C is not None:
@@ -162,10 +161,9 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
     else:
         K1, reduced_notes, q_used, details = np.zeros((m, 0)), (), None, {}
     K = np.hstack([K1, np.zeros((m, n - n_bar))]) @ V.T
-    notes = (f"partially controllable ({n_bar} of {n} states): placed on the controllable "
-             f"part; the uncontrollable eigenvalues {pole_text(unc)} stay",)
+    notes = (note("placed-on-controllable-part", rank=n_bar, n=n, uncontrollable=_complexes(unc)),)
     if requested.unreachable:
-        notes += (f"cannot be reached by any feedback: {pole_text(requested.unreachable)}",)
+        notes += (note("unreachable-by-feedback", poles=_complexes(requested.unreachable)),)
     return assess(method, A, B, K, poles, q=q_used, notes=notes + tuple(reduced_notes),
                   details=details)
 
@@ -191,9 +189,8 @@ def _place_output(A, B, C, poles) -> Placement:
     K = K0 @ C
     placed = assess("output", A, B, K, poles, details={"K0": K0, "condition_CV": cond})
     others = other_eigenvalues(np.linalg.eigvals(A + B @ K), placed.eigenvalues)
-    note = (f"output feedback places p = {len(poles)} of the {A.shape[0]} poles (eq. 2.7); "
-            f"the other {len(others)} landed at {pole_text(others)}")
-    return replace(placed, notes=(note,))
+    return replace(placed, notes=(note("output-places-p", p=len(poles), n=int(A.shape[0]),
+                                       others=_complexes(others)),))
 
 
 def other_eigenvalues(eigenvalues, matched) -> np.ndarray:

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..choices import DIRECT_OBJECTIVES
-from .errors import PlacementError
+from .errors import PlacementError, note
 from .result import assess, eigenvector_condition, is_controllable
 
 __all__ = ["numerator_coefficients", "single_input_gain", "direct_gain", "QChoice", "choose_q",
@@ -257,10 +257,6 @@ def choose_q(A, B, poles, objective: str = "norm") -> QChoice:
                    evaluations=count)
 
 
-def _vector_text(q: np.ndarray) -> str:
-    return "(" + ", ".join(f"{v:.6g}" for v in q) + ")"
-
-
 def direct_placement(A, B, poles, q=None, objective: str = "norm"):
     """The :class:`~thesis1.placement.Placement` of K = q p, with q given or chosen.
 
@@ -276,7 +272,7 @@ def direct_placement(A, B, poles, q=None, objective: str = "norm"):
         q = np.asarray(q, dtype=float).reshape(-1)
         K = direct_gain(A, B, poles, q)
         q = q / np.linalg.norm(q)
-        notes.append(f"q = {_vector_text(q)} given")
+        notes.append(note("q-given", q=tuple(float(v) for v in q)))
     elif m == 1:
         q = np.ones(1)
         K = direct_gain(A, B, poles, q)
@@ -285,12 +281,7 @@ def direct_placement(A, B, poles, q=None, objective: str = "norm"):
         q = choice.q
         K = direct_gain(A, B, poles, q)
         details["q_search"] = choice
-        what = "‖K‖" if objective == "norm" else "κ(V)"
-        if math.isinf(choice.default_value):
-            versus = f"q = (1, …, 1)/√{m} loses controllability"
-        else:
-            versus = (f"{choice.gain:.4g}× smaller than with q = (1, …, 1)/√{m} "
-                      f"({choice.default_value:.6g})")
-        notes.append(f"q = {_vector_text(q)} chosen to minimise {what}: {choice.value:.6g}, "
-                     f"{versus}")
+        notes.append(note("q-chosen", q=tuple(float(v) for v in q), objective=objective,
+                          value=float(choice.value), m=int(m),
+                          default_value=float(choice.default_value), gain=float(choice.gain)))
     return assess("direct", A, B, K, poles, q=q, notes=notes, details=details)

@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import canonical
-from ..numbers import pole_text
+from ..findings import Finding
 from ..poles import split_requested
-from .errors import PlacementError
+from .errors import PlacementError, _complexes, note
 
 __all__ = ["luenberger_gain"]
 
@@ -58,11 +58,11 @@ def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion
         except np.linalg.LinAlgError as e:
             raise PlacementError(f"luenberger: {e}") from None
     unused = [i + 1 for i, p in enumerate(design.crate.indices) if not p]
-    notes: tuple[str, ...] = ((f"input(s) {', '.join(map(str, unused))} not selected by the "
-                               f"crate search: zero gain",) if unused else ())
+    notes: tuple[Finding, ...] = ((note("unused-inputs", inputs=tuple(unused)),)
+                                  if unused else ())
     if crate.rank < n:
-        notes += (f"partially controllable ({crate.rank} of {n} states): placed on the "
-                  f"controllable part; the uncontrollable eigenvalues {pole_text(unc)} stay",)
+        notes += (note("placed-on-controllable-part", rank=int(crate.rank), n=int(n),
+                       uncontrollable=_complexes(unc)),)
     if requested.unreachable:
-        notes += (f"cannot be reached by any feedback: {pole_text(requested.unreachable)}",)
+        notes += (note("unreachable-by-feedback", poles=_complexes(requested.unreachable)),)
     return design.K, requested.placed, notes

@@ -25,7 +25,7 @@ import dataclasses
 import numpy as np
 
 from ..poles import POLE_WARNING
-from .errors import PlacementError
+from .errors import PlacementError, note
 from .result import assess
 
 __all__ = ["modal_gain", "pair_poles", "modal_placement", "DIAGONALIZABLE_LIMIT"]
@@ -98,12 +98,6 @@ def modal_gain(A, B, poles) -> tuple[np.ndarray, np.ndarray, bool]:
     return np.real(K_complex), K_complex, realified
 
 
-def _fmt(z: complex) -> str:
-    z = complex(z)
-    return f"{z.real:.6g}" if abs(z.imag) < 1e-12 * max(1.0, abs(z)) else \
-        f"{z.real:.6g}{z.imag:+.6g}j"
-
-
 def modal_placement(A, B, poles):
     """The :class:`~thesis1.placement.Placement` of eq. 2.31, with a note for each pole that
     lands more than 1e-6 (relative) away from where it was asked."""
@@ -111,13 +105,12 @@ def modal_placement(A, B, poles):
     placement = assess("modal", A, B, K, poles)
     notes = []
     if realified:
-        notes.append("the desired poles are not in the same form as the open-loop eigenvalues "
-                     "(complex pairs for complex pairs): K is the real part of eq. 2.31")
-    misses = [f"{_fmt(d)} lands at {_fmt(z)} (error {e:.2g})"
-              for d, z, e in zip(placement.poles, placement.eigenvalues, placement.pole_errors)
-              if e > POLE_WARNING]
+        notes.append(note("modal-realified"))
+    misses = tuple((complex(d), complex(z), float(e))
+                   for d, z, e in zip(placement.poles, placement.eigenvalues, placement.pole_errors)
+                   if e > POLE_WARNING)
     if misses:
-        notes.append("approximate (B_n is not invertible, m < n): " + "; ".join(misses))
+        notes.append(note("modal-approximate", misses=misses))
     else:
-        notes.append("places every pole (B_n (Λ' − Λ) lies in the range of B_n)")
+        notes.append(note("modal-places-every-pole"))
     return dataclasses.replace(placement, notes=tuple(notes))

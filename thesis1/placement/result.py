@@ -46,7 +46,7 @@ class Placement:
     norm_K: float
     kappa_V: float
     q: np.ndarray | None = None
-    notes: tuple[str, ...] = ()
+    notes: tuple[Any, ...] = ()  # Findings (thesis1.findings) of GAIN
     details: Mapping[str, Any] = field(default_factory=dict)
 
 

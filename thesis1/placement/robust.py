@@ -34,7 +34,7 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from .errors import PlacementError
+from .errors import PlacementError, note
 
 __all__ = ["robust_gain", "iteration_count", "stop_when", "progress_to", "PlacementStopped",
            "ITERATION_WORK", "SINGLE_THREAD_STATES"]
@@ -160,7 +160,7 @@ def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30, rtol: float 
     n, m = A.shape[0], B.shape[1]
     stop = should_stop if should_stop is not None else _should_stop.get()
     tell = progress if progress is not None else _progress.get()
-    notes: list[str] = []
+    notes: list = []
     with _blas_threads(n):
         if m == 1:                                   # no freedom: no iterations
             result, caught = _place(A, B, poles, method, rtol, maxiter)
@@ -176,11 +176,10 @@ def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30, rtol: float 
             if tell is not None:
                 tell(count, count)
             if count < maxiter and caught:
-                notes.append(f"{method} given {count} of {maxiter} iterations (the budget "
-                             f"⌊{ITERATION_WORK:,} / n³⌋ at n = {n}); det V (eigenvector "
-                             f"conditioning) is less optimised")
+                notes.append(note("robust-iterations-capped", method=method, count=count,
+                                  maxiter=maxiter, work=ITERATION_WORK, n=n))
     for w in caught:
-        notes.append("scipy: " + w)
+        notes.append(note("scipy-warning", message=str(w)))
     if m > 1 and not caught:
-        notes.append(f"{method} converged after {result.nb_iter} iteration(s)")
+        notes.append(note("robust-converged", method=method, iterations=int(result.nb_iter)))
     return -np.asarray(result.gain_matrix, dtype=float), tuple(notes)

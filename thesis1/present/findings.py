@@ -235,6 +235,90 @@ def _(f):
             f"zero gain")
 
 
+def _vector(q) -> str:
+    return "(" + ", ".join(f"{v:.6g}" for v in q) + ")"
+
+
+def _pole(z: complex) -> str:
+    z = complex(z)
+    return f"{z.real:.6g}" if abs(z.imag) < 1e-12 * max(1.0, abs(z)) else \
+        f"{z.real:.6g}{z.imag:+.6g}j"
+
+
+@words("lqr-chose-poles")
+def _gain_lqr_chose_poles(f):
+    return f"LQR chose the poles {pole_text(f['poles'])} (not requested)"
+
+
+@words("placed-on-controllable-part")
+def _gain_placed_on_controllable_part(f):
+    return (f"partially controllable ({f['rank']} of {f['n']} states): placed on the "
+            f"controllable part; the uncontrollable eigenvalues {pole_text(f['uncontrollable'])} "
+            f"stay")
+
+
+@words("unreachable-by-feedback")
+def _gain_unreachable_by_feedback(f):
+    return f"cannot be reached by any feedback: {pole_text(f['poles'])}"
+
+
+@words("output-places-p")
+def _gain_output_places_p(f):
+    return (f"output feedback places p = {f['p']} of the {f['n']} poles (eq. 2.7); the other "
+            f"{len(f['others'])} landed at {pole_text(f['others'])}")
+
+
+@words("q-given")
+def _gain_q_given(f):
+    return f"q = {_vector(f['q'])} given"
+
+
+@words("q-chosen")
+def _gain_q_chosen(f):
+    what = "‖K‖" if f["objective"] == "norm" else "κ(V)"
+    m = f["m"]
+    if math.isinf(f["default_value"]):
+        versus = f"q = (1, …, 1)/√{m} loses controllability"
+    else:
+        versus = (f"{f['gain']:.4g}× smaller than with q = (1, …, 1)/√{m} "
+                  f"({f['default_value']:.6g})")
+    return f"q = {_vector(f['q'])} chosen to minimise {what}: {f['value']:.6g}, {versus}"
+
+
+@words("modal-realified")
+def _gain_modal_realified(f):
+    return ("the desired poles are not in the same form as the open-loop eigenvalues (complex "
+            "pairs for complex pairs): K is the real part of eq. 2.31")
+
+
+@words("modal-approximate")
+def _gain_modal_approximate(f):
+    return "approximate (B_n is not invertible, m < n): " + "; ".join(
+        f"{_pole(d)} lands at {_pole(z)} (error {e:.2g})" for d, z, e in f["misses"])
+
+
+@words("modal-places-every-pole")
+def _gain_modal_places_every_pole(f):
+    return "places every pole (B_n (Λ' − Λ) lies in the range of B_n)"
+
+
+@words("robust-iterations-capped")
+def _gain_robust_iterations_capped(f):
+    return (f"{f['method']} given {f['count']} of {f['maxiter']} iterations (the budget "
+            f"⌊{f['work']:,} / n³⌋ at n = {f['n']}); det V (eigenvector conditioning) is less "
+            f"optimised")
+
+
+@words("scipy-warning")
+def _gain_scipy_warning(f):
+    return "scipy: " + str(f["message"])
+
+
+@words("robust-converged")
+def _gain_robust_converged(f):
+    return f"{f['method']} converged after {f['iterations']} iteration(s)"
+
+
 @words("singular-B-m")
 def _(f):
     return "B̂_m, the rows k_i of B̂, is singular: cannot solve eq. 2.74"

@@ -307,7 +307,7 @@ def _(p: Placement) -> dict[str, Any]:
     if p.q is not None:
         d["q"] = p.q.tolist()
     if p.notes:
-        d["notes"] = list(p.notes)
+        d["notes"] = findings_json(p.notes)
     if p.details:
         d["details"] = {k: _plain(v) for k, v in p.details.items()}
     return d
