@@ -40,7 +40,7 @@ from ..canonical import crate_search, selected_controllability_matrix
 from ..choices import DIRECT_OBJECTIVES, METHODS
 from ..model.errors import did_you_mean
 from ..model.schema import method_not_applicable
-from ..poles import sort_eigenvalues, split_requested
+from ..poles import PoleSplitError, sort_eigenvalues, split_requested
 from .ackermann import ackermann_gain
 from .direct import direct_placement
 from .errors import PlacementError, _complexes, note
@@ -153,8 +153,9 @@ def place(method: str, A, B, poles, *, q=None, objective: str = "norm",
     unc = sort_eigenvalues(np.linalg.eigvals(A22))
     try:
         requested = split_requested(poles, n_bar, unc)
-    except ValueError as e:
-        raise PlacementError(f"{method}: {e}") from None
+    except PoleSplitError as e:
+        raise PlacementError(f"{method}: {e}", "placement-poles",
+                             method=method, split=e.code, **e.values) from None
     if n_bar:
         reduced = _place_controllable(method, A11, B1, requested.placed, q, objective)
         K1, reduced_notes, q_used, details = reduced.K, reduced.notes, reduced.q, reduced.details

@@ -32,7 +32,7 @@ def last_row_of_inverse(A: np.ndarray, b: np.ndarray) -> np.ndarray:
         return np.linalg.solve(Q.T, e_n)
     except np.linalg.LinAlgError:
         raise PlacementError("ackermann: Q = (b, A b, …) is singular: (A, b) is not "
-                             "controllable") from None
+                             "controllable", "ackermann-singular-Q") from None
 
 
 def ackermann_gain(A, B, poles) -> np.ndarray:

@@ -80,7 +80,7 @@ def single_input_gain(A, b, poles, pair: tuple[np.ndarray, np.ndarray] | None = 
         return np.linalg.solve(W.T, a[1:] - alpha[1:])
     except np.linalg.LinAlgError:
         raise PlacementError("direct: (A, B q) is not controllable: the coefficient matrix of "
-                             "eq. 2.34 is singular") from None
+                             "eq. 2.34 is singular", "direct-not-controllable") from None
 
 
 def default_q(m: int) -> np.ndarray:
@@ -252,7 +252,8 @@ def choose_q(A, B, poles, objective: str = "norm") -> QChoice:
     best_q = _canonical_sign(best_q)
     if not math.isfinite(best_v) or not is_controllable(A, B @ best_q):
         raise PlacementError("direct: no q on the unit sphere keeps (A, B q) controllable "
-                             "(the system is not cyclic); K = q p cannot place these poles")
+                             "(the system is not cyclic); K = q p cannot place these poles",
+                             "direct-no-q")
     return QChoice(q=best_q, objective=objective, value=best_v, default_value=v0,
                    evaluations=count)
 

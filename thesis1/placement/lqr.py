@@ -37,7 +37,7 @@ def riccati(A, B, Q, R) -> np.ndarray:
                                                  Q, R)
     except (np.linalg.LinAlgError, ValueError) as e:
         raise PlacementError(f"lqr: the Riccati equation has no stabilising solution: "
-                             f"{e}") from None
+                             f"{e}", "riccati-no-solution", reason=str(e)) from None
 
 
 def lqr_gain(A, B, Q=None, R=None) -> np.ndarray:

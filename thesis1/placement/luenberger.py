@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import canonical
 from ..findings import Finding
-from ..poles import split_requested
+from ..poles import PoleSplitError, split_requested
 from .errors import PlacementError, _complexes, note
 
 __all__ = ["luenberger_gain"]
@@ -49,8 +49,9 @@ def luenberger_gain(A, B, poles, selection: str = "rows", form: str = "companion
     _, unc = canonical.uncontrollable_subspace(A, B, crate.indices)
     try:
         requested = split_requested(poles, crate.rank, unc)
-    except ValueError as e:
-        raise PlacementError(f"luenberger: {e}") from None
+    except PoleSplitError as e:
+        raise PlacementError(f"luenberger: {e}", "placement-poles",
+                             method="luenberger", split=e.code, **e.values) from None
     with np.errstate(all="ignore"):
         try:
             design = canonical.companion_design(A, B, requested.placed, selection, form=form,

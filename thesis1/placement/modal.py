@@ -87,7 +87,8 @@ def modal_gain(A, B, poles) -> tuple[np.ndarray, np.ndarray, bool]:
     if not np.isfinite(cond) or cond > DIAGONALIZABLE_LIMIT:
         raise PlacementError(f"modal: A is not diagonalizable (its modal matrix M has condition "
                              f"number {cond:.3g} > {DIAGONALIZABLE_LIMIT:.0e}); eq. 2.24 needs "
-                             f"n independent eigenvectors")
+                             f"n independent eigenvectors", "modal-not-diagonalizable",
+                             cond=float(cond), limit=DIAGONALIZABLE_LIMIT)
     target = pair_poles(lam, poles)
     M_inv = np.linalg.inv(M)
     B_n = M_inv @ B                                         # eq. 2.26

@@ -91,7 +91,8 @@ def output_gain(A, B, C, poles) -> tuple[np.ndarray, float]:
         N = _null_space(np.hstack([A - shift * np.eye(n), B]))      # (n + m) × k
         if N.shape[1] == 0:
             raise PlacementError(f"output: [A − λI, B] has full rank at λ = {lam:g}: "
-                                 f"(A, B) cannot take that pole")
+                                 f"(A, B) cannot take that pole", "output-full-rank",
+                                 pole=complex(lam))
         _, s, Vh = np.linalg.svd(C @ N[:n], full_matrices=False)
         dirs = [N @ Vh[k].conj() for k in range(len(s))]
         if pair and len(dirs) > 1:
@@ -120,6 +121,7 @@ def output_gain(A, B, C, poles) -> tuple[np.ndarray, float]:
     cond, CV, W = best
     if not np.isfinite(cond) or cond > 1e14:
         raise PlacementError(f"output: C V is singular (cond {cond:.1e}) for every choice of "
-                             f"eigenvectors: these poles cannot be placed by u = K₀ y")
+                             f"eigenvectors: these poles cannot be placed by u = K₀ y",
+                             "output-CV-singular", cond=cond)
     K0 = np.linalg.solve(CV.T, W.T).T
     return K0, cond

@@ -117,7 +117,8 @@ def _place(A, B, poles, method, rtol, maxiter):
             result = place_poles(A, B, poles, method=method, rtol=rtol, maxiter=maxiter)
         except (ValueError, np.linalg.LinAlgError) as e:
             message = " ".join(str(e).split())
-            raise PlacementError(f"robust: scipy.signal.place_poles: {message}") from None
+            raise PlacementError(f"robust: scipy.signal.place_poles: {message}",
+                                 "robust-scipy-failed", message=message) from None
     return result, [" ".join(str(w.message).split()) for w in caught]
 
 

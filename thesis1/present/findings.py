@@ -324,6 +324,64 @@ def _(f):
     return "B̂_m, the rows k_i of B̂, is singular: cannot solve eq. 2.74"
 
 
+@words("placement-failed")
+def _gain_placement_failed(f):
+    """A placement method's own line (an argument check, a library's message)."""
+    return str(f["reason"])
+
+
+@words("placement-poles")
+def _gain_placement_poles(f):
+    """The requested poles cannot be sorted out (split_requested's codes, in its words)."""
+    inner = {k: v for k, v in f.values.items() if k not in ("split", "method")}
+    return f"{f['method']}: " + finding_text(Stopped(f.stage, f["split"], inner))
+
+
+@words("riccati-no-solution")
+def _gain_riccati_no_solution(f):
+    return f"lqr: the Riccati equation has no stabilising solution: {f['reason']}"
+
+
+@words("ackermann-singular-Q")
+def _gain_ackermann_singular_q(f):
+    return "ackermann: Q = (b, A b, …) is singular: (A, b) is not controllable"
+
+
+@words("modal-not-diagonalizable")
+def _gain_modal_not_diagonalizable(f):
+    return (f"modal: A is not diagonalizable (its modal matrix M has condition number "
+            f"{f['cond']:.3g} > {f['limit']:.0e}); eq. 2.24 needs n independent eigenvectors")
+
+
+@words("direct-not-controllable")
+def _gain_direct_not_controllable(f):
+    return ("direct: (A, B q) is not controllable: the coefficient matrix of eq. 2.34 is "
+            "singular")
+
+
+@words("direct-no-q")
+def _gain_direct_no_q(f):
+    return ("direct: no q on the unit sphere keeps (A, B q) controllable (the system is not "
+            "cyclic); K = q p cannot place these poles")
+
+
+@words("robust-scipy-failed")
+def _gain_robust_scipy_failed(f):
+    return f"robust: scipy.signal.place_poles: {f['message']}"
+
+
+@words("output-full-rank")
+def _gain_output_full_rank(f):
+    z = f["pole"]
+    return (f"output: [A − λI, B] has full rank at λ = {z:g}: (A, B) cannot take that pole")
+
+
+@words("output-CV-singular")
+def _gain_output_cv_singular(f):
+    return (f"output: C V is singular (cond {f['cond']:.1e}) for every choice of eigenvectors: "
+            f"these poles cannot be placed by u = K₀ y")
+
+
 # --- shared by COE and OBS: an unstable eigenvalue no feedback (no L) can move ------------------
 
 @words("unmovable-unstable")

@@ -9,7 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from .. import canonical
-from ..findings import LEGACY, Finding, Severity
+from ..findings import Finding, Severity
 from ..placement import PlacementError, place
 from .base import Context, StageError
 from .com import Com
@@ -29,9 +29,8 @@ class Gain:
     K_hat: np.ndarray
     K: np.ndarray
     method: str = "luenberger"
-    #: what the method reports (Findings; a placement method's legacy sentences until
-    #: placement/ is converted)
-    notes: tuple[Finding | str, ...] = ()
+    #: what the method reports (Findings)
+    notes: tuple[Finding, ...] = ()
     B_m_identity: bool = False
     convention: str = "thesis"
     #: With non-dimensional states (eq. 3.14): K in N per m and per m/s, f = K_physical x,
@@ -72,8 +71,8 @@ def _gain(ctx: Context) -> Gain:
                               C=ctx.system.C if method == "output" else None,
                               **({"Q": ctx.model.lqr_Q, "R": ctx.model.lqr_R}
                                  if method == "lqr" else {}))
-        except PlacementError as e:              # TRANSITION: placement/ speaks sentences
-            raise StageError("GAIN", LEGACY, text=str(e)) from None
+        except PlacementError as e:
+            raise StageError("GAIN", e.code, **e.values) from None
         empty = np.zeros((0, 0))
         K0 = placement.details.get("K0") if method == "output" else None
         return Gain(difference=empty, K_hat=empty, K=placement.K, method=method,
