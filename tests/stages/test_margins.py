@@ -170,8 +170,10 @@ def test_model_iii_set_1_the_issue_s_figures(runs):
     assert round(two.gain_margin, 4) == 1.0003
     assert round(sf.sensitivity_peak_db, 1) == 97.7
     assert sf.iso14839_zone == "D"
-    tiny = [f for f in res.findings if f.code == "tiny-gain-margin"]
-    assert [f["input"] for f in tiny] == [1, 2]
+    tiny = [f for f in res.warnings if f.code == "tiny-gain-margin"]
+    assert [f["input"] for f in tiny] == [1, 2] and res.notes == ()
+    # they reach the run's warnings like every stage's (the listing's and the app's banner)
+    assert [f for f in runs[("III", 1)].warnings if f.stage == "MARGINS"] == tiny
     assert f"{tiny[0]['change_percent']:.2g}" == "0.0014"
     assert tiny[0]["direction"] == "up"
     # the DC gain: k = −1/L₁(0), L₁ = c (−A₁)⁻¹ b, the crossing at ω = 0

@@ -27,7 +27,7 @@ import math
 from typing import Any
 
 from ..stages.margins import LoopMargins, LoopSet, Margins
-from .findings import Severity, finding_text
+from .findings import Severity, finding_text, findings_json
 from .results import Kind, Role, Section, sections, summary, to_json
 
 __all__ = ["margins_sections", "margins_summary", "margins_json", "loop_table", "HEADING",
@@ -104,7 +104,7 @@ def margins_sections(result: Margins) -> list[Section]:
         out += _set_sections(result.observer, "WITH THE ESTIMATOR u = K x̂ (DOYLE 1978)")
     if result.lqr_guarantee:
         out.append(Section.note(LQR_GUARANTEE))
-    return out + [_finding_section(f) for f in result.findings]
+    return out + [_finding_section(f) for f in result.warnings + result.notes]
 
 
 @summary.register
@@ -148,9 +148,7 @@ def margins_json(result: Margins) -> dict[str, Any]:
     d["observer"] = None if result.observer is None else _set_json(result.observer)
     d["method"] = result.method
     d["lqr_guarantee"] = result.lqr_guarantee
-    d["findings"] = [{"stage": f.stage, "code": f.code, "severity": f.severity.value,
-                      "message": finding_text(f), "values": dict(f.values)}
-                     for f in result.findings]
+    d["findings"] = findings_json(result.warnings + result.notes)
     return d
 
 

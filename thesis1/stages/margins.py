@@ -158,7 +158,14 @@ class Margins:
     method: str
     #: LQR with a diagonal R: the margins it guarantees per loop (gain 1/2 to ∞, phase ≥ 60°).
     lqr_guarantee: bool = False
-    findings: tuple[Finding, ...] = ()
+    #: the findings, split by severity as every stage's (Run.warnings / Run.notes collect them)
+    warnings: tuple[Finding, ...] = ()
+    notes: tuple[Finding, ...] = ()
+
+    @property
+    def findings(self) -> tuple[Finding, ...]:
+        """The warnings and the notes, in that order."""
+        return self.warnings + self.notes
 
 
 def iso14839_zone(peak_db: float | None) -> str | None:
@@ -519,4 +526,5 @@ def margins(ctx: Context) -> Margins:
                     "input": lm.input + 1, "gain_margin": lm.gain_margin,
                     "gain_margin_low": lm.gain_margin_low, "phase_margin": lm.phase_margin}))
     return Margins(state_feedback=sf, observer=ob, method=method, lqr_guarantee=lqr,
-                   findings=tuple(findings))
+                   warnings=tuple(f for f in findings if f.severity != Severity.NOTE),
+                   notes=tuple(f for f in findings if f.severity == Severity.NOTE))
