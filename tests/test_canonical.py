@@ -174,8 +174,10 @@ def test_thesis_models_have_no_numerical_warnings(pole_set):
     for model in load_models(MODELS_TOML)[:4]:
         r = run(model, pole_set)
         # RUN1's 0.01 s against 135–141 rad/s (Models I–III) is coarse sampling, not numerics
-        # (tests/present/test_plots.py pins that warning)
-        numerical = [f for f in codes(r.warnings) if f != ("RUN1", "coarse-sampling")]
+        # (tests/present/test_plots.py pins that warning); MARGINS's tiny gain margins are the
+        # thesis K's robustness, not numerics (tests/stages/test_margins.py pins them)
+        numerical = [f for f in codes(r.warnings)
+                     if f != ("RUN1", "coarse-sampling") and f[0] != "MARGINS"]
         assert numerical == [], (model.name, numerical)
         assert r["COE"].max_pole_error < POLE_WARNING
 

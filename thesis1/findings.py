@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any, Mapping
 
-__all__ = ["Severity", "Finding", "Stopped", "LEGACY", "legacy", "as_finding", "as_findings"]
+__all__ = ["Severity", "Finding", "Stopped"]
 
 
 class Severity(StrEnum):
@@ -59,30 +59,3 @@ class Stopped:
 
     def __getitem__(self, key: str) -> Any:
         return self.values[key]
-
-
-# --- TRANSITION SHIM: remove when every stage emits Findings (coe.py, obs.py, freq.py, placement/*
-# still put sentences in .warnings/.notes while their branches are open).  The one place a
-# sentence becomes a Finding; its words (the sentence itself) are in present/findings.py. ------
-
-#: The code of a sentence not yet converted to a Finding (transition only).
-LEGACY = "legacy-text"
-
-
-def legacy(stage: str, text: str, severity: Severity = Severity.WARNING) -> Finding:
-    """TRANSITION SHIM (remove at the merge): a legacy sentence as a Finding of code
-    :data:`LEGACY`, its ``"STAGE: "`` prefix dropped (the stage is a field now)."""
-    head = f"{stage}: "
-    return Finding(stage, LEGACY, severity,
-                   {"text": text[len(head):] if text.startswith(head) else text})
-
-
-def as_finding(stage: str, item: "Finding | str",
-               severity: Severity = Severity.WARNING) -> Finding:
-    """``item`` itself when it is a Finding, else :func:`legacy` of it (transition shim)."""
-    return item if isinstance(item, Finding) else legacy(stage, item, severity)
-
-
-def as_findings(stage: str, items, severity: Severity = Severity.WARNING) -> tuple[Finding, ...]:
-    """:func:`as_finding` of each of ``items`` (transition shim)."""
-    return tuple(as_finding(stage, i, severity) for i in items or ())

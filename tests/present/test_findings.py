@@ -1,5 +1,5 @@
 """The words of the findings, asserted once per code (present/findings.py); every code the
-engine can emit has its words; a finding's JSON object; the transition shim for sentences."""
+engine can emit has its words; a finding's JSON object."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from pathlib import Path
 import orjson
 import pytest
 
-from thesis1.findings import LEGACY, Finding, Severity, Stopped, as_finding, legacy
+from thesis1.findings import Finding, Severity, Stopped
 from thesis1.present.findings import (finding_json, finding_line, finding_text,
                                       registered_codes, stopped_json, stopped_text, words)
 
@@ -115,7 +115,6 @@ WORDS = [
     (W("COE", "closed-loop-check", status="warning", max_pole_error=2.3e-7, digits=6),
      "closed-loop eigenvalues match the desired ones to only 6 digits (largest relative error "
      "2.3e-07 > 1e-09)"),
-    (legacy("COE", "COE: a sentence not yet converted"), "a sentence not yet converted"),
     (W("COE", "output-loop-not-stable", placed=2, stability="unstable",
        others=(-3 + 0j, 4 + 0j)),
      "output feedback placed the 2 poles asked, but the loop is unstable: the other "
@@ -199,6 +198,11 @@ WORDS = [
     (Stopped("GAIN", "output-CV-singular", {"cond": 3.2e15}),
      "output: C V is singular (cond 3.2e+15) for every choice of eigenvectors: these poles "
      "cannot be placed by u = K₀ y"),
+    (Stopped("FREQ", "not-in-double-precision", {"error": "OverflowError",
+                                                 "reason": "math range error"}),
+     "the frequency response cannot be computed in double precision (OverflowError: math "
+     "range error)"),
+    (Stopped("FREQ", "not-finite"), "A or A + B K is not finite: no frequency response"),
     (N("OBS", "met-by-unobservable", poles=(-3 + 0j,)),
      "met by the unobservable eigenvalues: -3"),
     (W("OBS", "partially-observable", poles=(-5 + 0j,), rank=2, n=3, unobservable=(-3 + 0j,)),
@@ -273,7 +277,7 @@ def _emitted_codes() -> set[str]:
     """Every code written as a literal where a Finding, a Stopped, a StageError or a
     PoleSplitError is made anywhere in thesis1 (the words are the only other place)."""
     makers = {"Finding": 1, "Stopped": 1, "StageError": 1, "PoleSplitError": 1}
-    constants = {"LEGACY": LEGACY}
+    constants: dict[str, str] = {}
     out = set()
     for f in PACKAGE.rglob("*.py"):
         if f.parent.name == "present":
@@ -337,14 +341,12 @@ def test_a_finding_as_json_keeps_its_figures_as_data():
     assert stopped_text(s) == f"RUN2: {finding_text(s)}"
 
 
-def test_the_transition_shim_makes_a_sentence_a_finding_once():
-    f = as_finding("OBS", "OBS: cond(T) = 3e+09 on (A', C')")
-    assert (f.stage, f.code, f["text"]) == ("OBS", LEGACY, "cond(T) = 3e+09 on (A', C')")
-    assert as_finding("OBS", f) is f
-    assert as_finding("OBS", "met by the unobservable eigenvalues: -3",
-                      Severity.NOTE).severity == Severity.NOTE
-    assert finding_line(f) == "OBS: cond(T) = 3e+09 on (A', C')"
+def test_a_finding_line_is_a_notes_words_or_a_warnings_after_its_stage():
+    w = W("OBS", "observer-ill-conditioned-T", cond=3e9, digits=9)
+    assert finding_line(w) == ("OBS: cond(T) = 3.0e+09 on (A', C'): the companion form may lose "
+                               "up to 9 digits")
     assert finding_line(N("GAIN", "unused-inputs", inputs=(2,))) == \
         "input(s) 2 not selected by the crate search: zero gain"
+    # a comparison's skipped method: a model error's own message, as it is
     assert finding_line("model 'x': a model error's own message") == \
         "model 'x': a model error's own message"

@@ -154,8 +154,6 @@ def test_the_runs_warnings_notes_and_error_are_finding_objects():
         for f in r["notes"]:
             _check_finding(f, {"note"})
         for name, stage in r["stages"].items():
-            if name == "FREQ":              # TRANSITION: present/freq.py is converted by "freq"
-                continue
             for key in ("warnings", "notes"):
                 for f in stage.get(key, ()):
                     _check_finding(f, {"note", "warning", "failed"})

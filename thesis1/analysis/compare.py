@@ -41,7 +41,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..choices import DESIRED_FORMS
-from ..findings import Finding, Severity, Stopped, as_findings
+from ..findings import Finding, Severity, Stopped
 from ..placement import METHODS, eigenvector_condition, gain_norm
 from ..placement.output import output_rank
 from ..poles import POLE_FAILURE, sort_eigenvalues
@@ -177,11 +177,11 @@ def _ranked(v: float, col: str) -> bool:
 def _row(method: str, run, desired_form: str = "companion") -> Row:
     g, c, resp = run["GAIN"], run["COE"], run["RUN2"]
     K = np.asarray(g.K, dtype=float)
-    notes = [n for n in as_findings("GAIN", g.notes, Severity.NOTE)
+    notes = [n for n in g.notes
              if n.code != "placement-method"]              # the row's method says it
     if c.status != "ok":                                   # COE's own warning has the figure
-        notes += list(as_findings("COE", c.warnings)) or [pole_check_finding("COE", c)]
-    notes += list(as_findings("RUN2", resp.warnings))
+        notes += list(c.warnings) or [pole_check_finding("COE", c)]
+    notes += list(resp.warnings)
     u_peak = float(np.max(resp.u_peak)) if resp.u_peak is not None and len(resp.u_peak) \
         else math.nan
     overflowed = resp.trajectory.overflow_at is not None

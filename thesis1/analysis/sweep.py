@@ -30,7 +30,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..bearing import stacked_state_matrices
-from ..findings import Finding, Stopped, as_findings
+from ..findings import Finding, Stopped
 from ..model import Model, ModelError, did_you_mean
 from ..model.schema import CHECKS, FIELD, INTER_PARAMETERS, MAGNITUDE_LIMIT
 from ..poles import damping_ratio, sort_order
@@ -371,7 +371,7 @@ def nominal_gain(model: Model, pole_set: int = 1) -> tuple[np.ndarray, Finding |
     if coe is None:
         failed = r.error
     elif not coe.ok:
-        failed = (as_findings("COE", coe.warnings) or (pole_check_finding("COE", coe),))[0]
+        failed = (tuple(coe.warnings) or (pole_check_finding("COE", coe),))[0]
     return np.array(K, dtype=float), failed
 
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from typing import Any, Callable, Iterable
 
-from ..findings import LEGACY, Finding, Severity, Stopped, as_finding
+from ..findings import Finding, Severity, Stopped
 from ..numbers import complex_text, measure_text, pole_text
 from ..poles import POLE_WARNING, complex_pair
 
@@ -65,10 +65,9 @@ def finding_line(f: Finding | Stopped | str) -> str:
     return finding_text(f, with_stage=True)
 
 
-def warning_lines(stage: str, items: Iterable[Finding | str]) -> tuple[str, ...]:
-    """Each warning's words after its stage (``"RUN1: dt = …"``); a legacy sentence through
-    the transition shim."""
-    return tuple(finding_text(as_finding(stage, f), with_stage=True) for f in items)
+def warning_lines(stage: str, items: Iterable[Finding]) -> tuple[str, ...]:
+    """Each warning's words after its stage (``"RUN1: dt = …"``)."""
+    return tuple(finding_text(f, with_stage=True) for f in items)
 
 
 def finding_or_text_json(f: Finding | Stopped | str) -> Any:
@@ -99,16 +98,15 @@ def json_values(v: Any) -> Any:
     return v
 
 
-def finding_json(f: Finding | str, stage: str = "",
+def finding_json(f: Finding, stage: str = "",
                  severity: Severity = Severity.WARNING) -> dict[str, Any]:
-    """``{stage, code, severity, message, values}`` (a legacy sentence through the transition
-    shim, :func:`thesis1.findings.as_finding`)."""
-    f = as_finding(stage, f, severity)
+    """``{stage, code, severity, message, values}`` (``stage`` and ``severity`` are kept for
+    the callers' signature: a Finding carries its own)."""
     return {"stage": f.stage, "code": f.code, "severity": f.severity.value,
             "message": finding_text(f), "values": json_values(dict(f.values))}
 
 
-def findings_json(items: Iterable[Finding | str], stage: str = "",
+def findings_json(items: Iterable[Finding], stage: str = "",
                   severity: Severity = Severity.WARNING) -> list[dict[str, Any]]:
     """:func:`finding_json` of each."""
     return [finding_json(f, stage, severity) for f in items]
@@ -663,6 +661,17 @@ def _freq_cross_terms_do_not_vanish(f):
             f"(film = \"2pi\") or ε = 0")
 
 
+@words("not-in-double-precision")
+def _freq_not_in_double_precision(f):
+    return (f"the frequency response cannot be computed in double precision "
+            f"({f['error']}: {f['reason']})")
+
+
+@words("not-finite")
+def _freq_not_finite(f):
+    return "A or A + B K is not finite: no frequency response"
+
+
 # --- MARGINS, LQR --------------------------------------------------------------------------------
 
 def _loop_name(f) -> str:
@@ -707,10 +716,3 @@ def _(f):
                 f"error {f['max_pole_error']:.1e})")
     return (f"closed-loop eigenvalues match the desired ones to only {f['digits']} digits "
             f"(largest relative error {f['max_pole_error']:.1e} > {POLE_WARNING:g})")
-
-
-# --- TRANSITION SHIM: a sentence not yet converted (thesis1.findings.legacy); remove at the merge
-
-@words(LEGACY)
-def _(f):
-    return str(f["text"])

@@ -34,7 +34,7 @@ from ..stages.run1 import Response
 from ..stages.run2 import ClosedLoopResponse, Measures
 from ..stages.seig import Seig
 from ..stages.tmat import Tmat
-from ..findings import Finding, Severity, as_finding
+from ..findings import Finding
 from .findings import finding_text
 from .results import Kind, Role, Section, sections, summary
 
@@ -73,14 +73,14 @@ def stage_title(result: Any) -> str:
 
 # -- findings as sections ------------------------------------------------------------------
 
-def warning_sections(stage: str, items: Iterable[Finding | str]) -> list[Section]:
+def warning_sections(stage: str, items: Iterable[Finding]) -> list[Section]:
     """One WARNING section per finding, its words after its stage (``"COM: cond(P) = …"``)."""
-    return [Section.warning(finding_text(as_finding(stage, f), with_stage=True)) for f in items]
+    return [Section.warning(finding_text(f, with_stage=True)) for f in items]
 
 
-def note_sections(stage: str, items: Iterable[Finding | str]) -> list[Section]:
+def note_sections(stage: str, items: Iterable[Finding]) -> list[Section]:
     """One NOTE section per finding, its words alone."""
-    return [Section.note(finding_text(as_finding(stage, f, Severity.NOTE))) for f in items]
+    return [Section.note(finding_text(f)) for f in items]
 
 
 

@@ -35,7 +35,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from ..findings import Finding, Severity, Stopped, as_findings
+from ..findings import Finding, Severity, Stopped
 from ..step_info import SignalMeasures
 from ..system import System
 from .abmat import Abmat, abmat
@@ -125,7 +125,7 @@ class Run:
         (once: COE's own warning has the figure)."""
         out: list[Finding] = []
         for name, result in self.context.results.items():
-            out += as_findings(name, getattr(result, "warnings", ()))
+            out += getattr(result, "warnings", ())
         coe_result = self.context.results.get("COE")
         if coe_result is not None and coe_result.status != "ok" and not coe_result.warnings:
             out.append(pole_check_finding("COE", coe_result))
@@ -136,7 +136,7 @@ class Run:
         """Every stage's notes, in stage order, as :class:`~thesis1.findings.Finding`s."""
         out: list[Finding] = []
         for name, result in self.context.results.items():
-            out += as_findings(name, getattr(result, "notes", ()), Severity.NOTE)
+            out += getattr(result, "notes", ())
         return out
 
     @property

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Mapping, TypeVar
 
-from ..findings import LEGACY, Finding, Severity, Stopped
+from ..findings import Finding, Severity, Stopped
 from ..poles import correct_digits
 from ..system import System
 
@@ -20,13 +20,9 @@ class StageError(RuntimeError):
     """A stage cannot go on (e.g. B̂ singular): the run stops there, with :attr:`stopped`
     (a :class:`~thesis1.findings.Stopped`: the stage, a stable code and its figures).
 
-    ``StageError(stage, code, **values)``; the runner fills an empty ``stage``.  A single
-    string argument is a legacy sentence (transition shim, :data:`~thesis1.findings.LEGACY`;
-    coe.py, obs.py and freq.py until they are converted)."""
+    ``StageError(stage, code, **values)``; the runner fills an empty ``stage``."""
 
-    def __init__(self, stage: str, code: str | None = None, **values: Any) -> None:
-        if code is None:                       # TRANSITION SHIM: StageError("a sentence")
-            stage, code, values = "", LEGACY, {"text": stage}
+    def __init__(self, stage: str, code: str, **values: Any) -> None:
         super().__init__(code)
         self.stopped = Stopped(stage, code, values)
 

@@ -267,8 +267,8 @@ def freq(ctx: Context) -> Freq:
     try:
         return _freq(ctx)
     except (ValueError, ZeroDivisionError, OverflowError, FloatingPointError) as e:
-        raise StageError(f"the frequency response cannot be computed in double precision "
-                         f"({type(e).__name__}: {e})") from None
+        raise StageError("FREQ", "not-in-double-precision", error=type(e).__name__,
+                         reason=str(e)) from None
 
 
 def _freq(ctx: Context) -> Freq:
@@ -288,7 +288,7 @@ def _freq(ctx: Context) -> Freq:
     with np.errstate(all="ignore"):
         eig_open, eig_closed = np.linalg.eigvals(A), np.linalg.eigvals(Acl)
     if not (np.all(np.isfinite(eig_open)) and np.all(np.isfinite(eig_closed))):
-        raise StageError("A or A + B K is not finite: no frequency response")
+        raise StageError("FREQ", "not-finite")
     modes = np.concatenate([eig_open, eig_closed])
     at_zero = np.concatenate([fq.zero_modes(eig_open, A), fq.zero_modes(eig_closed, Acl)])
     grid, kind = _grid(getattr(ctx.model, "freq", None), modes[~at_zero])
