@@ -183,3 +183,22 @@ def test_deig_shows_the_formulas_and_the_poles(models):
     # a model given poles has no such section
     assert not any(s.heading == "POLES FROM SPECIFICATIONS"
                    for s in sections(run(models["double-integrator"])["DEIG"]))
+
+
+def test_deig_says_it_merged_the_blocks_as_data_and_the_listing_in_words():
+    """Indices (1, 3) and two complex pairs: the odd blocks 1 and 3 cannot each keep a pair,
+    so DEIG merges them into one companion block of 4 — ``merged`` is the fact, the words are
+    the presenter's."""
+    from thesis_data import system_model
+
+    A = np.zeros((4, 4))
+    A[2, 1] = A[3, 2] = 1.0
+    A[1, 3], A[0, 3] = -1.0, 0.5
+    B = np.zeros((4, 2))
+    B[0, 0] = B[1, 1] = 1.0
+    poles = [complex(-1, 1), complex(-1, -1), complex(-2, 1), complex(-2, -1)]
+    r = run(system_model(A, B, poles, desired_form="blocks"), until="DEIG")
+    d = r["DEIG"]
+    assert r["COM"].indices == (1, 3) and d.sizes == (4,) and d.merged
+    (form,) = [s.value for s in sections(d) if str(s.value).startswith("desired form")]
+    assert form.endswith("(blocks merged to (4,) so that every complex pair stays in one block)")

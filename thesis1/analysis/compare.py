@@ -41,7 +41,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..choices import DESIRED_FORMS
-from ..findings import Finding, Severity, Stopped
+from ..findings import Finding, Stopped
 from ..placement import METHODS, eigenvector_condition, gain_norm
 from ..placement.output import output_rank
 from ..poles import POLE_FAILURE, sort_eigenvalues

@@ -46,8 +46,8 @@ import numpy as np
 from .. import canonical
 from ..findings import Finding, Severity
 from ..placement.sensitivity import TwoFigures
-from ..poles import (CONDITION_WARNING, POLE_WARNING, correct_digits, digits_at_risk, match_poles,
-                     PoleSplitError, placement_status, placement_verdict, pole_text, sort_eigenvalues,
+from ..poles import (CONDITION_WARNING, POLE_WARNING, PoleSplitError, correct_digits,
+                     digits_at_risk, match_poles, placement_status, sort_eigenvalues,
                      split_requested, unstabilisable)
 from .base import Context, PoleCheck, StageError, unmovable_unstable
 from .coe import closed_loop_figures
