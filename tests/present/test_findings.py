@@ -1,5 +1,5 @@
 """The words of the findings, asserted once per code (present/findings.py); every code the
-engine can emit has its words; a finding's JSON object; the transition shim for sentences."""
+engine can emit has its words; a finding's JSON object."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from pathlib import Path
 import orjson
 import pytest
 
-from thesis1.findings import LEGACY, Finding, Severity, Stopped, as_finding, legacy
+from thesis1.findings import Finding, Severity, Stopped
 from thesis1.present.findings import (finding_json, finding_line, finding_text,
                                       registered_codes, stopped_json, stopped_text, words)
 
@@ -115,7 +115,142 @@ WORDS = [
     (W("COE", "closed-loop-check", status="warning", max_pole_error=2.3e-7, digits=6),
      "closed-loop eigenvalues match the desired ones to only 6 digits (largest relative error "
      "2.3e-07 > 1e-09)"),
-    (legacy("COE", "COE: a sentence not yet converted"), "a sentence not yet converted"),
+    (W("COE", "output-loop-not-stable", placed=2, stability="unstable",
+       others=(-3 + 0j, 4 + 0j)),
+     "output feedback placed the 2 poles asked, but the loop is unstable: the other "
+     "eigenvalues -3, 4 are not all in the left half-plane"),
+    (W("COE", "partially-controllable", poles=(-5 + 0j,), rank=2, n=3,
+       uncontrollable=(-1 + 0j,)),
+     "-5 cannot be reached: (A, B) is only partially controllable (2 of 3 states); give the 2 "
+     "poles of the controllable part, or the uncontrollable eigenvalues -1 among the 3"),
+    (W("COE", "pole-error", error=3.2e-5, limit=1e-9, digits=4, residual=1.5e-14,
+       exact=1.1e-6, rounding=3.2e-5, output=False, fragile=True,
+       better=(('method = "robust"', 9.0e-12),), tried=(('method = "robust"', 9.0e-12),)),
+     "largest relative pole error 3.2e-05 > 1e-09 (4 correct digits; largest residual "
+     "1.5e-14): the exact closed loop of the stored A, B and K misses by 1.1e-06, "
+     "rounding-level changes of them move its eigenvalues by 3.2e-05; the gain is "
+     "numerically fragile (rounding decides its poles); method = \"robust\" places them to "
+     "9.0e-12 here"),
+    (W("COE", "pole-error", error=2e-8, limit=1e-9, digits=7, residual=None, exact=2e-8,
+       rounding=1e-9, output=True, fragile=False, better=(),
+       tried=(('desired_form = "blocks"', 3e-8),)),
+     "largest relative pole error 2.0e-08 > 1e-09 (7 correct digits): the exact closed loop of "
+     "the stored A, B, K₀ and C misses by 2.0e-08, rounding-level changes of them move its "
+     "eigenvalues by 1.0e-09; no alternative tried does better here (desired_form = "
+     "\"blocks\": 3.0e-08)"),
+    (W("COE", "pole-error", error=2e-8, limit=1e-9, digits=7, residual=None, exact=2e-8,
+       rounding=1e-9, output=False, fragile=False, better=(), tried=()),
+     "largest relative pole error 2.0e-08 > 1e-09 (7 correct digits): the exact closed loop of "
+     "the stored A, B and K misses by 2.0e-08, rounding-level changes of them move its "
+     "eigenvalues by 1.0e-09; no alternative applies here"),
+    (N("GAIN", "lqr-chose-poles", poles=(-1.5 + 0.5j, -1.5 - 0.5j, -3 + 0j)),
+     "LQR chose the poles -1.5+0.5j, -1.5-0.5j, -3 (not requested)"),
+    (N("GAIN", "placed-on-controllable-part", rank=3, n=5, uncontrollable=(-1.3 + 0j, -0.7 + 0j)),
+     "partially controllable (3 of 5 states): placed on the controllable part; the "
+     "uncontrollable eigenvalues -1.3, -0.7 stay"),
+    (N("GAIN", "unreachable-by-feedback", poles=(-4 + 0j,)),
+     "cannot be reached by any feedback: -4"),
+    (N("GAIN", "output-places-p", p=2, n=4, others=(-0.5 + 0j, 3 + 0j)),
+     "output feedback places p = 2 of the 4 poles (eq. 2.7); the other 2 landed at -0.5, 3"),
+    (N("GAIN", "q-given", q=(0.0, 1.0)), "q = (0, 1) given"),
+    (N("GAIN", "q-chosen", q=(0.6, 0.8), objective="norm", value=14.44321, m=2,
+       default_value=15.35, gain=1.0628),
+     "q = (0.6, 0.8) chosen to minimise ‖K‖: 14.4432, 1.063× smaller than with "
+     "q = (1, …, 1)/√2 (15.35)"),
+    (N("GAIN", "q-chosen", q=(0.6, 0.8), objective="condition", value=3.5, m=2,
+       default_value=math.inf, gain=math.inf),
+     "q = (0.6, 0.8) chosen to minimise κ(V): 3.5, q = (1, …, 1)/√2 loses controllability"),
+    (N("GAIN", "modal-realified"),
+     "the desired poles are not in the same form as the open-loop eigenvalues (complex pairs "
+     "for complex pairs): K is the real part of eq. 2.31"),
+    (N("GAIN", "modal-approximate", misses=((-1 + 2j, -0.5 + 1.25j, 0.15), (-4 + 0j, -2 + 0j, 0.5))),
+     "approximate (B_n is not invertible, m < n): -1+2j lands at -0.5+1.25j (error 0.15); -4 "
+     "lands at -2 (error 0.5)"),
+    (N("GAIN", "modal-places-every-pole"),
+     "places every pole (B_n (Λ' − Λ) lies in the range of B_n)"),
+    (N("GAIN", "robust-iterations-capped", method="YT", count=5, maxiter=30, work=8640, n=12),
+     "YT given 5 of 30 iterations (the budget ⌊8,640 / n³⌋ at n = 12); det V (eigenvector "
+     "conditioning) is less optimised"),
+    (N("GAIN", "scipy-warning", message="Convergence was not reached after maxiter iterations."),
+     "scipy: Convergence was not reached after maxiter iterations."),
+    (N("GAIN", "robust-converged", method="YT", iterations=3), "YT converged after 3 iteration(s)"),
+    (Stopped("GAIN", "placement-failed", {"reason": "robust: a pole repeated more times"}),
+     "robust: a pole repeated more times"),
+    (Stopped("GAIN", "placement-poles", {"method": "direct", "split": "pole-count", "n_bar": 2,
+                                         "n": 3, "given": 4}),
+     "direct: expected 2 poles (the controllable part: 2 of 3 states) or 3, got 4"),
+    (Stopped("GAIN", "riccati-no-solution", {"reason": "failed to find a finite solution"}),
+     "lqr: the Riccati equation has no stabilising solution: failed to find a finite solution"),
+    (Stopped("GAIN", "ackermann-singular-Q"),
+     "ackermann: Q = (b, A b, …) is singular: (A, b) is not controllable"),
+    (Stopped("GAIN", "modal-not-diagonalizable", {"cond": 9.98e291, "limit": 1e7}),
+     "modal: A is not diagonalizable (its modal matrix M has condition number 9.98e+291 > "
+     "1e+07); eq. 2.24 needs n independent eigenvectors"),
+    (Stopped("GAIN", "direct-not-controllable"),
+     "direct: (A, B q) is not controllable: the coefficient matrix of eq. 2.34 is singular"),
+    (Stopped("GAIN", "direct-no-q"),
+     "direct: no q on the unit sphere keeps (A, B q) controllable (the system is not cyclic); "
+     "K = q p cannot place these poles"),
+    (Stopped("GAIN", "robust-scipy-failed", {"message": "maxiter must be at least equal to 1"}),
+     "robust: scipy.signal.place_poles: maxiter must be at least equal to 1"),
+    (Stopped("GAIN", "output-full-rank", {"pole": -2 + 0j}),
+     "output: [A − λI, B] has full rank at λ = -2+0j: (A, B) cannot take that pole"),
+    (Stopped("GAIN", "output-CV-singular", {"cond": 3.2e15}),
+     "output: C V is singular (cond 3.2e+15) for every choice of eigenvectors: these poles "
+     "cannot be placed by u = K₀ y"),
+    (Stopped("FREQ", "not-in-double-precision", {"error": "OverflowError",
+                                                 "reason": "math range error"}),
+     "the frequency response cannot be computed in double precision (OverflowError: math "
+     "range error)"),
+    (Stopped("FREQ", "not-finite"), "A or A + B K is not finite: no frequency response"),
+    (N("OBS", "met-by-unobservable", poles=(-3 + 0j,)),
+     "met by the unobservable eigenvalues: -3"),
+    (W("OBS", "partially-observable", poles=(-5 + 0j,), rank=2, n=3, unobservable=(-3 + 0j,)),
+     "-5 cannot be reached: (A, C) is only partially observable (2 of 3 states); give the "
+     "unobservable eigenvalues -3 among the observer's 3 poles"),
+    (W("OBS", "observer-poles-unstable", poles=(0.5 + 0j,)),
+     "observer pole(s) 0.5 not in the left half-plane: the estimation error does not decay"),
+    (W("OBS", "observer-pole-error", error=4.2e-7, limit=1e-9, digits=6, exact=4.2e-7,
+       rounding=3e-8, fragile=False),
+     "largest relative observer pole error 4.2e-07 > 1e-09 (6 correct digits): the exact "
+     "A − L C of the stored A, L and C misses by 4.2e-07, rounding-level changes of them move "
+     "its eigenvalues by 3.0e-08"),
+    (W("OBS", "observer-pole-error", error=4.2e-7, limit=1e-9, digits=6, exact=3e-8,
+       rounding=4.2e-7, fragile=True),
+     "largest relative observer pole error 4.2e-07 > 1e-09 (6 correct digits): the exact "
+     "A − L C of the stored A, L and C misses by 3.0e-08, rounding-level changes of them move "
+     "its eigenvalues by 4.2e-07; the observer gain is numerically fragile (rounding decides "
+     "its poles)"),
+    (W("OBS", "combined-pole-error", error=2.5e-8),
+     "the 2n eigenvalues of the loop with the observer miss those of A + B K and A − L C by up "
+     "to 2.5e-08 (relative)"),
+    (W("OBS", "combined-ill-conditioned", direct=1.3e-6, residual=2.2e-17, digits=10),
+     "the eigenvalues of the loop in (x, x̂) are ill-conditioned: computed from that matrix "
+     "they agree with those of A + B K and A − L C to only 1.3e-06 (relative) — a "
+     "rounding-level change of its entries moves them that far; in (x, e) the matrix is block "
+     "triangular (zero block 2.2e-17 ‖M‖) and they keep 10 digits"),
+    (W("OBS", "observer-ill-conditioned-T", cond=3e9, digits=9),
+     "cond(T) = 3.0e+09 on (A', C'): the companion form may lose up to 9 digits"),
+    (N("OBS", "observer-slower", observer=-1.5, controller=-2.25),
+     "the observer's slowest pole (Re -1.5) is slower than the controller's (Re -2.25): the "
+     "estimate lags the response (§2.1: the estimator should converge fast compared with the "
+     "system)"),
+    (Stopped("OBS", "observer-needs-C"),
+     "an observer needs an output matrix C (it estimates x from y = C x)"),
+    (Stopped("OBS", "observer-poles", {"split": "pole-count", "n_bar": 2, "n": 3, "given": 4}),
+     "observer poles: expected 2 poles (the controllable part: 2 of 3 states) or 3, got 4"),
+    (Stopped("OBS", "singular-C-rows"),
+     "the rows k_i of the transformed C' are singular: cannot solve eq. 2.74 for the observer"),
+    (Stopped("OBS", "observer-design", {"reason": "selection must be 'rows' or 'columns'"}),
+     "observer: selection must be 'rows' or 'columns'"),
+    (Finding("OBS", "unmovable-unstable", Severity.FAILED,
+             {"kind": "unobservable", "eigenvalues": (0.5 + 0j, 1 + 0j)}),
+     "not detectable: the unobservable eigenvalues 0.5, 1 (Re ≥ 0) cannot be moved by any L: "
+     "the estimation error does not decay"),
+    (Finding("COE", "unmovable-unstable", Severity.FAILED,
+             {"kind": "uncontrollable", "eigenvalues": (1 + 0j,)}),
+     "not stabilisable: the uncontrollable eigenvalue 1 (Re ≥ 0) cannot be moved by any "
+     "feedback"),
 ]
 
 #: The codes whose words are asserted in their own stage's tests (MARGINS:
@@ -142,7 +277,7 @@ def _emitted_codes() -> set[str]:
     """Every code written as a literal where a Finding, a Stopped, a StageError or a
     PoleSplitError is made anywhere in thesis1 (the words are the only other place)."""
     makers = {"Finding": 1, "Stopped": 1, "StageError": 1, "PoleSplitError": 1}
-    constants = {"LEGACY": LEGACY}
+    constants: dict[str, str] = {}
     out = set()
     for f in PACKAGE.rglob("*.py"):
         if f.parent.name == "present":
@@ -206,14 +341,12 @@ def test_a_finding_as_json_keeps_its_figures_as_data():
     assert stopped_text(s) == f"RUN2: {finding_text(s)}"
 
 
-def test_the_transition_shim_makes_a_sentence_a_finding_once():
-    f = as_finding("OBS", "OBS: cond(T) = 3e+09 on (A', C')")
-    assert (f.stage, f.code, f["text"]) == ("OBS", LEGACY, "cond(T) = 3e+09 on (A', C')")
-    assert as_finding("OBS", f) is f
-    assert as_finding("OBS", "met by the unobservable eigenvalues: -3",
-                      Severity.NOTE).severity == Severity.NOTE
-    assert finding_line(f) == "OBS: cond(T) = 3e+09 on (A', C')"
+def test_a_finding_line_is_a_notes_words_or_a_warnings_after_its_stage():
+    w = W("OBS", "observer-ill-conditioned-T", cond=3e9, digits=9)
+    assert finding_line(w) == ("OBS: cond(T) = 3.0e+09 on (A', C'): the companion form may lose "
+                               "up to 9 digits")
     assert finding_line(N("GAIN", "unused-inputs", inputs=(2,))) == \
         "input(s) 2 not selected by the crate search: zero gain"
+    # a comparison's skipped method: a model error's own message, as it is
     assert finding_line("model 'x': a model error's own message") == \
         "model 'x': a model error's own message"

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from typing import Any, Callable, Iterable
 
-from ..findings import LEGACY, Finding, Severity, Stopped, as_finding
+from ..findings import Finding, Severity, Stopped
 from ..numbers import complex_text, measure_text, pole_text
 from ..poles import POLE_WARNING, complex_pair
 
@@ -65,10 +65,9 @@ def finding_line(f: Finding | Stopped | str) -> str:
     return finding_text(f, with_stage=True)
 
 
-def warning_lines(stage: str, items: Iterable[Finding | str]) -> tuple[str, ...]:
-    """Each warning's words after its stage (``"RUN1: dt = …"``); a legacy sentence through
-    the transition shim."""
-    return tuple(finding_text(as_finding(stage, f), with_stage=True) for f in items)
+def warning_lines(stage: str, items: Iterable[Finding]) -> tuple[str, ...]:
+    """Each warning's words after its stage (``"RUN1: dt = …"``)."""
+    return tuple(finding_text(f, with_stage=True) for f in items)
 
 
 def finding_or_text_json(f: Finding | Stopped | str) -> Any:
@@ -99,16 +98,15 @@ def json_values(v: Any) -> Any:
     return v
 
 
-def finding_json(f: Finding | str, stage: str = "",
+def finding_json(f: Finding, stage: str = "",
                  severity: Severity = Severity.WARNING) -> dict[str, Any]:
-    """``{stage, code, severity, message, values}`` (a legacy sentence through the transition
-    shim, :func:`thesis1.findings.as_finding`)."""
-    f = as_finding(stage, f, severity)
+    """``{stage, code, severity, message, values}`` (``stage`` and ``severity`` are kept for
+    the callers' signature: a Finding carries its own)."""
     return {"stage": f.stage, "code": f.code, "severity": f.severity.value,
             "message": finding_text(f), "values": json_values(dict(f.values))}
 
 
-def findings_json(items: Iterable[Finding | str], stage: str = "",
+def findings_json(items: Iterable[Finding], stage: str = "",
                   severity: Severity = Severity.WARNING) -> list[dict[str, Any]]:
     """:func:`finding_json` of each."""
     return [finding_json(f, stage, severity) for f in items]
@@ -235,9 +233,151 @@ def _(f):
             f"zero gain")
 
 
+def _vector(q) -> str:
+    return "(" + ", ".join(f"{v:.6g}" for v in q) + ")"
+
+
+def _pole(z: complex) -> str:
+    z = complex(z)
+    return f"{z.real:.6g}" if abs(z.imag) < 1e-12 * max(1.0, abs(z)) else \
+        f"{z.real:.6g}{z.imag:+.6g}j"
+
+
+@words("lqr-chose-poles")
+def _gain_lqr_chose_poles(f):
+    return f"LQR chose the poles {pole_text(f['poles'])} (not requested)"
+
+
+@words("placed-on-controllable-part")
+def _gain_placed_on_controllable_part(f):
+    return (f"partially controllable ({f['rank']} of {f['n']} states): placed on the "
+            f"controllable part; the uncontrollable eigenvalues {pole_text(f['uncontrollable'])} "
+            f"stay")
+
+
+@words("unreachable-by-feedback")
+def _gain_unreachable_by_feedback(f):
+    return f"cannot be reached by any feedback: {pole_text(f['poles'])}"
+
+
+@words("output-places-p")
+def _gain_output_places_p(f):
+    return (f"output feedback places p = {f['p']} of the {f['n']} poles (eq. 2.7); the other "
+            f"{len(f['others'])} landed at {pole_text(f['others'])}")
+
+
+@words("q-given")
+def _gain_q_given(f):
+    return f"q = {_vector(f['q'])} given"
+
+
+@words("q-chosen")
+def _gain_q_chosen(f):
+    what = "‖K‖" if f["objective"] == "norm" else "κ(V)"
+    m = f["m"]
+    if math.isinf(f["default_value"]):
+        versus = f"q = (1, …, 1)/√{m} loses controllability"
+    else:
+        versus = (f"{f['gain']:.4g}× smaller than with q = (1, …, 1)/√{m} "
+                  f"({f['default_value']:.6g})")
+    return f"q = {_vector(f['q'])} chosen to minimise {what}: {f['value']:.6g}, {versus}"
+
+
+@words("modal-realified")
+def _gain_modal_realified(f):
+    return ("the desired poles are not in the same form as the open-loop eigenvalues (complex "
+            "pairs for complex pairs): K is the real part of eq. 2.31")
+
+
+@words("modal-approximate")
+def _gain_modal_approximate(f):
+    return "approximate (B_n is not invertible, m < n): " + "; ".join(
+        f"{_pole(d)} lands at {_pole(z)} (error {e:.2g})" for d, z, e in f["misses"])
+
+
+@words("modal-places-every-pole")
+def _gain_modal_places_every_pole(f):
+    return "places every pole (B_n (Λ' − Λ) lies in the range of B_n)"
+
+
+@words("robust-iterations-capped")
+def _gain_robust_iterations_capped(f):
+    return (f"{f['method']} given {f['count']} of {f['maxiter']} iterations (the budget "
+            f"⌊{f['work']:,} / n³⌋ at n = {f['n']}); det V (eigenvector conditioning) is less "
+            f"optimised")
+
+
+@words("scipy-warning")
+def _gain_scipy_warning(f):
+    return "scipy: " + str(f["message"])
+
+
+@words("robust-converged")
+def _gain_robust_converged(f):
+    return f"{f['method']} converged after {f['iterations']} iteration(s)"
+
+
 @words("singular-B-m")
 def _(f):
     return "B̂_m, the rows k_i of B̂, is singular: cannot solve eq. 2.74"
+
+
+@words("placement-failed")
+def _gain_placement_failed(f):
+    """A placement method's own line (an argument check, a library's message)."""
+    return str(f["reason"])
+
+
+@words("placement-poles")
+def _gain_placement_poles(f):
+    """The requested poles cannot be sorted out (split_requested's codes, in its words)."""
+    inner = {k: v for k, v in f.values.items() if k not in ("split", "method")}
+    return f"{f['method']}: " + finding_text(Stopped(f.stage, f["split"], inner))
+
+
+@words("riccati-no-solution")
+def _gain_riccati_no_solution(f):
+    return f"lqr: the Riccati equation has no stabilising solution: {f['reason']}"
+
+
+@words("ackermann-singular-Q")
+def _gain_ackermann_singular_q(f):
+    return "ackermann: Q = (b, A b, …) is singular: (A, b) is not controllable"
+
+
+@words("modal-not-diagonalizable")
+def _gain_modal_not_diagonalizable(f):
+    return (f"modal: A is not diagonalizable (its modal matrix M has condition number "
+            f"{f['cond']:.3g} > {f['limit']:.0e}); eq. 2.24 needs n independent eigenvectors")
+
+
+@words("direct-not-controllable")
+def _gain_direct_not_controllable(f):
+    return ("direct: (A, B q) is not controllable: the coefficient matrix of eq. 2.34 is "
+            "singular")
+
+
+@words("direct-no-q")
+def _gain_direct_no_q(f):
+    return ("direct: no q on the unit sphere keeps (A, B q) controllable (the system is not "
+            "cyclic); K = q p cannot place these poles")
+
+
+@words("robust-scipy-failed")
+def _gain_robust_scipy_failed(f):
+    return f"robust: scipy.signal.place_poles: {f['message']}"
+
+
+@words("output-full-rank")
+def _gain_output_full_rank(f):
+    z = f["pole"]
+    return (f"output: [A − λI, B] has full rank at λ = {z:g}: (A, B) cannot take that pole")
+
+
+@words("output-CV-singular")
+def _gain_output_cv_singular(f):
+    return (f"output: C V is singular (cond {f['cond']:.1e}) for every choice of eigenvectors: "
+            f"these poles cannot be placed by u = K₀ y")
 
 
 # --- shared by COE and OBS: an unstable eigenvalue no feedback (no L) can move ------------------
@@ -254,7 +394,121 @@ def _(f):
 
 # --- COE (and output feedback) ------------------------------------------------------------------
 
+@words("output-loop-not-stable")
+def _coe_output_loop_not_stable(f):
+    return (f"output feedback placed the {f['placed']} poles asked, but the loop is "
+            f"{f['stability']}: the other eigenvalues {pole_text(f['others'])} are not all in "
+            f"the left half-plane")
+
+
+@words("partially-controllable")
+def _coe_partially_controllable(f):
+    return (f"{pole_text(f['poles'])} cannot be reached: (A, B) is only partially controllable "
+            f"({f['rank']} of {f['n']} states); give the {f['rank']} poles of the controllable "
+            f"part, or the uncontrollable eigenvalues {pole_text(f['uncontrollable'])} among "
+            f"the {f['n']}")
+
+
+def _tried_hint(better, tried) -> str:
+    """What COE says of the alternatives it tried: the better ones, else their figures."""
+    if better:
+        return "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
+    if tried:
+        return ("no alternative tried does better here ("
+                + ", ".join(f"{t}: {e:.1e}" for t, e in tried) + ")")
+    return "no alternative applies here"
+
+
+@words("pole-error")
+def _coe_pole_error(f):
+    resid = "" if f["residual"] is None else f"; largest residual {f['residual']:.1e}"
+    factors = "A, B, K₀ and C" if f["output"] else "A, B and K"
+    fragile = "; the gain is numerically fragile (rounding decides its poles)" \
+        if f["fragile"] else ""
+    return (f"largest relative pole error {f['error']:.1e} > {f['limit']:g} "
+            f"({f['digits']} correct digits{resid}): the exact closed loop of the stored "
+            f"{factors} misses by {f['exact']:.1e}, rounding-level changes of them move its "
+            f"eigenvalues by {f['rounding']:.1e}{fragile}; "
+            f"{_tried_hint(f['better'], f['tried'])}")
+
 # --- OBS -----------------------------------------------------------------------------------------
+
+@words("met-by-unobservable")
+def _obs_met_by_unobservable(f):
+    return f"met by the unobservable eigenvalues: {pole_text(f['poles'])}"
+
+
+@words("partially-observable")
+def _obs_partially_observable(f):
+    return (f"{pole_text(f['poles'])} cannot be reached: (A, C) is only partially observable "
+            f"({f['rank']} of {f['n']} states); give the unobservable eigenvalues "
+            f"{pole_text(f['unobservable'])} among the observer's {f['n']} poles")
+
+
+@words("observer-poles-unstable")
+def _obs_observer_poles_unstable(f):
+    return (f"observer pole(s) {pole_text(f['poles'])} not in the left half-plane: the "
+            f"estimation error does not decay")
+
+
+@words("observer-pole-error")
+def _obs_observer_pole_error(f):
+    fragile = ("; the observer gain is numerically fragile (rounding decides its poles)"
+               if f["fragile"] else "")
+    return (f"largest relative observer pole error {f['error']:.1e} > {f['limit']:g} "
+            f"({f['digits']} correct digits): the exact A − L C of the stored A, L and C misses "
+            f"by {f['exact']:.1e}, rounding-level changes of them move its eigenvalues by "
+            f"{f['rounding']:.1e}{fragile}")
+
+
+@words("combined-pole-error")
+def _obs_combined_pole_error(f):
+    return (f"the 2n eigenvalues of the loop with the observer miss those of A + B K and "
+            f"A − L C by up to {f['error']:.1e} (relative)")
+
+
+@words("combined-ill-conditioned")
+def _obs_combined_ill_conditioned(f):
+    return (f"the eigenvalues of the loop in (x, x̂) are ill-conditioned: computed from that "
+            f"matrix they agree with those of A + B K and A − L C to only {f['direct']:.1e} "
+            f"(relative) — a rounding-level change of its entries moves them that far; in "
+            f"(x, e) the matrix is block triangular (zero block {f['residual']:.1e} ‖M‖) and "
+            f"they keep {f['digits']} digits")
+
+
+@words("observer-ill-conditioned-T")
+def _obs_observer_ill_conditioned_t(f):
+    return (f"cond(T) = {f['cond']:.1e} on (A', C'): the companion form may lose up to "
+            f"{f['digits']} digits")
+
+
+@words("observer-slower")
+def _obs_observer_slower(f):
+    return (f"the observer's slowest pole (Re {f['observer']:.4g}) is slower than the "
+            f"controller's (Re {f['controller']:.4g}): the estimate lags the response (§2.1: "
+            f"the estimator should converge fast compared with the system)")
+
+
+@words("observer-needs-C")
+def _obs_observer_needs_c(f):
+    return "an observer needs an output matrix C (it estimates x from y = C x)"
+
+
+@words("observer-poles")
+def _obs_observer_poles(f):
+    """The observer's poles cannot be sorted out (split_requested's codes, in its words)."""
+    inner = {k: v for k, v in f.values.items() if k != "split"}
+    return "observer poles: " + finding_text(Stopped(f.stage, f["split"], inner))
+
+
+@words("singular-C-rows")
+def _obs_singular_c_rows(f):
+    return "the rows k_i of the transformed C' are singular: cannot solve eq. 2.74 for the observer"
+
+
+@words("observer-design")
+def _obs_observer_design(f):
+    return f"observer: {f['reason']}"
 
 # --- RUN2 and the step measures -------------------------------------------------------------------
 
@@ -407,6 +661,17 @@ def _freq_cross_terms_do_not_vanish(f):
             f"(film = \"2pi\") or ε = 0")
 
 
+@words("not-in-double-precision")
+def _freq_not_in_double_precision(f):
+    return (f"the frequency response cannot be computed in double precision "
+            f"({f['error']}: {f['reason']})")
+
+
+@words("not-finite")
+def _freq_not_finite(f):
+    return "A or A + B K is not finite: no frequency response"
+
+
 # --- MARGINS, LQR --------------------------------------------------------------------------------
 
 def _loop_name(f) -> str:
@@ -451,10 +716,3 @@ def _(f):
                 f"error {f['max_pole_error']:.1e})")
     return (f"closed-loop eigenvalues match the desired ones to only {f['digits']} digits "
             f"(largest relative error {f['max_pole_error']:.1e} > {POLE_WARNING:g})")
-
-
-# --- TRANSITION SHIM: a sentence not yet converted (thesis1.findings.legacy); remove at the merge
-
-@words(LEGACY)
-def _(f):
-    return str(f["text"])

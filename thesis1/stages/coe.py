@@ -9,11 +9,11 @@ from typing import ClassVar
 import numpy as np
 
 from ..placement import other_eigenvalues
-from ..placement.sensitivity import (HIGH_PRECISION_DIGITS, HIGH_PRECISION_LIMIT, ClosedLoop,
-                                     TwoFigures, closed_loop)
+from ..placement.sensitivity import HIGH_PRECISION_LIMIT, ClosedLoop, TwoFigures, closed_loop
 from ..poles import (POLE_WARNING, Stability, correct_digits, match_poles, placement_status,
-                     placement_verdict, pole_text, sort_eigenvalues, stability, unstabilisable)
-from .base import Context, PoleCheck
+                     sort_eigenvalues, stability, unstabilisable)
+from ..findings import Finding, Severity
+from .base import Context, PoleCheck, unmovable_unstable
 from .com import Com
 from .deig import Deig
 from .gain import Gain
@@ -32,7 +32,6 @@ class Coe(PoleCheck, TwoFigures):
     """COE: A + B K, its eigenvalues matched to every requested pole, the verdict, k_r."""
 
     name: ClassVar[str] = "COE"
-    title: ClassVar[str] = "the closed loop A + B K, checked"
     A_closed: np.ndarray
     eigenvalues: np.ndarray
     desired: tuple[complex, ...]
@@ -42,7 +41,7 @@ class Coe(PoleCheck, TwoFigures):
     status: str
     uncontrollable: np.ndarray
     k_r: np.ndarray | None = None
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[Finding, ...] = ()
     unreachable: tuple[complex, ...] = ()
     unstabilisable: tuple[complex, ...] = ()
     closed_loop_stability: Stability | None = None
@@ -92,31 +91,6 @@ class Coe(PoleCheck, TwoFigures):
     def stability(self) -> str:
         s = self.closed_loop_stability
         return s.verdict if s is not None else ""
-
-    @property
-    def verdict(self) -> str:
-        if self.chosen:
-            return (f"LQR chose the closed-loop poles (none was requested): "
-                    f"{pole_text(self.eigenvalues)}; the loop is {self.stability}")
-        if self.unstabilisable:
-            return (f"the system cannot be stabilised: the uncontrollable eigenvalue"
-                    f"{'s' if len(self.unstabilisable) > 1 else ''} "
-                    f"{pole_text(self.unstabilisable)} (Re ≥ 0) cannot be moved by any feedback")
-        stay = (f"; the uncontrollable eigenvalues {pole_text(self.uncontrollable)} stay"
-                if len(self.uncontrollable) else "")
-        others = ""
-        if len(self.other_eigenvalues):
-            s = self.closed_loop_stability
-            others = (f"; the other {len(self.other_eigenvalues)} eigenvalues (output "
-                      f"feedback places only p = {len(self.desired)}) landed at "
-                      f"{pole_text(self.other_eigenvalues)}"
-                      + (f"; the loop is {s.verdict}" if s is not None else ""))
-        how = "" if self.eig_error is None else (
-            f" (A + B K's eigenvalues computed in {HIGH_PRECISION_DIGITS}-digit arithmetic; "
-            f"eig in double precision reported {self.eig_error:.1e})")
-        return placement_verdict("closed-loop", self.max_pole_error, self.desired, self.matched,
-                                 self.pole_errors, self.unreachable,
-                                 "(A, B) is not controllable there") + how + stay + others
 
 
 def reference_gain(A_closed: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray | None:
@@ -326,24 +300,21 @@ def coe(ctx: Context) -> Coe:
     unstab = unstabilisable(unc, float(np.linalg.norm(system.A)))
     status = "failed" if unstab else placement_status(worst)
     k_r = reference_gain(Acl, system.B, system.C) if system.C is not None else None
-    warnings: list[str] = []
+    warnings: list[Finding] = []
     others = np.zeros(0, dtype=complex)
     cl_stability = stability(Acl, eig)
     if g.method == "output":
         others = other_eigenvalues(eig, matched)
         if cl_stability is not None and not cl_stability.asymptotic:
-            warnings.append(f"COE: output feedback placed the {len(desired)} poles asked, but "
-                            f"the loop is {cl_stability.verdict}: the other eigenvalues "
-                            f"{pole_text(others)} are not all in the left half-plane")
+            warnings.append(Finding("COE", "output-loop-not-stable", Severity.WARNING, {
+                "placed": len(desired), "stability": cl_stability.verdict,
+                "others": tuple(complex(z) for z in others)}))
     if unstab:
-        warnings.append(f"COE: not stabilisable: the uncontrollable eigenvalue"
-                        f"{'s' if len(unstab) > 1 else ''} {pole_text(unstab)} (Re ≥ 0) "
-                        f"cannot be moved by any feedback")
+        warnings.append(unmovable_unstable("COE", "uncontrollable", unstab))
     if d.unreachable:
-        warnings.append(f"COE: {pole_text(d.unreachable)} cannot be reached: (A, B) is only "
-                        f"partially controllable ({c.rank} of {system.n} states); give the "
-                        f"{c.rank} poles of the controllable part, or the uncontrollable "
-                        f"eigenvalues {pole_text(unc)} among the {system.n}")
+        warnings.append(Finding("COE", "partially-controllable", Severity.WARNING, {
+            "poles": tuple(complex(z) for z in d.unreachable), "rank": int(c.rank),
+            "n": int(system.n), "uncontrollable": tuple(complex(z) for z in unc)}))
     placed_poles = d.poles if d.requested is not None else desired
     residuals = pole_residuals(Acl, placed_poles) if system.n <= RESIDUAL_LIMIT else \
         np.zeros(0)
@@ -351,24 +322,14 @@ def coe(ctx: Context) -> Coe:
     if not d.unreachable and not worst <= POLE_WARNING:
         alternatives = _alternatives(ctx, worst)
         better = sorted((a for a in alternatives if a[1] < worst), key=lambda a: a[1])
-        if better:
-            hint = "; ".join(f"{t} places them to {e:.1e} here" for t, e in better)
-        elif alternatives:
-            hint = ("no alternative tried does better here (" +
-                    ", ".join(f"{t}: {e:.1e}" for t, e in alternatives) + ")")
-        else:
-            hint = "no alternative applies here"
-        resid = (f"; largest residual {float(residuals.max()):.1e}" if len(residuals) else "")
         ex = float(exact.max()) if len(exact) else 0.0
         rd = float(rounding.max()) if len(rounding) else 0.0
-        factors = "A, B, K₀ and C" if len(products[0]) == 3 else "A, B and K"
-        figures = (f"the exact closed loop of the stored {factors} misses by {ex:.1e}, "
-                   f"rounding-level changes of them move its eigenvalues by {rd:.1e}")
-        fragile = ("; the gain is numerically fragile (rounding decides its poles)"
-                   if rd > ex else "")
-        warnings.append(f"COE: largest relative pole error {worst:.1e} > {POLE_WARNING:g} "
-                        f"({correct_digits(worst)} correct digits{resid}): {figures}"
-                        f"{fragile}; {hint}")
+        warnings.append(Finding("COE", "pole-error", Severity.WARNING, {
+            "error": worst, "limit": POLE_WARNING, "digits": correct_digits(worst),
+            "residual": float(residuals.max()) if len(residuals) else None,
+            "exact": ex, "rounding": rd, "output": len(products[0]) == 3,
+            "fragile": rd > ex,
+            "better": tuple(better), "tried": tuple(alternatives)}))
     return Coe(A_closed=Acl, eigenvalues=eig, desired=desired, matched=matched,
                pole_errors=errors, max_pole_error=worst, status=status, uncontrollable=unc,
                k_r=k_r, warnings=tuple(warnings), unreachable=d.unreachable,
