@@ -5,7 +5,7 @@ the gain of u = −K_s x (closed loop A − B K_s); in the thesis's sign u = K x
 For m > 1 the Tits–Yang iteration uses the freedom of the multi-input case to make the
 eigenvectors of A + B K as well conditioned as it can (it maximises |det V|).
 
-**Its iterations are a function of the problem, not of the clock** (issue 25 §2): a gain is
+**Its iterations are a function of the problem, not of the clock**: a gain is
 a function of the file, bit for bit, whatever the machine's load.  Tits–Yang is given
 :func:`iteration_count` (n) iterations — ``min(maxiter, max(1, ⌊ITERATION_WORK / n³⌋))``:
 one iteration sweeps the pairs of eigenvectors, at least n³ work, so the budget is a fixed

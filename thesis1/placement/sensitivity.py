@@ -4,7 +4,7 @@ A gain is used in floating point: A, B and K (or L and C, or K₀ and C) are sto
 so what the gain really gives is the closed loop of *some* matrices within one rounding of the
 stored ones.  Where the eigenvalues are ill-conditioned, a change of one unit in the last place
 of those entries moves them far, and the miss of the exact closed loop of the stored matrices
-(what 34-digit arithmetic computes) is luck: issue 25 §1.
+(what 34-digit arithmetic computes) is luck.
 
 **The figure: a first-order bound, componentwise and structured.**  Let λ be a simple
 eigenvalue of M = A + Σ_k P_k, P_k = F_k1 F_k2 … F_kr a product of stored factors, with right
@@ -19,7 +19,7 @@ Algorithms*, 2nd ed., §7.2 for the componentwise form)
 
 and one choice of signs of the δ's attains it (up to √2 for a complex λ).  The products
 yᴴ F_k1 … and … F_kr x are formed before the absolute values are taken: a gain of 10¹¹ that
-places poles at −0.01 … −1000 (the 12-state, 3-input example of issue 25) has |B||K| ~ 10¹¹
+places poles at −0.01 … −1000 (a random 12-state, 3-input system) has |B||K| ~ 10¹¹
 while yᴴ B K x is moderate, and the bound on |A| + |B||K| (the plain componentwise condition
 number) over-reports the movement there by 10¹¹.  The rounding of the product F₁ F₂ … itself
 (forming A + B K, or u = K x in an implementation) is a relative error of the same order in the

@@ -256,7 +256,7 @@ def coe(ctx: Context) -> Coe:
     Re ≥ 0 (the system cannot be stabilised).  With an output matrix C, also the reference
     gain k_r (:func:`reference_gain`).
 
-    **The figure is the worse of two** (issue 25 §1), pole by pole: the miss of the exact
+    **The figure is the worse of two**, pole by pole: the miss of the exact
     closed loop of the stored A, B, K, and how far rounding-level changes of A, B and K (one
     unit roundoff in each entry; output feedback: of A, B, K₀ and C) move its eigenvalue —
     :func:`thesis1.placement.sensitivity.closed_loop`: a first-order bound from the eigenvalue

@@ -235,7 +235,7 @@ def obs(ctx: Context) -> Obs | None:
     desired = tuple(requested) if len(requested) == n else \
         tuple(split.placed) + tuple(complex(z) for z in unobservable)
     # the worse of the exact miss of A − L C for the stored L, C and how far rounding-level
-    # changes of A, L and C move its eigenvalues, as COE judges A + B K (issue 25 §1)
+    # changes of A, L and C move its eigenvalues, as COE judges A + B K
     cl, (matched, exact, rounding, errors) = closed_loop_figures(A, [(-L, C)], desired)
     eig = cl.eigenvalues
     worst = float(errors.max()) if len(errors) else 0.0
