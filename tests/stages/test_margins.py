@@ -246,3 +246,15 @@ def test_the_words_of_the_other_codes():
         "input": 2, "gain_margin": 3.5, "gain_margin_low": None, "phase_margin": 41.0})) == (
         "input 2: LQR's guaranteed margins (gain 1/2 to ∞, phase ≥ 60°) are not met (gain up "
         "3.5, down none, phase 41°): the gain is not the Riccati solution's")
+
+
+def test_the_grid_of_wildly_scaled_eigenvalues_stays_finite():
+    """Eigenvalues 1e153 and 1e-156 apart (a fuzzed model under one OpenBLAS kernel): the
+    grid's decades were log10(hi / lo) = log10(inf), an OverflowError out of the run; now the
+    ends are finite doubles and the grid spans them, within MAX_POINTS."""
+    from thesis1.stages.margins import MAX_POINTS, _grid
+
+    grid = _grid(np.diag([1e153, -1e-156]))
+    assert np.all(np.isfinite(grid)) and np.all(np.diff(grid) > 0)
+    assert grid[0] == pytest.approx(1e-159) and grid[-1] == pytest.approx(1e156)
+    assert len(grid) <= MAX_POINTS

@@ -209,7 +209,8 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
     r = np.abs(ev)
     r = r[np.isfinite(r) & (r > 1e-290)]
     lo, hi = (float(r.min()) * 1e-3, float(r.max()) * 1e3) if len(r) else (1e-3, 1e3)
-    pts = int(math.ceil(POINTS_PER_DECADE * math.log10(hi / lo))) + 1
+    lo, hi = max(lo, 1e-300), min(hi, 1e300)     # wild scales: the ends stay finite doubles
+    pts = int(math.ceil(POINTS_PER_DECADE * (math.log10(hi) - math.log10(lo)))) + 1
     grid = np.geomspace(lo, hi, min(pts, MAX_POINTS))
     modes = [abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33) for z in ev
              if np.isfinite(z) and abs(z.imag) > 1e-8 * abs(z)]
