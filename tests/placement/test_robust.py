@@ -109,6 +109,17 @@ def test_the_notes_never_say_the_poles_are_placed():
     assert not any("placed" in finding_text(n) for n in notes)
 
 
+def test_a_full_rank_b_is_solved_without_iterating():
+    """B of rank n: scipy solves B K = Λ − A directly and reports nb_iter = NaN (the note used
+    int(NaN): a ValueError out of the run, found by the TOML fuzz test); the note says no
+    iteration was needed, and u = K x places the poles (u = K x: closed loop A + B K)."""
+    A = np.zeros((2, 2))
+    B = np.array([[0.0, 1.0], [1.0, 0.0]])
+    K, notes = robust_gain(A, B, [-1.0, -2.0])
+    assert [(n.code, n["iterations"]) for n in notes] == [("robust-converged", None)]
+    assert np.sort(np.linalg.eigvals(A + B @ K).real) == pytest.approx([-2.0, -1.0], rel=1e-12)
+
+
 def test_should_stop_gives_up_between_iterations(monkeypatch):
     calls = _calls(monkeypatch)
     A, B, poles = _system()
@@ -149,3 +160,17 @@ def test_blas_runs_on_one_thread_in_a_fresh_process():
     assert out.returncode == 0, out.stderr
     seen = eval(out.stdout)
     assert seen and all(threads == [1] for threads in seen)
+
+
+def test_a_refusal_of_scipy_is_a_placement_error_with_its_reason():
+    """scipy refuses poles it cannot place (a singular step inside Tits–Yang): one
+    PlacementError with scipy's own line as ``reason`` (it raised a TypeError before: the
+    value was named like PlacementError's own ``message``)."""
+    from thesis1.placement.errors import PlacementError
+
+    A = np.zeros((2, 2))
+    B = np.array([[1.0], [0.0]])                       # (A, B) not controllable
+    with pytest.raises(PlacementError) as e:
+        robust_gain(A, B, [-1.0, -2.0])
+    assert e.value.code == "robust-scipy-failed"
+    assert str(e.value) == f"robust: scipy.signal.place_poles: {e.value.values['reason']}"

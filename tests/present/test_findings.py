@@ -174,6 +174,8 @@ WORDS = [
     (N("GAIN", "scipy-warning", message="Convergence was not reached after maxiter iterations."),
      "scipy: Convergence was not reached after maxiter iterations."),
     (N("GAIN", "robust-converged", method="YT", iterations=3), "YT converged after 3 iteration(s)"),
+    (N("GAIN", "robust-converged", method="YT", iterations=None),
+     "YT: B has full rank, so K is solved directly (no iteration)"),
     (Stopped("GAIN", "placement-failed", {"reason": "robust: a pole repeated more times"}),
      "robust: a pole repeated more times"),
     (Stopped("GAIN", "placement-poles", {"method": "direct", "split": "pole-count", "n_bar": 2,
@@ -191,7 +193,7 @@ WORDS = [
     (Stopped("GAIN", "direct-no-q"),
      "direct: no q on the unit sphere keeps (A, B q) controllable (the system is not cyclic); "
      "K = q p cannot place these poles"),
-    (Stopped("GAIN", "robust-scipy-failed", {"message": "maxiter must be at least equal to 1"}),
+    (Stopped("GAIN", "robust-scipy-failed", {"reason": "maxiter must be at least equal to 1"}),
      "robust: scipy.signal.place_poles: maxiter must be at least equal to 1"),
     (Stopped("GAIN", "output-full-rank", {"pole": -2 + 0j}),
      "output: [A − λI, B] has full rank at λ = -2+0j: (A, B) cannot take that pole"),

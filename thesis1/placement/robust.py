@@ -118,7 +118,7 @@ def _place(A, B, poles, method, rtol, maxiter):
         except (ValueError, np.linalg.LinAlgError) as e:
             message = " ".join(str(e).split())
             raise PlacementError(f"robust: scipy.signal.place_poles: {message}",
-                                 "robust-scipy-failed", message=message) from None
+                                 "robust-scipy-failed", reason=message) from None
     return result, [" ".join(str(w.message).split()) for w in caught]
 
 
@@ -182,5 +182,7 @@ def robust_gain(A, B, poles, method: str = "YT", maxiter: int = 30, rtol: float 
     for w in caught:
         notes.append(note("scipy-warning", message=str(w)))
     if m > 1 and not caught:
-        notes.append(note("robust-converged", method=method, iterations=int(result.nb_iter)))
+        # scipy's nb_iter is NaN where B has rank n: K solves B K = Λ − A directly, no iteration
+        iterations = None if np.isnan(result.nb_iter) else int(result.nb_iter)
+        notes.append(note("robust-converged", method=method, iterations=iterations))
     return -np.asarray(result.gain_matrix, dtype=float), tuple(notes)

@@ -314,6 +314,8 @@ def _gain_scipy_warning(f):
 
 @words("robust-converged")
 def _gain_robust_converged(f):
+    if f["iterations"] is None:
+        return f"{f['method']}: B has full rank, so K is solved directly (no iteration)"
     return f"{f['method']} converged after {f['iterations']} iteration(s)"
 
 
@@ -365,7 +367,7 @@ def _gain_direct_no_q(f):
 
 @words("robust-scipy-failed")
 def _gain_robust_scipy_failed(f):
-    return f"robust: scipy.signal.place_poles: {f['message']}"
+    return f"robust: scipy.signal.place_poles: {f['reason']}"
 
 
 @words("output-full-rank")
