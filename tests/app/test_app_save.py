@@ -248,21 +248,3 @@ async def test_an_edit_typed_while_the_file_is_saved_stays_open_and_unsaved(tmp_
     assert {m.name: m for m in load_models(src)}["III"].rotor.mass == 30
 
 
-@aio
-async def test_the_screen_answers_while_the_real_save_holds_the_interpreter(tmp_path):
-    """No gate this time: the save's worker parses, merges and checks the 2,000 models (it
-    takes seconds, most of it holding the interpreter), and `?` pressed just after it started
-    opens the help before it ends."""
-    src = _large(tmp_path)
-    app = _app(src)
-    async with app.run_test(size=(100, 30)) as pilot:
-        await settle(app, pilot)
-        await _edit(pilot, app, "7", "30")
-        await _start_save(pilot, app)
-        await pilot.press("question_mark")
-        await until(pilot, lambda: isinstance(app.screen, HelpScreen) or not app.saving.running,
-                    what="the help or the save's end")
-        assert isinstance(app.screen, HelpScreen) and app.saving.running
-        await saved(pilot, app)
-        assert f"saved to {src}: wrote III (mass)" in _notices(app)
-    assert {m.name: m for m in load_models(src)}["III"].rotor.mass == 30

@@ -223,7 +223,10 @@ async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key)
     job.process.join(5)
     assert not job.process.is_alive()
     assert time.monotonic() - t0 < 5
-    assert job.process.exitcode is not None and job.process.exitcode < 0   # terminated
+    # terminated: by a signal (negative), or 255 where the forkserver, which reports the
+    # child's status, ended with the app before it could (multiprocessing's popen_forkserver)
+    assert job.process.exitcode is not None and (job.process.exitcode < 0
+                                                 or job.process.exitcode == 255)
 
 
 @aio

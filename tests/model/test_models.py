@@ -552,12 +552,12 @@ def test_an_unreadable_file_says_so(tmp_path):
         return
     # root reads everything: the same load in a process of user nobody (setpriv), on a file
     # in a folder nobody may enter but not list (pytest's own tmp folders are root's alone)
-    import shutil
     import tempfile
 
-    setpriv = shutil.which("setpriv")
-    if setpriv is None:
-        pytest.skip("root reads everything, and there is no setpriv to drop privileges")
+    from other_user import AS_NOBODY, why_nobody_cannot
+
+    if why_nobody_cannot():
+        pytest.skip(f"root reads everything, and {why_nobody_cannot()}")
     code = ("import sys\nfrom thesis1.model import ModelError, load_models\n"
             "try:\n    load_models(sys.argv[1])\nexcept ModelError as e:\n    print(e)\n")
     with tempfile.TemporaryDirectory(prefix="thesis1-test-") as folder:
@@ -566,8 +566,7 @@ def test_an_unreadable_file_says_so(tmp_path):
         with open(path, "w", encoding="utf-8") as f:
             f.write(GOOD)
         os.chmod(path, 0)
-        res = subprocess.run([setpriv, "--reuid=65534", "--regid=65534", "--clear-groups",
-                              sys.executable, "-c", code, path], capture_output=True,
+        res = subprocess.run(AS_NOBODY + [sys.executable, "-c", code, path], capture_output=True,
                              text=True, cwd=folder, timeout=120)
     if res.returncode != 0 and "setpriv" in res.stderr:
         pytest.skip(f"cannot drop privileges: {res.stderr.strip()}")

@@ -23,6 +23,7 @@ from thesis1.model.store import Edit, SaveConflict, save_edits, save_models
 
 from thesis_data import MODELS_TOML
 from full_disk import full_tmpfs
+from other_user import AS_NOBODY, why_nobody_cannot
 from pilot_helpers import model_table
 
 TEXT = MODELS_TOML.read_text(encoding="utf-8")
@@ -81,15 +82,14 @@ def test_a_folder_that_takes_no_new_file_is_refused_naming_it_on_a_full_disk():
     """The case that cut the file at 4096 bytes: the user may write the file but not its
     folder (so no temporary file beside it), and the disk is full.  Run as another user
     (nobody), since root may write any folder."""
-    if shutil.which("setpriv") is None or os.geteuid() != 0:
-        pytest.skip("needs root and setpriv(1) to run the save as another user")
+    if why_nobody_cannot():
+        pytest.skip(why_nobody_cannot())
     with full_tmpfs(256) as (where, fill):
         src = _copy(where)
         os.chown(src, 65534, 65534)                  # nobody's file, in root's folder (0755)
         original = src.read_bytes()
         fill()
-        done = subprocess.run(["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups",
-                               sys.executable, "-c", _AS_NOBODY, str(src)],
+        done = subprocess.run(AS_NOBODY + [sys.executable, "-c", _AS_NOBODY, str(src)],
                               capture_output=True, text=True, cwd="/")
         assert done.returncode == 1, done.stderr
         assert done.stdout == (
@@ -100,8 +100,8 @@ def test_a_folder_that_takes_no_new_file_is_refused_naming_it_on_a_full_disk():
 
 
 def test_a_file_of_another_user_is_refused_naming_the_folder(tmp_path):
-    if shutil.which("setpriv") is None or os.geteuid() != 0:
-        pytest.skip("needs root and setpriv(1) to run the save as another user")
+    if why_nobody_cannot():
+        pytest.skip(why_nobody_cannot())
     folder = Path("/tmp") / f"thesis1-shared-{os.getpid()}"
     folder.mkdir(mode=0o777)
     try:
@@ -109,8 +109,7 @@ def test_a_file_of_another_user_is_refused_naming_the_folder(tmp_path):
         src = _copy(folder)
         src.chmod(0o666)                             # root's file, writable by all
         original = src.read_bytes()
-        done = subprocess.run(["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups",
-                               sys.executable, "-c", _AS_NOBODY, str(src)],
+        done = subprocess.run(AS_NOBODY + [sys.executable, "-c", _AS_NOBODY, str(src)],
                               capture_output=True, text=True, cwd="/")
         assert done.stdout == (f"{src}: belongs to another user (uid 0), and a save in the "
                                f"folder {folder} would make it this user's: not written\n")
