@@ -86,6 +86,13 @@ def big_robust_model(tmp_path, n=60, m=3):
     return src
 
 
+def terminated(exitcode: int | None) -> bool:
+    """The engine's process was ended, not finished (0) nor failed by itself (1): by a signal
+    (negative), or 255 — multiprocessing's forkserver reports that when the status pipe
+    closes before the child's signal is written (popen_forkserver's EOF case)."""
+    return exitcode is not None and (exitcode < 0 or exitcode == 255)
+
+
 def model_table(text: str, name: str) -> str:
     """The ``[[model]]`` table of ``name`` in a models file's text (up to the next one)."""
     start = text.index(f'name = "{name}"')

@@ -14,7 +14,7 @@ from thesis1.model import load_models
 from thesis_data import MODELS_TOML
 from pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
                            model_table as _table, saved, settle as _settle, spy_toasts,
-                           toasts, until)
+                           terminated, toasts, until)
 
 pytest.importorskip("textual")
 
@@ -223,10 +223,7 @@ async def test_quitting_during_tits_yang_ends_its_process_at_once(tmp_path, key)
     job.process.join(5)
     assert not job.process.is_alive()
     assert time.monotonic() - t0 < 5
-    # terminated: by a signal (negative), or 255 where the forkserver, which reports the
-    # child's status, ended with the app before it could (multiprocessing's popen_forkserver)
-    assert job.process.exitcode is not None and (job.process.exitcode < 0
-                                                 or job.process.exitcode == 255)
+    assert terminated(job.process.exitcode)
 
 
 @aio
@@ -253,7 +250,7 @@ async def test_a_new_edit_replaces_a_running_tits_yang(tmp_path):
         first = await _running_job(app, pilot)
         app.screen.set_value("method", "luenberger")          # a new edit: another run
         await until(pilot, lambda: not first.process.is_alive(), what="the first run's end")
-        assert first.process.exitcode < 0                     # ended, not finished
+        assert terminated(first.process.exitcode)            # ended, not finished
         await app.workers.wait_for_complete()
         await pilot.pause()
         assert app.screen.run_result is not None

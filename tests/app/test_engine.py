@@ -16,6 +16,8 @@ from thesis1 import run
 
 from thesis1.app.engine import EngineJob, engine_context, prepare
 
+from pilot_helpers import terminated
+
 
 def _parent(pid: int) -> int:
     return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[1])
@@ -46,7 +48,7 @@ def test_the_child_is_not_a_fork_of_this_process_and_cancel_ends_it():
         job.cancel()
         assert not job.process.is_alive()
         assert time.monotonic() - t0 < 2.5
-        assert job.process.exitcode is not None and job.process.exitcode < 0   # terminated
+        assert terminated(job.process.exitcode)
     finally:
         job.cancel()
 
