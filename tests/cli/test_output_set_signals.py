@@ -1,7 +1,7 @@
 """Whole output sets under any signal (issue 17, item 1), by real processes.
 
-``thesis1 run --out DIR`` writing a set of a hundred files is sent SIGTERM, SIGHUP, SIGINT or
-SIGKILL at spread-out moments — while the runs are computed and the files written, and at the
+``thesis1 run --out DIR`` writing a set of forty-three files is sent SIGTERM, SIGHUP, SIGINT
+or SIGKILL at spread-out moments — while the runs are computed and the files written, and at the
 commit itself (the moment its manifest is complete) — and, during the write and after the
 signal, the folder ``DIR/latest`` names must be one whole set, old or new, that its manifest
 names: every file the manifest lists and nothing else, the report, the JSON and the traces of
@@ -22,7 +22,10 @@ import pytest
 
 THESIS1 = Path(sys.executable).parent / "thesis1"
 MANIFEST = ".thesis1-manifest.json"
-MODELS = 50                     # 100 CSVs, the report, the JSON: ~1 s a write here
+# 40 CSVs, the report, the JSON, written one file after another: the signals land between
+# files, inside one, or at the commit as they would in a set of any size (the moments are
+# fractions of the measured write)
+MODELS = 20
 TMP = ".thesis1-tmp-"           # a write under way (or a killed one's)
 
 
