@@ -96,9 +96,12 @@ def test_one_file_one_answer_whatever_the_clock(monkeypatch):
 
 
 def test_blas_runs_on_one_thread(monkeypatch):
+    from threadpoolctl import threadpool_limits
+
     calls = _calls(monkeypatch)
     A, B, poles = _system()
-    robust_gain(A, B, poles)
+    with threadpool_limits(limits=2, user_api="blas"):       # the tests' own count is one
+        robust_gain(A, B, poles)
     assert calls and all(threads and set(threads) == {1} for _, threads in calls)
 
 
