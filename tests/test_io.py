@@ -8,6 +8,7 @@ import difflib
 import errno
 import os
 import random
+import re
 import stat
 from pathlib import Path
 
@@ -93,6 +94,40 @@ def test_leftovers_of_this_file_only_are_removed(tmp_path):
         p.write_text("x")
     assert remove_leftovers(src) == [mine]
     assert all(p.exists() for p in others)
+
+
+def test_a_callers_temporary_name_is_the_one_written_and_swept_by_its_sweep(tmp_path):
+    """``temp_name`` names the temporary file beside the target (the output folder's
+    ``.thesis1-tmp-<pid>-<hex>-<host>``): it is there, complete, just before the rename, gone
+    after; a write that fails leaves nothing; and a killed write's file of that name is the
+    output folder's sweep's to remove, not io's (``.NAME.<hex>.tmp`` only)."""
+    from thesis1 import output_set
+
+    target = tmp_path / "fig.txt"
+    target.write_text("old")
+    target.chmod(0o640)
+    seen = []
+
+    def check():
+        (tmp,) = [p for p in tmp_path.iterdir() if p != target]
+        seen.append((tmp.name, tmp.read_bytes()))
+
+    atomic_write(target, b"new", temp_name=output_set.temp_name, before_replace=check)
+    ((name, data),) = seen
+    assert re.fullmatch(rf"\.thesis1-tmp-{os.getpid()}-[0-9a-f]{{12}}-.+", name)
+    assert data == b"new"
+    assert sorted(tmp_path.iterdir()) == [target] and target.read_bytes() == b"new"
+    assert stat.S_IMODE(target.stat().st_mode) == 0o640            # the mode kept
+
+    def give_up():
+        raise Changed()
+
+    with pytest.raises(Changed):
+        atomic_write(target, b"newer", temp_name=output_set.temp_name, before_replace=give_up)
+    assert sorted(tmp_path.iterdir()) == [target] and target.read_bytes() == b"new"
+    left = tmp_path / output_set.temp_name()
+    left.write_bytes(b"half")
+    assert remove_leftovers(target) == [] and left.exists()     # not io's name
 
 
 # -- a really full disk ---------------------------------------------------------------------
@@ -232,16 +267,20 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_one_atomic_writer_and_one_save_pipeline():
-    """Only io.py replaces files (the output set's files and its ``latest`` pointer aside:
-    output_set.py, whose temporary names its leftover sweep knows);
-    the model layer writes nothing itself; the save modules stack toml_edit → merge →
+    """Only io.py replaces files: the output set's ``latest`` pointer and the figures go
+    through io.atomic_write too, named by output_set.temp_name (the names its leftover sweep
+    knows); output_set.py only renames a whole set's folder into place (no file replaced, no
+    link); the model layer writes nothing itself; the save modules stack toml_edit → merge →
     store, and the app saves through store.save_edits alone."""
     package = IO_PY.parent
     writers = {str(p.relative_to(package)) for p in package.rglob("*.py")
                if _calls(p) & {"os.replace", "os.rename", "os.fsync"}}
     assert writers == {"io.py", "output_set.py"}
     output_set = (package / "output_set.py").read_text(encoding="utf-8")
-    assert output_set.count("os.replace(") == 2 and "os.symlink(" not in output_set
+    assert "os.replace(" not in output_set and output_set.count("os.rename(") == 1
+    assert "os.symlink(" not in output_set and "def replace_file" not in output_set
+    for user in (package / "output_set.py", package / "present" / "figures.py"):
+        assert "atomic_write(" in user.read_text(encoding="utf-8")
     model = package / "model"
     assert not any(_calls(p) & {"os.open", "os.write", "os.fdopen"} or "open(" in
                    p.read_text(encoding="utf-8").replace("os.open(", "")

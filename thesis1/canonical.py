@@ -471,13 +471,22 @@ def partition_poles(poles, sizes: tuple[int, ...]) -> tuple[tuple[complex, ...],
 
 @dataclass(frozen=True)
 class DesiredForm:
-    """The desired matrix A* and how the poles were given to its blocks."""
+    """The desired matrix A* and how the poles were given to its blocks.
+
+    ``merged_from``: the blocks p_i asked for when two neighbouring odd ones had to be merged
+    so that every complex pair stays in one block (``sizes`` are then the merged ones); empty
+    when the blocks are the p_i."""
 
     form: str
     matrix: np.ndarray
     sizes: tuple[int, ...]
     partition: tuple[tuple[complex, ...], ...]
-    note: str = ""
+    merged_from: tuple[int, ...] = ()
+
+    @property
+    def merged(self) -> bool:
+        """Whether blocks were merged (:attr:`merged_from`)."""
+        return bool(self.merged_from)
 
 
 def desired_form(poles, indices: tuple[int, ...], form: str = "companion") -> DesiredForm:
@@ -489,7 +498,8 @@ def desired_form(poles, indices: tuple[int, ...], form: str = "companion") -> De
     chain of the crate), so K̂ = B̂ₘ⁻¹ (A*ₘ − Âₘ) of eq. 2.74 places them; the block form's
     characteristic polynomials have degree p_i instead of n̄, so their roots are far less
     sensitive to rounding.  When the pairs cannot be kept together with the blocks p_i, two
-    neighbouring odd blocks are merged into one companion block (the note says so).
+    neighbouring odd blocks are merged into one companion block (``merged_from`` keeps the
+    blocks p_i asked for).
     """
     if form not in DESIRED_FORMS:
         raise ValueError(f"desired form must be one of {', '.join(DESIRED_FORMS)}, got {form!r}")
@@ -499,15 +509,13 @@ def desired_form(poles, indices: tuple[int, ...], form: str = "companion") -> De
         AD = companion_matrix(poles) if poles else np.zeros((0, 0))
         return DesiredForm("companion", AD, (n_bar,) if n_bar else (), (tuple(poles),))
     sizes = [p for p in indices if p]
-    note = ""
+    asked = tuple(sizes)
     partition = partition_poles(poles, tuple(sizes))
     while partition is None and len(sizes) > 1:
         # merge the first two neighbouring odd blocks (or the last two) and try again
         odd = [i for i in range(len(sizes) - 1) if sizes[i] % 2 and sizes[i + 1] % 2]
         i = odd[0] if odd else len(sizes) - 2
         sizes[i:i + 2] = [sizes[i] + sizes[i + 1]]
-        note = (f"blocks merged to {tuple(sizes)} so that every complex pair stays in one "
-                f"block")
         partition = partition_poles(poles, tuple(sizes))
     if partition is None:                                   # pragma: no cover (one block)
         partition = (tuple(poles),)
@@ -516,7 +524,8 @@ def desired_form(poles, indices: tuple[int, ...], form: str = "companion") -> De
     for size, block in zip(sizes, partition):
         AD[k:k + size, k:k + size] = companion_matrix(block)
         k += size
-    return DesiredForm("blocks", AD, tuple(sizes), partition, note)
+    return DesiredForm("blocks", AD, tuple(sizes), partition,
+                       asked if tuple(sizes) != asked else ())
 
 
 def companion_design(A: np.ndarray, B: np.ndarray, poles, selection: str = "rows",

@@ -11,7 +11,7 @@ temporary file written, just before the rename (a caller re-reads the file there
 give up: :class:`Changed`).
 
 Around it: :func:`create_new` (a new file with the mode ``open()`` gives), :func:`temp_beside`
-(the temporary file's name), :func:`remove_leftovers` (what a killed write left),
+(the temporary file and its name), :func:`remove_leftovers` (what a killed write left),
 :func:`folder_lock` (an advisory lock on the folder while a file in it is saved: two thesis1
 saves of one file take turns) and :func:`keep_line_endings` (each line's own ending, CRLF, LF
 or CR, kept through an edit, in linear time).  The output folder's sets
@@ -66,12 +66,16 @@ def create_new(path: str | Path) -> int:
                    0o666)
 
 
-def temp_beside(path: str | Path) -> tuple[Path, int]:
-    """A new temporary file beside ``path`` (``.NAME.<hex>.tmp``, same folder, so a rename
-    replaces ``path`` atomically), opened for writing: (its path, a file descriptor)."""
+def temp_beside(path: str | Path,
+                temp_name: Callable[[], str] | None = None) -> tuple[Path, int]:
+    """A new temporary file beside ``path`` (same folder, so a rename replaces ``path``
+    atomically), opened for writing: (its path, a file descriptor).  Its name is
+    ``.NAME.<hex>.tmp``, or ``temp_name()`` (a new name each call) for a caller whose own sweep
+    of leftovers knows its names (:mod:`thesis1.output_set`)."""
     path = Path(path)
     while True:
-        tmp = path.parent / f".{path.name}.{os.urandom(6).hex()}.tmp"
+        tmp = path.parent / (f".{path.name}.{os.urandom(6).hex()}.tmp" if temp_name is None
+                             else temp_name())
         try:
             return tmp, create_new(tmp)
         except FileExistsError:                    # pragma: no cover - 48 random bits
@@ -126,7 +130,8 @@ def _refuse_unsafe(real: Path, old: os.stat_result | None) -> None:
 
 def atomic_write(path: str | Path, data: str | bytes, *, durable: bool = False,
                  keep_owner: bool = False,
-                 before_replace: Callable[[], None] | None = None) -> Path:
+                 before_replace: Callable[[], None] | None = None,
+                 temp_name: Callable[[], str] | None = None) -> Path:
     """Write one file so that it is either complete or not there: a temporary file beside it,
     then a rename.  A new file gets what ``open()`` gives (0644 under umask 022); an existing
     one keeps its mode.  Text is written as UTF-8, as it stands (no newline translation).  A
@@ -137,8 +142,10 @@ def atomic_write(path: str | Path, data: str | bytes, *, durable: bool = False,
     after the rename.  ``keep_owner`` (a file the user wrote): an existing file keeps its
     owner and group as well; :class:`Unsafe` before anything is written where it cannot (see
     the module).  ``before_replace()`` runs with the temporary file complete, just before the
-    rename; what it raises (:class:`Changed`) cancels the write.  On any error the file is as
-    it was and the temporary file is removed.
+    rename; what it raises (:class:`Changed`) cancels the write.  ``temp_name()`` names the
+    temporary file (default ``.NAME.<hex>.tmp``, :func:`temp_beside`).  On any error the file
+    is as it was and the temporary file is removed; a write killed half-way leaves it, for the
+    caller's sweep (:func:`remove_leftovers`, :func:`thesis1.output_set.remove_leftovers`).
     """
     real = Path(os.path.realpath(path))
     try:
@@ -148,7 +155,7 @@ def atomic_write(path: str | Path, data: str | bytes, *, durable: bool = False,
     if keep_owner:
         _refuse_unsafe(real, old)
     try:
-        tmp, fd = temp_beside(real)
+        tmp, fd = temp_beside(real, temp_name)
     except PermissionError as e:
         raise Unsafe(f"the folder {real.parent} takes no new file ({e.strerror}), and a save "
                      f"writes a new file there and renames it over this one: not written",

@@ -40,10 +40,10 @@ import time
 from pathlib import Path
 from typing import IO
 
-from .io import create_new
+from .io import atomic_write, create_new
 
 __all__ = ["LATEST", "STAMP", "PointerError", "OutputSet", "read_latest", "latest_set",
-           "check_pointer", "remove_leftovers", "replace_file"]
+           "check_pointer", "remove_leftovers", "temp_name"]
 
 #: The pointer file naming the newest set.
 LATEST = "latest"
@@ -62,7 +62,10 @@ def _host() -> str:
     return re.sub(r"[^A-Za-z0-9.-]", "_", socket.gethostname() or "host")[:64] or "host"
 
 
-def _temp_name() -> str:
+def temp_name() -> str:
+    """A new name for a temporary entry of DIR: ``.thesis1-tmp-<pid>-<hex>-<host>``, what
+    :func:`remove_leftovers` knows as this host's and removes once its process is gone (pass it
+    to :func:`thesis1.io.atomic_write` for a file written whole into DIR)."""
     return f"{_TMP}{os.getpid()}-{os.urandom(6).hex()}-{_host()}"
 
 
@@ -148,34 +151,6 @@ def remove_leftovers(out: str | Path) -> list[str]:
     return removed
 
 
-def replace_file(path: str | Path, data: bytes) -> None:
-    """Write ``path`` whole: a ``.thesis1-tmp-<pid>-…`` file beside it, then one rename (an
-    existing file keeps its mode; a new one gets 0666 less the umask).  A write killed
-    half-way leaves that temporary file, which :func:`remove_leftovers` removes later."""
-    path = Path(path)
-    try:
-        mode = stat.S_IMODE(os.stat(path).st_mode)
-    except FileNotFoundError:
-        mode = None
-    while True:
-        tmp = path.parent / _temp_name()
-        try:
-            fd = create_new(tmp)
-            break
-        except FileExistsError:                          # pragma: no cover - 48 random bits
-            continue
-    try:
-        if mode is not None:
-            os.chmod(tmp, mode)
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
 # -- renaming into place -----------------------------------------------------------------------
 
 _RENAME_NOREPLACE = 1
@@ -241,7 +216,7 @@ class OutputSet:
         check_pointer(self.out)
         remove_leftovers(self.out)
         while True:
-            folder = self.out / _temp_name()
+            folder = self.out / temp_name()
             try:
                 os.mkdir(folder, 0o777)
                 break
@@ -277,14 +252,10 @@ class OutputSet:
                 if k > 999_999:                         # pragma: no cover
                     raise
         self.folder, self.done = None, final
-        tmp = self.out / _temp_name()
         try:
-            with os.fdopen(create_new(tmp), "wb") as f:
-                f.write(final.name.encode("ascii") + b"\n")
-            os.replace(tmp, self.out / LATEST)
+            atomic_write(self.out / LATEST, final.name.encode("ascii") + b"\n",
+                         temp_name=temp_name)
         except OSError as e:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
             raise OSError(e.errno, f"{e.strerror or e}; the new set is whole in {final}, but "
                           f"{self.out / LATEST} still names the earlier one",
                           e.filename) from None

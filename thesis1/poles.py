@@ -26,7 +26,7 @@ from .numbers import complex_text, pole_text
 
 __all__ = ["POLE_WARNING", "POLE_FAILURE", "CONDITION_WARNING", "CONJUGATE_TOL",
            "missing_conjugate", "sort_order", "sort_eigenvalues", "match_poles", "relative_errors",
-           "correct_digits", "digits_at_risk", "placement_status", "placement_verdict",
+           "correct_digits", "digits_at_risk", "placement_status",
            "complex_pair",
            "Requested", "split_requested", "PoleSplitError", "damping_ratio", "polynomial_exponent",
            "POLYNOMIAL_LIMIT_EXPONENT",
@@ -243,30 +243,6 @@ def placement_status(worst: float) -> str:
     """``ok`` / ``warning`` / ``failed`` for a largest relative pole error: up to
     :data:`POLE_WARNING`, up to :data:`POLE_FAILURE`, beyond (or NaN)."""
     return "ok" if worst <= POLE_WARNING else ("warning" if worst <= POLE_FAILURE else "failed")
-
-
-def placement_verdict(subject: str, worst: float, desired: Sequence[complex],
-                      matched: Sequence[complex], errors: Sequence[float],
-                      unreachable: Sequence[complex], reason: str) -> str:
-    """The answer to "WHICH ARE SAME AS DESIRED ONES ?" for the eigenvalues named ``subject``
-    (``closed-loop``, ``observer``): their digits when ``worst`` is ok, otherwise the
-    :func:`placement_status` head and each desired pole missed by more than
-    :data:`POLE_WARNING` with where it landed — `` — cannot be reached: {reason}`` after one
-    of ``unreachable``."""
-    digits = correct_digits(worst)
-    status = placement_status(worst)
-    if status == "ok":
-        return f"{subject} eigenvalues match the desired ones ({digits} digits)"
-    bad = []
-    for d, z, e in zip(desired, matched, errors):
-        if e <= POLE_WARNING:
-            continue
-        why = (f" — cannot be reached: {reason}"
-               if any(abs(d - u) <= 1e-12 * max(1.0, abs(d)) for u in unreachable) else "")
-        bad.append(f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e}){why}")
-    head = (f"{subject} eigenvalues do NOT match the desired ones" if status == "failed" else
-            f"{subject} eigenvalues match the desired ones to only {digits} digits")
-    return head + ": " + "; ".join(bad)
 
 
 def complex_pair(z: complex) -> list[float]:

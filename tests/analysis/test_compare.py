@@ -20,7 +20,7 @@ from thesis1.bearing import state_matrices
 from thesis1.cli import main
 from thesis1.placement import place
 from thesis1.analysis.compare import compare
-from thesis1.present.findings import finding_line
+from thesis1.present.findings import finding_line, finding_text
 from thesis1.step_info import state_settling_times
 from thesis1.present.compare import compare_document, comparison_json, comparison_text
 
@@ -55,10 +55,13 @@ def test_one_row_per_method_that_applies(comparison_III):
     """THESIS1's method in both desired forms, then every other method that applies."""
     assert [r.label for r in comparison_III.rows] == LABELS
     assert [r.desired_form for r in comparison_III.rows][:2] == ["companion", "blocks"]
-    assert comparison_III.skipped == {
-        "ackermann": "single input only (B has m = 2 columns); use method 'direct' "
-                     "(K = q p, §2.3.4) for m > 1",
-        "output": "output: needs the output matrix C (u = K₀ y = K₀ C x, eq. 2.6)"}
+    skipped = comparison_III.skipped
+    assert set(skipped) == {"ackermann", "output"}
+    a, o = skipped["ackermann"], skipped["output"]     # the models file's own refusals, as data
+    assert (a.stage, a.code, a["method"], a["m"]) == ("MODEL", "method-not-applicable",
+                                                      "ackermann", 2)
+    assert a["poles"] == comparison_III.poles
+    assert (o.stage, o.code, o["field"]) == ("MODEL", "model-refused", "method")
 
 
 def test_norm_and_condition_number_recomputed(comparison_III, models):
@@ -180,7 +183,8 @@ def test_json_is_plain_data(comparison_III):
         assert r["kappa_V"] == row.kappa_V
     assert doc["rows"][0]["K"][0][0] == pytest.approx(500000.0)
     assert doc["best"] == comparison_III.best
-    assert doc["skipped"] == comparison_III.skipped
+    assert doc["skipped"] == {k: {"stage": v.stage, "code": v.code, "message": finding_text(v)}
+                              for k, v in comparison_III.skipped.items()}
 
 
 def test_json_writes_non_finite_numbers_as_null(comparison_III):

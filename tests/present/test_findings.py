@@ -38,6 +38,17 @@ WORDS = [
      "cannot be reached by any feedback (no uncontrollable eigenvalue is there): -3, -1+2j"),
     (N("DEIG", "met-by-uncontrollable", poles=(-0.7 + 0j,)),
      "met by the uncontrollable eigenvalues: -0.7"),
+    (N("DEIG", "blocks-merged", indices=(1, 3), sizes=(4,)),
+     "blocks merged from (1, 3) (the controllability indices) to (4,) so that every complex "
+     "pair stays in one block"),
+    (Stopped("MODEL", "method-not-applicable",
+             {"method": "ackermann", "m": 2, "poles": (-2 + 0j, -3 + 0j)}),
+     "single input only (B has m = 2 columns); use method 'direct' (K = q p, §2.3.4) for m > 1"),
+    (Stopped("MODEL", "output-splits-a-pair", {"p": 1, "poles": (-1 + 1j, -1 - 1j)}),
+     "output: cannot choose p = rank C = 1 of the poles without splitting a conjugate pair"),
+    (Stopped("MODEL", "model-refused",
+             {"field": "method", "reason": "output: needs the output matrix C"}),
+     "output: needs the output matrix C"),
     (Stopped("DEIG", "pole-count", {"n_bar": 2, "n": 3, "given": 5}),
      "expected 2 poles (the controllable part: 2 of 3 states) or 3, got 5"),
     (Stopped("DEIG", "pair-split", {"n_bar": 1, "n": 2, "given": 2, "pair": (-1 + 1j, -1 - 1j),
@@ -349,6 +360,8 @@ def test_a_finding_line_is_a_notes_words_or_a_warnings_after_its_stage():
                                "up to 9 digits")
     assert finding_line(N("GAIN", "unused-inputs", inputs=(2,))) == \
         "input(s) 2 not selected by the crate search: zero gain"
-    # a comparison's skipped method: a model error's own message, as it is
-    assert finding_line("model 'x': a model error's own message") == \
-        "model 'x': a model error's own message"
+    # a comparison's skipped method: a Stopped (no bare string is a finding), after its stage
+    skip = Stopped("MODEL", "model-refused", {"field": "method", "reason": "needs C"})
+    assert finding_line(skip) == "MODEL: needs C"
+    with pytest.raises(AttributeError):
+        finding_line("a bare sentence")

@@ -13,6 +13,7 @@ from thesis1.model import parse_models
 from thesis1.placement import place
 from thesis1.poles import match_poles
 from thesis1.stages import run
+from thesis1.present.findings import finding_text
 from thesis1.present.results import sections, to_json
 
 mp.mp.dps = 60
@@ -137,7 +138,7 @@ def test_partition_keeps_pairs_and_spreads_the_moduli():
 def test_odd_blocks_without_real_poles_are_merged_so_pairs_stay_whole():
     poles = [complex(-1, 1), complex(-1, -1), complex(-2, 1), complex(-2, -1)]
     f = canonical.desired_form(poles, (1, 3), "blocks")
-    assert f.sizes == (4,) and "merged" in f.note
+    assert f.sizes == (4,) and f.merged_from == (1, 3) and f.merged
     assert np.isrealobj(f.matrix)
 
 
@@ -199,6 +200,9 @@ def test_deig_says_it_merged_the_blocks_as_data_and_the_listing_in_words():
     poles = [complex(-1, 1), complex(-1, -1), complex(-2, 1), complex(-2, -1)]
     r = run(system_model(A, B, poles, desired_form="blocks"), until="DEIG")
     d = r["DEIG"]
-    assert r["COM"].indices == (1, 3) and d.sizes == (4,) and d.merged
-    (form,) = [s.value for s in sections(d) if str(s.value).startswith("desired form")]
-    assert form.endswith("(blocks merged to (4,) so that every complex pair stays in one block)")
+    assert r["COM"].indices == (1, 3) and d.sizes == (4,) and d.merged_from == (1, 3)
+    (note,) = [n for n in d.notes if n.code == "blocks-merged"]
+    assert note.stage == "DEIG" and note.values == {"indices": (1, 3), "sizes": (4,)}
+    assert note in r.notes                       # the run's notes, and so the JSON's
+    texts = [str(s.value) for s in sections(d)]
+    assert texts.count(finding_text(note)) == 1

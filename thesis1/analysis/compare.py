@@ -48,7 +48,7 @@ from ..poles import POLE_FAILURE, sort_eigenvalues
 from ..stages import pole_check_finding
 from ..step_info import state_settling_times
 
-__all__ = ["Row", "Comparison", "compare", "COLUMNS", "LARGER_BETTER"]
+__all__ = ["Row", "Comparison", "compare", "model_refused", "COLUMNS", "LARGER_BETTER"]
 
 #: The numeric columns: attribute → heading.
 COLUMNS: Mapping[str, str] = {
@@ -135,8 +135,10 @@ class Comparison:
     pole_set: int
     poles: tuple[complex, ...]
     rows: tuple[Row, ...]
-    #: label → why it was not run: the model error's message, or the run's Stopped
-    skipped: Mapping[str, "str | Stopped"] = field(default_factory=dict)
+    #: label → why it was not run, a :class:`~thesis1.findings.Stopped`: the model's refusal
+    #: (stage ``MODEL``: ``method-not-applicable``, ``output-splits-a-pair``,
+    #: ``model-refused``) or the stage that stopped the run
+    skipped: Mapping[str, Stopped] = field(default_factory=dict)
 
     @property
     def best(self) -> dict[str, str]:
@@ -236,6 +238,14 @@ def _slowest(poles, p: int) -> tuple[complex, ...] | None:
     return tuple(out) if len(out) == p else None
 
 
+def model_refused(e) -> Stopped:
+    """A :class:`~thesis1.model.ModelError` (a variant of the model that the models file's
+    checks refuse) as the skip it is: stage ``MODEL``, code ``model-refused``, the ``field``
+    and the check's own line as ``reason`` (bad input is worded where it is found, as a
+    library's refusal is in ``placement-failed``)."""
+    return Stopped("MODEL", "model-refused", {"field": e.field, "reason": e.message})
+
+
 def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
             desired_forms: Sequence[str] = DESIRED_FORMS) -> Comparison:
     """Every method that applies, run through the engine's stages on ``model``.
@@ -251,8 +261,9 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
     Returns
     -------
     Comparison
-        ``rows`` for the methods that placed the poles; ``skipped`` method → why not
-        (ackermann for m > 1, modal for a defective A, a stage error).
+        ``rows`` for the methods that placed the poles; ``skipped`` method → why not, a
+        :class:`~thesis1.findings.Stopped` (ackermann for m > 1, modal for a defective A, a
+        stage that stopped the run).
 
     Raises
     ------
@@ -267,11 +278,13 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
         raise ValueError(f"model {model.name!r} has {len(model.pole_sets)} pole set(s), not "
                          f"{pole_set}")
     rows: list[Row] = []
-    skipped: dict[str, str] = {}
+    skipped: dict[str, Stopped] = {}
+    poles_asked = tuple(complex(z) for z in model.pole_sets[pole_set - 1])
     for method in methods:
-        why = method_not_applicable(method, model.m, model.pole_sets[pole_set - 1])
-        if why is not None:              # the words a models file naming it would get
-            skipped[method] = why
+        if method_not_applicable(method, model.m, poles_asked) is not None:
+            # the models file's own check (its words: thesis1.model.method_not_applicable)
+            skipped[method] = Stopped("MODEL", "method-not-applicable",
+                                      {"method": method, "m": model.m, "poles": poles_asked})
             continue
         forms = desired_forms if method == "luenberger" else ("companion",)
         for form in forms:
@@ -281,8 +294,8 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
                 p = output_rank(model.C)
                 poles = _slowest(model.pole_sets[pole_set - 1], p)
                 if poles is None:
-                    skipped[label] = (f"output: cannot choose p = rank C = {p} of the poles "
-                                      f"without splitting a conjugate pair")
+                    skipped[label] = Stopped("MODEL", "output-splits-a-pair",
+                                             {"p": p, "poles": poles_asked})
                     continue
             try:
                 variant = model.with_values(method=method, desired_form=form) if poles is None \
@@ -290,7 +303,7 @@ def compare(model, pole_set: int = 1, methods: Sequence[str] = METHODS,
                                            poles=[format_pole(z) for z in poles],
                                            observer_poles=None, observer=None)
             except ModelError as e:
-                skipped[label] = e.message
+                skipped[label] = model_refused(e)
                 continue
             result = run(variant, 1 if poles is not None else pole_set)
             if result.error is not None:

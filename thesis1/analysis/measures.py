@@ -94,8 +94,9 @@ class SpeedComparison:
     pole_set: int
     poles: tuple[complex, ...]
     rows: tuple[SpeedRow, ...]
-    #: speed → why it was not run: the model error's message, or the run's Stopped
-    skipped: dict[float, "str | Stopped"] = field(default_factory=dict)
+    #: speed → why it was not run, a :class:`~thesis1.findings.Stopped`: the model's refusal
+    #: (``MODEL``, ``model-refused``) or the stage that stopped the run
+    skipped: dict[float, Stopped] = field(default_factory=dict)
 
 
 def _row(label: str, speed: float | None, result) -> SpeedRow:
@@ -138,6 +139,7 @@ def observer_speeds(model, speeds: Sequence[float], pole_set: int = 1) -> SpeedC
     """
     from ..model import ModelError
     from ..stages import run
+    from .compare import model_refused
 
     if model.C is None:
         raise ValueError(f"model {model.name!r} has no output matrix C: no observer to compare")
@@ -147,7 +149,7 @@ def observer_speeds(model, speeds: Sequence[float], pole_set: int = 1) -> SpeedC
     base = model.with_values(observer_poles=None, observer=None) \
         if getattr(model, "has_observer", False) else model
     rows = []
-    skipped: dict[float, str | Stopped] = {}
+    skipped: dict[float, Stopped] = {}
     plain = run(base, pole_set)
     if plain.error is None:
         rows.append(_row("none", None, plain))
@@ -159,7 +161,7 @@ def observer_speeds(model, speeds: Sequence[float], pole_set: int = 1) -> SpeedC
         try:
             variant = model.with_values(observer={"speed": s})
         except ModelError as e:
-            skipped[s] = e.message
+            skipped[s] = model_refused(e)
             continue
         result = run(variant, pole_set)
         if result.error is not None:

@@ -19,7 +19,7 @@ import numpy as np
 from ..analysis.compare import COLUMNS
 from ..numbers import pole_text
 from ..poles import complex_pair
-from .findings import finding_line, finding_or_text_json, findings_json
+from .findings import finding_line, findings_json, stopped_json
 from .format import format_number, printable
 from .stage_json import as_lists
 from .results import to_json
@@ -98,7 +98,7 @@ def comparison_json(c) -> dict[str, Any]:
     return {"model": c.model, "pole_set": c.pole_set,
             "poles": [complex_pair(p) for p in c.poles],
             "columns": dict(COLUMNS), "rows": rows, "best": c.best,
-            "skipped": {k: finding_or_text_json(v) for k, v in c.skipped.items()}}
+            "skipped": {k: stopped_json(v) for k, v in c.skipped.items()}}
 
 
 def compare_document(comparisons: Sequence, source: str | None = None) -> dict[str, Any]:

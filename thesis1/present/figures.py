@@ -392,7 +392,8 @@ def write_figures(figures: Sequence[Figure], outdir: str | Path,
     """Write every figure (and ``index.html``) into ``outdir``, each file whole (a temporary
     file, then a rename); first remove what a killed earlier write left there.  ``advance(1)``
     is called as each file is written (a progress bar).  Returns the paths written."""
-    from ..output_set import remove_leftovers, replace_file
+    from ..io import atomic_write
+    from ..output_set import remove_leftovers, temp_name
 
     kinds = figure_kinds() if kinds is None else tuple(kinds)
     out = Path(outdir)
@@ -407,11 +408,12 @@ def write_figures(figures: Sequence[Figure], outdir: str | Path,
         for name, write in figure_files(fig, kinds):
             buf = io.BytesIO()
             write(buf)
-            replace_file(out / name, buf.getvalue())
+            atomic_write(out / name, buf.getvalue(), temp_name=temp_name)
             written.append(out / name)
             if advance is not None:
                 advance(1)
-    replace_file(out / "index.html", index_html(figures, kinds).encode("utf-8"))
+    atomic_write(out / "index.html", index_html(figures, kinds).encode("utf-8"),
+                 temp_name=temp_name)
     written.append(out / "index.html")
     if advance is not None:
         advance(1)

@@ -23,7 +23,7 @@ from ..poles import POLE_WARNING, complex_pair
 
 __all__ = ["words", "finding_text", "registered_codes", "finding_json", "stopped_json",
            "stopped_text", "json_values", "findings_json", "finding_line", "warning_lines",
-           "finding_or_text_json", "Finding", "Severity", "Stopped"]
+           "Finding", "Severity", "Stopped"]
 
 _WORDS: dict[str, Callable[[Finding | Stopped], str]] = {}
 
@@ -54,12 +54,9 @@ def registered_codes() -> frozenset[str]:
     return frozenset(_WORDS)
 
 
-def finding_line(f: Finding | Stopped | str) -> str:
+def finding_line(f: Finding | Stopped) -> str:
     """One line for a list of findings (a comparison's notes, its skipped methods): a note's
-    words alone, a warning's or a stopped run's after its stage; a plain string (a model
-    error's message) as it is."""
-    if isinstance(f, str):
-        return f
+    words alone, a warning's or a stopped run's after its stage."""
     if isinstance(f, Finding) and f.severity == Severity.NOTE:
         return finding_text(f)
     return finding_text(f, with_stage=True)
@@ -68,12 +65,6 @@ def finding_line(f: Finding | Stopped | str) -> str:
 def warning_lines(stage: str, items: Iterable[Finding]) -> tuple[str, ...]:
     """Each warning's words after its stage (``"RUN1: dt = …"``)."""
     return tuple(finding_text(f, with_stage=True) for f in items)
-
-
-def finding_or_text_json(f: Finding | Stopped | str) -> Any:
-    """A comparison's skipped reason as JSON: a Stopped as :func:`stopped_json`, a string as
-    it is."""
-    return stopped_json(f) if isinstance(f, Stopped) else f
 
 
 def stopped_text(s: Stopped | None) -> str:
@@ -203,6 +194,12 @@ def _(f):
 @words("met-by-uncontrollable")
 def _(f):
     return f"met by the uncontrollable eigenvalues: {pole_text(f['poles'])}"
+
+
+@words("blocks-merged")
+def _(f):
+    return (f"blocks merged from {tuple(f['indices'])} (the controllability indices) to "
+            f"{tuple(f['sizes'])} so that every complex pair stays in one block")
 
 
 @words("pole-count")
@@ -718,3 +715,27 @@ def _(f):
                 f"error {f['max_pole_error']:.1e})")
     return (f"closed-loop eigenvalues match the desired ones to only {f['digits']} digits "
             f"(largest relative error {f['max_pole_error']:.1e} > {POLE_WARNING:g})")
+
+
+# --- MODEL: a comparison's variant that the models file's checks refuse (not run) ---------------
+
+@words("method-not-applicable")
+def _model_method_not_applicable(f):
+    """The models file's own words for the method it refuses (the same line a file naming the
+    method gets at load)."""
+    from ..model.schema import method_not_applicable
+
+    return method_not_applicable(f["method"], f["m"], f["poles"]) or \
+        f"method {f['method']!r} does not apply"
+
+
+@words("output-splits-a-pair")
+def _(f):
+    return (f"output: cannot choose p = rank C = {f['p']} of the poles without splitting a "
+            f"conjugate pair")
+
+
+@words("model-refused")
+def _model_refused(f):
+    """The models file's check's own line (bad input is worded where it is found)."""
+    return str(f["reason"])

@@ -30,7 +30,7 @@ from ..stages.run2 import ClosedLoopResponse, Measures, SpecRow
 from ..stages.seig import Seig
 from ..stages.tmat import Tmat
 from ..step_info import SignalMeasures
-from .findings import Severity, finding_or_text_json, findings_json
+from .findings import Severity, findings_json, stopped_json
 from .results import to_json
 from .stage_sections import (coe_verdict, deig_specs_text, measures_subject, obs_verdict,
                              observer_source, separation_verdict)
@@ -329,4 +329,4 @@ def _(c: SpeedComparison) -> dict[str, Any]:
     return {"model": c.model, "pole_set": c.pole_set,
             "poles": [complex_pair(p) for p in c.poles],
             "rows": [to_json(r) for r in c.rows],
-            "skipped": {f"{k:g}": finding_or_text_json(v) for k, v in c.skipped.items()}}
+            "skipped": {f"{k:g}": stopped_json(v) for k, v in c.skipped.items()}}

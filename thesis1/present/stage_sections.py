@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import math
 import textwrap
-from typing import Any, Iterable
+from typing import Any, Iterable, Sequence
 
 import numpy as np
 
 from ..numbers import complex_text, measure_text
 from ..placement.sensitivity import HIGH_PRECISION_DIGITS
-from ..poles import (SPlane, Stability, correct_digits, placement_status, placement_verdict,
+from ..poles import (POLE_WARNING, SPlane, Stability, correct_digits, placement_status,
                      pole_text)
 from ..specs import rise_time_factor
 from ..stages.abmat import Abmat
@@ -223,9 +223,7 @@ def form_text(r: Deig) -> str:
                 f"{len(r.poles)} (eq. 2.71)")
     blocks = " | ".join(pole_text(b) for b in r.partition)
     return (f"desired form: blocks {r.sizes} — one companion block per controllability "
-            f"index, poles dealt out by modulus: {blocks}"
-            + (f" (blocks merged to {r.sizes} so that every complex pair stays in one block)"
-               if r.merged else ""))
+            f"index, poles dealt out by modulus: {blocks}")
 
 
 def specs_formulas(specs: Any, poles) -> str:
@@ -281,6 +279,30 @@ def _(r: Deig) -> list[Section]:
 
 
 # -- GAIN, COE -----------------------------------------------------------------------------
+
+def placement_verdict(subject: str, worst: float, desired: Sequence[complex],
+                      matched: Sequence[complex], errors: Sequence[float],
+                      unreachable: Sequence[complex], reason: str) -> str:
+    """The answer to "WHICH ARE SAME AS DESIRED ONES ?" for the eigenvalues named ``subject``
+    (``closed-loop``, ``observer``): their digits when ``worst`` is ok, otherwise the
+    :func:`placement_status` head and each desired pole missed by more than
+    :data:`POLE_WARNING` with where it landed — `` — cannot be reached: {reason}`` after one
+    of ``unreachable``."""
+    digits = correct_digits(worst)
+    status = placement_status(worst)
+    if status == "ok":
+        return f"{subject} eigenvalues match the desired ones ({digits} digits)"
+    bad = []
+    for d, z, e in zip(desired, matched, errors):
+        if e <= POLE_WARNING:
+            continue
+        why = (f" — cannot be reached: {reason}"
+               if any(abs(d - u) <= 1e-12 * max(1.0, abs(d)) for u in unreachable) else "")
+        bad.append(f"{complex_text(d)} landed at {complex_text(z)} (error {e:.1e}){why}")
+    head = (f"{subject} eigenvalues do NOT match the desired ones" if status == "failed" else
+            f"{subject} eigenvalues match the desired ones to only {digits} digits")
+    return head + ": " + "; ".join(bad)
+
 
 @summary.register
 def _(r: Gain) -> str:

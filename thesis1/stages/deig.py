@@ -31,9 +31,10 @@ class Deig:
     sizes: tuple[int, ...] = ()
     partition: tuple[tuple[complex, ...], ...] = ()
     requested: Requested | None = None
-    #: desired_form = "blocks": two neighbouring odd blocks were merged so that every complex
-    #: pair stays in one block (``sizes`` are the merged ones)
-    merged: bool = False
+    #: desired_form = "blocks": the blocks p_i asked for when two neighbouring odd ones were
+    #: merged so that every complex pair stays in one block (``sizes`` are the merged ones);
+    #: empty when nothing was merged
+    merged_from: tuple[int, ...] = ()
     #: the model's specifications (a :class:`thesis1.model.schema.Specs`) when the poles came
     #: from them, else None; ``asked`` the poles of the run (all of them, placed or not)
     specs: Any = None
@@ -48,12 +49,23 @@ class Deig:
                         {"poles": tuple(self.unreachable)}),)
 
     @property
+    def merged(self) -> bool:
+        """Whether two neighbouring odd blocks were merged (:attr:`merged_from`)."""
+        return bool(self.merged_from)
+
+    @property
     def notes(self) -> tuple[Finding, ...]:
-        """``met-by-uncontrollable``: requested poles an uncontrollable eigenvalue already has."""
+        """``blocks-merged``: the blocks p_i asked for (``indices``) and the ``sizes`` used;
+        ``met-by-uncontrollable``: requested poles an uncontrollable eigenvalue already has."""
+        out: tuple[Finding, ...] = ()
+        if self.merged_from:
+            out += (Finding("DEIG", "blocks-merged", Severity.NOTE,
+                            {"indices": self.merged_from, "sizes": self.sizes}),)
         q = self.requested
-        if q is None or not q.met:
-            return ()
-        return (Finding("DEIG", "met-by-uncontrollable", Severity.NOTE, {"poles": tuple(q.met)}),)
+        if q is not None and q.met:
+            out += (Finding("DEIG", "met-by-uncontrollable", Severity.NOTE,
+                            {"poles": tuple(q.met)}),)
+        return out
 
     @property
     def unreachable(self) -> tuple[complex, ...]:
@@ -87,5 +99,5 @@ def deig(ctx: Context) -> Deig:
     return Deig(poles=poles, coefficients=canonical.characteristic_coefficients(poles),
                 desired=AD, desired_rows=AD[[k - 1 for k in rows], :], form=form.form,
                 sizes=form.sizes, partition=form.partition, requested=requested,
-                merged=bool(form.note), specs=ctx.model.specs,
+                merged_from=form.merged_from, specs=ctx.model.specs,
                 asked=tuple(ctx.poles))
