@@ -360,8 +360,11 @@ def test_a_finding_line_is_a_notes_words_or_a_warnings_after_its_stage():
                                "up to 9 digits")
     assert finding_line(N("GAIN", "unused-inputs", inputs=(2,))) == \
         "input(s) 2 not selected by the crate search: zero gain"
-    # a comparison's skipped method: a Stopped (no bare string is a finding), after its stage
+    # a comparison's skipped method: a Stopped (no bare string is a finding); the models
+    # file's refusal in its own words (no stage ran), a stopped run after its stage
     skip = Stopped("MODEL", "model-refused", {"field": "method", "reason": "needs C"})
-    assert finding_line(skip) == "MODEL: needs C"
+    assert finding_line(skip) == "needs C"
+    assert finding_line(Stopped("RUN2", "no-reference-gain")) == \
+        f"RUN2: {finding_text(Stopped('RUN2', 'no-reference-gain'))}"
     with pytest.raises(AttributeError):
         finding_line("a bare sentence")

@@ -54,10 +54,15 @@ def registered_codes() -> frozenset[str]:
     return frozenset(_WORDS)
 
 
+#: The stage of a variant the models file refuses (a comparison's method not run): no stage ran.
+MODEL = "MODEL"
+
+
 def finding_line(f: Finding | Stopped) -> str:
     """One line for a list of findings (a comparison's notes, its skipped methods): a note's
-    words alone, a warning's or a stopped run's after its stage."""
-    if isinstance(f, Finding) and f.severity == Severity.NOTE:
+    words alone, and a models file's refusal (stage ``MODEL``: the line a file naming it gets);
+    a warning's or a stopped run's after its stage."""
+    if isinstance(f, Finding) and f.severity == Severity.NOTE or f.stage == MODEL:
         return finding_text(f)
     return finding_text(f, with_stage=True)
 
