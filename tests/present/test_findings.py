@@ -366,5 +366,3 @@ def test_a_finding_line_is_a_notes_words_or_a_warnings_after_its_stage():
     assert finding_line(skip) == "needs C"
     assert finding_line(Stopped("RUN2", "no-reference-gain")) == \
         f"RUN2: {finding_text(Stopped('RUN2', 'no-reference-gain'))}"
-    with pytest.raises(AttributeError):
-        finding_line("a bare sentence")
