@@ -32,6 +32,7 @@ Nothing here knows of a stage, a model or a presenter: arrays in, arrays out.
 from __future__ import annotations
 
 import math
+import threading
 import warnings
 from dataclasses import dataclass
 from typing import Callable, Iterable
@@ -66,6 +67,15 @@ PROMINENCE = 10 ** (0.1 / 20)
 #: The Schur form from the eigenvectors' QR is accepted while its measured backward error is at
 #: most this many n ε ‖A‖_F (:func:`reduce`).
 SCHUR_TOLERANCE = 8.0
+#: Up to this many states, and while its eigenvectors' condition κ₂(V) is at most
+#: :data:`MODAL_CONDITION`, a loop's grid is evaluated on the modal form of its Schur factor,
+#: T = R Λ R⁻¹ (:func:`_evaluate_modal`): a few products over the whole grid instead of a
+#: substitution a row — at a few states numpy's cost a call, not the arithmetic, is the time.
+#: Its G and κ₁ are those of the substitution within a factor κ₂(V) of their rounding (the
+#: module's docstring), ...
+MODAL_STATES = 16
+#: ... so only eigenvectors this well conditioned are used.
+MODAL_CONDITION = 10.0
 #: The grid is evaluated a block of frequencies at a time: about this many complex numbers of
 #: work array a block (2¹⁴, 256 kB: the work stays in cache and its temporaries are reused, not
 #: mapped afresh — 2–4× faster than one block of the whole grid at n = 4 … 20) ...
@@ -82,12 +92,26 @@ def phase_deg(G: np.ndarray) -> np.ndarray:
 # -- the evaluator ---------------------------------------------------------------------------
 
 @dataclass(frozen=True)
+class _Modal:
+    """T = R Λ R⁻¹ (R upper triangular, unit columns: the eigenvectors' QR factor, Λ = diag T)
+    in the products the grid needs: G(jω) = Σ_k res_k / (jω − T_kk) and Hager's two solves
+    (:func:`_evaluate_modal`)."""
+
+    residues: np.ndarray     # (p m, n): (C U R)_ik (R⁻¹ Uᴴ B)_kj, row i m + j
+    start: np.ndarray        # (n, n) R diag(R⁻¹ e/n): y = M⁻¹ e/n = start (1/(jω − T_kk))
+    Rt: np.ndarray           # (n, n) Rᵀ
+    Rit: np.ndarray          # (n, n) R⁻ᵀ
+    condition: float         # κ₂(R) = κ₂(V)
+
+
+@dataclass(frozen=True)
 class Reduction:
     """One loop reduced once: A = U T Uᴴ, with C U and Uᴴ B (:func:`reduce`)."""
 
     T: np.ndarray            # (n, n) complex upper triangular
     left: np.ndarray         # (p, n) C U
     right: np.ndarray        # (n, m) Uᴴ B
+    modal: _Modal | None = None    # T's eigenvectors, where they are well conditioned
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -108,21 +132,12 @@ class Reduction:
 
     def _blocks(self, omega: np.ndarray, condition: bool, scale: bool) -> tuple:
         w = np.asarray(omega, dtype=float)
-        flat = w.reshape(-1)
-        p, m, n = self.shape
-        r = m + 1 if condition else m
-        block = max(_BLOCK_POINTS, _BLOCK_NUMBERS // (max(n, 1) * r))
-        norm_c = float(np.linalg.norm(self.left, 2)) if scale and self.left.size else 0.0
-        parts = [_evaluate(self, flat[k:k + block], condition, scale)
-                 for k in range(0, max(len(flat), 1), block)]
-        if len(parts) == 1:
-            G, cond, x = parts[0]
-        else:
-            G = np.concatenate([g for g, _, _ in parts], axis=-1)
-            cond = np.concatenate([c for _, c, _ in parts]) if condition else None
-            x = np.concatenate([x for _, _, x in parts]) if scale else None
+        p, m, _ = self.shape
+        G, cond, x = _evaluate(self, w.reshape(-1), condition, scale)
+        if scale:
+            x *= float(np.linalg.norm(self.left, 2)) if self.left.size else 0.0
         return (G.reshape((p, m) + w.shape), None if cond is None else cond.reshape(w.shape),
-                None if x is None else (norm_c * x).reshape(w.shape))
+                None if x is None else x.reshape(w.shape))
 
     def channels(self, outputs: np.ndarray, inputs: np.ndarray, omega: np.ndarray
                  ) -> np.ndarray:
@@ -140,7 +155,10 @@ class Reduction:
             with np.errstate(divide="ignore", invalid="ignore"):
                 inv = 1.0 / (1j * w[None, :] - np.diag(self.T)[:, None])
             Y = np.repeat(self.right[:, inputs[q]], P, axis=1).astype(complex)[:, None, :]
-            X = _back(self.T, inv, Y, len(w))[:, 0]
+            X = np.empty(Y.shape, complex)
+            with np.errstate(all="ignore"):
+                _back(self.T, inv, Y, X)
+            X = X[:, 0]
             L = np.repeat(self.left[outputs[q]].T, P, axis=1)
             out[q] = (L * X).sum(axis=0).reshape(-1, P)
         return out
@@ -167,7 +185,7 @@ def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reducti
     U = None
     if np.all(np.isfinite(A)):
         _, V = np.linalg.eig(A)
-        U, _ = np.linalg.qr(V)
+        U, R = np.linalg.qr(V)
         full = U.conj().T @ A @ U
         T = np.triu(full)
         if not np.linalg.norm(full - T) <= SCHUR_TOLERANCE * n * EPS * np.linalg.norm(A):
@@ -177,88 +195,238 @@ def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reducti
 
         T, U = scipy.linalg.schur(A, output="complex")
     left = U if C is None else np.asarray(C, dtype=float) @ U
-    return Reduction(np.ascontiguousarray(T), left, U.conj().T @ B)
+    right = U.conj().T @ B
+    T = np.ascontiguousarray(T)
+    modal = None
+    if U is not None and 0 < n <= MODAL_STATES and right.shape[1] > 0:
+        modal = _modal(R, left, right)
+    return Reduction(T, left, right, modal)
 
 
-def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool = True
+def _modal(R: np.ndarray, left: np.ndarray, right: np.ndarray) -> _Modal | None:
+    """The modal form of T from its eigenvectors R (= Uᴴ V, upper triangular), or None when
+    κ₂(R) exceeds :data:`MODAL_CONDITION` (or R is singular)."""
+    with np.errstate(all="ignore"):
+        s = np.linalg.svd(R, compute_uv=False)
+        kappa = float(s[0] / s[-1]) if s[-1] > 0 else math.inf
+        if not kappa <= MODAL_CONDITION:
+            return None
+        Ri = np.linalg.inv(R)
+    n = R.shape[0]
+    res = (left @ R).T[:, :, None] * (Ri @ right)[:, None, :]          # (n, p, m)
+    start = R * (Ri.sum(axis=1) / n)[None, :]
+    return _Modal(np.ascontiguousarray(res.reshape(n, -1).T), start,
+                  np.ascontiguousarray(R.T), np.ascontiguousarray(Ri.T), kappa)
+
+
+def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
               ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
-    """One block of the grid: the back substitution for every ω and input at once; G, κ₁
-    (or None) and the largest ‖(jωI − T)⁻¹ Uᴴ B_j‖₂ (= ‖(jωI − A)⁻¹ B_j‖₂) per ω."""
+    """The grid (N,): G (p, m, N), κ₁ (or None) and the largest ‖(jωI − T)⁻¹ Uᴴ B_j‖₂
+    (= ‖(jωI − A)⁻¹ B_j‖₂) per ω (or None).  A block of frequencies at a time, the back
+    substitution for every ω of the block and every input at once (or, without the scale,
+    on the modal form where the reduction has it: :func:`_evaluate_modal`); the outputs are
+    allocated once and each block written into them, its work arrays kept from call to call
+    (:func:`_work`: a fresh array's pages cost more than the arithmetic on them here)."""
     T, left, right = red.T, red.left, red.right
     p, m, n = red.shape
     N = len(w)
-    if n == 0:
-        return np.zeros((p, m, N), complex), (np.ones(N) if condition else None), np.zeros(N)
+    G = np.empty((p, m, N), complex)
+    cond = np.empty(N) if condition else None
+    xnorm = np.empty(N) if scale else None
+    if n == 0 or N == 0:
+        G[...] = 0.0
+        if condition:
+            cond[...] = 1.0
+        if scale:
+            xnorm[...] = 0.0
+        return G, cond, xnorm
+    if red.modal is not None and not scale:
+        _evaluate_modal(red, w, G, cond)
+        return G, cond, None
     r = m + 1 if condition else m
-    diag = np.diag(T)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        den = np.empty((n, N), complex)                                # jω − T_kk
-        den.real = -diag.real[:, None]
-        den.imag = w[None, :] - diag.imag[:, None]
-        inv = 1.0 / den
-    Y = np.empty((n, r, 1), complex)                                   # the same at every ω
+    block = _block(N, n * r)
+    minus_re, im, off = _diagonal(T, condition)
+    Y = np.empty((n, r, 1), complex)                         # the same at every ω
     Y[:, :m, 0] = right
     if condition:
-        Y[:, m, 0] = 1.0 / n                                           # Hager's start e/n
-    X = _back(T, inv, Y, N)                                            # (n, r, N)
-    G = (left @ X[:, :m].reshape(n, m * N)).reshape(p, m, N)
-    xnorm = None
-    if scale:
-        with np.errstate(invalid="ignore", over="ignore"):
-            xnorm = np.linalg.norm(X[:, :m], axis=0).max(axis=0) if m else np.zeros(N)
-    singular = ~np.all(np.isfinite(inv), axis=0)
-    cond = None
-    if condition:
-        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            y = X[:, m]                                                # (n, N) = M⁻¹ e/n
-            a = np.abs(y)
-            est = a.sum(axis=0)
-            a[a == 0] = 1.0
-            xi = y / a                                                 # sign(y), 1 where 0
-            xi[y == 0] = 1.0
-            z = _forward_adjoint(T, inv, xi)                           # M⁻ᴴ sign(y)
-            np.maximum(est, np.abs(z).max(axis=0), out=est)
-            off = np.abs(np.triu(T, 1)).sum(axis=0)                    # Σ_{l<k} |T_lk|
-            norm = np.abs(den)
-            norm += off[:, None]
-            cond = norm.max(axis=0) * est                              # ‖jωI − T‖₁ ‖M⁻¹‖₁
-        singular |= ~(cond * EPS < 1.0)                                # numerically singular
-        cond = np.where(singular, np.inf, cond)
-    if singular.any():
-        G[:, :, singular] = np.nan
+        Y[:, m, 0] = 1.0 / n                                 # Hager's start e/n
+    with np.errstate(all="ignore"):
+        for a in range(0, N, block):
+            wb = w[a:a + block]
+            nb = len(wb)
+            den, inv, W, X = _work((n, nb), (n, nb), (n, nb), (n, r, nb))
+            mag = _work_real(n, nb)
+            den.real = minus_re                              # jω − T_kk
+            np.subtract(wb, im, out=den.imag)
+            np.divide(1.0, den, out=inv)
+            _back(T, inv, Y, X)                              # (jωI − T) X = Y
+            Gb = G[:, :, a:a + nb]
+            np.matmul(left, X[:, :m].transpose(1, 0, 2), out=Gb.transpose(1, 0, 2))
+            if scale:
+                xb = np.linalg.norm(X[:, :m], axis=0) if m else np.zeros((1, nb))
+                xb.max(axis=0, out=xnorm[a:a + nb])
+            if condition:
+                np.abs(X[:, m], out=mag)                     # y = M⁻¹ e/n
+                est = mag.sum(axis=0)                        # ‖y‖₁
+                _sign(X[:, m], mag, W)                       # conj(sign(y))
+                _forward(T, inv, W)                          # conj(M⁻ᴴ sign(y))
+                _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
+            else:
+                _singular(inv, Gb)
     return G, cond, xnorm
 
 
-def _back(T: np.ndarray, inv: np.ndarray, Y: np.ndarray, N: int) -> np.ndarray:
-    """X (n, r, N) with (jωI − T) X = Y at every ω: ``inv`` (n, N) holds 1/(jω − T_kk), Y
-    (n, r, N or 1) the right-hand sides.  Row k is X_k = (Y_k + T_k,k+1: X_k+1:) / (jω − T_kk):
-    one BLAS product over every frequency and column a row."""
-    n, r = Y.shape[:2]
-    X = np.empty((n, r, N), complex)
-    flat = X.reshape(n, r * N)
+def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
+                    cond: np.ndarray | None) -> None:
+    """G (and κ₁) into ``G`` (and ``cond``) on the modal form T = R Λ R⁻¹: G(jω) is the
+    residues times 1/(jω − T_kk), one product over every ω of a block; Hager's y = M⁻¹ e/n is
+    R diag(R⁻¹ e/n) times the same, and z̄ = conj(M⁻ᴴ sign y) = R⁻ᵀ diag(1/(jω − T_kk)) Rᵀ
+    conj(sign y) — the estimator of :func:`_evaluate`, on the same M = jωI − T."""
+    T, md = red.T, red.modal
+    n = T.shape[0]
+    N = len(w)
+    flat = G.reshape(-1, N)
+    block = _block(N, n)
+    minus_re, im, off = _diagonal(T, cond is not None)
     with np.errstate(all="ignore"):
-        X[n - 1] = Y[n - 1]
-        X[n - 1] *= inv[n - 1]
-        for k in range(n - 2, -1, -1):                       # in place: no temporary arrays
-            np.matmul(T[k, k + 1:].copy(), flat[k + 1:], out=flat[k])   # (a copy: BLAS)
+        for a in range(0, N, block):
+            wb = w[a:a + block]
+            nb = len(wb)
+            den, inv, y, W = _work((n, nb), (n, nb), (n, nb), (n, nb))
+            den.real = minus_re                              # jω − T_kk
+            np.subtract(wb, im, out=den.imag)
+            np.divide(1.0, den, out=inv)
+            np.matmul(md.residues, inv, out=flat[:, a:a + nb])
+            Gb = G[:, :, a:a + nb]
+            if cond is None:
+                _singular(inv, Gb)
+                continue
+            mag = _work_real(n, nb)
+            np.matmul(md.start, inv, out=y)                  # y = M⁻¹ e/n
+            np.abs(y, out=mag)
+            est = mag.sum(axis=0)                            # ‖y‖₁
+            _sign(y, mag, W)                                 # conj(sign(y))
+            np.matmul(md.Rt, W, out=y)
+            y *= inv
+            np.matmul(md.Rit, y, out=W)                      # conj(M⁻ᴴ sign(y))
+            _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
+
+
+def _block(N: int, numbers: int) -> int:
+    """Frequencies a block: about :data:`_BLOCK_NUMBERS` complex numbers of work array for
+    ``numbers`` a frequency, at least :data:`_BLOCK_POINTS`, in equal blocks."""
+    block = min(N, max(_BLOCK_POINTS, _BLOCK_NUMBERS // max(numbers, 1)))
+    return -(-N // -(-N // block))                           # ⌈N / ⌈N / block⌉⌉
+
+
+def _diagonal(T: np.ndarray, condition: bool
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """−Re T_kk, Im T_kk (n, 1) and, for the condition, Σ_{l<k} |T_lk| (n, 1)."""
+    d = np.diag(T)
+    off = np.abs(np.triu(T, 1)).sum(axis=0)[:, None] if condition else None
+    return -d.real[:, None], d.imag[:, None], off
+
+
+def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:
+    """conj(y)/|y| into ``out``, 1 where y = 0 (``mag`` holds |y|)."""
+    np.conjugate(y, out=out)
+    out /= mag
+    if not mag.all():
+        out[mag == 0] = 1.0
+
+
+def _condition(W: np.ndarray, den: np.ndarray, inv: np.ndarray, mag: np.ndarray,
+               est: np.ndarray, off: np.ndarray, out: np.ndarray, Gb: np.ndarray) -> None:
+    """κ₁ = ‖jωI − T‖₁ max(‖y‖₁, ‖z‖_∞) into ``out`` (W holds z̄, ``est`` ‖y‖₁); ∞ and G
+    NaN where it is numerically singular (κ ε ≥ 1, or NaN: a pole on the axis)."""
+    np.abs(W, out=mag)
+    np.maximum(est, mag.max(axis=0), out=est)                # ‖M⁻¹‖₁ ≥ max(‖y‖₁, ‖z‖_∞)
+    np.abs(den, out=mag)
+    mag += off
+    np.multiply(mag.max(axis=0), est, out=out)               # ‖jωI − T‖₁ ‖M⁻¹‖₁
+    singular = ~(out * EPS < 1.0)
+    if singular.any():
+        out[singular] = np.inf
+        Gb[:, :, singular] = np.nan
+
+
+def _singular(inv: np.ndarray, Gb: np.ndarray) -> None:
+    """G NaN where some jω − T_kk is zero (no condition asked for)."""
+    singular = ~np.isfinite(inv).all(axis=0)
+    if singular.any():
+        Gb[:, :, singular] = np.nan
+
+
+_WORK = threading.local()
+#: Work-array sets kept a thread (a loop's open and closed evaluations share one).
+_WORK_SETS = 4
+
+
+def _work(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:
+    """Complex work arrays of these shapes, the same ones from call to call (a thread's own,
+    the last :data:`_WORK_SETS` sets of shapes): no call maps fresh pages for its work."""
+    return _cached(shapes, complex)
+
+
+def _work_real(*shape: int) -> np.ndarray:
+    """One real work array of this shape, kept as :func:`_work` keeps its own."""
+    return _cached((shape,), float)[0]
+
+
+def _cached(shapes: tuple, dtype: type) -> tuple[np.ndarray, ...]:
+    cache = getattr(_WORK, "sets", None)
+    if cache is None:
+        cache = _WORK.sets = {}
+    key = (shapes, dtype)
+    arrays = cache.pop(key, None)
+    if arrays is None:
+        arrays = tuple(np.empty(s, dtype) for s in shapes)
+        while len(cache) >= _WORK_SETS:
+            cache.pop(next(iter(cache)))
+    cache[key] = arrays                                      # the most recent last
+    return arrays
+
+
+#: Rows of T a step of the substitutions for n above it: the rows below a step enter it by one
+#: matrix product (BLAS 3) over every frequency and column, the rows within it one at a time.
+_ROWS = 32
+
+
+def _back(T: np.ndarray, inv: np.ndarray, Y: np.ndarray, X: np.ndarray) -> None:
+    """X (n, r, N) with (jωI − T) X = Y at every ω, in place: ``inv`` (n, N) holds
+    1/(jω − T_kk), Y (n, r, N or 1) the right-hand sides.  Row k is
+    X_k = (Y_k + T_k,k+1: X_k+1:) / (jω − T_kk)."""
+    n = X.shape[0]
+    flat = X.reshape(n, -1)
+    for hi in range(n, 0, -_ROWS):
+        lo = max(0, hi - _ROWS)
+        if hi < n:                                       # the rows below this step, at once
+            np.matmul(T[lo:hi, hi:], flat[hi:], out=flat[lo:hi])
+            X[hi - 1] += Y[hi - 1]
+        else:
+            X[hi - 1] = Y[hi - 1]
+        X[hi - 1] *= inv[hi - 1]
+        for k in range(hi - 2, lo - 1, -1):
+            if hi < n:
+                flat[k] += T[k, k + 1:hi] @ flat[k + 1:hi]
+            else:
+                np.matmul(T[k, k + 1:hi], flat[k + 1:hi], out=flat[k])
             X[k] += Y[k]
             X[k] *= inv[k]
-    return X
 
 
-def _forward_adjoint(T: np.ndarray, inv: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """Z with (jωI − T)ᴴ Z = Y (one column a frequency): the lower triangle, forward."""
-    n = T.shape[0]
-    Tc = T.conj()
-    invc = inv.conj()
-    Z = np.empty_like(Y)
-    with np.errstate(all="ignore"):
-        np.multiply(Y[0], invc[0], out=Z[0])
-        for k in range(1, n):
-            np.matmul(Tc[:k, k].copy(), Z[:k], out=Z[k])
-            Z[k] += Y[k]
-            Z[k] *= invc[k]
-    return Z
+def _forward(T: np.ndarray, inv: np.ndarray, W: np.ndarray) -> None:
+    """W (n, N) ← conj((jωI − T)⁻ᴴ conj(W)), in place: the conjugate of the adjoint solve,
+    i.e. (jωI − T)ᵀ W' = W with the lower triangle forward (no conjugated copies)."""
+    n = W.shape[0]
+    for lo in range(0, n, _ROWS):
+        hi = min(n, lo + _ROWS)
+        if lo:
+            W[lo:hi] += T[:lo, lo:hi].T @ W[:lo]
+        W[lo] *= inv[lo]
+        for k in range(lo + 1, hi):
+            W[k] += T[lo:k, k] @ W[lo:k]
+            W[k] *= inv[k]
 
 
 def frequency_response(A: np.ndarray, B: np.ndarray, C: np.ndarray | None,

@@ -235,9 +235,10 @@ def test_orbit_peak_is_the_ellipse_semi_major_axis():
 
 def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
     """frequency_response reduces A once (one eig and one QR: the Schur form of
-    thesis1.frequency.reduce) and solves nothing per point."""
+    thesis1.frequency.reduce; here, its eigenvectors well conditioned, one inverse of their
+    (n, n) triangular factor for the modal form) and solves nothing per point."""
     calls = []
-    real = {name: getattr(np.linalg, name) for name in ("eig", "qr")}
+    real = {name: getattr(np.linalg, name) for name in ("eig", "qr", "inv")}
 
     def counted(name):
         def fn(a, *args, **kw):
@@ -250,15 +251,14 @@ def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
 
     for name in real:
         monkeypatch.setattr(np.linalg, name, counted(name))
-    for name in ("solve", "inv"):
-        monkeypatch.setattr(np.linalg, name, forbidden)
+    monkeypatch.setattr(np.linalg, "solve", forbidden)
     A = np.array([[0.0, 1.0], [-4.0, -0.1]])
     B = np.array([[0.0], [1.0]])
     w = np.geomspace(0.1, 100, 500)
     G, cond = frequency_response(A, B, None, w)
     G2, none = frequency_response(A, B, None, w, condition=False)
     monkeypatch.undo()
-    assert calls == [("eig", (2, 2)), ("qr", (2, 2))] * 2
+    assert calls == [("eig", (2, 2)), ("qr", (2, 2)), ("inv", (2, 2))] * 2
     assert G.shape == (2, 1, 500) and cond.shape == (500,) and none is None
     assert np.array_equal(G2, G)
     # by hand: (jωI − A)⁻¹ B = (1, jω)ᵀ / (4 − ω² + 0.1 jω)
