@@ -22,7 +22,9 @@ Rows:
 
 Every call is timed in rounds that interleave the methods (A B C A B C …), so that they share
 the machine's noise; the figures are medians over the rounds, as ratios (the machine is shared
-and loaded).  BLAS runs on one thread (``threadpoolctl`` in process, ``OPENBLAS_NUM_THREADS=1``
+and loaded), by wall time and by the thread's CPU time (``time.thread_time``: on a loaded
+machine a call of a few milliseconds is often descheduled, which the wall time counts and the
+CPU time does not).  BLAS runs on one thread (``threadpoolctl`` in process, ``OPENBLAS_NUM_THREADS=1``
 for the processes): the engine's matrices are small, and two threads on a loaded 2-core
 machine made it several times slower.  The difference column is the largest
 max|G − G_solve| / max|G_solve| over the grid against a per-point ``numpy.linalg.solve``.
@@ -79,17 +81,23 @@ def per_point_solve(A, B, w):
     return np.stack([np.linalg.solve(1j * x * np.eye(n) - A, B) for x in w], axis=-1)
 
 
-def interleaved(fns: dict, repeat: int) -> dict[str, float]:
-    """Median wall time of each function over ``repeat`` rounds that call them in turn."""
+def interleaved(fns: dict, repeat: int) -> tuple[dict[str, float], dict[str, float]]:
+    """Median wall time and median CPU time of this thread (``time.thread_time``: what the
+    call itself costs, its page faults included, without the time the scheduler gave other
+    jobs on a shared machine) of each function over ``repeat`` rounds that call them in
+    turn."""
     for fn in fns.values():                                              # warm up
         fn()
     times: dict[str, list[float]] = {k: [] for k in fns}
+    cpu: dict[str, list[float]] = {k: [] for k in fns}
     for _ in range(max(repeat, MIN_REPEAT)):
         for name, fn in fns.items():
+            c0 = time.thread_time()
             t0 = time.perf_counter()
             fn()
             times[name].append(time.perf_counter() - t0)
-    return {k: median(v) for k, v in times.items()}
+            cpu[name].append(time.thread_time() - c0)
+    return {k: median(v) for k, v in times.items()}, {k: median(v) for k, v in cpu.items()}
 
 
 def grid_rows(sizes: list[int], points: int, repeat: int) -> list[dict]:
@@ -121,12 +129,12 @@ def grid_rows(sizes: list[int], points: int, repeat: int) -> list[dict]:
                    "modal few-liner": lambda: modal_few_lines(A, B, w),
                    "Schur few-liner": lambda: schur_few_lines(A, B, w),
                    "control" + (" + slycot" if slycot_ok else ""): ctrl}
-            t = interleaved(fns, repeat)
+            t, c = interleaved(fns, repeat)
             ref = per_point_solve(A, B, w[::max(1, points // 200)])
             scale = np.abs(ref).max(axis=(0, 1))
             diff = {k: float(np.max(np.abs(fn()[:, :, ::max(1, points // 200)] - ref)
                                     .max(axis=(0, 1)) / scale)) for k, fn in fns.items()}
-            out.append({"n": n, "points": points, "times": t, "difference": diff})
+            out.append({"n": n, "points": points, "times": t, "cpu": c, "difference": diff})
     return out
 
 
@@ -151,15 +159,16 @@ def run_rows(repeat: int, points: tuple[int, int] = (200, 4000)) -> dict:
     return {"times": med, "ratio": med[f"{points[1]} points"] / med[f"{points[0]} points"]}
 
 
-def grid_table(rows: list[dict]) -> str:
-    names = list(rows[0]["times"])
+def grid_table(rows: list[dict], clock: str = "times") -> str:
+    """The table of :func:`grid_rows` by wall time (``times``) or by CPU time (``cpu``)."""
+    names = list(rows[0][clock])
     ctrl = names[-1]
     lines = ["| n | thesis1 (κ per point) | thesis1, no κ | modal few-liner | Schur few-liner | "
              f"{ctrl} | thesis1 ÷ faster few-liner | thesis1 ÷ Schur few-liner | "
              f"{ctrl} ÷ thesis1 | largest difference (thesis1, {ctrl}) |",
              "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
-        t = r["times"]
+        t = r[clock]
         few = min(t["modal few-liner"], t["Schur few-liner"])
         lines.append(f"| {r['n']} | " + " | ".join(fmt_s(t[k]) for k in names) +
                      f" | {t['thesis1'] / few:.2f}× | {t['thesis1'] / t['Schur few-liner']:.2f}× "
@@ -180,8 +189,11 @@ def main() -> None:
     print(f"load average at start: {os.getloadavg()[0]:.2f}\n")
     rows = grid_rows([int(x) for x in args.sizes.split(",")], args.points, repeat)
     print(f"FREQ grid evaluation, {args.points} frequencies, m = 2, p = n (medians of "
-          f"{repeat} interleaved rounds):\n")
+          f"{repeat} interleaved rounds), wall time:\n")
     print(grid_table(rows))
+    print("The same rounds, CPU time of the thread (without the time other jobs had the "
+          "core):\n")
+    print(grid_table(rows, "cpu"))
     if not args.skip_run:
         r = run_rows(repeat)
         t = r["times"]

@@ -99,8 +99,8 @@ class _Modal:
 
     residues: np.ndarray     # (p m, n): (C U R)_ik (R⁻¹ Uᴴ B)_kj, row i m + j
     start: np.ndarray        # (n, n) R diag(R⁻¹ e/n): y = M⁻¹ e/n = start (1/(jω − T_kk))
-    Rt: np.ndarray           # (n, n) Rᵀ
-    Rit: np.ndarray          # (n, n) R⁻ᵀ
+    Rh: np.ndarray           # (n, n) Rᴴ
+    Rih: np.ndarray          # (n, n) R⁻ᴴ
     condition: float         # κ₂(R) = κ₂(V)
 
 
@@ -216,7 +216,7 @@ def _modal(R: np.ndarray, left: np.ndarray, right: np.ndarray) -> _Modal | None:
     res = (left @ R).T[:, :, None] * (Ri @ right)[:, None, :]          # (n, p, m)
     start = R * (Ri.sum(axis=1) / n)[None, :]
     return _Modal(np.ascontiguousarray(res.reshape(n, -1).T), start,
-                  np.ascontiguousarray(R.T), np.ascontiguousarray(Ri.T), kappa)
+                  np.ascontiguousarray(R.conj().T), np.ascontiguousarray(Ri.conj().T), kappa)
 
 
 def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
@@ -245,7 +245,7 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
         return G, cond, None
     r = m + 1 if condition else m
     block = _block(N, n * r)
-    minus_re, im, off = _diagonal(T, condition)
+    minus_re, im, off = _diagonal(red)
     Y = np.empty((n, r, 1), complex)                         # the same at every ω
     Y[:, :m, 0] = right
     if condition:
@@ -268,7 +268,8 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
             if condition:
                 np.abs(X[:, m], out=mag)                     # y = M⁻¹ e/n
                 est = mag.sum(axis=0)                        # ‖y‖₁
-                _sign(X[:, m], mag, W)                       # conj(sign(y))
+                _sign(X[:, m], mag, W)
+                np.conjugate(W, out=W)                       # conj(sign(y))
                 _forward(T, inv, W)                          # conj(M⁻ᴴ sign(y))
                 _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
             else:
@@ -280,19 +281,19 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
                     cond: np.ndarray | None) -> None:
     """G (and κ₁) into ``G`` (and ``cond``) on the modal form T = R Λ R⁻¹: G(jω) is the
     residues times 1/(jω − T_kk), one product over every ω of a block; Hager's y = M⁻¹ e/n is
-    R diag(R⁻¹ e/n) times the same, and z̄ = conj(M⁻ᴴ sign y) = R⁻ᵀ diag(1/(jω − T_kk)) Rᵀ
-    conj(sign y) — the estimator of :func:`_evaluate`, on the same M = jωI − T."""
+    R diag(R⁻¹ e/n) times the same, and z = M⁻ᴴ sign y = R⁻ᴴ diag(1/(jω − T_kk))ᴴ Rᴴ sign y
+    — the estimator of :func:`_evaluate`, on the same M = jωI − T."""
     T, md = red.T, red.modal
     n = T.shape[0]
     N = len(w)
     flat = G.reshape(-1, N)
-    block = _block(N, n)
-    minus_re, im, off = _diagonal(T, cond is not None)
+    block = _block(N, n // 2)                                # arrays of n, not n (m + 1)
+    minus_re, im, off = _diagonal(red)
     with np.errstate(all="ignore"):
         for a in range(0, N, block):
             wb = w[a:a + block]
             nb = len(wb)
-            den, inv, y, W = _work((n, nb), (n, nb), (n, nb), (n, nb))
+            den, inv, y, W, u = _work((n, nb), (n, nb), (n, nb), (n, nb), (n, nb))
             den.real = minus_re                              # jω − T_kk
             np.subtract(wb, im, out=den.imag)
             np.divide(1.0, den, out=inv)
@@ -305,10 +306,11 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
             np.matmul(md.start, inv, out=y)                  # y = M⁻¹ e/n
             np.abs(y, out=mag)
             est = mag.sum(axis=0)                            # ‖y‖₁
-            _sign(y, mag, W)                                 # conj(sign(y))
-            np.matmul(md.Rt, W, out=y)
-            y *= inv
-            np.matmul(md.Rit, y, out=W)                      # conj(M⁻ᴴ sign(y))
+            _sign(y, mag, W)                                 # sign(y)
+            np.matmul(md.Rh, W, out=u)                       # Rᴴ sign(y)
+            np.conjugate(inv, out=y)
+            u *= y                                           # (jω − T_kk)⁻ᴴ Rᴴ sign(y)
+            np.matmul(md.Rih, u, out=W)                      # z = M⁻ᴴ sign(y)
             _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
 
 
@@ -319,25 +321,31 @@ def _block(N: int, numbers: int) -> int:
     return -(-N // -(-N // block))                           # ⌈N / ⌈N / block⌉⌉
 
 
-def _diagonal(T: np.ndarray, condition: bool
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """−Re T_kk, Im T_kk (n, 1) and, for the condition, Σ_{l<k} |T_lk| (n, 1)."""
-    d = np.diag(T)
-    off = np.abs(np.triu(T, 1)).sum(axis=0)[:, None] if condition else None
-    return -d.real[:, None], d.imag[:, None], off
+def _diagonal(red: Reduction) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """−Re T_kk, Im T_kk and Σ_{l<k} |T_lk| (each (n, 1)), once a reduction."""
+    d = red.__dict__.get("_diagonal")
+    if d is None:
+        T = red.T
+        t = np.diag(T)
+        d = (-t.real[:, None], t.imag[:, None],
+             np.abs(np.triu(T, 1)).sum(axis=0)[:, None])
+        object.__setattr__(red, "_diagonal", d)
+    return d
 
 
 def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:
-    """conj(y)/|y| into ``out``, 1 where y = 0 (``mag`` holds |y|)."""
-    np.conjugate(y, out=out)
-    out /= mag
-    if not mag.all():
-        out[mag == 0] = 1.0
+    """sign(y) = y/|y| into ``out``, 1 where y = 0 (``mag`` holds |y| and is overwritten by
+    1/|y|: a product by the real reciprocal, not numpy's complex ÷ real, a complex division)."""
+    zero = not mag.all()
+    np.divide(1.0, mag, out=mag)
+    np.multiply(y, mag, out=out)
+    if zero:
+        out[~np.isfinite(mag)] = 1.0
 
 
 def _condition(W: np.ndarray, den: np.ndarray, inv: np.ndarray, mag: np.ndarray,
                est: np.ndarray, off: np.ndarray, out: np.ndarray, Gb: np.ndarray) -> None:
-    """κ₁ = ‖jωI − T‖₁ max(‖y‖₁, ‖z‖_∞) into ``out`` (W holds z̄, ``est`` ‖y‖₁); ∞ and G
+    """κ₁ = ‖jωI − T‖₁ max(‖y‖₁, ‖z‖_∞) into ``out`` (W holds z or z̄, ``est`` ‖y‖₁); ∞ and G
     NaN where it is numerically singular (κ ε ≥ 1, or NaN: a pole on the axis)."""
     np.abs(W, out=mag)
     np.maximum(est, mag.max(axis=0), out=est)                # ‖M⁻¹‖₁ ≥ max(‖y‖₁, ‖z‖_∞)
