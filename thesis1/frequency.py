@@ -44,7 +44,7 @@ __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg"
            "rounding_levels",
            "zero_modes", "default_grid", "dense_grid", "on_grid", "resonances", "orbit_peak",
            "unbalance_response", "rational_jw",
-           "unbalance_peaks", "UnbalancePeaks", "COND_WARNING", "POINTS_PER_DECADE",
+           "unbalance_peaks", "UnbalancePeaks", "sorted_unique", "COND_WARNING", "POINTS_PER_DECADE",
            "MIN_POINTS", "MAX_DEFAULT_POINTS", "ZERO_CHANNEL", "PROMINENCE", "LEVEL_SAMPLES",
            "LEVEL_MARGIN"]
 
@@ -512,14 +512,25 @@ def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     A = np.asarray(A, dtype=float)
     base = np.poly(lam)
     rng = np.random.default_rng(20261223)
-    moved = np.zeros(n + 1)
     with np.errstate(all="ignore"):
-        for _ in range(LEVEL_SAMPLES):
-            E = A * (EPS * rng.uniform(-1.0, 1.0, A.shape))
-            moved = np.maximum(moved, np.abs(np.poly(np.linalg.eigvals(A + E)) - base))
-    out = LEVEL_MARGIN * moved + n * EPS * np.abs(np.poly(np.abs(lam)))
+        E = A * (EPS * rng.uniform(-1.0, 1.0, (LEVEL_SAMPLES,) + A.shape))
+        samples = np.linalg.eigvals(A + E)                        # the samples, in one call
+        moved = np.max([np.abs(_poly(r) - base) for r in samples], axis=0)
+    out = LEVEL_MARGIN * moved + n * EPS * np.abs(_poly(np.abs(lam)))
     out[0] = 0.0
     return out
+
+
+def _poly(roots: np.ndarray) -> np.ndarray:
+    """``numpy.poly`` of a vector of roots: the same convolutions, the same rule for a real
+    result (the roots closed under conjugation), without its checks of the argument."""
+    dt = roots.dtype
+    a = np.ones((1,), dtype=dt)
+    for r in roots:
+        a = np.convolve(a, np.array([1, -r], dtype=dt), mode="full")
+    if np.iscomplexobj(a) and np.all(np.sort(roots) == np.sort(roots.conjugate())):
+        a = a.real.copy()
+    return a
 
 
 def characteristic_polynomial(A: np.ndarray, eigenvalues: np.ndarray
@@ -596,7 +607,17 @@ def dense_grid(grid: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
             width = max(abs(lam.real), 1e-9 * lam.imag)
             pts = lam.imag + width * np.linspace(-6.0, 6.0, 97)
             extra.append(pts[(pts > lo) & (pts < hi)])
-    return np.unique(np.concatenate([grid, *extra])) if extra else grid
+    return sorted_unique(np.concatenate([grid, *extra])) if extra else grid
+
+
+def sorted_unique(x: np.ndarray) -> np.ndarray:
+    """The distinct values of ``x`` (no NaN), increasing: ``numpy.unique`` without its import of
+    numpy.ma (tens of milliseconds at a process's start)."""
+    x = np.sort(x)
+    keep = np.empty(len(x), bool)
+    keep[:1] = True
+    np.not_equal(x[1:], x[:-1], out=keep[1:])
+    return x[keep]
 
 
 def on_grid(red: Reduction, grid: np.ndarray, known: np.ndarray, G: np.ndarray,
@@ -614,6 +635,12 @@ def on_grid(red: Reduction, grid: np.ndarray, known: np.ndarray, G: np.ndarray,
 
 
 # -- maxima ----------------------------------------------------------------------------------
+
+#: Frequencies a round of the resonance zoom evaluates across each bracket (:func:`_zoom_max`):
+#: the bracket shrinks 8× a round, about ten rounds from a grid's spacing to 1e-10 (wider
+#: rounds, fewer of them, cost as much on 4 states: the work a round grows with its points).
+ZOOM_POINTS = 17
+
 
 def _zoom_max(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
               points: int = 65, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
@@ -704,7 +731,7 @@ def resonances(red: Reduction, A: np.ndarray, B: np.ndarray, C: np.ndarray | Non
     def mags(W: np.ndarray) -> np.ndarray:                  # row q: channel idx[q] along W[q]
         return np.abs(red.channels(idx[:, 0], idx[:, 1], W))
 
-    w_star, _ = _zoom_max(mags, a, b, points=17)
+    w_star, _ = _zoom_max(mags, a, b, points=ZOOM_POINTS)
     valleys = np.array([[dense[lk], dense[rk]] for _, _, _, lk, rk in found])
     solved = _solved(A, B, C, np.concatenate([w_star, valleys.ravel()]))
     K = len(found)

@@ -187,7 +187,7 @@ def _grid(settings: Any, modes: np.ndarray) -> tuple[np.ndarray, str]:
 
 def _with_points(grid: np.ndarray, extra: list[float]) -> np.ndarray:
     pts = np.array([w for w in extra if grid[0] < w < grid[-1]])
-    return np.unique(np.concatenate([grid, pts])) if len(pts) else grid
+    return fq.sorted_unique(np.concatenate([grid, pts])) if len(pts) else grid
 
 
 def _cross_terms(ctx: Context, omega: np.ndarray, G: np.ndarray) -> CrossTerms | None:
