@@ -650,3 +650,83 @@ def test_a_critically_damped_pair_keeps_its_coefficients():
     assert not zeroed.any()
     assert poly.tolist() == pytest.approx([1.0, 2.0, 1.0], rel=1e-12)
     assert np.all(level[1:] < 1e-12)
+
+
+def _with_modes(n: int, conditioning: float, seed: int):
+    """A real stable A = S D S⁻¹ (D lightly damped 2 × 2 blocks and a real mode when n is odd)
+    whose eigenvector matrix S has about the given condition number, and B, C."""
+    rng = np.random.default_rng(seed)
+    D = np.zeros((n, n))
+    for k in range(0, n - 1, 2):
+        sigma, omega = -rng.uniform(0.01, 0.3), rng.uniform(0.1, 50.0)
+        D[k:k + 2, k:k + 2] = [[sigma, omega], [-omega, sigma]]
+    if n % 2:
+        D[-1, -1] = -rng.uniform(0.1, 10.0)
+    Q1, _ = np.linalg.qr(rng.normal(size=(n, n)))
+    Q2, _ = np.linalg.qr(rng.normal(size=(n, n)))
+    S = Q1 @ np.diag(np.geomspace(1.0, 1.0 / conditioning, n)) @ Q2
+    return S @ D @ np.linalg.inv(S), rng.normal(size=(n, 2)), rng.normal(size=(3, n))
+
+
+@pytest.mark.parametrize("n, conditioning, modal", [
+    (4, 1.5, True), (10, 2.0, True), (16, 2.0, True),      # the modal form of T
+    (17, 1.5, False),                                      # more states than MODAL_STATES
+    (6, 1e3, False), (12, 1e6, False),                     # ill-conditioned eigenvectors
+])
+def test_the_modal_route_only_where_the_eigenvectors_allow_it(n, conditioning, modal):
+    """The grid is evaluated on the modal form of T only for at most MODAL_STATES states whose
+    eigenvectors' κ₂ is at most MODAL_CONDITION; either way G is the per-point solve within
+    10·n·κ·ε ‖C‖ ‖X‖, and κ is Hager's estimate of κ₁(jωI − T) — the substitution's own
+    figure (the same estimator on the same matrix), at most the exact κ₁ and within 10× of
+    it."""
+    import dataclasses
+
+    from thesis1 import frequency as fq
+
+    A, B, C = _with_modes(n, conditioning, seed=n)
+    w = np.geomspace(1e-2, 1e2, 300)
+    X = direct(A, B, np.eye(n), w)
+    for Cm in (None, C):
+        red = fq.reduce(A, B, Cm)
+        assert (red.modal is not None) is modal
+        if modal:
+            assert red.modal.condition <= fq.MODAL_CONDITION
+        G, cond = red(w, condition=True)
+        G0, none = red(w, condition=False)
+        bound = 10 * n * cond * EPS * _scale(Cm, X)
+        assert none is None and np.all(np.abs(G0 - G).max(axis=(0, 1)) <= bound)
+        ref = direct(A, B, np.eye(n) if Cm is None else Cm, w)
+        assert np.all(np.abs(G - ref).max(axis=(0, 1)) <= bound)
+        schur = dataclasses.replace(red, modal=None)
+        Gs, cond_s = schur(w, condition=True)
+        assert np.allclose(cond, cond_s, rtol=1e-8, atol=0)
+        assert np.all(np.abs(G - Gs).max(axis=(0, 1)) <= bound)
+    exact = _exact_cond(np.stack([1j * x * np.eye(n) - red.T for x in w]))
+    assert np.all(cond <= exact * (1 + 1e-8)) and np.all(cond >= exact / 10)
+
+
+@pytest.mark.parametrize("n, conditioning", [(4, 1.5), (4, 1e4), (40, 2.0)])
+def test_a_grid_of_many_blocks_is_the_grid_in_one(n, conditioning, monkeypatch):
+    """A grid longer than a block (5,001 frequencies, blocks of a few hundred) gives what one
+    block of the whole grid gives (modal form, substitution, and the substitution's row steps
+    past 32 states), and the per-point solve on a sample of it."""
+    from thesis1 import frequency as fq
+
+    A, B, _ = _with_modes(n, conditioning, seed=3)
+    w = np.geomspace(1e-2, 1e2, 5001)
+    red = fq.reduce(A, B)
+    G, cond = red(w, condition=True)
+    Ge, conde, scale = red.evaluate(w)
+    monkeypatch.setattr(fq, "_BLOCK_NUMBERS", 1 << 30)
+    G1, cond1 = red(w, condition=True)
+    Ge1, conde1, scale1 = red.evaluate(w)
+    assert np.allclose(cond, cond1, rtol=1e-12, atol=0)
+    assert np.allclose(conde, conde1, rtol=1e-12, atol=0)
+    assert np.allclose(scale, scale1, rtol=1e-12, atol=0)
+    top = np.abs(G1).max(axis=(0, 1))
+    assert np.all(np.abs(G - G1).max(axis=(0, 1)) <= 10 * n * cond * EPS * top)
+    assert np.all(np.abs(Ge - Ge1).max(axis=(0, 1)) <= 10 * n * cond * EPS * top)
+    sample = slice(0, None, 50)
+    ref = direct(A, B, np.eye(n), w[sample])
+    assert np.all(np.abs(G[:, :, sample] - ref).max(axis=(0, 1))
+                  <= 10 * n * cond[sample] * EPS * _scale(None, ref))
