@@ -85,13 +85,16 @@ def interleaved(fns: dict, repeat: int) -> tuple[dict[str, float], dict[str, flo
     """Median wall time and median CPU time of this thread (``time.thread_time``: what the
     call itself costs, its page faults included, without the time the scheduler gave other
     jobs on a shared machine) of each function over ``repeat`` rounds that call them in
-    turn."""
+    turn, each round starting one further along (what runs just before a call — its freed
+    memory, its cache — is not always the same function)."""
     for fn in fns.values():                                              # warm up
         fn()
     times: dict[str, list[float]] = {k: [] for k in fns}
     cpu: dict[str, list[float]] = {k: [] for k in fns}
-    for _ in range(max(repeat, MIN_REPEAT)):
-        for name, fn in fns.items():
+    names = list(fns)
+    for i in range(max(repeat, MIN_REPEAT)):
+        for name in names[i % len(names):] + names[:i % len(names)]:   # each follows each
+            fn = fns[name]
             c0 = time.thread_time()
             t0 = time.perf_counter()
             fn()

@@ -26,6 +26,18 @@ and on random systems); jωI − T has the 2-norm condition of jωI − A (they 
 similar), its 1-norm condition is within a factor n of it.  Cost: two more columns per point
 instead of forming the inverse (which costs 2–3 solves).
 
+**Few states: the modal form of T.**  With T's eigenvectors R (upper triangular, unit
+columns: Uᴴ V, the QR factor of A's eigenvectors V, so T R = R Λ, Λ = diag T),
+(jωI − T)⁻¹ = R (jωI − Λ)⁻¹ R⁻¹: G is its residues times 1/(jω − T_kk), one product over the
+whole grid, and Hager's y and z above are three more (:func:`_evaluate_modal`) — the same
+estimator of κ₁ of the same jωI − T.  Taken for at most :data:`MODAL_STATES` states while
+κ₂(R) = κ₂(V) ≤ :data:`MODAL_CONDITION`: the modal products carry rounding up to κ₂(V) times
+the substitution's (the modal form is exact for T + F R⁻¹, ‖F‖ ≈ ε ‖A‖, and the sum's rounding
+is bounded by ε κ₂(V) ‖(jωI − T)⁻¹‖ ‖B‖), so there G and κ are the substitution's within ten
+times its rounding, well inside "about n κ ε".  At a few states numpy's cost a call and its
+elementwise passes, not the O(n²) arithmetic, are the time of a grid; beyond, or with worse
+eigenvectors, the substitution.
+
 Nothing here knows of a stage, a model or a presenter: arrays in, arrays out.
 """
 
@@ -77,9 +89,11 @@ MODAL_STATES = 16
 #: ... so only eigenvectors this well conditioned are used.
 MODAL_CONDITION = 10.0
 #: The grid is evaluated a block of frequencies at a time: about this many complex numbers of
-#: work array a block (2¹⁴, 256 kB: the work stays in cache and its temporaries are reused, not
-#: mapped afresh — 2–4× faster than one block of the whole grid at n = 4 … 20) ...
-_BLOCK_NUMBERS = 1 << 14
+#: work array a block (2¹⁷, 2 MB: the whole default grid in one block up to 10 states; the
+#: arrays are kept from call to call, :func:`_work`, so that no call maps fresh pages — on the
+#: shared VM a page's first touch costs more than the arithmetic done on it — and then fewer,
+#: longer blocks beat blocks that stay in cache: 1.3–1.7× faster than 2¹⁴ at 4 … 40 states) ...
+_BLOCK_NUMBERS = 1 << 17
 #: ... but at least this many frequencies (the loop over the n rows costs per block).
 _BLOCK_POINTS = 512
 
@@ -366,8 +380,8 @@ def _singular(inv: np.ndarray, Gb: np.ndarray) -> None:
 
 
 _WORK = threading.local()
-#: Work-array sets kept a thread (a loop's open and closed evaluations share one).
-_WORK_SETS = 4
+#: Work-array sets kept a thread (a loop's open and closed evaluations share one; a few MB).
+_WORK_SETS = 2
 
 
 def _work(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:

@@ -707,7 +707,7 @@ def test_the_modal_route_only_where_the_eigenvectors_allow_it(n, conditioning, m
 
 @pytest.mark.parametrize("n, conditioning", [(4, 1.5), (4, 1e4), (40, 2.0)])
 def test_a_grid_of_many_blocks_is_the_grid_in_one(n, conditioning, monkeypatch):
-    """A grid longer than a block (5,001 frequencies, blocks of a few hundred) gives what one
+    """A grid of many blocks (5,001 frequencies, blocks of 300 or more) gives what one
     block of the whole grid gives (modal form, substitution, and the substitution's row steps
     past 32 states), and the per-point solve on a sample of it."""
     from thesis1 import frequency as fq
@@ -715,6 +715,8 @@ def test_a_grid_of_many_blocks_is_the_grid_in_one(n, conditioning, monkeypatch):
     A, B, _ = _with_modes(n, conditioning, seed=3)
     w = np.geomspace(1e-2, 1e2, 5001)
     red = fq.reduce(A, B)
+    monkeypatch.setattr(fq, "_BLOCK_NUMBERS", 1 << 12)
+    monkeypatch.setattr(fq, "_BLOCK_POINTS", 300)
     G, cond = red(w, condition=True)
     Ge, conde, scale = red.evaluate(w)
     monkeypatch.setattr(fq, "_BLOCK_NUMBERS", 1 << 30)
