@@ -91,13 +91,16 @@ def measure(repeat: int = 9, baseline: str | None = None) -> dict:
             "repeat": len(times["floor"])}
 
 
-def breakdown() -> dict[str, float]:
-    """One process: seconds of the engine, the listing without figures, and each kind of
-    figure, for the 12 bundled runs (after one untimed pass, so imports are not counted)."""
+def breakdown(width: int = 80) -> dict[str, float]:
+    """One process: seconds of the engine, the JSON document, the listing without figures,
+    and each kind of figure, for the 12 bundled runs, ``width`` columns (the listing's when
+    stdout is a file: 80), after one untimed pass so that imports are not counted.  The
+    texts the figures keep (a model's two pole sets share their open-loop figures) are
+    forgotten before every pass: each pass draws as one ``thesis1 run`` does."""
     from thesis1 import load_models, run
     from thesis1.present.bode import bode_text
     from thesis1.present.json import dumps, json_document
-    from thesis1.present.plots import response_figure, splane_figure
+    from thesis1.present.plots import forget_built, response_figure, splane_figure
     from thesis1.present.results import Kind, sections
     from thesis1.present.text import run_text
 
@@ -112,18 +115,23 @@ def breakdown() -> dict[str, float]:
     parts = {
         "engine (12 runs)": engine,
         "JSON document": lambda: dumps(json_document(runs)),
-        "listing without figures": lambda: [run_text(r, plots=False) for r in runs],
-        "RUN1/RUN2 figures": lambda: [response_figure(r[s], width=100, height=28)
-                                      for r in runs for s in ("RUN1", "RUN2") if s in r],
-        "FREQ figures": lambda: [bode_text(r["FREQ"], width=100) for r in runs if "FREQ" in r],
-        "s-planes": lambda: [splane_figure(p.value, width=100, height=20) for p in planes],
-        "listing with figures": lambda: [run_text(r) for r in runs],
+        "listing without figures": lambda: [run_text(r, plots=False, width=width)
+                                            for r in runs],
+        "RUN1/RUN2 figures (24)": lambda: [response_figure(r[s], width=width, height=28)
+                                           for r in runs for s in ("RUN1", "RUN2") if s in r],
+        "FREQ figures (12)": lambda: [bode_text(r["FREQ"], width=width)
+                                      for r in runs if "FREQ" in r],
+        f"s-planes ({len(planes)})": lambda: [splane_figure(p.value, width=width, height=20)
+                                              for p in planes],
+        "listing with figures": lambda: [run_text(r, width=width) for r in runs],
     }
     out = {}
     for name, fn in parts.items():
+        forget_built()
         fn()
         best = []
         for _ in range(3):
+            forget_built()
             t0 = time.perf_counter()
             fn()
             best.append(time.perf_counter() - t0)

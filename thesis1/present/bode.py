@@ -197,11 +197,12 @@ def _legend(entries: Sequence[tuple[str, str]], mono: bool) -> str:
 
 
 def _panel(draw, width: int, height: int) -> tuple[str, str]:
-    """``draw(fig)`` on a figure of its own (:func:`thesis1.present.plots.new_figure`): the
-    label it returns and the built text."""
-    from .plots import new_figure
+    """``draw(fig)`` on a figure of its own (a :class:`thesis1.present.plots.Sketch`: the
+    text of a :func:`~thesis1.present.plots.new_figure`, each curve given only the points the
+    panel can show): the label it returns and the built text."""
+    from .plots import Sketch
 
-    fig = new_figure(width, height)
+    fig = Sketch(width, height)
     label = draw(fig)
     return label, fig.build()
 

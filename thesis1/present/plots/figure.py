@@ -17,10 +17,16 @@ pinned to ``>=5.3.2,<5.4`` (pyproject) so an upgrade is a deliberate step.  Ever
 
 from __future__ import annotations
 
+import itertools
+import math
+import threading
+from collections import OrderedDict
 from typing import Any, Callable, Sequence
 
+import numpy as np
+
 __all__ = ["new_figure", "figure_text", "drawn_text", "PLOTEXT_FAILURES", "not_drawn",
-           "PLOTEXT_VERSIONS"]
+           "PLOTEXT_VERSIONS", "Sketch", "line_points", "forget_built"]
 
 #: The plotext releases :func:`new_figure` is written for (the pin in pyproject).
 PLOTEXT_VERSIONS = ("5.3.2", "5.4")
@@ -74,3 +80,133 @@ def drawn_text(build: Callable[[], Sequence[str]], mono: bool) -> str:
     except PLOTEXT_FAILURES as e:
         return not_drawn(e)
     return uncolorize(text) if mono else text
+
+
+# -- the listing's panels: drawn with only the points plotext can show, each text built once -----
+
+def _plot_columns(width: int, ylabels: Sequence[str], marker: str | None) -> int:
+    """The columns of dots a line in plotext's canvas has across a panel ``width`` characters
+    wide whose y tick labels are ``ylabels``: the panel less its two side frames and the
+    labels' width (plotext 5.3's ``build_plot``: ``width - sum(yaxes) - sum(width_ylabels)``),
+    times two for the markers of two dots a character (braille, hd, fhd)."""
+    columns = int(width) - 2 - max((len(str(v)) for v in ylabels), default=0)
+    return columns * (2 if marker in ("braille", "hd", "fhd") else 1)
+
+
+def line_points(x: Sequence[float], y: Sequence[float], xlim: tuple[float, float],
+                columns: int) -> list[int]:
+    """The indices of the points of a line (plotext's ``plot``: consecutive points joined)
+    that draw the same cells as all of them on a canvas ``columns`` dots wide over ``xlim``:
+    of each run of consecutive points in one column, the first, the lowest, the highest and
+    the last.
+
+    Why the same: plotext puts point k in column ⌊½ + (columns − 1)(x_k − lo)/(hi − lo)⌋
+    (rounded to 8 decimals first, as here) and its row by the same monotone rule, then joins
+    consecutive points by a line of cells; the joins inside one column light every row from
+    the run's lowest to its highest, which first → lowest → highest → last lights too (in
+    either order of the two), and the joins between columns start and end at the same points
+    as before.  So a resonance peak keeps its row, and its column, exactly.  Every index
+    (nothing thinned) when a value is not finite or ``xlim`` is empty."""
+    count = len(x)
+    lo, hi = float(xlim[0]), float(xlim[1])
+    if count <= 4 or columns < 1 or not hi > lo or not (math.isfinite(lo) and math.isfinite(hi)):
+        return list(range(count))
+    yv = np.asarray(y, dtype=float)
+    if len(yv) != count or not np.all(np.isfinite(yv)) or \
+            not all(math.isfinite(v) for v in x):
+        return list(range(count))
+    bins = columns - 1
+    span = hi - lo
+    col = [math.floor(round(0.5 + bins * (v - lo) / span, 8)) for v in x]
+    starts = [0] + [k for k in range(1, count) if col[k] != col[k - 1]] + [count]
+    keep: list[int] = []
+    for a, b in itertools.pairwise(starts):
+        if b - a <= 4:
+            keep.extend(range(a, b))
+            continue
+        run = yv[a:b]
+        i, j = a + int(run.argmin()), a + int(run.argmax())
+        keep.extend(sorted({a, i, j, b - 1}))
+    return keep
+
+
+#: What a :class:`Sketch` records: plotext's drawing and layout methods the panels use.
+_RECORDED = frozenset({"plot", "scatter", "hline", "vline", "xlim", "ylim", "xticks",
+                       "yticks", "xlabel", "title"})
+#: Built texts kept (the listing draws some figures twice: a model's two pole sets share its
+#: open loop, so its s-plane of the eigenvalues and its RUN1).
+_BUILT_KEEP = 64
+_built: OrderedDict[str, str] = OrderedDict()
+_built_lock = threading.Lock()
+
+
+def forget_built() -> None:
+    """Forget every text :class:`Sketch` has built (a benchmark timing the drawing itself)."""
+    with _built_lock:
+        _built.clear()
+
+
+class Sketch:
+    """A panel's plotext calls, recorded, and built into the text a :func:`new_figure` of
+    ``width`` × ``height`` would build from them — byte for byte — at less cost:
+
+    * each line (``plot``) is given only the points plotext can show (:func:`line_points`),
+      when the panel's x limits and y tick labels are set (else every point);
+    * the text is built once for the same calls on the same size (a model's two pole sets
+      draw the same open-loop figures): the calls' ``repr`` is the key, so only calls that
+      would draw the same text share one.
+
+    Only the drawing methods in :data:`_RECORDED` exist on it (what the listing's panels
+    call: ``plot``, ``scatter``, ``hline``, ``vline``, ``xlim``, ``ylim``, ``xticks``,
+    ``yticks``, ``xlabel``, ``title``); each returns None, as plotext's do."""
+
+    def __init__(self, width: int, height: int):
+        self.width, self.height = int(width), int(height)
+        self.calls: list[tuple[str, tuple, dict]] = []
+
+    def __getattr__(self, name: str):
+        if name not in _RECORDED:
+            raise AttributeError(name)
+
+        def record(*args, **kwargs) -> None:
+            self.calls.append((name, args, kwargs))
+        return record
+
+    def thinned(self) -> list[tuple[str, tuple, dict]]:
+        """The recorded calls, each line (``plot``) with only the points it needs
+        (:func:`line_points`), when the x limits and the y tick labels are set."""
+        xlim = next((args for name, args, _ in reversed(self.calls)
+                     if name == "xlim" and len(args) == 2), None)
+        ylabels = next((args[1] for name, args, _ in reversed(self.calls)
+                        if name == "yticks" and len(args) == 2), None)
+        if xlim is None or ylabels is None:
+            return self.calls
+        out = []
+        for name, args, kwargs in self.calls:
+            if name == "plot" and len(args) == 2 and len(args[0]) > 4:
+                x, y = list(args[0]), list(args[1])
+                keep = line_points(x, y, xlim, _plot_columns(self.width, ylabels,
+                                                             kwargs.get("marker")))
+                if len(keep) < len(x):
+                    args = ([x[k] for k in keep], [y[k] for k in keep])
+            out.append((name, args, kwargs))
+        return out
+
+    def build(self) -> str:
+        """The text (with plotext's colour codes) of the recorded calls on a new figure."""
+        calls = self.thinned()
+        key = repr((self.width, self.height, calls))
+        with _built_lock:
+            text = _built.get(key)
+            if text is not None:
+                _built.move_to_end(key)
+                return text
+        fig = new_figure(self.width, self.height)
+        for name, args, kwargs in calls:
+            getattr(fig, name)(*args, **kwargs)
+        text = fig.build()
+        with _built_lock:
+            _built[key] = text
+            while len(_built) > _BUILT_KEEP:
+                _built.popitem(last=False)
+        return text

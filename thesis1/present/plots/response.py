@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Iterable, Sequence
 
-from .figure import drawn_text, new_figure
+from .figure import Sketch, drawn_text
 from .html import colored, html_page
 from .panels import draw_panel, legend_entries, panels
 from .windows import clamp_window, window_text
@@ -33,7 +33,7 @@ def _parts(response, width: int, panel_height: int, title: str | None,
     head = window_text(response, window)
     out = [f" {title}, {head}" if title else f" {head}"]
     for i, name in enumerate(names):
-        fig = new_figure(width, panel_height)
+        fig = Sketch(width, panel_height)
         label = draw_panel(fig, response, name, width=width, height=panel_height,
                            window=window, mono=mono, states=states,
                            xlabel=i == len(names) - 1)

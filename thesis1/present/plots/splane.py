@@ -9,7 +9,7 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
-from .figure import drawn_text, new_figure
+from .figure import Sketch, drawn_text
 from .html import html_page
 from .response import legend_line
 from .ticks import axis_ticks
@@ -154,7 +154,7 @@ def _splane_parts(groups: Sequence[PoleGroup], width: int, height: int, title: s
                   mono: bool) -> list[str]:
     out = [f" {title}" if title else ""]
     for sub, box in splane_boxes(groups):
-        fig = new_figure(width, height)
+        fig = Sketch(width, height)
         drawn = draw_splane(fig, groups, box, width, height)
         label = "Im s (rad/s)" + (f", {sub}" if sub else "")
         out.append(legend_line(label, drawn, mono))
