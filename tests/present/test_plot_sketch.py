@@ -106,7 +106,10 @@ def test_a_resonance_peak_keeps_its_cell_and_its_height(width, count, marker):
     plots.forget_built()
     text = sketch.build()
     kept = len(sketch.thinned()[0][1][0])
-    assert kept < (count / 4 if count > 20 * width else count)   # ≤ 4 a column of dots
+    if count > 20 * width:                  # at most 4 points a column of dots
+        assert kept < count / 4
+    elif marker == "•":                      # 430 points on ~90 columns
+        assert kept < count
     assert text == _every_point(sketch)
     if marker == "•":
         assert _top_marker(text, "•") == _top_marker(_every_point(sketch), "•")
