@@ -135,3 +135,32 @@ def test_the_schur_path_is_taken_only_when_e_to_the_A_dt_is_ill_conditioned(mode
     # the estimate assumes the Schur form's normwise backward error, which reaches the zeros
     # below this A's diagonal: it overstates (about 2e-3) an error that is at round-off here
     assert error < 1e-13 and error <= traj.accuracy < 1e-2
+
+
+def test_expm_condition_needs_no_random_generator_and_is_the_same_each_call():
+    """The probe directions are fixed pseudo-random matrices: computing κ_exp loads no
+    numpy.random (a batch run pays ~17 ms to import it), and the estimate repeats exactly."""
+    import subprocess
+    import sys
+
+    code = ("import sys, numpy as np\n"
+            "from thesis1.simulate import expm_condition\n"
+            "X = np.array([[-1.0, 1e4], [0.0, -2.0]])\n"
+            "a, b = expm_condition(X), expm_condition(X)\n"
+            "assert a == b and a > 1e3, (a, b)\n"
+            "print('numpy.random' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_the_probe_directions_are_spread_like_uniform_draws():
+    """SplitMix64's entries: uniform on [−1, 1) (mean ≈ 0, variance ≈ 1/3 over 10⁴
+    entries), different for each sample index, and never two equal rows."""
+    from thesis1.simulate import _probe
+
+    P = _probe(100, 0)
+    assert P.min() >= -1.0 and P.max() < 1.0
+    assert abs(P.mean()) < 0.02 and abs(P.var() - 1 / 3) < 0.02
+    assert not np.array_equal(_probe(100, 1), P)
+    assert len({row.tobytes() for row in P}) == 100

@@ -101,22 +101,41 @@ def expm(A: np.ndarray) -> np.ndarray:
 _C27 = 8.829961602018678e-36
 
 
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX1, _MIX2 = np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB)
+
+
+def _probe(n: int, k: int) -> np.ndarray:
+    """The ``k``-th fixed pseudo-random n × n direction: entries uniform in [−1, 1) from
+    SplitMix64 (Steele, Lea & Flood, OOPSLA 2014) of each entry's index — scrambled enough that
+    it is special to no matrix a model makes, as a seeded generator's draw is, at the cost of a
+    few integer operations per entry."""
+    z = (np.arange(n * n, dtype=np.uint64) + np.uint64(k * n * n + 1)) * _GOLDEN
+    z = (z ^ (z >> np.uint64(30))) * _MIX1
+    z = (z ^ (z >> np.uint64(27))) * _MIX2
+    z ^= z >> np.uint64(31)
+    return ((z >> np.uint64(11)).astype(float) * 2.0 ** -52 - 1.0).reshape(n, n)
+
+
 def expm_condition(X: np.ndarray, samples: int = 3, seed: int = 0) -> float:
     """An estimate of the relative condition number of the exponential at X,
     κ_exp(X) = ‖L(X)‖ ‖X‖ / ‖e^X‖ with L the Fréchet derivative (Higham, *Functions of
     Matrices*, 2008, §3.1, §10.6), from L(X, E) = the upper-right block of
     exp([[X, E], [0, X]]) for a few random unit directions E (a lower bound, usually within a
-    small factor).  e^X is then computed with a relative error of about κ_exp·ε."""
+    small factor).  e^X is then computed with a relative error of about κ_exp·ε.
+
+    The directions are fixed pseudo-random matrices (:func:`_probe`, ``seed`` picking the
+    set), as a seeded generator's would be: the same X gives the same estimate on every run,
+    and no generator module is loaded for it."""
     X = np.asarray(X, dtype=float)
     n = X.shape[0]
     if n == 0:
         return 0.0
-    rng = np.random.default_rng(seed)
     norm_X = float(np.linalg.norm(X))
     best = 0.0
     with np.errstate(all="ignore"):
-        for _ in range(samples):
-            E = rng.standard_normal((n, n))
+        for k in range(samples):
+            E = _probe(n, seed * samples + k)
             E /= np.linalg.norm(E)
             M = np.zeros((2 * n, 2 * n))
             M[:n, :n] = X

@@ -11,8 +11,8 @@ import pytest
 
 from thesis1.present import plots
 from thesis1.present.bode import bode_panels
-from thesis1.present.plots import figure as figure_module
 from thesis1.present.plots import Sketch, line_points, new_figure
+from thesis1.present.plots import figure as figure_module
 from thesis1.present.results import Kind, sections
 
 
