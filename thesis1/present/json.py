@@ -79,14 +79,18 @@ def json_document(runs: Sequence[Run], source: str | None = None) -> dict[str, A
     return {"thesis1": __version__, "file": source, "runs": [run_to_json(r) for r in runs]}
 
 
-def _large(o: Any) -> bool:
-    """True when ``o`` holds an array of more than :data:`CHUNK` numbers."""
+def _large(o: Any, seen: dict[int, bool]) -> bool:
+    """True when ``o`` holds an array of more than :data:`CHUNK` numbers; each dict and list
+    is looked into once (``seen``: its id → the answer, for one :func:`iter_json` of a
+    document), however deep it sits."""
     if isinstance(o, np.ndarray):
         return o.size > CHUNK
-    if isinstance(o, dict):
-        return any(_large(v) for v in o.values())
-    if isinstance(o, (list, tuple)):
-        return any(_large(v) for v in o)
+    if isinstance(o, (dict, list, tuple)):
+        known = seen.get(id(o))
+        if known is None:
+            values = o.values() if isinstance(o, dict) else o
+            known = seen[id(o)] = any(_large(v, seen) for v in values)
+        return known
     return False
 
 
@@ -94,11 +98,13 @@ def _dump(o: Any) -> bytes:
     return orjson.dumps(o, option=OPTIONS, default=_default)
 
 
-def iter_json(doc: Any) -> Iterator[bytes | memoryview]:
+def iter_json(doc: Any, seen: dict[int, bool] | None = None) -> Iterator[bytes | memoryview]:
     """The compact JSON of ``doc`` in pieces: ``b"".join(iter_json(doc))`` is
     ``orjson.dumps(doc, option=OPTIONS, default=...)`` and a large array is written a block
-    of rows at a time (no trailing newline)."""
-    if not _large(doc):
+    of rows at a time (no trailing newline).  (``seen``: what :func:`_large` found so far in
+    this document.)"""
+    seen = {} if seen is None else seen
+    if not _large(doc, seen):
         yield _dump(doc)
     elif isinstance(doc, np.ndarray):
         a = doc if doc.dtype.kind != "c" else _default(doc)
@@ -113,14 +119,14 @@ def iter_json(doc: Any) -> Iterator[bytes | memoryview]:
         yield b"{"
         for i, (k, v) in enumerate(doc.items()):
             yield (b"," if i else b"") + _dump(k) + b":"
-            yield from iter_json(v)
+            yield from iter_json(v, seen)
         yield b"}"
     else:
         yield b"["
         for i, v in enumerate(doc):
             if i:
                 yield b","
-            yield from iter_json(v)
+            yield from iter_json(v, seen)
         yield b"]"
 
 
