@@ -62,13 +62,13 @@ def test_every_panel_of_the_listing_is_the_text_of_all_its_points(runs, sketches
                 if s.kind == Kind.SPLANE:
                     plots.splane_figure(s.value, width=width, height=20)
     assert len(sketches) > (100 if width == 80 else 30)
-    thinned = 0
+    drawn_as_dots = 0
     for sketch in sketches:
         plots.forget_built()
         assert sketch.build() == _every_point(sketch)
-        thinned += sum(len(a[0]) for n, a, _ in sketch.calls if n == "plot") - \
-            sum(len(a[0]) for n, a, _ in sketch.thinned() if n == "plot")
-    assert thinned > 1_000            # FREQ's curves have ~200–560 points on ~70–120 columns
+        drawn_as_dots += sum(n0 == "plot" and n1 == "scatter" for (n0, *_), (n1, *_) in
+                             zip(sketch.calls, sketch.thinned()))
+    assert drawn_as_dots > (150 if width == 80 else 50)    # every curve of a set panel
 
 
 def _resonance(count: int) -> tuple[list[float], list[float]]:
@@ -78,14 +78,19 @@ def _resonance(count: int) -> tuple[list[float], list[float]]:
     return np.log10(w).tolist(), g.tolist()
 
 
-def _sketch(x, y, width, height, marker):
+def _sketch(x, y, width, height, marker, title=None, xlabel="x"):
     s = Sketch(width, height)
+    if title is not None:
+        s.title(title)
     s.plot(x, y, color="red", marker=marker)
     s.xlim(x[0], x[-1])
     lo, hi = min(y) - 2, max(y) + 2
     s.ylim(lo, hi)
     ticks = [-40.0, -20.0, 0.0, 20.0]
     s.yticks(ticks, [f"{t:g}" for t in ticks])
+    s.xticks([x[0], x[-1]], ["lo", "hi"])
+    if xlabel is not None:
+        s.xlabel(xlabel)
     return s
 
 
@@ -105,11 +110,10 @@ def test_a_resonance_peak_keeps_its_cell_and_its_height(width, count, marker):
     sketch = _sketch(x, y, width, 14, marker)
     plots.forget_built()
     text = sketch.build()
-    kept = len(sketch.thinned()[0][1][0])
-    if count > 20 * width:                  # at most 4 points a column of dots
-        assert kept < count / 4
-    elif marker == "•":                      # 430 points on ~90 columns
-        assert kept < count
+    (name, (px, _), _), *_ = sketch.thinned()
+    assert name == "scatter"                    # the dots the line lights, one point each
+    if count > 20 * width:
+        assert len(px) < count / 4
     assert text == _every_point(sketch)
     if marker == "•":
         assert _top_marker(text, "•") == _top_marker(_every_point(sketch), "•")
@@ -120,16 +124,19 @@ def test_a_resonance_peak_keeps_its_cell_and_its_height(width, count, marker):
 
 @pytest.mark.parametrize("seed", range(8))
 def test_random_lines_draw_the_same_cells_thinned(seed):
-    """Noise, steps and spikes, monotone and not, in x: the thinned line lights the cells
-    every point lights."""
+    """Noise, steps and spikes, monotone and not, in x, with and without a title and an x
+    label (rows of their own): the dots drawn light the cells every point lights."""
     rng = np.random.default_rng(seed)
     count = int(rng.integers(50, 3000))
     x = np.sort(rng.uniform(-3, 5, count)) if seed % 2 else np.linspace(0, 1, count)
     y = np.cumsum(rng.normal(size=count)) + 30 * (rng.uniform(size=count) > 0.995)
     width = int(rng.integers(30, 160))
     for marker in ("+", "braille"):
-        sketch = _sketch(x.tolist(), y.tolist(), width, int(rng.integers(8, 30)), marker)
+        sketch = _sketch(x.tolist(), y.tolist(), width, int(rng.integers(8, 30)), marker,
+                         title="t" if seed % 3 == 0 else None,
+                         xlabel=None if seed % 4 == 1 else "x")
         plots.forget_built()
+        assert "scatter" in [name for name, *_ in sketch.thinned()]
         assert sketch.build() == _every_point(sketch)
 
 
@@ -142,7 +149,19 @@ def test_points_not_finite_or_no_limits_leave_the_line_whole():
     assert line_points(x, [5.0, 1.0, 9.0, 4.0, 3.0, 8.0, 6.0], (0.0, 1e6), 10) == [0, 1, 2, 6]
     s = Sketch(40, 10)
     s.plot(x, [1.0] * 7)                          # no xlim, no y labels: every point
-    assert s.thinned()[0][1][0] == x
+    assert s.thinned() == s.calls
+    s.xlim(0.0, 0.6)
+    s.yticks([0.0, 2.0], ["0", "2"])
+    s.plot(x, y)                                  # a NaN: a line of every point, not dots
+    assert s.thinned()[-1] == ("plot", (x, y), {})
+
+
+def test_a_line_lights_the_dots_plotexts_line_lights():
+    """(0, 0) → (5, 2) → (5, −1): plotext's get_line steps max(|Δx|, |Δy|) + 1 dots and
+    truncates each (0, 0.4, 0.8, 1.2, 1.6, 2 → 0, 0, 0, 1, 1, 2), then straight down."""
+    xs, ys = plots.line_dots([0, 5, 5], [0, 2, -1])
+    dots = set(zip(xs.tolist(), ys.tolist()))
+    assert dots == {(0, 0), (1, 0), (2, 0), (3, 1), (4, 1), (5, 2), (5, 1), (5, 0), (5, -1)}
 
 
 def test_the_same_calls_build_once_and_other_calls_anew(monkeypatch):

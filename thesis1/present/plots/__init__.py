@@ -33,7 +33,7 @@ Nothing here computes a result: the window, the scale and the ticks are layout.
 from __future__ import annotations
 
 from .figure import (PLOTEXT_FAILURES, Sketch, drawn_text, figure_text, forget_built,
-                     line_points, new_figure, not_drawn)
+                     line_dots, line_points, new_figure, not_drawn)
 from .html import ansi_to_html, colored, html_page, legend_style, uncolorize
 from .panels import (COLORS, LEGEND_SAMPLE, MONO_MARKERS, draw_panel, legend_entries,
                      panel_label, panel_scale, panel_traces, panels, plot_rows, thin_indices)
@@ -47,7 +47,7 @@ from .windows import (SETTLING_BAND, WINDOW_SETTLING_TIMES, clamp_window, defaul
                       response_settling, visible_samples, window_text)
 
 __all__ = ["new_figure", "figure_text", "drawn_text", "not_drawn", "PLOTEXT_FAILURES",
-           "Sketch", "line_points", "forget_built",
+           "Sketch", "line_points", "line_dots", "forget_built",
            "ansi_to_html", "colored", "html_page", "legend_style", "uncolorize",
            "COLORS", "LEGEND_SAMPLE", "MONO_MARKERS", "draw_panel", "legend_entries",
            "panel_label", "panel_scale", "panel_traces", "panels", "plot_rows", "thin_indices",

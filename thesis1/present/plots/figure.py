@@ -26,7 +26,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 __all__ = ["new_figure", "figure_text", "drawn_text", "PLOTEXT_FAILURES", "not_drawn",
-           "PLOTEXT_VERSIONS", "Sketch", "line_points", "forget_built"]
+           "PLOTEXT_VERSIONS", "Sketch", "line_points", "line_dots", "forget_built"]
 
 #: The plotext releases :func:`new_figure` is written for (the pin in pyproject).
 PLOTEXT_VERSIONS = ("5.3.2", "5.4")
@@ -84,13 +84,72 @@ def drawn_text(build: Callable[[], Sequence[str]], mono: bool) -> str:
 
 # -- the listing's panels: drawn with only the points plotext can show, each text built once -----
 
+def _dots(marker: str | None) -> tuple[int, int]:
+    """Dots a character of plotext's canvas holds across and up for ``marker``: 2 × 4 for
+    braille, 2 × 3 for fhd, 2 × 2 for hd, else 1 × 1 (plotext 5.3's ``marker_factor``)."""
+    return {"braille": (2, 4), "fhd": (2, 3), "hd": (2, 2)}.get(marker or "", (1, 1))
+
+
 def _plot_columns(width: int, ylabels: Sequence[str], marker: str | None) -> int:
     """The columns of dots a line in plotext's canvas has across a panel ``width`` characters
     wide whose y tick labels are ``ylabels``: the panel less its two side frames and the
     labels' width (plotext 5.3's ``build_plot``: ``width - sum(yaxes) - sum(width_ylabels)``),
-    times two for the markers of two dots a character (braille, hd, fhd)."""
+    times the dots a character holds across (:func:`_dots`)."""
     columns = int(width) - 2 - max((len(str(v)) for v in ylabels), default=0)
-    return columns * (2 if marker in ("braille", "hd", "fhd") else 1)
+    return columns * _dots(marker)[0]
+
+
+def _plot_rows(height: int, xlabels: Sequence[str], title: bool, xlabel: bool,
+               marker: str | None) -> int:
+    """The rows of dots of plotext's canvas in a panel ``height`` characters tall: less its
+    top and bottom frames, the x tick labels' row (when there are labels), the row of the
+    title and the row of the x label (plotext 5.3's ``build_plot``: ``height - sum(xaxes) -
+    sum(height_xlabels) - height_highbar - height_lowbar``), times the dots a character holds
+    up (:func:`_dots`)."""
+    rows = int(height) - 2 - int(len(xlabels) > 0) - int(title) - int(xlabel)
+    return rows * _dots(marker)[1]
+
+
+def _cell(v: float, lo: float, span: float, bins: int) -> int:
+    """The dot plotext puts ``v`` in, on an axis of ``bins`` + 1 dots from ``lo`` over
+    ``span`` (its ``get_matrix_data``, to the same rounding)."""
+    return math.floor(round(0.5 + bins * (v - lo) / span, 8))
+
+
+def _cells(values, lo: float, span: float, bins: int) -> np.ndarray:
+    """:func:`_cell` of each value, at numpy's speed: the same floating-point operations in
+    the same order, floored; the few values within 1e-7 below a whole number (where the
+    rounding to 8 decimals can carry into it) through :func:`_cell` itself."""
+    v = np.asarray(values, dtype=float)
+    t = 0.5 + bins * (v - lo) / span
+    out = np.floor(t)
+    near = np.flatnonzero(t - out > 1 - 1e-7)
+    out = out.astype(np.int64)
+    for k in near.tolist():
+        out[k] = _cell(float(v[k]), lo, span, bins)
+    return out
+
+
+def line_dots(cx: Sequence[int], cy: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """The dots plotext lights for a line through the dots (cx[k], cy[k]) in turn: each two
+    consecutive points joined by max(|Δx|, |Δy|) + 1 dots at equal steps, each truncated to
+    an integer (its ``get_line``: ``int(x0 + k (x1 − x0) / (a − 1))``, the same floating-point
+    operations in the same order, so the same dots)."""
+    x = np.asarray(cx, dtype=np.int64)
+    y = np.asarray(cy, dtype=np.int64)
+    if len(x) < 2:
+        return x, y
+    x0, y0 = x[:-1].astype(float), y[:-1].astype(float)
+    dx, dy = np.diff(x), np.diff(y)
+    a = np.maximum(np.abs(dx), np.abs(dy)) + 1
+    steps = np.maximum(a - 1, 1).astype(float)
+    sx = np.where(a > 1, dx / steps, 0.0)
+    sy = np.where(a > 1, dy / steps, 0.0)
+    seg = np.repeat(np.arange(len(a)), a)
+    k = (np.arange(int(a.sum())) - np.repeat(np.cumsum(a) - a, a)).astype(float)
+    xs = np.trunc(x0[seg] + k * sx[seg]).astype(np.int64)
+    ys = np.trunc(y0[seg] + k * sy[seg]).astype(np.int64)
+    return np.append(xs, x[-1]), np.append(ys, y[-1])
 
 
 def line_points(x: Sequence[float], y: Sequence[float], xlim: tuple[float, float],
@@ -111,14 +170,11 @@ def line_points(x: Sequence[float], y: Sequence[float], xlim: tuple[float, float
     lo, hi = float(xlim[0]), float(xlim[1])
     if count <= 4 or columns < 1 or not hi > lo or not (math.isfinite(lo) and math.isfinite(hi)):
         return list(range(count))
-    yv = np.asarray(y, dtype=float)
-    if len(yv) != count or not np.all(np.isfinite(yv)) or \
-            not all(math.isfinite(v) for v in x):
+    xv, yv = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if len(yv) != count or not (np.all(np.isfinite(yv)) and np.all(np.isfinite(xv))):
         return list(range(count))
-    bins = columns - 1
-    span = hi - lo
-    col = [math.floor(round(0.5 + bins * (v - lo) / span, 8)) for v in x]
-    starts = [0] + [k for k in range(1, count) if col[k] != col[k - 1]] + [count]
+    col = _cells(xv, lo, hi - lo, columns - 1)
+    starts = [0, *(np.flatnonzero(np.diff(col)) + 1).tolist(), count]
     keep: list[int] = []
     for a, b in itertools.pairwise(starts):
         if b - a <= 4:
@@ -128,6 +184,33 @@ def line_points(x: Sequence[float], y: Sequence[float], xlim: tuple[float, float
         i, j = a + int(run.argmin()), a + int(run.argmax())
         keep.extend(sorted({a, i, j, b - 1}))
     return keep
+
+
+def _scatter_of(x: list[float], y: list[float], xlim: tuple, ylim: tuple, columns: int,
+                rows: int) -> tuple[list[float], list[float]] | None:
+    """The line through (x, y) as the points of a scatter lighting the same dots of a canvas
+    ``columns`` × ``rows`` dots over ``xlim`` × ``ylim``: one point in the middle of each dot
+    it lights inside the canvas (each checked to fall back into its dot), or None when that
+    cannot be done exactly (a value not finite, an axis of one dot, nothing inside)."""
+    xlo, xhi = float(xlim[0]), float(xlim[1])
+    ylo, yhi = float(ylim[0]), float(ylim[1])
+    xv, yv = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if columns < 2 or rows < 2 or not (xhi > xlo and yhi > ylo) or \
+            not all(math.isfinite(v) for v in (xlo, xhi, ylo, yhi)) or \
+            not (np.all(np.isfinite(xv)) and np.all(np.isfinite(yv))):
+        return None
+    xspan, yspan, bx, by = xhi - xlo, yhi - ylo, columns - 1, rows - 1
+    dx, dy = line_dots(_cells(xv, xlo, xspan, bx), _cells(yv, ylo, yspan, by))
+    inside = (dx >= 0) & (dx < columns) & (dy >= 0) & (dy < rows)
+    cells = np.unique(dx[inside] * rows + dy[inside])
+    if not len(cells):
+        return None
+    px = xlo + (cells // rows) * (xspan / bx)
+    py = ylo + (cells % rows) * (yspan / by)
+    if not np.array_equal(_cells(px, xlo, xspan, bx) * rows + _cells(py, ylo, yspan, by),
+                          cells):
+        return None                                            # pragma: no cover
+    return px.tolist(), py.tolist()
 
 
 #: What a :class:`Sketch` records: plotext's drawing and layout methods the panels use.
@@ -172,23 +255,38 @@ class Sketch:
             self.calls.append((name, args, kwargs))
         return record
 
+    def _last(self, name: str) -> tuple | None:
+        return next((args for n, args, _ in reversed(self.calls) if n == name), None)
+
     def thinned(self) -> list[tuple[str, tuple, dict]]:
-        """The recorded calls, each line (``plot``) with only the points it needs
-        (:func:`line_points`), when the x limits and the y tick labels are set."""
-        xlim = next((args for name, args, _ in reversed(self.calls)
-                     if name == "xlim" and len(args) == 2), None)
-        ylabels = next((args[1] for name, args, _ in reversed(self.calls)
-                        if name == "yticks" and len(args) == 2), None)
-        if xlim is None or ylabels is None:
+        """The recorded calls, each line (``plot``) drawn as plotext would draw it with less
+        work, when the panel's x and y limits and tick labels are set: as the dots it lights
+        (a ``scatter`` of one point in each, :func:`line_dots`), else with only the points
+        it needs (:func:`line_points`)."""
+        xlim, ylim = self._last("xlim"), self._last("ylim")
+        yticks, xticks = self._last("yticks"), self._last("xticks")
+        if xlim is None or yticks is None or len(xlim) != 2 or len(yticks) != 2:
             return self.calls
+        title = self._last("title") is not None
+        xlabel = self._last("xlabel") is not None
         out = []
         for name, args, kwargs in self.calls:
-            if name == "plot" and len(args) == 2 and len(args[0]) > 4:
+            if name == "plot" and len(args) == 2 and len(args[0]) > 1:
+                marker = kwargs.get("marker")
+                columns = _plot_columns(self.width, yticks[1], marker)
                 x, y = list(args[0]), list(args[1])
-                keep = line_points(x, y, xlim, _plot_columns(self.width, ylabels,
-                                                             kwargs.get("marker")))
+                keep = line_points(x, y, xlim, columns)
                 if len(keep) < len(x):
-                    args = ([x[k] for k in keep], [y[k] for k in keep])
+                    x, y = [x[k] for k in keep], [y[k] for k in keep]
+                    args = (x, y)
+                dots = None
+                if ylim is not None and len(ylim) == 2 and xticks is not None and \
+                        len(xticks) == 2 and marker is not None and \
+                        set(kwargs) <= {"marker", "color"}:
+                    rows = _plot_rows(self.height, xticks[1], title, xlabel, marker)
+                    dots = _scatter_of(x, y, xlim, ylim, columns, rows)
+                if dots is not None:
+                    name, args = "scatter", dots
             out.append((name, args, kwargs))
         return out
 
