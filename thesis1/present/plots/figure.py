@@ -274,11 +274,7 @@ class Sketch:
             if name == "plot" and len(args) == 2 and len(args[0]) > 1:
                 marker = kwargs.get("marker")
                 columns = _plot_columns(self.width, yticks[1], marker)
-                x, y = list(args[0]), list(args[1])
-                keep = line_points(x, y, xlim, columns)
-                if len(keep) < len(x):
-                    x, y = [x[k] for k in keep], [y[k] for k in keep]
-                    args = (x, y)
+                x, y = args
                 dots = None
                 if ylim is not None and len(ylim) == 2 and xticks is not None and \
                         len(xticks) == 2 and marker is not None and \
@@ -287,6 +283,11 @@ class Sketch:
                     dots = _scatter_of(x, y, xlim, ylim, columns, rows)
                 if dots is not None:
                     name, args = "scatter", dots
+                else:
+                    x, y = list(x), list(y)
+                    keep = line_points(x, y, xlim, columns)
+                    if len(keep) < len(x):
+                        args = ([x[k] for k in keep], [y[k] for k in keep])
             out.append((name, args, kwargs))
         return out
 
