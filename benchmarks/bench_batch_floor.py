@@ -13,9 +13,11 @@ warms the caches and is not counted) of
 
 It prints the medians and the two ratios of the issue's Proof table — json / floor (aim ≤ 1.6×)
 and text / json (aim ≤ 1.5×) — with the spread of the per-round ratios (each round's ratio of
-the same round's runs, so a burst of load on the shared machine moves both sides of it), then
-where the text run's time goes in one process (the engine, the listing without figures, the
-figures by kind).
+the same round's runs, so a burst of load on the shared machine moves both sides of it), of
+wall time and of CPU time (the child's user + system seconds: what the process did, without
+its waits for a core on a loaded machine), then where the text run's time goes in one process
+(the engine — to RUN2, to FREQ, all of it with MARGINS — the JSON document, the listing
+without figures, the figures by kind).
 
 The children run with bytecode caching on (``PYTHONDONTWRITEBYTECODE`` removed from their
 environment): an installed thesis1 has its ``.pyc`` files, and a run that compiles every module
@@ -33,7 +35,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _common import MODELS, ROOT, fmt_s, machine, thesis1_command, wall  # noqa: E402
+from _common import MODELS, ROOT, fmt_s, machine, thesis1_command  # noqa: E402
 
 AIM_JSON_FLOOR = 1.6
 AIM_TEXT_JSON = 1.5
@@ -69,26 +71,57 @@ def child_env(pythonpath: str | None = None) -> dict[str, str]:
     return env
 
 
+def _interleaved(cmds: dict[str, tuple[list[str], str | None]], repeat: int
+                 ) -> tuple[dict[str, list[float]], dict[str, list[float]]]:
+    """Wall and CPU seconds (user + system, the child's own: ``RUSAGE_CHILDREN`` before and
+    after it) of each command, in interleaved rounds (the first warms the caches and is not
+    counted); stdout to /dev/null, as ``> out.json`` would.  CPU time is what the process
+    itself did: on a shared machine its wall time also holds the waits for a core."""
+    import resource
+    import subprocess
+
+    wall_s: dict[str, list[float]] = {k: [] for k in cmds}
+    cpu_s: dict[str, list[float]] = {k: [] for k in cmds}
+    for i in range(max(repeat, 5) + 1):
+        for name, (cmd, path) in cmds.items():
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                  cwd=Path(path) if path else ROOT, env=child_env(path),
+                                  check=False)
+            t = time.perf_counter() - t0
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            if proc.returncode not in (0, 1):
+                raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}): "
+                                   f"{proc.stderr.decode(errors='replace')[-500:]}")
+            if i:
+                wall_s[name].append(t)
+                cpu_s[name].append(after.ru_utime + after.ru_stime
+                                   - before.ru_utime - before.ru_stime)
+    return wall_s, cpu_s
+
+
 def measure(repeat: int = 9, baseline: str | None = None) -> dict:
-    """Whole-process wall times, interleaved; the per-round ratios."""
-    cmds = commands(baseline)
-    times = wall({k: cmd for k, (cmd, _) in cmds.items()}, repeat,
-                 cwd={k: Path(path) for k, (_, path) in cmds.items() if path},
-                 env={k: child_env(path) for k, (_, path) in cmds.items()})
-    rounds = range(len(times["floor"]))
-    per_round = {
-        "json / floor": [times["json"][k] / times["floor"][k] for k in rounds],
-        "text / json": [times["text"][k] / times["json"][k] for k in rounds],
-    }
-    if baseline:
-        per_round["baseline json / floor"] = [times["baseline json"][k] / times["floor"][k]
-                                              for k in rounds]
-        per_round["baseline text / json"] = [times["baseline text"][k] / times["baseline json"][k]
-                                             for k in rounds]
-    med = {k: statistics.median(v) for k, v in times.items()}
-    return {"median": med, "times": times, "per_round": per_round,
+    """Whole-process wall and CPU times, interleaved; the per-round ratios of each."""
+    wall_s, cpu_s = _interleaved(commands(baseline), repeat)
+
+    def ratios(times: dict[str, list[float]]) -> dict[str, list[float]]:
+        rounds = range(len(times["floor"]))
+        pairs = {"json / floor": ("json", "floor"), "text / json": ("text", "json")}
+        if baseline:
+            pairs["baseline json / floor"] = ("baseline json", "floor")
+            pairs["baseline text / json"] = ("baseline text", "baseline json")
+            pairs["text / baseline text"] = ("text", "baseline text")
+        return {k: [times[a][i] / times[b][i] for i in rounds] for k, (a, b) in pairs.items()}
+
+    per_round, per_round_cpu = ratios(wall_s), ratios(cpu_s)
+    return {"median": {k: statistics.median(v) for k, v in wall_s.items()},
+            "median_cpu": {k: statistics.median(v) for k, v in cpu_s.items()},
+            "times": wall_s, "cpu": cpu_s, "per_round": per_round,
+            "per_round_cpu": per_round_cpu,
             "ratio": {k: statistics.median(v) for k, v in per_round.items()},
-            "repeat": len(times["floor"])}
+            "ratio_cpu": {k: statistics.median(v) for k, v in per_round_cpu.items()},
+            "repeat": len(wall_s["floor"])}
 
 
 def breakdown(width: int = 80) -> dict[str, float]:
@@ -106,14 +139,17 @@ def breakdown(width: int = 80) -> dict[str, float]:
 
     models = load_models(MODELS)
 
-    def engine():
-        return [run(m, k + 1) for m in models for k in range(len(m.pole_sets))]
+    def engine(until: str | None = None):
+        extra = {"until": until} if until else {}
+        return [run(m, k + 1, **extra) for m in models for k in range(len(m.pole_sets))]
 
     runs = engine()
     planes = [s for r in runs for st in ("EIGEN", "COE") if st in r
               for s in sections(r[st]) if s.kind == Kind.SPLANE]
     parts = {
         "engine (12 runs)": engine,
+        "  of it ABMAT … RUN2": lambda: engine("RUN2"),
+        "  of it ABMAT … FREQ": lambda: engine("FREQ"),
         "JSON document": lambda: dumps(json_document(runs)),
         "listing without figures": lambda: [run_text(r, plots=False, width=width)
                                             for r in runs],
@@ -140,33 +176,45 @@ def breakdown(width: int = 80) -> dict[str, float]:
 
 
 def table(result: dict) -> str:
-    m, r = result["median"], result["ratio"]
-    spread = {k: (min(v), max(v)) for k, v in result["per_round"].items()}
+    m, mc = result["median"], result["median_cpu"]
+    r, rc = result["ratio"], result["ratio_cpu"]
+
+    def spread(key: str, cpu: bool = False) -> str:
+        v = result["per_round_cpu" if cpu else "per_round"][key]
+        return f"{min(v):.2f}–{max(v):.2f}"
 
     def mark(ok: bool) -> str:
         return "✓" if ok else "✗"
 
+    def row(what: str, name: str, key: str | None, aim: float | None, of: str) -> str:
+        if key is None:
+            return f"| {what} | {fmt_s(m[name])} | 1 | {fmt_s(mc[name])} | 1 | |"
+        goal = f"≤ {aim}× {mark(r[key] <= aim)} (CPU {mark(rc[key] <= aim)})" if aim else ""
+        return (f"| {what} | {fmt_s(m[name])} | **{r[key]:.2f}×** {of} ({spread(key)}) | "
+                f"{fmt_s(mc[name])} | **{rc[key]:.2f}×** ({spread(key, True)}) | {goal} |")
+
     rows = [
-        "| whole process | median | ratio (median of rounds; min–max) | aim |",
-        "|---|---:|---:|---|",
-        f"| `python -c \"import numpy, orjson, tomllib\"` | {fmt_s(m['floor'])} | 1 | |",
-        f"| `thesis1 run data/models.toml --format json` | {fmt_s(m['json'])} | "
-        f"**{r['json / floor']:.2f}×** floor ({spread['json / floor'][0]:.2f}–"
-        f"{spread['json / floor'][1]:.2f}) | ≤ {AIM_JSON_FLOOR}× "
-        f"{mark(r['json / floor'] <= AIM_JSON_FLOOR)} |",
-        f"| `thesis1 run data/models.toml` (text, figures) | {fmt_s(m['text'])} | "
-        f"**{r['text / json']:.2f}×** json ({spread['text / json'][0]:.2f}–"
-        f"{spread['text / json'][1]:.2f}) | ≤ {AIM_TEXT_JSON}× "
-        f"{mark(r['text / json'] <= AIM_TEXT_JSON)} |",
-        f"| for scale: `thesis1 run data/models.toml --no-plots` | "
-        f"{fmt_s(m['text --no-plots'])} | {m['text --no-plots'] / m['json']:.2f}× json | |",
+        ("| whole process | wall, median | wall ratio (median of rounds; min–max) | "
+         "CPU, median | CPU ratio | aim |"),
+        "|---|---:|---:|---:|---:|---|",
+        row('`python -c "import numpy, orjson, tomllib"`', "floor", None, None, ""),
+        row("`thesis1 run data/models.toml --format json`", "json", "json / floor",
+            AIM_JSON_FLOOR, "floor"),
+        row("`thesis1 run data/models.toml` (text, figures)", "text", "text / json",
+            AIM_TEXT_JSON, "json"),
+        (f"| for scale: `thesis1 run data/models.toml --no-plots` | "
+         f"{fmt_s(m['text --no-plots'])} | {m['text --no-plots'] / m['json']:.2f}× json | "
+         f"{fmt_s(mc['text --no-plots'])} | "
+         f"{mc['text --no-plots'] / mc['json']:.2f}× json | |"),
     ]
     if "baseline json" in m:
         rows += [
-            f"| baseline: `run … --format json` | {fmt_s(m['baseline json'])} | "
-            f"{r['baseline json / floor']:.2f}× floor | |",
-            f"| baseline: `run …` (text) | {fmt_s(m['baseline text'])} | "
-            f"{r['baseline text / json']:.2f}× its json | |",
+            row("baseline: `run … --format json`", "baseline json", "baseline json / floor",
+                None, "floor"),
+            row("baseline: `run …` (text)", "baseline text", "baseline text / json", None,
+                "its json"),
+            row("this text run against the baseline's", "text", "text / baseline text",
+                None, "baseline text"),
         ]
     return "\n".join(rows) + f"\n\n({result['repeat']} interleaved rounds)\n"
 
