@@ -49,7 +49,8 @@ def sketches(monkeypatch):
 
 @pytest.mark.parametrize("width", [80, 131])
 def test_every_panel_of_the_listing_is_the_text_of_all_its_points(runs, sketches, width):
-    """FREQ's panels (plain and braille), RUN1/RUN2's and the s-planes of the bundled runs:
+    """FREQ's panels (plain and braille), RUN1/RUN2's (plain and in colour) and the s-planes
+    of the bundled runs:
     each Sketch builds exactly what plotext builds from every point (at 131 columns, every
     third run)."""
     for r in runs if width == 80 else runs[::3]:
@@ -57,6 +58,8 @@ def test_every_panel_of_the_listing_is_the_text_of_all_its_points(runs, sketches
         bode_panels(r["FREQ"], width, mono=False)
         for stage in ("RUN1", "RUN2"):
             plots.response_figure(r[stage], width=width, height=28)
+            if width == 80:                     # in colour: every trace in braille
+                plots.response_ansi(r[stage], width=width, height=28)
         for stage in ("EIGEN", "COE"):
             for s in sections(r[stage]):
                 if s.kind == Kind.SPLANE:
