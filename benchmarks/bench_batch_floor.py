@@ -129,11 +129,24 @@ def breakdown(width: int = 80) -> dict[str, float]:
     and each kind of figure, for the 12 bundled runs, ``width`` columns (the listing's when
     stdout is a file: 80), after one untimed pass so that imports are not counted.  The
     texts the figures keep (a model's two pole sets share their open-loop figures) are
-    forgotten before every pass: each pass draws as one ``thesis1 run`` does."""
+    forgotten before every pass: each pass draws as one ``thesis1 run`` does; OpenBLAS is held
+    to one thread, as ``thesis1 run`` holds it for models of at most 128 states."""
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _breakdown(width)
+
+
+def _breakdown(width: int) -> dict[str, float]:
     from thesis1 import load_models, run
     from thesis1.present.bode import bode_text
     from thesis1.present.json import dumps, json_document
-    from thesis1.present.plots import forget_built, response_figure, splane_figure
+    from thesis1.present.plots import response_figure, splane_figure
+    try:
+        from thesis1.present.plots import forget_built
+    except ImportError:                 # an earlier tree (PYTHONPATH): it keeps no texts
+        def forget_built() -> None:
+            return None
     from thesis1.present.results import Kind, sections
     from thesis1.present.text import run_text
 
