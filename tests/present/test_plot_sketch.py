@@ -199,3 +199,16 @@ def test_only_drawing_methods_are_recorded():
         s.subplots(2, 1)
     assert s.title("t") is None
     assert s.calls == [("title", ("t",), {})]
+
+
+def test_a_line_far_off_the_canvas_is_left_to_plotext():
+    """A value 100 spans above the y axis: not drawn as dots (the joins far off the canvas
+    are plotext's to walk) but handed to plotext as it is; the text is still plotext's."""
+    x = [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5]
+    y = [0.0, 1.0, 300.0, 1.0, 0.0, 1.0, 0.5]
+    s = _sketch(x, y, 40, 12, "•")
+    s.ylim(-1.0, 2.0)
+    (name, args, _), *_ = s.thinned()
+    assert name == "plot" and args == (x, y)
+    plots.forget_built()
+    assert s.build() == _every_point(s)

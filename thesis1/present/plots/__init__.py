@@ -10,7 +10,8 @@ Every public name is importable from here; the modules have one job each:
 :mod:`.ticks`      1-2-5 ticks, at least two per axis; SI prefixes and powers of ten
 :mod:`.windows`    the default time window (from the response's own settling), clipping, titles
 :mod:`.panels`     which traces share a panel, legends, scales; :func:`draw_panel`
-:mod:`.figure`     :func:`new_figure`, the one adapter to plotext's figure class (and why)
+:mod:`.figure`     :func:`new_figure`, the one adapter to plotext's figure class (and why);
+                   :class:`Sketch`, a panel's calls built to the same text with less work
 :mod:`.response`   a response's panels stacked: plain text, ANSI, HTML
 :mod:`.splane`     the s-plane: pole groups, the zoomed plane, :func:`draw_splane`
 :mod:`.html`       ANSI → plain text and → HTML through rich; plotext's colours for legends

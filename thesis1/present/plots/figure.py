@@ -13,6 +13,11 @@ nowhere else; ``tests/present/test_plot_figure.py`` fails loudly if they change,
 pinned to ``>=5.3.2,<5.4`` (pyproject) so an upgrade is a deliberate step.  Everything after
 :func:`new_figure` is the figure's public drawing methods (``plot``, ``scatter``, ``hline``,
 ``xlim``, ``yticks``, ``build`` …), the same names as plotext's module functions.
+
+The listing's panels are drawn through a :class:`Sketch`, which records those calls and builds
+the text a :func:`new_figure` builds from them — byte for byte — with less of plotext's
+per-point Python: a line is handed over as the dots it lights, and a text drawn before (the
+same calls on the same size) is not drawn again.
 """
 
 from __future__ import annotations
@@ -130,6 +135,13 @@ def _cells(values, lo: float, span: float, bins: int) -> np.ndarray:
     return out
 
 
+def _near(v: np.ndarray, lo: float, span: float) -> bool:
+    """Whether every value lies within three spans of the axis ``lo`` … ``lo + span`` (its
+    dots then are small integers, and the joins between them short)."""
+    with np.errstate(all="ignore"):
+        return bool(np.all(np.abs((v - lo) / span - 0.5) <= 3.5))
+
+
 def line_dots(cx: Sequence[int], cy: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
     """The dots plotext lights for a line through the dots (cx[k], cy[k]) in turn: each two
     consecutive points joined by max(|Δx|, |Δy|) + 1 dots at equal steps, each truncated to
@@ -173,6 +185,8 @@ def line_points(x: Sequence[float], y: Sequence[float], xlim: tuple[float, float
     xv, yv = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if len(yv) != count or not (np.all(np.isfinite(yv)) and np.all(np.isfinite(xv))):
         return list(range(count))
+    if not _near(xv, lo, hi - lo):
+        return list(range(count))
     col = _cells(xv, lo, hi - lo, columns - 1)
     starts = [0, *(np.flatnonzero(np.diff(col)) + 1).tolist(), count]
     keep: list[int] = []
@@ -191,7 +205,8 @@ def _scatter_of(x: list[float], y: list[float], xlim: tuple, ylim: tuple, column
     """The line through (x, y) as the points of a scatter lighting the same dots of a canvas
     ``columns`` × ``rows`` dots over ``xlim`` × ``ylim``: one point in the middle of each dot
     it lights inside the canvas (each checked to fall back into its dot), or None when that
-    cannot be done exactly (a value not finite, an axis of one dot, nothing inside)."""
+    cannot be done exactly or cheaply (a value not finite or beyond three spans of its axis,
+    an axis of one dot, nothing inside)."""
     xlo, xhi = float(xlim[0]), float(xlim[1])
     ylo, yhi = float(ylim[0]), float(ylim[1])
     xv, yv = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
@@ -200,6 +215,8 @@ def _scatter_of(x: list[float], y: list[float], xlim: tuple, ylim: tuple, column
             not (np.all(np.isfinite(xv)) and np.all(np.isfinite(yv))):
         return None
     xspan, yspan, bx, by = xhi - xlo, yhi - ylo, columns - 1, rows - 1
+    if not (_near(xv, xlo, xspan) and _near(yv, ylo, yspan)):
+        return None                       # a line far off the canvas: plotext's own way
     dx, dy = line_dots(_cells(xv, xlo, xspan, bx), _cells(yv, ylo, yspan, by))
     inside = (dx >= 0) & (dx < columns) & (dy >= 0) & (dy < rows)
     cells = np.unique(dx[inside] * rows + dy[inside])
@@ -233,8 +250,9 @@ class Sketch:
     """A panel's plotext calls, recorded, and built into the text a :func:`new_figure` of
     ``width`` × ``height`` would build from them — byte for byte — at less cost:
 
-    * each line (``plot``) is given only the points plotext can show (:func:`line_points`),
-      when the panel's x limits and y tick labels are set (else every point);
+    * each line (``plot``) is handed over as the dots it lights (a ``scatter``,
+      :func:`line_dots`), or else with only the points plotext can show
+      (:func:`line_points`), when the panel's limits and tick labels are set (else as it is);
     * the text is built once for the same calls on the same size (a model's two pole sets
       draw the same open-loop figures): the calls' ``repr`` is the key, so only calls that
       would draw the same text share one.
