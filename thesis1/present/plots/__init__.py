@@ -10,7 +10,8 @@ Every public name is importable from here; the modules have one job each:
 :mod:`.ticks`      1-2-5 ticks, at least two per axis; SI prefixes and powers of ten
 :mod:`.windows`    the default time window (from the response's own settling), clipping, titles
 :mod:`.panels`     which traces share a panel, legends, scales; :func:`draw_panel`
-:mod:`.figure`     :func:`new_figure`, the one adapter to plotext's figure class (and why)
+:mod:`.figure`     :func:`new_figure`, the one adapter to plotext's figure class (and why);
+                   :class:`Sketch`, a panel's calls built to the same text with less work
 :mod:`.response`   a response's panels stacked: plain text, ANSI, HTML
 :mod:`.splane`     the s-plane: pole groups, the zoomed plane, :func:`draw_splane`
 :mod:`.html`       ANSI → plain text and → HTML through rich; plotext's colours for legends
@@ -32,7 +33,8 @@ Nothing here computes a result: the window, the scale and the ticks are layout.
 
 from __future__ import annotations
 
-from .figure import PLOTEXT_FAILURES, drawn_text, figure_text, new_figure, not_drawn
+from .figure import (PLOTEXT_FAILURES, Sketch, drawn_text, figure_text, forget_built,
+                     line_dots, line_points, new_figure, not_drawn)
 from .html import ansi_to_html, colored, html_page, legend_style, uncolorize
 from .panels import (COLORS, LEGEND_SAMPLE, MONO_MARKERS, draw_panel, legend_entries,
                      panel_label, panel_scale, panel_traces, panels, plot_rows, thin_indices)
@@ -46,6 +48,7 @@ from .windows import (SETTLING_BAND, WINDOW_SETTLING_TIMES, clamp_window, defaul
                       response_settling, visible_samples, window_text)
 
 __all__ = ["new_figure", "figure_text", "drawn_text", "not_drawn", "PLOTEXT_FAILURES",
+           "Sketch", "line_points", "line_dots", "forget_built",
            "ansi_to_html", "colored", "html_page", "legend_style", "uncolorize",
            "COLORS", "LEGEND_SAMPLE", "MONO_MARKERS", "draw_panel", "legend_entries",
            "panel_label", "panel_scale", "panel_traces", "panels", "plot_rows", "thin_indices",
