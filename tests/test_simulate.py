@@ -157,10 +157,10 @@ def test_expm_condition_needs_no_random_generator_and_is_the_same_each_call():
 def test_the_probe_directions_are_spread_like_uniform_draws():
     """SplitMix64's entries: uniform on [−1, 1) (mean ≈ 0, variance ≈ 1/3 over 10⁴
     entries), different for each sample index, and never two equal rows."""
-    from thesis1.simulate import _probe
+    from thesis1.simulate import probe
 
-    P = _probe(100, 0)
+    P = probe(100, 0)
     assert P.min() >= -1.0 and P.max() < 1.0
     assert abs(P.mean()) < 0.02 and abs(P.var() - 1 / 3) < 0.02
-    assert not np.array_equal(_probe(100, 1), P)
+    assert not np.array_equal(probe(100, 1), P)
     assert len({row.tobytes() for row in P}) == 100

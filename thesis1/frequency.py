@@ -51,6 +51,8 @@ from typing import Callable, Iterable
 
 import numpy as np
 
+from .simulate import probe
+
 __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg",
            "transfer_numerators", "numerator_levels", "characteristic_polynomial",
            "rounding_levels",
@@ -506,13 +508,16 @@ def transfer_numerators(A: np.ndarray, B: np.ndarray, C: np.ndarray,
 #: keeps above the largest change they make.
 LEVEL_SAMPLES = 4
 LEVEL_MARGIN = 10.0
+#: Which of :func:`thesis1.simulate.probe`'s fixed directions the perturbations are.
+LEVEL_SEED = 1000
 
 
 def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
     """How far a rounding-level change of A moves each coefficient of Δ(s) = Π (s − λ_i)
     computed from the eigenvalues (highest power first, n + 1 numbers, the leading 1 exact):
     :data:`LEVEL_MARGIN` times the largest change that :data:`LEVEL_SAMPLES` perturbations of
-    every entry of A by a relative ε (uniform in [−ε, ε], a fixed seed: one file, one answer)
+    every entry of A by a relative ε (uniform in [−ε, ε]: :func:`thesis1.simulate.probe`'s fixed
+    directions, so one file gives one answer and no generator module is loaded)
     make in np.poly(eig(A)), plus the rounding of the product itself, n ε e_k(|λ|).
 
     Measured rather than derived from the eigenvalue condition numbers: a defective
@@ -525,9 +530,9 @@ def rounding_levels(A: np.ndarray, eigenvalues: np.ndarray) -> np.ndarray:
         return np.zeros(1)
     A = np.asarray(A, dtype=float)
     base = np.poly(lam)
-    rng = np.random.default_rng(20261223)
+    directions = np.stack([probe(n, LEVEL_SEED + k) for k in range(LEVEL_SAMPLES)])
     with np.errstate(all="ignore"):
-        E = A * (EPS * rng.uniform(-1.0, 1.0, (LEVEL_SAMPLES,) + A.shape))
+        E = A * (EPS * directions)
         samples = np.linalg.eigvals(A + E)                        # the samples, in one call
         moved = np.max([np.abs(_poly(r) - base) for r in samples], axis=0)
     out = LEVEL_MARGIN * moved + n * EPS * np.abs(_poly(np.abs(lam)))

@@ -105,7 +105,7 @@ _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1, _MIX2 = np.uint64(0xBF58476D1CE4E5B9), np.uint64(0x94D049BB133111EB)
 
 
-def _probe(n: int, k: int) -> np.ndarray:
+def probe(n: int, k: int) -> np.ndarray:
     """The ``k``-th fixed pseudo-random n × n direction: entries uniform in [−1, 1) from
     SplitMix64 (Steele, Lea & Flood, OOPSLA 2014) of each entry's index — scrambled enough that
     it is special to no matrix a model makes, as a seeded generator's draw is, at the cost of a
@@ -124,7 +124,7 @@ def expm_condition(X: np.ndarray, samples: int = 3, seed: int = 0) -> float:
     exp([[X, E], [0, X]]) for a few random unit directions E (a lower bound, usually within a
     small factor).  e^X is then computed with a relative error of about κ_exp·ε.
 
-    The directions are fixed pseudo-random matrices (:func:`_probe`, ``seed`` picking the
+    The directions are fixed pseudo-random matrices (:func:`probe`, ``seed`` picking the
     set), as a seeded generator's would be: the same X gives the same estimate on every run,
     and no generator module is loaded for it."""
     X = np.asarray(X, dtype=float)
@@ -135,7 +135,7 @@ def expm_condition(X: np.ndarray, samples: int = 3, seed: int = 0) -> float:
     best = 0.0
     with np.errstate(all="ignore"):
         for k in range(samples):
-            E = _probe(n, seed * samples + k)
+            E = probe(n, seed * samples + k)
             E /= np.linalg.norm(E)
             M = np.zeros((2 * n, 2 * n))
             M[:n, :n] = X
