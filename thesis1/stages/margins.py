@@ -50,6 +50,7 @@ from typing import Any, Callable, ClassVar
 import numpy as np
 
 from ..findings import Finding, Severity
+from ..frequency import Reduction, reduce, sorted_unique
 from .base import Context
 from .gain import Gain
 
@@ -71,30 +72,53 @@ _BRACKET = 1e-3
 
 def loop_response(A: np.ndarray, B: np.ndarray, C: np.ndarray,
                   omega: np.ndarray) -> np.ndarray:
-    """C (jωI − A)⁻¹ B at every ω: (N, p, m) complex, one batched ``numpy.linalg.solve``
-    (``nan`` where jωI − A is singular).  The one evaluator of this module (to be swapped for
-    :mod:`thesis1.frequency`'s when it exists)."""
-    A = np.asarray(A, dtype=float)
-    w = np.atleast_1d(np.asarray(omega, dtype=float))
-    n, m = B.shape
-    out = np.empty((len(w), C.shape[0], m), dtype=complex)
-    chunk = max(1, (1 << 22) // max(1, n * n))
-    for k in range(0, len(w), chunk):
-        ww = w[k:k + chunk]
-        M = -np.broadcast_to(A, (len(ww), n, n)).astype(complex)
-        M[:, np.arange(n), np.arange(n)] += 1j * ww[:, None]
-        rhs = np.broadcast_to(B.astype(complex), (len(ww), n, m))
-        try:
-            X = np.linalg.solve(M, rhs)
-        except np.linalg.LinAlgError:
-            X = np.full((len(ww), n, m), np.nan + 0j)
-            for j in range(len(ww)):
-                try:
-                    X[j] = np.linalg.solve(M[j], rhs[j])
-                except np.linalg.LinAlgError:
-                    pass
-        out[k:k + chunk] = C @ X
-    return out
+    """C (jωI − A)⁻¹ B at every ω: (N, p, m) complex, on one Schur reduction of A
+    (:func:`thesis1.frequency.reduce`: O(n²) a point; ``nan`` where jωI − A is numerically
+    singular, κ₁ ε ≥ 1)."""
+    return _response(reduce(A, B, C), np.atleast_1d(np.asarray(omega, dtype=float)))
+
+
+def _response(red: Reduction, w: np.ndarray) -> np.ndarray:
+    """The reduced loop at the frequencies ``w`` (any shape): (*w.shape, p, m), ``nan`` where
+    jωI − A is numerically singular (κ₁ ε ≥ 1, κ₁ estimated by :mod:`thesis1.frequency`)."""
+    G, _ = red(w, condition=True)
+    return np.moveaxis(G, (0, 1), (-2, -1))
+
+
+def _substitution(red: Reduction) -> Callable[[np.ndarray], np.ndarray]:
+    """The reduced loop's C U (jωI − T)⁻¹ Uᴴ B at a few frequencies (any shape): (*shape, p,
+    m), one back substitution over every point and input at once, row by row of T (O(n² m) a
+    point, no condition estimate: ``nan`` only where some jω = T_kk exactly) — the root
+    finders' and zooms' evaluator, a call costing a few numpy operations a row."""
+    T, left, right = red.T, red.left, red.right
+    p, m, n = red.shape
+    d = np.diag(T)[:, None]
+    rows = [T[k, k + 1:] for k in range(n)]
+    rhs = [right[k][:, None] for k in range(n)]
+
+    def G(w: np.ndarray) -> np.ndarray:
+        w = np.asarray(w, dtype=float)
+        P = w.size
+        with np.errstate(all="ignore"):
+            inv = 1.0 / (1j * w.reshape(1, P) - d)                # (n, P)
+            X = np.empty((n, m, P), complex)
+            flat = X.reshape(n, m * P)
+            for k in range(n - 1, -1, -1):                      # row k of (jωI − T) X = Uᴴ B
+                if k < n - 1:
+                    np.matmul(rows[k], flat[k + 1:], out=flat[k])
+                    X[k] += rhs[k]
+                else:
+                    X[k] = rhs[k]
+                X[k] *= inv[k]
+            out = np.matmul(left, flat).reshape(p, m, P)
+        singular = ~np.isfinite(inv).all(axis=0)
+        if singular.any():
+            out[:, :, singular] = np.nan
+        if p == m == 1:
+            return out.reshape(w.shape + (1, 1))
+        return np.moveaxis(out, (0, 1), (-2, -1)).reshape(w.shape + (p, m))
+
+    return G
 
 
 @dataclass(frozen=True)
@@ -215,58 +239,75 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
     modes = [abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33) for z in ev
              if np.isfinite(z) and abs(z.imag) > 1e-8 * abs(z)]
     more = [np.asarray(extra, float)] + [m[(m >= lo) & (m <= hi)] for m in modes]
-    return np.unique(np.concatenate([grid, *more]))
+    return sorted_unique(np.concatenate([grid, *more]))
 
 
-def _root(f: Callable[[np.ndarray], np.ndarray], a: float, b: float, fa: float) -> float:
-    """The sign change of f in [a, b] (f(a) = fa), to the double's precision: the Illinois
-    variant of regula falsi (superlinear, the bracket kept), a bisection step where the
-    interpolated point would leave the bracket."""
-    fb = float(f(np.array([b]))[0])
-    side = 0
+def _roots(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
+           fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
+    """The sign change of f in every bracket [a_k, b_k] (f(a_k) = fa_k, f(b_k) = fb_k), to the
+    double's precision: the Illinois variant of regula falsi (superlinear, the bracket kept),
+    a bisection step where the interpolated point would leave the bracket — every bracket
+    still open a step, one call of f for all of them."""
+    a, b = np.array(a, dtype=float), np.array(b, dtype=float)
+    fa, fb = np.array(fa, dtype=float), np.array(fb, dtype=float)
+    side = np.zeros(len(a), dtype=int)
+    out = np.full(len(a), math.nan)
+    live = np.ones(len(a), dtype=bool)
+    tol = 4 * np.finfo(float).eps
     for _ in range(200):
-        if not b - a > 4 * np.finfo(float).eps * max(abs(a), abs(b)):
+        narrow = live & ~(b - a > tol * np.maximum(np.abs(a), np.abs(b)))
+        out[narrow] = 0.5 * (a[narrow] + b[narrow])
+        live &= ~narrow
+        k = np.flatnonzero(live)
+        if not len(k):
             break
-        c = (a * fb - b * fa) / (fb - fa) if fb != fa else 0.5 * (a + b)
-        if not a < c < b or not math.isfinite(c):
-            c = 0.5 * (a + b)
-        fc = float(f(np.array([c]))[0])
-        if fc == 0 or not math.isfinite(fc):
-            return c
-        if (fc < 0) == (fa < 0):
-            a, fa = c, fc
-            if side == -1:
-                fb *= 0.5
-            side = -1
-        else:
-            b, fb = c, fc
-            if side == 1:
-                fa *= 0.5
-            side = 1
-    return 0.5 * (a + b)
+        ak, bk, fak, fbk = a[k], b[k], fa[k], fb[k]
+        mid = 0.5 * (ak + bk)
+        c = np.where(fbk != fak, (ak * fbk - bk * fak) / np.where(fbk != fak, fbk - fak, 1.0),
+                     mid)
+        outside = ~((ak < c) & (c < bk) & np.isfinite(c))
+        c[outside] = mid[outside]
+        fc = np.asarray(f(c), dtype=float)
+        hit = (fc == 0) | ~np.isfinite(fc)
+        out[k[hit]] = c[hit]
+        live[k[hit]] = False
+        go = ~hit
+        k, c, fc = k[go], c[go], fc[go]
+        left = (fc < 0) == (fa[k] < 0)
+        kl, kr = k[left], k[~left]
+        a[kl], fa[kl] = c[left], fc[left]
+        fb[kl[side[kl] == -1]] *= 0.5
+        side[kl] = -1
+        b[kr], fb[kr] = c[~left], fc[~left]
+        fa[kr[side[kr] == 1]] *= 0.5
+        side[kr] = 1
+    out[live] = 0.5 * (a[live] + b[live])
+    return out
 
 
 def _crossings(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
-               candidates: np.ndarray) -> list[float]:
-    """The ω > 0 where the real function f changes sign: on the grid and within ±_BRACKET of
-    each candidate, each refined by :func:`_root` to the double's precision (no grid
-    limit)."""
-    out: list[float] = []
-
-    def scan(w: np.ndarray) -> None:
-        v = f(w)
+               candidates: np.ndarray, values: np.ndarray | None = None) -> list[float]:
+    """The ω > 0 where the real function f changes sign: on the grid (``values``: f there,
+    when known) and within ±_BRACKET of each candidate (41 points each, all in one call of
+    f), each refined by :func:`_roots` to the double's precision (no grid limit)."""
+    c = np.asarray(candidates, dtype=float)
+    c = c[(c > 0) & np.isfinite(c)]
+    rows = [(grid, f(grid) if values is None else values)]
+    if len(c):
+        W = np.linspace(c * (1 - _BRACKET), c * (1 + _BRACKET), 41, axis=1)
+        rows += list(zip(W, f(W)))
+    a, b, fa, fb, zeros = [], [], [], [], []
+    for w, v in rows:
         ok = np.isfinite(v)
         s = np.sign(v)
-        for k in np.flatnonzero(ok[:-1] & ok[1:] & (s[:-1] * s[1:] < 0)):
-            out.append(_root(f, float(w[k]), float(w[k + 1]), float(v[k])))
-        for k in np.flatnonzero(ok & (v == 0)):
-            out.append(float(w[k]))
-
-    scan(grid)
-    for c in candidates:
-        if c > 0 and np.isfinite(c):
-            scan(np.linspace(c * (1 - _BRACKET), c * (1 + _BRACKET), 41))
-    out.sort()
+        k = np.flatnonzero(ok[:-1] & ok[1:] & (s[:-1] * s[1:] < 0))
+        a.append(w[k])
+        b.append(w[k + 1])
+        fa.append(v[k])
+        fb.append(v[k + 1])
+        zeros.append(w[ok & (v == 0)])
+    roots = _roots(f, *(np.concatenate(x) for x in (a, b, fa, fb)))
+    out = np.sort(np.concatenate([roots, *zeros])).tolist()
     unique: list[float] = []
     for w in out:
         if not unique or w - unique[-1] > 1e-9 * w:
@@ -310,43 +351,47 @@ def _gain_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     return _imaginary(z)
 
 
-def _zoom(f: Callable[[np.ndarray], np.ndarray], a: float, b: float,
-          points: int = 33, rtol: float = 1e-10) -> tuple[float, float]:
-    """The maximum of f in [a, b]: ``points`` frequencies (log-spaced) a round, the bracket
-    shrunk to the best's neighbours (16× a round), until it is ``rtol`` wide in log ω (the
-    value is then exact to ~rtol²: the curve is flat at its maximum)."""
-    la, lb = math.log(a), math.log(b)
-    best_w, best_v = a, -math.inf
+def _zoom(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
+          points: int = 33, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
+    """The maximum of f in each bracket [a_k, b_k]: ``points`` frequencies (log-spaced) a
+    round across every bracket still open (one call of f), each bracket shrunk to its best's
+    neighbours (16× a round) until it is ``rtol`` wide in log ω (the value is then exact to
+    ~rtol²: the curve is flat at its maximum).  Returns (ω*, f(ω*)) per bracket."""
+    la, lb = np.log(np.asarray(a, dtype=float)), np.log(np.asarray(b, dtype=float))
+    best_w, best_v = np.exp(la), np.full(len(la), -math.inf)
+    live = np.arange(len(la))
     for _ in range(40):
-        w = np.exp(np.linspace(la, lb, points))
-        v = f(w)
-        v = np.where(np.isfinite(v), v, -np.inf)
-        k = int(np.argmax(v))
-        if v[k] > best_v:
-            best_w, best_v = float(w[k]), float(v[k])
-        la, lb = math.log(w[max(k - 1, 0)]), math.log(w[min(k + 1, points - 1)])
-        if lb - la <= rtol:
+        if not len(live):
             break
+        w = np.exp(np.linspace(la[live], lb[live], points, axis=1))
+        v = np.asarray(f(w), dtype=float)
+        v = np.where(np.isfinite(v), v, -np.inf)
+        k = np.argmax(v, axis=1)
+        r = np.arange(len(live))
+        better = v[r, k] > best_v[live]
+        best_w[live[better]], best_v[live[better]] = w[r, k][better], v[r, k][better]
+        la[live] = np.log(w[r, np.maximum(k - 1, 0)])
+        lb[live] = np.log(w[r, np.minimum(k + 1, points - 1)])
+        live = live[~(lb[live] - la[live] <= rtol)]
     return best_w, best_v
 
 
 def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, values: np.ndarray,
                  top: int = 3) -> tuple[float, float]:
     """max f over ω ≥ 0: the grid's (ω = 0 included when grid[0] == 0) best local maxima
-    refined between their neighbours (:func:`_zoom`)."""
+    refined between their neighbours (:func:`_zoom`, all at once)."""
     v = np.where(np.isfinite(values), values, -np.inf)
     if not np.any(np.isfinite(v)):
         return math.nan, math.nan
     interior = np.flatnonzero((v[1:-1] >= v[:-2]) & (v[1:-1] >= v[2:])) + 1
     order = interior[np.argsort(-v[interior])][:top]
     best_w, best_v = float(grid[int(np.argmax(v))]), float(np.max(v))
-    for k in order:
-        a, b = grid[k - 1], grid[k + 1]
-        if a <= 0:
-            a = grid[k] * 1e-3
-        w, val = _zoom(f, float(a), float(b))
-        if math.isfinite(val) and val > best_v:
-            best_w, best_v = w, val
+    if len(order):
+        a, b = grid[order - 1].astype(float), grid[order + 1].astype(float)
+        a = np.where(a <= 0, grid[order] * 1e-3, a)
+        for w, val in zip(*_zoom(f, a, b)):
+            if math.isfinite(val) and val > best_v:
+                best_w, best_v = float(w), float(val)
     return best_w, best_v
 
 
@@ -363,25 +408,24 @@ def _grid0(grid: np.ndarray) -> np.ndarray:
 def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray,
                  index: int = 0, label: str = "") -> LoopMargins:
     """The margins of the SISO loop L(s) = c (sI − A_i)⁻¹ b (closed: A_i − b c, assumed
-    stable) — see the module's docstring."""
+    stable) — see the module's docstring.  A_i is reduced once; every evaluation of L (the
+    grid, the crossovers' brackets and refinement, the disk margin's zoom) is on that
+    reduction, many frequencies a call."""
     b = np.asarray(b, float).reshape(-1, 1)
     c = np.asarray(c, float).reshape(1, -1)
-
-    eye = np.eye(A_i.shape[0])
+    red = reduce(A_i, b, c)
+    few = _substitution(red)
 
     def L(w: np.ndarray) -> np.ndarray:
-        if len(w) == 1:                 # the root finders' points: one solve, no batching
-            try:
-                return np.array([(c @ np.linalg.solve(1j * w[0] * eye - A_i, b))[0, 0]])
-            except np.linalg.LinAlgError:
-                return np.array([np.nan + 0j])
-        return loop_response(A_i, b, c, w)[:, 0, 0]
+        return few(w)[..., 0, 0]
 
+    g0 = _grid0(grid)
+    L0 = _response(red, g0)[:, 0, 0]                # L(0) and the grid's
     # gain margins: L(jω) real and negative, ω = 0 included
-    w180 = _crossings(lambda w: L(w).imag, grid, _phase_candidates(A_i, b, c))
+    w180 = _crossings(lambda w: L(w).imag, grid, _phase_candidates(A_i, b, c), L0[1:].imag)
     factors: list[tuple[float, float]] = []
-    for w in [0.0] + w180:
-        Lw = L(np.array([w]))[0]
+    L180 = np.concatenate([L0[:1], L(np.array(w180))])
+    for w, Lw in zip([0.0] + w180, L180):
         if np.isfinite(Lw) and Lw.real < 0 and abs(Lw) < 1e300:
             factors.append((-1.0 / Lw.real, w))
     up = [(k, w) for k, w in factors if k > 1.0]
@@ -389,7 +433,8 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
     gm, gm_w = min(up) if up else (None, None)
     gml, gml_w = max(low) if low else (None, None)
     # phase margin: |L(jω)| = 1
-    wc = _crossings(lambda w: np.log(np.abs(L(w))), grid, _gain_candidates(A_i, b, c))
+    wc = _crossings(lambda w: np.log(np.abs(L(w))), grid, _gain_candidates(A_i, b, c),
+                    np.log(np.abs(L0[1:])))
     pm = pm_w = dm = None
     if wc:
         Lc = L(np.array(wc))
@@ -398,14 +443,12 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
         pm, pm_w = float(pms[j]), float(wc[j])
         delays = np.radians(np.remainder(pms, 360.0)) / np.array(wc)
         dm = float(delays.min())
+
     # the disk margin: max |(1 − L)/(1 + L)|
-    g0 = _grid0(grid)
-
     def st(w: np.ndarray) -> np.ndarray:
-        Lw = L(w)
-        return np.abs((1 - Lw) / (1 + Lw))
+        return _disk(L(w))
 
-    w_peak, peak = _at_infinity(*_refined_max(st, g0, st(g0)))
+    w_peak, peak = _at_infinity(*_refined_max(st, g0, _disk(L0)))
     disk = 2.0 / peak if peak > 0 else math.inf
     return LoopMargins(input=index, label=label,
                        gain_margin=None if gm is None else float(gm),
@@ -414,6 +457,35 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
                        gain_margin_low_omega=None if gml_w is None else float(gml_w),
                        phase_margin=pm, crossover=pm_w, delay_margin=dm,
                        disk_margin=float(disk), disk_margin_omega=float(w_peak))
+
+
+def _disk(Lw: np.ndarray) -> np.ndarray:
+    """|S − T| = |(1 − L)/(1 + L)| of a SISO loop."""
+    return np.abs((1 - Lw) / (1 + Lw))
+
+
+def _sigma_max(M: np.ndarray) -> np.ndarray:
+    """σ̄ of each matrix of the stack M (..., m, m) (NaN where one is not finite): |M| for
+    m = 1; for m = 2 the larger eigenvalue of the Hermitian MᴴM = [[p, q], [q̄, r]],
+    σ̄² = (p + r)/2 + √(((p − r)/2)² + |q|²) — a sum of positive terms, good to a few ε
+    (M scaled by its largest entry first: no overflow); an SVD beyond."""
+    m = M.shape[-1]
+    if m == 1:
+        return np.abs(M[..., 0, 0])
+    if m == 2:
+        s = np.abs(M).max(axis=(-2, -1))
+        scale = np.where(s > 0, s, 1.0)
+        X = M / scale[..., None, None]
+        re, im = X.real, X.imag
+        sq = re * re + im * im
+        p, r = sq[..., 0, 0] + sq[..., 1, 0], sq[..., 0, 1] + sq[..., 1, 1]
+        q = X[..., 0, 0].conj() * X[..., 0, 1] + X[..., 1, 0].conj() * X[..., 1, 1]
+        lam = 0.5 * (p + r) + np.hypot(0.5 * (p - r), np.abs(q))
+        out = np.sqrt(lam) * scale
+        return np.where(np.all(np.isfinite(M), axis=(-2, -1)), out, np.nan)
+    bad = ~np.all(np.isfinite(M), axis=(-2, -1))
+    M = np.where(bad[..., None, None], 0, M)
+    return np.where(bad, np.nan, np.linalg.svd(M, compute_uv=False)[..., 0])
 
 
 def loop_set(AL: np.ndarray, BL: np.ndarray, CL: np.ndarray, kind: str = "state feedback",
@@ -441,31 +513,25 @@ def _loop_set(AL, BL, CL, kind, labels) -> LoopSet:
         others = [j for j in range(m) if j != i]
         A_i = AL - BL[:, others] @ CL[others] if others else AL
         loops.append(loop_margins(A_i, BL[:, i], CL[i], grid, i, labels[i]))
+    red = reduce(AL, BL, CL)
+    few = _substitution(red)
+    eye = np.eye(m)
 
-    def S_of(w: np.ndarray) -> np.ndarray:
-        Lw = loop_response(AL, BL, CL, w)
-        eye = np.broadcast_to(np.eye(m), Lw.shape)
+    def S_of(w: np.ndarray, grid: bool = False) -> np.ndarray:
         with np.errstate(all="ignore"):
-            return np.linalg.inv(eye + Lw)
-
-    def sv(M: np.ndarray) -> np.ndarray:
-        bad = ~np.all(np.isfinite(M), axis=(1, 2))
-        M = np.where(bad[:, None, None], 0, M)
-        s = np.linalg.svd(M, compute_uv=False)[:, 0]
-        return np.where(bad, np.nan, s)
+            return np.linalg.inv(eye + (_response(red, w) if grid else few(w)))
 
     def sig_S(w):
-        return sv(S_of(w))
+        return _sigma_max(S_of(w))
 
     def sig_ST(w):
-        S = S_of(w)
-        return sv(2 * S - np.eye(m))
+        return _sigma_max(2 * S_of(w) - eye)
 
     g0 = _grid0(grid)
-    S = S_of(g0)
-    sS = sv(S)
-    sT = sv(np.eye(m) - S)
-    sST = sv(2 * S - np.eye(m))
+    S = S_of(g0, grid=True)
+    sS = _sigma_max(S)
+    sT = _sigma_max(eye - S)
+    sST = _sigma_max(2 * S - eye)
     ws, ps = _at_infinity(*_refined_max(sig_S, g0, sS))
     wd, pd = _at_infinity(*_refined_max(sig_ST, g0, sST))
     pt = float(np.nanmax(sT)) if np.any(np.isfinite(sT)) else math.nan    # ‖T‖∞: the grid's
