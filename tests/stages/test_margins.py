@@ -124,13 +124,17 @@ def _dense(realization, lo=1e-4, hi=1e5, points=100_001):
 def _check_dense(realization, result):
     sS, sST, disks = _dense(realization)
     sS, sST, disks = max(sS, 1.0), max(sST, 1.0), [max(d, 1.0) for d in disks]   # ω = ∞
-    # a refined maximum is at least the dense grid's, and close to it
+    # a refined maximum is at least the dense grid's, and close to it — "at least" within the
+    # two evaluations' rounding (an LU solve here, a Schur reduction there), which III's
+    # loops amplify: |1 + L(0)| ≈ 1e-5 with κ(A) ≈ 2e4 leaves each ~1e-11 of the exact value
+    # (50-digit arithmetic: 1.5e-11 for the LU solve, 2e-12 for the reduction, on III-1)
+    rounding = 1e-9
     assert 20 * math.log10(sS) <= result.sensitivity_peak_db + 1e-9
     assert result.sensitivity_peak_db == pytest.approx(20 * math.log10(sS), abs=1e-3)
-    assert 2 / sST >= result.multiloop_disk_margin * (1 - 1e-12)
+    assert 2 / sST >= result.multiloop_disk_margin * (1 - rounding)
     assert result.multiloop_disk_margin == pytest.approx(2 / sST, rel=1e-4)
     for lm, d in zip(result.loop_at_a_time, disks):
-        assert 2 / d >= lm.disk_margin * (1 - 1e-12)
+        assert 2 / d >= lm.disk_margin * (1 - rounding)
         assert lm.disk_margin == pytest.approx(2 / d, rel=1e-4)
 
 
