@@ -34,6 +34,13 @@ at ω = ∞ (``inf``) when no finite frequency is higher.  The maxima over ω ar
 refined between the neighbours of the three highest local maxima by a zoom to 1e-10 in
 log ω (the value is exact there: the curve is flat).  numpy only: a batch run imports no scipy.
 
+Each loop's matrix (A_i, and A_L for σ̄) is reduced once to its Schur form
+(:func:`thesis1.frequency.reduce`), and every evaluation is on that reduction, O(n² m) a
+frequency: the grid with FREQ's condition estimate (``nan`` where jωI − A is numerically
+singular, κ₁ ε ≥ 1), and the refinements — every bracket's regula-falsi step at once (the phase
+and the gain crossovers together), every zoom's round across its three brackets at once — by
+one back substitution over all of a step's frequencies.
+
 A tiny margin is said as a finding (Model III, pole set 1: a gain change of 0.0014 % on input 1
 makes the loop unstable).  An unstable closed loop has no margins: a finding says so and the
 figures are None.
@@ -44,8 +51,9 @@ Nothing here formats: :mod:`thesis1.present.margins` does.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable, ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -54,9 +62,9 @@ from ..frequency import Reduction, reduce, sorted_unique
 from .base import Context
 from .gain import Gain
 
-__all__ = ["Margins", "LoopMargins", "LoopSet", "margins", "loop_margins", "loop_set",
-           "loop_response", "iso14839_zone", "state_feedback_loop", "observer_loop",
-           "TINY_GAIN_CHANGE", "ISO14839_ZONES", "POINTS_PER_DECADE"]
+__all__ = ["ISO14839_ZONES", "POINTS_PER_DECADE", "TINY_GAIN_CHANGE", "LoopMargins", "LoopSet",
+           "Margins", "iso14839_zone", "loop_margins", "loop_response", "loop_set", "margins",
+           "observer_loop", "state_feedback_loop"]
 
 #: Below this relative gain change (10 %) to instability a loop's gain margin is called tiny.
 TINY_GAIN_CHANGE = 0.10
@@ -234,7 +242,7 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
     r = r[np.isfinite(r) & (r > 1e-290)]
     lo, hi = (float(r.min()) * 1e-3, float(r.max()) * 1e3) if len(r) else (1e-3, 1e3)
     lo, hi = max(lo, 1e-300), min(hi, 1e300)     # wild scales: the ends stay finite doubles
-    pts = int(math.ceil(POINTS_PER_DECADE * (math.log10(hi) - math.log10(lo)))) + 1
+    pts = math.ceil(POINTS_PER_DECADE * (math.log10(hi) - math.log10(lo))) + 1
     grid = np.geomspace(lo, hi, min(pts, MAX_POINTS))
     modes = [abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33) for z in ev
              if np.isfinite(z) and abs(z.imag) > 1e-8 * abs(z)]
@@ -242,12 +250,13 @@ def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
     return sorted_unique(np.concatenate([grid, *more]))
 
 
-def _roots(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
+def _roots(f: Callable[[np.ndarray, np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
            fa: np.ndarray, fb: np.ndarray) -> np.ndarray:
-    """The sign change of f in every bracket [a_k, b_k] (f(a_k) = fa_k, f(b_k) = fb_k), to the
-    double's precision: the Illinois variant of regula falsi (superlinear, the bracket kept),
-    a bisection step where the interpolated point would leave the bracket — every bracket
-    still open a step, one call of f for all of them."""
+    """The sign change in every bracket [a_k, b_k] (f's values fa_k, fb_k at its ends), to
+    the double's precision: the Illinois variant of regula falsi (superlinear, the bracket
+    kept), a bisection step where the interpolated point would leave the bracket — every
+    bracket still open a step, one call f(ω, k) for all of them (k: the brackets' indices,
+    so that brackets of different functions of one evaluation share the call)."""
     a, b = np.array(a, dtype=float), np.array(b, dtype=float)
     fa, fb = np.array(fa, dtype=float), np.array(fb, dtype=float)
     side = np.zeros(len(a), dtype=int)
@@ -267,7 +276,7 @@ def _roots(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
                      mid)
         outside = ~((ak < c) & (c < bk) & np.isfinite(c))
         c[outside] = mid[outside]
-        fc = np.asarray(f(c), dtype=float)
+        fc = np.asarray(f(c, k), dtype=float)
         hit = (fc == 0) | ~np.isfinite(fc)
         out[k[hit]] = c[hit]
         live[k[hit]] = False
@@ -285,33 +294,29 @@ def _roots(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
     return out
 
 
-def _crossings(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray,
-               candidates: np.ndarray, values: np.ndarray | None = None) -> list[float]:
-    """The ω > 0 where the real function f changes sign: on the grid (``values``: f there,
-    when known) and within ±_BRACKET of each candidate (41 points each, all in one call of
-    f), each refined by :func:`_roots` to the double's precision (no grid limit)."""
+def _windows(candidates: np.ndarray) -> np.ndarray:
+    """41 frequencies within ±_BRACKET of each candidate ω > 0 (K, 41)."""
     c = np.asarray(candidates, dtype=float)
     c = c[(c > 0) & np.isfinite(c)]
-    rows = [(grid, f(grid) if values is None else values)]
-    if len(c):
-        W = np.linspace(c * (1 - _BRACKET), c * (1 + _BRACKET), 41, axis=1)
-        rows += list(zip(W, f(W)))
-    a, b, fa, fb, zeros = [], [], [], [], []
-    for w, v in rows:
-        ok = np.isfinite(v)
-        s = np.sign(v)
-        k = np.flatnonzero(ok[:-1] & ok[1:] & (s[:-1] * s[1:] < 0))
-        a.append(w[k])
-        b.append(w[k + 1])
-        fa.append(v[k])
-        fb.append(v[k + 1])
-        zeros.append(w[ok & (v == 0)])
-    roots = _roots(f, *(np.concatenate(x) for x in (a, b, fa, fb)))
-    out = np.sort(np.concatenate([roots, *zeros])).tolist()
+    return np.linspace(c * (1 - _BRACKET), c * (1 + _BRACKET), 41, axis=1)
+
+
+def _brackets(w: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The sign changes of v along the last axis of w (rows of frequencies): their brackets'
+    ends a, b, the values there fa, fb, and the frequencies where v is exactly 0."""
+    ok = np.isfinite(v)
+    s = np.sign(v)
+    change = ok[..., :-1] & ok[..., 1:] & (s[..., :-1] * s[..., 1:] < 0)
+    return (w[..., :-1][change], w[..., 1:][change], v[..., :-1][change],
+            v[..., 1:][change], w[ok & (v == 0)])
+
+
+def _distinct(w: np.ndarray) -> list[float]:
+    """The sorted frequencies, those within 1e-9 (relative) of the previous dropped."""
     unique: list[float] = []
-    for w in out:
-        if not unique or w - unique[-1] > 1e-9 * w:
-            unique.append(w)
+    for x in np.sort(w).tolist():
+        if not unique or x - unique[-1] > 1e-9 * x:
+            unique.append(x)
     return unique
 
 
@@ -421,23 +426,36 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
 
     g0 = _grid0(grid)
     L0 = _response(red, g0)[:, 0, 0]                # L(0) and the grid's
+    # the crossovers: Im L = 0 (phase, kind 0) and log |L| = 0 (gain, kind 1), bracketed on
+    # the grid and around the candidates, all refined together (one call of L a step)
+    wp, wg = _windows(_phase_candidates(A_i, b, c)), _windows(_gain_candidates(A_i, b, c))
+    Lw = L(np.concatenate([wp, wg]))
+
+    def part(Lv: np.ndarray, kind: np.ndarray) -> np.ndarray:
+        return np.where(kind == 0, Lv.imag, np.log(np.abs(Lv)))
+
+    found = [_brackets(grid, L0[1:].imag), _brackets(wp, Lw[:len(wp)].imag),
+             _brackets(grid, np.log(np.abs(L0[1:]))), _brackets(wg, np.log(np.abs(Lw[len(wp):])))]
+    kinds = np.concatenate([np.full(len(x[0]), j // 2) for j, x in enumerate(found)])
+    roots = _roots(lambda w, k: part(L(w), kinds[k]),
+                   *(np.concatenate([x[i] for x in found]) for i in range(4)))
+    w180 = _distinct(np.concatenate([roots[kinds == 0], found[0][4], found[1][4]]))
+    wc = _distinct(np.concatenate([roots[kinds == 1], found[2][4], found[3][4]]))
+    L180c = L(np.array(w180 + wc))
     # gain margins: L(jω) real and negative, ω = 0 included
-    w180 = _crossings(lambda w: L(w).imag, grid, _phase_candidates(A_i, b, c), L0[1:].imag)
     factors: list[tuple[float, float]] = []
-    L180 = np.concatenate([L0[:1], L(np.array(w180))])
-    for w, Lw in zip([0.0] + w180, L180):
-        if np.isfinite(Lw) and Lw.real < 0 and abs(Lw) < 1e300:
-            factors.append((-1.0 / Lw.real, w))
+    L180 = np.concatenate([L0[:1], L180c[:len(w180)]])
+    for w, Lv in zip([0.0] + w180, L180):
+        if np.isfinite(Lv) and Lv.real < 0 and abs(Lv) < 1e300:
+            factors.append((-1.0 / Lv.real, w))
     up = [(k, w) for k, w in factors if k > 1.0]
     low = [(k, w) for k, w in factors if 0.0 <= k < 1.0]
     gm, gm_w = min(up) if up else (None, None)
     gml, gml_w = max(low) if low else (None, None)
     # phase margin: |L(jω)| = 1
-    wc = _crossings(lambda w: np.log(np.abs(L(w))), grid, _gain_candidates(A_i, b, c),
-                    np.log(np.abs(L0[1:])))
     pm = pm_w = dm = None
     if wc:
-        Lc = L(np.array(wc))
+        Lc = L180c[len(w180):]
         pms = np.remainder(np.degrees(np.angle(Lc)), 360.0) - 180.0
         j = int(np.argmin(np.abs(pms)))
         pm, pm_w = float(pms[j]), float(wc[j])
