@@ -365,10 +365,12 @@ def _zoom(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
     la, lb = np.log(np.asarray(a, dtype=float)), np.log(np.asarray(b, dtype=float))
     best_w, best_v = np.exp(la), np.full(len(la), -math.inf)
     live = np.arange(len(la))
+    t = np.linspace(0.0, 1.0, points)
     for _ in range(40):
         if not len(live):
             break
-        w = np.exp(np.linspace(la[live], lb[live], points, axis=1))
+        lo = la[live][:, None]
+        w = np.exp(lo + (lb[live][:, None] - lo) * t)
         v = np.asarray(f(w), dtype=float)
         v = np.where(np.isfinite(v), v, -np.inf)
         k = np.argmax(v, axis=1)
