@@ -28,11 +28,12 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import dataclasses
 import signal
 import threading
 import time
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from textual import events, on, work
 from textual.app import App, ComposeResult, SystemCommand
@@ -41,7 +42,8 @@ from textual.containers import Horizontal
 from textual.reactive import var
 from textual.screen import Screen
 from textual.widgets import Footer
-from textual.worker import Worker, WorkerState, get_current_worker
+from textual.worker import (Worker, WorkerCancelled, WorkerFailed, WorkerState,
+                            get_current_worker)
 
 from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
@@ -167,6 +169,9 @@ class InterScreen(TimeAxisKeys, Screen):
         self.key_time: float | None = None      # the time of the key being handled
         self.busy_since = 0.0
         self.progress_timer: Any = None
+        #: The validation in flight (its worker, and what to do with its answer): the keys
+        #: that come meanwhile wait for it (:meth:`take_input`).
+        self.validation: tuple[Worker, Callable[[Any], None]] | None = None
 
     # -- layout ----------------------------------------------------------------------------
 
@@ -278,8 +283,8 @@ class InterScreen(TimeAxisKeys, Screen):
         if new is None:
             return
         if old is not None and old[1] == new[1] and old[0].name == new[0].name and \
-                old[0].with_values(numerical_output=new[0].numerical_output,
-                                   graphical_output=new[0].graphical_output) == new[0]:
+                dataclasses.replace(old[0], numerical_output=new[0].numerical_output,
+                                    graphical_output=new[0].graphical_output) == new[0]:
             self.redraw()                   # 13/14 change only what is shown
             return
         self.compute()
@@ -340,6 +345,39 @@ class InterScreen(TimeAxisKeys, Screen):
     def warm_up_worker(self) -> None:
         warm_up()
 
+    # -- validation, in a worker -------------------------------------------------------------
+
+    def validate(self, make: Callable[[], Model], then: Callable[[Any], None]) -> None:
+        """Validate off the event loop: ``make()`` (a new model, validated as a models file is:
+        the System built, the crate search run) in a worker; ``then`` gets the model or the
+        exception it raised.  Until the answer is in, the keys wait (:meth:`take_input`): a
+        key typed after the enter that commits an edit goes where that edit's answer sends
+        it (the edit line when refused, the menu when taken)."""
+        self.validation = (self.validate_run(make), then)
+
+    @work(thread=True, group="validate", exit_on_error=False, description="the edit validated")
+    def validate_run(self, make: Callable[[], Model]) -> Any:
+        try:
+            return make()
+        except Exception as e:  # noqa: BLE001 — the answer: shown, the app and edits stay
+            return e
+
+    async def validated(self) -> None:
+        """The validation in flight answered and its answer applied (once: by the key that
+        waits for it or by the worker's end, whichever comes first)."""
+        pending = self.validation
+        if pending is None:
+            return
+        worker, then = pending
+        try:
+            out = await worker.wait()
+        except (WorkerFailed, WorkerCancelled) as e:
+            out = e
+        if self.validation is not pending:
+            return
+        self.validation = None
+        then(out)
+
     def _started(self, job: EngineJob) -> None:
         """A worker's child process started (from the worker's thread)."""
         self.jobs = [j for j in self.jobs if j.process.is_alive()] + [job]
@@ -354,10 +392,14 @@ class InterScreen(TimeAxisKeys, Screen):
         self.jobs.clear()
 
     @on(Worker.StateChanged)
-    def _worker_changed(self, event: Worker.StateChanged) -> None:
-        """Every worker's end, in one place: a result of the latest run or comparison is
-        shown, a stale one (a newer edit is computing) dropped."""
+    async def _worker_changed(self, event: Worker.StateChanged) -> None:
+        """Every worker's end, in one place: a validation's answer applied, a result of the
+        latest run or comparison shown, a stale one (a newer edit is computing) dropped."""
         worker, state = event.worker, event.state
+        if self.validation is not None and worker is self.validation[0]:
+            if worker.is_finished:
+                await self.validated()
+            return
         if state not in (WorkerState.SUCCESS, WorkerState.ERROR):
             if worker is self.compare_worker and state == WorkerState.CANCELLED:
                 self.compare_worker = None
@@ -406,6 +448,13 @@ class InterScreen(TimeAxisKeys, Screen):
         the app reads the next: the keys after an enter reach the edit line it opened, the
         keys after the enter that commits reach the menu, and no key edits a row the user did
         not choose."""
+        await self.validated()              # an edit's answer first: it decides where this goes
+        try:
+            return await self.take_key(event)
+        finally:
+            await self.validated()          # this key's own edit answered before the next
+
+    async def take_key(self, event: events.Key | events.Paste) -> bool:
         if self.app.screen is not self or not self.is_mounted:
             return False
         if self.panel.editing:
@@ -541,24 +590,29 @@ class InterScreen(TimeAxisKeys, Screen):
         self.fit_menu_height()
 
     def accept(self, row: MenuRow, text: str) -> None:
-        """Apply an edit through the engine's validation; refuse it in place when bad."""
-        model = self.model
-        try:
-            new = apply_edit(model, self.pole_set, row, text)
-        except ModelError as e:
-            self.panel.refuse(str(e))
-            return
-        except Exception as e:  # noqa: BLE001 — never end the app (and lose edits) on one
-            self.panel.refuse(f"unexpected error, the value is not taken: "
-                              f"{type(e).__name__}: {e}")
-            return
-        if self.panel.editing:
-            self.end_edit()
-        if new == model:
-            return
-        self.session.replace_model(new, typed_values(model, self.pole_set, row, text, new))
-        self.refresh_menu()
-        self.show_model()
+        """Apply an edit through the engine's validation (in a worker); refuse it in place
+        when bad."""
+        model, pole_set = self.model, self.pole_set
+
+        def answered(new: Model | Exception) -> None:
+            if self.model is not model:
+                return                      # another model is shown now: not this edit's
+            if isinstance(new, ModelError):
+                self.panel.refuse(str(new))
+                return
+            if isinstance(new, Exception):  # never end the app (and lose edits) on one
+                self.panel.refuse(f"unexpected error, the value is not taken: "
+                                  f"{type(new).__name__}: {new}")
+                return
+            if self.panel.editing:
+                self.end_edit()
+            if new == model:
+                return
+            self.session.replace_model(new, typed_values(model, pole_set, row, text, new))
+            self.refresh_menu()
+            self.show_model()
+
+        self.validate(lambda: apply_edit(model, pole_set, row, text), answered)
 
     def action_pole_set(self, delta: int) -> None:
         if len(self.model.pole_sets) == 1:
@@ -657,23 +711,29 @@ class InterScreen(TimeAxisKeys, Screen):
 
         self.app.push_screen(CompareScreen(title, text, choices, current), chosen)
 
-    def apply_values(self, values: dict[str, Any]) -> bool:
+    def apply_values(self, values: dict[str, Any]) -> None:
         """Set model keys (a method and its desired form, from the comparison), validated as
-        a models file is; refused with the reason, in the detail under the menu."""
+        a models file is (in a worker); refused with the reason, in the detail under the
+        menu."""
         model = self.model
-        try:
-            new = model.with_values(**values)
-        except ModelError as e:
-            self.panel.refuse(str(e))
-            self.app.notice(str(e), title="refused", severity="error")
-            return False
-        if new == model:
-            return True
-        self.session.replace_model(new)
-        self.refresh_menu()
-        self.query_one(InterMenu).select_field("method")
-        self.show_model()
-        return True
+
+        def answered(new: Model | Exception) -> None:
+            if self.model is not model:
+                return
+            if isinstance(new, Exception):
+                text = str(new) if isinstance(new, ModelError) else \
+                    f"unexpected error: {type(new).__name__}: {new}"
+                self.panel.refuse(text)
+                self.app.notice(text, title="refused", severity="error")
+                return
+            if new == model:
+                return
+            self.session.replace_model(new)
+            self.refresh_menu()
+            self.query_one(InterMenu).select_field("method")
+            self.show_model()
+
+        self.validate(lambda: model.with_values(**values), answered)
 
     # -- history -----------------------------------------------------------------------------
 
