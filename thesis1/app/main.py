@@ -42,8 +42,13 @@ from textual.containers import Horizontal
 from textual.reactive import var
 from textual.screen import Screen
 from textual.widgets import Footer
-from textual.worker import (Worker, WorkerCancelled, WorkerFailed, WorkerState,
-                            get_current_worker)
+from textual.worker import (
+    Worker,
+    WorkerCancelled,
+    WorkerFailed,
+    WorkerState,
+    get_current_worker,
+)
 
 from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
