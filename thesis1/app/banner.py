@@ -7,10 +7,12 @@ from typing import Sequence
 
 from rich.text import Text
 from textual import events
+from textual.reactive import reactive
 from textual.widget import Widget
 
 from ..present.findings import stopped_text
 from ..present.results import Role, sections
+from ..printable import printable
 from ..stages import Run
 from .messages import StageSelected
 from .stage_bar import MARKS
@@ -72,18 +74,19 @@ class Banner(Widget):
     Banner.-warning { background: $warning 25%; }
     """
 
-    def __init__(self, **kwargs) -> None:
-        super().__init__(**kwargs)
-        self.problems: list[Problem] = []
+    #: The problems shown, the worst first (text from files escaped): bound from the panel.
+    problems: reactive[tuple[Problem, ...]] = reactive(tuple, layout=True, init=False)
 
-    def show(self, problems: Sequence[Problem]) -> None:
+    def validate_problems(self, problems: Sequence[Problem]) -> tuple[Problem, ...]:
         order = {"failed": 0, "warning": 1}
-        self.problems = sorted(problems, key=lambda p: order.get(p.severity, 2))
-        self.set_class(bool(self.problems), "-shown")
-        worst = self.problems[0].severity if self.problems else None
+        return tuple(sorted((Problem(p.stage, p.severity, printable(p.text)) for p in problems),
+                            key=lambda p: order.get(p.severity, 2)))
+
+    def watch_problems(self, problems: tuple[Problem, ...]) -> None:
+        self.set_class(bool(problems), "-shown")
+        worst = problems[0].severity if problems else None
         self.set_class(worst == "failed", "-failed")
         self.set_class(worst == "warning", "-warning")
-        self.refresh(layout=True)
 
     def _lines(self) -> list[Text]:
         out = []

@@ -62,14 +62,14 @@ from .engine import EngineJob, compared, in_process, prepare, run_engine, warm_u
 from .help_screen import HelpScreen, binding_rows
 from .inter import MenuRow, apply_edit, change_text, menu_rows, typed_values
 from .inter_menu import InterMenu, minimal_width, natural_width
-from .menu_panel import MenuPanel
+from .menu_panel import Heading, MenuPanel
 from .messages import StageSelected, WriteFailed, Written
 from .model_picker import ModelPicker
 from .save_dialog import SaveDialog
 from .saving import SaveFlow
-from .session import HISTORY, Session, copy_name, is_bundled, row_id, shown_path
+from .session import HISTORY, RowId, Session, copy_name, is_bundled, row_id, shown_path
 from .stage_bar import StageBar
-from .stage_panel import StagePanel
+from .stage_panel import Shown, StagePanel
 from .stage_view import StageView
 from .trace_plot import TIME_BINDINGS, TimeAxisKeys
 
@@ -159,10 +159,16 @@ class InterScreen(TimeAxisKeys, Screen):
     marks: var[dict[str, str]] = var(dict, init=False)
     stopped: var[bool] = var(False, init=False)
     progress: var[str] = var("", init=False)
+    #: What failed or warned in the last run (the banner; the stage bar's marks).
+    problems: var[tuple[Problem, ...]] = var(tuple, init=False)
+    #: The model's pole sets and output switches, as the stage panel needs them.
+    shown: var[Shown] = var(Shown, init=False)
+    #: The menu of the model shown, and its title (bound to the menu panel).
+    rows: var[tuple[MenuRow, ...]] = var(tuple, init=False)
+    heading: var[Heading] = var(Heading, init=False)
 
     def __init__(self) -> None:
         super().__init__()
-        self.problems: list[Problem] = []
         #: The workers of the latest run and comparison: what another worker reports is stale.
         self.engine_worker: Worker | None = None
         self.compare_worker: Worker | None = None
@@ -185,8 +191,9 @@ class InterScreen(TimeAxisKeys, Screen):
             InterScreen.stage, InterScreen.busy, InterScreen.reached, InterScreen.stopped,
             InterScreen.progress, names=InterScreen.stage_names, problems=InterScreen.marks)
         with Horizontal(id="body"):
-            yield MenuPanel(id="left")
-            yield StagePanel(id="right")
+            yield MenuPanel(id="left").data_bind(InterScreen.rows, InterScreen.heading)
+            yield StagePanel(id="right").data_bind(InterScreen.stage, InterScreen.problems,
+                                                   InterScreen.shown, run=InterScreen.run_result)
         yield Footer(compact=True, show_command_palette=False)
 
     @property
@@ -199,10 +206,9 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def on_mount(self) -> None:
         self.panel.outdir_label = self.session.outdir_label
-        self.refresh_menu(carry=None)
+        self.show_model(carry=None)
         self.set_focus(self.query_one(InterMenu))
         self.lay_out()
-        self.subject = (self.model, self.pole_set)
         if any(in_process(m) for m in self.session.model_list()):
             self.warm_up_worker()           # a long run of this file: its server ready
 
@@ -218,6 +224,7 @@ class InterScreen(TimeAxisKeys, Screen):
         for rack in self.query("ToastRack"):        # Textual's toasts: over the menu
             rack.styles.width = left
         self.fit_menu_height()
+        self.heading = self.heading_now()
 
     def fit_menu_height(self) -> None:
         """The menu as tall as its rows, leaving room under it for the detail or the edit."""
@@ -248,37 +255,22 @@ class InterScreen(TimeAxisKeys, Screen):
     def menu_rows(self) -> list[MenuRow]:
         return menu_rows(self.model, self.pole_set)
 
-    def refresh_menu(self, carry: Any = "keep") -> None:
-        """The menu of the session's model.  ``carry``: the row to look for (by identity) in
-        it — "keep" the one highlighted now, None the model's own last one."""
-        rows = self.menu_rows()
-        panel = self.panel
-        if carry == "keep":
-            panel.show(rows)
-        else:
-            panel.show(rows, self.session.highlighted_index(rows, carry))
-        self.session.highlight(panel.current_row)
-        self.title_menu()
-
-    def title_menu(self) -> None:
+    def heading_now(self) -> Heading:
         s = self.session
-        self.panel.title(self.model.name, s.file_label, s.is_edited(), self.pole_set,
-                         len(self.model.pole_sets), self.size.width >= 100)
+        return Heading(self.model.name, s.file_label, s.is_edited(), self.pole_set,
+                       len(self.model.pole_sets), self.size.width >= 100)
 
-    def redraw(self) -> None:
-        """The stage bar and the stage panel for the current stage of the current run."""
-        r = self.run_result
-        self.stage_names = self.names
-        self.reached = frozenset(r.stages) if r is not None else frozenset()
-        self.marks = dict(stage_marks(self.problems))
-        self.stopped = bool(r is not None and r.error)
-        self.query_one(StagePanel).show(r, self.stage, len(self.model.pole_sets),
-                                        self.model.numerical_output,
-                                        self.model.graphical_output)
-
-    def show_model(self) -> None:
-        """The session's model changed (an edit, undo, a pole set, another model): show it."""
-        self.title_menu()
+    def show_model(self, carry: RowId | None | str = "keep") -> None:
+        """The session's model changed (an edit, undo, a pole set, another model, a save):
+        its menu and title — the one place they are refreshed — and a run when its values
+        changed.  ``carry``: the row to highlight (by identity) — "keep" the one highlighted
+        now, None the model's own last one."""
+        rows = tuple(self.menu_rows())
+        self.rows = rows                    # bound: the menu panel shows them
+        if carry != "keep":
+            self.panel.select_row(self.session.highlighted_index(rows, carry))
+        self.session.highlight(self.panel.current_row)
+        self.heading = self.heading_now()
         self.subject = (self.model, self.pole_set)
 
     # -- watchers ------------------------------------------------------------------------------
@@ -287,18 +279,22 @@ class InterScreen(TimeAxisKeys, Screen):
                       new: tuple[Model, int] | None) -> None:
         if new is None:
             return
-        if old is not None and old[1] == new[1] and old[0].name == new[0].name and \
-                dataclasses.replace(old[0], numerical_output=new[0].numerical_output,
-                                    graphical_output=new[0].graphical_output) == new[0]:
-            self.redraw()                   # 13/14 change only what is shown
-            return
+        model = new[0]
+        self.stage_names = stage_names(model)
+        self.shown = Shown(len(model.pole_sets), model.numerical_output,
+                           model.graphical_output)
+        if old is not None and old[1] == new[1] and old[0].name == model.name and \
+                dataclasses.replace(old[0], numerical_output=model.numerical_output,
+                                    graphical_output=model.graphical_output) == model:
+            return                          # 13/14 change only what is shown
         self.compute()
 
-    def watch_run_result(self) -> None:
-        self.redraw()
+    def watch_run_result(self, r: Run | None) -> None:
+        self.reached = frozenset(r.stages) if r is not None else frozenset()
+        self.stopped = bool(r is not None and r.error)
 
-    def watch_stage(self) -> None:
-        self.redraw()
+    def watch_problems(self, problems: tuple[Problem, ...]) -> None:
+        self.marks = dict(stage_marks(problems))
 
     def watch_busy(self, busy: bool) -> None:
         if not busy:
@@ -333,11 +329,15 @@ class InterScreen(TimeAxisKeys, Screen):
         self.busy = True
         self.engine_worker = self.engine_run(self.model, self.pole_set)
 
-    @work(thread=True, exclusive=True, group="engine", exit_on_error=False,
-          description="the stages")
+    @work(thread=True, group="engine", exit_on_error=False, description="the stages")
     def engine_run(self, model: Model, pole_set: int) -> tuple[str, Any] | None:
+        """The stages on ``model``; a run that a newer one replaced stops (its process is
+        ended) and returns None — it ends as a worker that succeeded, not one cancelled, so
+        that whoever waits for the workers is not told of a cancellation that is routine."""
         worker = get_current_worker()
-        return run_engine(model, pole_set, lambda: worker.is_cancelled, self._started)
+        return run_engine(model, pole_set,
+                          lambda: worker.is_cancelled or worker is not self.engine_worker,
+                          self._started)
 
     @work(thread=True, exclusive=True, group="compare", exit_on_error=False,
           description="the methods compared")
@@ -424,17 +424,13 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def engine_failed(self, error: str) -> None:
         self.busy = False
-        self.problems = [Problem("", "failed", f"engine error: {error}")]
-        self.query_one(StagePanel).show_problems(self.problems)
+        self.problems = (Problem("", "failed", f"engine error: {error}"),)
         self.app.notice(error, title="engine error", severity="error", timeout=8)
         self.run_result = None
 
     def computed(self, result: Run) -> None:
         self.busy = False
-        problems = run_problems(result)
-        if problems != self.problems:
-            self.problems = problems
-            self.query_one(StagePanel).show_problems(problems)
+        self.problems = tuple(run_problems(result))
         self.run_result = result
         if self.model.plotter_output:
             self.app.write_outputs(result, "plotter output")
@@ -614,7 +610,6 @@ class InterScreen(TimeAxisKeys, Screen):
             if new == model:
                 return
             self.session.replace_model(new, typed_values(model, pole_set, row, text, new))
-            self.refresh_menu()
             self.show_model()
 
         self.validate(lambda: apply_edit(model, pole_set, row, text), answered)
@@ -627,7 +622,6 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def goto_pole_set(self, k: int) -> None:
         self.session.pole_set = k
-        self.refresh_menu()
         self.show_model()
 
     def open_model(self, name: str) -> None:
@@ -635,13 +629,11 @@ class InterScreen(TimeAxisKeys, Screen):
             return
         carry = self.panel.current_row
         self.session.select_model(name)
-        self.problems = []
-        self.query_one(StagePanel).show_problems([])
+        self.problems = ()
         self.keep_stage()
-        self.refresh_menu(carry=row_id(carry) if carry is not None else None)
-        self.lay_out()
         self.run_result = None
-        self.show_model()
+        self.show_model(carry=row_id(carry) if carry is not None else None)
+        self.lay_out()
 
     def action_pick_model(self) -> None:
         def picked(name: str | None) -> None:
@@ -734,9 +726,8 @@ class InterScreen(TimeAxisKeys, Screen):
             if new == model:
                 return
             self.session.replace_model(new)
-            self.refresh_menu()
-            self.query_one(InterMenu).select_field("method")
             self.show_model()
+            self.query_one(InterMenu).select_field("method")
 
         self.validate(lambda: model.with_values(**values), answered)
 
@@ -763,7 +754,6 @@ class InterScreen(TimeAxisKeys, Screen):
         its menu, a new run."""
         if self.panel.editing:
             self.end_edit()
-        self.refresh_menu()
         self.show_model()
 
     def action_revert(self) -> None:

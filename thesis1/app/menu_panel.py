@@ -4,13 +4,14 @@ row and the edit line.  It shows rows and collects what the user typed; the scre
 
 from __future__ import annotations
 
-from typing import Sequence
+from dataclasses import dataclass
 
 from rich.text import Text
 from textual import on
 from textual.app import ComposeResult
 from textual.containers import Vertical
 from textual.message import Message
+from textual.reactive import var
 from textual.widgets import OptionList, Static
 
 from ..printable import printable
@@ -18,11 +19,33 @@ from .edit_line import EditLine
 from .inter import MenuRow
 from .inter_menu import InterMenu
 
-__all__ = ["MenuPanel"]
+__all__ = ["MenuPanel", "Heading"]
+
+
+@dataclass(frozen=True)
+class Heading:
+    """The menu's title: the model, the file, whether it is edited, its pole set of how many,
+    and whether there is room for " INTER "."""
+
+    name: str = ""
+    file_label: str = ""
+    edited: bool = False
+    pole_set: int = 1
+    sets: int = 1
+    wide: bool = False
 
 
 class MenuPanel(Vertical):
-    """Title, :class:`InterMenu`, the highlighted row's detail, :class:`EditLine`."""
+    """Title, :class:`InterMenu`, the highlighted row's detail, :class:`EditLine`.
+
+    ``rows`` and ``heading`` are reactive and bound from the screen (``data_bind``): the
+    screen assigns the model's rows and title, the panel shows them (the highlight kept on
+    the same row by key)."""
+
+    #: The INTER menu of the model shown.
+    rows: var[tuple[MenuRow, ...]] = var(tuple, init=False)
+    #: The title over it.
+    heading: var[Heading] = var(Heading, init=False)
 
     class EditRequested(Message):
         """Enter (or a click) on the highlighted row: ``row`` is to be edited or switched."""
@@ -60,26 +83,29 @@ class MenuPanel(Vertical):
     def current_row(self) -> MenuRow | None:
         return self.menu.current_row
 
-    def show(self, rows: Sequence[MenuRow], index: int | None = None) -> None:
-        """The rows of the model shown; the highlight on row ``index`` (None: kept by key)."""
+    def watch_rows(self, rows: tuple[MenuRow, ...]) -> None:
         menu = self.menu
         menu.show_rows(rows)
-        if index is not None and rows:
-            menu.select_row(min(index, len(rows) - 1))
         menu.scroll_to_highlight()
         self.show_detail()
 
-    def title(self, name: str, file_label: str, edited: bool, pole_set: int, sets: int,
-              wide: bool) -> None:
+    def select_row(self, index: int) -> None:
+        """The highlight on row ``index`` of the rows shown."""
+        if self.rows:
+            self.menu.select_row(min(index, len(self.rows) - 1))
+            self.menu.scroll_to_highlight()
+            self.show_detail()
+
+    def watch_heading(self, h: Heading) -> None:
         t = Text(no_wrap=True, overflow="ellipsis")
-        if wide:
+        if h.wide:
             t.append(" INTER ", style="bold reverse")
-        t.append(f" {printable(name)}", style="bold")
-        t.append(f" · {printable(file_label)}", style="italic")
-        if edited:
+        t.append(f" {printable(h.name)}", style="bold")
+        t.append(f" · {printable(h.file_label)}", style="italic")
+        if h.edited:
             t.append(" ● edited", style="bold yellow")
-        if sets > 1:
-            t.append(f" · set {pole_set}/{sets}")
+        if h.sets > 1:
+            t.append(f" · set {h.pole_set}/{h.sets}")
         self.query_one("#menu-title", Static).update(t)
 
     def show_detail(self, refusal: str | None = None) -> None:
