@@ -128,6 +128,27 @@ def test_only_the_app_and_the_cli_import_textual():
     assert breaches == []
 
 
+#: The app's modules without Textual (the menu's rows, what an edit means, how typed text is
+#: read and kept as typed, the session, the engine's runner): tested and reused without a
+#: terminal, so they import neither Textual nor the app's widgets, screens and App.
+APP_PLAIN = ("thesis1.app.menu_rows", "thesis1.app.edit_parse", "thesis1.app.edits",
+             "thesis1.app.typed", "thesis1.app.session", "thesis1.app.engine")
+
+
+@pytest.mark.parametrize("module", APP_PLAIN)
+def test_the_plain_app_modules_import_no_textual_nor_the_widgets(module):
+    edges, external = _graph()
+    assert module in edges
+    assert not external[module] & (APP_ONLY | {"rich"})
+    reached, todo = set(), [module]
+    while todo:                              # what it imports, directly or not, in the app
+        for t in edges[todo.pop()]:
+            if t.startswith("thesis1.app.") and t not in reached:
+                reached.add(t)
+                todo.append(t)
+    assert reached <= set(APP_PLAIN), sorted(reached - set(APP_PLAIN))
+
+
 @pytest.mark.parametrize("layer", ["thesis1.poles", "thesis1.system", "thesis1.stages",
                                    "thesis1.placement"])
 def test_engine_never_reaches_the_presenters_or_the_app(layer):

@@ -19,7 +19,8 @@ pytest.importorskip("textual")
 
 from textual.widgets import Static  # noqa: E402
 
-from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.app import Thesis1App  # noqa: E402
+from thesis1.app.inter_screen import InterScreen  # noqa: E402
 from thesis1.app.stage_view import StageView  # noqa: E402
 from thesis1.app.sweep_screen import SweepScreen, sweep_values_of  # noqa: E402
 

@@ -18,7 +18,8 @@ pytest.importorskip("textual")
 
 from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
 from thesis1.app.help_screen import HelpScreen  # noqa: E402
-from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.app import Thesis1App  # noqa: E402
+from thesis1.app.inter_screen import InterScreen  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 
 

@@ -15,9 +15,9 @@ pytest.importorskip("textual")
 from textual import events  # noqa: E402
 from textual.widgets import Static  # noqa: E402
 
-from thesis1.app import main as app_main  # noqa: E402
+from thesis1.app import inter_screen as app_main  # noqa: E402
 from thesis1.app.edit_line import EditLine  # noqa: E402
-from thesis1.app.inter import MAX_NESTING, nesting  # noqa: E402
+from thesis1.app.edits import MAX_NESTING, nesting  # noqa: E402
 from thesis1.app.main import Thesis1App  # noqa: E402
 
 

@@ -10,7 +10,9 @@ import sys
 
 import pytest
 
-from thesis1.app.inter import apply_edit, menu_rows, typed_values
+from thesis1.app.edits import apply_edit
+from thesis1.app.menu_rows import menu_rows
+from thesis1.app.typed import typed_values
 from thesis1.app.session import RowId, Session
 from thesis1.model.store import SaveConflict
 from thesis1.model import ModelError, load_models
@@ -20,7 +22,7 @@ from thesis_data import MODELS_TOML
 
 def test_the_session_and_this_test_import_no_textual():
     code = ("import sys, runpy; import thesis1.app.session, thesis1.app.engine, "
-            "thesis1.app.inter; "
+            "thesis1.app.menu_rows, thesis1.app.edits, thesis1.app.typed; "
             f"runpy.run_path({str(__file__)!r}); "
             "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('textual', 'rich')); "
             "print(bad); sys.exit(1 if bad else 0)")

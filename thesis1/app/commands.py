@@ -9,8 +9,8 @@ from typing import Any, Callable, Iterator
 
 from textual.command import DiscoveryHit, Hit, Hits, Provider
 
-from ..printable import printable
 from ..model import DESIRED_FORMS, METHODS
+from ..printable import printable
 
 _FORM_HELP = {"companion": "DEIG's desired closed loop as one companion block (THESIS1)",
               "blocks": "DEIG's desired closed loop as one block per input"}

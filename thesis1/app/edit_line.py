@@ -12,7 +12,7 @@ from textual.message import Message
 from textual.widgets import Input, Static
 from textual.widgets.input import Selection
 
-from .inter import MenuRow
+from .menu_rows import MenuRow
 
 __all__ = ["EditLine", "EditInput", "INPUT_KEYS"]
 

@@ -11,7 +11,7 @@ from textual.widgets import OptionList
 from textual.widgets.option_list import Option
 
 from ..printable import printable
-from .inter import MenuRow, keep_index
+from .menu_rows import MenuRow, RowKind, keep_index
 
 VALUE_WIDTH = 12        # how much of a long value (a pole list, x0) a wide menu shows
 BEYOND_HEADING = "beyond INTER: method, RUN1, RUN2"
@@ -42,13 +42,13 @@ def fit_label(row: MenuRow, width: int) -> str:
 def _key_width(rows: Sequence[MenuRow]) -> int:
     """The key column: as wide as INTER's numbers ("15"); the one-list row's "9-12" spills
     into its own label, which is short."""
-    return max([len(r.key) for r in rows if r.kind != "poles"] + [1])
+    return max([len(r.key) for r in rows if r.kind != RowKind.POLES] + [1])
 
 
 def _flexible(row: MenuRow) -> bool:
     """A row whose value is long by nature (a pole list, a matrix, a RUN setting, a method):
     it is cut when it must be; INTER's numbers are not."""
-    return row.beyond_inter or row.kind in ("poles", "matrix")
+    return row.beyond_inter or row.kind in (RowKind.POLES, RowKind.MATRIX)
 
 
 def columns(rows: Sequence[MenuRow], width: int) -> tuple[int, int, int]:

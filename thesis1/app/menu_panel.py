@@ -16,8 +16,8 @@ from textual.widgets import OptionList, Static
 
 from ..printable import printable
 from .edit_line import EditLine
-from .inter import MenuRow
 from .inter_menu import InterMenu
+from .menu_rows import MenuRow, RowKind
 
 __all__ = ["MenuPanel", "Heading"]
 
@@ -120,7 +120,7 @@ class MenuPanel(Vertical):
         t.append(f" = {printable(row.value)}")
         if row.shown_unit:
             t.append(f" {row.shown_unit}")
-        if row.kind == "plotter":
+        if row.kind == RowKind.PLOTTER:
             t.append(f"\nwrites to {printable(self.outdir_label)}", style="italic")
         if row.hint:
             t.append(f"\n{printable(row.hint)}", style="dim")

@@ -31,12 +31,10 @@ def progress_text(where: str, step: str, done: int, total: int) -> str:
 
 
 class SaveFlow:
-    """The save of one app, start to end.  ``replaced(came)`` is called (on the event loop)
-    when a save ended: ``came`` names the models whose values came from the file."""
+    """The save of one app, start to end."""
 
-    def __init__(self, app, replaced: Callable[[list[str]], None]) -> None:
+    def __init__(self, app) -> None:
         self.app = app
-        self.replaced = replaced
         self.worker = None
         #: The last progress step the worker reported (tests wait on it).
         self.step: str | None = None
@@ -46,9 +44,11 @@ class SaveFlow:
         return self.worker is not None
 
     def start(self, target: str, then: Callable[[bool], None] | None = None,
-              resolve: Mapping[tuple[str, str], str] | None = None) -> None:
+              resolve: Mapping[tuple[str, str], str] | None = None,
+              shown: Callable[[list[str]], None] | None = None) -> None:
         """Save the session's edits into ``target`` in a worker; ``then(ok)`` when the save
-        is done or given up."""
+        is done or given up; ``shown(came)`` (on the event loop) when it ended, ``came``
+        naming the models whose values came from the file (the screen shows them)."""
         if self.running:
             self.app.notice("a save is under way: wait for it to end", severity="warning")
             if then is not None:
@@ -65,14 +65,14 @@ class SaveFlow:
             try:
                 saved = session.write(edits, target, resolve, progress)
             except SaveConflict as e:
-                self._later(self._conflict, target, then, e)
+                self._later(self._conflict, target, then, e, shown)
             except ModelError as e:
                 self._later(self._failed, str(e), then)
             except Exception as e:  # noqa: BLE001 - said, and the app stays up
                 self._later(self._failed, f"{where}: not saved: {type(e).__name__}: {e}; "
                                           f"the file is as it was", then)
             else:
-                self._later(self._done, saved, edits, target, before, then)
+                self._later(self._done, saved, edits, target, before, then, shown)
 
         def progress(step: str, done: int, total: int) -> None:
             if step != self.step:
@@ -88,13 +88,13 @@ class SaveFlow:
         with contextlib.suppress(RuntimeError):
             self.app.call_from_thread(function, *args)
 
-    def _conflict(self, target: str, then, error: SaveConflict) -> None:
+    def _conflict(self, target: str, then, error: SaveConflict, shown) -> None:
         self.worker = None
         conflicts = error.conflicts
 
         def answered(choice: str | None) -> None:
             if choice in ("mine", "theirs"):
-                self.start(target, then, {(c.model, c.key): choice for c in conflicts})
+                self.start(target, then, {(c.model, c.key): choice for c in conflicts}, shown)
             else:
                 self.app.notice("not saved: the file is as the other program left it",
                                 title="not saved")
@@ -109,7 +109,7 @@ class SaveFlow:
         if then is not None:
             then(False)
 
-    def _done(self, saved: Saved, edits, target: str, before: str, then) -> None:
+    def _done(self, saved: Saved, edits, target: str, before: str, then, shown) -> None:
         self.worker = None
         came = self.app.session.saved_as(saved, edits, target)
         where = shown_path(saved.path)
@@ -122,6 +122,7 @@ class SaveFlow:
                             f"unchanged)", timeout=6)
         else:
             self.app.notice(f"saved to {where}: {what}", timeout=6)
-        self.replaced(came)
+        if shown is not None:
+            shown(came)
         if then is not None:
             then(True)

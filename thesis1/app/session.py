@@ -17,9 +17,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Sequence
 
-from ..model.store import Edit, Progress, Saved, remove_leftovers, save_edits
 from ..model import Model, bundled_models_path
-from .inter import POLE_KINDS, MenuRow
+from ..model.store import Edit, Progress, Saved, remove_leftovers, save_edits
+from .menu_rows import POLE_KINDS, MenuRow
 
 __all__ = ["Session", "RowId", "row_id", "HISTORY", "is_bundled", "copy_name", "shown_path"]
 

@@ -23,9 +23,9 @@ from textual.widgets import Static
 from ..present.findings import stopped_text
 from ..present.format import printable
 from ..present.plots import panels
-from ..present.tables import section_lines, screen
 from ..present.results import Kind, Role, Section, sections, stage_summary
 from ..present.stage_sections import stage_title
+from ..present.tables import screen, section_lines
 from ..stages import Run
 from .matrix_view import MatrixView
 from .splane_plot import SPlanePlot

@@ -25,8 +25,15 @@ from __future__ import annotations
 from rich.text import Text
 from textual.binding import Binding
 
-from ..present.plots import (clamp_window, default_window, draw_panel, legend_entries,
-                             panel_label, panels, window_text)
+from ..present.plots import (
+    clamp_window,
+    default_window,
+    draw_panel,
+    legend_entries,
+    panel_label,
+    panels,
+    window_text,
+)
 from .figure_plot import FigurePlot, legend_style
 
 __all__ = ["TracePlot", "TimeAxisKeys", "TIME_BINDINGS", "zoom_time", "pan_time",

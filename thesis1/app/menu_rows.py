@@ -1,13 +1,12 @@
-"""THESIS1's INTER menu as data: the rows the app lists, and what an edit of a row means.
+"""The INTER menu as data: the rows the app lists for a model, and what changed between two
+versions of it as the menu names it.
 
 Subroutine INTER (Appendix III) asks for fifteen numbers: 1–8 the bearing, 9–12 the desired poles
 a ± bj, c, d, 13–15 the output switches, then lists them and asks "DO YOU WANT TO CHANGE ANY
 VARIABLE ?".  :func:`menu_rows` gives that listing for any model, followed by what THESIS1 fixed
 in its code and a models file may set: the placement method, DEIG's desired form and the RUN1 /
-RUN2 settings (dt, steps, x0, reference).  :func:`apply_edit` turns what the user typed into a
-new model through :meth:`~thesis1.model.Model.with_values`, which validates it exactly as a
-models file is validated (a bad value raises :class:`~thesis1.model.ModelError` and the old
-model stays as it was).
+RUN2 settings (dt, steps, x0, reference), C, the observer, FREQ's grid.  What an edit of a row
+means is :mod:`thesis1.app.edits`'.
 
 The labels keep the Fortran's wording and spelling ("IMAGINER PART …"); each row also carries
 shorter labels made of whole words, for a narrow menu.  Where THESIS1's four pole entries cannot
@@ -21,19 +20,18 @@ Plain module: no Textual import.
 from __future__ import annotations
 
 import enum
-import math
-import tomllib
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
 from ..choices import STATES
-from ..model import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model, ModelError, format_pole
+from ..model import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model
 from ..numbers import display_text, exact_pole_text, exact_text
+from .edit_parse import matrix_or_none, poles_or_none, speed_or_none, toml_or_none
 
-__all__ = ["MenuRow", "RowKind", "menu_rows", "dominant_form", "apply_edit", "toggle",
-           "keep_index", "change_text", "typed_values", "MAX_NESTING", "nesting", "KEY_ROWS",
-           "KeyRow", "POLE_LABELS",
-           "SWITCH_LABELS", "POLE_KINDS"]
+__all__ = ["MenuRow", "RowKind", "menu_rows", "dominant_form", "keep_index", "change_text",
+           "KEY_ROWS", "KEY_ROW", "KeyRow", "POLE_LABELS", "SWITCH_LABELS", "POLE_KINDS",
+           "FORM_KINDS", "POLE_UNIT"]
+
 
 #: INTER 9–12, as THESIS1 printed them (its own spelling; "(+)" for "IN (+) SIGN"), with
 #: shorter labels of whole words for a narrow menu.
@@ -86,7 +84,7 @@ class RowKind(enum.StrEnum):
 POLE_KINDS = (RowKind.POLE_REAL, RowKind.POLE_IMAG, RowKind.POLE3, RowKind.POLE4, RowKind.POLES,
               RowKind.SPECS)
 #: Rows 9–12 when the set is a ± bj, c, d.
-_FORM_KINDS = POLE_KINDS[:4]
+FORM_KINDS = POLE_KINDS[:4]
 _RUN_FIELDS = (
     ("dt", "TIME STEP dt", ("STEP dt",), "s"),
     ("steps", "NUMBER OF STEPS", ("STEPS",), ""),
@@ -223,60 +221,6 @@ def _specs_text(specs: Any) -> str:
     return ", ".join(f"{k} = {exact_text(v)}" for k, v in specs.as_dict().items())
 
 
-def _matrix_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
-    body = text.strip()
-    if not body or body.lower() == "none":
-        return {field: None}
-    try:
-        value = tomllib.loads("value = " + body)["value"]
-    except tomllib.TOMLDecodeError:
-        raise ModelError(f"expected a matrix as a list of rows like [[1, 0, 0, 0]], got "
-                         f"{body!r}", model=model.name, field=field) from None
-    return {field: value}
-
-
-def _poles_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
-    body = text.strip()
-    if not body or body.lower() == "none":
-        return {field: None}
-    return {field: _parse_pole_list(body)}
-
-
-def _speed_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
-    body = text.strip()
-    if not body or body.lower() == "none":
-        return {"observer": None}
-    return {"observer": {"speed": _number(model, "observer.speed", body)}}
-
-
-def _toml_or_none(model: Model, field: str, text: str) -> dict[str, Any]:
-    """What was typed as a TOML value (``{ from = 1, to = 1e4, points = 400 }``, ``1e-5``, a
-    bare word for a choice); empty or "none" removes the key.  The engine validates it."""
-    body = text.strip()
-    if not body or body.lower() == "none":
-        return {field: None}
-    return {field: _inline_value(model, field, body)}
-
-
-def _inline_value(model: Model, field: str, body: str) -> Any:
-    try:
-        return tomllib.loads("value = " + body)["value"]
-    except tomllib.TOMLDecodeError:
-        if body.replace("_", "").isalnum():
-            return body                       # a bare word: the engine checks the choice
-        raise ModelError(f"expected a TOML value like {_EXAMPLES.get(field, '1.0')}, got "
-                         f"{body!r}", model=model.name, field=field) from None
-
-
-def _inline_text(body: str) -> str:
-    """What was typed, as TOML text: as typed when TOML reads it, else a quoted string."""
-    try:
-        tomllib.loads("value = " + body)
-        return body
-    except tomllib.TOMLDecodeError:
-        return '"' + body.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-
 def _grid_text(grid: Any) -> str:
     return (f"{{ from = {exact_text(grid.start)}, to = {exact_text(grid.stop)}, "
             f"points = {int(grid.points)} }}")
@@ -288,14 +232,6 @@ def _unbalance_text(m: Model) -> str | None:
         return None
     speeds = "" if u.speeds is None else f", speeds = {_grid_text(u.speeds)}"
     return f"{{ mass_eccentricity = {exact_text(u.mass_eccentricity)}{speeds} }}"
-
-
-_EXAMPLES = {
-    "states": '"nondimensional"',
-    "reference_frequency": "141.4",
-    "freq": "{ from = 1, to = 1e4, points = 400 }",
-    "unbalance": "{ mass_eccentricity = 1e-5 }",
-}
 
 
 @dataclass(frozen=True)
@@ -321,31 +257,31 @@ class KeyRow:
 KEY_ROWS: tuple[KeyRow, ...] = (
     KeyRow("C", "OUTPUT MATRIX C", ("OUTPUT C", "C"), "",
            lambda m: m.is_rotor or m.C is None,
-           lambda m: None if m.C is None else _matrix_text(m.C), _matrix_or_none,
+           lambda m: None if m.C is None else _matrix_text(m.C), matrix_or_none,
            "rows of y = C x, e.g. [[1, 0, 0, 0], [0, 0, 1, 0]]; empty: no C"),
     KeyRow("observer_poles", "OBSERVER POLES", ("OBSERVER POLES", "OBSERVER"), "1/s",
            lambda m: m.C is not None and m.observer_speed is None,
            lambda m: None if m.observer_poles is None else exact_pole_text(m.observer_poles),
-           _poles_or_none, "n poles of the estimator (needs C); empty: no observer"),
+           poles_or_none, "n poles of the estimator (needs C); empty: no observer"),
     KeyRow("observer", "OBSERVER SPEED (× CONTROLLER POLES)", ("OBSERVER SPEED", "OBS SPEED"),
            "", lambda m: m.C is not None and m.observer_poles is None,
            lambda m: None if m.observer_speed is None else exact_text(m.observer_speed),
-           _speed_or_none, "observer poles = controller poles × speed; empty: no observer"),
+           speed_or_none, "observer poles = controller poles × speed; empty: no observer"),
     KeyRow("states", "STATES OF THE STAGES", ("STATES",), "", lambda m: m.is_rotor,
-           lambda m: None if m.rotor.states == STATES[0] else m.rotor.states, _toml_or_none,
+           lambda m: None if m.rotor.states == STATES[0] else m.rotor.states, toml_or_none,
            " | ".join(STATES) + " (eq. 3.14's x/c, ẋ/(cω) …); empty: physical",
            unset=STATES[0]),
     KeyRow("reference_frequency", "REFERENCE FREQUENCY ω OF THE STATES", ("REFERENCE ω",
            "ω REF"), "rad/s", lambda m: m.is_rotor,
            lambda m: None if m.rotor.reference_frequency is None
-           else exact_text(m.rotor.reference_frequency), _toml_or_none,
+           else exact_text(m.rotor.reference_frequency), toml_or_none,
            "ω of the non-dimensional states (eq. 3.13); empty: √(k_s/M)", unset="√(k_s/M)"),
     KeyRow("freq", "FREQ GRID OF ω", ("FREQ GRID", "FREQ"), "rad/s", lambda m: True,
-           lambda m: None if m.freq is None else _grid_text(m.freq), _toml_or_none,
+           lambda m: None if m.freq is None else _grid_text(m.freq), toml_or_none,
            "{ from = 1, to = 1e4, points = 400 } (log grid); empty: FREQ's default",
            unset="default"),
     KeyRow("unbalance", "MASS UNBALANCE m·e", ("UNBALANCE",), "kg·m", lambda m: m.is_rotor,
-           _unbalance_text, _toml_or_none,
+           _unbalance_text, toml_or_none,
            "{ mass_eccentricity = 1e-5, speeds = { from, to, points } }; empty: none"),
 )
 KEY_ROW = {r.field: r for r in KEY_ROWS}
@@ -357,7 +293,8 @@ def _key_rows(model: Model) -> list[MenuRow]:
         if not k.applies(model):
             continue
         value = k.text(model)
-        rows.append(MenuRow("", k.label, k.unit, k.unset if value is None else value, "key",
+        rows.append(MenuRow("", k.label, k.unit, k.unset if value is None else value,
+                            RowKind.KEY,
                             k.field, value or "", short=k.short, default=value is None,
                             hint=k.hint))
     return rows
@@ -404,13 +341,14 @@ def menu_rows(model: Model, pole_set: int = 1) -> list[MenuRow]:
     hint = 'or the whole list: "-2, -2, -2, -2", "-1+0.5j, -1-0.5j, -1.25, -1.5"'
     if model.specs is not None:
         text = _specs_text(model.specs)
-        rows.append(MenuRow("9-12", "DESIRED POLES FROM SPECIFICATIONS", "", text, "specs",
+        rows.append(MenuRow("9-12", "DESIRED POLES FROM SPECIFICATIONS", "", text,
+                            RowKind.SPECS,
                             "specs", text, short=("SPECIFICATIONS", "SPECS"),
                             hint=f"give the poles {exact_pole_text(poles)}; type specifications "
                                  f"(overshoot, settling_time, zeta, wn, rise_time, far) or a "
                                  f"pole list"))
     elif form is not None:
-        kinds = ("pole_real", "pole_imag", "pole3", "pole4")
+        kinds = FORM_KINDS
         for (num, label, short), kind, v in zip(POLE_LABELS, kinds, form):
             rows.append(MenuRow(str(num), label, POLE_UNIT, exact_text(v), kind, "pole_sets",
                                 exact_text(v), short=short, hint=hint))
@@ -476,265 +414,3 @@ def keep_index(old: Sequence[MenuRow], index: int | None, new: Sequence[MenuRow]
         if r.key == row.key and r.field == row.field:
             return i
     return min(index, len(new) - 1)
-
-
-def _number(model: Model, field: str, text: str) -> float:
-    try:
-        v = float(text.strip())
-    except ValueError:
-        raise ModelError(f"expected a number, got {text.strip()!r}", model=model.name,
-                         field=field) from None
-    if not math.isfinite(v):
-        raise ModelError(f"must be finite, got {text.strip()!r}", model=model.name, field=field)
-    return v
-
-
-def _tokens(text: str) -> list[str]:
-    body = text.strip()
-    if body.startswith("[") and body.endswith("]"):
-        body = body[1:-1]
-    parts = body.replace(";", ",").split(",")
-    if len(parts) == 1:
-        parts = body.split()
-    return [t.strip().strip("\"'") for t in parts if t.strip().strip("\"'")]
-
-
-def _parse_pole_list(text: str) -> list[Any]:
-    """ "-1+0.5j, -1-0.5j, -1.25" → ["-1+0.5j", "-1-0.5j", -1.25]: a number where a token is
-    one, else the token as typed (the engine parses it or says what is wrong with it)."""
-    out: list[Any] = []
-    for token in _tokens(text):
-        try:
-            out.append(float(token))
-        except ValueError:
-            out.append(token)
-    return out
-
-
-def _is_specs(text: str) -> bool:
-    """Whether what was typed on a pole row is a set of specifications, not poles."""
-    body = text.strip().lstrip("{").strip()
-    return "=" in body and body[:1].isalpha()       # key = value: the engine names a bad key
-
-
-def _parse_specs(model: Model, text: str) -> dict[str, Any]:
-    """ "overshoot = 0.1, settling_time = 4" (or TOML's inline-table form) → a specs table; the
-    engine validates the keys and values as it does a file's."""
-    body = text.strip()
-    if not body.startswith("{"):
-        body = "{" + body + "}"
-    try:
-        table = tomllib.loads("specs = " + body.replace(";", ","))["specs"]
-    except tomllib.TOMLDecodeError:
-        raise ModelError(f"expected specifications like overshoot = 0.1, settling_time = 4, got "
-                         f"{text.strip()!r}", model=model.name, field="specs") from None
-    return dict(table)
-
-
-def _is_pole_list(text: str) -> bool:
-    """Whether what was typed on one of rows 9–12 is a whole pole list, not one number."""
-    body = text.strip()
-    try:
-        float(body)
-        return False
-    except ValueError:
-        pass
-    return any(c in body for c in ",;[]j") or len(body.split()) > 1
-
-
-def _with_pole_set(model: Model, pole_set: int, poles: Sequence[Any]) -> Model:
-    sets: list[list[Any]] = [[format_pole(p) for p in s] for s in model.pole_sets]
-    sets[pole_set - 1] = list(poles)
-    if len(sets) == 1:
-        return model.with_values(poles=sets[0])
-    return model.with_values(pole_sets=sets)
-
-
-def _vector(text: str) -> list[Any] | None:
-    return _parse_pole_list(text) or None
-
-
-def _run_value(key: str, text: str) -> Any:
-    body = text.strip()
-    if not body:
-        return None
-    if key in ("x0", "reference"):
-        return _vector(body)
-    if key == "steps":
-        try:
-            return int(body)
-        except ValueError:
-            pass
-    try:
-        return float(body)
-    except ValueError:
-        return body
-
-
-def _with_run_setting(model: Model, field: str, text: str) -> Model:
-    stage, key = field.split(".")
-    table = dict(model.to_dict().get(stage) or {})
-    value = _run_value(key, text)
-    if value is None:
-        table.pop(key, None)
-    else:
-        table[key] = value
-    return model.with_values(**{stage: table or None})
-
-
-def _in_place(poles: Sequence[complex], form: tuple[float, float, float, float]) -> list[Any]:
-    """The pole set with a ± bj, c, d set to ``form``, each in the place it had (two-disk's
-    ``[-2, -1, "-1+1j", "-1-1j"]`` keeps its order)."""
-    a, b, c, d = form
-    out: list[Any] = []
-    reals = iter((c, d))
-    for p in poles:
-        p = complex(p)
-        if p.imag > 0:
-            out.append(format_pole(complex(a, b)))
-        elif p.imag < 0:
-            out.append(format_pole(complex(a, -b)))
-        else:
-            out.append(next(reals))
-    return out
-
-
-def _token_literal(token: Any) -> str:
-    """A pole as TOML text: a number as typed when TOML reads it as one, else a string."""
-    if isinstance(token, str):
-        try:
-            value = tomllib.loads(f"x = {token}")["x"]
-            if isinstance(value, (int, float)) and not isinstance(value, bool):
-                return token
-        except tomllib.TOMLDecodeError:
-            pass
-        return '"' + token.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    return _token_literal(exact_text(token)) if isinstance(token, float) else \
-        _token_literal(str(format_pole(token)))
-
-
-def typed_values(model: Model, pole_set: int, row: MenuRow, text: str,
-                 new: Model) -> dict[str, str]:
-    """The TOML text of what the user typed on ``row``, by model key, for saving it as typed
-    (``6e5`` stays ``6e5``, ``-1`` stays ``-1``).  Empty when there is nothing typed to keep."""
-    body = text.strip()
-    if row.kind in ("number", "matrix") and body:
-        return {row.field: body}
-    if row.kind == "key" and body:
-        if row.field == "C":
-            return {"C": body}
-        if row.field == "observer_poles":
-            return {"observer_poles": "[" + ", ".join(_token_literal(t)
-                                                      for t in _tokens(text)) + "]"}
-        if row.field == "observer":
-            return {"observer": f"{{ speed = {_token_literal(body)} }}"}
-        if KEY_ROW[row.field].parse is _toml_or_none and body.lower() != "none":
-            return {row.field: _inline_text(body)}
-        return {}
-    if not (row.kind == "poles" or row.is_pole) or new.specs is not None:
-        return {}
-    if row.kind in ("poles", "specs") or _is_pole_list(text):
-        edited = [_token_literal(t) for t in _tokens(text)]
-    else:
-        form = dominant_form(model.pole_sets[pole_set - 1])
-        index = {"pole3": 0, "pole4": 1}.get(row.kind)
-        edited = []
-        reals = 0
-        for p in new.pole_sets[pole_set - 1]:
-            p = complex(p)
-            if p.imag == 0:
-                edited.append(body if reals == index and form is not None
-                              else _token_literal(format_pole(p)))
-                reals += 1
-            else:
-                edited.append(_token_literal(format_pole(p)))
-    sets = [[_token_literal(format_pole(p)) for p in s] for s in new.pole_sets]
-    sets[pole_set - 1] = edited
-    lists = ["[" + ", ".join(s) + "]" for s in sets]
-    if len(lists) == 1:
-        return {"poles": lists[0]}
-    return {"pole_sets": "[" + ", ".join(lists) + "]"}
-
-
-#: The deepest nesting of [ ] and { } an edit may have: a matrix needs 2, a specification
-#: table 2 (a 600-deep paste overflowed the TOML parser's recursion).
-MAX_NESTING = 8
-
-
-def nesting(text: str) -> int:
-    """How deeply ``text``'s brackets ([ ] and { }) nest (unbalanced ones count as opened)."""
-    depth = deepest = 0
-    for c in text:
-        if c in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        elif c in "]}":
-            depth = max(0, depth - 1)
-    return deepest
-
-
-def apply_edit(model: Model, pole_set: int, row: MenuRow, text: str) -> Model:
-    """The model with ``row`` set to what the user typed, validated as a file would be.
-
-    Raises :class:`ModelError` (one line: model, field, reason); ``model`` is unchanged.
-    """
-    deep = nesting(text)
-    if deep > MAX_NESTING:
-        raise ModelError(f"brackets nested {deep} deep (at most {MAX_NESTING}: a matrix is "
-                         f"2)", model=model.name, field=row.field)
-    if row.kind == RowKind.NUMBER:
-        try:
-            value: Any = float(text.strip())
-        except ValueError:
-            value = text.strip()      # the engine says what is wrong with it
-        return model.with_values(**{row.field: value})
-    if row.kind == RowKind.MATRIX:
-        try:
-            value = tomllib.loads("value = " + text.strip())["value"]
-        except tomllib.TOMLDecodeError:
-            raise ModelError(f"expected a matrix as a list of rows like [[0, 1], [-2, -3]], "
-                             f"got {text.strip()!r}", model=model.name, field=row.field) \
-                from None
-        return model.with_values(**{row.field: value})
-    if row.kind == "key":
-        return model.with_values(**KEY_ROW[row.field].parse(model, row.field, text))
-    if (row.kind == "poles" or row.is_pole) and _is_specs(text):
-        return model.with_values(specs=_parse_specs(model, text), poles=None, pole_sets=None)
-    if row.kind in ("poles", "specs") or (row.is_pole and _is_pole_list(text)):
-        if row.kind == "specs" and model.specs is not None:
-            return model.with_values(poles=_parse_pole_list(text))
-        return _with_pole_set(model, pole_set, _parse_pole_list(text))
-    if row.kind in _FORM_KINDS:
-        form = dominant_form(model.pole_sets[pole_set - 1])
-        if form is None:  # the row is stale: the set changed form under it
-            raise ModelError("the pole set is no longer of the form a ± bj, c, d",
-                             model=model.name, field="poles")
-        a, b, c, d = form
-        label = {RowKind.POLE_REAL: "9 (real part a)", RowKind.POLE_IMAG: "10 (imaginary part b)",
-                 RowKind.POLE3: "11 (third pole c)", RowKind.POLE4: "12 (fourth pole d)"}[row.kind]
-        v = _number(model, f"poles {label}", text)
-        if row.kind == RowKind.POLE_REAL:
-            a = v
-        elif row.kind == RowKind.POLE_IMAG:
-            if v < 0:
-                raise ModelError(f"give it with the + sign (the pair is a ± bj), got "
-                                 f"{text.strip()}", model=model.name, field=f"poles {label}")
-            b = v
-        elif row.kind == RowKind.POLE3:
-            c = v
-        else:
-            d = v
-        return _with_pole_set(model, pole_set, _in_place(model.pole_sets[pole_set - 1],
-                                                         (a, b, c, d)))
-    if row.kind == "choice":
-        return model.with_values(**{row.field: text.strip()})
-    if row.kind == RowKind.RUN:
-        return _with_run_setting(model, row.field, text)
-    if row.is_toggle:
-        return toggle(model, row)
-    raise ValueError(f"row {row.key} cannot be edited")
-
-
-def toggle(model: Model, row: MenuRow) -> Model:
-    """Switch 13, 14 or 15 flipped."""
-    return model.with_values(**{row.field: not getattr(model, row.field)})
