@@ -2,6 +2,7 @@
 a key to what the terminal shows, read back with ``tmux capture-pane``.
 
     python benchmarks/bench_terminal.py [--repeat 3] [--size 120x40] [--model III] [--code DIR]
+                                        [--start-only]
 
 What is timed, each the same way (send the keys with ``tmux send-keys``, poll ``capture-pane``
 every ~5 ms until the screen differs from the one before the key, then until it has not changed
@@ -18,7 +19,8 @@ for :data:`QUIET` seconds):
 * **engine alone**: ``thesis1.stages.run`` on the same model in this process (median);
 * **bare Textual app**: a Textual app of a DataTable (40 rows, the stage names in its header)
   and a footer, started the same way, interleaved with the app's starts — the floor the
-  app's start is compared with (issue 27: ≤ 1.3×).
+  app's start is compared with (≤ 1.3× is the aim).  ``--start-only`` times only these two
+  starts (interleaved, ``--repeat`` rounds) and prints their ratio and the machine's load.
 
 The ratio the issue asks for is *edit on RUN2, first change* ÷ *bare redraw, first change*.
 A capture costs a few milliseconds (a tmux client process), so both sides of a ratio carry
@@ -194,6 +196,36 @@ def _ms(xs: list[float]) -> str:
             f"max {max(xs) * 1e3:.0f}; {len(xs)} runs)")
 
 
+def starts_only(size: tuple[int, int], args) -> None:
+    """The app's start against the bare Textual app's, interleaved (which goes first
+    alternates), with the load average before and after."""
+    import tempfile
+
+    folder = Path(tempfile.mkdtemp(prefix="thesis1-bench-"))
+    load = os.getloadavg()
+    app, bare = [], []
+    for i in range(args.repeat):
+        for which in ((0, 1) if i % 2 == 0 else (1, 0)):
+            if which:
+                bare.append(start_bare(size, folder))
+                continue
+            try:
+                first, _ = start(size, args.model, args.code)
+                app.append(first)
+            finally:
+                subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+    w, h = size
+    after = os.getloadavg()
+    print(f"terminal {w}×{h}, Model {args.model}" + (f", code from {args.code}" if args.code
+                                                     else "") +
+          f"; load average {load[0]:.2f} before, {after[0]:.2f} after ({os.cpu_count()} cores)")
+    print(f"start → first screen             {_ms(app)}  "
+          f"({statistics.median(app) / statistics.median(bare):.2f}× a bare Textual app)")
+    print(f"bare Textual app → first screen  {_ms(bare)}")
+    print("raw ms: " + json.dumps({"start": [round(x * 1e3, 1) for x in app],
+                                   "bare_start": [round(x * 1e3, 1) for x in bare]}))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3,
@@ -202,10 +234,15 @@ def main() -> None:
     ap.add_argument("--model", default="III")
     ap.add_argument("--code", help="run the app from this checkout (PYTHONPATH), e.g. an "
                     "extract of main, to compare before and after in one session")
+    ap.add_argument("--start-only", action="store_true",
+                    help="time only the app's start against the bare Textual app's")
     args = ap.parse_args()
     if not shutil.which("tmux"):
         sys.exit("bench_terminal: needs tmux")
     size = tuple(int(v) for v in args.size.split("x"))
+    if args.start_only:
+        starts_only(size, args)
+        return
     starts, start_settled, bare_starts = [], [], []
     import tempfile
 

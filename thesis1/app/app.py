@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from textual import events, on
+from textual import events
 from textual.app import App, SystemCommand
 from textual.binding import Binding
 from textual.screen import Screen
@@ -19,7 +19,6 @@ from ..model import Model
 from ..printable import printable
 from .engine import prepare
 from .inter_screen import InterScreen
-from .messages import Notice
 from .saving import SaveFlow
 from .session import Session
 
@@ -139,17 +138,20 @@ class Thesis1App(App):
 
     # -- notices ---------------------------------------------------------------------------
 
-    @on(Notice)
-    def _notice_posted(self, message: Notice) -> None:
-        """What a screen says (it posts a :class:`Notice`; it does not call the App)."""
-        if message.clear:
-            self.clear_notice()
-        else:
-            self.notice(message.text, title=message.title, severity=message.severity,
-                        timeout=message.timeout)
+    def notify(self, message: str, *, title: str = "", severity: str = "information",
+               timeout: float | None = None, markup: bool = True) -> None:
+        """Every notification — a screen's (Textual's own ``notify``), the App's — goes
+        through :meth:`notice`: a screen says what it has to say with Textual's API and
+        knows nothing of the App."""
+        self.notice(message, title=title, severity=severity, timeout=timeout, markup=markup)
+
+    def clear_notifications(self) -> None:
+        """Take back the routine notice shown (it is answered: the comparison is shown); a
+        warning or an error still shown stays (:meth:`clear_notice`)."""
+        self.clear_notice()
 
     def notice(self, message: str, *, title: str = "", severity: str = "information",
-               timeout: float | None = None) -> None:
+               timeout: float | None = None, markup: bool = False) -> None:
         """A short notice in a toast (over the menu, never over the stage panel); text from
         files in it is escaped.
 
@@ -164,20 +166,20 @@ class Thesis1App(App):
             if text == message:
                 count = n + 1
             if now >= self.lasting_until:
-                self.clear_notifications()
+                super().clear_notifications()
         shown = message if count == 1 else f"{message} (×{count})"
         timeout = timeout if timeout is not None else (3 if routine else 8)
         if routine:
             self.last_notice = (message, count, now + timeout)
         else:
             self.lasting_until = max(self.lasting_until, now + timeout)
-        self.notify(shown, title=printable(title), severity=severity, timeout=timeout,
-                    markup=False)
+        super().notify(shown, title=printable(title), severity=severity, timeout=timeout,
+                       markup=markup)
 
     def clear_notice(self) -> None:
         """Take back the last routine notice (it is answered: the comparison is shown)."""
         if self.last_notice is not None and time.monotonic() >= self.lasting_until:
-            self.clear_notifications()
+            super().clear_notifications()
         self.last_notice = None
 
     # -- files -----------------------------------------------------------------------------

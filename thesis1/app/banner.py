@@ -3,19 +3,19 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 from rich.text import Text
 from textual import events
 from textual.reactive import reactive
 from textual.widget import Widget
 
-from ..present.findings import stopped_text
-from ..present.results import Role, sections
 from ..printable import printable
-from ..stages import Run
 from .messages import StageSelected
 from .stage_bar import MARKS
+
+if TYPE_CHECKING:
+    from ..stages import Run
 
 MAX_LINES = 3
 
@@ -36,6 +36,9 @@ def run_problems(run: Run | None) -> list[Problem]:
     stage's result is not ``ok`` either, else "warning"), and every WARNING section."""
     if run is None:
         return []
+    from ..present.findings import stopped_text
+    from ..present.results import Role, sections
+
     out: list[Problem] = []
     for name, result in run.stages.items():
         try:

@@ -30,7 +30,6 @@ import time
 from typing import Any, Callable
 
 from ..model import Model
-from ..stages import run as run_stages
 
 __all__ = ["EngineJob", "in_process", "run_engine", "compared", "warm_up", "engine_context",
            "prepare",
@@ -41,7 +40,8 @@ PROCESS_STATES = 12
 #: How often the waiting thread looks whether it was cancelled (seconds).
 POLL = 0.05
 #: What the engine's server imports once, before it forks any run.
-PRELOAD = ["thesis1.app.engine", "thesis1.analysis.compare", "thesis1.present.compare"]
+PRELOAD = ["thesis1.stages", "thesis1.app.engine", "thesis1.analysis.compare",
+           "thesis1.present.compare"]
 
 _context: Any = None
 _context_lock = threading.Lock()
@@ -71,6 +71,14 @@ def prepare() -> None:
 
     engine_context()
     resource_tracker.ensure_running()
+
+
+def _run_stages(model: Model, pole_set: int = 1) -> Any:
+    """:func:`thesis1.stages.run` (the engine is imported by its first run, in the worker's
+    thread or the server, not with the app)."""
+    from ..stages import run
+
+    return run(model, pole_set)
 
 
 def _nothing() -> None:
@@ -124,8 +132,9 @@ class EngineJob:
     """``func(*args)`` (the engine: :func:`thesis1.stages.run` by default) in a child
     process; :meth:`wait` for it, :meth:`cancel` it."""
 
-    def __init__(self, *args: Any, func: Callable[..., Any] = run_stages) -> None:
+    def __init__(self, *args: Any, func: Callable[..., Any] | None = None) -> None:
         ctx = engine_context()
+        func = func or _run_stages
         self._recv, send = ctx.Pipe(duplex=False)
         self.process = ctx.Process(target=_child, args=(send, func, args), daemon=True,
                                    name="thesis1-engine")
@@ -178,7 +187,7 @@ def run_engine(model: Model, pole_set: int, should_stop: Callable[[], bool],
     In a child process when :func:`in_process` says so (``started`` is told of it), else
     here.
     """
-    func = func or run_stages
+    func = func or _run_stages
     if not in_process(model):
         try:
             return ("ok", func(model, pole_set))

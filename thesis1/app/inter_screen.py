@@ -25,7 +25,8 @@ it wait for the answer), the engine's results come back as their workers' result
 its stage in the stage bar and stays in a banner until the next run.  A run that takes long
 (robust's Tits–Yang, a large system) runs in a child process that ``q``, ``ctrl+q`` or a new
 edit ends at once; the stage bar shows how long it has been computing.  What the screen says
-goes to the App as :class:`~thesis1.app.messages.Notice` messages.
+goes through Textual's ``notify`` (the App's policy: a routine notice replaces the one before);
+a save it asks of the App with its own callback — the App never reaches into the screen.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ import dataclasses
 import threading
 import time
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 from textual import events, on, work
 from textual.app import ComposeResult
@@ -53,27 +54,25 @@ from textual.worker import (
 
 from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
-from ..stages import STAGE_NAMES, Run, stage_names
 from .banner import Problem, run_problems, stage_marks
 from .commands import InterCommands
-from .compare_screen import CompareScreen
-from .confirm_quit import ConfirmQuit
 from .edit_line import EditLine
 from .edits import apply_edit
 from .engine import EngineJob, compared, in_process, run_engine, warm_up
-from .help_screen import HelpScreen, binding_rows
 from .inter_menu import InterMenu, minimal_width, natural_width
 from .menu_panel import Heading, MenuPanel
 from .menu_rows import MenuRow, RowKind, change_text, menu_rows
-from .messages import Notice, StageSelected, WriteFailed, Written
-from .model_picker import ModelPicker
-from .save_dialog import SaveDialog
+from .messages import StageSelected, WriteFailed, Written
 from .session import RowId, Session, copy_name, is_bundled, row_id, shown_path
 from .stage_bar import StageBar
 from .stage_panel import Shown, StagePanel
 from .stage_view import StageView
-from .trace_plot import TIME_BINDINGS, TimeAxisKeys
+from .time_keys import TIME_BINDINGS, TimeAxisKeys
 from .typed import typed_values
+
+if TYPE_CHECKING:
+    from ..stages import Run
+    from .save_dialog import SaveDialog
 
 __all__ = ["InterScreen", "menu_width"]
 
@@ -155,7 +154,7 @@ class InterScreen(TimeAxisKeys, Screen):
     #: The engine is computing a run for the latest edit (the stage bar shows it).
     busy: var[bool] = var(False, init=False)
     #: What the stage bar shows besides ``stage`` and ``busy`` (bound to it: data_bind).
-    stage_names: var[tuple[str, ...]] = var(STAGE_NAMES, init=False)
+    stage_names: var[tuple[str, ...]] = var(tuple, init=False)
     reached: var[frozenset[str]] = var(frozenset(), init=False)
     marks: var[dict[str, str]] = var(dict, init=False)
     stopped: var[bool] = var(False, init=False)
@@ -208,9 +207,12 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def on_mount(self) -> None:
         self.panel.outdir_label = self.session.outdir_label
-        self.show_model(carry=None)
+        self.show_model(carry=None, run=False)      # the menu: in the first frame
         self.set_focus(self.query_one(InterMenu))
         self.lay_out()
+        # then the stages — their names, the first run: the engine is imported after the
+        # first frame is drawn, not before it
+        self.call_after_refresh(self.show_model)
         if any(in_process(m) for m in self.session.model_list()):
             self.warm_up_worker()           # a long run of this file: its server ready
 
@@ -247,6 +249,8 @@ class InterScreen(TimeAxisKeys, Screen):
     @property
     def names(self) -> tuple[str, ...]:
         """The stages of the current model (OBS only when it asks for an observer)."""
+        from ..stages import stage_names
+
         return stage_names(self.model)
 
     @property
@@ -262,18 +266,20 @@ class InterScreen(TimeAxisKeys, Screen):
         return Heading(self.model.name, s.file_label, s.is_edited(), self.pole_set,
                        len(self.model.pole_sets), self.size.width >= 100)
 
-    def show_model(self, carry: RowId | None | str = "keep") -> None:
+    def show_model(self, carry: RowId | None | str = "keep", run: bool = True) -> None:
         """The session's model changed (an edit, undo, a pole set, another model, a save):
         its menu and title — the one place they are refreshed — and a run when its values
         changed.  ``carry``: the row to highlight (by identity) — "keep" the one highlighted
-        now, None the model's own last one."""
+        now, None the model's own last one; ``run``: False for the menu alone (the first
+        frame)."""
         rows = tuple(self.menu_rows())
         self.rows = rows                    # bound: the menu panel shows them
         if carry != "keep":
             self.panel.select_row(self.session.highlighted_index(rows, carry))
         self.session.highlight(self.panel.current_row)
         self.heading = self.heading_now()
-        self.subject = (self.model, self.pole_set)
+        if run:
+            self.subject = (self.model, self.pole_set)
 
     # -- watchers ------------------------------------------------------------------------------
 
@@ -282,7 +288,7 @@ class InterScreen(TimeAxisKeys, Screen):
         if new is None:
             return
         model = new[0]
-        self.stage_names = stage_names(model)
+        self.stage_names = self.names
         self.shown = Shown(len(model.pole_sets), model.numerical_output,
                            model.graphical_output)
         if old is not None and old[1] == new[1] and old[0].name == model.name and \
@@ -320,6 +326,8 @@ class InterScreen(TimeAxisKeys, Screen):
         has no such stage (OBS)."""
         names = self.names
         if self.stage not in names:
+            from ..stages import STAGE_NAMES
+
             order = [s for s in STAGE_NAMES[: STAGE_NAMES.index(self.stage)] if s in names]
             self.stage = order[-1] if order else names[0]
 
@@ -642,11 +650,15 @@ class InterScreen(TimeAxisKeys, Screen):
             if name:
                 self.open_model(name)
 
+        from .model_picker import ModelPicker
+
         self.app.push_screen(ModelPicker(self.session.model_list(), self.model.name,
                                          self.session.edited_names()), picked)
 
     def save_dialog(self) -> SaveDialog:
         """Where to save: the models file itself, or a new copy of the bundled models."""
+        from .save_dialog import SaveDialog
+
         path = self.session.path
         if is_bundled(path):
             return SaveDialog(path, shown_path(copy_name(Path.cwd())),
@@ -679,7 +691,7 @@ class InterScreen(TimeAxisKeys, Screen):
         if kind == "error":
             self.notice(value, title="comparison", severity="error")
             return
-        self.post_message(Notice(clear=True))   # "comparing the methods…" is done
+        self.app.clear_notifications()      # "comparing the methods…" is answered
         comparison, text = value
         name, pole_set = self.compare_of
         self.show_comparison(comparison, text, name, pole_set)
@@ -707,6 +719,8 @@ class InterScreen(TimeAxisKeys, Screen):
                                 f"apply {values['method']}", severity="warning")
                 return
             self.apply_values(values)
+
+        from .compare_screen import CompareScreen
 
         self.app.push_screen(CompareScreen(title, text, choices, current), chosen)
 
@@ -803,9 +817,13 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def help_rows(self) -> list[tuple[str, str]]:
         """thesis1's keys: the main screen's, the edit line's and the app's own bindings."""
+        from .help_screen import binding_rows
+
         return binding_rows(self.app, [self, self.query_one(EditLine), self.app])
 
     def action_help(self) -> None:
+        from .help_screen import HelpScreen
+
         self.app.push_screen(HelpScreen(self.help_rows(), INTRO))
 
     def quit(self) -> None:
@@ -861,8 +879,9 @@ class InterScreen(TimeAxisKeys, Screen):
 
     def notice(self, text: str, *, title: str = "", severity: str = "information",
                timeout: float | None = None) -> None:
-        """Say ``text`` in a notice: posted to the App, which shows it."""
-        self.post_message(Notice(text, title, severity, timeout))
+        """Say ``text`` (from files, perhaps: not markup) in a notice, Textual's ``notify``
+        (the App shows it in a toast over the menu)."""
+        self.notify(text, title=title, severity=severity, timeout=timeout, markup=False)
 
     # -- quitting ----------------------------------------------------------------------------
 
@@ -877,6 +896,8 @@ class InterScreen(TimeAxisKeys, Screen):
                 self.quit()
             elif choice == "save":
                 self.action_save_then_quit()
+
+        from .confirm_quit import ConfirmQuit
 
         self.app.push_screen(ConfirmQuit(sorted(edited)), answered)
 

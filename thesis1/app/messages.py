@@ -1,7 +1,6 @@
 """The app's typed messages: what the output worker posts back (it never touches a widget),
-what the widgets post up to the screen, and what the screen says to the App (a notice).  The
-engine's runs, comparisons and validations come back as their workers' results
-(``Worker.StateChanged``), not as messages."""
+and what the widgets post up to the screen.  The engine's runs, comparisons and validations
+come back as their workers' results (``Worker.StateChanged``), not as messages."""
 
 from __future__ import annotations
 
@@ -10,7 +9,7 @@ from pathlib import Path
 
 from textual.message import Message
 
-__all__ = ["Written", "WriteFailed", "StageSelected", "Notice"]
+__all__ = ["Written", "WriteFailed", "StageSelected"]
 
 
 @dataclass
@@ -36,15 +35,3 @@ class StageSelected(Message):
 
     stage: str
 
-
-@dataclass
-class Notice(Message):
-    """A notice for the App to show (a toast over the menu): ``text``, its ``title``,
-    ``severity`` and ``timeout`` (None: the App's default); ``clear``: take back the last
-    routine notice instead (it is answered)."""
-
-    text: str = ""
-    title: str = ""
-    severity: str = "information"
-    timeout: float | None = None
-    clear: bool = False

@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import contextlib
 from pathlib import Path
-from typing import Callable, Mapping
+from typing import TYPE_CHECKING, Callable, Mapping
 
 from ..model import ModelError
-from ..model.store import SaveConflict, Saved
-from .conflict_dialog import ConflictDialog
 from .session import is_bundled, shown_path
+
+if TYPE_CHECKING:                   # the save machinery (tomlkit): imported by a save
+    from ..model.store import SaveConflict, Saved
 
 __all__ = ["SaveFlow", "progress_text"]
 
@@ -62,6 +63,8 @@ class SaveFlow:
         self.app.notice(progress_text(where, "reading", 0, 1))
 
         def work() -> None:
+            from ..model.store import SaveConflict
+
             try:
                 saved = session.write(edits, target, resolve, progress)
             except SaveConflict as e:
@@ -100,6 +103,8 @@ class SaveFlow:
                                 title="not saved")
                 if then is not None:
                     then(False)
+
+        from .conflict_dialog import ConflictDialog
 
         self.app.push_screen(ConflictDialog(shown_path(target), conflicts), answered)
 

@@ -15,11 +15,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 from ..model import Model, bundled_models_path
-from ..model.store import Edit, Progress, Saved, remove_leftovers, save_edits
 from .menu_rows import POLE_KINDS, MenuRow
+
+if TYPE_CHECKING:                   # the save machinery: imported by a save, not at start
+    from ..model.store import Edit, Progress, Saved
 
 __all__ = ["Session", "RowId", "row_id", "HISTORY", "is_bundled", "copy_name", "shown_path"]
 
@@ -71,6 +73,13 @@ def shown_path(path: str | Path) -> str:
         return str(p)
 
 
+def _remove_leftovers(path: str) -> list[Path]:
+    """What a killed save left beside ``path``, removed (:func:`thesis1.io.remove_leftovers`)."""
+    from ..io import remove_leftovers
+
+    return remove_leftovers(path)
+
+
 class Session:
     """The models of one file as the app edits them.
 
@@ -96,7 +105,7 @@ class Session:
         self.outdir = Path(outdir)
         #: What a killed save left beside the file, removed when the session started.
         self.leftovers_removed: list[Path] = [] if is_bundled(self.path) or \
-            not Path(self.path).exists() else remove_leftovers(self.path)
+            not Path(self.path).exists() else _remove_leftovers(self.path)
 
     # -- the current model ----------------------------------------------------------------
 
@@ -226,6 +235,8 @@ class Session:
 
     def edits(self) -> list[Edit]:
         """Every model as :func:`~thesis1.model.store.save_edits` takes it."""
+        from ..model.store import Edit
+
         return [Edit(self.saved.get(name), m, dict(self.typed.get(name, {})))
                 for name, m in self.models.items()]
 
@@ -255,6 +266,8 @@ class Session:
             from ..model import ModelError
 
             raise ModelError("is thesis1's own data file: not written", path=str(dest))
+        from ..model.store import save_edits
+
         return save_edits(self.path, edits, dest, resolve, progress)
 
     def saved_as(self, saved: Saved, edits: Sequence[Edit],

@@ -10,7 +10,6 @@ from textual import events
 from textual.reactive import reactive
 from textual.widget import Widget
 
-from ..stages import STAGE_NAMES
 from .messages import StageSelected
 
 #: What the bar appends to a stage's name: a failed check or a stopped run, a warning.
@@ -29,8 +28,9 @@ class StageBar(Widget):
     StageBar { height: 1; width: 1fr; }
     """
 
-    #: The stages of the model shown.
-    names: reactive[tuple[str, ...]] = reactive(STAGE_NAMES)
+    #: The stages of the model shown (none until the screen has them: the first frame comes
+    #: before the engine is imported).
+    names: reactive[tuple[str, ...]] = reactive(tuple)
     #: The stage being read.
     stage: reactive[str] = reactive("ABMAT")
     #: The stages the last run reached.
@@ -54,7 +54,7 @@ class StageBar(Widget):
 
     @property
     def current(self) -> str:
-        return self.names[self.index]
+        return self.names[self.index] if self.names else self.stage
 
     @property
     def failed(self) -> str | None:

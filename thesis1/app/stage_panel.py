@@ -4,6 +4,7 @@ stage's matrices and plots (:class:`~thesis1.app.stage_view.StageView`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from rich.text import Text
 from textual.app import ComposeResult
@@ -11,11 +12,12 @@ from textual.containers import Vertical
 from textual.reactive import var
 from textual.widgets import Static
 
-from ..present.stage_sections import stage_title
 from ..printable import printable
-from ..stages import Run
 from .banner import Banner, Problem
 from .stage_view import StageView
+
+if TYPE_CHECKING:
+    from ..stages import Run
 
 __all__ = ["StagePanel", "Shown"]
 
@@ -72,6 +74,8 @@ class StagePanel(Vertical):
         title = Text(no_wrap=True, overflow="ellipsis")
         title.append(f" {stage} ", style="bold reverse")
         if run is not None and stage in run:
+            from ..present.stage_sections import stage_title
+
             title.append(f" {printable(stage_title(run[stage]))}")
         if run is not None and self.shown.sets > 1:
             title.append(f"  · {printable(run.label)}", style="dim")

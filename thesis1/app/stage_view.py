@@ -11,28 +11,29 @@ RUN1/RUN2 one plot per panel
 (:class:`TracePlot`).  Switch 13 (numerical output) hides the numbers, leaving the summary
 line, the verdicts, warnings and notes; switch 14 (graphical output) hides the plots.  Nothing
 here computes: it shows a :class:`~thesis1.stages.Run`.
+
+The presenters and the plot widgets are imported when a run is first shown, not with the
+module: the app's first screen ("computing…") needs none of them.
 """
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 from rich.text import Text
 from textual.containers import VerticalScroll
 from textual.widget import Widget
 from textual.widgets import Static
 
-from ..present.findings import stopped_text
-from ..present.format import printable
-from ..present.plots import panels
-from ..present.results import Kind, Role, Section, sections, stage_summary
-from ..present.stage_sections import stage_title
-from ..present.tables import screen, section_lines
-from ..stages import Run
-from .matrix_view import MatrixView
-from .splane_plot import SPlanePlot
-from .trace_plot import TracePlot
+from ..printable import printable
 
-#: The CSS class of a text section, by its role.
-_TEXT_CLASS = {Role.WARNING: "warning", Role.NOTE: "note", Role.CONTENT: "note"}
+if TYPE_CHECKING:
+    from ..present.results import Section
+    from ..stages import Run
+    from .matrix_view import MatrixView
+
+#: The CSS class of a text section, by its role (a ``Role`` is its ``str`` value).
+_TEXT_CLASS = {"warning": "warning", "note": "note", "content": "note"}
 
 
 def _lines(lines: list[str], classes: str = "table") -> Static:
@@ -79,6 +80,11 @@ class StageView(VerticalScroll):
     # What is shown --------------------------------------------------------------------------
 
     def _section_widgets(self, section: Section, matrices: list[MatrixView]) -> list[Widget]:
+        from ..present.results import Kind
+        from ..present.tables import screen, section_lines
+        from .matrix_view import MatrixView
+        from .splane_plot import SPlanePlot
+
         kind = section.kind
         if kind == Kind.SPLANE and not self.graphical:
             return []
@@ -103,6 +109,10 @@ class StageView(VerticalScroll):
         return max(20, self.scrollable_content_region.width - 1)
 
     def _plots(self, response, stage: str) -> list[Widget]:
+        from ..present.plots import panels
+        from ..present.stage_sections import stage_title
+        from .trace_plot import TracePlot
+
         names = panels(response)
         title = f"{stage} {stage_title(response)}"
         return [TracePlot(response, name, title if i == 0 else None, share=len(names),
@@ -111,6 +121,9 @@ class StageView(VerticalScroll):
 
     def widgets_for(self, run: Run, stage: str) -> list[Widget]:
         """The widgets showing ``stage`` of ``run``."""
+        from ..present.findings import stopped_text
+        from ..present.results import Role, sections, stage_summary
+
         if stage not in run:
             reason = stopped_text(run.error) if run.error is not None else \
                 "the run stopped before this stage"
@@ -183,6 +196,10 @@ def _shape(w: Widget) -> tuple:
 
 def _update(old: Widget, new: Widget) -> None:
     """Give ``old`` the content of ``new`` (same type and classes)."""
+    from .matrix_view import MatrixView
+    from .splane_plot import SPlanePlot
+    from .trace_plot import TracePlot
+
     if isinstance(old, TracePlot):
         old.show(new.response, new.panel, new.title)
     elif isinstance(old, MatrixView):
