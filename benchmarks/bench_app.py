@@ -43,8 +43,9 @@ async def _frame(app, pilot) -> None:
 
 
 async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:
+    from thesis1.app.app import Thesis1App
     from thesis1.app.inter_menu import InterMenu
-    from thesis1.app.main import Thesis1App
+    from thesis1.app.stage_panel import StagePanel
 
     path = bundled_models_path()
     app = Thesis1App(str(path), load_models(path), model_name="III")
@@ -59,8 +60,8 @@ async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:
         done = asyncio.Event()
         shown = screen.watch_run_result                     # a run came back: it is drawn
 
-        def hooked():
-            shown()
+        def hooked(r):
+            shown(r)
             done.set()
 
         screen.watch_run_result = hooked
@@ -73,7 +74,7 @@ async def bench_app(stage: str, repeat: int, edit: bool = True) -> list[float]:
                 screen.accept(row, value)                   # what enter on the edit line does
                 await done.wait()
             else:
-                screen.redraw()
+                screen.query_one(StagePanel).draw()         # the stage panel redrawn
             await _frame(app, pilot)
             t1 = time.perf_counter()
             assert screen.stage == stage

@@ -138,20 +138,9 @@ class Thesis1App(App):
 
     # -- notices ---------------------------------------------------------------------------
 
-    def notify(self, message: str, *, title: str = "", severity: str = "information",
-               timeout: float | None = None, markup: bool = True) -> None:
-        """Every notification — a screen's (Textual's own ``notify``), the App's — goes
-        through :meth:`notice`: a screen says what it has to say with Textual's API and
-        knows nothing of the App."""
-        self.notice(message, title=title, severity=severity, timeout=timeout, markup=markup)
-
-    def clear_notifications(self) -> None:
-        """Take back the routine notice shown (it is answered: the comparison is shown); a
-        warning or an error still shown stays (:meth:`clear_notice`)."""
-        self.clear_notice()
 
     def notice(self, message: str, *, title: str = "", severity: str = "information",
-               timeout: float | None = None, markup: bool = False) -> None:
+               timeout: float | None = None) -> None:
         """A short notice in a toast (over the menu, never over the stage panel); text from
         files in it is escaped.
 
@@ -166,20 +155,20 @@ class Thesis1App(App):
             if text == message:
                 count = n + 1
             if now >= self.lasting_until:
-                super().clear_notifications()
+                self.clear_notifications()
         shown = message if count == 1 else f"{message} (×{count})"
         timeout = timeout if timeout is not None else (3 if routine else 8)
         if routine:
             self.last_notice = (message, count, now + timeout)
         else:
             self.lasting_until = max(self.lasting_until, now + timeout)
-        super().notify(shown, title=printable(title), severity=severity, timeout=timeout,
-                       markup=markup)
+        self.notify(shown, title=printable(title), severity=severity, timeout=timeout,
+                    markup=False)
 
     def clear_notice(self) -> None:
         """Take back the last routine notice (it is answered: the comparison is shown)."""
         if self.last_notice is not None and time.monotonic() >= self.lasting_until:
-            super().clear_notifications()
+            self.clear_notifications()
         self.last_notice = None
 
     # -- files -----------------------------------------------------------------------------

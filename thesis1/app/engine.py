@@ -73,7 +73,7 @@ def prepare() -> None:
     resource_tracker.ensure_running()
 
 
-def _run_stages(model: Model, pole_set: int = 1) -> Any:
+def run_stages(model: Model, pole_set: int = 1) -> Any:
     """:func:`thesis1.stages.run` (the engine is imported by its first run, in the worker's
     thread or the server, not with the app)."""
     from ..stages import run
@@ -134,7 +134,7 @@ class EngineJob:
 
     def __init__(self, *args: Any, func: Callable[..., Any] | None = None) -> None:
         ctx = engine_context()
-        func = func or _run_stages
+        func = func or run_stages
         self._recv, send = ctx.Pipe(duplex=False)
         self.process = ctx.Process(target=_child, args=(send, func, args), daemon=True,
                                    name="thesis1-engine")
@@ -187,7 +187,7 @@ def run_engine(model: Model, pole_set: int, should_stop: Callable[[], bool],
     In a child process when :func:`in_process` says so (``started`` is told of it), else
     here.
     """
-    func = func or _run_stages
+    func = func or run_stages
     if not in_process(model):
         try:
             return ("ok", func(model, pole_set))

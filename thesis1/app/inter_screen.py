@@ -25,8 +25,8 @@ it wait for the answer), the engine's results come back as their workers' result
 its stage in the stage bar and stays in a banner until the next run.  A run that takes long
 (robust's Tits–Yang, a large system) runs in a child process that ``q``, ``ctrl+q`` or a new
 edit ends at once; the stage bar shows how long it has been computing.  What the screen says
-goes through Textual's ``notify`` (the App's policy: a routine notice replaces the one before);
-a save it asks of the App with its own callback — the App never reaches into the screen.
+goes to the App's notices; a save it asks of the App with its own callback, which the App calls
+when the save ends — the App never reaches into the screen.
 """
 
 from __future__ import annotations
@@ -691,7 +691,7 @@ class InterScreen(TimeAxisKeys, Screen):
         if kind == "error":
             self.notice(value, title="comparison", severity="error")
             return
-        self.app.clear_notifications()      # "comparing the methods…" is answered
+        self.app.clear_notice()             # "comparing the methods…" is answered
         comparison, text = value
         name, pole_set = self.compare_of
         self.show_comparison(comparison, text, name, pole_set)
@@ -877,11 +877,10 @@ class InterScreen(TimeAxisKeys, Screen):
     def _on_write_failed(self, message: WriteFailed) -> None:
         self.notice(message.error, title=message.why, severity="error")
 
-    def notice(self, text: str, *, title: str = "", severity: str = "information",
-               timeout: float | None = None) -> None:
-        """Say ``text`` (from files, perhaps: not markup) in a notice, Textual's ``notify``
-        (the App shows it in a toast over the menu)."""
-        self.notify(text, title=title, severity=severity, timeout=timeout, markup=False)
+    def notice(self, text: str, **how: Any) -> None:
+        """Say ``text`` in a notice: the App's one service to its screens (a toast over the
+        menu; routine notices replace each other), the only call the screen makes up."""
+        self.app.notice(text, **how)
 
     # -- quitting ----------------------------------------------------------------------------
 
