@@ -1,6 +1,6 @@
-"""What the app's output worker posts back (typed messages; the worker never touches a widget),
-and what its widgets post up to the screen.  The engine's runs and comparisons come back as
-their workers' results (``Worker.StateChanged``), not as messages."""
+"""The app's typed messages: what the output worker posts back (it never touches a widget),
+and what the widgets post up to the screen.  The engine's runs, comparisons and validations
+come back as their workers' results (``Worker.StateChanged``), not as messages."""
 
 from __future__ import annotations
 
@@ -34,3 +34,4 @@ class StageSelected(Message):
     """A stage was clicked (a name on the stage bar, a line of the banner): show ``stage``."""
 
     stage: str
+
