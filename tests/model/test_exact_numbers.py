@@ -106,7 +106,8 @@ def test_a_saved_pole_set_reads_back_as_the_same_model():
 
 
 def test_the_menu_shows_exact_text_on_the_edit_line():
-    from thesis1.app.inter import RowKind, apply_edit, menu_rows
+    from thesis1.app.edits import apply_edit
+    from thesis1.app.menu_rows import RowKind, menu_rows
 
     text = ('[[model]]\nname = "m"\nA = [[0, 1], [-20000000.5, 0.30000000000000004]]\n'
             'B = [[0], [1]]\npoles = ["-0.30000000000000004+1e-20j", "-0.30000000000000004-1e-20j"]\n')

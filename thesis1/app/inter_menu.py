@@ -115,7 +115,7 @@ def row_prompt(row: MenuRow, key_width: int, room: int, unit_width: int) -> Text
 
 
 class InterMenu(OptionList):
-    """An option list of :class:`~thesis1.app.inter.MenuRow`; ↑/↓ move, enter edits.
+    """An option list of :class:`~thesis1.app.menu_rows.MenuRow`; ↑/↓ move, enter edits.
 
     The prompts are laid out for the menu's width (the Fortran's labels whole when wide,
     shorter labels of whole words when narrow) and re-laid when the width changes.  The rows
