@@ -3,17 +3,19 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 from rich.text import Text
 from textual import events
+from textual.reactive import reactive
 from textual.widget import Widget
 
-from ..present.findings import stopped_text
-from ..present.results import Role, sections
-from ..stages import Run
+from ..printable import printable
 from .messages import StageSelected
 from .stage_bar import MARKS
+
+if TYPE_CHECKING:
+    from ..stages import Run
 
 MAX_LINES = 3
 
@@ -34,6 +36,9 @@ def run_problems(run: Run | None) -> list[Problem]:
     stage's result is not ``ok`` either, else "warning"), and every WARNING section."""
     if run is None:
         return []
+    from ..present.findings import stopped_text
+    from ..present.results import Role, sections
+
     out: list[Problem] = []
     for name, result in run.stages.items():
         try:
@@ -72,18 +77,19 @@ class Banner(Widget):
     Banner.-warning { background: $warning 25%; }
     """
 
-    def __init__(self, **kwargs) -> None:
-        super().__init__(**kwargs)
-        self.problems: list[Problem] = []
+    #: The problems shown, the worst first (text from files escaped): bound from the panel.
+    problems: reactive[tuple[Problem, ...]] = reactive(tuple, layout=True, init=False)
 
-    def show(self, problems: Sequence[Problem]) -> None:
+    def validate_problems(self, problems: Sequence[Problem]) -> tuple[Problem, ...]:
         order = {"failed": 0, "warning": 1}
-        self.problems = sorted(problems, key=lambda p: order.get(p.severity, 2))
-        self.set_class(bool(self.problems), "-shown")
-        worst = self.problems[0].severity if self.problems else None
+        return tuple(sorted((Problem(p.stage, p.severity, printable(p.text)) for p in problems),
+                            key=lambda p: order.get(p.severity, 2)))
+
+    def watch_problems(self, problems: tuple[Problem, ...]) -> None:
+        self.set_class(bool(problems), "-shown")
+        worst = problems[0].severity if problems else None
         self.set_class(worst == "failed", "-failed")
         self.set_class(worst == "warning", "-warning")
-        self.refresh(layout=True)
 
     def _lines(self) -> list[Text]:
         out = []
