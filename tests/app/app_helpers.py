@@ -20,7 +20,7 @@ pytest.importorskip("textual")
 from textual.widgets import Static  # noqa: E402
 
 from thesis1.app.inter_menu import InterMenu  # noqa: E402
-from thesis1.app.main import Thesis1App  # noqa: E402
+from thesis1.app.app import Thesis1App  # noqa: E402
 from thesis1.app.stage_view import StageView  # noqa: E402
 
 

@@ -19,14 +19,14 @@ from textual.widgets import Static  # noqa: E402
 
 from app_helpers import (  # noqa: E402
     new_app as _app, running as _running, thesis_models as _models)
-from thesis1.app.main import InterScreen  # noqa: E402
+from thesis1.app.inter_screen import InterScreen  # noqa: E402
 
 
 # -- the comparison ----------------------------------------------------------------------------
 
 @aio
 async def test_a_comparison_that_fails_says_why_and_the_app_stays(monkeypatch):
-    from thesis1.app import main as app_main
+    from thesis1.app import inter_screen as app_main
 
     def broken(model, pole_set):
         raise RuntimeError("no methods today")

@@ -27,7 +27,8 @@ pytest.importorskip("textual")
 from textual import events  # noqa: E402
 from textual.app import App  # noqa: E402
 
-from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.app import Thesis1App  # noqa: E402
+from thesis1.app.inter_screen import InterScreen  # noqa: E402
 
 # Keys a user might press, with weights: navigation and menu keys, then what one types on the
 # edit line (numbers, signs, exponents, complex parts, junk) and the keys that end an edit.

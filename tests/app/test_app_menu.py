@@ -22,9 +22,9 @@ from textual.widgets import Input, Static  # noqa: E402
 
 from app_helpers import (  # noqa: E402
     HAND_B, hand_A, new_app as _app, running as _running, thesis_models as _models)
-from thesis1.app.inter import menu_rows  # noqa: E402
+from thesis1.app.menu_rows import menu_rows  # noqa: E402
 from thesis1.app.inter_menu import InterMenu, minimal_width, natural_width  # noqa: E402
-from thesis1.app.main import menu_width  # noqa: E402
+from thesis1.app.inter_screen import menu_width  # noqa: E402
 from thesis1.app.stage_view import StageView  # noqa: E402
 
 

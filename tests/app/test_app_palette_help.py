@@ -21,7 +21,7 @@ from textual.widgets import Footer  # noqa: E402
 from app_helpers import (  # noqa: E402
     burst as _burst, keys_of as _keys_of, new_app as _app, running as _running, thesis_models as _models)
 from thesis1.app.edit_line import EditLine  # noqa: E402
-from thesis1.app.main import InterScreen  # noqa: E402
+from thesis1.app.inter_screen import InterScreen  # noqa: E402
 
 
 # -- the command palette, help, dialogs -------------------------------------------------------------

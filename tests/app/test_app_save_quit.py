@@ -23,7 +23,7 @@ from textual.widgets import Input, Static  # noqa: E402
 from app_helpers import (  # noqa: E402
     edit as _edit, new_app as _app, running as _running)
 from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
-from thesis1.app.main import InterScreen  # noqa: E402
+from thesis1.app.inter_screen import InterScreen  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 
 

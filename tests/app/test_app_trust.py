@@ -19,7 +19,7 @@ from pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row
 pytest.importorskip("textual")
 
 from thesis1.app.conflict_dialog import ConflictDialog  # noqa: E402
-from thesis1.app.main import Thesis1App  # noqa: E402
+from thesis1.app.app import Thesis1App  # noqa: E402
 from thesis1.app.model_picker import ModelPicker  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 from thesis1.app.stage_bar import StageBar  # noqa: E402
