@@ -16,7 +16,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import pytest  # noqa: E402
 
-from thesis_data import MODELS_TOML  # noqa: E402
+from tests.thesis_data import MODELS_TOML  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -7,7 +7,7 @@ import asyncio
 import functools
 import shutil
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 
 def aio(test):

@@ -21,7 +21,7 @@ from thesis1.poles import CONDITION_WARNING, POLE_WARNING
 from thesis1.stages import run
 from thesis1.present.stage_sections import coe_verdict
 
-from findings_helpers import codes
+from tests.findings_helpers import codes
 
 HINT = "blocks"             # try desired_form = "blocks", then method = "robust"
 MODELS_TOML = Path(__file__).resolve().parent.parent / "data" / "models.toml"

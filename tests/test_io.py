@@ -16,7 +16,7 @@ import pytest
 
 from thesis1 import io as tio
 
-from full_disk import full_tmpfs
+from tests.full_disk import full_tmpfs
 from thesis1.io import (Changed, Locked, Unsafe, atomic_write, folder_lock, keep_line_endings,
                         remove_leftovers, split_lines)
 

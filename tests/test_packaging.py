@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import tomllib
 
-from thesis_data import ROOT
+from tests.thesis_data import ROOT
 
 
 def test_every_subpackage_is_listed_in_pyproject():

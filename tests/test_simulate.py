@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from reference import reference_solution
+from tests.reference import reference_solution
 from thesis1.simulate import propagate
 from thesis1.stages import run
 

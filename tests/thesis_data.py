@@ -1,6 +1,6 @@
 """The thesis's own numbers, typed in from its tables (Tables 4.1.1–4.1.3, §4.1.1), and the
 hand derivations the tests check thesis1 against — importable by every test module
-(``from thesis_data import TABLE_4_1_2``)."""
+(``from tests.thesis_data import TABLE_4_1_2``)."""
 
 from __future__ import annotations
 

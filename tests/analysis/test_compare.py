@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from thesis_data import MODELS_TOML, SECOND_SET, SPRING
+from tests.thesis_data import MODELS_TOML, SECOND_SET, SPRING
 from thesis1.bearing import state_matrices
 from thesis1.cli import main
 from thesis1.placement import place

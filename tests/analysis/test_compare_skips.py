@@ -14,7 +14,7 @@ from thesis1.model import ModelError
 from thesis1.present.compare import comparison_json, comparison_text
 from thesis1.present.findings import finding_line, finding_text
 
-from thesis_data import system_model
+from tests.thesis_data import system_model
 
 
 def test_output_feedback_is_skipped_when_p_poles_would_split_a_pair():

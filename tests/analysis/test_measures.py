@@ -13,7 +13,7 @@ import scipy.integrate
 import scipy.linalg
 import scipy.optimize
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 from thesis1.analysis.measures import noise_dc_gain, noise_h2, observer_speeds, parse_speeds
 from thesis1.step_info import signal_measures
 from thesis1.cli import main

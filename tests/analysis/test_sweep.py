@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from scipy.optimize import linear_sum_assignment
 
-from thesis_data import MODELS_TOML, TABLE_4_1_1, TABLE_4_1_2, TABLE_4_1_3, hand_damping
+from tests.thesis_data import MODELS_TOML, TABLE_4_1_1, TABLE_4_1_2, TABLE_4_1_3, hand_damping
 from thesis1.analysis.sweep import resolve_parameter, sweep, sweep_values
 from thesis1.bearing import ROTOR_ARRAY_FIELDS, stacked_state_matrices, state_matrices
 from thesis1.cli import main

@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 import pytest
-from pilot_helpers import settle, spy_toasts
-from thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING
+from tests.pilot_helpers import settle, spy_toasts
+from tests.thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING
 
 from thesis1.model import load_models
 

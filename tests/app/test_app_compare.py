@@ -11,13 +11,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pilot_helpers import aio, settle as _settle
+from tests.pilot_helpers import aio, settle as _settle
 
 pytest.importorskip("textual")
 
 from textual.widgets import Static  # noqa: E402
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     new_app as _app, running as _running, thesis_models as _models)
 from thesis1.app.inter_screen import InterScreen  # noqa: E402
 

@@ -16,15 +16,15 @@ import pytest
 from thesis1.model import load_models
 from thesis1.stages import run
 
-from thesis_data import MODELS_TOML
-from pilot_helpers import aio, settle as _settle
+from tests.thesis_data import MODELS_TOML
+from tests.pilot_helpers import aio, settle as _settle
 
 pytest.importorskip("textual")
 
 from textual import events  # noqa: E402
 from textual.widgets import Input  # noqa: E402
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     HAND_B, burst as _burst, edit as _edit, edit_error as _error, edit_field as _edit_field,
     hand_A, keys_of as _keys_of, menu_row as _row, new_app as _app, panel_text as _text,
     running as _running, thesis_models as _models, value_shown as _value_shown)

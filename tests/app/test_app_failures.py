@@ -17,11 +17,11 @@ import pytest
 from thesis1.model import load_models
 from thesis1.stages import run
 
-from pilot_helpers import aio, settle as _settle, toasts, until
+from tests.pilot_helpers import aio, settle as _settle, toasts, until
 
 pytest.importorskip("textual")
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     edit as _edit, new_app as _app, panel_text as _text,
     running as _running, thesis_models as _models)
 from thesis1.app.banner import Banner  # noqa: E402

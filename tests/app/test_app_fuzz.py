@@ -20,7 +20,7 @@ import pytest
 
 from thesis1.model import load_models
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 pytest.importorskip("textual")
 

@@ -12,8 +12,8 @@ from thesis1.analysis.sweep import closed_loop_sweep
 from thesis1.model import load_models
 from thesis1.present.sweep import closed_loop_lines
 from thesis1.stages import run
-from thesis_data import MODELS_TOML
-from pilot_helpers import aio, settle, until
+from tests.thesis_data import MODELS_TOML
+from tests.pilot_helpers import aio, settle, until
 
 pytest.importorskip("textual")
 

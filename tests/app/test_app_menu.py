@@ -14,13 +14,13 @@ import math
 import numpy as np
 import pytest
 
-from pilot_helpers import aio, settle as _settle
+from tests.pilot_helpers import aio, settle as _settle
 
 pytest.importorskip("textual")
 
 from textual.widgets import Input, Static  # noqa: E402
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     HAND_B, hand_A, new_app as _app, running as _running, thesis_models as _models)
 from thesis1.app.menu_rows import menu_rows  # noqa: E402
 from thesis1.app.inter_menu import InterMenu, minimal_width, natural_width  # noqa: E402

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import pytest
 
-from thesis_data import TABLE_4_1_1
-from pilot_helpers import aio, settle as _settle
+from tests.thesis_data import TABLE_4_1_1
+from tests.pilot_helpers import aio, settle as _settle
 
 pytest.importorskip("textual")
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     new_app as _app, running as _running, value_shown as _value_shown)
 
 

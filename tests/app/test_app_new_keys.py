@@ -12,8 +12,8 @@ import pytest
 
 from thesis1.model import load_models
 
-from thesis_data import MODELS_TOML
-from pilot_helpers import (aio, edit_row as _edit_row, model_table as _table, saved,
+from tests.thesis_data import MODELS_TOML
+from tests.pilot_helpers import (aio, edit_row as _edit_row, model_table as _table, saved,
                            settle as _settle)
 
 pytest.importorskip("textual")

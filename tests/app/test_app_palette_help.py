@@ -12,13 +12,13 @@ import pytest
 
 from thesis1.stages import run
 
-from pilot_helpers import aio, copy_models as _copy, settle as _settle
+from tests.pilot_helpers import aio, copy_models as _copy, settle as _settle
 
 pytest.importorskip("textual")
 
 from textual.widgets import Footer  # noqa: E402
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     burst as _burst, keys_of as _keys_of, new_app as _app, running as _running, thesis_models as _models)
 from thesis1.app.edit_line import EditLine  # noqa: E402
 from thesis1.app.inter_screen import InterScreen  # noqa: E402

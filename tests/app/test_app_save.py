@@ -12,7 +12,7 @@ import pytest
 from thesis1.model import load_models
 from thesis1.model import store
 
-from pilot_helpers import aio, copy_models, model_table, saved, settle, until
+from tests.pilot_helpers import aio, copy_models, model_table, saved, settle, until
 
 pytest.importorskip("textual")
 

@@ -13,14 +13,14 @@ import pytest
 
 from thesis1.model import bundled_models_path, load_models
 
-from thesis_data import MODELS_TOML
-from pilot_helpers import aio, copy_models as _copy, saved, toasts
+from tests.thesis_data import MODELS_TOML
+from tests.pilot_helpers import aio, copy_models as _copy, saved, toasts
 
 pytest.importorskip("textual")
 
 from textual.widgets import Input, Static  # noqa: E402
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     edit as _edit, new_app as _app, running as _running)
 from thesis1.app.confirm_quit import ConfirmQuit  # noqa: E402
 from thesis1.app.inter_screen import InterScreen  # noqa: E402

@@ -25,7 +25,7 @@ import pytest
 
 from thesis1.model import load_models
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 pytest.importorskip("pytest_textual_snapshot")
 

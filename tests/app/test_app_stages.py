@@ -13,13 +13,13 @@ import pytest
 
 from thesis1.stages import stage_names
 
-from pilot_helpers import aio
+from tests.pilot_helpers import aio
 
 pytest.importorskip("textual")
 
 from textual.widgets import Static  # noqa: E402
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     hand_A, new_app as _app, panel_text as _text,
     running as _running)
 from thesis1.app.banner import Banner  # noqa: E402

@@ -9,8 +9,8 @@ import pytest
 from thesis1.model import load_models
 from thesis1.present.stage_sections import stage_title
 
-from thesis_data import MODELS_TOML
-from pilot_helpers import aio, settle
+from tests.thesis_data import MODELS_TOML
+from tests.pilot_helpers import aio, settle
 
 pytest.importorskip("textual")
 

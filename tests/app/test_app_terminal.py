@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from pilot_helpers import Tmux, copy_models
+from tests.pilot_helpers import Tmux, copy_models
 
 THESIS1 = Path(sys.executable).with_name("thesis1")
 

@@ -11,8 +11,8 @@ import pytest
 
 from thesis1.model import load_models
 
-from thesis_data import MODELS_TOML
-from pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
+from tests.thesis_data import MODELS_TOML
+from tests.pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
                            model_table as _table, saved, settle as _settle, spy_toasts,
                            terminated, toasts, until)
 

@@ -13,13 +13,13 @@ import pytest
 
 from thesis1.stages import run
 
-from pilot_helpers import aio, settle as _settle, toasts
+from tests.pilot_helpers import aio, settle as _settle, toasts
 
 pytest.importorskip("textual")
 
 from textual.widgets import Static  # noqa: E402
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     edit as _edit, new_app as _app, running as _running)
 
 

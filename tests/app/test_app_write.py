@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import pytest
 
-from pilot_helpers import aio, settle as _settle, toasts
+from tests.pilot_helpers import aio, settle as _settle, toasts
 
 pytest.importorskip("textual")
 
-from app_helpers import (  # noqa: E402
+from tests.app.app_helpers import (  # noqa: E402
     new_app as _app, running as _running, thesis_models as _models, value_shown as _value_shown)
 
 

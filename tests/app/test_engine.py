@@ -16,7 +16,7 @@ from thesis1 import run
 
 from thesis1.app.engine import EngineJob, engine_context, prepare
 
-from pilot_helpers import terminated
+from tests.pilot_helpers import terminated
 
 
 def _parent(pid: int) -> int:

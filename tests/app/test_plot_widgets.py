@@ -10,7 +10,7 @@ import threading
 import pytest
 from rich.text import Text
 
-from pilot_helpers import aio
+from tests.pilot_helpers import aio
 from thesis1.present.results import sections
 from thesis1 import run
 from thesis1.present import plots
@@ -156,7 +156,7 @@ async def test_the_first_panel_shows_its_unit_and_legend_at_80_columns(models, s
     title came first and the rest was cut)."""
     from thesis1.app.main import Thesis1App
     from thesis1.app.trace_plot import TracePlot
-    from thesis_data import MODELS_TOML
+    from tests.thesis_data import MODELS_TOML
 
     from thesis1 import load_models
 

@@ -17,7 +17,7 @@ from thesis1.app.session import RowId, Session
 from thesis1.model.store import SaveConflict
 from thesis1.model import ModelError, load_models
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 
 def test_the_session_and_this_test_import_no_textual():
@@ -27,7 +27,7 @@ def test_the_session_and_this_test_import_no_textual():
             "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('textual', 'rich')); "
             "print(bad); sys.exit(1 if bad else 0)")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          cwd=str(MODELS_TOML.parent.parent / "tests"))
+                          cwd=str(MODELS_TOML.parent.parent))
     assert done.returncode == 0, done.stdout + done.stderr
 
 

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 
-from pilot_helpers import big_robust_model, copy_models
-from thesis_data import MODELS_TOML
+from tests.pilot_helpers import big_robust_model, copy_models
+from tests.thesis_data import MODELS_TOML
 
 ROOT = Path(__file__).resolve().parents[2]
 THESIS1 = Path(sys.executable).with_name("thesis1")

@@ -16,7 +16,7 @@ from thesis1.app.stage_view import StageView, verdict_class  # noqa: E402
 from thesis1.present.format import fit_decimals  # noqa: E402
 from thesis1.present.tables import eigenvalue_lines, screen  # noqa: E402
 from thesis1.present.results import Kind, Role, Section, sections, summary  # noqa: E402
-from thesis_data import MODELS_TOML  # noqa: E402
+from tests.thesis_data import MODELS_TOML  # noqa: E402
 
 
 class Result:

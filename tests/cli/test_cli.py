@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from thesis_data import MODELS_TOML, ROOT, hand_A_row, listing_row
+from tests.thesis_data import MODELS_TOML, ROOT, hand_A_row, listing_row
 from thesis1.cli import main
 
 ROTOR_DAMPING = ("crr", "crs", "csr", "css", "cxx", "cxy", "cyx", "cyy")
@@ -427,7 +427,7 @@ def test_ctrl_c_exits_130_with_one_line(tmp_path):
     iterations however fast the machine; the report would be printed only at the end)."""
     import numpy as np
 
-    from thesis_data import system_toml
+    from tests.thesis_data import system_toml
 
     rng = np.random.default_rng(1)
     f = tmp_path / "slow.toml"

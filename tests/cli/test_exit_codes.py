@@ -95,7 +95,7 @@ def test_traces_beyond_the_cap_are_refused_up_front_with_the_figure(tmp_path):
     8-state, 1-input system are 81,001,600 trace values, above the documented 5e7."""
     import numpy as np
 
-    from thesis_data import system_toml
+    from tests.thesis_data import system_toml
 
     rng = np.random.default_rng(0)
     A, B = rng.standard_normal((8, 8)), rng.standard_normal((8, 1))

@@ -106,7 +106,7 @@ def test_an_unknown_format_is_refused():
 
 
 def test_a_failed_check_is_exit_1_with_the_file_written(tmp_path):
-    from thesis_data import MODEL_III_ROTOR_TOML
+    from tests.thesis_data import MODEL_III_ROTOR_TOML
 
     f = tmp_path / "m.toml"
     f.write_text(f'[[model]]\nname = "III-modal"\n{MODEL_III_ROTOR_TOML}'

@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 
 def _json(*extra: str) -> dict:

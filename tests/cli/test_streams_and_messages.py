@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 THESIS1 = Path(sys.executable).parent / "thesis1"
 

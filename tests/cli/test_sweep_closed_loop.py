@@ -15,7 +15,7 @@ from scipy.optimize import linear_sum_assignment
 
 from thesis1.analysis.sweep import closed_loop_sweep, sweep_values
 from thesis1.stages import run
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 
 def worst_miss(a, b) -> float:

@@ -17,7 +17,7 @@ from thesis1.model import parse_models
 from thesis1.present.tables import listing, matrix_lines
 from thesis1.present.text import SummaryRow, fit_lines, summary_text
 from thesis1.stages import run
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 THESIS1 = Path(sys.executable).parent / "thesis1"
 

@@ -12,7 +12,7 @@ import pytest
 
 from thesis1.model import ModelError, parse_models
 
-from thesis_data import MODEL_III_ROTOR_TOML, system_toml
+from tests.thesis_data import MODEL_III_ROTOR_TOML, system_toml
 
 POLES = 'poles = [-2, -3, -4, -5]\n'
 

@@ -15,7 +15,7 @@ import pytest
 import tomlkit
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from thesis_data import MODEL_III_ROTOR_TOML
+from tests.thesis_data import MODEL_III_ROTOR_TOML
 
 from thesis1.cli import main
 from thesis1.model import ModelError, parse_models

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from thesis_data import MODELS_TOML, TABLE_4_1_1
+from tests.thesis_data import MODELS_TOML, TABLE_4_1_1
 from thesis1.model import ModelError, load_models, parse_models, parse_pole
 
 ROTOR = """
@@ -220,7 +220,7 @@ def test_to_dict_writes_each_key_the_model_sets_and_leaves_defaults_out():
 def test_validation_builds_the_system_once_and_the_model_carries_it(monkeypatch, models):
     import numpy as np
 
-    from thesis_data import TABLE_4_1_2
+    from tests.thesis_data import TABLE_4_1_2
     from thesis1 import system as system_module
 
     m = models["III"]
@@ -554,7 +554,7 @@ def test_an_unreadable_file_says_so(tmp_path):
     # in a folder nobody may enter but not list (pytest's own tmp folders are root's alone)
     import tempfile
 
-    from other_user import AS_NOBODY, why_nobody_cannot
+    from tests.other_user import AS_NOBODY, why_nobody_cannot
 
     if why_nobody_cannot():
         pytest.skip(f"root reads everything, and {why_nobody_cannot()}")

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from thesis1.model import ModelError, load_models, parse_models
 from thesis1.model.store import new_document, save_models, updated_text
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 TEXT = MODELS_TOML.read_text(encoding="utf-8")
 

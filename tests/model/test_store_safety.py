@@ -21,10 +21,10 @@ from thesis1.model import ModelError, load_models, parse_models
 from thesis1.model import store
 from thesis1.model.store import Edit, SaveConflict, save_edits, save_models
 
-from thesis_data import MODELS_TOML
-from full_disk import full_tmpfs
-from other_user import AS_NOBODY, why_nobody_cannot
-from pilot_helpers import model_table
+from tests.thesis_data import MODELS_TOML
+from tests.full_disk import full_tmpfs
+from tests.other_user import AS_NOBODY, why_nobody_cannot
+from tests.pilot_helpers import model_table
 
 TEXT = MODELS_TOML.read_text(encoding="utf-8")
 

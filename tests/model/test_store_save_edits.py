@@ -12,7 +12,7 @@ import pytest
 from thesis1.model.store import Edit, remove_leftovers, save_edits
 from thesis1.model import load_models, parse_models
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 TEXT = MODELS_TOML.read_text(encoding="utf-8")
 

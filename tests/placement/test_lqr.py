@@ -18,7 +18,7 @@ from thesis1.placement import PlacementError, place
 from thesis1.placement.lqr import lqr_gain
 from thesis1.stages import run
 from thesis1.present.stage_sections import coe_verdict
-from thesis_data import MODEL_III_ROTOR_TOML, system_toml
+from tests.thesis_data import MODEL_III_ROTOR_TOML, system_toml
 
 control = pytest.importorskip("control")
 

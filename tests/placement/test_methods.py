@@ -14,7 +14,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from thesis_data import MASS, SECOND_SET, SPRING, hand_damping
+from tests.thesis_data import MASS, SECOND_SET, SPRING, hand_damping
 from thesis1.bearing import state_matrices
 from thesis1.placement import PlacementError, place
 from thesis1.placement.ackermann import ackermann_gain

@@ -12,7 +12,7 @@ from thesis1.model import ModelError, parse_models
 from thesis1.placement import PlacementError, place
 from thesis1.stages import run
 from thesis1.present.stage_sections import coe_verdict
-from thesis_data import MODEL_III_ROTOR_TOML
+from tests.thesis_data import MODEL_III_ROTOR_TOML
 
 SENSORS = 'C = [[1, 0, 0, 0], [0, 0, 1, 0]]\n'
 

@@ -15,7 +15,7 @@ from thesis1.placement import place
 from thesis1.stages import run
 from thesis1.present.results import to_json
 from thesis1.present.stage_sections import coe_verdict
-from thesis_data import system_toml
+from tests.thesis_data import system_toml
 
 METHODS_M1 = ("luenberger", "ackermann", "direct", "robust")
 METHODS_M2 = ("luenberger", "direct", "modal", "robust")

@@ -11,7 +11,7 @@ from scipy.signal import place_poles
 from thesis1.canonical import crate_search
 from thesis1.stages import run
 from thesis1.present.results import to_json
-from thesis_data import system_model
+from tests.thesis_data import system_model
 
 
 def ackermann_by_hand(A, b, poles):

@@ -13,8 +13,8 @@ from thesis1.analysis.chapter4 import chapter4_runs
 from thesis1.cli import main
 from thesis1.present import figures as F
 from thesis1.present.stage_sections import coe_verdict
-from test_plots import canvases, inner
-from thesis_data import MODELS_TOML
+from tests.present.test_plots import canvases, inner
+from tests.thesis_data import MODELS_TOML
 
 # The thesis's list of figures (chapter 4), as printed there.
 THESIS_LIST = """\

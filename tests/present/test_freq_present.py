@@ -16,7 +16,7 @@ from thesis1.present.results import sections, summary, to_json
 from thesis1.present.text import run_text
 from thesis1.stages import run
 
-from thesis_data import MODEL_III_ROTOR_TOML
+from tests.thesis_data import MODEL_III_ROTOR_TOML
 
 
 @pytest.fixture(scope="module")
@@ -180,8 +180,8 @@ def test_the_app_shows_freq_with_its_figures():
     from thesis1.app.stage_view import StageView
     from thesis1.model import load_models
 
-    from pilot_helpers import until
-    from thesis_data import MODELS_TOML
+    from tests.pilot_helpers import until
+    from tests.thesis_data import MODELS_TOML
 
     async def main():
         app = Thesis1App(str(MODELS_TOML), load_models(MODELS_TOML), model_name="III")

@@ -18,7 +18,7 @@ from thesis1 import load_models, run
 from thesis1.present import json as pjson
 from thesis1.present.findings import finding_text
 from thesis1.present.json import dumps, dumps_bytes, iter_json, json_document, write_json
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 
 def _strict(text: str):

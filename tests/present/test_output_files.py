@@ -26,7 +26,7 @@ from thesis1 import output_set
 from thesis1.present.files import (LATEST, MANIFEST, OutputError, run_stems, slug, write_outputs,
                                    write_trace_csv)
 from thesis1.stages import run_all
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 THESIS1 = Path(sys.executable).parent / "thesis1"
 

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pilot_helpers import aio
+from tests.pilot_helpers import aio
 from thesis1 import run
 from thesis1.poles import SPlane
 from thesis1.present import plots

@@ -16,7 +16,7 @@ from thesis1.present.tables import (LISTING, RENDERERS, coefficient_lines, crate
                                     eigenvalue_lines, matrix_lines, mode_lines, ordinal, screen,
                                     section_lines, trace_lines)
 from thesis1.present.results import Kind
-from thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3, hand_A_row, listing_row
+from tests.thesis_data import MODELS_TOML, TABLE_4_1_2, TABLE_4_1_3, hand_A_row, listing_row
 
 
 @pytest.fixture(scope="module")

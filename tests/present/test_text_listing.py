@@ -13,7 +13,7 @@ from thesis1.cli import main
 from thesis1.present.text import run_text, text_report
 from thesis1.stages import STAGE_NAMES
 from thesis1.present.results import summary
-from thesis_data import MODELS_TOML, ROOT
+from tests.thesis_data import MODELS_TOML, ROOT
 
 
 def _readme_excerpt() -> list[str]:

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from thesis1.stages import run
-from thesis_data import system_model
+from tests.thesis_data import system_model
 
 
 @pytest.fixture(scope="module", params=[(5, 2, 3), (6, 3, 4), (4, 1, 5)])

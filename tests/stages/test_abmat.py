@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from thesis_data import MASS, SPRING, TABLE_4_1_2, hand_damping
+from tests.thesis_data import MASS, SPRING, TABLE_4_1_2, hand_damping
 from thesis1.stages import run
 
 

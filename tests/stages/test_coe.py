@@ -7,7 +7,7 @@ import numpy as np
 
 from thesis1.stages import run
 from thesis1.present.stage_sections import coe_verdict
-from thesis_data import system_model
+from tests.thesis_data import system_model
 
 
 def test_coe_reports_what_the_eigenvalues_say_and_blocks_do_better(case):

@@ -19,7 +19,7 @@ from scipy.optimize import linear_sum_assignment
 
 from thesis1.model import parse_models
 from thesis1.stages import run
-from thesis_data import MODEL_III_ROTOR_TOML, system_model
+from tests.thesis_data import MODEL_III_ROTOR_TOML, system_model
 
 U = 2.0 ** -53
 FACTOR = 2.0

@@ -190,7 +190,7 @@ def test_deig_says_it_merged_the_blocks_as_data_and_the_listing_in_words():
     """Indices (1, 3) and two complex pairs: the odd blocks 1 and 3 cannot each keep a pair,
     so DEIG merges them into one companion block of 4 — ``merged`` is the fact, the words are
     the presenter's."""
-    from thesis_data import system_model
+    from tests.thesis_data import system_model
 
     A = np.zeros((4, 4))
     A[2, 1] = A[3, 2] = 1.0

@@ -13,7 +13,7 @@ from thesis1.stages import run
 from thesis1.present.results import sections, summary, to_json
 from thesis1.present.stage_sections import stability_text
 import math
-from thesis_data import TABLE_4_1_3
+from tests.thesis_data import TABLE_4_1_3
 
 
 @pytest.fixture(scope="module")

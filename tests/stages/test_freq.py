@@ -24,7 +24,7 @@ from thesis1.stages.freq import frequency_response, orbit_peak
 
 freq_module = importlib.import_module("thesis1.stages.freq")
 
-from thesis_data import MODEL_III_ROTOR_TOML, system_toml
+from tests.thesis_data import MODEL_III_ROTOR_TOML, system_toml
 
 EPS = np.finfo(float).eps
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from thesis_data import (FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping,
+from tests.thesis_data import (FIRST_SET, K1_PRINTED, K2_PRINTED, MASS, SPRING, hand_damping,
                          system_model)
 from thesis1.stages import run
 from thesis1.present.results import sections, to_json
@@ -147,7 +147,7 @@ def test_gain_says_its_sign_and_the_lectures_K(models):
     assert any("DIFFERENCE and the GAIN MATRIX are the same" in s.value
                for s in sections(rotor) if s.heading == "NOTE")
     # two inputs with a coupled crate: B̂ₘ is unit upper triangular, not I (Luenberger's form)
-    from thesis_data import system_model
+    from tests.thesis_data import system_model
 
     rng = np.random.default_rng(3)
     g = run(system_model(rng.standard_normal((5, 5)), rng.standard_normal((5, 2)),

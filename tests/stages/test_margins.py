@@ -15,7 +15,7 @@ control = pytest.importorskip("control")
 from thesis1.stages import run
 from thesis1.stages.margins import (iso14839_zone, loop_set, observer_loop,
                                     state_feedback_loop)
-from thesis_data import system_model
+from tests.thesis_data import system_model
 
 CASES = [("III", 1), ("III", 2), ("double-integrator", 1), ("two-disk", 1)]
 

@@ -13,7 +13,7 @@ from scipy.optimize import linear_sum_assignment
 from thesis1.present.results import to_json
 from thesis1.model import ModelError, parse_models
 from thesis1.stages import run
-from thesis_data import FIRST_SET, MODEL_III_ROTOR_TOML, SECOND_SET
+from tests.thesis_data import FIRST_SET, MODEL_III_ROTOR_TOML, SECOND_SET
 
 
 def model_iii(extra: str = ""):

@@ -19,7 +19,7 @@ from thesis1.present.results import sections, stage_summary, to_json
 from thesis1.present.stage_sections import obs_verdict
 
 
-from thesis_data import MODEL_III_ROTOR_TOML
+from tests.thesis_data import MODEL_III_ROTOR_TOML
 
 ROTOR = MODEL_III_ROTOR_TOML + """\
 C = [[1, 0, 0, 0], [0, 0, 1, 0]]

@@ -12,11 +12,11 @@ import pytest
 import scipy.optimize
 import scipy.signal
 
-from reference import reference_solution
+from tests.reference import reference_solution
 from thesis1.model import parse_models
 from thesis1.stages import run
 from thesis1.present.results import sections, summary, to_json
-from thesis_data import K1_PRINTED
+from tests.thesis_data import K1_PRINTED
 from thesis1.simulate import propagate
 
 

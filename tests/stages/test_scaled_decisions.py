@@ -12,7 +12,7 @@ from thesis1.model import parse_models
 from thesis1.present.text import text_report
 from thesis1.stages import run
 from thesis1.present.stage_sections import coe_verdict
-from thesis_data import MODEL_III_ROTOR_TOML
+from tests.thesis_data import MODEL_III_ROTOR_TOML
 
 EXTREMES = {"eccentricity 0.99999": ("eccentricity = 0.6", "eccentricity = 0.99999"),
             "eccentricity 0.9999999": ("eccentricity = 0.6", "eccentricity = 0.9999999"),
