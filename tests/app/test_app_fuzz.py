@@ -20,14 +20,15 @@ import pytest
 
 from thesis1.model import load_models
 
-from thesis_data import MODELS_TOML
+from tests.thesis_data import MODELS_TOML
 
 pytest.importorskip("textual")
 
 from textual import events  # noqa: E402
 from textual.app import App  # noqa: E402
 
-from thesis1.app.main import InterScreen, Thesis1App  # noqa: E402
+from thesis1.app.app import Thesis1App  # noqa: E402
+from thesis1.app.inter_screen import InterScreen  # noqa: E402
 
 # Keys a user might press, with weights: navigation and menu keys, then what one types on the
 # edit line (numbers, signs, exponents, complex parts, junk) and the keys that end an edit.

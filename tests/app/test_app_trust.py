@@ -11,15 +11,15 @@ import pytest
 
 from thesis1.model import load_models
 
-from thesis_data import MODELS_TOML
-from pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
+from tests.thesis_data import MODELS_TOML
+from tests.pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
                            model_table as _table, saved, settle as _settle, spy_toasts,
                            terminated, toasts, until)
 
 pytest.importorskip("textual")
 
 from thesis1.app.conflict_dialog import ConflictDialog  # noqa: E402
-from thesis1.app.main import Thesis1App  # noqa: E402
+from thesis1.app.app import Thesis1App  # noqa: E402
 from thesis1.app.model_picker import ModelPicker  # noqa: E402
 from thesis1.app.save_dialog import SaveDialog  # noqa: E402
 from thesis1.app.stage_bar import StageBar  # noqa: E402
