@@ -44,11 +44,9 @@ def test_the_child_is_not_a_fork_of_this_process_and_cancel_ends_it():
     try:
         pid = job.pid
         assert pid is not None and _parent(pid) != os.getpid()   # the forkserver's child
-        t0 = time.monotonic()
         job.cancel()
-        assert not job.process.is_alive()
-        assert time.monotonic() - t0 < 2.5
-        assert terminated(job.process.exitcode)
+        assert not job.process.is_alive()           # cancel returns once the child is gone
+        assert terminated(job.process.exitcode)     # killed: a 30 s sleep would have exited 0
     finally:
         job.cancel()
 

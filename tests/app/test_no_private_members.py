@@ -49,8 +49,9 @@ KNOWN_EXCEPTIONS = {
 #: Private-looking names that are a library's documented API.
 PUBLIC = {("os", "_exit"), ("sys", "_getframe")}
 #: Modules of the repository's own folders (benchmarks/_common.py).
+#: ``tests`` itself too: its folders are packages (``from tests.pilot_helpers import …``).
 LOCAL_MODULES = {p.stem for folder in ("tests", "benchmarks")
-                 for p in (ROOT.parent / folder).rglob("*.py")}
+                 for p in (ROOT.parent / folder).rglob("*.py")} | {"tests"}
 
 
 def _private(name: str) -> bool:
