@@ -10,13 +10,14 @@ import math
 
 import numpy as np
 import pytest
-from tests.pilot_helpers import settle, spy_toasts
+from tests.pilot_helpers import settle, spy_toasts, until
 from tests.thesis_data import ECCENTRICITY, MASS, MODELS_TOML, SPRING
 
 from thesis1.model import load_models
 
 pytest.importorskip("textual")
 
+from textual import events  # noqa: E402
 from textual.widgets import Static  # noqa: E402
 
 from thesis1.app.inter_menu import InterMenu  # noqa: E402
@@ -95,8 +96,9 @@ def edit_error(app) -> str:
 
 async def edit(pilot, app, number_keys: str, text: str) -> None:
     """Pick a parameter by its number, enter, type ``text``, enter — sent as one burst of
-    keys (the app applies them in order; see test_keys_typed_one_after_another_…)."""
-    await burst(pilot, list(number_keys) + ["enter"] + keys_of(text) + ["enter"])
+    keys, none waiting for the one before (the app applies them in order; see
+    tests/app/test_app_keys.py), then until what they started is shown."""
+    await typed_at_once(pilot, list(number_keys) + ["enter"] + keys_of(text) + ["enter"])
     await settle(app, pilot)
 
 
@@ -108,8 +110,8 @@ async def edit_field(pilot, app, field: str, text: str, kind: str | None = None)
                   if r.field == field and (kind is None or r.kind == kind))
     await pilot.press("1")
     downs = target - menu.row_index
-    await burst(pilot, ["down"] * downs + ["enter"] + (keys_of(text) if text else ["backspace"])
-                + ["enter"])
+    await typed_at_once(pilot, ["down"] * downs + ["enter"]
+                        + (keys_of(text) if text else ["backspace"]) + ["enter"])
     await settle(app, pilot)
 
 
@@ -120,6 +122,40 @@ async def burst(pilot, keys: list) -> None:
     for key in keys:
         name = key[0] if isinstance(key, tuple) else key
         await pilot.press(name)
+
+
+#: The characters of a key whose name is not its character, and Textual's names of characters.
+KEY_CHARACTERS = {"enter": "\r", "backspace": "\x7f", "escape": "\x1b", "tab": "\t"}
+CHARACTER_NAMES = {".": "full_stop", "-": "minus", "+": "plus", ",": "comma", " ": "space",
+                   "=": "equals_sign", "*": "asterisk", "/": "slash", "(": "left_parenthesis",
+                   ")": "right_parenthesis", "_": "underscore", ":": "colon"}
+
+
+def key_event(key) -> events.Key:
+    """The Key event a terminal gives for ``key``: a name ("down", "enter", "3") or a (name,
+    character) pair as :func:`keys_of` gives."""
+    if isinstance(key, tuple):
+        name, char = key
+    elif len(key) == 1:
+        name, char = key, key
+    else:
+        name, char = key, KEY_CHARACTERS.get(key)
+    if char is not None and len(char) == 1 and name == char:
+        name = CHARACTER_NAMES.get(char, name if char.isalnum() else f"U+{ord(char):04X}")
+    return events.Key(name, char)
+
+
+async def typed_at_once(pilot, keys: list) -> None:
+    """Post ``keys`` to the app in one go, as a fast typist or a paste of keys sends them
+    (none waits for the one before to be handled), and return once the app has read them all:
+    a callback queued behind them runs after the last (the app's messages are handled in
+    order)."""
+    app = pilot.app
+    read = []
+    for key in keys:
+        app.post_message(key_event(key))
+    app.call_later(read.append, True)
+    await until(pilot, lambda: bool(read), what="the keys read")
 
 
 def keys_of(text: str) -> list[tuple[str, str]]:
