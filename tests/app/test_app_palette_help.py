@@ -12,14 +12,14 @@ import pytest
 
 from thesis1.stages import run
 
-from tests.pilot_helpers import aio, copy_models as _copy, settle as _settle
+from tests.pilot_helpers import aio, copy_models as _copy, settle as _settle, until
 
 pytest.importorskip("textual")
 
 from textual.widgets import Footer  # noqa: E402
 
 from tests.app.app_helpers import (  # noqa: E402
-    burst as _burst, keys_of as _keys_of, new_app as _app, running as _running, thesis_models as _models)
+    keys_of as _keys_of, typed_at_once, new_app as _app, running as _running, thesis_models as _models)
 from thesis1.app.edit_line import EditLine  # noqa: E402
 from thesis1.app.inter_screen import InterScreen  # noqa: E402
 
@@ -27,10 +27,19 @@ from thesis1.app.inter_screen import InterScreen  # noqa: E402
 # -- the command palette, help, dialogs -------------------------------------------------------------
 
 async def _palette(pilot, app, query: str) -> None:
+    """Open the palette, type ``query`` into it in one burst, wait until it offers the command
+    (its search runs in a worker) and take the first offer."""
+    from textual.command import CommandPalette
+
     await pilot.press("ctrl+p")
-    await pilot.pause()
-    await _burst(pilot, _keys_of(query))          # to the palette's input, in order
-    await pilot.pause(0.3)
+    await until(pilot, lambda: isinstance(app.screen, CommandPalette), what="the palette")
+    await typed_at_once(pilot, _keys_of(query))    # to the palette's input, in order
+    def offered() -> bool:                         # the first offer is the command asked for
+        lists = app.screen.query("CommandList")
+        options = lists.first().options if lists else []
+        return bool(options) and query.lower() in str(options[0].prompt).lower()
+
+    await until(pilot, offered, what=f"the palette offering {query!r}")
     await pilot.press("enter")
     await _settle(app, pilot)
 
