@@ -452,6 +452,40 @@ def test_ctrl_c_exits_130_with_one_line(tmp_path):
     assert err == "thesis1: interrupted\n"
 
 
+class _InterruptedWhileNamed:
+    """A class attribute whose ``__set_name__`` meets a Ctrl-C, as Textual's reactive
+    attributes do when SIGINT lands while a widget module is imported."""
+
+    def __set_name__(self, owner, name):
+        raise KeyboardInterrupt
+
+
+def test_ctrl_c_inside_a_class_being_created_is_still_one_line(monkeypatch, capsys):
+    """Python 3.11 hands such a Ctrl-C on as "RuntimeError: Error calling __set_name__"
+    (seen once in CI: Ctrl-C 0.3 s into the app's start gave a traceback and exit 1)."""
+    import thesis1.cli.run as run_command
+
+    def handle(args):
+        class Widget:
+            attribute = _InterruptedWhileNamed()
+        return 0
+
+    monkeypatch.setattr(run_command, "handle", handle)
+    assert main(["run", str(MODELS_TOML)]) == 130
+    assert capsys.readouterr().err == "thesis1: interrupted\n"
+
+
+def test_an_error_that_is_no_interrupt_is_not_taken_for_one(monkeypatch):
+    import thesis1.cli.run as run_command
+
+    def handle(args):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(run_command, "handle", handle)
+    with pytest.raises(RuntimeError, match="a bug"):
+        main(["run", str(MODELS_TOML)])
+
+
 # --- the progress bar: rich on a terminal, nothing otherwise -----------------------------------
 
 _PROGRESS = ("import sys\nfrom thesis1.cli.progress import progress\n"

@@ -222,11 +222,33 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         say("interrupted")
         return 130
+    except Exception as e:
+        if not _interrupted(e):
+            raise
+        from .errors import say
+
+        say("interrupted")
+        return 130
     finally:
         if restore is not None:
             import signal
 
             signal.signal(signal.SIGINT, restore)
+
+
+def _interrupted(error: BaseException) -> bool:
+    """Whether ``error`` is a Ctrl-C in disguise: a KeyboardInterrupt among its causes.  Python
+    3.11 wraps an exception raised while a class is being created (``__set_name__``: Textual's
+    reactive attributes, as its widget modules are imported) in a RuntimeError, so a Ctrl-C
+    that lands in such an import reaches the command as one."""
+    seen: set[int] = set()
+    e: BaseException | None = error
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return False
 
 
 def _guarded_main(argv: Sequence[str] | None) -> int:
