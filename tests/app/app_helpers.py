@@ -132,12 +132,14 @@ CHARACTER_NAMES = {".": "full_stop", "-": "minus", "+": "plus", ",": "comma", " 
 
 
 def key_event(key) -> events.Key:
-    """The Key event a terminal gives for ``key``: a name ("down", "enter", "3") or a (name,
-    character) pair as :func:`keys_of` gives."""
+    """The Key event a terminal gives for ``key``: a name ("down", "enter", "3", ".",
+    "ctrl+u") or a (name, character) pair as :func:`keys_of` gives."""
     if isinstance(key, tuple):
         name, char = key
     elif len(key) == 1:
         name, char = key, key
+    elif key.startswith("ctrl+") and len(key) == 6:
+        name, char = key, chr(ord(key[-1]) - 96)
     else:
         name, char = key, KEY_CHARACTERS.get(key)
     if char is not None and len(char) == 1 and name == char:

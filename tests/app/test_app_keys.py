@@ -15,23 +15,9 @@ from tests.pilot_helpers import aio, settle
 
 pytest.importorskip("textual")
 
-from textual import events  # noqa: E402
-
+from tests.app.app_helpers import key_event  # noqa: E402
 from thesis1.app.edit_line import EditLine  # noqa: E402
 from thesis1.app.main import Thesis1App  # noqa: E402
-
-#: Key names of characters that are not their own name (Textual's names).
-NAMES = {".": "full_stop", "-": "minus", "+": "plus", ",": "comma", " ": "space"}
-
-
-def key_event(name: str) -> events.Key:
-    """The Key event a terminal gives for ``name`` ("3", ".", "enter", "ctrl+u", …)."""
-    if len(name) == 1:
-        return events.Key(NAMES.get(name, name), name)
-    char = {"enter": "\r", "backspace": "\x7f", "escape": "\x1b", "tab": "\t"}.get(name)
-    if name.startswith("ctrl+") and len(name) == 6:
-        char = chr(ord(name[-1]) - 96)
-    return events.Key(name, char)
 
 
 def burst(app, *keys: str) -> None:
