@@ -87,7 +87,7 @@ SCHUR_TOLERANCE = 8.0
 #: substitution a row — at a few states numpy's cost a call, not the arithmetic, is the time.
 #: Its G and κ₁ are those of the substitution within a factor κ₂(V) of their rounding (the
 #: module's docstring), ...
-MODAL_STATES = 16
+MODAL_STATES = 1000
 #: ... so only eigenvectors this well conditioned are used.
 MODAL_CONDITION = 10.0
 #: The grid is evaluated a block of frequencies at a time: about this many complex numbers of
@@ -117,7 +117,7 @@ class _Modal:
     start: np.ndarray        # (n, n) R diag(R⁻¹ e/n): y = M⁻¹ e/n = start (1/(jω − T_kk))
     Rh: np.ndarray           # (n, n) Rᴴ
     Rih: np.ndarray          # (n, n) R⁻ᴴ
-    condition: float         # κ₂(R) = κ₂(V)
+    factor: float            # ρ: its error bound over the substitution's (:func:`_modal`)
 
 
 @dataclass(frozen=True)
@@ -191,48 +191,93 @@ def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reducti
     n ε ‖A‖_F (1–13 ε ‖A‖ on the bundled models and random systems of 10–100 states, even where
     V is nearly singular: the QR keeps the invariant subspaces).  Otherwise (a defective A
     whose eigenvectors do not span them) ``scipy.linalg.schur``, imported only then: a batch
-    run of the bundled models imports no scipy."""
+    run of the bundled models imports no scipy.  Where the eigenvectors allow it, the modal
+    form of T as well (:func:`_modal`)."""
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     n = A.shape[0]
     if n == 0:
         return Reduction(np.zeros((0, 0), complex), np.zeros((0 if C is None else len(C), 0)),
                          np.zeros((0, B.shape[1])))
-    U = None
-    if np.all(np.isfinite(A)):
+    U = R = None
+    norm_a = float(np.linalg.norm(A))
+    if math.isfinite(norm_a) or np.isfinite(A).all():
         _, V = np.linalg.eig(A)
         U, R = np.linalg.qr(V)
-        full = U.conj().T @ A @ U
+        Uh = U.conj().T
+        full = Uh @ A @ U
         T = np.triu(full)
-        if not np.linalg.norm(full - T) <= SCHUR_TOLERANCE * n * EPS * np.linalg.norm(A):
-            U = None
+        if not np.linalg.norm(np.tril(full, -1)) <= SCHUR_TOLERANCE * n * EPS * norm_a:
+            U = R = None
     if U is None:
         import scipy.linalg          # only here: the defective case
 
         T, U = scipy.linalg.schur(A, output="complex")
+        T = np.ascontiguousarray(T)
+        Uh = U.conj().T
     left = U if C is None else np.asarray(C, dtype=float) @ U
-    right = U.conj().T @ B
-    T = np.ascontiguousarray(T)
+    right = Uh @ B
     modal = None
-    if U is not None and 0 < n <= MODAL_STATES and right.shape[1] > 0:
-        modal = _modal(R, left, right)
+    if R is not None and n <= MODAL_STATES and right.shape[1] > 0:
+        modal = _modal(A, T, R, left, right, C is None)
     return Reduction(T, left, right, modal)
 
 
-def _modal(R: np.ndarray, left: np.ndarray, right: np.ndarray) -> _Modal | None:
-    """The modal form of T from its eigenvectors R (= Uᴴ V, upper triangular), or None when
-    κ₂(R) exceeds :data:`MODAL_CONDITION` (or R is singular)."""
+def _modal(A: np.ndarray, T: np.ndarray, R: np.ndarray, left: np.ndarray, right: np.ndarray,
+           identity: bool) -> _Modal | None:
+    """The modal form of T from its eigenvectors R (= Uᴴ V, upper triangular, unit columns),
+    or None where its first-order error bound exceeds :data:`MODAL_CONDITION` times the
+    substitution's (the module's docstring): ρ = (a + 2φ + θ)/√n with
+
+    * a = ‖F‖_F / (n ε σ_min(R) ‖A‖₂): the modal form is exact for T − F R⁻¹ with
+      F = T R − R diag T, measured here (eig's backward error; ‖A‖₂ from below by
+      :func:`_norm2_below`);
+    * φ = max_j ‖ |R| |s_j| ‖₂ / ‖B_j‖₂, s = R⁻¹ Uᴴ B solved (a triangular solve, backward
+      stable): what forming s and C U R carries in;
+    * θ = max_ij Σ_k |(C U R)_ik| |s_kj| / (‖C‖₂ ‖B_j‖₂): the rounding of the sum over the
+      modes.
+    """
+    n = R.shape[0]
     with np.errstate(all="ignore"):
-        s = np.linalg.svd(R, compute_uv=False)
-        kappa = float(s[0] / s[-1]) if s[-1] > 0 else math.inf
-        if not kappa <= MODAL_CONDITION:
+        sv = np.linalg.svd(R, compute_uv=False)
+        if not sv[-1] > 0:
+            return None
+        s = np.linalg.solve(R, right)                                 # (n, m): R⁻¹ Uᴴ B
+        a = left @ R                                                  # (p, n): C U R
+        norm_b = np.sqrt(np.sum(right.real ** 2 + right.imag ** 2, axis=0))
+        norm_c = 1.0 if identity else float(np.linalg.norm(left, 2))
+        f = float(np.linalg.norm(T @ R - R * np.diag(T)))
+        back = f / (n * EPS * float(sv[-1]) * _norm2_below(A)) if f > 0 else 0.0
+        abs_s = np.abs(s)
+        inputs = norm_b > 0                                          # B_j = 0: G_j = 0 exactly
+        phi = np.sqrt(np.sum((np.abs(R) @ abs_s) ** 2, axis=0))[inputs] / norm_b[inputs]
+        theta = (np.abs(a) @ abs_s)[:, inputs] / norm_b[inputs] if norm_c > 0 else np.zeros(1)
+        factor = (back + 2.0 * float(phi.max(initial=0.0))
+                  + float(theta.max(initial=0.0)) / (norm_c or 1.0)) / math.sqrt(n)
+        if not factor <= MODAL_CONDITION:
             return None
         Ri = np.linalg.inv(R)
-    n = R.shape[0]
-    res = (left @ R).T[:, :, None] * (Ri @ right)[:, None, :]          # (n, p, m)
+    res = a.T[:, :, None] * s[:, None, :]                                 # (n, p, m)
     start = R * (Ri.sum(axis=1) / n)[None, :]
     return _Modal(np.ascontiguousarray(res.reshape(n, -1).T), start,
-                  np.ascontiguousarray(R.conj().T), np.ascontiguousarray(Ri.conj().T), kappa)
+                  np.ascontiguousarray(R.conj().T), np.ascontiguousarray(Ri.conj().T), factor)
+
+
+def _norm2_below(A: np.ndarray, steps: int = 3) -> float:
+    """A lower bound of ‖A‖₂: ‖A x‖/‖x‖ along a few power steps from A's largest column (at
+    least that column's norm; within 1–15 % of ‖A‖₂ on random systems of 4–100 states)."""
+    j = int(np.argmax(np.einsum("ij,ij->j", A, A)))
+    x = A[:, j]
+    est = float(np.sqrt(x @ x))
+    for _ in range(steps):
+        x = A.T @ x
+        y = A @ x
+        nx = float(np.sqrt(x @ x))
+        if not nx > 0:
+            break
+        est = max(est, float(np.sqrt(y @ y)) / nx)
+        x = y
+    return est
 
 
 def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
