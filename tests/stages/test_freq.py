@@ -235,10 +235,11 @@ def test_orbit_peak_is_the_ellipse_semi_major_axis():
 
 def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
     """frequency_response reduces A once (one eig and one QR: the Schur form of
-    thesis1.frequency.reduce; here, its eigenvectors well conditioned, one inverse of their
-    (n, n) triangular factor for the modal form) and solves nothing per point."""
+    thesis1.frequency.reduce; here, its eigenvectors well conditioned, one solve with and one
+    inverse of their (n, n) triangular factor for the modal form) and solves nothing per
+    point."""
     calls = []
-    real = {name: getattr(np.linalg, name) for name in ("eig", "qr", "inv")}
+    real = {name: getattr(np.linalg, name) for name in ("eig", "qr", "inv", "solve")}
 
     def counted(name):
         def fn(a, *args, **kw):
@@ -246,19 +247,15 @@ def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
             return real[name](a, *args, **kw)
         return fn
 
-    def forbidden(*args, **kw):
-        raise AssertionError("a dense solve or inverse per point")
-
     for name in real:
         monkeypatch.setattr(np.linalg, name, counted(name))
-    monkeypatch.setattr(np.linalg, "solve", forbidden)
     A = np.array([[0.0, 1.0], [-4.0, -0.1]])
     B = np.array([[0.0], [1.0]])
     w = np.geomspace(0.1, 100, 500)
     G, cond = frequency_response(A, B, None, w)
     G2, none = frequency_response(A, B, None, w, condition=False)
     monkeypatch.undo()
-    assert calls == [("eig", (2, 2)), ("qr", (2, 2)), ("inv", (2, 2))] * 2
+    assert calls == [("eig", (2, 2)), ("qr", (2, 2)), ("solve", (2, 2)), ("inv", (2, 2))] * 2
     assert G.shape == (2, 1, 500) and cond.shape == (500,) and none is None
     assert np.array_equal(G2, G)
     # by hand: (jωI − A)⁻¹ B = (1, jω)ᵀ / (4 − ω² + 0.1 jω)
@@ -668,17 +665,42 @@ def _with_modes(n: int, conditioning: float, seed: int):
     return S @ D @ np.linalg.inv(S), rng.normal(size=(n, 2)), rng.normal(size=(3, n))
 
 
+def _modal_factor(A: np.ndarray, B: np.ndarray, C: np.ndarray | None) -> float:
+    """The modal route's first-order error bound over the substitution's, (a + 2φ + θ)/√n
+    (thesis1.frequency's docstring), recomputed here with numpy's exact ‖A‖₂ and scipy's
+    triangular solve: a = ‖T R − R diag T‖_F / (n ε σ_min(R) ‖A‖₂),
+    φ = max_j ‖|R| |s_j|‖₂ / ‖B_j‖₂ and θ = max_ij (|C U R| |s|)_ij / (‖C‖₂ ‖B_j‖₂),
+    s = R⁻¹ Uᴴ B, from the eigenvectors' QR factorization V = U R."""
+    import scipy.linalg
+
+    n = A.shape[0]
+    _, V = np.linalg.eig(A)
+    U, R = np.linalg.qr(V)
+    T = np.triu(U.conj().T @ A @ U)
+    F = T @ R - R @ np.diag(np.diag(T))
+    a = np.linalg.norm(F) / (n * EPS * np.linalg.svd(R, compute_uv=False)[-1]
+                             * np.linalg.norm(A, 2))
+    s = np.abs(scipy.linalg.solve_triangular(R, U.conj().T @ B))
+    left = U if C is None else C @ U
+    norm_b = np.linalg.norm(B, axis=0)
+    phi = np.max(np.linalg.norm(np.abs(R) @ s, axis=0) / norm_b)
+    theta = np.max(np.abs(left @ R) @ s / norm_b) / (1.0 if C is None else np.linalg.norm(C, 2))
+    return float((a + 2 * phi + theta) / np.sqrt(n))
+
+
 @pytest.mark.parametrize("n, conditioning, modal", [
-    (4, 1.5, True), (10, 2.0, True), (16, 2.0, True),      # the modal form of T
-    (17, 1.5, False),                                      # more states than MODAL_STATES
-    (6, 1e3, False), (12, 1e6, False),                     # ill-conditioned eigenvectors
+    (4, 1.5, True), (10, 2.0, True), (16, 2.0, True), (17, 1.5, True),   # the modal form
+    (40, 2.0, True), (20, 10.0, True),                 # 40 states; κ₂(V) ≈ 10 at 20 states
+    (6, 1e3, False), (12, 1e6, False),                 # eigenvectors nearly parallel
 ])
-def test_the_modal_route_only_where_the_eigenvectors_allow_it(n, conditioning, modal):
-    """The grid is evaluated on the modal form of T only for at most MODAL_STATES states whose
-    eigenvectors' κ₂ is at most MODAL_CONDITION; either way G is the per-point solve within
-    10·n·κ·ε ‖C‖ ‖X‖, and κ is Hager's estimate of κ₁(jωI − T) — the substitution's own
-    figure (the same estimator on the same matrix), at most the exact κ₁ and within 10× of
-    it."""
+def test_the_modal_route_only_where_its_error_bound_allows_it(n, conditioning, modal):
+    """The grid is evaluated on the modal form of T only where that form's first-order error
+    bound is at most MODAL_CONDITION (10) times the substitution's — the factor the reduction
+    reports is the one recomputed here independently (within 5 %: the reduction bounds ‖A‖₂
+    from below; these cases are at least 2× from the limit); either way G is the per-point
+    solve within 10·n·κ·ε ‖C‖ ‖X‖, and κ is Hager's estimate of κ₁(jωI − T) — the
+    substitution's own figure (the same estimator on the same matrix), at most the exact κ₁
+    and within 10× of it."""
     import dataclasses
 
     from thesis1 import frequency as fq
@@ -688,9 +710,11 @@ def test_the_modal_route_only_where_the_eigenvectors_allow_it(n, conditioning, m
     X = direct(A, B, np.eye(n), w)
     for Cm in (None, C):
         red = fq.reduce(A, B, Cm)
+        factor = _modal_factor(A, B, Cm)
+        assert (factor <= fq.MODAL_CONDITION / 2) if modal else (factor >= 2 * fq.MODAL_CONDITION)
         assert (red.modal is not None) is modal
         if modal:
-            assert red.modal.condition <= fq.MODAL_CONDITION
+            assert factor * 0.95 <= red.modal.factor <= factor * 1.05
         G, cond = red(w, condition=True)
         G0, none = red(w, condition=False)
         bound = 10 * n * cond * EPS * _scale(Cm, X)
