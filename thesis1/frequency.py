@@ -203,14 +203,17 @@ def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reducti
         return Reduction(np.zeros((0, 0), complex), np.zeros((0 if C is None else len(C), 0)),
                          np.zeros((0, B.shape[1])))
     U = R = None
-    norm_a = float(np.linalg.norm(A))
-    if math.isfinite(norm_a) or np.isfinite(A).all():
+    flat = A.reshape(-1)
+    norm_a = math.sqrt(float(flat @ flat))                         # ‖A‖_F
+    if math.isfinite(norm_a) or np.isfinite(flat).all():
         _, V = np.linalg.eig(A)
         U, R = np.linalg.qr(V)
         Uh = U.conj().T
-        full = Uh @ A @ U
-        T = np.triu(full)
-        if not np.linalg.norm(np.tril(full, -1)) <= SCHUR_TOLERANCE * n * EPS * norm_a:
+        T = Uh @ A @ U
+        lower = _lower(n)
+        drop = T[lower]
+        T[lower] = 0.0                                               # the Schur form of A + E
+        if not math.sqrt(np.vdot(drop, drop).real) <= SCHUR_TOLERANCE * n * EPS * norm_a:
             U = R = None
     if U is None:
         import scipy.linalg          # only here: the defective case
@@ -218,71 +221,91 @@ def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reducti
         T, U = scipy.linalg.schur(A, output="complex")
         T = np.ascontiguousarray(T)
         Uh = U.conj().T
-    left = U if C is None else np.asarray(C, dtype=float) @ U
+    if C is not None:
+        C = np.asarray(C, dtype=float)
+    left = U if C is None else C @ U
     right = Uh @ B
     modal = None
     if R is not None and right.shape[1] > 0:
-        modal = _modal(A, T, R, left, right, C is None)
+        modal = _modal(A, B, C, T, R, left, right, norm_a)
     return Reduction(T, left, right, modal)
 
 
-def _modal(A: np.ndarray, T: np.ndarray, R: np.ndarray, left: np.ndarray, right: np.ndarray,
-           identity: bool) -> _Modal | None:
+_LOWER: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+_EYE: dict[int, np.ndarray] = {}
+
+
+def _lower(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The indices of the strictly lower triangle of an n × n array (kept a size)."""
+    idx = _LOWER.get(n)
+    if idx is None:
+        idx = _LOWER[n] = np.tril_indices(n, -1)
+    return idx
+
+
+def _modal(A: np.ndarray, B: np.ndarray, C: np.ndarray | None, T: np.ndarray, R: np.ndarray,
+           left: np.ndarray, right: np.ndarray, norm_f: float) -> _Modal | None:
     """The modal form of T from its eigenvectors R (= Uᴴ V, upper triangular, unit columns),
     or None where its first-order error bound exceeds :data:`MODAL_CONDITION` times the
     substitution's (the module's docstring): ρ = (a + 2φ + θ)/√n with
 
-    * a = ‖F‖_F / (n ε σ_min(R) ‖A‖₂): the modal form is exact for T − F R⁻¹ with
-      F = T R − R diag T, measured here (eig's backward error; ‖A‖₂ from below by
-      :func:`_norm2_below`);
+    * a = ‖F‖_F ‖R⁻¹‖₂ / (n ε ‖A‖₂): the modal form is exact for T − F R⁻¹ with
+      F = T R − R diag T, measured here (eig's backward error); ‖R⁻¹‖₂ from above by
+      ‖R⁻¹‖_F and ‖A‖₂ from below by a Rayleigh quotient of AᵀA, both exact (SVDs) only where
+      these bounds would refuse;
     * φ = max_j ‖ |R| |s_j| ‖₂ / ‖B_j‖₂, s = R⁻¹ Uᴴ B solved (a triangular solve, backward
       stable): what forming s and C U R carries in;
-    * θ = max_ij Σ_k |(C U R)_ik| |s_kj| / (‖C‖₂ ‖B_j‖₂): the rounding of the sum over the
-      modes.
+    * θ = max_ij Σ_k |(C U R)_ik| |s_kj| / (‖C_i‖₂ ‖B_j‖₂): the rounding of the sum over the
+      modes (‖C_i‖₂ ≤ ‖C‖₂).
     """
     n = R.shape[0]
-    with np.errstate(all="ignore"):
-        sv = np.linalg.svd(R, compute_uv=False)
-        if not sv[-1] > 0:
-            return None
-        f = float(np.linalg.norm(T @ R - R * np.diag(T)))
-        back = f / (n * EPS * float(sv[-1]) * _norm2_below(A)) if f > 0 else 0.0
-        if not back <= MODAL_CONDITION * math.sqrt(n):
-            return None
-        s = np.linalg.solve(R, right)                                 # (n, m): R⁻¹ Uᴴ B
-        a = left @ R                                                  # (p, n): C U R
-        norm_b = np.sqrt(np.sum(right.real ** 2 + right.imag ** 2, axis=0))
-        norm_c = 1.0 if identity else float(np.linalg.norm(left, 2))
-        abs_s = np.abs(s)
-        inputs = norm_b > 0                                          # B_j = 0: G_j = 0 exactly
-        phi = np.sqrt(np.sum((np.abs(R) @ abs_s) ** 2, axis=0))[inputs] / norm_b[inputs]
-        theta = (np.abs(a) @ abs_s)[:, inputs] / norm_b[inputs] if norm_c > 0 else np.zeros(1)
-        factor = (back + 2.0 * float(phi.max(initial=0.0))
-                  + float(theta.max(initial=0.0)) / (norm_c or 1.0)) / math.sqrt(n)
-        if not factor <= MODAL_CONDITION:
-            return None
-        Ri = np.linalg.inv(R)
-    res = a.T[:, :, None] * s[:, None, :]                                 # (n, p, m)
-    start = R * (Ri.sum(axis=1) / n)[None, :]
-    return _Modal(np.ascontiguousarray(res.reshape(n, -1).T), start,
-                  np.ascontiguousarray(R.conj().T), np.ascontiguousarray(Ri.conj().T), factor)
-
-
-def _norm2_below(A: np.ndarray, steps: int = 3) -> float:
-    """A lower bound of ‖A‖₂: ‖A x‖/‖x‖ along a few power steps from A's largest column (at
-    least that column's norm; within 1–15 % of ‖A‖₂ on random systems of 4–100 states)."""
-    j = int(np.argmax(np.einsum("ij,ij->j", A, A)))
-    x = A[:, j]
-    est = float(np.sqrt(x @ x))
-    for _ in range(steps):
-        x = A.T @ x
-        y = A @ x
-        nx = float(np.sqrt(x @ x))
-        if not nx > 0:
-            break
-        est = max(est, float(np.sqrt(y @ y)) / nx)
-        x = y
-    return est
+    m = right.shape[1]
+    eye = _EYE.get(n)
+    if eye is None:
+        eye = _EYE[n] = np.eye(n)
+    F = T @ R
+    F -= R * T.diagonal()
+    f = math.sqrt(np.vdot(F, F).real)
+    limit = MODAL_CONDITION * math.sqrt(n)
+    r_min = float(np.abs(R.diagonal()).min())                        # ≥ σ_min(R)
+    if not (r_min > 0 and f <= limit * n * EPS * norm_f * r_min):    # a ≥ f/(r_min n ε ‖A‖_F)
+        return None
+    X = np.linalg.solve(R, np.concatenate((right, eye), axis=1))       # [R⁻¹ Uᴴ B | R⁻¹]
+    s, Ri = X[:, :m], X[:, m:]
+    a = left @ R                                                     # C U R
+    abs_s = np.abs(s)
+    norm_b = np.sqrt(np.einsum("ij,ij->j", B, B))
+    if not norm_b.all():
+        norm_b[norm_b == 0] = math.inf                               # B_j = 0: G_j = 0 exactly
+    P = np.abs(R) @ abs_s
+    phi = float((np.sqrt(np.einsum("ij,ij->j", P, P)) / norm_b).max())
+    sums = np.abs(a) @ abs_s
+    if C is not None:                                                # the rows' ‖C_i‖₂
+        norm_c = np.sqrt(np.einsum("ij,ij->i", C, C))
+        if not norm_c.all():
+            norm_c[norm_c == 0] = math.inf                           # C_i = 0: G_i = 0 exactly
+        sums /= norm_c[:, None]
+    theta = float((sums / norm_b).max())
+    rest = 2.0 * phi + theta
+    if not rest <= limit:
+        return None
+    if f > 0:
+        AtA = A.T @ A
+        x = AtA[:, int(np.argmax(AtA.diagonal()))]
+        norm_a = math.sqrt(float(x @ (AtA @ x)) / float(x @ x)) if x.any() else 0.0
+        norm_ri = math.sqrt(np.vdot(Ri, Ri).real)                    # ≥ ‖R⁻¹‖₂
+        if not f * norm_ri <= (limit - rest) * n * EPS * norm_a:
+            norm_a = float(np.linalg.norm(A, 2))
+            norm_ri = 1.0 / float(np.linalg.svd(R, compute_uv=False)[-1])
+        back = f * norm_ri / (n * EPS * norm_a) if norm_a > 0 else math.inf
+    else:
+        back = 0.0
+    factor = (back + rest) / math.sqrt(n)
+    if not factor <= MODAL_CONDITION:
+        return None
+    residues = (a[:, None, :] * s.T[None, :, :]).reshape(-1, n)      # (p m, n)
+    start = R * (Ri.sum(axis=1) * (1.0 / n))
+    return _Modal(residues, start, R.conj().T, Ri.conj().T, factor)
 
 
 def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool

@@ -235,8 +235,8 @@ def test_orbit_peak_is_the_ellipse_semi_major_axis():
 
 def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
     """frequency_response reduces A once (one eig and one QR: the Schur form of
-    thesis1.frequency.reduce; here, its eigenvectors well conditioned, one solve with and one
-    inverse of their (n, n) triangular factor for the modal form) and solves nothing per
+    thesis1.frequency.reduce; here, its eigenvectors well conditioned, one solve with their
+    (n, n) triangular factor for the modal form: R⁻¹ Uᴴ B and R⁻¹) and solves nothing per
     point."""
     calls = []
     real = {name: getattr(np.linalg, name) for name in ("eig", "qr", "inv", "solve")}
@@ -255,7 +255,7 @@ def test_the_grid_is_one_reduction_and_no_solve(monkeypatch):
     G, cond = frequency_response(A, B, None, w)
     G2, none = frequency_response(A, B, None, w, condition=False)
     monkeypatch.undo()
-    assert calls == [("eig", (2, 2)), ("qr", (2, 2)), ("solve", (2, 2)), ("inv", (2, 2))] * 2
+    assert calls == [("eig", (2, 2)), ("qr", (2, 2)), ("solve", (2, 2))] * 2
     assert G.shape == (2, 1, 500) and cond.shape == (500,) and none is None
     assert np.array_equal(G2, G)
     # by hand: (jωI − A)⁻¹ B = (1, jω)ᵀ / (4 − ω² + 0.1 jω)
@@ -669,7 +669,7 @@ def _modal_factor(A: np.ndarray, B: np.ndarray, C: np.ndarray | None) -> float:
     """The modal route's first-order error bound over the substitution's, (a + 2φ + θ)/√n
     (thesis1.frequency's docstring), recomputed here with numpy's exact ‖A‖₂ and scipy's
     triangular solve: a = ‖T R − R diag T‖_F / (n ε σ_min(R) ‖A‖₂),
-    φ = max_j ‖|R| |s_j|‖₂ / ‖B_j‖₂ and θ = max_ij (|C U R| |s|)_ij / (‖C‖₂ ‖B_j‖₂),
+    φ = max_j ‖|R| |s_j|‖₂ / ‖B_j‖₂ and θ = max_ij (|C U R| |s|)_ij / (‖C_i‖₂ ‖B_j‖₂),
     s = R⁻¹ Uᴴ B, from the eigenvectors' QR factorization V = U R."""
     import scipy.linalg
 
@@ -684,7 +684,8 @@ def _modal_factor(A: np.ndarray, B: np.ndarray, C: np.ndarray | None) -> float:
     left = U if C is None else C @ U
     norm_b = np.linalg.norm(B, axis=0)
     phi = np.max(np.linalg.norm(np.abs(R) @ s, axis=0) / norm_b)
-    theta = np.max(np.abs(left @ R) @ s / norm_b) / (1.0 if C is None else np.linalg.norm(C, 2))
+    norm_c = np.ones(n) if C is None else np.linalg.norm(C, axis=1)
+    theta = np.max(np.abs(left @ R) @ s / np.outer(norm_c, norm_b))
     return float((a + 2 * phi + theta) / np.sqrt(n))
 
 
@@ -696,8 +697,9 @@ def _modal_factor(A: np.ndarray, B: np.ndarray, C: np.ndarray | None) -> float:
 def test_the_modal_route_only_where_its_error_bound_allows_it(n, conditioning, modal):
     """The grid is evaluated on the modal form of T only where that form's first-order error
     bound is at most MODAL_CONDITION (10) times the substitution's — the factor the reduction
-    reports is the one recomputed here independently (within 5 %: the reduction bounds ‖A‖₂
-    from below; these cases are at least 2× from the limit); either way G is the per-point
+    reports is at least the one recomputed here independently with exact norms and at most
+    twice it (the reduction bounds ‖R⁻¹‖₂ from above and ‖A‖₂ from below where that decides
+    nothing; these cases are at least 2× from the limit); either way G is the per-point
     solve within 10·n·κ·ε ‖C‖ ‖X‖, and κ is Hager's estimate of κ₁(jωI − T) — the
     substitution's own figure (the same estimator on the same matrix), at most the exact κ₁
     and within 10× of it."""
@@ -714,7 +716,7 @@ def test_the_modal_route_only_where_its_error_bound_allows_it(n, conditioning, m
         assert (factor <= fq.MODAL_CONDITION / 2) if modal else (factor >= 2 * fq.MODAL_CONDITION)
         assert (red.modal is not None) is modal
         if modal:
-            assert factor * 0.95 <= red.modal.factor <= factor * 1.05
+            assert factor * (1 - 1e-6) <= red.modal.factor <= 2 * factor
         G, cond = red(w, condition=True)
         G0, none = red(w, condition=False)
         bound = 10 * n * cond * EPS * _scale(Cm, X)
