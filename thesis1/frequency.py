@@ -70,6 +70,7 @@ __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg"
            "LEVEL_MARGIN"]
 
 EPS = float(np.finfo(float).eps)
+SQRT_EPS = math.sqrt(EPS)
 
 #: A solve of condition κ loses about log10(κ) digits; beyond this, FREQ warns (≤ 6 digits
 #: left of G relative to its largest entry at that frequency).
@@ -247,64 +248,65 @@ def _modal(A: np.ndarray, B: np.ndarray, C: np.ndarray | None, T: np.ndarray, R:
            left: np.ndarray, right: np.ndarray, norm_f: float) -> _Modal | None:
     """The modal form of T from its eigenvectors R (= Uᴴ V, upper triangular, unit columns),
     or None where its first-order error bound exceeds :data:`MODAL_CONDITION` times the
-    substitution's (the module's docstring): ρ = (a + 2φ + θ)/√n with
+    substitution's (the module's docstring), or where R is nearly singular (a diagonal entry
+    below √ε: κ₂(R) ≥ 1/√ε, eigenvectors all but parallel): ρ = (a + 2φ + θ)/√n with
 
     * a = ‖F‖_F ‖R⁻¹‖₂ / (n ε ‖A‖₂): the modal form is exact for T − F R⁻¹ with
       F = T R − R diag T, measured here (eig's backward error); ‖R⁻¹‖₂ from above by
-      ‖R⁻¹‖_F and ‖A‖₂ from below by a Rayleigh quotient of AᵀA, both exact (SVDs) only where
-      these bounds would refuse;
+      ‖R⁻¹‖_F and ‖A‖₂ from below by A's largest column, then by a Rayleigh quotient of AᵀA,
+      both exact (SVDs) only where these bounds would refuse;
     * φ = max_j ‖ |R| |s_j| ‖₂ / ‖B_j‖₂, s = R⁻¹ Uᴴ B solved (a triangular solve, backward
       stable): what forming s and C U R carries in;
     * θ = max_ij Σ_k |(C U R)_ik| |s_kj| / (‖C_i‖₂ ‖B_j‖₂): the rounding of the sum over the
       modes (‖C_i‖₂ ≤ ‖C‖₂).
     """
-    n = R.shape[0]
-    m = right.shape[1]
+    n, m = right.shape
     eye = _EYE.get(n)
     if eye is None:
         eye = _EYE[n] = np.eye(n)
     F = T @ R
     F -= R * T.diagonal()
-    f = math.sqrt(np.vdot(F, F).real)
+    f = math.sqrt(np.vdot(F, F).real)                                # ‖F‖_F
     limit = MODAL_CONDITION * math.sqrt(n)
     r_min = float(np.abs(R.diagonal()).min())                        # ≥ σ_min(R)
-    if not (r_min > 0 and f <= limit * n * EPS * norm_f * r_min):    # a ≥ f/(r_min n ε ‖A‖_F)
-        return None
+    if not (r_min >= SQRT_EPS and f <= limit * n * EPS * norm_f * r_min):
+        return None                 # a ≥ f/(r_min n ε ‖A‖_F), or κ₂(R) ≥ 1/r_min beyond 1/√ε
     X = np.linalg.solve(R, np.concatenate((right, eye), axis=1))       # [R⁻¹ Uᴴ B | R⁻¹]
     s, Ri = X[:, :m], X[:, m:]
     a = left @ R                                                     # C U R
     abs_s = np.abs(s)
-    norm_b = np.sqrt(np.einsum("ij,ij->j", B, B))
+    sums = np.abs(np.concatenate((R, a))) @ abs_s                    # |R| |s| and |C U R| |s|
+    norm_b = np.sqrt(np.vecdot(B.T, B.T))                            # ‖B_j‖₂
     if not norm_b.all():
         norm_b[norm_b == 0] = math.inf                               # B_j = 0: G_j = 0 exactly
-    P = np.abs(R) @ abs_s
-    phi = float((np.sqrt(np.einsum("ij,ij->j", P, P)) / norm_b).max())
-    sums = np.abs(a) @ abs_s
+    sums /= norm_b
     if C is not None:                                                # the rows' ‖C_i‖₂
-        norm_c = np.sqrt(np.einsum("ij,ij->i", C, C))
+        norm_c = np.sqrt(np.vecdot(C, C))
         if not norm_c.all():
             norm_c[norm_c == 0] = math.inf                           # C_i = 0: G_i = 0 exactly
-        sums /= norm_c[:, None]
-    theta = float((sums / norm_b).max())
-    rest = 2.0 * phi + theta
+        sums[n:] /= norm_c[:, None]
+    phi = math.sqrt(float(np.vecdot(sums[:n].T, sums[:n].T).max()))
+    rest = 2.0 * phi + float(sums[n:].max())                         # 2φ + θ
     if not rest <= limit:
         return None
+    back = 0.0
     if f > 0:
-        AtA = A.T @ A
-        x = AtA[:, int(np.argmax(AtA.diagonal()))]
-        norm_a = math.sqrt(float(x @ (AtA @ x)) / float(x @ x)) if x.any() else 0.0
         norm_ri = math.sqrt(np.vdot(Ri, Ri).real)                    # ≥ ‖R⁻¹‖₂
+        norm_a = math.sqrt(float(np.vecdot(A.T, A.T).max()))         # ≤ ‖A‖₂: a column's norm
         if not f * norm_ri <= (limit - rest) * n * EPS * norm_a:
-            norm_a = float(np.linalg.norm(A, 2))
+            AtA = A.T @ A                                            # a Rayleigh quotient
+            x = AtA[:, int(np.argmax(AtA.diagonal()))]
+            norm_a = max(norm_a, math.sqrt(float(x @ (AtA @ x)) / float(x @ x)))
+        if not f * norm_ri <= (limit - rest) * n * EPS * norm_a:
+            norm_a = float(np.linalg.norm(A, 2))                     # exact, where it decides
             norm_ri = 1.0 / float(np.linalg.svd(R, compute_uv=False)[-1])
         back = f * norm_ri / (n * EPS * norm_a) if norm_a > 0 else math.inf
-    else:
-        back = 0.0
     factor = (back + rest) / math.sqrt(n)
     if not factor <= MODAL_CONDITION:
         return None
     residues = (a[:, None, :] * s.T[None, :, :]).reshape(-1, n)      # (p m, n)
-    start = R * (Ri.sum(axis=1) * (1.0 / n))
+    start = R * Ri.sum(axis=1)
+    start *= 1.0 / n
     return _Modal(residues, start, R.conj().T, Ri.conj().T, factor)
 
 
@@ -334,7 +336,9 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
         return G, cond, None
     r = m + 1 if condition else m
     block = _block(N, n * r)
-    minus_re, im, off = _diagonal(red)
+    d = _diagonal(red)
+    off = d[2]
+    real = _real_division(d, w)
     Y = np.empty((n, r, 1), complex)                         # the same at every ω
     Y[:, :m, 0] = right
     if condition:
@@ -343,11 +347,9 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
         for a in range(0, N, block):
             wb = w[a:a + block]
             nb = len(wb)
-            den, inv, W, X = _work((n, nb), (n, nb), (n, nb), (n, r, nb))
-            mag = _work_real(n, nb)
-            den.real = minus_re                              # jω − T_kk
-            np.subtract(wb, im, out=den.imag)
-            np.divide(1.0, den, out=inv)
+            inv, W, X = _work((n, nb), (n, nb), (n, r, nb))
+            mag, aden, t = _work_real((n, nb), (n, nb), (n, nb))
+            _inverse(d, wb, inv, aden, t, real)              # 1/(jω − T_kk), |jω − T_kk|
             _back(T, inv, Y, X)                              # (jωI − T) X = Y
             Gb = G[:, :, a:a + nb]
             np.matmul(left, X[:, :m].transpose(1, 0, 2), out=Gb.transpose(1, 0, 2))
@@ -360,7 +362,7 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
                 _sign(X[:, m], mag, W)
                 np.conjugate(W, out=W)                       # conj(sign(y))
                 _forward(T, inv, W)                          # conj(M⁻ᴴ sign(y))
-                _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
+                _condition(W, aden, mag, est, off, cond[a:a + nb], Gb)
             else:
                 _singular(inv, Gb)
     return G, cond, xnorm
@@ -376,22 +378,22 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
     n = T.shape[0]
     N = len(w)
     flat = G.reshape(-1, N)
-    block = _block(N, n // 2)                                # arrays of n, not n (m + 1)
-    minus_re, im, off = _diagonal(red)
+    block = _block(N, n)                                     # arrays of n, not n (m + 1)
+    d = _diagonal(red)
+    off = d[2]
+    real = _real_division(d, w)
     with np.errstate(all="ignore"):
         for a in range(0, N, block):
             wb = w[a:a + block]
             nb = len(wb)
-            den, inv, y, W, u = _work((n, nb), (n, nb), (n, nb), (n, nb), (n, nb))
-            den.real = minus_re                              # jω − T_kk
-            np.subtract(wb, im, out=den.imag)
-            np.divide(1.0, den, out=inv)
+            inv, y, W, u = _work((n, nb), (n, nb), (n, nb), (n, nb))
+            mag, aden, t = _work_real((n, nb), (n, nb), (n, nb))
+            _inverse(d, wb, inv, aden, t, real)              # 1/(jω − T_kk), |jω − T_kk|
             np.matmul(md.residues, inv, out=flat[:, a:a + nb])
             Gb = G[:, :, a:a + nb]
             if cond is None:
                 _singular(inv, Gb)
                 continue
-            mag = _work_real(n, nb)
             np.matmul(md.start, inv, out=y)                  # y = M⁻¹ e/n
             np.abs(y, out=mag)
             est = mag.sum(axis=0)                            # ‖y‖₁
@@ -400,7 +402,7 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
             np.conjugate(inv, out=y)
             u *= y                                           # (jω − T_kk)⁻ᴴ Rᴴ sign(y)
             np.matmul(md.Rih, u, out=W)                      # z = M⁻ᴴ sign(y)
-            _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
+            _condition(W, aden, mag, est, off, cond[a:a + nb], Gb)
 
 
 def _block(N: int, numbers: int) -> int:
@@ -410,16 +412,51 @@ def _block(N: int, numbers: int) -> int:
     return -(-N // -(-N // block))                           # ⌈N / ⌈N / block⌉⌉
 
 
-def _diagonal(red: Reduction) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """−Re T_kk, Im T_kk and Σ_{l<k} |T_lk| (each (n, 1)), once a reduction."""
+def _diagonal(red: Reduction) -> tuple:
+    """−Re T_kk, Im T_kk, Σ_{l<k} |T_lk|, (Re T_kk)² (each (n, 1)) and max |T_kk|, once a
+    reduction."""
     d = red.__dict__.get("_diagonal")
     if d is None:
         T = red.T
-        t = np.diag(T)
-        d = (-t.real[:, None], t.imag[:, None],
-             np.abs(np.triu(T, 1)).sum(axis=0)[:, None])
+        t = T.diagonal()
+        upper = np.abs(T)
+        upper.reshape(-1)[::T.shape[0] + 1] = 0.0                    # Σ_{l<k}: T is triangular
+        re = t.real[:, None]
+        d = (-re, t.imag[:, None], upper.sum(axis=0)[:, None], re * re,
+             float(np.abs(t).max()) if len(t) else 0.0)
         object.__setattr__(red, "_diagonal", d)
     return d
+
+
+def _real_division(d: tuple, w: np.ndarray) -> bool:
+    """Whether :func:`_inverse` may divide in real arithmetic on this grid: |ω| and |T_kk| at
+    most 1e150 (no square overflows) and one of them at least 1e-100 (a |jω − T_kk| whose
+    square underflows, below 1e-154, is then singular either way: κ₂ ≥ max(|ω|, |T_kk|) /
+    |jω − T_kk| ≥ 1e54 there)."""
+    top = d[4]
+    wmax = max(abs(float(w.max())), abs(float(w.min())))
+    return top <= 1e150 and wmax <= 1e150 and max(top, wmax) >= 1e-100
+
+
+def _inverse(d: tuple, wb: np.ndarray, inv: np.ndarray, aden: np.ndarray,
+             t: np.ndarray, real: bool) -> None:
+    """1/(jω − T_kk) into ``inv`` and |jω − T_kk| into ``aden`` (n, nb) for the block's ω.
+    ``real`` (:func:`_real_division`): with q = (Re T_kk)² + (ω − Im T_kk)²,
+    1/(jω − T_kk) = (−Re T_kk − j (ω − Im T_kk))/q and |jω − T_kk| = √q, on real arrays;
+    otherwise numpy's complex division and modulus.  ``t`` is a real work array."""
+    minus_re, im, _, re2, _ = d
+    if real:
+        np.subtract(im, wb, out=t)                           # Im T_kk − ω
+        np.multiply(t, t, out=aden)
+        aden += re2                                          # q = |jω − T_kk|²
+        np.divide(minus_re, aden, out=inv.real)
+        np.divide(t, aden, out=inv.imag)
+        np.sqrt(aden, out=aden)
+    else:
+        inv.real = minus_re                                  # jω − T_kk
+        np.subtract(wb, im, out=inv.imag)
+        np.abs(inv, out=aden)
+        np.divide(1.0, inv, out=inv)
 
 
 def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:
@@ -432,17 +469,17 @@ def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:
         out[~np.isfinite(mag)] = 1.0
 
 
-def _condition(W: np.ndarray, den: np.ndarray, inv: np.ndarray, mag: np.ndarray,
-               est: np.ndarray, off: np.ndarray, out: np.ndarray, Gb: np.ndarray) -> None:
-    """κ₁ = ‖jωI − T‖₁ max(‖y‖₁, ‖z‖_∞) into ``out`` (W holds z or z̄, ``est`` ‖y‖₁); ∞ and G
-    NaN where it is numerically singular (κ ε ≥ 1, or NaN: a pole on the axis)."""
+def _condition(W: np.ndarray, aden: np.ndarray, mag: np.ndarray, est: np.ndarray,
+               off: np.ndarray, out: np.ndarray, Gb: np.ndarray) -> None:
+    """κ₁ = ‖jωI − T‖₁ max(‖y‖₁, ‖z‖_∞) into ``out`` (W holds z or z̄, ``est`` ‖y‖₁, ``aden``
+    |jω − T_kk|); ∞ and G NaN where it is numerically singular (κ ε ≥ 1, or NaN: a pole on
+    the axis)."""
     np.abs(W, out=mag)
     np.maximum(est, mag.max(axis=0), out=est)                # ‖M⁻¹‖₁ ≥ max(‖y‖₁, ‖z‖_∞)
-    np.abs(den, out=mag)
-    mag += off
+    np.add(aden, off, out=mag)
     np.multiply(mag.max(axis=0), est, out=out)               # ‖jωI − T‖₁ ‖M⁻¹‖₁
-    singular = ~(out * EPS < 1.0)
-    if singular.any():
+    if not out.max() * EPS < 1.0:                            # some κ ε ≥ 1, or NaN
+        singular = ~(out * EPS < 1.0)
         out[singular] = np.inf
         Gb[:, :, singular] = np.nan
 
@@ -455,8 +492,9 @@ def _singular(inv: np.ndarray, Gb: np.ndarray) -> None:
 
 
 _WORK = threading.local()
-#: Work-array sets kept a thread (a loop's open and closed evaluations share one; a few MB).
-_WORK_SETS = 2
+#: Work-array sets kept a thread (a complex and a real set an evaluator; a loop's open and
+#: closed evaluations share them; a few MB each).
+_WORK_SETS = 4
 
 
 def _work(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:
@@ -465,9 +503,9 @@ def _work(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:
     return _cached(shapes, complex)
 
 
-def _work_real(*shape: int) -> np.ndarray:
-    """One real work array of this shape, kept as :func:`_work` keeps its own."""
-    return _cached((shape,), float)[0]
+def _work_real(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:
+    """Real work arrays of these shapes, kept as :func:`_work` keeps its own."""
+    return _cached(shapes, float)
 
 
 def _cached(shapes: tuple, dtype: type) -> tuple[np.ndarray, ...]:

@@ -698,8 +698,8 @@ def test_the_modal_route_only_where_its_error_bound_allows_it(n, conditioning, m
     """The grid is evaluated on the modal form of T only where that form's first-order error
     bound is at most MODAL_CONDITION (10) times the substitution's — the factor the reduction
     reports is at least the one recomputed here independently with exact norms and at most
-    twice it (the reduction bounds ‖R⁻¹‖₂ from above and ‖A‖₂ from below where that decides
-    nothing; these cases are at least 2× from the limit); either way G is the per-point
+    three times it (the reduction bounds ‖R⁻¹‖₂ from above and ‖A‖₂ from below where that
+    decides nothing; these cases are at least 2× from the limit); either way G is the per-point
     solve within 10·n·κ·ε ‖C‖ ‖X‖, and κ is Hager's estimate of κ₁(jωI − T) — the
     substitution's own figure (the same estimator on the same matrix), at most the exact κ₁
     and within 10× of it."""
@@ -716,7 +716,7 @@ def test_the_modal_route_only_where_its_error_bound_allows_it(n, conditioning, m
         assert (factor <= fq.MODAL_CONDITION / 2) if modal else (factor >= 2 * fq.MODAL_CONDITION)
         assert (red.modal is not None) is modal
         if modal:
-            assert factor * (1 - 1e-6) <= red.modal.factor <= 2 * factor
+            assert factor * (1 - 1e-6) <= red.modal.factor <= 3 * factor
         G, cond = red(w, condition=True)
         G0, none = red(w, condition=False)
         bound = 10 * n * cond * EPS * _scale(Cm, X)
