@@ -338,7 +338,6 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
     block = _block(N, n * r)
     d = _diagonal(red)
     off = d[2]
-    real = _real_division(d, w)
     Y = np.empty((n, r, 1), complex)                         # the same at every ω
     Y[:, :m, 0] = right
     if condition:
@@ -348,8 +347,8 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
             wb = w[a:a + block]
             nb = len(wb)
             inv, W, X = _work((n, nb), (n, nb), (n, r, nb))
-            mag, aden, t = _work_real((n, nb), (n, nb), (n, nb))
-            _inverse(d, wb, inv, aden, t, real)              # 1/(jω − T_kk), |jω − T_kk|
+            mag, aden = _work_real((n, nb), (n, nb))
+            _inverse(d, wb, inv, aden)                       # 1/(jω − T_kk), |jω − T_kk|
             _back(T, inv, Y, X)                              # (jωI − T) X = Y
             Gb = G[:, :, a:a + nb]
             np.matmul(left, X[:, :m].transpose(1, 0, 2), out=Gb.transpose(1, 0, 2))
@@ -381,14 +380,13 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
     block = _block(N, n)                                     # arrays of n, not n (m + 1)
     d = _diagonal(red)
     off = d[2]
-    real = _real_division(d, w)
     with np.errstate(all="ignore"):
         for a in range(0, N, block):
             wb = w[a:a + block]
             nb = len(wb)
             inv, y, W, u = _work((n, nb), (n, nb), (n, nb), (n, nb))
-            mag, aden, t = _work_real((n, nb), (n, nb), (n, nb))
-            _inverse(d, wb, inv, aden, t, real)              # 1/(jω − T_kk), |jω − T_kk|
+            mag, aden = _work_real((n, nb), (n, nb))
+            _inverse(d, wb, inv, aden)                       # 1/(jω − T_kk), |jω − T_kk|
             np.matmul(md.residues, inv, out=flat[:, a:a + nb])
             Gb = G[:, :, a:a + nb]
             if cond is None:
@@ -412,51 +410,26 @@ def _block(N: int, numbers: int) -> int:
     return -(-N // -(-N // block))                           # ⌈N / ⌈N / block⌉⌉
 
 
-def _diagonal(red: Reduction) -> tuple:
-    """−Re T_kk, Im T_kk, Σ_{l<k} |T_lk|, (Re T_kk)² (each (n, 1)) and max |T_kk|, once a
-    reduction."""
+def _diagonal(red: Reduction) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """−Re T_kk, Im T_kk and Σ_{l<k} |T_lk| (each (n, 1)), once a reduction."""
     d = red.__dict__.get("_diagonal")
     if d is None:
         T = red.T
         t = T.diagonal()
         upper = np.abs(T)
         upper.reshape(-1)[::T.shape[0] + 1] = 0.0                    # Σ_{l<k}: T is triangular
-        re = t.real[:, None]
-        d = (-re, t.imag[:, None], upper.sum(axis=0)[:, None], re * re,
-             float(np.abs(t).max()) if len(t) else 0.0)
+        d = (-t.real[:, None], t.imag[:, None], upper.sum(axis=0)[:, None])
         object.__setattr__(red, "_diagonal", d)
     return d
 
 
-def _real_division(d: tuple, w: np.ndarray) -> bool:
-    """Whether :func:`_inverse` may divide in real arithmetic on this grid: |ω| and |T_kk| at
-    most 1e150 (no square overflows) and one of them at least 1e-100 (a |jω − T_kk| whose
-    square underflows, below 1e-154, is then singular either way: κ₂ ≥ max(|ω|, |T_kk|) /
-    |jω − T_kk| ≥ 1e54 there)."""
-    top = d[4]
-    wmax = max(abs(float(w.max())), abs(float(w.min())))
-    return top <= 1e150 and wmax <= 1e150 and max(top, wmax) >= 1e-100
-
-
-def _inverse(d: tuple, wb: np.ndarray, inv: np.ndarray, aden: np.ndarray,
-             t: np.ndarray, real: bool) -> None:
-    """1/(jω − T_kk) into ``inv`` and |jω − T_kk| into ``aden`` (n, nb) for the block's ω.
-    ``real`` (:func:`_real_division`): with q = (Re T_kk)² + (ω − Im T_kk)²,
-    1/(jω − T_kk) = (−Re T_kk − j (ω − Im T_kk))/q and |jω − T_kk| = √q, on real arrays;
-    otherwise numpy's complex division and modulus.  ``t`` is a real work array."""
-    minus_re, im, _, re2, _ = d
-    if real:
-        np.subtract(im, wb, out=t)                           # Im T_kk − ω
-        np.multiply(t, t, out=aden)
-        aden += re2                                          # q = |jω − T_kk|²
-        np.divide(minus_re, aden, out=inv.real)
-        np.divide(t, aden, out=inv.imag)
-        np.sqrt(aden, out=aden)
-    else:
-        inv.real = minus_re                                  # jω − T_kk
-        np.subtract(wb, im, out=inv.imag)
-        np.abs(inv, out=aden)
-        np.divide(1.0, inv, out=inv)
+def _inverse(d: tuple, wb: np.ndarray, inv: np.ndarray, aden: np.ndarray) -> None:
+    """1/(jω − T_kk) into ``inv`` and |jω − T_kk| into ``aden`` (n, nb) for the block's ω."""
+    minus_re, im = d[0], d[1]
+    inv.real = minus_re                                      # jω − T_kk
+    np.subtract(wb, im, out=inv.imag)
+    np.abs(inv, out=aden)
+    np.divide(1.0, inv, out=inv)
 
 
 def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:
