@@ -120,7 +120,7 @@ class _Modal:
     residues: np.ndarray     # (p m, n): (C U R)_ik (R⁻¹ Uᴴ B)_kj, row i m + j
     start: np.ndarray        # (n, n) R diag(R⁻¹ e/n): y = M⁻¹ e/n = start (1/(jω − T_kk))
     Rh: np.ndarray           # (n, n) Rᴴ
-    Rih: np.ndarray          # (n, n) R⁻ᴴ
+    Rit: np.ndarray          # (n, n) R⁻ᵀ: z̄ = R⁻ᵀ conj(Rᴴ sign y / (jω − T_kk)*)
     factor: float            # ρ: its error bound over the substitution's (:func:`_modal`)
 
 
@@ -307,7 +307,7 @@ def _modal(A: np.ndarray, B: np.ndarray, C: np.ndarray | None, T: np.ndarray, R:
     residues = (a[:, None, :] * s.T[None, :, :]).reshape(-1, n)      # (p m, n)
     start = R * Ri.sum(axis=1)
     start *= 1.0 / n
-    return _Modal(residues, start, R.conj().T, Ri.conj().T, factor)
+    return _Modal(residues, start, R.conj().T, Ri.T, factor)
 
 
 def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
@@ -371,8 +371,10 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
                     cond: np.ndarray | None) -> None:
     """G (and κ₁) into ``G`` (and ``cond``) on the modal form T = R Λ R⁻¹: G(jω) is the
     residues times 1/(jω − T_kk), one product over every ω of a block; Hager's y = M⁻¹ e/n is
-    R diag(R⁻¹ e/n) times the same, and z = M⁻ᴴ sign y = R⁻ᴴ diag(1/(jω − T_kk))ᴴ Rᴴ sign y
-    — the estimator of :func:`_evaluate`, on the same M = jωI − T."""
+    R diag(R⁻¹ e/n) times the same, and z = M⁻ᴴ sign y = R⁻ᴴ diag(1/(jω − T_kk))ᴴ Rᴴ sign y,
+    formed as its conjugate R⁻ᵀ (conj(Rᴴ sign y) / (jω − T_kk)) (the same modulus; three work
+    arrays, each written in place) — the estimator of :func:`_evaluate`, on the same
+    M = jωI − T."""
     T, md = red.T, red.modal
     n = T.shape[0]
     N = len(w)
@@ -384,7 +386,7 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
         for a in range(0, N, block):
             wb = w[a:a + block]
             nb = len(wb)
-            inv, y, W, u = _work((n, nb), (n, nb), (n, nb), (n, nb))
+            inv, y, u = _work((n, nb), (n, nb), (n, nb))
             mag, aden = _work_real((n, nb), (n, nb))
             _inverse(d, wb, inv, aden)                       # 1/(jω − T_kk), |jω − T_kk|
             np.matmul(md.residues, inv, out=flat[:, a:a + nb])
@@ -395,12 +397,12 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
             np.matmul(md.start, inv, out=y)                  # y = M⁻¹ e/n
             np.abs(y, out=mag)
             est = mag.sum(axis=0)                            # ‖y‖₁
-            _sign(y, mag, W)                                 # sign(y)
-            np.matmul(md.Rh, W, out=u)                       # Rᴴ sign(y)
-            np.conjugate(inv, out=y)
-            u *= y                                           # (jω − T_kk)⁻ᴴ Rᴴ sign(y)
-            np.matmul(md.Rih, u, out=W)                      # z = M⁻ᴴ sign(y)
-            _condition(W, aden, mag, est, off, cond[a:a + nb], Gb)
+            _sign(y, mag, y)                                 # sign(y), in place
+            np.matmul(md.Rh, y, out=u)                       # Rᴴ sign(y)
+            np.conjugate(u, out=u)
+            u *= inv                                         # conj((jω − T_kk)⁻ᴴ Rᴴ sign(y))
+            np.matmul(md.Rit, u, out=y)                      # z̄ = conj(M⁻ᴴ sign(y))
+            _condition(y, aden, mag, est, off, cond[a:a + nb], Gb)
 
 
 def _block(N: int, numbers: int) -> int:
