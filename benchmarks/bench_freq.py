@@ -11,7 +11,9 @@ Rows:
    *modal* (``eig`` once, G = (C V) diag(1/(jω − λ)) (V⁻¹ B), three lines, no accuracy
    statement) and *Schur* (``scipy.linalg.schur`` once, a plain row-by-row back substitution
    over the grid, seven lines); random stable systems of n = 4 … 100 states, m = 2 inputs,
-   every state an output, 4,000 frequencies.
+   every state an output, 4,000 frequencies.  The route column says which evaluator thesis1's
+   reduction takes: the modal form of T with its error-bound factor ρ (``Reduction.modal``),
+   or the back substitution.
 2. **FREQ vs slycot** — ``control.frequency_response`` on ``control.ss(A, B, I, 0)``: with
    slycot installed python-control calls TB05AD (Laub 1981: Hessenberg once, one Hessenberg
    solve a point in a Python loop); same systems and grid.
@@ -106,7 +108,7 @@ def interleaved(fns: dict, repeat: int) -> tuple[dict[str, float], dict[str, flo
 def grid_rows(sizes: list[int], points: int, repeat: int) -> list[dict]:
     from threadpoolctl import threadpool_limits
 
-    from thesis1.frequency import frequency_response
+    from thesis1.frequency import frequency_response, reduce
 
     try:
         import control
@@ -137,7 +139,10 @@ def grid_rows(sizes: list[int], points: int, repeat: int) -> list[dict]:
             scale = np.abs(ref).max(axis=(0, 1))
             diff = {k: float(np.max(np.abs(fn()[:, :, ::max(1, points // 200)] - ref)
                                     .max(axis=(0, 1)) / scale)) for k, fn in fns.items()}
-            out.append({"n": n, "points": points, "times": t, "cpu": c, "difference": diff})
+            modal = reduce(A, B).modal
+            route = "substitution" if modal is None else f"modal, ρ = {modal.factor:.1f}"
+            out.append({"n": n, "points": points, "times": t, "cpu": c, "difference": diff,
+                        "route": route})
     return out
 
 
@@ -166,14 +171,14 @@ def grid_table(rows: list[dict], clock: str = "times") -> str:
     """The table of :func:`grid_rows` by wall time (``times``) or by CPU time (``cpu``)."""
     names = list(rows[0][clock])
     ctrl = names[-1]
-    lines = ["| n | thesis1 (κ per point) | thesis1, no κ | modal few-liner | Schur few-liner | "
-             f"{ctrl} | thesis1 ÷ faster few-liner | thesis1 ÷ Schur few-liner | "
+    lines = ["| n | thesis1's route | thesis1 (κ per point) | thesis1, no κ | modal few-liner | "
+             f"Schur few-liner | {ctrl} | thesis1 ÷ faster few-liner | thesis1 ÷ Schur few-liner | "
              f"{ctrl} ÷ thesis1 | largest difference (thesis1, {ctrl}) |",
-             "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         t = r[clock]
         few = min(t["modal few-liner"], t["Schur few-liner"])
-        lines.append(f"| {r['n']} | " + " | ".join(fmt_s(t[k]) for k in names) +
+        lines.append(f"| {r['n']} | {r['route']} | " + " | ".join(fmt_s(t[k]) for k in names) +
                      f" | {t['thesis1'] / few:.2f}× | {t['thesis1'] / t['Schur few-liner']:.2f}× "
                      f"| {t[ctrl] / t['thesis1']:.2f}× | {r['difference']['thesis1']:.1e}, "
                      f"{r['difference'][ctrl]:.1e} |")
