@@ -36,14 +36,16 @@ a + 2φ + θ (:func:`_modal`, each computed once a reduction): a for the eigenve
 F = T R − R Λ, measured (the modal form is exact for T − F R⁻¹; ‖A‖₂ ≤ ‖jωI − A‖₂ for a real
 A), φ for solving s = R⁻¹ Uᴴ B and forming C U R (backward stable: what they carry in passes
 through (jωI − T)⁻¹), θ for the sum over the modes (its terms' magnitudes against
-‖C‖ ‖B_j‖ max_k 1/|jω − T_kk|, with max_k 1/|jω − T_kk| ≤ ‖(jωI − T)⁻¹‖₂ and
+‖C_i‖ ‖B_j‖ max_k 1/|jω − T_kk|, with ‖C_i‖ ≤ ‖C‖, max_k 1/|jω − T_kk| ≤ ‖(jωI − T)⁻¹‖₂ and
 ‖B_j‖ ≤ ‖jωI − A‖₂ ‖X_j‖).  The substitution's own first-order bound is √n S (its backward
 error n ε |jωI − T|, and ‖|M|‖₂ ≤ √n ‖M‖₂); the Schur form's backward error is the same for
 both.  The modal form is taken where (a + 2φ + θ)/√n ≤ :data:`MODAL_CONDITION` = 10: its G is
 then within ten times the substitution's bound (on random systems of 4–100 states both are
-within 0.02–0.9 S of a per-point solve); elsewhere — nearly parallel eigenvectors: a close
-pair, a nearly defective A — the substitution.  The modal form is the faster at every n (three
-n × n products and one pm × n product a block of frequencies, against n row steps).
+within 0.02–0.9 S of a per-point solve); elsewhere — nearly parallel eigenvectors (R with a
+diagonal entry below √ε is refused at once): a close pair, a nearly defective A — the
+substitution.  The bound does not depend on ω, so one reduction takes one route for its whole
+grid.  The modal form is the faster at every n (three n × n products and one pm × n product a
+block of frequencies, against n row steps: 1.3–1.4× at 4–150 states).
 
 Nothing here knows of a stage, a model or a presenter: arrays in, arrays out.
 """
