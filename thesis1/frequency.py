@@ -278,23 +278,24 @@ def _modal(A: np.ndarray, B: np.ndarray, C: np.ndarray | None, T: np.ndarray, R:
     a = left @ R                                                     # C U R
     abs_s = np.abs(s)
     sums = np.abs(np.concatenate((R, a))) @ abs_s                    # |R| |s| and |C U R| |s|
-    norm_b = np.sqrt(np.vecdot(B.T, B.T))                            # ‖B_j‖₂
+    norm_b = np.sqrt((B * B).sum(axis=0))                            # ‖B_j‖₂
     if not norm_b.all():
         norm_b[norm_b == 0] = math.inf                               # B_j = 0: G_j = 0 exactly
     sums /= norm_b
     if C is not None:                                                # the rows' ‖C_i‖₂
-        norm_c = np.sqrt(np.vecdot(C, C))
+        norm_c = np.sqrt((C * C).sum(axis=1))
         if not norm_c.all():
             norm_c[norm_c == 0] = math.inf                           # C_i = 0: G_i = 0 exactly
         sums[n:] /= norm_c[:, None]
-    phi = math.sqrt(float(np.vecdot(sums[:n].T, sums[:n].T).max()))
-    rest = 2.0 * phi + float(sums[n:].max())                         # 2φ + θ
+    P = sums[:n]
+    phi = math.sqrt(float((P * P).sum(axis=0).max()))
+    rest = 2.0 * phi + float(sums[n:].max(initial=0.0))              # 2φ + θ
     if not rest <= limit:
         return None
     back = 0.0
     if f > 0:
         norm_ri = math.sqrt(np.vdot(Ri, Ri).real)                    # ≥ ‖R⁻¹‖₂
-        norm_a = math.sqrt(float(np.vecdot(A.T, A.T).max()))         # ≤ ‖A‖₂: a column's norm
+        norm_a = math.sqrt(float((A * A).sum(axis=0).max()))         # ≤ ‖A‖₂: a column's norm
         if not f * norm_ri <= (limit - rest) * n * EPS * norm_a:
             AtA = A.T @ A                                            # a Rayleigh quotient
             x = AtA[:, int(np.argmax(AtA.diagonal()))]
