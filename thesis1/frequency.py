@@ -45,7 +45,7 @@ within 0.02–0.9 S of a per-point solve); elsewhere — nearly parallel eigenve
 diagonal entry below √ε is refused at once): a close pair, a nearly defective A — the
 substitution.  The bound does not depend on ω, so one reduction takes one route for its whole
 grid.  The modal form is the faster at every n (three n × n products and one pm × n product a
-block of frequencies, against n row steps: 1.3–1.4× at 4–150 states).
+block of frequencies, against n row steps: 1.1–1.4× at 4–150 states).
 
 Nothing here knows of a stage, a model or a presenter: arrays in, arrays out.
 """
@@ -93,7 +93,7 @@ PROMINENCE = 10 ** (0.1 / 20)
 SCHUR_TOLERANCE = 8.0
 #: A loop's grid is evaluated on the modal form of its Schur factor, T = R Λ R⁻¹
 #: (:func:`_evaluate_modal`: a few products over the whole grid instead of a substitution a row,
-#: 1.3–1.4× faster at 4–150 states) where that form's first-order error bound is at most this
+#: 1.1–1.4× faster at 4–150 states) where that form's first-order error bound is at most this
 #: many times the substitution's (:func:`_modal`, the module's docstring).
 MODAL_CONDITION = 10.0
 #: The grid is evaluated a block of frequencies at a time: about this many complex numbers of
