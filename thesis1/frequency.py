@@ -133,7 +133,7 @@ class Reduction:
     T: np.ndarray            # (n, n) complex upper triangular
     left: np.ndarray         # (p, n) C U
     right: np.ndarray        # (n, m) Uᴴ B
-    modal: _Modal | None = None    # T's eigenvectors, where they are well conditioned
+    modal: _Modal | None = None    # T's modal form, where its error bound allows (:func:`_modal`)
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -422,7 +422,7 @@ def _diagonal(red: Reduction) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         T = red.T
         t = T.diagonal()
         upper = np.abs(T)
-        upper.reshape(-1)[::T.shape[0] + 1] = 0.0                    # Σ_{l<k}: T is triangular
+        np.fill_diagonal(upper, 0.0)                                 # Σ_{l<k}: T is triangular
         d = (-t.real[:, None], t.imag[:, None], upper.sum(axis=0)[:, None])
         object.__setattr__(red, "_diagonal", d)
     return d
