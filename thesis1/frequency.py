@@ -26,17 +26,26 @@ and on random systems); jωI − T has the 2-norm condition of jωI − A (they 
 similar), its 1-norm condition is within a factor n of it.  Cost: two more columns per point
 instead of forming the inverse (which costs 2–3 solves).
 
-**Few states: the modal form of T.**  With T's eigenvectors R (upper triangular, unit
-columns: Uᴴ V, the QR factor of A's eigenvectors V, so T R = R Λ, Λ = diag T),
+**The modal form of T, where its error bound allows.**  With T's eigenvectors R (upper
+triangular, unit columns: Uᴴ V, the QR factor of A's eigenvectors V, so T R ≈ R Λ, Λ = diag T),
 (jωI − T)⁻¹ = R (jωI − Λ)⁻¹ R⁻¹: G is its residues times 1/(jω − T_kk), one product over the
 whole grid, and Hager's y and z above are three more (:func:`_evaluate_modal`) — the same
-estimator of κ₁ of the same jωI − T.  Taken for at most :data:`MODAL_STATES` states while
-κ₂(R) = κ₂(V) ≤ :data:`MODAL_CONDITION`: the modal products carry rounding up to κ₂(V) times
-the substitution's (the modal form is exact for T + F R⁻¹, ‖F‖ ≈ ε ‖A‖, and the sum's rounding
-is bounded by ε κ₂(V) ‖(jωI − T)⁻¹‖ ‖B‖), so there G and κ are the substitution's within ten
-times its rounding, well inside "about n κ ε".  At a few states numpy's cost a call and its
-elementwise passes, not the O(n²) arithmetic, are the time of a grid; beyond, or with worse
-eigenvectors, the substitution.
+estimator of κ₁ of the same jωI − T.  Its rounding is bounded to first order, relative to
+S = n κ₂ ε ‖C‖₂ ‖X_j‖₂ (κ₂ of jωI − A, X_j = (jωI − A)⁻¹ B_j: the stated accuracy), by
+a + 2φ + θ (:func:`_modal`, each computed once a reduction): a for the eigenvectors' residual
+F = T R − R Λ, measured (the modal form is exact for T − F R⁻¹; ‖A‖₂ ≤ ‖jωI − A‖₂ for a real
+A), φ for solving s = R⁻¹ Uᴴ B and forming C U R (backward stable: what they carry in passes
+through (jωI − T)⁻¹), θ for the sum over the modes (its terms' magnitudes against
+‖C_i‖ ‖B_j‖ max_k 1/|jω − T_kk|, with ‖C_i‖ ≤ ‖C‖, max_k 1/|jω − T_kk| ≤ ‖(jωI − T)⁻¹‖₂ and
+‖B_j‖ ≤ ‖jωI − A‖₂ ‖X_j‖).  The substitution's own first-order bound is √n S (its backward
+error n ε |jωI − T|, and ‖|M|‖₂ ≤ √n ‖M‖₂); the Schur form's backward error is the same for
+both.  The modal form is taken where (a + 2φ + θ)/√n ≤ :data:`MODAL_CONDITION` = 10: its G is
+then within ten times the substitution's bound (on random systems of 4–100 states both are
+within 0.02–0.9 S of a per-point solve); elsewhere — nearly parallel eigenvectors (R with a
+diagonal entry below √ε is refused at once): a close pair, a nearly defective A — the
+substitution.  The bound does not depend on ω, so one reduction takes one route for its whole
+grid.  The modal form is the faster at every n (three n × n products and one pm × n product a
+block of frequencies, against n row steps: 1.1–1.4× at 4–150 states).
 
 Nothing here knows of a stage, a model or a presenter: arrays in, arrays out.
 """
@@ -63,6 +72,7 @@ __all__ = ["Reduction", "reduce", "frequency_response", "responses", "phase_deg"
            "LEVEL_MARGIN"]
 
 EPS = float(np.finfo(float).eps)
+SQRT_EPS = math.sqrt(EPS)
 
 #: A solve of condition κ loses about log10(κ) digits; beyond this, FREQ warns (≤ 6 digits
 #: left of G relative to its largest entry at that frequency).
@@ -81,14 +91,10 @@ PROMINENCE = 10 ** (0.1 / 20)
 #: The Schur form from the eigenvectors' QR is accepted while its measured backward error is at
 #: most this many n ε ‖A‖_F (:func:`reduce`).
 SCHUR_TOLERANCE = 8.0
-#: Up to this many states, and while its eigenvectors' condition κ₂(V) is at most
-#: :data:`MODAL_CONDITION`, a loop's grid is evaluated on the modal form of its Schur factor,
-#: T = R Λ R⁻¹ (:func:`_evaluate_modal`): a few products over the whole grid instead of a
-#: substitution a row — at a few states numpy's cost a call, not the arithmetic, is the time.
-#: Its G and κ₁ are those of the substitution within a factor κ₂(V) of their rounding (the
-#: module's docstring), ...
-MODAL_STATES = 16
-#: ... so only eigenvectors this well conditioned are used.
+#: A loop's grid is evaluated on the modal form of its Schur factor, T = R Λ R⁻¹
+#: (:func:`_evaluate_modal`: a few products over the whole grid instead of a substitution a row,
+#: 1.1–1.4× faster at 4–150 states) where that form's first-order error bound is at most this
+#: many times the substitution's (:func:`_modal`, the module's docstring).
 MODAL_CONDITION = 10.0
 #: The grid is evaluated a block of frequencies at a time: about this many complex numbers of
 #: work array a block (2¹⁷, 2 MB: the whole default grid in one block up to 10 states; the
@@ -116,8 +122,8 @@ class _Modal:
     residues: np.ndarray     # (p m, n): (C U R)_ik (R⁻¹ Uᴴ B)_kj, row i m + j
     start: np.ndarray        # (n, n) R diag(R⁻¹ e/n): y = M⁻¹ e/n = start (1/(jω − T_kk))
     Rh: np.ndarray           # (n, n) Rᴴ
-    Rih: np.ndarray          # (n, n) R⁻ᴴ
-    condition: float         # κ₂(R) = κ₂(V)
+    Rit: np.ndarray          # (n, n) R⁻ᵀ: z̄ = R⁻ᵀ conj(Rᴴ sign y / (jω − T_kk)*)
+    factor: float            # ρ: its error bound over the substitution's (:func:`_modal`)
 
 
 @dataclass(frozen=True)
@@ -127,7 +133,7 @@ class Reduction:
     T: np.ndarray            # (n, n) complex upper triangular
     left: np.ndarray         # (p, n) C U
     right: np.ndarray        # (n, m) Uᴴ B
-    modal: _Modal | None = None    # T's eigenvectors, where they are well conditioned
+    modal: _Modal | None = None    # T's modal form, where its error bound allows (:func:`_modal`)
 
     @property
     def shape(self) -> tuple[int, int, int]:
@@ -191,48 +197,120 @@ def reduce(A: np.ndarray, B: np.ndarray, C: np.ndarray | None = None) -> Reducti
     n ε ‖A‖_F (1–13 ε ‖A‖ on the bundled models and random systems of 10–100 states, even where
     V is nearly singular: the QR keeps the invariant subspaces).  Otherwise (a defective A
     whose eigenvectors do not span them) ``scipy.linalg.schur``, imported only then: a batch
-    run of the bundled models imports no scipy."""
+    run of the bundled models imports no scipy.  Where the eigenvectors allow it, the modal
+    form of T as well (:func:`_modal`)."""
     A = np.asarray(A, dtype=float)
     B = np.asarray(B, dtype=float)
     n = A.shape[0]
     if n == 0:
         return Reduction(np.zeros((0, 0), complex), np.zeros((0 if C is None else len(C), 0)),
                          np.zeros((0, B.shape[1])))
-    U = None
-    if np.all(np.isfinite(A)):
+    U = R = None
+    flat = A.reshape(-1)
+    norm_a = math.sqrt(float(flat @ flat))                         # ‖A‖_F
+    if math.isfinite(norm_a) or np.isfinite(flat).all():
         _, V = np.linalg.eig(A)
         U, R = np.linalg.qr(V)
-        full = U.conj().T @ A @ U
-        T = np.triu(full)
-        if not np.linalg.norm(full - T) <= SCHUR_TOLERANCE * n * EPS * np.linalg.norm(A):
-            U = None
+        Uh = U.conj().T
+        T = Uh @ A @ U
+        lower = _lower(n)
+        drop = T[lower]
+        T[lower] = 0.0                                               # the Schur form of A + E
+        if not math.sqrt(np.vdot(drop, drop).real) <= SCHUR_TOLERANCE * n * EPS * norm_a:
+            U = R = None
     if U is None:
         import scipy.linalg          # only here: the defective case
 
         T, U = scipy.linalg.schur(A, output="complex")
-    left = U if C is None else np.asarray(C, dtype=float) @ U
-    right = U.conj().T @ B
-    T = np.ascontiguousarray(T)
+        T = np.ascontiguousarray(T)
+        Uh = U.conj().T
+    if C is not None:
+        C = np.asarray(C, dtype=float)
+    left = U if C is None else C @ U
+    right = Uh @ B
     modal = None
-    if U is not None and 0 < n <= MODAL_STATES and right.shape[1] > 0:
-        modal = _modal(R, left, right)
+    if R is not None and right.shape[1] > 0:
+        modal = _modal(A, B, C, T, R, left, right, norm_a)
     return Reduction(T, left, right, modal)
 
 
-def _modal(R: np.ndarray, left: np.ndarray, right: np.ndarray) -> _Modal | None:
-    """The modal form of T from its eigenvectors R (= Uᴴ V, upper triangular), or None when
-    κ₂(R) exceeds :data:`MODAL_CONDITION` (or R is singular)."""
-    with np.errstate(all="ignore"):
-        s = np.linalg.svd(R, compute_uv=False)
-        kappa = float(s[0] / s[-1]) if s[-1] > 0 else math.inf
-        if not kappa <= MODAL_CONDITION:
-            return None
-        Ri = np.linalg.inv(R)
-    n = R.shape[0]
-    res = (left @ R).T[:, :, None] * (Ri @ right)[:, None, :]          # (n, p, m)
-    start = R * (Ri.sum(axis=1) / n)[None, :]
-    return _Modal(np.ascontiguousarray(res.reshape(n, -1).T), start,
-                  np.ascontiguousarray(R.conj().T), np.ascontiguousarray(Ri.conj().T), kappa)
+_LOWER: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+_EYE: dict[int, np.ndarray] = {}
+
+
+def _lower(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The indices of the strictly lower triangle of an n × n array (kept a size)."""
+    idx = _LOWER.get(n)
+    if idx is None:
+        idx = _LOWER[n] = np.tril_indices(n, -1)
+    return idx
+
+
+def _modal(A: np.ndarray, B: np.ndarray, C: np.ndarray | None, T: np.ndarray, R: np.ndarray,
+           left: np.ndarray, right: np.ndarray, norm_f: float) -> _Modal | None:
+    """The modal form of T from its eigenvectors R (= Uᴴ V, upper triangular, unit columns),
+    or None where its first-order error bound exceeds :data:`MODAL_CONDITION` times the
+    substitution's (the module's docstring), or where R is nearly singular (a diagonal entry
+    below √ε: κ₂(R) ≥ 1/√ε, eigenvectors all but parallel): ρ = (a + 2φ + θ)/√n with
+
+    * a = ‖F‖_F ‖R⁻¹‖₂ / (n ε ‖A‖₂): the modal form is exact for T − F R⁻¹ with
+      F = T R − R diag T, measured here (eig's backward error); ‖R⁻¹‖₂ from above by
+      ‖R⁻¹‖_F and ‖A‖₂ from below by A's largest column, then by a Rayleigh quotient of AᵀA,
+      both exact (SVDs) only where these bounds would refuse;
+    * φ = max_j ‖ |R| |s_j| ‖₂ / ‖B_j‖₂, s = R⁻¹ Uᴴ B solved (a triangular solve, backward
+      stable): what forming s and C U R carries in;
+    * θ = max_ij Σ_k |(C U R)_ik| |s_kj| / (‖C_i‖₂ ‖B_j‖₂): the rounding of the sum over the
+      modes (‖C_i‖₂ ≤ ‖C‖₂).
+    """
+    n, m = right.shape
+    eye = _EYE.get(n)
+    if eye is None:
+        eye = _EYE[n] = np.eye(n)
+    F = T @ R
+    F -= R * T.diagonal()
+    f = math.sqrt(np.vdot(F, F).real)                                # ‖F‖_F
+    limit = MODAL_CONDITION * math.sqrt(n)
+    r_min = float(np.abs(R.diagonal()).min())                        # ≥ σ_min(R)
+    if not (r_min >= SQRT_EPS and f <= limit * n * EPS * norm_f * r_min):
+        return None                 # a ≥ f/(r_min n ε ‖A‖_F), or κ₂(R) ≥ 1/r_min beyond 1/√ε
+    X = np.linalg.solve(R, np.concatenate((right, eye), axis=1))       # [R⁻¹ Uᴴ B | R⁻¹]
+    s, Ri = X[:, :m], X[:, m:]
+    a = left @ R                                                     # C U R
+    abs_s = np.abs(s)
+    sums = np.abs(np.concatenate((R, a))) @ abs_s                    # |R| |s| and |C U R| |s|
+    norm_b = np.sqrt((B * B).sum(axis=0))                            # ‖B_j‖₂
+    if not norm_b.all():
+        norm_b[norm_b == 0] = math.inf                               # B_j = 0: G_j = 0 exactly
+    sums /= norm_b
+    if C is not None:                                                # the rows' ‖C_i‖₂
+        norm_c = np.sqrt((C * C).sum(axis=1))
+        if not norm_c.all():
+            norm_c[norm_c == 0] = math.inf                           # C_i = 0: G_i = 0 exactly
+        sums[n:] /= norm_c[:, None]
+    P = sums[:n]
+    phi = math.sqrt(float((P * P).sum(axis=0).max()))
+    rest = 2.0 * phi + float(sums[n:].max(initial=0.0))              # 2φ + θ
+    if not rest <= limit:
+        return None
+    back = 0.0
+    if f > 0:
+        norm_ri = math.sqrt(np.vdot(Ri, Ri).real)                    # ≥ ‖R⁻¹‖₂
+        norm_a = math.sqrt(float((A * A).sum(axis=0).max()))         # ≤ ‖A‖₂: a column's norm
+        if not f * norm_ri <= (limit - rest) * n * EPS * norm_a:
+            AtA = A.T @ A                                            # a Rayleigh quotient
+            x = AtA[:, int(np.argmax(AtA.diagonal()))]
+            norm_a = max(norm_a, math.sqrt(float(x @ (AtA @ x)) / float(x @ x)))
+        if not f * norm_ri <= (limit - rest) * n * EPS * norm_a:
+            norm_a = float(np.linalg.norm(A, 2))                     # exact, where it decides
+            norm_ri = 1.0 / float(np.linalg.svd(R, compute_uv=False)[-1])
+        back = f * norm_ri / (n * EPS * norm_a) if norm_a > 0 else math.inf
+    factor = (back + rest) / math.sqrt(n)
+    if not factor <= MODAL_CONDITION:
+        return None
+    residues = (a[:, None, :] * s.T[None, :, :]).reshape(-1, n)      # (p m, n)
+    start = R * Ri.sum(axis=1)
+    start *= 1.0 / n
+    return _Modal(residues, start, R.conj().T, Ri.T, factor)
 
 
 def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
@@ -261,7 +339,8 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
         return G, cond, None
     r = m + 1 if condition else m
     block = _block(N, n * r)
-    minus_re, im, off = _diagonal(red)
+    d = _diagonal(red)
+    off = d[2]
     Y = np.empty((n, r, 1), complex)                         # the same at every ω
     Y[:, :m, 0] = right
     if condition:
@@ -270,11 +349,9 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
         for a in range(0, N, block):
             wb = w[a:a + block]
             nb = len(wb)
-            den, inv, W, X = _work((n, nb), (n, nb), (n, nb), (n, r, nb))
-            mag = _work_real(n, nb)
-            den.real = minus_re                              # jω − T_kk
-            np.subtract(wb, im, out=den.imag)
-            np.divide(1.0, den, out=inv)
+            inv, W, X = _work((n, nb), (n, nb), (n, r, nb))
+            mag, aden = _work_real((n, nb), (n, nb))
+            _inverse(d, wb, inv, aden)                       # 1/(jω − T_kk), |jω − T_kk|
             _back(T, inv, Y, X)                              # (jωI − T) X = Y
             Gb = G[:, :, a:a + nb]
             np.matmul(left, X[:, :m].transpose(1, 0, 2), out=Gb.transpose(1, 0, 2))
@@ -287,7 +364,7 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
                 _sign(X[:, m], mag, W)
                 np.conjugate(W, out=W)                       # conj(sign(y))
                 _forward(T, inv, W)                          # conj(M⁻ᴴ sign(y))
-                _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
+                _condition(W, aden, mag, est, off, cond[a:a + nb], Gb)
             else:
                 _singular(inv, Gb)
     return G, cond, xnorm
@@ -297,37 +374,38 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
                     cond: np.ndarray | None) -> None:
     """G (and κ₁) into ``G`` (and ``cond``) on the modal form T = R Λ R⁻¹: G(jω) is the
     residues times 1/(jω − T_kk), one product over every ω of a block; Hager's y = M⁻¹ e/n is
-    R diag(R⁻¹ e/n) times the same, and z = M⁻ᴴ sign y = R⁻ᴴ diag(1/(jω − T_kk))ᴴ Rᴴ sign y
-    — the estimator of :func:`_evaluate`, on the same M = jωI − T."""
+    R diag(R⁻¹ e/n) times the same, and z = M⁻ᴴ sign y = R⁻ᴴ diag(1/(jω − T_kk))ᴴ Rᴴ sign y,
+    formed as its conjugate R⁻ᵀ (conj(Rᴴ sign y) / (jω − T_kk)) (the same modulus; three work
+    arrays, each written in place) — the estimator of :func:`_evaluate`, on the same
+    M = jωI − T."""
     T, md = red.T, red.modal
     n = T.shape[0]
     N = len(w)
     flat = G.reshape(-1, N)
-    block = _block(N, n // 2)                                # arrays of n, not n (m + 1)
-    minus_re, im, off = _diagonal(red)
+    block = _block(N, n)                                     # arrays of n, not n (m + 1)
+    d = _diagonal(red)
+    off = d[2]
     with np.errstate(all="ignore"):
         for a in range(0, N, block):
             wb = w[a:a + block]
             nb = len(wb)
-            den, inv, y, W, u = _work((n, nb), (n, nb), (n, nb), (n, nb), (n, nb))
-            den.real = minus_re                              # jω − T_kk
-            np.subtract(wb, im, out=den.imag)
-            np.divide(1.0, den, out=inv)
+            inv, y, u = _work((n, nb), (n, nb), (n, nb))
+            mag, aden = _work_real((n, nb), (n, nb))
+            _inverse(d, wb, inv, aden)                       # 1/(jω − T_kk), |jω − T_kk|
             np.matmul(md.residues, inv, out=flat[:, a:a + nb])
             Gb = G[:, :, a:a + nb]
             if cond is None:
                 _singular(inv, Gb)
                 continue
-            mag = _work_real(n, nb)
             np.matmul(md.start, inv, out=y)                  # y = M⁻¹ e/n
             np.abs(y, out=mag)
             est = mag.sum(axis=0)                            # ‖y‖₁
-            _sign(y, mag, W)                                 # sign(y)
-            np.matmul(md.Rh, W, out=u)                       # Rᴴ sign(y)
-            np.conjugate(inv, out=y)
-            u *= y                                           # (jω − T_kk)⁻ᴴ Rᴴ sign(y)
-            np.matmul(md.Rih, u, out=W)                      # z = M⁻ᴴ sign(y)
-            _condition(W, den, inv, mag, est, off, cond[a:a + nb], Gb)
+            _sign(y, mag, y)                                 # sign(y), in place
+            np.matmul(md.Rh, y, out=u)                       # Rᴴ sign(y)
+            np.conjugate(u, out=u)
+            u *= inv                                         # conj((jω − T_kk)⁻ᴴ Rᴴ sign(y))
+            np.matmul(md.Rit, u, out=y)                      # z̄ = conj(M⁻ᴴ sign(y))
+            _condition(y, aden, mag, est, off, cond[a:a + nb], Gb)
 
 
 def _block(N: int, numbers: int) -> int:
@@ -342,11 +420,21 @@ def _diagonal(red: Reduction) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     d = red.__dict__.get("_diagonal")
     if d is None:
         T = red.T
-        t = np.diag(T)
-        d = (-t.real[:, None], t.imag[:, None],
-             np.abs(np.triu(T, 1)).sum(axis=0)[:, None])
+        t = T.diagonal()
+        upper = np.abs(T)
+        np.fill_diagonal(upper, 0.0)                                 # Σ_{l<k}: T is triangular
+        d = (-t.real[:, None], t.imag[:, None], upper.sum(axis=0)[:, None])
         object.__setattr__(red, "_diagonal", d)
     return d
+
+
+def _inverse(d: tuple, wb: np.ndarray, inv: np.ndarray, aden: np.ndarray) -> None:
+    """1/(jω − T_kk) into ``inv`` and |jω − T_kk| into ``aden`` (n, nb) for the block's ω."""
+    minus_re, im = d[0], d[1]
+    inv.real = minus_re                                      # jω − T_kk
+    np.subtract(wb, im, out=inv.imag)
+    np.abs(inv, out=aden)
+    np.divide(1.0, inv, out=inv)
 
 
 def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:
@@ -359,17 +447,17 @@ def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:
         out[~np.isfinite(mag)] = 1.0
 
 
-def _condition(W: np.ndarray, den: np.ndarray, inv: np.ndarray, mag: np.ndarray,
-               est: np.ndarray, off: np.ndarray, out: np.ndarray, Gb: np.ndarray) -> None:
-    """κ₁ = ‖jωI − T‖₁ max(‖y‖₁, ‖z‖_∞) into ``out`` (W holds z or z̄, ``est`` ‖y‖₁); ∞ and G
-    NaN where it is numerically singular (κ ε ≥ 1, or NaN: a pole on the axis)."""
+def _condition(W: np.ndarray, aden: np.ndarray, mag: np.ndarray, est: np.ndarray,
+               off: np.ndarray, out: np.ndarray, Gb: np.ndarray) -> None:
+    """κ₁ = ‖jωI − T‖₁ max(‖y‖₁, ‖z‖_∞) into ``out`` (W holds z or z̄, ``est`` ‖y‖₁, ``aden``
+    |jω − T_kk|); ∞ and G NaN where it is numerically singular (κ ε ≥ 1, or NaN: a pole on
+    the axis)."""
     np.abs(W, out=mag)
     np.maximum(est, mag.max(axis=0), out=est)                # ‖M⁻¹‖₁ ≥ max(‖y‖₁, ‖z‖_∞)
-    np.abs(den, out=mag)
-    mag += off
+    np.add(aden, off, out=mag)
     np.multiply(mag.max(axis=0), est, out=out)               # ‖jωI − T‖₁ ‖M⁻¹‖₁
-    singular = ~(out * EPS < 1.0)
-    if singular.any():
+    if not out.max() * EPS < 1.0:                            # some κ ε ≥ 1, or NaN
+        singular = ~(out * EPS < 1.0)
         out[singular] = np.inf
         Gb[:, :, singular] = np.nan
 
@@ -382,8 +470,9 @@ def _singular(inv: np.ndarray, Gb: np.ndarray) -> None:
 
 
 _WORK = threading.local()
-#: Work-array sets kept a thread (a loop's open and closed evaluations share one; a few MB).
-_WORK_SETS = 2
+#: Work-array sets kept a thread (a complex and a real set an evaluator; a loop's open and
+#: closed evaluations share them; a few MB each).
+_WORK_SETS = 4
 
 
 def _work(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:
@@ -392,9 +481,9 @@ def _work(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:
     return _cached(shapes, complex)
 
 
-def _work_real(*shape: int) -> np.ndarray:
-    """One real work array of this shape, kept as :func:`_work` keeps its own."""
-    return _cached((shape,), float)[0]
+def _work_real(*shapes: tuple[int, ...]) -> tuple[np.ndarray, ...]:
+    """Real work arrays of these shapes, kept as :func:`_work` keeps its own."""
+    return _cached(shapes, float)
 
 
 def _cached(shapes: tuple, dtype: type) -> tuple[np.ndarray, ...]:
