@@ -57,13 +57,24 @@ async def saved(pilot, app) -> None:
 
 async def edit_row(pilot, app, field: str, text: str) -> None:
     """Edit the menu row of ``field`` to ``text`` as a user would (the palette's "edit: …",
-    the keys, enter) and wait for the run it starts."""
+    the keys typed as a fast typist types them, enter) and wait for the run it starts."""
     from textual.widgets import Input
 
     app.screen.edit_field(field)
     await pilot.pause()
     assert app.screen.focused is app.screen.query_one("#edit-input", Input)
-    await pilot.press(*text, "enter")
+    await typed_and_settled(pilot, app, [*text, "enter"])
+
+
+async def typed_and_settled(pilot, app, keys) -> None:
+    """``keys`` typed in one burst (tests.app.app_helpers.typed_at_once: each key posted
+    without waiting for the one before, as a fast typist or a paste sends them; Pilot.press
+    waits twice for the process to look idle after every key), read by the widget they went
+    to, and the run they started settled."""
+    from tests.app.app_helpers import typed_at_once
+
+    await typed_at_once(pilot, list(keys))
+    await pilot.pause()
     await settle(app, pilot)
 
 

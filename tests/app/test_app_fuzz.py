@@ -26,6 +26,7 @@ pytest.importorskip("textual")
 
 from textual import events  # noqa: E402
 from textual.app import App  # noqa: E402
+from textual.worker import WorkerCancelled  # noqa: E402
 
 from thesis1.app.app import Thesis1App  # noqa: E402
 from thesis1.app.inter_screen import InterScreen  # noqa: E402
@@ -86,14 +87,33 @@ async def type_keys(app, pilot, keys: list[str], paced: bool = True) -> None:
     """Press ``keys``: one at a time, each handled before the next (``paced``), or queued all
     at once as when a key is held down or text is pasted.  (Pilot.press also waits for the
     animator and twice until the process looks idle after every key: too slow for thousands
-    of keys; a posted key and one ``pilot.pause()`` is handled just the same.)"""
+    of keys; a posted key and :func:`handled` is handled just the same.)"""
     for key in keys:
         event = key_event(key)
         event.set_sender(app)
         app.post_message(event)
         if paced:
-            await pilot.pause()
-    await pilot.pause()
+            await handled(app, pilot)
+    await handled(app, pilot)
+
+
+async def handled(app, pilot) -> None:
+    """Until the app has handled what it was sent: the screen and its widgets have read their
+    messages, the workers those started (an edit's validation, a run, a figure) have ended,
+    and what they posted back has been read.  (``pilot.pause()`` waits as well until the
+    process looks idle, which costs at least 20 ms of sleep a key; this waits for the work
+    itself.)"""
+    await pilot.pause(0)
+    for _ in range(8):                  # what a worker posts back may start another
+        running = [worker for worker in app.workers if not worker.is_finished]
+        if not running:
+            return
+        for worker in running:
+            try:
+                await worker.wait()
+            except WorkerCancelled:     # replaced by a newer one (a new edit, a new size)
+                pass
+        await pilot.pause(0)
 
 
 async def session(path, keys: list[str]) -> int:

@@ -12,7 +12,8 @@ import pytest
 from thesis1.model import load_models
 from thesis1.model import store
 
-from tests.pilot_helpers import aio, copy_models, model_table, saved, settle, until
+from tests.pilot_helpers import (aio, copy_models, model_table, saved, settle, typed_and_settled,
+                                  until)
 
 pytest.importorskip("textual")
 
@@ -47,8 +48,7 @@ def _record(app) -> None:
 
 
 async def _edit(pilot, app, keys: str, text: str) -> None:
-    await pilot.press(*keys, "enter", *text, "enter")
-    await settle(app, pilot)
+    await typed_and_settled(pilot, app, [*keys, "enter", *text, "enter"])
 
 
 async def _start_save(pilot, app) -> None:

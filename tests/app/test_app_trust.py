@@ -13,7 +13,7 @@ from thesis1.model import load_models
 from tests.thesis_data import MODELS_TOML
 from tests.pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
                            model_table as _table, saved, settle as _settle, spy_toasts,
-                           terminated, toasts, until)
+                           terminated, toasts, typed_and_settled, until)
 
 pytest.importorskip("textual")
 
@@ -31,8 +31,7 @@ def _app(path, name="III") -> Thesis1App:
 
 
 async def _edit(pilot, app, keys: str, text: str) -> None:
-    await pilot.press(*keys, "enter", *text, "enter")
-    await _settle(app, pilot)
+    await typed_and_settled(pilot, app, [*keys, "enter", *text, "enter"])
 
 
 async def _save(pilot, app) -> None:

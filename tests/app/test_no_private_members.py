@@ -58,11 +58,18 @@ def _private(name: str) -> bool:
     return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
 
 
-def _own_names() -> set[str]:
+@functools.lru_cache(maxsize=None)
+def _tree(path: Path) -> ast.Module:
+    """The parsed module at ``path`` (each file is read and parsed once per test process)."""
+    return ast.parse(path.read_text(encoding="utf-8"))
+
+
+@functools.lru_cache(maxsize=1)
+def _own_names() -> frozenset[str]:
     """Every private name thesis1 defines anywhere: defs, classes, assigned attributes."""
     names: set[str] = set()
     for path in ROOT.rglob("*.py"):
-        tree = ast.parse(path.read_text(encoding="utf-8"))
+        tree = _tree(path)
         for node in ast.walk(tree):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
                 names.add(node.name)
@@ -72,7 +79,7 @@ def _own_names() -> set[str]:
                 names.add(node.id)
             elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
                 names.add(node.target.id)
-    return {n for n in names if _private(n)}
+    return frozenset(n for n in names if _private(n))
 
 
 def _own_module(module: str, level: int) -> bool:
@@ -104,7 +111,7 @@ def _uses(path: Path, own: set[str] | None = None):
     flagged.  Imports: a private module or name of another package is flagged; thesis1's own
     private helpers imported by its tests are not."""
     own = own or set()
-    tree = ast.parse(path.read_text(encoding="utf-8"))
+    tree = _tree(path)
     in_module = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.ClassDef):

@@ -313,19 +313,51 @@ def _mpl_response(ax, panel: ResponsePanel, name: str, first: bool, last: bool) 
 
 def figure_svg(fig: Figure) -> str:
     """The figure as SVG (matplotlib; ImportError without it)."""
-    import matplotlib
-
-    with matplotlib.rc_context({"svg.hashsalt": "thesis1", "svg.fonttype": "none"}):
-        buf = io.StringIO()
-        _mpl_figure(fig).savefig(buf, format="svg", metadata={"Date": None})
-    return buf.getvalue()
+    return _svg(_mpl_figure(fig))
 
 
 def figure_png(fig: Figure, dpi: int = 110) -> bytes:
     """The figure as PNG (matplotlib; ImportError without it)."""
-    buf = io.BytesIO()
-    _mpl_figure(fig).savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    return _png(_mpl_figure(fig), dpi)
+
+
+def _svg(mf) -> str:
+    import matplotlib
+
+    with matplotlib.rc_context({"svg.hashsalt": "thesis1", "svg.fonttype": "none"}):
+        buf = io.StringIO()
+        mf.savefig(buf, format="svg", metadata={"Date": None})
     return buf.getvalue()
+
+
+def _png(mf, dpi: int = 110) -> bytes:
+    buf = io.BytesIO()
+    mf.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def _matplotlib_makers(fig: Figure) -> dict[str, Callable[[], bytes]]:
+    """The SVG and the PNG of ``fig`` (``svg``/``png`` → its bytes) from one matplotlib
+    figure, built when the first is asked for and laid out once: its constrained layout — most
+    of a save's time, the extents of every tick label — runs at the first save and the second
+    save keeps those positions (``set_layout_engine("none")``).  The figure is let go once
+    both are made."""
+    held: dict[str, Any] = {}
+
+    def made(render: Callable[[Any], Any], kind: str) -> Any:
+        mf = held.get("figure")
+        if mf is None:
+            mf = held["figure"] = _mpl_figure(fig)
+        out = render(mf)
+        held.setdefault("made", set()).add(kind)
+        if held["made"] >= {"svg", "png"}:
+            held.clear()
+        else:
+            mf.set_layout_engine("none")
+        return out
+
+    return {"svg": lambda: made(_svg, "svg").encode("utf-8"),
+            "png": lambda: made(_png, "png")}
 
 
 def figure_files(fig: Figure, kinds: Sequence[str] | None = None
@@ -336,8 +368,7 @@ def figure_files(fig: Figure, kinds: Sequence[str] | None = None
     makers: dict[str, Callable[[], bytes]] = {
         "txt": lambda: figure_text(fig).encode("utf-8"),
         "html": lambda: figure_html(fig).encode("utf-8"),
-        "svg": lambda: figure_svg(fig).encode("utf-8"),
-        "png": lambda: figure_png(fig),
+        **_matplotlib_makers(fig),
     }
     return [(f"{fig.stem}.{k}", lambda f, make=makers[k]: f.write(make())) for k in kinds]
 
@@ -377,8 +408,9 @@ def response_figure_writers(run, stage: str, stem: str, title: str, width: int =
             resp, width=width, title=title).encode("utf-8"))),
     ]
     if matplotlib_available():
-        out.append((f"{stem}.svg", lambda f: f.write(figure_svg(fig).encode("utf-8"))))
-        out.append((f"{stem}.png", lambda f: f.write(figure_png(fig))))
+        made = _matplotlib_makers(fig)
+        out.append((f"{stem}.svg", lambda f: f.write(made["svg"]())))
+        out.append((f"{stem}.png", lambda f: f.write(made["png"]())))
     return out
 
 
