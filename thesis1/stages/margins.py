@@ -129,6 +129,55 @@ def _substitution(red: Reduction) -> Callable[[np.ndarray], np.ndarray]:
     return G
 
 
+def _stacked(reds: list[Reduction]) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    """The SISO loops L_j(jω) = c_j U_j (jωI − T_j)⁻¹ U_jᴴ b_j of reductions of one size at
+    frequencies ``w`` (any shape), loop ``which`` (the same shape) at each: one back
+    substitution over every loop and point at once, the loops' triangles stacked (J, n, n) and
+    each loop's points a row of a (J, P) array (padded), row by row of T as
+    :func:`_substitution` — the cost of one loop's call for all of them.  ``nan`` only where
+    some jω = T_kk exactly."""
+    T = np.stack([r.T for r in reds])                           # (J, n, n)
+    left = np.stack([r.left[0] for r in reds])[:, None, :]      # (J, 1, n)
+    right = np.stack([r.right[:, 0] for r in reds])[:, :, None]  # (J, n, 1)
+    J, n = T.shape[0], T.shape[1]
+    d = np.diagonal(T, axis1=1, axis2=2)[:, :, None]            # (J, n, 1)
+    rows = [T[:, k:k + 1, k + 1:] for k in range(n)]            # (J, 1, n − k − 1)
+
+    def rows_of(W: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            inv = 1.0 / (1j * W[:, None, :] - d)                # (J, n, P)
+            X = np.empty(inv.shape, complex)
+            for k in range(n - 1, -1, -1):                      # row k of (jωI − T) X = Uᴴ b
+                if k < n - 1:
+                    np.matmul(rows[k], X[:, k + 1:], out=X[:, k:k + 1])
+                    X[:, k] += right[:, k]
+                else:
+                    X[:, k] = right[:, k]
+                X[:, k] *= inv[:, k]
+            out = np.matmul(left, X)[:, 0]                      # (J, P)
+        singular = ~np.isfinite(inv).all(axis=1)
+        if singular.any():
+            out[singular] = np.nan
+        return out
+
+    def L(w: np.ndarray, which: np.ndarray) -> np.ndarray:
+        w = np.asarray(w, dtype=float)
+        flat, loop = w.reshape(-1), np.asarray(which).reshape(-1)
+        if J == 1:
+            return rows_of(flat[None, :])[0].reshape(w.shape)
+        order = np.argsort(loop, kind="stable")
+        counts = np.bincount(loop, minlength=J)
+        sorted_loop = loop[order]
+        pos = np.arange(len(flat)) - np.repeat(np.cumsum(counts) - counts, counts)
+        W = np.ones((J, max(int(counts.max()), 1)))             # padding: ω = 1, unused
+        W[sorted_loop, pos] = flat[order]
+        out = np.empty(len(flat), complex)
+        out[order] = rows_of(W)[sorted_loop, pos]
+        return out.reshape(w.shape)
+
+    return L
+
+
 @dataclass(frozen=True)
 class LoopMargins:
     """One input's margins, the other loops closed (``input`` 0-based; None: there is none)."""
@@ -256,10 +305,18 @@ def _roots(f: Callable[[np.ndarray, np.ndarray], np.ndarray], a: np.ndarray, b: 
     the double's precision: the Illinois variant of regula falsi (superlinear, the bracket
     kept), a bisection step where the interpolated point would leave the bracket — every
     bracket still open a step, one call f(ω, k) for all of them (k: the brackets' indices,
-    so that brackets of different functions of one evaluation share the call)."""
+    so that brackets of different functions of one evaluation share the call).
+
+    A bracket is closed when it is 4 ε wide, when f is 0 (or not finite) at a point, or when
+    the interpolated point rounds onto an end whose value is f's own (not halved by the
+    Illinois step): the secant through two values of opposite signs then puts the sign change
+    within a rounding of that end, which is the root to the double's precision — bisecting
+    on towards it would take a step a bit."""
     a, b = np.array(a, dtype=float), np.array(b, dtype=float)
     fa, fb = np.array(fa, dtype=float), np.array(fb, dtype=float)
     side = np.zeros(len(a), dtype=int)
+    halved_a = np.zeros(len(a), dtype=bool)      # fa (fb) halved since that end was set
+    halved_b = np.zeros(len(a), dtype=bool)
     out = np.full(len(a), math.nan)
     live = np.ones(len(a), dtype=bool)
     tol = 4 * np.finfo(float).eps
@@ -274,6 +331,17 @@ def _roots(f: Callable[[np.ndarray, np.ndarray], np.ndarray], a: np.ndarray, b: 
         mid = 0.5 * (ak + bk)
         c = np.where(fbk != fak, (ak * fbk - bk * fak) / np.where(fbk != fak, fbk - fak, 1.0),
                      mid)
+        finite = np.isfinite(c)
+        on_a = finite & (c <= ak) & ~halved_a[k]
+        on_b = finite & (c >= bk) & ~halved_b[k] & ~on_a
+        done = on_a | on_b
+        if done.any():
+            out[k[on_a]], out[k[on_b]] = ak[on_a], bk[on_b]
+            live[k[done]] = False
+            go = ~done
+            k, ak, bk, c, mid = k[go], ak[go], bk[go], c[go], mid[go]
+            if not len(k):
+                continue
         outside = ~((ak < c) & (c < bk) & np.isfinite(c))
         c[outside] = mid[outside]
         fc = np.asarray(f(c, k), dtype=float)
@@ -284,11 +352,15 @@ def _roots(f: Callable[[np.ndarray, np.ndarray], np.ndarray], a: np.ndarray, b: 
         k, c, fc = k[go], c[go], fc[go]
         left = (fc < 0) == (fa[k] < 0)
         kl, kr = k[left], k[~left]
-        a[kl], fa[kl] = c[left], fc[left]
-        fb[kl[side[kl] == -1]] *= 0.5
+        a[kl], fa[kl], halved_a[kl] = c[left], fc[left], False
+        again = kl[side[kl] == -1]
+        fb[again] *= 0.5
+        halved_b[again] = True
         side[kl] = -1
-        b[kr], fb[kr] = c[~left], fc[~left]
-        fa[kr[side[kr] == 1]] *= 0.5
+        b[kr], fb[kr], halved_b[kr] = c[~left], fc[~left], False
+        again = kr[side[kr] == 1]
+        fa[again] *= 0.5
+        halved_a[again] = True
         side[kr] = 1
     out[live] = 0.5 * (a[live] + b[live])
     return out
