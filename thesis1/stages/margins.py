@@ -374,13 +374,14 @@ def _windows(candidates: np.ndarray) -> np.ndarray:
 
 
 def _brackets(w: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The sign changes of v along the last axis of w (rows of frequencies): their brackets'
-    ends a, b, the values there fa, fb, and the frequencies where v is exactly 0."""
+    """The sign changes of v along the rows of w (2-D, rows of frequencies): their brackets'
+    ends a, b, the values there fa, fb and the row of each; the frequencies where v is
+    exactly 0 and their rows."""
     ok = np.isfinite(v)
     s = np.sign(v)
-    change = ok[..., :-1] & ok[..., 1:] & (s[..., :-1] * s[..., 1:] < 0)
-    return (w[..., :-1][change], w[..., 1:][change], v[..., :-1][change],
-            v[..., 1:][change], w[ok & (v == 0)])
+    r, i = np.nonzero(ok[:, :-1] & ok[:, 1:] & (s[:, :-1] * s[:, 1:] < 0))
+    zr, zi = np.nonzero(ok & (v == 0))
+    return w[r, i], w[r, i + 1], v[r, i], v[r, i + 1], r, w[zr, zi], zr
 
 
 def _distinct(w: np.ndarray) -> list[float]:
@@ -428,12 +429,13 @@ def _gain_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     return _imaginary(z)
 
 
-def _zoom(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
+def _zoom(f: Callable[[np.ndarray, np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
           points: int = 33, rtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
     """The maximum of f in each bracket [a_k, b_k]: ``points`` frequencies (log-spaced) a
-    round across every bracket still open (one call of f), each bracket shrunk to its best's
-    neighbours (16× a round) until it is ``rtol`` wide in log ω (the value is then exact to
-    ~rtol²: the curve is flat at its maximum).  Returns (ω*, f(ω*)) per bracket."""
+    round across every bracket still open (one call f(ω, k), ω (K, points), k the brackets'
+    indices), each bracket shrunk to its best's neighbours (16× a round) until it is ``rtol``
+    wide in log ω (the value is then exact to ~rtol²: the curve is flat at its maximum).
+    Returns (ω*, f(ω*)) per bracket."""
     la, lb = np.log(np.asarray(a, dtype=float)), np.log(np.asarray(b, dtype=float))
     best_w, best_v = np.exp(la), np.full(len(la), -math.inf)
     live = np.arange(len(la))
@@ -443,7 +445,7 @@ def _zoom(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
             break
         lo = la[live][:, None]
         w = np.exp(lo + (lb[live][:, None] - lo) * t)
-        v = np.asarray(f(w), dtype=float)
+        v = np.asarray(f(w, live), dtype=float)
         v = np.where(np.isfinite(v), v, -np.inf)
         k = np.argmax(v, axis=1)
         r = np.arange(len(live))
@@ -455,23 +457,34 @@ def _zoom(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
     return best_w, best_v
 
 
-def _refined_max(f: Callable[[np.ndarray], np.ndarray], grid: np.ndarray, values: np.ndarray,
-                 top: int = 3) -> tuple[float, float]:
-    """max f over ω ≥ 0: the grid's (ω = 0 included when grid[0] == 0) best local maxima
-    refined between their neighbours (:func:`_zoom`, all at once)."""
-    v = np.where(np.isfinite(values), values, -np.inf)
-    if not np.any(np.isfinite(v)):
-        return math.nan, math.nan
-    interior = np.flatnonzero((v[1:-1] >= v[:-2]) & (v[1:-1] >= v[2:])) + 1
-    order = interior[np.argsort(-v[interior])][:top]
-    best_w, best_v = float(grid[int(np.argmax(v))]), float(np.max(v))
-    if len(order):
-        a, b = grid[order - 1].astype(float), grid[order + 1].astype(float)
-        a = np.where(a <= 0, grid[order] * 1e-3, a)
-        for w, val in zip(*_zoom(f, a, b)):
-            if math.isfinite(val) and val > best_v:
-                best_w, best_v = float(w), float(val)
-    return best_w, best_v
+def _refined_maxima(f: Callable[[np.ndarray, np.ndarray], np.ndarray], grid: np.ndarray,
+                    curves: list[np.ndarray], top: int = 3) -> list[tuple[float, float]]:
+    """max over ω ≥ 0 of each function j, its values ``curves[j]`` on the grid (ω = 0
+    included when grid[0] == 0): the grid's best, and its ``top`` best local maxima refined
+    between their neighbours — every function's brackets in one :func:`_zoom`, f(ω, j) the
+    functions ``j`` (one a row of ω) at once."""
+    best: list[tuple[float, float]] = []
+    a, b, owner = [], [], []
+    for j, values in enumerate(curves):
+        v = np.where(np.isfinite(values), values, -np.inf)
+        if not np.any(np.isfinite(v)):
+            best.append((math.nan, math.nan))
+            continue
+        interior = np.flatnonzero((v[1:-1] >= v[:-2]) & (v[1:-1] >= v[2:])) + 1
+        order = interior[np.argsort(-v[interior])][:top]
+        best.append((float(grid[int(np.argmax(v))]), float(np.max(v))))
+        if len(order):
+            lo = grid[order - 1].astype(float)
+            a.append(np.where(lo <= 0, grid[order] * 1e-3, lo))
+            b.append(grid[order + 1].astype(float))
+            owner.append(np.full(len(order), j))
+    if a:
+        whose = np.concatenate(owner)
+        for w, val, j in zip(*_zoom(lambda W, k: f(W, whose[k]), np.concatenate(a),
+                                    np.concatenate(b)), whose.tolist()):
+            if math.isfinite(val) and val > best[j][1]:
+                best[j] = (float(w), float(val))
+    return best
 
 
 def _at_infinity(w: float, peak: float) -> tuple[float, float]:
@@ -490,65 +503,100 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
     stable) — see the module's docstring.  A_i is reduced once; every evaluation of L (the
     grid, the crossovers' brackets and refinement, the disk margin's zoom) is on that
     reduction, many frequencies a call."""
-    b = np.asarray(b, float).reshape(-1, 1)
-    c = np.asarray(c, float).reshape(1, -1)
-    red = reduce(A_i, b, c)
-    few = _substitution(red)
+    loops = _Loops([(A_i, b, c)], grid)
+    (w_peak, peak), = _refined_maxima(loops.disk, loops.g0, [loops.disk_curve(0)])
+    return loops.margins(0, index, label, *_at_infinity(w_peak, peak))
 
-    def L(w: np.ndarray) -> np.ndarray:
-        return few(w)[..., 0, 0]
 
-    g0 = _grid0(grid)
-    L0 = _response(red, g0)[:, 0, 0]                # L(0) and the grid's
-    # the crossovers: Im L = 0 (phase, kind 0) and log |L| = 0 (gain, kind 1), bracketed on
-    # the grid and around the candidates, all refined together (one call of L a step)
-    wp, wg = _windows(_phase_candidates(A_i, b, c)), _windows(_gain_candidates(A_i, b, c))
-    Lw = L(np.concatenate([wp, wg]))
+class _Loops:
+    """The SISO loops L_i(s) = c_i (sI − A_i)⁻¹ b_i of one loop set (A_i of one size), each
+    reduced once (:func:`thesis1.frequency.reduce`) and evaluated together
+    (:func:`_stacked`): the grid (with FREQ's condition estimate), then every loop's
+    crossovers — Im L_i = 0 (phase, kind 0) and log |L_i| = 0 (gain, kind 1), bracketed on the
+    grid and around the candidates — refined together, one evaluation a step for all."""
 
-    def part(Lv: np.ndarray, kind: np.ndarray) -> np.ndarray:
-        return np.where(kind == 0, Lv.imag, np.log(np.abs(Lv)))
+    def __init__(self, systems: list[tuple[np.ndarray, np.ndarray, np.ndarray]],
+                 grid: np.ndarray):
+        systems = [(A, np.asarray(b, float).reshape(-1, 1), np.asarray(c, float).reshape(1, -1))
+                   for A, b, c in systems]
+        reds = [reduce(A, b, c) for A, b, c in systems]
+        self.L = L = _stacked(reds)
+        self.g0 = g0 = _grid0(grid)
+        self.L0 = L0 = np.stack([_response(red, g0)[:, 0, 0] for red in reds])  # (J, N + 1)
+        J = len(reds)
+        wp = [_windows(_phase_candidates(*sy)) for sy in systems]
+        wg = [_windows(_gain_candidates(*sy)) for sy in systems]
+        rows = np.concatenate(wp + wg)                              # (K, 41)
+        row_loop = np.repeat(np.tile(np.arange(J), 2), [len(x) for x in wp + wg])
+        Lw = L(rows, np.broadcast_to(row_loop[:, None], rows.shape))
+        grids = np.broadcast_to(grid, (J, len(grid)))
+        P = sum(len(x) for x in wp)                                 # the phase windows' rows
+        found = [_brackets(grids, L0[:, 1:].imag), _brackets(rows[:P], Lw[:P].imag),
+                 _brackets(grids, np.log(np.abs(L0[:, 1:]))),
+                 _brackets(rows[P:], np.log(np.abs(Lw[P:])))]
+        window_loop = [None, row_loop[:P], None, row_loop[P:]]      # a window row's loop
 
-    found = [_brackets(grid, L0[1:].imag), _brackets(wp, Lw[:len(wp)].imag),
-             _brackets(grid, np.log(np.abs(L0[1:]))), _brackets(wg, np.log(np.abs(Lw[len(wp):])))]
-    kinds = np.concatenate([np.full(len(x[0]), j // 2) for j, x in enumerate(found)])
-    roots = _roots(lambda w, k: part(L(w), kinds[k]),
-                   *(np.concatenate([x[i] for x in found]) for i in range(4)))
-    w180 = _distinct(np.concatenate([roots[kinds == 0], found[0][4], found[1][4]]))
-    wc = _distinct(np.concatenate([roots[kinds == 1], found[2][4], found[3][4]]))
-    L180c = L(np.array(w180 + wc))
-    # gain margins: L(jω) real and negative, ω = 0 included
-    factors: list[tuple[float, float]] = []
-    L180 = np.concatenate([L0[:1], L180c[:len(w180)]])
-    for w, Lv in zip([0.0] + w180, L180):
-        if np.isfinite(Lv) and Lv.real < 0 and abs(Lv) < 1e300:
-            factors.append((-1.0 / Lv.real, w))
-    up = [(k, w) for k, w in factors if k > 1.0]
-    low = [(k, w) for k, w in factors if 0.0 <= k < 1.0]
-    gm, gm_w = min(up) if up else (None, None)
-    gml, gml_w = max(low) if low else (None, None)
-    # phase margin: |L(jω)| = 1
-    pm = pm_w = dm = None
-    if wc:
-        Lc = L180c[len(w180):]
-        pms = np.remainder(np.degrees(np.angle(Lc)), 360.0) - 180.0
-        j = int(np.argmin(np.abs(pms)))
-        pm, pm_w = float(pms[j]), float(wc[j])
-        delays = np.radians(np.remainder(pms, 360.0)) / np.array(wc)
-        dm = float(delays.min())
+        def loop_of(j: int, r: np.ndarray) -> np.ndarray:
+            return r if window_loop[j] is None else window_loop[j][r]
 
-    # the disk margin: max |(1 − L)/(1 + L)|
-    def st(w: np.ndarray) -> np.ndarray:
-        return _disk(L(w))
+        kinds = np.concatenate([np.full(len(x[0]), j // 2) for j, x in enumerate(found)])
+        owner = np.concatenate([loop_of(j, x[4]) for j, x in enumerate(found)])
 
-    w_peak, peak = _at_infinity(*_refined_max(st, g0, _disk(L0)))
-    disk = 2.0 / peak if peak > 0 else math.inf
-    return LoopMargins(input=index, label=label,
-                       gain_margin=None if gm is None else float(gm),
-                       gain_margin_omega=None if gm_w is None else float(gm_w),
-                       gain_margin_low=None if gml is None else float(gml),
-                       gain_margin_low_omega=None if gml_w is None else float(gml_w),
-                       phase_margin=pm, crossover=pm_w, delay_margin=dm,
-                       disk_margin=float(disk), disk_margin_omega=float(w_peak))
+        def part(w: np.ndarray, k: np.ndarray) -> np.ndarray:
+            Lv = L(w, owner[k])
+            return np.where(kinds[k] == 0, Lv.imag, np.log(np.abs(Lv)))
+
+        roots = _roots(part, *(np.concatenate([x[i] for x in found]) for i in range(4)))
+        zero_w = [np.concatenate([found[j][5], found[j + 1][5]]) for j in (0, 2)]
+        zero_loop = [np.concatenate([loop_of(j, found[j][6]), loop_of(j + 1, found[j + 1][6])])
+                     for j in (0, 2)]
+        self.w180 = [_distinct(np.concatenate([roots[(kinds == 0) & (owner == i)],
+                                               zero_w[0][zero_loop[0] == i]])) for i in range(J)]
+        self.wc = [_distinct(np.concatenate([roots[(kinds == 1) & (owner == i)],
+                                             zero_w[1][zero_loop[1] == i]])) for i in range(J)]
+        at = [np.array(self.w180[i] + self.wc[i]) for i in range(J)]
+        Lat = L(np.concatenate(at), np.repeat(np.arange(J), [len(x) for x in at]))
+        self.Lat = np.split(Lat, np.cumsum([len(x) for x in at])[:-1])
+
+    def disk_curve(self, i: int) -> np.ndarray:
+        """|S_i − T_i| on the grid (ω = 0 first)."""
+        return _disk(self.L0[i])
+
+    def disk(self, w: np.ndarray, i: np.ndarray) -> np.ndarray:
+        """|S_i − T_i| of loop i[r] at the frequencies of row r of w."""
+        return _disk(self.L(w, np.broadcast_to(np.asarray(i)[:, None], w.shape)))
+
+    def margins(self, i: int, index: int, label: str, w_peak: float, peak: float
+                ) -> LoopMargins:
+        """Loop i's margins, its disk margin's peak |S_i − T_i| given."""
+        w180, wc, Lat = self.w180[i], self.wc[i], self.Lat[i]
+        # gain margins: L(jω) real and negative, ω = 0 included
+        factors: list[tuple[float, float]] = []
+        L180 = np.concatenate([self.L0[i, :1], Lat[:len(w180)]])
+        for w, Lv in zip([0.0] + w180, L180):
+            if np.isfinite(Lv) and Lv.real < 0 and abs(Lv) < 1e300:
+                factors.append((-1.0 / Lv.real, w))
+        up = [(k, w) for k, w in factors if k > 1.0]
+        low = [(k, w) for k, w in factors if 0.0 <= k < 1.0]
+        gm, gm_w = min(up) if up else (None, None)
+        gml, gml_w = max(low) if low else (None, None)
+        # phase margin: |L(jω)| = 1
+        pm = pm_w = dm = None
+        if wc:
+            Lc = Lat[len(w180):]
+            pms = np.remainder(np.degrees(np.angle(Lc)), 360.0) - 180.0
+            j = int(np.argmin(np.abs(pms)))
+            pm, pm_w = float(pms[j]), float(wc[j])
+            delays = np.radians(np.remainder(pms, 360.0)) / np.array(wc)
+            dm = float(delays.min())
+        disk = 2.0 / peak if peak > 0 else math.inf
+        return LoopMargins(input=index, label=label,
+                           gain_margin=None if gm is None else float(gm),
+                           gain_margin_omega=None if gm_w is None else float(gm_w),
+                           gain_margin_low=None if gml is None else float(gml),
+                           gain_margin_low_omega=None if gml_w is None else float(gml_w),
+                           phase_margin=pm, crossover=pm_w, delay_margin=dm,
+                           disk_margin=float(disk), disk_margin_omega=float(w_peak))
 
 
 def _disk(Lw: np.ndarray) -> np.ndarray:
@@ -580,6 +628,26 @@ def _sigma_max(M: np.ndarray) -> np.ndarray:
     return np.where(bad, np.nan, np.linalg.svd(M, compute_uv=False)[..., 0])
 
 
+def _inverse(M: np.ndarray) -> np.ndarray:
+    """The inverse of each matrix of the stack M (..., m, m): 1/M for m = 1; for m = 2 its
+    adjugate over its determinant — each entry good to about 2 κ₂ ε of its magnitude
+    ((|M₀₀ M₁₁| + |M₀₁ M₁₀|)/|det M| ≤ ‖M‖_F²/(σ₁ σ₂) ≤ 2 κ₂), an LU solve's accuracy, in a few
+    elementwise operations instead of a batched LAPACK call; ``numpy.linalg.inv`` beyond
+    (NaN and inf where M is singular or not finite)."""
+    m = M.shape[-1]
+    with np.errstate(all="ignore"):
+        if m == 1:
+            return 1.0 / M
+        if m == 2:
+            a, b, c, d = M[..., 0, 0], M[..., 0, 1], M[..., 1, 0], M[..., 1, 1]
+            r = 1.0 / (a * d - b * c)
+            out = np.empty(M.shape, complex)
+            out[..., 0, 0], out[..., 0, 1] = d * r, -b * r
+            out[..., 1, 0], out[..., 1, 1] = -c * r, a * r
+            return out
+        return np.linalg.inv(M)
+
+
 def loop_set(AL: np.ndarray, BL: np.ndarray, CL: np.ndarray, kind: str = "state feedback",
              labels: tuple[str, ...] = ()) -> LoopSet:
     """Every margin of the loop L(s) = C_L (sI − A_L)⁻¹ B_L (m × m), broken at the plant
@@ -600,34 +668,38 @@ def _loop_set(AL, BL, CL, kind, labels) -> LoopSet:
                        multiloop_disk_omega=None, sensitivity_peak=None,
                        sensitivity_peak_omega=None, complementary_peak=None, omega=empty,
                        sigma_S=empty, sigma_T=empty)
-    loops = []
+    systems = []
     for i in range(m):
         others = [j for j in range(m) if j != i]
         A_i = AL - BL[:, others] @ CL[others] if others else AL
-        loops.append(loop_margins(A_i, BL[:, i], CL[i], grid, i, labels[i]))
+        systems.append((A_i, BL[:, i], CL[i]))
+    loops = _Loops(systems, grid)
     red = reduce(AL, BL, CL)
     few = _substitution(red)
     eye = np.eye(m)
+    g0 = loops.g0
+    S = _inverse(eye + _response(red, g0))
+    sS, sT, sST = _sigma_max(np.stack([S, eye - S, 2 * S - eye]))
 
-    def S_of(w: np.ndarray, grid: bool = False) -> np.ndarray:
-        with np.errstate(all="ignore"):
-            return np.linalg.inv(eye + (_response(red, w) if grid else few(w)))
+    # every maximum in one zoom: each loop's |S_i − T_i| (function i < m), σ̄(S) (m) and
+    # σ̄(S − T) = σ̄(2 S − I) (m + 1), one evaluation of the loops and one of S a round
+    def f(w: np.ndarray, j: np.ndarray) -> np.ndarray:
+        out = np.empty(w.shape)
+        siso = j < m
+        if siso.any():
+            out[siso] = loops.disk(w[siso], j[siso])
+        if not siso.all():
+            Sw = _inverse(eye + few(w[~siso]))
+            ST = (j[~siso] == m + 1)[:, None, None, None]
+            out[~siso] = _sigma_max(np.where(ST, 2 * Sw - eye, Sw))
+        return out
 
-    def sig_S(w):
-        return _sigma_max(S_of(w))
-
-    def sig_ST(w):
-        return _sigma_max(2 * S_of(w) - eye)
-
-    g0 = _grid0(grid)
-    S = S_of(g0, grid=True)
-    sS = _sigma_max(S)
-    sT = _sigma_max(eye - S)
-    sST = _sigma_max(2 * S - eye)
-    ws, ps = _at_infinity(*_refined_max(sig_S, g0, sS))
-    wd, pd = _at_infinity(*_refined_max(sig_ST, g0, sST))
+    peaks = [_at_infinity(*p) for p in _refined_maxima(
+        f, g0, [loops.disk_curve(i) for i in range(m)] + [sS, sST])]
+    (ws, ps), (wd, pd) = peaks[m], peaks[m + 1]
+    lms = tuple(loops.margins(i, i, labels[i], *peaks[i]) for i in range(m))
     pt = float(np.nanmax(sT)) if np.any(np.isfinite(sT)) else math.nan    # ‖T‖∞: the grid's
-    return LoopSet(kind=kind, stable=True, loop_at_a_time=tuple(loops),
+    return LoopSet(kind=kind, stable=True, loop_at_a_time=lms,
                    multiloop_disk_margin=float(2.0 / pd) if pd > 0 else math.inf,
                    multiloop_disk_omega=float(wd), sensitivity_peak=float(ps),
                    sensitivity_peak_omega=float(ws), complementary_peak=float(pt),
