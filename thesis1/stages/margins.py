@@ -97,7 +97,8 @@ def _substitution(red: Reduction) -> Callable[[np.ndarray], np.ndarray]:
     """The reduced loop's C U (jωI − T)⁻¹ Uᴴ B at a few frequencies (any shape): (*shape, p,
     m), one back substitution over every point and input at once, row by row of T (O(n² m) a
     point, no condition estimate: ``nan`` only where some jω = T_kk exactly) — the root
-    finders' and zooms' evaluator, a call costing a few numpy operations a row."""
+    finders' and zooms' evaluator, a call costing a few numpy operations a row.  (Called where
+    numpy's floating-point errors are ignored.)"""
     T, left, right = red.T, red.left, red.right
     p, m, n = red.shape
     d = np.diag(T)[:, None]
@@ -107,18 +108,17 @@ def _substitution(red: Reduction) -> Callable[[np.ndarray], np.ndarray]:
     def G(w: np.ndarray) -> np.ndarray:
         w = np.asarray(w, dtype=float)
         P = w.size
-        with np.errstate(all="ignore"):
-            inv = 1.0 / (1j * w.reshape(1, P) - d)                # (n, P)
-            X = np.empty((n, m, P), complex)
-            flat = X.reshape(n, m * P)
-            for k in range(n - 1, -1, -1):                      # row k of (jωI − T) X = Uᴴ B
-                if k < n - 1:
-                    np.matmul(rows[k], flat[k + 1:], out=flat[k])
-                    X[k] += rhs[k]
-                else:
-                    X[k] = rhs[k]
-                X[k] *= inv[k]
-            out = np.matmul(left, flat).reshape(p, m, P)
+        inv = 1.0 / (1j * w.reshape(1, P) - d)                    # (n, P)
+        X = np.empty((n, m, P), complex)
+        flat = X.reshape(n, m * P)
+        for k in range(n - 1, -1, -1):                          # row k of (jωI − T) X = Uᴴ B
+            if k < n - 1:
+                np.matmul(rows[k], flat[k + 1:], out=flat[k])
+                X[k] += rhs[k]
+            else:
+                X[k] = rhs[k]
+            X[k] *= inv[k]
+        out = np.matmul(left, flat).reshape(p, m, P)
         singular = ~np.isfinite(inv).all(axis=0)
         if singular.any():
             out[:, :, singular] = np.nan
@@ -131,49 +131,42 @@ def _substitution(red: Reduction) -> Callable[[np.ndarray], np.ndarray]:
 
 def _stacked(reds: list[Reduction]) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
     """The SISO loops L_j(jω) = c_j U_j (jωI − T_j)⁻¹ U_jᴴ b_j of reductions of one size at
-    frequencies ``w`` (any shape), loop ``which`` (the same shape) at each: one back
-    substitution over every loop and point at once, the loops' triangles stacked (J, n, n) and
-    each loop's points a row of a (J, P) array (padded), row by row of T as
-    :func:`_substitution` — the cost of one loop's call for all of them.  ``nan`` only where
-    some jω = T_kk exactly."""
+    the rows of frequencies ``w`` (R, P), loop ``which[r]`` on row r: one back substitution
+    over every row and point at once, the rows' triangles stacked (R, n, n), row by row of T
+    as :func:`_substitution` — the cost of one loop's call for all of them.  ``nan`` only
+    where some jω = T_kk exactly.  (Called where numpy's floating-point errors are
+    ignored.)"""
     T = np.stack([r.T for r in reds])                           # (J, n, n)
     left = np.stack([r.left[0] for r in reds])[:, None, :]      # (J, 1, n)
     right = np.stack([r.right[:, 0] for r in reds])[:, :, None]  # (J, n, 1)
-    J, n = T.shape[0], T.shape[1]
     d = np.diagonal(T, axis1=1, axis2=2)[:, :, None]            # (J, n, 1)
-    rows = [T[:, k:k + 1, k + 1:] for k in range(n)]            # (J, 1, n − k − 1)
+    n = T.shape[1]
+    one = len(reds) == 1
 
-    def rows_of(W: np.ndarray) -> np.ndarray:
-        with np.errstate(all="ignore"):
-            inv = 1.0 / (1j * W[:, None, :] - d)                # (J, n, P)
-            X = np.empty(inv.shape, complex)
-            for k in range(n - 1, -1, -1):                      # row k of (jωI − T) X = Uᴴ b
-                if k < n - 1:
-                    np.matmul(rows[k], X[:, k + 1:], out=X[:, k:k + 1])
-                    X[:, k] += right[:, k]
-                else:
-                    X[:, k] = right[:, k]
-                X[:, k] *= inv[:, k]
-            out = np.matmul(left, X)[:, 0]                      # (J, P)
+    def L(w: np.ndarray, which: np.ndarray) -> np.ndarray:
+        W = np.asarray(w, dtype=float)
+        shape = W.shape
+        if W.ndim < 2:
+            W = W.reshape(-1, 1)
+        if one:                                                 # every row the one loop's
+            Tr, lr, rr, dr = T, left, right, d
+        else:
+            k = np.asarray(which).reshape(-1)
+            Tr, lr, rr, dr = T[k], left[k], right[k], d[k]
+        inv = 1.0 / (1j * W[:, None, :] - dr)                   # (R, n, P)
+        X = np.empty(inv.shape, complex)
+        for k in range(n - 1, -1, -1):                          # row k of (jωI − T) X = Uᴴ b
+            if k < n - 1:
+                np.matmul(Tr[:, k:k + 1, k + 1:], X[:, k + 1:], out=X[:, k:k + 1])
+                X[:, k] += rr[:, k]
+            else:
+                X[:, k] = rr[:, k]
+            X[:, k] *= inv[:, k]
+        out = np.matmul(lr, X)[:, 0]                            # (R, P)
         singular = ~np.isfinite(inv).all(axis=1)
         if singular.any():
             out[singular] = np.nan
-        return out
-
-    def L(w: np.ndarray, which: np.ndarray) -> np.ndarray:
-        w = np.asarray(w, dtype=float)
-        flat, loop = w.reshape(-1), np.asarray(which).reshape(-1)
-        if J == 1:
-            return rows_of(flat[None, :])[0].reshape(w.shape)
-        order = np.argsort(loop, kind="stable")
-        counts = np.bincount(loop, minlength=J)
-        sorted_loop = loop[order]
-        pos = np.arange(len(flat)) - np.repeat(np.cumsum(counts) - counts, counts)
-        W = np.ones((J, max(int(counts.max()), 1)))             # padding: ω = 1, unused
-        W[sorted_loop, pos] = flat[order]
-        out = np.empty(len(flat), complex)
-        out[order] = rows_of(W)[sorted_loop, pos]
-        return out.reshape(w.shape)
+        return out.reshape(shape)
 
     return L
 
@@ -503,9 +496,10 @@ def loop_margins(A_i: np.ndarray, b: np.ndarray, c: np.ndarray, grid: np.ndarray
     stable) — see the module's docstring.  A_i is reduced once; every evaluation of L (the
     grid, the crossovers' brackets and refinement, the disk margin's zoom) is on that
     reduction, many frequencies a call."""
-    loops = _Loops([(A_i, b, c)], grid)
-    (w_peak, peak), = _refined_maxima(loops.disk, loops.g0, [loops.disk_curve(0)])
-    return loops.margins(0, index, label, *_at_infinity(w_peak, peak))
+    with np.errstate(all="ignore"):
+        loops = _Loops([(A_i, b, c)], grid)
+        (w_peak, peak), = _refined_maxima(loops.disk, loops.g0, [loops.disk_curve(0)])
+        return loops.margins(0, index, label, *_at_infinity(w_peak, peak))
 
 
 class _Loops:
@@ -528,7 +522,7 @@ class _Loops:
         wg = [_windows(_gain_candidates(*sy)) for sy in systems]
         rows = np.concatenate(wp + wg)                              # (K, 41)
         row_loop = np.repeat(np.tile(np.arange(J), 2), [len(x) for x in wp + wg])
-        Lw = L(rows, np.broadcast_to(row_loop[:, None], rows.shape))
+        Lw = L(rows, row_loop)
         grids = np.broadcast_to(grid, (J, len(grid)))
         P = sum(len(x) for x in wp)                                 # the phase windows' rows
         found = [_brackets(grids, L0[:, 1:].imag), _brackets(rows[:P], Lw[:P].imag),
@@ -564,7 +558,7 @@ class _Loops:
 
     def disk(self, w: np.ndarray, i: np.ndarray) -> np.ndarray:
         """|S_i − T_i| of loop i[r] at the frequencies of row r of w."""
-        return _disk(self.L(w, np.broadcast_to(np.asarray(i)[:, None], w.shape)))
+        return _disk(self.L(w, i))
 
     def margins(self, i: int, index: int, label: str, w_peak: float, peak: float
                 ) -> LoopMargins:
@@ -635,17 +629,16 @@ def _inverse(M: np.ndarray) -> np.ndarray:
     elementwise operations instead of a batched LAPACK call; ``numpy.linalg.inv`` beyond
     (NaN and inf where M is singular or not finite)."""
     m = M.shape[-1]
-    with np.errstate(all="ignore"):
-        if m == 1:
-            return 1.0 / M
-        if m == 2:
-            a, b, c, d = M[..., 0, 0], M[..., 0, 1], M[..., 1, 0], M[..., 1, 1]
-            r = 1.0 / (a * d - b * c)
-            out = np.empty(M.shape, complex)
-            out[..., 0, 0], out[..., 0, 1] = d * r, -b * r
-            out[..., 1, 0], out[..., 1, 1] = -c * r, a * r
-            return out
-        return np.linalg.inv(M)
+    if m == 1:
+        return 1.0 / M
+    if m == 2:
+        a, b, c, d = M[..., 0, 0], M[..., 0, 1], M[..., 1, 0], M[..., 1, 1]
+        r = 1.0 / (a * d - b * c)
+        out = np.empty(M.shape, complex)
+        out[..., 0, 0], out[..., 0, 1] = d * r, -b * r
+        out[..., 1, 0], out[..., 1, 1] = -c * r, a * r
+        return out
+    return np.linalg.inv(M)
 
 
 def loop_set(AL: np.ndarray, BL: np.ndarray, CL: np.ndarray, kind: str = "state feedback",
