@@ -11,6 +11,9 @@ stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays
 * **Streamed**: :class:`JsonStream` writes the document run by run, as the runs finish, so a
   file of many models is never held whole; its bytes are those of :func:`write_json` of
   :func:`json_document` of the same runs.
+* **Bytes as they are**: to a text stream over a binary buffer that would write them unchanged
+  (UTF-8, no newline translation: ``sys.stdout`` on POSIX), both write orjson's UTF-8 to the
+  buffer (the text layer flushed first), not decoded to text and encoded back.
 * **Bounded memory**: :func:`iter_json` writes a large array (more than :data:`CHUNK` numbers)
   in blocks of rows, each by orjson, so a long RUN2 never exists as one ``bytes``; the bytes
   are the same as one ``orjson.dumps`` of the whole document.
@@ -18,7 +21,10 @@ stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays
 
 from __future__ import annotations
 
-from typing import IO, Any, Iterator, Sequence
+import codecs
+import os
+from collections.abc import Iterator, Sequence
+from typing import IO, Any
 
 import numpy as np
 import orjson
@@ -28,8 +34,8 @@ from ..stages import STAGE_NAMES, Run
 from .findings import finding_json, stopped_json
 from .results import to_json
 
-__all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
-           "iter_json", "write_json", "JsonStream"]
+__all__ = ["CHUNK", "OPTIONS", "JsonStream", "dumps", "dumps_bytes", "iter_json",
+           "json_document", "run_to_json", "write_json"]
 
 #: orjson's options for every document thesis1 writes.
 OPTIONS = orjson.OPT_SERIALIZE_NUMPY
@@ -140,13 +146,34 @@ def dumps(doc: Any) -> str:
     return dumps_bytes(doc).decode("utf-8")
 
 
+def _binary(stream: IO) -> IO:
+    """Where the document's bytes go: ``stream`` itself when it is binary; the binary buffer
+    under a text stream that would write UTF-8 bytes unchanged (its encoding UTF-8, newlines
+    not translated), its text layer flushed first; else the text stream (``hasattr(...,
+    "encoding")``: the bytes decoded before each write)."""
+    if not hasattr(stream, "encoding"):
+        return stream
+    buffer = getattr(stream, "buffer", None)
+    try:
+        utf8 = codecs.lookup(stream.encoding or "").name == "utf-8"
+    except LookupError:
+        utf8 = False
+    if buffer is None or not utf8 or os.linesep != "\n" or \
+            getattr(stream, "newlines", None) is not None:
+        return stream
+    stream.flush()
+    return buffer
+
+
 def write_json(doc: Any, stream: IO) -> None:
     """Write the document (and a trailing newline) to ``stream``, a block at a time: bytes
-    to a binary stream, text to a text one (one with an ``encoding``, such as sys.stdout)."""
-    text = hasattr(stream, "encoding")
+    to a binary stream (or a UTF-8 text stream's buffer, :func:`_binary`), text to another
+    text one."""
+    out = _binary(stream)
+    text = hasattr(out, "encoding")
     for piece in iter_json(doc):
-        stream.write(str(piece, "utf-8") if text else piece)
-    stream.write("\n" if text else b"\n")
+        out.write(str(piece, "utf-8") if text else piece)
+    out.write("\n" if text else b"\n")
 
 
 class JsonStream:
@@ -160,7 +187,7 @@ class JsonStream:
     def __init__(self, stream: IO, source: str | None = None):
         from .. import __version__
 
-        self._stream = stream
+        self._stream = stream = _binary(stream)
         self._text = hasattr(stream, "encoding")
         self._count = 0
         self._started = False          # the head goes out with the first run (or at close)
