@@ -16,8 +16,8 @@ and text / json (aim ≤ 1.5×) — with the spread of the per-round ratios (eac
 the same round's runs, so a burst of load on the shared machine moves both sides of it), of
 wall time and of CPU time (the child's user + system seconds: what the process did, without
 its waits for a core on a loaded machine), then where the text run's time goes in one process
-(the engine — to RUN2, to FREQ, all of it with MARGINS — the JSON document, the listing
-without figures, the figures by kind).
+(the engine — to RUN2, to FREQ, all of it with MARGINS — the JSON document written as the
+CLI writes it, the listing without figures, the figures by kind).
 
 The children run with bytecode caching on (``PYTHONDONTWRITEBYTECODE`` removed from their
 environment): an installed thesis1 has its ``.pyc`` files, and a run that compiles every module
@@ -140,7 +140,7 @@ def breakdown(width: int = 80) -> dict[str, float]:
 def _breakdown(width: int) -> dict[str, float]:
     from thesis1 import load_models, run
     from thesis1.present.bode import bode_text
-    from thesis1.present.json import dumps, json_document
+    from thesis1.present.json import JsonStream
     from thesis1.present.plots import response_figure, splane_figure
     try:
         from thesis1.present.plots import forget_built
@@ -157,13 +157,21 @@ def _breakdown(width: int) -> dict[str, float]:
         return [run(m, k + 1, **extra) for m in models for k in range(len(m.pole_sets))]
 
     runs = engine()
+
+    def json_stream() -> None:
+        with open(os.devnull, "w", encoding="utf-8") as out:     # a UTF-8 text stream, as stdout
+            stream = JsonStream(out, str(MODELS))
+            for r in runs:
+                stream.add(r)
+            stream.close()
+
     planes = [s for r in runs for st in ("EIGEN", "COE") if st in r
               for s in sections(r[st]) if s.kind == Kind.SPLANE]
     parts = {
         "engine (12 runs)": engine,
         "  of it ABMAT … RUN2": lambda: engine("RUN2"),
         "  of it ABMAT … FREQ": lambda: engine("FREQ"),
-        "JSON document": lambda: dumps(json_document(runs)),
+        "JSON document (written as `run --format json` writes it)": lambda: json_stream(),
         "listing without figures": lambda: [run_text(r, plots=False, width=width)
                                             for r in runs],
         "RUN1/RUN2 figures (24)": lambda: [response_figure(r[s], width=width, height=28)
@@ -185,6 +193,8 @@ def _breakdown(width: int) -> dict[str, float]:
             fn()
             best.append(time.perf_counter() - t0)
         out[name] = min(best)
+        if name == "  of it ABMAT … FREQ":
+            out["  of it MARGINS (engine − … FREQ)"] = out["engine (12 runs)"] - out[name]
     return out
 
 

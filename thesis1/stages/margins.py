@@ -271,25 +271,34 @@ def observer_loop(A, B, C, K, L) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return AL, BL, CL
 
 
-def _stable(M: np.ndarray) -> bool:
-    ev = np.linalg.eigvals(M)
+def _stable(M: np.ndarray, ev: np.ndarray | None = None) -> bool:
+    """All eigenvalues of M (``ev``, when known) finite and in the open left half-plane."""
+    ev = np.linalg.eigvals(M) if ev is None else ev
     return bool(np.all(np.isfinite(ev)) and np.all(ev.real < 0))
 
 
-def _grid(*matrices: np.ndarray, extra=()) -> np.ndarray:
-    """A log grid from 1e-3 × the slowest to 1e3 × the fastest eigenvalue of ``matrices``,
-    with the lightly damped modes' frequencies and ``extra`` added."""
-    ev = np.concatenate([np.linalg.eigvals(M) for M in matrices])
+#: A lightly damped mode z adds the frequencies |Im z| + |Re z| × these to the grid.
+_MODE_OFFSETS = np.linspace(-4, 4, 33)
+
+
+def _grid(*matrices: np.ndarray, extra=(), eigenvalues: np.ndarray | None = None
+          ) -> np.ndarray:
+    """A log grid from 1e-3 × the slowest to 1e3 × the fastest eigenvalue of ``matrices``
+    (or of the ``eigenvalues`` given), with the lightly damped modes' frequencies and
+    ``extra`` added."""
+    ev = np.concatenate([np.linalg.eigvals(M) for M in matrices]) if eigenvalues is None \
+        else np.asarray(eigenvalues)
     r = np.abs(ev)
     r = r[np.isfinite(r) & (r > 1e-290)]
     lo, hi = (float(r.min()) * 1e-3, float(r.max()) * 1e3) if len(r) else (1e-3, 1e3)
     lo, hi = max(lo, 1e-300), min(hi, 1e300)     # wild scales: the ends stay finite doubles
     pts = math.ceil(POINTS_PER_DECADE * (math.log10(hi) - math.log10(lo))) + 1
     grid = np.geomspace(lo, hi, min(pts, MAX_POINTS))
-    modes = [abs(z.imag) + abs(z.real) * np.linspace(-4, 4, 33) for z in ev
-             if np.isfinite(z) and abs(z.imag) > 1e-8 * abs(z)]
-    more = [np.asarray(extra, float)] + [m[(m >= lo) & (m <= hi)] for m in modes]
-    return sorted_unique(np.concatenate([grid, *more]))
+    z = ev[np.isfinite(ev)]
+    z = z[np.abs(z.imag) > 1e-8 * np.abs(z)]
+    modes = (np.abs(z.imag)[:, None] + np.abs(z.real)[:, None] * _MODE_OFFSETS).ravel()
+    modes = modes[(modes >= lo) & (modes <= hi)]
+    return sorted_unique(np.concatenate([grid, np.asarray(extra, float).ravel(), modes]))
 
 
 def _roots(f: Callable[[np.ndarray, np.ndarray], np.ndarray], a: np.ndarray, b: np.ndarray,
@@ -398,7 +407,8 @@ def _phase_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray
     eigenvalues of P A_h, P = I − B_h (C_h B_h)⁻¹ C_h (the zero dynamics, and 0); otherwise
     none (the grid's sign changes alone find the crossovers)."""
     n = A.shape[0]
-    Ah = np.block([[A, np.zeros((n, n))], [np.zeros((n, n)), -A]])
+    Ah = np.zeros((2 * n, 2 * n))
+    Ah[:n, :n], Ah[n:, n:] = A, -A
     Bh = np.vstack([b, b])
     Ch = np.hstack([c, c])
     cb = float((Ch @ Bh)[0, 0])
@@ -414,9 +424,12 @@ def _phase_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray
 
 def _gain_candidates(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
     """The imaginary eigenvalues of [[−A, b c], [−b c, A]]: where |L(jω)| = 1."""
+    n = A.shape[0]
     bc = b @ c
+    H = np.empty((2 * n, 2 * n))
+    H[:n, :n], H[:n, n:], H[n:, :n], H[n:, n:] = -A, bc, -bc, A
     try:
-        z = np.linalg.eigvals(np.block([[-A, bc], [-bc, A]]))
+        z = np.linalg.eigvals(H)
     except np.linalg.LinAlgError:
         return np.zeros(0)
     return _imaginary(z)
@@ -653,8 +666,9 @@ def _loop_set(AL, BL, CL, kind, labels) -> LoopSet:
     m = BL.shape[1]
     labels = labels or tuple(f"u{i + 1}" for i in range(m))
     closed = AL - BL @ CL
-    stable = _stable(closed)
-    grid = _grid(AL, closed)
+    ev_closed = np.linalg.eigvals(closed)
+    stable = _stable(closed, ev_closed)
+    grid = _grid(eigenvalues=np.concatenate([np.linalg.eigvals(AL), ev_closed]))
     if not stable:
         empty = np.zeros(0)
         return LoopSet(kind=kind, stable=False, loop_at_a_time=(), multiloop_disk_margin=None,
