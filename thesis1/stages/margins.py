@@ -614,25 +614,38 @@ def _disk(Lw: np.ndarray) -> np.ndarray:
 def _sigma_max(M: np.ndarray) -> np.ndarray:
     """σ̄ of each matrix of the stack M (..., m, m) (NaN where one is not finite): |M| for
     m = 1; for m = 2 the larger eigenvalue of the Hermitian MᴴM = [[p, q], [q̄, r]],
-    σ̄² = (p + r)/2 + √(((p − r)/2)² + |q|²) — a sum of positive terms, good to a few ε
-    (M scaled by its largest entry first: no overflow); an SVD beyond."""
+    σ̄² = (p + r)/2 + √(((p − r)/2)² + |q|²) — a sum of positive terms, good to a few ε —
+    from M as it is, and again from M scaled by its largest entry where a square could
+    have overflowed or underflowed (σ̄ outside 1e-145 … 1e145, or not finite); an SVD beyond."""
     m = M.shape[-1]
     if m == 1:
         return np.abs(M[..., 0, 0])
     if m == 2:
-        s = np.abs(M).max(axis=(-2, -1))
-        scale = np.where(s > 0, s, 1.0)
-        X = M / scale[..., None, None]
-        re, im = X.real, X.imag
-        sq = re * re + im * im
-        p, r = sq[..., 0, 0] + sq[..., 1, 0], sq[..., 0, 1] + sq[..., 1, 1]
-        q = X[..., 0, 0].conj() * X[..., 0, 1] + X[..., 1, 0].conj() * X[..., 1, 1]
-        lam = 0.5 * (p + r) + np.hypot(0.5 * (p - r), np.abs(q))
-        out = np.sqrt(lam) * scale
-        return np.where(np.all(np.isfinite(M), axis=(-2, -1)), out, np.nan)
+        out = _sigma_2(M)
+        redo = ~((out > 1e-145) & (out < 1e145))
+        if redo.any():
+            out[redo] = _sigma_2_scaled(M[redo])
+        return out
     bad = ~np.all(np.isfinite(M), axis=(-2, -1))
     M = np.where(bad[..., None, None], 0, M)
     return np.where(bad, np.nan, np.linalg.svd(M, compute_uv=False)[..., 0])
+
+
+def _sigma_2(X: np.ndarray) -> np.ndarray:
+    """σ̄ of each 2 × 2 matrix of X by the formula of :func:`_sigma_max`, unscaled."""
+    sq = X.real ** 2 + X.imag ** 2
+    p, r = sq[..., 0, 0] + sq[..., 1, 0], sq[..., 0, 1] + sq[..., 1, 1]
+    q = X[..., 0, 0].conj() * X[..., 0, 1] + X[..., 1, 0].conj() * X[..., 1, 1]
+    return np.sqrt(0.5 * (p + r) + np.hypot(0.5 * (p - r), np.abs(q)))
+
+
+def _sigma_2_scaled(M: np.ndarray) -> np.ndarray:
+    """:func:`_sigma_2` of M scaled by its largest entry (no overflow), NaN where M is not
+    finite."""
+    s = np.abs(M).max(axis=(-2, -1))
+    scale = np.where(s > 0, s, 1.0)
+    out = _sigma_2(M / scale[..., None, None]) * scale
+    return np.where(np.all(np.isfinite(M), axis=(-2, -1)), out, np.nan)
 
 
 def _inverse(M: np.ndarray) -> np.ndarray:
