@@ -262,3 +262,69 @@ def test_the_grid_of_wildly_scaled_eigenvalues_stays_finite():
     assert np.all(np.isfinite(grid)) and np.all(np.diff(grid) > 0)
     assert grid[0] == pytest.approx(1e-159) and grid[-1] == pytest.approx(1e156)
     assert len(grid) <= MAX_POINTS
+
+
+def test_the_stacked_loops_match_a_solve_per_loop_and_point():
+    """Loops of one size evaluated together, each row of frequencies on its own loop's
+    triangle, against numpy's solve of (jωI − A_i) x = b_i: the same to rounding."""
+    from thesis1.frequency import reduce
+    from thesis1.stages.margins import _stacked
+
+    rng = np.random.default_rng(3)
+    n = 5
+    loops = [(rng.standard_normal((n, n)), rng.standard_normal((n, 1)),
+              rng.standard_normal((1, n))) for _ in range(3)]
+    L = _stacked([reduce(A, b, c) for A, b, c in loops])
+    w = rng.uniform(0.1, 10.0, (7, 4))
+    which = np.array([2, 0, 1, 1, 0, 2, 2])
+    with np.errstate(all="ignore"):
+        got = L(w, which)
+        flat = L(w[:, 0], which)                      # one point a row, a 1-D call
+    for r, i in enumerate(which):
+        A, b, c = loops[i]
+        want = [(c @ np.linalg.solve(1j * x * np.eye(n) - A, b))[0, 0] for x in w[r]]
+        np.testing.assert_allclose(got[r], want, rtol=1e-12)
+        assert flat[r] == pytest.approx(want[0], rel=1e-12)
+
+
+def test_a_bracket_closes_on_the_root_to_the_double_s_precision():
+    """Regula falsi on brackets of very different widths: every root within a few ulps of
+    the exact one, in far fewer steps than bisection's 50 (the step that rounds onto an end
+    closes the bracket there)."""
+    from thesis1.stages.margins import _roots
+
+    roots = np.array([math.sqrt(2.0), math.pi, 1e3 / 7.0])
+    a = roots * np.array([0.9, 1 - 1e-5, 0.5])
+    b = roots * np.array([1.3, 1 + 2e-5, 1.01])
+    calls = []
+
+    def f(w, k):
+        calls.append(len(k))
+        return np.log(w / roots[k])                    # one simple root a bracket
+
+    got = _roots(f, a, b, f(a, np.arange(3)), f(b, np.arange(3)))
+    calls = calls[2:]
+    assert np.all(np.abs(got - roots) <= 4 * np.spacing(roots))
+    assert len(calls) <= 15
+
+
+def test_sigma_max_of_two_by_two_stacks_against_the_svd():
+    """σ̄ of 2 × 2 matrices, plain and at 1e±200 (where the squares would overflow or
+    underflow unscaled), NaN where an entry is not: numpy's SVD to a few ε; the adjugate
+    inverse against numpy's."""
+    from thesis1.stages.margins import _inverse, _sigma_max
+
+    rng = np.random.default_rng(5)
+    M = rng.standard_normal((40, 2, 2)) + 1j * rng.standard_normal((40, 2, 2))
+    M[10:20] *= 1e200
+    M[20:30] *= 1e-200
+    want = np.linalg.svd(M, compute_uv=False)[:, 0]
+    bad = M.copy()
+    bad[3, 1, 0] = np.nan
+    with np.errstate(all="ignore"):                     # as in the stage
+        got = _sigma_max(bad)
+    assert math.isnan(got[3])
+    keep = np.arange(40) != 3
+    np.testing.assert_allclose(got[keep], want[keep], rtol=1e-14)
+    X = M[:10]
+    np.testing.assert_allclose(_inverse(X), np.linalg.inv(X), rtol=1e-12, atol=0)

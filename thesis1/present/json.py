@@ -148,9 +148,10 @@ def dumps(doc: Any) -> str:
 
 def _binary(stream: IO) -> IO:
     """Where the document's bytes go: ``stream`` itself when it is binary; the binary buffer
-    under a text stream that would write UTF-8 bytes unchanged (its encoding UTF-8, newlines
-    not translated), its text layer flushed first; else the text stream (``hasattr(...,
-    "encoding")``: the bytes decoded before each write)."""
+    under a UTF-8 text stream where the line separator is "\\n" (sys.stdout on POSIX), its
+    text layer flushed first; else the text stream (``hasattr(..., "encoding")``: the bytes
+    decoded before each write).  (A text stream opened with an explicit ``newline="\\r\\n"``
+    would get "\\n" as the document's one newline, its last byte.)"""
     if not hasattr(stream, "encoding"):
         return stream
     buffer = getattr(stream, "buffer", None)
@@ -158,8 +159,7 @@ def _binary(stream: IO) -> IO:
         utf8 = codecs.lookup(stream.encoding or "").name == "utf-8"
     except LookupError:
         utf8 = False
-    if buffer is None or not utf8 or os.linesep != "\n" or \
-            getattr(stream, "newlines", None) is not None:
+    if buffer is None or not utf8 or os.linesep != "\n":
         return stream
     stream.flush()
     return buffer

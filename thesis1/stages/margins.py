@@ -37,9 +37,15 @@ log ω (the value is exact there: the curve is flat).  numpy only: a batch run i
 Each loop's matrix (A_i, and A_L for σ̄) is reduced once to its Schur form
 (:func:`thesis1.frequency.reduce`), and every evaluation is on that reduction, O(n² m) a
 frequency: the grid with FREQ's condition estimate (``nan`` where jωI − A is numerically
-singular, κ₁ ε ≥ 1), and the refinements — every bracket's regula-falsi step at once (the phase
-and the gain crossovers together), every zoom's round across its three brackets at once — by
-one back substitution over all of a step's frequencies.
+singular, κ₁ ε ≥ 1), and the refinements by back substitution over all of a step's
+frequencies.  A loop set is refined as a whole, the per-call cost of numpy being the time at a
+few states: every input's loop L_i in one substitution (their triangles stacked, a row of
+frequencies each), every bracket of every input's crossovers (phase and gain) one
+regula-falsi step at once, and every maximum — each input's |S_i − T_i|, σ̄(S), σ̄(S − T) —
+one zoom, a round of it one evaluation of the L_i and one of S.  A crossover is found to the
+precision its evaluation allows: where L crosses at a shallow slope (Model I–IV, input 1,
+whose |L| stays near 1 over a band) one rounding of L moves it by ε |L| / |dL/d ln ω|, up to
+~1e-11 relative there.
 
 A tiny margin is said as a finding (Model III, pole set 1: a gain change of 0.0014 % on input 1
 makes the loop unstable).  An unstable closed loop has no margins: a finding says so and the
