@@ -18,7 +18,9 @@ Per input i, the other loops closed (A_i = A_L − Σ_{j≠i} b_j c_j, L_i = c_i
   (the phase crossovers, ω = 0 included), k = −1/L_i(jω).  The crossovers are the imaginary
   zeros of L_i(s) − L_i(−s) (the eigenvalues of its zero dynamics) and the sign changes of
   Im L_i on the grid (packed around every lightly damped mode), each refined (regula falsi,
-  Illinois) to the double's precision: exact, not grid-limited;
+  Illinois) to the precision of L's evaluation — until Im L is within 4 ε |L| of 0 (log |L|
+  within 4 ε at a gain crossover), the bracket 4 ε wide or the secant on an end: exact, not
+  grid-limited;
 * phase margin: at the gain crossovers |L_i(jω)| = 1 (the imaginary eigenvalues of the
   Hamiltonian [[−A_i, b c], [−b c, A_i]] and the grid's sign changes, refined), the phase
   margin mod(∠L_i, 360°) − 180° with the smallest magnitude (python-control's convention), its
@@ -82,6 +84,9 @@ POINTS_PER_DECADE = 200
 MAX_POINTS = 4000
 #: A crossover candidate is searched for a sign change within ± this fraction of it.
 _BRACKET = 1e-3
+#: Im L (log |L|) within this many |L| (units) of 0 is 0 when a crossover is refined: four
+#: roundings of the evaluation, where its sign no longer says which side the root is on.
+_ZERO = 4 * float(np.finfo(float).eps)
 
 
 def loop_response(A: np.ndarray, B: np.ndarray, C: np.ndarray,
@@ -556,8 +561,12 @@ class _Loops:
         owner = np.concatenate([loop_of(j, x[4]) for j, x in enumerate(found)])
 
         def part(w: np.ndarray, k: np.ndarray) -> np.ndarray:
+            # Im L or log |L|, taken as 0 within 4 ε |L| (4 ε) of it: the root to the
+            # precision of L's evaluation (the bracket closes there, :func:`_roots`)
             Lv = L(w, owner[k])
-            return np.where(kinds[k] == 0, Lv.imag, np.log(np.abs(Lv)))
+            phase = kinds[k] == 0
+            v = np.where(phase, Lv.imag, np.log(np.abs(Lv)))
+            return np.where(np.abs(v) <= np.where(phase, _ZERO * np.abs(Lv), _ZERO), 0.0, v)
 
         roots = _roots(part, *(np.concatenate([x[i] for x in found]) for i in range(4)))
         zero_w = [np.concatenate([found[j][5], found[j + 1][5]]) for j in (0, 2)]
