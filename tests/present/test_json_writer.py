@@ -170,32 +170,3 @@ def test_the_runs_warnings_notes_and_error_are_finding_objects():
     assert stopped.error.values == {"n_bar": 4, "n": 4, "given": 3}
     assert not doc["runs"][-1]["ok"] and "DEIG" not in doc["runs"][-1]["stages"]
 
-
-def test_a_utf8_text_stream_gets_the_bytes_through_its_buffer_in_order():
-    """JsonStream and write_json to a UTF-8 text stream (as sys.stdout) write orjson's bytes
-    to its buffer — the same bytes as to a binary stream, after what was written as text
-    before; a stream of another encoding is written as text."""
-    from thesis1.present.json import JsonStream
-
-    r = run(load_models(MODELS_TOML)[4])                    # the double integrator
-    binary = io.BytesIO()
-    s = JsonStream(binary, "m.toml")
-    s.add(r)
-    s.close()
-    raw = io.BytesIO()
-    text = io.TextIOWrapper(raw, encoding="utf-8", newline="")
-    text.write("before ")
-    s = JsonStream(text, "m.toml")
-    s.add(r)
-    s.close()
-    text.flush()
-    assert raw.getvalue() == b"before " + binary.getvalue()
-    doc = {"a": np.arange(3.0), "b": "‖S‖∞"}
-    raw = io.BytesIO()
-    text = io.TextIOWrapper(raw, encoding="utf-8", newline="")
-    write_json(doc, text)
-    text.flush()
-    assert raw.getvalue() == dumps_bytes(doc)
-    latin = io.TextIOWrapper(io.BytesIO(), encoding="latin-1", newline="")
-    with pytest.raises(UnicodeEncodeError):                 # the text route: not silently UTF-8
-        write_json(doc, latin)

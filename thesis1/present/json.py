@@ -11,9 +11,6 @@ stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays
 * **Streamed**: :class:`JsonStream` writes the document run by run, as the runs finish, so a
   file of many models is never held whole; its bytes are those of :func:`write_json` of
   :func:`json_document` of the same runs.
-* **Bytes as they are**: to a text stream over a binary buffer that would write them unchanged
-  (UTF-8, no newline translation: ``sys.stdout`` on POSIX), both write orjson's UTF-8 to the
-  buffer (the text layer flushed first), not decoded to text and encoded back.
 * **Bounded memory**: :func:`iter_json` writes a large array (more than :data:`CHUNK` numbers)
   in blocks of rows, each by orjson, so a long RUN2 never exists as one ``bytes``; the bytes
   are the same as one ``orjson.dumps`` of the whole document.
@@ -21,8 +18,6 @@ stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays
 
 from __future__ import annotations
 
-import codecs
-import os
 from collections.abc import Iterator, Sequence
 from typing import IO, Any
 
@@ -146,34 +141,13 @@ def dumps(doc: Any) -> str:
     return dumps_bytes(doc).decode("utf-8")
 
 
-def _binary(stream: IO) -> IO:
-    """Where the document's bytes go: ``stream`` itself when it is binary; the binary buffer
-    under a UTF-8 text stream where the line separator is "\\n" (sys.stdout on POSIX), its
-    text layer flushed first; else the text stream (``hasattr(..., "encoding")``: the bytes
-    decoded before each write).  (A text stream opened with an explicit ``newline="\\r\\n"``
-    would get "\\n" as the document's one newline, its last byte.)"""
-    if not hasattr(stream, "encoding"):
-        return stream
-    buffer = getattr(stream, "buffer", None)
-    try:
-        utf8 = codecs.lookup(stream.encoding or "").name == "utf-8"
-    except LookupError:
-        utf8 = False
-    if buffer is None or not utf8 or os.linesep != "\n":
-        return stream
-    stream.flush()
-    return buffer
-
-
 def write_json(doc: Any, stream: IO) -> None:
     """Write the document (and a trailing newline) to ``stream``, a block at a time: bytes
-    to a binary stream (or a UTF-8 text stream's buffer, :func:`_binary`), text to another
-    text one."""
-    out = _binary(stream)
-    text = hasattr(out, "encoding")
+    to a binary stream, text to a text one (one with an ``encoding``, such as sys.stdout)."""
+    text = hasattr(stream, "encoding")
     for piece in iter_json(doc):
-        out.write(str(piece, "utf-8") if text else piece)
-    out.write("\n" if text else b"\n")
+        stream.write(str(piece, "utf-8") if text else piece)
+    stream.write("\n" if text else b"\n")
 
 
 class JsonStream:
@@ -187,7 +161,7 @@ class JsonStream:
     def __init__(self, stream: IO, source: str | None = None):
         from .. import __version__
 
-        self._stream = stream = _binary(stream)
+        self._stream = stream
         self._text = hasattr(stream, "encoding")
         self._count = 0
         self._started = False          # the head goes out with the first run (or at close)
