@@ -169,4 +169,3 @@ def test_the_runs_warnings_notes_and_error_are_finding_objects():
     assert error["message"] == finding_text(stopped.error)      # the words: test_findings.py
     assert stopped.error.values == {"n_bar": 4, "n": 4, "given": 3}
     assert not doc["runs"][-1]["ok"] and "DEIG" not in doc["runs"][-1]["stages"]
-

@@ -18,8 +18,7 @@ stages' JSON (:func:`thesis1.present.results.to_json`) as it is — numpy arrays
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
-from typing import IO, Any
+from typing import IO, Any, Iterator, Sequence
 
 import numpy as np
 import orjson
@@ -29,8 +28,8 @@ from ..stages import STAGE_NAMES, Run
 from .findings import finding_json, stopped_json
 from .results import to_json
 
-__all__ = ["CHUNK", "OPTIONS", "JsonStream", "dumps", "dumps_bytes", "iter_json",
-           "json_document", "run_to_json", "write_json"]
+__all__ = ["OPTIONS", "CHUNK", "json_document", "run_to_json", "dumps", "dumps_bytes",
+           "iter_json", "write_json", "JsonStream"]
 
 #: orjson's options for every document thesis1 writes.
 OPTIONS = orjson.OPT_SERIALIZE_NUMPY
