@@ -34,7 +34,9 @@ sensitivity peak ‖S‖∞ = max_ω σ̄(S) in dB with its frequency, and its z
 reference.  L is strictly proper, so S = I at ω = ∞: ‖S‖∞ ≥ 1 (0 dB) and α ≤ 2, the supremum
 at ω = ∞ (``inf``) when no finite frequency is higher.  The maxima over ω are the grid's,
 refined between the neighbours of the three highest local maxima by a zoom to 1e-10 in
-log ω (the value is exact there: the curve is flat).  numpy only: a batch run imports no scipy.
+log ω (the value is exact there: the curve is flat).  Its frequency is that of the largest
+value found: where the peak is flat to rounding, about √ε relative (two evaluations whose
+roundings differ can put it ~1e-7 apart).  numpy only: a batch run imports no scipy.
 
 Each loop's matrix (A_i, and A_L for σ̄) is reduced once to its Schur form
 (:func:`thesis1.frequency.reduce`), and every evaluation is on that reduction, O(n² m) a
