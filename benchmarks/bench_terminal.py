@@ -45,11 +45,26 @@ QUIET = 0.5
 #: Give up waiting for a change after this long.
 TIMEOUT = 20.0
 SESSION = f"thesis1-bench-{os.getpid()}"
+#: A tmux server of the benchmark's own (``tmux -L``), apart from any other tmux on the
+#: machine; a session that only sleeps keeps it alive between the timed sessions (a server
+#: whose last session is killed exits, and a new session started meanwhile fails with
+#: "server exited unexpectedly").
+SOCKET = SESSION
+KEEPER = f"{SESSION}-keep"
 
 
 def _tmux(*args: str) -> str:
-    return subprocess.run(["tmux", *args], check=True, capture_output=True,
+    return subprocess.run(["tmux", "-L", SOCKET, *args], check=True, capture_output=True,
                           text=True).stdout
+
+
+def _kill(session: str = SESSION) -> None:
+    subprocess.run(["tmux", "-L", SOCKET, "kill-session", "-t", session], capture_output=True)
+
+
+def _server() -> None:
+    """Start the benchmark's tmux server, with the session that keeps it alive."""
+    _tmux("new-session", "-d", "-s", KEEPER, "sleep 86400")
 
 
 def capture() -> str:
@@ -135,7 +150,7 @@ def start_bare(size: tuple[int, int], folder: Path) -> float:
     try:
         first, _, _ = watch("", t0, until=lambda s: "ABMAT" in s)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+        _kill()
     return first
 
 
@@ -213,7 +228,7 @@ def starts_only(size: tuple[int, int], args) -> None:
                 first, _ = start(size, args.model, args.code)
                 app.append(first)
             finally:
-                subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+                _kill()
     w, h = size
     after = os.getloadavg()
     print(f"terminal {w}×{h}, Model {args.model}" + (f", code from {args.code}" if args.code
@@ -240,9 +255,18 @@ def main() -> None:
     if not shutil.which("tmux"):
         sys.exit("bench_terminal: needs tmux")
     size = tuple(int(v) for v in args.size.split("x"))
-    if args.start_only:
-        starts_only(size, args)
-        return
+    _server()
+    try:
+        if args.start_only:
+            starts_only(size, args)
+        else:
+            sessions(size, args)
+    finally:
+        _kill(KEEPER)
+
+
+def sessions(size: tuple[int, int], args) -> None:
+    """The full benchmark: starts, edits on RUN2 and ABMAT, bare redraws, the engine alone."""
     starts, start_settled, bare_starts = [], [], []
     import tempfile
 
@@ -268,7 +292,7 @@ def main() -> None:
                 abmat_settled.append(s)
                 bare.append(bare_redraw())
         finally:
-            subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+            _kill()
         print(f"  round {i + 1}/{args.repeat} done", file=sys.stderr)
     engine = engine_alone(args.model, 9)
     w, h = size

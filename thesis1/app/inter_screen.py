@@ -54,6 +54,7 @@ from textual.worker import (
 
 from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
+from ..stage_order import STAGE_NAMES, stage_names
 from .banner import Problem, run_problems, stage_marks
 from .commands import InterCommands
 from .edit_line import EditLine
@@ -208,10 +209,11 @@ class InterScreen(TimeAxisKeys, Screen):
     def on_mount(self) -> None:
         self.panel.outdir_label = self.session.outdir_label
         self.show_model(carry=None, run=False)      # the menu: in the first frame
+        self.stage_names = self.names               # and the stage bar (no engine needed)
         self.set_focus(self.query_one(InterMenu))
         self.lay_out()
-        # then the stages — their names, the first run: the engine is imported after the
-        # first frame is drawn, not before it
+        # then the first run: the engine is imported after the first frame is drawn, not
+        # before it
         self.call_after_refresh(self.show_model)
         if any(in_process(m) for m in self.session.model_list()):
             self.warm_up_worker()           # a long run of this file: its server ready
@@ -249,8 +251,6 @@ class InterScreen(TimeAxisKeys, Screen):
     @property
     def names(self) -> tuple[str, ...]:
         """The stages of the current model (OBS only when it asks for an observer)."""
-        from ..stages import stage_names
-
         return stage_names(self.model)
 
     @property
@@ -326,8 +326,6 @@ class InterScreen(TimeAxisKeys, Screen):
         has no such stage (OBS)."""
         names = self.names
         if self.stage not in names:
-            from ..stages import STAGE_NAMES
-
             order = [s for s in STAGE_NAMES[: STAGE_NAMES.index(self.stage)] if s in names]
             self.stage = order[-1] if order else names[0]
 

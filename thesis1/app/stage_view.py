@@ -195,7 +195,12 @@ def _shape(w: Widget) -> tuple:
 
 
 def _update(old: Widget, new: Widget) -> None:
-    """Give ``old`` the content of ``new`` (same type and classes)."""
+    """Give ``old`` the content of ``new`` (same type and classes).  A text is updated without
+    the plot and matrix widgets' modules (the first frame's "computing…" needs none)."""
+    if type(old) is Static:
+        if old.content != new.content:
+            old.update(new.content)
+        return
     from .matrix_view import MatrixView
     from .splane_plot import SPlanePlot
     from .trace_plot import TracePlot

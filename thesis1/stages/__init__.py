@@ -36,6 +36,7 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from ..findings import Finding, Severity, Stopped
+from ..stage_order import APPLIES, STAGE_NAMES, stage_names
 from ..step_info import SignalMeasures
 from ..system import System
 from .abmat import Abmat, abmat
@@ -48,7 +49,7 @@ from .eigen import Eigen, Mode, eigen, modes
 from .freq import Freq, freq
 from .gain import Gain, gain
 from .margins import Margins, margins
-from .obs import Obs, obs, observer_requested
+from .obs import Obs, obs
 from .run1 import Response, run1
 from .run2 import ClosedLoopResponse, Measures, SpecRow, run2
 from .seig import Seig, seig
@@ -63,22 +64,11 @@ __all__ = ["Context", "StageError", "Run", "STAGE_NAMES", "PIPELINE",
 
 StageFunction = Callable[[Context], Any]
 
-#: THESIS1's stages in its order (the main program of Appendix III).
-PIPELINE: tuple[tuple[str, StageFunction], ...] = (
-    ("ABMAT", abmat), ("EIGEN", eigen), ("RUN1", run1), ("COM", com), ("TMAT", tmat),
-    ("ATRA", atra), ("SEIG", seig), ("DEIG", deig), ("GAIN", gain), ("OBS", obs),
-    ("COE", coe), ("RUN2", run2), ("FREQ", freq),
-    ("MARGINS", margins),
-)
-STAGE_NAMES: tuple[str, ...] = tuple(name for name, _ in PIPELINE)
-
-#: The stages that run only for some models: name → the test on the model.
-APPLIES: Mapping[str, Callable[[Any], bool]] = {"OBS": observer_requested}
-
-
-def stage_names(model: Any) -> tuple[str, ...]:
-    """The stages that apply to ``model``, in order (OBS only when it asks for an observer)."""
-    return tuple(name for name in STAGE_NAMES if name not in APPLIES or APPLIES[name](model))
+#: THESIS1's stages in its order (the main program of Appendix III): each name of
+#: :data:`~thesis1.stage_order.STAGE_NAMES` with its function.
+PIPELINE: tuple[tuple[str, StageFunction], ...] = tuple(zip(STAGE_NAMES, (
+    abmat, eigen, run1, com, tmat, atra, seig, deig, gain, obs, coe, run2, freq, margins),
+    strict=True))
 
 
 @dataclass(frozen=True)

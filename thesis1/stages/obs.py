@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
@@ -49,6 +49,7 @@ from ..placement.sensitivity import TwoFigures
 from ..poles import (CONDITION_WARNING, POLE_WARNING, PoleSplitError, correct_digits,
                      digits_at_risk, match_poles, placement_status, sort_eigenvalues,
                      split_requested, unstabilisable)
+from ..stage_order import observer_requested     # the stage names' test: no numpy
 from .base import Context, PoleCheck, StageError, unmovable_unstable
 from .coe import closed_loop_figures
 from .com import Com
@@ -59,10 +60,6 @@ __all__ = ["Obs", "obs", "observer_requested", "observer_poles_of", "combined_ma
            "error_coordinates", "observer_gain"]
 
 
-def observer_requested(model: Any) -> bool:
-    """Whether the model asks for an observer (``observer_poles`` or ``observer.speed``)."""
-    return (getattr(model, "observer_poles", None) is not None
-            or getattr(model, "observer_speed", None) is not None)
 
 
 def combined_matrix(A: np.ndarray, B: np.ndarray, C: np.ndarray, K: np.ndarray,
