@@ -16,7 +16,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "thesis1"
 #: or any layer below.
 LAYERS = (
     ("thesis1.choices", "thesis1.numbers", "thesis1.specs",    # plain Python: no thesis1 imports
-     "thesis1.findings", "thesis1.stage_order"),
+     "thesis1.findings", "thesis1.stage_order", "thesis1.conjugate", "thesis1.run_defaults"),
     ("thesis1.poles", "thesis1.io", "thesis1.printable", "thesis1.output_set",
      "thesis1.step_info"),
     ("thesis1.bearing", "thesis1.simulate", "thesis1.canonical", "thesis1.frequency"),
@@ -158,14 +158,15 @@ def test_engine_never_reaches_the_presenters_or_the_app(layer):
     assert bad == []
 
 
-@pytest.mark.parametrize("module", ["thesis1.choices", "thesis1.numbers", "thesis1.stage_order"])
+@pytest.mark.parametrize("module", ["thesis1.choices", "thesis1.numbers", "thesis1.stage_order",
+                                    "thesis1.conjugate", "thesis1.run_defaults"])
 def test_the_bottom_modules_import_nothing(module):
-    """The choice tuples, the number formatters and the stage names are plain Python: the
-    schema, the command line's parser and the app's menu and stage bar use them without
-    loading numpy."""
+    """The choice tuples, the number formatters, the stage names, the conjugate check and the
+    RUN defaults are plain Python: the schema, the command line's parser, a models file's
+    check and the app's menu and stage bar use them without loading numpy."""
     edges, external = _graph()
     assert edges[module] == set()
-    assert external[module] <= {"__future__", "typing"}
+    assert external[module] <= {"__future__", "typing", "math", "bisect", "collections"}
 
 
 def _imported_names() -> dict[str, set[str]]:

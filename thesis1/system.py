@@ -7,7 +7,9 @@ nothing branches on "is it a rotor?":
 * A, B (and C), the state labels, units and directions (for the rotor (x, ẋ, y, ẏ), the x and y
   directions of §4.1.1);
 * for a rotor, its damping coefficients (ABMAT's first table);
-* THESIS1's RUN1/RUN2 defaults (dt, steps, x0), which differ between rotors and general systems.
+* THESIS1's RUN1/RUN2 defaults (dt, steps, x0), which differ between rotors and general systems
+  (:mod:`thesis1.run_defaults`, with the state names and the scales of eq. 3.13–3.14: plain
+  Python, read by the app's first frame before numpy is loaded).
 
 Validation builds the System once (:func:`thesis1.model.build_model`) and the pipeline uses that
 same object, so A, B and the crate search are not computed twice.
@@ -22,6 +24,7 @@ import numpy as np
 
 from .bearing import DampingCoefficients, damping_coefficients, state_matrices
 from .canonical import Crate, crate_search, uncontrollable_subspace
+from .run_defaults import run_defaults, scaling_frequency, state_names, state_scale
 
 __all__ = ["System", "RunPlan", "Scaling", "nondimensional_scaling", "scaling_frequency"]
 
@@ -72,22 +75,6 @@ class Scaling:
         K = np.asarray(K, dtype=float)
         return self.input_scale[:, None] * K * self.state_scale[None, :]
 
-def scaling_frequency(clearance: float, mass: float, spring_stiffness: float,
-                      reference_frequency: float | None = None) -> float | None:
-    """ω of eq. 3.13: ``reference_frequency``, by default √(k_s/M) — or None when the scales
-    1/(c ω) and M c ω² it gives are not finite, positive doubles (k_s = 0, or so small that
-    √(k_s/M) underflows): then there is no non-dimensional form to work in."""
-    omega = reference_frequency
-    if omega is None:
-        omega = math.sqrt(spring_stiffness / mass)
-    if not omega > 0:
-        return None
-    with np.errstate(all="ignore"):
-        state, force = 1.0 / (clearance * omega), mass * clearance * omega * omega
-    ok = math.isfinite(state) and state > 0 and math.isfinite(force) and force > 0
-    return float(omega) if ok else None
-
-
 def nondimensional_scaling(rotor, A: np.ndarray, inputs: int) -> Scaling:
     """The :class:`Scaling` of eq. 3.13–3.14 for a rotor with physical A and ``inputs``
     forces: ω from :func:`scaling_frequency` (``rotor.reference_frequency``, by default
@@ -96,7 +83,7 @@ def nondimensional_scaling(rotor, A: np.ndarray, inputs: int) -> Scaling:
     omega = scaling_frequency(c, M, rotor.spring_stiffness, rotor.reference_frequency)
     if omega is None:
         raise ValueError("no reference frequency: the scales 1/(c ω), M c ω² are not finite")
-    d = np.array([1.0 / c, 1.0 / (c * omega), 1.0 / c, 1.0 / (c * omega)])
+    d = np.array(state_scale(c, omega))
     s = np.full(inputs, M * c * omega * omega)
     return Scaling(omega=float(omega), state_scale=d, input_scale=s, A=A)
 
@@ -174,38 +161,27 @@ class System:
         eq. 3.12 (ABMAT); a general system's are taken as given.
         """
         C = np.array(model.C, dtype=float) if model.C is not None else None
+        labels, units = state_names(model)
+        (dt1, steps1, x01), (dt2, steps2, x02) = run_defaults(model)
+        run1, run2 = RunPlan(dt1, steps1, np.array(x01)), RunPlan(dt2, steps2, np.array(x02))
         rotor = model.rotor
         if rotor is not None:
             with np.errstate(all="ignore"):
                 damping = damping_coefficients(rotor)
                 A, B = state_matrices(rotor, damping)
-            c, phi = rotor.clearance, rotor.attitude_angle_rad
-            # THESIS1 starts RUN1 from (c sin φ, 0, c cos φ, 0) and RUN2 from
-            # (c cos φ, 0, c sin φ, 0): its own swap of sin and cos, kept (README).
-            start1 = np.array([c * math.sin(phi), 0.0, c * math.cos(phi), 0.0])
-            start2 = np.array([c * math.cos(phi), 0.0, c * math.sin(phi), 0.0])
             if rotor.states == "nondimensional":      # eq. 3.13–3.14
                 sc = nondimensional_scaling(rotor, A, B.shape[1])
                 d = sc.state_scale
                 return cls(A=sc.states_of(A), B=d[:, None] * B * sc.input_scale,
                            C=None if C is None else C / d[None, :],
-                           state_labels=("x/c", "x'/(cw)", "y/c", "y'/(cw)"),
-                           state_units=("-", "-", "-", "-"), directions=("x", "x", "y", "y"),
+                           state_labels=labels, state_units=units,
+                           directions=("x", "x", "y", "y"),
                            input_units=("f/(Mcw²)", "f/(Mcw²)"), damping=damping,
-                           run1=RunPlan(0.01, 30, d * start1),
-                           run2=RunPlan(0.1, 5000, d * start2), scaling=sc)
-            return cls(A=A, B=B, C=C, state_labels=("x", "x'", "y", "y'"),
-                       state_units=("m", "m/s", "m", "m/s"), directions=("x", "x", "y", "y"),
-                       input_units=("N", "N"), damping=damping,
-                       run1=RunPlan(0.01, 30, start1), run2=RunPlan(0.1, 5000, start2))
+                           run1=run1, run2=run2, scaling=sc)
+            return cls(A=A, B=B, C=C, state_labels=labels, state_units=units,
+                       directions=("x", "x", "y", "y"), input_units=("N", "N"),
+                       damping=damping, run1=run1, run2=run2)
         A = np.array(model.A, dtype=float)
         B = np.array(model.B, dtype=float)
-        n, m = B.shape
-        labels = tuple(f"x{i + 1}" for i in range(n))
-        e1 = np.zeros(n)
-        e1[0] = 1.0
-        tracking = model.run2.reference is not None
-        return cls(A=A, B=B, C=C, state_labels=labels, state_units=("",) * n,
-                   directions=labels, input_units=("",) * m, damping=None,
-                   run1=RunPlan(0.05, 200, e1),
-                   run2=RunPlan(0.05, 200, np.zeros(n) if tracking else e1))
+        return cls(A=A, B=B, C=C, state_labels=labels, state_units=units, directions=labels,
+                   input_units=("",) * B.shape[1], damping=None, run1=run1, run2=run2)

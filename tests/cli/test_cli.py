@@ -363,6 +363,59 @@ def test_the_app_without_a_terminal_says_so():
                           "`thesis1 run FILE`\n")
 
 
+_RANK_0 = ('[[model]]\nname = "a"\nA = [[0, 1], [0, 0]]\nB = [[0], [0]]\npoles = [-1, -2]\n')
+_FIELD = ('[[model]]\nname = "b"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\npoles = [-1, "x"]\n')
+
+
+@pytest.mark.parametrize("text", [
+    _RANK_0,                    # a check that needs the numbers (B's rank: the System's)
+    _FIELD,                     # a field's
+    _RANK_0 + _FIELD,           # both: the first model's, as the full check reports it
+    _FIELD.replace('"x"', "-3") + _RANK_0,
+])
+def test_the_apps_start_refuses_a_bad_file_as_the_full_check_does(tmp_path, text):
+    """The app's start checks the file in a child process while it imports Textual: a bad
+    file is still one line and exit 2 before anything is drawn — the line ``thesis1 models``
+    gives for it (the file's first problem, before the want of a terminal)."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    app = _thesis1(str(bad), stdin=subprocess.DEVNULL)
+    models = _thesis1("models", str(bad))
+    assert (app.returncode, app.stdout, models.returncode) == (2, "", 2)
+    assert app.stderr == models.stderr and app.stderr.count("\n") == 1
+    assert app.stderr.startswith(f"thesis1: {bad}: model ")
+
+
+def test_the_apps_start_refuses_a_bad_model_name_as_run_does():
+    app = _thesis1(str(MODELS_TOML), "--model", "IIII", stdin=subprocess.DEVNULL)
+    run = _thesis1("run", str(MODELS_TOML), "--model", "IIII")
+    assert (app.returncode, app.stdout, run.returncode) == (2, "", 2)
+    assert app.stderr == run.stderr and "--model: no model named 'IIII'" in app.stderr
+
+
+def test_the_check_in_a_child_answers_what_loading_raises(tmp_path):
+    """:func:`check_elsewhere` (a forked child loads the file with every check) answers None
+    for a good file and the full check's ModelError for a bad one; the process that asked has
+    not loaded numpy."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text(_RANK_0)
+    code = ("import sys\n"
+            "from thesis1.cli.common import check_elsewhere, load\n"
+            "from thesis1.model import ModelError\n"
+            f"v = check_elsewhere({str(MODELS_TOML)!r}, ['III'])\n"
+            "assert v is not None and v.wait() is None\n"
+            f"e = check_elsewhere({str(bad)!r}).wait()\n"
+            "assert isinstance(e, ModelError), e\n"
+            "assert 'numpy' not in sys.modules\n"
+            "try:\n"
+            f"    load({str(bad)!r})\n"
+            "except ModelError as f:\n"
+            "    assert (str(e), e.field, e.model) == (str(f), f.field, f.model)\n"
+            "else:\n"
+            "    raise AssertionError('loaded')\n")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
 @pytest.mark.parametrize("command", ["models", "run", "compare"])
 def test_closed_stdout_is_one_line_and_exit_3(command):
     res = subprocess.run(["bash", "-c", f'"$0" {command} "$1" >&-', str(THESIS1),

@@ -29,7 +29,7 @@ import threading
 import time
 from typing import Any, Callable
 
-from ..model import Model
+from ..model import Model, with_system
 
 __all__ = ["EngineJob", "in_process", "run_engine", "compared", "warm_up", "engine_context",
            "prepare",
@@ -188,6 +188,10 @@ def run_engine(model: Model, pole_set: int, should_stop: Callable[[], bool],
     here.
     """
     func = func or run_stages
+    try:                        # built here when the app's start left it (after its first frame)
+        with_system(model)
+    except Exception as e:  # noqa: BLE001 — its file was checked whole: never crash if it does
+        return ("error", f"{type(e).__name__}: {e}")
     if not in_process(model):
         try:
             return ("ok", func(model, pole_set))

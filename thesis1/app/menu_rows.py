@@ -26,6 +26,7 @@ from typing import Any, Callable, Sequence
 from ..choices import STATES
 from ..model import DESIRED_FORMS, INTER_PARAMETERS, METHODS, Model
 from ..numbers import display_text, exact_pole_text, exact_text
+from ..run_defaults import run_defaults, state_names
 from .edit_parse import matrix_or_none, poles_or_none, speed_or_none, toml_or_none
 
 __all__ = ["MenuRow", "RowKind", "menu_rows", "dominant_form", "keep_index", "change_text",
@@ -177,19 +178,22 @@ def dominant_form(poles: Sequence[complex]) -> tuple[float, float, float, float]
 
 def _run_rows(model: Model) -> list[MenuRow]:
     """RUN1 and RUN2: dt, steps, x0 (and RUN2's reference when the model has C).  A value the
-    file does not set shows THESIS1's default for this model (the System's RUN plan)."""
+    file does not set shows THESIS1's default for this model (the System's RUN plan, read from
+    :mod:`thesis1.run_defaults`, whose values the System's are: the first frame shows them
+    before numpy is loaded)."""
     rows = []
-    system = getattr(model, "system", None)
+    plans = dict(zip(("run1", "run2"), run_defaults(model)))     # (dt, steps, x0)
+    labels, units = state_names(model)
     for stage in ("run1", "run2"):
         settings = getattr(model, stage)
-        plan = getattr(system, stage, None)
+        plan = dict(zip(("dt", "steps", "x0"), plans[stage]))
         for key, label, short, unit in _RUN_FIELDS:
             if key == "reference" and (stage == "run1" or model.C is None):
                 continue
             value = getattr(settings, key)
             default = value is None
-            if default and key != "reference" and plan is not None:
-                value = getattr(plan, key)
+            if default and key != "reference":
+                value = plan[key]
             if value is None:
                 text = "none" if key == "reference" else "default"
                 edit = ""
@@ -209,8 +213,7 @@ def _run_rows(model: Model) -> list[MenuRow]:
             if key == "x0":
                 hint = f"{model.n} numbers (" + ", ".join(
                     s + (f" {u}" if u else "")
-                    for s, u in zip(getattr(system, "state_labels", ()),
-                                    getattr(system, "state_units", ()))) + "); " + hint
+                    for s, u in zip(labels, units)) + "); " + hint
             rows.append(MenuRow("", f"{name} {label}", unit, text, RowKind.RUN, f"{stage}.{key}",
                                 edit, short=tuple(f"{name} {s}" for s in short),
                                 default=default, hint=hint))

@@ -55,9 +55,11 @@ def start_closed_loop_sweep(screen: Any, key: str) -> None:
 
     def work() -> None:
         from ..analysis.sweep import closed_loop_sweep
+        from ..model import with_system
         from ..present.plots import uncolorize
         from ..present.sweep import closed_loop_figure, closed_loop_lines
 
+        with_system(model)
         try:
             result = closed_loop_sweep(model, key, values, pole_set)
             text = "\n".join(closed_loop_lines(result)) + "\n\n" + uncolorize(

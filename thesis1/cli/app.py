@@ -56,17 +56,33 @@ def handle(args) -> int:
     """Check the file and the model, then open the app on them; its exit code when it closes
     (0; 128 + the signal when a SIGTERM, SIGHUP or SIGINT ended it)."""
     from ..model import ModelError, bundled_models_path
-    from .common import load
+    from .common import check_elsewhere, load
     from .errors import EXIT_OK
 
     path = args.file or str(bundled_models_path())
-    models = load(path)
-    if args.model:
-        from ..model import select_models
-
-        select_models(models, [args.model], path)
-    if not (sys.stdout is not None and sys.stdout.isatty()) and not (
-            sys.stdin is not None and sys.stdin.isatty()):
+    names = [args.model] if args.model else []
+    # Every check of the file (numpy, each model's System) runs in a child process while this
+    # one reads the fields and imports Textual; the app gets the models with their Systems
+    # built after its first frame (thesis1.model.with_system, by the engine's worker).  A bad
+    # file or model name stops everything before any screen, with the message the full check
+    # gives.
+    verdict = check_elsewhere(path, names)
+    if verdict is None:
+        models = load(path, names)
+    else:
+        try:
+            models = load(path, names, systems=False)
+        except ModelError:
+            models = None                   # the child's answer says which check failed
+        terminal = _has_terminal()
+        if terminal:
+            from ..app.main import Thesis1App     # noqa: F401 — imported while the child checks
+        answer = verdict.wait()
+        if isinstance(answer, ModelError):
+            raise answer
+        if answer is ... or models is None:
+            models = load(path, names)            # the child could not tell: check here
+    if not _has_terminal():
         raise ModelError("the app needs a terminal; for batch output use `thesis1 run FILE`")
     from ..app.main import Thesis1App
 
@@ -81,6 +97,12 @@ def handle(args) -> int:
         say(("interrupted" if code == 130 else f"ended by {_signal_name(code - 128)}")
             + (f"; unsaved edits lost: {', '.join(lost)}" if lost else ""))
     return code
+
+
+def _has_terminal() -> bool:
+    """Whether standard output or standard input is a terminal (the app draws on one)."""
+    return (sys.stdout is not None and sys.stdout.isatty()) or (
+        sys.stdin is not None and sys.stdin.isatty())
 
 
 def _signal_name(number: int) -> str:

@@ -6,13 +6,109 @@ from __future__ import annotations
 from typing import Sequence
 
 
-def load(path: str, names: Sequence[str] = ()):
+def load(path: str, names: Sequence[str] = (), systems: bool = True):
     """The models of ``path`` named in ``names`` (all when empty), each once, in the order
-    first named (``--model III --model III`` runs III once); `ModelError` otherwise."""
+    first named (``--model III --model III`` runs III once); `ModelError` otherwise.
+    ``systems=False``: without the checks that need the numbers (their System not built,
+    numpy not loaded: :func:`thesis1.model.build_model`)."""
     from ..model import load_models, select_models
 
-    models = load_models(path)
+    models = load_models(path, systems)
     return select_models(models, list(dict.fromkeys(names)), path)
+
+
+class Verdict:
+    """:func:`load` of a file — every check — in a child process, while this one goes on
+    (:func:`check_elsewhere`); :meth:`wait` for its answer."""
+
+    def __init__(self, pid: int, fd: int) -> None:
+        self.pid, self.fd = pid, fd
+
+    def wait(self):
+        """None when every check passed; the first :class:`ModelError` when one did not;
+        ``...`` when the child could not tell (anything else went wrong there: the caller
+        loads the file itself, which raises what it raises)."""
+        import os
+        import pickle
+
+        chunks = []
+        try:
+            while chunk := os.read(self.fd, 1 << 16):
+                chunks.append(chunk)
+        finally:
+            os.close(self.fd)
+            os.waitpid(self.pid, 0)
+        try:
+            answer = pickle.loads(b"".join(chunks))
+        except Exception:  # noqa: BLE001 — the child ended without answering
+            return ...
+        return answer if answer is None or isinstance(answer, Exception) else ...
+
+
+def check_elsewhere(path: str, names: Sequence[str] = ()) -> Verdict | None:
+    """Start :func:`load` of ``path`` (every check, numpy and the Systems) in a forked child,
+    which answers what it found through a pipe and ends; None where there is no fork or this
+    process runs other threads (a fork of a threaded process may deadlock on a lock one of
+    them held) — the caller then loads the file itself.
+
+    The app's start uses it: the child checks the file on the other core while this process
+    imports Textual; a bad file still stops everything, one line and exit 2, before any
+    screen."""
+    import os
+    import threading
+
+    if not hasattr(os, "fork") or threading.active_count() != 1:
+        return None
+    read_end, write_end = os.pipe()
+    try:
+        pid = os.fork()
+    except OSError:
+        os.close(read_end)
+        os.close(write_end)
+        return None
+    if pid == 0:                                  # the child: check, answer, end
+        try:
+            os.close(read_end)
+            _child_answers(write_end, path, names)
+        finally:
+            os._exit(0)
+    os.close(write_end)
+    return Verdict(pid, read_end)
+
+
+def _child_answers(fd: int, path: str, names: Sequence[str]) -> None:
+    import os
+    import pickle
+    import signal
+    import time
+
+    from ..model import ModelError
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)   # ctrl-c: the parent says so, once
+    parent = os.getppid()
+
+    def orphaned() -> None:                       # the parent gone: nobody waits for this
+        while True:
+            time.sleep(0.5)
+            if os.getppid() != parent:
+                os._exit(0)
+
+    import threading
+
+    threading.Thread(target=orphaned, daemon=True).start()
+    try:
+        load(path, names)
+        answer: object = None
+    except ModelError as e:
+        answer = e
+    except BaseException:  # noqa: BLE001 — the parent loads the file itself and sees it
+        answer = ...
+    data = pickle.dumps(answer)
+    try:
+        while data:
+            data = data[os.write(fd, data):]
+    except OSError:
+        pass
 
 
 def check_out_dir(out: str) -> None:

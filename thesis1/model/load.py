@@ -22,8 +22,9 @@ from .schema import MAGNITUDE_LIMIT
 __all__ = ["parse_models", "load_models", "select_models", "bundled_models_path"]
 
 
-def parse_models(text: str, path: str | None = None) -> list[Model]:
-    """Validate a TOML document of ``[[model]]`` tables (a leading UTF-8 BOM is skipped)."""
+def parse_models(text: str, path: str | None = None, systems: bool = True) -> list[Model]:
+    """Validate a TOML document of ``[[model]]`` tables (a leading UTF-8 BOM is skipped);
+    ``systems=False``: without what needs the numbers (:func:`build_model`)."""
     if text.startswith("\ufeff"):
         text = text[1:]
     try:
@@ -61,7 +62,7 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
     seen: set[str] = set()
     for i, raw in enumerate(raw_models):
         try:
-            model = build_model(raw, i)
+            model = build_model(raw, i, systems)
         except ModelError as e:
             raise e.located(path) from None
         if model.name in seen:
@@ -71,9 +72,10 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
     return models
 
 
-def load_models(path: str | Path) -> list[Model]:
-    """Read and validate a models file.  Raises :class:`ModelError` naming the file."""
-    return parse_models(read_models_text(path), str(path))
+def load_models(path: str | Path, systems: bool = True) -> list[Model]:
+    """Read and validate a models file.  Raises :class:`ModelError` naming the file.
+    ``systems=False``: without what needs the numbers (:func:`build_model`)."""
+    return parse_models(read_models_text(path), str(path), systems)
 
 
 def select_models(models: Sequence[Model], names: Sequence[str] | None,

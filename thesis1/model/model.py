@@ -16,6 +16,7 @@ TOML-ready data.
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -28,7 +29,7 @@ from .schema import (ANGLE_UNITS, CHECKS, COMMON_KEYS, DEFAULTS, DESIRED_FORMS, 
                      SELECTIONS, SYSTEM_KEYS, Rotor, RunSettings, Specs, format_pole,
                      poles_from_specs)
 
-__all__ = ["Model", "build_model"]
+__all__ = ["Model", "build_model", "with_system"]
 
 
 @dataclass(frozen=True)
@@ -166,8 +167,12 @@ def _toml_of(model: Model, f) -> Any:
     return getattr(model, f.attribute)
 
 
-def build_model(raw: Mapping[str, Any], index: int) -> Model:
-    """Validate one ``[[model]]`` table.  Raises :class:`ModelError` without the file name."""
+def build_model(raw: Mapping[str, Any], index: int, systems: bool = True) -> Model:
+    """Validate one ``[[model]]`` table.  Raises :class:`ModelError` without the file name.
+
+    ``systems=False`` leaves out what needs the numbers (:func:`~thesis1.model.validate.
+    check_system`, and numpy with it): the model's fields are checked, ``system`` stays None
+    until :func:`with_system`.  Only for a file whose every check is known to pass."""
     label = f"#{index + 1}"
     if not isinstance(raw, Mapping):
         raise ModelError(f"expected a table, got {check.describe(raw)}", model=label)
@@ -295,7 +300,20 @@ def build_model(raw: Mapping[str, Any], index: int) -> Model:
 
     kwargs.update(freq_settings(name, raw, rotor is not None))
     model = Model(name=name, pole_sets=pole_sets, rotor=rotor, A=A, B=B, C=C, **kwargs)
-    object.__setattr__(model, "system", check.check_system(where, model))
+    return with_system(model) if systems else model
+
+
+def with_system(model: Model) -> Model:
+    """``model`` with its System (built and checked by :func:`~thesis1.model.validate.
+    check_system`, as validation does) when it has none yet: the second half of
+    ``build_model(…, systems=False)``.  The same object is returned."""
+    with _SYSTEM_LOCK:                  # two workers asking for it: built once
+        if model.system is None:
+            object.__setattr__(model, "system",
+                               check.check_system(check.Where(model.name), model))
     return model
+
+
+_SYSTEM_LOCK = threading.Lock()
 
 

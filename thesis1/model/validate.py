@@ -15,7 +15,8 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping, Sequence
 
-from ..poles import missing_conjugate
+from ..conjugate import missing_conjugate
+from ..run_defaults import scaling_frequency
 from .errors import ModelError, describe, did_you_mean, shorten
 from .schema import (CHECKS, FIELD, INTER_PARAMETERS, MAGNITUDE_LIMIT, OBSERVER_KEYS, RUN_KEYS,
                      SPECS_KEYS, STATES, RunSettings, Specs, format_pole, method_not_applicable,
@@ -254,8 +255,6 @@ def scaling(where: Where, raw: Mapping[str, Any], values: Mapping[str, float]
         raise where.error("reference_frequency", "missing: with spring_stiffness = 0 the "
                                                  "default ω = √(k_s/M) is 0; give ω in rad/s")
     if out.get("states") == "nondimensional":
-        from ..system import scaling_frequency
-
         if scaling_frequency(values["clearance"], values["mass"], values["spring_stiffness"],
                              out.get("reference_frequency")) is None:
             raise where.error("reference_frequency", "the states x/c, x'/(cω) and the inputs "
