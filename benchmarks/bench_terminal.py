@@ -59,12 +59,27 @@ def _tmux(*args: str) -> str:
 
 
 def _kill(session: str = SESSION) -> None:
-    subprocess.run(["tmux", "-L", SOCKET, "kill-session", "-t", session], capture_output=True)
+    subprocess.run(["tmux", "-L", SOCKET, "kill-session", "-t", session], capture_output=True,
+                   check=False)
 
 
 def _server() -> None:
     """Start the benchmark's tmux server, with the session that keeps it alive."""
     _tmux("new-session", "-d", "-s", KEEPER, "sleep 86400")
+
+
+def compiled(code: str | None) -> Path:
+    """Byte-compile the thesis1 package the app will import (``code``'s, else the installed
+    one), so that every start reads its ``.pyc`` files — with PYTHONDONTWRITEBYTECODE set (or
+    a fresh checkout) each start would compile the sources again; returns the package's
+    folder."""
+    env = dict(os.environ, **({"PYTHONPATH": code} if code else {}))
+    where = "import os, thesis1; print(os.path.dirname(thesis1.__file__))"
+    folder = Path(subprocess.run([sys.executable, "-c", where], env=env, check=True,
+                                 capture_output=True, text=True).stdout.strip())
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(folder)], check=True,
+                   capture_output=True)
+    return folder
 
 
 def capture() -> str:
@@ -255,6 +270,7 @@ def main() -> None:
     if not shutil.which("tmux"):
         sys.exit("bench_terminal: needs tmux")
     size = tuple(int(v) for v in args.size.split("x"))
+    print(f"thesis1 from {compiled(args.code)} (byte-compiled)")
     _server()
     try:
         if args.start_only:

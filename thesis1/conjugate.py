@@ -4,7 +4,7 @@ re-exports it with the other pole utilities."""
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 __all__ = ["CONJUGATE_TOL", "missing_conjugate"]
 

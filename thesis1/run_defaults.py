@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["scaling_frequency", "state_scale", "state_names", "run_defaults"]
+__all__ = ["run_defaults", "scaling_frequency", "state_names", "state_scale"]
 
 
 def scaling_frequency(clearance: float, mass: float, spring_stiffness: float,

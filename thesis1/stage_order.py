@@ -5,7 +5,8 @@ and numpy loaded."""
 
 from __future__ import annotations
 
-from typing import Any, Callable, Mapping
+from collections.abc import Callable, Mapping
+from typing import Any
 
 __all__ = ["APPLIES", "STAGE_NAMES", "observer_requested", "stage_names"]
 

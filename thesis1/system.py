@@ -17,7 +17,6 @@ same object, so A, B and the crate search are not computed twice.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -140,7 +140,17 @@ class Pty:
         os.close(self.master)
 
 
-@pytest.mark.skipif(not Path("/proc/self/maps").exists(), reason="needs /proc")
+def _checking_the_file(pid: int, seconds: float = 60.0) -> None:
+    """Until the app's start has forked the child that checks its file (numpy is imported
+    there, not by the app before its first frame): thesis1's first lines have run, the
+    imports of Textual go on."""
+    deadline = time.monotonic() + seconds
+    while not _children(pid):
+        assert time.monotonic() < deadline, "the file's check never started"
+        time.sleep(0.002)
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs /proc")
 @pytest.mark.parametrize("delay", [0.0, 0.05, 0.1, 0.2, 0.3])
 def test_ctrl_c_while_the_app_starts_is_one_line(tmp_path, delay):
     """Ctrl-C typed on the app's terminal while it starts: one line and 130 — or, once the
@@ -148,7 +158,7 @@ def test_ctrl_c_while_the_app_starts_is_one_line(tmp_path, delay):
     path = copy_models(tmp_path)
     app = Pty([path.name, "--model", "III"], tmp_path)
     try:
-        _importing_numpy(app.process.pid)
+        _checking_the_file(app.process.pid)
         time.sleep(delay)
         app.type(b"\x03")
         app.read_until(b"\x1b[?1049h", seconds=60)    # the app came up, or it had ended

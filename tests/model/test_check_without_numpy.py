@@ -12,8 +12,13 @@ import sys
 import numpy as np
 import pytest
 
-from thesis1.model import (ModelError, bundled_models_path, load_models, parse_models,
-                           with_system)
+from thesis1.model import (
+    ModelError,
+    bundled_models_path,
+    load_models,
+    parse_models,
+    with_system,
+)
 from thesis1.run_defaults import run_defaults, state_names
 from thesis1.system import System
 
@@ -124,8 +129,8 @@ def test_the_run_defaults_are_the_systems():
 
 @pytest.mark.parametrize("text,message", [
     ('[[model]]\nname = "a"\nA = [[0, 1], [0, 0]]\nB = [[0], [0]]\npoles = [-1, -2]\n',
-     "extra.toml: model 'a': B: must have full column rank 1, has rank 0 (drop the dependent "
-     "inputs)"),
+     ("extra.toml: model 'a': B: must have full column rank 1, has rank 0 (drop the dependent "
+      "inputs)")),
     ('[[model]]\nname = "a"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\npoles = [-1, -2, -3]\n',
      "extra.toml: model 'a': poles: expected 2 poles (one per state), got 3"),
 ])

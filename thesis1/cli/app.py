@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import importlib
 import os
 import sys
 
@@ -67,21 +68,24 @@ def handle(args) -> int:
     # file or model name stops everything before any screen, with the message the full check
     # gives.
     verdict = check_elsewhere(path, names)
-    if verdict is None:
-        models = load(path, names)
-    else:
+    models = None
+    if verdict is not None:
         try:
-            models = load(path, names, systems=False)
+            models = load(path, systems=False)     # every model: the app lists them all
         except ModelError:
-            models = None                   # the child's answer says which check failed
-        terminal = _has_terminal()
-        if terminal:
-            from ..app.main import Thesis1App     # noqa: F401 — imported while the child checks
+            pass                                # the child's answer says which check failed
+        if _has_terminal():                     # Textual, imported while the child checks
+            importlib.import_module("thesis1.app.main")
         answer = verdict.wait()
         if isinstance(answer, ModelError):
             raise answer
-        if answer is ... or models is None:
-            models = load(path, names)            # the child could not tell: check here
+        if answer is ...:
+            models = None                       # the child could not tell: check here
+    if models is None:
+        from ..model import select_models
+
+        models = load(path)
+        select_models(models, names, path)      # the model asked for is in the file
     if not _has_terminal():
         raise ModelError("the app needs a terminal; for batch output use `thesis1 run FILE`")
     from ..app.main import Thesis1App

@@ -30,11 +30,15 @@ class Verdict:
         loads the file itself, which raises what it raises)."""
         import os
         import pickle
+        import signal
 
         chunks = []
         try:
             while chunk := os.read(self.fd, 1 << 16):
                 chunks.append(chunk)
+        except BaseException:               # ctrl-c, a signal: the answer is not wanted now
+            os.kill(self.pid, signal.SIGKILL)
+            raise
         finally:
             os.close(self.fd)
             os.waitpid(self.pid, 0)
@@ -55,23 +59,31 @@ def check_elsewhere(path: str, names: Sequence[str] = ()) -> Verdict | None:
     imports Textual; a bad file still stops everything, one line and exit 2, before any
     screen."""
     import os
+    import signal
     import threading
 
     if not hasattr(os, "fork") or threading.active_count() != 1:
         return None
     read_end, write_end = os.pipe()
+    # ctrl-c held back across the fork: the child must not take the parent's handler (its
+    # "interrupted" line) before it sets its own
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
         pid = os.fork()
     except OSError:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
         os.close(read_end)
         os.close(write_end)
         return None
     if pid == 0:                                  # the child: check, answer, end
         try:
             os.close(read_end)
+            signal.signal(signal.SIGINT, signal.SIG_DFL)  # ctrl-c ends it; the parent says so
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
             _child_answers(write_end, path, names)
         finally:
             os._exit(0)
+    signal.pthread_sigmask(signal.SIG_SETMASK, held)
     os.close(write_end)
     return Verdict(pid, read_end)
 
@@ -79,12 +91,10 @@ def check_elsewhere(path: str, names: Sequence[str] = ()) -> Verdict | None:
 def _child_answers(fd: int, path: str, names: Sequence[str]) -> None:
     import os
     import pickle
-    import signal
     import time
 
     from ..model import ModelError
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)   # ctrl-c: the parent says so, once
     parent = os.getppid()
 
     def orphaned() -> None:                       # the parent gone: nobody waits for this

@@ -254,13 +254,13 @@ def scaling(where: Where, raw: Mapping[str, Any], values: Mapping[str, float]
     elif out.get("states") == "nondimensional" and values["spring_stiffness"] == 0:
         raise where.error("reference_frequency", "missing: with spring_stiffness = 0 the "
                                                  "default ω = √(k_s/M) is 0; give ω in rad/s")
-    if out.get("states") == "nondimensional":
-        if scaling_frequency(values["clearance"], values["mass"], values["spring_stiffness"],
-                             out.get("reference_frequency")) is None:
-            raise where.error("reference_frequency", "the states x/c, x'/(cω) and the inputs "
-                                                     "f/(M c ω²) of eq. 3.14 are not finite "
-                                                     "doubles with this ω; give another ω in "
-                                                     "rad/s")
+    if out.get("states") == "nondimensional" and scaling_frequency(
+            values["clearance"], values["mass"], values["spring_stiffness"],
+            out.get("reference_frequency")) is None:
+        raise where.error("reference_frequency", "the states x/c, x'/(cω) and the inputs "
+                                                 "f/(M c ω²) of eq. 3.14 are not finite "
+                                                 "doubles with this ω; give another ω in "
+                                                 "rad/s")
     return out
 
 
