@@ -9,7 +9,9 @@
   :mod:`~thesis1.model.read` (the bytes: size, special files, encodings),
   :mod:`~thesis1.model.model` (the :class:`Model`, and :func:`build_model` from a table) and
   :mod:`~thesis1.model.validate` (the validators); each model's
-  :class:`~thesis1.system.System` built once;
+  :class:`~thesis1.system.System` built once — or, with ``systems=False``, the fields alone
+  checked without numpy and the System built later by :func:`with_system` (the app's start,
+  whose full check of the file runs in another process);
 * :mod:`~thesis1.model.store` — saving edited models back into their file, layout kept, never
   cut (:func:`save_models`, :func:`updated_text`; loaded on first use, it needs tomlkit), by
   :mod:`~thesis1.model.merge` (the three-way merge) and :mod:`~thesis1.model.toml_edit`.

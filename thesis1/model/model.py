@@ -10,7 +10,8 @@ specifications) and the three output switches (INTER 13–15).
 :func:`build_model` checks everything a user can get wrong, before anything is run, with the
 validators of :mod:`thesis1.model.validate`; the keys, their defaults, units and ranges are those
 of :mod:`thesis1.model.schema`.  Validation builds the model's :class:`~thesis1.system.System`
-once (``Model.system``); the stages use that same object.  ``Model.to_dict`` is the way back to
+once (``Model.system``; :func:`with_system` when the fields were checked first, without numpy);
+the stages use that same object.  ``Model.to_dict`` is the way back to
 TOML-ready data.
 """
 
