@@ -2,7 +2,7 @@
 a key to what the terminal shows, read back with ``tmux capture-pane``.
 
     python benchmarks/bench_terminal.py [--repeat 3] [--size 120x40] [--model III] [--code DIR]
-                                        [--start-only]
+                                        [--start-only [--baseline DIR]]
 
 What is timed, each the same way (send the keys with ``tmux send-keys``, poll ``capture-pane``
 every ~5 ms until the screen differs from the one before the key, then until it has not changed
@@ -20,7 +20,8 @@ for :data:`QUIET` seconds):
 * **bare Textual app**: a Textual app of a DataTable (40 rows, the stage names in its header)
   and a footer, started the same way, interleaved with the app's starts — the floor the
   app's start is compared with (≤ 1.3× is the aim).  ``--start-only`` times only these two
-  starts (interleaved, ``--repeat`` rounds) and prints their ratio and the machine's load.
+  starts (interleaved, ``--repeat`` rounds) and prints their ratio and the machine's load;
+  ``--baseline DIR`` adds another checkout's app to the same rounds (before and after).
 
 The ratio the issue asks for is *edit on RUN2, first change* ÷ *bare redraw, first change*.
 A capture costs a few milliseconds (a tmux client process), so both sides of a ratio carry
@@ -75,7 +76,7 @@ def compiled(code: str | None) -> Path:
     folder."""
     env = dict(os.environ, **({"PYTHONPATH": code} if code else {}))
     where = "import os, thesis1; print(os.path.dirname(thesis1.__file__))"
-    folder = Path(subprocess.run([sys.executable, "-c", where], env=env, check=True,
+    folder = Path(subprocess.run([sys.executable, "-c", where], env=env, check=True, cwd="/",
                                  capture_output=True, text=True).stdout.strip())
     subprocess.run([sys.executable, "-m", "compileall", "-q", str(folder)], check=True,
                    capture_output=True)
@@ -227,21 +228,25 @@ def _ms(xs: list[float]) -> str:
 
 
 def starts_only(size: tuple[int, int], args) -> None:
-    """The app's start against the bare Textual app's, interleaved (which goes first
-    alternates), with the load average before and after."""
+    """The app's start against the bare Textual app's (and, with ``--baseline DIR``, another
+    checkout's app), interleaved — each round starts them in another order — with the load
+    average before and after.  The ratio is given two ways: of the medians, and the median
+    of each round's own ratio (the load moves between rounds; within one it is shared)."""
     import tempfile
 
     folder = Path(tempfile.mkdtemp(prefix="thesis1-bench-"))
     load = os.getloadavg()
-    app, bare = [], []
+    runs: dict[str, list[float]] = {"app": [], "bare": [], "baseline": []}
+    kinds = ["app", "bare"] + (["baseline"] if args.baseline else [])
     for i in range(args.repeat):
-        for which in ((0, 1) if i % 2 == 0 else (1, 0)):
-            if which:
-                bare.append(start_bare(size, folder))
+        order = kinds[i % len(kinds):] + kinds[:i % len(kinds)]
+        for kind in (order if i % 2 == 0 else order[::-1]):
+            if kind == "bare":
+                runs["bare"].append(start_bare(size, folder))
                 continue
             try:
-                first, _ = start(size, args.model, args.code)
-                app.append(first)
+                first, _ = start(size, args.model, args.code if kind == "app" else args.baseline)
+                runs[kind].append(first)
             finally:
                 _kill()
     w, h = size
@@ -249,11 +254,18 @@ def starts_only(size: tuple[int, int], args) -> None:
     print(f"terminal {w}×{h}, Model {args.model}" + (f", code from {args.code}" if args.code
                                                      else "") +
           f"; load average {load[0]:.2f} before, {after[0]:.2f} after ({os.cpu_count()} cores)")
-    print(f"start → first screen             {_ms(app)}  "
-          f"({statistics.median(app) / statistics.median(bare):.2f}× a bare Textual app)")
+    bare = runs["bare"]
+    for kind, label in (("app", "start → first screen           "),
+                        ("baseline", f"baseline ({args.baseline}) → first screen")):
+        xs = runs[kind]
+        if not xs:
+            continue
+        rounds = statistics.median(x / b for x, b in zip(xs, bare))
+        print(f"{label}  {_ms(xs)}  ({statistics.median(xs) / statistics.median(bare):.2f}× "
+              f"a bare Textual app; by rounds {rounds:.2f}×)")
     print(f"bare Textual app → first screen  {_ms(bare)}")
-    print("raw ms: " + json.dumps({"start": [round(x * 1e3, 1) for x in app],
-                                   "bare_start": [round(x * 1e3, 1) for x in bare]}))
+    print("raw ms: " + json.dumps({k: [round(x * 1e3, 1) for x in v] for k, v in runs.items()
+                                   if v}))
 
 
 def main() -> None:
@@ -266,11 +278,15 @@ def main() -> None:
                     "extract of main, to compare before and after in one session")
     ap.add_argument("--start-only", action="store_true",
                     help="time only the app's start against the bare Textual app's")
+    ap.add_argument("--baseline", help="with --start-only: also time the app of this checkout "
+                    "(PYTHONPATH) in the same rounds, e.g. an extract of main")
     args = ap.parse_args()
     if not shutil.which("tmux"):
         sys.exit("bench_terminal: needs tmux")
     size = tuple(int(v) for v in args.size.split("x"))
     print(f"thesis1 from {compiled(args.code)} (byte-compiled)")
+    if args.baseline:
+        print(f"baseline thesis1 from {compiled(args.baseline)} (byte-compiled)")
     _server()
     try:
         if args.start_only:

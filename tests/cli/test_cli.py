@@ -394,17 +394,21 @@ def test_the_apps_start_refuses_a_bad_model_name_as_run_does():
 
 
 def test_the_check_in_a_child_answers_what_loading_raises(tmp_path):
-    """:func:`check_elsewhere` (a forked child loads the file with every check) answers None
-    for a good file and the full check's ModelError for a bad one; the process that asked has
-    not loaded numpy."""
+    """:func:`check_elsewhere` (a forked child completes the check of the models read without
+    numpy) answers None for a good file and the full check's ModelError for a bad one or a
+    bad name; the process that asked has not loaded numpy."""
     bad = tmp_path / "bad.toml"
-    bad.write_text(_RANK_0)
+    bad.write_text(_FIELD.replace('"x"', "-3") + _RANK_0)
     code = ("import sys\n"
             "from thesis1.cli.common import check_elsewhere, load\n"
             "from thesis1.model import ModelError\n"
-            f"v = check_elsewhere({str(MODELS_TOML)!r}, ['III'])\n"
+            f"good = load({str(MODELS_TOML)!r}, systems=False)\n"
+            f"v = check_elsewhere(good, {str(MODELS_TOML)!r}, ['III'])\n"
             "assert v is not None and v.wait() is None\n"
-            f"e = check_elsewhere({str(bad)!r}).wait()\n"
+            f"e = check_elsewhere(good, {str(MODELS_TOML)!r}, ['IIII']).wait()\n"
+            "assert isinstance(e, ModelError) and e.field == '--model', e\n"
+            "assert all(m.system is None for m in good)\n"
+            f"e = check_elsewhere(load({str(bad)!r}, systems=False), {str(bad)!r}).wait()\n"
             "assert isinstance(e, ModelError), e\n"
             "assert 'numpy' not in sys.modules\n"
             "try:\n"

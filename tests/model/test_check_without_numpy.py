@@ -15,6 +15,7 @@ import pytest
 from thesis1.model import (
     ModelError,
     bundled_models_path,
+    complete_models,
     load_models,
     parse_models,
     with_system,
@@ -145,3 +146,41 @@ def test_what_needs_the_numbers_is_left_to_with_system(text, message):
         with_system(model)
     assert str(later.value.located("extra.toml")) == message
     assert model.system is None
+
+
+_GOOD = ('[[model]]\nname = "good"\nA = [[0, 1], [0, 0]]\nB = [[0], [1]]\n'
+         'poles = [-1, -2]\n')
+_RANK = _GOOD.replace('"good"', '"rank"').replace("[[0], [1]]", "[[0], [0]]")
+_COUNT = _GOOD.replace('"good"', '"count"').replace("[-1, -2]", "[-1, -2, -3]")
+_FIELD = _GOOD.replace('"good"', '"field"').replace("[-1, -2]", '[-1, "x"]')
+
+
+@pytest.mark.parametrize("text", [
+    _GOOD + _RANK + _COUNT, _GOOD + _COUNT + _RANK, _RANK + _GOOD, _GOOD + _GOOD.replace(
+        '"good"', '"two"')])
+def test_the_check_completed_raises_what_the_full_check_raises(tmp_path, text):
+    """``complete_models`` on the models read without numpy raises the first problem the full
+    check raises for the file (file order), or none."""
+    f = tmp_path / "m.toml"
+    f.write_text(text)
+    try:
+        full = load_models(f)
+    except ModelError as e:
+        full = str(e)
+    models = load_models(f, systems=False)
+    try:
+        completed = complete_models(models, str(f))
+    except ModelError as e:
+        assert str(e) == full and str(e).startswith(f"{f}: model ")
+    else:
+        assert completed == full and all(m.system is not None for m in models)
+
+
+def test_a_field_problem_is_found_without_numpy_but_not_always_first():
+    """A field's problem stops ``systems=False`` at that model; the full check may stop at an
+    earlier model's check that needs the numbers — the app's start asks the full check which
+    comes first (the field problems alone cannot tell)."""
+    with pytest.raises(ModelError, match="model 'field': poles\\[1\\]"):
+        parse_models(_RANK + _FIELD, "m.toml", systems=False)
+    with pytest.raises(ModelError, match="model 'rank': B: must have full column rank"):
+        parse_models(_RANK + _FIELD, "m.toml")

@@ -56,36 +56,34 @@ def terminal_on_stderr():
 def handle(args) -> int:
     """Check the file and the model, then open the app on them; its exit code when it closes
     (0; 128 + the signal when a SIGTERM, SIGHUP or SIGINT ended it)."""
-    from ..model import ModelError, bundled_models_path
-    from .common import check_elsewhere, load
+    from ..model import ModelError, bundled_models_path, select_models
+    from .common import check_elsewhere, complete, load
     from .errors import EXIT_OK
 
     path = args.file or str(bundled_models_path())
     names = [args.model] if args.model else []
-    # Every check of the file (numpy, each model's System) runs in a child process while this
-    # one reads the fields and imports Textual; the app gets the models with their Systems
-    # built after its first frame (thesis1.model.with_system, by the engine's worker).  A bad
-    # file or model name stops everything before any screen, with the message the full check
-    # gives.
-    verdict = check_elsewhere(path, names)
-    models = None
+    # The fields of every model are read here without numpy; what needs the numbers (each
+    # model's System) is checked in a child process while this one imports Textual, and the
+    # app builds the Systems after its first frame (thesis1.model.with_system, by the
+    # engine's worker).  A bad file or model name stops everything before any screen, with
+    # the full check's message.
+    try:
+        models = load(path, systems=False)          # every model: the app lists them all
+    except ModelError:
+        models = None
+    verdict = check_elsewhere(models, path, names) if models is not None else None
+    answer = None
     if verdict is not None:
-        try:
-            models = load(path, systems=False)     # every model: the app lists them all
-        except ModelError:
-            pass                                # the child's answer says which check failed
         if _has_terminal():                     # Textual, imported while the child checks
             importlib.import_module("thesis1.app.main")
         answer = verdict.wait()
         if isinstance(answer, ModelError):
             raise answer
-        if answer is ...:
-            models = None                       # the child could not tell: check here
-    if models is None:
-        from ..model import select_models
-
-        models = load(path)
-        select_models(models, names, path)      # the model asked for is in the file
+    if models is None:                          # a field's problem: the full check says
+        models = load(path)                     # which of the file's comes first
+        select_models(models, names, path)
+    elif verdict is None or answer is ...:      # no child, or it could not tell: here
+        complete(models, path, names)
     if not _has_terminal():
         raise ModelError("the app needs a terminal; for batch output use `thesis1 run FILE`")
     from ..app.main import Thesis1App

@@ -18,8 +18,8 @@ def load(path: str, names: Sequence[str] = (), systems: bool = True):
 
 
 class Verdict:
-    """:func:`load` of a file — every check — in a child process, while this one goes on
-    (:func:`check_elsewhere`); :meth:`wait` for its answer."""
+    """The rest of a file's check (:func:`complete`) in a child process, while this one goes
+    on (:func:`check_elsewhere`); :meth:`wait` for its answer."""
 
     def __init__(self, pid: int, fd: int) -> None:
         self.pid, self.fd = pid, fd
@@ -27,7 +27,7 @@ class Verdict:
     def wait(self):
         """None when every check passed; the first :class:`ModelError` when one did not;
         ``...`` when the child could not tell (anything else went wrong there: the caller
-        loads the file itself, which raises what it raises)."""
+        checks the models itself, which raises what it raises)."""
         import os
         import pickle
         import signal
@@ -49,15 +49,24 @@ class Verdict:
         return answer if answer is None or isinstance(answer, Exception) else ...
 
 
-def check_elsewhere(path: str, names: Sequence[str] = ()) -> Verdict | None:
-    """Start :func:`load` of ``path`` (every check, numpy and the Systems) in a forked child,
-    which answers what it found through a pipe and ends; None where there is no fork or this
-    process runs other threads (a fork of a threaded process may deadlock on a lock one of
-    them held) — the caller then loads the file itself.
+def complete(models, path: str, names: Sequence[str] = ()) -> None:
+    """What :func:`load` checks beyond ``load(path, systems=False)``, on its ``models``: each
+    model's System (:func:`thesis1.model.complete_models`), then the names asked for; the
+    first problem is the one :func:`load` raises for the file."""
+    from ..model import complete_models, select_models
 
-    The app's start uses it: the child checks the file on the other core while this process
-    imports Textual; a bad file still stops everything, one line and exit 2, before any
-    screen."""
+    complete_models(models, path)
+    select_models(models, list(dict.fromkeys(names)), path)
+
+
+def check_elsewhere(models, path: str, names: Sequence[str] = ()) -> Verdict | None:
+    """Start :func:`complete` on ``models`` (read by ``load(path, systems=False)``: numpy, the
+    Systems) in a forked child, which answers what it found through a pipe and ends; None
+    where there is no fork or this process runs other threads (a fork of a threaded process
+    may deadlock on a lock one of them held) — the caller then completes the check itself.
+
+    The app's start uses it: the child checks on the other core while this process imports
+    Textual; a bad file still stops everything, one line and exit 2, before any screen."""
     import os
     import signal
     import threading
@@ -80,7 +89,7 @@ def check_elsewhere(path: str, names: Sequence[str] = ()) -> Verdict | None:
             os.close(read_end)
             signal.signal(signal.SIGINT, signal.SIG_DFL)  # ctrl-c ends it; the parent says so
             signal.pthread_sigmask(signal.SIG_SETMASK, held)
-            _child_answers(write_end, path, names)
+            _child_answers(write_end, models, path, names)
         finally:
             os._exit(0)
     signal.pthread_sigmask(signal.SIG_SETMASK, held)
@@ -88,7 +97,7 @@ def check_elsewhere(path: str, names: Sequence[str] = ()) -> Verdict | None:
     return Verdict(pid, read_end)
 
 
-def _child_answers(fd: int, path: str, names: Sequence[str]) -> None:
+def _child_answers(fd: int, models, path: str, names: Sequence[str]) -> None:
     import os
     import pickle
     import time
@@ -107,11 +116,11 @@ def _child_answers(fd: int, path: str, names: Sequence[str]) -> None:
 
     threading.Thread(target=orphaned, daemon=True).start()
     try:
-        load(path, names)
+        complete(models, path, names)
         answer: object = None
     except ModelError as e:
         answer = e
-    except BaseException:  # noqa: BLE001 — the parent loads the file itself and sees it
+    except BaseException:  # noqa: BLE001 — the parent checks the models itself and sees it
         answer = ...
     data = pickle.dumps(answer)
     try:

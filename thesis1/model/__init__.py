@@ -20,7 +20,8 @@
 """
 
 from .errors import ModelError, did_you_mean, nearest
-from .load import bundled_models_path, load_models, parse_models, select_models
+from .load import (bundled_models_path, complete_models, load_models, parse_models,
+                   select_models)
 from .model import Model, build_model, with_system
 from .read import MAX_FILE_BYTES, decode_models, read_models_bytes, read_models_text
 from .schema import (ANGLE_UNITS, COMMON_KEYS, CONVENTIONS, DEFAULTS, DESIRED_FORMS,
@@ -35,7 +36,8 @@ _STORE = ("updated_text", "save_models", "new_document")
 
 __all__ = [
     "ModelError", "did_you_mean", "nearest",
-    "MAX_FILE_BYTES", "Model", "build_model", "bundled_models_path", "decode_models",
+    "MAX_FILE_BYTES", "Model", "build_model", "bundled_models_path", "complete_models",
+    "decode_models",
     "load_models", "parse_models", "read_models_bytes", "read_models_text", "select_models",
     "with_system",
     "ANGLE_UNITS", "COMMON_KEYS", "CONVENTIONS", "DEFAULTS", "DESIRED_FORMS", "DIRECT_KEYS",

@@ -15,11 +15,12 @@ from pathlib import Path
 from typing import Sequence
 
 from .errors import ModelError, did_you_mean, shorten
-from .model import Model, build_model
+from .model import Model, build_model, with_system
 from .read import read_models_text
 from .schema import MAGNITUDE_LIMIT
 
-__all__ = ["parse_models", "load_models", "select_models", "bundled_models_path"]
+__all__ = ["parse_models", "load_models", "complete_models", "select_models",
+           "bundled_models_path"]
 
 
 def parse_models(text: str, path: str | None = None, systems: bool = True) -> list[Model]:
@@ -76,6 +77,19 @@ def load_models(path: str | Path, systems: bool = True) -> list[Model]:
     """Read and validate a models file.  Raises :class:`ModelError` naming the file.
     ``systems=False``: without what needs the numbers (:func:`build_model`)."""
     return parse_models(read_models_text(path), str(path), systems)
+
+
+def complete_models(models: Sequence[Model], path: str | None = None) -> list[Model]:
+    """The rest of the check of ``load_models(path, systems=False)``'s models: each one's System
+    built and checked (:func:`with_system`), in file order — so the first problem raised is the
+    one :func:`load_models` raises for that file (its fields and names have passed: what is
+    left to fail is the first model's check that needs the numbers)."""
+    for model in models:
+        try:
+            with_system(model)
+        except ModelError as e:
+            raise e.located(path) from None
+    return list(models)
 
 
 def select_models(models: Sequence[Model], names: Sequence[str] | None,
