@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import os
 import signal
+import sys
 import time
 from pathlib import Path
 from typing import Sequence
@@ -17,12 +19,19 @@ from textual.screen import Screen
 
 from ..model import Model
 from ..printable import printable
-from .engine import prepare
+from .engine import in_process, prepare
 from .inter_screen import InterScreen
 from .saving import SaveFlow
 from .session import Session
 
 __all__ = ["Thesis1App"]
+
+
+def _stderr_is_terminal() -> bool:
+    try:
+        return os.isatty(2)
+    except OSError:
+        return False
 
 
 class Thesis1App(App):
@@ -41,11 +50,27 @@ class Thesis1App(App):
     def __init__(self, path: str, models: Sequence[Model], model_name: str | None = None,
                  outdir: str | Path = "thesis1-out") -> None:
         super().__init__()
-        prepare()                           # the engine's processes: before Textual runs
         self.session = Session(path, models, model_name, outdir)
+        # The engine's processes (multiprocessing's resource tracker: an interpreter started,
+        # ~50 ms of CPU) are readied after the first frame (InterScreen); before the app runs
+        # when a run in a process may come at once (a model of the file runs in one: the
+        # warm-up) or when stderr is not the terminal (the tracker keeps the stderr it is
+        # given; during the run it would be the terminal the app draws on).
+        self.engine_ready = False
+        if not _stderr_is_terminal() or any(in_process(m) for m in models):
+            self.ready_engine()
         self.last_notice: tuple[str, int, float] | None = None
         self.lasting_until = 0.0
         self.saving = SaveFlow(self)
+
+    def ready_engine(self) -> None:
+        """:func:`~thesis1.app.engine.prepare`, once, with ``sys.stderr`` the process's own for
+        the call (Textual's capture of it has no descriptor)."""
+        if self.engine_ready:
+            return
+        with contextlib.redirect_stderr(sys.__stderr__):
+            prepare()
+        self.engine_ready = True
 
     # The session's state, by the names the app has always had (read by the tests).
     @property

@@ -23,7 +23,6 @@ Plain module: no Textual import.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import threading
 import time
@@ -50,6 +49,8 @@ _context_lock = threading.Lock()
 def engine_context() -> Any:
     """The multiprocessing context of the engine's children: ``forkserver`` with
     :data:`PRELOAD` (``spawn`` where forkserver does not exist)."""
+    import multiprocessing
+
     global _context
     with _context_lock:
         if _context is None:
@@ -63,10 +64,11 @@ def engine_context() -> Any:
 
 
 def prepare() -> None:
-    """Ready the engine's processes before the app runs: the context, and multiprocessing's
-    resource tracker, which must be started while ``sys.stderr`` is still the process's own
-    (Textual's capture of it has no descriptor, and the tracker passes stderr's to its child:
-    "bad value(s) in fds_to_keep")."""
+    """Ready the engine's processes before the first one starts: the context, and
+    multiprocessing's resource tracker, which must be started while ``sys.stderr`` is the
+    process's own (Textual's capture of it has no descriptor, and the tracker passes stderr's
+    to its child: "bad value(s) in fds_to_keep") — the app calls it before it runs, or after
+    its first frame with stderr given back for the call (:meth:`Thesis1App.ready_engine`)."""
     from multiprocessing import resource_tracker
 
     engine_context()

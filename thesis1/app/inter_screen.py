@@ -212,11 +212,15 @@ class InterScreen(TimeAxisKeys, Screen):
         self.stage_names = self.names               # and the stage bar (no engine needed)
         self.set_focus(self.query_one(InterMenu))
         self.lay_out()
-        # then the first run: the engine is imported after the first frame is drawn, not
-        # before it
-        self.call_after_refresh(self.show_model)
+        # then the first run: the engine's processes readied and the engine imported after
+        # the first frame is drawn, not before it
+        self.call_after_refresh(self.first_run)
         if any(in_process(m) for m in self.session.model_list()):
             self.warm_up_worker()           # a long run of this file: its server ready
+
+    def first_run(self) -> None:
+        self.app.ready_engine()
+        self.show_model()
 
     def on_resize(self) -> None:
         self.lay_out()
