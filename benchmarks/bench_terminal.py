@@ -126,15 +126,51 @@ def settle() -> str:
     return screen
 
 
-def start(size: tuple[int, int], model: str, code: str | None = None) -> tuple[float, float]:
+def pane_cpu() -> float | None:
+    """CPU seconds (user + system) the pane's program has used so far, its waited-for children
+    included (the app's check of its file in a child process): from /proc, the first process
+    under the pane that is not a shell or ``env``; None where /proc cannot tell."""
+    try:
+        todo = [int(_tmux("display-message", "-p", "-t", SESSION, "#{pane_pid}").strip())]
+        while todo:
+            pid = todo.pop(0)
+            stat = Path(f"/proc/{pid}/stat").read_text()
+            comm = stat[stat.index("(") + 1:stat.rindex(")")]
+            if comm not in ("sh", "bash", "dash", "env"):
+                fields = stat[stat.rindex(")") + 2:].split()
+                return sum(int(x) for x in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+            for task in Path(f"/proc/{pid}/task").glob("*"):
+                todo += [int(c) for c in (task / "children").read_text().split()]
+    except (OSError, ValueError, subprocess.CalledProcessError):
+        return None
+    return None
+
+
+def first_screen(t0: float, cpu: list[float] | None) -> tuple[float, float]:
+    """(first screen showing "ABMAT", settled) after ``t0``; the program's CPU time when the
+    first screen is seen appended to ``cpu``."""
+    def seen(screen: str) -> bool:
+        if "ABMAT" not in screen:
+            return False
+        if cpu is not None:
+            took = pane_cpu()
+            if took is not None:
+                cpu.append(took)
+        return True
+
+    first, settled, _ = watch("", t0, until=seen)
+    return first, settled
+
+
+def start(size: tuple[int, int], model: str, code: str | None = None,
+          cpu: list[float] | None = None) -> tuple[float, float]:
     exe = Path(sys.executable).with_name("thesis1")
     cmd = f"{exe} {ROOT / 'data' / 'models.toml'} --model {model}"
     if code:                                     # another checkout's thesis1, same venv
         cmd = f"env PYTHONPATH={code} {cmd}"
     t0 = time.perf_counter()
     _tmux("new-session", "-d", "-s", SESSION, "-x", str(size[0]), "-y", str(size[1]), cmd)
-    first, settled, _ = watch("", t0, until=lambda s: "ABMAT" in s)
-    return first, settled
+    return first_screen(t0, cpu)
 
 
 BARE_APP = """
@@ -156,7 +192,7 @@ Bare().run()
 """
 
 
-def start_bare(size: tuple[int, int], folder: Path) -> float:
+def start_bare(size: tuple[int, int], folder: Path, cpu: list[float] | None = None) -> float:
     """A bare Textual app (a DataTable) launched → its first screen."""
     script = folder / "bare_app.py"
     script.write_text(BARE_APP)
@@ -164,7 +200,7 @@ def start_bare(size: tuple[int, int], folder: Path) -> float:
     _tmux("new-session", "-d", "-s", SESSION, "-x", str(size[0]), "-y", str(size[1]),
           f"{sys.executable} {script}")
     try:
-        first, _, _ = watch("", t0, until=lambda s: "ABMAT" in s)
+        first, _ = first_screen(t0, cpu)
     finally:
         _kill()
     return first
@@ -237,15 +273,17 @@ def starts_only(size: tuple[int, int], args) -> None:
     folder = Path(tempfile.mkdtemp(prefix="thesis1-bench-"))
     load = os.getloadavg()
     runs: dict[str, list[float]] = {"app": [], "bare": [], "baseline": []}
+    cpu: dict[str, list[float]] = {k: [] for k in runs}
     kinds = ["app", "bare"] + (["baseline"] if args.baseline else [])
     for i in range(args.repeat):
         order = kinds[i % len(kinds):] + kinds[:i % len(kinds)]
         for kind in (order if i % 2 == 0 else order[::-1]):
             if kind == "bare":
-                runs["bare"].append(start_bare(size, folder))
+                runs["bare"].append(start_bare(size, folder, cpu["bare"]))
                 continue
             try:
-                first, _ = start(size, args.model, args.code if kind == "app" else args.baseline)
+                first, _ = start(size, args.model, args.code if kind == "app" else args.baseline,
+                                 cpu[kind])
                 runs[kind].append(first)
             finally:
                 _kill()
@@ -264,8 +302,16 @@ def starts_only(size: tuple[int, int], args) -> None:
         print(f"{label}  {_ms(xs)}  ({statistics.median(xs) / statistics.median(bare):.2f}× "
               f"a bare Textual app; by rounds {rounds:.2f}×)")
     print(f"bare Textual app → first screen  {_ms(bare)}")
+    if cpu["bare"] and cpu["app"]:
+        b = statistics.median(cpu["bare"])
+        print("CPU time to the first screen (the program and its waited-for children, "
+              "/proc; 10 ms ticks): " + ", ".join(
+                  f"{k} {statistics.median(v) * 1e3:.0f} ms ({statistics.median(v) / b:.2f}×)"
+                  for k, v in cpu.items() if v))
     print("raw ms: " + json.dumps({k: [round(x * 1e3, 1) for x in v] for k, v in runs.items()
                                    if v}))
+    print("raw CPU ms: " + json.dumps({k: [round(x * 1e3) for x in v] for k, v in cpu.items()
+                                       if v}))
 
 
 def main() -> None:
