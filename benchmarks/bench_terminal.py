@@ -340,7 +340,9 @@ def main() -> None:
         else:
             sessions(size, args)
     finally:
-        _kill(KEEPER)
+        _kill(KEEPER)                       # the server ends with its last session
+        socket = Path(os.environ.get("TMUX_TMPDIR", "/tmp")) / f"tmux-{os.getuid()}" / SOCKET
+        socket.unlink(missing_ok=True)
 
 
 def sessions(size: tuple[int, int], args) -> None:
