@@ -2,7 +2,7 @@
 a key to what the terminal shows, read back with ``tmux capture-pane``.
 
     python benchmarks/bench_terminal.py [--repeat 3] [--size 120x40] [--model III] [--code DIR]
-                                        [--start-only]
+                                        [--start-only [--baseline DIR]]
 
 What is timed, each the same way (send the keys with ``tmux send-keys``, poll ``capture-pane``
 every ~5 ms until the screen differs from the one before the key, then until it has not changed
@@ -20,7 +20,8 @@ for :data:`QUIET` seconds):
 * **bare Textual app**: a Textual app of a DataTable (40 rows, the stage names in its header)
   and a footer, started the same way, interleaved with the app's starts — the floor the
   app's start is compared with (≤ 1.3× is the aim).  ``--start-only`` times only these two
-  starts (interleaved, ``--repeat`` rounds) and prints their ratio and the machine's load.
+  starts (interleaved, ``--repeat`` rounds) and prints their ratio and the machine's load;
+  ``--baseline DIR`` adds another checkout's app to the same rounds (before and after).
 
 The ratio the issue asks for is *edit on RUN2, first change* ÷ *bare redraw, first change*.
 A capture costs a few milliseconds (a tmux client process), so both sides of a ratio carry
@@ -45,11 +46,41 @@ QUIET = 0.5
 #: Give up waiting for a change after this long.
 TIMEOUT = 20.0
 SESSION = f"thesis1-bench-{os.getpid()}"
+#: A tmux server of the benchmark's own (``tmux -L``), apart from any other tmux on the
+#: machine; a session that only sleeps keeps it alive between the timed sessions (a server
+#: whose last session is killed exits, and a new session started meanwhile fails with
+#: "server exited unexpectedly").
+SOCKET = SESSION
+KEEPER = f"{SESSION}-keep"
 
 
 def _tmux(*args: str) -> str:
-    return subprocess.run(["tmux", *args], check=True, capture_output=True,
+    return subprocess.run(["tmux", "-L", SOCKET, *args], check=True, capture_output=True,
                           text=True).stdout
+
+
+def _kill(session: str = SESSION) -> None:
+    subprocess.run(["tmux", "-L", SOCKET, "kill-session", "-t", session], capture_output=True,
+                   check=False)
+
+
+def _server() -> None:
+    """Start the benchmark's tmux server, with the session that keeps it alive."""
+    _tmux("new-session", "-d", "-s", KEEPER, "sleep 86400")
+
+
+def compiled(code: str | None) -> Path:
+    """Byte-compile the thesis1 package the app will import (``code``'s, else the installed
+    one), so that every start reads its ``.pyc`` files — with PYTHONDONTWRITEBYTECODE set (or
+    a fresh checkout) each start would compile the sources again; returns the package's
+    folder."""
+    env = dict(os.environ, **({"PYTHONPATH": code} if code else {}))
+    where = "import os, thesis1; print(os.path.dirname(thesis1.__file__))"
+    folder = Path(subprocess.run([sys.executable, "-c", where], env=env, check=True, cwd="/",
+                                 capture_output=True, text=True).stdout.strip())
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(folder)], check=True,
+                   capture_output=True)
+    return folder
 
 
 def capture() -> str:
@@ -95,15 +126,51 @@ def settle() -> str:
     return screen
 
 
-def start(size: tuple[int, int], model: str, code: str | None = None) -> tuple[float, float]:
+def pane_cpu() -> float | None:
+    """CPU seconds (user + system) the pane's program has used so far, its waited-for children
+    included (the app's check of its file in a child process): from /proc, the first process
+    under the pane that is not a shell or ``env``; None where /proc cannot tell."""
+    try:
+        todo = [int(_tmux("display-message", "-p", "-t", SESSION, "#{pane_pid}").strip())]
+        while todo:
+            pid = todo.pop(0)
+            stat = Path(f"/proc/{pid}/stat").read_text()
+            comm = stat[stat.index("(") + 1:stat.rindex(")")]
+            if comm not in ("sh", "bash", "dash", "env"):
+                fields = stat[stat.rindex(")") + 2:].split()
+                return sum(int(x) for x in fields[11:15]) / os.sysconf("SC_CLK_TCK")
+            for task in Path(f"/proc/{pid}/task").glob("*"):
+                todo += [int(c) for c in (task / "children").read_text().split()]
+    except (OSError, ValueError, subprocess.CalledProcessError):
+        return None
+    return None
+
+
+def first_screen(t0: float, cpu: list[float] | None) -> tuple[float, float]:
+    """(first screen showing "ABMAT", settled) after ``t0``; the program's CPU time when the
+    first screen is seen appended to ``cpu``."""
+    def seen(screen: str) -> bool:
+        if "ABMAT" not in screen:
+            return False
+        if cpu is not None:
+            took = pane_cpu()
+            if took is not None:
+                cpu.append(took)
+        return True
+
+    first, settled, _ = watch("", t0, until=seen)
+    return first, settled
+
+
+def start(size: tuple[int, int], model: str, code: str | None = None,
+          cpu: list[float] | None = None) -> tuple[float, float]:
     exe = Path(sys.executable).with_name("thesis1")
     cmd = f"{exe} {ROOT / 'data' / 'models.toml'} --model {model}"
     if code:                                     # another checkout's thesis1, same venv
         cmd = f"env PYTHONPATH={code} {cmd}"
     t0 = time.perf_counter()
     _tmux("new-session", "-d", "-s", SESSION, "-x", str(size[0]), "-y", str(size[1]), cmd)
-    first, settled, _ = watch("", t0, until=lambda s: "ABMAT" in s)
-    return first, settled
+    return first_screen(t0, cpu)
 
 
 BARE_APP = """
@@ -125,7 +192,7 @@ Bare().run()
 """
 
 
-def start_bare(size: tuple[int, int], folder: Path) -> float:
+def start_bare(size: tuple[int, int], folder: Path, cpu: list[float] | None = None) -> float:
     """A bare Textual app (a DataTable) launched → its first screen."""
     script = folder / "bare_app.py"
     script.write_text(BARE_APP)
@@ -133,9 +200,9 @@ def start_bare(size: tuple[int, int], folder: Path) -> float:
     _tmux("new-session", "-d", "-s", SESSION, "-x", str(size[0]), "-y", str(size[1]),
           f"{sys.executable} {script}")
     try:
-        first, _, _ = watch("", t0, until=lambda s: "ABMAT" in s)
+        first, _ = first_screen(t0, cpu)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+        _kill()
     return first
 
 
@@ -197,33 +264,54 @@ def _ms(xs: list[float]) -> str:
 
 
 def starts_only(size: tuple[int, int], args) -> None:
-    """The app's start against the bare Textual app's, interleaved (which goes first
-    alternates), with the load average before and after."""
+    """The app's start against the bare Textual app's (and, with ``--baseline DIR``, another
+    checkout's app), interleaved — each round starts them in another order — with the load
+    average before and after.  The ratio is given two ways: of the medians, and the median
+    of each round's own ratio (the load moves between rounds; within one it is shared)."""
     import tempfile
 
     folder = Path(tempfile.mkdtemp(prefix="thesis1-bench-"))
     load = os.getloadavg()
-    app, bare = [], []
+    runs: dict[str, list[float]] = {"app": [], "bare": [], "baseline": []}
+    cpu: dict[str, list[float]] = {k: [] for k in runs}
+    kinds = ["app", "bare"] + (["baseline"] if args.baseline else [])
     for i in range(args.repeat):
-        for which in ((0, 1) if i % 2 == 0 else (1, 0)):
-            if which:
-                bare.append(start_bare(size, folder))
+        order = kinds[i % len(kinds):] + kinds[:i % len(kinds)]
+        for kind in (order if i % 2 == 0 else order[::-1]):
+            if kind == "bare":
+                runs["bare"].append(start_bare(size, folder, cpu["bare"]))
                 continue
             try:
-                first, _ = start(size, args.model, args.code)
-                app.append(first)
+                first, _ = start(size, args.model, args.code if kind == "app" else args.baseline,
+                                 cpu[kind])
+                runs[kind].append(first)
             finally:
-                subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+                _kill()
     w, h = size
     after = os.getloadavg()
     print(f"terminal {w}×{h}, Model {args.model}" + (f", code from {args.code}" if args.code
                                                      else "") +
           f"; load average {load[0]:.2f} before, {after[0]:.2f} after ({os.cpu_count()} cores)")
-    print(f"start → first screen             {_ms(app)}  "
-          f"({statistics.median(app) / statistics.median(bare):.2f}× a bare Textual app)")
+    bare = runs["bare"]
+    for kind, label in (("app", "start → first screen           "),
+                        ("baseline", f"baseline ({args.baseline}) → first screen")):
+        xs = runs[kind]
+        if not xs:
+            continue
+        rounds = statistics.median(x / b for x, b in zip(xs, bare))
+        print(f"{label}  {_ms(xs)}  ({statistics.median(xs) / statistics.median(bare):.2f}× "
+              f"a bare Textual app; by rounds {rounds:.2f}×)")
     print(f"bare Textual app → first screen  {_ms(bare)}")
-    print("raw ms: " + json.dumps({"start": [round(x * 1e3, 1) for x in app],
-                                   "bare_start": [round(x * 1e3, 1) for x in bare]}))
+    if cpu["bare"] and cpu["app"]:
+        b = statistics.median(cpu["bare"])
+        print("CPU time to the first screen (the program and its waited-for children, "
+              "/proc; 10 ms ticks): " + ", ".join(
+                  f"{k} {statistics.median(v) * 1e3:.0f} ms ({statistics.median(v) / b:.2f}×)"
+                  for k, v in cpu.items() if v))
+    print("raw ms: " + json.dumps({k: [round(x * 1e3, 1) for x in v] for k, v in runs.items()
+                                   if v}))
+    print("raw CPU ms: " + json.dumps({k: [round(x * 1e3) for x in v] for k, v in cpu.items()
+                                       if v}))
 
 
 def main() -> None:
@@ -236,13 +324,29 @@ def main() -> None:
                     "extract of main, to compare before and after in one session")
     ap.add_argument("--start-only", action="store_true",
                     help="time only the app's start against the bare Textual app's")
+    ap.add_argument("--baseline", help="with --start-only: also time the app of this checkout "
+                    "(PYTHONPATH) in the same rounds, e.g. an extract of main")
     args = ap.parse_args()
     if not shutil.which("tmux"):
         sys.exit("bench_terminal: needs tmux")
     size = tuple(int(v) for v in args.size.split("x"))
-    if args.start_only:
-        starts_only(size, args)
-        return
+    print(f"thesis1 from {compiled(args.code)} (byte-compiled)")
+    if args.baseline:
+        print(f"baseline thesis1 from {compiled(args.baseline)} (byte-compiled)")
+    _server()
+    try:
+        if args.start_only:
+            starts_only(size, args)
+        else:
+            sessions(size, args)
+    finally:
+        _kill(KEEPER)                       # the server ends with its last session
+        socket = Path(os.environ.get("TMUX_TMPDIR", "/tmp")) / f"tmux-{os.getuid()}" / SOCKET
+        socket.unlink(missing_ok=True)
+
+
+def sessions(size: tuple[int, int], args) -> None:
+    """The full benchmark: starts, edits on RUN2 and ABMAT, bare redraws, the engine alone."""
     starts, start_settled, bare_starts = [], [], []
     import tempfile
 
@@ -268,7 +372,7 @@ def main() -> None:
                 abmat_settled.append(s)
                 bare.append(bare_redraw())
         finally:
-            subprocess.run(["tmux", "kill-session", "-t", SESSION], capture_output=True)
+            _kill()
         print(f"  round {i + 1}/{args.repeat} done", file=sys.stderr)
     engine = engine_alone(args.model, 9)
     w, h = size

@@ -54,6 +54,7 @@ from textual.worker import (
 
 from ..model import Model, ModelError, bundled_models_path
 from ..printable import printable
+from ..stage_order import STAGE_NAMES, stage_names
 from .banner import Problem, run_problems, stage_marks
 from .commands import InterCommands
 from .edit_line import EditLine
@@ -208,13 +209,18 @@ class InterScreen(TimeAxisKeys, Screen):
     def on_mount(self) -> None:
         self.panel.outdir_label = self.session.outdir_label
         self.show_model(carry=None, run=False)      # the menu: in the first frame
+        self.stage_names = self.names               # and the stage bar (no engine needed)
         self.set_focus(self.query_one(InterMenu))
         self.lay_out()
-        # then the stages — their names, the first run: the engine is imported after the
-        # first frame is drawn, not before it
-        self.call_after_refresh(self.show_model)
+        # then the first run: the engine's processes readied and the engine imported after
+        # the first frame is drawn, not before it
+        self.call_after_refresh(self.first_run)
         if any(in_process(m) for m in self.session.model_list()):
             self.warm_up_worker()           # a long run of this file: its server ready
+
+    def first_run(self) -> None:
+        self.app.ready_engine()
+        self.show_model()
 
     def on_resize(self) -> None:
         self.lay_out()
@@ -249,8 +255,6 @@ class InterScreen(TimeAxisKeys, Screen):
     @property
     def names(self) -> tuple[str, ...]:
         """The stages of the current model (OBS only when it asks for an observer)."""
-        from ..stages import stage_names
-
         return stage_names(self.model)
 
     @property
@@ -326,8 +330,6 @@ class InterScreen(TimeAxisKeys, Screen):
         has no such stage (OBS)."""
         names = self.names
         if self.stage not in names:
-            from ..stages import STAGE_NAMES
-
             order = [s for s in STAGE_NAMES[: STAGE_NAMES.index(self.stage)] if s in names]
             self.stage = order[-1] if order else names[0]
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import importlib
 import os
 import sys
 
@@ -55,18 +56,35 @@ def terminal_on_stderr():
 def handle(args) -> int:
     """Check the file and the model, then open the app on them; its exit code when it closes
     (0; 128 + the signal when a SIGTERM, SIGHUP or SIGINT ended it)."""
-    from ..model import ModelError, bundled_models_path
-    from .common import load
+    from ..model import ModelError, bundled_models_path, select_models
+    from .common import check_elsewhere, complete, load
     from .errors import EXIT_OK
 
     path = args.file or str(bundled_models_path())
-    models = load(path)
-    if args.model:
-        from ..model import select_models
-
-        select_models(models, [args.model], path)
-    if not (sys.stdout is not None and sys.stdout.isatty()) and not (
-            sys.stdin is not None and sys.stdin.isatty()):
+    names = [args.model] if args.model else []
+    # The fields of every model are read here without numpy; what needs the numbers (each
+    # model's System) is checked in a child process while this one imports Textual, and the
+    # app builds the Systems after its first frame (thesis1.model.with_system, by the
+    # engine's worker).  A bad file or model name stops everything before any screen, with
+    # the full check's message.
+    try:
+        models = load(path, systems=False)          # every model: the app lists them all
+    except ModelError:
+        models = None
+    verdict = check_elsewhere(models, path, names) if models is not None else None
+    answer = None
+    if verdict is not None:
+        if _has_terminal():                     # Textual, imported while the child checks
+            importlib.import_module("thesis1.app.main")
+        answer = verdict.wait()
+        if isinstance(answer, ModelError):
+            raise answer
+    if models is None:                          # a field's problem: the full check says
+        models = load(path)                     # which of the file's comes first
+        select_models(models, names, path)
+    elif verdict is None or answer is ...:      # no child, or it could not tell: here
+        complete(models, path, names)
+    if not _has_terminal():
         raise ModelError("the app needs a terminal; for batch output use `thesis1 run FILE`")
     from ..app.main import Thesis1App
 
@@ -81,6 +99,12 @@ def handle(args) -> int:
         say(("interrupted" if code == 130 else f"ended by {_signal_name(code - 128)}")
             + (f"; unsaved edits lost: {', '.join(lost)}" if lost else ""))
     return code
+
+
+def _has_terminal() -> bool:
+    """Whether standard output or standard input is a terminal (the app draws on one)."""
+    return (sys.stdout is not None and sys.stdout.isatty()) or (
+        sys.stdin is not None and sys.stdin.isatty())
 
 
 def _signal_name(number: int) -> str:

@@ -9,7 +9,9 @@
   :mod:`~thesis1.model.read` (the bytes: size, special files, encodings),
   :mod:`~thesis1.model.model` (the :class:`Model`, and :func:`build_model` from a table) and
   :mod:`~thesis1.model.validate` (the validators); each model's
-  :class:`~thesis1.system.System` built once;
+  :class:`~thesis1.system.System` built once — or, with ``systems=False``, the fields alone
+  checked without numpy and the System built later by :func:`with_system` (the app's start,
+  whose full check of the file runs in another process);
 * :mod:`~thesis1.model.store` — saving edited models back into their file, layout kept, never
   cut (:func:`save_models`, :func:`updated_text`; loaded on first use, it needs tomlkit), by
   :mod:`~thesis1.model.merge` (the three-way merge) and :mod:`~thesis1.model.toml_edit`.
@@ -18,8 +20,9 @@
 """
 
 from .errors import ModelError, did_you_mean, nearest
-from .load import bundled_models_path, load_models, parse_models, select_models
-from .model import Model, build_model
+from .load import (bundled_models_path, complete_models, load_models, parse_models,
+                   select_models)
+from .model import Model, build_model, with_system
 from .read import MAX_FILE_BYTES, decode_models, read_models_bytes, read_models_text
 from .schema import (ANGLE_UNITS, COMMON_KEYS, CONVENTIONS, DEFAULTS, DESIRED_FORMS,
                      DIRECT_KEYS, DIRECT_OBJECTIVES, FIELD, FIELDS, FILMS, INTER_PARAMETERS,
@@ -33,8 +36,10 @@ _STORE = ("updated_text", "save_models", "new_document")
 
 __all__ = [
     "ModelError", "did_you_mean", "nearest",
-    "MAX_FILE_BYTES", "Model", "build_model", "bundled_models_path", "decode_models",
+    "MAX_FILE_BYTES", "Model", "build_model", "bundled_models_path", "complete_models",
+    "decode_models",
     "load_models", "parse_models", "read_models_bytes", "read_models_text", "select_models",
+    "with_system",
     "ANGLE_UNITS", "COMMON_KEYS", "CONVENTIONS", "DEFAULTS", "DESIRED_FORMS", "DIRECT_KEYS",
     "DIRECT_OBJECTIVES", "FIELD", "FIELDS", "FILMS", "INTER_PARAMETERS", "INTER_SWITCHES",
     "MAGNITUDE_LIMIT", "METHODS", "OBSERVER_KEYS", "POSITIVE_FIELDS", "ROTOR_FIELDS",

@@ -15,15 +15,17 @@ from pathlib import Path
 from typing import Sequence
 
 from .errors import ModelError, did_you_mean, shorten
-from .model import Model, build_model
+from .model import Model, build_model, with_system
 from .read import read_models_text
 from .schema import MAGNITUDE_LIMIT
 
-__all__ = ["parse_models", "load_models", "select_models", "bundled_models_path"]
+__all__ = ["parse_models", "load_models", "complete_models", "select_models",
+           "bundled_models_path"]
 
 
-def parse_models(text: str, path: str | None = None) -> list[Model]:
-    """Validate a TOML document of ``[[model]]`` tables (a leading UTF-8 BOM is skipped)."""
+def parse_models(text: str, path: str | None = None, systems: bool = True) -> list[Model]:
+    """Validate a TOML document of ``[[model]]`` tables (a leading UTF-8 BOM is skipped);
+    ``systems=False``: without what needs the numbers (:func:`build_model`)."""
     if text.startswith("\ufeff"):
         text = text[1:]
     try:
@@ -61,7 +63,7 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
     seen: set[str] = set()
     for i, raw in enumerate(raw_models):
         try:
-            model = build_model(raw, i)
+            model = build_model(raw, i, systems)
         except ModelError as e:
             raise e.located(path) from None
         if model.name in seen:
@@ -71,9 +73,23 @@ def parse_models(text: str, path: str | None = None) -> list[Model]:
     return models
 
 
-def load_models(path: str | Path) -> list[Model]:
-    """Read and validate a models file.  Raises :class:`ModelError` naming the file."""
-    return parse_models(read_models_text(path), str(path))
+def load_models(path: str | Path, systems: bool = True) -> list[Model]:
+    """Read and validate a models file.  Raises :class:`ModelError` naming the file.
+    ``systems=False``: without what needs the numbers (:func:`build_model`)."""
+    return parse_models(read_models_text(path), str(path), systems)
+
+
+def complete_models(models: Sequence[Model], path: str | None = None) -> list[Model]:
+    """The rest of the check of ``load_models(path, systems=False)``'s models: each one's System
+    built and checked (:func:`with_system`), in file order — so the first problem raised is the
+    one :func:`load_models` raises for that file (its fields and names have passed: what is
+    left to fail is the first model's check that needs the numbers)."""
+    for model in models:
+        try:
+            with_system(model)
+        except ModelError as e:
+            raise e.located(path) from None
+    return list(models)
 
 
 def select_models(models: Sequence[Model], names: Sequence[str] | None,
