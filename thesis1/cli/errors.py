@@ -170,7 +170,9 @@ def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -
     the app keeps the real streams (Textual drives the terminal itself)."""
     real = sys.stdout
     try:
-        from ..model import ModelError   # numpy: a command runs (--help has exited already)
+        from ..model import ModelError
+        if batch:               # what every batch command computes with (--help has exited
+            import numpy  # noqa: F401  already); the app loads it after its first frame
     except MemoryError:
         say("out of memory")
         return EXIT_IO
