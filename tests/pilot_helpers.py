@@ -18,12 +18,26 @@ def aio(test):
     return wrapper
 
 
+async def workers_done(app) -> None:
+    """Until every worker the app runs now has ended — finished, failed or cancelled.
+    (Textual's ``app.workers.wait_for_complete()`` raises WorkerCancelled when one of them was
+    cancelled: a figure replaced by a newer one, a run by a new edit, which is the app working
+    as meant; a worker that failed still raises WorkerFailed here.)"""
+    from textual.worker import WorkerCancelled
+
+    for worker in [w for w in app.workers if not w.is_finished]:
+        try:
+            await worker.wait()
+        except WorkerCancelled:
+            pass
+
+
 async def settle(app, pilot) -> None:
     """Until the engine's workers are done and what they posted is shown (twice: a finished
     run starts the plot workers)."""
-    await app.workers.wait_for_complete()
+    await workers_done(app)
     await pilot.pause()
-    await app.workers.wait_for_complete()
+    await workers_done(app)
     await pilot.pause()
 
 

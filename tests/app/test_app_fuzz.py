@@ -20,13 +20,13 @@ import pytest
 
 from thesis1.model import load_models
 
+from tests.pilot_helpers import workers_done
 from tests.thesis_data import MODELS_TOML
 
 pytest.importorskip("textual")
 
 from textual import events  # noqa: E402
 from textual.app import App  # noqa: E402
-from textual.worker import WorkerCancelled  # noqa: E402
 
 from thesis1.app.app import Thesis1App  # noqa: E402
 from thesis1.app.inter_screen import InterScreen  # noqa: E402
@@ -105,14 +105,9 @@ async def handled(app, pilot) -> None:
     itself.)"""
     await pilot.pause(0)
     for _ in range(8):                  # what a worker posts back may start another
-        running = [worker for worker in app.workers if not worker.is_finished]
-        if not running:
+        if all(worker.is_finished for worker in app.workers):
             return
-        for worker in running:
-            try:
-                await worker.wait()
-            except WorkerCancelled:     # replaced by a newer one (a new edit, a new size)
-                pass
+        await workers_done(app)
         await pilot.pause(0)
 
 
@@ -139,7 +134,7 @@ async def session(path, keys: list[str]) -> int:
                 await type_keys(app, pilot, group, paced=i % 64 != 48)  # some bursts
             pressed += len(group)
         if app.is_running:
-            await app.workers.wait_for_complete()
+            await workers_done(app)
             await pilot.pause()
             assert isinstance(app.screen_stack[0], InterScreen)
     # an exception in the app is raised again when run_test's block ends: it fails the test

@@ -25,6 +25,7 @@ import pytest
 
 from thesis1.model import load_models
 
+from tests.pilot_helpers import workers_done
 from tests.thesis_data import MODELS_TOML
 
 pytest.importorskip("pytest_textual_snapshot")
@@ -108,9 +109,9 @@ def test_masking_blanks_only_round_off():
 
 
 async def _computed(pilot) -> None:
-    await pilot.app.workers.wait_for_complete()
+    await workers_done(pilot.app)
     await pilot.pause()
-    await pilot.app.workers.wait_for_complete()
+    await workers_done(pilot.app)
     await pilot.pause()
 
 

@@ -13,7 +13,8 @@ from thesis1.model import load_models
 from tests.thesis_data import MODELS_TOML
 from tests.pilot_helpers import (aio, big_robust_model, copy_models as _copy, edit_row as _edit_row,
                            model_table as _table, saved, settle as _settle, spy_toasts,
-                           terminated, toasts, typed_and_settled, until)
+                           terminated, toasts, typed_and_settled, until,
+                           workers_done)
 
 pytest.importorskip("textual")
 
@@ -249,7 +250,7 @@ async def test_a_new_edit_replaces_a_running_tits_yang(tmp_path):
         app.screen.set_value("method", "luenberger")          # a new edit: another run
         await until(pilot, lambda: not first.process.is_alive(), what="the first run's end")
         assert terminated(first.process.exitcode)            # ended, not finished
-        await app.workers.wait_for_complete()
+        await workers_done(app)
         await pilot.pause()
         assert app.screen.run_result is not None
         assert app.screen.run_result.model.method == "luenberger"

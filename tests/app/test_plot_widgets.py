@@ -10,7 +10,7 @@ import threading
 import pytest
 from rich.text import Text
 
-from tests.pilot_helpers import aio
+from tests.pilot_helpers import aio, workers_done
 from thesis1.present.results import sections
 from thesis1 import run
 from thesis1.present import plots
@@ -37,7 +37,7 @@ async def _built(app, pilot) -> None:
     """Every figure asked for is built and shown (a build starts after the next refresh)."""
     for _ in range(2):
         await pilot.pause()
-        await app.workers.wait_for_complete()
+        await workers_done(app)
         await pilot.pause()
 
 

@@ -16,6 +16,7 @@ from thesis1.present.results import sections, summary, to_json
 from thesis1.present.text import run_text
 from thesis1.stages import run
 
+from tests.pilot_helpers import workers_done
 from tests.thesis_data import MODEL_III_ROTOR_TOML
 
 
@@ -189,7 +190,7 @@ def test_the_app_shows_freq_with_its_figures():
             await until(pilot, lambda: app.screen.query(StageView).first().run is not None,
                         what="the first run")
             await pilot.press("left", "left")           # ← from ABMAT: MARGINS, then FREQ
-            await app.workers.wait_for_complete()
+            await workers_done(app)
             await pilot.pause()
             assert app.screen.query_one(StageBar).current == "FREQ"
             view = app.screen.query_one(StageView)
