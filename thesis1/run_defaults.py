@@ -12,7 +12,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["run_defaults", "scaling_frequency", "state_names", "state_scale"]
+__all__ = ["rotor_frequency", "run_defaults", "scaling_frequency", "state_names",
+           "state_scale"]
 
 
 def scaling_frequency(clearance: float, mass: float, spring_stiffness: float,
@@ -23,7 +24,7 @@ def scaling_frequency(clearance: float, mass: float, spring_stiffness: float,
     omega = reference_frequency
     if omega is None:
         omega = math.sqrt(spring_stiffness / mass)
-    if not omega > 0:
+    if not (omega > 0 and clearance * omega > 0):        # c ω may underflow to 0
         return None
     state, force = 1.0 / (clearance * omega), mass * clearance * omega * omega
     ok = math.isfinite(state) and state > 0 and math.isfinite(force) and force > 0
@@ -36,7 +37,9 @@ def state_scale(clearance: float, omega: float) -> tuple[float, float, float, fl
             1.0 / (clearance * omega))
 
 
-def _omega(rotor: Any) -> float:
+def rotor_frequency(rotor: Any) -> float:
+    """The rotor's ω of eq. 3.13 (:func:`scaling_frequency` of its fields); ValueError when
+    there is none (validation refuses such a rotor in the non-dimensional states)."""
     omega = scaling_frequency(rotor.clearance, rotor.mass, rotor.spring_stiffness,
                               rotor.reference_frequency)
     if omega is None:
@@ -70,7 +73,7 @@ def run_defaults(model: Any) -> tuple[tuple[float, int, tuple[float, ...]],
         start1 = (c * math.sin(phi), 0.0, c * math.cos(phi), 0.0)
         start2 = (c * math.cos(phi), 0.0, c * math.sin(phi), 0.0)
         if rotor.states == "nondimensional":
-            d = state_scale(c, _omega(rotor))
+            d = state_scale(c, rotor_frequency(rotor))
             start1 = tuple(di * x for di, x in zip(d, start1))
             start2 = tuple(di * x for di, x in zip(d, start2))
         return (0.01, 30, start1), (0.1, 5000, start2)

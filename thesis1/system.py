@@ -23,7 +23,8 @@ import numpy as np
 
 from .bearing import DampingCoefficients, damping_coefficients, state_matrices
 from .canonical import Crate, crate_search, uncontrollable_subspace
-from .run_defaults import run_defaults, scaling_frequency, state_names, state_scale
+from .run_defaults import (rotor_frequency, run_defaults, scaling_frequency, state_names,
+                           state_scale)
 
 __all__ = ["System", "RunPlan", "Scaling", "nondimensional_scaling", "scaling_frequency"]
 
@@ -76,12 +77,10 @@ class Scaling:
 
 def nondimensional_scaling(rotor, A: np.ndarray, inputs: int) -> Scaling:
     """The :class:`Scaling` of eq. 3.13–3.14 for a rotor with physical A and ``inputs``
-    forces: ω from :func:`scaling_frequency` (``rotor.reference_frequency``, by default
-    √(k_s/M)); ValueError when there is none."""
+    forces: ω from :func:`~thesis1.run_defaults.rotor_frequency` (``rotor.reference_frequency``,
+    by default √(k_s/M)); ValueError when there is none."""
     c, M = rotor.clearance, rotor.mass
-    omega = scaling_frequency(c, M, rotor.spring_stiffness, rotor.reference_frequency)
-    if omega is None:
-        raise ValueError("no reference frequency: the scales 1/(c ω), M c ω² are not finite")
+    omega = rotor_frequency(rotor)
     d = np.array(state_scale(c, omega))
     s = np.full(inputs, M * c * omega * omega)
     return Scaling(omega=float(omega), state_scale=d, input_scale=s, A=A)

@@ -128,3 +128,14 @@ def test_a_spring_so_soft_that_the_default_omega_underflows():
                                          "the inputs f/.M c ω². of eq. 3.14 are not finite"):
         parse_models(f'[[model]]\nname = "R"\n{text}states = "nondimensional"\n'
                      f'poles = [-1, -2, -3, -4]\n')
+
+
+def test_an_omega_whose_scale_underflows_is_refused_in_one_line():
+    """ω = 5e-324 with c = 0.0009: c ω is 0 in doubles, so 1/(c ω) has no value — refused
+    with the reason (it was a ZeroDivisionError, a traceback)."""
+    assert 0.0009 * 5e-324 == 0.0
+    with pytest.raises(ModelError) as e:
+        model_iii('states = "nondimensional"\nreference_frequency = 5e-324')
+    assert str(e.value) == ("model 'III': reference_frequency: the states x/c, x'/(cω) and "
+                            "the inputs f/(M c ω²) of eq. 3.14 are not finite doubles with "
+                            "this ω; give another ω in rad/s")
