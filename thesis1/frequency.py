@@ -351,7 +351,7 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
             nb = len(wb)
             inv, W, X = _work((n, nb), (n, nb), (n, r, nb))
             mag, aden = _work_real((n, nb), (n, nb))
-            _inverse(d, wb, inv, aden)                       # 1/(jω − T_kk), |jω − T_kk|
+            finite = _inverse(d, wb, inv, aden, mag, condition)  # 1/(jω − T_kk), |jω − T_kk|
             _back(T, inv, Y, X)                              # (jωI − T) X = Y
             Gb = G[:, :, a:a + nb]
             np.matmul(left, X[:, :m].transpose(1, 0, 2), out=Gb.transpose(1, 0, 2))
@@ -365,7 +365,7 @@ def _evaluate(red: Reduction, w: np.ndarray, condition: bool, scale: bool
                 np.conjugate(W, out=W)                       # conj(sign(y))
                 _forward(T, inv, W)                          # conj(M⁻ᴴ sign(y))
                 _condition(W, aden, mag, est, off, cond[a:a + nb], Gb)
-            else:
+            elif not finite:
                 _singular(inv, Gb)
     return G, cond, xnorm
 
@@ -391,11 +391,12 @@ def _evaluate_modal(red: Reduction, w: np.ndarray, G: np.ndarray,
             nb = len(wb)
             inv, y, u = _work((n, nb), (n, nb), (n, nb))
             mag, aden = _work_real((n, nb), (n, nb))
-            _inverse(d, wb, inv, aden)                       # 1/(jω − T_kk), |jω − T_kk|
+            finite = _inverse(d, wb, inv, aden, mag, cond is not None)
             np.matmul(md.residues, inv, out=flat[:, a:a + nb])
             Gb = G[:, :, a:a + nb]
             if cond is None:
-                _singular(inv, Gb)
+                if not finite:
+                    _singular(inv, Gb)
                 continue
             np.matmul(md.start, inv, out=y)                  # y = M⁻¹ e/n
             np.abs(y, out=mag)
@@ -415,26 +416,54 @@ def _block(N: int, numbers: int) -> int:
     return -(-N // -(-N // block))                           # ⌈N / ⌈N / block⌉⌉
 
 
-def _diagonal(red: Reduction) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """−Re T_kk, Im T_kk and Σ_{l<k} |T_lk| (each (n, 1)), once a reduction."""
+def _diagonal(red: Reduction) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """−Re T_kk, Im T_kk, Σ_{l<k} |T_lk| and (Re T_kk)² (each (n, 1)), once a reduction."""
     d = red.__dict__.get("_diagonal")
     if d is None:
         T = red.T
         t = T.diagonal()
         upper = np.abs(T)
         np.fill_diagonal(upper, 0.0)                                 # Σ_{l<k}: T is triangular
-        d = (-t.real[:, None], t.imag[:, None], upper.sum(axis=0)[:, None])
+        minus_re = -t.real[:, None]
+        with np.errstate(over="ignore", under="ignore"):      # beyond 1e154: the complex route
+            square = minus_re * minus_re
+        d = (minus_re, t.imag[:, None], upper.sum(axis=0)[:, None], square)
         object.__setattr__(red, "_diagonal", d)
     return d
 
 
-def _inverse(d: tuple, wb: np.ndarray, inv: np.ndarray, aden: np.ndarray) -> None:
-    """1/(jω − T_kk) into ``inv`` and |jω − T_kk| into ``aden`` (n, nb) for the block's ω."""
-    minus_re, im = d[0], d[1]
+#: :func:`_inverse` takes its real route while every |jω − T_kk|² lies in [2⁻¹⁰⁰⁰, 2¹⁰⁰⁰]: no
+#: square over- or underflows there (an underflowed square is off by at most 2⁻¹⁰⁷⁴, below
+#: ε 2⁻¹⁰⁰⁰), so |jω − T_kk|² is good to a few ε and so are the quotients by it.
+_SQUARE_RANGE = (2.0 ** -1000, 2.0 ** 1000)
+
+
+def _inverse(d: tuple, wb: np.ndarray, inv: np.ndarray, aden: np.ndarray,
+             t: np.ndarray, magnitude: bool = True) -> bool:
+    """1/(jω − T_kk) into ``inv`` and, with ``magnitude``, |jω − T_kk| into ``aden`` (n, nb)
+    for the block's ω (``t`` a real work array of the same shape).  In real arithmetic:
+    with jω − T_kk = −Re T_kk + j (ω − Im T_kk) and d = |jω − T_kk|²,
+    1/(jω − T_kk) = (−Re T_kk + j (Im T_kk − ω)) / d — two real quotients, where a complex
+    division and a complex modulus cost more.  Where some d leaves :data:`_SQUARE_RANGE`
+    (a pole on the axis at a grid point, ω or T_kk beyond 10¹⁵⁰, or NaN) the block is done in
+    complex arithmetic, as before.  Returns whether the real route was taken (every entry of
+    ``inv`` is then finite)."""
+    minus_re, im, re2 = d[0], d[1], d[3]
+    np.subtract(im, wb, out=t)                               # Im T_kk − ω
+    np.multiply(t, t, out=aden)
+    np.add(aden, re2, out=aden)                              # d = |jω − T_kk|²
+    lo, hi = _SQUARE_RANGE
+    if lo <= aden.min() and aden.max() <= hi:
+        np.divide(minus_re, aden, out=inv.real)
+        np.divide(t, aden, out=inv.imag)
+        if magnitude:
+            np.sqrt(aden, out=aden)
+        return True
     inv.real = minus_re                                      # jω − T_kk
     np.subtract(wb, im, out=inv.imag)
     np.abs(inv, out=aden)
     np.divide(1.0, inv, out=inv)
+    return False
 
 
 def _sign(y: np.ndarray, mag: np.ndarray, out: np.ndarray) -> None:

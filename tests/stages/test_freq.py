@@ -758,3 +758,32 @@ def test_a_grid_of_many_blocks_is_the_grid_in_one(n, conditioning, monkeypatch):
     ref = direct(A, B, np.eye(n), w[sample])
     assert np.all(np.abs(G[:, :, sample] - ref).max(axis=(0, 1))
                   <= 10 * n * cond[sample] * EPS * _scale(None, ref))
+
+
+@pytest.mark.parametrize("scale, route", [(1.0, True), (1e-160, False), (1e160, False)])
+def test_the_diagonal_quotients_in_real_arithmetic_or_complex(scale, route):
+    """1/(jω − T_kk) and |jω − T_kk|: in real arithmetic (two real quotients by |jω − T_kk|²)
+    where no square can over- or underflow, else by numpy's complex division — both the
+    quotient numpy computes to a few ε; and a grid at 10⁻¹⁶⁰ or 10¹⁶⁰ (the complex route) is
+    still the per-point solve within 10·n·κ·ε ‖X‖."""
+    from thesis1 import frequency as fq
+
+    A, B, _ = _random_stable(6, 2, 11)
+    A = A * scale
+    w = np.geomspace(1e-2, 1e2, 400) * scale
+    with np.errstate(over="ignore"):       # the reduction's norms of a 10¹⁶⁰ A overflow
+        red = fq.reduce(A, B)
+    d = fq._diagonal(red)
+    n, N = A.shape[0], len(w)
+    inv, aden, t = np.empty((n, N), complex), np.empty((n, N)), np.empty((n, N))
+    with np.errstate(over="ignore", under="ignore"):   # as the evaluators call it
+        assert fq._inverse(d, w, inv, aden, t) is route
+    lam = np.diag(red.T)[:, None]
+    exact = 1.0 / (1j * w[None, :] - lam)
+    assert np.all(np.abs(inv - exact) <= 4 * EPS * np.abs(exact))
+    assert np.all(np.abs(aden - np.abs(1j * w[None, :] - lam)) <= 4 * EPS * aden)
+    G, cond = red(w, condition=True)
+    X = direct(A, B, np.eye(n), w)
+    top = np.abs(X).max(axis=(0, 1))             # ‖X_j‖₂ ≤ √n top (its squares overflow)
+    assert np.all(np.isfinite(G)) and np.all(np.isfinite(cond)) and np.all(top > 0)
+    assert np.all(np.abs(G - X).max(axis=(0, 1)) <= 10 * n * cond * EPS * math.sqrt(n) * top)
