@@ -206,11 +206,81 @@ class Tmux:
                 pytest.fail(f"{what} did not show within {seconds:g} s; the screen:\n{text}")
             time.sleep(0.05)
 
-    def close(self) -> None:
+    def close(self, seconds: float = 10.0) -> None:
+        """Kill the tmux server — the program's terminal goes away — and wait, ``seconds`` at
+        most, for the program to end (a deadline, not a speed: it ends in a fraction of a
+        second).  One that outlives its terminal is killed (SIGKILL) and the test fails,
+        saying which process and how long it ran on: a hang never passes unseen nor stays
+        behind loading the machine.  Once the server is gone, a second call does nothing."""
+        import os
+        import signal
         import subprocess
+        import time
 
+        import pytest
+
+        try:
+            pid = self.pane_pid()
+        except (subprocess.CalledProcessError, ValueError):
+            pid = None                          # no server (closed before) or no pane
+        started = _start_time(pid) if pid is not None else None
         subprocess.run(["tmux", "-L", self.socket, "kill-server"], capture_output=True,
                        env=self.env)
+        if started is None:                     # it had ended and been reaped already
+            return
+        killed = time.monotonic()
+        while _running(pid, started) and time.monotonic() - killed < seconds:
+            time.sleep(0.05)
+        if _running(pid, started):
+            state = _proc_state(pid)
+            os.kill(pid, signal.SIGKILL)
+            pytest.fail(f"the program (pid {pid}, {state}) outlived its terminal: still "
+                        f"running {time.monotonic() - killed:.1f} s after its tmux server "
+                        f"was killed; killed with SIGKILL")
+
+
+def _stat(pid: int) -> list[str] | None:
+    """The fields of ``/proc/PID/stat`` after the command's name (state first), or None when
+    there is no such process."""
+    from pathlib import Path
+
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+
+
+def _start_time(pid: int) -> str | None:
+    """When ``pid`` started (clock ticks since boot: another process that gets the same pid
+    later differs), "" where there is no /proc, None when it is not running."""
+    import os
+
+    stat = _stat(pid)
+    if stat is not None:
+        return None if stat[0] == "Z" else stat[19]
+    try:
+        os.kill(pid, 0)
+    except OSError:
+        return None
+    return ""
+
+
+def _running(pid: int, started: str) -> bool:
+    """Whether the process ``pid`` that started at ``started`` still runs (a zombie has
+    ended)."""
+    return _start_time(pid) == started
+
+
+def _proc_state(pid: int) -> str:
+    """``pid``'s state and what it waits in, as /proc tells ("state S, wchan futex_wait…")."""
+    from pathlib import Path
+
+    stat = _stat(pid)
+    try:
+        wchan = Path(f"/proc/{pid}/wchan").read_text().strip()
+    except OSError:
+        wchan = "?"
+    return f"state {stat[0] if stat else '?'}, waiting in {wchan or '-'}"
 
 
 _TOASTS: "weakref.WeakKeyDictionary" = None  # app → its toasts (set on first use)

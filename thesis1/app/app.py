@@ -20,6 +20,7 @@ from textual.screen import Screen
 from ..model import Model
 from ..printable import printable
 from .engine import in_process, prepare
+from .hangup import hangup_safe
 from .inter_screen import InterScreen
 from .saving import SaveFlow
 from .session import Session
@@ -144,7 +145,14 @@ class Thesis1App(App):
                 loop.add_signal_handler(sig, self.signalled, sig)
 
     def signalled(self, sig: int) -> None:
-        self.quit_now(return_code=128 + sig)
+        if self.return_code is None:            # the first reason to end is the one told
+            self.quit_now(return_code=128 + sig)
+
+    def get_driver_class(self):
+        """Textual's driver for the platform, made safe for a terminal that goes away: the
+        app ends (129, as on SIGHUP) instead of hanging on writes to it
+        (:mod:`thesis1.app.hangup`)."""
+        return hangup_safe(super().get_driver_class())
 
     def on_mount(self) -> None:
         removed = self.session.leftovers_removed
