@@ -1,6 +1,7 @@
 """Real processes (issue 23 §3): Ctrl-C in the first moments of any command is one line and
-exit 130; SIGTERM and SIGHUP end the app's engine process and give the terminal back; the app
-draws on the terminal when stderr is a file.
+exit 130; SIGTERM and SIGHUP end the app's engine process and give the terminal back; a
+terminal that hangs up ends the app (129) and its engine; the app draws on the terminal when
+stderr is a file.
 
 The commands run as ``python -S <venv>/bin/thesis1`` with the worktree and site-packages on
 PYTHONPATH: what an installed (not editable) thesis1 does.  An editable install's own import
@@ -8,6 +9,7 @@ hook runs in ``site`` before any line of thesis1 can, so an interrupt there is P
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -63,7 +65,7 @@ class Pty:
     """The app on a terminal of its own (a pty, 120×40: stdin, stdout and, unless told
     otherwise, stderr), read and typed into through the master side."""
 
-    def __init__(self, args, cwd, stderr=None) -> None:
+    def __init__(self, args, cwd, stderr=None, command=COMMAND) -> None:
         import fcntl
         import struct
         import termios
@@ -73,7 +75,7 @@ class Pty:
         def controlling_terminal():         # in the child, after setsid: the pty is its
             fcntl.ioctl(0, termios.TIOCSCTTY, 0)    # terminal (ctrl+c there is SIGINT)
 
-        self.process = subprocess.Popen([*COMMAND, *args], stdin=slave, stdout=slave,
+        self.process = subprocess.Popen([*command, *args], stdin=slave, stdout=slave,
                                         stderr=stderr if stderr is not None else slave,
                                         cwd=cwd, env={**ENV, "TERM": "xterm-256color"},
                                         start_new_session=True,
@@ -133,11 +135,34 @@ class Pty:
     def type(self, data: bytes) -> None:
         os.write(self.master, data)
 
+    def hang_up(self, seconds: float = 10.0) -> int:
+        """Close the terminal (the master side: what sshd does when an SSH session drops —
+        the kernel hangs the terminal up, SIGHUP and SIGCONT to the app); the exit status,
+        once the app has ended.  One that outlives its terminal by ``seconds`` (a deadline,
+        not a speed) is killed and the test fails."""
+        os.close(self.master)
+        self.master = None
+        try:
+            return self.process.wait(seconds)
+        except subprocess.TimeoutExpired:
+            self.kill()
+            pytest.fail(f"the app (pid {self.process.pid}: it, or the shell it runs under) "
+                        f"outlived its terminal: still "
+                        f"running {seconds:g} s after it hung up; killed with SIGKILL")
+
+    def kill(self) -> None:
+        """SIGKILL to the process and to what it started (its session's process group: a
+        shell's child too)."""
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(self.process.pid, signal.SIGKILL)
+        self.process.wait()
+
     def close(self) -> None:
         if self.process.poll() is None:
-            self.process.kill()
+            self.kill()
         self.process.wait()
-        os.close(self.master)
+        if self.master is not None:
+            os.close(self.master)
 
 
 def _checking_the_file(pid: int, seconds: float = 60.0) -> None:
@@ -222,6 +247,61 @@ def test_a_signal_ends_the_engine_and_gives_the_terminal_back(tmp_path, sig):
         assert b"\x1b[?1049h" not in tail and b"\x1b[?1000h" not in tail
         assert after.rstrip().endswith(
             f"thesis1: ended by {signal.Signals(sig).name}".encode())
+    finally:
+        app.close()
+
+
+def test_the_app_ends_when_its_terminal_hangs_up_while_it_draws(tmp_path):
+    """The terminal closed as keys for an edit come, while the app draws its first run: exit
+    status 129 (as SIGHUP), and the edit, not saved, written nowhere.  (The hang this checks
+    for came about nearly every time, timing permitting: twice.)"""
+    path = copy_models(tmp_path)
+    before = path.read_bytes()
+    for attempt in range(2):
+        app = Pty([path.name, "--model", "III"], tmp_path)
+        try:
+            app.read_until(b"CLEARANCE")
+            app.type(b"6\r\x7f600001\r")
+            assert app.hang_up() == 128 + signal.SIGHUP
+        finally:
+            app.close()
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.toml"]
+
+
+def test_the_app_ends_when_its_terminal_hangs_up_without_a_sighup(tmp_path):
+    """The app under a shell that ignores SIGHUP and passes none on (the kernel signals the
+    session's leader only): the terminal closed, the app still ends, with 129, as a hang-up
+    ends it — it sees the terminal gone itself."""
+    path = copy_models(tmp_path)
+    shell = ["sh", "-c", 'trap "" HUP; "$@"; echo $? > status', "sh", *COMMAND]
+    app = Pty([path.name, "--model", "III"], tmp_path, command=shell)
+    try:
+        app.read_until(b"ABMAT")
+        assert app.hang_up() == 0                    # the shell's own status (its echo)
+        assert (tmp_path / "status").read_text() == f"{128 + signal.SIGHUP}\n"
+    finally:
+        app.close()
+
+
+def test_a_hang_up_ends_the_engine_too(tmp_path):
+    """The terminal closed while the engine computes in its process: 129, and no engine
+    process left."""
+    if not Path("/proc/self/task").exists():
+        pytest.skip("needs /proc to see the engine's process")
+    src = big_robust_model(tmp_path)
+    app = Pty([src.name, "--model", "big"], tmp_path)
+    try:
+        app.read_until(b"computing")
+        deadline = time.monotonic() + 60
+        while not (engine := _engine_runs(app.process.pid)):
+            assert time.monotonic() < deadline, "no engine process"
+            time.sleep(0.05)
+        assert app.hang_up() == 128 + signal.SIGHUP
+        deadline = time.monotonic() + 5
+        while any(_alive(c) for c in engine):
+            assert time.monotonic() < deadline, f"engine process left: {engine}"
+            time.sleep(0.05)
     finally:
         app.close()
 

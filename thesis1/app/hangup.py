@@ -15,9 +15,13 @@ output thread dies the same way at its first write after a hang-up without SIGCO
 - after SIGCONT it resumes only what a suspension stopped, and only on a terminal still there;
 - once the terminal is gone it writes nothing more and leaves its output thread alone at
   close, so that no write waits on a thread that has died;
-- the first time it finds the terminal gone it sends the process SIGHUP (unless the app is
-  already ending), so that the app ends as a hang-up ends it whether the kernel's SIGHUP
-  came or not.  Nothing is saved: an edit not saved is lost, as on any signal.
+- the first time it finds the terminal gone — at a write, or woken by the hang-up itself in
+  a thread of its own that waits for it, for an app that writes nothing — it sends the
+  process SIGHUP (unless the app is already ending), so that the app ends as a hang-up ends
+  it whether the kernel's SIGHUP came or not (it goes to the session's leader: a shell that
+  ignores it passes none on, and Textual's input thread, reading end-of-file from the
+  hung-up terminal over and over, would spin for ever).  Nothing is saved: an edit not saved
+  is lost, as on any signal.
 
 Plain module: no Textual import (the base class is given).
 """
@@ -25,8 +29,10 @@ Plain module: no Textual import (the base class is given).
 from __future__ import annotations
 
 import os
+import select
 import signal
 import sys
+import threading
 
 __all__ = ["hangup_safe", "is_terminal"]
 
@@ -59,6 +65,7 @@ class HangupSafe:
         self.on_terminal = is_terminal(self.output_fd)
         self.terminal_lost = False
         self.suspended = False
+        self.watcher: threading.Thread | None = None
 
     def terminal_gone(self) -> bool:
         """Whether the terminal the app drew on has gone (checked each time until it has;
@@ -68,6 +75,25 @@ class HangupSafe:
             if getattr(self.owner, "return_code", None) is None:   # not already ending
                 os.kill(os.getpid(), signal.SIGHUP)
         return self.terminal_lost
+
+    def watch_terminal(self) -> None:
+        """Wait (in its own thread, without reading: the input thread reads) until the
+        terminal hangs up — poll reports POLLHUP or POLLERR on it — then see it gone.  A wake
+        on a terminal still there (poll does not work on macOS's terminals) ends the watch."""
+        poller = select.poll()
+        poller.register(self.output_fd, 0)          # no event asked: only a hang-up or error
+        try:
+            poller.poll()
+        except OSError:
+            return
+        self.terminal_gone()
+
+    def start_application_mode(self) -> None:
+        super().start_application_mode()
+        if self.on_terminal and self.watcher is None and hasattr(select, "poll"):
+            self.watcher = threading.Thread(target=self.watch_terminal, daemon=True,
+                                            name="thesis1-terminal-watch")
+            self.watcher.start()
 
     def write(self, data: str) -> None:
         if not self.terminal_gone():
