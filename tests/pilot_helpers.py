@@ -224,8 +224,8 @@ class Tmux:
         except (subprocess.CalledProcessError, ValueError):
             pid = None                          # no server (closed before) or no pane
         started = _start_time(pid) if pid is not None else None
-        subprocess.run(["tmux", "-L", self.socket, "kill-server"], capture_output=True,
-                       env=self.env)
+        subprocess.run(["tmux", "-L", self.socket, "kill-server"], check=False,
+                       capture_output=True, env=self.env)
         if started is None:                     # it had ended and been reaped already
             return
         killed = time.monotonic()

@@ -147,8 +147,8 @@ class Pty:
         except subprocess.TimeoutExpired:
             self.kill()
             pytest.fail(f"the app (pid {self.process.pid}: it, or the shell it runs under) "
-                        f"outlived its terminal: still "
-                        f"running {seconds:g} s after it hung up; killed with SIGKILL")
+                        f"outlived its terminal: still running {seconds:g} s after it hung "
+                        f"up; killed with SIGKILL")
 
     def kill(self) -> None:
         """SIGKILL to the process and to what it started (its session's process group: a
