@@ -138,7 +138,7 @@ class Thesis1App(App):
         """Before the terminal is touched: SIGTERM, SIGHUP and SIGINT end the app as q does —
         the engine's process ended, the terminal given back (Textual's driver leaves the
         alternate screen, turns the mouse off and the cursor on) — with exit status 128 + the
-        signal."""
+        signal.  A terminal that goes away ends it as SIGHUP does (:meth:`get_driver_class`)."""
         loop = asyncio.get_running_loop()
         for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
             with contextlib.suppress(ValueError, RuntimeError, NotImplementedError):

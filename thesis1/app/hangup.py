@@ -2,13 +2,14 @@
 server killed): the app ends, with exit status 129 as a SIGHUP ends it, instead of hanging.
 
 What happened without it (Textual's Linux driver): when a terminal hangs up, the kernel sends
-its session leader SIGHUP *and* SIGCONT.  The driver takes any SIGCONT for the end of a ctrl+z
-suspension and starts its application mode again, over the one running: a second output
-thread and a second input thread.  On the hung-up terminal the new output thread dies at its
+its session leader SIGHUP *and* SIGCONT.  The driver takes any SIGCONT for the end of a
+suspension (SIGTSTP) and starts its application mode again, over the one running: a second
+output thread and a second input thread (a stray ``kill -CONT`` did the same).  On the hung-up terminal the new output thread dies at its
 first write (EIO); its queue holds 30 writes, and the 31st — the start's own, a few frames,
 the shutdown's last — blocks the app's thread for ever: the process outlived its terminal,
 deaf to SIGTERM (the event loop that would handle it is the blocked thread).  The first
-output thread dies the same way at its first write after a hang-up without SIGCONT.
+output thread dies the same way at its first write after a hang-up without SIGCONT, and the
+31st write after that blocks as well.
 
 :func:`hangup_safe` gives the driver class the app runs with, through Driver's public methods:
 
