@@ -20,6 +20,7 @@ from textual.screen import Screen
 from ..model import Model
 from ..printable import printable
 from .engine import in_process, prepare
+from .hangup import hangup_safe
 from .inter_screen import InterScreen
 from .saving import SaveFlow
 from .session import Session
@@ -137,14 +138,21 @@ class Thesis1App(App):
         """Before the terminal is touched: SIGTERM, SIGHUP and SIGINT end the app as q does —
         the engine's process ended, the terminal given back (Textual's driver leaves the
         alternate screen, turns the mouse off and the cursor on) — with exit status 128 + the
-        signal."""
+        signal.  A terminal that goes away ends it as SIGHUP does (:meth:`get_driver_class`)."""
         loop = asyncio.get_running_loop()
         for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
             with contextlib.suppress(ValueError, RuntimeError, NotImplementedError):
                 loop.add_signal_handler(sig, self.signalled, sig)
 
     def signalled(self, sig: int) -> None:
-        self.quit_now(return_code=128 + sig)
+        if self.return_code is None:            # the first reason to end is the one told
+            self.quit_now(return_code=128 + sig)
+
+    def get_driver_class(self):
+        """Textual's driver for the platform, made safe for a terminal that goes away: the
+        app ends (129, as on SIGHUP) instead of hanging on writes to it
+        (:mod:`thesis1.app.hangup`)."""
+        return hangup_safe(super().get_driver_class())
 
     def on_mount(self) -> None:
         removed = self.session.leftovers_removed
