@@ -132,7 +132,8 @@ def test_only_the_app_and_the_cli_import_textual():
 #: read and kept as typed, the session, the engine's runner): tested and reused without a
 #: terminal, so they import neither Textual nor the app's widgets, screens and App.
 APP_PLAIN = ("thesis1.app.menu_rows", "thesis1.app.edit_parse", "thesis1.app.edits",
-             "thesis1.app.typed", "thesis1.app.session", "thesis1.app.engine")
+             "thesis1.app.typed", "thesis1.app.session", "thesis1.app.engine",
+             "thesis1.app.hangup")
 
 
 @pytest.mark.parametrize("module", APP_PLAIN)
