@@ -217,27 +217,44 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
-def test_a_signal_ends_the_engine_and_gives_the_terminal_back(tmp_path, sig):
+def _computing_app(tmp_path) -> Pty:
+    """The app on a model whose robust placement takes seconds (skipped without /proc, where
+    the engine's processes cannot be seen)."""
     if not Path("/proc/self/task").exists():
         pytest.skip("needs /proc to see the engine's process")
     src = big_robust_model(tmp_path)
-    app = Pty([src.name, "--model", "big"], tmp_path)
+    return Pty([src.name, "--model", "big"], tmp_path)
+
+
+def _engine_started(app) -> list:
+    """The engine's processes, once the app says it computes and they run (60 s at most)."""
+    app.read_until(b"computing")
+    deadline = time.monotonic() + 60
+    while not (engine := _engine_runs(app.process.pid)):
+        assert time.monotonic() < deadline, "no engine process"
+        time.sleep(0.05)
+    return engine
+
+
+def _engine_ended(engine: list) -> None:
+    """Every one of the engine's processes gone within 5 s."""
+    deadline = time.monotonic() + 5
+    while any(_alive(c) for c in engine):
+        assert time.monotonic() < deadline, f"engine process left: {engine}"
+        time.sleep(0.05)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGHUP])
+def test_a_signal_ends_the_engine_and_gives_the_terminal_back(tmp_path, sig):
+    app = _computing_app(tmp_path)
     try:
-        app.read_until(b"computing")
-        deadline = time.monotonic() + 60
-        while not (engine := _engine_runs(app.process.pid)):
-            assert time.monotonic() < deadline, "no engine process"
-            time.sleep(0.05)
+        engine = _engine_started(app)
         on = app.read_until(b"\x1b[?1049h")
         assert b"\x1b[?1000h" in on and b"\x1b[?25l" in on    # mouse on, cursor hidden
         mark = len(app.written)
         os.kill(app.process.pid, sig)
         assert app.wait(10) == 128 + sig
-        deadline = time.monotonic() + 5
-        while any(_alive(c) for c in engine):
-            assert time.monotonic() < deadline, f"engine process left: {engine}"
-            time.sleep(0.05)
+        _engine_ended(engine)
         after = app.written[mark:]
         # Textual's driver stop: mouse reporting off, the main screen back, the cursor shown
         for sequence in (b"\x1b[?1000l", b"\x1b[?1003l", b"\x1b[?1006l", b"\x1b[?1049l",
@@ -287,21 +304,11 @@ def test_the_app_ends_when_its_terminal_hangs_up_without_a_sighup(tmp_path):
 def test_a_hang_up_ends_the_engine_too(tmp_path):
     """The terminal closed while the engine computes in its process: 129, and no engine
     process left."""
-    if not Path("/proc/self/task").exists():
-        pytest.skip("needs /proc to see the engine's process")
-    src = big_robust_model(tmp_path)
-    app = Pty([src.name, "--model", "big"], tmp_path)
+    app = _computing_app(tmp_path)
     try:
-        app.read_until(b"computing")
-        deadline = time.monotonic() + 60
-        while not (engine := _engine_runs(app.process.pid)):
-            assert time.monotonic() < deadline, "no engine process"
-            time.sleep(0.05)
+        engine = _engine_started(app)
         assert app.hang_up() == 128 + signal.SIGHUP
-        deadline = time.monotonic() + 5
-        while any(_alive(c) for c in engine):
-            assert time.monotonic() < deadline, f"engine process left: {engine}"
-            time.sleep(0.05)
+        _engine_ended(engine)
     finally:
         app.close()
 
