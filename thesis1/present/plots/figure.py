@@ -22,16 +22,30 @@ same calls on the same size) is not drawn again.
 
 from __future__ import annotations
 
+import contextvars
 import itertools
 import math
 import threading
 from collections import OrderedDict
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
-__all__ = ["new_figure", "figure_text", "drawn_text", "PLOTEXT_FAILURES", "not_drawn",
-           "PLOTEXT_VERSIONS", "Sketch", "line_points", "line_dots", "forget_built"]
+from .canvas import _cells, _near, line_dots
+
+__all__ = [
+    "PLOTEXT_FAILURES",
+    "PLOTEXT_VERSIONS",
+    "Sketch",
+    "drawn_text",
+    "figure_text",
+    "forget_built",
+    "line_dots",
+    "line_points",
+    "new_figure",
+    "not_drawn",
+]
 
 #: The plotext releases :func:`new_figure` is written for (the pin in pyproject).
 PLOTEXT_VERSIONS = ("5.3.2", "5.4")
@@ -74,16 +88,26 @@ def figure_text(draw: Callable[[Any], None], width: int, height: int) -> str:
         return not_drawn(e)
 
 
+#: Whether the text being drawn is plain (:func:`drawn_text` with ``mono``): a
+#: :meth:`Sketch.build` inside it then builds plain text itself (:mod:`.canvas`).
+_PLAIN: contextvars.ContextVar[bool] = contextvars.ContextVar("plain", default=False)
+
+
 def drawn_text(build: Callable[[], Sequence[str]], mono: bool) -> str:
     """The lines ``build`` returns — each figure in them drawn on a :func:`new_figure` of its
     own and built — joined; without colour codes when ``mono``; or :func:`not_drawn`'s line
-    when plotext cannot scale the values.  (No lock: figures share nothing.)"""
+    when plotext cannot scale the values.  (No lock: figures share nothing.)  When ``mono``,
+    each :class:`Sketch` built inside ``build`` gives its plain text directly
+    (:meth:`Sketch.build`)."""
     from .html import uncolorize
 
+    token = _PLAIN.set(bool(mono))
     try:
         text = "\n".join(build())
     except PLOTEXT_FAILURES as e:
         return not_drawn(e)
+    finally:
+        _PLAIN.reset(token)
     return uncolorize(text) if mono else text
 
 
@@ -113,55 +137,6 @@ def _plot_rows(height: int, xlabels: Sequence[str], title: bool, xlabel: bool,
     up (:func:`_dots`)."""
     rows = int(height) - 2 - int(len(xlabels) > 0) - int(title) - int(xlabel)
     return rows * _dots(marker)[1]
-
-
-def _cell(v: float, lo: float, span: float, bins: int) -> int:
-    """The dot plotext puts ``v`` in, on an axis of ``bins`` + 1 dots from ``lo`` over
-    ``span`` (its ``get_matrix_data``, to the same rounding)."""
-    return math.floor(round(0.5 + bins * (v - lo) / span, 8))
-
-
-def _cells(values, lo: float, span: float, bins: int) -> np.ndarray:
-    """:func:`_cell` of each value, at numpy's speed: the same floating-point operations in
-    the same order, floored; the few values within 1e-7 below a whole number (where the
-    rounding to 8 decimals can carry into it) through :func:`_cell` itself."""
-    v = np.asarray(values, dtype=float)
-    t = 0.5 + bins * (v - lo) / span
-    out = np.floor(t)
-    near = np.flatnonzero(t - out > 1 - 1e-7)
-    out = out.astype(np.int64)
-    for k in near.tolist():
-        out[k] = _cell(float(v[k]), lo, span, bins)
-    return out
-
-
-def _near(v: np.ndarray, lo: float, span: float) -> bool:
-    """Whether every value lies within three spans of the axis ``lo`` … ``lo + span`` (its
-    dots then are small integers, and the joins between them short)."""
-    with np.errstate(all="ignore"):
-        return bool(np.all(np.abs((v - lo) / span - 0.5) <= 3.5))
-
-
-def line_dots(cx: Sequence[int], cy: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
-    """The dots plotext lights for a line through the dots (cx[k], cy[k]) in turn: each two
-    consecutive points joined by max(|Δx|, |Δy|) + 1 dots at equal steps, each truncated to
-    an integer (its ``get_line``: ``int(x0 + k (x1 − x0) / (a − 1))``, the same floating-point
-    operations in the same order, so the same dots)."""
-    x = np.asarray(cx, dtype=np.int64)
-    y = np.asarray(cy, dtype=np.int64)
-    if len(x) < 2:
-        return x, y
-    x0, y0 = x[:-1].astype(float), y[:-1].astype(float)
-    dx, dy = np.diff(x), np.diff(y)
-    a = np.maximum(np.abs(dx), np.abs(dy)) + 1
-    steps = np.maximum(a - 1, 1).astype(float)
-    sx = np.where(a > 1, dx / steps, 0.0)
-    sy = np.where(a > 1, dy / steps, 0.0)
-    seg = np.repeat(np.arange(len(a)), a)
-    k = (np.arange(int(a.sum())) - np.repeat(np.cumsum(a) - a, a)).astype(float)
-    xs = np.trunc(x0[seg] + k * sx[seg]).astype(np.int64)
-    ys = np.trunc(y0[seg] + k * sy[seg]).astype(np.int64)
-    return np.append(xs, x[-1]), np.append(ys, y[-1])
 
 
 def line_points(x: Sequence[float], y: Sequence[float], xlim: tuple[float, float],
@@ -309,10 +284,21 @@ class Sketch:
             out.append((name, args, kwargs))
         return out
 
-    def build(self) -> str:
-        """The text (with plotext's colour codes) of the recorded calls on a new figure."""
+    def build(self, plain: bool | None = None) -> str:
+        """The text of the recorded calls on a new figure: with plotext's colour codes, or
+        when ``plain`` without them (what :func:`~.html.uncolorize` leaves of it), drawn by
+        :func:`.canvas.plain_text` when it draws these calls, else by plotext.  ``plain``
+        None: as the :func:`drawn_text` it is built in says (plain when ``mono``)."""
+        from .canvas import plain_text
+        from .html import uncolorize
+
+        plain = _PLAIN.get() if plain is None else plain
+        if plain:
+            text = plain_text(self.width, self.height, self.calls)
+            if text is not None:
+                return text
         calls = self.thinned()
-        key = repr((self.width, self.height, calls))
+        key = repr((bool(plain), self.width, self.height, calls))
         with _built_lock:
             text = _built.get(key)
             if text is not None:
@@ -322,6 +308,8 @@ class Sketch:
         for name, args, kwargs in calls:
             getattr(fig, name)(*args, **kwargs)
         text = fig.build()
+        if plain:
+            text = uncolorize(text)
         with _built_lock:
             _built[key] = text
             while len(_built) > _BUILT_KEEP:
