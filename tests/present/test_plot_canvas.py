@@ -12,8 +12,14 @@ import numpy as np
 import pytest
 
 from thesis1.present import plots
-from thesis1.present.plots import (PLOTEXT_FAILURES, Sketch, drawn_text, new_figure, not_drawn,
-                                   uncolorize)
+from thesis1.present.plots import (
+    PLOTEXT_FAILURES,
+    Sketch,
+    drawn_text,
+    new_figure,
+    not_drawn,
+    uncolorize,
+)
 from thesis1.present.plots.canvas import line_dots, plain_text
 from thesis1.present.text import run_text
 
@@ -80,7 +86,8 @@ def test_the_listing_draws_its_panels_here(listing_panels, monkeypatch):
     for width, height, calls in listing_panels[:40]:
         s = Sketch(width, height)
         s.calls = list(calls)
-        assert drawn_text(lambda: [s.build()], mono=True) == plain_text(width, height, calls)
+        assert drawn_text(lambda s=s: [s.build()], mono=True) == \
+            plain_text(width, height, calls)
 
 
 # -- a seeded fuzz: random panels of the kinds the listing draws ----------------------------

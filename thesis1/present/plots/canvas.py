@@ -121,7 +121,13 @@ class _Panel:
 
 
 def _real(v) -> bool:
-    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+    """A finite number (not a bool, not an int beyond a float's range)."""
+    if not isinstance(v, numbers.Real) or isinstance(v, bool):
+        return False
+    try:
+        return math.isfinite(v)
+    except OverflowError:
+        return False
 
 
 def _plain(s: str) -> bool:
@@ -170,6 +176,9 @@ def _record(p: _Panel, name: str, args: tuple, kwargs: dict) -> bool:
     is not one this module ports."""
     if name not in _KEYWORDS or not set(kwargs) <= _KEYWORDS[name]:
         return False
+    color = kwargs.get("color", args[1] if name in ("hline", "vline") and len(args) > 1 else None)
+    if not (color is None or isinstance(color, (str, int))):
+        return False                                # plotext's colours: a name or a code
     if name in ("plot", "scatter"):
         marker = _marker(kwargs.get("marker"))
         if len(args) != 2 or marker is None:
@@ -180,7 +189,7 @@ def _record(p: _Panel, name: str, args: tuple, kwargs: dict) -> bool:
         n = min(len(x), len(y))                              # set_data
         p.signals.append(_Signal(x[:n], y[:n], name == "plot", marker))
     elif name in ("hline", "vline"):
-        if not 1 <= len(args) <= 2 or not _real(args[0]):
+        if not 1 <= len(args) <= 2 - len(kwargs) or not _real(args[0]):
             return False
         (p.hcoord if name == "hline" else p.vcoord).append(float(args[0]))
     elif name in ("xlim", "ylim"):

@@ -17,7 +17,9 @@ pinned to ``>=5.3.2,<5.4`` (pyproject) so an upgrade is a deliberate step.  Ever
 The listing's panels are drawn through a :class:`Sketch`, which records those calls and builds
 the text a :func:`new_figure` builds from them — byte for byte — with less of plotext's
 per-point Python: a line is handed over as the dots it lights, and a text drawn before (the
-same calls on the same size) is not drawn again.
+same calls on the same size) is not drawn again.  Plain text (the listing: :func:`drawn_text`
+with ``mono``) is drawn without plotext at all when :mod:`.canvas` ports the calls (it ports
+``build_plot`` for what the listing's panels call), by plotext and uncoloured otherwise.
 """
 
 from __future__ import annotations
@@ -230,7 +232,10 @@ class Sketch:
       (:func:`line_points`), when the panel's limits and tick labels are set (else as it is);
     * the text is built once for the same calls on the same size (a model's two pole sets
       draw the same open-loop figures): the calls' ``repr`` is the key, so only calls that
-      would draw the same text share one.
+      would draw the same text share one; plain and coloured texts apart;
+    * plain text (``build(plain=True)``, or inside :func:`drawn_text` with ``mono``) is drawn
+      by :func:`.canvas.plain_text` when it ports the calls — plotext's text, uncoloured,
+      byte for byte — else by plotext and uncoloured.
 
     Only the drawing methods in :data:`_RECORDED` exist on it (what the listing's panels
     call: ``plot``, ``scatter``, ``hline``, ``vline``, ``xlim``, ``ylim``, ``xticks``,
