@@ -198,7 +198,8 @@ def test_help_imports_nothing_numeric():
 
 
 def test_each_batch_path_imports_only_what_it_uses():
-    """--no-plots draws nothing (no plotext, no rich); JSON writes no listing; without --out
+    """--no-plots draws nothing (no plotext, no rich); JSON writes no listing; the listing's
+    figures are drawn without plotext (present/plots/canvas.py); without --out
     nothing of the files' set (tempfile, csv, the set writer) is loaded.  (Model III: every
     stage, FREQ and both pole sets' figures; the imports do not depend on the model count.)"""
     def after(*args: str) -> set[str]:
@@ -216,8 +217,9 @@ def test_each_batch_path_imports_only_what_it_uses():
     assert "thesis1.present.json" in doc
     assert not {"plotext", "rich", "thesis1.present.text", "tomlkit"} & doc
     assert not sets & doc
-    drawn = after()
-    assert "plotext" in drawn and not {"rich", "textual", "tomlkit"} & drawn
+    drawn = after()                  # every panel of the listing drawn as plain text itself
+    assert "thesis1.present.plots.canvas" in drawn
+    assert not {"plotext", "rich", "textual", "tomlkit"} & drawn
 
 
 def test_batch_mode_never_imports_textual():
