@@ -61,6 +61,35 @@ def test_ctrl_c_in_the_first_moments_of_a_batch_command_is_one_line(delay):
     assert (p.returncode, err) == (130, b"thesis1: interrupted\n")
 
 
+#: A child that runs ``thesis1 run … --format json`` with Ctrl-C pressed at the moment orjson's
+#: native module, being initialised, imports one of its Python modules (uuid).
+_CTRL_C_IN_ORJSON_INIT = """
+import os, signal, sys
+
+class CtrlC:
+    def find_spec(self, name, path=None, target=None):
+        if name == "uuid" and "orjson" in sys.modules:      # orjson's package is importing
+            sys.meta_path.remove(self)
+            os.kill(os.getpid(), signal.SIGINT)
+        return None
+
+sys.meta_path.insert(0, CtrlC())
+from thesis1.cli import main
+sys.exit(main(["run", sys.argv[1], "--format", "json"]))
+"""
+
+
+def test_ctrl_c_while_a_native_module_initialises_is_one_line_not_a_crash():
+    """Ctrl-C as orjson's native module initialises (it imports uuid and json from its C
+    init): one line and exit 130.  A KeyboardInterrupt raised inside that init crashed the
+    process (SIGSEGV, no line) when orjson was first imported by the JSON writer, after Ctrl-C
+    had become a KeyboardInterrupt; batch commands now import it with numpy, while Ctrl-C
+    still ends the process at once."""
+    p = subprocess.run([sys.executable, "-S", "-c", _CTRL_C_IN_ORJSON_INIT, str(MODELS_TOML)],
+                       stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV, timeout=60)
+    assert (p.returncode, p.stderr) == (130, b"thesis1: interrupted\n")
+
+
 class Pty:
     """The app on a terminal of its own (a pty, 120×40: stdin, stdout and, unless told
     otherwise, stderr), read and typed into through the master side."""

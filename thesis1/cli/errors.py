@@ -171,8 +171,14 @@ def run_guarded(handler: Callable[[object], int], args, *, batch: bool = True) -
     real = sys.stdout
     try:
         from ..model import ModelError
-        if batch:               # what every batch command computes with (--help has exited
-            import numpy  # noqa: F401  already); the app loads it after its first frame
+        if batch:
+            # What every batch command computes and writes with (--help has exited already;
+            # the app loads numpy after its first frame), imported while Ctrl-C still ends
+            # the process at once (cli._interrupted_early): a KeyboardInterrupt raised inside
+            # a native module's initialisation — orjson's imports uuid and json from its C
+            # init — crashed the process (SIGSEGV) once Ctrl-C had become one.
+            import numpy  # noqa: F401
+            import orjson  # noqa: F401
     except MemoryError:
         say("out of memory")
         return EXIT_IO
