@@ -34,7 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from .canvas import _cells, _near, line_dots
+from .canvas import _cells, _near, line_dots, plain_text
+from .html import uncolorize
 
 __all__ = [
     "PLOTEXT_FAILURES",
@@ -101,8 +102,6 @@ def drawn_text(build: Callable[[], Sequence[str]], mono: bool) -> str:
     when plotext cannot scale the values.  (No lock: figures share nothing.)  When ``mono``,
     each :class:`Sketch` built inside ``build`` gives its plain text directly
     (:meth:`Sketch.build`)."""
-    from .html import uncolorize
-
     token = _PLAIN.set(bool(mono))
     try:
         text = "\n".join(build())
@@ -294,9 +293,6 @@ class Sketch:
         when ``plain`` without them (what :func:`~.html.uncolorize` leaves of it), drawn by
         :func:`.canvas.plain_text` when it draws these calls, else by plotext.  ``plain``
         None: as the :func:`drawn_text` it is built in says (plain when ``mono``)."""
-        from .canvas import plain_text
-        from .html import uncolorize
-
         plain = _PLAIN.get() if plain is None else plain
         if plain:
             text = plain_text(self.width, self.height, self.calls)
